@@ -1,0 +1,44 @@
+#include "geoslew/natural.h"
+#include "quat_inline.h"
+
+gs_status_t gs_natural_init(gs_natural_t *nm, const gs_natural_cfg_t *cfg)
+{
+    gs_coning_t mot;
+    gs_real_t c, w2, w3, J1, Js;
+    gs_status_t st;
+    if (nm == 0 || cfg == 0) { return GS_ERR_NULL; }
+    J1 = cfg->J1;
+    Js = cfg->Js;
+    if (!gs_isfinite(J1) || !gs_isfinite(Js) || !gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
+    if (!(J1 > GS_R(0.0)) || !(Js > GS_R(0.0)) || J1 > GS_R(2.0) * Js) { return GS_ERR_INERTIA; }
+    c = cfg->w0[0]; w2 = cfg->w0[1]; w3 = cfg->w0[2];
+    if (gs_fabs(c) > GS_RATE_MAX || gs_fabs(w2) > GS_RATE_MAX || gs_fabs(w3) > GS_RATE_MAX) { return GS_ERR_RANGE; }
+    mot.a[0] = J1 * c / Js;
+    mot.a[1] = w2;
+    mot.a[2] = w3;
+    mot.b = c * (Js - J1) / Js;
+    gs_copy(cfg->q_i, mot.q_i, 4u);
+    st = gs_coning_setup(&mot);
+    if (st != GS_OK) { return st; }
+    nm->cfg = *cfg;
+    gs_copy(mot.q_i, nm->cfg.q_i, 4u);
+    nm->motion = mot;
+    nm->sigma1 = gs_sqrt(w2 * w2 + w3 * w3);
+    nm->sigma2 = mot.b;
+    nm->h = gs_sqrt(J1 * J1 * c * c + Js * Js * (w2 * w2 + w3 * w3));
+    nm->energy = GS_R(0.5) * (J1 * c * c + Js * (w2 * w2 + w3 * w3));
+    return GS_OK;
+}
+
+gs_status_t gs_natural_eval(const gs_natural_t *nm, gs_real_t t, gs_real_t q[4], gs_real_t w[3])
+{
+    if (nm == 0) { return GS_ERR_NULL; }
+    return gs_coning_eval(&nm->motion, t, q, w);
+}
+
+gs_status_t gs_natural_sample_grid(const gs_natural_t *nm, gs_real_t t0, gs_real_t dt, uint32_t n,
+                                   gs_real_t *q_out, gs_real_t *w_out)
+{
+    if (nm == 0) { return GS_ERR_NULL; }
+    return gs_coning_sample_grid(&nm->motion, t0, dt, n, q_out, w_out);
+}

@@ -1,0 +1,84 @@
+/* Internal, unchecked quaternion kernels shared by the flight modules (not installed).
+ * Public, checked versions are in include/geoslew/quat.h. */
+#ifndef GEOSLEW_QUAT_INLINE_H
+#define GEOSLEW_QUAT_INLINE_H
+
+#include "geoslew/gsmath.h"
+
+static inline void gsq_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t o[4])
+{
+    const gs_real_t r0 = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
+    const gs_real_t r1 = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
+    const gs_real_t r2 = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
+    const gs_real_t r3 = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
+    o[0] = r0; o[1] = r1; o[2] = r2; o[3] = r3;
+}
+
+static inline void gsq_conj(const gs_real_t q[4], gs_real_t o[4])
+{
+    o[0] = q[0]; o[1] = -q[1]; o[2] = -q[2]; o[3] = -q[3];
+}
+
+static inline gs_real_t gsq_dot4(const gs_real_t a[4], const gs_real_t b[4])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+
+static inline gs_real_t gsv_dot(const gs_real_t a[3], const gs_real_t b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline gs_real_t gsv_norm(const gs_real_t a[3]) { return gs_sqrt(gsv_dot(a, a)); }
+
+static inline void gsv_cross(const gs_real_t a[3], const gs_real_t b[3], gs_real_t o[3])
+{
+    const gs_real_t x = a[1] * b[2] - a[2] * b[1];
+    const gs_real_t y = a[2] * b[0] - a[0] * b[2];
+    const gs_real_t z = a[0] * b[1] - a[1] * b[0];
+    o[0] = x; o[1] = y; o[2] = z;
+}
+
+/** R(q) v for a unit q: v + 2 q0 (qv x v) + 2 qv x (qv x v). */
+static inline void gsq_rotate(const gs_real_t q[4], const gs_real_t v[3], gs_real_t o[3])
+{
+    gs_real_t t[3], u[3];
+    gsv_cross(&q[1], v, t);
+    t[0] *= GS_R(2.0); t[1] *= GS_R(2.0); t[2] *= GS_R(2.0);
+    gsv_cross(&q[1], t, u);
+    o[0] = v[0] + q[0] * t[0] + u[0];
+    o[1] = v[1] + q[0] * t[1] + u[1];
+    o[2] = v[2] + q[0] * t[2] + u[2];
+}
+
+/** exp of a rotation vector, unchecked. */
+static inline void gsq_exp(const gs_real_t v[3], gs_real_t o[4])
+{
+    const gs_real_t n = gsv_norm(v);
+    gs_real_t s, c, k;
+    gs_sincos(GS_R(0.5) * n, &s, &c);
+    /* sin(n/2)/n, with its series below n = 1e-3 (relative error < 1e-13) */
+    k = (n > GS_R(1.0e-3)) ? s / n : GS_R(0.5) * (GS_R(1.0) - n * n * GS_R(0.041666666666666667));
+    o[0] = c; o[1] = k * v[0]; o[2] = k * v[1]; o[3] = k * v[2];
+}
+
+/** Validate and re-normalise a unit quaternion input: GS_OK, GS_ERR_NONFINITE or GS_ERR_NOT_UNIT. */
+static inline gs_status_t gsq_check_unit(const gs_real_t q[4], gs_real_t o[4])
+{
+    gs_real_t n2, n, k;
+    if (!gs_all_finite(q, 4u)) { return GS_ERR_NONFINITE; }
+    n2 = gsq_dot4(q, q);
+    n = gs_sqrt(n2);
+    if (!(gs_fabs(n - GS_R(1.0)) <= GS_QUAT_NORM_TOL)) { return GS_ERR_NOT_UNIT; }
+    k = GS_R(1.0) / n;
+    o[0] = q[0] * k; o[1] = q[1] * k; o[2] = q[2] * k; o[3] = q[3] * k;
+    return GS_OK;
+}
+
+static inline void gs_copy(const gs_real_t *src, gs_real_t *dst, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0u; i < n; ++i) { dst[i] = src[i]; }
+}
+
+#endif /* GEOSLEW_QUAT_INLINE_H */

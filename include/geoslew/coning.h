@@ -1,0 +1,63 @@
+/**
+ * @file coning.h
+ * @brief The motion both reference families share (FORMULAS §2, §3 product forms):
+ *        q(t) = q_i (x) exp(t a) (x) exp(b t e_x),
+ *        w_B(t) = [a1 + b, a2 cos bt + a3 sin bt, -a2 sin bt + a3 cos bt].
+ *
+ * exp(t a) turns about a fixed reference direction (the angular momentum for a natural
+ * motion), exp(b t e_x) about body x. `gs_natural` and `gs_spin` fill `a` and `b`.
+ * Sampling is the onboard hot path: gs_coning_eval costs two sin/cos pairs, the stepper
+ * none (angle-addition recurrences, re-anchored on a direct evaluation every
+ * GS_CONING_ANCHOR samples so that drift stays bounded).
+ */
+#ifndef GEOSLEW_CONING_H
+#define GEOSLEW_CONING_H
+
+#include "geoslew/types.h"
+
+/** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
+#define GS_CONING_ANCHOR 1000u
+
+typedef struct {
+    gs_real_t a[3];      /**< rotation rate about the fixed direction, reference-frame axes of q_i [rad/s] */
+    gs_real_t b;         /**< rotation rate about body x [rad/s] */
+    gs_real_t q_i[4];    /**< start attitude (unit) */
+    /* derived by gs_coning_setup */
+    gs_real_t amag;      /**< |a| [rad/s] */
+    gs_real_t qa[4];     /**< q_i (x) [0, a/|a|] (q_i (x) [0,1,0,0] when a = 0) */
+    gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
+} gs_coning_t;
+
+typedef struct {
+    const gs_coning_t *mot;
+    gs_real_t t0, dt;     /**< grid start and step [s] */
+    uint32_t k;           /**< index of the next sample */
+    gs_real_t ca, sa;     /**< cos, sin of |a| t / 2 */
+    gs_real_t cb, sb;     /**< cos, sin of b t / 2 */
+    gs_real_t dca, dsa;   /**< increments for one step */
+    gs_real_t dcb, dsb;
+} gs_coning_stepper_t;
+
+/** Fill the derived fields. GS_ERR_NONFINITE, GS_ERR_NOT_UNIT (q_i), GS_ERR_RANGE (a rate
+ *  component beyond GS_RATE_MAX). mot may be passed with only a, b, q_i set. */
+gs_status_t gs_coning_setup(gs_coning_t *mot);
+
+/** q(t), w_B(t) at one time t [s], 0 <= t <= mot->t_max (GS_ERR_TIME otherwise).
+ *  q or w may be NULL when not wanted. */
+gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+
+/** Start a stepper on the grid t_k = t0 + k dt (dt > 0). GS_ERR_TIME for a negative t0 or
+ *  dt <= 0. The stepper keeps a pointer to mot, which must outlive it. */
+gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
+                                   gs_coning_stepper_t *st);
+
+/** Sample at the stepper's current grid time, then advance one step. GS_ERR_TIME once the
+ *  grid passes t_max (nothing written). q or w may be NULL. */
+gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
+
+/** n samples on the grid t0 + k dt into q_out[4n] and w_out[3n] (either may be NULL) via
+ *  the stepper. The whole grid is validated before anything is written. */
+gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
+                                  gs_real_t *q_out, gs_real_t *w_out);
+
+#endif /* GEOSLEW_CONING_H */

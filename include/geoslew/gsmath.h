@@ -1,0 +1,65 @@
+/**
+ * @file gsmath.h
+ * @brief The one math layer: every transcendental call in geoslew goes through here.
+ *
+ * Replace this header (define GS_MATH_CUSTOM and provide the same inline functions)
+ * to drop in a fast or fixed-point implementation.
+ */
+#ifndef GEOSLEW_GSMATH_H
+#define GEOSLEW_GSMATH_H
+
+#include "geoslew/types.h"
+
+#ifndef GS_MATH_CUSTOM
+#include <math.h>
+
+#ifdef GS_REAL_DOUBLE
+static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrt(x); }
+static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2(y, x); }
+static inline gs_real_t gs_acos(gs_real_t x) { return acos(x); }
+static inline gs_real_t gs_fabs(gs_real_t x) { return fabs(x); }
+static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sin(x); *c = cos(x); }
+#else
+static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrtf(x); }
+static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x); }
+static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
+static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
+static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sinf(x); *c = cosf(x); }
+#endif
+
+/** Nonzero when x is neither NaN nor infinite. */
+static inline int gs_isfinite(gs_real_t x) { return isfinite(x); }
+#endif /* GS_MATH_CUSTOM */
+
+#define GS_PI GS_R(3.14159265358979323846)
+#define GS_TWO_PI GS_R(6.28318530717958647692)
+
+static inline gs_real_t gs_min(gs_real_t a, gs_real_t b) { return a < b ? a : b; }
+static inline gs_real_t gs_max(gs_real_t a, gs_real_t b) { return a > b ? a : b; }
+static inline gs_real_t gs_clamp(gs_real_t x, gs_real_t lo, gs_real_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+/** sin(x)/x, accurate near 0 (series below |x| = 1e-2 in float, 1e-4 in double). */
+static inline gs_real_t gs_sinc(gs_real_t x)
+{
+    gs_real_t s, c;
+#ifdef GS_REAL_DOUBLE
+    if (gs_fabs(x) < 1.0e-4) { return 1.0 - x * x / 6.0; }
+#else
+    if (gs_fabs(x) < 1.0e-2f) { return 1.0f - x * x * (1.0f / 6.0f) * (1.0f - x * x * 0.05f); }
+#endif
+    gs_sincos(x, &s, &c);
+    (void)c;
+    return s / x;
+}
+
+/** Nonzero when all n values are finite. */
+static inline int gs_all_finite(const gs_real_t *x, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0u; i < n; ++i) {
+        if (!gs_isfinite(x[i])) { return 0; }
+    }
+    return 1;
+}
+
+#endif /* GEOSLEW_GSMATH_H */

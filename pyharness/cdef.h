@@ -1,0 +1,61 @@
+/* cffi declarations of the public geoslew API. They mirror include/geoslew/ *.h; the cffi
+ * extension is compiled against the real headers, so any mismatch fails the build.
+ * gs_real_t is declared by the builder (float, or double for the GS_REAL_DOUBLE module). */
+
+typedef enum {
+    GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
+    GS_ERR_ZERO_NORM = -4, GS_ERR_INERTIA = -5, GS_ERR_TIME = -6, GS_ERR_RANGE = -7,
+    GS_ERR_NOT_INIT = -8, GS_ERR_NO_FEASIBLE_PLAN = -9, GS_ERR_NO_CONVERGENCE = -10,
+    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14
+} gs_status_t;
+const char *gs_status_str(gs_status_t status);
+
+/* quat.h */
+gs_status_t gs_quat_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t out[4]);
+gs_status_t gs_quat_conj(const gs_real_t q[4], gs_real_t out[4]);
+gs_status_t gs_quat_normalize(const gs_real_t q[4], gs_real_t out[4]);
+gs_status_t gs_quat_exp(const gs_real_t v[3], gs_real_t out[4]);
+gs_status_t gs_quat_log(const gs_real_t q[4], int32_t branch, gs_real_t out[3]);
+gs_status_t gs_quat_rotate(const gs_real_t q[4], const gs_real_t v[3], gs_real_t out[3]);
+gs_status_t gs_quat_to_dcm(const gs_real_t q[4], gs_real_t dcm[9]);
+gs_status_t gs_quat_error(const gs_real_t q_d[4], const gs_real_t q[4], gs_real_t q_e[4]);
+gs_status_t gs_quat_angle(const gs_real_t p[4], const gs_real_t q[4], gs_real_t *angle);
+gs_status_t gs_quat_from_cone_clock(gs_real_t cone, gs_real_t clock, gs_real_t out[4]);
+
+/* coning.h */
+#define GS_CONING_ANCHOR ...
+typedef struct {
+    gs_real_t a[3]; gs_real_t b; gs_real_t q_i[4];
+    gs_real_t amag; gs_real_t qa[4]; gs_real_t t_max;
+} gs_coning_t;
+typedef struct { uint32_t k; ...; } gs_coning_stepper_t;
+gs_status_t gs_coning_setup(gs_coning_t *mot);
+gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, gs_coning_stepper_t *st);
+gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
+gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
+                                  gs_real_t *q_out, gs_real_t *w_out);
+
+/* natural.h */
+typedef struct { gs_real_t J1; gs_real_t Js; gs_real_t w0[3]; gs_real_t q_i[4]; } gs_natural_cfg_t;
+typedef struct {
+    gs_natural_cfg_t cfg; gs_coning_t motion;
+    gs_real_t sigma1; gs_real_t sigma2; gs_real_t h; gs_real_t energy;
+} gs_natural_t;
+gs_status_t gs_natural_init(gs_natural_t *nm, const gs_natural_cfg_t *cfg);
+gs_status_t gs_natural_eval(const gs_natural_t *nm, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+gs_status_t gs_natural_sample_grid(const gs_natural_t *nm, gs_real_t t0, gs_real_t dt, uint32_t n,
+                                   gs_real_t *q_out, gs_real_t *w_out);
+
+/* spin.h */
+typedef struct { gs_real_t v; gs_real_t zeta; gs_real_t psi; gs_real_t beta; gs_real_t q_i[4]; } gs_spin_cfg_t;
+typedef struct { gs_spin_cfg_t cfg; gs_coning_t motion; gs_real_t alpha; } gs_spin_t;
+gs_status_t gs_spin_init(gs_spin_t *sp, const gs_spin_cfg_t *cfg);
+gs_status_t gs_spin_eval(const gs_spin_t *sp, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+gs_status_t gs_spin_sample_grid(const gs_spin_t *sp, gs_real_t t0, gs_real_t dt, uint32_t n,
+                                gs_real_t *q_out, gs_real_t *w_out);
+gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t t, gs_real_t N[3]);
+gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, gs_real_t *F2);
+gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[3],
+                                 const gs_real_t q_i[4], gs_spin_cfg_t *out);
+gs_status_t gs_purespin_eval(const gs_real_t w[3], const gs_real_t q0[4], gs_real_t t, gs_real_t q[4]);

@@ -1,0 +1,196 @@
+"""Thin wrapper over the compiled C flight library (cffi API mode).
+
+numpy in, numpy out; every non-zero `gs_status_t` becomes a `GeoslewError` naming the C
+function and the status. `FLOAT` wraps the float32 flight build, `DOUBLE` the
+GS_REAL_DOUBLE build used for error studies. Raw `ffi`/`lib` stay reachable for tests.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import ModuleType
+from typing import Any, Sequence
+
+import numpy as np
+
+from pyharness import _geoslew_d, _geoslew_f
+
+ArrayLike = Sequence[float] | np.ndarray
+
+
+class GeoslewError(RuntimeError):
+    """A geoslew C function returned an error status."""
+
+    def __init__(self, func: str, status: int, name: str, text: str) -> None:
+        super().__init__(f"{func}: {text} ({name})")
+        self.func = func
+        self.status = status
+        self.name = name
+
+
+class Binding:
+    """One compiled build of the C library (float or double gs_real_t)."""
+
+    def __init__(self, module: ModuleType, dtype: type) -> None:
+        self.ffi = module.ffi
+        self.lib = module.lib
+        self.dtype = np.dtype(dtype)
+        self.ctype = "float" if self.dtype == np.float32 else "double"
+        self._names = {getattr(self.lib, n): n for n in dir(self.lib) if n.startswith("GS_OK") or n.startswith("GS_ERR_")}
+
+    # -- plumbing -------------------------------------------------------------
+    def status_name(self, status: int) -> str:
+        return self._names.get(status, f"status {status}")
+
+    def check(self, func: str, status: int) -> None:
+        if status != 0:
+            text = self.ffi.string(self.lib.gs_status_str(status)).decode()
+            raise GeoslewError(func, int(status), self.status_name(status), text)
+
+    def array(self, values: ArrayLike | float, n: int | None = None) -> np.ndarray:
+        a = np.ascontiguousarray(np.asarray(values, dtype=np.float64).astype(self.dtype))
+        if n is not None and a.shape != (n,):
+            raise ValueError(f"expected {n} values, got shape {a.shape}")
+        return a
+
+    def ptr(self, a: np.ndarray) -> Any:
+        return self.ffi.cast(f"{self.ctype} *", self.ffi.from_buffer(a))
+
+    def call(self, func: str, *args: Any) -> None:
+        self.check(func, getattr(self.lib, func)(*args))
+
+    def _unary(self, func: str, x: ArrayLike, n_in: int, n_out: int, *extra: Any) -> np.ndarray:
+        a = self.array(x, n_in)
+        out = np.zeros(n_out, dtype=self.dtype)
+        self.call(func, self.ptr(a), *extra, self.ptr(out))
+        return out.astype(np.float64)
+
+    # -- quat -----------------------------------------------------------------
+    def quat_mul(self, p: ArrayLike, q: ArrayLike) -> np.ndarray:
+        a, b = self.array(p, 4), self.array(q, 4)
+        out = np.zeros(4, dtype=self.dtype)
+        self.call("gs_quat_mul", self.ptr(a), self.ptr(b), self.ptr(out))
+        return out.astype(np.float64)
+
+    def quat_conj(self, q: ArrayLike) -> np.ndarray:
+        return self._unary("gs_quat_conj", q, 4, 4)
+
+    def quat_normalize(self, q: ArrayLike) -> np.ndarray:
+        return self._unary("gs_quat_normalize", q, 4, 4)
+
+    def quat_exp(self, v: ArrayLike) -> np.ndarray:
+        return self._unary("gs_quat_exp", v, 3, 4)
+
+    def quat_log(self, q: ArrayLike, branch: int = 0) -> np.ndarray:
+        a = self.array(q, 4)
+        out = np.zeros(3, dtype=self.dtype)
+        self.call("gs_quat_log", self.ptr(a), int(branch), self.ptr(out))
+        return out.astype(np.float64)
+
+    def quat_rotate(self, q: ArrayLike, v: ArrayLike) -> np.ndarray:
+        a, b = self.array(q, 4), self.array(v, 3)
+        out = np.zeros(3, dtype=self.dtype)
+        self.call("gs_quat_rotate", self.ptr(a), self.ptr(b), self.ptr(out))
+        return out.astype(np.float64)
+
+    def quat_to_dcm(self, q: ArrayLike) -> np.ndarray:
+        return self._unary("gs_quat_to_dcm", q, 4, 9).reshape(3, 3)
+
+    def quat_error(self, q_d: ArrayLike, q: ArrayLike) -> np.ndarray:
+        a, b = self.array(q_d, 4), self.array(q, 4)
+        out = np.zeros(4, dtype=self.dtype)
+        self.call("gs_quat_error", self.ptr(a), self.ptr(b), self.ptr(out))
+        return out.astype(np.float64)
+
+    def quat_angle(self, p: ArrayLike, q: ArrayLike) -> float:
+        a, b = self.array(p, 4), self.array(q, 4)
+        out = self.ffi.new(f"{self.ctype} *")
+        self.call("gs_quat_angle", self.ptr(a), self.ptr(b), out)
+        return float(out[0])
+
+    def quat_from_cone_clock(self, cone: float, clock: float) -> np.ndarray:
+        out = np.zeros(4, dtype=self.dtype)
+        self.call("gs_quat_from_cone_clock", cone, clock, self.ptr(out))
+        return out.astype(np.float64)
+
+    # -- references -----------------------------------------------------------
+    def natural(self, J1: float, Js: float, w0: ArrayLike, q_i: ArrayLike = (1, 0, 0, 0)) -> "Reference":
+        cfg = self.ffi.new("gs_natural_cfg_t *")
+        cfg.J1, cfg.Js = J1, Js
+        cfg.w0 = list(self.array(w0, 3))
+        cfg.q_i = list(self.array(q_i, 4))
+        inst = self.ffi.new("gs_natural_t *")
+        self.call("gs_natural_init", inst, cfg)
+        return Reference(self, inst, "natural")
+
+    def spin(self, v: float, zeta: float, psi: float, beta: float, q_i: ArrayLike = (1, 0, 0, 0)) -> "Reference":
+        cfg = self.ffi.new("gs_spin_cfg_t *")
+        cfg.v, cfg.zeta, cfg.psi, cfg.beta = v, zeta, psi, beta
+        cfg.q_i = list(self.array(q_i, 4))
+        inst = self.ffi.new("gs_spin_t *")
+        self.call("gs_spin_init", inst, cfg)
+        return Reference(self, inst, "spin")
+
+    def spin_from_natural(self, J1: float, Js: float, w0: ArrayLike, q_i: ArrayLike = (1, 0, 0, 0)) -> dict[str, Any]:
+        a, b = self.array(w0, 3), self.array(q_i, 4)
+        out = self.ffi.new("gs_spin_cfg_t *")
+        self.call("gs_spin_from_natural", J1, Js, self.ptr(a), self.ptr(b), out)
+        return {"v": out.v, "zeta": out.zeta, "psi": out.psi, "beta": out.beta, "q_i": np.array(list(out.q_i))}
+
+    def purespin_eval(self, w: ArrayLike, q0: ArrayLike, t: float) -> np.ndarray:
+        a, b = self.array(w, 3), self.array(q0, 4)
+        out = np.zeros(4, dtype=self.dtype)
+        self.call("gs_purespin_eval", self.ptr(a), self.ptr(b), t, self.ptr(out))
+        return out.astype(np.float64)
+
+
+@dataclass
+class Reference:
+    """An initialised natural-motion or spin-repointing reference (C instance)."""
+
+    binding: Binding
+    inst: Any
+    kind: str
+
+    def eval(self, t: float | ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Direct evaluation at each t: (q (N,4), w (N,3)); scalar t gives (4,), (3,)."""
+        b = self.binding
+        ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
+        q = np.zeros((ts.size, 4), dtype=b.dtype)
+        w = np.zeros((ts.size, 3), dtype=b.dtype)
+        fn = getattr(b.lib, f"gs_{self.kind}_eval")
+        for k, tk in enumerate(ts):
+            b.check(f"gs_{self.kind}_eval", fn(self.inst, float(tk), b.ptr(q[k]), b.ptr(w[k])))
+        if np.ndim(t) == 0:
+            return q[0].astype(np.float64), w[0].astype(np.float64)
+        return q.astype(np.float64), w.astype(np.float64)
+
+    def sample_grid(self, t0: float, dt: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """n samples on t0 + k dt through the recurrence path."""
+        b = self.binding
+        q = np.zeros((n, 4), dtype=b.dtype)
+        w = np.zeros((n, 3), dtype=b.dtype)
+        b.call(f"gs_{self.kind}_sample_grid", self.inst, t0, dt, n, b.ptr(q), b.ptr(w))
+        return q.astype(np.float64), w.astype(np.float64)
+
+    def torque(self, J: ArrayLike, t: float) -> np.ndarray:
+        b = self.binding
+        a = b.array(J, 3)
+        out = np.zeros(3, dtype=b.dtype)
+        b.call("gs_spin_torque", self.inst, b.ptr(a), t, b.ptr(out))
+        return out.astype(np.float64)
+
+    def f2(self, J: ArrayLike, T: float) -> float:
+        b = self.binding
+        a = b.array(J, 3)
+        out = b.ffi.new(f"{b.ctype} *")
+        b.call("gs_spin_f2", self.inst, b.ptr(a), T, out)
+        return float(out[0])
+
+    @property
+    def t_max(self) -> float:
+        return float(self.inst.motion.t_max)
+
+
+FLOAT = Binding(_geoslew_f, np.float32)
+DOUBLE = Binding(_geoslew_d, np.float64)

@@ -1,0 +1,3 @@
+from setuptools import setup
+
+setup(cffi_modules=["pyharness/_build_ffi.py:ffi_float", "pyharness/_build_ffi.py:ffi_double"])
