@@ -1,0 +1,17 @@
+"""Independent double-precision reference for the geoslew guidance (FORMULAS.md).
+
+Written from the formulas, never from the C flight code, so that the C can be checked
+against it:
+
+- :mod:`.quat`     quaternion algebra (scalar-first Hamilton, body -> inertial);
+- :mod:`.natural`  axisymmetric natural motion, explicit formulas (FORMULAS §2);
+- :mod:`.spin`     spin repointing, pure spin, theoretical torque, F2 (FORMULAS §3-§5);
+- :mod:`.plan`     brute-force exact-root planners and the thesis's global optimiser
+                   (FORMULAS §6), to check the onboard planner.
+
+The numerical truth they are tested against is :mod:`pyharness.truth`.
+"""
+
+from . import natural, quat, spin  # noqa: F401
+
+__all__ = ["quat", "natural", "spin"]
