@@ -1,0 +1,27 @@
+# CMake toolchain file for bare-metal ARM Cortex-M with arm-none-eabi-gcc.
+# Choose the core with -DGS_ARM_CPU=cortex-m3 (soft float) or cortex-m4f (FPv4-SP, hard float).
+set(CMAKE_SYSTEM_NAME Generic)
+set(CMAKE_SYSTEM_PROCESSOR arm)
+set(CMAKE_C_COMPILER arm-none-eabi-gcc)
+set(CMAKE_ASM_COMPILER arm-none-eabi-gcc)
+set(CMAKE_AR arm-none-eabi-ar)
+set(CMAKE_RANLIB arm-none-eabi-ranlib)
+set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+
+if(NOT GS_ARM_CPU)
+  set(GS_ARM_CPU cortex-m4f)
+endif()
+if(GS_ARM_CPU STREQUAL "cortex-m3")
+  set(GS_CPU_FLAGS "-mcpu=cortex-m3 -mthumb -mfloat-abi=soft")
+elseif(GS_ARM_CPU STREQUAL "cortex-m4f")
+  set(GS_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
+else()
+  message(FATAL_ERROR "GS_ARM_CPU must be cortex-m3 or cortex-m4f, not ${GS_ARM_CPU}")
+endif()
+
+set(CMAKE_C_FLAGS_INIT "${GS_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-common")
+set(CMAKE_ASM_FLAGS_INIT "${GS_CPU_FLAGS}")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${GS_CPU_FLAGS} -Wl,--gc-sections")
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
