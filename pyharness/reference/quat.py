@@ -96,7 +96,7 @@ def log(q, branch=0) -> np.ndarray:
         exp(log(q, n)) = (-1)^n q        (for unit q),
 
     so even branches represent ``q`` and odd branches ``-q`` (the same attitude).  Also
-    ``log(-q, n) = log(q, -n - 1)``, so the set ``{log(q, n) : n ∈ Z}`` already contains every
+    ``log(-q, n) = log(q, -n - 1)`` whenever ``q_vec != 0``, so the set ``{log(q, n) : n ∈ Z}`` already contains every
     rotation vector of both signs of ``q``.
 
     The scale of ``q`` is ignored (only its direction matters).  When ``q_vec = 0`` exactly
