@@ -54,17 +54,26 @@ gs_status_t gs_quat_exp(const gs_real_t v[3], gs_real_t out[4])
 
 gs_status_t gs_quat_log(const gs_real_t q[4], int32_t branch, gs_real_t out[3])
 {
-    gs_real_t u[4], nv, theta, k;
+    gs_real_t u[4], e[3], m, nv, ne, theta;
     gs_status_t st;
     if (q == 0 || out == 0) { return GS_ERR_NULL; }
     st = gsq_check_unit(q, u);
     if (st != GS_OK) { return st; }
     if (branch > GS_LOG_BRANCH_MAX || branch < -GS_LOG_BRANCH_MAX) { return GS_ERR_RANGE; }
-    nv = gs_sqrt(u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
+    /* |q_v| and its direction scaled by the largest component, so that a tiny vector part
+     * (squares underflowing) keeps its axis instead of collapsing onto body x */
+    m = gs_max(gs_fabs(u[1]), gs_max(gs_fabs(u[2]), gs_fabs(u[3])));
+    nv = GS_R(0.0);
+    e[0] = GS_R(1.0); e[1] = GS_R(0.0); e[2] = GS_R(0.0);
+    if (m > GS_R(0.0)) {
+        e[0] = u[1] / m; e[1] = u[2] / m; e[2] = u[3] / m;
+        ne = gs_sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        nv = m * ne;
+        e[0] /= ne; e[1] /= ne; e[2] /= ne;
+    }
     theta = GS_R(2.0) * gs_atan2(nv, u[0]) + GS_TWO_PI * (gs_real_t)branch;
-    if (nv > GS_R(0.0)) {
-        k = theta / nv;
-        out[0] = k * u[1]; out[1] = k * u[2]; out[2] = k * u[3];
+    if (m > GS_R(0.0)) {
+        out[0] = theta * e[0]; out[1] = theta * e[1]; out[2] = theta * e[2];
     } else {
         out[0] = theta; out[1] = GS_R(0.0); out[2] = GS_R(0.0);
     }

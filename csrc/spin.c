@@ -106,11 +106,14 @@ gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[
     if (w0 == 0 || q_i == 0 || out == 0) { return GS_ERR_NULL; }
     if (!gs_isfinite(J1) || !gs_isfinite(Js) || !gs_all_finite(w0, 3u)) { return GS_ERR_NONFINITE; }
     if (!(J1 > GS_R(0.0)) || !(Js > GS_R(0.0)) || J1 > GS_R(2.0) * Js) { return GS_ERR_INERTIA; }
+    if (gs_fabs(w0[0]) > GS_RATE_MAX || gs_fabs(w0[1]) > GS_RATE_MAX || gs_fabs(w0[2]) > GS_RATE_MAX) {
+        return GS_ERR_RANGE;
+    }
     st = gsq_check_unit(q_i, qi);
     if (st != GS_OK) { return st; }
     out->v = w0[0];
     out->zeta = gs_sqrt(w0[1] * w0[1] + w0[2] * w0[2]);
-    out->psi = -J1 * w0[0] / Js;
+    out->psi = -(J1 / Js) * w0[0];
     out->beta = gs_atan2(w0[1], w0[2]);
     gs_copy(qi, out->q_i, 4u);
     return GS_OK;

@@ -46,7 +46,8 @@ gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t 
 gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, gs_real_t *F2);
 
 /** The spin-family member equal to the axisymmetric natural motion (J1, Js, w0, q_i):
- *  v = c, zeta = sigma1, psi = -J1 c/Js, beta = atan2(w2, w3). */
+ *  v = c, zeta = sigma1, psi = -J1 c/Js, beta = atan2(w2, w3). GS_ERR_NONFINITE,
+ *  GS_ERR_INERTIA (as gs_natural_init), GS_ERR_RANGE (|w0_i| > GS_RATE_MAX), GS_ERR_NOT_UNIT. */
 gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[3],
                                  const gs_real_t q_i[4], gs_spin_cfg_t *out);
 
