@@ -59,3 +59,33 @@ gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, g
 gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[3],
                                  const gs_real_t q_i[4], gs_spin_cfg_t *out);
 gs_status_t gs_purespin_eval(const gs_real_t w[3], const gs_real_t q0[4], gs_real_t t, gs_real_t q[4]);
+
+/* plan.h */
+#define GS_PLAN_GRID_PER_TURN ...
+#define GS_PLAN_GRID_MAX ...
+#define GS_PLAN_BRANCH_MAX ...
+#define GS_PLAN_ROOTS_MAX ...
+#define GS_PLAN_REFINE_MAX ...
+#define GS_PLAN_GN_MAX ...
+#define GS_PLAN_CHECK_POINTS ...
+#define GS_PLAN_CONTINUUM_GRID ...
+typedef enum { GS_CONE_NONE = 0, GS_CONE_KEEP_OUT = 1, GS_CONE_KEEP_IN = 2 } gs_cone_kind_t;
+typedef struct { gs_cone_kind_t kind; gs_real_t boresight_B[3]; gs_real_t axis_R[3]; gs_real_t half_angle; } gs_cone_t;
+typedef struct {
+    gs_real_t J1; gs_real_t Js; gs_real_t q_i[4]; gs_real_t q_f[4]; gs_real_t T; gs_real_t w_max; gs_cone_t cone;
+} gs_plan_natural_req_t;
+typedef struct {
+    gs_real_t w0[3]; gs_real_t q_T[4]; gs_real_t angle_error; gs_real_t energy; gs_real_t cone_margin;
+    uint32_t roots_found; uint32_t iterations; uint32_t evaluations; int32_t branch;
+} gs_plan_natural_out_t;
+typedef enum { GS_TARGET_ATTITUDE = 0, GS_TARGET_AXIS = 1 } gs_target_kind_t;
+typedef struct {
+    gs_real_t J[3]; gs_real_t v; gs_real_t q_i[4]; gs_target_kind_t target; gs_real_t q_f[4];
+    gs_real_t axis_R[3]; gs_real_t T; gs_real_t w_max; int32_t v_free; gs_cone_t cone;
+} gs_plan_spin_req_t;
+typedef struct {
+    gs_real_t v; gs_real_t zeta; gs_real_t psi; gs_real_t beta; gs_real_t q_T[4]; gs_real_t angle_error;
+    gs_real_t F2; gs_real_t cone_margin; uint32_t roots_found; uint32_t iterations; uint32_t evaluations; int32_t branch;
+} gs_plan_spin_out_t;
+gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
+gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);

@@ -143,6 +143,77 @@ class Binding:
         self.call("gs_purespin_eval", self.ptr(a), self.ptr(b), t, self.ptr(out))
         return out.astype(np.float64)
 
+    # -- planner --------------------------------------------------------------
+    def _cone(self, dst: Any, cone: "Cone | None") -> None:
+        if cone is None:
+            dst.kind = self.lib.GS_CONE_NONE
+            return
+        dst.kind = self.lib.GS_CONE_KEEP_OUT if cone.kind == "keep-out" else self.lib.GS_CONE_KEEP_IN
+        dst.boresight_B = list(self.array(cone.boresight_B, 3))
+        dst.axis_R = list(self.array(cone.axis_R, 3))
+        dst.half_angle = float(cone.half_angle_rad)
+
+    def plan_natural(self, J1: float, Js: float, q_i: ArrayLike, q_f: ArrayLike, T: float,
+                     w_max: float, cone: "Cone | None" = None) -> dict[str, Any]:
+        """Least-energy natural motion reaching q_f at T (see include/geoslew/plan.h)."""
+        req = self.ffi.new("gs_plan_natural_req_t *")
+        req.J1, req.Js, req.T, req.w_max = J1, Js, T, w_max
+        req.q_i = list(self.array(q_i, 4))
+        req.q_f = list(self.array(q_f, 4))
+        self._cone(req.cone, cone)
+        out = self.ffi.new("gs_plan_natural_out_t *")
+        self.call("gs_plan_natural", req, out)
+        return {
+            "w0": np.array(list(out.w0)), "q_T": np.array(list(out.q_T)),
+            "angle_error_rad": float(out.angle_error), "energy_J": float(out.energy),
+            "cone_margin_rad": float(out.cone_margin), "roots_found": int(out.roots_found),
+            "iterations": int(out.iterations), "evaluations": int(out.evaluations), "branch": int(out.branch),
+        }
+
+    def plan_spin(self, J: ArrayLike, v: float | None, q_i: ArrayLike, T: float, w_max: float,
+                  q_f: ArrayLike | None = None, axis: ArrayLike | None = None,
+                  cone: "Cone | None" = None) -> dict[str, Any]:
+        """Least-F2 spin-repointing plan; v=None frees the spin rate; axis= for a sail target."""
+        if (q_f is None) == (axis is None):
+            raise ValueError("give exactly one of q_f and axis")
+        req = self.ffi.new("gs_plan_spin_req_t *")
+        req.J = list(self.array(J, 3))
+        req.v = 0.0 if v is None else v
+        req.v_free = 1 if v is None else 0
+        req.q_i = list(self.array(q_i, 4))
+        req.T, req.w_max = T, w_max
+        if axis is not None:
+            req.target = self.lib.GS_TARGET_AXIS
+            req.axis_R = list(self.array(axis, 3))
+            req.q_f = [1.0, 0.0, 0.0, 0.0]
+        else:
+            req.target = self.lib.GS_TARGET_ATTITUDE
+            req.q_f = list(self.array(q_f, 4))
+        self._cone(req.cone, cone)
+        out = self.ffi.new("gs_plan_spin_out_t *")
+        self.call("gs_plan_spin", req, out)
+        return {
+            "v": float(out.v), "zeta": float(out.zeta), "psi": float(out.psi), "beta": float(out.beta),
+            "q_T": np.array(list(out.q_T)), "angle_error_rad": float(out.angle_error), "F2": float(out.F2),
+            "cone_margin_rad": float(out.cone_margin), "roots_found": int(out.roots_found),
+            "iterations": int(out.iterations), "evaluations": int(out.evaluations), "branch": int(out.branch),
+        }
+
+
+@dataclass(frozen=True)
+class Cone:
+    """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone
+    of half angle `half_angle_rad` about `axis_R` (reference frame), over the whole plan."""
+
+    kind: str
+    boresight_B: tuple[float, float, float]
+    axis_R: tuple[float, float, float]
+    half_angle_rad: float
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("keep-out", "keep-in"):
+            raise ValueError(f"cone kind must be keep-out or keep-in, not {self.kind!r}")
+
 
 @dataclass
 class Reference:
