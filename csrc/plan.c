@@ -9,7 +9,7 @@
 #define PLAN_GN_TOL 1.0e-14
 #else
 #define PLAN_EPS 1.1920929e-7f
-#define PLAN_GN_TOL 2.0e-7f
+#define PLAN_GN_TOL 2.5e-7f
 #endif
 #define PLAN_GOLDEN GS_R(0.38196601125010515)
 #define PLAN_AXIAL_DMIN GS_R(0.05)
@@ -31,6 +31,7 @@ typedef struct {
     gs_real_t cos_cone;
     /* best feasible root so far */
     int32_t have;
+    gs_real_t est_min;
     gs_real_t best_cost, best_a[3], best_b0, best_margin;
     int32_t best_n;
     uint32_t roots, iters, evals;
@@ -202,13 +203,13 @@ static void plan_base(const plan_ctx_t *c, gs_real_t chi, gs_real_t sc, gs_real_
     *s = (GS_R(2.0) * (c->gamma - chi) - c->T * c->b0) / c->b1;
 }
 
-static gs_real_t plan_h(plan_ctx_t *c, int32_t n, gs_real_t chi)
+static gs_real_t plan_h(plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t *theta, gs_real_t *s)
 {
-    gs_real_t sc, cc, th, f, s;
+    gs_real_t sc, cc, f;
     gs_sincos(chi, &sc, &cc);
-    plan_base(c, chi, sc, cc, &th, &f, &s);
+    plan_base(c, chi, sc, cc, theta, &f, s);
     c->evals += 1u;
-    return (th + GS_TWO_PI * (gs_real_t)n) * f - s;
+    return (*theta + GS_TWO_PI * (gs_real_t)n) * f - *s;
 }
 
 /* u = log_n(Q (x) exp(-phi e_x)) at chi = gamma - phi/2. */
@@ -229,7 +230,7 @@ static void plan_u(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t u[3]
 /* Illinois false position on h_n over [xa, xb] (ha, hb of opposite signs). */
 static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb)
 {
-    gs_real_t x = xb, hx;
+    gs_real_t x = xb, hx, th, sx;
     int32_t side = 0;
     uint32_t it;
     if (hb == GS_R(0.0)) { return xb; }
@@ -237,7 +238,7 @@ static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t h
         c->iters += 1u;
         x = (ha * xb - hb * xa) / (ha - hb);
         if (!(x > gs_min(xa, xb) && x < gs_max(xa, xb))) { x = GS_R(0.5) * (xa + xb); }
-        hx = plan_h(c, n, x);
+        hx = plan_h(c, n, x, &th, &sx);
         if (hx == GS_R(0.0)) { break; }
         if ((hx > GS_R(0.0)) == (hb > GS_R(0.0))) {
             xb = x; hb = hx;
@@ -253,26 +254,67 @@ static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t h
     return x;
 }
 
+/* Rate bound and cost estimated from a bracket by linear interpolation of s = T a_x and
+ * |u| = |theta + 2 pi n| (no transcendental call): returns the estimated (|w| / w_max)^2
+ * (spin: the larger of that and (|psi| / w_max)^2); *cost is a natural-motion energy, or 0
+ * for spin plans (no cheap estimate). */
+static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa, gs_real_t sb,
+                               gs_real_t ua, gs_real_t ub, gs_real_t *cost)
+{
+    const gs_real_t s = sa + lam * (sb - sa);
+    const gs_real_t u = ua + lam * (ub - ua);
+    const gs_real_t t2 = gs_max(u * u - s * s, GS_R(0.0)) / (c->T * c->T);
+    const gs_real_t ax = s / c->T;
+    gs_real_t r2;
+    if (c->kind == PLAN_NATURAL) {
+        const gs_real_t w1 = c->J[1] * ax / c->J[0];
+        r2 = w1 * w1 + t2;
+        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * t2);
+    } else {
+        r2 = gs_max(c->b0 * c->b0 + t2, ax * ax);
+        *cost = GS_R(0.0);
+    }
+    return r2 / (c->w_max * c->w_max);
+}
+
 static void plan_root(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb)
 {
     gs_real_t u[3], a[3];
     const gs_real_t x = plan_refine(c, n, xa, ha, xb, hb);
     plan_u(c, n, x, u);
-    if (gsv_norm(u) > GS_R(1.05) * c->u_max + GS_R(1.0e-6)) { return; }
     a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
     plan_polish(c, a);
-    {
-        gs_real_t cost;
-        if (plan_cost(c, a, c->b0, &cost)) { c->roots += 1u; }
-    }
     plan_offer(c, a, c->b0, n);
 }
 
+/* A bracket [xa, xb] of h_n with its theta and s at both ends. Pass 0 counts roots inside
+ * the bound and records the least estimated cost; pass 1 refines those whose estimated
+ * cost is within the threshold. */
+static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32_t n,
+                         gs_real_t xa, gs_real_t ha, gs_real_t tha, gs_real_t sa,
+                         gs_real_t xb, gs_real_t hb, gs_real_t thb, gs_real_t sb)
+{
+    const gs_real_t lam = (hb == ha) ? GS_R(0.5) : ha / (ha - hb);
+    const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
+    gs_real_t est;
+    const gs_real_t ratio = plan_estimate(c, lam, sa, sb, gs_fabs(tha + tn), gs_fabs(thb + tn), &est);
+    if (pass == 0) {
+        if (ratio <= GS_R(1.0)) {
+            c->roots += 1u;
+            if (est < c->est_min) { c->est_min = est; }
+        }
+        return;
+    }
+    /* 5% slack on the rate: the refined root decides (plan_offer checks the exact bound) */
+    if (ratio <= GS_R(1.1025) && est <= threshold) { plan_root(c, n, xa, ha, xb, hb); }
+}
+
 /* Scan every branch over the admissible chi interval and process each bracketed root. */
-static gs_status_t plan_enumerate(plan_ctx_t *c)
+static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
 {
     gs_real_t hprev[2 * GS_PLAN_BRANCH_MAX + 2], hprev2[2 * GS_PLAN_BRANCH_MAX + 2];
-    gs_real_t chi_lo, chi_hi, step, chi, sc, cc, dsc, dcc, th, f, s, h, g, tmp;
+    gs_real_t chi_lo, chi_hi, step, chi, sc, cc, dsc, dcc, th, f, s, h, g, tmp, thp = GS_R(0.0), sp = GS_R(0.0);
+    gs_real_t thpp = GS_R(0.0), spp = GS_R(0.0);
     int32_t nlo, nhi, n, nb;
     uint32_t npts, k;
 
@@ -289,11 +331,8 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
             gs_real_t u[3], a[3];
             plan_u(c, n, chi, u);
             a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
+            if (pass == 0) { c->roots += 1u; continue; }
             plan_polish(c, a);
-            {
-                gs_real_t cost;
-                if (plan_cost(c, a, c->b0, &cost)) { c->roots += 1u; }
-            }
             plan_offer(c, a, c->b0, n);
         }
         return GS_OK;
@@ -323,7 +362,7 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
                 const int32_t change = (hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0));
                 if (change) {
                     if (c->roots >= GS_PLAN_ROOTS_MAX) { return GS_ERR_RANGE; }
-                    plan_root(c, n, chi - step, hp, chi, h);
+                    plan_bracket(c, pass, threshold, n, chi - step, hp, thp, sp, chi, h, th, s);
                 } else if (k > 1u) {
                     const gs_real_t hpp = hprev2[i];
                     /* |h| has a local minimum at the previous point with no sign change on
@@ -333,11 +372,12 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
                         if (den != GS_R(0.0)) {
                             const gs_real_t xv = (chi - step) + GS_R(0.5) * step * (hpp - h) / den;
                             if (xv > chi - GS_R(2.0) * step && xv < chi) {
-                                g = plan_h(c, n, xv);
+                                gs_real_t thv, sv;
+                                g = plan_h(c, n, xv, &thv, &sv);
                                 if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
                                     if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { return GS_ERR_RANGE; }
-                                    plan_root(c, n, chi - GS_R(2.0) * step, hpp, xv, g);
-                                    plan_root(c, n, xv, g, chi, h);
+                                    plan_bracket(c, pass, threshold, n, chi - GS_R(2.0) * step, hpp, thpp, spp, xv, g, thv, sv);
+                                    plan_bracket(c, pass, threshold, n, xv, g, thv, sv, chi, h, th, s);
                                 }
                             }
                         }
@@ -347,6 +387,7 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
             hprev2[i] = hp;
             hprev[i] = h;
         }
+        thpp = thp; spp = sp; thp = th; sp = s;
         /* advance sin/cos of chi by one step */
         tmp = sc * dcc + cc * dsc;
         cc = cc * dcc - sc * dsc;
@@ -354,7 +395,7 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
     }
 
     /* near-axial targets: the smooth equation is steep there, so also try the axial roots */
-    if (c->Dmin < PLAN_AXIAL_DMIN && gs_fabs(GS_R(1.0) + c->b1) > GS_R(1.0e-6)) {
+    if (pass == 1 && c->Dmin < PLAN_AXIAL_DMIN && gs_fabs(GS_R(1.0) + c->b1) > GS_R(1.0e-6)) {
         int32_t m;
         const int32_t mmax = (int32_t)(c->s_max * gs_fabs(GS_R(1.0) + c->b1) / GS_TWO_PI) + 2;
         for (m = -mmax; m <= mmax && m <= GS_PLAN_BRANCH_MAX && m >= -GS_PLAN_BRANCH_MAX; ++m) {
@@ -367,6 +408,27 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
         }
     }
     return GS_OK;
+}
+
+/* Two passes over the grid: count roots and find the least estimated cost, then refine
+ * only the roots that can win (all of them for spin plans, or when a cone constraint may
+ * reject the cheapest). The 10% margin covers the interpolation error of the estimate. */
+static gs_status_t plan_enumerate(plan_ctx_t *c)
+{
+    gs_status_t st;
+    gs_real_t threshold = GS_R(3.0e38);
+    c->est_min = GS_R(3.0e38);
+    st = plan_scan(c, 0, threshold);
+    if (st != GS_OK) { return st; }
+    if (c->kind == PLAN_NATURAL && c->cone.kind == GS_CONE_NONE) {
+        threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
+    }
+    st = plan_scan(c, 1, threshold);
+    if (st == GS_OK && !c->have && threshold < GS_R(3.0e38)) {
+        /* the estimate misled (should not happen): refine everything */
+        st = plan_scan(c, 1, GS_R(3.0e38));
+    }
+    return st;
 }
 
 /* ---- continuum families (spin: axis target, or v free) -------------------------- */
