@@ -9,7 +9,7 @@
 #define PLAN_GN_TOL 1.0e-14
 #else
 #define PLAN_EPS 1.1920929e-7f
-#define PLAN_GN_TOL 2.5e-7f
+#define PLAN_GN_TOL 1.2e-7f
 #endif
 #define PLAN_GOLDEN GS_R(0.38196601125010515)
 #define PLAN_AXIAL_DMIN GS_R(0.05)
@@ -299,7 +299,15 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
     gs_real_t est;
     const gs_real_t ratio = plan_estimate(c, lam, sa, sb, gs_fabs(tha + tn), gs_fabs(thb + tn), &est);
     if (pass == 0) {
-        if (ratio <= GS_R(1.0)) {
+        gs_real_t r2 = ratio;
+        if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
+            /* too close to the bound for the estimate: refine to count it exactly */
+            gs_real_t u[3], a[3], cost;
+            plan_u(c, n, plan_refine(c, n, xa, ha, xb, hb), u);
+            a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
+            r2 = plan_cost(c, a, c->b0, &cost) ? GS_R(0.0) : GS_R(2.0);
+        }
+        if (r2 <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
         }
