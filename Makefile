@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h)
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm test demo bench clean
+.PHONY: all setup ext toolchain host double arm test demo bench bench-plan clean
 
 all: host
 
@@ -51,6 +51,10 @@ test: setup host double arm
 
 demo: setup
 	$(VENV)/bin/geoslew demo
+
+# Planner benchmark: 1000 seeded manoeuvres against the scipy global method (figures + JSON).
+bench-plan: setup
+	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o
