@@ -200,6 +200,39 @@ class Binding:
         }
 
 
+    # -- tracking law and flight module (track.h, fsw.h) -------------------------
+    def _track_cfg(self, J: ArrayLike, k_w: float, k_q: float, u_max: float, du_max: float,
+                   coast_off: float = 0.0, coast_on: float = 0.0) -> Any:
+        cfg = self.ffi.new("gs_track_cfg_t *")
+        cfg.J = list(self.array(J, 3))
+        cfg.k_w, cfg.k_q, cfg.u_max, cfg.du_max = k_w, k_q, u_max, du_max
+        cfg.coast_off, cfg.coast_on = coast_off, coast_on
+        return cfg
+
+    def track_pd(self, J: ArrayLike, k_w: float, k_q: float, q: ArrayLike, w: ArrayLike,
+                 q_d: ArrayLike, w_d: ArrayLike) -> tuple[np.ndarray, float, float]:
+        """Raw PD torque of eq 4.80 (short way), |w - w_d| and the error angle."""
+        cfg = self._track_cfg(J, k_w, k_q, 1.0, 1.0)
+        a, b, c, d = self.array(q, 4), self.array(w, 3), self.array(q_d, 4), self.array(w_d, 3)
+        u = np.zeros(3, dtype=self.dtype)
+        we, ang = self.ffi.new(f"{self.ctype} *"), self.ffi.new(f"{self.ctype} *")
+        self.call("gs_track_pd", cfg, self.ptr(a), self.ptr(b), self.ptr(c), self.ptr(d), self.ptr(u), we, ang)
+        return u.astype(np.float64), float(we[0]), float(ang[0])
+
+    def track_limit(self, u_cmd: ArrayLike, u_prev: ArrayLike, dt: float, u_max: float,
+                    du_max: float) -> tuple[np.ndarray, int]:
+        """Per-axis saturation then torque-rate limit; returns (u, bit mask of limited axes)."""
+        cfg = self._track_cfg((1.0, 1.0, 1.0), 0.0, 0.0, u_max, du_max)
+        a, b = self.array(u_cmd, 3), self.array(u_prev, 3)
+        u = np.zeros(3, dtype=self.dtype)
+        mask = self.ffi.new("int32_t *")
+        self.call("gs_track_limit", cfg, self.ptr(a), self.ptr(b), dt, self.ptr(u), mask)
+        return u.astype(np.float64), int(mask[0])
+
+    def fsw(self, **cfg: Any) -> "Fsw":
+        """A flight-module instance; keyword arguments are gs_fsw_cfg_t fields."""
+        return Fsw(self, **cfg)
+
 @dataclass(frozen=True)
 class Cone:
     """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone
@@ -262,6 +295,78 @@ class Reference:
     def t_max(self) -> float:
         return float(self.inst.motion.t_max)
 
+
+#: gs_fsw_cfg_t defaults (nanosat wheels of Table 4.2, 10 Hz, tau = 20 s, no coast/desat).
+FSW_DEFAULTS: dict[str, Any] = {
+    "J_plan": (0.0, 0.0, 0.0), "dt": 0.1, "k_w_qf": 0.2095, "k_q_qf": 0.0222,
+    "k_w_track": 1.81, "k_q_track": 0.83, "u_max": 1e-3, "du_max": 1e-2, "h_max": 7e-3,
+    "w_max": 0.2, "tau": 20.0, "spinup_frac": 0.5, "track_err_max": 0.0, "coast_off": 0.0,
+    "coast_on": 0.0, "k_desat": 0.0, "dipole_max": 0.0, "h_wd": (0.0, 0.0, 0.0),
+    "max_missed": 5, "orbital_frame": 0,
+}
+
+CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2}
+PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin"}
+FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking"}
+
+
+class Fsw:
+    """gs_fsw_t instance (include/geoslew/fsw.h): init on construction, `command`, `step`.
+
+    `step` never raises on a fault: it returns (status, out) where out is the raw
+    gs_fsw_out_t (read fields directly: out.torque, out.phase, ...).
+    """
+
+    def __init__(self, binding: Binding, **cfg: Any) -> None:
+        self.b = binding
+        vals = dict(FSW_DEFAULTS)
+        unknown = set(cfg) - set(vals) - {"J"}
+        if unknown:
+            raise TypeError(f"unknown gs_fsw_cfg_t fields: {sorted(unknown)}")
+        vals.update(cfg)
+        if "J" not in vals:
+            raise TypeError("J (principal inertias) is required")
+        c = binding.ffi.new("gs_fsw_cfg_t *")
+        for k, v in vals.items():
+            if k in ("J", "J_plan", "h_wd"):
+                setattr(c, k, [float(x) for x in v])
+            else:
+                setattr(c, k, v)
+        self.cfg = c
+        self.inst = binding.ffi.new("gs_fsw_t *")
+        binding.call("gs_fsw_init", self.inst, c)
+        self.inp = binding.ffi.new("gs_fsw_in_t *")
+        self.inp.q_oi = [1.0, 0.0, 0.0, 0.0]
+        self.out = binding.ffi.new("gs_fsw_out_t *")
+        self._step = binding.lib.gs_fsw_step
+
+    def reset(self) -> None:
+        self.b.call("gs_fsw_reset", self.inst)
+
+    def command(self, controller: str | int, q_f: ArrayLike, T: float, spin_v: float = 0.0,
+                end: str = "rest") -> None:
+        cmd = self.b.ffi.new("gs_fsw_cmd_t *")
+        cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
+        cmd.end = {"rest": 0, "spin": 1}[end]
+        cmd.q_f = [float(x) for x in q_f]
+        cmd.T, cmd.spin_v = T, spin_v
+        self.b.call("gs_fsw_command", self.inst, cmd)
+
+    def step(self, t_ms: int, q: ArrayLike, w: ArrayLike, h_w: ArrayLike = (0.0, 0.0, 0.0),
+             b_B: ArrayLike = (0.0, 0.0, 0.0), q_oi: ArrayLike | None = None,
+             w_oi_I: ArrayLike | None = None) -> tuple[int, Any]:
+        i = self.inp
+        i.t_ms = int(t_ms) & 0xFFFFFFFF
+        i.q = [float(x) for x in q]
+        i.w = [float(x) for x in w]
+        i.h_w = [float(x) for x in h_w]
+        i.b_B = [float(x) for x in b_B]
+        if q_oi is not None:
+            i.q_oi = [float(x) for x in q_oi]
+        if w_oi_I is not None:
+            i.w_oi_I = [float(x) for x in w_oi_I]
+        st = int(self._step(self.inst, i, self.out))
+        return st, self.out
 
 FLOAT = Binding(_geoslew_f, np.float32)
 DOUBLE = Binding(_geoslew_d, np.float64)

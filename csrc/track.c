@@ -1,0 +1,136 @@
+/* PD tracking law with actuator limits and coast switch (see include/geoslew/track.h). */
+#include "geoslew/track.h"
+
+#include "quat_inline.h"
+
+#define GS_TRACK_MAGIC 0x7A4C3B01u
+
+gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
+{
+    if (cfg == 0) { return GS_ERR_NULL; }
+    if (!gs_all_finite(cfg->J, 3u) || !gs_isfinite(cfg->k_w) || !gs_isfinite(cfg->k_q) ||
+        !gs_isfinite(cfg->u_max) || !gs_isfinite(cfg->du_max) || !gs_isfinite(cfg->coast_off) ||
+        !gs_isfinite(cfg->coast_on)) {
+        return GS_ERR_NONFINITE;
+    }
+    if (!(cfg->J[0] > GS_R(0.0)) || !(cfg->J[1] > GS_R(0.0)) || !(cfg->J[2] > GS_R(0.0))) {
+        return GS_ERR_INERTIA;
+    }
+    if (cfg->k_w < GS_R(0.0) || cfg->k_q < GS_R(0.0) || !(cfg->u_max > GS_R(0.0)) ||
+        !(cfg->du_max > GS_R(0.0)) || cfg->coast_off < GS_R(0.0) || cfg->coast_on < cfg->coast_off) {
+        return GS_ERR_RANGE;
+    }
+    return GS_OK;
+}
+
+static int rates_ok(const gs_real_t w[3])
+{
+    return gs_fabs(w[0]) <= GS_RATE_MAX && gs_fabs(w[1]) <= GS_RATE_MAX && gs_fabs(w[2]) <= GS_RATE_MAX;
+}
+
+gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
+                        const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
+                        gs_real_t *w_err, gs_real_t *angle_err)
+{
+    gs_real_t qn[4], qdn[4], qdc[4], qe[4], we[3], sgn, vn;
+    gs_status_t st;
+    uint32_t i;
+    if (cfg == 0 || q == 0 || w == 0 || q_d == 0 || w_d == 0 || u == 0) { return GS_ERR_NULL; }
+    st = gsq_check_unit(q, qn);
+    if (st != GS_OK) { return st; }
+    st = gsq_check_unit(q_d, qdn);
+    if (st != GS_OK) { return st; }
+    if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
+    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
+    gsq_conj(qdn, qdc);
+    gsq_mul(qdc, qn, qe);
+    sgn = (qe[0] < GS_R(0.0)) ? GS_R(-1.0) : GS_R(1.0);
+    for (i = 0u; i < 3u; ++i) { we[i] = w[i] - w_d[i]; }
+    for (i = 0u; i < 3u; ++i) {
+        u[i] = -cfg->k_w * cfg->J[i] * we[i] - cfg->k_q * cfg->J[i] * sgn * qe[i + 1u];
+    }
+    if (w_err != 0) { *w_err = gsv_norm(we); }
+    if (angle_err != 0) {
+        vn = gsv_norm(&qe[1]);
+        *angle_err = GS_R(2.0) * gs_atan2(vn, gs_fabs(qe[0]));
+    }
+    return GS_OK;
+}
+
+gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], const gs_real_t u_prev[3],
+                           gs_real_t dt, gs_real_t u[3], int32_t *limited)
+{
+    gs_real_t step, r[3];
+    int32_t mask = 0;
+    uint32_t i;
+    if (cfg == 0 || u_cmd == 0 || u_prev == 0 || u == 0) { return GS_ERR_NULL; }
+    if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
+    if (!gs_all_finite(u_cmd, 3u) || !gs_all_finite(u_prev, 3u)) { return GS_ERR_NONFINITE; }
+    step = cfg->du_max * dt;
+    for (i = 0u; i < 3u; ++i) {
+        r[i] = gs_clamp(gs_clamp(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
+        if (r[i] != u_cmd[i]) { mask |= (int32_t)(1u << i); }
+    }
+    gs_copy(r, u, 3u);
+    if (limited != 0) { *limited = mask; }
+    return GS_OK;
+}
+
+gs_status_t gs_track_init(gs_track_t *tr, const gs_track_cfg_t *cfg)
+{
+    gs_status_t st;
+    if (tr == 0) { return GS_ERR_NULL; }
+    st = gs_track_check_cfg(cfg);
+    if (st != GS_OK) { return st; }
+    tr->cfg = *cfg;
+    tr->magic = GS_TRACK_MAGIC;
+    return gs_track_reset(tr, 0);
+}
+
+gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3])
+{
+    uint32_t i;
+    if (tr == 0) { return GS_ERR_NULL; }
+    if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (u_prev != 0) {
+        if (!gs_all_finite(u_prev, 3u)) { return GS_ERR_NONFINITE; }
+        for (i = 0u; i < 3u; ++i) {
+            if (gs_fabs(u_prev[i]) > tr->cfg.u_max) { return GS_ERR_RANGE; }
+        }
+        gs_copy(u_prev, tr->u_prev, 3u);
+    } else {
+        tr->u_prev[0] = GS_R(0.0); tr->u_prev[1] = GS_R(0.0); tr->u_prev[2] = GS_R(0.0);
+    }
+    tr->coasting = 0;
+    return GS_OK;
+}
+
+gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
+                          const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
+                          int32_t coast_allowed, gs_track_out_t *out)
+{
+    gs_track_out_t o;
+    gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    int32_t coasting;
+    gs_status_t st;
+    if (tr == 0 || out == 0) { return GS_ERR_NULL; }
+    if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
+    st = gs_track_pd(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
+    if (st != GS_OK) { return st; }
+    coasting = tr->coasting;
+    if (coast_allowed == 0 || !(tr->cfg.coast_off > GS_R(0.0))) {
+        coasting = 0;
+    } else if (coasting != 0) {
+        if (o.w_err > tr->cfg.coast_on) { coasting = 0; }
+    } else if (o.w_err < tr->cfg.coast_off) {
+        coasting = 1;
+    }
+    st = gs_track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
+    if (st != GS_OK) { return st; }
+    o.coasting = coasting;
+    tr->coasting = coasting;
+    gs_copy(o.u, tr->u_prev, 3u);
+    *out = o;
+    return GS_OK;
+}
