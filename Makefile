@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h)
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm test demo bench bench-plan clean
+.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan clean
 
 all: host
 
@@ -46,7 +46,13 @@ arm: toolchain
 	cmake -S . -B $(BUILD)/cortex-m4f $(CMAKE_STRICT) -DCMAKE_TOOLCHAIN_FILE=tools/arm-none-eabi.cmake -DGS_ARM_CPU=cortex-m4f >/dev/null
 	cmake --build $(BUILD)/cortex-m4f -j2
 
-test: setup host double arm
+# Bare-metal images for processor-in-the-loop (tools/target/): build/image-<core>/geoslew.elf
+# plus size.txt and stack.json (worst stack per entry point).
+image: toolchain
+	$(MAKE) -f tools/target/image.mk CORE=cortex-m3
+	$(MAKE) -f tools/target/image.mk CORE=cortex-m4f
+
+test: setup host double arm image
 	$(PY) -m pytest -q
 
 demo: setup

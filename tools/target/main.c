@@ -1,0 +1,63 @@
+/* geoslew target image: main loop and mailbox dispatcher (see mailbox.h). */
+#include "mailbox.h"
+
+/* Not volatile: the harness only touches it while the core is halted inside
+ * gs_target_wait, an external call the compiler must assume reads and writes globals. */
+__attribute__((used)) gs_mailbox_t gs_mailbox;
+
+static gs_natural_t g_natural;
+static gs_spin_t g_spin;
+static gs_coning_stepper_t g_stepper;
+
+int main(void);
+
+void gs_target_dispatch(gs_mailbox_t *mb)
+{
+    gs_status_t st;
+    gs_tgt_io_t *io = &mb->u;
+    switch ((gs_tgt_cmd_t)mb->cmd) {
+    case GS_TGT_NOP:
+        st = GS_OK;
+        break;
+    case GS_TGT_NATURAL_INIT:
+        st = gs_natural_init(&g_natural, &io->natural_init);
+        break;
+    case GS_TGT_NATURAL_EVAL:
+        st = gs_natural_eval(&g_natural, io->sample.t, io->sample.q, io->sample.w);
+        break;
+    case GS_TGT_STEPPER_INIT:
+        st = gs_coning_stepper_init(io->stepper_init.which == 0u ? &g_natural.motion : &g_spin.motion,
+                                    io->stepper_init.t0, io->stepper_init.dt, &g_stepper);
+        break;
+    case GS_TGT_STEPPER_NEXT:
+        st = gs_coning_stepper_next(&g_stepper, io->sample.q, io->sample.w);
+        break;
+    case GS_TGT_SPIN_INIT:
+        st = gs_spin_init(&g_spin, &io->spin_init);
+        break;
+    case GS_TGT_SPIN_EVAL:
+        st = gs_spin_eval(&g_spin, io->sample.t, io->sample.q, io->sample.w);
+        break;
+    case GS_TGT_PLAN_NATURAL:
+        st = gs_plan_natural(&io->plan_natural.req, &io->plan_natural.out);
+        break;
+    case GS_TGT_PLAN_SPIN:
+        st = gs_plan_spin(&io->plan_spin.req, &io->plan_spin.out);
+        break;
+    case GS_TGT_CMD_COUNT:
+    default:
+        mb->status = GS_TGT_BAD_COMMAND;
+        return;
+    }
+    mb->status = (int32_t)st;
+}
+
+int main(void)
+{
+    gs_mailbox.magic = GS_TGT_MAGIC;
+    for (;;) {
+        gs_target_wait();
+        gs_target_dispatch(&gs_mailbox);
+        gs_mailbox.served = gs_mailbox.served + 1u;
+    }
+}
