@@ -9,7 +9,7 @@
  * enums are short (-fshort-enums is the AAPCS default), so host and target layouts of
  * the library's structs differ.
  *
- * Instance state (the references, the stepper) lives in the image's .bss; the
+ * Instance state (the references, the stepper, the tracking law, the flight module) lives in the image's .bss; the
  * *_INIT commands set it up and the sample commands use it, as flight code would.
  */
 #ifndef GEOSLEW_TARGET_MAILBOX_H
@@ -18,6 +18,8 @@
 #include "geoslew/natural.h"
 #include "geoslew/spin.h"
 #include "geoslew/plan.h"
+#include "geoslew/track.h"
+#include "geoslew/fsw.h"
 
 #define GS_TGT_MAGIC 0x47534C57u /* "GSLW": written by main once startup has run */
 
@@ -31,7 +33,13 @@ typedef enum {
     GS_TGT_SPIN_EVAL = 6,       /**< in sample.t, out sample.q/w: gs_spin_eval (direct) */
     GS_TGT_PLAN_NATURAL = 7,    /**< plan_natural.req -> plan_natural.out */
     GS_TGT_PLAN_SPIN = 8,       /**< plan_spin.req -> plan_spin.out */
-    GS_TGT_CMD_COUNT = 9
+    GS_TGT_TRACK_INIT = 9,      /**< in track_init -> gs_track_init into the image's instance */
+    GS_TGT_TRACK_STEP = 10,     /**< track_step inputs -> track_step.out: gs_track_step (PD + limits) */
+    GS_TGT_FSW_INIT = 11,       /**< in fsw_init -> gs_fsw_init into the image's flight module */
+    GS_TGT_FSW_RESET = 12,      /**< gs_fsw_reset */
+    GS_TGT_FSW_COMMAND = 13,    /**< in fsw_command -> gs_fsw_command */
+    GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
+    GS_TGT_CMD_COUNT = 15
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -57,6 +65,19 @@ typedef struct {
     gs_plan_spin_out_t out;
 } gs_tgt_plan_spin_t;
 
+typedef struct {
+    gs_real_t q[4], w[3];      /**< measured attitude and body rate [rad/s] */
+    gs_real_t q_d[4], w_d[3];  /**< reference attitude and rate [rad/s] */
+    gs_real_t dt;              /**< control period [s] */
+    int32_t coast_allowed;
+    gs_track_out_t out;
+} gs_tgt_track_step_t;
+
+typedef struct {
+    gs_fsw_in_t in;
+    gs_fsw_out_t out;
+} gs_tgt_fsw_step_t;
+
 typedef union {
     gs_natural_cfg_t natural_init;
     gs_spin_cfg_t spin_init;
@@ -64,6 +85,11 @@ typedef union {
     gs_tgt_stepper_init_t stepper_init;
     gs_tgt_plan_natural_t plan_natural;
     gs_tgt_plan_spin_t plan_spin;
+    gs_track_cfg_t track_init;
+    gs_tgt_track_step_t track_step;
+    gs_fsw_cfg_t fsw_init;
+    gs_fsw_cmd_t fsw_command;
+    gs_tgt_fsw_step_t fsw_step;
 } gs_tgt_io_t;
 
 typedef struct {

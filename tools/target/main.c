@@ -8,6 +8,8 @@ __attribute__((used)) gs_mailbox_t gs_mailbox;
 static gs_natural_t g_natural;
 static gs_spin_t g_spin;
 static gs_coning_stepper_t g_stepper;
+static gs_track_t g_track;
+static gs_fsw_t g_fsw;
 
 int main(void);
 
@@ -43,6 +45,26 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         break;
     case GS_TGT_PLAN_SPIN:
         st = gs_plan_spin(&io->plan_spin.req, &io->plan_spin.out);
+        break;
+    case GS_TGT_TRACK_INIT:
+        st = gs_track_init(&g_track, &io->track_init);
+        break;
+    case GS_TGT_TRACK_STEP:
+        st = gs_track_step(&g_track, io->track_step.q, io->track_step.w, io->track_step.q_d,
+                           io->track_step.w_d, io->track_step.dt, io->track_step.coast_allowed,
+                           &io->track_step.out);
+        break;
+    case GS_TGT_FSW_INIT:
+        st = gs_fsw_init(&g_fsw, &io->fsw_init);
+        break;
+    case GS_TGT_FSW_RESET:
+        st = gs_fsw_reset(&g_fsw);
+        break;
+    case GS_TGT_FSW_COMMAND:
+        st = gs_fsw_command(&g_fsw, &io->fsw_command);
+        break;
+    case GS_TGT_FSW_STEP:
+        st = gs_fsw_step(&g_fsw, &io->fsw_step.in, &io->fsw_step.out);
         break;
     case GS_TGT_CMD_COUNT:
     default:

@@ -35,7 +35,7 @@ import sys
 ENTRY_POINTS = [
     "gs_natural_init", "gs_natural_eval", "gs_coning_stepper_init", "gs_coning_stepper_next",
     "gs_spin_init", "gs_spin_eval", "gs_plan_natural", "gs_plan_spin",
-    "gs_fsw_init", "gs_fsw_reset", "gs_fsw_step", "gs_track_init", "gs_track_reset", "gs_track_step",
+    "gs_track_init", "gs_track_step", "gs_fsw_init", "gs_fsw_reset", "gs_fsw_command", "gs_fsw_step",
 ]
 
 _FUNC_RE = re.compile(r"^([0-9a-f]+) <([^>]+)>:$")
