@@ -1,0 +1,285 @@
+"""Software-in-the-loop closed loop: onboard planner + C flight module (gs_fsw_*, through
+cffi) against the Python plant and space environment. Deterministic: no randomness unless
+noisy `Sensors` are passed, and those are seeded.
+
+A `Scenario` is a manoeuvre (vehicle, start and target attitude, time T); scenarios of
+thesis_cases.json are available by name (`scenario("NM-A")`), or build a custom one.
+`run(scenario, "qf" | "natural" | "spin")` returns a `Result` with the figures of merit
+of FORMULAS §7 and the full `SimulationRecord`.
+
+Frames: attitudes map body to inertial axes; rates are body axes; SI units throughout.
+Controller timing: 10 Hz by default, the plant integrates 2 RK4 steps per cycle, the
+wheel limits of the vehicle (Table 4.2) are applied by the plant and, identically, by the
+flight module's limiter.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field, replace
+from importlib import resources
+from typing import Any
+
+import numpy as np
+
+from pyharness.cases import load_cases
+from pyharness.environment.space_environment import SpaceEnvironment
+from pyharness.flight import FLOAT, FALLBACKS, PHASES, Binding
+from pyharness.plant import Command, Measurement, Plant, SimulationRecord, initial_state, simulate
+from pyharness.sensors import Sensors
+from pyharness.vehicles import VEHICLE_NAMES, load_vehicle
+
+#: Final constraints of the thesis (Section 4.4): each quaternion component within 1e-4 of
+#: the target, |w(T)| <= 1e-4 rad/s.
+Q_TOL = 1e-4
+W_TOL = 1e-4
+#: Spin rate of the nanosat spin-repointing runs (Section 5.5) [rad/s].
+NANOSAT_SPIN_V = 5.236e-3
+
+_VEHICLE_SHORT = {v: k for k, v in VEHICLE_NAMES.items()}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One manoeuvre. `inertia_kgm2` overrides the vehicle's true inertia (Table 4.7: the
+    plant's body differs from what the flight module assumes, `fsw_inertia_kgm2`)."""
+
+    name: str
+    vehicle: str                       # short name (nanosat_A, ...) or case key
+    q0: tuple[float, float, float, float]
+    qf: tuple[float, float, float, float]
+    T_s: float
+    inertia_kgm2: tuple[float, float, float] | None = None
+    fsw_inertia_kgm2: tuple[float, float, float] | None = None
+    altitude_m: float | None = None
+    inclination_rad: float | None = None
+    arg_lat_rad: float = 0.0
+
+    def with_T(self, T_s: float) -> "Scenario":
+        return replace(self, T_s=float(T_s))
+
+
+def _normalised(q) -> tuple[float, float, float, float]:
+    a = np.asarray(q, dtype=float)
+    n = float(np.linalg.norm(a))
+    if not (n > 0.0 and math.isfinite(n)):
+        raise ValueError(f"quaternion {q!r} has no direction")
+    return tuple(float(x) for x in a / n)  # type: ignore[return-value]
+
+
+def scenario_names() -> list[str]:
+    return sorted(load_cases()["natural_motion"]["cases"])
+
+
+def scenario(name: str, T_s: float | None = None) -> Scenario:
+    """A natural-motion case of thesis_cases.json by name (NM-A ... NM-J)."""
+    nm = load_cases()["natural_motion"]
+    if name not in nm["cases"]:
+        raise KeyError(f"unknown scenario {name!r}; choose one of {', '.join(scenario_names())}")
+    c = nm["cases"][name]
+    return Scenario(name, _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]), _normalised(c["q0"]),
+                    _normalised(c["qf"]), float(T_s if T_s is not None else nm["T_s"]))
+
+
+def custom(vehicle: str, q0, qf, T_s: float, name: str = "custom") -> Scenario:
+    load_vehicle(vehicle)  # validates the name
+    return Scenario(name, vehicle, _normalised(q0), _normalised(qf), float(T_s))
+
+
+# --------------------------------------------------------------------------- gains
+
+def thesis_gains(controller: str) -> tuple[float, float]:
+    """Gains of Section 4.4.1 (NM-A) / 5.5.1 for a controller."""
+    nm = load_cases()["natural_motion"]
+    if controller == "spin":
+        return 1.7, 0.83
+    g = nm["gains_NMA"]["qf" if controller == "qf" else "natural"]
+    return float(g["k_w"]), float(g["k_q"])
+
+
+def stored_gains() -> dict[str, Any]:
+    """pyharness/data/tuned_gains.json (empty dict when absent)."""
+    try:
+        text = resources.files("pyharness.data").joinpath("tuned_gains.json").read_text()
+    except FileNotFoundError:
+        return {}
+    return json.loads(text)
+
+
+def tuned_gains(scenario_name: str, controller: str, T_s: float | None = None) -> tuple[float, float] | None:
+    """Stored tuned (k_w, k_q) for a scenario and controller (and T when tuned per T)."""
+    g = stored_gains().get("gains", {})
+    key = scenario_name if T_s is None else f"{scenario_name}@T={T_s:g}"
+    entry = g.get(key, {}).get(controller)
+    if entry is None and T_s is not None:
+        entry = g.get(scenario_name, {}).get(controller) if abs(T_s - 120.0) < 1e-9 else None
+    return None if entry is None else (float(entry["k_w"]), float(entry["k_q"]))
+
+
+# --------------------------------------------------------------------------- results
+
+@dataclass
+class Result:
+    scenario: Scenario
+    controller: str
+    gains: tuple[float, float]
+    environment: str
+    status: str                          # "ok" or "constraints_not_met"
+    accumulated_torque_Nms: float
+    accumulated_motor_torque_Nms: float
+    final_q: list[float]
+    final_w: list[float]
+    final_angle_error_rad: float
+    final_q_error_max: float             # max |q_i(T) - q_f,i| (sign aligned)
+    final_rate_rad_s: float
+    max_torque_Nm: float
+    peak_rate_rad_s: float
+    max_wheel_momentum_Nms: float
+    fallback: str
+    plan_status: int
+    fsw_faults: int
+    switch_time_s: float | None
+    coast_fraction: float
+    record: SimulationRecord | None = field(default=None, repr=False)
+    fsw_log: dict[str, np.ndarray] | None = field(default=None, repr=False)
+
+    @property
+    def meets_constraints(self) -> bool:
+        return self.final_q_error_max <= Q_TOL and self.final_rate_rad_s <= W_TOL
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario.name, "controller": self.controller,
+            "gains": {"k_w": self.gains[0], "k_q": self.gains[1]}, "T_s": self.scenario.T_s,
+            "environment": self.environment, "status": self.status,
+            "accumulated_torque_Nms": self.accumulated_torque_Nms,
+            "accumulated_motor_torque_Nms": self.accumulated_motor_torque_Nms,
+            "final_q": self.final_q, "final_w": self.final_w,
+            "final_angle_error_rad": self.final_angle_error_rad,
+            "final_q_error_max": self.final_q_error_max,
+            "max_torque_Nm": self.max_torque_Nm, "peak_rate_rad_s": self.peak_rate_rad_s,
+            "max_wheel_momentum_Nms": self.max_wheel_momentum_Nms,
+            "fallback": self.fallback, "plan_status": self.plan_status,
+            "fsw_faults": self.fsw_faults, "switch_time_s": self.switch_time_s,
+            "coast_fraction": self.coast_fraction,
+        }
+
+
+# --------------------------------------------------------------------------- the loop
+
+class FswController:
+    """Plant controller that calls the C flight module once per cycle."""
+
+    def __init__(self, fsw, log: bool = True) -> None:
+        self.fsw = fsw
+        self.log = log
+        self.rows: list[tuple] = []
+
+    def __call__(self, t_s: float, m: Measurement) -> Command:
+        st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms,
+                              m.field_B_T)
+        torque = np.array([o.torque[0], o.torque[1], o.torque[2]], dtype=float)
+        dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
+        if self.log:
+            self.rows.append((t_s, st, o.phase, o.fallback, o.coasting, float(o.angle_err), float(o.w_err),
+                              *[float(x) for x in o.q_d], *[float(x) for x in o.w_d]))
+        return Command(torque, dip if np.any(dip != 0.0) else None)
+
+    def table(self) -> dict[str, np.ndarray]:
+        a = np.array(self.rows, dtype=float).reshape(-1, 14)
+        return {"t_s": a[:, 0], "status": a[:, 1].astype(int), "phase": a[:, 2].astype(int),
+                "fallback": a[:, 3].astype(int), "coasting": a[:, 4].astype(int),
+                "angle_err_rad": a[:, 5], "w_err_rad_s": a[:, 6], "q_d": a[:, 7:11], "w_d": a[:, 11:14]}
+
+
+def make_environment(vehicle, environment: str) -> SpaceEnvironment:
+    env = SpaceEnvironment.for_vehicle(vehicle)
+    if environment == "ideal":
+        return env.ideal()
+    if environment != "full":
+        raise ValueError(f"environment must be 'full' or 'ideal', got {environment!r}")
+    return env
+
+
+def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | None = None,
+        environment: str = "full", dt_s: float = 0.1, substeps: int = 2, tau_s: float | None = None,
+        coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
+        binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
+        fsw_overrides: dict[str, Any] | None = None) -> Result:
+    """Plan and fly `sc` with `controller` ("qf", "natural", "spin").
+
+    Gains: explicit, else the stored tuned gains for this scenario, else the thesis's.
+    `coast_rad_s` > 0 switches the torque off while |w - w_d| < coast_rad_s (track phase).
+    """
+    if controller not in ("qf", "natural", "spin"):
+        raise ValueError(f"controller must be qf, natural or spin, not {controller!r}")
+    vehicle = load_vehicle(sc.vehicle)
+    if sc.inertia_kgm2 is not None:
+        vehicle = replace(vehicle, inertia_kgm2=np.diag(np.asarray(sc.inertia_kgm2, dtype=float)))
+    J_true = np.diag(vehicle.inertia_kgm2)
+    J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
+    if gains is None:
+        gains = tuned_gains(sc.name, controller, sc.T_s) or thesis_gains(controller)
+    nm = load_cases()["natural_motion"]
+    tau = float(nm["stabilise_tau_s"]) if tau_s is None else float(tau_s)
+    wheels = vehicle.wheels
+    cfg: dict[str, Any] = dict(
+        J=tuple(J_true), J_plan=tuple(J_fsw), dt=dt_s, k_w_qf=gains[0], k_q_qf=gains[1],
+        k_w_track=gains[0], k_q_track=gains[1], u_max=wheels.max_torque_Nm,
+        du_max=wheels.torque_rate_limit_Nm_s, h_max=wheels.max_momentum_Nms, tau=tau,
+        coast_off=coast_rad_s, coast_on=coast_rad_s,
+    )
+    if fsw_overrides:
+        cfg.update(fsw_overrides)
+    fsw = binding.fsw(**cfg)
+    fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" else 0.0, end=end)
+    ctrl = FswController(fsw)
+    state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
+                          arg_lat_rad=sc.arg_lat_rad)
+    plant = Plant(vehicle, state)
+    rec = simulate(plant, make_environment(vehicle, environment), ctrl, sc.T_s, control_dt_s=dt_s,
+                   substeps=substeps, sensors=sensors)
+    log = ctrl.table()
+    return _result(sc, controller, gains, environment, rec, log, keep_record)
+
+
+def _result(sc: Scenario, controller: str, gains, environment: str, rec: SimulationRecord,
+            log: dict[str, np.ndarray], keep_record: bool) -> Result:
+    qf = np.asarray(sc.qf)
+    qT = rec.q[-1].copy()
+    if float(qT @ qf) < 0.0:
+        qT = -qT
+    wT = rec.w_B_rad_s[-1]
+    dot = min(1.0, abs(float(rec.q[-1] @ qf)) / float(np.linalg.norm(rec.q[-1])))
+    qerr = float(np.max(np.abs(qT - qf)))
+    wn = float(np.linalg.norm(wT))
+    phases = log["phase"]
+    sw = np.nonzero((phases == 3) | (phases == 4))[0]
+    fb = int(log["fallback"][-1]) if len(log["fallback"]) else 0
+    track = phases == 2
+    coast = float(np.mean(log["coasting"][track])) if np.any(track) else 0.0
+    ok = qerr <= Q_TOL and wn <= W_TOL
+    return Result(
+        scenario=sc, controller=controller, gains=(float(gains[0]), float(gains[1])), environment=environment,
+        status="ok" if ok else "constraints_not_met",
+        accumulated_torque_Nms=float(rec.accumulated_torque_Nms[-1]),
+        accumulated_motor_torque_Nms=float(rec.accumulated_motor_torque_Nms[-1]),
+        final_q=[float(x) for x in qT], final_w=[float(x) for x in wT],
+        final_angle_error_rad=float(2.0 * math.acos(dot)), final_q_error_max=qerr, final_rate_rad_s=wn,
+        max_torque_Nm=float(np.max(np.abs(rec.control_torque_Nm))) if len(rec.control_torque_Nm) else 0.0,
+        peak_rate_rad_s=float(np.max(np.linalg.norm(rec.w_B_rad_s, axis=1))),
+        max_wheel_momentum_Nms=float(np.max(np.abs(rec.h_w_B_Nms))),
+        fallback=FALLBACKS.get(fb, str(fb)), plan_status=0 if controller == "qf" else _plan_status(log),
+        fsw_faults=int(np.sum(log["status"] != 0)),
+        switch_time_s=float(log["t_s"][sw[0]]) if len(sw) else None, coast_fraction=coast,
+        record=rec if keep_record else None, fsw_log=log if keep_record else None,
+    )
+
+
+def _plan_status(log: dict[str, np.ndarray]) -> int:
+    return 0 if int(log["fallback"][-1]) == 0 else -1
+
+
+__all__ = ["Scenario", "Result", "scenario", "scenario_names", "custom", "run", "thesis_gains",
+           "tuned_gains", "stored_gains", "Q_TOL", "W_TOL", "PHASES"]

@@ -1,0 +1,57 @@
+"""Independent double-precision reference of the tracking law (FORMULAS §7, eq 4.80-4.81),
+written from the formulas to check the C `gs_track_*` functions.
+
+    q_e = q_d* (x) q,  s = sign(q_e0) (+1 at 0),  w_e = w - w_d
+    u   = -k_w J w_e - k_q J s q_e,vec          (J = diag of principal inertias)
+    u   = clip(clip(u, -u_max, u_max), u_prev - du_max dt, u_prev + du_max dt)
+
+Units: rad/s, N m, s; quaternions scalar first, body -> reference frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pyharness.reference.quat import conj, mul, normalize
+
+
+def pd_torque(J, k_w: float, k_q: float, q, w, q_d, w_d) -> tuple[np.ndarray, float, float]:
+    """Raw PD torque [N m], |w - w_d| [rad/s], error angle [rad] (0..pi)."""
+    J = np.asarray(J, dtype=float)
+    qe = mul(conj(normalize(np.asarray(q_d, dtype=float))), normalize(np.asarray(q, dtype=float)))
+    s = -1.0 if qe[0] < 0.0 else 1.0
+    we = np.asarray(w, dtype=float) - np.asarray(w_d, dtype=float)
+    u = -k_w * J * we - k_q * J * s * qe[1:]
+    angle = 2.0 * np.arctan2(np.linalg.norm(qe[1:]), abs(qe[0]))
+    return u, float(np.linalg.norm(we)), float(angle)
+
+
+def limit(u_cmd, u_prev, dt: float, u_max: float, du_max: float) -> np.ndarray:
+    """Per-axis saturation at u_max, then the torque-rate limit du_max [N m/s] over dt [s]."""
+    u = np.clip(np.asarray(u_cmd, dtype=float), -u_max, u_max)
+    step = du_max * dt
+    p = np.asarray(u_prev, dtype=float)
+    return np.clip(u, p - step, p + step)
+
+
+class ReferenceController:
+    """Stateful reference: PD + limits + coast hysteresis, one call per cycle."""
+
+    def __init__(self, J, k_w: float, k_q: float, u_max: float, du_max: float,
+                 coast_off: float = 0.0, coast_on: float = 0.0) -> None:
+        self.J, self.k_w, self.k_q = np.asarray(J, dtype=float), k_w, k_q
+        self.u_max, self.du_max = u_max, du_max
+        self.coast_off, self.coast_on = coast_off, coast_on
+        self.u_prev = np.zeros(3)
+        self.coasting = False
+
+    def step(self, q, w, q_d, w_d, dt: float, coast_allowed: bool = False) -> np.ndarray:
+        u, werr, _ = pd_torque(self.J, self.k_w, self.k_q, q, w, q_d, w_d)
+        if not coast_allowed or self.coast_off <= 0.0:
+            self.coasting = False
+        elif self.coasting:
+            self.coasting = not (werr > self.coast_on)
+        else:
+            self.coasting = werr < self.coast_off
+        self.u_prev = limit(np.zeros(3) if self.coasting else u, self.u_prev, dt, self.u_max, self.du_max)
+        return self.u_prev.copy()
