@@ -12,6 +12,6 @@ against it:
 The numerical truth they are tested against is :mod:`pyharness.truth`.
 """
 
-from . import natural, quat, spin  # noqa: F401
+from . import natural, plan, quat, spin  # noqa: F401
 
-__all__ = ["quat", "natural", "spin"]
+__all__ = ["quat", "natural", "spin", "plan"]
