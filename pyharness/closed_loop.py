@@ -206,26 +206,36 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         environment: str = "full", dt_s: float = 0.1, substeps: int = 2, tau_s: float | None = None,
         coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
-        fsw_overrides: dict[str, Any] | None = None) -> Result:
+        fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
+        ideal_actuators: bool = False) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin").
 
     Gains: explicit, else the stored tuned gains for this scenario, else the thesis's.
     `coast_rad_s` > 0 switches the torque off while |w - w_d| < coast_rad_s (track phase).
+    `duration_s` (default T) runs on past T holding the target; `ideal_actuators` lifts the
+    wheel torque, rate and momentum limits (plant and flight module) by a factor 1e6.
     """
     if controller not in ("qf", "natural", "spin"):
         raise ValueError(f"controller must be qf, natural or spin, not {controller!r}")
     vehicle = load_vehicle(sc.vehicle)
     if sc.inertia_kgm2 is not None:
         vehicle = replace(vehicle, inertia_kgm2=np.diag(np.asarray(sc.inertia_kgm2, dtype=float)))
+    if ideal_actuators:
+        w = vehicle.wheels
+        vehicle = replace(vehicle, wheels=replace(w, max_torque_Nm=w.max_torque_Nm * 1e6,
+                                                  torque_rate_limit_Nm_s=w.torque_rate_limit_Nm_s * 1e6,
+                                                  max_momentum_Nms=w.max_momentum_Nms * 1e6))
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
     if gains is None:
         gains = tuned_gains(sc.name, controller, sc.T_s) or thesis_gains(controller)
+    # the quaternion-feedback gains are also those of the fallback
+    gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s) or thesis_gains("qf"))
     nm = load_cases()["natural_motion"]
     tau = float(nm["stabilise_tau_s"]) if tau_s is None else float(tau_s)
     wheels = vehicle.wheels
     cfg: dict[str, Any] = dict(
-        J=tuple(J_true), J_plan=tuple(J_fsw), dt=dt_s, k_w_qf=gains[0], k_q_qf=gains[1],
+        J=tuple(J_true), J_plan=tuple(J_fsw), dt=dt_s, k_w_qf=gains_qf[0], k_q_qf=gains_qf[1],
         k_w_track=gains[0], k_q_track=gains[1], u_max=wheels.max_torque_Nm,
         du_max=wheels.torque_rate_limit_Nm_s, h_max=wheels.max_momentum_Nms, tau=tau,
         coast_off=coast_rad_s, coast_on=coast_rad_s,
@@ -238,7 +248,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
     plant = Plant(vehicle, state)
-    rec = simulate(plant, make_environment(vehicle, environment), ctrl, sc.T_s, control_dt_s=dt_s,
+    rec = simulate(plant, make_environment(vehicle, environment), ctrl,
+                   sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
     log = ctrl.table()
     return _result(sc, controller, gains, environment, rec, log, keep_record)

@@ -1,0 +1,98 @@
+"""Closed loop, software in the loop: C flight module (cffi) against the plant."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pyharness import closed_loop as cl
+from pyharness.flight import DOUBLE, FLOAT
+
+CASES = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
+
+
+@pytest.mark.parametrize("b", [FLOAT, DOUBLE], ids=["float", "double"])
+@pytest.mark.parametrize("controller", ["qf", "natural"])
+def test_ideal_loop_ends_on_target_to_float_precision(b, controller):
+    """No disturbances, ideal actuators, held on past T: the attitude converges to the
+    target to the working precision of the flight build."""
+    r = cl.run(cl.scenario("NM-A"), controller, environment="ideal", ideal_actuators=True,
+               duration_s=400.0, binding=b, keep_record=False)
+    tol_q, tol_w = (1e-7, 1e-9) if b is FLOAT else (1e-12, 1e-12)
+    assert r.fallback == "none" and r.fsw_faults == 0
+    assert r.final_q_error_max < tol_q
+    assert r.final_rate_rad_s < tol_w
+
+
+@pytest.fixture(scope="module")
+def ideal_thesis_gain_runs():
+    return {n: {c: cl.run(cl.scenario(n), c, environment="ideal", gains=cl.thesis_gains(c), keep_record=False)
+                for c in ("qf", "natural")} for n in CASES}
+
+
+def test_formulas_anchor_nma(ideal_thesis_gain_runs):
+    """FORMULAS §7: disturbance-free, wheel limits 1e-3 N m and 1e-2 N m/s, 10 Hz, thesis
+    gains: NM-A quaternion feedback IN = 0.0068, natural motion IN = 0.0019."""
+    r = ideal_thesis_gain_runs["NM-A"]
+    assert r["qf"].accumulated_torque_Nms == pytest.approx(0.0068, rel=0.03)
+    assert r["natural"].accumulated_torque_Nms == pytest.approx(0.0019, rel=0.05)
+    assert r["natural"].switch_time_s == pytest.approx(100.0)
+    assert r["natural"].meets_constraints and r["qf"].meets_constraints
+
+
+def test_formulas_anchor_ratios(ideal_thesis_gain_runs):
+    """natural/QF over NM-A..E is 0.25-0.31 (FORMULAS §7); natural IN >= 2 |J w(0)|."""
+    J = np.array([0.0109, 0.05, 0.05])
+    for n, r in ideal_thesis_gain_runs.items():
+        ratio = r["natural"].accumulated_torque_Nms / r["qf"].accumulated_torque_Nms
+        assert 0.23 <= ratio <= 0.33, (n, ratio)
+        sc = cl.scenario(n)
+        p = DOUBLE.plan_natural(J[0], J[1], sc.q0, sc.qf, sc.T_s - 20.0, 0.2)
+        h0 = float(np.linalg.norm(J * p["w0"]))
+        assert r["natural"].accumulated_torque_Nms >= 2.0 * h0 * 0.98, n
+        assert r["natural"].accumulated_torque_Nms <= 3.0 * h0, n
+        assert r["natural"].fallback == "none"
+
+
+def test_deterministic():
+    a = cl.run(cl.scenario("NM-C"), "natural")
+    b = cl.run(cl.scenario("NM-C"), "natural")
+    assert np.array_equal(a.record.q, b.record.q)
+    assert a.accumulated_torque_Nms == b.accumulated_torque_Nms
+
+
+def test_full_environment_natural_and_coast():
+    """600 km, full disturbances: natural-motion tracking meets the final constraints, and
+    so does the coast switch-off (|w - w_d| < 1e-4 rad/s) of Section 4.4.5, with the
+    torque off for most of the track phase and no extra accumulated torque worth noting."""
+    base = cl.run(cl.scenario("NM-A"), "natural", gains=cl.thesis_gains("natural"))
+    coast = cl.run(cl.scenario("NM-A"), "natural", gains=cl.thesis_gains("natural"), coast_rad_s=1e-4)
+    assert base.meets_constraints
+    assert coast.meets_constraints and coast.final_q_error_max <= 1e-4
+    assert coast.coast_fraction > 0.5
+    assert coast.accumulated_torque_Nms <= 1.05 * base.accumulated_torque_Nms
+
+
+def test_fallback_path_closed_loop():
+    """Planning impossible (rate bound 1e-4 rad/s): the module flies quaternion feedback
+    with the QF gains, reports the fallback, and still arrives."""
+    r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", fsw_overrides={"w_max": 1e-4})
+    assert r.fallback == "plan"
+    q = cl.run(cl.scenario("NM-A"), "qf", environment="ideal")
+    assert r.accumulated_torque_Nms == pytest.approx(q.accumulated_torque_Nms, rel=1e-9)
+    assert r.final_q_error_max < 2e-4
+
+
+def test_wheel_limits_respected():
+    r = cl.run(cl.scenario("NM-D"), "qf")
+    u = r.record.control_torque_Nm
+    assert np.all(np.abs(r.record.torque_command_Nm) <= 1e-3 * (1 + 1e-6))
+    assert np.all(np.abs(np.diff(r.record.torque_command_Nm, axis=0)) <= 1e-2 * 0.1 * (1 + 1e-5) + 1e-12)
+    assert np.all(np.isfinite(u))
+    assert r.max_wheel_momentum_Nms <= 7e-3
+
+
+def test_custom_scenario():
+    sc = cl.custom("nanosat_A", (1, 0, 0, 0), (0.9659258, 0.2588190, 0, 0), 90.0)
+    r = cl.run(sc, "natural", environment="ideal")
+    assert r.meets_constraints and r.fallback == "none"
