@@ -293,7 +293,7 @@ class Target:
 
     def __init__(self, core: str, elf: str | Path | None = None, measure_stack: bool = False) -> None:
         from elftools.elf.elffile import ELFFile
-        from unicorn import UC_ARCH_ARM, UC_HOOK_BLOCK, UC_MODE_MCLASS, UC_MODE_THUMB, Uc
+        from unicorn import UC_ARCH_ARM, UC_HOOK_BLOCK, UC_MODE_THUMB, Uc
         from unicorn import arm_const as ac
 
         self.core = core
@@ -312,8 +312,14 @@ class Target:
         self.wait = self.symbols["gs_target_wait"] & ~1
         self.table = InsnTable(self.elf_path, core)
 
-        uc = Uc(UC_ARCH_ARM, UC_MODE_THUMB | UC_MODE_MCLASS)
-        uc.ctl_set_cpu_model(ac.UC_CPU_ARM_CORTEX_M3 if core == "cortex-m3" else ac.UC_CPU_ARM_CORTEX_M4)
+        # Not UC_MODE_MCLASS: Unicorn 2 (cpu_arm_init) replaces any model chosen with
+        # Cortex-M33 when that mode flag is set. The Cortex-M3/M4 models are M-profile by
+        # themselves (ARMv7-M, Thumb only); the M3 model rejects FPU instructions.
+        uc = Uc(UC_ARCH_ARM, UC_MODE_THUMB)
+        model = ac.UC_CPU_ARM_CORTEX_M3 if core == "cortex-m3" else ac.UC_CPU_ARM_CORTEX_M4
+        uc.ctl_set_cpu_model(model)
+        if uc.ctl_get_cpu_model() != model:
+            raise PilError(f"Unicorn did not take CPU model {model} for {core}")
         uc.mem_map(FLASH_BASE, FLASH_SIZE)
         uc.mem_map(RAM_BASE, RAM_SIZE)
         # Unicorn does not model the System Control Space: back it with plain memory so the

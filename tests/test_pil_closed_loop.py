@@ -1,0 +1,37 @@
+"""NM-A processor-in-the-loop: the flight module running as Cortex-M3 and Cortex-M4F code
+under emulation against the Python plant, matching the host (cffi, float32) run.
+
+Full setting: 10 Hz control, 2 RK4 substeps, full environment, T = 120 s (1,200 flight
+steps per core, the first of which plans onboard)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pyharness import closed_loop, pil
+from tests._pil_common import require
+
+
+@pytest.fixture(scope="module")
+def host_run():
+    return closed_loop.run(closed_loop.scenario("NM-A"), "natural", keep_record=False)
+
+
+@pytest.mark.parametrize("core", pil.CORES)
+def test_nma_pil_matches_host(core, host_run):
+    require(core)
+    b = pil.PilBinding(core)
+    r = closed_loop.run(closed_loop.scenario("NM-A"), "natural", binding=b, keep_record=False)
+    h = host_run
+    qh, qr = np.array(h.final_q), np.array(r.final_q)
+    angle = 2.0 * np.arccos(min(1.0, abs(float(qh @ qr)) / (np.linalg.norm(qh) * np.linalg.norm(qr))))
+    assert angle <= 1e-5, f"final attitudes differ by {angle:.3g} rad"
+    assert abs(r.accumulated_torque_Nms - h.accumulated_torque_Nms) <= 1e-3 * h.accumulated_torque_Nms
+    assert r.status == h.status == "ok"
+    assert r.fallback == h.fallback == "none"
+    assert r.fsw_faults == 0
+    stats = b.last_fsw.stats
+    assert len(stats) == round(120.0 / 0.1)
+    # the first step plans onboard; every later one is a tracking or hold cycle
+    assert stats[0].instructions > 10 * max(s.instructions for s in stats[1:])
