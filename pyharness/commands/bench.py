@@ -1,0 +1,224 @@
+"""`geoslew bench [--json]`: instruction counts of the flight kernels on the emulated
+Cortex-M3 and Cortex-M4F images (processor in the loop, pyharness/pil.py).
+
+Kernels: sample_natural_direct (gs_natural_eval), sample_natural_recurrence
+(gs_coning_stepper_next between re-anchors), sample_spin (gs_spin_eval), pd_step
+(gs_track_step: PD law + limits), flight_step (gs_fsw_step over the NM-A closed loop at
+10 Hz, the first step, which plans onboard, excluded), plan_natural and plan_spin (worst
+over the planner benchmark's seeded manoeuvres, tools/bench_plan.py). Every figure is the
+worst call seen, net of the mailbox round trip (the GS_TGT_NOP command's count).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from pyharness.commands.common import UsageError, emit_json, print_table
+
+KERNELS = ("sample_natural_direct", "sample_natural_recurrence", "sample_spin", "pd_step",
+           "flight_step", "plan_natural", "plan_spin")
+CPU_HZ = 30e6
+J1, JS = 0.0109, 0.05        # nanosat A
+W_MAX = 0.05                 # rad/s, as tools/bench_plan.py
+SPIN_V = 5.236e-3            # rad/s, the nanosat spin-repointing runs
+TARGETS = {  # issue 6 budgets [instructions]
+    ("flight_step", "cortex-m4f"): 1500, ("flight_step", "cortex-m3"): 8000,
+    ("sample_natural_recurrence", "cortex-m4f"): 150,
+    ("plan_natural", "cortex-m4f"): 200_000, ("plan_natural", "cortex-m3"): 2_000_000,
+}
+FLASH_BUDGET = 32 * 1024
+STACK_BUDGET = 2048
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="instruction counts of the flight kernels on emulated Cortex-M3/M4F")
+    p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    p.add_argument("--n", type=int, default=100, help="planner-benchmark manoeuvres for the plan figures (default 100)")
+    p.add_argument("--seed", type=int, default=2026, help="planner-benchmark seed (default 2026, as tools/bench_plan.py)")
+    p.set_defaults(func=run)
+
+
+def _manoeuvres(n: int, seed: int) -> list[dict]:
+    tools = Path(__file__).resolve().parents[2] / "tools"
+    sys.path.insert(0, str(tools))
+    try:
+        from bench_plan import manoeuvres  # the lead's seeded set
+    finally:
+        sys.path.remove(str(tools))
+    return manoeuvres(n, seed)
+
+
+class _Worst:
+    def __init__(self, target: Any, overhead: tuple[int, int]) -> None:
+        self.t = target
+        self.o = overhead
+        self.ins = 0
+        self.cyc = 0
+
+    def take(self) -> None:
+        self.ins = max(self.ins, self.t.last.instructions - self.o[0])
+        self.cyc = max(self.cyc, self.t.last.cycles_est - self.o[1])
+
+    def result(self) -> dict[str, int]:
+        return {"instructions": int(self.ins), "cycles_est": int(self.cyc)}
+
+
+def _guard(fn: Callable[[], Any]) -> bool:
+    from pyharness.flight import GeoslewError
+
+    try:
+        fn()
+        return True
+    except GeoslewError:
+        return False
+
+
+def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
+    from pyharness import closed_loop, pil
+
+    t = pil.Target(core)
+    t.run("nop", "GS_TGT_NOP")
+    overhead = (t.last.instructions, t.last.cycles_est)
+    out: dict[str, dict[str, int]] = {}
+    rng = np.random.default_rng(11)
+
+    w = _Worst(t, overhead)
+    for _ in range(8):
+        q_i = rng.normal(size=4)
+        t.natural_init(J1, JS, rng.normal(scale=0.02, size=3), q_i / np.linalg.norm(q_i))
+        for tt in rng.uniform(0.0, 400.0, size=8):
+            t.natural_eval(float(tt))
+            w.take()
+    out["sample_natural_direct"] = w.result()
+
+    w = _Worst(t, overhead)
+    anchor = _Worst(t, overhead)
+    t.natural_init(J1, JS, [0.01, -0.02, 0.03], [1.0, 0.0, 0.0, 0.0])
+    t.stepper_init("natural", 0.0, 0.1)
+    for k in range(200):
+        t.stepper_next()
+        (anchor if k == 0 else w).take()  # k = 0 anchors on a direct evaluation
+    out["sample_natural_recurrence"] = w.result()
+
+    w = _Worst(t, overhead)
+    for _ in range(8):
+        q_i = rng.normal(size=4)
+        t.spin_init(SPIN_V, 0.02, -0.01, float(rng.uniform(-3, 3)), q_i / np.linalg.norm(q_i))
+        for tt in rng.uniform(0.0, 400.0, size=8):
+            t.spin_eval(float(tt))
+            w.take()
+    out["sample_spin"] = w.result()
+
+    w = _Worst(t, overhead)
+    t.track_init((J1, JS, JS), 1.81, 0.83, 1e-3, 1e-2)
+    for _ in range(64):
+        q, qd = rng.normal(size=4), rng.normal(size=4)
+        t.track_step(q / np.linalg.norm(q), rng.normal(scale=0.01, size=3), qd / np.linalg.norm(qd),
+                     rng.normal(scale=0.01, size=3), 0.1)
+        w.take()
+    out["pd_step"] = w.result()
+
+    b = pil.PilBinding(core, target=t)
+    closed_loop.run(closed_loop.scenario("NM-A"), "natural", binding=b, keep_record=False)
+    stats = b.last_fsw.stats  # type: ignore[union-attr]
+    out["flight_step"] = {"instructions": max(s.instructions for s in stats[1:]) - overhead[0],
+                          "cycles_est": max(s.cycles_est for s in stats[1:]) - overhead[1]}
+    first_step = stats[0].instructions - overhead[0]
+
+    w = _Worst(t, overhead)
+    ok_n = 0
+    for m in cases:
+        ok_n += _guard(lambda: t.plan_natural(J1, JS, m["q_i"], m["q_f"], m["T"], W_MAX))
+        w.take()
+    out["plan_natural"] = w.result()
+
+    w = _Worst(t, overhead)
+    ok_s = 0
+    for m in cases:
+        ok_s += _guard(lambda: t.plan_spin((J1, JS, JS), SPIN_V, m["q_i"], m["T"], W_MAX, q_f=m["q_f"]))
+        w.take()
+    out["plan_spin"] = w.result()
+
+    extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
+             "recurrence_anchor_sample": anchor.result(),
+             "flight_step_with_onboard_plan": first_step,
+             "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
+    return out, extra
+
+
+def run(args: argparse.Namespace) -> int:
+    from pyharness import pil
+
+    if args.n < 1:
+        raise UsageError("--n must be at least 1")
+    for core in pil.CORES:
+        try:
+            pil.require_image(core)
+        except pil.PilError as exc:
+            raise UsageError(str(exc)) from None
+    cases = _manoeuvres(args.n, args.seed)
+    kernels: dict[str, dict[str, dict[str, int]]] = {k: {} for k in KERNELS}
+    extras: dict[str, Any] = {}
+    per_core_image: dict[str, Any] = {}
+    for core in pil.CORES:
+        res, extra = bench_core(core, cases)
+        for k in KERNELS:
+            kernels[k][core] = res[k]
+        extras[core] = extra
+        sz = pil.image_sizes(core)
+        st = pil.stack_report(core)
+        per_core_image[core] = {**sz, "stack_max": st["stack_max"],
+                                "stack_per_entry": {e: v["stack_bytes"] for e, v in st["entries"].items()}}
+    image = {key: max(per_core_image[c][key] for c in pil.CORES) for key in ("text", "data", "bss", "stack_max")}
+    image["per_core"] = per_core_image
+    shares = {c: {f"{hz}Hz": kernels["flight_step"][c]["cycles_est"] * hz / CPU_HZ for hz in (1, 10)} for c in pil.CORES}
+    plan_s = {c: {k: kernels[k][c]["cycles_est"] / CPU_HZ for k in ("plan_natural", "plan_spin")} for c in pil.CORES}
+    payload = {
+        "kernels": kernels, "image": image,
+        "cpu_hz": CPU_HZ, "flight_step_cpu_share": shares, "plan_time_s_at_30MHz": plan_s,
+        "targets": {f"{k}@{c}": v for (k, c), v in TARGETS.items()},
+        "manoeuvres": {"n": args.n, "seed": args.seed, "source": "tools/bench_plan.py manoeuvres()",
+                       "w_max_rad_s": W_MAX, "spin_v_rad_s": SPIN_V},
+        "cycle_model": pil.CYCLE_MODEL, "details": extras,
+        "notes": "instructions: issued, including IT-block instructions whose condition failed; "
+                 "every figure is the worst call, net of the mailbox round trip (dispatch_overhead); "
+                 "images built -O2 (tools/target/image.mk)",
+    }
+    if args.json:
+        emit_json(payload)
+        return 0
+    print(f"geoslew bench: worst instructions per call on emulated cores (net of the "
+          f"{extras['cortex-m4f']['dispatch_overhead']['instructions']}-instruction mailbox round trip); "
+          f"plans over {args.n} manoeuvres (tools/bench_plan.py, seed {args.seed})")
+    rows = []
+    for k in KERNELS:
+        row: list[Any] = [k]
+        for c in pil.CORES:
+            r = kernels[k][c]
+            tgt = TARGETS.get((k, c))
+            flag = "" if tgt is None else (f" <= {tgt:,} ok" if r["instructions"] <= tgt else f" > {tgt:,} OVER")
+            row += [f"{r['instructions']:,}{flag}", f"{r['cycles_est']:,}"]
+        rows.append(row)
+    print_table(["kernel", "M3 instructions", "M3 cycles", "M4F instructions", "M4F cycles"], rows)
+    print()
+    for c in pil.CORES:
+        print(f"{c}: flight step {shares[c]['1Hz'] * 100:.3f} % of a 30 MHz CPU at 1 Hz, "
+              f"{shares[c]['10Hz'] * 100:.3f} % at 10 Hz; natural plan {plan_s[c]['plan_natural'] * 1e3:.1f} ms, "
+              f"spin plan {plan_s[c]['plan_spin'] * 1e3:.1f} ms at 30 MHz; "
+              f"flight step that plans onboard {extras[c]['flight_step_with_onboard_plan']:,} instructions")
+    print()
+    for c in pil.CORES:
+        im = per_core_image[c]
+        fl = "ok" if im["flash"] <= FLASH_BUDGET else "OVER"
+        sk = "ok" if im["stack_max"] <= STACK_BUDGET else "OVER"
+        print(f"{c} image: text {im['text']:,} data {im['data']:,} bss {im['bss']:,} (+ {im['stack_region']:,} "
+              f"stack region); flash {im['flash']:,} B vs 32 KiB {fl}; worst stack {im['stack_max']:,} B vs 2 KiB {sk}")
+        print("   stack per entry point: " + ", ".join(f"{e} {v}" for e, v in im["stack_per_entry"].items()))
+    print()
+    print(pil.CYCLE_MODEL)
+    return 0
