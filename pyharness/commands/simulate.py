@@ -1,0 +1,80 @@
+"""`geoslew simulate`: closed-loop run (C flight module in the loop with the plant).
+
+    geoslew simulate NM-A --controller natural [--T 120] [--json] [--plot DIR]
+    geoslew simulate --vehicle nanosat_A --q0 1 0 0 0 --qf .5 .5 .5 .5 --T 120 --controller qf
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pyharness import closed_loop as cl
+from pyharness.commands.common import UsageError, emit_json, finite_float, positive_float, unit_quaternion
+
+JSON_KEYS = ("status", "accumulated_torque_Nms", "accumulated_motor_torque_Nms", "final_q", "final_w",
+             "final_angle_error_rad", "max_torque_Nm", "peak_rate_rad_s", "max_wheel_momentum_Nms")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("simulate", help="closed-loop manoeuvre: onboard plan + C flight module + plant")
+    p.add_argument("scenario", nargs="?", help=f"case name ({', '.join(cl.scenario_names())})")
+    p.add_argument("--controller", choices=("qf", "natural", "spin"), default="natural")
+    p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
+    p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
+    p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")
+    p.add_argument("--qf", type=finite_float, nargs=4, metavar="Q", help="custom: target attitude")
+    p.add_argument("--env", choices=("full", "ideal"), default="full", help="disturbances on (full) or off")
+    p.add_argument("--gains", type=positive_float, nargs=2, metavar=("KW", "KQ"),
+                   help="PD gains (default: stored tuned gains, else the thesis's)")
+    p.add_argument("--coast", type=positive_float, help="coast switch-off threshold on |w - w_d| [rad/s]")
+    p.add_argument("--spin-v", type=positive_float, default=cl.NANOSAT_SPIN_V, help="spin rate [rad/s] (spin)")
+    p.add_argument("--end", choices=("rest", "spin"), default="rest", help="spin controller: end at rest or spinning")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--plot", metavar="DIR", help="write PNG plots to DIR")
+    p.set_defaults(func=run)
+
+
+def _scenario(args) -> cl.Scenario:
+    if args.scenario is not None:
+        if args.vehicle or args.q0 or args.qf:
+            raise UsageError("give a case name or --vehicle/--q0/--qf, not both")
+        try:
+            return cl.scenario(args.scenario, args.T)
+        except KeyError as exc:
+            raise UsageError(str(exc.args[0])) from None
+    if not (args.vehicle and args.q0 and args.qf and args.T):
+        raise UsageError("a custom manoeuvre needs --vehicle, --q0, --qf and --T")
+    if not args.vehicle.startswith("nanosat"):
+        raise UsageError("closed-loop runs support the nanosat vehicles (reaction wheels)")
+    try:
+        return cl.custom(args.vehicle, unit_quaternion(args.q0, "--q0"), unit_quaternion(args.qf, "--qf"), args.T)
+    except KeyError as exc:
+        raise UsageError(str(exc.args[0])) from None
+
+
+def run(args) -> int:
+    sc = _scenario(args)
+    if args.end == "spin" and args.controller != "spin":
+        raise UsageError("--end spin needs --controller spin")
+    r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
+               coast_rad_s=args.coast or 0.0, spin_v=args.spin_v, end=args.end)
+    plots = []
+    if args.plot:
+        from pyharness.report import plot_run
+        plots = [str(p) for p in plot_run(r, args.plot)]
+    if args.json:
+        payload = r.to_json()
+        payload["plots"] = plots
+        emit_json(payload)
+    else:
+        print(f"{sc.name}: {args.controller}, T = {sc.T_s:g} s, {args.env} environment, "
+              f"gains k_w = {r.gains[0]:.4g}, k_q = {r.gains[1]:.4g}")
+        print(f"  status                 {r.status} (fallback: {r.fallback})")
+        print(f"  accumulated torque IN  {r.accumulated_torque_Nms:.5f} N m s (motors {r.accumulated_motor_torque_Nms:.5f})")
+        print(f"  final q                {' '.join(f'{x:.5f}' for x in r.final_q)}  (max error {r.final_q_error_max:.1e})")
+        print(f"  final |w|              {r.final_rate_rad_s:.2e} rad/s, angle error {r.final_angle_error_rad:.2e} rad")
+        print(f"  peak torque / rate / h {r.max_torque_Nm:.2e} N m, {r.peak_rate_rad_s:.2e} rad/s, "
+              f"{r.max_wheel_momentum_Nms:.2e} N m s")
+        for p in plots:
+            print(f"  wrote {p}")
+    return 0 if r.status == "ok" else 1

@@ -1,0 +1,130 @@
+"""`geoslew table 4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+
+Runs are closed-loop in the full environment with the stored tuned gains (thesis gains
+where none are stored). What is compared, per table:
+- 4.4: NM-A..E, quaternion feedback vs natural-motion tracking (T = 120 s).
+- 4.6: NM-F..J on the slightly asymmetric spacecraft B. The thesis tracks asymmetric
+  natural motions; we have only the axisymmetric planner, so "ours" tracks the
+  axisymmetric reference planned for diag(J1, mean(J2, J3)).
+- 4.7: NM-A references planned for spacecraft A flown on bodies with other inertias.
+- 4.8: NM-A with T = 50, 120, 220, 420 s.
+- 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) ending in a pure spin;
+  the thesis's pure-spin benchmark column is printed but not recomputed (not implemented).
+- 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from pyharness import closed_loop as cl
+from pyharness.cases import load_cases
+from pyharness.commands.common import UsageError
+from pyharness.report import format_table, saving_percent, write_csv
+
+TABLES = ("4.4", "4.6", "4.7", "4.8", "5.7", "5.8")
+AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
+ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
+# Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
+T47 = [((0.0109, 0.0504, 0.0506), 0.0023, 0.0022, 0.0069),
+       ((0.0164, 0.075, 0.025), 0.0033, 0.0018, 0.0106),
+       ((0.0218, 0.1, 0.05), 0.0047, 0.003, 0.0123)]
+T48 = [(50.0, 0.0148, 0.0083), (120.0, 0.0068, 0.0022), (220.0, 0.0061, 0.0011), (420.0, 0.0043, 0.00057)]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("table", help="reproduce a thesis table (ours beside the thesis's), write CSV")
+    p.add_argument("table", choices=TABLES)
+    p.add_argument("--csv", metavar="PATH", help="CSV path (default out/table_<n>.csv)")
+    p.add_argument("--env", choices=("full", "ideal"), default="full")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=run)
+
+
+def _in(r: cl.Result) -> float:
+    return r.accumulated_torque_Nms
+
+
+def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, list[str], list[list]]:
+    cases = load_cases()["natural_motion"]["cases"]
+    jobs: list = []
+    if table in ("4.4", "4.6", "5.8", "5.7"):
+        names = ASY if table == "4.6" else AXI
+        ctrls = {"4.4": ["qf", "natural"], "4.6": ["qf", "natural"], "5.8": ["qf", "natural", "spin"],
+                 "5.7": ["spin"]}[table]
+        jobs = [(n, c) for n in names for c in ctrls]
+    elif table == "4.7":
+        jobs = [(j, c) for j, *_ in T47 for c in ("qf", "natural")]
+    elif table == "4.8":
+        jobs = [(T, c) for T, *_ in T48 for c in ("qf", "natural")]
+    else:
+        raise UsageError(f"unknown table {table}")
+    res: dict = {}
+    for key, c in tqdm(jobs, desc=f"table {table}", disable=not progress, leave=False):
+        if table == "4.7":
+            sc = cl.Scenario(f"NM-A J={key}", "nanosat_A", cl.scenario("NM-A").q0, cl.scenario("NM-A").qf, 120.0,
+                             inertia_kgm2=key, fsw_inertia_kgm2=(0.0109, 0.05, 0.05))
+            g = cl.tuned_gains("NM-A", c) or cl.thesis_gains(c)
+            res[(key, c)] = cl.run(sc, c, gains=g, environment=env, keep_record=False)
+        elif table == "4.8":
+            res[(key, c)] = cl.run(cl.scenario("NM-A", key), c, environment=env, keep_record=False)
+        else:
+            end = "spin" if table == "5.7" else "rest"
+            res[(key, c)] = cl.run(cl.scenario(key), c, environment=env, end=end, keep_record=False)
+
+    def ok(r: cl.Result) -> str:
+        return "yes" if r.meets_constraints else "NO"
+
+    if table in ("4.4", "4.6"):
+        th = "IN_natural" if table == "4.4" else "IN_natural_asym"
+        header = ["case", "thesis_QF", "thesis_NM", "thesis_saving_%", "ours_QF", "ours_NM", "ours_saving_%",
+                  "ours_NM/QF", "QF_meets", "NM_meets"]
+        rows = []
+        for n in (AXI if table == "4.4" else ASY):
+            q, m = res[(n, "qf")], res[(n, "natural")]
+            rows.append([n, cases[n]["IN_qf"], cases[n][th], saving_percent(cases[n]["IN_qf"], cases[n][th]),
+                         _in(q), _in(m), saving_percent(_in(q), _in(m)), _in(m) / _in(q), ok(q), ok(m)])
+        title = f"Table {table}: accumulated torque IN [N m s], T = 120 s, {env} environment"
+    elif table == "4.7":
+        header = ["J1", "J2", "J3", "thesis_NM_axi", "thesis_NM_asy", "thesis_QF", "ours_NM_axi", "ours_QF",
+                  "ours_saving_%", "NM_meets", "QF_meets"]
+        rows = []
+        for j, a, s, qf in T47:
+            q, m = res[(j, "qf")], res[(j, "natural")]
+            rows.append([*j, a, s, qf, _in(m), _in(q), saving_percent(_in(q), _in(m)), ok(m), ok(q)])
+        title = f"Table 4.7: NM-A axisymmetric references on other inertias, IN [N m s], {env} environment"
+    elif table == "4.8":
+        header = ["T_s", "thesis_QF", "thesis_NM", "thesis_saving_%", "ours_QF", "ours_NM", "ours_saving_%",
+                  "QF_meets", "NM_meets"]
+        rows = []
+        for T, qf, nm in T48:
+            q, m = res[(T, "qf")], res[(T, "natural")]
+            rows.append([T, qf, nm, saving_percent(qf, nm), _in(q), _in(m), saving_percent(_in(q), _in(m)), ok(q), ok(m)])
+        title = f"Table 4.8: NM-A, IN [N m s] against manoeuvre time, {env} environment"
+    elif table == "5.7":
+        header = ["case", "thesis_PS", "thesis_SR", "ours_SR_spin_end", "SR_fallback", "ours_PS"]
+        rows = [[n, cases[n]["IN_pure_spin"], cases[n]["IN_spin_repoint_rest"], _in(res[(n, "spin")]),
+                 res[(n, "spin")].fallback, "not implemented"] for n in AXI]
+        title = f"Table 5.7: spin repointing (v = 5.236e-3 rad/s), IN [N m s], {env} environment"
+    else:
+        header = ["case", "thesis_QF", "thesis_NM", "thesis_SR", "ours_QF", "ours_NM", "ours_SR", "SR_fallback",
+                  "SR_meets"]
+        rows = [[n, cases[n]["IN_qf"], cases[n]["IN_natural"], cases[n]["IN_spin_repoint_rest"],
+                 _in(res[(n, "qf")]), _in(res[(n, "natural")]), _in(res[(n, "spin")]), res[(n, "spin")].fallback,
+                 ok(res[(n, "spin")])] for n in AXI]
+        title = f"Table 5.8: QF, natural motion, spin repointing to rest, IN [N m s], {env} environment"
+    return title, header, rows
+
+
+def run(args) -> int:
+    title, header, rows = build(args.table, args.env, progress=not args.no_progress)
+    specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
+    specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else s) for h, s in zip(header, specs)]
+    print(format_table(title, header, rows, specs))
+    path = Path(args.csv) if args.csv else Path("out") / f"table_{args.table.replace('.', '_')}.csv"
+    write_csv(path, header, rows)
+    print(f"wrote {path}")
+    return 0
