@@ -1,0 +1,136 @@
+"""`geoslew demo`: the thesis manoeuvre data and the references, C flight build beside the
+double-precision reference.
+
+One small function per section, so later issues can add theirs (planner, closed loop):
+
+1. :func:`section_case`       the manoeuvre and vehicle of a natural-motion case (NM-A default);
+2. :func:`section_natural`    a natural-motion reference sampled by the C float build beside
+                              pyharness.reference, with the largest difference;
+3. :func:`section_spin`       the same for a spin-repointing reference (SR-A spin rate), with
+                              F2 from the C closed form beside the reference's.
+
+Which w(0) and which (zeta, psi, beta) reach the target is the planner's job (a later
+section). Until then the natural-motion section starts from the eigenaxis rate
+w = log(q_i* (x) q_f) / (T - tau) -- the pure spin that would reach q_f at T - tau -- and
+prints how far the torque-free motion from that rate ends up from q_f; the spin section uses
+the SR-A spin rate with the (zeta, psi, beta) given on the command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from pyharness import compare as cmp
+from pyharness.cases import load_cases
+from pyharness.commands.common import UsageError, finite_float, print_table
+from pyharness.flight import FLOAT
+from pyharness.reference import natural as rnat
+from pyharness.reference import quat as rq
+from pyharness.reference import spin as rspin
+
+FLOAT_BOUND = 1e-5  # tests/test_c_vs_reference.py
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("demo", help="show the thesis case data and the references (C float vs double reference)")
+    p.add_argument("--case", default="NM-A", help="natural-motion case NM-A..NM-E (default NM-A)")
+    p.add_argument("--samples", type=int, default=11, help="samples per reference table (default 11)")
+    p.add_argument("--spin-case", default="SR-A", help="geocentric spin-repointing case for the spin rate (default SR-A)")
+    p.add_argument("--zeta", type=finite_float, default=0.002, help="spin section transverse rate [rad/s]")
+    p.add_argument("--psi", type=finite_float, default=-0.01, help="spin section psi = alpha - v [rad/s]")
+    p.add_argument("--beta", type=finite_float, default=0.5, help="spin section phase [rad]")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.samples < 2:
+        raise UsageError(f"--samples: {args.samples} must be at least 2")
+    data = load_cases()
+    nm = data["natural_motion"]
+    if args.case not in nm["cases"]:
+        raise UsageError(f"--case: {args.case!r} is not one of {sorted(nm['cases'])}")
+    case = nm["cases"][args.case]
+    J = data["vehicles"][case["vehicle"]]["J_kgm2"]
+    if not (J[1] == J[2]):
+        raise UsageError(f"--case: {args.case} uses the asymmetric vehicle {case['vehicle']}; pick NM-A..NM-E")
+    sr = data["solar_sail"]["geocentric_cases"]
+    if args.spin_case not in sr:
+        raise UsageError(f"--spin-case: {args.spin_case!r} is not one of {sorted(sr)}")
+
+    section_case(args.case, case, J, nm)
+    worst = section_natural(args.case, case, J, nm["T_s"] - nm["stabilise_tau_s"], args.samples)
+    worst = max(worst, section_spin(args.spin_case, sr[args.spin_case], data["vehicles"], args))
+    print(f"\nlargest C float - double reference difference in this demo: {worst:.2e} (bound {FLOAT_BOUND:g})")
+    return 0 if worst <= FLOAT_BOUND else 1
+
+
+def _title(text: str) -> None:
+    print(f"\n== {text} " + "=" * max(0, 72 - len(text)))
+
+
+def _unit(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    return q / np.linalg.norm(q)
+
+
+def section_case(name: str, case: dict, J: list, nm: dict) -> None:
+    _title(f"{name}: manoeuvre and vehicle (thesis_cases.json)")
+    print(f"vehicle {case['vehicle']}: J = {J} kg m^2")
+    print(f"q_i = {case['q0']}   q_f = {case['qf']}")
+    print(f"T = {nm['T_s']} s, stabilise tau = {nm['stabilise_tau_s']} s (arrive at T - tau)")
+    reported = {k: v for k, v in case.items() if k.startswith("IN_")}
+    print("thesis accumulated torque IN [N m s]: " + ", ".join(f"{k[3:]} {v}" for k, v in reported.items()))
+
+
+def _side_by_side(t: np.ndarray, qc: np.ndarray, qr: np.ndarray) -> float:
+    rows = []
+    for k, tk in enumerate(t):
+        rows.append([f"{tk:.1f}", *(f"{x:+.7f}" for x in qc[k]), *(f"{x:+.7f}" for x in qr[k]),
+                     f"{np.max(np.abs(qc[k] - qr[k])):.1e}"])
+    print_table(["t [s]", "q0 C", "q1 C", "q2 C", "q3 C", "q0 ref", "q1 ref", "q2 ref", "q3 ref", "max|d|"], rows)
+    return float(np.max(np.abs(qc - qr)))
+
+
+def section_natural(name: str, case: dict, J: list, t_arrive: float, n: int) -> float:
+    q_i, q_f = _unit(case["q0"]), _unit(case["qf"])
+    J1, Js = float(cmp.seen(FLOAT, J[0])), float(cmp.seen(FLOAT, J[1]))
+    # eigenaxis rate of the pure spin reaching q_f at t_arrive (C log, short way round)
+    q_rel = FLOAT.quat_mul(FLOAT.quat_conj(q_i), q_f)
+    w0 = cmp.seen(FLOAT, FLOAT.quat_log(q_rel * np.sign(q_rel[0] or 1.0), 0) / t_arrive)
+    _title(f"{name}: natural-motion reference, C float32 vs double reference")
+    print(f"w(0) = {np.array2string(w0, precision=6)} rad/s (eigenaxis rate to q_f at {t_arrive:g} s; "
+          "the planner will choose w(0))")
+    t = np.linspace(0.0, t_arrive, n)
+    ref = FLOAT.natural(J1, Js, w0, cmp.seen(FLOAT, q_i))
+    qc, _ = ref.eval(t)
+    qr, _ = rnat.natural_motion(J1, Js, w0, t, cmp.seen(FLOAT, q_i))
+    worst = _side_by_side(t, qc, qr)
+    spin_q = FLOAT.purespin_eval(w0, cmp.seen(FLOAT, q_i), t_arrive)
+    print(f"max |C - reference| = {worst:.2e}; at {t_arrive:g} s the natural motion is "
+          f"{np.degrees(FLOAT.quat_angle(qc[-1], q_f)):.2f} deg from q_f, the pure spin "
+          f"{np.degrees(FLOAT.quat_angle(spin_q, q_f)):.4f} deg")
+    return worst
+
+
+def section_spin(name: str, case: dict, vehicles: dict, args: argparse.Namespace) -> float:
+    res = case["results"][0]
+    J = np.asarray(vehicles[case["vehicle"]]["J_kgm2"], dtype=float)
+    v, T = res["v"], float(res["T_s"])
+    p = [float(cmp.seen(FLOAT, x)) for x in (v, args.zeta, args.psi, args.beta)]
+    q_i = cmp.seen(FLOAT, _unit(case["q0"]))
+    _title(f"{name}: spin-repointing reference, C float32 vs double reference")
+    print(f"vehicle {case['vehicle']}: J = {J.tolist()} kg m^2, v = {v} rad/s, T = {T:g} s "
+          f"(thesis); zeta = {args.zeta}, psi = {args.psi} rad/s, beta = {args.beta} rad (the planner will choose them)")
+    ref = FLOAT.spin(*p, q_i=q_i)
+    t_end = min(T, ref.t_max)
+    t = np.linspace(0.0, t_end, args.samples)
+    qc, _ = ref.eval(t)
+    qr, _ = rspin.spin_repoint(*p, t, rq.normalize(q_i))
+    worst = _side_by_side(t, qc, qr)
+    f2c, f2r = ref.f2(J, t_end), rspin.F2(cmp.seen(FLOAT, J), *p, t_end)
+    print(f"max |C - reference| = {worst:.2e}; F2 over [0, {t_end:g}] s: C {f2c:.6g}, reference {f2r:.6g} "
+          f"N^2 m^2 s (relative difference {abs(f2c - f2r) / max(abs(f2r), 1e-300):.1e})")
+    return worst
