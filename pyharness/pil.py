@@ -562,6 +562,21 @@ class PilBinding:
         return self.last_fsw
 
 
+TARGET_CHOICES = ("host",) + CORES
+
+
+def binding_for(target: str) -> Any:
+    """The flight-module binding for `geoslew simulate --target`: the host cffi float build
+    for "host", else the emulated core's image (PilBinding)."""
+    if target == "host":
+        from pyharness.flight import FLOAT
+
+        return FLOAT
+    if target not in CORES:
+        raise ValueError(f"target must be one of {TARGET_CHOICES}, not {target!r}")
+    return PilBinding(target)
+
+
 def count_with_code_hook(target: Target, cmd: str, inputs: dict[str, Any] | None = None) -> int:
     """Instructions of one call counted one by one (UC_HOOK_CODE): the slow reference the
     block-hook counter is tested against."""

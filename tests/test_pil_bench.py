@@ -1,0 +1,43 @@
+"""`geoslew bench --json` shape and consistency (a reduced manoeuvre set: the figures
+themselves are benchmark output, not test thresholds)."""
+
+from __future__ import annotations
+
+import json
+
+from pyharness import cli, pil
+from pyharness.commands.bench import KERNELS
+from tests._pil_common import require
+
+
+def test_bench_json(capsys):
+    for core in pil.CORES:
+        require(core)
+    assert cli.main(["bench", "--json", "--n", "2"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["kernels"]) == set(KERNELS)
+    for k in KERNELS:
+        m3, m4 = out["kernels"][k]["cortex-m3"], out["kernels"][k]["cortex-m4f"]
+        for r in (m3, m4):
+            assert set(r) == {"instructions", "cycles_est"}
+            assert 0 < r["instructions"] <= r["cycles_est"] < 10 * r["instructions"]
+        assert m3["instructions"] > m4["instructions"], k  # soft float costs more
+    assert out["kernels"]["sample_natural_recurrence"]["cortex-m4f"]["instructions"] < \
+        out["kernels"]["sample_natural_direct"]["cortex-m4f"]["instructions"]
+    img = out["image"]
+    for key in ("text", "data", "bss", "stack_max"):
+        assert isinstance(img[key], int) and img[key] >= 0
+    assert img["text"] == max(pil.image_sizes(c)["text"] for c in pil.CORES)
+    assert "cycle" in out["cycle_model"].lower()
+
+
+def test_bench_rejects_bad_n(capsys):
+    assert cli.main(["bench", "--n", "0"]) == 2
+
+
+def test_binding_for_targets():
+    from pyharness.flight import FLOAT
+
+    assert pil.binding_for("host") is FLOAT
+    b = pil.binding_for("cortex-m4f")
+    assert isinstance(b, pil.PilBinding) and b.target.core == "cortex-m4f"
