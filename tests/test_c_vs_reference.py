@@ -25,7 +25,8 @@ same bound is stated for max(|w|, M, |alpha|) t <= 30 rad. Rates are bounded rel
 the rate scale (w components are the same sines times the inputs): 1e-5. The torque is
 bounded relative to S = Jmax zeta (zeta + |alpha| + |v|), which bounds each component of N,
 and F2 relative to T S^2 (F2 <= 3 T S^2). Beyond these phases the float error grows in
-proportion to the phase (~3e-7 per rad; GS_PHASE_MAX = 1024 rad caps it), which
+proportion to the phase (measured ~6e-8, about one u, per rad: 5.6e-5 at 1000 rad;
+GS_PHASE_MAX = 1024 rad on the half-phases caps it near 1e-4), which
 tools/measure_errors.py prints.
 
 Bound for the double build: 1e-12, with the same argument giving ~30 * 10 * 1.1e-16 ~ 3e-14.
@@ -267,13 +268,13 @@ def test_spin_edge_cases(build, name):
 
 
 def test_float_error_grows_with_phase_as_stated():
-    """The bound is phase-limited: at 30 rad the float error is well inside 1e-5, and at
-    1000 rad it has grown (but stays under the ~3e-7/rad slope of the docstring)."""
+    """The bound is phase-limited: at 30 rad the float error is well inside 1e-5; at
+    1000 rad it has grown, within 1.5e-7 per rad (measured slope ~6e-8 per rad)."""
     w0 = np.array([0.05, -0.02, 0.03])
     J1, Js = 0.0109, 0.05
     n = float(np.linalg.norm(w0))
     e30, _ = cmp.natural(FLOAT, J1, Js, w0, [1, 0, 0, 0], np.linspace(0, 30 / n, 400))
     e1000, _ = cmp.natural(FLOAT, J1, Js, w0, [1, 0, 0, 0], np.linspace(0, 1000 / n, 4000))
     assert e30 <= FLOAT_TOL
-    assert e1000 <= 1000 * 3e-7
+    assert e1000 <= 1000 * 1.5e-7
     assert e1000 > e30
