@@ -42,6 +42,7 @@ def register(sub: Any) -> None:
     p.add_argument("--zeta", type=finite_float, default=0.002, help="spin section transverse rate [rad/s]")
     p.add_argument("--psi", type=finite_float, default=-0.01, help="spin section psi = alpha - v [rad/s]")
     p.add_argument("--beta", type=finite_float, default=0.5, help="spin section phase [rad]")
+    p.add_argument("--plot-dir", default="out/demo", help="closed-loop section: PNG directory (default out/demo)")
     p.set_defaults(func=run)
 
 
@@ -64,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
     worst = section_natural(args.case, case, J, nm["T_s"] - nm["stabilise_tau_s"], args.samples)
     worst = max(worst, section_spin(args.spin_case, sr[args.spin_case], data["vehicles"], args))
     print(f"\nlargest C float - double reference difference in this demo: {worst:.2e} (bound {FLOAT_BOUND:g})")
+    section_closed_loop(args.case, args.plot_dir)
     return 0 if worst <= FLOAT_BOUND else 1
 
 
@@ -134,3 +136,26 @@ def section_spin(name: str, case: dict, vehicles: dict, args: argparse.Namespace
     print(f"max |C - reference| = {worst:.2e}; F2 over [0, {t_end:g}] s: C {f2c:.6g}, reference {f2r:.6g} "
           f"N^2 m^2 s (relative difference {abs(f2c - f2r) / max(abs(f2r), 1e-300):.1e})")
     return worst
+
+
+def section_closed_loop(name: str, plot_dir: str) -> None:
+    """Closed loop in the full 600 km environment: quaternion feedback vs natural-motion
+    tracking through the C flight module (issue 5), the comparison and the plots."""
+    from pyharness import closed_loop as cl
+    from pyharness.report import plot_run
+
+    _title(f"{name}: closed loop, full environment, C flight module in the loop")
+    case = load_cases()["natural_motion"]["cases"][name]
+    runs = {c: cl.run(cl.scenario(name), c) for c in ("qf", "natural")}
+    print(f"{'controller':>10s} {'k_w':>7s} {'k_q':>7s} {'IN [N m s]':>11s} {'thesis IN':>10s} "
+          f"{'max |dq|':>9s} {'|w(T)|':>9s} {'meets':>6s} {'fallback':>8s}")
+    for c, r in runs.items():
+        th = case["IN_qf" if c == "qf" else "IN_natural"]
+        print(f"{c:>10s} {r.gains[0]:7.4f} {r.gains[1]:7.4f} {r.accumulated_torque_Nms:11.5f} {th:10.4f} "
+              f"{r.final_q_error_max:9.1e} {r.final_rate_rad_s:9.1e} {str(r.meets_constraints):>6s} {r.fallback:>8s}")
+    q, n = runs["qf"].accumulated_torque_Nms, runs["natural"].accumulated_torque_Nms
+    print(f"natural/QF = {n / q:.3f}, saving {100 * (q - n) / q:.0f}% "
+          f"(thesis {100 * (case['IN_qf'] - case['IN_natural']) / case['IN_qf']:.0f}%)")
+    for r in runs.values():
+        for path in plot_run(r, plot_dir):
+            print(f"wrote {path}")
