@@ -208,12 +208,12 @@ class Plant:
             raise ValueError("initial wheel momentum exceeds the momentum limit")
         if w is None and np.any(self.state.h_w_B_Nms != 0.0):
             raise ValueError(f"vehicle {vehicle.name} has no wheels but h_w is not zero")
-        # last applied (rate-limited) quantity: body torque or motor torque
-        self._previous_limited = np.zeros(3)
+        # last applied (rate-limited) quantity, body or motor torque: Python floats
+        self._previous_limited = [0.0, 0.0, 0.0]
 
-    def reset_rate_limits(self, previous: np.ndarray | None = None) -> None:
+    def reset_rate_limits(self, previous=None) -> None:
         """Set the value the next cycle's rate limit starts from (default zero)."""
-        self._previous_limited = np.zeros(3) if previous is None else np.array(previous, dtype=float)
+        self._previous_limited = [0.0, 0.0, 0.0] if previous is None else _vector3(previous, "previous")
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
@@ -448,14 +448,18 @@ def _as_command(out) -> Command:
     return Command(np.asarray(out, dtype=float))
 
 
-def _vector3(value, name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float).reshape(-1)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
+def _vector3(value, name: str) -> list:
+    """A finite 3-vector as a list of Python floats (ValueError otherwise)."""
+    a = np.asarray(value, dtype=float).reshape(-1).tolist()
+    if len(a) != 3 or not all(map(math.isfinite, a)):
         raise ValueError(f"{name} must be a finite 3-vector, got {value!r}")
     return a
 
 
-def _wheel_motor_torque(plant: Plant, u: np.ndarray, w: np.ndarray, hw: np.ndarray, dt: float) -> tuple:
+_NO_COMMAND = Command()
+
+
+def _wheel_motor_torque(plant: Plant, u: list, w: list, hw: list, dt: float) -> tuple:
     """Limited motor torque tau = dh_w/dt for a commanded body torque u (see module doc)."""
     spec = plant.vehicle.wheels
     gyro = _cross(w, hw)
@@ -463,32 +467,30 @@ def _wheel_motor_torque(plant: Plant, u: np.ndarray, w: np.ndarray, hw: np.ndarr
     step = spec.torque_rate_limit_Nm_s * dt
     tmax = spec.max_torque_Nm
     hmax = spec.max_momentum_Nms
+    body_mode = plant.wheel_limit_mode == "body_torque"
     tau = [0.0, 0.0, 0.0]
     for i in range(3):
-        if plant.wheel_limit_mode == "body_torque":
-            body = _clip(_clip(float(u[i]), -tmax, tmax), prev[i] - step, prev[i] + step)
+        if body_mode:
+            body = _clip(_clip(u[i], -tmax, tmax), prev[i] - step, prev[i] + step)
             t = -body - gyro[i]
         else:
-            t = _clip(_clip(-float(u[i]) - gyro[i], -tmax, tmax), prev[i] - step, prev[i] + step)
+            t = _clip(_clip(-u[i] - gyro[i], -tmax, tmax), prev[i] - step, prev[i] + step)
         tau[i] = _clip(t, (-hmax - hw[i]) / dt, (hmax - hw[i]) / dt)
-    if plant.wheel_limit_mode == "body_torque":
-        plant._previous_limited = np.array([-tau[i] - gyro[i] for i in range(3)])
-    else:
-        plant._previous_limited = np.array(tau)
+    plant._previous_limited = [-tau[i] - gyro[i] for i in range(3)] if body_mode else list(tau)
     return tuple(tau)
 
 
-def _generic_actuator_torque(plant: Plant, u: np.ndarray, dt: float) -> tuple:
+def _generic_actuator_torque(plant: Plant, u: list, dt: float) -> tuple:
     spec = plant.vehicle.torque_actuator
     prev = plant._previous_limited
     step = spec.torque_rate_limit_Nm_s * dt
     out = []
     for i in range(3):
-        v = float(u[i])
+        v = u[i]
         if spec.max_torque_Nm is not None:
             v = _clip(v, -spec.max_torque_Nm, spec.max_torque_Nm)
         out.append(_clip(v, prev[i] - step, prev[i] + step))
-    plant._previous_limited = np.array(out)
+    plant._previous_limited = out
     return tuple(out)
 
 
@@ -546,101 +548,91 @@ def simulate(plant: Plant, env: SpaceEnvironment, controller: Controller | None,
     need_density = c.drag
     need_sample = need_field or need_density or c.srp
 
-    n1 = cycles + 1
-    rec = SimulationRecord(
-        t_s=np.empty(n1), q=np.empty((n1, 4)), w_B_rad_s=np.empty((n1, 3)), h_w_B_Nms=np.empty((n1, 3)),
-        r_I_m=np.empty((n1, 3)), v_I_m_s=np.empty((n1, 3)), accumulated_torque_Nms=np.empty(n1),
-        accumulated_motor_torque_Nms=np.empty(n1), torque_command_Nm=np.zeros((cycles, 3)),
-        wheel_torque_on_body_Nm=np.zeros((cycles, 3)), wheel_motor_torque_Nm=np.zeros((cycles, 3)),
-        actuator_torque_Nm=np.zeros((cycles, 3)), magnetorquer_dipole_Am2=np.zeros((cycles, 3)),
-        magnetorquer_torque_Nm=np.zeros((cycles, 3)), control_torque_Nm=np.zeros((cycles, 3)),
-        disturbance_torques_Nm={name: np.zeros((cycles, 3)) for name in TORQUE_NAMES},
-        eclipse=np.zeros(cycles, dtype=bool), wheel_inertia_kgm2=None if wheels is None else wheels.wheel_inertia_kgm2,
-    )
-    dist = [rec.disturbance_torques_Nm[name] for name in TORQUE_NAMES]
-
     s = plant.state
     t0 = float(s.t_s)
     y = [*map(float, s.q), *map(float, s.w_B_rad_s), *map(float, s.h_w_B_Nms), *map(float, s.r_I_m),
          *map(float, s.v_I_m_s), 0.0]
     motor_total = 0.0
     step = control_dt_s / substeps
-    held = _Held()
-
-    def store(k: int, t: float) -> None:
-        rec.t_s[k] = t
-        rec.q[k] = y[0:4]
-        rec.w_B_rad_s[k] = y[4:7]
-        rec.h_w_B_Nms[k] = y[7:10]
-        rec.r_I_m[k] = y[10:13]
-        rec.v_I_m_s[k] = y[13:16]
-        rec.accumulated_torque_Nms[k] = y[16]
-        rec.accumulated_motor_torque_Nms[k] = motor_total
-
+    states = []          # y at each cycle boundary, plus the motor-torque integral
+    rows = []            # per-cycle values, flattened (see the column map below)
+    eclipses = []
     batch = max(1, int(ENVIRONMENT_BATCH_S / control_dt_s))
     fields: list[tuple] = []
+    eclipse = False
     for k in range(cycles):
         t = t0 + k * control_dt_s
-        store(k, t)
-        r = np.array(y[10:13])
-        v = np.array(y[13:16])
+        states.append((*y, motor_total))
         held = _Held()
         if need_sample:
             if k % batch == 0:
-                fields = _sample_ahead(env, vehicle, c, t, r, v, control_dt_s, min(batch, cycles - k),
-                                       need_field, need_density)
+                fields = _sample_ahead(env, vehicle, c, t, np.array(y[10:13]), np.array(y[13:16]), control_dt_s,
+                                       min(batch, cycles - k), need_field, need_density)
             held.field_I, held.density, held.sun_to_sc_I, held.srp_pressure, eclipse = fields[k % batch]
-            rec.eclipse[k] = eclipse
-        m = _dcm(*y[0:4])
-        w_true = np.array(y[4:7])
-        hw = np.array(y[7:10])
+        eclipses.append(eclipse)
+        m = _dcm(y[0], y[1], y[2], y[3])
+        w_true = y[4:7]
+        hw = y[7:10]
         if controller is not None:
-            bf = held.field_I
-            st = held.sun_to_sc_I
-            h_orb = np.cross(r, v)
+            x, yy, z, vx, vy, vz = y[10:16]
+            h_orb = (yy * vz - z * vy, z * vx - x * vz, x * vy - yy * vx)
+            r2 = x * x + yy * yy + z * z
             meas = Measurement(
                 t_s=t, q=sensors.measure_attitude(np.array(y[0:4])),
-                w_B_rad_s=sensors.measure_rate(w_true, control_dt_s if k else 0.0),
-                h_w_B_Nms=hw.copy(), r_I_m=r, v_I_m_s=v, w_oi_I_rad_s=h_orb / float(r @ r),
-                field_B_T=np.array(_to_body(m, *bf)), sun_B=-np.array(_to_body(m, *st)), eclipse=bool(rec.eclipse[k]))
+                w_B_rad_s=sensors.measure_rate(np.array(w_true), control_dt_s if k else 0.0),
+                h_w_B_Nms=np.array(hw), r_I_m=np.array(y[10:13]), v_I_m_s=np.array(y[13:16]),
+                w_oi_I_rad_s=np.array(h_orb) / r2, field_B_T=np.array(_to_body(m, *held.field_I)),
+                sun_B=-np.array(_to_body(m, *held.sun_to_sc_I)), eclipse=bool(eclipse))
             cmd = _as_command(controller(t, meas))
         else:
-            cmd = Command()
+            cmd = _NO_COMMAND
         u = _vector3(cmd.torque_B_Nm, "torque command")
-        rec.torque_command_Nm[k] = u
         if wheels is not None:
             held.motor = _wheel_motor_torque(plant, u, w_true, hw, control_dt_s)
         elif vehicle.torque_actuator is not None:
             held.actuator = _generic_actuator_torque(plant, u, control_dt_s)
-        elif np.any(u != 0.0):
+        elif u != [0.0, 0.0, 0.0]:
             raise ValueError(f"vehicle {vehicle.name} has no torque actuator but the command is {u}")
         if cmd.dipole_B_Am2 is not None:
             if vehicle.magnetorquers is None:
                 raise ValueError(f"vehicle {vehicle.name} has no magnetorquers")
             lim = vehicle.magnetorquers.max_dipole_Am2
-            dip = np.clip(_vector3(cmd.dipole_B_Am2, "dipole command"), -lim, lim)
-            if np.any(dip != 0.0):
-                held.dipole = tuple(dip.tolist())
+            dip = tuple(_clip(d, -lim, lim) for d in _vector3(cmd.dipole_B_Am2, "dipole command"))
+            if dip != _ZERO3:
+                held.dipole = dip
         gg, mag, drag, srp, mtq, _ = _disturbances(y, m, c, held)
-        for arr, val in zip(dist, (gg, mag, drag, srp)):
-            arr[k] = val
-        gyro = _cross(y[4:7], y[7:10])
-        nw = [-held.motor[i] - gyro[i] for i in range(3)] if wheels is not None else _ZERO3
-        rec.wheel_torque_on_body_Nm[k] = nw
-        rec.wheel_motor_torque_Nm[k] = [-x for x in held.motor]
-        rec.actuator_torque_Nm[k] = held.actuator
-        rec.magnetorquer_dipole_Am2[k] = held.dipole
-        rec.magnetorquer_torque_Nm[k] = mtq
-        rec.control_torque_Nm[k] = [nw[i] + mtq[i] + held.actuator[i] for i in range(3)]
+        tau = held.motor
+        act = held.actuator
+        if wheels is not None:
+            gyro = _cross(w_true, hw)
+            nw = (-tau[0] - gyro[0], -tau[1] - gyro[1], -tau[2] - gyro[2])
+        else:
+            nw = _ZERO3
+        rows.append((*u, *nw, -tau[0], -tau[1], -tau[2], *act, *held.dipole, *mtq,
+                     nw[0] + mtq[0] + act[0], nw[1] + mtq[1] + act[1], nw[2] + mtq[2] + act[2],
+                     *gg, *mag, *drag, *srp))
 
         y = _rk4(_make_rhs(c, held), y, step, substeps)
-        motor_total += math.sqrt(held.motor[0] ** 2 + held.motor[1] ** 2 + held.motor[2] ** 2) * control_dt_s
+        motor_total += math.sqrt(tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]) * control_dt_s
         if wheels is not None:  # remove round-off beyond the momentum limit
             hmax = wheels.max_momentum_Nms
             for i in (7, 8, 9):
                 y[i] = _clip(y[i], -hmax, hmax)
     t_end = t0 + cycles * control_dt_s
-    store(cycles, t_end)
+    states.append((*y, motor_total))
     plant.state = PlantState(np.array(y[0:4]), np.array(y[4:7]), np.array(y[7:10]), np.array(y[10:13]),
                              np.array(y[13:16]), t_end)
-    return rec
+
+    sa = np.array(states)
+    ra = np.array(rows).reshape(cycles, 33)
+    col = lambda i: ra[:, i:i + 3].copy()   # noqa: E731
+    return SimulationRecord(
+        t_s=t0 + control_dt_s * np.arange(cycles + 1), q=sa[:, 0:4], w_B_rad_s=sa[:, 4:7], h_w_B_Nms=sa[:, 7:10],
+        r_I_m=sa[:, 10:13], v_I_m_s=sa[:, 13:16], accumulated_torque_Nms=sa[:, 16].copy(),
+        accumulated_motor_torque_Nms=sa[:, 17].copy(), torque_command_Nm=col(0), wheel_torque_on_body_Nm=col(3),
+        wheel_motor_torque_Nm=col(6), actuator_torque_Nm=col(9), magnetorquer_dipole_Am2=col(12),
+        magnetorquer_torque_Nm=col(15), control_torque_Nm=col(18),
+        disturbance_torques_Nm={name: col(21 + 3 * i) for i, name in enumerate(TORQUE_NAMES)},
+        eclipse=np.array(eclipses, dtype=bool).reshape(cycles),
+        wheel_inertia_kgm2=None if wheels is None else wheels.wheel_inertia_kgm2,
+    )

@@ -198,3 +198,12 @@ def test_bad_runs_are_refused():
         Plant(NANOSAT_A, initial_state(NANOSAT_A, h_w_B_Nms=(0.0, 0.0, 0.008)))
     with pytest.raises(ValueError, match="wheel_limit_mode"):
         Plant(NANOSAT_A, initial_state(NANOSAT_A), wheel_limit_mode="motor")
+
+
+def test_zero_duration_returns_the_initial_state_only():
+    state = initial_state(NANOSAT_A, w_B_rad_s=(0.01, 0, 0))
+    plant = Plant(NANOSAT_A, state)
+    rec = simulate(plant, SpaceEnvironment.for_vehicle(NANOSAT_A), None, 0.0)
+    assert rec.t_s.shape == (1,) and rec.torque_command_Nm.shape == (0, 3)
+    np.testing.assert_array_equal(rec.q[0], state.q)
+    assert rec.disturbance_torques_Nm["drag"].shape == (0, 3)
