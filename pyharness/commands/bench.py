@@ -100,9 +100,10 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     anchor = _Worst(t, overhead)
     t.natural_init(J1, JS, [0.01, -0.02, 0.03], [1.0, 0.0, 0.0, 0.0])
     t.stepper_init("natural", 0.0, 0.1)
-    for k in range(200):
+    for k in range(1001):
         t.stepper_next()
-        (anchor if k == 0 else w).take()  # k = 0 anchors on a direct evaluation
+        # the stepper re-anchors on a direct evaluation every GS_CONING_ANCHOR (1000) samples
+        (anchor if (k + 1) % 1000 == 0 else w).take()
     out["sample_natural_recurrence"] = w.result()
 
     w = _Worst(t, overhead)
@@ -145,7 +146,7 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     out["plan_spin"] = w.result()
 
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
-             "recurrence_anchor_sample": anchor.result(),
+             "recurrence_reanchor_sample_every_1000": anchor.result(),
              "flight_step_with_onboard_plan": first_step,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
     return out, extra
