@@ -48,6 +48,7 @@ class Spec:
     outputs: tuple[int, ...]
     bad: list[tuple[str, Mutation, str]] = field(default_factory=list)
     optional_null: tuple[int, ...] = ()
+    inout: tuple[int, ...] = ()  # optional pointers whose NULL may leave the outputs as they were
 
 
 # -- building arguments --------------------------------------------------------------------
@@ -502,7 +503,7 @@ def test_valid_call_writes_its_outputs(build, name):
     before = [snapshot(b, args[i]) for i in spec.outputs]
     assert _call(b, name, args, _n_params(b, name)) == b.lib.GS_OK
     after = [snapshot(b, args[i]) for i in spec.outputs]
-    assert any(x != y for x, y in zip(before, after)), "valid call wrote no output"
+    assert not spec.outputs or any(x != y for x, y in zip(before, after)), "valid call wrote no output"
     assert _finite_outputs(b, args, spec.outputs), "valid call wrote a non-finite value"
 
 
@@ -549,7 +550,8 @@ def test_null_pointers(build, name):
             failures.append(f"arg {i} NULL: {b.status_name(got)} instead of {b.status_name(want)}")
         elif want != b.lib.GS_OK and [snapshot(b, args[j]) for j in outs] != before:
             failures.append(f"arg {i} NULL: an output was written")
-        elif want == b.lib.GS_OK and [snapshot(b, args[j]) for j in outs] == before:
+        elif (want == b.lib.GS_OK and i not in spec.inout and outs
+              and [snapshot(b, args[j]) for j in outs] == before):
             failures.append(f"arg {i} NULL (optional): the other outputs were not written")
     assert not failures, f"{name} ({build}):\n  " + "\n  ".join(failures)
 
