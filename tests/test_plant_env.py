@@ -9,7 +9,6 @@ import pytest
 from pyharness.environment import DisturbanceSwitches, Epoch, SpaceEnvironment, TORQUE_NAMES
 from pyharness.environment.orbit import propagate
 from pyharness.plant import Plant, initial_state, simulate
-from pyharness.reference.quat import conj
 from pyharness.vehicles import load_vehicle
 
 EQUINOX = Epoch.from_iso8601("2024-03-20T03:06:00Z")

@@ -9,7 +9,7 @@ Z_geographic x Z_geomagnetic and X completing the triad; it turns with the Earth
 from __future__ import annotations
 
 from dataclasses import dataclass
-from datetime import datetime, timedelta, timezone
+from datetime import datetime, timedelta
 
 import numpy as np
 
