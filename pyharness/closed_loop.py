@@ -26,6 +26,7 @@ import numpy as np
 from pyharness.cases import load_cases
 from pyharness.environment.space_environment import SpaceEnvironment
 from pyharness.flight import FLOAT, FALLBACKS, PHASES, Binding
+from pyharness.reference.quat import mul as quat_mul
 from pyharness.plant import Command, Measurement, Plant, SimulationRecord, initial_state, simulate
 from pyharness.sensors import Sensors
 from pyharness.vehicles import VEHICLE_NAMES, load_vehicle
@@ -132,7 +133,7 @@ class Result:
     final_w: list[float]
     final_angle_error_rad: float
     final_q_error_max: float             # max |q_i(T) - q_f,i| (sign aligned)
-    final_rate_rad_s: float
+    final_rate_rad_s: float              # |w(T) - w_target| (w_target = 0 unless ending in a spin)
     max_torque_Nm: float
     peak_rate_rad_s: float
     max_wheel_momentum_Nms: float
@@ -252,19 +253,29 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
     log = ctrl.table()
-    return _result(sc, controller, gains, environment, rec, log, keep_record)
+    if controller == "spin" and end == "spin":
+        # the final target is the pure spin about body x started at T - tau
+        th = spin_v * tau
+        target_q = quat_mul(np.asarray(sc.qf), np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
+        target_w = np.array([spin_v, 0.0, 0.0])
+    else:
+        target_q, target_w = np.asarray(sc.qf), np.zeros(3)
+    return _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
 
 
 def _result(sc: Scenario, controller: str, gains, environment: str, rec: SimulationRecord,
-            log: dict[str, np.ndarray], keep_record: bool) -> Result:
-    qf = np.asarray(sc.qf)
+            log: dict[str, np.ndarray], keep_record: bool, target_q: np.ndarray,
+            target_w: np.ndarray) -> Result:
+    """Figures of merit; the final errors are taken against (target_q, target_w): the
+    target at rest, or the pure spin at T for a spin-repointing run that ends spinning."""
+    qf = np.asarray(target_q)
     qT = rec.q[-1].copy()
     if float(qT @ qf) < 0.0:
         qT = -qT
     wT = rec.w_B_rad_s[-1]
+    wn = float(np.linalg.norm(wT - target_w))
     dot = min(1.0, abs(float(rec.q[-1] @ qf)) / float(np.linalg.norm(rec.q[-1])))
     qerr = float(np.max(np.abs(qT - qf)))
-    wn = float(np.linalg.norm(wT))
     phases = log["phase"]
     sw = np.nonzero((phases == 3) | (phases == 4))[0]
     fb = int(log["fallback"][-1]) if len(log["fallback"]) else 0
