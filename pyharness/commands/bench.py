@@ -188,7 +188,7 @@ def run(args: argparse.Namespace) -> int:
         "cycle_model": pil.CYCLE_MODEL, "details": extras,
         "notes": "instructions: issued, including IT-block instructions whose condition failed; "
                  "every figure is the worst call, net of the mailbox round trip (dispatch_overhead); "
-                 "images built -O2 (tools/target/image.mk)",
+                 "images built -Os (Cortex-M3) and -O2 (Cortex-M4F), tools/target/image.mk",
     }
     if args.json:
         emit_json(payload)

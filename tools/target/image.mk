@@ -6,18 +6,21 @@
 # -Werror) and tools/arm-none-eabi.cmake (CPU flags, -ffunction-sections -fdata-sections),
 # in a build tree of its own so that -fstack-usage / -fcallgraph-info=su and the image's
 # optimisation level do not touch `make arm`'s build/$(CORE).
-# OPT: -O2 (instruction counts are the budget that binds; flash stays far under 32 KiB).
+# OPT: -Os on Cortex-M3 (its flight step is soft-float bound: -Os costs it ~2 % more
+# instructions than -O2 and brings flash from 35.5 KiB to 29.8 KiB, under the 32 KiB
+# budget); -O2 on Cortex-M4F (-Os would put its flight step over 1,500 instructions).
 
 CORE ?= cortex-m4f
-OPT ?= -O2
 OUT := build/image-$(CORE)
 LIBDIR := $(OUT)/lib
 TGT := tools/target
 
 ifeq ($(CORE),cortex-m3)
 CPU := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+OPT ?= -Os
 else ifeq ($(CORE),cortex-m4f)
 CPU := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+OPT ?= -O2
 else
 $(error CORE must be cortex-m3 or cortex-m4f)
 endif

@@ -97,22 +97,25 @@ def _sp_delta(mnem: str, ops: str) -> tuple[int, bool]:
 def parse_disassembly(elf: str) -> dict[str, dict]:
     text = subprocess.run(["arm-none-eabi-objdump", "-d", "--no-show-raw-insn", elf],
                           check=True, capture_output=True, text=True).stdout
-    funcs: dict[str, dict] = {}
+    # Static functions of the same name in several translation units (the inline helpers
+    # of quat_inline.h at -Os) have one body each: analyse each body, then merge by name
+    # (largest frame, union of callees), which is conservative.
+    bodies: list[tuple[str, dict]] = []
     cur = None
     insn_re = re.compile(r"^\s*([0-9a-f]+):\s+(\S+)\s*(.*)$")
     for line in text.splitlines():
         m = _FUNC_RE.match(line)
         if m:
             cur = {"addr": int(m.group(1), 16), "insns": []}
-            funcs[m.group(2)] = cur
+            bodies.append((m.group(2), cur))
             continue
         if cur is None:
             continue
         m = insn_re.match(line)
         if m:
             cur["insns"].append((int(m.group(1), 16), m.group(2), m.group(3)))
-    starts = {f["addr"]: name for name, f in funcs.items()}
-    for name, f in funcs.items():
+    starts = {f["addr"]: name for name, f in bodies}
+    for name, f in bodies:
         depth = worst = 0
         dynamic = False
         calls: set[str] = set()
@@ -136,6 +139,17 @@ def parse_disassembly(elf: str) -> dict[str, dict]:
                 elif base == "blx" or (base == "bx" and ops.strip() != "lr"):
                     indirect.append(f"{addr:08x}: {mnem} {ops}")
         f.update(frame_asm=worst, dynamic=dynamic, calls=sorted(calls), indirect=indirect)
+    funcs: dict[str, dict] = {}
+    for name, f in bodies:
+        g = funcs.get(name)
+        if g is None:
+            funcs[name] = f
+            continue
+        g["insns"] = g["insns"] + f["insns"]
+        g["frame_asm"] = max(g["frame_asm"], f["frame_asm"])
+        g["dynamic"] = g["dynamic"] or f["dynamic"]
+        g["calls"] = sorted(set(g["calls"]) | set(f["calls"]))
+        g["indirect"] = g["indirect"] + f["indirect"]
     return funcs
 
 
