@@ -14,6 +14,13 @@
 /* |B|^2 [T^2] below which no dipole is commanded. */
 #define GS_FSW_B2_MIN GS_R(1.0e-20)
 
+/* Keep the planners' locals out of gs_fsw_step's frame (stack budget on the target). */
+#if defined(__GNUC__)
+#define GS_NOINLINE __attribute__((noinline))
+#else
+#define GS_NOINLINE
+#endif
+
 static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
 static int nonneg_finite(gs_real_t x) { return gs_isfinite(x) && x >= GS_R(0.0); }
@@ -126,12 +133,96 @@ static int within_limits(const gs_fsw_cfg_t *cfg, const gs_real_t w0[3], const g
     return t_up <= cfg->spinup_frac * t_avail;
 }
 
+static void no_cone(gs_cone_t *c)
+{
+    c->kind = GS_CONE_NONE;
+    c->boresight_B[0] = GS_R(1.0); c->boresight_B[1] = GS_R(0.0); c->boresight_B[2] = GS_R(0.0);
+    c->axis_R[0] = GS_R(1.0); c->axis_R[1] = GS_R(0.0); c->axis_R[2] = GS_R(0.0);
+    c->half_angle = GS_R(0.5);
+}
+
+/* Least-energy natural motion (planner inertia diag(J1, Js, Js), Js = mean(Jp2, Jp3)). */
+static GS_NOINLINE gs_status_t plan_natural_ref(gs_fsw_t *fsw, const gs_real_t Jp[3], const gs_real_t q_i[4],
+                                                gs_real_t T_a, int *ok)
+{
+    gs_plan_natural_req_t *req = &fsw->scratch.nat.req;
+    gs_plan_natural_out_t *po = &fsw->scratch.nat.out;
+    gs_natural_cfg_t *nc = &fsw->scratch.nat.cfg;
+    gs_natural_t *nm = &fsw->scratch.nat.nm;
+    gs_real_t amp[3];
+    gs_status_t st;
+    req->J1 = Jp[0];
+    req->Js = GS_R(0.5) * (Jp[1] + Jp[2]);
+    gs_copy(q_i, req->q_i, 4u);
+    gs_copy(fsw->cmd.q_f, req->q_f, 4u);
+    req->T = T_a;
+    req->w_max = fsw->cfg.w_max;
+    no_cone(&req->cone);
+    st = gs_plan_natural(req, po);
+    if (st == GS_OK) {
+        nc->J1 = req->J1; nc->Js = req->Js;
+        gs_copy(po->w0, nc->w0, 3u);
+        gs_copy(q_i, nc->q_i, 4u);
+        st = gs_natural_init(nm, nc);
+    }
+    if (st == GS_OK) {
+        amp[0] = gs_fabs(po->w0[0]);
+        amp[1] = nm->sigma1; amp[2] = nm->sigma1;
+        *ok = within_limits(&fsw->cfg, po->w0, amp, T_a);
+        fsw->ref = nm->motion;
+    }
+    return st;
+}
+
+/* Least-F2 spin repointing at the commanded spin rate. */
+static GS_NOINLINE gs_status_t plan_spin_ref(gs_fsw_t *fsw, const gs_real_t Jp[3], const gs_real_t q_i[4],
+                                             gs_real_t T_a, int *ok)
+{
+    gs_plan_spin_req_t *req = &fsw->scratch.spin.req;
+    gs_plan_spin_out_t *po = &fsw->scratch.spin.out;
+    gs_spin_cfg_t *sc = &fsw->scratch.spin.cfg;
+    gs_spin_t *sp = &fsw->scratch.spin.sp;
+    gs_real_t w0[3], amp[3], sb, cb, alpha, n1, n2, n3, lim;
+    gs_status_t st;
+    gs_copy(Jp, req->J, 3u);
+    req->v = fsw->cmd.spin_v;
+    gs_copy(q_i, req->q_i, 4u);
+    req->target = GS_TARGET_ATTITUDE;
+    gs_copy(fsw->cmd.q_f, req->q_f, 4u);
+    req->axis_R[0] = GS_R(1.0); req->axis_R[1] = GS_R(0.0); req->axis_R[2] = GS_R(0.0);
+    req->T = T_a;
+    req->w_max = fsw->cfg.w_max;
+    req->v_free = 0;
+    no_cone(&req->cone);
+    st = gs_plan_spin(req, po);
+    if (st == GS_OK) {
+        sc->v = po->v; sc->zeta = po->zeta; sc->psi = po->psi; sc->beta = po->beta;
+        gs_copy(q_i, sc->q_i, 4u);
+        st = gs_spin_init(sp, sc);
+    }
+    if (st == GS_OK) {
+        gs_sincos(po->beta, &sb, &cb);
+        w0[0] = po->v; w0[1] = po->zeta * sb; w0[2] = po->zeta * cb;
+        amp[0] = gs_fabs(po->v); amp[1] = gs_fabs(po->zeta); amp[2] = gs_fabs(po->zeta);
+        *ok = within_limits(&fsw->cfg, w0, amp, T_a);
+        /* peak reference torque bounds of eq 5.43 */
+        alpha = po->v + po->psi;
+        n1 = GS_R(0.5) * gs_fabs(Jp[2] - Jp[1]) * po->zeta * po->zeta;
+        n2 = gs_fabs(po->zeta * (Jp[1] * alpha + (Jp[0] - Jp[2]) * po->v));
+        n3 = gs_fabs(po->zeta * (Jp[2] * alpha + (Jp[0] - Jp[1]) * po->v));
+        lim = GS_FSW_REF_TORQUE_FRAC * fsw->cfg.u_max;
+        if (n1 > lim || n2 > lim || n3 > lim) { *ok = 0; }
+        fsw->ref = sp->motion;
+    }
+    return st;
+}
+
 /* Plan the latched command from attitude q_i (frame of the plan); sets phase/fallback. */
-static void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4])
+static GS_NOINLINE void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_fsw_cmd_t *cmd = &fsw->cmd;
-    gs_real_t Jp[3], amp[3], T_a;
+    gs_real_t Jp[3], T_a;
     gs_status_t st;
     int ok = 0;
     if (cfg->J_plan[0] > GS_R(0.0)) { gs_copy(cfg->J_plan, Jp, 3u); } else { gs_copy(cfg->J, Jp, 3u); }
@@ -151,71 +242,9 @@ static void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4])
         return;
     }
     if (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL) {
-        gs_plan_natural_req_t req;
-        gs_plan_natural_out_t po;
-        gs_natural_cfg_t nc;
-        gs_natural_t nm;
-        req.J1 = Jp[0];
-        req.Js = GS_R(0.5) * (Jp[1] + Jp[2]);
-        gs_copy(q_i, req.q_i, 4u);
-        gs_copy(cmd->q_f, req.q_f, 4u);
-        req.T = T_a;
-        req.w_max = cfg->w_max;
-        req.cone.kind = GS_CONE_NONE;
-        req.cone.boresight_B[0] = GS_R(1.0); req.cone.boresight_B[1] = GS_R(0.0); req.cone.boresight_B[2] = GS_R(0.0);
-        req.cone.axis_R[0] = GS_R(1.0); req.cone.axis_R[1] = GS_R(0.0); req.cone.axis_R[2] = GS_R(0.0);
-        req.cone.half_angle = GS_R(0.5);
-        st = gs_plan_natural(&req, &po);
-        if (st == GS_OK) {
-            nc.J1 = req.J1; nc.Js = req.Js;
-            gs_copy(po.w0, nc.w0, 3u);
-            gs_copy(q_i, nc.q_i, 4u);
-            st = gs_natural_init(&nm, &nc);
-        }
-        if (st == GS_OK) {
-            amp[0] = gs_fabs(po.w0[0]);
-            amp[1] = nm.sigma1; amp[2] = nm.sigma1;
-            ok = within_limits(cfg, po.w0, amp, T_a);
-            fsw->ref = nm.motion;
-        }
+        st = plan_natural_ref(fsw, Jp, q_i, T_a, &ok);
     } else {
-        gs_plan_spin_req_t req;
-        gs_plan_spin_out_t po;
-        gs_spin_cfg_t sc;
-        gs_spin_t sp;
-        gs_real_t w0[3], sb, cb, alpha, n1, n2, n3, lim;
-        gs_copy(Jp, req.J, 3u);
-        req.v = cmd->spin_v;
-        gs_copy(q_i, req.q_i, 4u);
-        req.target = GS_TARGET_ATTITUDE;
-        gs_copy(cmd->q_f, req.q_f, 4u);
-        req.axis_R[0] = GS_R(1.0); req.axis_R[1] = GS_R(0.0); req.axis_R[2] = GS_R(0.0);
-        req.T = T_a;
-        req.w_max = cfg->w_max;
-        req.v_free = 0;
-        req.cone.kind = GS_CONE_NONE;
-        req.cone.boresight_B[0] = GS_R(1.0); req.cone.boresight_B[1] = GS_R(0.0); req.cone.boresight_B[2] = GS_R(0.0);
-        req.cone.axis_R[0] = GS_R(1.0); req.cone.axis_R[1] = GS_R(0.0); req.cone.axis_R[2] = GS_R(0.0);
-        req.cone.half_angle = GS_R(0.5);
-        st = gs_plan_spin(&req, &po);
-        if (st == GS_OK) {
-            sc.v = po.v; sc.zeta = po.zeta; sc.psi = po.psi; sc.beta = po.beta;
-            gs_copy(q_i, sc.q_i, 4u);
-            st = gs_spin_init(&sp, &sc);
-        }
-        if (st == GS_OK) {
-            gs_sincos(po.beta, &sb, &cb);
-            w0[0] = po.v; w0[1] = po.zeta * sb; w0[2] = po.zeta * cb;
-            amp[0] = gs_fabs(po.v); amp[1] = gs_fabs(po.zeta); amp[2] = gs_fabs(po.zeta);
-            ok = within_limits(cfg, w0, amp, T_a);
-            alpha = po.v + po.psi;
-            n1 = GS_R(0.5) * gs_fabs(Jp[2] - Jp[1]) * po.zeta * po.zeta;
-            n2 = gs_fabs(po.zeta * (Jp[1] * alpha + (Jp[0] - Jp[2]) * po.v));
-            n3 = gs_fabs(po.zeta * (Jp[2] * alpha + (Jp[0] - Jp[1]) * po.v));
-            lim = GS_FSW_REF_TORQUE_FRAC * cfg->u_max;
-            if (n1 > lim || n2 > lim || n3 > lim) { ok = 0; }
-            fsw->ref = sp.motion;
-        }
+        st = plan_spin_ref(fsw, Jp, q_i, T_a, &ok);
     }
     fsw->plan_status = (int32_t)st;
     if (st != GS_OK) {

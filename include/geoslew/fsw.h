@@ -45,6 +45,9 @@
 #define GEOSLEW_FSW_H
 
 #include "geoslew/coning.h"
+#include "geoslew/natural.h"
+#include "geoslew/plan.h"
+#include "geoslew/spin.h"
 #include "geoslew/track.h"
 
 typedef enum {
@@ -145,6 +148,11 @@ typedef struct {
     gs_real_t u[3];
     uint32_t missed, faults;
     uint32_t magic;
+    /** Planner scratch, kept in the instance rather than on the stack (target stack budget). */
+    union {
+        struct { gs_plan_natural_req_t req; gs_plan_natural_out_t out; gs_natural_cfg_t cfg; gs_natural_t nm; } nat;
+        struct { gs_plan_spin_req_t req; gs_plan_spin_out_t out; gs_spin_cfg_t cfg; gs_spin_t sp; } spin;
+    } scratch;
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset. GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA,
