@@ -26,7 +26,10 @@ import numpy as np
 from pyharness.cases import load_cases
 from pyharness.environment.space_environment import SpaceEnvironment
 from pyharness.flight import FLOAT, FALLBACKS, PHASES, Binding
+from pyharness.environment.orbit import rtn_quaternion
+from pyharness.reference.quat import conj as quat_conj
 from pyharness.reference.quat import mul as quat_mul
+from pyharness.reference.quat import rotate as quat_rotate
 from pyharness.plant import Command, Measurement, Plant, SimulationRecord, initial_state, simulate
 from pyharness.sensors import Sensors
 from pyharness.vehicles import VEHICLE_NAMES, load_vehicle
@@ -172,14 +175,18 @@ class Result:
 class FswController:
     """Plant controller that calls the C flight module once per cycle."""
 
-    def __init__(self, fsw, log: bool = True) -> None:
+    def __init__(self, fsw, log: bool = True, orbital_frame: bool = False) -> None:
         self.fsw = fsw
         self.log = log
+        self.orbital_frame = orbital_frame
         self.rows: list[tuple] = []
 
     def __call__(self, t_s: float, m: Measurement) -> Command:
-        st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms,
-                              m.field_B_T)
+        if self.orbital_frame:
+            st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms, m.field_B_T,
+                                  m.q_rtn_to_inertial, m.w_oi_I_rad_s)
+        else:
+            st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms, m.field_B_T)
         torque = np.array([o.torque[0], o.torque[1], o.torque[2]], dtype=float)
         dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
         if self.log:
@@ -208,13 +215,15 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
-        ideal_actuators: bool = False) -> Result:
+        ideal_actuators: bool = False, orbital_frame: bool = False) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin").
 
     Gains: explicit, else the stored tuned gains for this scenario, else the thesis's.
     `coast_rad_s` > 0 switches the torque off while |w - w_d| < coast_rad_s (track phase).
     `duration_s` (default T) runs on past T holding the target; `ideal_actuators` lifts the
     wheel torque, rate and momentum limits (plant and flight module) by a factor 1e6.
+    `orbital_frame`: q0, qf are body -> RTN orbit frame; the module tracks relative to it
+    (w_oi added to the rate reference) and the final errors are taken in that frame.
     """
     if controller not in ("qf", "natural", "spin"):
         raise ValueError(f"controller must be qf, natural or spin, not {controller!r}")
@@ -241,18 +250,28 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         du_max=wheels.torque_rate_limit_Nm_s, h_max=wheels.max_momentum_Nms, tau=tau,
         coast_off=coast_rad_s, coast_on=coast_rad_s,
     )
+    if orbital_frame:
+        cfg["orbital_frame"] = 1
     if fsw_overrides:
         cfg.update(fsw_overrides)
     fsw = binding.fsw(**cfg)
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" else 0.0, end=end)
-    ctrl = FswController(fsw)
+    ctrl = FswController(fsw, orbital_frame=orbital_frame)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
+    if orbital_frame:  # start at q0 relative to the orbit frame, co-rotating with it
+        q_oi = rtn_quaternion(state.r_I_m, state.v_I_m_s)
+        q_bi = quat_mul(q_oi, np.asarray(sc.q0))
+        w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
+        state.q = q_bi / np.linalg.norm(q_bi)
+        state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
     plant = Plant(vehicle, state)
     rec = simulate(plant, make_environment(vehicle, environment), ctrl,
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
     log = ctrl.table()
+    if orbital_frame:  # report the attitude and rate relative to the orbit frame
+        rec = _relative_to_orbit(rec)
     if controller == "spin" and end == "spin":
         # the final target is the pure spin about body x started at T - tau
         th = spin_v * tau
@@ -261,6 +280,17 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     else:
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
     return _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+
+
+def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:
+    q = np.empty_like(rec.q)
+    w = np.empty_like(rec.w_B_rad_s)
+    for k in range(len(rec.t_s)):
+        q_oi = rtn_quaternion(rec.r_I_m[k], rec.v_I_m_s[k])
+        q[k] = quat_mul(quat_conj(q_oi), rec.q[k])
+        w_oi = np.cross(rec.r_I_m[k], rec.v_I_m_s[k]) / float(rec.r_I_m[k] @ rec.r_I_m[k])
+        w[k] = rec.w_B_rad_s[k] - quat_rotate(quat_conj(rec.q[k]), w_oi)
+    return replace(rec, q=q, w_B_rad_s=w)
 
 
 def _result(sc: Scenario, controller: str, gains, environment: str, rec: SimulationRecord,

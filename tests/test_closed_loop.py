@@ -96,3 +96,13 @@ def test_custom_scenario():
     sc = cl.custom("nanosat_A", (1, 0, 0, 0), (0.9659258, 0.2588190, 0, 0), 90.0)
     r = cl.run(sc, "natural", environment="ideal")
     assert r.meets_constraints and r.fallback == "none"
+
+
+def test_orbital_frame_option_reaches_target_in_rtn():
+    """Chapter 5 option: manoeuvre defined body -> RTN frame; w_oi added to the references.
+    The final attitude relative to the rotating orbit frame meets the constraints."""
+    r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", orbital_frame=True)
+    assert r.meets_constraints and r.fallback == "none"
+    # without the option the same run, judged in the orbit frame, misses by the orbit's turn
+    q = r.record.q[-1]
+    assert abs(abs(float(np.dot(q, cl.scenario("NM-A").qf))) - 1.0) < 1e-7
