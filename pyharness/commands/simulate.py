@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from pyharness import closed_loop as cl
+from pyharness import pil
 from pyharness.commands.common import UsageError, emit_json, finite_float, positive_float, unit_quaternion
 
 JSON_KEYS = ("status", "accumulated_torque_Nms", "accumulated_motor_torque_Nms", "final_q", "final_w",
@@ -29,6 +30,8 @@ def register(sub: Any) -> None:
     p.add_argument("--coast", type=positive_float, help="coast switch-off threshold on |w - w_d| [rad/s]")
     p.add_argument("--spin-v", type=positive_float, default=cl.NANOSAT_SPIN_V, help="spin rate [rad/s] (spin)")
     p.add_argument("--end", choices=("rest", "spin"), default="rest", help="spin controller: end at rest or spinning")
+    p.add_argument("--target", choices=("host", "cortex-m3", "cortex-m4f"), default="host",
+                   help="run the flight module on the host or as emulated Cortex-M code (processor in the loop)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="DIR", help="write PNG plots to DIR")
     p.set_defaults(func=run)
@@ -57,7 +60,7 @@ def run(args) -> int:
     if args.end == "spin" and args.controller != "spin":
         raise UsageError("--end spin needs --controller spin")
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
-               coast_rad_s=args.coast or 0.0, spin_v=args.spin_v, end=args.end)
+               coast_rad_s=args.coast or 0.0, spin_v=args.spin_v, end=args.end, binding=pil.binding_for(args.target))
     plots = []
     if args.plot:
         from pyharness.report import plot_run
