@@ -103,6 +103,30 @@ def test_orbital_frame_option_reaches_target_in_rtn():
     The final attitude relative to the rotating orbit frame meets the constraints."""
     r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", orbital_frame=True)
     assert r.meets_constraints and r.fallback == "none"
-    # without the option the same run, judged in the orbit frame, misses by the orbit's turn
+    # the recorded attitude is relative to the orbit frame and ends on the target
     q = r.record.q[-1]
     assert abs(abs(float(np.dot(q, cl.scenario("NM-A").qf))) - 1.0) < 1e-7
+
+
+def test_desaturation_through_magnetorquers_sail_a():
+    """eq 5.50 in the loop: sail A (800 km, 100 A m^2 magnetorquers) holding attitude with
+    wheel momentum stored; with desaturation the momentum is unloaded, dipoles saturate at
+    the limit and the attitude hold is kept."""
+    from pyharness.plant import Plant, initial_state, simulate
+    from pyharness.vehicles import load_vehicle
+
+    v = load_vehicle("sail_A")
+    J = tuple(np.diag(v.inertia_kgm2))
+    env = cl.make_environment(v, "full")
+    h_end = {}
+    for kd in (0.0, 0.005):
+        f = FLOAT.fsw(J=J, dt=1.0, k_w_qf=0.05, k_q_qf=0.001, u_max=v.wheels.max_torque_Nm,
+                      du_max=v.wheels.torque_rate_limit_Nm_s, h_max=v.wheels.max_momentum_Nms, k_desat=kd,
+                      dipole_max=v.magnetorquers.max_dipole_Am2 if kd else 0.0)
+        f.command("qf", (1, 0, 0, 0), 3000.0)
+        rec = simulate(Plant(v, initial_state(v, h_w_B_Nms=(2.0, -1.5, 1.0))), env, cl.FswController(f), 3000.0,
+                       control_dt_s=1.0)
+        h_end[kd] = float(np.linalg.norm(rec.h_w_B_Nms[-1]))
+        assert np.all(np.abs(rec.magnetorquer_dipole_Am2) <= 100.0)
+        assert 2 * np.degrees(np.arccos(min(1.0, abs(rec.q[-1][0])))) < 0.5
+    assert h_end[0.005] < 0.5 * h_end[0.0], h_end
