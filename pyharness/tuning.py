@@ -43,7 +43,15 @@ def evaluate(name: str, T: float, controller: str, gains, environment: str = "fu
                   keep_record=False)
 
 
-def tune_one(job: tuple[str, float, str], maxfev: int = 45, environment: str = "full") -> dict:
+#: log-spaced start grid (k_w, k_q) of the optional global stage
+GRID_KW = np.geomspace(0.1, 6.0, 7)
+GRID_KQ = np.geomspace(0.01, 1.5, 7)
+
+
+def tune_one(job: tuple[str, float, str], maxfev: int = 45, environment: str = "full",
+             grid: bool = False) -> dict:
+    """Tune one (scenario, T, controller). With `grid`, a 7 x 7 log grid picks the start
+    (the best feasible point, else the least violating) before Nelder-Mead."""
     name, T, controller = job
     t0 = time.time()
     best: dict = {}
@@ -59,6 +67,9 @@ def tune_one(job: tuple[str, float, str], maxfev: int = 45, environment: str = "
         return c
 
     x0 = np.log(np.array(cl.thesis_gains(controller)))
+    if grid:
+        pts = [(cost(np.log([kw, kq])), kw, kq) for kw in GRID_KW for kq in GRID_KQ]
+        x0 = np.log(np.array(min(pts)[1:]))
     minimize(cost, x0, method="Nelder-Mead",
              options={"maxfev": maxfev, "xatol": 1e-3, "fatol": 1e-7, "initial_simplex":
                       np.array([x0, x0 + [0.3, 0.0], x0 + [0.0, 0.3]])})
@@ -72,14 +83,28 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--maxfev", type=int, default=45)
     ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--grid", action="store_true", help="global 7x7 log-grid stage before Nelder-Mead")
+    ap.add_argument("--only", nargs="*", metavar="KEY:CTRL",
+                    help="tune only these entries (e.g. NM-A:qf NM-A@T=420:natural)")
+    ap.add_argument("--merge", action="store_true",
+                    help="keep the other entries of --out; replace an entry only by a cheaper feasible one")
     args = ap.parse_args(argv)
+    jobs = DEFAULT_JOBS
+    if args.only:
+        def key(j):
+            return (j[0] if j[1] == 120.0 else f"{j[0]}@T={j[1]:g}") + ":" + j[2]
+        jobs = [j for j in DEFAULT_JOBS if key(j) in set(args.only)]
     with Pool(args.jobs) as pool:
-        results = pool.starmap(tune_one, [(j, args.maxfev) for j in DEFAULT_JOBS])
-    gains: dict = {}
+        results = pool.starmap(tune_one, [(j, args.maxfev, "full", args.grid) for j in jobs])
+    gains: dict = json.loads(args.out.read_text())["gains"] if args.merge and args.out.exists() else {}
     for r in results:
         key = r["scenario"] if r["T_s"] == 120.0 else f"{r['scenario']}@T={r['T_s']:g}"
         if not r["feasible"]:
             print(f"{key} {r['controller']}: no feasible gains found")
+            continue
+        old = gains.get(key, {}).get(r["controller"])
+        if old is not None and old["IN_Nms"] <= r["IN"]:
+            print(f"{key:12s} {r['controller']:8s} kept the stored gains (IN {old['IN_Nms']:.5f} <= {r['IN']:.5f})")
             continue
         gains.setdefault(key, {})[r["controller"]] = {
             "k_w": r["k_w"], "k_q": r["k_q"], "IN_Nms": r["IN"], "final_q_error_max": r["q_err"],
@@ -91,7 +116,7 @@ def main(argv=None) -> int:
                   "subject to the final constraints (|q_i(T) - q_f,i| <= 1e-4, |w(T)| <= 1e-4 rad/s, "
                   f"tightened by {MARGIN}) in the full 600 km environment, 10 Hz, Table 4.2 wheels, tau = 20 s. "
                   "Written by `python -m pyharness.tuning` (scipy Nelder-Mead in log-gain space from the "
-                  "thesis gains).",
+                  "thesis gains, optionally after a 7 x 7 log-grid start search: --grid).",
         "environment": "full", "margin": MARGIN, "gains": gains,
     }
     args.out.write_text(json.dumps(payload, indent=1) + "\n")

@@ -1,0 +1,70 @@
+"""Stored tuned gains (pyharness/data/tuned_gains.json): they meet the final constraints in
+the full environment, and tuned natural-motion tracking needs at most 50% of tuned
+quaternion feedback's accumulated torque on NM-A..E. Also the CLI's JSON output."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from pyharness import closed_loop as cl
+
+CASES = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
+
+
+@pytest.fixture(scope="module")
+def tuned_runs():
+    stored = cl.stored_gains()["gains"]
+    out = {}
+    for n in CASES:
+        for c in ("qf", "natural"):
+            g = stored[n][c]
+            r = cl.run(cl.scenario(n), c, keep_record=False)
+            assert r.gains == pytest.approx((g["k_w"], g["k_q"]))  # the loader picks them up
+            out[(n, c)] = r
+    return out
+
+
+def test_stored_gains_meet_constraints(tuned_runs):
+    for key, r in tuned_runs.items():
+        assert r.meets_constraints, (key, r.final_q_error_max, r.final_rate_rad_s)
+        assert r.fallback == "none"
+        stored = cl.stored_gains()["gains"][key[0]][key[1]]
+        # the same closed loop the tuner ran (float32 flight build: rebuilds may move the last bits)
+        assert r.accumulated_torque_Nms == pytest.approx(stored["IN_Nms"], rel=1e-3)
+
+
+def test_natural_at_most_half_of_qf(tuned_runs):
+    for n in CASES:
+        ratio = tuned_runs[(n, "natural")].accumulated_torque_Nms / tuned_runs[(n, "qf")].accumulated_torque_Nms
+        assert ratio <= 0.5, (n, ratio)
+
+
+def test_table_4_8_trend_saving_grows_with_T():
+    stored = cl.stored_gains()["gains"]
+    savings = []
+    for T in (50.0, 120.0, 220.0):
+        key = "NM-A" if T == 120.0 else f"NM-A@T={T:g}"
+        savings.append(1.0 - stored[key]["natural"]["IN_Nms"] / stored[key]["qf"]["IN_Nms"])
+    assert savings[0] < savings[1] < savings[2], savings
+
+
+def test_simulate_cli_json():
+    p = subprocess.run([sys.executable, "-m", "pyharness", "simulate", "NM-B", "--controller", "natural", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    for k in ("status", "accumulated_torque_Nms", "final_q", "final_w", "final_angle_error_rad", "max_torque_Nm",
+              "peak_rate_rad_s", "max_wheel_momentum_Nms", "accumulated_motor_torque_Nms"):
+        assert k in d
+    assert d["status"] == "ok" and len(d["final_q"]) == 4 and len(d["final_w"]) == 3
+    p = subprocess.run([sys.executable, "-m", "pyharness", "simulate", "--vehicle", "nanosat_A", "--q0", "1", "0", "0",
+                        "0", "--qf", "0.5", "0.5", "0.5", "0.5", "--T", "120", "--controller", "qf", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode in (0, 1), p.stderr
+    assert json.loads(p.stdout)["controller"] == "qf"
+    p = subprocess.run([sys.executable, "-m", "pyharness", "simulate", "NM-Z"], capture_output=True, text=True)
+    assert p.returncode == 2
