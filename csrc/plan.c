@@ -320,9 +320,10 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
 /* Scan every branch over the admissible chi interval and process each bracketed root. */
 static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
 {
-    gs_real_t hprev[2 * GS_PLAN_BRANCH_MAX + 2], hprev2[2 * GS_PLAN_BRANCH_MAX + 2];
+    /* theta, f, s at the two previous grid points: h of any branch there is recomputed
+     * from them (bit-identical), so no per-branch history is stored */
     gs_real_t chi_lo, chi_hi, step, chi, sc, cc, dsc, dcc, th, f, s, h, g, tmp, thp = GS_R(0.0), sp = GS_R(0.0);
-    gs_real_t thpp = GS_R(0.0), spp = GS_R(0.0);
+    gs_real_t thpp = GS_R(0.0), spp = GS_R(0.0), fp = GS_R(0.0), fpp = GS_R(0.0);
     int32_t nlo, nhi, n, nb;
     uint32_t npts, k;
 
@@ -363,16 +364,16 @@ static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
         plan_base(c, chi, sc, cc, &th, &f, &s);
         c->evals += 1u;
         for (n = nlo; n <= nhi; ++n) {
-            const uint32_t i = (uint32_t)(n - nlo);
-            const gs_real_t hp = hprev[i];
-            h = (th + GS_TWO_PI * (gs_real_t)n) * f - s;
+            const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
+            const gs_real_t hp = (thp + tn) * fp - sp;
+            h = (th + tn) * f - s;
             if (k > 0u) {
                 const int32_t change = (hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0));
                 if (change) {
                     if (c->roots >= GS_PLAN_ROOTS_MAX) { return GS_ERR_RANGE; }
                     plan_bracket(c, pass, threshold, n, chi - step, hp, thp, sp, chi, h, th, s);
                 } else if (k > 1u) {
-                    const gs_real_t hpp = hprev2[i];
+                    const gs_real_t hpp = (thpp + tn) * fpp - spp;
                     /* |h| has a local minimum at the previous point with no sign change on
                      * either side: test the parabola's vertex for a hidden pair of roots */
                     if (((hpp > GS_R(0.0)) == (hp > GS_R(0.0))) && gs_fabs(hp) < gs_fabs(hpp) && gs_fabs(hp) < gs_fabs(h)) {
@@ -392,10 +393,8 @@ static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
                     }
                 }
             }
-            hprev2[i] = hp;
-            hprev[i] = h;
         }
-        thpp = thp; spp = sp; thp = th; sp = s;
+        thpp = thp; spp = sp; fpp = fp; thp = th; sp = s; fp = f;
         /* advance sin/cos of chi by one step */
         tmp = sc * dcc + cc * dsc;
         cc = cc * dcc - sc * dsc;

@@ -65,12 +65,15 @@ static inline void gsq_exp(const gs_real_t v[3], gs_real_t o[4])
 /** Validate and re-normalise a unit quaternion input: GS_OK, GS_ERR_NONFINITE or GS_ERR_NOT_UNIT. */
 static inline gs_status_t gsq_check_unit(const gs_real_t q[4], gs_real_t o[4])
 {
-    gs_real_t n2, n, k;
+    gs_real_t n2, k;
     if (!gs_all_finite(q, 4u)) { return GS_ERR_NONFINITE; }
     n2 = gsq_dot4(q, q);
-    n = gs_sqrt(n2);
-    if (!(gs_fabs(n - GS_R(1.0)) <= GS_QUAT_NORM_TOL)) { return GS_ERR_NOT_UNIT; }
-    k = GS_R(1.0) / n;
+    /* |‖q‖ - 1| <= tol  <=>  (1 - tol)^2 <= ‖q‖^2 <= (1 + tol)^2, no square root needed */
+    if (!(n2 >= (GS_R(1.0) - GS_QUAT_NORM_TOL) * (GS_R(1.0) - GS_QUAT_NORM_TOL) &&
+          n2 <= (GS_R(1.0) + GS_QUAT_NORM_TOL) * (GS_R(1.0) + GS_QUAT_NORM_TOL))) {
+        return GS_ERR_NOT_UNIT;
+    }
+    k = gs_rsqrt_near1(n2);
     o[0] = q[0] * k; o[1] = q[1] * k; o[2] = q[2] * k; o[3] = q[3] * k;
     return GS_OK;
 }

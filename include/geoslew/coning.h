@@ -16,7 +16,7 @@
 #include "geoslew/types.h"
 
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
-#define GS_CONING_ANCHOR 1000u
+#define GS_CONING_ANCHOR 250u
 
 typedef struct {
     gs_real_t a[3];      /**< rotation rate about the fixed direction, reference-frame axes of q_i [rad/s] */

@@ -12,6 +12,7 @@
 
 #ifndef GS_MATH_CUSTOM
 #include <math.h>
+#include <string.h>
 
 #ifdef GS_REAL_DOUBLE
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrt(x); }
@@ -27,8 +28,34 @@ static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sinf(x); *c = cosf(x); }
 #endif
 
-/** Nonzero when x is neither NaN nor infinite. */
-static inline int gs_isfinite(gs_real_t x) { return isfinite(x); }
+/** Nonzero when x is neither NaN nor infinite: an exponent-bits test, which costs a few
+ *  integer instructions where floating-point compares are software helpers (Cortex-M3). */
+static inline int gs_isfinite(gs_real_t x)
+{
+#ifdef GS_REAL_DOUBLE
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return ((b >> 52) & 0x7FFu) != 0x7FFu;
+#else
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return ((b >> 23) & 0xFFu) != 0xFFu;
+#endif
+}
+
+/** 1/sqrt(x) for x within 1% of 1 (re-normalising a nearly unit quaternion): the hardware
+ *  square root where there is one, else two Newton steps from 1 (relative error < 1e-11,
+ *  no software sqrt). */
+static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
+{
+#if defined(__ARM_ARCH) && !defined(__ARM_FP)
+    gs_real_t k = GS_R(1.5) - GS_R(0.5) * x;
+    k = k * (GS_R(1.5) - GS_R(0.5) * x * k * k);
+    return k * (GS_R(1.5) - GS_R(0.5) * x * k * k);
+#else
+    return GS_R(1.0) / gs_sqrt(x);
+#endif
+}
 #endif /* GS_MATH_CUSTOM */
 
 #define GS_PI GS_R(3.14159265358979323846)

@@ -26,10 +26,10 @@
 
 #include "geoslew/types.h"
 
-#define GS_PLAN_GRID_PER_TURN 48u
+#define GS_PLAN_GRID_PER_TURN 32u
 #define GS_PLAN_GRID_MAX 4096u
 #define GS_PLAN_BRANCH_MAX 24
-#define GS_PLAN_ROOTS_MAX 128u
+#define GS_PLAN_ROOTS_MAX 512u
 #define GS_PLAN_REFINE_MAX 40u
 #define GS_PLAN_GN_MAX 4u
 #define GS_PLAN_CHECK_POINTS 128u
@@ -102,14 +102,16 @@ typedef struct {
 
 /** Least-energy natural motion from q_i reaching q_f at T.
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) /
- *  GS_ERR_RANGE (w_max <= 0, cone malformed, or w_max T needing more than GS_PLAN_GRID_MAX
- *  grid points or GS_PLAN_ROOTS_MAX roots) for bad input; GS_ERR_RATE_LIMIT when no exact
+ *  GS_ERR_ZERO_NORM (zero cone axis or boresight) / GS_ERR_RANGE (w_max <= 0, unknown cone
+ *  kind, half angle outside (0, pi), or w_max T needing more than GS_PLAN_GRID_MAX grid
+ *  points or GS_PLAN_ROOTS_MAX roots) for bad input; GS_ERR_RATE_LIMIT when no exact
  *  root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when roots exist but none keeps the cone
  *  constraint. *out is written only on GS_OK. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
-/** Least-F2 spin-repointing plan (statuses as gs_plan_natural; GS_ERR_CONFIG for
- *  v_free with an axis target, or a non-positive v with v fixed). */
+/** Least-F2 spin-repointing plan. Statuses as gs_plan_natural, plus GS_ERR_CONFIG for
+ *  v_free with an axis target or an unknown target kind, GS_ERR_ZERO_NORM for a zero
+ *  axis_R, and GS_ERR_RATE_LIMIT when a fixed |v| >= w_max (any sign of v is allowed). */
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
 
 #endif /* GEOSLEW_PLAN_H */
