@@ -59,7 +59,9 @@ def torque_free(J, w0, q0, t_eval, rtol=RTOL, atol=ATOL):
     """Torque-free rigid body from ``(q0, w0)`` at ``t = 0``.
 
     ``J``: the three principal inertias (body axes are principal axes); ``t_eval``: 1-D,
-    non-negative, non-decreasing times.  Returns ``(q (N, 4), w (N, 3))``.
+    non-negative, non-decreasing times.  Returns ``(q (N, 4), w (N, 3))``.  Raises
+    RuntimeError if the integrator fails (e.g. rates of ~1e-150 rad/s and below make
+    DOP853's error norm underflow to 0/0 in scipy: pass 0 for such rates).
     """
     J = np.asarray(J, dtype=np.float64)
     if J.shape != (3,) or not np.all(J > 0):

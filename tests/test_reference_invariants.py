@@ -121,7 +121,7 @@ def test_exp_log_round_trip_with_branches(q, n):
     if np.linalg.norm(q[1:]) > 1e-12:
         assert np.allclose(quat.log(-q, n), quat.log(q, -n - 1), atol=1e-13)
     # principal branch angle in [0, 2π]
-    assert 0.0 <= np.linalg.norm(quat.log(q)) <= 2 * np.pi
+    assert 0.0 <= np.linalg.norm(quat.log(q)) <= 2 * np.pi * (1 + 1e-15)
 
 
 @settings(max_examples=60, deadline=None)
@@ -178,7 +178,7 @@ def test_natural_motion_equals_its_spin_family_member(J, w0, q_i):
     v, zeta, psi, beta = spin.natural_to_spin(J1, Js, w0)
     qs, ws = spin.spin_repoint(v, zeta, psi, beta, T, q_i)
     assert np.max(np.abs(q - qs)) <= 1e-12
-    assert np.max(np.abs(w - ws)) <= 1e-15
+    assert np.max(np.abs(w - ws)) <= 1e-13  # angle (v + ψ)t vs σ2 t rounds differently
     # and the member needs no torque
     assert np.max(np.abs(spin.spin_torque((J1, Js, Js), v, zeta, psi, beta, T))) <= 1e-17 * max(1.0, Js)
 

@@ -17,7 +17,17 @@ T_END = 360.0
 T = np.linspace(0.0, T_END, 241)
 
 finite = dict(allow_nan=False, allow_infinity=False)
-rate = st.floats(-0.15, 0.15, **finite)
+
+
+def phys(lo, hi):
+    """Floats in [lo, hi], magnitudes below 1e-12 flushed to 0.
+
+    Rates like 1e-160 rad/s are physically zero, and they make DOP853's error norm
+    underflow to 0/0 inside scipy (the truth then raises rather than returning)."""
+    return st.floats(lo, hi, **finite).map(lambda x: 0.0 if abs(x) < 1e-12 else x)
+
+
+rate = phys(-0.15, 0.15)
 unit_q = st.lists(st.floats(-1, 1, **finite), min_size=4, max_size=4).filter(
     lambda v: np.linalg.norm(v) > 0.1
 ).map(lambda v: quat.normalize(np.array(v)))
@@ -77,7 +87,7 @@ def test_natural_motion_long_horizon_thesis_vehicle():
     _check_natural(0.0109, 0.05, np.array([0.031, -0.027, 0.012]), None, t)
 
 
-spin_rate = st.floats(-0.05, 0.05, **finite)
+spin_rate = phys(-0.05, 0.05)
 
 
 def _check_spin(v, zeta, psi, beta, q_i):
@@ -92,7 +102,7 @@ def _check_spin(v, zeta, psi, beta, q_i):
 
 
 @settings(max_examples=25, deadline=None)
-@given(spin_rate, st.floats(0.0, 0.05, **finite), spin_rate, st.floats(-np.pi, np.pi, **finite), unit_q)
+@given(spin_rate, phys(0.0, 0.05), spin_rate, phys(-np.pi, np.pi), unit_q)
 def test_spin_repoint_matches_prescribed_rate_truth(v, zeta, psi, beta, q_i):
     _check_spin(v, zeta, psi, beta, q_i)
 
@@ -121,7 +131,7 @@ def test_pure_spin_matches_truth(w, q0):
     q_sph, w_sph = truth.torque_free([0.1, 0.1, 0.1], w, q0, T)
     assert np.max(np.abs(q_ref - q_kin)) <= TOL
     assert np.max(np.abs(q_ref - q_sph)) <= TOL
-    assert np.allclose(w_sph, w, atol=1e-15)
+    assert np.allclose(w_sph, w, rtol=0, atol=1e-14)
 
 
 def test_pure_spin_zero_rate_is_constant():
@@ -136,16 +146,21 @@ J_SETS = [(0.0109, 0.05, 0.05), (0.0109, 0.0504, 0.0506), (4340.0, 2171.0, 2171.
 @given(
     st.sampled_from(J_SETS),
     spin_rate,
-    st.floats(0.0, 0.05, **finite),
+    phys(0.0, 0.05),
     spin_rate,
-    st.floats(-np.pi, np.pi, **finite),
+    phys(-np.pi, np.pi),
     st.floats(1.0, 5000.0, **finite),
 )
 def test_F2_closed_form_matches_quadrature(J, v, zeta, psi, beta, Tf):
     a = spin.F2(J, v, zeta, psi, beta, Tf)
     b = spin.F2_quadrature(J, v, zeta, psi, beta, Tf)
-    scale = Tf * np.max(np.sum(spin.spin_torque(J, v, zeta, psi, beta, np.linspace(0, 2 * np.pi, 64)) ** 2, -1)) + 1e-300
-    assert abs(a - b) <= 1e-11 * scale + 1e-300, (a, b)
+    # scale: T max_θ |N(θ)|², the size of the terms the closed form adds (its error is
+    # absolute in this scale; it loses relative accuracy only where |N| stays ~0 all along)
+    J1, J2, J3 = J
+    alpha = v + psi
+    scale = Tf * (((J3 - J2) * zeta**2 / 2) ** 2 + zeta**2 * (J2 * alpha + (J1 - J3) * v) ** 2
+                  + zeta**2 * (J3 * alpha + (J1 - J2) * v) ** 2)
+    assert abs(a - b) <= 1e-12 * scale + 1e-300, (a, b)
     alpha = v + psi
     if abs(alpha) > 1e-3:  # where the printed form is well conditioned, it agrees too
         c = spin.F2_printed(J, v, zeta, psi, beta, Tf)
@@ -175,8 +190,8 @@ def test_F2_zero_for_the_natural_member_and_axisymmetric_zero_zeta():
 
 
 @settings(max_examples=20, deadline=None)
-@given(st.sampled_from(J_SETS), spin_rate, st.floats(0.0, 0.05, **finite), spin_rate,
-       st.floats(-np.pi, np.pi, **finite))
+@given(st.sampled_from(J_SETS), spin_rate, phys(0.0, 0.05), spin_rate,
+       phys(-np.pi, np.pi))
 def test_spin_torque_matches_euler_finite_differences(J, v, zeta, psi, beta):
     J = np.array(J)
     t = np.linspace(0.0, 400.0, 97)

@@ -131,6 +131,9 @@ def F2(J, v, zeta, psi, beta, T):
     ``sin2(Tα+β) - sin2β = 2 cos(2β + Tα) sin(Tα)``, with ``sin(kTα)/α = kT sinc``, which
     removes the 1/α and gives the α → 0 limit ``T |N(θ = β)|²`` continuously (and avoids
     the cancellation of the printed form at small α).  All arguments but ``J`` broadcast.
+    The error is at rounding level relative to ``T max_θ |N(θ)|²``; relative accuracy is
+    lost only when ``|N|`` stays near zero over the whole interval (e.g. ``αT ≈ 0`` with
+    ``sin 2β ≈ 0``), where the bracketed terms cancel.
     """
     J1, J2, J3 = _J(J)
     v, zeta, psi, beta, T = (np.asarray(a, dtype=np.float64) for a in (v, zeta, psi, beta, T))
