@@ -68,3 +68,24 @@ def test_simulate_cli_json():
     assert json.loads(p.stdout)["controller"] == "qf"
     p = subprocess.run([sys.executable, "-m", "pyharness", "simulate", "NM-Z"], capture_output=True, text=True)
     assert p.returncode == 2
+
+
+def test_table_4_7_trend_axisymmetric_references_on_other_inertias():
+    """NM-A references planned for spacecraft A, flown on spacecraft B and on bodies with
+    larger inertia errors: IN grows with the inertia error, stays below quaternion feedback,
+    and spacecraft B still meets the final constraints."""
+    from pyharness.commands.table import T47
+
+    base = cl.scenario("NM-A")
+    ins = []
+    for J, *_ in T47:
+        sc = cl.Scenario("NM-A", "nanosat_A", base.q0, base.qf, 120.0, inertia_kgm2=J,
+                         fsw_inertia_kgm2=(0.0109, 0.05, 0.05))
+        nm = cl.run(sc, "natural", keep_record=False)
+        qf = cl.run(sc, "qf", keep_record=False)
+        assert nm.fallback == "none"
+        assert nm.accumulated_torque_Nms < qf.accumulated_torque_Nms
+        ins.append(nm.accumulated_torque_Nms)
+        if J == T47[0][0]:
+            assert nm.meets_constraints
+    assert ins[0] < ins[1] < ins[2], ins
