@@ -19,6 +19,7 @@ from typing import Any, Callable
 import numpy as np
 
 from pyharness.commands.common import UsageError, emit_json, print_table
+from pyharness.flight import FLOAT
 
 KERNELS = ("sample_natural_direct", "sample_natural_recurrence", "sample_spin", "pd_step",
            "flight_step", "plan_natural", "plan_spin")
@@ -100,10 +101,11 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     anchor = _Worst(t, overhead)
     t.natural_init(J1, JS, [0.01, -0.02, 0.03], [1.0, 0.0, 0.0, 0.0])
     t.stepper_init("natural", 0.0, 0.1)
-    for k in range(1001):
+    period = int(FLOAT.lib.GS_CONING_ANCHOR)
+    for k in range(4 * period + 1):
         t.stepper_next()
-        # the stepper re-anchors on a direct evaluation every GS_CONING_ANCHOR (1000) samples
-        (anchor if (k + 1) % 1000 == 0 else w).take()
+        # the stepper re-anchors on a direct evaluation every GS_CONING_ANCHOR samples
+        (anchor if (k + 1) % period == 0 else w).take()
     out["sample_natural_recurrence"] = w.result()
 
     w = _Worst(t, overhead)
@@ -146,7 +148,7 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     out["plan_spin"] = w.result()
 
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
-             "recurrence_reanchor_sample_every_1000": anchor.result(),
+             "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period},
              "flight_step_with_onboard_plan": first_step,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
     return out, extra
