@@ -6,9 +6,10 @@ Independent of every closed form in :mod:`pyharness.reference`: only Euler's equ
 not renormalised during or after the integration (its norm drift is part of the error).
 
 Tolerances: rtol = 1e-12 and atol = 1e-14 by default.  Outputs at ``t_eval`` come from
-DOP853's 7th-order dense output.  Against the closed forms this gives about 1e-11 per
-quaternion component over 300-600 s for rates up to ~0.2 rad/s (see
-tests/test_reference_truth.py), comfortably inside the 1e-9 target.
+DOP853's 7th-order dense output.  Against the closed forms of :mod:`pyharness.reference`
+the worst difference measured was 7.6e-12 per quaternion component (200 random
+axisymmetric cases, |w_i| <= 0.15 rad/s, 360 s; tests/test_reference_truth.py), well inside
+the 1e-9 target.
 """
 
 from __future__ import annotations

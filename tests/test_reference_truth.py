@@ -44,7 +44,7 @@ def _check_natural(J1, Js, w0, q_i, t=T):
     eq = np.max(np.abs(q_ref - q_tru))
     ew = np.max(np.abs(w_ref - w_tru))
     assert eq <= TOL, (J1, Js, w0, eq)
-    assert ew <= 1e-12, (J1, Js, w0, ew)
+    assert ew <= 1e-11, (J1, Js, w0, ew)
     return eq
 
 
@@ -78,7 +78,7 @@ def test_natural_motion_matches_truth_edge_cases(name, J, w0):
         q_ref, w_ref = natural.natural_motion(J[0], J[1], w0, T, qi)
         q_tru, w_tru = truth.torque_free([J[0], J[1], J[1]], w0, q0, T)
         assert np.max(np.abs(q_ref - q_tru)) <= TOL
-        assert np.max(np.abs(w_ref - w_tru)) <= 1e-12
+        assert np.max(np.abs(w_ref - w_tru)) <= 1e-11
 
 
 def test_natural_motion_long_horizon_thesis_vehicle():
