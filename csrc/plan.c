@@ -271,8 +271,17 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
         r2 = w1 * w1 + t2;
         *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * t2);
     } else {
+        /* F2 of eq 5.44 with its beta-dependent terms at their least: a lower bound */
+        const gs_real_t z2 = t2;
+        const gs_real_t al = c->b0 - ax;
+        const gs_real_t x = c->T * al;
+        const gs_real_t s1 = gs_fabs(gs_sinc(x)), s2 = gs_fabs(gs_sinc(GS_R(2.0) * x));
+        const gs_real_t d1 = c->J[1] - c->J[2];
+        const gs_real_t g2 = c->J[1] * al + (c->J[0] - c->J[2]) * c->b0;
+        const gs_real_t g3 = c->J[2] * al + (c->J[0] - c->J[1]) * c->b0;
         r2 = gs_max(c->b0 * c->b0 + t2, ax * ax);
-        *cost = GS_R(0.0);
+        *cost = z2 * GS_R(0.03125) * c->T * (z2 * d1 * d1 * GS_R(4.0) * (GS_R(1.0) - s2)
+                + GS_R(16.0) * (g2 * g2 + g3 * g3) * (GS_R(1.0) - s1));
     }
     return r2 / (c->w_max * c->w_max);
 }
@@ -313,8 +322,12 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
         }
         return;
     }
-    /* 5% slack on the rate: the refined root decides (plan_offer checks the exact bound) */
-    if (ratio <= GS_R(1.1025) && est <= threshold) { plan_root(c, n, xa, ha, xb, hb); }
+    /* 5% slack on the rate: the refined root decides (plan_offer checks the exact bound).
+     * Spin plans: est is a lower bound of F2, so a root that cannot beat the best so far
+     * (5% margin for the interpolation) is not refined. */
+    if (ratio > GS_R(1.1025) || est > threshold) { return; }
+    if (c->kind == PLAN_SPIN && c->have && est > GS_R(1.05) * c->best_cost) { return; }
+    plan_root(c, n, xa, ha, xb, hb);
 }
 
 /* Scan every branch over the admissible chi interval and process each bracketed root. */
