@@ -25,6 +25,7 @@ typedef struct {
     gs_real_t J[3];
     gs_real_t v;              /* spin rate (spin plans) */
     gs_real_t w_max;
+    gs_real_t psi_max;        /* spin plans: bound on |psi| [rad/s] */
     gs_real_t A, gamma, Dmin;
     gs_real_t s_max, u_max;
     gs_cone_t cone;           /* unit vectors */
@@ -119,7 +120,7 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
         gs_spin_cfg_t cfg;
         gs_spin_t sp;
         const gs_real_t z2 = a[1] * a[1] + a[2] * a[2];
-        if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->w_max) { return 0; }
+        if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
         cfg.v = b0; cfg.zeta = gs_sqrt(z2); cfg.psi = -a[0]; cfg.beta = gs_atan2(a[1], a[2]);
         gs_copy(c->qi, cfg.q_i, 4u);
         if (gs_spin_init(&sp, &cfg) != GS_OK || gs_spin_f2(&sp, c->J, c->T, cost) != GS_OK) { return 0; }
@@ -256,7 +257,7 @@ static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t h
 
 /* Rate bound and cost estimated from a bracket by linear interpolation of s = T a_x and
  * |u| = |theta + 2 pi n| (no transcendental call): returns the estimated (|w| / w_max)^2
- * (spin: the larger of that and (|psi| / w_max)^2); *cost is a natural-motion energy, or 0
+ * (spin: the larger of that and (|psi| / psi_max)^2); *cost is a natural-motion energy, or 0
  * for spin plans (no cheap estimate). */
 static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa, gs_real_t sb,
                                gs_real_t ua, gs_real_t ub, gs_real_t *cost)
@@ -279,9 +280,9 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
         const gs_real_t d1 = c->J[1] - c->J[2];
         const gs_real_t g2 = c->J[1] * al + (c->J[0] - c->J[2]) * c->b0;
         const gs_real_t g3 = c->J[2] * al + (c->J[0] - c->J[1]) * c->b0;
-        r2 = gs_max(c->b0 * c->b0 + t2, ax * ax);
         *cost = z2 * GS_R(0.03125) * c->T * (z2 * d1 * d1 * GS_R(4.0) * (GS_R(1.0) - s2)
                 + GS_R(16.0) * (g2 * g2 + g3 * g3) * (GS_R(1.0) - s1));
+        return gs_max((c->b0 * c->b0 + t2) / (c->w_max * c->w_max), (ax * ax) / (c->psi_max * c->psi_max));
     }
     return r2 / (c->w_max * c->w_max);
 }
@@ -607,6 +608,7 @@ gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_ou
     c.kind = PLAN_NATURAL;
     c.J[0] = req->J1; c.J[1] = req->Js; c.J[2] = req->Js;
     c.v = GS_R(0.0);
+    c.psi_max = GS_R(0.0);
     c.b0 = GS_R(0.0);
     c.b1 = (req->Js - req->J1) / req->J1;
     /* |w0| <= w_max bounds |c| = Js |a_x| / J1 and |a| <= w_max max(1, J1/Js) */
@@ -673,9 +675,12 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     if (!req->v_free && !(gs_fabs(c.v) < c.w_max)) { return GS_ERR_RATE_LIMIT; }
     c.b0 = c.v;
     c.b1 = -GS_R(1.0);
-    /* |psi| <= w_max, zeta <= sqrt(w_max^2 - v^2) */
-    c.s_max = c.T * c.w_max;
-    c.u_max = c.T * gs_sqrt(GS_R(2.0) * c.w_max * c.w_max - c.v * c.v);
+    /* zeta <= sqrt(w_max^2 - v^2); psi does not change |w|, so it gets its own bound,
+     * |psi| <= w_max + |v| J1 / min(J2, J3), which keeps the torque-free psi = -J1 v / Js
+     * inside (the same bound as pyharness.reference.plan); v free: |v| <= w_max */
+    c.psi_max = c.w_max + (req->v_free ? c.w_max : gs_fabs(c.v)) * c.J[0] / gs_min(c.J[1], c.J[2]);
+    c.s_max = c.T * c.psi_max;
+    c.u_max = c.T * gs_sqrt(c.psi_max * c.psi_max + c.w_max * c.w_max - c.v * c.v);
     if (req->target == GS_TARGET_AXIS || req->v_free) {
         st = plan_family(&c, req->v_free);
     } else {

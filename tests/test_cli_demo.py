@@ -12,12 +12,14 @@ from pyharness import cli
 def test_demo_runs_and_reports_differences_inside_the_bound(capsys):
     assert cli.main(["demo"]) == 0
     out = capsys.readouterr().out
-    for title in ("NM-A: manoeuvre and vehicle", "NM-A: natural-motion reference", "SR-A: spin-repointing reference"):
+    for title in ("NM-A: manoeuvre and vehicle", "NM-A: onboard natural-motion plan", "NM-A: natural-motion reference",
+                  "SR-A: onboard spin-repointing plan"):
         assert title in out
     diffs = [float(x) for x in re.findall(r"max \|C - reference\| = (\S+);", out)]
     assert len(diffs) == 2 and all(0.0 <= d <= 1e-5 for d in diffs)
-    # the pure spin from the eigenaxis rate reaches q_f at T - tau
-    assert re.search(r"the pure spin 0\.000\d deg", out)
+    # the planned natural motion reaches q_f at T - tau
+    err = float(re.search(r"at 100 s the reference is (\S+) rad from q_f", out).group(1))
+    assert err <= 1e-5
 
 
 @pytest.mark.parametrize("case", ["NM-B", "NM-E"])
@@ -27,7 +29,7 @@ def test_demo_other_cases(capsys, case):
 
 
 @pytest.mark.parametrize("argv,arg", [(["--case", "NM-Z"], "--case"), (["--case", "NM-F"], "--case"),
-                                      (["--samples", "1"], "--samples"), (["--zeta", "nan"], "--zeta"),
+                                      (["--samples", "1"], "--samples"), (["--w-max", "nan"], "--w-max"),
                                       (["--spin-case", "SR-Q"], "--spin-case")])
 def test_demo_bad_options(capsys, argv, arg):
     assert cli.main(["demo", *argv]) == 2

@@ -28,7 +28,7 @@
 
 #define GS_PLAN_GRID_PER_TURN 32u
 #define GS_PLAN_GRID_MAX 4096u
-#define GS_PLAN_BRANCH_MAX 64
+#define GS_PLAN_BRANCH_MAX 128
 #define GS_PLAN_ROOTS_MAX 512u
 #define GS_PLAN_REFINE_MAX 40u
 #define GS_PLAN_GN_MAX 4u
@@ -83,7 +83,8 @@ typedef struct {
     gs_real_t q_f[4];          /**< target attitude (GS_TARGET_ATTITUDE) */
     gs_real_t axis_R[3];       /**< target direction of body x, reference axes (GS_TARGET_AXIS) */
     gs_real_t T;               /**< arrival time [s], > 0 */
-    gs_real_t w_max;           /**< bound on |w| = sqrt(v^2 + zeta^2) and on |psi| [rad/s] */
+    gs_real_t w_max;           /**< bound on |w| = sqrt(v^2 + zeta^2) [rad/s]; |psi| is bounded by
+                                    w_max + |v| J1 / min(J2, J3) (|v| -> w_max when v is free) */
     int32_t v_free;            /**< nonzero: v is a free parameter (GS_TARGET_ATTITUDE only) */
     gs_cone_t cone;            /**< attitude constraint */
 } gs_plan_spin_req_t;

@@ -4,30 +4,29 @@ double-precision reference.
 One small function per section, so later issues can add theirs (planner, closed loop):
 
 1. :func:`section_case`       the manoeuvre and vehicle of a natural-motion case (NM-A default);
-2. :func:`section_natural`    a natural-motion reference sampled by the C float build beside
-                              pyharness.reference, with the largest difference;
-3. :func:`section_spin`       the same for a spin-repointing reference (SR-A spin rate), with
-                              F2 from the C closed form beside the reference's.
-
-Which w(0) and which (zeta, psi, beta) reach the target is the planner's job (a later
-section). Until then the natural-motion section starts from the eigenaxis rate
-w = log(q_i* (x) q_f) / (T - tau) -- the pure spin that would reach q_f at T - tau -- and
-prints how far the torque-free motion from that rate ends up from q_f; the spin section uses
-the SR-A spin rate with the (zeta, psi, beta) given on the command line.
+2. :func:`section_natural`    the onboard planner's least-energy natural motion to q_f at
+                              T - tau (beside the thesis's global-optimiser method, timed),
+                              sampled by the C float build beside pyharness.reference;
+3. :func:`section_spin`       the same for the least-F2 spin-repointing plan of a sail case
+                              (SR-A), with F2 from the C closed form beside the reference's;
+4. :func:`section_closed_loop` quaternion feedback against natural-motion tracking in the
+                              full environment, with plots.
 """
 
 from __future__ import annotations
 
 import argparse
+import time
 from typing import Any
 
 import numpy as np
 
 from pyharness import compare as cmp
 from pyharness.cases import load_cases
-from pyharness.commands.common import UsageError, finite_float, print_table
+from pyharness.commands.common import UsageError, positive_float, print_table
 from pyharness.flight import FLOAT
 from pyharness.reference import natural as rnat
+from pyharness.reference import plan as ref_plan
 from pyharness.reference import quat as rq
 from pyharness.reference import spin as rspin
 
@@ -39,9 +38,9 @@ def register(sub: Any) -> None:
     p.add_argument("--case", default="NM-A", help="natural-motion case NM-A..NM-E (default NM-A)")
     p.add_argument("--samples", type=int, default=11, help="samples per reference table (default 11)")
     p.add_argument("--spin-case", default="SR-A", help="geocentric spin-repointing case for the spin rate (default SR-A)")
-    p.add_argument("--zeta", type=finite_float, default=0.002, help="spin section transverse rate [rad/s]")
-    p.add_argument("--psi", type=finite_float, default=-0.01, help="spin section psi = alpha - v [rad/s]")
-    p.add_argument("--beta", type=finite_float, default=0.5, help="spin section phase [rad]")
+    p.add_argument("--w-max", type=positive_float, default=0.05, help="natural plan rate bound [rad/s] (default 0.05)")
+    p.add_argument("--spin-w-max", type=positive_float, default=1.2,
+                   help="spin plan rate bound as a multiple of the case's spin rate (default 1.2)")
     p.add_argument("--plot-dir", default="out/demo", help="closed-loop section: PNG directory (default out/demo)")
     p.set_defaults(func=run)
 
@@ -62,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--spin-case: {args.spin_case!r} is not one of {sorted(sr)}")
 
     section_case(args.case, case, J, nm)
-    worst = section_natural(args.case, case, J, nm["T_s"] - nm["stabilise_tau_s"], args.samples)
+    worst = section_natural(args.case, case, J, nm["T_s"] - nm["stabilise_tau_s"], args.samples, args.w_max)
     worst = max(worst, section_spin(args.spin_case, sr[args.spin_case], data["vehicles"], args))
     print(f"\nlargest C float - double reference difference in this demo: {worst:.2e} (bound {FLOAT_BOUND:g})")
     section_closed_loop(args.case, args.plot_dir)
@@ -96,24 +95,28 @@ def _side_by_side(t: np.ndarray, qc: np.ndarray, qr: np.ndarray) -> float:
     return float(np.max(np.abs(qc - qr)))
 
 
-def section_natural(name: str, case: dict, J: list, t_arrive: float, n: int) -> float:
+def section_natural(name: str, case: dict, J: list, t_arrive: float, n: int, w_max: float) -> float:
     q_i, q_f = _unit(case["q0"]), _unit(case["qf"])
     J1, Js = float(cmp.seen(FLOAT, J[0])), float(cmp.seen(FLOAT, J[1]))
-    # eigenaxis rate of the pure spin reaching q_f at t_arrive (C log, short way round)
-    q_rel = FLOAT.quat_mul(FLOAT.quat_conj(q_i), q_f)
-    w0 = cmp.seen(FLOAT, FLOAT.quat_log(q_rel * np.sign(q_rel[0] or 1.0), 0) / t_arrive)
+    _title(f"{name}: onboard natural-motion plan to q_f at {t_arrive:g} s")
+    t0 = time.perf_counter()
+    plan = FLOAT.plan_natural(J1, Js, q_i, q_f, t_arrive, w_max)
+    t_c = time.perf_counter() - t0
+    glob = ref_plan.natural_global(J1, Js, q_i, q_f, t_arrive, w_max, seed=0)
+    w0 = plan["w0"]
+    print(f"C float32 planner: w(0) = {np.array2string(w0, precision=6)} rad/s, energy {plan['energy_J']:.6g} J, "
+          f"{plan['roots_found']} exact roots with |w(0)| <= {w_max:g} rad/s, {plan['evaluations']} evaluations, "
+          f"error at {t_arrive:g} s {plan['angle_error_rad']:.1e} rad, {1e6 * t_c:.0f} us")
+    print(f"thesis method (scipy differential evolution): energy {glob['energy']:.6g} J, error {glob['error']:.1e} rad, "
+          f"{glob['evaluations']} evaluations, {1e3 * glob['wall_time']:.0f} ms")
     _title(f"{name}: natural-motion reference, C float32 vs double reference")
-    print(f"w(0) = {np.array2string(w0, precision=6)} rad/s (eigenaxis rate to q_f at {t_arrive:g} s; "
-          "the planner will choose w(0))")
     t = np.linspace(0.0, t_arrive, n)
     ref = FLOAT.natural(J1, Js, w0, cmp.seen(FLOAT, q_i))
     qc, _ = ref.eval(t)
     qr, _ = rnat.natural_motion(J1, Js, w0, t, cmp.seen(FLOAT, q_i))
     worst = _side_by_side(t, qc, qr)
-    spin_q = FLOAT.purespin_eval(w0, cmp.seen(FLOAT, q_i), t_arrive)
-    print(f"max |C - reference| = {worst:.2e}; at {t_arrive:g} s the natural motion is "
-          f"{np.degrees(FLOAT.quat_angle(qc[-1], q_f)):.2f} deg from q_f, the pure spin "
-          f"{np.degrees(FLOAT.quat_angle(spin_q, q_f)):.4f} deg")
+    print(f"max |C - reference| = {worst:.2e}; at {t_arrive:g} s the reference is "
+          f"{FLOAT.quat_angle(qc[-1], q_f):.1e} rad from q_f")
     return worst
 
 
@@ -121,19 +124,20 @@ def section_spin(name: str, case: dict, vehicles: dict, args: argparse.Namespace
     res = case["results"][0]
     J = np.asarray(vehicles[case["vehicle"]]["J_kgm2"], dtype=float)
     v, T = res["v"], float(res["T_s"])
-    p = [float(cmp.seen(FLOAT, x)) for x in (v, args.zeta, args.psi, args.beta)]
-    q_i = cmp.seen(FLOAT, _unit(case["q0"]))
-    _title(f"{name}: spin-repointing reference, C float32 vs double reference")
-    print(f"vehicle {case['vehicle']}: J = {J.tolist()} kg m^2, v = {v} rad/s, T = {T:g} s "
-          f"(thesis); zeta = {args.zeta}, psi = {args.psi} rad/s, beta = {args.beta} rad (the planner will choose them)")
+    q_i, q_f = cmp.seen(FLOAT, _unit(case["q0"])), _unit(case["qf"])
+    _title(f"{name}: onboard spin-repointing plan (least F2), C float32 vs double reference")
+    plan = FLOAT.plan_spin(J, v, q_i, T, args.spin_w_max * v, q_f=q_f)
+    p = [float(cmp.seen(FLOAT, plan[k])) for k in ("v", "zeta", "psi", "beta")]
+    print(f"vehicle {case['vehicle']}: J = {J.tolist()} kg m^2, v = {v} rad/s, T = {T:g} s (thesis); planned "
+          f"zeta = {p[1]:.6g} rad/s, psi = {p[2]:.6g} rad/s, beta = {p[3]:.6g} rad, F2 = {plan['F2']:.6g} N^2 m^2 s, "
+          f"{plan['roots_found']} exact roots, error at T {plan['angle_error_rad']:.1e} rad")
     ref = FLOAT.spin(*p, q_i=q_i)
-    t_end = min(T, ref.t_max)
-    t = np.linspace(0.0, t_end, args.samples)
+    t = np.linspace(0.0, T, args.samples)
     qc, _ = ref.eval(t)
     qr, _ = rspin.spin_repoint(*p, t, rq.normalize(q_i))
     worst = _side_by_side(t, qc, qr)
-    f2c, f2r = ref.f2(J, t_end), rspin.F2(cmp.seen(FLOAT, J), *p, t_end)
-    print(f"max |C - reference| = {worst:.2e}; F2 over [0, {t_end:g}] s: C {f2c:.6g}, reference {f2r:.6g} "
+    f2c, f2r = ref.f2(J, T), rspin.F2(cmp.seen(FLOAT, J), *p, T)
+    print(f"max |C - reference| = {worst:.2e}; F2 over [0, {T:g}] s: C {f2c:.6g}, reference {f2r:.6g} "
           f"N^2 m^2 s (relative difference {abs(f2c - f2r) / max(abs(f2r), 1e-300):.1e})")
     return worst
 
