@@ -3,6 +3,7 @@
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
 #include "quat_inline.h"
+#include "spin_internal.h"
 
 #ifdef GS_REAL_DOUBLE
 #define PLAN_EPS 2.220446049250313e-16
@@ -65,7 +66,7 @@ static gs_status_t plan_residual(plan_ctx_t *c, const gs_real_t a[3], gs_real_t 
 }
 
 /* Gauss-Newton on the full quaternion residual, forward-difference Jacobian, Cramer solve. */
-static void plan_polish(plan_ctx_t *c, gs_real_t a[3])
+GS_NOINLINE static void plan_polish(plan_ctx_t *c, gs_real_t a[3])
 {
     gs_real_t r[3], rp[3], Jm[3][3], best, h, det, d[3], trial[3], rt[3], nt;
     uint32_t it, j;
@@ -117,14 +118,11 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
         *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * wt2);
         return 1;
     } else {
-        gs_spin_cfg_t cfg;
-        gs_spin_t sp;
         const gs_real_t z2 = a[1] * a[1] + a[2] * a[2];
         if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
-        cfg.v = b0; cfg.zeta = gs_sqrt(z2); cfg.psi = -a[0]; cfg.beta = gs_atan2(a[1], a[2]);
-        gs_copy(c->qi, cfg.q_i, 4u);
-        if (gs_spin_init(&sp, &cfg) != GS_OK || gs_spin_f2(&sp, c->J, c->T, cost) != GS_OK) { return 0; }
-        return 1;
+        /* psi = -a_x, alpha = v + psi, beta = atan2(a_y, a_z) */
+        *cost = gsp_f2(c->J, b0, gs_sqrt(z2), b0 - a[0], gs_atan2(a[1], a[2]), c->T);
+        return gs_isfinite(*cost);
     }
 }
 
@@ -140,7 +138,7 @@ static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t
 
 /* Worst margin [rad] to the cone over [0, T]: grid, then golden-section refinement around
  * the worst grid sample. Positive = constraint kept. */
-static gs_real_t plan_cone_margin(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+GS_NOINLINE static gs_real_t plan_cone_margin(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
 {
     gs_coning_t mot;
     gs_coning_stepper_t st;

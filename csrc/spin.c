@@ -1,5 +1,6 @@
 #include "geoslew/spin.h"
 #include "quat_inline.h"
+#include "spin_internal.h"
 
 #define GS_BETA_MAX (GS_R(64.0) * GS_PI)
 
@@ -71,28 +72,34 @@ gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t 
     return GS_OK;
 }
 
+gs_real_t gsp_f2(const gs_real_t J[3], gs_real_t v, gs_real_t z, gs_real_t a, gs_real_t beta, gs_real_t T)
+{
+    gs_real_t x, c1, c2, s1, s2, sx, t1, t2, t3, d1, g2, g3;
+    x = T * a;
+    /* sin A - sin B = 2 cos((A+B)/2) sin((A-B)/2) removes the 1/alpha of eq 5.44 exactly */
+    gs_sincos(GS_R(4.0) * beta + GS_R(2.0) * x, &s1, &c1);
+    gs_sincos(GS_R(2.0) * beta + x, &s2, &c2);
+    (void)s1; (void)s2;
+    sx = gs_sinc(x);
+    t1 = GS_R(4.0) * T * (GS_R(1.0) - c1 * gs_sinc(GS_R(2.0) * x));
+    t2 = GS_R(2.0) * T * (GS_R(1.0) + c2 * sx);
+    t3 = GS_R(2.0) * T * (GS_R(1.0) - c2 * sx);
+    d1 = J[1] - J[2];                  /* J1 delta1 */
+    g2 = J[1] * a + (J[0] - J[2]) * v; /* J2 (alpha - v delta2) */
+    g3 = J[2] * a + (J[0] - J[1]) * v; /* J3 (alpha + v delta3) */
+    return z * z * GS_R(0.03125) * (z * z * d1 * d1 * t1 + GS_R(8.0) * g2 * g2 * t2 + GS_R(8.0) * g3 * g3 * t3);
+}
+
 gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, gs_real_t *F2)
 {
-    gs_real_t z, v, a, beta, x, c1, c2, s1, s2, t1, t2, t3, d1, g2, g3, r;
+    gs_real_t r;
     gs_status_t st;
     if (sp == 0 || J == 0 || F2 == 0) { return GS_ERR_NULL; }
     st = check_inertia(J);
     if (st != GS_OK) { return st; }
     if (!gs_isfinite(T)) { return GS_ERR_NONFINITE; }
     if (T < GS_R(0.0) || T > sp->motion.t_max) { return GS_ERR_TIME; }
-    z = sp->cfg.zeta; v = sp->cfg.v; a = sp->alpha; beta = sp->cfg.beta;
-    x = T * a;
-    /* sin A - sin B = 2 cos((A+B)/2) sin((A-B)/2) removes the 1/alpha of eq 5.44 exactly */
-    gs_sincos(GS_R(4.0) * beta + GS_R(2.0) * x, &s1, &c1);
-    gs_sincos(GS_R(2.0) * beta + x, &s2, &c2);
-    (void)s1; (void)s2;
-    t1 = GS_R(4.0) * T * (GS_R(1.0) - c1 * gs_sinc(GS_R(2.0) * x));
-    t2 = GS_R(2.0) * T * (GS_R(1.0) + c2 * gs_sinc(x));
-    t3 = GS_R(2.0) * T * (GS_R(1.0) - c2 * gs_sinc(x));
-    d1 = J[1] - J[2];                  /* J1 delta1 */
-    g2 = J[1] * a + (J[0] - J[2]) * v; /* J2 (alpha - v delta2) */
-    g3 = J[2] * a + (J[0] - J[1]) * v; /* J3 (alpha + v delta3) */
-    r = z * z * GS_R(0.03125) * (z * z * d1 * d1 * t1 + GS_R(8.0) * g2 * g2 * t2 + GS_R(8.0) * g3 * g3 * t3);
+    r = gsp_f2(J, sp->cfg.v, sp->cfg.zeta, sp->alpha, sp->cfg.beta, T);
     if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; }
     *F2 = r;
     return GS_OK;

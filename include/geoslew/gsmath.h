@@ -58,6 +58,13 @@ static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
 }
 #endif /* GS_MATH_CUSTOM */
 
+/** Keeps a helper out of line so its locals do not add to every caller's stack frame. */
+#if defined(__GNUC__)
+#define GS_NOINLINE __attribute__((noinline))
+#else
+#define GS_NOINLINE
+#endif
+
 #define GS_PI GS_R(3.14159265358979323846)
 #define GS_TWO_PI GS_R(6.28318530717958647692)
 
