@@ -101,7 +101,8 @@ def test_custom_scenario():
 def test_orbital_frame_option_reaches_target_in_rtn():
     """Chapter 5 option: manoeuvre defined body -> RTN frame; w_oi added to the references.
     The final attitude relative to the rotating orbit frame meets the constraints."""
-    r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", orbital_frame=True)
+    r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", orbital_frame=True,
+               gains=cl.thesis_gains("natural"))
     assert r.meets_constraints and r.fallback == "none"
     # the recorded attitude is relative to the orbit frame and ends on the target
     q = r.record.q[-1]

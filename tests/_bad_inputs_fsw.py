@@ -1,0 +1,104 @@
+"""Bad-input cases for include/geoslew/fsw.h (merged by tests/test_c_bad_inputs.py).
+
+gs_fsw_step always writes its output struct (the documented safe output on error), so it
+lists no sentinel-checked outputs here; tests/test_fsw_faults.py checks the safe output
+itself (finite, torque ramped towards zero within the rate limit, no dipole)."""
+
+from __future__ import annotations
+
+from test_c_bad_inputs import Spec, bad_unit_fields, nonfinite_fields, set_field, struct
+
+Q = [0.9, 0.1, -0.3, 0.3]
+
+# (field, bad value, status) for gs_fsw_cfg_t beyond the non-finite ones
+_CFG_RANGE = [("dt", 0.0, "GS_ERR_DT"), ("dt", -0.1, "GS_ERR_DT"), ("dt", 11.0, "GS_ERR_DT"),
+              ("k_w_qf", -1.0, "GS_ERR_RANGE"), ("k_q_track", -1.0, "GS_ERR_RANGE"),
+              ("u_max", 0.0, "GS_ERR_RANGE"), ("du_max", -1.0, "GS_ERR_RANGE"), ("h_max", 0.0, "GS_ERR_RANGE"),
+              ("w_max", 0.0, "GS_ERR_RANGE"), ("w_max", 11.0, "GS_ERR_RANGE"), ("tau", -1.0, "GS_ERR_RANGE"),
+              ("spinup_frac", 0.0, "GS_ERR_RANGE"), ("spinup_frac", 1.5, "GS_ERR_RANGE"),
+              ("track_err_max", -0.1, "GS_ERR_RANGE"), ("k_desat", -1.0, "GS_ERR_RANGE"),
+              ("coast_off", -1e-4, "GS_ERR_RANGE"), ("max_missed", 101, "GS_ERR_CONFIG")]
+_SCALARS = ("dt", "k_w_qf", "k_q_qf", "k_w_track", "k_q_track", "u_max", "du_max", "h_max", "w_max", "tau",
+            "spinup_frac", "track_err_max", "coast_off", "coast_on", "k_desat", "dipole_max")
+
+
+def _cfg(b):
+    c = b.ffi.new("gs_fsw_cfg_t *")
+    c.J = [0.0109, 0.05, 0.05]
+    c.J_plan = [0.0, 0.0, 0.0]
+    c.dt, c.k_w_qf, c.k_q_qf, c.k_w_track, c.k_q_track = 0.1, 0.2095, 0.0222, 1.81, 0.83
+    c.u_max, c.du_max, c.h_max, c.w_max, c.tau = 1e-3, 1e-2, 7e-3, 0.2, 20.0
+    c.spinup_frac, c.track_err_max, c.coast_off, c.coast_on = 0.5, 0.0, 0.0, 0.0
+    c.k_desat, c.dipole_max = 0.0, 0.0
+    c.max_missed, c.orbital_frame = 5, 0
+    return c
+
+
+def _cfg_cases(i: int) -> list:
+    cases = []
+    for name in ("J", "J_plan", "h_wd"):
+        cases += nonfinite_fields(i, name, 3)
+    for name in _SCALARS:
+        cases += nonfinite_fields(i, name)
+    cases += [(f"J[{j}]={v}", set_field(i, "J", v, j), "GS_ERR_INERTIA") for j in range(3) for v in (0.0, -0.05)]
+    cases += [("J_plan partly zero", set_field(i, "J_plan", 0.01, 0), "GS_ERR_INERTIA"),
+              ("J_plan[1]<0", set_field(i, "J_plan", -0.01, 1), "GS_ERR_INERTIA")]
+    cases += [(f"{n}={v}", set_field(i, n, v), s) for n, v, s in _CFG_RANGE]
+    cases += [("k_desat>0 with dipole_max=0", set_field(i, "k_desat", 0.01), "GS_ERR_RANGE")]
+    return cases
+
+
+def _inst(b):
+    f = struct(b, "gs_fsw_t *")
+    assert b.lib.gs_fsw_init(f, _cfg(b)) == b.lib.GS_OK
+    return f
+
+
+def _used(b):
+    """An instance that has been commanded and has stepped (so a reset changes it)."""
+    f = _inst(b)
+    assert b.lib.gs_fsw_command(f, _cmd(b)) == b.lib.GS_OK
+    assert b.lib.gs_fsw_step(f, _inp(b), b.ffi.new("gs_fsw_out_t *")) == b.lib.GS_OK
+    return f
+
+
+def _cmd(b):
+    c = b.ffi.new("gs_fsw_cmd_t *")
+    c.controller, c.end, c.q_f, c.T, c.spin_v = 1, 0, [0.5, 0.5, 0.5, 0.5], 120.0, 0.0
+    return c
+
+
+def _inp(b):
+    i = b.ffi.new("gs_fsw_in_t *")
+    i.t_ms, i.q, i.w = 0, Q, [0.001, -0.002, 0.0005]
+    i.q_oi = [1.0, 0.0, 0.0, 0.0]
+    return i
+
+
+def _not_init(b, a):
+    a[0] = b.ffi.new("gs_fsw_t *")  # zeroed: never initialised
+
+
+def _sensor_cases(i: int) -> list:
+    cases = [(label, m, "GS_ERR_SENSOR") for label, m, _ in bad_unit_fields(i, "q")[:-1]]
+    cases += [(label, m, "GS_ERR_SENSOR") for label, m, _ in nonfinite_fields(i, "w", 3)]
+    cases += [(f"w[{j}]=11", set_field(i, "w", 11.0, j), "GS_ERR_SENSOR") for j in range(3)]
+    return cases
+
+
+SPECS = {
+    "gs_fsw_init": Spec(lambda b: [struct(b, "gs_fsw_t *"), _cfg(b)], (0,), _cfg_cases(1)),
+    "gs_fsw_reset": Spec(lambda b: [_used(b)], (0,), [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
+    "gs_fsw_command": Spec(
+        lambda b: [_inst(b), _cmd(b)], (0,),
+        bad_unit_fields(1, "q_f") + nonfinite_fields(1, "T") + nonfinite_fields(1, "spin_v")
+        + [("T=0", set_field(1, "T", 0.0), "GS_ERR_TIME"), ("T<0", set_field(1, "T", -5.0), "GS_ERR_TIME"),
+           ("controller=3", set_field(1, "controller", 3), "GS_ERR_CONFIG"),
+           ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
+           ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),
+           ("spin with v=0", set_field(1, "controller", 2), "GS_ERR_RANGE"),
+           ("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
+    # outputs (): the step always writes *out (safe output on error), see the module doc
+    "gs_fsw_step": Spec(lambda b: [_inst(b), _inp(b), b.ffi.new("gs_fsw_out_t *")], (),
+                        _sensor_cases(1) + [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
+}
