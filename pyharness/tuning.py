@@ -30,7 +30,8 @@ MARGIN = 0.9
 OUT = Path(__file__).resolve().parent / "data" / "tuned_gains.json"
 #: (scenario, T, controllers) tuned by default: Tables 4.4/5.8 and 4.8.
 DEFAULT_JOBS = ([(n, 120.0, c) for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E") for c in ("qf", "natural")]
-                + [("NM-A", T, c) for T in (50.0, 220.0, 420.0) for c in ("qf", "natural")])
+                + [("NM-A", T, c) for T in (50.0, 220.0, 420.0) for c in ("qf", "natural")]
+                + [(n, 120.0, "spin") for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")])
 
 
 def violation(r: cl.Result) -> float:

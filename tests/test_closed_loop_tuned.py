@@ -89,3 +89,18 @@ def test_table_4_7_trend_axisymmetric_references_on_other_inertias():
         if J == T47[0][0]:
             assert nm.meets_constraints
     assert ins[0] < ins[1] < ins[2], ins
+
+
+def test_table_cli_writes_csv(tmp_path):
+    import csv
+
+    path = tmp_path / "t44.csv"
+    p = subprocess.run([sys.executable, "-m", "pyharness", "table", "4.4", "--csv", str(path), "--no-progress"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "Table 4.4" in p.stdout and "NM-E" in p.stdout
+    rows = list(csv.DictReader(open(path)))
+    assert [r["case"] for r in rows] == CASES
+    for r in rows:
+        assert float(r["thesis_QF"]) > 0 and float(r["ours_NM"]) < 0.5 * float(r["ours_QF"])
+        assert r["QF_meets"] == "yes" and r["NM_meets"] == "yes"
