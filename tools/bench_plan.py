@@ -98,12 +98,14 @@ def run(n: int, de_n: int, seed: int, progress: bool = True) -> dict:
     c_time = min(_time_raw_c(cases) for _ in range(3))
 
     # the thesis's method on the first de_n manoeuvres, same run
-    de_time, de_err = 0.0, []
+    de_time, de_err, de_least = 0.0, [], 0
     for m in cases[:de_n]:
         t0 = time.perf_counter()
         g = ref_plan.natural_global(J1, JS, m["q_i"], m["q_f"], m["T"], W_MAX, seed=seed)
         de_time += time.perf_counter() - t0
         de_err.append(g["error"])
+        roots = ref_plan.natural_roots_bruteforce(J1, JS, m["q_i"], m["q_f"], m["T"], W_MAX)
+        de_least += int(bool(roots) and abs(g["energy"] - roots[0]["energy"]) <= 1e-6 * roots[0]["energy"])
     c_per_plan = c_time / len(cases)
     de_per_plan = de_time / max(de_n, 1)
     return {
@@ -116,7 +118,8 @@ def run(n: int, de_n: int, seed: int, progress: bool = True) -> dict:
         "evaluations_per_plan": {"worst": int(max(evals)), "median": float(np.median(evals))},
         "iterations_per_plan": {"worst": int(max(iters)), "median": float(np.median(iters))},
         "host_time_per_plan_s": {"c_float_raw_call": c_per_plan, "scipy_global_de": de_per_plan,
-                                 "de_manoeuvres": de_n, "de_worst_error_rad": float(max(de_err)) if de_err else None},
+                                 "de_manoeuvres": de_n, "de_worst_error_rad": float(max(de_err)) if de_err else None,
+                                 "de_found_least_energy_root": de_least},
         "speedup_c_vs_de": de_per_plan / c_per_plan,
     }
 
@@ -142,6 +145,8 @@ def main() -> int:
     print(f"host time per plan           C {1e6 * h['c_float_raw_call']:.1f} us, scipy DE {1e3 * h['scipy_global_de']:.1f} ms "
           f"({h['de_manoeuvres']} manoeuvres)")
     print(f"speed-up C vs DE             {res['speedup_c_vs_de']:.0f}x")
+    print(f"DE found the least-energy root in {h['de_found_least_energy_root']} of {h['de_manoeuvres']} "
+          f"(worst DE attitude error {h['de_worst_error_rad']:.1e} rad)")
     print(f"wrote {args.out}")
     return 0
 
