@@ -105,12 +105,16 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     if (!gs_isfinite(cmd->T) || !gs_isfinite(cmd->spin_v)) { return GS_ERR_NONFINITE; }
     if (!(cmd->T > GS_R(0.0)) || cmd->T > GS_PHASE_MAX * GS_R(1000.0)) { return GS_ERR_TIME; }
     if (cmd->controller != (int32_t)GS_FSW_CTRL_QF && cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
         return GS_ERR_CONFIG;
     }
     if (cmd->end != (int32_t)GS_FSW_END_REST && cmd->end != (int32_t)GS_FSW_END_SPIN) { return GS_ERR_CONFIG; }
-    if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN) { return GS_ERR_CONFIG; }
-    if (cmd->controller == (int32_t)GS_FSW_CTRL_SPIN && (!(cmd->spin_v > GS_R(0.0)) || cmd->spin_v > GS_RATE_MAX)) {
+    if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN &&
+        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
+        return GS_ERR_CONFIG;
+    }
+    if ((cmd->controller == (int32_t)GS_FSW_CTRL_SPIN || cmd->end == (int32_t)GS_FSW_END_SPIN) &&
+        (!(cmd->spin_v > GS_R(0.0)) || cmd->spin_v > GS_RATE_MAX)) {
         return GS_ERR_RANGE;
     }
     fsw->cmd = c;
@@ -176,7 +180,7 @@ static GS_NOINLINE gs_status_t plan_natural_ref(gs_fsw_t *fsw, const gs_real_t J
 
 /* Least-F2 spin repointing at the commanded spin rate. */
 static GS_NOINLINE gs_status_t plan_spin_ref(gs_fsw_t *fsw, const gs_real_t Jp[3], const gs_real_t q_i[4],
-                                             gs_real_t T_a, int *ok)
+                                             const gs_real_t w_now[3], gs_real_t T_a, int *ok)
 {
     gs_plan_spin_req_t *req = &fsw->scratch.spin.req;
     gs_plan_spin_out_t *po = &fsw->scratch.spin.out;
@@ -194,6 +198,12 @@ static GS_NOINLINE gs_status_t plan_spin_ref(gs_fsw_t *fsw, const gs_real_t Jp[3
     req->w_max = fsw->cfg.w_max;
     req->v_free = 0;
     no_cone(&req->cone);
+    /* least effort: the reference's torque bound plus joining it from the measured rate and
+     * leaving it for rest or the final spin (least F2 alone ignores both) */
+    req->cost = (int32_t)GS_PLAN_COST_EFFORT;
+    gs_copy(w_now, req->w_start, 3u);
+    req->w_end[0] = (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? fsw->cmd.spin_v : GS_R(0.0);
+    req->w_end[1] = GS_R(0.0); req->w_end[2] = GS_R(0.0);
     st = gs_plan_spin(req, po);
     if (st == GS_OK) {
         sc->v = po->v; sc->zeta = po->zeta; sc->psi = po->psi; sc->beta = po->beta;
@@ -217,8 +227,31 @@ static GS_NOINLINE gs_status_t plan_spin_ref(gs_fsw_t *fsw, const gs_real_t Jp[3
     return st;
 }
 
+/* Pure-spin benchmark (Lemma 7): the constant body rate a = log(q_i* (x) q_f) / T_a of the
+ * shorter way round, i.e. q(t) = q_i (x) exp(t a), a coning motion with b = 0. */
+static GS_NOINLINE gs_status_t plan_purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t T_a, int *ok)
+{
+    gs_coning_t *mot = &fsw->ref;
+    gs_real_t qc[4], Q[4], nv, k, amp[3];
+    gs_status_t st;
+    gsq_conj(q_i, qc);
+    gsq_mul(qc, fsw->cmd.q_f, Q);
+    if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
+    nv = gsv_norm(&Q[1]);
+    k = (nv > GS_R(0.0)) ? GS_R(2.0) * gs_atan2(nv, Q[0]) / (nv * T_a) : GS_R(0.0);
+    mot->a[0] = k * Q[1]; mot->a[1] = k * Q[2]; mot->a[2] = k * Q[3];
+    mot->b = GS_R(0.0);
+    gs_copy(q_i, mot->q_i, 4u);
+    st = gs_coning_setup(mot);
+    if (st == GS_OK) {
+        amp[0] = gs_fabs(mot->a[0]); amp[1] = gs_fabs(mot->a[1]); amp[2] = gs_fabs(mot->a[2]);
+        *ok = within_limits(&fsw->cfg, mot->a, amp, T_a);
+    }
+    return st;
+}
+
 /* Plan the latched command from attitude q_i (frame of the plan); sets phase/fallback. */
-static GS_NOINLINE void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4])
+static GS_NOINLINE void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4], const gs_real_t w_now[3])
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_fsw_cmd_t *cmd = &fsw->cmd;
@@ -243,8 +276,10 @@ static GS_NOINLINE void plan_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_i[4])
     }
     if (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = plan_natural_ref(fsw, Jp, q_i, T_a, &ok);
+    } else if (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
+        st = plan_purespin_ref(fsw, q_i, T_a, &ok);
     } else {
-        st = plan_spin_ref(fsw, Jp, q_i, T_a, &ok);
+        st = plan_spin_ref(fsw, Jp, q_i, w_now, T_a, &ok);
     }
     fsw->plan_status = (int32_t)st;
     if (st != GS_OK) {
@@ -372,7 +407,8 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
 
     if (fsw->cmd_pending != 0) {
         fsw->cmd_pending = 0;
-        plan_manoeuvre(fsw, q_rel);
+        for (i = 0u; i < 3u; ++i) { w_dt[i] = in->w[i] - w_off[i]; }  /* rate relative to the plan frame */
+        plan_manoeuvre(fsw, q_rel, w_dt);
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
     }

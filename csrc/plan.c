@@ -27,6 +27,8 @@ typedef struct {
     gs_real_t v;              /* spin rate (spin plans) */
     gs_real_t w_max;
     gs_real_t psi_max;        /* spin plans: bound on |psi| [rad/s] */
+    int32_t effort;           /* spin plans: minimise the effort measure instead of F2 */
+    gs_real_t w_start[3], w_end[3];
     gs_real_t A, gamma, Dmin;
     gs_real_t s_max, u_max;
     gs_cone_t cone;           /* unit vectors */
@@ -107,6 +109,21 @@ GS_NOINLINE static void plan_polish(plan_ctx_t *c, gs_real_t a[3])
 
 /* ---- costs and bounds --------------------------------------------------------- */
 
+/* sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)| for the spin-family member with
+ * rate vector a: w(0) = [v, a_y, a_z], w(T) = [v, a_y cos aT + a_z sin aT, a_z cos aT - a_y sin aT]. */
+static gs_real_t plan_effort(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t F2)
+{
+    gs_real_t s, co, d[3], e0, e1;
+    gs_sincos((b0 - a[0]) * c->T, &s, &co);
+    d[0] = c->J[0] * (b0 - c->w_start[0]); d[1] = c->J[1] * (a[1] - c->w_start[1]); d[2] = c->J[2] * (a[2] - c->w_start[2]);
+    e0 = gsv_norm(d);
+    d[0] = c->J[0] * (b0 - c->w_end[0]);
+    d[1] = c->J[1] * (a[1] * co + a[2] * s - c->w_end[1]);
+    d[2] = c->J[2] * (a[2] * co - a[1] * s - c->w_end[2]);
+    e1 = gsv_norm(d);
+    return gs_sqrt(c->T * gs_max(F2, GS_R(0.0))) + e0 + e1;
+}
+
 /* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans).
  * Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
@@ -122,6 +139,7 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
         if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
         /* psi = -a_x, alpha = v + psi, beta = atan2(a_y, a_z) */
         *cost = gsp_f2(c->J, b0, gs_sqrt(z2), b0 - a[0], gs_atan2(a[1], a[2]), c->T);
+        if (c->effort) { *cost = plan_effort(c, a, b0, *cost); }
         return gs_isfinite(*cost);
     }
 }
@@ -325,7 +343,7 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
      * Spin plans: est is a lower bound of F2, so a root that cannot beat the best so far
      * (5% margin for the interpolation) is not refined. */
     if (ratio > GS_R(1.1025) || est > threshold) { return; }
-    if (c->kind == PLAN_SPIN && c->have && est > GS_R(1.05) * c->best_cost) { return; }
+    if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
     plan_root(c, n, xa, ha, xb, hb);
 }
 
@@ -607,6 +625,7 @@ gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_ou
     c.J[0] = req->J1; c.J[1] = req->Js; c.J[2] = req->Js;
     c.v = GS_R(0.0);
     c.psi_max = GS_R(0.0);
+    c.effort = 0;
     c.b0 = GS_R(0.0);
     c.b1 = (req->Js - req->J1) / req->J1;
     /* |w0| <= w_max bounds |c| = Js |a_x| / J1 and |a| <= w_max max(1, J1/Js) */
@@ -657,6 +676,11 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     if (st != GS_OK) { return st; }
     if (req->target != GS_TARGET_ATTITUDE && req->target != GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->v_free && req->target == GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
+    if (req->cost != (int32_t)GS_PLAN_COST_F2 && req->cost != (int32_t)GS_PLAN_COST_EFFORT) { return GS_ERR_CONFIG; }
+    if (req->cost == (int32_t)GS_PLAN_COST_EFFORT &&
+        (!gs_all_finite(req->w_start, 3u) || !gs_all_finite(req->w_end, 3u))) {
+        return GS_ERR_NONFINITE;
+    }
     if (!req->v_free && !gs_isfinite(req->v)) { return GS_ERR_NONFINITE; }
     if (req->target == GS_TARGET_AXIS) {
         st = plan_unit3(req->axis_R, axis);
@@ -669,6 +693,9 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     if (st != GS_OK) { return st; }
     c.kind = PLAN_SPIN;
     gs_copy(req->J, c.J, 3u);
+    c.effort = (req->cost == (int32_t)GS_PLAN_COST_EFFORT) ? 1 : 0;
+    gs_copy(req->w_start, c.w_start, 3u);
+    gs_copy(req->w_end, c.w_end, 3u);
     c.v = req->v_free ? GS_R(0.0) : req->v;
     if (!req->v_free && !(gs_fabs(c.v) < c.w_max)) { return GS_ERR_RATE_LIMIT; }
     c.b0 = c.v;
@@ -702,7 +729,12 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     out->beta = gs_atan2(c.best_a[1], c.best_a[2]);
     gs_copy(q_T, out->q_T, 4u);
     out->angle_error = err;
-    out->F2 = c.best_cost;
+    {
+        gs_real_t F2 = gsp_f2(c.J, c.best_b0, gs_sqrt(c.best_a[1] * c.best_a[1] + c.best_a[2] * c.best_a[2]),
+                              c.best_b0 - c.best_a[0], gs_atan2(c.best_a[1], c.best_a[2]), c.T);
+        out->F2 = F2;
+        out->effort = plan_effort(&c, c.best_a, c.best_b0, F2);
+    }
     out->cone_margin = c.best_margin;
     out->roots_found = c.roots;
     out->iterations = c.iters;

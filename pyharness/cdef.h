@@ -82,10 +82,12 @@ typedef enum { GS_TARGET_ATTITUDE = 0, GS_TARGET_AXIS = 1 } gs_target_kind_t;
 typedef struct {
     gs_real_t J[3]; gs_real_t v; gs_real_t q_i[4]; gs_target_kind_t target; gs_real_t q_f[4];
     gs_real_t axis_R[3]; gs_real_t T; gs_real_t w_max; int32_t v_free; gs_cone_t cone;
+    int32_t cost; gs_real_t w_start[3]; gs_real_t w_end[3];
 } gs_plan_spin_req_t;
+typedef enum { GS_PLAN_COST_F2 = 0, GS_PLAN_COST_EFFORT = 1 } gs_plan_cost_t;
 typedef struct {
     gs_real_t v; gs_real_t zeta; gs_real_t psi; gs_real_t beta; gs_real_t q_T[4]; gs_real_t angle_error;
-    gs_real_t F2; gs_real_t cone_margin; uint32_t roots_found; uint32_t iterations; uint32_t evaluations; int32_t branch;
+    gs_real_t F2; gs_real_t effort; gs_real_t cone_margin; uint32_t roots_found; uint32_t iterations; uint32_t evaluations; int32_t branch;
 } gs_plan_spin_out_t;
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
@@ -112,7 +114,7 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
                           int32_t coast_allowed, gs_track_out_t *out);
 
 /* fsw.h */
-typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2 } gs_fsw_ctrl_t;
+typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2, GS_FSW_CTRL_PURESPIN = 3 } gs_fsw_ctrl_t;
 typedef enum { GS_FSW_END_REST = 0, GS_FSW_END_SPIN = 1 } gs_fsw_end_t;
 typedef enum { GS_FSW_PHASE_IDLE = 0, GS_FSW_PHASE_QF = 1, GS_FSW_PHASE_TRACK = 2, GS_FSW_PHASE_HOLD = 3,
                GS_FSW_PHASE_SPIN = 4 } gs_fsw_phase_t;

@@ -98,6 +98,8 @@ def thesis_gains(controller: str) -> tuple[float, float]:
     nm = load_cases()["natural_motion"]
     if controller == "spin":
         return 1.7, 0.83
+    if controller == "purespin":
+        return 1.7, 0.29
     g = nm["gains_NMA"]["qf" if controller == "qf" else "natural"]
     return float(g["k_w"]), float(g["k_q"])
 
@@ -216,7 +218,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
         ideal_actuators: bool = False, orbital_frame: bool = False) -> Result:
-    """Plan and fly `sc` with `controller` ("qf", "natural", "spin").
+    """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
+    constant-rate benchmark of Section 5.5.1).
 
     Gains: explicit, else the stored tuned gains for this scenario, else the thesis's.
     `coast_rad_s` > 0 switches the torque off while |w - w_d| < coast_rad_s (track phase).
@@ -225,8 +228,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `orbital_frame`: q0, qf are body -> RTN orbit frame; the module tracks relative to it
     (w_oi added to the rate reference) and the final errors are taken in that frame.
     """
-    if controller not in ("qf", "natural", "spin"):
-        raise ValueError(f"controller must be qf, natural or spin, not {controller!r}")
+    if controller not in ("qf", "natural", "spin", "purespin"):
+        raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
     vehicle = load_vehicle(sc.vehicle)
     if sc.inertia_kgm2 is not None:
         vehicle = replace(vehicle, inertia_kgm2=np.diag(np.asarray(sc.inertia_kgm2, dtype=float)))
@@ -238,7 +241,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
     if gains is None:
-        gains = tuned_gains(sc.name, controller, sc.T_s) or thesis_gains(controller)
+        # runs that end spinning about body x are tuned separately ("<controller>-spinend")
+        gains = (tuned_gains(sc.name, controller + ("-spinend" if end == "spin" else ""), sc.T_s)
+                 or thesis_gains(controller))
     # the quaternion-feedback gains are also those of the fallback
     gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s) or thesis_gains("qf"))
     nm = load_cases()["natural_motion"]
@@ -255,7 +260,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if fsw_overrides:
         cfg.update(fsw_overrides)
     fsw = binding.fsw(**cfg)
-    fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" else 0.0, end=end)
+    fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end)
     ctrl = FswController(fsw, orbital_frame=orbital_frame)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
@@ -272,7 +277,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     log = ctrl.table()
     if orbital_frame:  # report the attitude and rate relative to the orbit frame
         rec = _relative_to_orbit(rec)
-    if controller == "spin" and end == "spin":
+    if end == "spin":
         # the final target is the pure spin about body x started at T - tau
         th = spin_v * tau
         target_q = quat_mul(np.asarray(sc.qf), np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))

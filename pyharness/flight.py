@@ -172,8 +172,12 @@ class Binding:
 
     def plan_spin(self, J: ArrayLike, v: float | None, q_i: ArrayLike, T: float, w_max: float,
                   q_f: ArrayLike | None = None, axis: ArrayLike | None = None,
-                  cone: "Cone | None" = None) -> dict[str, Any]:
-        """Least-F2 spin-repointing plan; v=None frees the spin rate; axis= for a sail target."""
+                  cone: "Cone | None" = None, cost: str = "F2", w_start: ArrayLike = (0.0, 0.0, 0.0),
+                  w_end: ArrayLike = (0.0, 0.0, 0.0)) -> dict[str, Any]:
+        """Least-F2 spin-repointing plan; v=None frees the spin rate; axis= for a sail target;
+        cost="effort" minimises sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)|."""
+        if cost not in ("F2", "effort"):
+            raise ValueError(f"cost must be F2 or effort, not {cost!r}")
         if (q_f is None) == (axis is None):
             raise ValueError("give exactly one of q_f and axis")
         req = self.ffi.new("gs_plan_spin_req_t *")
@@ -190,11 +194,15 @@ class Binding:
             req.target = self.lib.GS_TARGET_ATTITUDE
             req.q_f = list(self.array(q_f, 4))
         self._cone(req.cone, cone)
+        req.cost = self.lib.GS_PLAN_COST_EFFORT if cost == "effort" else self.lib.GS_PLAN_COST_F2
+        req.w_start = list(self.array(w_start, 3))
+        req.w_end = list(self.array(w_end, 3))
         out = self.ffi.new("gs_plan_spin_out_t *")
         self.call("gs_plan_spin", req, out)
         return {
             "v": float(out.v), "zeta": float(out.zeta), "psi": float(out.psi), "beta": float(out.beta),
             "q_T": np.array(list(out.q_T)), "angle_error_rad": float(out.angle_error), "F2": float(out.F2),
+            "effort_Nms": float(out.effort),
             "cone_margin_rad": float(out.cone_margin), "roots_found": int(out.roots_found),
             "iterations": int(out.iterations), "evaluations": int(out.evaluations), "branch": int(out.branch),
         }
@@ -305,7 +313,7 @@ FSW_DEFAULTS: dict[str, Any] = {
     "max_missed": 5, "orbital_frame": 0,
 }
 
-CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2}
+CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking"}
 

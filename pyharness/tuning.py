@@ -31,7 +31,11 @@ OUT = Path(__file__).resolve().parent / "data" / "tuned_gains.json"
 #: (scenario, T, controllers) tuned by default: Tables 4.4/5.8 and 4.8.
 DEFAULT_JOBS = ([(n, 120.0, c) for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E") for c in ("qf", "natural")]
                 + [("NM-A", T, c) for T in (50.0, 220.0, 420.0) for c in ("qf", "natural")]
-                + [(n, 120.0, "spin") for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")])
+                + [(n, 120.0, "spin") for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")]
+                + [(n, 120.0, c) for n in ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")
+                   for c in ("purespin-spinend", "spin-spinend")])
+#: controller names ending in this are flown to a pure spin about body x (Table 5.7)
+SPIN_END = "-spinend"
 
 
 def violation(r: cl.Result) -> float:
@@ -40,8 +44,9 @@ def violation(r: cl.Result) -> float:
 
 
 def evaluate(name: str, T: float, controller: str, gains, environment: str = "full") -> cl.Result:
-    return cl.run(cl.scenario(name, T), controller, gains=tuple(gains), environment=environment,
-                  keep_record=False)
+    end = "spin" if controller.endswith(SPIN_END) else "rest"
+    return cl.run(cl.scenario(name, T), controller.removesuffix(SPIN_END), gains=tuple(gains),
+                  environment=environment, end=end, keep_record=False)
 
 
 #: log-spaced start grid (k_w, k_q) of the optional global stage
@@ -67,7 +72,7 @@ def tune_one(job: tuple[str, float, str], maxfev: int = 45, environment: str = "
                         q_err=r.final_q_error_max, w_err=r.final_rate_rad_s, fallback=r.fallback)
         return c
 
-    x0 = np.log(np.array(cl.thesis_gains(controller)))
+    x0 = np.log(np.array(cl.thesis_gains(controller.removesuffix(SPIN_END))))
     if grid:
         pts = [(cost(np.log([kw, kq])), kw, kq) for kw in GRID_KW for kq in GRID_KQ]
         x0 = np.log(np.array(min(pts)[1:]))

@@ -75,8 +75,16 @@ SPECS = {
         [(f"J[{j}]={v}", set_field(0, "J", v, j), "GS_ERR_NONFINITE") for j in range(3) for v in NONFINITE]
         + [(f"J[{j}]={v}", set_field(0, "J", v, j), "GS_ERR_INERTIA") for j in range(3) for v in (0.0, -0.05)]
         + nonfinite_fields(0, "v") + [
-            # plan.h documents GS_ERR_CONFIG for a non-positive fixed v, but the planner
-            # accepts it (reported; not asserted either way until the doc or code is settled)
+            # any sign of a fixed v is allowed (plan.h); |v| >= w_max is a rate-limit case
+            ("|v| >= w_max", set_field(0, "v", -0.06), "GS_ERR_RATE_LIMIT"),
+            ("unknown cost", set_field(0, "cost", 2), "GS_ERR_CONFIG"),
+            ("unknown target", set_field(0, "target", 2), "GS_ERR_CONFIG"),
+            ("effort cost with NaN w_start",
+             lambda b, a: (set_field(0, "cost", 1)(b, a), set_field(0, "w_start", float("nan"), 1)(b, a)),
+             "GS_ERR_NONFINITE"),
+            ("effort cost with Inf w_end",
+             lambda b, a: (set_field(0, "cost", 1)(b, a), set_field(0, "w_end", float("inf"), 0)(b, a)),
+             "GS_ERR_NONFINITE"),
             ("v_free with an axis target",
              lambda b, a: (set_field(0, "v_free", 1)(b, a), set_field(0, "target", 1)(b, a)), "GS_ERR_CONFIG"),
             ("axis target with zero axis",

@@ -271,3 +271,31 @@ def test_plan_spin_bad_input():
         FLOAT.plan_spin((J1, JS, JS), None, q0, 100.0, W_MAX, axis=[0, 1, 0])
     with pytest.raises(GeoslewError, match="GS_ERR_ZERO_NORM"):
         FLOAT.plan_spin((J1, JS, JS), V_SPIN, q0, 100.0, W_MAX, axis=[0, 0, 0])
+
+
+def _effort(J, v, root, T, w_start, w_end):
+    """sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)| from a reference root."""
+    J = np.asarray(J)
+    z, psi, beta = root["zeta"], root["psi"], root["beta"]
+    a = v + psi
+    w0 = np.array([v, z * np.sin(beta), z * np.cos(beta)])
+    wT = np.array([v, z * np.sin(a * T + beta), z * np.cos(a * T + beta)])
+    return math.sqrt(T * root["F2"]) + np.linalg.norm(J * (w0 - w_start)) + np.linalg.norm(J * (wT - w_end))
+
+
+@pytest.mark.parametrize("name", ["NM-A", "NM-C", "NM-E"])
+@pytest.mark.parametrize("end_spin", [False, True])
+def test_spin_plan_least_effort_matches_reference_roots(name, end_spin):
+    J = (J1, JS, JS)
+    case = CASES["cases"][name]
+    q0, qf = _unit(case["q0"]), _unit(case["qf"])
+    w_start = np.zeros(3)
+    w_end = np.array([V_SPIN, 0.0, 0.0]) if end_spin else np.zeros(3)
+    r = FLOAT.plan_spin(J, V_SPIN, q0, T_ARRIVE, W_MAX, q_f=qf, cost="effort", w_start=w_start, w_end=w_end)
+    f2 = FLOAT.plan_spin(J, V_SPIN, q0, T_ARRIVE, W_MAX, q_f=qf, w_start=w_start, w_end=w_end)
+    assert r["angle_error_rad"] <= 1e-5
+    roots = ref_plan.spin_roots_bruteforce(np.array(J), V_SPIN, q0, qf, T_ARRIVE, W_MAX)
+    best = min(_effort(J, V_SPIN, x, T_ARRIVE, w_start, w_end) for x in roots)
+    assert r["effort_Nms"] == pytest.approx(best, rel=1e-4)
+    assert r["effort_Nms"] <= f2["effort_Nms"] * (1 + 1e-6)
+    assert r["F2"] >= f2["F2"] * (1 - 1e-5)

@@ -9,9 +9,13 @@
  *  - GS_FSW_CTRL_NATURAL: least-energy natural motion planned onboard (gs_plan_natural,
  *    inertia J_plan axisymmetrised) to reach q_f at T - tau; tracked on [0, T - tau), then
  *    the target is held at rest (q_d = q_f, w_d = 0). Gains (k_w_track, k_q_track).
- *  - GS_FSW_CTRL_SPIN: least-F2 spin-repointing plan (gs_plan_spin, spin rate spin_v) to
+ *  - GS_FSW_CTRL_SPIN: least-effort spin-repointing plan (gs_plan_spin with
+ *    GS_PLAN_COST_EFFORT from the measured rate to the end rate, spin rate spin_v) to
  *    reach q_f at T - tau; then either rest at q_f (GS_FSW_END_REST) or the pure spin
  *    q_d = q_f (x) exp((t - T + tau) v e_x), w_d = [v, 0, 0] (GS_FSW_END_SPIN).
+ *  - GS_FSW_CTRL_PURESPIN: the pure-spin benchmark (Lemma 7, thesis Section 5.5.1):
+ *    constant body rate a = log(q_i* (x) q_f)/(T - tau), the shorter way round, then rest
+ *    or the pure spin about body x as for GS_FSW_CTRL_SPIN.
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
@@ -53,12 +57,13 @@
 typedef enum {
     GS_FSW_CTRL_QF = 0,
     GS_FSW_CTRL_NATURAL = 1,
-    GS_FSW_CTRL_SPIN = 2
+    GS_FSW_CTRL_SPIN = 2,
+    GS_FSW_CTRL_PURESPIN = 3
 } gs_fsw_ctrl_t;
 
 typedef enum {
     GS_FSW_END_REST = 0,   /**< stop at the target */
-    GS_FSW_END_SPIN = 1    /**< pure spin about body x at spin_v (spin controller only) */
+    GS_FSW_END_SPIN = 1    /**< pure spin about body x at spin_v (spin and pure-spin controllers) */
 } gs_fsw_end_t;
 
 typedef enum {
@@ -102,7 +107,7 @@ typedef struct {
     int32_t end;             /**< gs_fsw_end_t */
     gs_real_t q_f[4];        /**< target attitude (unit), body -> reference (or orbit) frame */
     gs_real_t T;             /**< manoeuvre time [s], > 0 */
-    gs_real_t spin_v;        /**< spin rate about body x [rad/s] (spin controller), > 0 */
+    gs_real_t spin_v;        /**< spin rate about body x [rad/s] (spin controller, or any end in a spin), > 0 */
 } gs_fsw_cmd_t;
 
 typedef struct {
@@ -165,8 +170,8 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 
 /** Latch a manoeuvre; the next good step plans it from the measured attitude and starts
  *  the clock. GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f), GS_ERR_TIME (T <= 0),
- *  GS_ERR_CONFIG (unknown controller or end, END_SPIN without the spin controller),
- *  GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin controller). */
+ *  GS_ERR_CONFIG (unknown controller or end, END_SPIN with QF or natural motion),
+ *  GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin controller or an end in a spin). */
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 
 /** One control cycle. Returns the step status (also in out->status); *out is always

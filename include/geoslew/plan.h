@@ -75,6 +75,14 @@ typedef enum {
     GS_TARGET_AXIS = 1         /**< point body x along axis_R; final spin phase free */
 } gs_target_kind_t;
 
+/** What a spin-repointing plan minimises over the exact roots. */
+typedef enum {
+    GS_PLAN_COST_F2 = 0,       /**< F2 = integral of |N|^2 (the thesis's objective, eq 5.44) */
+    GS_PLAN_COST_EFFORT = 1    /**< sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)| [N m s]:
+                                    a bound on the accumulated torque of the reference (Cauchy-
+                                    Schwarz) plus the momentum changes to join it and to leave it */
+} gs_plan_cost_t;
+
 typedef struct {
     gs_real_t J[3];            /**< principal inertias [kg m^2], body x first */
     gs_real_t v;               /**< spin rate about body x [rad/s] (ignored when v_free) */
@@ -87,6 +95,9 @@ typedef struct {
                                     w_max + |v| J1 / min(J2, J3) (|v| -> w_max when v is free) */
     int32_t v_free;            /**< nonzero: v is a free parameter (GS_TARGET_ATTITUDE only) */
     gs_cone_t cone;            /**< attitude constraint */
+    int32_t cost;              /**< gs_plan_cost_t (0: F2) */
+    gs_real_t w_start[3];      /**< body rate before the manoeuvre [rad/s] (GS_PLAN_COST_EFFORT) */
+    gs_real_t w_end[3];        /**< body rate wanted after it [rad/s] (GS_PLAN_COST_EFFORT) */
 } gs_plan_spin_req_t;
 
 typedef struct {
@@ -94,6 +105,7 @@ typedef struct {
     gs_real_t q_T[4];          /**< attitude reached at T */
     gs_real_t angle_error;     /**< attitude error at T [rad] (axis target: body-x pointing error) */
     gs_real_t F2;              /**< integral of |N|^2 over [0, T] [N^2 m^2 s] */
+    gs_real_t effort;          /**< the GS_PLAN_COST_EFFORT measure of the chosen plan [N m s] */
     gs_real_t cone_margin;     /**< worst angular margin to the cone [rad] */
     uint32_t roots_found;      /**< exact roots (or continuum branches) inside the bounds */
     uint32_t iterations;
@@ -110,8 +122,8 @@ typedef struct {
  *  constraint. *out is written only on GS_OK. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
-/** Least-F2 spin-repointing plan. Statuses as gs_plan_natural, plus GS_ERR_CONFIG for
- *  v_free with an axis target or an unknown target kind, GS_ERR_ZERO_NORM for a zero
+/** Least-F2 (or least-effort, req->cost) spin-repointing plan. Statuses as gs_plan_natural,
+ *  plus GS_ERR_CONFIG for v_free with an axis target, an unknown target kind or cost, GS_ERR_ZERO_NORM for a zero
  *  axis_R, and GS_ERR_RATE_LIMIT when a fixed |v| >= w_max (any sign of v is allowed). */
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
 

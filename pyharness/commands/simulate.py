@@ -19,7 +19,8 @@ JSON_KEYS = ("status", "accumulated_torque_Nms", "accumulated_motor_torque_Nms",
 def register(sub: Any) -> None:
     p = sub.add_parser("simulate", help="closed-loop manoeuvre: onboard plan + C flight module + plant")
     p.add_argument("scenario", nargs="?", help=f"case name ({', '.join(cl.scenario_names())})")
-    p.add_argument("--controller", choices=("qf", "natural", "spin"), default="natural")
+    p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin"), default="natural",
+                   help="purespin: the constant-rate benchmark of thesis Section 5.5.1")
     p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
     p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
     p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")
@@ -29,7 +30,7 @@ def register(sub: Any) -> None:
                    help="PD gains (default: stored tuned gains, else the thesis's)")
     p.add_argument("--coast", type=positive_float, help="coast switch-off threshold on |w - w_d| [rad/s]")
     p.add_argument("--spin-v", type=positive_float, default=cl.NANOSAT_SPIN_V, help="spin rate [rad/s] (spin)")
-    p.add_argument("--end", choices=("rest", "spin"), default="rest", help="spin controller: end at rest or spinning")
+    p.add_argument("--end", choices=("rest", "spin"), default="rest", help="spin/purespin: end at rest or spinning about body x")
     p.add_argument("--target", choices=("host", "cortex-m3", "cortex-m4f"), default="host",
                    help="run the flight module on the host or as emulated Cortex-M code (processor in the loop)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -57,8 +58,8 @@ def _scenario(args) -> cl.Scenario:
 
 def run(args) -> int:
     sc = _scenario(args)
-    if args.end == "spin" and args.controller != "spin":
-        raise UsageError("--end spin needs --controller spin")
+    if args.end == "spin" and args.controller not in ("spin", "purespin"):
+        raise UsageError("--end spin needs --controller spin or purespin")
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
                coast_rad_s=args.coast or 0.0, spin_v=args.spin_v, end=args.end, binding=pil.binding_for(args.target))
     plots = []

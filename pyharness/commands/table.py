@@ -8,8 +8,8 @@ where none are stored). What is compared, per table:
   axisymmetric reference planned for diag(J1, mean(J2, J3)).
 - 4.7: NM-A references planned for spacecraft A flown on bodies with other inertias.
 - 4.8: NM-A with T = 50, 120, 220, 420 s.
-- 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) ending in a pure spin;
-  the thesis's pure-spin benchmark column is printed but not recomputed (not implemented).
+- 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the pure-spin
+  benchmark (constant body rate, Lemma 7), both ending in a pure spin about body x.
 - 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
 """
 
@@ -54,7 +54,7 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
     if table in ("4.4", "4.6", "5.8", "5.7"):
         names = ASY if table == "4.6" else AXI
         ctrls = {"4.4": ["qf", "natural"], "4.6": ["qf", "natural"], "5.8": ["qf", "natural", "spin"],
-                 "5.7": ["spin"]}[table]
+                 "5.7": ["purespin", "spin"]}[table]
         jobs = [(n, c) for n in names for c in ctrls]
     elif table == "4.7":
         jobs = [(j, c) for j, *_ in T47 for c in ("qf", "natural")]
@@ -105,9 +105,14 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
             rows.append([T, qf, nm, saving_percent(qf, nm), _in(q), _in(m), saving_percent(_in(q), _in(m)), ok(q), ok(m)])
         title = f"Table 4.8: NM-A, IN [N m s] against manoeuvre time, {env} environment"
     elif table == "5.7":
-        header = ["case", "thesis_PS", "thesis_SR", "ours_SR_spin_end", "SR_fallback", "ours_PS"]
-        rows = [[n, cases[n]["IN_pure_spin"], cases[n]["IN_spin_repoint_rest"], _in(res[(n, "spin")]),
-                 res[(n, "spin")].fallback, "not implemented"] for n in AXI]
+        header = ["case", "thesis_PS", "thesis_SR", "thesis_saving_%", "ours_PS", "ours_SR", "ours_saving_%",
+                  "PS_meets", "SR_meets", "SR_fallback"]
+        rows = []
+        for n in AXI:
+            p, r = res[(n, "purespin")], res[(n, "spin")]
+            rows.append([n, cases[n]["IN_pure_spin"], cases[n]["IN_spin_repoint_rest"],
+                         saving_percent(cases[n]["IN_pure_spin"], cases[n]["IN_spin_repoint_rest"]),
+                         _in(p), _in(r), saving_percent(_in(p), _in(r)), ok(p), ok(r), r.fallback])
         title = f"Table 5.7: spin repointing (v = 5.236e-3 rad/s), IN [N m s], {env} environment"
     else:
         header = ["case", "thesis_QF", "thesis_NM", "thesis_SR", "ours_QF", "ours_NM", "ours_SR", "SR_fallback",
