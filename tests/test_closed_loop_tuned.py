@@ -104,3 +104,24 @@ def test_table_cli_writes_csv(tmp_path):
     for r in rows:
         assert float(r["thesis_QF"]) > 0 and float(r["ours_NM"]) < 0.5 * float(r["ours_QF"])
         assert r["QF_meets"] == "yes" and r["NM_meets"] == "yes"
+
+
+@pytest.mark.parametrize("controller,end", [("spin", "rest"), ("spin", "spin"), ("purespin", "spin")])
+def test_stored_spin_and_pure_spin_gains_meet_constraints(controller, end):
+    """Tables 5.7 / 5.8: the stored gains of the spin-repointing (least-effort plan) and
+    pure-spin runs meet the final constraints, and reproduce the tuner's figure."""
+    key = controller + ("-spinend" if end == "spin" else "")
+    for n in CASES:
+        stored = cl.stored_gains()["gains"][n][key]
+        r = cl.run(cl.scenario(n), controller, end=end, keep_record=False)
+        assert r.gains == pytest.approx((stored["k_w"], stored["k_q"]))
+        assert r.meets_constraints and r.fallback == "none", (n, key, r.final_q_error_max, r.final_rate_rad_s)
+        assert r.accumulated_torque_Nms == pytest.approx(stored["IN_Nms"], rel=1e-3)
+
+
+def test_table_5_8_ordering_spin_repointing_between_natural_and_qf(tuned_runs):
+    """Thesis Table 5.8: rest-to-rest spin repointing costs less than quaternion feedback
+    and more than natural motion, case by case."""
+    for n in CASES:
+        sr = cl.run(cl.scenario(n), "spin", keep_record=False).accumulated_torque_Nms
+        assert tuned_runs[(n, "natural")].accumulated_torque_Nms < sr < tuned_runs[(n, "qf")].accumulated_torque_Nms, n
