@@ -5,6 +5,7 @@
 #include "geoslew/plan.h"
 #include "geoslew/spin.h"
 #include "quat_inline.h"
+#include "track_internal.h"
 
 #define GS_FSW_MAGIC 0x5F3D2C11u
 #define GS_FSW_MISSED_MAX 100u
@@ -354,13 +355,116 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
     return 1;
 }
 
+/* The control part of a step (reference, tracking law, desaturation, outputs), out of line
+ * so that its locals are not on the stack while the step plans a new manoeuvre. */
+static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in, const gs_real_t q_rel[4],
+                                           const gs_real_t w_off[3], gs_real_t dt, gs_fsw_out_t *out)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    gs_track_out_t to;
+    gs_real_t w_dt[3], q_d[4], w_d[3], dip[3];
+    gs_real_t t_man = GS_R(0.0);
+    gs_status_t st;
+    uint32_t i;
+
+    /* reference for this cycle */
+    gs_copy(q_rel, q_d, 4u);
+    w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
+    if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE) {
+        t_man = (gs_real_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001);
+    }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && t_man + GS_R(0.25) * cfg->dt >= fsw->t_switch) {
+        fsw->phase = (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
+                                                                  : (int32_t)GS_FSW_PHASE_HOLD;
+    }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
+        st = GS_OK;
+        if (fsw->st_sync == 0) {
+            st = gs_coning_stepper_init(&fsw->ref, t_man, cfg->dt, &fsw->st);
+            fsw->st_sync = (st == GS_OK) ? 1 : 0;
+        }
+        fsw->st.mot = &fsw->ref;
+        if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
+        if (st != GS_OK) {
+            fsw->phase = (int32_t)GS_FSW_PHASE_QF;
+            fsw->fallback = (int32_t)GS_FSW_FALLBACK_PLAN;
+            fsw->plan_status = (int32_t)st;
+            fsw->st_sync = 0;
+        }
+    }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
+        gs_copy(fsw->cmd.q_f, q_d, 4u);
+        w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
+        const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
+        gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch), s, c, e[4];
+        th -= four_pi * (gs_real_t)(int32_t)(th / four_pi);
+        gs_sincos(GS_R(0.5) * th, &s, &c);
+        e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
+        gsq_mul(fsw->cmd.q_f, e, q_d);
+        w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
+    }
+
+    /* control */
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF) {
+        fsw->track.cfg.k_w = cfg->k_w_qf; fsw->track.cfg.k_q = cfg->k_q_qf;
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_IDLE) {
+        fsw->track.cfg.k_w = GS_R(0.0); fsw->track.cfg.k_q = GS_R(0.0);
+    } else {
+        fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
+    }
+    for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
+    /* q_rel and in->w were validated by sensors_ok, dt by the timing check; the reference
+     * is checked here, so the tracking law runs without re-validating (track_internal.h) */
+    if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
+    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
+                       fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
+    if (st != GS_OK) { return safe_out(fsw, out, st); }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && cfg->track_err_max > GS_R(0.0) &&
+        to.angle_err > cfg->track_err_max) {
+        fsw->phase = (int32_t)GS_FSW_PHASE_QF;
+        fsw->fallback = (int32_t)GS_FSW_FALLBACK_TRACKING;
+    }
+
+    /* desaturation, eq 5.50: u_des = -k (h_w - h_wd), m = sat(B x u_des / |B|^2) */
+    dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
+    if (cfg->k_desat > GS_R(0.0)) {
+        gs_real_t ud[3], b2 = gsv_dot(in->b_B, in->b_B);
+        for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (in->h_w[i] - cfg->h_wd[i]); }
+        if (b2 > GS_FSW_B2_MIN) {
+            gsv_cross(in->b_B, ud, dip);
+            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp(dip[i] / b2, -cfg->dipole_max, cfg->dipole_max); }
+        }
+        if (!gs_all_finite(dip, 3u)) { dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0); }
+    }
+    if (!gs_all_finite(to.u, 3u) || !gs_all_finite(q_d, 4u) || !gs_all_finite(w_d, 3u)) {
+        return safe_out(fsw, out, GS_ERR_NONFINITE);
+    }
+    gs_copy(to.u, fsw->u, 3u);
+    gs_copy(q_d, fsw->q_d, 4u);
+    gs_copy(w_dt, fsw->w_d, 3u);
+    gs_copy(to.u, out->torque, 3u);
+    gs_copy(dip, out->dipole, 3u);
+    gs_copy(q_d, out->q_d, 4u);
+    gs_copy(w_dt, out->w_d, 3u);
+    out->angle_err = to.angle_err;
+    out->w_err = to.w_err;
+    out->t_man = t_man;
+    out->status = (int32_t)GS_OK;
+    out->phase = fsw->phase;
+    out->fallback = fsw->fallback;
+    out->plan_status = fsw->plan_status;
+    out->coasting = to.coasting;
+    out->missed = fsw->missed;
+    out->faults = fsw->faults;
+    return GS_OK;
+}
+
 gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
 {
     gs_fsw_cfg_t *cfg;
-    gs_track_out_t to;
-    gs_real_t q[4], q_oi[4], qc[4], q_rel[4], w_off[3], w_dt[3], q_d[4], w_d[3], dip[3];
-    gs_real_t dt, t_man = GS_R(0.0);
-    gs_status_t st;
+    gs_real_t q[4], q_oi[4], qc[4], q_rel[4], w_off[3], w_dt[3];
+    gs_real_t dt;
     int32_t resync = 0;
     uint32_t i, d, n;
 
@@ -413,92 +517,5 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->track.coasting = 0;
     }
 
-    /* reference for this cycle */
-    gs_copy(q_rel, q_d, 4u);
-    w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-    if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE) {
-        t_man = (gs_real_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001);
-    }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && t_man + GS_R(0.25) * cfg->dt >= fsw->t_switch) {
-        fsw->phase = (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
-                                                                  : (int32_t)GS_FSW_PHASE_HOLD;
-    }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
-        st = GS_OK;
-        if (fsw->st_sync == 0) {
-            st = gs_coning_stepper_init(&fsw->ref, t_man, cfg->dt, &fsw->st);
-            fsw->st_sync = (st == GS_OK) ? 1 : 0;
-        }
-        fsw->st.mot = &fsw->ref;
-        if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
-        if (st != GS_OK) {
-            fsw->phase = (int32_t)GS_FSW_PHASE_QF;
-            fsw->fallback = (int32_t)GS_FSW_FALLBACK_PLAN;
-            fsw->plan_status = (int32_t)st;
-            fsw->st_sync = 0;
-        }
-    }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
-        gs_copy(fsw->cmd.q_f, q_d, 4u);
-        w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
-        const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
-        gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch), s, c, e[4];
-        th -= four_pi * (gs_real_t)(int32_t)(th / four_pi);
-        gs_sincos(GS_R(0.5) * th, &s, &c);
-        e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
-        gsq_mul(fsw->cmd.q_f, e, q_d);
-        w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-    }
-
-    /* control */
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF) {
-        fsw->track.cfg.k_w = cfg->k_w_qf; fsw->track.cfg.k_q = cfg->k_q_qf;
-    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_IDLE) {
-        fsw->track.cfg.k_w = GS_R(0.0); fsw->track.cfg.k_q = GS_R(0.0);
-    } else {
-        fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
-    }
-    for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
-    st = gs_track_step(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                       fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
-    if (st != GS_OK) { return safe_out(fsw, out, st); }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && cfg->track_err_max > GS_R(0.0) &&
-        to.angle_err > cfg->track_err_max) {
-        fsw->phase = (int32_t)GS_FSW_PHASE_QF;
-        fsw->fallback = (int32_t)GS_FSW_FALLBACK_TRACKING;
-    }
-
-    /* desaturation, eq 5.50: u_des = -k (h_w - h_wd), m = sat(B x u_des / |B|^2) */
-    dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
-    if (cfg->k_desat > GS_R(0.0)) {
-        gs_real_t ud[3], b2 = gsv_dot(in->b_B, in->b_B);
-        for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (in->h_w[i] - cfg->h_wd[i]); }
-        if (b2 > GS_FSW_B2_MIN) {
-            gsv_cross(in->b_B, ud, dip);
-            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp(dip[i] / b2, -cfg->dipole_max, cfg->dipole_max); }
-        }
-        if (!gs_all_finite(dip, 3u)) { dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0); }
-    }
-    if (!gs_all_finite(to.u, 3u) || !gs_all_finite(q_d, 4u) || !gs_all_finite(w_d, 3u)) {
-        return safe_out(fsw, out, GS_ERR_NONFINITE);
-    }
-    gs_copy(to.u, fsw->u, 3u);
-    gs_copy(q_d, fsw->q_d, 4u);
-    gs_copy(w_dt, fsw->w_d, 3u);
-    gs_copy(to.u, out->torque, 3u);
-    gs_copy(dip, out->dipole, 3u);
-    gs_copy(q_d, out->q_d, 4u);
-    gs_copy(w_dt, out->w_d, 3u);
-    out->angle_err = to.angle_err;
-    out->w_err = to.w_err;
-    out->t_man = t_man;
-    out->status = (int32_t)GS_OK;
-    out->phase = fsw->phase;
-    out->fallback = fsw->fallback;
-    out->plan_status = fsw->plan_status;
-    out->coasting = to.coasting;
-    out->missed = fsw->missed;
-    out->faults = fsw->faults;
-    return GS_OK;
+    return fsw_control(fsw, in, q_rel, w_off, dt, out);
 }

@@ -73,7 +73,9 @@ static inline gs_status_t gsq_check_unit(const gs_real_t q[4], gs_real_t o[4])
           n2 <= (GS_R(1.0) + GS_QUAT_NORM_TOL) * (GS_R(1.0) + GS_QUAT_NORM_TOL))) {
         return GS_ERR_NOT_UNIT;
     }
-    k = gs_rsqrt_near1(n2);
+    /* already unit to 1e-4 (the common case): one Newton step from 1 leaves a relative
+     * error below 3.8e-9; otherwise the full rsqrt */
+    k = (gs_fabs(n2 - GS_R(1.0)) < GS_R(1.0e-4)) ? GS_R(1.5) - GS_R(0.5) * n2 : gs_rsqrt_near1(n2);
     o[0] = q[0] * k; o[1] = q[1] * k; o[2] = q[2] * k; o[3] = q[3] * k;
     return GS_OK;
 }

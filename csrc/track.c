@@ -2,6 +2,7 @@
 #include "geoslew/track.h"
 
 #include "quat_inline.h"
+#include "track_internal.h"
 
 #define GS_TRACK_MAGIC 0x7A4C3B01u
 
@@ -28,13 +29,33 @@ static int rates_ok(const gs_real_t w[3])
     return gs_fabs(w[0]) <= GS_RATE_MAX && gs_fabs(w[1]) <= GS_RATE_MAX && gs_fabs(w[2]) <= GS_RATE_MAX;
 }
 
+/* The PD law itself (eq 4.80, short way), on validated unit quaternions and finite rates. */
+static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
+                      const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
+                      gs_real_t *w_err, gs_real_t *angle_err)
+{
+    gs_real_t qdc[4], qe[4], we[3], kq, vn;
+    uint32_t i;
+    gsq_conj(q_d, qdc);
+    gsq_mul(qdc, q, qe);
+    kq = (qe[0] < GS_R(0.0)) ? -cfg->k_q : cfg->k_q;
+    for (i = 0u; i < 3u; ++i) { we[i] = w[i] - w_d[i]; }
+    for (i = 0u; i < 3u; ++i) {
+        u[i] = -cfg->J[i] * (cfg->k_w * we[i] + kq * qe[i + 1u]);
+    }
+    if (w_err != 0) { *w_err = gsv_norm(we); }
+    if (angle_err != 0) {
+        vn = gsv_norm(&qe[1]);
+        *angle_err = GS_R(2.0) * gs_atan2(vn, gs_fabs(qe[0]));
+    }
+}
+
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
                         gs_real_t *w_err, gs_real_t *angle_err)
 {
-    gs_real_t qn[4], qdn[4], qdc[4], qe[4], we[3], sgn, vn;
+    gs_real_t qn[4], qdn[4];
     gs_status_t st;
-    uint32_t i;
     if (cfg == 0 || q == 0 || w == 0 || q_d == 0 || w_d == 0 || u == 0) { return GS_ERR_NULL; }
     st = gsq_check_unit(q, qn);
     if (st != GS_OK) { return st; }
@@ -42,18 +63,7 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
     if (st != GS_OK) { return st; }
     if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
     if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
-    gsq_conj(qdn, qdc);
-    gsq_mul(qdc, qn, qe);
-    sgn = (qe[0] < GS_R(0.0)) ? GS_R(-1.0) : GS_R(1.0);
-    for (i = 0u; i < 3u; ++i) { we[i] = w[i] - w_d[i]; }
-    for (i = 0u; i < 3u; ++i) {
-        u[i] = -cfg->k_w * cfg->J[i] * we[i] - cfg->k_q * cfg->J[i] * sgn * qe[i + 1u];
-    }
-    if (w_err != 0) { *w_err = gsv_norm(we); }
-    if (angle_err != 0) {
-        vn = gsv_norm(&qe[1]);
-        *angle_err = GS_R(2.0) * gs_atan2(vn, gs_fabs(qe[0]));
-    }
+    track_law(cfg, qn, w, qdn, w_d, u, w_err, angle_err);
     return GS_OK;
 }
 
@@ -69,7 +79,7 @@ gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], 
     step = cfg->du_max * dt;
     for (i = 0u; i < 3u; ++i) {
         r[i] = gs_clamp(gs_clamp(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
-        if (r[i] != u_cmd[i]) { mask |= (int32_t)(1u << i); }
+        if (!gs_same_bits(r[i], u_cmd[i])) { mask |= (int32_t)(1u << i); }
     }
     gs_copy(r, u, 3u);
     if (limited != 0) { *limited = mask; }
@@ -109,15 +119,28 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
                           const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                           int32_t coast_allowed, gs_track_out_t *out)
 {
+    gs_real_t qn[4], qdn[4];
+    gs_status_t st;
+    if (tr == 0 || out == 0 || q == 0 || w == 0 || q_d == 0 || w_d == 0) { return GS_ERR_NULL; }
+    if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
+    st = gsq_check_unit(q, qn);
+    if (st == GS_OK) { st = gsq_check_unit(q_d, qdn); }
+    if (st != GS_OK) { return st; }
+    if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
+    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
+    return gst_track_step_trusted(tr, qn, w, qdn, w_d, dt, coast_allowed, out);
+}
+
+gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
+                                   const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
+                                   int32_t coast_allowed, gs_track_out_t *out)
+{
     gs_track_out_t o;
     gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     int32_t coasting;
     gs_status_t st;
-    if (tr == 0 || out == 0) { return GS_ERR_NULL; }
-    if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
-    if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
-    st = gs_track_pd(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
-    if (st != GS_OK) { return st; }
+    track_law(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
     coasting = tr->coasting;
     if (coast_allowed == 0 || !(tr->cfg.coast_off > GS_R(0.0))) {
         coasting = 0;

@@ -80,6 +80,6 @@ def test_sizes_and_stack_report(core):
     # every geoslew C function has a gcc -fstack-usage frame, and the disassembly's
     # prologue reading agrees with it (or is smaller when gcc counts padding)
     frames = rep["frames"]
-    for name in ("gs_fsw_step", "gs_plan_natural", "gs_track_pd", "gs_coning_stepper_next"):
+    for name in ("gs_fsw_step", "gs_plan_natural", "gs_track_step", "gs_coning_stepper_next"):
         assert "su" in frames[name], name
         assert frames[name]["asm"] <= frames[name]["su"] + 8, (name, frames[name])

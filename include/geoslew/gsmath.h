@@ -43,6 +43,13 @@ static inline int gs_isfinite(gs_real_t x)
 #endif
 }
 
+/** Nonzero when a and b have the same bit pattern (for finite values: a == b, except
+ *  that -0 and +0 differ); integer work where float compares are software helpers. */
+static inline int gs_same_bits(gs_real_t a, gs_real_t b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
 /** 1/sqrt(x) for x within 1% of 1 (re-normalising a nearly unit quaternion): the hardware
  *  square root where there is one, else two Newton steps from 1 (relative error < 1e-11,
  *  no software sqrt). */
