@@ -132,6 +132,8 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     out["flight_step"] = {"instructions": max(s.instructions for s in stats[1:]) - overhead[0],
                           "cycles_est": max(s.cycles_est for s in stats[1:]) - overhead[1]}
     first_step = stats[0].instructions - overhead[0]
+    steps = sorted(s.instructions - overhead[0] for s in stats[1:])
+    flight_step_median = steps[len(steps) // 2]
 
     w = _Worst(t, overhead)
     ok_n = 0
@@ -150,6 +152,7 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period},
              "flight_step_with_onboard_plan": first_step,
+             "flight_step_median_instructions": flight_step_median,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
     return out, extra
 
@@ -213,7 +216,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"{c}: flight step {shares[c]['1Hz'] * 100:.3f} % of a 30 MHz CPU at 1 Hz, "
               f"{shares[c]['10Hz'] * 100:.3f} % at 10 Hz; natural plan {plan_s[c]['plan_natural'] * 1e3:.1f} ms, "
               f"spin plan {plan_s[c]['plan_spin'] * 1e3:.1f} ms at 30 MHz; "
-              f"flight step that plans onboard {extras[c]['flight_step_with_onboard_plan']:,} instructions")
+              f"flight step that plans onboard {extras[c]['flight_step_with_onboard_plan']:,} instructions; "
+              f"median flight step {extras[c]['flight_step_median_instructions']:,} (the worst one re-anchors "
+              f"the reference recurrence)")
     print()
     for c in pil.CORES:
         im = per_core_image[c]
