@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import asdict, dataclass, field, replace
 from importlib import resources
 from typing import Any
@@ -59,6 +60,8 @@ class Scenario:
     altitude_m: float | None = None
     inclination_rad: float | None = None
     arg_lat_rad: float = 0.0
+    spin_v: float | None = None        # spin rate of the case (solar-sail cases) [rad/s]
+    orbit_frame: bool = False          # q0, qf relative to the RTN orbit frame (Chapter 5)
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -72,18 +75,47 @@ def _normalised(q) -> tuple[float, float, float, float]:
     return tuple(float(x) for x in a / n)  # type: ignore[return-value]
 
 
+def _sail_cases() -> dict[str, Any]:
+    ss = load_cases()["solar_sail"]
+    return {**ss["geocentric_cases"], **ss["heliocentric_cases"]}
+
+
 def scenario_names() -> list[str]:
-    return sorted(load_cases()["natural_motion"]["cases"])
+    """NM-A..J, and SR-A..H with /1 or /2 for the first or second (v, T) of the case."""
+    return sorted(load_cases()["natural_motion"]["cases"]) + [
+        f"{n}/{k + 1}" for n, c in sorted(_sail_cases().items()) for k in range(len(c["results"]))]
+
+
+_EXPR = re.compile(r"(\d+)pi")
+
+
+def _quaternion(value: Any) -> tuple[float, float, float, float]:
+    """A case quaternion: a list, or the printed form '[cos(7pi/72), 0, -sin(7pi/72), 0]'."""
+    if isinstance(value, str):
+        text = _EXPR.sub(r"\1*pi", value.strip().strip("[]"))
+        env = {"__builtins__": {}, "cos": math.cos, "sin": math.sin, "pi": math.pi}
+        value = [float(eval(part, env)) for part in text.split(",")]  # noqa: S307 - case data only
+    return _normalised(value)
 
 
 def scenario(name: str, T_s: float | None = None) -> Scenario:
-    """A natural-motion case of thesis_cases.json by name (NM-A ... NM-J)."""
+    """A case of thesis_cases.json by name: a natural-motion case (NM-A ... NM-J), or a
+    solar-sail case SR-A..H with the index of its (v, T) pair, e.g. "SR-A/2" (default /1).
+    Sail cases are relative to the RTN orbit frame and end in a pure spin at v."""
     nm = load_cases()["natural_motion"]
-    if name not in nm["cases"]:
-        raise KeyError(f"unknown scenario {name!r}; choose one of {', '.join(scenario_names())}")
-    c = nm["cases"][name]
-    return Scenario(name, _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]), _normalised(c["q0"]),
-                    _normalised(c["qf"]), float(T_s if T_s is not None else nm["T_s"]))
+    if name in nm["cases"]:
+        c = nm["cases"][name]
+        return Scenario(name, _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]), _normalised(c["q0"]),
+                        _normalised(c["qf"]), float(T_s if T_s is not None else nm["T_s"]))
+    base, _, idx = name.partition("/")
+    sails = _sail_cases()
+    if base in sails and (idx == "" or (idx.isdigit() and 1 <= int(idx) <= len(sails[base]["results"]))):
+        c = sails[base]
+        res = c["results"][int(idx or "1") - 1]
+        return Scenario(f"{base}/{idx or '1'}", _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]),
+                        _quaternion(c["q0"]), _quaternion(c["qf"]),
+                        float(T_s if T_s is not None else res["T_s"]), spin_v=float(res["v"]), orbit_frame=True)
+    raise KeyError(f"unknown scenario {name!r}; choose one of {', '.join(scenario_names())}")
 
 
 def custom(vehicle: str, q0, qf, T_s: float, name: str = "custom") -> Scenario:
@@ -101,6 +133,13 @@ def thesis_gains(controller: str) -> tuple[float, float]:
     if controller == "purespin":
         return 1.7, 0.29
     g = nm["gains_NMA"]["qf" if controller == "qf" else "natural"]
+    return float(g["k_w"]), float(g["k_q"])
+
+
+def sail_gains(controller: str) -> tuple[float, float]:
+    """Gains of Section 5.4 (the thesis's SR-B gains): spin repointing 0.8 / 0.1, pure spin
+    2.1 / 0.036 (also used for quaternion feedback, for which the thesis gives none)."""
+    g = load_cases()["solar_sail"]["gains_SRB"]["spin_repoint" if controller == "spin" else "pure_spin"]
     return float(g["k_w"]), float(g["k_q"])
 
 
@@ -193,14 +232,15 @@ class FswController:
         dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
         if self.log:
             self.rows.append((t_s, st, o.phase, o.fallback, o.coasting, float(o.angle_err), float(o.w_err),
-                              *[float(x) for x in o.q_d], *[float(x) for x in o.w_d]))
+                              *[float(x) for x in o.q_d], *[float(x) for x in o.w_d], o.plan_status))
         return Command(torque, dip if np.any(dip != 0.0) else None)
 
     def table(self) -> dict[str, np.ndarray]:
-        a = np.array(self.rows, dtype=float).reshape(-1, 14)
+        a = np.array(self.rows, dtype=float).reshape(-1, 15)
         return {"t_s": a[:, 0], "status": a[:, 1].astype(int), "phase": a[:, 2].astype(int),
                 "fallback": a[:, 3].astype(int), "coasting": a[:, 4].astype(int),
-                "angle_err_rad": a[:, 5], "w_err_rad_s": a[:, 6], "q_d": a[:, 7:11], "w_d": a[:, 11:14]}
+                "angle_err_rad": a[:, 5], "w_err_rad_s": a[:, 6], "q_d": a[:, 7:11], "w_d": a[:, 11:14],
+                "plan_status": a[:, 14].astype(int)}
 
 
 def make_environment(vehicle, environment: str) -> SpaceEnvironment:
@@ -243,18 +283,29 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if gains is None:
         # runs that end spinning about body x are tuned separately ("<controller>-spinend")
         gains = (tuned_gains(sc.name, controller + ("-spinend" if end == "spin" else ""), sc.T_s)
-                 or thesis_gains(controller))
+                 or (sail_gains(controller) if sc.orbit_frame else thesis_gains(controller)))
     # the quaternion-feedback gains are also those of the fallback
-    gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s) or thesis_gains("qf"))
+    gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s)
+                                                 or (sail_gains("qf") if sc.orbit_frame else thesis_gains("qf")))
     nm = load_cases()["natural_motion"]
     tau = float(nm["stabilise_tau_s"]) if tau_s is None else float(tau_s)
     wheels = vehicle.wheels
+    if wheels is not None:
+        u_max, du_max, h_max = wheels.max_torque_Nm, wheels.torque_rate_limit_Nm_s, wheels.max_momentum_Nms
+    else:  # a continuous torque actuator (sail B): rate-limited, no torque or momentum limit given
+        act = vehicle.torque_actuator
+        u_max = act.max_torque_Nm if act.max_torque_Nm is not None else 1e3
+        du_max, h_max = act.torque_rate_limit_Nm_s, 1e12
+    if sc.spin_v is not None and spin_v == NANOSAT_SPIN_V:
+        spin_v = sc.spin_v
+    orbital_frame = orbital_frame or sc.orbit_frame
     cfg: dict[str, Any] = dict(
         J=tuple(J_true), J_plan=tuple(J_fsw), dt=dt_s, k_w_qf=gains_qf[0], k_q_qf=gains_qf[1],
-        k_w_track=gains[0], k_q_track=gains[1], u_max=wheels.max_torque_Nm,
-        du_max=wheels.torque_rate_limit_Nm_s, h_max=wheels.max_momentum_Nms, tau=tau,
+        k_w_track=gains[0], k_q_track=gains[1], u_max=u_max, du_max=du_max, h_max=h_max, tau=tau,
         coast_off=coast_rad_s, coast_on=coast_rad_s,
     )
+    if sc.spin_v is not None:  # plan within 1.5 spin rates (the sail manoeuvres are slow)
+        cfg["w_max"] = 1.5 * sc.spin_v
     if orbital_frame:
         cfg["orbital_frame"] = 1
     if fsw_overrides:
@@ -270,6 +321,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
         state.q = q_bi / np.linalg.norm(q_bi)
         state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
+    if sc.spin_v is not None:  # a sail case starts in its pure spin about body x (Chapter 5)
+        state.w_B_rad_s = state.w_B_rad_s + np.array([sc.spin_v, 0.0, 0.0])
     plant = Plant(vehicle, state)
     rec = simulate(plant, make_environment(vehicle, environment), ctrl,
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
@@ -335,8 +388,9 @@ def _result(sc: Scenario, controller: str, gains, environment: str, rec: Simulat
 
 
 def _plan_status(log: dict[str, np.ndarray]) -> int:
-    return 0 if int(log["fallback"][-1]) == 0 else -1
+    """gs_status_t of the onboard plan, as the flight module reported it."""
+    return int(log["plan_status"][-1])
 
 
-__all__ = ["Scenario", "Result", "scenario", "scenario_names", "custom", "run", "thesis_gains",
+__all__ = ["Scenario", "Result", "scenario", "scenario_names", "custom", "run", "thesis_gains", "sail_gains",
            "tuned_gains", "stored_gains", "Q_TOL", "W_TOL", "PHASES"]

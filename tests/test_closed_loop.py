@@ -131,3 +131,31 @@ def test_desaturation_through_magnetorquers_sail_a():
         assert np.all(np.abs(rec.magnetorquer_dipole_Am2) <= 100.0)
         assert 2 * np.degrees(np.arccos(min(1.0, abs(rec.q[-1][0])))) < 0.5
     assert h_end[0.005] < 0.5 * h_end[0.0], h_end
+
+
+def test_sail_cases_by_name():
+    """Chapter 5 cases resolve by name: RTN-relative, the case's (v, T), printed quaternions
+    such as SR-F's [cos(7pi/72), 0, -sin(7pi/72), 0] evaluated."""
+    import math
+
+    a2 = cl.scenario("SR-A/2")
+    assert a2.vehicle == "sail_A" and a2.orbit_frame and a2.spin_v == pytest.approx(0.00785) and a2.T_s == 2000.0
+    assert cl.scenario("SR-A").name == "SR-A/1"
+    f = cl.scenario("SR-F/1")
+    assert f.vehicle == "sail_B"
+    assert f.qf == pytest.approx((math.cos(7 * math.pi / 72), 0.0, -math.sin(7 * math.pi / 72), 0.0))
+    assert "SR-H/2" in cl.scenario_names()
+    for bad in ("SR-A/3", "SR-Z", "SR-A/x"):
+        with pytest.raises(KeyError):
+            cl.scenario(bad)
+
+
+def test_sail_case_runs_with_the_torque_actuator_and_reports_its_status():
+    """Sail B has a rate-limited torque actuator, no wheels: the loop runs, deterministic, and
+    says whether the final constraints were met (they are not yet for the sail cases)."""
+    sc = cl.scenario("SR-E/2").with_T(200.0)
+    r1 = cl.run(sc, "purespin", end="spin", keep_record=False)
+    r2 = cl.run(sc, "purespin", end="spin", keep_record=False)
+    assert r1.accumulated_torque_Nms == r2.accumulated_torque_Nms
+    assert r1.status in ("ok", "constraints_not_met") and r1.plan_status == 0
+    assert r1.max_wheel_momentum_Nms == 0.0

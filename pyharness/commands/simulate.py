@@ -29,8 +29,10 @@ def register(sub: Any) -> None:
     p.add_argument("--gains", type=positive_float, nargs=2, metavar=("KW", "KQ"),
                    help="PD gains (default: stored tuned gains, else the thesis's)")
     p.add_argument("--coast", type=positive_float, help="coast switch-off threshold on |w - w_d| [rad/s]")
-    p.add_argument("--spin-v", type=positive_float, default=cl.NANOSAT_SPIN_V, help="spin rate [rad/s] (spin)")
-    p.add_argument("--end", choices=("rest", "spin"), default="rest", help="spin/purespin: end at rest or spinning about body x")
+    p.add_argument("--spin-v", type=positive_float,
+                   help=f"spin rate [rad/s] (default: the sail case's, else {cl.NANOSAT_SPIN_V})")
+    p.add_argument("--end", choices=("rest", "spin"),
+                   help="spin/purespin: end at rest or spinning about body x (default: spin for sail cases, else rest)")
     p.add_argument("--target", choices=("host", "cortex-m3", "cortex-m4f"), default="host",
                    help="run the flight module on the host or as emulated Cortex-M code (processor in the loop)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -58,10 +60,13 @@ def _scenario(args) -> cl.Scenario:
 
 def run(args) -> int:
     sc = _scenario(args)
-    if args.end == "spin" and args.controller not in ("spin", "purespin"):
+    spinning = args.controller in ("spin", "purespin")
+    end = args.end or ("spin" if sc.spin_v is not None and spinning else "rest")
+    if end == "spin" and not spinning:
         raise UsageError("--end spin needs --controller spin or purespin")
+    spin_v = args.spin_v or (sc.spin_v if sc.spin_v is not None else cl.NANOSAT_SPIN_V)
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
-               coast_rad_s=args.coast or 0.0, spin_v=args.spin_v, end=args.end, binding=pil.binding_for(args.target))
+               coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target))
     plots = []
     if args.plot:
         from pyharness.report import plot_run
