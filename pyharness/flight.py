@@ -318,6 +318,18 @@ PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking"}
 
 
+def fsw_config(**cfg: Any) -> dict[str, Any]:
+    """gs_fsw_cfg_t fields: FSW_DEFAULTS updated by cfg; J (principal inertias) required."""
+    vals = dict(FSW_DEFAULTS)
+    unknown = set(cfg) - set(vals) - {"J"}
+    if unknown:
+        raise TypeError(f"unknown gs_fsw_cfg_t fields: {sorted(unknown)}")
+    vals.update(cfg)
+    if "J" not in vals:
+        raise TypeError("J (principal inertias) is required")
+    return vals
+
+
 class Fsw:
     """gs_fsw_t instance (include/geoslew/fsw.h): init on construction, `command`, `step`.
 
@@ -327,13 +339,7 @@ class Fsw:
 
     def __init__(self, binding: Binding, **cfg: Any) -> None:
         self.b = binding
-        vals = dict(FSW_DEFAULTS)
-        unknown = set(cfg) - set(vals) - {"J"}
-        if unknown:
-            raise TypeError(f"unknown gs_fsw_cfg_t fields: {sorted(unknown)}")
-        vals.update(cfg)
-        if "J" not in vals:
-            raise TypeError("J (principal inertias) is required")
+        vals = fsw_config(**cfg)
         c = binding.ffi.new("gs_fsw_cfg_t *")
         for k, v in vals.items():
             if k in ("J", "J_plan", "h_wd"):

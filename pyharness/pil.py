@@ -497,16 +497,10 @@ class PilFsw:
     gs_fsw_out_t fields as attributes. Every step's CallStats is appended to `stats`."""
 
     def __init__(self, target: Target, **cfg: Any) -> None:
-        from pyharness.flight import FSW_DEFAULTS
+        from pyharness.flight import fsw_config
 
         self.t = target
-        vals = dict(FSW_DEFAULTS)
-        unknown = set(cfg) - set(vals) - {"J"}
-        if unknown:
-            raise TypeError(f"unknown gs_fsw_cfg_t fields: {sorted(unknown)}")
-        vals.update(cfg)
-        if "J" not in vals:
-            raise TypeError("J (principal inertias) is required")
+        vals = fsw_config(**cfg)
         vals = {k: (list(v) if isinstance(v, (tuple, list, np.ndarray)) else v) for k, v in vals.items()}
         self.cfg = vals
         target.run("gs_fsw_init", "GS_TGT_FSW_INIT", {"u.fsw_init": vals})
