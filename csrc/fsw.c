@@ -3,6 +3,7 @@
 
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
+#include "geoslew/quat.h"
 #include "geoslew/spin.h"
 #include "quat_inline.h"
 #include "track_internal.h"
@@ -233,14 +234,13 @@ static GS_NOINLINE gs_status_t plan_spin_ref(gs_fsw_t *fsw, const gs_real_t Jp[3
 static GS_NOINLINE gs_status_t plan_purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t T_a, int *ok)
 {
     gs_coning_t *mot = &fsw->ref;
-    gs_real_t qc[4], Q[4], nv, k, amp[3];
+    gs_real_t Q[4], u[3], amp[3];
     gs_status_t st;
-    gsq_conj(q_i, qc);
-    gsq_mul(qc, fsw->cmd.q_f, Q);
-    if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
-    nv = gsv_norm(&Q[1]);
-    k = (nv > GS_R(0.0)) ? GS_R(2.0) * gs_atan2(nv, Q[0]) / (nv * T_a) : GS_R(0.0);
-    mot->a[0] = k * Q[1]; mot->a[1] = k * Q[2]; mot->a[2] = k * Q[3];
+    /* short-way relative rotation q_i* (x) q_f (scalar >= 0), then its principal log */
+    st = gs_quat_error(q_i, fsw->cmd.q_f, Q);
+    if (st == GS_OK) { st = gs_quat_log(Q, 0, u); }
+    if (st != GS_OK) { return st; }
+    mot->a[0] = u[0] / T_a; mot->a[1] = u[1] / T_a; mot->a[2] = u[2] / T_a;
     mot->b = GS_R(0.0);
     gs_copy(q_i, mot->q_i, 4u);
     st = gs_coning_setup(mot);

@@ -1,4 +1,5 @@
 #include "geoslew/natural.h"
+#include "inertia.h"
 #include "quat_inline.h"
 
 gs_status_t gs_natural_init(gs_natural_t *nm, const gs_natural_cfg_t *cfg)
@@ -9,8 +10,9 @@ gs_status_t gs_natural_init(gs_natural_t *nm, const gs_natural_cfg_t *cfg)
     if (nm == 0 || cfg == 0) { return GS_ERR_NULL; }
     J1 = cfg->J1;
     Js = cfg->Js;
-    if (!gs_isfinite(J1) || !gs_isfinite(Js) || !gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
-    if (!(J1 > GS_R(0.0)) || !(Js > GS_R(0.0)) || J1 > GS_R(2.0) * Js) { return GS_ERR_INERTIA; }
+    if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
+    st = gsi_check_axisym(J1, Js);
+    if (st != GS_OK) { return st; }
     c = cfg->w0[0]; w2 = cfg->w0[1]; w3 = cfg->w0[2];
     if (gs_fabs(c) > GS_RATE_MAX || gs_fabs(w2) > GS_RATE_MAX || gs_fabs(w3) > GS_RATE_MAX) { return GS_ERR_RANGE; }
     /* inertia ratios first: no overflow for any finite inertia that passed the checks */

@@ -2,6 +2,7 @@
 #include "geoslew/coning.h"
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
+#include "inertia.h"
 #include "quat_inline.h"
 #include "spin_internal.h"
 
@@ -109,6 +110,13 @@ GS_NOINLINE static void plan_polish(plan_ctx_t *c, gs_real_t a[3])
 
 /* ---- costs and bounds --------------------------------------------------------- */
 
+/* F2 of the spin-family member with rate vector a and spin rate b0: psi = -a_x,
+ * alpha = b0 + psi, zeta = |(a_y, a_z)|, beta = atan2(a_y, a_z). */
+static gs_real_t plan_f2(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    return gsp_f2(c->J, b0, gs_sqrt(a[1] * a[1] + a[2] * a[2]), b0 - a[0], gs_atan2(a[1], a[2]), c->T);
+}
+
 /* sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)| for the spin-family member with
  * rate vector a: w(0) = [v, a_y, a_z], w(T) = [v, a_y cos aT + a_z sin aT, a_z cos aT - a_y sin aT]. */
 static gs_real_t plan_effort(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t F2)
@@ -137,8 +145,7 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
     } else {
         const gs_real_t z2 = a[1] * a[1] + a[2] * a[2];
         if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
-        /* psi = -a_x, alpha = v + psi, beta = atan2(a_y, a_z) */
-        *cost = gsp_f2(c->J, b0, gs_sqrt(z2), b0 - a[0], gs_atan2(a[1], a[2]), c->T);
+        *cost = plan_f2(c, a, b0);
         if (c->effort) { *cost = plan_effort(c, a, b0, *cost); }
         return gs_isfinite(*cost);
     }
@@ -244,6 +251,14 @@ static void plan_u(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t u[3]
     u[2] = k * (c->Q[3] * ch + c->Q[2] * sh);
 }
 
+/* Rate vector a = u / T of the solution at chi on branch n. */
+static void plan_rates(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t a[3])
+{
+    gs_real_t u[3];
+    plan_u(c, n, chi, u);
+    a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
+}
+
 /* Illinois false position on h_n over [xa, xb] (ha, hb of opposite signs). */
 static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb)
 {
@@ -303,12 +318,11 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
     return r2 / (c->w_max * c->w_max);
 }
 
-static void plan_root(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb)
+/* The exact solution at chi on branch n: polish it and offer it as the plan. */
+static void plan_take(plan_ctx_t *c, int32_t n, gs_real_t chi)
 {
-    gs_real_t u[3], a[3];
-    const gs_real_t x = plan_refine(c, n, xa, ha, xb, hb);
-    plan_u(c, n, x, u);
-    a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
+    gs_real_t a[3];
+    plan_rates(c, n, chi, a);
     plan_polish(c, a);
     plan_offer(c, a, c->b0, n);
 }
@@ -328,9 +342,8 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
         gs_real_t r2 = ratio;
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
             /* too close to the bound for the estimate: refine to count it exactly */
-            gs_real_t u[3], a[3], cost;
-            plan_u(c, n, plan_refine(c, n, xa, ha, xb, hb), u);
-            a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
+            gs_real_t a[3], cost;
+            plan_rates(c, n, plan_refine(c, n, xa, ha, xb, hb), a);
             r2 = plan_cost(c, a, c->b0, &cost) ? GS_R(0.0) : GS_R(2.0);
         }
         if (r2 <= GS_R(1.0)) {
@@ -344,7 +357,7 @@ static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32
      * (5% margin for the interpolation) is not refined. */
     if (ratio > GS_R(1.1025) || est > threshold) { return; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
-    plan_root(c, n, xa, ha, xb, hb);
+    plan_take(c, n, plan_refine(c, n, xa, ha, xb, hb));
 }
 
 /* Scan every branch over the admissible chi interval and process each bracketed root. */
@@ -367,12 +380,7 @@ static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
         /* phi does not depend on s (spherical inertia): chi is fixed, one root per branch */
         chi = c->gamma - GS_R(0.5) * c->T * c->b0;
         for (n = nlo; n <= nhi; ++n) {
-            gs_real_t u[3], a[3];
-            plan_u(c, n, chi, u);
-            a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
-            if (pass == 0) { c->roots += 1u; continue; }
-            plan_polish(c, a);
-            plan_offer(c, a, c->b0, n);
+            if (pass == 0) { c->roots += 1u; } else { plan_take(c, n, chi); }
         }
         return GS_OK;
     }
@@ -474,12 +482,10 @@ static gs_status_t plan_enumerate(plan_ctx_t *c)
 static int32_t plan_family_point(plan_ctx_t *c, int32_t n, int32_t m, int32_t v_free, gs_real_t chi,
                                  gs_real_t a[3], gs_real_t *b0, gs_real_t *cost)
 {
-    gs_real_t u[3];
-    plan_u(c, n, chi, u);
+    plan_rates(c, n, chi, a);
     c->evals += 1u;
-    a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
-    /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m */
-    *b0 = v_free ? (GS_R(2.0) * (c->gamma - chi) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m + u[0]) / c->T : c->v;
+    /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m, with s = T a_x */
+    *b0 = v_free ? (GS_R(2.0) * (c->gamma - chi) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T + a[0] : c->v;
     return plan_cost(c, a, *b0, cost);
 }
 
@@ -592,16 +598,6 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     return GS_OK;
 }
 
-static gs_status_t plan_check_inertia(const gs_real_t J[3])
-{
-    if (!gs_all_finite(J, 3u)) { return GS_ERR_NONFINITE; }
-    if (!(J[0] > GS_R(0.0)) || !(J[1] > GS_R(0.0)) || !(J[2] > GS_R(0.0)) ||
-        J[0] > J[1] + J[2] || J[1] > J[0] + J[2] || J[2] > J[0] + J[1]) {
-        return GS_ERR_INERTIA;
-    }
-    return GS_OK;
-}
-
 /* Final check of the chosen plan: attitude reached and the error it leaves. */
 static gs_status_t plan_finish(plan_ctx_t *c, gs_real_t q_T[4])
 {
@@ -617,8 +613,8 @@ gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_ou
     gs_real_t q_T[4], err;
     gs_status_t st;
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
-    if (!gs_isfinite(req->J1) || !gs_isfinite(req->Js)) { return GS_ERR_NONFINITE; }
-    if (!(req->J1 > GS_R(0.0)) || !(req->Js > GS_R(0.0)) || req->J1 > GS_R(2.0) * req->Js) { return GS_ERR_INERTIA; }
+    st = gsi_check_axisym(req->J1, req->Js);
+    if (st != GS_OK) { return st; }
     st = plan_setup(&c, req->q_i, req->q_f, req->T, req->w_max, &req->cone);
     if (st != GS_OK) { return st; }
     c.kind = PLAN_NATURAL;
@@ -672,7 +668,7 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st;
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
-    st = plan_check_inertia(req->J);
+    st = gsi_check_principal(req->J);
     if (st != GS_OK) { return st; }
     if (req->target != GS_TARGET_ATTITUDE && req->target != GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->v_free && req->target == GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
@@ -730,8 +726,7 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     gs_copy(q_T, out->q_T, 4u);
     out->angle_error = err;
     {
-        gs_real_t F2 = gsp_f2(c.J, c.best_b0, gs_sqrt(c.best_a[1] * c.best_a[1] + c.best_a[2] * c.best_a[2]),
-                              c.best_b0 - c.best_a[0], gs_atan2(c.best_a[1], c.best_a[2]), c.T);
+        const gs_real_t F2 = plan_f2(&c, c.best_a, c.best_b0);
         out->F2 = F2;
         out->effort = plan_effort(&c, c.best_a, c.best_b0, F2);
     }

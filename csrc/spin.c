@@ -1,4 +1,5 @@
 #include "geoslew/spin.h"
+#include "inertia.h"
 #include "quat_inline.h"
 #include "spin_internal.h"
 
@@ -45,20 +46,12 @@ gs_status_t gs_spin_sample_grid(const gs_spin_t *sp, gs_real_t t0, gs_real_t dt,
     return gs_coning_sample_grid(&sp->motion, t0, dt, n, q_out, w_out);
 }
 
-static gs_status_t check_inertia(const gs_real_t J[3])
-{
-    if (!gs_all_finite(J, 3u)) { return GS_ERR_NONFINITE; }
-    if (!(J[0] > GS_R(0.0)) || !(J[1] > GS_R(0.0)) || !(J[2] > GS_R(0.0))) { return GS_ERR_INERTIA; }
-    if (J[0] > J[1] + J[2] || J[1] > J[0] + J[2] || J[2] > J[0] + J[1]) { return GS_ERR_INERTIA; }
-    return GS_OK;
-}
-
 gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t t, gs_real_t N[3])
 {
     gs_real_t s, c, z, v, a, r[3];
     gs_status_t st;
     if (sp == 0 || J == 0 || N == 0) { return GS_ERR_NULL; }
-    st = check_inertia(J);
+    st = gsi_check_principal(J);
     if (st != GS_OK) { return st; }
     if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
     if (t < GS_R(0.0) || t > sp->motion.t_max) { return GS_ERR_TIME; }
@@ -95,7 +88,7 @@ gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, g
     gs_real_t r;
     gs_status_t st;
     if (sp == 0 || J == 0 || F2 == 0) { return GS_ERR_NULL; }
-    st = check_inertia(J);
+    st = gsi_check_principal(J);
     if (st != GS_OK) { return st; }
     if (!gs_isfinite(T)) { return GS_ERR_NONFINITE; }
     if (T < GS_R(0.0) || T > sp->motion.t_max) { return GS_ERR_TIME; }
@@ -111,8 +104,9 @@ gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[
     gs_real_t qi[4];
     gs_status_t st;
     if (w0 == 0 || q_i == 0 || out == 0) { return GS_ERR_NULL; }
-    if (!gs_isfinite(J1) || !gs_isfinite(Js) || !gs_all_finite(w0, 3u)) { return GS_ERR_NONFINITE; }
-    if (!(J1 > GS_R(0.0)) || !(Js > GS_R(0.0)) || J1 > GS_R(2.0) * Js) { return GS_ERR_INERTIA; }
+    if (!gs_all_finite(w0, 3u)) { return GS_ERR_NONFINITE; }
+    st = gsi_check_axisym(J1, Js);
+    if (st != GS_OK) { return st; }
     if (gs_fabs(w0[0]) > GS_RATE_MAX || gs_fabs(w0[1]) > GS_RATE_MAX || gs_fabs(w0[2]) > GS_RATE_MAX) {
         return GS_ERR_RANGE;
     }

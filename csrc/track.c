@@ -50,19 +50,30 @@ static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_
     }
 }
 
+/* Validate the law's inputs: unit q, q_d (re-normalised into qn, qdn), finite w, w_d
+ * within GS_RATE_MAX. */
+static gs_status_t track_inputs(const gs_real_t q[4], const gs_real_t w[3], const gs_real_t q_d[4],
+                                const gs_real_t w_d[3], gs_real_t qn[4], gs_real_t qdn[4])
+{
+    gs_status_t st;
+    if (q == 0 || w == 0 || q_d == 0 || w_d == 0) { return GS_ERR_NULL; }
+    st = gsq_check_unit(q, qn);
+    if (st == GS_OK) { st = gsq_check_unit(q_d, qdn); }
+    if (st != GS_OK) { return st; }
+    if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
+    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
+    return GS_OK;
+}
+
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
                         gs_real_t *w_err, gs_real_t *angle_err)
 {
     gs_real_t qn[4], qdn[4];
     gs_status_t st;
-    if (cfg == 0 || q == 0 || w == 0 || q_d == 0 || w_d == 0 || u == 0) { return GS_ERR_NULL; }
-    st = gsq_check_unit(q, qn);
+    if (cfg == 0 || u == 0) { return GS_ERR_NULL; }
+    st = track_inputs(q, w, q_d, w_d, qn, qdn);
     if (st != GS_OK) { return st; }
-    st = gsq_check_unit(q_d, qdn);
-    if (st != GS_OK) { return st; }
-    if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
-    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
     track_law(cfg, qn, w, qdn, w_d, u, w_err, angle_err);
     return GS_OK;
 }
@@ -124,11 +135,8 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
     if (tr == 0 || out == 0 || q == 0 || w == 0 || q_d == 0 || w_d == 0) { return GS_ERR_NULL; }
     if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
     if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
-    st = gsq_check_unit(q, qn);
-    if (st == GS_OK) { st = gsq_check_unit(q_d, qdn); }
+    st = track_inputs(q, w, q_d, w_d, qn, qdn);
     if (st != GS_OK) { return st; }
-    if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
-    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
     return gst_track_step_trusted(tr, qn, w, qdn, w_d, dt, coast_allowed, out);
 }
 
