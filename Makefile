@@ -23,7 +23,7 @@ $(STAMP): pyproject.toml setup.py
 
 # Rebuild the cffi extension in place whenever the C sources or the cdef change.
 $(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py
-	$(PY) -c "import sys; sys.path.insert(0, 'pyharness'); import _build_ffi as b; [f.compile(tmpdir='.', verbose=False) for f in (b.ffi_float, b.ffi_double)]"
+	$(PY) -c "import sys; sys.path.insert(0, 'pyharness'); import _build_ffi as b; [f.compile(tmpdir='.', verbose=False) for f in (b.ffi_float, b.ffi_soft, b.ffi_double)]"
 	touch $(EXT_STAMP)
 
 setup: $(EXT_STAMP)

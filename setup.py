@@ -1,3 +1,3 @@
 from setuptools import setup
 
-setup(cffi_modules=["pyharness/_build_ffi.py:ffi_float", "pyharness/_build_ffi.py:ffi_double"])
+setup(cffi_modules=["pyharness/_build_ffi.py:ffi_float", "pyharness/_build_ffi.py:ffi_soft", "pyharness/_build_ffi.py:ffi_double"])

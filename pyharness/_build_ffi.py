@@ -1,6 +1,8 @@
-"""cffi API-mode builders: `_geoslew_f` (float32 flight build) and `_geoslew_d` (double).
+"""cffi API-mode builders: `_geoslew_f` (float32 flight build), `_geoslew_s` (float32 with
+the integer kernels a core without an FPU gets, GS_SOFT_KERNELS: what Cortex-M3 runs) and
+`_geoslew_d` (double).
 
-Both compile the same csrc/ that CMake builds, against the real public headers.
+All compile the same csrc/ that CMake builds, against the real public headers.
 """
 
 from __future__ import annotations
@@ -13,10 +15,21 @@ ROOT = Path(__file__).resolve().parent.parent
 HEADERS = ["types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h"]
 
 
+# The math layer's integer kernels exist in the float32 builds only.
+FIXED_CDEF = """
+typedef int32_t gs_q30_t;
+gs_q30_t gs_fx_from_real(float x, int32_t e);
+float gs_fx_to_real(gs_q30_t v, int32_t e);
+void gs_fx_sincos(float x, float *s, float *c);
+float gs_fx_sqrt(float x);
+"""
+
+
 def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> FFI:
     ffi = FFI()
-    ffi.cdef(f"typedef {real} gs_real_t;\n" + (ROOT / "pyharness" / "cdef.h").read_text())
-    present = [h for h in HEADERS if (ROOT / "include" / "geoslew" / h).exists()]
+    cdef = f"typedef {real} gs_real_t;\n" + (ROOT / "pyharness" / "cdef.h").read_text()
+    ffi.cdef(cdef + (FIXED_CDEF if real == "float" else ""))
+    present = ["gsmath.h"] + [h for h in HEADERS if (ROOT / "include" / "geoslew" / h).exists()]
     ffi.set_source(
         f"pyharness.{module}",
         "\n".join(f'#include "geoslew/{h}"' for h in present),
@@ -30,8 +43,9 @@ def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> F
 
 
 ffi_float = _builder("_geoslew_f", "float", [])
+ffi_soft = _builder("_geoslew_s", "float", [("GS_SOFT_KERNELS", None)])
 ffi_double = _builder("_geoslew_d", "double", [("GS_REAL_DOUBLE", None)])
 
 if __name__ == "__main__":
-    ffi_float.compile(verbose=False)
-    ffi_double.compile(verbose=False)
+    for f in (ffi_float, ffi_soft, ffi_double):
+        f.compile(verbose=False)

@@ -13,7 +13,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from pyharness import _geoslew_d, _geoslew_f
+from pyharness import _geoslew_d, _geoslew_f, _geoslew_s
 
 ArrayLike = Sequence[float] | np.ndarray
 
@@ -383,4 +383,6 @@ class Fsw:
         return st, self.out
 
 FLOAT = Binding(_geoslew_f, np.float32)
+#: float32 with GS_SOFT_KERNELS: the integer math and stepper kernels that Cortex-M3 runs
+SOFT = Binding(_geoslew_s, np.float32)
 DOUBLE = Binding(_geoslew_d, np.float64)

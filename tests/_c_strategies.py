@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from pyharness.flight import DOUBLE, FLOAT
+from pyharness.flight import DOUBLE, FLOAT, SOFT
 
-BINDINGS = {"float": FLOAT, "double": DOUBLE}
+BINDINGS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
 
 
 def _flush(x: float, tiny: float) -> float:

@@ -29,11 +29,11 @@ from typing import Any, Callable
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, Binding
+from pyharness.flight import Binding, DOUBLE, FLOAT, SOFT
 
 ROOT = Path(__file__).resolve().parents[1]
-BINDINGS = {"float": FLOAT, "double": DOUBLE}
-BOTH = pytest.mark.parametrize("build", ["float", "double"])
+BINDINGS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+BOTH = pytest.mark.parametrize("build", ["float", "soft", "double"])
 SENTINEL = 777.25          # exactly representable in float and double
 SENTINEL_BYTE = b"\x5a"
 NAN, INF = math.nan, math.inf
@@ -443,7 +443,10 @@ SPECS: dict[str, Spec] = _specs()
 for _mod in sorted(Path(__file__).parent.glob("_bad_inputs_*.py")):
     SPECS.update(importlib.import_module(_mod.stem).SPECS)
 
-NOT_STATUS_FUNCTIONS = {"gs_status_str"}  # tested by test_status_strings
+NOT_STATUS_FUNCTIONS = {"gs_status_str",  # tested by test_status_strings
+                        # the math layer's integer kernels return values, not statuses;
+                        # their NaN/Inf/negative handling is in test_fixed_kernels.py
+                        "gs_fx_from_real", "gs_fx_to_real", "gs_fx_sincos", "gs_fx_sqrt"}
 
 
 def public_functions(b: Binding) -> set[str]:

@@ -10,6 +10,32 @@
 
 #include "geoslew/types.h"
 
+/* GS_FIXED_KERNELS: integer (fixed-point) kernels for float32 builds on cores without an
+ * FPU, where every float operation is a library call: this layer's sin/cos and square
+ * root, and the coning stepper's state (coning.h). On by default for ARM without
+ * __ARM_FP (Cortex-M3); define GS_SOFT_KERNELS to select them in any float32 build (the
+ * host's `SOFT` test binding does). Never in the double build. */
+#if !defined(GS_REAL_DOUBLE) && (defined(GS_SOFT_KERNELS) || (defined(__ARM_ARCH) && !defined(__ARM_FP)))
+#define GS_FIXED_KERNELS 1
+#endif
+
+#ifndef GS_REAL_DOUBLE
+/** Q30 fixed point: v represents v 2^-30 (times 2^e where a scale exponent e is given). */
+typedef int32_t gs_q30_t;
+
+/** round(x 2^(30-e)) for |x| < 2^(e+1); larger |x|, NaN and Inf saturate to +-(2^31 - 1). */
+gs_q30_t gs_fx_from_real(float x, int32_t e);
+/** v 2^(e-30), rounded to nearest. */
+float gs_fx_to_real(gs_q30_t v, int32_t e);
+/** sin x and cos x in integer arithmetic (reduction by pi/2 in Q40, Taylor polynomials in
+ *  Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7 below 2^22 rad,
+ *  bounded but not accurate beyond; NaN for NaN or Inf. s and c must not alias. */
+void gs_fx_sincos(float x, float *s, float *c);
+/** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
+ *  an exact rounding check); NaN for x < 0. */
+float gs_fx_sqrt(float x);
+#endif
+
 #ifndef GS_MATH_CUSTOM
 #include <math.h>
 #include <string.h>
@@ -20,6 +46,12 @@ static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2(y, x);
 static inline gs_real_t gs_acos(gs_real_t x) { return acos(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabs(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sin(x); *c = cos(x); }
+#elif defined(GS_FIXED_KERNELS)
+static inline gs_real_t gs_sqrt(gs_real_t x) { return gs_fx_sqrt(x); }
+static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x); }
+static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
+static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
+static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { gs_fx_sincos(x, s, c); }
 #else
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrtf(x); }
 static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x); }
@@ -50,12 +82,12 @@ static inline int gs_same_bits(gs_real_t a, gs_real_t b)
     return memcmp(&a, &b, sizeof a) == 0;
 }
 
-/** 1/sqrt(x) for x within 1% of 1 (re-normalising a nearly unit quaternion): the hardware
- *  square root where there is one, else two Newton steps from 1 (relative error < 1e-11,
- *  no software sqrt). */
+/** 1/sqrt(x) for x within 1% of 1 (re-normalising a nearly unit quaternion): the square
+ *  root where it is cheap, else (GS_FIXED_KERNELS) three Newton steps from 1 (relative
+ *  error < 1e-11, no square root). */
 static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
 {
-#if defined(__ARM_ARCH) && !defined(__ARM_FP)
+#if defined(GS_FIXED_KERNELS)
     gs_real_t k = GS_R(1.5) - GS_R(0.5) * x;
     k = k * (GS_R(1.5) - GS_R(0.5) * x * k * k);
     return k * (GS_R(1.5) - GS_R(0.5) * x * k * k);

@@ -1,0 +1,207 @@
+/* Integer kernels of the math layer for float32 builds (see include/geoslew/gsmath.h).
+ *
+ * On a core without an FPU every float operation is a library call of 30 to 300
+ * instructions; these kernels do their work in 32/64-bit integers and touch the float
+ * format only to unpack their argument and pack their result. */
+#include "geoslew/gsmath.h"
+
+#include <string.h>
+
+#ifndef GS_REAL_DOUBLE
+
+static uint32_t fbits(float x)
+{
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+static float bitsf(uint32_t b)
+{
+    float x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+/* Leading zeros of v != 0. */
+static int32_t clz32(uint32_t v)
+{
+#if defined(__GNUC__)
+    return (int32_t)__builtin_clz(v);
+#else
+    int32_t n = 0;
+    uint32_t i;
+    for (i = 0u; i < 31u && (v & 0x80000000u) == 0u; ++i) { v <<= 1; ++n; }
+    return n;
+#endif
+}
+
+/* (-1)^neg * mag * 2^e rounded to nearest even; results below the normal range flush to
+ * a signed zero, above it give infinity. */
+static float pack(uint32_t neg, uint32_t mag, int32_t e)
+{
+    uint32_t m, low;
+    int32_t lz, E;
+    if (mag == 0u) { return bitsf(neg << 31); }
+    lz = clz32(mag);
+    mag <<= lz;                           /* leading 1 at bit 31 */
+    m = mag >> 8;                         /* 24-bit mantissa */
+    low = mag & 0xFFu;
+    if (low > 0x80u || (low == 0x80u && (m & 1u) != 0u)) {
+        m += 1u;
+        if (m == 0x1000000u) { m >>= 1; lz -= 1; }
+    }
+    E = e + 8 - lz + 150;                 /* value = m * 2^(8 - lz + e) */
+    if (E <= 0) { return bitsf(neg << 31); }
+    if (E >= 255) { return bitsf((neg << 31) | 0x7F800000u); }
+    return bitsf((neg << 31) | ((uint32_t)E << 23) | (m & 0x7FFFFFu));
+}
+
+gs_q30_t gs_fx_from_real(float x, int32_t e)
+{
+    const uint32_t b = fbits(x);
+    const int32_t E = (int32_t)((b >> 23) & 0xFFu);
+    const uint32_t m = (b & 0x7FFFFFu) | 0x800000u;
+    const int32_t sh = E - 120 - e;       /* x 2^(30-e) = m 2^(E - 150 + 30 - e) */
+    uint32_t r;
+    if (E == 0) { return 0; }             /* zero, subnormal */
+    if (sh >= 8) {
+        r = 0x7FFFFFFFu;                  /* outside |x| < 2^(e+1): saturate (and NaN, Inf) */
+    } else if (sh >= 0) {
+        r = m << sh;
+    } else if (sh > -25) {
+        r = (m + (1u << (-sh - 1))) >> (-sh);
+    } else {
+        r = 0u;
+    }
+    return ((b >> 31) != 0u) ? -(gs_q30_t)r : (gs_q30_t)r;
+}
+
+float gs_fx_to_real(gs_q30_t v, int32_t e)
+{
+    return (v < 0) ? pack(1u, 0u - (uint32_t)v, e - 30) : pack(0u, (uint32_t)v, e - 30);
+}
+
+/* Q30 product, rounded. */
+static int32_t mul30(int32_t a, int32_t b)
+{
+    return (int32_t)(((int64_t)a * b + (1 << 29)) >> 30);
+}
+
+#define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */
+#define FX_2OPI_Q32 UINT64_C(2734261102)     /* 2/pi 2^32 */
+
+void gs_fx_sincos(float x, float *s, float *c)
+{
+    const uint32_t b = fbits(x);
+    const uint32_t ax = b & 0x7FFFFFFFu;
+    const int32_t E = (int32_t)(ax >> 23);
+    uint32_t rm, rneg = 0u, n = 0u, sm;
+    int32_t re, t, S, C;
+    float sr, cr;
+    if (E == 0xFF) { *s = x - x; *c = x - x; return; }      /* NaN in, NaN out */
+    if (E < 115) { *s = x; *c = GS_R(1.0); return; }         /* |x| < 2^-12: x and 1 are exact floats of sin, cos */
+    if (ax <= 0x3F490FDAu) {                                 /* |x| <= pi/4: no reduction */
+        rm = (ax & 0x7FFFFFu) | 0x800000u;
+        re = E - 150;
+    } else {
+        /* |x| in Q40 (exact below 2^22 rad; beyond, bounded but inaccurate), minus n pi/2 */
+        const int32_t sh = (E > 148 ? 148 : E) - 110;
+        const uint64_t X = (uint64_t)((ax & 0x7FFFFFu) | 0x800000u) << sh;
+        int64_t r;
+        uint64_t mag;
+        n = (uint32_t)((((X >> 32) * FX_2OPI_Q32) + (UINT64_C(1) << 39)) >> 40);
+        r = (int64_t)X - (int64_t)n * FX_PIO2_Q40;
+        if (r > FX_PIO2_Q40 / 2) { r -= FX_PIO2_Q40; n += 1u; }
+        if (r < -FX_PIO2_Q40 / 2) { r += FX_PIO2_Q40; n -= 1u; }
+        rneg = (r < 0) ? 1u : 0u;
+        mag = (uint64_t)(rneg != 0u ? -r : r);               /* < 2^40 */
+        if ((mag >> 32) != 0u) {
+            const int32_t k = 32 - clz32((uint32_t)(mag >> 32));
+            rm = (uint32_t)(mag >> k);
+            re = k - 40;
+        } else {
+            rm = (uint32_t)mag;
+            re = -40;
+        }
+    }
+    /* t = r^2 in Q30 from r = rm 2^re (rm < 2^32) */
+    {
+        const int32_t lz = clz32(rm | 1u);
+        const uint32_t top = rm << lz;                       /* r = top 2^(re - lz) */
+        const int32_t sh = 2 * (re - lz) + 30;               /* r^2 2^30 = top^2 2^(2(re - lz) + 30) */
+        const uint64_t sq = (uint64_t)top * top;             /* < 2^64 */
+        t = (sh <= 0 && sh > -64) ? (int32_t)(sq >> (-sh)) : 0;
+        rm = top >> 1;                                       /* keep 31 bits for the product below */
+        re = re - lz + 1;
+    }
+    /* sin r = r S(t), cos r = C(t): Taylor to t^4 and t^5 on |r| <= pi/4 (truncation
+     * below 2.3e-9 relative), Horner in Q30 */
+    S = 2959;
+    S = -213044 + mul30(S, t);
+    S = 8947849 + mul30(S, t);
+    S = -178956971 + mul30(S, t);
+    S = 1073741824 + mul30(S, t);
+    C = -296;
+    C = 26631 + mul30(C, t);
+    C = -1491308 + mul30(C, t);
+    C = 44739243 + mul30(C, t);
+    C = -536870912 + mul30(C, t);
+    C = 1073741824 + mul30(C, t);
+    sm = (uint32_t)(((uint64_t)rm * (uint32_t)S) >> 30);
+    sr = pack(rneg, sm, re);
+    cr = pack(0u, (uint32_t)C, -30);
+    switch (n & 3u) {
+    case 0u: *s = sr; *c = cr; break;
+    case 1u: *s = cr; *c = -sr; break;
+    case 2u: *s = -sr; *c = -cr; break;
+    default: *s = -cr; *c = sr; break;
+    }
+    if ((b >> 31) != 0u) { *s = -*s; }
+}
+
+/* 1/sqrt(u) at the midpoints of the 12 quarter-intervals of u in [1, 4), Q30: the Newton
+ * start below (within 5.9 %). */
+static const uint32_t rsqrt_seed[12] = {
+    1012333500u, 915690104u, 842312387u, 784150157u, 736580814u, 696735698u,
+    662727842u, 633258380u, 607400100u, 584471019u, 563956835u, 545461392u,
+};
+
+float gs_fx_sqrt(float x)
+{
+    const uint32_t b = fbits(x);
+    int32_t E = (int32_t)((b >> 23) & 0xFFu);
+    uint32_t m = b & 0x7FFFFFu, u, y, r;
+    uint64_t N4, d;
+    uint32_t i;
+    if ((b & 0x7FFFFFFFu) == 0u) { return x; }              /* +-0 */
+    if ((b >> 31) != 0u) { return bitsf(0x7FC00000u); }     /* negative, -Inf, -NaN */
+    if (E == 0xFF) { return x; }                             /* +Inf, NaN */
+    if (E == 0) {                                            /* subnormal: normalise */
+        const int32_t lz = clz32(m) - 8;
+        m <<= lz;
+        E = 1 - lz;
+    }
+    m = (m & 0x7FFFFFu) | 0x800000u;                         /* x = m 2^(E - 150) */
+    E -= 127;
+    if ((E & 1) != 0) { m <<= 1; E -= 1; }                   /* x = m 2^-23 2^E, E even, u = m 2^-23 in [1, 4) */
+    u = m << 6;                                              /* u in Q29 */
+    y = rsqrt_seed[(m >> 21) - 4u];                          /* 1/sqrt(u), Q30 */
+    for (i = 0u; i < 3u; ++i) {                              /* y (3 - u y^2) / 2: error 5.9e-2, 5.3e-3, 4.2e-5, 2.7e-9 */
+        const uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 30);          /* Q30 */
+        const uint32_t uy2 = (uint32_t)(((uint64_t)u * y2) >> 29);        /* Q30, about 1 */
+        y = (uint32_t)(((uint64_t)y * (0xC0000000u - uy2)) >> 31);
+    }
+    r = (uint32_t)((((uint64_t)u * y) + (UINT64_C(1) << 35)) >> 36);  /* sqrt(u) 2^23, within one unit */
+    /* round to nearest: r = sqrt(N) rounded, N = m 2^23; (2r - 1)^2 <= 4N < (2r + 1)^2 */
+    N4 = (uint64_t)m << 25;
+    d = 2u * (uint64_t)r + 1u;
+    if (d * d <= N4) { r += 1u; }
+    d = 2u * (uint64_t)r - 1u;
+    if (d * d > N4) { r -= 1u; }
+    return bitsf((uint32_t)(E / 2 + 127) << 23 | (r & 0x7FFFFFu));
+}
+
+#else
+typedef int gs_math_double_build_has_no_integer_kernels;
+#endif /* GS_REAL_DOUBLE */
