@@ -64,6 +64,76 @@ gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], 
     return GS_OK;
 }
 
+#ifdef GS_FIXED_KERNELS
+/* Q30 kernels of the stepper: the same compose and recurrence in integers. */
+static int32_t fx_mul2(int32_t a, int32_t b, int32_t c, int32_t d)   /* (a b + c d) 2^-30, rounded */
+{
+    return (int32_t)(((int64_t)a * b + (int64_t)c * d + (INT64_C(1) << 29)) >> 30);
+}
+
+static void fx_anchor(gs_coning_stepper_t *st)
+{
+    const gs_real_t t = st->t0 + (gs_real_t)st->k * st->dt;
+    gs_real_t s, c;
+    gs_sincos(GS_R(0.5) * st->mot->amag * t, &s, &c);
+    st->sa = gs_fx_from_real(s, 0); st->ca = gs_fx_from_real(c, 0);
+    gs_sincos(GS_R(0.5) * st->mot->b * t, &s, &c);
+    st->sb = gs_fx_from_real(s, 0); st->cb = gs_fx_from_real(c, 0);
+}
+
+static void fx_prepare(gs_coning_stepper_t *st)
+{
+    const gs_coning_t *m = st->mot;
+    const gs_real_t amax = gs_max(gs_fabs(m->a[1]), gs_fabs(m->a[2]));
+    gs_real_t s, c;
+    uint32_t i, bits;
+    for (i = 0u; i < 4u; ++i) {
+        st->qi[i] = gs_fx_from_real(m->q_i[i], 0);
+        st->qa[i] = gs_fx_from_real(m->qa[i], 0);
+    }
+    /* a_exp: smallest power of two above both |a1| and |a2| (their Q30 scale) */
+    memcpy(&bits, &amax, sizeof bits);
+    st->a_exp = (bits == 0u) ? 0 : (int32_t)((bits >> 23) & 0xFFu) - 126;
+    st->a1 = gs_fx_from_real(m->a[1], st->a_exp);
+    st->a2 = gs_fx_from_real(m->a[2], st->a_exp);
+    gs_sincos(GS_R(0.5) * m->amag * st->dt, &s, &c);
+    st->dsa = gs_fx_from_real(s, 0); st->dca = gs_fx_from_real(c, 0);
+    gs_sincos(GS_R(0.5) * m->b * st->dt, &s, &c);
+    st->dsb = gs_fx_from_real(s, 0); st->dcb = gs_fx_from_real(c, 0);
+    fx_anchor(st);
+}
+
+static void fx_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
+{
+    if (q != 0) {
+        const int32_t e0 = fx_mul2(st->ca, st->qi[0], st->sa, st->qa[0]);
+        const int32_t e1 = fx_mul2(st->ca, st->qi[1], st->sa, st->qa[1]);
+        const int32_t e2 = fx_mul2(st->ca, st->qi[2], st->sa, st->qa[2]);
+        const int32_t e3 = fx_mul2(st->ca, st->qi[3], st->sa, st->qa[3]);
+        q[0] = gs_fx_to_real(fx_mul2(e0, st->cb, -e1, st->sb), 0);
+        q[1] = gs_fx_to_real(fx_mul2(e0, st->sb, e1, st->cb), 0);
+        q[2] = gs_fx_to_real(fx_mul2(e2, st->cb, e3, st->sb), 0);
+        q[3] = gs_fx_to_real(fx_mul2(e3, st->cb, -e2, st->sb), 0);
+    }
+    if (w != 0) {
+        const int32_t c = fx_mul2(st->cb, st->cb, -st->sb, st->sb);
+        const int32_t s = fx_mul2(st->cb, st->sb, st->cb, st->sb);
+        w[0] = st->w0;
+        w[1] = gs_fx_to_real(fx_mul2(st->a1, c, st->a2, s), st->a_exp);
+        w[2] = gs_fx_to_real(fx_mul2(st->a2, c, -st->a1, s), st->a_exp);
+    }
+}
+
+/* angle addition, then one Newton step towards c^2 + s^2 = 1 */
+static void fx_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
+{
+    const int32_t c1 = fx_mul2(*c, dc, -*s, ds);
+    const int32_t s1 = fx_mul2(*s, dc, *c, ds);
+    const int32_t g = (int32_t)(3u << 29) - (fx_mul2(c1, c1, s1, s1) >> 1);
+    *c = fx_mul2(c1, g, 0, 0);
+    *s = fx_mul2(s1, g, 0, 0);
+}
+#else
 static void stepper_anchor(gs_coning_stepper_t *st)
 {
     const gs_real_t t = st->t0 + (gs_real_t)st->k * st->dt;
@@ -71,9 +141,21 @@ static void stepper_anchor(gs_coning_stepper_t *st)
     gs_sincos(GS_R(0.5) * st->mot->b * t, &st->sb, &st->cb);
 }
 
+/* angle addition, then one Newton step towards c^2 + s^2 = 1 (no sqrt) */
+static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t ds)
+{
+    const gs_real_t c1 = *c * dc - *s * ds;
+    const gs_real_t s1 = *s * dc + *c * ds;
+    const gs_real_t g = GS_R(1.5) - GS_R(0.5) * (c1 * c1 + s1 * s1);
+    *c = c1 * g;
+    *s = s1 * g;
+}
+#endif
+
 gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
                                    gs_coning_stepper_t *st)
 {
+    gs_real_t span;
     if (mot == 0 || st == 0) { return GS_ERR_NULL; }
     if (!gs_isfinite(t0) || !gs_isfinite(dt)) { return GS_ERR_NONFINITE; }
     if (t0 < GS_R(0.0) || !(dt > GS_R(0.0)) || t0 > mot->t_max || dt > mot->t_max) { return GS_ERR_TIME; }
@@ -81,32 +163,44 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
     st->t0 = t0;
     st->dt = dt;
     st->k = 0u;
+    span = (mot->t_max - t0) / dt;
+    st->k_max = (span >= GS_R(4.0e9)) ? 4000000000u : (uint32_t)span;
+#ifdef GS_FIXED_KERNELS
+    st->w0 = mot->a[0] + mot->b;
+    fx_prepare(st);
+#else
     gs_sincos(GS_R(0.5) * mot->amag * dt, &st->dsa, &st->dca);
     gs_sincos(GS_R(0.5) * mot->b * dt, &st->dsb, &st->dcb);
     stepper_anchor(st);
+#endif
     return GS_OK;
 }
 
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
-    gs_real_t c, s, g;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
-    if (st->t0 + (gs_real_t)st->k * st->dt > st->mot->t_max || st->k == UINT32_MAX) { return GS_ERR_TIME; }
+    if (st->k > st->k_max) { return GS_ERR_TIME; }
+#ifdef GS_FIXED_KERNELS
+    fx_sample(st, q, w);
+#else
     coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
+#endif
     st->k += 1u;
     if (st->k % GS_CONING_ANCHOR == 0u) {
+#ifdef GS_FIXED_KERNELS
+        fx_anchor(st);
+#else
         stepper_anchor(st);
+#endif
         return GS_OK;
     }
-    /* angle addition, then one Newton step towards c^2 + s^2 = 1 (no sqrt) */
-    c = st->ca * st->dca - st->sa * st->dsa;
-    s = st->sa * st->dca + st->ca * st->dsa;
-    g = GS_R(1.5) - GS_R(0.5) * (c * c + s * s);
-    st->ca = c * g; st->sa = s * g;
-    c = st->cb * st->dcb - st->sb * st->dsb;
-    s = st->sb * st->dcb + st->cb * st->dsb;
-    g = GS_R(1.5) - GS_R(0.5) * (c * c + s * s);
-    st->cb = c * g; st->sb = s * g;
+#ifdef GS_FIXED_KERNELS
+    fx_rotate(&st->ca, &st->sa, st->dca, st->dsa);
+    fx_rotate(&st->cb, &st->sb, st->dcb, st->dsb);
+#else
+    stepper_rotate(&st->ca, &st->sa, st->dca, st->dsa);
+    stepper_rotate(&st->cb, &st->sb, st->dcb, st->dsb);
+#endif
     return GS_OK;
 }
 
@@ -120,7 +214,7 @@ gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_
     if (n == 0u) { return GS_ERR_RANGE; }
     s = gs_coning_stepper_init(mot, t0, dt, &st);
     if (s != GS_OK) { return s; }
-    if (t0 + (gs_real_t)(n - 1u) * dt > mot->t_max) { return GS_ERR_TIME; }
+    if (n - 1u > st.k_max) { return GS_ERR_TIME; }
     for (k = 0u; k < n; ++k) {
         s = gs_coning_stepper_next(&st, (q_out != 0) ? &q_out[4u * k] : 0,
                                    (w_out != 0) ? &w_out[3u * k] : 0);

@@ -27,6 +27,35 @@ static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
 static int nonneg_finite(gs_real_t x) { return gs_isfinite(x) && x >= GS_R(0.0); }
 
+/* gs_fsw_step's timing check on a gap of d ms (d > 0): 0 for one nominal period, 1 for an
+ * accepted gap that needs a resync (missed cycles or jitter beyond 0.1 %; *n periods),
+ * -1 too short, -2 too long. */
+static int32_t timing_check(const gs_fsw_cfg_t *cfg, uint32_t d, uint32_t *n)
+{
+    const gs_real_t dt = (gs_real_t)d * GS_R(0.001);
+    if (dt < GS_R(0.5) * cfg->dt) { return -1; }
+    if (dt > ((gs_real_t)cfg->max_missed + GS_R(1.5)) * cfg->dt) { return -2; }
+    *n = (uint32_t)(dt / cfg->dt + GS_R(0.5));
+    return (*n != 1u || gs_fabs(dt - cfg->dt) > GS_R(1.0e-3) * cfg->dt) ? 1 : 0;
+}
+
+/* The contiguous range of gaps [ms] timing_check takes as nominal, found by evaluating it
+ * around dt (bounded: at most 2 dt / 1000 + 8 candidates); lo > hi when there is none. */
+static void timing_nominal_range(const gs_fsw_cfg_t *cfg, uint32_t *lo, uint32_t *hi)
+{
+    const gs_real_t c = cfg->dt * GS_R(1000.0);
+    const uint32_t from = (c > GS_R(5.0)) ? (uint32_t)(c * GS_R(0.998)) - 3u : 1u;
+    const uint32_t to = (uint32_t)(c * GS_R(1.002)) + 3u;
+    uint32_t d, n;
+    *lo = 1u; *hi = 0u;
+    for (d = from; d <= to; ++d) {
+        if (timing_check(cfg, d, &n) == 0) {
+            if (*lo > *hi) { *lo = d; }
+            *hi = d;
+        }
+    }
+}
+
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 {
     gs_track_cfg_t tc;
@@ -67,6 +96,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     st = gs_track_init(&fsw->track, &tc);
     if (st != GS_OK) { return st; }
     fsw->cfg = *cfg;
+    timing_nominal_range(cfg, &fsw->d_nom_lo, &fsw->d_nom_hi);
     fsw->magic = GS_FSW_MAGIC;
     return gs_fsw_reset(fsw);
 }
@@ -413,7 +443,11 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }
-    for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
+    if (cfg->orbital_frame != 0) {
+        for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
+    } else {
+        gs_copy(w_d, w_dt, 3u);   /* w_off is zero */
+    }
     /* q_rel and in->w were validated by sensors_ok, dt by the timing check; the reference
      * is checked here, so the tracking law runs without re-validating (track_internal.h) */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
@@ -480,15 +514,17 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         d = in->t_ms - fsw->t_prev_ms;
         if (d == 0u || d > 0x7FFFFFFFu) { return safe_out(fsw, out, GS_ERR_DT); }
         dt = (gs_real_t)d * GS_R(0.001);
-        if (dt < GS_R(0.5) * cfg->dt) { return safe_out(fsw, out, GS_ERR_DT); }
-        if (dt > ((gs_real_t)cfg->max_missed + GS_R(1.5)) * cfg->dt) {
-            fsw->t_prev_ms = in->t_ms;
-            fsw->st_sync = 0;
-            return safe_out(fsw, out, GS_ERR_DT);
+        if (d < fsw->d_nom_lo || d > fsw->d_nom_hi) {   /* integer compares on the nominal path */
+            const int32_t tc = timing_check(cfg, d, &n);
+            if (tc == -1) { return safe_out(fsw, out, GS_ERR_DT); }
+            if (tc == -2) {
+                fsw->t_prev_ms = in->t_ms;
+                fsw->st_sync = 0;
+                return safe_out(fsw, out, GS_ERR_DT);
+            }
+            if (n > 1u) { fsw->missed += n - 1u; }
+            resync = (tc != 0) ? 1 : 0;
         }
-        n = (uint32_t)(dt / cfg->dt + GS_R(0.5));
-        if (n > 1u) { fsw->missed += n - 1u; }
-        if (n != 1u || gs_fabs(dt - cfg->dt) > GS_R(1.0e-3) * cfg->dt) { resync = 1; }
     }
     fsw->t_prev_ms = in->t_ms;
     fsw->have_prev = 1;

@@ -32,12 +32,12 @@ from hypothesis import strategies as st
 from _c_strategies import BINDINGS, axisym_inertia, body_rate, fraction, spin_params, unit_quat
 from pyharness import compare as cmp
 
-BOTH = pytest.mark.parametrize("build", ["float", "double"])
+BOTH = pytest.mark.parametrize("build", ["float", "soft", "double"])
 SETTINGS = settings(max_examples=150, deadline=None)
-NORM_TOL = {"float": 1e-6, "double": 1e-14}
-TOL = {"float": 1e-5, "double": 1e-12}
-DRIFT_TOL = {"float": 6e-5, "double": 1e-12}
-ANCHOR_TOL = {"float": 2e-6, "double": 1e-13}
+NORM_TOL = {"float": 1e-6, "soft": 1e-6, "double": 1e-14}
+TOL = {"float": 1e-5, "soft": 1e-5, "double": 1e-12}
+DRIFT_TOL = {"float": 6e-5, "soft": 6e-5, "double": 1e-12}
+ANCHOR_TOL = {"float": 2e-6, "soft": 2e-6, "double": 1e-13}
 N_GRID = 10_000
 
 DRIFT: dict[tuple[str, str], float] = {}
@@ -200,7 +200,7 @@ def test_natural_equals_its_spin_member(build, J, w0, q_i, frac):
     # ... and it is torque-free for J = diag(J1, Js, Js)
     Jv = [J1, Js, Js]
     S = cmp.torque_scale(Jv, cfg["v"], cfg["zeta"], cfg["psi"])
-    rel = 1e-6 if build == "float" else 1e-14  # N cancels to rounding: J2 alpha = -(J1 - J3) v
+    rel = 1e-14 if build == "double" else 1e-6  # N cancels to rounding: J2 alpha = -(J1 - J3) v
     for tk in t[::5]:
         assert np.max(np.abs(sp.torque(Jv, float(tk)))) <= rel * S
     T = float(t[-1])

@@ -53,7 +53,7 @@ from _c_strategies import (
     unit_quat,
 )
 from pyharness import compare as cmp
-from pyharness.flight import DOUBLE, FLOAT
+from pyharness.flight import DOUBLE, FLOAT, SOFT
 
 FLOAT_TOL = 1e-5
 DOUBLE_TOL = 1e-12
@@ -61,8 +61,8 @@ PHASE = 30.0  # rad: the |w| t of the float bound
 N_T = 16      # times per example
 SETTINGS = settings(max_examples=200, deadline=None)
 
-TOL = {"float": FLOAT_TOL, "double": DOUBLE_TOL}
-BOTH = pytest.mark.parametrize("build", ["float", "double"])
+TOL = {"float": FLOAT_TOL, "soft": FLOAT_TOL, "double": DOUBLE_TOL}
+BOTH = pytest.mark.parametrize("build", ["float", "soft", "double"])
 
 WORST: dict[tuple[str, str], float] = {}
 

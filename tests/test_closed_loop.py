@@ -6,19 +6,19 @@ import numpy as np
 import pytest
 
 from pyharness import closed_loop as cl
-from pyharness.flight import DOUBLE, FLOAT
+from pyharness.flight import DOUBLE, FLOAT, SOFT
 
 CASES = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 
 
-@pytest.mark.parametrize("b", [FLOAT, DOUBLE], ids=["float", "double"])
+@pytest.mark.parametrize("b", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
 @pytest.mark.parametrize("controller", ["qf", "natural"])
 def test_ideal_loop_ends_on_target_to_float_precision(b, controller):
     """No disturbances, ideal actuators, held on past T: the attitude converges to the
     target to the working precision of the flight build."""
     r = cl.run(cl.scenario("NM-A"), controller, environment="ideal", ideal_actuators=True,
                duration_s=400.0, binding=b, keep_record=False)
-    tol_q, tol_w = (1e-7, 1e-9) if b is FLOAT else (1e-12, 1e-12)
+    tol_q, tol_w = (1e-12, 1e-12) if b is DOUBLE else (1e-7, 1e-9)
     assert r.fallback == "none" and r.fsw_faults == 0
     assert r.final_q_error_max < tol_q
     assert r.final_rate_rad_s < tol_w

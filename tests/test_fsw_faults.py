@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, GeoslewError
+from pyharness.flight import DOUBLE, FLOAT, GeoslewError, SOFT
 
 J_A = (0.0109, 0.05, 0.05)
 QF = (0.5, 0.5, 0.5, 0.5)
-BINDINGS = pytest.mark.parametrize("b", [FLOAT, DOUBLE], ids=["float", "double"])
+BINDINGS = pytest.mark.parametrize("b", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
 
 
 def _name(b, st):
@@ -108,7 +108,7 @@ def test_missed_cycles_keep_reference_on_time(b):
         if k % 7 not in (3, 4):
             _, o2 = f2.step(100 * k, (1, 0, 0, 0), (0, 0, 0))
     assert o2.missed > 0
-    tol = 1e-5 if b is FLOAT else 1e-12
+    tol = 1e-12 if b is DOUBLE else 1e-5
     assert np.allclose(list(o1.q_d), list(o2.q_d), atol=tol)
     assert np.allclose(list(o1.w_d), list(o2.w_d), atol=tol)
 

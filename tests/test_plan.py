@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from pyharness import truth
 from pyharness.cases import load_cases
-from pyharness.flight import DOUBLE, FLOAT, Cone, GeoslewError
+from pyharness.flight import Cone, DOUBLE, FLOAT, GeoslewError, SOFT
 from pyharness.reference import natural as ref_nat
 from pyharness.reference import plan as ref_plan
 from pyharness.reference import quat as rq
@@ -230,7 +230,7 @@ BAD_NATURAL = [
 ]
 
 
-@pytest.mark.parametrize("binding", [FLOAT, DOUBLE], ids=["float", "double"])
+@pytest.mark.parametrize("binding", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
 @pytest.mark.parametrize("over,status", BAD_NATURAL)
 def test_plan_natural_bad_input_status_and_untouched_output(binding, over, status):
     req = _natural_req(binding, **over)

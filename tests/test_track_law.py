@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pyharness.flight import DOUBLE, FLOAT, GeoslewError
+from pyharness.flight import DOUBLE, FLOAT, GeoslewError, SOFT
 from pyharness.reference import control
 from pyharness.reference.quat import conj, mul
 
@@ -72,7 +72,7 @@ def test_limit_matches_reference(u, p, dt):
         assert bool(mask & (1 << i)) == (got[i] != u[i])
 
 
-@pytest.mark.parametrize("binding", [FLOAT, DOUBLE], ids=["float", "double"])
+@pytest.mark.parametrize("binding", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
 def test_track_step_sequence_with_coast_matches_reference(binding):
     rng = np.random.default_rng(5)
     cfg = binding._track_cfg(J_A, 1.81, 0.83, 1e-3, 1e-2, 1e-4, 2e-4)

@@ -39,11 +39,15 @@ def main() -> int:
                        if s["st_info"]["type"] == "STT_FUNC" and s.name)
     starts = [a for a, _ in funcs]
     counts: Counter = Counter()
+    calls: Counter = Counter()
 
     def hook(uc, address, size, user):
         i = bisect.bisect_right(starts, address) - 1
         n, _ = t.table.block(address, size)
-        counts[funcs[i][1] if i >= 0 else "?"] += n
+        name = funcs[i][1] if i >= 0 else "?"
+        counts[name] += n
+        if i >= 0 and address == starts[i]:
+            calls[name] += 1
 
     case = load_cases()["natural_motion"]["cases"]["NM-A"]
     fsw = pil.PilFsw(t, J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
@@ -53,17 +57,19 @@ def main() -> int:
     fsw.step(0, q, [0.0, 0.0, 0.0])  # plans
     h = t.uc.hook_add(UC_HOOK_BLOCK, hook)
     t.uc.ctl_flush_tb()  # blocks translated before the hook was added would not call it
-    worst, worst_counts = 0, Counter()
+    worst, worst_counts, worst_calls = 0, Counter(), Counter()
     for k in range(1, args.steps + 1):
         counts.clear()
+        calls.clear()
         # feed the reference back as the measurement: a tracking step on the nominal path
         fsw.step(100 * k, list(fsw.out.q_d), list(fsw.out.w_d))
         if t.last.instructions > worst:
-            worst, worst_counts = t.last.instructions, Counter(counts)
+            worst, worst_counts, worst_calls = t.last.instructions, Counter(counts), Counter(calls)
     t.uc.hook_del(h)
     print(f"{args.core}: worst tracking step {worst} instructions (incl. mailbox round trip)")
+    print(f"  {'instr':>7}  {'share':>6}  {'calls':>5}  function")
     for name, n in worst_counts.most_common(args.top):
-        print(f"  {n:7d}  {100 * n / worst:5.1f}%  {name}")
+        print(f"  {n:7d}  {100 * n / worst:5.1f}%  {worst_calls[name]:5d}  {name}")
     return 0
 
 

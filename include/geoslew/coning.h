@@ -13,7 +13,7 @@
 #ifndef GEOSLEW_CONING_H
 #define GEOSLEW_CONING_H
 
-#include "geoslew/types.h"
+#include "geoslew/gsmath.h"
 
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
 #define GS_CONING_ANCHOR 250u
@@ -28,14 +28,27 @@ typedef struct {
     gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
 } gs_coning_t;
 
+#ifdef GS_FIXED_KERNELS
+typedef gs_q30_t gs_coning_cs_t;   /**< stepper state: Q30 fixed point (no float work per sample) */
+#else
+typedef gs_real_t gs_coning_cs_t;
+#endif
+
 typedef struct {
     const gs_coning_t *mot;
     gs_real_t t0, dt;     /**< grid start and step [s] */
     uint32_t k;           /**< index of the next sample */
-    gs_real_t ca, sa;     /**< cos, sin of |a| t / 2 */
-    gs_real_t cb, sb;     /**< cos, sin of b t / 2 */
-    gs_real_t dca, dsa;   /**< increments for one step */
-    gs_real_t dcb, dsb;
+    uint32_t k_max;       /**< last index with t0 + k dt within mot->t_max */
+    gs_coning_cs_t ca, sa;   /**< cos, sin of |a| t / 2 */
+    gs_coning_cs_t cb, sb;   /**< cos, sin of b t / 2 */
+    gs_coning_cs_t dca, dsa; /**< increments for one step */
+    gs_coning_cs_t dcb, dsb;
+#ifdef GS_FIXED_KERNELS
+    gs_real_t w0;            /**< a[0] + b [rad/s] */
+    gs_q30_t qi[4], qa[4];   /**< mot->q_i, mot->qa */
+    gs_q30_t a1, a2;         /**< mot->a[1], a[2] scaled by 2^-a_exp */
+    int32_t a_exp;
+#endif
 } gs_coning_stepper_t;
 
 /** Fill the derived fields. GS_ERR_NONFINITE, GS_ERR_NOT_UNIT (q_i), GS_ERR_RANGE (a rate
@@ -46,8 +59,10 @@ gs_status_t gs_coning_setup(gs_coning_t *mot);
  *  q or w may be NULL when not wanted. */
 gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
-/** Start a stepper on the grid t_k = t0 + k dt (dt > 0). GS_ERR_TIME for a negative t0 or
- *  dt <= 0. The stepper keeps a pointer to mot, which must outlive it. */
+/** Start a stepper on the grid t_k = t0 + k dt (dt > 0), k = 0 .. floor((t_max - t0)/dt).
+ *  GS_ERR_TIME for a negative t0 or dt <= 0. The stepper keeps a pointer to mot, which
+ *  must outlive it and not change while stepping. With GS_FIXED_KERNELS (gsmath.h) the
+ *  state is Q30 integers and a sample costs no float arithmetic but the final w scaling. */
 gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
                                    gs_coning_stepper_t *st);
 

@@ -149,6 +149,7 @@ typedef struct {
     gs_real_t t_switch;      /**< T - tau [s] */
     uint32_t t0_ms, t_prev_ms;
     int32_t have_prev;
+    uint32_t d_nom_lo, d_nom_hi;  /**< gaps [ms] the timing check takes as one nominal period */
     gs_real_t q_d[4], w_d[3];
     gs_real_t u[3];
     uint32_t missed, faults;
