@@ -431,7 +431,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         th -= four_pi * (gs_real_t)(int32_t)(th / four_pi);
         gs_sincos(GS_R(0.5) * th, &s, &c);
         e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
-        gsq_mul(fsw->cmd.q_f, e, q_d);
+        gsq_mul_unit(fsw->cmd.q_f, e, q_d);
         w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     }
 
@@ -466,8 +466,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         gs_real_t ud[3], b2 = gsv_dot(in->b_B, in->b_B);
         for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (in->h_w[i] - cfg->h_wd[i]); }
         if (b2 > GS_FSW_B2_MIN) {
+            const gs_real_t inv_b2 = GS_R(1.0) / b2;   /* one division (software on Cortex-M3) */
             gsv_cross(in->b_B, ud, dip);
-            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp(dip[i] / b2, -cfg->dipole_max, cfg->dipole_max); }
+            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp(dip[i] * inv_b2, -cfg->dipole_max, cfg->dipole_max); }
         }
         if (!gs_all_finite(dip, 3u)) { dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0); }
     }
@@ -537,7 +538,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
     }
     if (cfg->orbital_frame != 0) {
         gsq_conj(q_oi, qc);
-        gsq_mul(qc, q, q_rel);
+        gsq_mul_unit(qc, q, q_rel);
         gsq_conj(q, qc);
         gsq_rotate(qc, in->w_oi_I, w_off);     /* R(q)^T w_oi: orbit-frame rate in body axes */
     } else {

@@ -88,6 +88,19 @@ static int32_t mul30(int32_t a, int32_t b)
     return (int32_t)(((int64_t)a * b + (1 << 29)) >> 30);
 }
 
+void gs_fx_qmul(const float p[4], const float q[4], float o[4])
+{
+    int32_t a[4], b[4];
+    int64_t r[4];
+    uint32_t i;
+    for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(p[i], 0); b[i] = gs_fx_from_real(q[i], 0); }
+    r[0] = (int64_t)a[0] * b[0] - (int64_t)a[1] * b[1] - (int64_t)a[2] * b[2] - (int64_t)a[3] * b[3];
+    r[1] = (int64_t)a[0] * b[1] + (int64_t)a[1] * b[0] + (int64_t)a[2] * b[3] - (int64_t)a[3] * b[2];
+    r[2] = (int64_t)a[0] * b[2] - (int64_t)a[1] * b[3] + (int64_t)a[2] * b[0] + (int64_t)a[3] * b[1];
+    r[3] = (int64_t)a[0] * b[3] + (int64_t)a[1] * b[2] - (int64_t)a[2] * b[1] + (int64_t)a[3] * b[0];
+    for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real((int32_t)((r[i] + (INT64_C(1) << 29)) >> 30), 0); }
+}
+
 #define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */
 #define FX_2OPI_Q32 UINT64_C(2734261102)     /* 2/pi 2^32 */
 

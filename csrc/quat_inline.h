@@ -14,6 +14,17 @@ static inline void gsq_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t
     o[0] = r0; o[1] = r1; o[2] = r2; o[3] = r3;
 }
 
+/** p (x) q for unit p, q (every |component| < 2): the Q30 kernel under GS_FIXED_KERNELS
+ *  (no float arithmetic), else gsq_mul. o may alias p or q. */
+static inline void gsq_mul_unit(const gs_real_t p[4], const gs_real_t q[4], gs_real_t o[4])
+{
+#ifdef GS_FIXED_KERNELS
+    gs_fx_qmul(p, q, o);
+#else
+    gsq_mul(p, q, o);
+#endif
+}
+
 static inline void gsq_conj(const gs_real_t q[4], gs_real_t o[4])
 {
     o[0] = q[0]; o[1] = -q[1]; o[2] = -q[2]; o[3] = -q[3];

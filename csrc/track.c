@@ -37,7 +37,7 @@ static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_
     gs_real_t qdc[4], qe[4], we[3], kq, vn;
     uint32_t i;
     gsq_conj(q_d, qdc);
-    gsq_mul(qdc, q, qe);
+    gsq_mul_unit(qdc, q, qe);
     kq = (qe[0] < GS_R(0.0)) ? -cfg->k_q : cfg->k_q;
     for (i = 0u; i < 3u; ++i) { we[i] = w[i] - w_d[i]; }
     for (i = 0u; i < 3u; ++i) {

@@ -21,6 +21,7 @@ typedef int32_t gs_q30_t;
 gs_q30_t gs_fx_from_real(float x, int32_t e);
 float gs_fx_to_real(gs_q30_t v, int32_t e);
 void gs_fx_sincos(float x, float *s, float *c);
+void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
 float gs_fx_sqrt(float x);
 """
 

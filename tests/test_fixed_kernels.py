@@ -142,3 +142,29 @@ def test_soft_build_routes_the_math_layer_through_the_kernels():
         _, c = fx_sincos(f32(0.5 * n))
         assert abs(qs[0] - c) < 2.5e-7  # |v| itself may differ by an ulp from numpy
     assert differ > 0
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return (v / np.linalg.norm(v)).astype(np.float32)
+
+
+@settings(max_examples=2000, deadline=None)
+@given(st.lists(st.floats(-1, 1), min_size=8, max_size=8).filter(
+    lambda v: np.linalg.norm(v[:4]) > 1e-3 and np.linalg.norm(v[4:]) > 1e-3))
+def test_q30_quaternion_product(v):
+    # operands rounded to Q30 (4.7e-10 each), products summed exactly in 64 bits, the
+    # result rounded to float32 (3e-8 for components up to 1)
+    p, q = _unit(np.array(v[:4])), _unit(np.array(v[4:]))
+    o = np.zeros(4, np.float32)
+    ptr = lambda a: FFI.cast("float *", FFI.from_buffer(a))  # noqa: E731
+    LIB.gs_fx_qmul(ptr(p), ptr(q), ptr(o))
+    p64, q64 = p.astype(np.float64), q.astype(np.float64)
+    exact = np.array([
+        p64[0] * q64[0] - p64[1] * q64[1] - p64[2] * q64[2] - p64[3] * q64[3],
+        p64[0] * q64[1] + p64[1] * q64[0] + p64[2] * q64[3] - p64[3] * q64[2],
+        p64[0] * q64[2] - p64[1] * q64[3] + p64[2] * q64[0] + p64[3] * q64[1],
+        p64[0] * q64[3] + p64[1] * q64[2] - p64[2] * q64[1] + p64[3] * q64[0],
+    ])
+    assert np.max(np.abs(o - exact)) <= 6e-8
+    LIB.gs_fx_qmul(ptr(p), ptr(q), ptr(p))  # o aliasing p
+    assert np.array_equal(p, o)

@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from pyharness import compare as cmp  # noqa: E402
-from pyharness.flight import DOUBLE, FLOAT  # noqa: E402
+from pyharness.flight import DOUBLE, FLOAT, SOFT  # noqa: E402
 
 PHASE = 30.0
 EDGE_W0 = [[0, 0, 0], [0.3, 0, 0], [-0.3, 0, 0], [0.05, -0.02, 0], [0, 0.04, -0.03], [-0.01, -0.004, 0.006]]
@@ -189,24 +189,28 @@ def main() -> int:
     a = ap.parse_args()
     sep = " | " if a.markdown else "  "
 
-    wf, wd = measure(FLOAT, a.n, a.seed), measure(DOUBLE, a.n, a.seed)
-    print(f"C vs double reference, worst over {a.n} random inputs + edge cases (seed {a.seed})")
-    print(sep.join([f"{'comparison':34s}", f"{'float32':>9s}", f"{'double':>9s}"]))
+    builds = {"float32": FLOAT, "soft": SOFT, "double": DOUBLE}
+    head = sep.join([f"{'comparison':34s}"] + [f"{k:>9s}" for k in builds])
+    w = {k: measure(b, a.n, a.seed) for k, b in builds.items()}
+    print(f"C vs double reference, worst over {a.n} random inputs + edge cases (seed {a.seed});")
+    print("soft = float32 with the integer kernels Cortex-M3 runs (GS_SOFT_KERNELS)")
+    print(head)
     if a.markdown:
-        print("|".join(["---"] * 3))
-    for key in wf:
-        print(sep.join([f"{key:34s}", f"{wf[key]:9.2e}", f"{wd[key]:9.2e}"]))
-    print("bounds asserted by the tests: float 1e-5, double 1e-12")
+        print("|".join(["---"] * 4))
+    for key in w["float32"]:
+        print(sep.join([f"{key:34s}"] + [f"{w[k][key]:9.2e}" for k in builds]))
+    print("bounds asserted by the tests: float32 and soft 1e-5, double 1e-12")
 
-    print("\nfloat32 natural-motion q error against the largest phase reached")
-    for phase, err in phase_growth(FLOAT, a.seed).items():
-        print(f"  phase <= {phase:6.0f} rad: {err:.2e}")
+    print("\nnatural-motion q error against the largest phase reached (float32 / soft)")
+    pf, ps = phase_growth(FLOAT, a.seed), phase_growth(SOFT, a.seed)
+    for phase, err in pf.items():
+        print(f"  phase <= {phase:6.0f} rad: {err:.2e} / {ps[phase]:.2e}")
 
-    df, dd = drift(FLOAT, a.seed), drift(DOUBLE, a.seed)
+    d = {k: drift(b, a.seed) for k, b in builds.items()}
     print("\nbatch recurrence (sample_grid) over 10,000 samples, total phase 1..300 rad (max q component diff)")
-    print(sep.join([f"{'':34s}", f"{'float32':>9s}", f"{'double':>9s}"]))
-    for key in df:
-        print(sep.join([f"{key:34s}", f"{df[key]:9.2e}", f"{dd[key]:9.2e}"]))
+    print(head.replace("comparison", "          "))
+    for key in d["float32"]:
+        print(sep.join([f"{key:34s}"] + [f"{d[k][key]:9.2e}" for k in builds]))
 
     print("\nARM objects (arm-none-eabi-size)")
     print(arm_sizes())

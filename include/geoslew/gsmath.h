@@ -31,6 +31,9 @@ float gs_fx_to_real(gs_q30_t v, int32_t e);
  *  Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7 below 2^22 rad,
  *  bounded but not accurate beyond; NaN for NaN or Inf. s and c must not alias. */
 void gs_fx_sincos(float x, float *s, float *c);
+/** Quaternion product p (x) q in Q30 for operands with every |component| < 2 (unit
+ *  quaternions); within 6e-8 per component of the exact product. o may alias p or q. */
+void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
  *  an exact rounding check); NaN for x < 0. */
 float gs_fx_sqrt(float x);
