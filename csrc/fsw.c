@@ -540,7 +540,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         gsq_conj(q_oi, qc);
         gsq_mul_unit(qc, q, q_rel);
         gsq_conj(q, qc);
-        gsq_rotate(qc, in->w_oi_I, w_off);     /* R(q)^T w_oi: orbit-frame rate in body axes */
+        gsq_rotate_unit(qc, in->w_oi_I, w_off);     /* R(q)^T w_oi: orbit-frame rate in body axes */
     } else {
         gs_copy(q, q_rel, 4u);
         w_off[0] = GS_R(0.0); w_off[1] = GS_R(0.0); w_off[2] = GS_R(0.0);

@@ -101,6 +101,30 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4])
     for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real((int32_t)((r[i] + (INT64_C(1) << 29)) >> 30), 0); }
 }
 
+void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
+{
+    int32_t a[4], V[3], t[3], u[3], e;
+    uint32_t i, m = 0u;
+    for (i = 0u; i < 3u; ++i) {                   /* largest |v_i|: finite magnitudes order as integers */
+        const uint32_t b = fbits(v[i]) & 0x7FFFFFFFu;
+        m = (b > m) ? b : m;
+    }
+    e = (m == 0u) ? 0 : (int32_t)(m >> 23) - 124;  /* |v_i| < 2^(e-2): V below 2^28, t and u below 2^30 */
+    for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(q[i], 0); }
+    for (i = 0u; i < 3u; ++i) { V[i] = gs_fx_from_real(v[i], e); }
+    /* t = 2 qv x V, u = qv x t, o = V + q0 t + u */
+    t[0] = (int32_t)(((int64_t)a[2] * V[2] - (int64_t)a[3] * V[1] + (INT64_C(1) << 28)) >> 29);
+    t[1] = (int32_t)(((int64_t)a[3] * V[0] - (int64_t)a[1] * V[2] + (INT64_C(1) << 28)) >> 29);
+    t[2] = (int32_t)(((int64_t)a[1] * V[1] - (int64_t)a[2] * V[0] + (INT64_C(1) << 28)) >> 29);
+    u[0] = (int32_t)(((int64_t)a[2] * t[2] - (int64_t)a[3] * t[1] + (INT64_C(1) << 29)) >> 30);
+    u[1] = (int32_t)(((int64_t)a[3] * t[0] - (int64_t)a[1] * t[2] + (INT64_C(1) << 29)) >> 30);
+    u[2] = (int32_t)(((int64_t)a[1] * t[1] - (int64_t)a[2] * t[0] + (INT64_C(1) << 29)) >> 30);
+    for (i = 0u; i < 3u; ++i) {
+        const int32_t r = V[i] + (int32_t)(((int64_t)a[0] * t[i] + (INT64_C(1) << 29)) >> 30) + u[i];
+        o[i] = gs_fx_to_real(r, e);
+    }
+}
+
 #define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */
 #define FX_2OPI_Q32 UINT64_C(2734261102)     /* 2/pi 2^32 */
 

@@ -62,6 +62,16 @@ static inline void gsq_rotate(const gs_real_t q[4], const gs_real_t v[3], gs_rea
     o[2] = v[2] + q[0] * t[2] + u[2];
 }
 
+/** R(q) v for a unit q: the Q30 kernel under GS_FIXED_KERNELS, else gsq_rotate. */
+static inline void gsq_rotate_unit(const gs_real_t q[4], const gs_real_t v[3], gs_real_t o[3])
+{
+#ifdef GS_FIXED_KERNELS
+    gs_fx_qrotate(q, v, o);
+#else
+    gsq_rotate(q, v, o);
+#endif
+}
+
 /** exp of a rotation vector, unchecked. */
 static inline void gsq_exp(const gs_real_t v[3], gs_real_t o[4])
 {

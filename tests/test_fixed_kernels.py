@@ -168,3 +168,20 @@ def test_q30_quaternion_product(v):
     assert np.max(np.abs(o - exact)) <= 6e-8
     LIB.gs_fx_qmul(ptr(p), ptr(q), ptr(p))  # o aliasing p
     assert np.array_equal(p, o)
+
+
+@settings(max_examples=2000, deadline=None)
+@given(st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3),
+       st.lists(st.floats(-1, 1), min_size=3, max_size=3), st.integers(-30, 3))
+def test_q30_rotation(qv, vv, scale):
+    # v scaled by its largest component into Q28 (3.7e-9 of it), q into Q30; the result
+    # rounded to float32 (up to 6e-8 |v|: a component can be as large as |v|)
+    q = _unit(np.array(qv))
+    v = (np.array(vv) * 2.0**scale).astype(np.float32)
+    o = np.zeros(3, np.float32)
+    ptr = lambda a: FFI.cast("float *", FFI.from_buffer(a))  # noqa: E731
+    LIB.gs_fx_qrotate(ptr(q), ptr(v), ptr(o))
+    q64, v64 = q.astype(np.float64), v.astype(np.float64)
+    t = 2.0 * np.cross(q64[1:], v64)
+    exact = v64 + q64[0] * t + np.cross(q64[1:], t)
+    assert np.max(np.abs(o - exact)) <= 7e-8 * float(np.linalg.norm(v64)) + 1e-37  # subnormal v counts as 0

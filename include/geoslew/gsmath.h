@@ -34,6 +34,10 @@ void gs_fx_sincos(float x, float *s, float *c);
 /** Quaternion product p (x) q in Q30 for operands with every |component| < 2 (unit
  *  quaternions); within 6e-8 per component of the exact product. o may alias p or q. */
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
+/** R(q) v for a unit q (every |component| < 2), in Q30 with v scaled by its largest
+ *  component: within 7e-8 |v| per component of the exact rotation (subnormal components
+ *  count as zero). o may alias v. */
+void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
  *  an exact rounding check); NaN for x < 0. */
 float gs_fx_sqrt(float x);
