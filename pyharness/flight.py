@@ -1,8 +1,10 @@
 """Thin wrapper over the compiled C flight library (cffi API mode).
 
 numpy in, numpy out; every non-zero `gs_status_t` becomes a `GeoslewError` naming the C
-function and the status. `FLOAT` wraps the float32 flight build, `DOUBLE` the
-GS_REAL_DOUBLE build used for error studies. Raw `ffi`/`lib` stay reachable for tests.
+function and the status. `FLOAT` wraps the float32 flight build, `SOFT` the float32 build
+with the integer kernels of cores without an FPU (GS_SOFT_KERNELS: what Cortex-M3 runs),
+`DOUBLE` the GS_REAL_DOUBLE build used for error studies. Raw `ffi`/`lib` stay reachable
+for tests.
 """
 
 from __future__ import annotations

@@ -351,7 +351,9 @@ class Target:
         self._cycles += c if address == self._next else c + 2
         self._next = address + size
 
-    def _run(self, begin: int, limit: int = 200_000_000) -> None:
+    # Runaway guard per mailbox call: 1e9 instructions (33 s at 30 MHz). The heaviest real
+    # call, a sail-family spin plan inside a Cortex-M3 flight step, is 2.6e8.
+    def _run(self, begin: int, limit: int = 1_000_000_000) -> None:
         from unicorn import UcError
 
         try:
