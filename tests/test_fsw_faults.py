@@ -237,3 +237,34 @@ def test_orbital_frame_adds_w_oi():
     assert o.angle_err == pytest.approx(0.0, abs=1e-12)
     st, o = f.step(100, q, (0, 0, 0), q_oi=(2.0, 0, 0, 0), w_oi_I=w_oi)
     assert DOUBLE.status_name(st) == "GS_ERR_SENSOR"
+
+
+def _timing_model(b, dt_cfg: float, max_missed: int, d: int) -> tuple[bool, int]:
+    """The timing rule of fsw.h in the build's own precision: (accepted, cycles missed)."""
+    r = b.dtype.type
+    dt = r(d) * r(0.001)
+    c = r(dt_cfg)
+    if dt < r(0.5) * c or dt > (r(max_missed) + r(1.5)) * c:
+        return False, 0
+    n = int(dt / c + r(0.5))
+    return True, max(n - 1, 0)
+
+
+@BINDINGS
+@pytest.mark.parametrize("dt_cfg", [0.1, 0.0125, 0.25, 0.003, 1.0])
+def test_integer_timing_path_classifies_gaps_as_the_float_rule(b, dt_cfg):
+    """gs_fsw_step takes a nominal gap by integer compares against a range derived at init;
+    every gap up to past the accept limit must get the float rule's verdict and count."""
+    max_missed = 3
+    top = int((max_missed + 2.0) * dt_cfg * 1000) + 3
+    gaps = range(1, top) if top < 2500 else sorted(
+        {d for k in (0.5, 1.0, 2.0, 3.0, 4.0, 4.5) for d in range(int(k * dt_cfg * 1000) - 4, int(k * dt_cfg * 1000) + 5)})
+    for d in gaps:
+        f = b.fsw(J=J_A, dt=dt_cfg, max_missed=max_missed)
+        st0, _ = f.step(1000, (1, 0, 0, 0), (0, 0, 0))
+        assert st0 == 0
+        st, o = f.step(1000 + d, (1, 0, 0, 0), (0, 0, 0))
+        ok, missed = _timing_model(b, dt_cfg, max_missed, d)
+        assert (st == 0) == ok, f"gap {d} ms at dt {dt_cfg} s: status {_name(b, st)}"
+        if ok:
+            assert o.missed == missed, f"gap {d} ms at dt {dt_cfg} s"
