@@ -71,14 +71,19 @@ static int32_t fx_mul2(int32_t a, int32_t b, int32_t c, int32_t d)   /* (a b + c
     return (int32_t)(((int64_t)a * b + (int64_t)c * d + (INT64_C(1) << 29)) >> 30);
 }
 
-static void fx_anchor(gs_coning_stepper_t *st)
+/* Direct re-evaluation of one of the two rotations at the stepper's current time:
+ * which = 0 for exp(t a) (ca, sa), 1 for exp(b t e_x) (cb, sb). */
+static void fx_anchor(gs_coning_stepper_t *st, uint32_t which)
 {
     const gs_real_t t = st->t0 + (gs_real_t)st->k * st->dt;
     gs_real_t s, c;
-    gs_sincos(GS_R(0.5) * st->mot->amag * t, &s, &c);
-    st->sa = gs_fx_from_real(s, 0); st->ca = gs_fx_from_real(c, 0);
-    gs_sincos(GS_R(0.5) * st->mot->b * t, &s, &c);
-    st->sb = gs_fx_from_real(s, 0); st->cb = gs_fx_from_real(c, 0);
+    if (which == 0u) {
+        gs_sincos(GS_R(0.5) * st->mot->amag * t, &s, &c);
+        st->sa = gs_fx_from_real(s, 0); st->ca = gs_fx_from_real(c, 0);
+    } else {
+        gs_sincos(GS_R(0.5) * st->mot->b * t, &s, &c);
+        st->sb = gs_fx_from_real(s, 0); st->cb = gs_fx_from_real(c, 0);
+    }
 }
 
 static void fx_prepare(gs_coning_stepper_t *st)
@@ -100,7 +105,8 @@ static void fx_prepare(gs_coning_stepper_t *st)
     st->dsa = gs_fx_from_real(s, 0); st->dca = gs_fx_from_real(c, 0);
     gs_sincos(GS_R(0.5) * m->b * st->dt, &s, &c);
     st->dsb = gs_fx_from_real(s, 0); st->dcb = gs_fx_from_real(c, 0);
-    fx_anchor(st);
+    fx_anchor(st, 0u);
+    fx_anchor(st, 1u);
 }
 
 static void fx_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
@@ -134,11 +140,14 @@ static void fx_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
     *s = fx_mul2(s1, g, 0, 0);
 }
 #else
-static void stepper_anchor(gs_coning_stepper_t *st)
+static void stepper_anchor(gs_coning_stepper_t *st, uint32_t which)
 {
     const gs_real_t t = st->t0 + (gs_real_t)st->k * st->dt;
-    gs_sincos(GS_R(0.5) * st->mot->amag * t, &st->sa, &st->ca);
-    gs_sincos(GS_R(0.5) * st->mot->b * t, &st->sb, &st->cb);
+    if (which == 0u) {
+        gs_sincos(GS_R(0.5) * st->mot->amag * t, &st->sa, &st->ca);
+    } else {
+        gs_sincos(GS_R(0.5) * st->mot->b * t, &st->sb, &st->cb);
+    }
 }
 
 /* angle addition, then one Newton step towards c^2 + s^2 = 1 (no sqrt) */
@@ -171,13 +180,15 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
 #else
     gs_sincos(GS_R(0.5) * mot->amag * dt, &st->dsa, &st->dca);
     gs_sincos(GS_R(0.5) * mot->b * dt, &st->dsb, &st->dcb);
-    stepper_anchor(st);
+    stepper_anchor(st, 0u);
+    stepper_anchor(st, 1u);
 #endif
     return GS_OK;
 }
 
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
+    uint32_t ph;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
 #ifdef GS_FIXED_KERNELS
@@ -186,20 +197,15 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
     coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
 #endif
     st->k += 1u;
-    if (st->k % GS_CONING_ANCHOR == 0u) {
+    /* each rotation is re-anchored every GS_CONING_ANCHOR samples, the two half a period
+     * apart so that no sample pays for both */
+    ph = st->k % GS_CONING_ANCHOR;
 #ifdef GS_FIXED_KERNELS
-        fx_anchor(st);
+    if (ph == 0u) { fx_anchor(st, 0u); } else { fx_rotate(&st->ca, &st->sa, st->dca, st->dsa); }
+    if (ph == GS_CONING_ANCHOR / 2u) { fx_anchor(st, 1u); } else { fx_rotate(&st->cb, &st->sb, st->dcb, st->dsb); }
 #else
-        stepper_anchor(st);
-#endif
-        return GS_OK;
-    }
-#ifdef GS_FIXED_KERNELS
-    fx_rotate(&st->ca, &st->sa, st->dca, st->dsa);
-    fx_rotate(&st->cb, &st->sb, st->dcb, st->dsb);
-#else
-    stepper_rotate(&st->ca, &st->sa, st->dca, st->dsa);
-    stepper_rotate(&st->cb, &st->sb, st->dcb, st->dsb);
+    if (ph == 0u) { stepper_anchor(st, 0u); } else { stepper_rotate(&st->ca, &st->sa, st->dca, st->dsa); }
+    if (ph == GS_CONING_ANCHOR / 2u) { stepper_anchor(st, 1u); } else { stepper_rotate(&st->cb, &st->sb, st->dcb, st->dsb); }
 #endif
     return GS_OK;
 }

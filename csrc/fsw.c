@@ -375,10 +375,10 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
 {
     if (gsq_check_unit(in->q, q) != GS_OK) { return 0; }
     if (!gs_all_finite(in->w, 3u)) { return 0; }
-    if (gs_fabs(in->w[0]) > GS_RATE_MAX || gs_fabs(in->w[1]) > GS_RATE_MAX || gs_fabs(in->w[2]) > GS_RATE_MAX) {
+    if (!gs_abs_le(in->w[0], GS_RATE_MAX) || !gs_abs_le(in->w[1], GS_RATE_MAX) || !gs_abs_le(in->w[2], GS_RATE_MAX)) {
         return 0;
     }
-    if (cfg->k_desat > GS_R(0.0) && (!gs_all_finite(in->h_w, 3u) || !gs_all_finite(in->b_B, 3u))) { return 0; }
+    if (gs_lt(GS_R(0.0), cfg->k_desat) && (!gs_all_finite(in->h_w, 3u) || !gs_all_finite(in->b_B, 3u))) { return 0; }
     if (cfg->orbital_frame != 0) {
         if (gsq_check_unit(in->q_oi, q_oi) != GS_OK || !gs_all_finite(in->w_oi_I, 3u)) { return 0; }
     }
@@ -454,23 +454,27 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
                        fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
     if (st != GS_OK) { return safe_out(fsw, out, st); }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && cfg->track_err_max > GS_R(0.0) &&
-        to.angle_err > cfg->track_err_max) {
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
+        gs_lt(cfg->track_err_max, to.angle_err)) {
         fsw->phase = (int32_t)GS_FSW_PHASE_QF;
         fsw->fallback = (int32_t)GS_FSW_FALLBACK_TRACKING;
     }
 
     /* desaturation, eq 5.50: u_des = -k (h_w - h_wd), m = sat(B x u_des / |B|^2) */
     dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
-    if (cfg->k_desat > GS_R(0.0)) {
+    if (gs_lt(GS_R(0.0), cfg->k_desat)) {
         gs_real_t ud[3], b2 = gsv_dot(in->b_B, in->b_B);
         for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (in->h_w[i] - cfg->h_wd[i]); }
-        if (b2 > GS_FSW_B2_MIN) {
+        if (gs_lt(GS_FSW_B2_MIN, b2)) {
             const gs_real_t inv_b2 = GS_R(1.0) / b2;   /* one division (software on Cortex-M3) */
             gsv_cross(in->b_B, ud, dip);
-            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp(dip[i] * inv_b2, -cfg->dipole_max, cfg->dipole_max); }
+            for (i = 0u; i < 3u; ++i) { dip[i] *= inv_b2; }
         }
-        if (!gs_all_finite(dip, 3u)) { dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0); }
+        if (gs_all_finite(dip, 3u)) {
+            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp_finite(dip[i], -cfg->dipole_max, cfg->dipole_max); }
+        } else {
+            dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
+        }
     }
     if (!gs_all_finite(to.u, 3u) || !gs_all_finite(q_d, 4u) || !gs_all_finite(w_d, 3u)) {
         return safe_out(fsw, out, GS_ERR_NONFINITE);

@@ -2,7 +2,9 @@
  *
  * On a core without an FPU every float operation is a library call of 30 to 300
  * instructions; these kernels do their work in 32/64-bit integers and touch the float
- * format only to unpack their argument and pack their result. */
+ * format only to unpack their argument and pack their result. Like CMSIS-DSP's q31 code
+ * they rely on >> of a negative signed integer being an arithmetic shift (as GCC, Clang,
+ * IAR and Arm Compiler define it). */
 #include "geoslew/gsmath.h"
 
 #include <string.h>
@@ -123,6 +125,39 @@ void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
         const int32_t r = V[i] + (int32_t)(((int64_t)a[0] * t[i] + (INT64_C(1) << 29)) >> 30) + u[i];
         o[i] = gs_fx_to_real(r, e);
     }
+}
+
+/* atan(2^-i) in Q30 [rad], the CORDIC rotation angles. */
+static const int32_t cordic_atan[30] = {
+    843314857, 497837829, 263043837, 133525159, 67021687, 33543516, 16775851, 8388437,
+    4194283, 2097149, 1048576, 524288, 262144, 131072, 65536, 32768, 16384, 8192, 4096,
+    2048, 1024, 512, 256, 128, 64, 32, 16, 8, 4, 2,
+};
+
+float gs_fx_atan2_unit(float y, float x)
+{
+    /* CORDIC vectoring with both inputs scaled so that the larger lies in [2^28, 2^29):
+     * the 1.65 gain then stays below 2^31 and the relative resolution is 2^-28 */
+    const uint32_t bx = fbits(x) & 0x7FFFFFFFu, by = fbits(y) & 0x7FFFFFFFu;
+    const uint32_t bm = (bx > by) ? bx : by;
+    int32_t X, Y, z = 0;
+    uint32_t i;
+    if (bm == 0u) { return GS_R(0.0); }                  /* atan2(0, 0) = 0, as in C */
+    if ((bm >> 23) == 0u) {                              /* subnormals: the bits are the values */
+        const int32_t sh = clz32(bm) - 3;
+        X = (int32_t)(bx << sh);
+        Y = (int32_t)(by << sh);
+    } else {
+        const int32_t e = (int32_t)(bm >> 23) - 125;
+        X = gs_fx_from_real(x, e);
+        Y = gs_fx_from_real(y, e);
+    }
+    for (i = 0u; i < 30u; ++i) {
+        const int32_t xs = X >> i, ys = Y >> i;
+        if (Y > 0) { X += ys; Y -= xs; z += cordic_atan[i]; }
+        else { X -= ys; Y += xs; z -= cordic_atan[i]; }
+    }
+    return gs_fx_to_real(z, 0);
 }
 
 #define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */

@@ -90,13 +90,13 @@ static inline gs_status_t gsq_check_unit(const gs_real_t q[4], gs_real_t o[4])
     if (!gs_all_finite(q, 4u)) { return GS_ERR_NONFINITE; }
     n2 = gsq_dot4(q, q);
     /* |‖q‖ - 1| <= tol  <=>  (1 - tol)^2 <= ‖q‖^2 <= (1 + tol)^2, no square root needed */
-    if (!(n2 >= (GS_R(1.0) - GS_QUAT_NORM_TOL) * (GS_R(1.0) - GS_QUAT_NORM_TOL) &&
-          n2 <= (GS_R(1.0) + GS_QUAT_NORM_TOL) * (GS_R(1.0) + GS_QUAT_NORM_TOL))) {
-        return GS_ERR_NOT_UNIT;
+    if (gs_lt(n2, (GS_R(1.0) - GS_QUAT_NORM_TOL) * (GS_R(1.0) - GS_QUAT_NORM_TOL)) ||
+        gs_lt((GS_R(1.0) + GS_QUAT_NORM_TOL) * (GS_R(1.0) + GS_QUAT_NORM_TOL), n2)) {
+        return GS_ERR_NOT_UNIT;   /* n2 is finite or +Inf here: the inputs were checked finite */
     }
     /* already unit to 1e-4 (the common case): one Newton step from 1 leaves a relative
      * error below 3.8e-9; otherwise the full rsqrt */
-    k = (gs_fabs(n2 - GS_R(1.0)) < GS_R(1.0e-4)) ? GS_R(1.5) - GS_R(0.5) * n2 : gs_rsqrt_near1(n2);
+    k = gs_abs_lt(n2 - GS_R(1.0), GS_R(1.0e-4)) ? GS_R(1.5) - GS_R(0.5) * n2 : gs_rsqrt_near1(n2);
     o[0] = q[0] * k; o[1] = q[1] * k; o[2] = q[2] * k; o[3] = q[3] * k;
     return GS_OK;
 }

@@ -26,7 +26,7 @@ gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
 
 static int rates_ok(const gs_real_t w[3])
 {
-    return gs_fabs(w[0]) <= GS_RATE_MAX && gs_fabs(w[1]) <= GS_RATE_MAX && gs_fabs(w[2]) <= GS_RATE_MAX;
+    return gs_abs_le(w[0], GS_RATE_MAX) && gs_abs_le(w[1], GS_RATE_MAX) && gs_abs_le(w[2], GS_RATE_MAX);
 }
 
 /* The PD law itself (eq 4.80, short way), on validated unit quaternions and finite rates. */
@@ -46,7 +46,7 @@ static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_
     if (w_err != 0) { *w_err = gsv_norm(we); }
     if (angle_err != 0) {
         vn = gsv_norm(&qe[1]);
-        *angle_err = GS_R(2.0) * gs_atan2(vn, gs_fabs(qe[0]));
+        *angle_err = GS_R(2.0) * gs_atan2_unit(vn, gs_fabs(qe[0]));
     }
 }
 
@@ -89,7 +89,7 @@ gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], 
     if (!gs_all_finite(u_cmd, 3u) || !gs_all_finite(u_prev, 3u)) { return GS_ERR_NONFINITE; }
     step = cfg->du_max * dt;
     for (i = 0u; i < 3u; ++i) {
-        r[i] = gs_clamp(gs_clamp(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
+        r[i] = gs_clamp_finite(gs_clamp_finite(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
         if (!gs_same_bits(r[i], u_cmd[i])) { mask |= (int32_t)(1u << i); }
     }
     gs_copy(r, u, 3u);
@@ -150,11 +150,11 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
     gs_status_t st;
     track_law(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
     coasting = tr->coasting;
-    if (coast_allowed == 0 || !(tr->cfg.coast_off > GS_R(0.0))) {
+    if (coast_allowed == 0 || !gs_lt(GS_R(0.0), tr->cfg.coast_off)) {
         coasting = 0;
     } else if (coasting != 0) {
-        if (o.w_err > tr->cfg.coast_on) { coasting = 0; }
-    } else if (o.w_err < tr->cfg.coast_off) {
+        if (gs_lt(tr->cfg.coast_on, o.w_err)) { coasting = 0; }
+    } else if (gs_lt(o.w_err, tr->cfg.coast_off)) {
         coasting = 1;
     }
     st = gs_track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);

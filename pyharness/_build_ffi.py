@@ -23,6 +23,7 @@ float gs_fx_to_real(gs_q30_t v, int32_t e);
 void gs_fx_sincos(float x, float *s, float *c);
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
+float gs_fx_atan2_unit(float y, float x);
 float gs_fx_sqrt(float x);
 """
 

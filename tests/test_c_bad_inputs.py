@@ -447,7 +447,7 @@ NOT_STATUS_FUNCTIONS = {"gs_status_str",  # tested by test_status_strings
                         # the math layer's integer kernels return values, not statuses;
                         # their NaN/Inf/negative handling is in test_fixed_kernels.py
                         "gs_fx_from_real", "gs_fx_to_real", "gs_fx_sincos", "gs_fx_qmul", "gs_fx_qrotate",
-                        "gs_fx_sqrt"}
+                        "gs_fx_atan2_unit", "gs_fx_sqrt"}
 
 
 def public_functions(b: Binding) -> set[str]:

@@ -37,7 +37,7 @@ SETTINGS = settings(max_examples=150, deadline=None)
 NORM_TOL = {"float": 1e-6, "soft": 1e-6, "double": 1e-14}
 TOL = {"float": 1e-5, "soft": 1e-5, "double": 1e-12}
 DRIFT_TOL = {"float": 6e-5, "soft": 6e-5, "double": 1e-12}
-ANCHOR_TOL = {"float": 2e-6, "soft": 2e-6, "double": 1e-13}
+ANCHOR_TOL = {"float": 1e-7, "soft": 1e-7, "double": 1e-15}  # at a rotation's own anchor
 N_GRID = 10_000
 
 DRIFT: dict[tuple[str, str], float] = {}
@@ -214,10 +214,9 @@ def _grid_check(b, build, ref, dt, label):
     tk = (k * b.dtype.type(dt)).astype(np.float64)  # t0 + k dt exactly as the C forms it
     qd, wd = ref.eval(tk)
     drift = np.max(np.abs(q - qd), axis=1)
+    # bounded: each rotation is re-anchored every GS_CONING_ANCHOR samples
+    # (test_stepper_reanchors_each_rotation)
     assert _rec(build, f"{label} q, max over grid", drift.max()) <= DRIFT_TOL[build]
-    # re-anchored every GS_CONING_ANCHOR samples: the drift is reset there (bounded)
-    anchor = int(b.lib.GS_CONING_ANCHOR)
-    assert _rec(build, f"{label} q, at anchors", drift[::anchor].max()) <= ANCHOR_TOL[build]
     return q, w, qd, wd
 
 
@@ -250,6 +249,34 @@ def test_thesis_like_grid_drift(build):
     b = BINDINGS[build]
     ref = b.natural(0.0109, 0.05, [0.01, -0.004, 0.006], [1, 0, 0, 0])
     _grid_check(b, build, ref, 0.1, "NM-A-like 10 Hz")
+
+
+@BOTH
+@pytest.mark.parametrize("which", ["a", "b"])
+def test_stepper_reanchors_each_rotation(build, which):
+    """exp(t a) is re-anchored on a direct evaluation at k % GS_CONING_ANCHOR == 0 and
+    exp(b t e_x) half a period later (so that no sample pays for both): with the other
+    rotation switched off, the drift from direct evaluation is reset at the rotation's own
+    anchors and not just before them."""
+    b = BINDINGS[build]
+    ffi, lib = b.ffi, b.lib
+    mot = ffi.new("gs_coning_t *")
+    mot.a = [0.12, -0.2, 0.15] if which == "a" else [0.0, 0.0, 0.0]
+    mot.b = 0.0 if which == "a" else 0.25
+    mot.q_i = [0.5, 0.5, -0.5, 0.5]
+    assert lib.gs_coning_setup(mot) == 0
+    n, dt = 4000, 0.1
+    q = np.zeros(4 * n, b.dtype)
+    assert lib.gs_coning_sample_grid(mot, 0.0, dt, n, b.ptr(q), ffi.NULL) == 0
+    qd, qk = np.zeros((n, 4)), np.zeros(4, b.dtype)
+    for k in range(n):
+        assert lib.gs_coning_eval(mot, float(b.dtype.type(k) * b.dtype.type(dt)), b.ptr(qk), ffi.NULL) == 0
+        qd[k] = qk
+    drift = np.max(np.abs(q.reshape(n, 4) - qd), axis=1)
+    N = int(lib.GS_CONING_ANCHOR)
+    at = np.arange(N if which == "a" else N // 2, n, N)
+    assert _rec(build, f"coning {which} only, at its anchors", drift[at].max()) <= ANCHOR_TOL[build]
+    assert drift[at].max() < 0.1 * drift[at - 1].max()
 
 
 @BOTH

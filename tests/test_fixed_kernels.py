@@ -185,3 +185,20 @@ def test_q30_rotation(qv, vv, scale):
     t = 2.0 * np.cross(q64[1:], v64)
     exact = v64 + q64[0] * t + np.cross(q64[1:], t)
     assert np.max(np.abs(o - exact)) <= 7e-8 * float(np.linalg.norm(v64)) + 1e-37  # subnormal v counts as 0
+
+
+@settings(max_examples=3000, deadline=None)
+@given(st.floats(0.0, 1e6, width=32), st.floats(0.0, 1e6, width=32))
+def test_cordic_half_angle(y, x):
+    # 30 CORDIC steps on inputs scaled to [2^28, 2^29): 2^-28 of rotation-angle residue
+    # plus the rounding of the shifts, under 6e-8 rad; the result is a float32 (up to 6e-8
+    # for angles near pi/2)
+    got = LIB.gs_fx_atan2_unit(y, x)
+    assert abs(got - math.atan2(y, x)) <= 1.2e-7
+
+
+def test_cordic_half_angle_edges():
+    assert abs(LIB.gs_fx_atan2_unit(0.0, 1.0)) <= 1e-8
+    assert abs(LIB.gs_fx_atan2_unit(1.0, 0.0) - math.pi / 2) <= 1.2e-7
+    assert abs(LIB.gs_fx_atan2_unit(1.0, 1.0) - math.pi / 4) <= 1.2e-7
+    assert abs(LIB.gs_fx_atan2_unit(1e-6, 1.0) - 1e-6) <= 1e-8  # a tracking error of 2e-6 rad

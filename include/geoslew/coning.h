@@ -8,7 +8,8 @@
  * motion), exp(b t e_x) about body x. `gs_natural` and `gs_spin` fill `a` and `b`.
  * Sampling is the onboard hot path: gs_coning_eval costs two sin/cos pairs, the stepper
  * none (angle-addition recurrences, re-anchored on a direct evaluation every
- * GS_CONING_ANCHOR samples so that drift stays bounded).
+ * GS_CONING_ANCHOR samples, the two rotations half a period apart, so that drift stays
+ * bounded and no sample pays for both).
  */
 #ifndef GEOSLEW_CONING_H
 #define GEOSLEW_CONING_H

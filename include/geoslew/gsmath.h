@@ -38,6 +38,10 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
  *  component: within 7e-8 |v| per component of the exact rotation (subnormal components
  *  count as zero). o may alias v. */
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
+/** atan2(y, x) for finite y, x >= 0 (the half angle of a quaternion from the norm of its
+ *  vector part and its |scalar| part) by integer CORDIC on inputs scaled to their larger
+ *  one: within 1.2e-7 rad; 0 for (0, 0). */
+float gs_fx_atan2_unit(float y, float x);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
  *  an exact rounding check); NaN for x < 0. */
 float gs_fx_sqrt(float x);
@@ -130,6 +134,52 @@ static inline gs_real_t gs_sinc(gs_real_t x)
     gs_sincos(x, &s, &c);
     (void)c;
     return s / x;
+}
+
+/* Compares on the validated hot paths. Under GS_FIXED_KERNELS a float compare is a
+ * 25-30-instruction library call, these are integer compares of the bit patterns; the
+ * results are the float compares' for every non-NaN operand, except that -0 orders below
+ * +0 in gs_lt and gs_clamp_finite. Elsewhere they are the plain float compares. */
+#if defined(__GNUC__)
+#define GS_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define GS_ALWAYS_INLINE static inline
+#endif
+#ifdef GS_FIXED_KERNELS
+/** Unsigned key ordered as the floats are (non-NaN x). */
+GS_ALWAYS_INLINE uint32_t gs_order_key(gs_real_t x)
+{
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return ((b & 0x80000000u) != 0u) ? ~b : (b | 0x80000000u);
+}
+
+GS_ALWAYS_INLINE uint32_t gs_abs_bits(gs_real_t x)
+{
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return b & 0x7FFFFFFFu;
+}
+
+/** a < b for non-NaN a, b. */
+GS_ALWAYS_INLINE int gs_lt(gs_real_t a, gs_real_t b) { return gs_order_key(a) < gs_order_key(b); }
+/** |x| <= c for c >= 0 (false for NaN x). */
+GS_ALWAYS_INLINE int gs_abs_le(gs_real_t x, gs_real_t c) { return gs_abs_bits(x) <= gs_abs_bits(c); }
+/** |x| < c for c >= 0 (false for NaN x). */
+GS_ALWAYS_INLINE int gs_abs_lt(gs_real_t x, gs_real_t c) { return gs_abs_bits(x) < gs_abs_bits(c); }
+/** atan2(y, x) for finite y, x >= 0: the CORDIC kernel. */
+static inline gs_real_t gs_atan2_unit(gs_real_t y, gs_real_t x) { return gs_fx_atan2_unit(y, x); }
+#else
+static inline int gs_lt(gs_real_t a, gs_real_t b) { return a < b; }
+static inline int gs_abs_le(gs_real_t x, gs_real_t c) { return gs_fabs(x) <= c; }
+static inline int gs_abs_lt(gs_real_t x, gs_real_t c) { return gs_fabs(x) < c; }
+static inline gs_real_t gs_atan2_unit(gs_real_t y, gs_real_t x) { return gs_atan2(y, x); }
+#endif
+
+/** gs_clamp for non-NaN x, lo, hi (validated inputs), through gs_lt. */
+GS_ALWAYS_INLINE gs_real_t gs_clamp_finite(gs_real_t x, gs_real_t lo, gs_real_t hi)
+{
+    return gs_lt(x, lo) ? lo : (gs_lt(hi, x) ? hi : x);
 }
 
 /** Nonzero when all n values are finite. */
