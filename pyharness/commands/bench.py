@@ -104,8 +104,9 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     period = int(FLOAT.lib.GS_CONING_ANCHOR)
     for k in range(4 * period + 1):
         t.stepper_next()
-        # the stepper re-anchors on a direct evaluation every GS_CONING_ANCHOR samples
-        (anchor if (k + 1) % period == 0 else w).take()
+        # the stepper re-anchors one of its two rotations on a direct evaluation every
+        # GS_CONING_ANCHOR / 2 samples (each rotation every GS_CONING_ANCHOR)
+        (anchor if (k + 1) % (period // 2) == 0 else w).take()
     out["sample_natural_recurrence"] = w.result()
 
     w = _Worst(t, overhead)
@@ -150,7 +151,7 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
     out["plan_spin"] = w.result()
 
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
-             "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period},
+             "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
              "flight_step_with_onboard_plan": first_step,
              "flight_step_median_instructions": flight_step_median,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
