@@ -138,20 +138,22 @@ float gs_fx_atan2_unit(float y, float x)
 {
     /* CORDIC vectoring with both inputs scaled so that the larger lies in [2^28, 2^29):
      * the 1.65 gain then stays below 2^31 and the relative resolution is 2^-28 */
-    const uint32_t bx = fbits(x) & 0x7FFFFFFFu, by = fbits(y) & 0x7FFFFFFFu;
-    const uint32_t bm = (bx > by) ? bx : by;
-    int32_t X, Y, z = 0;
-    uint32_t i;
+    uint32_t bx = fbits(x) & 0x7FFFFFFFu, by = fbits(y) & 0x7FFFFFFFu, bm, i;
+    int32_t X, Y, e, z = 0;
+    bm = (bx > by) ? bx : by;
     if (bm == 0u) { return GS_R(0.0); }                  /* atan2(0, 0) = 0, as in C */
-    if ((bm >> 23) == 0u) {                              /* subnormals: the bits are the values */
-        const int32_t sh = clz32(bm) - 3;
-        X = (int32_t)(bx << sh);
-        Y = (int32_t)(by << sh);
-    } else {
-        const int32_t e = (int32_t)(bm >> 23) - 125;
-        X = gs_fx_from_real(x, e);
-        Y = gs_fx_from_real(y, e);
+    if ((bm >> 23) < 32u) {
+        /* larger input below 2^-95: the smaller may be subnormal, which gs_fx_from_real
+         * reads as 0; scale both by 2^64 first (exact; never on the flight path) */
+        x *= GS_R(18446744073709551616.0);
+        y *= GS_R(18446744073709551616.0);
+        bx = fbits(x) & 0x7FFFFFFFu;
+        by = fbits(y) & 0x7FFFFFFFu;
+        bm = (bx > by) ? bx : by;
     }
+    e = (int32_t)(bm >> 23) - 125;
+    X = gs_fx_from_real(x, e);
+    Y = gs_fx_from_real(y, e);
     for (i = 0u; i < 30u; ++i) {
         const int32_t xs = X >> i, ys = Y >> i;
         if (Y > 0) { X += ys; Y -= xs; z += cordic_atan[i]; }

@@ -202,3 +202,10 @@ def test_cordic_half_angle_edges():
     assert abs(LIB.gs_fx_atan2_unit(1.0, 0.0) - math.pi / 2) <= 1.2e-7
     assert abs(LIB.gs_fx_atan2_unit(1.0, 1.0) - math.pi / 4) <= 1.2e-7
     assert abs(LIB.gs_fx_atan2_unit(1e-6, 1.0) - 1e-6) <= 1e-8  # a tracking error of 2e-6 rad
+
+
+@pytest.mark.parametrize("y, x", [(float(np.float32(1.17e-38)), float(np.float32(1.1755e-38))),
+                                  (1.1754942e-38, 1.1754944e-38), (1e-45, 1e-45), (1e-30, 3e-39)])
+def test_cordic_half_angle_tiny_and_subnormal(y, x):
+    y, x = f32(y), f32(x)
+    assert abs(LIB.gs_fx_atan2_unit(y, x) - math.atan2(y, x)) <= 1.2e-7

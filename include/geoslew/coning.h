@@ -29,6 +29,9 @@ typedef struct {
     gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
 } gs_coning_t;
 
+/* The stepper's layout follows GS_FIXED_KERNELS (gsmath.h, automatic per target): build
+ * the library and the code that embeds gs_coning_stepper_t (gs_fsw_t) with the same
+ * setting. */
 #ifdef GS_FIXED_KERNELS
 typedef gs_q30_t gs_coning_cs_t;   /**< stepper state: Q30 fixed point (no float work per sample) */
 #else

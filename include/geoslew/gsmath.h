@@ -23,33 +23,36 @@
 /** Q30 fixed point: v represents v 2^-30 (times 2^e where a scale exponent e is given). */
 typedef int32_t gs_q30_t;
 
-/** round(x 2^(30-e)) for |x| < 2^(e+1); larger |x|, NaN and Inf saturate to +-(2^31 - 1). */
+/** round(x 2^(30-e)) for |x| < 2^(e+1), e <= 127; larger |x|, NaN and Inf saturate to
+ *  +-(2^31 - 1); subnormal x reads as 0. */
 gs_q30_t gs_fx_from_real(float x, int32_t e);
-/** v 2^(e-30), rounded to nearest. */
+/** v 2^(e-30), rounded to nearest; results below 2^-126 flush to a signed zero. */
 float gs_fx_to_real(gs_q30_t v, int32_t e);
 /** sin x and cos x in integer arithmetic (reduction by pi/2 in Q40, Taylor polynomials in
  *  Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7 below 2^22 rad,
  *  bounded but not accurate beyond; NaN for NaN or Inf. s and c must not alias. */
 void gs_fx_sincos(float x, float *s, float *c);
-/** Quaternion product p (x) q in Q30 for operands with every |component| < 2 (unit
- *  quaternions); within 6e-8 per component of the exact product. o may alias p or q. */
+/** Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of 1;
+ *  the Q30 sums need |p||q| < 2): within 6e-8 per component of the exact product. o may
+ *  alias p or q. */
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
-/** R(q) v for a unit q (every |component| < 2), in Q30 with v scaled by its largest
- *  component: within 7e-8 |v| per component of the exact rotation (subnormal components
- *  count as zero). o may alias v. */
+/** R(q) v for a unit q and a finite v, in Q30 with v scaled by its largest component:
+ *  within 7e-8 |v| per component of the exact rotation for |v| above 2^-100 (components
+ *  below 2^-126 count as zero). o may alias v. */
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
 /** atan2(y, x) for finite y, x >= 0 (the half angle of a quaternion from the norm of its
  *  vector part and its |scalar| part) by integer CORDIC on inputs scaled to their larger
- *  one: within 1.2e-7 rad; 0 for (0, 0). */
+ *  one: within 1.2e-7 rad (angles resolve to about 4e-9 rad); 0 for (0, 0). */
 float gs_fx_atan2_unit(float y, float x);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
  *  an exact rounding check); NaN for x < 0. */
 float gs_fx_sqrt(float x);
 #endif
 
+#include <string.h>   /* memcpy: the bit-pattern helpers below, in every configuration */
+
 #ifndef GS_MATH_CUSTOM
 #include <math.h>
-#include <string.h>
 
 #ifdef GS_REAL_DOUBLE
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrt(x); }
