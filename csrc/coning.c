@@ -1,5 +1,8 @@
 #include "geoslew/coning.h"
 #include "quat_inline.h"
+#ifdef GS_FIXED_KERNELS
+#include "fixed_inline.h"
+#endif
 
 gs_status_t gs_coning_setup(gs_coning_t *mot)
 {
@@ -64,16 +67,13 @@ gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], 
     return GS_OK;
 }
 
+/* The stepper's kernels, in one of two number formats with the same names: Q30 integers
+ * under GS_FIXED_KERNELS (gs_coning_cs_t is gs_q30_t), gs_real_t otherwise. Anchor:
+ * direct re-evaluation of one of the two rotations at the stepper's current time,
+ * which = 0 for exp(t a) (ca, sa), 1 for exp(b t e_x) (cb, sb). Rotate: angle addition,
+ * then one Newton step towards c^2 + s^2 = 1 (no sqrt). */
 #ifdef GS_FIXED_KERNELS
-/* Q30 kernels of the stepper: the same compose and recurrence in integers. */
-static int32_t fx_mul2(int32_t a, int32_t b, int32_t c, int32_t d)   /* (a b + c d) 2^-30, rounded */
-{
-    return (int32_t)(((int64_t)a * b + (int64_t)c * d + (INT64_C(1) << 29)) >> 30);
-}
-
-/* Direct re-evaluation of one of the two rotations at the stepper's current time:
- * which = 0 for exp(t a) (ca, sa), 1 for exp(b t e_x) (cb, sb). */
-static void fx_anchor(gs_coning_stepper_t *st, uint32_t which)
+static void stepper_anchor(gs_coning_stepper_t *st, uint32_t which)
 {
     const gs_real_t t = st->t0 + (gs_real_t)st->k * st->dt;
     gs_real_t s, c;
@@ -86,58 +86,57 @@ static void fx_anchor(gs_coning_stepper_t *st, uint32_t which)
     }
 }
 
-static void fx_prepare(gs_coning_stepper_t *st)
+static void stepper_prepare(gs_coning_stepper_t *st)
 {
     const gs_coning_t *m = st->mot;
-    const gs_real_t amax = gs_max(gs_fabs(m->a[1]), gs_fabs(m->a[2]));
+    const uint32_t b1 = gs_abs_bits(m->a[1]), b2 = gs_abs_bits(m->a[2]);
+    const uint32_t bits = (b1 > b2) ? b1 : b2;
     gs_real_t s, c;
-    uint32_t i, bits;
+    uint32_t i;
     for (i = 0u; i < 4u; ++i) {
         st->qi[i] = gs_fx_from_real(m->q_i[i], 0);
         st->qa[i] = gs_fx_from_real(m->qa[i], 0);
     }
+    st->w0 = m->a[0] + m->b;
     /* a_exp: smallest power of two above both |a1| and |a2| (their Q30 scale) */
-    memcpy(&bits, &amax, sizeof bits);
-    st->a_exp = (bits == 0u) ? 0 : (int32_t)((bits >> 23) & 0xFFu) - 126;
+    st->a_exp = (bits == 0u) ? 0 : (int32_t)(bits >> 23) - 126;
     st->a1 = gs_fx_from_real(m->a[1], st->a_exp);
     st->a2 = gs_fx_from_real(m->a[2], st->a_exp);
     gs_sincos(GS_R(0.5) * m->amag * st->dt, &s, &c);
     st->dsa = gs_fx_from_real(s, 0); st->dca = gs_fx_from_real(c, 0);
     gs_sincos(GS_R(0.5) * m->b * st->dt, &s, &c);
     st->dsb = gs_fx_from_real(s, 0); st->dcb = gs_fx_from_real(c, 0);
-    fx_anchor(st, 0u);
-    fx_anchor(st, 1u);
 }
 
-static void fx_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
+/* coning_compose in Q30 */
+static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
     if (q != 0) {
-        const int32_t e0 = fx_mul2(st->ca, st->qi[0], st->sa, st->qa[0]);
-        const int32_t e1 = fx_mul2(st->ca, st->qi[1], st->sa, st->qa[1]);
-        const int32_t e2 = fx_mul2(st->ca, st->qi[2], st->sa, st->qa[2]);
-        const int32_t e3 = fx_mul2(st->ca, st->qi[3], st->sa, st->qa[3]);
-        q[0] = gs_fx_to_real(fx_mul2(e0, st->cb, -e1, st->sb), 0);
-        q[1] = gs_fx_to_real(fx_mul2(e0, st->sb, e1, st->cb), 0);
-        q[2] = gs_fx_to_real(fx_mul2(e2, st->cb, e3, st->sb), 0);
-        q[3] = gs_fx_to_real(fx_mul2(e3, st->cb, -e2, st->sb), 0);
+        const int32_t e0 = gsx_mul2(st->ca, st->qi[0], st->sa, st->qa[0]);
+        const int32_t e1 = gsx_mul2(st->ca, st->qi[1], st->sa, st->qa[1]);
+        const int32_t e2 = gsx_mul2(st->ca, st->qi[2], st->sa, st->qa[2]);
+        const int32_t e3 = gsx_mul2(st->ca, st->qi[3], st->sa, st->qa[3]);
+        q[0] = gs_fx_to_real(gsx_mul2(e0, st->cb, -e1, st->sb), 0);
+        q[1] = gs_fx_to_real(gsx_mul2(e0, st->sb, e1, st->cb), 0);
+        q[2] = gs_fx_to_real(gsx_mul2(e2, st->cb, e3, st->sb), 0);
+        q[3] = gs_fx_to_real(gsx_mul2(e3, st->cb, -e2, st->sb), 0);
     }
     if (w != 0) {
-        const int32_t c = fx_mul2(st->cb, st->cb, -st->sb, st->sb);
-        const int32_t s = fx_mul2(st->cb, st->sb, st->cb, st->sb);
+        const int32_t c = gsx_mul2(st->cb, st->cb, -st->sb, st->sb);
+        const int32_t s = gsx_mul2(st->cb, st->sb, st->cb, st->sb);
         w[0] = st->w0;
-        w[1] = gs_fx_to_real(fx_mul2(st->a1, c, st->a2, s), st->a_exp);
-        w[2] = gs_fx_to_real(fx_mul2(st->a2, c, -st->a1, s), st->a_exp);
+        w[1] = gs_fx_to_real(gsx_mul2(st->a1, c, st->a2, s), st->a_exp);
+        w[2] = gs_fx_to_real(gsx_mul2(st->a2, c, -st->a1, s), st->a_exp);
     }
 }
 
-/* angle addition, then one Newton step towards c^2 + s^2 = 1 */
-static void fx_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
+static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
 {
-    const int32_t c1 = fx_mul2(*c, dc, -*s, ds);
-    const int32_t s1 = fx_mul2(*s, dc, *c, ds);
-    const int32_t g = (int32_t)(3u << 29) - (fx_mul2(c1, c1, s1, s1) >> 1);
-    *c = fx_mul2(c1, g, 0, 0);
-    *s = fx_mul2(s1, g, 0, 0);
+    const int32_t c1 = gsx_mul2(*c, dc, -*s, ds);
+    const int32_t s1 = gsx_mul2(*s, dc, *c, ds);
+    const int32_t g = (int32_t)(3u << 29) - (gsx_mul2(c1, c1, s1, s1) >> 1);
+    *c = gsx_mul(c1, g);
+    *s = gsx_mul(s1, g);
 }
 #else
 static void stepper_anchor(gs_coning_stepper_t *st, uint32_t which)
@@ -150,7 +149,17 @@ static void stepper_anchor(gs_coning_stepper_t *st, uint32_t which)
     }
 }
 
-/* angle addition, then one Newton step towards c^2 + s^2 = 1 (no sqrt) */
+static void stepper_prepare(gs_coning_stepper_t *st)
+{
+    gs_sincos(GS_R(0.5) * st->mot->amag * st->dt, &st->dsa, &st->dca);
+    gs_sincos(GS_R(0.5) * st->mot->b * st->dt, &st->dsb, &st->dcb);
+}
+
+static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
+{
+    coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
+}
+
 static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t ds)
 {
     const gs_real_t c1 = *c * dc - *s * ds;
@@ -174,15 +183,9 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
     st->k = 0u;
     span = (mot->t_max - t0) / dt;
     st->k_max = (span >= GS_R(4.0e9)) ? 4000000000u : (uint32_t)span;
-#ifdef GS_FIXED_KERNELS
-    st->w0 = mot->a[0] + mot->b;
-    fx_prepare(st);
-#else
-    gs_sincos(GS_R(0.5) * mot->amag * dt, &st->dsa, &st->dca);
-    gs_sincos(GS_R(0.5) * mot->b * dt, &st->dsb, &st->dcb);
+    stepper_prepare(st);
     stepper_anchor(st, 0u);
     stepper_anchor(st, 1u);
-#endif
     return GS_OK;
 }
 
@@ -191,22 +194,13 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
     uint32_t ph;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
-#ifdef GS_FIXED_KERNELS
-    fx_sample(st, q, w);
-#else
-    coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
-#endif
+    stepper_sample(st, q, w);
     st->k += 1u;
     /* each rotation is re-anchored every GS_CONING_ANCHOR samples, the two half a period
      * apart so that no sample pays for both */
     ph = st->k % GS_CONING_ANCHOR;
-#ifdef GS_FIXED_KERNELS
-    if (ph == 0u) { fx_anchor(st, 0u); } else { fx_rotate(&st->ca, &st->sa, st->dca, st->dsa); }
-    if (ph == GS_CONING_ANCHOR / 2u) { fx_anchor(st, 1u); } else { fx_rotate(&st->cb, &st->sb, st->dcb, st->dsb); }
-#else
     if (ph == 0u) { stepper_anchor(st, 0u); } else { stepper_rotate(&st->ca, &st->sa, st->dca, st->dsa); }
     if (ph == GS_CONING_ANCHOR / 2u) { stepper_anchor(st, 1u); } else { stepper_rotate(&st->cb, &st->sb, st->dcb, st->dsb); }
-#endif
     return GS_OK;
 }
 

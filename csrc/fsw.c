@@ -375,9 +375,7 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
 {
     if (gsq_check_unit(in->q, q) != GS_OK) { return 0; }
     if (!gs_all_finite(in->w, 3u)) { return 0; }
-    if (!gs_abs_le(in->w[0], GS_RATE_MAX) || !gs_abs_le(in->w[1], GS_RATE_MAX) || !gs_abs_le(in->w[2], GS_RATE_MAX)) {
-        return 0;
-    }
+    if (!gsv_rates_ok(in->w)) { return 0; }
     if (gs_lt(GS_R(0.0), cfg->k_desat) && (!gs_all_finite(in->h_w, 3u) || !gs_all_finite(in->b_B, 3u))) { return 0; }
     if (cfg->orbital_frame != 0) {
         if (gsq_check_unit(in->q_oi, q_oi) != GS_OK || !gs_all_finite(in->w_oi_I, 3u)) { return 0; }

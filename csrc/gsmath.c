@@ -9,6 +9,8 @@
 
 #include <string.h>
 
+#include "fixed_inline.h"
+
 #ifndef GS_REAL_DOUBLE
 
 static uint32_t fbits(float x)
@@ -84,12 +86,6 @@ float gs_fx_to_real(gs_q30_t v, int32_t e)
     return (v < 0) ? pack(1u, 0u - (uint32_t)v, e - 30) : pack(0u, (uint32_t)v, e - 30);
 }
 
-/* Q30 product, rounded. */
-static int32_t mul30(int32_t a, int32_t b)
-{
-    return (int32_t)(((int64_t)a * b + (1 << 29)) >> 30);
-}
-
 void gs_fx_qmul(const float p[4], const float q[4], float o[4])
 {
     int32_t a[4], b[4];
@@ -100,7 +96,7 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4])
     r[1] = (int64_t)a[0] * b[1] + (int64_t)a[1] * b[0] + (int64_t)a[2] * b[3] - (int64_t)a[3] * b[2];
     r[2] = (int64_t)a[0] * b[2] - (int64_t)a[1] * b[3] + (int64_t)a[2] * b[0] + (int64_t)a[3] * b[1];
     r[3] = (int64_t)a[0] * b[3] + (int64_t)a[1] * b[2] - (int64_t)a[2] * b[1] + (int64_t)a[3] * b[0];
-    for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real((int32_t)((r[i] + (INT64_C(1) << 29)) >> 30), 0); }
+    for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real(gsx_round30(r[i]), 0); }
 }
 
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
@@ -115,16 +111,13 @@ void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
     for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(q[i], 0); }
     for (i = 0u; i < 3u; ++i) { V[i] = gs_fx_from_real(v[i], e); }
     /* t = 2 qv x V, u = qv x t, o = V + q0 t + u */
-    t[0] = (int32_t)(((int64_t)a[2] * V[2] - (int64_t)a[3] * V[1] + (INT64_C(1) << 28)) >> 29);
-    t[1] = (int32_t)(((int64_t)a[3] * V[0] - (int64_t)a[1] * V[2] + (INT64_C(1) << 28)) >> 29);
-    t[2] = (int32_t)(((int64_t)a[1] * V[1] - (int64_t)a[2] * V[0] + (INT64_C(1) << 28)) >> 29);
-    u[0] = (int32_t)(((int64_t)a[2] * t[2] - (int64_t)a[3] * t[1] + (INT64_C(1) << 29)) >> 30);
-    u[1] = (int32_t)(((int64_t)a[3] * t[0] - (int64_t)a[1] * t[2] + (INT64_C(1) << 29)) >> 30);
-    u[2] = (int32_t)(((int64_t)a[1] * t[1] - (int64_t)a[2] * t[0] + (INT64_C(1) << 29)) >> 30);
-    for (i = 0u; i < 3u; ++i) {
-        const int32_t r = V[i] + (int32_t)(((int64_t)a[0] * t[i] + (INT64_C(1) << 29)) >> 30) + u[i];
-        o[i] = gs_fx_to_real(r, e);
-    }
+    t[0] = gsx_round30(2 * ((int64_t)a[2] * V[2] - (int64_t)a[3] * V[1]));
+    t[1] = gsx_round30(2 * ((int64_t)a[3] * V[0] - (int64_t)a[1] * V[2]));
+    t[2] = gsx_round30(2 * ((int64_t)a[1] * V[1] - (int64_t)a[2] * V[0]));
+    u[0] = gsx_mul2(a[2], t[2], -a[3], t[1]);
+    u[1] = gsx_mul2(a[3], t[0], -a[1], t[2]);
+    u[2] = gsx_mul2(a[1], t[1], -a[2], t[0]);
+    for (i = 0u; i < 3u; ++i) { o[i] = gs_fx_to_real(V[i] + gsx_mul(a[0], t[i]) + u[i], e); }
 }
 
 /* atan(2^-i) in Q30 [rad], the CORDIC rotation angles. */
@@ -212,16 +205,16 @@ void gs_fx_sincos(float x, float *s, float *c)
     /* sin r = r S(t), cos r = C(t): Taylor to t^4 and t^5 on |r| <= pi/4 (truncation
      * below 2.3e-9 relative), Horner in Q30 */
     S = 2959;
-    S = -213044 + mul30(S, t);
-    S = 8947849 + mul30(S, t);
-    S = -178956971 + mul30(S, t);
-    S = 1073741824 + mul30(S, t);
+    S = -213044 + gsx_mul(S, t);
+    S = 8947849 + gsx_mul(S, t);
+    S = -178956971 + gsx_mul(S, t);
+    S = 1073741824 + gsx_mul(S, t);
     C = -296;
-    C = 26631 + mul30(C, t);
-    C = -1491308 + mul30(C, t);
-    C = 44739243 + mul30(C, t);
-    C = -536870912 + mul30(C, t);
-    C = 1073741824 + mul30(C, t);
+    C = 26631 + gsx_mul(C, t);
+    C = -1491308 + gsx_mul(C, t);
+    C = 44739243 + gsx_mul(C, t);
+    C = -536870912 + gsx_mul(C, t);
+    C = 1073741824 + gsx_mul(C, t);
     sm = (uint32_t)(((uint64_t)rm * (uint32_t)S) >> 30);
     sr = pack(rneg, sm, re);
     cr = pack(0u, (uint32_t)C, -30);

@@ -14,8 +14,8 @@ static inline void gsq_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t
     o[0] = r0; o[1] = r1; o[2] = r2; o[3] = r3;
 }
 
-/** p (x) q for unit p, q (every |component| < 2): the Q30 kernel under GS_FIXED_KERNELS
- *  (no float arithmetic), else gsq_mul. o may alias p or q. */
+/** p (x) q for unit p, q: the Q30 kernel under GS_FIXED_KERNELS (no float arithmetic),
+ *  else gsq_mul. o may alias p or q. */
 static inline void gsq_mul_unit(const gs_real_t p[4], const gs_real_t q[4], gs_real_t o[4])
 {
 #ifdef GS_FIXED_KERNELS
@@ -38,6 +38,12 @@ static inline gs_real_t gsq_dot4(const gs_real_t a[4], const gs_real_t b[4])
 static inline gs_real_t gsv_dot(const gs_real_t a[3], const gs_real_t b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/** Nonzero when every component of a body rate is within GS_RATE_MAX (false for NaN). */
+static inline int gsv_rates_ok(const gs_real_t w[3])
+{
+    return gs_abs_le(w[0], GS_RATE_MAX) && gs_abs_le(w[1], GS_RATE_MAX) && gs_abs_le(w[2], GS_RATE_MAX);
 }
 
 static inline gs_real_t gsv_norm(const gs_real_t a[3]) { return gs_sqrt(gsv_dot(a, a)); }

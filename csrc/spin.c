@@ -107,9 +107,7 @@ gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[
     if (!gs_all_finite(w0, 3u)) { return GS_ERR_NONFINITE; }
     st = gsi_check_axisym(J1, Js);
     if (st != GS_OK) { return st; }
-    if (gs_fabs(w0[0]) > GS_RATE_MAX || gs_fabs(w0[1]) > GS_RATE_MAX || gs_fabs(w0[2]) > GS_RATE_MAX) {
-        return GS_ERR_RANGE;
-    }
+    if (!gsv_rates_ok(w0)) { return GS_ERR_RANGE; }
     st = gsq_check_unit(q_i, qi);
     if (st != GS_OK) { return st; }
     out->v = w0[0];
@@ -128,7 +126,7 @@ gs_status_t gs_purespin_eval(const gs_real_t w[3], const gs_real_t q0[4], gs_rea
     if (!gs_all_finite(w, 3u) || !gs_isfinite(t)) { return GS_ERR_NONFINITE; }
     st = gsq_check_unit(q0, qi);
     if (st != GS_OK) { return st; }
-    if (gs_fabs(w[0]) > GS_RATE_MAX || gs_fabs(w[1]) > GS_RATE_MAX || gs_fabs(w[2]) > GS_RATE_MAX) { return GS_ERR_RANGE; }
+    if (!gsv_rates_ok(w)) { return GS_ERR_RANGE; }
     if (t < GS_R(0.0) || gsv_norm(w) * t > GS_R(2.0) * GS_PHASE_MAX) { return GS_ERR_TIME; }
     v[0] = w[0] * t; v[1] = w[1] * t; v[2] = w[2] * t;
     gsq_exp(v, e);

@@ -24,11 +24,6 @@ gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
     return GS_OK;
 }
 
-static int rates_ok(const gs_real_t w[3])
-{
-    return gs_abs_le(w[0], GS_RATE_MAX) && gs_abs_le(w[1], GS_RATE_MAX) && gs_abs_le(w[2], GS_RATE_MAX);
-}
-
 /* The PD law itself (eq 4.80, short way), on validated unit quaternions and finite rates. */
 static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                       const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
@@ -61,7 +56,7 @@ static gs_status_t track_inputs(const gs_real_t q[4], const gs_real_t w[3], cons
     if (st == GS_OK) { st = gsq_check_unit(q_d, qdn); }
     if (st != GS_OK) { return st; }
     if (!gs_all_finite(w, 3u) || !gs_all_finite(w_d, 3u)) { return GS_ERR_NONFINITE; }
-    if (!rates_ok(w) || !rates_ok(w_d)) { return GS_ERR_RANGE; }
+    if (!gsv_rates_ok(w) || !gsv_rates_ok(w_d)) { return GS_ERR_RANGE; }
     return GS_OK;
 }
 
