@@ -29,6 +29,8 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from pyharness.armregs import reglist_words
+
 CORES = ("cortex-m3", "cortex-m4f")
 REPO = Path(__file__).resolve().parent.parent
 FLASH_BASE, FLASH_SIZE = 0x08000000, 256 * 1024
@@ -195,19 +197,8 @@ _COND = ("eq", "ne", "cs", "hs", "cc", "lo", "mi", "pl", "vs", "vc", "hi", "ls",
 
 
 def _words(ops: str) -> int:
-    m = re.search(r"\{([^}]*)\}", ops)
-    if not m:
-        return 1
-    n = 0
-    for part in m.group(1).split(","):
-        part = part.strip()
-        w = 2 if part.startswith("d") else 1
-        if "-" in part:
-            a, b = part.split("-")
-            n += (int(b[1:]) - int(a[1:]) + 1) * w
-        else:
-            n += w
-    return n
+    """Words moved by a load/store-multiple; at least one (a list-less form moves one)."""
+    return max(reglist_words(ops), 1)
 
 
 def insn_cycles(mnem: str, ops: str, core: str) -> int:

@@ -156,7 +156,7 @@ def test_q30_quaternion_product(v):
     # result rounded to float32 (3e-8 for components up to 1)
     p, q = _unit(np.array(v[:4])), _unit(np.array(v[4:]))
     o = np.zeros(4, np.float32)
-    ptr = lambda a: FFI.cast("float *", FFI.from_buffer(a))  # noqa: E731
+    ptr = FLOAT.ptr
     LIB.gs_fx_qmul(ptr(p), ptr(q), ptr(o))
     p64, q64 = p.astype(np.float64), q.astype(np.float64)
     exact = np.array([
@@ -179,7 +179,7 @@ def test_q30_rotation(qv, vv, scale):
     q = _unit(np.array(qv))
     v = (np.array(vv) * 2.0**scale).astype(np.float32)
     o = np.zeros(3, np.float32)
-    ptr = lambda a: FFI.cast("float *", FFI.from_buffer(a))  # noqa: E731
+    ptr = FLOAT.ptr
     LIB.gs_fx_qrotate(ptr(q), ptr(v), ptr(o))
     q64, v64 = q.astype(np.float64), v.astype(np.float64)
     t = 2.0 * np.cross(q64[1:], v64)

@@ -30,6 +30,10 @@ import os
 import re
 import subprocess
 import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout: pyharness.armregs
+from pyharness.armregs import reglist_words  # noqa: E402
 
 # Entry points the mailbox dispatcher calls (tools/target/main.c), plus the dispatcher.
 ENTRY_POINTS = [
@@ -44,21 +48,7 @@ _TARGET_RE = re.compile(r"([0-9a-f]+) <([^>+]+)(\+0x[0-9a-f]+)?>")
 
 
 def _reglist_bytes(operands: str) -> int:
-    m = re.search(r"\{([^}]*)\}", operands)
-    if not m:
-        return 0
-    n = 0
-    for part in m.group(1).split(","):
-        part = part.strip()
-        if not part:
-            continue
-        width = 8 if part.startswith("d") else 4
-        if "-" in part:
-            a, b = part.split("-")
-            n += (int(b[1:]) - int(a[1:]) + 1) * width
-        else:
-            n += width
-    return n
+    return 4 * reglist_words(operands)
 
 
 def _sp_delta(mnem: str, ops: str) -> tuple[int, bool]:
