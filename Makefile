@@ -7,7 +7,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.geoslew-installed
 EXT_STAMP := $(VENV)/.geoslew-ext
-C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h)
+C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_config.h.in CMakeLists.txt
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
@@ -21,9 +21,11 @@ $(STAMP): pyproject.toml setup.py
 	$(VENV)/bin/pip install -q -e ".[test,pil,igrf]"
 	touch $(STAMP) $(EXT_STAMP)
 
-# Rebuild the cffi extension in place whenever the C sources or the cdef change.
+# Rebuild the cffi extensions whenever the C sources or the cdef change: objects and the
+# generated config.h under build/ffi/, the extensions copied into pyharness/ with the same
+# names `pip install` gives them (stale ones of another naming scheme removed).
 $(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py
-	$(PY) -c "import sys; sys.path.insert(0, 'pyharness'); import _build_ffi as b; [f.compile(tmpdir='.', verbose=False) for f in (b.ffi_float, b.ffi_soft, b.ffi_double)]"
+	$(PY) pyharness/_build_ffi.py >/dev/null
 	touch $(EXT_STAMP)
 
 setup: $(EXT_STAMP)
@@ -63,4 +65,4 @@ bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
 
 clean:
-	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o
+	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o

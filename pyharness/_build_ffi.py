@@ -2,17 +2,30 @@
 the integer kernels a core without an FPU gets, GS_SOFT_KERNELS: what Cortex-M3 runs) and
 `_geoslew_d` (double).
 
-All compile the same csrc/ that CMake builds, against the real public headers.
+All compile the same csrc/ that CMake builds, against the real public headers, each with
+its own generated `geoslew/config.h` (rendered from cmake/geoslew_config.h.in as CMake's
+configure_file does) under build/ffi/<module>/include. Extensions are named with the full
+CPython suffix (`_geoslew_f.cpython-311-...so`, py_limited_api off) whether built by
+`pip install` / `pip install -e` (setuptools) or by `make setup` (`python
+pyharness/_build_ffi.py`, objects under build/ffi, never in csrc/); the latter also removes
+any `*.abi3.so` of an older scheme, which could otherwise be loaded instead.
+
+    python pyharness/_build_ffi.py                 # build the three extensions into pyharness/
+    python pyharness/_build_ffi.py --config DIR [--double|--soft]   # only write DIR/geoslew/config.h
 """
 
 from __future__ import annotations
 
+import re
+import shutil
+import sys
 from pathlib import Path
 
 from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent.parent
-HEADERS = ["types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h"]
+CONFIG_TEMPLATE = ROOT / "cmake" / "geoslew_config.h.in"
+HEADERS = ["build_info.h", "types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h"]
 
 
 # The math layer's integer kernels exist in the float32 builds only.
@@ -28,8 +41,44 @@ float gs_fx_sqrt(float x);
 """
 
 
+def project_version() -> str:
+    """The version in CMakeLists.txt's project() (the one source of the C version)."""
+    m = re.search(r"project\(geoslew VERSION (\d+\.\d+\.\d+)", (ROOT / "CMakeLists.txt").read_text())
+    if m is None:
+        raise RuntimeError("CMakeLists.txt: no project(geoslew VERSION x.y.z)")
+    return m.group(1)
+
+
+def render_config(real_double: bool, fixed_kernels: bool) -> str:
+    """cmake/geoslew_config.h.in with configure_file(@ONLY) semantics for its variables."""
+    version = project_version()
+    major, minor, patch = version.split(".")
+    values = {"PROJECT_VERSION": version, "PROJECT_VERSION_MAJOR": major, "PROJECT_VERSION_MINOR": minor,
+              "PROJECT_VERSION_PATCH": patch}
+    flags = {"GS_CONFIG_REAL_DOUBLE": real_double, "GS_CONFIG_FIXED_KERNELS": fixed_kernels}
+    text = CONFIG_TEMPLATE.read_text()
+    text = re.sub(r"^#cmakedefine01 (\w+)$", lambda m: f"#define {m.group(1)} {int(flags[m.group(1)])}", text,
+                  flags=re.M)
+    text = re.sub(r"@(\w+)@", lambda m: values[m.group(1)], text)
+    if "#cmakedefine" in text or "@" in re.sub(r"@(file|brief|param|return)", "", text):
+        raise RuntimeError(f"{CONFIG_TEMPLATE}: a template variable this renderer does not know")
+    return text
+
+
+def write_config(include_dir: Path, real_double: bool, fixed_kernels: bool) -> Path:
+    """Write include_dir/geoslew/config.h (only when its content changes)."""
+    path = include_dir / "geoslew" / "config.h"
+    text = render_config(real_double, fixed_kernels)
+    if not path.exists() or path.read_text() != text:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return path
+
+
 def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> FFI:
     ffi = FFI()
+    config_dir = ROOT / "build" / "ffi" / module / "include"
+    write_config(config_dir, real_double=(real == "double"), fixed_kernels=("GS_SOFT_KERNELS", None) in defines)
     cdef = f"typedef {real} gs_real_t;\n" + (ROOT / "pyharness" / "cdef.h").read_text()
     ffi.cdef(cdef + (FIXED_CDEF if real == "float" else ""))
     present = ["gsmath.h"] + [h for h in HEADERS if (ROOT / "include" / "geoslew" / h).exists()]
@@ -37,8 +86,9 @@ def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> F
         f"pyharness.{module}",
         "\n".join(f'#include "geoslew/{h}"' for h in present),
         sources=sorted(str(p.relative_to(ROOT)) for p in (ROOT / "csrc").glob("*.c")),
-        include_dirs=[str(ROOT / "include"), str(ROOT / "csrc")],
-        define_macros=defines,
+        include_dirs=[str(config_dir), str(ROOT / "include"), str(ROOT / "csrc")],
+        define_macros=[],  # the configuration is in config.h
+        py_limited_api=False,
         extra_compile_args=["-O2", "-std=c11", "-Wall"],
         libraries=["m"],
     )
@@ -49,6 +99,40 @@ ffi_float = _builder("_geoslew_f", "float", [])
 ffi_soft = _builder("_geoslew_s", "float", [("GS_SOFT_KERNELS", None)])
 ffi_double = _builder("_geoslew_d", "double", [("GS_REAL_DOUBLE", None)])
 
+BUILDERS = {"_geoslew_f": ffi_float, "_geoslew_s": ffi_soft, "_geoslew_d": ffi_double}
+
+
+def build_inplace() -> list[Path]:
+    """Compile the three extensions under build/ffi and copy them into pyharness/."""
+    import os
+
+    out = []
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        for module, ffi in BUILDERS.items():
+            tmp = ROOT / "build" / "ffi" / module
+            # setuptools wants sources relative to the project root; ffi.compile works in
+            # tmpdir, so give it absolute paths (objects land under tmpdir, not in csrc/)
+            kwds = ffi._assigned_source[3]
+            kwds["sources"] = [str(ROOT / src) for src in kwds["sources"]]
+            built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
+            for stale in (ROOT / "pyharness").glob(f"{module}.*.so"):
+                stale.unlink()
+            dest = ROOT / "pyharness" / built.name
+            shutil.copy2(built, dest)
+            out.append(dest)
+    finally:
+        os.chdir(cwd)
+    return out
+
+
 if __name__ == "__main__":
-    for f in (ffi_float, ffi_soft, ffi_double):
-        f.compile(verbose=False)
+    argv = sys.argv[1:]
+    if argv[:1] == ["--config"]:
+        if len(argv) < 2:
+            raise SystemExit("usage: _build_ffi.py --config DIR [--double|--soft]")
+        print(write_config(Path(argv[1]), "--double" in argv, "--soft" in argv))
+    else:
+        for path in build_inplace():
+            print(path.relative_to(ROOT))

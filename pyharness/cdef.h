@@ -144,3 +144,12 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out);
+
+/* build_info.h (packaging): how the library was built, sizeof of the public structs */
+typedef struct {
+    int32_t version_major; int32_t version_minor; int32_t version_patch;
+    int32_t real_double; int32_t fixed_kernels; uint32_t sizeof_real; uint32_t sizeof_count;
+} gs_build_info_t;
+#define GS_SIZEOF_COUNT ...
+gs_status_t gs_build_info(gs_build_info_t *info);
+gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes);

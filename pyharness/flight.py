@@ -243,6 +243,21 @@ class Binding:
         """A flight-module instance; keyword arguments are gs_fsw_cfg_t fields."""
         return Fsw(self, **cfg)
 
+    # -- build report (build_info.h) -------------------------------------------
+    def build_info(self) -> dict[str, Any]:
+        """gs_build_info and gs_sizeof of this build: version, real type, kernels, struct sizes."""
+        info = self.ffi.new("gs_build_info_t *")
+        self.call("gs_build_info", info)
+        n = self.ffi.new("uint32_t *")
+        sizes = []
+        for type_id in range(1, int(info.sizeof_count) + 1):
+            self.call("gs_sizeof", type_id, n)
+            sizes.append(int(n[0]))
+        return {"version": f"{info.version_major}.{info.version_minor}.{info.version_patch}",
+                "real_double": bool(info.real_double), "fixed_kernels": bool(info.fixed_kernels),
+                "sizeof_real": int(info.sizeof_real), "sizeof": sizes}
+
+
 @dataclass(frozen=True)
 class Cone:
     """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone
@@ -256,6 +271,7 @@ class Cone:
     def __post_init__(self) -> None:
         if self.kind not in ("keep-out", "keep-in"):
             raise ValueError(f"cone kind must be keep-out or keep-in, not {self.kind!r}")
+
 
 
 @dataclass

@@ -14,6 +14,8 @@
 #ifndef GEOSLEW_CONING_H
 #define GEOSLEW_CONING_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/gsmath.h"
 
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */

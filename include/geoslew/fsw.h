@@ -48,6 +48,8 @@
 #ifndef GEOSLEW_FSW_H
 #define GEOSLEW_FSW_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/coning.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"

@@ -8,16 +8,17 @@
 #ifndef GEOSLEW_GSMATH_H
 #define GEOSLEW_GSMATH_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/types.h"
 
 /* GS_FIXED_KERNELS: integer (fixed-point) kernels for float32 builds on cores without an
  * FPU, where every float operation is a library call: this layer's sin/cos and square
- * root, and the coning stepper's state (coning.h). On by default for ARM without
- * __ARM_FP (Cortex-M3); define GS_SOFT_KERNELS to select them in any float32 build (the
- * host's `SOFT` test binding does). Never in the double build. */
-#if !defined(GS_REAL_DOUBLE) && (defined(GS_SOFT_KERNELS) || (defined(__ARM_ARCH) && !defined(__ARM_FP)))
-#define GS_FIXED_KERNELS 1
-#endif
+ * root, and the coning stepper's state (coning.h). The choice is made when the library is
+ * configured and recorded in geoslew/config.h (GS_CONFIG_FIXED_KERNELS), so that every
+ * program compiled against these headers sees the library's struct layouts: CMake turns it
+ * on for float32 ARM targets without __ARM_FP (Cortex-M3) and for -DGS_SOFT_KERNELS=ON in
+ * any float32 build (the host's `SOFT` test binding); never in the double build. */
 
 #ifndef GS_REAL_DOUBLE
 /** Q30 fixed point: v represents v 2^-30 (times 2^e where a scale exponent e is given). */

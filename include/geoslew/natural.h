@@ -9,6 +9,8 @@
 #ifndef GEOSLEW_NATURAL_H
 #define GEOSLEW_NATURAL_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/coning.h"
 
 typedef struct {

@@ -24,6 +24,8 @@
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/types.h"
 
 #define GS_PLAN_GRID_PER_TURN 32u

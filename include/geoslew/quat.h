@@ -12,6 +12,8 @@
 #ifndef GEOSLEW_QUAT_H
 #define GEOSLEW_QUAT_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/types.h"
 
 /** out = p (x) q. GS_ERR_NONFINITE on non-finite input or overflow. */

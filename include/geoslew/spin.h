@@ -10,6 +10,8 @@
 #ifndef GEOSLEW_SPIN_H
 #define GEOSLEW_SPIN_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/coning.h"
 
 typedef struct {

@@ -15,6 +15,8 @@
 #ifndef GEOSLEW_TRACK_H
 #define GEOSLEW_TRACK_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/types.h"
 
 typedef struct {

@@ -8,6 +8,8 @@
 #ifndef GEOSLEW_TYPES_H
 #define GEOSLEW_TYPES_H
 
+#include "geoslew/config.h"
+
 #include <stdint.h>
 
 #ifdef GS_REAL_DOUBLE
