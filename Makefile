@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_con
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan clean
+.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-cli clean
 
 all: host
 
@@ -63,6 +63,11 @@ demo: setup
 # Planner benchmark: 1000 seeded manoeuvres against the scipy global method (figures + JSON).
 bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
+
+# ---- packaging (issue 16) -----------------------------------------------------------------
+# Start-up time of the command line (benchmark figure; `geoslew --help` target 0.5 s).
+bench-cli: setup
+	$(PY) tools/bench_cli.py --n 7
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o

@@ -2,18 +2,31 @@
 
 Each command module defines `register(subparsers)`, which adds its parser and sets
 `func(args) -> int` as the handler. Bad input raises `UsageError` (exit 2, one line on
-stderr); a handler returns its own exit code otherwise.
+stderr); a handler returns its own exit code otherwise (codes in
+`pyharness.commands.common`).
+
+Start-up stays light: `geoslew --help` and `--version` import no command module (the
+one-line summaries are read from the modules' source), and `geoslew CMD ...` imports only
+the module of CMD, whose heavy imports (scipy, the plant, the emulator) happen inside
+the handler. `make bench-cli` measures the start-up time.
+
+Errors never end in a traceback: a closed stdout (`geoslew ... | head`) exits 141
+silently, a file error one line on stderr and exit 4.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import importlib
+import importlib.util
+import os
 import sys
 from typing import Sequence
 
+from pyharness import __version__
 from pyharness.commands import COMMAND_MODULES
-from pyharness.commands.common import UsageError
+from pyharness.commands.common import EXIT_IO, EXIT_PIPE, EXIT_USAGE, UsageError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -21,18 +34,84 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _summary(name: str) -> str:
+    """The `help=` of the module's add_parser(name, ...) call, read from its source (no
+    import), else the first line of its docstring."""
+    spec = importlib.util.find_spec(f"pyharness.commands.{name}")
+    if spec is None or spec.origin is None:
+        return ""
+    try:
+        with open(spec.origin, encoding="utf-8") as fh:
+            tree = ast.parse(fh.read())
+    except (OSError, SyntaxError):
+        return ""
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "add_parser"
+                and node.args and isinstance(node.args[0], ast.Constant) and node.args[0].value == name):
+            for kw in node.keywords:
+                if kw.arg == "help" and isinstance(kw.value, ast.Constant) and isinstance(kw.value.value, str):
+                    return kw.value.value
+    doc = ast.get_docstring(tree) or ""
+    return doc.strip().splitlines()[0] if doc.strip() else ""
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The full parser (every command module imported), or with `only` the parser in which
+    only that command is real and the others are listed by name and summary."""
     parser = _Parser(prog="geoslew", description="geoslew attitude guidance harness")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser.add_argument("--version", action="version", version=f"geoslew {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
     for name in COMMAND_MODULES:
-        importlib.import_module(f"pyharness.commands.{name}").register(sub)
+        if only is None or name == only:
+            importlib.import_module(f"pyharness.commands.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=_summary(name))
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def _command_word(argv: Sequence[str]) -> str | None:
+    for a in argv:
+        if not a.startswith("-"):
+            return a
+        if a in ("-h", "--help", "--version"):
+            return None
+    return None
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the interpreter's final flush
+    does not fail again."""
     try:
-        args = build_parser().parse_args(argv)
-        return int(args.func(args))
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError, Exception):  # captured or already closed stdout
+        pass
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    word = _command_word(argv)
+    try:
+        if word is None:
+            parser = build_parser(only="")           # help, version or nothing: no command imported
+        elif word in COMMAND_MODULES:
+            parser = build_parser(only=word)
+        else:
+            parser = build_parser()                  # let argparse name the valid choices
+        args = parser.parse_args(argv)
+        code = int(args.func(args))
+        sys.stdout.flush()
+        return code
     except UsageError as exc:
         print(f"geoslew: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_PIPE
+    except OSError as exc:
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        print(f"geoslew: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_IO
+    except KeyboardInterrupt:
+        print("geoslew: interrupted", file=sys.stderr)
+        return 130

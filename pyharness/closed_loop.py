@@ -194,18 +194,23 @@ class Result:
         return self.final_q_error_max <= Q_TOL and self.final_rate_rad_s <= W_TOL
 
     def to_json(self) -> dict[str, Any]:
+        """The `geoslew simulate --json` payload (schema pyharness/schemas/simulate.schema.json):
+        status "ok" when max |q_i(T) - q_f,i| <= q_tol and final_rate_rad_s <= w_tol_rad_s."""
+        from pyharness.commands.common import c_status_name
+
         return {
             "scenario": self.scenario.name, "controller": self.controller,
-            "gains": {"k_w": self.gains[0], "k_q": self.gains[1]}, "T_s": self.scenario.T_s,
+            "gains": {"k_w_per_s": self.gains[0], "k_q_per_s2": self.gains[1]}, "t_s": self.scenario.T_s,
             "environment": self.environment, "status": self.status,
-            "accumulated_torque_Nms": self.accumulated_torque_Nms,
-            "accumulated_motor_torque_Nms": self.accumulated_motor_torque_Nms,
-            "final_q": self.final_q, "final_w": self.final_w,
+            "accumulated_torque_nms": self.accumulated_torque_Nms,
+            "accumulated_motor_torque_nms": self.accumulated_motor_torque_Nms,
+            "final_q": self.final_q, "final_w_rad_s": self.final_w,
             "final_angle_error_rad": self.final_angle_error_rad,
-            "final_q_error_max": self.final_q_error_max,
-            "max_torque_Nm": self.max_torque_Nm, "peak_rate_rad_s": self.peak_rate_rad_s,
-            "max_wheel_momentum_Nms": self.max_wheel_momentum_Nms,
-            "fallback": self.fallback, "plan_status": self.plan_status,
+            "final_q_error_max": self.final_q_error_max, "final_rate_rad_s": self.final_rate_rad_s,
+            "q_tol": Q_TOL, "w_tol_rad_s": W_TOL,
+            "max_torque_nm": self.max_torque_Nm, "peak_rate_rad_s": self.peak_rate_rad_s,
+            "max_wheel_momentum_nms": self.max_wheel_momentum_Nms,
+            "fallback": self.fallback, "plan_status": c_status_name(self.plan_status),
             "fsw_faults": self.fsw_faults, "switch_time_s": self.switch_time_s,
             "coast_fraction": self.coast_fraction,
         }

@@ -9,8 +9,10 @@ import pytest
 from pyharness import cli
 
 
-def test_demo_runs_and_reports_differences_inside_the_bound(capsys):
+def test_demo_runs_and_reports_differences_inside_the_bound(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the demo writes no file unless asked (--plot DIR)
     assert cli.main(["demo"]) == 0
+    assert list(tmp_path.iterdir()) == []
     out = capsys.readouterr().out
     for title in ("NM-A: manoeuvre and vehicle", "NM-A: onboard natural-motion plan", "NM-A: natural-motion reference",
                   "SR-A: onboard spin-repointing plan"):

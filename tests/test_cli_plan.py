@@ -23,10 +23,10 @@ def _json(capsys, argv):
 
 def test_natural_json_keys_and_values(capsys):
     out = _json(capsys, NAT)
-    assert set(out) >= {"status", "w0", "q_T", "angle_error_rad", "energy_J", "roots_found", "iterations"}
-    assert out["status"] == "ok" and len(out["w0"]) == 3 and len(out["q_T"]) == 4
+    assert set(out) >= {"status", "w0_rad_s", "q_final", "angle_error_rad", "energy_j", "roots_found", "iterations"}
+    assert out["status"] == "ok" and len(out["w0_rad_s"]) == 3 and len(out["q_final"]) == 4
     assert out["angle_error_rad"] < 1e-5
-    assert abs(abs(np.dot(out["q_T"], [0.5] * 4)) - 1.0) < 1e-6
+    assert abs(abs(np.dot(out["q_final"], [0.5] * 4)) - 1.0) < 1e-6
 
 
 def test_natural_keep_out_moon_cone(capsys):
@@ -37,7 +37,7 @@ def test_natural_keep_out_moon_cone(capsys):
 
 def test_spin_json_keys(capsys):
     out = _json(capsys, SPIN + ["--qf", "0.5", "0.5", "0.5", "0.5"])
-    assert set(out) >= {"status", "v", "zeta", "psi", "beta", "q_T", "angle_error_rad", "F2"}
+    assert set(out) >= {"status", "v_rad_s", "zeta_rad_s", "psi_rad_s", "beta_rad", "q_final", "angle_error_rad", "f2_n2m2s"}
     out = _json(capsys, SPIN + ["--axis", "0", "1", "0"])
     assert out["angle_error_rad"] < 1e-5
 
@@ -45,7 +45,7 @@ def test_spin_json_keys(capsys):
 def test_human_table(capsys):
     assert main(NAT) == 0
     text = capsys.readouterr().out
-    assert "natural-motion plan" in text and "energy_J" in text
+    assert "natural-motion plan" in text and "energy_j" in text
 
 
 def test_no_feasible_plan_exits_3(capsys):

@@ -36,9 +36,9 @@ def run(capsys, argv):
 def samples(out: str):
     d = json.loads(out)
     assert d["status"] == "ok"
-    t = np.array([s["t"] for s in d["samples"]])
+    t = np.array([s["t_s"] for s in d["samples"]])
     q = np.array([s["q"] for s in d["samples"]])
-    w = np.array([s["w"] for s in d["samples"]])
+    w = np.array([s["w_rad_s"] for s in d["samples"]])
     assert q.shape == (len(t), 4) and w.shape == (len(t), 3)
     return t, q, w
 

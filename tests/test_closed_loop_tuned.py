@@ -57,10 +57,10 @@ def test_simulate_cli_json():
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
-    for k in ("status", "accumulated_torque_Nms", "final_q", "final_w", "final_angle_error_rad", "max_torque_Nm",
-              "peak_rate_rad_s", "max_wheel_momentum_Nms", "accumulated_motor_torque_Nms"):
+    for k in ("status", "accumulated_torque_nms", "final_q", "final_w_rad_s", "final_angle_error_rad", "max_torque_nm",
+              "peak_rate_rad_s", "max_wheel_momentum_nms", "accumulated_motor_torque_nms", "final_rate_rad_s"):
         assert k in d
-    assert d["status"] == "ok" and len(d["final_q"]) == 4 and len(d["final_w"]) == 3
+    assert d["status"] == "ok" and len(d["final_q"]) == 4 and len(d["final_w_rad_s"]) == 3
     p = subprocess.run([sys.executable, "-m", "pyharness", "simulate", "--vehicle", "nanosat_A", "--q0", "1", "0", "0",
                         "0", "--qf", "0.5", "0.5", "0.5", "0.5", "--T", "120", "--controller", "qf", "--json"],
                        capture_output=True, text=True, timeout=120)

@@ -24,21 +24,21 @@ def test_json_output(capsys):
     payload = json.loads(out)
     assert payload["status"] == "ok"
     samples = payload["samples"]
-    assert [s["t"] for s in samples] == [0, 60, 120, 180, 240, 300]
+    assert [s["t_s"] for s in samples] == [0, 60, 120, 180, 240, 300]
     first = samples[0]
-    assert set(first) == {"t", "r_m", "v_m_s", "B_T", "sun_unit", "density_kg_m3", "eclipse", "torques_Nm"}
-    assert set(first["torques_Nm"]) == {"gravity_gradient", "magnetic", "drag", "srp"}
+    assert set(first) == {"t_s", "r_m", "v_m_s", "b_field_t", "sun_unit", "density_kg_m3", "eclipse", "torques_nm"}
+    assert set(first["torques_nm"]) == {"gravity_gradient", "magnetic", "drag", "srp"}
     np.testing.assert_allclose(first["r_m"], [6978137.0, 0, 0])
     assert first["density_kg_m3"] == pytest.approx(1.454e-13)
     assert first["eclipse"] is False
     assert math.degrees(math.acos(first["sun_unit"][0])) < 0.1
     for s in samples:
         assert np.linalg.norm(s["r_m"]) == pytest.approx(6978137.0, rel=1e-4)
-        assert 1.5e-5 < np.linalg.norm(s["B_T"]) < 5e-5
-        assert np.linalg.norm(s["torques_Nm"]["magnetic"]) <= 0.01 * np.linalg.norm(s["B_T"]) * (1 + 1e-12)
+        assert 1.5e-5 < np.linalg.norm(s["b_field_t"]) < 5e-5
+        assert np.linalg.norm(s["torques_nm"]["magnetic"]) <= 0.01 * np.linalg.norm(s["b_field_t"]) * (1 + 1e-12)
     # attitude held: at identity, r along body x at t = 0 -> no gravity-gradient torque
-    np.testing.assert_allclose(first["torques_Nm"]["gravity_gradient"], 0.0, atol=1e-25)
-    assert np.linalg.norm(samples[-1]["torques_Nm"]["gravity_gradient"]) > 1e-9
+    np.testing.assert_allclose(first["torques_nm"]["gravity_gradient"], 0.0, atol=1e-25)
+    assert np.linalg.norm(samples[-1]["torques_nm"]["gravity_gradient"]) > 1e-9
 
 
 def test_eclipse_reported_on_the_night_side(capsys):
@@ -46,7 +46,7 @@ def test_eclipse_reported_on_the_night_side(capsys):
     code, out, _ = _run(capsys, args)
     samples = json.loads(out)["samples"]
     assert code == 0 and samples[0]["eclipse"] is True
-    assert samples[0]["torques_Nm"]["srp"] == [0.0, 0.0, 0.0]
+    assert samples[0]["torques_nm"]["srp"] == [0.0, 0.0, 0.0]
 
 
 def test_table_output(capsys):
@@ -64,9 +64,9 @@ def test_heliocentric_sail(capsys):
     s = json.loads(out)["samples"][0]
     assert np.linalg.norm(s["r_m"]) == pytest.approx(0.24 * 1.495978707e11)
     np.testing.assert_allclose(s["sun_unit"], [-1, 0, 0])
-    assert s["B_T"] == [0.0, 0.0, 0.0] and s["density_kg_m3"] == 0.0
+    assert s["b_field_t"] == [0.0, 0.0, 0.0] and s["density_kg_m3"] == 0.0
     # the sail normal (body x) faces the Sun: SRP force along x, torque r_mp x F
-    srp = np.array(s["torques_Nm"]["srp"])
+    srp = np.array(s["torques_nm"]["srp"])
     assert np.linalg.norm(srp) == pytest.approx(math.sqrt(2) * 0.2475 * 2.43, rel=1e-2)
 
 
@@ -105,5 +105,5 @@ def test_igrf_and_msis_options(capsys):
     code, out, err = _run(capsys, BASE + ["--field", "igrf", "--atmosphere", "msis", "--json"])
     assert code == 0, err
     s = json.loads(out)["samples"][0]
-    assert 1.5e-5 < np.linalg.norm(s["B_T"]) < 5e-5
+    assert 1.5e-5 < np.linalg.norm(s["b_field_t"]) < 5e-5
     assert 1e-14 < s["density_kg_m3"] < 1e-12

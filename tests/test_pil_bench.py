@@ -17,17 +17,20 @@ def test_bench_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert set(out["kernels"]) == set(KERNELS)
     for k in KERNELS:
-        m3, m4 = out["kernels"][k]["cortex-m3"], out["kernels"][k]["cortex-m4f"]
+        m3, m4 = out["kernels"][k]["cortex_m3"], out["kernels"][k]["cortex_m4f"]
         for r in (m3, m4):
             assert set(r) == {"instructions", "cycles_est"}
             assert 0 < r["instructions"] <= r["cycles_est"] < 10 * r["instructions"]
         assert m3["instructions"] > m4["instructions"], k  # soft float costs more
-    assert out["kernels"]["sample_natural_recurrence"]["cortex-m4f"]["instructions"] < \
-        out["kernels"]["sample_natural_direct"]["cortex-m4f"]["instructions"]
+    assert out["kernels"]["sample_natural_recurrence"]["cortex_m4f"]["instructions"] < \
+        out["kernels"]["sample_natural_direct"]["cortex_m4f"]["instructions"]
     img = out["image"]
     for key in ("text", "data", "bss", "stack_max"):
-        assert isinstance(img[key], int) and img[key] >= 0
-    assert img["text"] == max(pil.image_sizes(c)["text"] for c in pil.CORES)
+        assert isinstance(img[f"{key}_bytes"], int) and img[f"{key}_bytes"] >= 0
+    assert img["text_bytes"] == max(pil.image_sizes(c)["text"] for c in pil.CORES)
+    from tests._schemas import validate
+
+    validate(out)  # pyharness/schemas/bench.schema.json
     assert "cycle" in out["cycle_model"].lower()
 
 

@@ -185,19 +185,32 @@ def run(args: argparse.Namespace) -> int:
     image["per_core"] = per_core_image
     shares = {c: {f"{hz}Hz": kernels["flight_step"][c]["cycles_est"] * hz / CPU_HZ for hz in (1, 10)} for c in pil.CORES}
     plan_s = {c: {k: kernels[k][c]["cycles_est"] / CPU_HZ for k in ("plan_natural", "plan_spin")} for c in pil.CORES}
+    def core_keys(d: dict[str, Any]) -> dict[str, Any]:  # JSON keys are snake_case: cortex_m3
+        return {c.replace("-", "_"): v for c, v in d.items()}
+
+    targets: dict[str, dict[str, int]] = {}
+    for (k, c), v in TARGETS.items():
+        targets.setdefault(k, {})[c.replace("-", "_")] = v
     payload = {
-        "kernels": kernels, "image": image,
-        "cpu_hz": CPU_HZ, "flight_step_cpu_share": shares, "plan_time_s_at_30MHz": plan_s,
-        "targets": {f"{k}@{c}": v for (k, c), v in TARGETS.items()},
+        "status": "ok",
+        "kernels": {k: core_keys(v) for k, v in kernels.items()},
+        "image": {**{f"{k}_bytes": v for k, v in image.items() if k != "per_core"},
+                  "per_core": {c.replace("-", "_"): {f"{k}_bytes": v for k, v in im.items()}
+                               for c, im in image["per_core"].items()}},
+        "cpu_hz": CPU_HZ,
+        "flight_step_cpu_share": {c: {f"at_{hz}_hz": v for hz, v in ((1, s["1Hz"]), (10, s["10Hz"]))}
+                                  for c, s in core_keys(shares).items()},
+        "plan_time_s_at_30_mhz": core_keys(plan_s),
+        "targets_instructions": targets,
         "manoeuvres": {"n": args.n, "seed": args.seed, "source": "tools/bench_plan.py manoeuvres()",
                        "w_max_rad_s": W_MAX, "spin_v_rad_s": SPIN_V},
-        "cycle_model": pil.CYCLE_MODEL, "details": extras,
+        "cycle_model": pil.CYCLE_MODEL, "details": core_keys(extras),
         "notes": "instructions: issued, including IT-block instructions whose condition failed; "
                  "every figure is the worst call, net of the mailbox round trip (dispatch_overhead); "
                  "images built -Os (Cortex-M3) and -O2 (Cortex-M4F), tools/target/image.mk",
     }
     if args.json:
-        emit_json(payload)
+        emit_json("bench", payload)
         return 0
     print(f"geoslew bench: worst instructions per call on emulated cores (net of the "
           f"{extras['cortex-m4f']['dispatch_overhead']['instructions']}-instruction mailbox round trip); "

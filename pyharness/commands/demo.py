@@ -23,10 +23,9 @@ import numpy as np
 
 from pyharness import compare as cmp
 from pyharness.cases import load_cases
-from pyharness.commands.common import UsageError, positive_float, print_table
+from pyharness.commands.common import UsageError, check_output_dir, positive_float, print_table
 from pyharness.flight import FLOAT
 from pyharness.reference import natural as rnat
-from pyharness.reference import plan as ref_plan
 from pyharness.reference import quat as rq
 from pyharness.reference import spin as rspin
 
@@ -41,11 +40,14 @@ def register(sub: Any) -> None:
     p.add_argument("--w-max", type=positive_float, default=0.05, help="natural plan rate bound [rad/s] (default 0.05)")
     p.add_argument("--spin-w-max", type=positive_float, default=1.2,
                    help="spin plan rate bound as a multiple of the case's spin rate (default 1.2)")
-    p.add_argument("--plot-dir", default="out/demo", help="closed-loop section: PNG directory (default out/demo)")
+    p.add_argument("--plot", "--plot-dir", dest="plot", metavar="DIR",
+                   help="closed-loop section: also write its PNG plots to DIR (default: no files)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.plot:
+        check_output_dir(args.plot, "--plot")  # before any work
     if args.samples < 2:
         raise UsageError(f"--samples: {args.samples} must be at least 2")
     data = load_cases()
@@ -64,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     worst = section_natural(args.case, case, J, nm["T_s"] - nm["stabilise_tau_s"], args.samples, args.w_max)
     worst = max(worst, section_spin(args.spin_case, sr[args.spin_case], data["vehicles"], args))
     print(f"\nlargest C float - double reference difference in this demo: {worst:.2e} (bound {FLOAT_BOUND:g})")
-    section_closed_loop(args.case, args.plot_dir)
+    section_closed_loop(args.case, args.plot)
     return 0 if worst <= FLOAT_BOUND else 1
 
 
@@ -102,6 +104,8 @@ def section_natural(name: str, case: dict, J: list, t_arrive: float, n: int, w_m
     t0 = time.perf_counter()
     plan = FLOAT.plan_natural(J1, Js, q_i, q_f, t_arrive, w_max)
     t_c = time.perf_counter() - t0
+    from pyharness.reference import plan as ref_plan  # scipy.optimize: only when the demo runs
+
     glob = ref_plan.natural_global(J1, Js, q_i, q_f, t_arrive, w_max, seed=0)
     w0 = plan["w0"]
     print(f"C float32 planner: w(0) = {np.array2string(w0, precision=6)} rad/s, energy {plan['energy_J']:.6g} J, "
@@ -142,7 +146,7 @@ def section_spin(name: str, case: dict, vehicles: dict, args: argparse.Namespace
     return worst
 
 
-def section_closed_loop(name: str, plot_dir: str) -> None:
+def section_closed_loop(name: str, plot_dir: str | None) -> None:
     """Closed loop in the full 600 km environment: quaternion feedback vs natural-motion
     tracking through the C flight module (issue 5), the comparison and the plots."""
     from pyharness import closed_loop as cl
@@ -160,6 +164,7 @@ def section_closed_loop(name: str, plot_dir: str) -> None:
     q, n = runs["qf"].accumulated_torque_Nms, runs["natural"].accumulated_torque_Nms
     print(f"natural/QF = {n / q:.3f}, saving {100 * (q - n) / q:.0f}% "
           f"(thesis {100 * (case['IN_qf'] - case['IN_natural']) / case['IN_qf']:.0f}%)")
-    for r in runs.values():
-        for path in plot_run(r, plot_dir):
-            print(f"wrote {path}")
+    if plot_dir:
+        for r in runs.values():
+            for path in plot_run(r, plot_dir):
+                print(f"wrote {path}")

@@ -94,14 +94,14 @@ def environment_samples(vehicle, env: SpaceEnvironment, q: np.ndarray, radius_m:
     torques, _ = env.torques(vehicle, smp, q, orbit.r_m, orbit.v_m_s)
     return [
         {
-            "t": float(times_s[k]),
+            "t_s": float(times_s[k]),
             "r_m": orbit.r_m[k].tolist(),
             "v_m_s": orbit.v_m_s[k].tolist(),
-            "B_T": smp.field_T[k].tolist(),
+            "b_field_t": smp.field_T[k].tolist(),
             "sun_unit": smp.sun_unit[k].tolist(),
             "density_kg_m3": float(smp.density_kg_m3[k]),
             "eclipse": bool(smp.eclipse[k]),
-            "torques_Nm": {name: torques[name][k].tolist() for name in TORQUE_NAMES},
+            "torques_nm": {name: torques[name][k].tolist() for name in TORQUE_NAMES},
         }
         for k in range(times_s.size)
     ]
@@ -120,17 +120,17 @@ def run(args: argparse.Namespace) -> int:
     except ImportError as exc:
         raise UsageError(str(exc)) from None
     if args.json:
-        emit_json({"status": "ok", "vehicle": vehicle.name, "central_body": vehicle.central_body,
-                   "epoch": epoch.isoformat(), "q": q.tolist(), "samples": samples})
+        emit_json("env", {"status": "ok", "vehicle": vehicle.name, "central_body": vehicle.central_body,
+                          "epoch": epoch.isoformat(), "q": q.tolist(), "samples": samples})
         return 0
     print(f"{vehicle.name} around the {vehicle.central_body}, epoch {epoch.isoformat()}, "
           f"attitude q = {np.array2string(q, precision=6)} (body -> inertial)")
     rows = []
     for s in samples:
         r = np.linalg.norm(s["r_m"])
-        rows.append([s["t"], (r - EARTH_EQUATORIAL_RADIUS_M) / 1e3 if vehicle.central_body == "earth" else r / ASTRONOMICAL_UNIT_M,
-                     s["density_kg_m3"], "yes" if s["eclipse"] else "no", np.linalg.norm(s["B_T"]) * 1e9,
-                     *(float(np.linalg.norm(s["torques_Nm"][n])) for n in TORQUE_NAMES)])
+        rows.append([s["t_s"], (r - EARTH_EQUATORIAL_RADIUS_M) / 1e3 if vehicle.central_body == "earth" else r / ASTRONOMICAL_UNIT_M,
+                     s["density_kg_m3"], "yes" if s["eclipse"] else "no", np.linalg.norm(s["b_field_t"]) * 1e9,
+                     *(float(np.linalg.norm(s["torques_nm"][n])) for n in TORQUE_NAMES)])
     print_table(["t_s", "alt_km" if vehicle.central_body == "earth" else "r_au", "rho_kg_m3", "eclipse", "|B|_nT",
                  "|N_gg|_Nm", "|N_mag|_Nm", "|N_drag|_Nm", "|N_srp|_Nm"], rows)
     return 0

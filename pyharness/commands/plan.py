@@ -9,10 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from pyharness.commands.common import UsageError, emit_json, finite_float, positive_float, unit_quaternion
+from pyharness.commands.common import (EXIT_NO_PLAN, UsageError, c_status_name, emit_json, finite_float,
+                                       positive_float, unit_quaternion)
 from pyharness.flight import FLOAT, Cone, GeoslewError
-
-EXIT_NO_PLAN = 3
 _NO_PLAN = {"GS_ERR_NO_FEASIBLE_PLAN", "GS_ERR_RATE_LIMIT"}
 
 
@@ -35,7 +34,8 @@ def register(sub: Any) -> None:
     tgt.add_argument("--qf", type=finite_float, nargs=4, metavar="Q", help="target attitude")
     tgt.add_argument("--axis", type=finite_float, nargs=3, metavar="X", help="target direction of body x (spin phase free)")
     spin.add_argument("--k", type=finite_float, default=1.0,
-                      help="weight of F2 in the thesis objective F1 + k F2 (reported; exact roots have F1 = 0)")
+                      help="weight of F2 in the thesis objective F1 + k F2 [rad per N^2 m^2 s], F1 the attitude "
+                           "error at T [rad] (reported as objective_rad; exact roots have F1 = 0 to rounding)")
     spin.set_defaults(func=run_spin)
 
 
@@ -74,9 +74,11 @@ def _check_T(T: float) -> None:
         raise UsageError(f"--T: arrival time {T} s must be positive")
 
 
-def _fail(exc: GeoslewError, tried: str) -> int:
+def _fail(exc: GeoslewError, tried: str, args: argparse.Namespace) -> int:
     if exc.name in _NO_PLAN:
         print(f"geoslew: no feasible plan: {exc} ({tried})", file=sys.stderr)
+        if args.json:
+            emit_json(f"plan {args.kind}", {"status": "no_feasible_plan", "plan_status": exc.name})
         return EXIT_NO_PLAN
     raise UsageError(str(exc))
 
@@ -89,13 +91,14 @@ def run_natural(args: argparse.Namespace) -> int:
         r = FLOAT.plan_natural(args.J1, args.Js, q0, qf, args.T, args.w_max, cone)
     except GeoslewError as exc:
         return _fail(exc, f"every exact root with |w(0)| <= {args.w_max} rad/s"
-                          + (f", {cone.kind} cone checked on each" if cone else ""))
-    out = {"status": "ok", "w0": r["w0"], "q_T": r["q_T"], "angle_error_rad": r["angle_error_rad"],
-           "energy_J": r["energy_J"], "roots_found": r["roots_found"], "iterations": r["iterations"],
-           "evaluations": r["evaluations"], "branch": r["branch"]}
+                          + (f", {cone.kind} cone checked on each" if cone else ""), args)
+    out = {"status": "ok", "plan_status": c_status_name(0), "t_s": args.T, "w0_rad_s": r["w0"],
+           "q_final": r["q_T"], "angle_error_rad": r["angle_error_rad"], "energy_j": r["energy_J"],
+           "roots_found": r["roots_found"], "iterations": r["iterations"], "evaluations": r["evaluations"],
+           "branch": r["branch"]}
     if cone:
         out["cone_margin_rad"] = r["cone_margin_rad"]
-    _print(out, args.json, "natural-motion plan")
+    _print(out, args, "natural-motion plan")
     return 0
 
 
@@ -111,20 +114,24 @@ def run_spin(args: argparse.Namespace) -> int:
     try:
         r = FLOAT.plan_spin(args.J, args.v, q0, args.T, args.w_max, q_f=qf, axis=args.axis, cone=cone)
     except GeoslewError as exc:
-        return _fail(exc, f"every exact root with sqrt(v^2 + zeta^2) <= {args.w_max} and |psi| <= {args.w_max} rad/s")
-    out = {"status": "ok", "v": r["v"], "zeta": r["zeta"], "psi": r["psi"], "beta": r["beta"], "q_T": r["q_T"],
-           "angle_error_rad": r["angle_error_rad"], "F2": r["F2"],
-           "objective_F1_plus_kF2": r["angle_error_rad"] + args.k * r["F2"],
+        return _fail(exc, f"every exact root with sqrt(v^2 + zeta^2) <= {args.w_max} and |psi| <= {args.w_max} rad/s",
+                     args)
+    # the thesis objective F1 + k F2 with F1 the attitude error at T [rad] and k in
+    # rad / (N^2 m^2 s), so that the sum is an angle
+    out = {"status": "ok", "plan_status": c_status_name(0), "t_s": args.T, "v_rad_s": r["v"],
+           "zeta_rad_s": r["zeta"], "psi_rad_s": r["psi"], "beta_rad": r["beta"], "q_final": r["q_T"],
+           "angle_error_rad": r["angle_error_rad"], "f2_n2m2s": r["F2"], "k_rad_per_n2m2s": args.k,
+           "objective_rad": r["angle_error_rad"] + args.k * r["F2"],
            "roots_found": r["roots_found"], "iterations": r["iterations"], "evaluations": r["evaluations"]}
     if cone:
         out["cone_margin_rad"] = r["cone_margin_rad"]
-    _print(out, args.json, "spin-repointing plan")
+    _print(out, args, "spin-repointing plan")
     return 0
 
 
-def _print(out: dict[str, Any], as_json: bool, title: str) -> None:
-    if as_json:
-        emit_json(out)
+def _print(out: dict[str, Any], args: argparse.Namespace, title: str) -> None:
+    if args.json:
+        emit_json(f"plan {args.kind}", out, float32=True)  # the float32 onboard planner
         return
     print(title)
     for key, val in out.items():

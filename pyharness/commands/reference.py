@@ -28,7 +28,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("reference", help="sample a natural-motion or spin-repointing reference (C library)")
     kinds = p.add_subparsers(dest="kind", required=True, parser_class=type(p))
 
-    nat = kinds.add_parser("natural", help="axisymmetric torque-free motion (FORMULAS §2)")
+    nat = kinds.add_parser("natural", help="axisymmetric torque-free motion (docs/derivations.md §2)")
     nat.add_argument("--J1", type=positive_float, required=True, help="inertia about the symmetry axis body x [kg m^2]")
     nat.add_argument("--Js", type=positive_float, required=True, help="transverse inertia [kg m^2]")
     nat.add_argument("--w0", type=finite_float, nargs=3, required=True, metavar=("W1", "W2", "W3"),
@@ -36,7 +36,7 @@ def register(sub: Any) -> None:
     _common(nat)
     nat.set_defaults(func=run_natural)
 
-    spin = kinds.add_parser("spin", help="spin-repointing family member (FORMULAS §3)")
+    spin = kinds.add_parser("spin", help="spin-repointing family member (docs/derivations.md §3)")
     spin.add_argument("--v", type=finite_float, required=True, help="spin rate about body x [rad/s]")
     spin.add_argument("--zeta", type=finite_float, required=True, help="transverse rate amplitude [rad/s]")
     spin.add_argument("--psi", type=finite_float, required=True, help="alpha - v [rad/s]")
@@ -121,8 +121,11 @@ def sample(ref: Reference, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _emit(args: argparse.Namespace, ref: Reference, t: np.ndarray) -> int:
     q, w = sample(ref, t)
     if args.json:
-        emit_json({"status": "ok",
-                   "samples": [{"t": float(tk), "q": q[k].tolist(), "w": w[k].tolist()} for k, tk in enumerate(t)]})
+        # float32 build: values at float32 precision; --double: full precision
+        emit_json(f"reference {args.kind}",
+                  {"status": "ok", "real_type": "float64" if args.double else "float32",
+                   "samples": [{"t_s": float(tk), "q": q[k], "w_rad_s": w[k]} for k, tk in enumerate(t)]},
+                  float32=not args.double)
     else:
         print(f"{args.kind} reference, C {ref.binding.ctype} build")
         print_table(["t [s]", "q0", "q1", "q2", "q3", "w1 [rad/s]", "w2 [rad/s]", "w3 [rad/s]"],

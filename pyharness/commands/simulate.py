@@ -10,10 +10,12 @@ from typing import Any
 
 from pyharness import closed_loop as cl
 from pyharness import pil
-from pyharness.commands.common import UsageError, emit_json, finite_float, positive_float, unit_quaternion
+from pyharness.commands.common import (EXIT_FAILED, UsageError, check_output_dir, emit_json, finite_float,
+                                       positive_float, unit_quaternion)
 
-JSON_KEYS = ("status", "accumulated_torque_Nms", "accumulated_motor_torque_Nms", "final_q", "final_w",
-             "final_angle_error_rad", "max_torque_Nm", "peak_rate_rad_s", "max_wheel_momentum_Nms")
+JSON_KEYS = ("status", "accumulated_torque_nms", "accumulated_motor_torque_nms", "final_q", "final_w_rad_s",
+             "final_angle_error_rad", "final_rate_rad_s", "max_torque_nm", "peak_rate_rad_s",
+             "max_wheel_momentum_nms")
 
 
 def register(sub: Any) -> None:
@@ -59,6 +61,8 @@ def _scenario(args) -> cl.Scenario:
 
 
 def run(args) -> int:
+    if args.plot:
+        check_output_dir(args.plot, "--plot")  # before the run, not after it
     sc = _scenario(args)
     spinning = args.controller in ("spin", "purespin")
     end = args.end or ("spin" if sc.spin_v is not None and spinning else "rest")
@@ -74,7 +78,7 @@ def run(args) -> int:
     if args.json:
         payload = r.to_json()
         payload["plots"] = plots
-        emit_json(payload)
+        emit_json("simulate", payload)
     else:
         print(f"{sc.name}: {args.controller}, T = {sc.T_s:g} s, {args.env} environment, "
               f"gains k_w = {r.gains[0]:.4g}, k_q = {r.gains[1]:.4g}")
@@ -86,4 +90,4 @@ def run(args) -> int:
               f"{r.max_wheel_momentum_Nms:.2e} N m s")
         for p in plots:
             print(f"  wrote {p}")
-    return 0 if r.status == "ok" else 1
+    return 0 if r.status == "ok" else EXIT_FAILED

@@ -1,4 +1,4 @@
-"""`geoslew table 4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+"""`geoslew table 4.4|4.6|4.7|4.8|5.7|5.8 [--csv PATH]`: the thesis's figures beside ours, % saving.
 
 Runs are closed-loop in the full environment with the stored tuned gains (thesis gains
 where none are stored). What is compared, per table:
@@ -15,14 +15,13 @@ where none are stored). What is compared, per table:
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
 from pyharness import closed_loop as cl
 from pyharness.cases import load_cases
-from pyharness.commands.common import UsageError
+from pyharness.commands.common import UsageError, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
 
 TABLES = ("4.4", "4.6", "4.7", "4.8", "5.7", "5.8")
@@ -38,7 +37,7 @@ T48 = [(50.0, 0.0148, 0.0083), (120.0, 0.0068, 0.0022), (220.0, 0.0061, 0.0011),
 def register(sub: Any) -> None:
     p = sub.add_parser("table", help="reproduce a thesis table (ours beside the thesis's), write CSV")
     p.add_argument("table", choices=TABLES)
-    p.add_argument("--csv", metavar="PATH", help="CSV path (default out/table_<n>.csv)")
+    p.add_argument("--csv", metavar="PATH", help="also write the table as CSV to PATH (default: no file)")
     p.add_argument("--env", choices=("full", "ideal"), default="full")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=run)
@@ -125,11 +124,12 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
 
 
 def run(args) -> int:
+    path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
     title, header, rows = build(args.table, args.env, progress=not args.no_progress)
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else s) for h, s in zip(header, specs)]
     print(format_table(title, header, rows, specs))
-    path = Path(args.csv) if args.csv else Path("out") / f"table_{args.table.replace('.', '_')}.csv"
-    write_csv(path, header, rows)
-    print(f"wrote {path}")
+    if path is not None:
+        write_csv(path, header, rows)
+        print(f"wrote {path}")
     return 0

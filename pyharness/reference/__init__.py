@@ -12,6 +12,15 @@ against it:
 The numerical truth they are tested against is :mod:`pyharness.truth`.
 """
 
-from . import natural, plan, quat, spin  # noqa: F401
+import importlib
+from typing import Any
 
 __all__ = ["quat", "natural", "spin", "plan"]
+
+
+def __getattr__(name: str) -> Any:
+    """Import the submodules on first use (plan needs scipy.optimize: keep it off the
+    start-up path of the command line)."""
+    if name in __all__:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
