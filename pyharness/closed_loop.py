@@ -5,7 +5,7 @@ noisy `Sensors` are passed, and those are seeded.
 A `Scenario` is a manoeuvre (vehicle, start and target attitude, time T); scenarios of
 thesis_cases.json are available by name (`scenario("NM-A")`), or build a custom one.
 `run(scenario, "qf" | "natural" | "spin")` returns a `Result` with the figures of merit
-of FORMULAS §7 and the full `SimulationRecord`.
+of docs/derivations.md §7 and the full `SimulationRecord`.
 
 Frames: attitudes map body to inertial axes; rates are body axes; SI units throughout.
 Controller timing: 10 Hz by default, the plant integrates 2 RK4 steps per cycle, the

@@ -5,7 +5,7 @@ State (SI units): `q` body->inertial quaternion (scalar first, `v_I = R(q) v_B`)
 body rate (rad/s, body axes), `h_w` wheel momentum (N m s, body axes; three wheels along
 the body axes), `r`, `v` inertial position and velocity (m, m/s).
 
-Dynamics (thesis eqs 2.29, 4.1, 4.3, 4.4; FORMULAS sections 1 and 7):
+Dynamics (thesis eqs 2.29, 4.1, 4.3, 4.4; docs/derivations.md §1 and §7):
 
     dq/dt   = 1/2 q (x) [0, w]
     J dw/dt = -w x (J w) + N_w + N_mtq + N_act + N_dist
@@ -23,7 +23,7 @@ settings; then `substeps` RK4 steps integrate the state. Within a cycle the whee
 torque tau is constant, so h_w moves linearly and the momentum limit is met exactly.
 
 Wheel limits (per axis, Table 4.2 / 5.2), `wheel_limit_mode`:
-- "body_torque" (default, the thesis accounting of FORMULAS section 7): the commanded body
+- "body_torque" (default, the thesis accounting of docs/derivations.md §7): the commanded body
   torque u is saturated at `max_torque_Nm`, then rate-limited (|change per cycle| <=
   `torque_rate_limit_Nm_s` * dt); tau = -u - w x h_w at the cycle start.
 - "motor_torque" (a physical motor limit): tau = -u - w x h_w is saturated and rate-limited.

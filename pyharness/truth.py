@@ -2,7 +2,7 @@
 
 Independent of every closed form in :mod:`pyharness.reference`: only Euler's equations
 ``J dw/dt = -w × J w`` (principal axes) and the kinematics ``dq/dt = ½ q ⊗ [0, w]``
-(FORMULAS §1), integrated by ``scipy.integrate.solve_ivp`` (DOP853).  The quaternion is
+(docs/derivations.md §1), integrated by ``scipy.integrate.solve_ivp`` (DOP853).  The quaternion is
 not renormalised during or after the integration (its norm drift is part of the error).
 
 Tolerances: rtol = 1e-12 and atol = 1e-14 by default.  Outputs at ``t_eval`` come from

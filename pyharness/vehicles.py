@@ -8,7 +8,7 @@ leaves open are stated in each vehicle's `assumptions` and here:
   faces of 0.01 m^2 (+-x) and 0.034 m^2 (+-y, +-z). The geometric centre, which is the
   centre of pressure of a cuboid for both drag and SRP, lies 0.02 m from the centre of
   mass along +x (Table 4.1 gives only the magnitude; the text's 0.2 m is a typo, see
-  FORMULAS.md section 8). Mass 4.0 kg (not given; used only for the orbit accelerations
+  docs/derivations.md §8). Mass 4.0 kg (not given; used only for the orbit accelerations
   of drag and SRP).
 - Sails (Table 5.1): a flat plate of the sail area with normal along body x, CoM->CoP
   offset as tabulated. No residual dipole is given for the sails, so none is modelled.

@@ -1,6 +1,6 @@
 """Hypothesis strategies shared by the C-library tests (test_c_*.py).
 
-Inputs cover negative components and the edge cases of FORMULAS §2/§3: w3 = 0,
+Inputs cover negative components and the edge cases of docs/derivations.md §2/§3: w3 = 0,
 w2 = w3 = 0 (pure spin about x), c = 0, w = 0, and for the spin family M = 0 and alpha = 0.
 """
 

@@ -31,7 +31,7 @@ def ideal_thesis_gain_runs():
 
 
 def test_formulas_anchor_nma(ideal_thesis_gain_runs):
-    """FORMULAS §7: disturbance-free, wheel limits 1e-3 N m and 1e-2 N m/s, 10 Hz, thesis
+    """docs/derivations.md §7: disturbance-free, wheel limits 1e-3 N m and 1e-2 N m/s, 10 Hz, thesis
     gains: NM-A quaternion feedback IN = 0.0068, natural motion IN = 0.0019."""
     r = ideal_thesis_gain_runs["NM-A"]
     assert r["qf"].accumulated_torque_Nms == pytest.approx(0.0068, rel=0.03)
@@ -41,7 +41,7 @@ def test_formulas_anchor_nma(ideal_thesis_gain_runs):
 
 
 def test_formulas_anchor_ratios(ideal_thesis_gain_runs):
-    """natural/QF over NM-A..E is 0.25-0.31 (FORMULAS §7); natural IN >= 2 |J w(0)|."""
+    """natural/QF over NM-A..E is 0.25-0.31 (docs/derivations.md §7); natural IN >= 2 |J w(0)|."""
     J = np.array([0.0109, 0.05, 0.05])
     for n, r in ideal_thesis_gain_runs.items():
         ratio = r["natural"].accumulated_torque_Nms / r["qf"].accumulated_torque_Nms

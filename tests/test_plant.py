@@ -44,7 +44,7 @@ def test_torque_free_energy_and_momentum_conserved_over_an_orbit():
 
 
 def test_axisymmetric_free_motion_matches_the_analytic_solution():
-    """FORMULAS section 2 product form q(t) = exp(t J w0 / Js) (x) exp(sigma2 t e_x)."""
+    """docs/derivations.md §2 product form q(t) = exp(t J w0 / Js) (x) exp(sigma2 t e_x)."""
     w0 = np.array([0.03, -0.02, 0.015])
     j1, js = NANOSAT_A.inertia_kgm2[0, 0], NANOSAT_A.inertia_kgm2[1, 1]
     q0 = np.array([0.2, 0.4, -0.3, 0.84])

@@ -1,4 +1,4 @@
-"""Reference planners (FORMULAS §6): brute-force exact roots, the thesis's DE, axis-only."""
+"""Reference planners (docs/derivations.md §6): brute-force exact roots, the thesis's DE, axis-only."""
 
 import warnings
 
@@ -81,7 +81,7 @@ def test_natural_roots_survive_independent_integration():
 def test_natural_roots_nm_a_values():
     roots = plan.natural_roots_bruteforce(**NM_A)
     assert len(roots) == 2
-    # |J w0| of the least-energy root is about 8.1e-4 N m s (FORMULAS §7: IN ≈ 2.3 |J w0| ≈ 0.0019)
+    # |J w0| of the least-energy root is about 8.1e-4 N m s (docs/derivations.md §7: IN ≈ 2.3 |J w0| ≈ 0.0019)
     Jw = np.array([0.0109, 0.05, 0.05]) * roots[0]["w0"]
     assert 7.5e-4 < np.linalg.norm(Jw) < 8.5e-4
     assert {r["branch"] for r in roots} == {0, -1}
@@ -112,7 +112,7 @@ def test_natural_roots_complete_against_a_4x_denser_scan():
 
 
 def _g(Q, kappa, s, m):
-    """g_m(s) of FORMULAS §6 from the public quaternion functions (independent of plan.py)."""
+    """g_m(s) of docs/derivations.md §6 from the public quaternion functions (independent of plan.py)."""
     P = quat.mul(Q, quat.exp(np.multiply.outer(-kappa * np.asarray(s, dtype=float), EX)))
     return quat.log(P, m)[..., 0] - s
 

@@ -95,7 +95,7 @@ def _check_spin(v, zeta, psi, beta, q_i):
     q_tru = truth.prescribed_rates(lambda t: spin.spin_repoint(v, zeta, psi, beta, t)[1], q_i, T)
     err = np.max(np.abs(q_ref - q_tru))
     assert err <= TOL, (v, zeta, psi, beta, err)
-    # rates as printed in FORMULAS §3
+    # rates as printed in docs/derivations.md §3
     th = (v + psi) * T + beta
     assert np.allclose(w_ref, np.stack([np.full_like(T, v), zeta * np.sin(th), zeta * np.cos(th)], -1),
                        rtol=0, atol=1e-15)
@@ -182,7 +182,7 @@ def test_F2_alpha_zero_limit(J):
 
 
 def test_F2_zero_for_the_natural_member_and_axisymmetric_zero_zeta():
-    # the natural motion needs no torque (FORMULAS §3 last bullet)
+    # the natural motion needs no torque (docs/derivations.md §3 last bullet)
     J1, Js = 0.0109, 0.05
     v, z, p, b = spin.natural_to_spin(J1, Js, [0.03, -0.02, 0.01])
     assert spin.F2((J1, Js, Js), v, z, p, b, 200.0) == pytest.approx(0.0, abs=1e-25)

@@ -1,6 +1,6 @@
 /**
  * @file coning.h
- * @brief The motion both reference families share (FORMULAS §2, §3 product forms):
+ * @brief The motion both reference families share (docs/derivations.md §2, §3 product forms):
  *        q(t) = q_i (x) exp(t a) (x) exp(b t e_x),
  *        w_B(t) = [a1 + b, a2 cos bt + a3 sin bt, -a2 sin bt + a3 cos bt].
  *

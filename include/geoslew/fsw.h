@@ -1,6 +1,6 @@
 /**
  * @file fsw.h
- * @brief Flight module: manoeuvre sequencing over the tracking law (FORMULAS §7, thesis
+ * @brief Flight module: manoeuvre sequencing over the tracking law (docs/derivations.md §7, thesis
  *        eq 4.82 and 5.48), onboard planning, safe fallback, coast, desaturation (eq 5.50).
  *
  * Controllers (gs_fsw_cmd_t.controller):

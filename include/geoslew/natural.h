@@ -1,6 +1,6 @@
 /**
  * @file natural.h
- * @brief Axisymmetric natural (torque-free) motion, FORMULAS §2 (thesis Lemma 4).
+ * @brief Axisymmetric natural (torque-free) motion, docs/derivations.md §2 (thesis Lemma 4).
  *
  * Body x is the symmetry axis, J = diag(J1, Js, Js) [kg m^2]. From w_B(0) = [c, w2, w3]
  * [rad/s] and a start attitude q_i the motion is q(t) = q_i (x) q_mp(t), evaluated in the

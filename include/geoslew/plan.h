@@ -1,6 +1,6 @@
 /**
  * @file plan.h
- * @brief Onboard planner: exact natural-motion and spin-repointing plans (FORMULAS §6).
+ * @brief Onboard planner: exact natural-motion and spin-repointing plans (docs/derivations.md §6).
  *
  * Both families end in q(T) = q_i (x) exp(T a) (x) exp(T (b0 + b1 a_x) e_x): natural
  * motion a = J w(0)/Js, b0 = 0, b1 = (Js - J1)/J1; spin repointing a = [-psi, zeta sin beta,

@@ -1,6 +1,6 @@
 /**
  * @file spin.h
- * @brief Spin-repointing family (FORMULAS §3, thesis Lemma 6), pure spin (§4), the
+ * @brief Spin-repointing family (docs/derivations.md §3, thesis Lemma 6), pure spin (§4), the
  *        theoretical torque N(t) and its closed-form cost F2 (§5).
  *
  * w1 = v, w2 = zeta sin(alpha t + beta), w3 = zeta cos(alpha t + beta), alpha = v + psi;

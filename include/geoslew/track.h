@@ -1,6 +1,6 @@
 /**
  * @file track.h
- * @brief PD attitude tracking law (thesis eq 4.80-4.81, FORMULAS §7) with per-axis torque
+ * @brief PD attitude tracking law (thesis eq 4.80-4.81, docs/derivations.md §7) with per-axis torque
  *        saturation, torque-rate limit and an optional coast switch-off with hysteresis.
  *
  *   q_e = q_d* (x) q           (body-frame error, short way: sign(q_e0) applied)

@@ -1,13 +1,13 @@
-"""Independent double-precision reference for the geoslew guidance (FORMULAS.md).
+"""Independent double-precision reference for the geoslew guidance (docs/derivations.md).
 
 Written from the formulas, never from the C flight code, so that the C can be checked
 against it:
 
 - :mod:`.quat`     quaternion algebra (scalar-first Hamilton, body -> inertial);
-- :mod:`.natural`  axisymmetric natural motion, explicit formulas (FORMULAS §2);
-- :mod:`.spin`     spin repointing, pure spin, theoretical torque, F2 (FORMULAS §3-§5);
+- :mod:`.natural`  axisymmetric natural motion, explicit formulas (docs/derivations.md §2);
+- :mod:`.spin`     spin repointing, pure spin, theoretical torque, F2 (docs/derivations.md §3-§5);
 - :mod:`.plan`     brute-force exact-root planners and the thesis's global optimiser
-                   (FORMULAS §6), to check the onboard planner.
+                   (docs/derivations.md §6), to check the onboard planner.
 
 The numerical truth they are tested against is :mod:`pyharness.truth`.
 """

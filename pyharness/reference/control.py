@@ -1,4 +1,4 @@
-"""Independent double-precision reference of the tracking law (FORMULAS §7, eq 4.80-4.81),
+"""Independent double-precision reference of the tracking law (docs/derivations.md §7, eq 4.80-4.81),
 written from the formulas to check the C `gs_track_*` functions.
 
     q_e = q_d* (x) q,  s = sign(q_e0) (+1 at 0),  w_e = w - w_d

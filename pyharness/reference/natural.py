@@ -1,8 +1,8 @@
-"""Axisymmetric torque-free ("natural") motion, explicit formulas (FORMULAS §2).
+"""Axisymmetric torque-free ("natural") motion, explicit formulas (docs/derivations.md §2).
 
 Body x is the symmetry axis, ``J = diag(J1, Js, Js)``, ``w(0) = [c, w2, w3]``.  This module
 evaluates the printed closed form of Lemma 4 (eq 4.37/4.38/4.48) with the corrections of
-FORMULAS §2 -- it deliberately does *not* use the product form
+docs/derivations.md §2 -- it deliberately does *not* use the product form
 ``exp(t a) ⊗ exp(σ2 t e_x)``, which is what the C flight code uses; the tests compare the two.
 
     M  = |J w(0)|,  σ1 = sqrt(w2² + w3²),  σ2 = c (Js - J1)/Js,  B = atan2(w2, w3)
@@ -13,7 +13,7 @@ FORMULAS §2 -- it deliberately does *not* use the product form
     q3 = r sin(φ/2) cos z
     w  = [c, σ1 sin(σ2 t + B), σ1 cos(σ2 t + B)]
 
-A general start attitude is the left product ``q(t) = q_i ⊗ q_mp(t)`` (FORMULAS §1).
+A general start attitude is the left product ``q(t) = q_i ⊗ q_mp(t)`` (docs/derivations.md §1).
 
 Edge cases: for ``w2 = w3 = 0`` (spin about x) ``σ1 = r = 0``, ``y = sign(c)`` and B is
 arbitrary (atan2(0, 0) = 0 is used); for ``w(0) = 0`` ``M = 0`` makes ``y, r`` 0/0, but
@@ -56,7 +56,7 @@ def _params(J1, Js, w):
 
 
 def natural_params(J1, Js, w0) -> dict:
-    """``{M, sigma1, sigma2, B, y, r}`` of FORMULAS §2 for ``w0 = [c, w2, w3]``.
+    """``{M, sigma1, sigma2, B, y, r}`` of docs/derivations.md §2 for ``w0 = [c, w2, w3]``.
 
     Scalars (as 0-d arrays converted to float) for a single ``w0`` of shape (3,), arrays
     for a batch of shape (..., 3).  See the module docstring for the limits used at

@@ -1,6 +1,6 @@
-"""Reference planners, to check the onboard (C) planner -- not to fly (FORMULAS §6).
+"""Reference planners, to check the onboard (C) planner -- not to fly (docs/derivations.md §6).
 
-Both families end in the same shape (FORMULAS §6)::
+Both families end in the same shape (docs/derivations.md §6)::
 
     q_i* ⊗ q(T) = exp(u) ⊗ exp(φ(u_x) e_x)
 
@@ -323,7 +323,7 @@ def spin_roots_bruteforce(J, v, q_i, q_f, T, w_max, psi_max=None, density=DEFAUL
     ``|v| >= w_max``).  ψ does not enter ``|w|`` but sets how fast the transverse rate turns
     in the body (``α = v + ψ``); it is bounded by ``|ψ| <= psi_max`` so the root set is
     finite.  The default ``psi_max = w_max + |v| J1 / min(J2, J3)`` keeps the torque-free
-    value of an axisymmetric body, ``ψ = -J1 v / Js`` (FORMULAS §3), inside the bounds with a
+    value of an axisymmetric body, ``ψ = -J1 v / Js`` (docs/derivations.md §3), inside the bounds with a
     margin of ``w_max``.  ``ζ >= 0`` is the convention (``(ζ, β)`` and ``(-ζ, β + π)`` are
     the same motion).
 

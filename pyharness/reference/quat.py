@@ -1,4 +1,4 @@
-"""Quaternion algebra for the double-precision reference (FORMULAS §1).
+"""Quaternion algebra for the double-precision reference (docs/derivations.md §1).
 
 Conventions: scalar-first Hamilton quaternions ``q = [q0, q1, q2, q3]`` (``i*j = k``);
 ``q`` maps body components to inertial (reference) components, ``v_I = R(q) v_B``, and the

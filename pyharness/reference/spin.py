@@ -1,4 +1,4 @@
-"""Spin-repointing family, pure spin, theoretical torque and the cost F2 (FORMULAS §3-§5).
+"""Spin-repointing family, pure spin, theoretical torque and the cost F2 (docs/derivations.md §3-§5).
 
 All are the explicit (printed, corrected) formulas, evaluated in double precision.
 
@@ -58,7 +58,7 @@ def _spin_q_w(v, zeta, psi, beta, t):
 
 
 def spin_repoint(v, zeta, psi, beta, t, q_i=None):
-    """Spin-repointing motion (FORMULAS §3) from ``q_i`` (default identity).
+    """Spin-repointing motion (docs/derivations.md §3) from ``q_i`` (default identity).
 
     ``v, zeta, psi, beta`` scalars; ``t`` any shape (typically (N,)).  Returns ``(q, w)``
     with shapes ``t.shape + (4,)`` and ``t.shape + (3,)``, ``q(t) = q_i ⊗ q_5.33(t)``.
@@ -118,7 +118,7 @@ def spin_torque(J, v, zeta, psi, beta, t):
 
 
 def F2(J, v, zeta, psi, beta, T):
-    """Closed-form ``F2 = ∫0..T |N|² dt`` (eq 5.44 as corrected in FORMULAS §5).
+    """Closed-form ``F2 = ∫0..T |N|² dt`` (eq 5.44 as corrected in docs/derivations.md §5).
 
     The printed form is
 
@@ -192,7 +192,7 @@ def F2_quadrature(J, v, zeta, psi, beta, T, nodes_per_panel=16):
 def natural_to_spin(J1, Js, w0):
     """Spin-family parameters ``(v, ζ, ψ, β)`` of the natural motion with rate ``w0``.
 
-    FORMULAS §3: ``v = c``, ``ζ = σ1``, ``ψ = -J1 c / Js``, ``β = B = atan2(w2, w3)``
+    docs/derivations.md §3: ``v = c``, ``ζ = σ1``, ``ψ = -J1 c / Js``, ``β = B = atan2(w2, w3)``
     (then ``α = σ2``), so ``spin_repoint(v, ζ, ψ, β, t) == natural_motion(J1, Js, w0, t)``.
     """
     w = np.asarray(w0, dtype=np.float64)
