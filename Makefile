@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_con
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-cli clean
+.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-cli docs clean
 
 all: host
 
@@ -65,6 +65,15 @@ bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
 
 # ---- packaging (issue 16) -----------------------------------------------------------------
+# C API reference (Doxygen, installed through apt when missing) into build/docs/html, with
+# warnings as errors: every public function documents its parameters and return.
+docs:
+	@tools/ensure_doxygen.sh
+	@mkdir -p $(BUILD)/docs
+	@doxygen docs/Doxyfile || { sed 's|^$(CURDIR)/||' $(BUILD)/docs/warnings.log; \
+	  echo "make docs: $$(wc -l < $(BUILD)/docs/warnings.log) Doxygen warnings (docs/Doxyfile: warnings are errors)" >&2; exit 1; }
+	@echo "C API reference: $(BUILD)/docs/html/index.html"
+
 # Start-up time of the command line (benchmark figure; `geoslew --help` target 0.5 s).
 bench-cli: setup
 	$(PY) tools/bench_cli.py --n 7

@@ -21,6 +21,8 @@
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
 #define GS_CONING_ANCHOR 250u
 
+/** A coning motion q(t) = q_i (x) exp(t a) (x) exp(b t e_x): set a, b, q_i, then
+ *  gs_coning_setup fills the derived fields. */
 typedef struct {
     gs_real_t a[3];      /**< rotation rate about the fixed direction, reference-frame axes of q_i [rad/s] */
     gs_real_t b;         /**< rotation rate about body x [rad/s] */
@@ -31,24 +33,30 @@ typedef struct {
     gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
 } gs_coning_t;
 
-/* The stepper's layout follows GS_FIXED_KERNELS (gsmath.h, automatic per target): build
- * the library and the code that embeds gs_coning_stepper_t (gs_fsw_t) with the same
- * setting. */
+/* The stepper's layout follows GS_FIXED_KERNELS, recorded in geoslew/config.h when the
+ * library is configured, so the code that embeds gs_coning_stepper_t (gs_fsw_t) sees the
+ * library's layout (gs_sizeof(GS_SIZEOF_CONING_STEPPER, ...) reports it). */
 #ifdef GS_FIXED_KERNELS
 typedef gs_q30_t gs_coning_cs_t;   /**< stepper state: Q30 fixed point (no float work per sample) */
 #else
-typedef gs_real_t gs_coning_cs_t;
+typedef gs_real_t gs_coning_cs_t;  /**< stepper state: gs_real_t */
 #endif
 
+/** Sampler of a coning motion on a uniform time grid by angle-addition recurrences. */
 typedef struct {
-    const gs_coning_t *mot;
-    gs_real_t t0, dt;     /**< grid start and step [s] */
+    const gs_coning_t *mot;   /**< the motion (not owned) */
+    gs_real_t t0;         /**< grid start [s] */
+    gs_real_t dt;         /**< grid step [s] */
     uint32_t k;           /**< index of the next sample */
     uint32_t k_max;       /**< last index with t0 + k dt within mot->t_max */
-    gs_coning_cs_t ca, sa;   /**< cos, sin of |a| t / 2 */
-    gs_coning_cs_t cb, sb;   /**< cos, sin of b t / 2 */
-    gs_coning_cs_t dca, dsa; /**< increments for one step */
-    gs_coning_cs_t dcb, dsb;
+    gs_coning_cs_t ca;    /**< cos of |a| t / 2 */
+    gs_coning_cs_t sa;    /**< sin of |a| t / 2 */
+    gs_coning_cs_t cb;    /**< cos of b t / 2 */
+    gs_coning_cs_t sb;    /**< sin of b t / 2 */
+    gs_coning_cs_t dca;   /**< cos of |a| dt / 2 (one step) */
+    gs_coning_cs_t dsa;   /**< sin of |a| dt / 2 */
+    gs_coning_cs_t dcb;   /**< cos of b dt / 2 */
+    gs_coning_cs_t dsb;   /**< sin of b dt / 2 */
 #ifdef GS_FIXED_KERNELS
     gs_real_t w0;            /**< a[0] + b [rad/s] */
     gs_q30_t qi[4], qa[4];   /**< mot->q_i, mot->qa */
@@ -57,27 +65,62 @@ typedef struct {
 #endif
 } gs_coning_stepper_t;
 
-/** Fill the derived fields. GS_ERR_NONFINITE, GS_ERR_NOT_UNIT (q_i), GS_ERR_RANGE (a rate
- *  component beyond GS_RATE_MAX). mot may be passed with only a, b, q_i set. */
+/**
+ * @brief Validate a, b, q_i and fill the derived fields (amag, qa, t_max).
+ * @param[in,out] mot the motion, with only a, b and q_i needed on input.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT (q_i); GS_ERR_RANGE (a rate
+ *         component beyond GS_RATE_MAX). On error *mot is unchanged.
+ */
 gs_status_t gs_coning_setup(gs_coning_t *mot);
 
-/** q(t), w_B(t) at one time t [s], 0 <= t <= mot->t_max (GS_ERR_TIME otherwise).
- *  q or w may be NULL when not wanted. */
+/**
+ * @brief q(t) and w_B(t) at one time by direct evaluation (two sin/cos pairs).
+ * @param[in]  mot a set-up motion.
+ * @param[in]  t   time [s], 0 <= t <= mot->t_max.
+ * @param[out] q   attitude (body -> reference), or NULL when not wanted.
+ * @param[out] w   body rate [rad/s, body axes], or NULL.
+ * @return GS_OK; GS_ERR_NULL (mot); GS_ERR_NONFINITE; GS_ERR_TIME outside [0, t_max].
+ */
 gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
-/** Start a stepper on the grid t_k = t0 + k dt (dt > 0), k = 0 .. floor((t_max - t0)/dt).
- *  GS_ERR_TIME for a negative t0 or dt <= 0. The stepper keeps a pointer to mot, which
- *  must outlive it and not change while stepping. With GS_FIXED_KERNELS (gsmath.h) the
- *  state is Q30 integers and a sample costs no float arithmetic but the final w scaling. */
+/**
+ * @brief Start a stepper on the grid t_k = t0 + k dt, k = 0 .. floor((t_max - t0)/dt).
+ *
+ * The stepper keeps a pointer to mot, which must outlive it and not change while stepping.
+ * With GS_FIXED_KERNELS the state is Q30 integers and a sample costs no float arithmetic
+ * but the final scaling of w.
+ * @param[in]  mot a set-up motion.
+ * @param[in]  t0  grid start [s], >= 0.
+ * @param[in]  dt  grid step [s], > 0.
+ * @param[out] st  the stepper.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_TIME for a negative t0, dt <= 0, or
+ *         t0 or dt beyond t_max.
+ */
 gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
                                    gs_coning_stepper_t *st);
 
-/** Sample at the stepper's current grid time, then advance one step. GS_ERR_TIME once the
- *  grid passes t_max (nothing written). q or w may be NULL. */
+/**
+ * @brief Sample at the stepper's current grid time, then advance one step.
+ * @param[in,out] st the stepper (advanced on GS_OK only).
+ * @param[out]    q  attitude at the grid time, or NULL.
+ * @param[out]    w  body rate [rad/s], or NULL.
+ * @return GS_OK; GS_ERR_NULL (st, or a stepper without a motion); GS_ERR_TIME once the
+ *         grid passes t_max (nothing written).
+ */
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
 
-/** n samples on the grid t0 + k dt into q_out[4n] and w_out[3n] (either may be NULL) via
- *  the stepper. The whole grid is validated before anything is written. */
+/**
+ * @brief n samples on the grid t0 + k dt through the stepper; the whole grid is validated
+ *        before anything is written.
+ * @param[in]  mot   a set-up motion.
+ * @param[in]  t0    grid start [s], >= 0.
+ * @param[in]  dt    grid step [s], > 0.
+ * @param[in]  n     number of samples, >= 1, with t0 + (n - 1) dt <= t_max.
+ * @param[out] q_out 4 n attitude components (sample-major), or NULL.
+ * @param[out] w_out 3 n rate components [rad/s], or NULL.
+ * @return GS_OK; GS_ERR_NULL (mot); GS_ERR_NONFINITE; GS_ERR_RANGE for n = 0; GS_ERR_TIME
+ *         for a grid outside [0, t_max].
+ */
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out);
 

@@ -24,29 +24,63 @@
 /** Q30 fixed point: v represents v 2^-30 (times 2^e where a scale exponent e is given). */
 typedef int32_t gs_q30_t;
 
-/** round(x 2^(30-e)) for |x| < 2^(e+1), e <= 127; larger |x|, NaN and Inf saturate to
- *  +-(2^31 - 1); subnormal x reads as 0. */
+/**
+ * @brief Real to Q30 with a scale exponent: round(x 2^(30-e)).
+ * @param[in] x real value, |x| < 2^(e+1); larger |x|, NaN and Inf saturate to
+ *              +-(2^31 - 1); a subnormal x reads as 0.
+ * @param[in] e scale exponent, e <= 127.
+ * @return the Q30 value.
+ */
 gs_q30_t gs_fx_from_real(float x, int32_t e);
-/** v 2^(e-30), rounded to nearest; results below 2^-126 flush to a signed zero. */
+/**
+ * @brief Q30 to real: v 2^(e-30), rounded to nearest; results below 2^-126 flush to a
+ *        signed zero.
+ * @param[in] v Q30 value.
+ * @param[in] e scale exponent.
+ * @return the real value.
+ */
 float gs_fx_to_real(gs_q30_t v, int32_t e);
-/** sin x and cos x in integer arithmetic (reduction by pi/2 in Q40, Taylor polynomials in
- *  Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7 below 2^22 rad,
- *  bounded but not accurate beyond; NaN for NaN or Inf. s and c must not alias. */
+/**
+ * @brief sin x and cos x in integer arithmetic (reduction by pi/2 in Q40, Taylor
+ *        polynomials in Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7
+ *        below 2^22 rad, bounded but not accurate beyond.
+ * @param[in]  x angle [rad].
+ * @param[out] s sin x (NaN for NaN or Inf x); must not alias c.
+ * @param[out] c cos x (NaN for NaN or Inf x).
+ */
 void gs_fx_sincos(float x, float *s, float *c);
-/** Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of 1;
- *  the Q30 sums need |p||q| < 2): within 6e-8 per component of the exact product. o may
- *  alias p or q. */
+/**
+ * @brief Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of
+ *        1; the Q30 sums need |p||q| < 2): within 6e-8 per component of the exact product.
+ * @param[in]  p left factor, unit.
+ * @param[in]  q right factor, unit.
+ * @param[out] o the product; may alias p or q.
+ */
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
-/** R(q) v for a unit q and a finite v, in Q30 with v scaled by its largest component:
- *  within 7e-8 |v| per component of the exact rotation for |v| above 2^-100 (components
- *  below 2^-126 count as zero). o may alias v. */
+/**
+ * @brief R(q) v for a unit q and a finite v, in Q30 with v scaled by its largest
+ *        component: within 7e-8 |v| per component of the exact rotation for |v| above
+ *        2^-100 (components below 2^-126 count as zero).
+ * @param[in]  q unit quaternion.
+ * @param[in]  v finite vector.
+ * @param[out] o the rotated vector; may alias v.
+ */
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
-/** atan2(y, x) for finite y, x >= 0 (the half angle of a quaternion from the norm of its
- *  vector part and its |scalar| part) by integer CORDIC on inputs scaled to their larger
- *  one: within 1.2e-7 rad (angles resolve to about 4e-9 rad); 0 for (0, 0). */
+/**
+ * @brief atan2(y, x) for finite y, x >= 0 (the half angle of a quaternion from the norm of
+ *        its vector part and its |scalar| part) by integer CORDIC on inputs scaled to the
+ *        larger one: within 1.2e-7 rad (angles resolve to about 4e-9 rad).
+ * @param[in] y finite, >= 0.
+ * @param[in] x finite, >= 0.
+ * @return the angle [rad, 0..pi/2]; 0 for (0, 0).
+ */
 float gs_fx_atan2_unit(float y, float x);
-/** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
- *  an exact rounding check); NaN for x < 0. */
+/**
+ * @brief Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30,
+ *        then an exact rounding check).
+ * @param[in] x the operand.
+ * @return sqrt(x); NaN for x < 0.
+ */
 float gs_fx_sqrt(float x);
 #endif
 
@@ -119,7 +153,9 @@ static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
 #define GS_NOINLINE
 #endif
 
+/** pi in gs_real_t. */
 #define GS_PI GS_R(3.14159265358979323846)
+/** 2 pi in gs_real_t. */
 #define GS_TWO_PI GS_R(6.28318530717958647692)
 
 static inline gs_real_t gs_min(gs_real_t a, gs_real_t b) { return a < b ? a : b; }
@@ -145,8 +181,10 @@ static inline gs_real_t gs_sinc(gs_real_t x)
  * results are the float compares' for every non-NaN operand, except that -0 orders below
  * +0 in gs_lt and gs_clamp_finite. Elsewhere they are the plain float compares. */
 #if defined(__GNUC__)
+/** static inline, forced inline where the compiler allows it. */
 #define GS_ALWAYS_INLINE static inline __attribute__((always_inline))
 #else
+/** static inline (compilers without the always_inline attribute). */
 #define GS_ALWAYS_INLINE static inline
 #endif
 #ifdef GS_FIXED_KERNELS
@@ -180,7 +218,13 @@ static inline int gs_abs_lt(gs_real_t x, gs_real_t c) { return gs_fabs(x) < c; }
 static inline gs_real_t gs_atan2_unit(gs_real_t y, gs_real_t x) { return gs_atan2(y, x); }
 #endif
 
-/** gs_clamp for non-NaN x, lo, hi (validated inputs), through gs_lt. */
+/**
+ * @brief gs_clamp for validated (non-NaN) inputs, through gs_lt.
+ * @param[in] x  value.
+ * @param[in] lo lower bound.
+ * @param[in] hi upper bound, >= lo.
+ * @return x limited to [lo, hi].
+ */
 GS_ALWAYS_INLINE gs_real_t gs_clamp_finite(gs_real_t x, gs_real_t lo, gs_real_t hi)
 {
     return gs_lt(x, lo) ? lo : (gs_lt(hi, x) ? hi : x);

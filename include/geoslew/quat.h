@@ -16,41 +16,99 @@
 
 #include "geoslew/types.h"
 
-/** out = p (x) q. GS_ERR_NONFINITE on non-finite input or overflow. */
+/**
+ * @brief Hamilton product out = p (x) q.
+ * @param[in]  p   left factor, any finite quaternion.
+ * @param[in]  q   right factor, any finite quaternion.
+ * @param[out] out the product; may alias p or q.
+ * @return GS_OK; GS_ERR_NULL for a NULL pointer; GS_ERR_NONFINITE on non-finite input or
+ *         overflow.
+ */
 gs_status_t gs_quat_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t out[4]);
 
-/** out = q* (conjugate). */
+/**
+ * @brief Conjugate out = q* = [q0, -q1, -q2, -q3].
+ * @param[in]  q   finite quaternion.
+ * @param[out] out the conjugate; may alias q.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE.
+ */
 gs_status_t gs_quat_conj(const gs_real_t q[4], gs_real_t out[4]);
 
-/** out = q / ‖q‖. GS_ERR_ZERO_NORM when ‖q‖ is 0 (or underflows). */
+/**
+ * @brief Normalisation out = q / ‖q‖.
+ * @param[in]  q   finite quaternion.
+ * @param[out] out the unit quaternion; may alias q.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_ZERO_NORM when ‖q‖ is 0 (or
+ *         underflows).
+ */
 gs_status_t gs_quat_normalize(const gs_real_t q[4], gs_real_t out[4]);
 
-/** Rotation vector v [rad] -> unit quaternion [cos(|v|/2), sin(|v|/2) v/|v|].
- *  GS_ERR_RANGE when |v| > GS_PHASE_MAX. */
+/**
+ * @brief Rotation vector to unit quaternion, [cos(|v|/2), sin(|v|/2) v/|v|]
+ *        (docs/derivations.md §1).
+ * @param[in]  v   rotation vector [rad], |v| <= GS_PHASE_MAX.
+ * @param[out] out the unit quaternion.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_RANGE when |v| > GS_PHASE_MAX.
+ */
 gs_status_t gs_quat_exp(const gs_real_t v[3], gs_real_t out[4]);
 
-/** Unit quaternion -> rotation vector [rad] on branch n: u = (theta + 2 pi n) e with
- *  theta = 2 atan2(|q_v|, q0) in [0, 2 pi] and e = q_v/|q_v|, so that
- *  exp(u) = (-1)^n q. For |q_v| = 0 the axis is taken as body x.
- *  GS_ERR_RANGE when |n| > GS_LOG_BRANCH_MAX. */
+/**
+ * @brief Unit quaternion to rotation vector on a branch of the logarithm.
+ *
+ * u = (theta + 2 pi n) e with theta = 2 atan2(|q_v|, q0) in [0, 2 pi] and e = q_v/|q_v|, so
+ * that exp(u) = (-1)^n q (docs/derivations.md §6). For |q_v| = 0 the axis is body x.
+ * @param[in]  q      unit quaternion (re-normalised).
+ * @param[in]  branch n, |n| <= GS_LOG_BRANCH_MAX.
+ * @param[out] out    rotation vector u [rad].
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT; GS_ERR_RANGE when
+ *         |n| > GS_LOG_BRANCH_MAX.
+ */
 gs_status_t gs_quat_log(const gs_real_t q[4], int32_t branch, gs_real_t out[3]);
 
-/** out = R(q) v (body -> reference frame for an attitude q). q unit. */
+/**
+ * @brief Rotate a vector: out = R(q) v (body -> reference frame for an attitude q).
+ * @param[in]  q   unit attitude quaternion (re-normalised).
+ * @param[in]  v   finite vector (any unit).
+ * @param[out] out the rotated vector, same unit as v; may alias v.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT.
+ */
 gs_status_t gs_quat_rotate(const gs_real_t q[4], const gs_real_t v[3], gs_real_t out[3]);
 
-/** Direction cosine matrix R(q), row-major 3x3 (v_I = R v_B). q unit. */
+/**
+ * @brief Direction cosine matrix R(q), v_I = R v_B.
+ * @param[in]  q   unit attitude quaternion (re-normalised).
+ * @param[out] dcm the 3x3 matrix, row-major.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT.
+ */
 gs_status_t gs_quat_to_dcm(const gs_real_t q[4], gs_real_t dcm[9]);
 
-/** Short-way tracking error q_e = q_d* (x) q (body-frame error), sign chosen so q_e0 >= 0.
- *  Both inputs unit. */
+/**
+ * @brief Short-way tracking error q_e = q_d* (x) q (body-frame error), sign chosen so that
+ *        q_e0 >= 0 (docs/derivations.md §1).
+ * @param[in]  q_d desired attitude, unit.
+ * @param[in]  q   attitude, unit.
+ * @param[out] q_e the error quaternion; may alias either input.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT.
+ */
 gs_status_t gs_quat_error(const gs_real_t q_d[4], const gs_real_t q[4], gs_real_t q_e[4]);
 
-/** Rotation angle [rad, 0..pi] between two attitudes, insensitive to the sign of either. */
+/**
+ * @brief Rotation angle between two attitudes, insensitive to the sign of either.
+ * @param[in]  p     unit attitude.
+ * @param[in]  q     unit attitude.
+ * @param[out] angle the angle [rad, 0..pi].
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT.
+ */
 gs_status_t gs_quat_angle(const gs_real_t p[4], const gs_real_t q[4], gs_real_t *angle);
 
-/** Attitude that turns body x to d = [cos cone, sin cone cos clock, sin cone sin clock]
- *  by the rotation of `cone` [rad] about [0, -sin clock, cos clock].
- *  GS_ERR_RANGE unless 0 <= cone <= pi and |clock| <= 2 pi. */
+/**
+ * @brief Attitude that turns body x to d = [cos cone, sin cone cos clock, sin cone sin clock]
+ *        by the rotation of `cone` about [0, -sin clock, cos clock].
+ * @param[in]  cone  angle from body x [rad], 0..pi.
+ * @param[in]  clock angle about body x [rad], |clock| <= 2 pi.
+ * @param[out] out   the unit attitude quaternion.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_RANGE outside those ranges.
+ */
 gs_status_t gs_quat_from_cone_clock(gs_real_t cone, gs_real_t clock, gs_real_t out[4]);
 
 #endif /* GEOSLEW_QUAT_H */

@@ -19,6 +19,7 @@
 
 #include "geoslew/types.h"
 
+/** Tracking-law configuration: gains, actuator limits, coast switch. */
 typedef struct {
     gs_real_t J[3];       /**< principal inertias used for the gains [kg m^2], > 0 */
     gs_real_t k_w;        /**< rate gain [1/s], >= 0 */
@@ -29,13 +30,15 @@ typedef struct {
     gs_real_t coast_on;   /**< coast: torque back on once |w_e| > coast_on [rad/s], >= coast_off */
 } gs_track_cfg_t;
 
+/** Tracking-law instance: its configuration, the rate-limit memory and the coast state. */
 typedef struct {
-    gs_track_cfg_t cfg;
+    gs_track_cfg_t cfg;   /**< the validated configuration */
     gs_real_t u_prev[3];  /**< last limited command [N m] (rate-limit memory) */
     int32_t coasting;     /**< nonzero while the coast switch holds the torque off */
     uint32_t magic;       /**< set by a successful init */
 } gs_track_t;
 
+/** One control cycle's outputs. */
 typedef struct {
     gs_real_t u[3];        /**< limited torque command [N m, body] */
     gs_real_t u_pd[3];     /**< raw PD torque before the limits [N m, body] */
@@ -45,34 +48,77 @@ typedef struct {
     int32_t limited;       /**< bit i set when axis i was saturated or rate-limited */
 } gs_track_out_t;
 
-/** Validate a configuration: GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA (J_i <= 0),
- *  GS_ERR_RANGE (negative gains, u_max or du_max <= 0, coast thresholds negative or
- *  coast_on < coast_off). */
+/**
+ * @brief Validate a configuration.
+ * @param[in] cfg the configuration.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA (J_i <= 0); GS_ERR_RANGE
+ *         (negative gains, u_max or du_max <= 0, coast thresholds negative or
+ *         coast_on < coast_off).
+ */
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg);
 
-/** Raw PD torque u [N m] with the short-way sign (pure). q, q_d unit (re-normalised);
- *  |w_i|, |w_d_i| <= GS_RATE_MAX. w_err [rad/s] and angle_err [rad] may be NULL.
- *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_RANGE; outputs written only on GS_OK. */
+/**
+ * @brief Raw PD torque with the short-way sign (pure function; docs/derivations.md §7).
+ * @param[in]  cfg       a valid configuration (gains and J).
+ * @param[in]  q         attitude (body -> reference), unit (re-normalised).
+ * @param[in]  w         body rate [rad/s, body axes], |w_i| <= GS_RATE_MAX.
+ * @param[in]  q_d       desired attitude, unit.
+ * @param[in]  w_d       desired body rate [rad/s], |w_d_i| <= GS_RATE_MAX.
+ * @param[out] u         PD torque [N m, body axes].
+ * @param[out] w_err     |w - w_d| [rad/s], or NULL.
+ * @param[out] angle_err attitude error angle [rad, 0..pi], or NULL.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT; GS_ERR_RANGE; the cfg's
+ *         statuses (gs_track_check_cfg). Outputs written only on GS_OK.
+ */
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
                         gs_real_t *w_err, gs_real_t *angle_err);
 
-/** Actuator limits (pure): u = clamp(clamp(u_cmd, +-u_max), u_prev +- du_max dt).
- *  dt [s] > 0 (GS_ERR_DT otherwise); u_prev must be finite. limited (may be NULL) gets
- *  the bit mask of the axes that were changed. */
+/**
+ * @brief Actuator limits (pure): u = clamp(clamp(u_cmd, +-u_max), u_prev +- du_max dt).
+ * @param[in]  cfg     a valid configuration (u_max, du_max).
+ * @param[in]  u_cmd   commanded torque [N m].
+ * @param[in]  u_prev  previous limited torque [N m], finite.
+ * @param[in]  dt      control period [s], > 0.
+ * @param[out] u       limited torque [N m]; may alias u_cmd.
+ * @param[out] limited bit i set when axis i was changed, or NULL.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_DT (dt not finite or <= 0); GS_ERR_NONFINITE; the
+ *         cfg's statuses.
+ */
 gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], const gs_real_t u_prev[3],
                            gs_real_t dt, gs_real_t u[3], int32_t *limited);
 
-/** Validate cfg, copy it and reset. On error *tr is unchanged. */
+/**
+ * @brief Validate cfg, copy it and reset the state.
+ * @param[out] tr  the instance; unchanged on error.
+ * @param[in]  cfg the configuration.
+ * @return GS_OK; GS_ERR_NULL; the statuses of gs_track_check_cfg.
+ */
 gs_status_t gs_track_init(gs_track_t *tr, const gs_track_cfg_t *cfg);
 
-/** Clear the state: previous command u_prev [N m] (NULL for zero; must be finite and
- *  within +-u_max), coast off. */
+/**
+ * @brief Clear the state: previous command and coast off.
+ * @param[in,out] tr     an initialised instance.
+ * @param[in]     u_prev previous command [N m] (finite, within +-u_max), or NULL for zero.
+ * @return GS_OK; GS_ERR_NULL (tr); GS_ERR_NOT_INIT; GS_ERR_NONFINITE; GS_ERR_RANGE.
+ */
 gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3]);
 
-/** One control cycle of length dt [s]: PD law, coast switch (only when coast_allowed is
- *  nonzero; otherwise the coast state is cleared), limits. The state and *out change only
- *  on GS_OK. GS_ERR_NOT_INIT before a successful init. */
+/**
+ * @brief One control cycle: PD law, coast switch, limits. The state and *out change only
+ *        on GS_OK.
+ * @param[in,out] tr            an initialised instance.
+ * @param[in]     q             attitude, unit.
+ * @param[in]     w             body rate [rad/s].
+ * @param[in]     q_d           desired attitude, unit.
+ * @param[in]     w_d           desired body rate [rad/s].
+ * @param[in]     dt            control period [s], > 0.
+ * @param[in]     coast_allowed nonzero to let the coast switch act; zero clears the coast
+ *                              state.
+ * @param[out]    out           the cycle's outputs.
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NOT_INIT before a successful init; GS_ERR_DT;
+ *         GS_ERR_NONFINITE; GS_ERR_NOT_UNIT; GS_ERR_RANGE.
+ */
 gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                           const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                           int32_t coast_allowed, gs_track_out_t *out);

@@ -2,8 +2,9 @@
  * @file types.h
  * @brief geoslew scalar type, status codes and shared limits.
  *
- * Build with GS_REAL_DOUBLE defined for the double-precision variant used in error
- * studies; the flight build is float32.
+ * gs_real_t is float32 in the flight build and double when the library is configured with
+ * GS_REAL_DOUBLE (error studies); the choice is recorded in the generated geoslew/config.h,
+ * which every public header includes first.
  */
 #ifndef GEOSLEW_TYPES_H
 #define GEOSLEW_TYPES_H
@@ -13,12 +14,14 @@
 #include <stdint.h>
 
 #ifdef GS_REAL_DOUBLE
-typedef double gs_real_t;
+typedef double gs_real_t;   /**< the library's real type (double build) */
+/** A gs_real_t literal. */
 #define GS_R(x) (x)
 /** Largest phase [rad] a reference may reach before float resolution is lost. */
 #define GS_PHASE_MAX (1.0e6)
 #else
-typedef float gs_real_t;
+typedef float gs_real_t;    /**< the library's real type (float32 flight build) */
+/** A gs_real_t literal: GS_R(1.0) is 1.0f in the float32 build. */
 #define GS_R(x) (x##f)
 /** Largest phase [rad] a reference may reach: ulp(1024 rad) = 1.2e-4 rad in float32. */
 #define GS_PHASE_MAX (1024.0f)
@@ -50,7 +53,11 @@ typedef enum {
     GS_ERR_DT = -14                /**< control period non-positive, too large or inconsistent */
 } gs_status_t;
 
-/** Short constant description of a status; never NULL. */
+/**
+ * @brief Short constant description of a status.
+ * @param[in] status any value, in the enumeration or not.
+ * @return a static string, never NULL ("unknown status" outside the enumeration).
+ */
 const char *gs_status_str(gs_status_t status);
 
 #endif /* GEOSLEW_TYPES_H */
