@@ -109,3 +109,29 @@ def test_doxygen_documents_every_public_function(tmp_path):
     r = subprocess.run(["doxygen", str(tmp_path / "Doxyfile")], cwd=ROOT, capture_output=True, text=True)
     log = (tmp_path / "warn.log").read_text() if (tmp_path / "warn.log").exists() else ""
     assert r.returncode == 0 and log.strip() == "", log[-3000:] or r.stderr[-3000:]
+
+
+def test_one_version_everywhere():
+    """pyproject.toml, pyharness.__version__, CMakeLists.txt project() and the C library's
+    own report agree."""
+    import tomllib
+
+    from pyharness import __version__
+    from pyharness.flight import DOUBLE, FLOAT, SOFT
+
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert meta["name"] == "geoslew"
+    cmake = re.search(r"project\(geoslew VERSION (\S+)", (ROOT / "CMakeLists.txt").read_text()).group(1)
+    assert meta["version"] == __version__ == cmake
+    for b, double, fixed in ((FLOAT, False, False), (SOFT, False, True), (DOUBLE, True, False)):
+        info = b.build_info()
+        assert info["version"] == __version__
+        assert (info["real_double"], info["fixed_kernels"]) == (double, fixed)
+        assert info["sizeof_real"] == (8 if double else 4)
+        # the cffi view of the structs (compiled against the build's config.h) agrees with
+        # the library's report, id by id (build_info.h)
+        names = re.findall(r"#define GS_SIZEOF_\w+ (\d+)\s+/\*\*< (gs_\w+_t) \*/",
+                           (ROOT / "include" / "geoslew" / "build_info.h").read_text())
+        assert len(names) == int(b.lib.GS_SIZEOF_COUNT) == len(info["sizeof"])
+        for type_id, name in names:
+            assert info["sizeof"][int(type_id) - 1] == b.ffi.sizeof(name), (b.ctype, name)
