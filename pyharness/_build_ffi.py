@@ -4,27 +4,24 @@ the integer kernels a core without an FPU gets, GS_SOFT_KERNELS: what Cortex-M3 
 
 All compile the same csrc/ that CMake builds, against the real public headers, each with
 its own generated `geoslew/config.h` (rendered from cmake/geoslew_config.h.in as CMake's
-configure_file does) under build/ffi/<module>/include. Extensions are named with the full
+configure_file does, by pyharness/_config_h.py) under build/ffi/<module>/include. Extensions are named with the full
 CPython suffix (`_geoslew_f.cpython-311-...so`, py_limited_api off) whether built by
 `pip install` / `pip install -e` (setuptools) or by `make setup` (`python
 pyharness/_build_ffi.py`, objects under build/ffi, never in csrc/); the latter also removes
 any `*.abi3.so` of an older scheme, which could otherwise be loaded instead.
 
     python pyharness/_build_ffi.py                 # build the three extensions into pyharness/
-    python pyharness/_build_ffi.py --config DIR [--double|--soft]   # only write DIR/geoslew/config.h
+    python3 pyharness/_config_h.py DIR [--double|--soft]   # only write DIR/geoslew/config.h
 """
 
 from __future__ import annotations
 
-import re
 import shutil
-import sys
 from pathlib import Path
 
 from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent.parent
-CONFIG_TEMPLATE = ROOT / "cmake" / "geoslew_config.h.in"
 HEADERS = ["build_info.h", "types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h"]
 
 
@@ -41,38 +38,21 @@ float gs_fx_sqrt(float x);
 """
 
 
-def project_version() -> str:
-    """The version in CMakeLists.txt's project() (the one source of the C version)."""
-    m = re.search(r"project\(geoslew VERSION (\d+\.\d+\.\d+)", (ROOT / "CMakeLists.txt").read_text())
-    if m is None:
-        raise RuntimeError("CMakeLists.txt: no project(geoslew VERSION x.y.z)")
-    return m.group(1)
+def _load_config_renderer():
+    """pyharness/_config_h.py by path: setuptools runs this file outside the package."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_geoslew_config_h", ROOT / "pyharness" / "_config_h.py")
+    mod = importlib.util.module_from_spec(spec)
+    assert spec.loader is not None
+    spec.loader.exec_module(mod)
+    return mod
 
 
-def render_config(real_double: bool, fixed_kernels: bool) -> str:
-    """cmake/geoslew_config.h.in with configure_file(@ONLY) semantics for its variables."""
-    version = project_version()
-    major, minor, patch = version.split(".")
-    values = {"PROJECT_VERSION": version, "PROJECT_VERSION_MAJOR": major, "PROJECT_VERSION_MINOR": minor,
-              "PROJECT_VERSION_PATCH": patch}
-    flags = {"GS_CONFIG_REAL_DOUBLE": real_double, "GS_CONFIG_FIXED_KERNELS": fixed_kernels}
-    text = CONFIG_TEMPLATE.read_text()
-    text = re.sub(r"^#cmakedefine01 (\w+)$", lambda m: f"#define {m.group(1)} {int(flags[m.group(1)])}", text,
-                  flags=re.M)
-    text = re.sub(r"@(\w+)@", lambda m: values[m.group(1)], text)
-    if "#cmakedefine" in text or "@" in re.sub(r"@(file|brief|param|return)", "", text):
-        raise RuntimeError(f"{CONFIG_TEMPLATE}: a template variable this renderer does not know")
-    return text
-
-
-def write_config(include_dir: Path, real_double: bool, fixed_kernels: bool) -> Path:
-    """Write include_dir/geoslew/config.h (only when its content changes)."""
-    path = include_dir / "geoslew" / "config.h"
-    text = render_config(real_double, fixed_kernels)
-    if not path.exists() or path.read_text() != text:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
-    return path
+_config_h = _load_config_renderer()
+write_config = _config_h.write_config
+render_config = _config_h.render_config
+project_version = _config_h.project_version
 
 
 def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> FFI:
@@ -128,11 +108,5 @@ def build_inplace() -> list[Path]:
 
 
 if __name__ == "__main__":
-    argv = sys.argv[1:]
-    if argv[:1] == ["--config"]:
-        if len(argv) < 2:
-            raise SystemExit("usage: _build_ffi.py --config DIR [--double|--soft]")
-        print(write_config(Path(argv[1]), "--double" in argv, "--soft" in argv))
-    else:
-        for path in build_inplace():
-            print(path.relative_to(ROOT))
+    for path in build_inplace():
+        print(path.relative_to(ROOT))

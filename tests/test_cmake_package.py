@@ -44,7 +44,8 @@ def _run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
 def _cmake_args(config: str) -> list[str]:
     if config.startswith("cortex"):
         return [f"-DCMAKE_TOOLCHAIN_FILE={TOOLCHAIN}", f"-DGS_ARM_CPU={config}"]
-    return ["-DGS_REAL_DOUBLE=ON"] if config == "host-double" else []
+    # keep it cheap: no example; the shared library only where the test looks for it
+    return ["-DGS_BUILD_EXAMPLE=OFF"] + (["-DGS_REAL_DOUBLE=ON", "-DGS_BUILD_SHARED=OFF"] if config == "host-double" else [])
 
 
 def _install(config: str, tmp: Path) -> Path:
@@ -108,13 +109,17 @@ def test_installed_package_find_package_and_pkg_config(config, tmp_path):
     real_double, fixed = CONFIGS[config]
     assert f"#define GS_CONFIG_REAL_DOUBLE {real_double}" in config_h
     assert f"#define GS_CONFIG_FIXED_KERNELS {fixed}" in config_h
+    # the cffi builds and the harnesses render the same header outside CMake
+    from pyharness._config_h import render_config
+
+    assert config_h == render_config(bool(real_double), bool(fixed))
     libdirs = [d for d in prefix.iterdir() if d.name.startswith("lib")]
     assert len(libdirs) == 1
     libdir = libdirs[0]
     assert (libdir / "cmake" / "geoslew" / "geoslewConfig.cmake").exists()
     assert (libdir / "cmake" / "geoslew" / "geoslewConfigVersion.cmake").exists()
     assert (libdir / "pkgconfig" / "geoslew.pc").exists()
-    assert (libdir / "libgeoslew.so").exists() is (not cross)
+    assert (libdir / "libgeoslew.so").exists() is (config == "host")
 
     # (a) find_package
     build = tmp_path / "consumer"
