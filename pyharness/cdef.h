@@ -144,3 +144,22 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out);
+
+/* elliptic.h (asym: elliptic kernels of the math layer) */
+typedef struct {
+    gs_real_t mc; gs_real_t m; gs_real_t K; gs_real_t agm;
+    gs_real_t em[12]; gs_real_t en[12];
+    int32_t steps; int32_t ready;
+} gs_ell_jacobi_t;
+gs_status_t gs_ell_agm(gs_real_t a, gs_real_t b, gs_real_t *out);
+gs_status_t gs_ell_kc(gs_real_t mc, gs_real_t *out);
+gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc);
+gs_status_t gs_ell_jacobi_reduced(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3]);
+gs_status_t gs_ell_jacobi(const gs_ell_jacobi_t *jc, gs_real_t u, gs_real_t out[3]);
+gs_status_t gs_ell_sncndn(gs_real_t u, gs_real_t mc, gs_real_t out[3]);
+gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
+gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
+gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out);
+gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t *out);
+gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
+                            gs_real_t *out);

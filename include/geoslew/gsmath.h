@@ -60,18 +60,24 @@ static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2(y, x);
 static inline gs_real_t gs_acos(gs_real_t x) { return acos(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabs(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sin(x); *c = cos(x); }
+static inline gs_real_t gs_exp(gs_real_t x) { return exp(x); }
+static inline gs_real_t gs_tanh(gs_real_t x) { return tanh(x); }
 #elif defined(GS_FIXED_KERNELS)
 static inline gs_real_t gs_sqrt(gs_real_t x) { return gs_fx_sqrt(x); }
 static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x); }
 static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { gs_fx_sincos(x, s, c); }
+static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
+static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #else
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrtf(x); }
 static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x); }
 static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sinf(x); *c = cosf(x); }
+static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
+static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #endif
 
 /** Nonzero when x is neither NaN nor infinite: an exponent-bits test, which costs a few
