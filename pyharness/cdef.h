@@ -163,3 +163,16 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out);
 gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t *out);
 gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
                             gs_real_t *out);
+
+/* asym.h (asym: asymmetric free rigid body) */
+#define GS_ASYM_KIND_ASYM 0
+#define GS_ASYM_KIND_SPIN 1
+#define GS_ASYM_KIND_AXISYM 2
+typedef struct { gs_real_t J[3]; gs_real_t w0[3]; gs_real_t q_i[4]; } gs_asym_cfg_t;
+typedef struct {
+    gs_asym_cfg_t cfg; int32_t kind; gs_real_t h; gs_real_t energy; gs_real_t t_max; gs_real_t mc;
+    gs_real_t lam; gs_real_t u0; gs_real_t omega; gs_real_t kappa; int32_t pole;
+    ...;
+} gs_asym_t;
+gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
+gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);

@@ -43,7 +43,7 @@
 #define GS_ELL_ARG_MIN 1.0e-100
 #else
 #define GS_ELL_ARG_MAX 1.0e10f
-#define GS_ELL_ARG_MIN 1.0e-10f
+#define GS_ELL_ARG_MIN 1.0e-20f
 #endif
 /** Largest |u| accepted by gs_ell_jacobi: the reduction u = 2K j + r keeps
  *  |j| <= 2^20 and the absolute error of r is about ulp(u). */

@@ -1,0 +1,383 @@
+/* Asymmetric free rigid body (asym.h): FORMULAS §9, docs/derivations.md §9. */
+#include "geoslew/asym.h"
+#include "inertia.h"
+#include "quat_inline.h"
+
+/* ---- double-double helpers for the energy terms (init only) ----------------------------
+ * e_x, e_y, e_z are differences of products of four inputs; near the separatrix e_y is a
+ * tiny difference of O(1) terms, so they are formed exactly enough in double-double. */
+typedef struct { double hi, lo; } gsa_dd_t;
+
+static gsa_dd_t dd_two_sum(double a, double b)
+{
+    gsa_dd_t r;
+    double s = a + b, bb = s - a;
+    r.hi = s;
+    r.lo = (a - (s - bb)) + (b - bb);
+    return r;
+}
+
+static gsa_dd_t dd_prod(double a, double b)
+{
+    gsa_dd_t r;
+    r.hi = a * b;
+    r.lo = gs_fma_d(a, b, -r.hi);
+    return r;
+}
+
+static gsa_dd_t dd_mul(gsa_dd_t a, gsa_dd_t b)
+{
+    gsa_dd_t p = dd_prod(a.hi, b.hi);
+    p.lo += a.hi * b.lo + a.lo * b.hi;
+    return dd_two_sum(p.hi, p.lo);
+}
+
+static gsa_dd_t dd_add(gsa_dd_t a, gsa_dd_t b)
+{
+    gsa_dd_t s = dd_two_sum(a.hi, b.hi);
+    s.lo += a.lo + b.lo;
+    return dd_two_sum(s.hi, s.lo);
+}
+
+/* J (Ja - Jb) w^2 in double-double. */
+static gsa_dd_t dd_term(double J, double Ja, double Jb, double w)
+{
+    gsa_dd_t d = dd_two_sum(Ja, -Jb);
+    gsa_dd_t jd = dd_prod(J, d.hi);
+    jd.lo += J * d.lo;
+    return dd_mul(jd, dd_prod(w, w));
+}
+
+static double dd_val(gsa_dd_t a) { return a.hi + a.lo; }
+
+/* Unit quaternion q with R(q) = R (row-major, proper rotation), Shepperd's method. */
+static void gsa_quat_from_dcm(const gs_real_t R[9], gs_real_t q[4])
+{
+    gs_real_t tr = R[0] + R[4] + R[8], s;
+    if (tr > GS_R(0.0)) {
+        s = GS_R(2.0) * gs_sqrt(tr + GS_R(1.0));
+        q[0] = GS_R(0.25) * s; q[1] = (R[7] - R[5]) / s; q[2] = (R[2] - R[6]) / s; q[3] = (R[3] - R[1]) / s;
+    } else if (R[0] > R[4] && R[0] > R[8]) {
+        s = GS_R(2.0) * gs_sqrt(GS_R(1.0) + R[0] - R[4] - R[8]);
+        q[0] = (R[7] - R[5]) / s; q[1] = GS_R(0.25) * s; q[2] = (R[1] + R[3]) / s; q[3] = (R[2] + R[6]) / s;
+    } else if (R[4] > R[8]) {
+        s = GS_R(2.0) * gs_sqrt(GS_R(1.0) + R[4] - R[0] - R[8]);
+        q[0] = (R[2] - R[6]) / s; q[1] = (R[1] + R[3]) / s; q[2] = GS_R(0.25) * s; q[3] = (R[5] + R[7]) / s;
+    } else {
+        s = GS_R(2.0) * gs_sqrt(GS_R(1.0) + R[8] - R[0] - R[4]);
+        q[0] = (R[3] - R[1]) / s; q[1] = (R[2] + R[6]) / s; q[2] = (R[5] + R[7]) / s; q[3] = GS_R(0.25) * s;
+    }
+}
+
+/* Parity of the permutation (i0, i1, i2) of (0, 1, 2): +1 even, -1 odd. */
+static gs_real_t perm_sign(int32_t i0, int32_t i1, int32_t i2)
+{
+    (void)i2;
+    if ((i0 == 0 && i1 == 1) || (i0 == 1 && i1 == 2) || (i0 == 2 && i1 == 0)) { return GS_R(1.0); }
+    return GS_R(-1.0);
+}
+
+/* Precession integral P(r) = r (1 - Pi/K) - (n/3) sn^3 RJ(cn^2, dn^2, 1, 1 + n sn^2). */
+static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd[3], gs_real_t *out)
+{
+    gs_real_t s2, rj;
+    gs_status_t st;
+    if (a->rj_c[1] == GS_R(0.0) || scd[0] == GS_R(0.0)) { *out = r * a->p_slope; return GS_OK; }
+    s2 = scd[0] * scd[0];
+    st = gs_ell_rj_delta(scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
+                         a->rj_c[2] * s2 * s2 * s2, &rj);
+    if (st != GS_OK) { return st; }
+    *out = r * a->p_slope - a->rj_c[0] * s2 * scd[0] * rj;
+    return GS_OK;
+}
+
+/* u = lam t + u0 reduced: r = u - 2K j (split 2K), |r| <= K (+ rounding). */
+static void gsa_reduce(const gs_asym_t *a, gs_real_t u, gs_real_t *r, int32_t *j)
+{
+    gs_real_t jr = u / (a->k2_hi + a->k2_lo);
+    int32_t jj = (int32_t)(jr + ((jr >= GS_R(0.0)) ? GS_R(0.5) : GS_R(-0.5)));
+    gs_real_t fj = (gs_real_t)jj;
+    *r = (u - fj * a->k2_hi) - fj * a->k2_lo;
+    *j = jj;
+}
+
+/* q_HB(t) and the body rate for the elliptic closed form; t validated. */
+static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb[4], gs_real_t w[3])
+{
+    gs_real_t r, scd[3], ww[3], nt[3], pr, ch, sh, er, ei, cc, ss, c, qt[4], k;
+    int32_t j, i;
+    gs_status_t st;
+    gsa_reduce(a, a->lam * t + a->u0, &r, &j);
+    st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+    if (st != GS_OK) { return st; }
+    k = ((j & 1) != 0) ? GS_R(-1.0) : GS_R(1.0);
+    ww[0] = a->amp[0] * scd[1] * k;
+    ww[1] = a->amp[1] * scd[0] * k;
+    ww[2] = a->amp[2] * scd[2];
+    for (i = 0; i < 3; ++i) {
+        w[a->w_axis[i]] = a->w_sign[i] * ww[i];
+        nt[i] = a->jn[i] * ww[a->t_axis[i]];
+    }
+    st = gsa_pint(a, r, scd, &pr);
+    if (st != GS_OK) { return st; }
+    gs_sincos(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch);
+    if (a->pole == 0) {
+        gs_real_t st_ = gs_sqrt(nt[0] * nt[0] + nt[1] * nt[1]);
+        gs_real_t den = gs_sqrt(GS_R(2.0) * st_ * (st_ + nt[1]));
+        er = (st_ + nt[1]) / den;
+        ei = nt[0] / den;
+    } else {
+        /* e^{i pi/4} (-i)^j (c_a - i s_a) E_delta: the half angle of atan2(n_a, n_b) */
+        gs_real_t sn = scd[0], cn = scd[1]; /* sn r, cn r */
+        gs_real_t ca = gs_sqrt(GS_R(0.5) * (GS_R(1.0) + cn));
+        gs_real_t sa = sn / (GS_R(2.0) * ca);
+        gs_real_t wr = GS_R(1.0) + a->eps * (cn * cn - sn * sn);
+        gs_real_t wi = a->eps * GS_R(2.0) * sn * cn;
+        gs_real_t aw = gs_sqrt(wr * wr + wi * wi);
+        gs_real_t den = gs_sqrt(GS_R(2.0) * aw * (aw + wr));
+        gs_real_t dr = (aw + wr) / den, di = wi / den;
+        gs_real_t zr = ca * dr + sa * di, zi = ca * di - sa * dr, tr;
+        switch (j & 3) {
+        case 1: tr = zr; zr = zi; zi = -tr; break;
+        case 2: zr = -zr; zi = -zi; break;
+        case 3: tr = zr; zr = -zi; zi = tr; break;
+        default: break;
+        }
+        er = GS_R(0.70710678118654752) * (zr - zi);
+        ei = GS_R(0.70710678118654752) * (zr + zi);
+    }
+    cc = ch * er - sh * ei;
+    ss = ch * ei + sh * er;
+    c = gs_sqrt(GS_R(0.5) * (GS_R(1.0) + nt[2]));
+    qt[0] = cc * c;
+    qt[1] = (cc * nt[1] + ss * nt[0]) / (GS_R(2.0) * c);
+    qt[2] = (ss * nt[1] - cc * nt[0]) / (GS_R(2.0) * c);
+    qt[3] = ss * c;
+    gsq_mul(qt, a->q_e, q_hb);
+    return GS_OK;
+}
+
+static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3],
+                                 int32_t iA, int32_t iB, int32_t iC)
+{
+    double Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, nx, nz, n, klam, Jp, M, lam2;
+    gs_real_t ax, ay, az, lam, s, X, Y, F, K, rf, rj, pic, R[9], w_tmp[3], q_hb0[4], r0, scd[3];
+    int32_t ix, iy, iz, i, j0;
+    gs_status_t st;
+    const double dA = (double)J[iA], dB = (double)J[iB], dC = (double)J[iC];
+    g = dd_val(dd_add(dd_term(dA, dA, dB, (double)w0[iA]), dd_term(dC, dC, dB, (double)w0[iC])));
+    if (g > 0.0) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
+    a->w_axis[0] = ix; a->w_axis[1] = iy; a->w_axis[2] = iz;
+    a->w_sign[0] = GS_R(1.0); a->w_sign[1] = perm_sign(ix, iy, iz); a->w_sign[2] = GS_R(1.0);
+    Jx = (double)J[ix]; Jy = (double)J[iy]; Jz = (double)J[iz];
+    wx = (double)w0[ix]; wy = (double)(a->w_sign[1] * w0[iy]); wz = (double)w0[iz];
+    ez = dd_val(dd_add(dd_term(Jx, Jz, Jx, wx), dd_term(Jy, Jz, Jy, wy)));
+    ex = dd_val(dd_add(dd_term(Jy, Jy, Jx, wy), dd_term(Jz, Jz, Jx, wz)));
+    ey = g; /* = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 in either frame */
+    if (!((Jz - Jy) * ex > 0.0)) { return GS_ERR_RANGE; }
+    m = (Jy - Jx) * ez / ((Jz - Jy) * ex);
+    mc = (Jz - Jx) * ey / ((Jz - Jy) * ex);
+    if (!(mc > 0.0)) { return GS_ERR_RANGE; } /* the exact separatrix */
+    if (mc > 1.0) { mc = 1.0; }
+    if (m < 0.0) { m = 0.0; }
+    st = gs_ell_jacobi_init(&a->jc, (gs_real_t)mc);
+    if (st != GS_OK) { return st; }
+    if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
+    K = a->jc.K;
+    ax = gs_sqrt((gs_real_t)(ez / (Jx * (Jz - Jx))));
+    ay = gs_sqrt((gs_real_t)(ez / (Jy * (Jz - Jy))));
+    az = gs_sqrt((gs_real_t)(ex / (Jz * (Jz - Jx))));
+    lam2 = (Jz - Jy) * ex / (Jx * Jy * Jz);
+    lam = gs_sqrt((gs_real_t)((lam2 > 0.0) ? lam2 : -lam2));
+    if (Jz < Jy) { lam = -lam; }
+    s = (wz >= 0.0) ? GS_R(1.0) : GS_R(-1.0);
+    a->amp[0] = ax; a->amp[1] = s * ay; a->amp[2] = s * az;
+    a->lam = lam;
+    /* initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1) */
+    if (ax > GS_R(0.0) && ay > GS_R(0.0)) {
+        X = gs_clamp((gs_real_t)wx / ax, GS_R(-1.0), GS_R(1.0));
+        Y = gs_clamp(s * (gs_real_t)wy / ay, GS_R(-1.0), GS_R(1.0));
+    } else {
+        X = GS_R(1.0); Y = GS_R(0.0);
+    }
+    st = gs_ell_rf(X * X, X * X + a->jc.mc * Y * Y, GS_R(1.0), &rf);
+    F = (st == GS_OK) ? gs_fabs(Y) * rf : K; /* RF out of range only at X = 0: u0 = +-K */
+    if (F > K) { F = K; }
+    if (X >= GS_R(0.0)) { a->u0 = (Y >= GS_R(0.0)) ? F : -F; }
+    else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
+    a->k2_hi = GS_R(2.0) * K;
+    a->k2_lo = (gs_real_t)(3.14159265358979323846 / (double)a->jc.agm - (double)a->k2_hi);
+    /* pole and triad */
+    M = (double)a->h;
+    nx = Jx * ez / (Jz * ex);
+    nz = Jz * (Jy - Jx) / (Jx * (Jz - Jy));
+    if (nx < 1.0) {
+        a->pole = 0; n = nx;
+        a->t_axis[0] = 1; a->t_axis[1] = 2; a->t_axis[2] = 0;
+        a->t_sign[0] = s; a->t_sign[1] = s; a->t_sign[2] = GS_R(1.0);
+        klam = -M * (Jz - Jx) / (Jx * Jz); Jp = Jx;
+    } else {
+        a->pole = 2; n = nz;
+        a->t_axis[0] = 0; a->t_axis[1] = 1; a->t_axis[2] = 2;
+        a->t_sign[0] = GS_R(1.0); a->t_sign[1] = s; a->t_sign[2] = s;
+        klam = M * (Jz - Jx) / (Jx * Jz); Jp = Jz;
+    }
+    if (n < 0.0) { n = 0.0; }
+    a->rj_c[0] = (gs_real_t)(n / 3.0);
+    a->rj_c[1] = (gs_real_t)n;
+    a->rj_c[2] = (gs_real_t)(n * (1.0 + n) * (n + m));
+    if (n > 0.0) {
+        st = gs_ell_rj_delta(GS_R(0.0), a->jc.mc, GS_R(1.0), (gs_real_t)(1.0 + n),
+                             (gs_real_t)(n * (1.0 + n) * (n + m)), &rj);
+        if (st != GS_OK) { return st; }
+        pic = K - a->rj_c[0] * rj;
+    } else {
+        pic = K;
+    }
+    a->p_slope = GS_R(1.0) - pic / K;
+    a->omega = (gs_real_t)(M / Jp) + (gs_real_t)klam * (pic / K);
+    a->kappa = (gs_real_t)(klam / (double)lam);
+    {
+        const double Jw[3] = { Jx, Jy, Jz };
+        for (i = 0; i < 3; ++i) {
+            a->jn[i] = a->t_sign[i] * (gs_real_t)(Jw[a->t_axis[i]] / M);
+        }
+        a->eps = (gs_real_t)(((Jx * (double)ax) - (Jy * (double)ay)) / ((Jx * (double)ax) + (Jy * (double)ay)));
+    }
+    /* body -> triad: row k is triad axis k in body components */
+    for (i = 0; i < 9; ++i) { R[i] = GS_R(0.0); }
+    for (i = 0; i < 3; ++i) {
+        int32_t wk = a->t_axis[i];
+        R[3 * i + a->w_axis[wk]] = a->t_sign[i] * a->w_sign[wk];
+    }
+    gsa_quat_from_dcm(R, a->q_e);
+    gsa_reduce(a, a->u0, &r0, &j0);
+    st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
+    if (st != GS_OK) { return st; }
+    a->p0 = GS_R(0.0);
+    st = gsa_pint(a, r0, scd, &a->p0);
+    if (st != GS_OK) { return st; }
+    st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
+    if (st != GS_OK) { return st; }
+    gsq_conj(q_hb0, q_hb0);
+    gsq_mul(a->cfg.q_i, q_hb0, a->q_ih);
+    a->mc = a->jc.mc;
+    {
+        gs_real_t rate = gs_max(gs_fabs(lam), gs_fabs(a->omega));
+        a->t_max = GS_PHASE_MAX / gs_max(rate, GS_R(1.0e-12));
+    }
+    if (!gs_all_finite(a->q_ih, 4u) || !gs_isfinite(a->omega) || !gs_isfinite(a->kappa) ||
+        !gs_isfinite(a->u0) || !gs_isfinite(a->p0)) {
+        return GS_ERR_NONFINITE;
+    }
+    return GS_OK;
+}
+
+static gs_status_t gsa_init_axisym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3], int32_t isym)
+{
+    gs_natural_cfg_t nc;
+    gs_real_t R[9], qc[4];
+    int32_t o1 = (isym + 1) % 3, o2 = (isym + 2) % 3, i; /* cyclic: a proper frame */
+    gs_status_t st;
+    a->n_axis[0] = isym; a->n_axis[1] = o1; a->n_axis[2] = o2;
+    for (i = 0; i < 3; ++i) { a->n_sign[i] = GS_R(1.0); }
+    for (i = 0; i < 9; ++i) { R[i] = GS_R(0.0); }
+    for (i = 0; i < 3; ++i) { R[3 * i + a->n_axis[i]] = GS_R(1.0); }
+    gsa_quat_from_dcm(R, a->q_e);
+    nc.J1 = J[isym];
+    nc.Js = GS_R(0.5) * (J[o1] + J[o2]);
+    nc.w0[0] = w0[isym]; nc.w0[1] = w0[o1]; nc.w0[2] = w0[o2];
+    gsq_conj(a->q_e, qc);
+    gsq_mul(a->cfg.q_i, qc, nc.q_i);
+    st = gs_natural_init(&a->nat, &nc);
+    if (st != GS_OK) { return st; }
+    a->t_max = a->nat.motion.t_max;
+    return GS_OK;
+}
+
+gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg)
+{
+    gs_asym_t t;
+    gs_status_t st;
+    int32_t iA, iB, iC, nz, i;
+    gs_real_t wn;
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
+    st = gsi_check_principal(cfg->J);
+    if (st != GS_OK) { return st; }
+    if (!gsv_rates_ok(cfg->w0)) { return GS_ERR_RANGE; }
+    memset(&t, 0, sizeof t);
+    t.cfg = *cfg;
+    st = gsq_check_unit(cfg->q_i, t.cfg.q_i);
+    if (st != GS_OK) { return st; }
+    {
+        double h2 = 0.0, e2 = 0.0;
+        for (i = 0; i < 3; ++i) {
+            double hw = (double)cfg->J[i] * (double)cfg->w0[i];
+            h2 += hw * hw;
+            e2 += hw * (double)cfg->w0[i];
+        }
+        t.h = gs_sqrt((gs_real_t)h2);
+        t.energy = (gs_real_t)(0.5 * e2);
+    }
+    if (!gs_isfinite(t.h) || !gs_isfinite(t.energy)) { return GS_ERR_NONFINITE; }
+    /* sort A < B < C (stable) */
+    iA = 0; iB = 1; iC = 2;
+    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
+    if (cfg->J[iC] < cfg->J[iB]) { i = iB; iB = iC; iC = i; }
+    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
+    nz = 0;
+    for (i = 0; i < 3; ++i) { if (cfg->w0[i] != GS_R(0.0)) { ++nz; } }
+    t.mc = GS_R(1.0);
+    if (nz <= 1) {
+        t.kind = GS_ASYM_KIND_SPIN;
+        wn = gs_sqrt(gsv_dot(cfg->w0, cfg->w0));
+        t.t_max = GS_PHASE_MAX / gs_max(wn, GS_R(1.0e-6));
+    } else if (cfg->J[iB] - cfg->J[iA] <= GS_ASYM_AXI_TOL * cfg->J[iB] ||
+               cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) {
+        t.kind = GS_ASYM_KIND_AXISYM;
+        st = gsa_init_axisym(&t, cfg->J, cfg->w0,
+                             (cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) ? iA : iC);
+        if (st != GS_OK) { return st; }
+    } else {
+        t.kind = GS_ASYM_KIND_ASYM;
+        st = gsa_init_asym(&t, cfg->J, cfg->w0, iA, iB, iC);
+        if (st != GS_OK) { return st; }
+    }
+    *a = t;
+    return GS_OK;
+}
+
+gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_real_t w[3])
+{
+    gs_real_t qo[4], wo[3], qh[4];
+    gs_status_t st;
+    int32_t i;
+    if (a == 0) { return GS_ERR_NULL; }
+    if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
+        !(a->t_max > GS_R(0.0))) {
+        return GS_ERR_NOT_INIT;
+    }
+    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
+    if (t < GS_R(0.0) || t > a->t_max) { return GS_ERR_TIME; }
+    if (a->kind == GS_ASYM_KIND_SPIN) {
+        gs_real_t v[3];
+        for (i = 0; i < 3; ++i) { v[i] = a->cfg.w0[i] * t; wo[i] = a->cfg.w0[i]; }
+        gsq_exp(v, qh);
+        gsq_mul(a->cfg.q_i, qh, qo);
+    } else if (a->kind == GS_ASYM_KIND_AXISYM) {
+        gs_real_t wn[3];
+        st = gs_natural_eval(&a->nat, t, qh, wn);
+        if (st != GS_OK) { return st; }
+        gsq_mul(qh, a->q_e, qo);
+        for (i = 0; i < 3; ++i) { wo[a->n_axis[i]] = a->n_sign[i] * wn[i]; }
+    } else {
+        st = gsa_eval_asym(a, t, qh, wo);
+        if (st != GS_OK) { return st; }
+        gsq_mul(a->q_ih, qh, qo);
+    }
+    if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
+    if (q != 0) { gs_copy(qo, q, 4u); }
+    if (w != 0) { gs_copy(wo, w, 3u); }
+    return GS_OK;
+}

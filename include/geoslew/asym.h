@@ -1,0 +1,101 @@
+/**
+ * @file asym.h
+ * @brief Torque-free motion of a rigid body with three principal inertias: the closed form
+ *        of FORMULAS §9 (thesis Lemma 5 corrected; docs/derivations.md §9).
+ *
+ * Body axes are principal axes, J = diag(J[0], J[1], J[2]) [kg m^2] in any order. From the
+ * body rate w_B(0) [rad/s] and the start attitude q_i (body -> inertial, FORMULAS §1):
+ *   w(t)   = Jacobi sn/cn/dn of u = lambda t + u0 in the work frame (intermediate axis y),
+ *   q(t)   = q_IH (x) q_HB(t), q_HB from the momentum direction in a triad with its pole
+ *            >= 45 degrees from h, and the precession angle
+ *   phi(t) = Omega t + kappa [P(r(t)) - P(r(0))], P from Carlson RJ (no atan2, no pi jumps).
+ * The elliptic kernels are the math layer's (elliptic.h), taking m' = 1 - m computed in
+ * closed form from compensated (double-double) energy terms, so the neighbourhood of the
+ * separatrix keeps its digits (m' down to 1e-9 in double, 1e-6 and below in float32).
+ *
+ * Degenerate cases take exact families instead (field `kind`):
+ * - GS_ASYM_KIND_SPIN: w(0) = 0 or along a principal axis (at most one nonzero component),
+ *   q(t) = q_i (x) exp(w0 t) (FORMULAS §4);
+ * - GS_ASYM_KIND_AXISYM: two inertias within GS_ASYM_AXI_TOL relative (their mean is used),
+ *   the axisymmetric family of natural.h (FORMULAS §2) in a permuted body frame;
+ * - the exact separatrix (m' = 0 after rounding, not a pure spin): GS_ERR_RANGE.
+ */
+#ifndef GEOSLEW_ASYM_H
+#define GEOSLEW_ASYM_H
+
+#include "geoslew/elliptic.h"
+#include "geoslew/natural.h"
+
+/** Relative inertia difference below which two inertias count as equal (axisymmetric
+ *  family with their mean; the error this adds is below tol x phase [rad]): about one
+ *  float32 ulp, 1e-13 in double. */
+#ifdef GS_REAL_DOUBLE
+#define GS_ASYM_AXI_TOL 1.0e-13
+#else
+#define GS_ASYM_AXI_TOL 1.2e-7f
+#endif
+
+#define GS_ASYM_KIND_ASYM 0    /**< three distinct inertias: elliptic closed form */
+#define GS_ASYM_KIND_SPIN 1    /**< constant rate about a principal axis (or at rest) */
+#define GS_ASYM_KIND_AXISYM 2  /**< axisymmetric family (natural.h) */
+
+typedef struct {
+    gs_real_t J[3];      /**< principal inertias [kg m^2], positive, triangle inequality */
+    gs_real_t w0[3];     /**< body rate at t = 0 [rad/s], |w0_i| <= GS_RATE_MAX */
+    gs_real_t q_i[4];    /**< attitude at t = 0 (unit within GS_QUAT_NORM_TOL, re-normalised) */
+} gs_asym_cfg_t;
+
+/** Derived motion (read-only after gs_asym_init; no pointers, copyable). */
+typedef struct {
+    gs_asym_cfg_t cfg;       /**< the validated request (q_i re-normalised) */
+    int32_t kind;            /**< GS_ASYM_KIND_* */
+    gs_real_t h;             /**< angular momentum |J w| [N m s] */
+    gs_real_t energy;        /**< kinetic energy 1/2 w.Jw [J] */
+    gs_real_t t_max;         /**< largest t [s] with every phase under GS_PHASE_MAX */
+    gs_real_t mc;            /**< m' = 1 - m of the rate motion (1 for SPIN/AXISYM) */
+    /* elliptic closed form (kind ASYM) */
+    gs_ell_jacobi_t jc;      /**< Landen chain for m' */
+    gs_real_t amp[3];        /**< a_x, s a_y, s a_z [rad/s] */
+    gs_real_t lam, u0;       /**< u = lam t + u0 [1/s, -] */
+    gs_real_t k2_hi, k2_lo;  /**< 2K split in two parts for the reduction */
+    gs_real_t rj_c[3];       /**< n/3, n, n(1+n)(n+m) */
+    gs_real_t p_slope;       /**< 1 - Pi(-n|m)/K */
+    gs_real_t omega, kappa;  /**< precession: phi = omega t + kappa (P(r) - P0) [rad/s, -] */
+    gs_real_t p0;            /**< P(r(0)) */
+    gs_real_t eps;           /**< (A_x - A_y)/(A_x + A_y), pole z only */
+    gs_real_t jn[3];         /**< J_k/M per triad axis (a, b, p) [s] */
+    gs_real_t q_ih[4];       /**< constant left factor q_i (x) q_HB(0)* */
+    gs_real_t q_e[4];        /**< body -> triad (ASYM) or body -> natural frame (AXISYM) */
+    int32_t w_axis[3];       /**< body index of work axis x, y, z */
+    gs_real_t w_sign[3];     /**< sign of work axis k along that body axis */
+    int32_t t_axis[3];       /**< work index of triad axis a, b, p */
+    gs_real_t t_sign[3];     /**< sign of triad axis k along that work axis */
+    int32_t pole;            /**< work index of the pole: 0 (x) or 2 (z) */
+    /* axisymmetric family (kind AXISYM) */
+    gs_natural_t nat;        /**< motion in the natural frame (symmetry axis its x) */
+    int32_t n_axis[3];       /**< body index of natural-frame axis k */
+    gs_real_t n_sign[3];     /**< sign of natural-frame axis k */
+} gs_asym_t;
+
+/**
+ * Validate cfg and derive the motion (all work here: about 3 RF/RJ evaluations).
+ * @param a    motion to fill (written only on GS_OK)
+ * @param cfg  inertias, w(0), q(0)
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA (non-positive or violating
+ *         the triangle inequality); GS_ERR_RANGE (|w0_i| > GS_RATE_MAX, or the exact
+ *         separatrix m' = 0 that is not a pure spin); GS_ERR_NOT_UNIT (q_i).
+ */
+gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
+
+/**
+ * Direct sample q(t), w_B(t) at 0 <= t <= a->t_max (no state, any order of times).
+ * @param a  an initialised motion
+ * @param t  time since the start [s]
+ * @param q  attitude body -> inertial (unit), may be NULL
+ * @param w  body rate [rad/s] in body axes, may be NULL
+ * @return GS_OK; GS_ERR_NULL (a); GS_ERR_NOT_INIT; GS_ERR_NONFINITE (t); GS_ERR_TIME
+ *         (t < 0 or t > t_max). On error q, w are untouched.
+ */
+gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+
+#endif /* GEOSLEW_ASYM_H */
