@@ -243,6 +243,16 @@ class Binding:
         """A flight-module instance; keyword arguments are gs_fsw_cfg_t fields."""
         return Fsw(self, **cfg)
 
+    def asym(self, J: ArrayLike, w0: ArrayLike, q_i: ArrayLike = (1, 0, 0, 0)) -> "AsymReference":
+        """Torque-free motion of any rigid body (asym.h, FORMULAS §9): J principal inertias."""
+        cfg = self.ffi.new("gs_asym_cfg_t *")
+        cfg.J = list(self.array(J, 3))
+        cfg.w0 = list(self.array(w0, 3))
+        cfg.q_i = list(self.array(q_i, 4))
+        inst = self.ffi.new("gs_asym_t *")
+        self.call("gs_asym_init", inst, cfg)
+        return AsymReference(self, inst, "asym")
+
 @dataclass(frozen=True)
 class Cone:
     """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone
@@ -383,6 +393,27 @@ class Fsw:
             i.w_oi_I = [float(x) for x in w_oi_I]
         st = int(self._step(self.inst, i, self.out))
         return st, self.out
+
+ASYM_KINDS = {0: "asym", 1: "spin", 2: "axisym"}
+
+
+class AsymReference(Reference):
+    """An initialised asymmetric-body motion (gs_asym_t); eval only (no grid path)."""
+
+    @property
+    def t_max(self) -> float:
+        return float(self.inst.t_max)
+
+    @property
+    def family(self) -> str:
+        """Which closed form the C chose: asym (elliptic), spin or axisym."""
+        return ASYM_KINDS[int(self.inst.kind)]
+
+    @property
+    def mc(self) -> float:
+        """Complementary parameter m' of the rate motion (1 for spin/axisym)."""
+        return float(self.inst.mc)
+
 
 FLOAT = Binding(_geoslew_f, np.float32)
 #: float32 with GS_SOFT_KERNELS: the integer math and stepper kernels that Cortex-M3 runs

@@ -40,7 +40,7 @@
  *  finite, or its value or intermediates would over-/underflow in gs_real_t). */
 #ifdef GS_REAL_DOUBLE
 #define GS_ELL_ARG_MAX 1.0e100
-#define GS_ELL_ARG_MIN 1.0e-100
+#define GS_ELL_ARG_MIN 1.0e-280
 #else
 #define GS_ELL_ARG_MAX 1.0e10f
 #define GS_ELL_ARG_MIN 1.0e-20f
