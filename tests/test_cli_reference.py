@@ -165,7 +165,7 @@ def test_subprocess_json_and_bad_input():
     qr, _ = rnat.natural_motion(0.0109, 0.05, [0.01, -0.004, 0.006], TS, [0.5, 0.5, -0.5, 0.5])
     assert np.max(np.abs(q - qr)) <= 1e-5
     for argv, arg in [(NAT[:3] + ["nan"] + NAT[4:] + T, "--J1"), (SPIN + ["--t", "-1"], "--t"),
-                      (["reference", "natural"], "--J1")]:
+                      (["reference", "natural"], "--w0")]:
         res = _subprocess(argv)
         assert res.returncode == 2
         assert "Traceback" not in res.stderr

@@ -1,6 +1,7 @@
 """`geoslew reference natural|spin`: sample a closed-form reference with the C flight library.
 
     geoslew reference natural --J1 J1 --Js JS --w0 W1 W2 W3 [--q0 Q0 Q1 Q2 Q3] --t T1 [T2 ...]
+    geoslew reference natural --J J1 J2 J3 --w0 W1 W2 W3 [--q0 ...] --t T1 [T2 ...]   (any body)
     geoslew reference spin --v V --zeta Z --psi P --beta B [--q0 ...] --t T1 [T2 ...]
 
 both with [--json] [--double]. The samples come from gs_natural_eval / gs_spin_eval of the
@@ -28,9 +29,11 @@ def register(sub: Any) -> None:
     p = sub.add_parser("reference", help="sample a natural-motion or spin-repointing reference (C library)")
     kinds = p.add_subparsers(dest="kind", required=True, parser_class=type(p))
 
-    nat = kinds.add_parser("natural", help="axisymmetric torque-free motion (FORMULAS §2)")
-    nat.add_argument("--J1", type=positive_float, required=True, help="inertia about the symmetry axis body x [kg m^2]")
-    nat.add_argument("--Js", type=positive_float, required=True, help="transverse inertia [kg m^2]")
+    nat = kinds.add_parser("natural", help="torque-free motion: axisymmetric (FORMULAS §2, --J1 --Js) or any body (§9, --J)")
+    nat.add_argument("--J1", type=positive_float, help="inertia about the symmetry axis body x [kg m^2]")
+    nat.add_argument("--Js", type=positive_float, help="transverse inertia [kg m^2]")
+    nat.add_argument("--J", type=positive_float, nargs=3, metavar=("J1", "J2", "J3"),
+                     help="three principal inertias [kg m^2] (any body; replaces --J1/--Js)")
     nat.add_argument("--w0", type=finite_float, nargs=3, required=True, metavar=("W1", "W2", "W3"),
                      help="body rate at t = 0 [rad/s]")
     _common(nat)
@@ -77,6 +80,12 @@ def _init_error(exc: GeoslewError, by_status: dict[str, str]) -> UsageError:
 def run_natural(args: argparse.Namespace) -> int:
     q0 = unit_quaternion(args.q0, "--q0")
     t = _times(args.t)
+    if args.J is not None:
+        if args.J1 is not None or args.Js is not None:
+            raise UsageError("--J: give either --J J1 J2 J3 or --J1 and --Js, not both")
+        return _run_asym(args, q0, t)
+    if args.J1 is None or args.Js is None:
+        raise UsageError("--J1/--Js: both are required (or --J J1 J2 J3 for any body)")
     if args.J1 > 2.0 * args.Js:
         raise UsageError(f"--J1: {args.J1:g} exceeds 2 Js = {2 * args.Js:g} kg m^2, which no rigid body has")
     for k, w in enumerate(args.w0):
@@ -87,6 +96,21 @@ def run_natural(args: argparse.Namespace) -> int:
     except GeoslewError as exc:
         raise _init_error(exc, {"GS_ERR_INERTIA": "--J1/--Js", "GS_ERR_RANGE": "--w0", "GS_ERR_NOT_UNIT": "--q0",
                                 "GS_ERR_NONFINITE": "--J1/--Js/--w0"}) from None
+    return _emit(args, ref, t)
+
+
+def _run_asym(args: argparse.Namespace, q0: np.ndarray, t: np.ndarray) -> int:
+    J = args.J
+    if max(J) > sum(J) - max(J):
+        raise UsageError(f"--J: {max(J):g} exceeds the sum of the other two inertias, which no rigid body has")
+    for k, w in enumerate(args.w0):
+        _rate(f"--w0 (component {k + 1})", w)
+    b = _binding(args)
+    try:
+        ref = b.asym(J, args.w0, q0)
+    except GeoslewError as exc:
+        raise _init_error(exc, {"GS_ERR_INERTIA": "--J", "GS_ERR_RANGE": "--w0", "GS_ERR_NOT_UNIT": "--q0",
+                                "GS_ERR_NONFINITE": "--J/--w0"}) from None
     return _emit(args, ref, t)
 
 
@@ -120,11 +144,16 @@ def sample(ref: Reference, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _emit(args: argparse.Namespace, ref: Reference, t: np.ndarray) -> int:
     q, w = sample(ref, t)
+    family = getattr(ref, "family", None)
     if args.json:
-        emit_json({"status": "ok",
-                   "samples": [{"t": float(tk), "q": q[k].tolist(), "w": w[k].tolist()} for k, tk in enumerate(t)]})
+        doc: dict[str, Any] = {"status": "ok",
+                               "samples": [{"t": float(tk), "q": q[k].tolist(), "w": w[k].tolist()} for k, tk in enumerate(t)]}
+        if family is not None:
+            doc.update({"family": family, "m_complementary": ref.mc, "t_max_s": ref.t_max})
+        emit_json(doc)
     else:
-        print(f"{args.kind} reference, C {ref.binding.ctype} build")
+        extra = f", closed form: {family} (m' = {ref.mc:.6g})" if family is not None else ""
+        print(f"{args.kind} reference, C {ref.binding.ctype} build{extra}")
         print_table(["t [s]", "q0", "q1", "q2", "q3", "w1 [rad/s]", "w2 [rad/s]", "w3 [rad/s]"],
                     [[float(tk), *q[k], *w[k]] for k, tk in enumerate(t)], fmt="{:.9g}")
     return 0
