@@ -77,11 +77,25 @@ static gs_real_t perm_sign(int32_t i0, int32_t i1, int32_t i2)
     return GS_R(-1.0);
 }
 
-/* Precession integral P(r) = r (1 - Pi/K) - (n/3) sn^3 RJ(cn^2, dn^2, 1, 1 + n sn^2). */
-static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd[3], gs_real_t *out)
+/* Precession integral P(r) = r (1 - Pi/K) - (n/3) sn^3 RJ(cn^2, dn^2, 1, 1 + n sn^2);
+ * sc = {sin, cos} of r pi/(2K) selects the Fourier path when a->n_four > 0. */
+static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd[3], const gs_real_t *sc,
+                            gs_real_t *out)
 {
     gs_real_t s2, rj;
     gs_status_t st;
+    if (a->n_four > 0 && sc != 0) {
+        /* Clenshaw: sum b_k sin(k th), th = pi r/K = 2x: sin th = 2 s c, cos th = c^2 - s^2 */
+        gs_real_t c2 = GS_R(2.0) * (sc[1] * sc[1] - sc[0] * sc[0]), y1 = GS_R(0.0), y2 = GS_R(0.0), y0;
+        int32_t k;
+        for (k = a->n_four - 1; k >= 0; --k) {
+            y0 = a->four_b[k] + c2 * y1 - y2;
+            y2 = y1;
+            y1 = y0;
+        }
+        *out = y1 * GS_R(2.0) * sc[0] * sc[1];
+        return GS_OK;
+    }
     if (a->rj_c[1] == GS_R(0.0) || scd[0] == GS_R(0.0)) { *out = r * a->p_slope; return GS_OK; }
     s2 = scd[0] * scd[0];
     st = gs_ell_rj_delta(scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
@@ -104,11 +118,11 @@ static void gsa_reduce(const gs_asym_t *a, gs_real_t u, gs_real_t *r, int32_t *j
 /* q_HB(t) and the body rate for the elliptic closed form; t validated. */
 static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb[4], gs_real_t w[3])
 {
-    gs_real_t r, scd[3], ww[3], nt[3], pr, ch, sh, er, ei, cc, ss, c, qt[4], k;
+    gs_real_t r, scd[3], sc[2], ww[3], nt[3], pr, ch, sh, er, ei, cc, ss, c, qt[4], k;
     int32_t j, i;
     gs_status_t st;
     gsa_reduce(a, a->lam * t + a->u0, &r, &j);
-    st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+    st = gs_ell_jacobi_phase(&a->jc, r, scd, sc);
     if (st != GS_OK) { return st; }
     k = ((j & 1) != 0) ? GS_R(-1.0) : GS_R(1.0);
     ww[0] = a->amp[0] * scd[1] * k;
@@ -118,7 +132,7 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
         w[a->w_axis[i]] = a->w_sign[i] * ww[i];
         nt[i] = a->jn[i] * ww[a->t_axis[i]];
     }
-    st = gsa_pint(a, r, scd, &pr);
+    st = gsa_pint(a, r, scd, sc, &pr);
     if (st != GS_OK) { return st; }
     gs_sincos(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch);
     if (a->pole == 0) {
@@ -154,6 +168,44 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
     qt[2] = (ss * nt[1] - cc * nt[0]) / (GS_R(2.0) * c);
     qt[3] = ss * c;
     gsq_mul(qt, a->q_e, q_hb);
+    return GS_OK;
+}
+
+/* b_k of P(r) = sum b_k sin(k pi r/K) by the sine transform of P at r_j = j K/N; keeps
+ * the Fourier path (a->n_four > 0) only when the last coefficients show convergence. */
+static gs_status_t gsa_fourier(gs_asym_t *a)
+{
+    gs_real_t pj[GS_ASYM_FOURIER_N], sn_tab[2 * GS_ASYM_FOURIER_N], scd[3], c, b, tail;
+    int32_t j, k, nt;
+    gs_status_t st;
+    a->n_four = 0;
+    if (a->rj_c[1] == GS_R(0.0)) { return GS_OK; } /* n = 0: P is the linear term only */
+    for (j = 0; j < 2 * GS_ASYM_FOURIER_N; ++j) {
+        gs_sincos(GS_PI * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N, &sn_tab[j], &c);
+    }
+    pj[0] = GS_R(0.0);
+    for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
+        gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
+        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+        if (st != GS_OK) { return st; }
+        st = gsa_pint(a, r, scd, 0, &pj[j]);
+        if (st != GS_OK) { return st; }
+    }
+    nt = 0;
+    tail = GS_R(0.0);
+    for (k = 1; k < GS_ASYM_FOURIER_N; ++k) {
+        b = GS_R(0.0);
+        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
+            b += pj[j] * sn_tab[(k * j) % (2 * GS_ASYM_FOURIER_N)];
+        }
+        b *= GS_R(2.0) / (gs_real_t)GS_ASYM_FOURIER_N;
+        a->four_b[k - 1] = b;
+        if (gs_fabs(a->kappa * b) > GS_R(0.25) * GS_ASYM_FOURIER_TOL) { nt = k; }
+        if (k >= GS_ASYM_FOURIER_N - 2) { tail += gs_fabs(a->kappa * b); }
+    }
+    if (tail < GS_ASYM_FOURIER_TOL && nt < GS_ASYM_FOURIER_N - 2) {
+        a->n_four = (nt > 0) ? nt : 1;
+    }
     return GS_OK;
 }
 
@@ -231,10 +283,11 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
                              (gs_real_t)(n * (1.0 + n) * (n + m)), &rj);
         if (st != GS_OK) { return st; }
         pic = K - a->rj_c[0] * rj;
+        a->p_slope = a->rj_c[0] * rj / K; /* = 1 - Pi/K without the cancellation */
     } else {
         pic = K;
+        a->p_slope = GS_R(0.0);
     }
-    a->p_slope = GS_R(1.0) - pic / K;
     a->omega = (gs_real_t)(M / Jp) + (gs_real_t)klam * (pic / K);
     a->kappa = (gs_real_t)(klam / (double)lam);
     {
@@ -254,8 +307,12 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     gsa_reduce(a, a->u0, &r0, &j0);
     st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
     if (st != GS_OK) { return st; }
+    st = gsa_fourier(a);
+    if (st != GS_OK) { return st; }
     a->p0 = GS_R(0.0);
-    st = gsa_pint(a, r0, scd, &a->p0);
+    st = gs_ell_jacobi_phase(&a->jc, r0, scd, w_tmp);
+    if (st != GS_OK) { return st; }
+    st = gsa_pint(a, r0, scd, w_tmp, &a->p0);
     if (st != GS_OK) { return st; }
     st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
     if (st != GS_OK) { return st; }

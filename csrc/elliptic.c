@@ -95,8 +95,9 @@ gs_status_t gs_ell_kc(gs_real_t mc, gs_real_t *out)
     return GS_OK;
 }
 
-/* sn, cn, dn for a validated argument inside the documented reduced range. */
-static void ell_jacobi_core(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3])
+/* sn, cn, dn for a validated argument inside the documented reduced range; sc (may be 0)
+ * gets sin, cos of the Landen phase r agm = r pi/(2K) (not on the separatrix). */
+static void ell_jacobi_core(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3], gs_real_t *sc)
 {
     gs_real_t u, s, co, a, c, dn, b, ar;
     int32_t i;
@@ -111,6 +112,11 @@ static void ell_jacobi_core(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t ou
     }
     if (ar < GS_ELL_TINY_U) {
         gs_real_t r2 = r * r;
+        if (sc != 0) {
+            u = r * jc->agm;
+            sc[0] = u;
+            sc[1] = GS_R(1.0) - GS_R(0.5) * u * u;
+        }
         out[0] = r;
         out[1] = GS_R(1.0) - GS_R(0.5) * r2;
         out[2] = GS_R(1.0) - GS_R(0.5) * jc->m * r2;
@@ -118,6 +124,7 @@ static void ell_jacobi_core(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t ou
     }
     u = r * jc->agm;
     gs_sincos(u, &s, &co);
+    if (sc != 0) { sc[0] = s; sc[1] = co; }
     a = co / s;
     c = jc->agm * a;
     dn = GS_R(1.0);
@@ -152,9 +159,23 @@ gs_status_t gs_ell_jacobi_reduced(const gs_ell_jacobi_t *jc, gs_real_t r, gs_rea
     } else if (gs_fabs(r) > GS_R(1.0625) * jc->K) {
         return GS_ERR_RANGE;
     }
-    ell_jacobi_core(jc, r, o);
+    ell_jacobi_core(jc, r, o, 0);
     if (!gs_all_finite(o, 3u)) { return GS_ERR_NONFINITE; }
     out[0] = o[0]; out[1] = o[1]; out[2] = o[2];
+    return GS_OK;
+}
+
+gs_status_t gs_ell_jacobi_phase(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3], gs_real_t sc[2])
+{
+    gs_real_t o[3], p[2];
+    gs_status_t st = ell_jacobi_check(jc, r, out);
+    if (st != GS_OK) { return st; }
+    if (sc == 0) { return GS_ERR_NULL; }
+    if (jc->steps == 0 || gs_fabs(r) > GS_R(1.0625) * jc->K) { return GS_ERR_RANGE; }
+    ell_jacobi_core(jc, r, o, p);
+    if (!gs_all_finite(o, 3u) || !gs_all_finite(p, 2u)) { return GS_ERR_NONFINITE; }
+    out[0] = o[0]; out[1] = o[1]; out[2] = o[2];
+    sc[0] = p[0]; sc[1] = p[1];
     return GS_OK;
 }
 
@@ -171,7 +192,7 @@ gs_status_t gs_ell_jacobi(const gs_ell_jacobi_t *jc, gs_real_t u, gs_real_t out[
     j = (int32_t)(jr + ((jr >= GS_R(0.0)) ? GS_R(0.5) : GS_R(-0.5)));
     r = u - two_k * (gs_real_t)j;
     /* rounding may leave |r| a few ulp above K: inside the reduced range's margin */
-    ell_jacobi_core(jc, r, o);
+    ell_jacobi_core(jc, r, o, 0);
     if (!gs_all_finite(o, 3u)) { return GS_ERR_NONFINITE; }
     if ((j & 1) != 0) { o[0] = -o[0]; o[1] = -o[1]; }
     out[0] = o[0]; out[1] = o[1]; out[2] = o[2];

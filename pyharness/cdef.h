@@ -156,6 +156,7 @@ gs_status_t gs_ell_kc(gs_real_t mc, gs_real_t *out);
 gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc);
 gs_status_t gs_ell_jacobi_reduced(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3]);
 gs_status_t gs_ell_jacobi(const gs_ell_jacobi_t *jc, gs_real_t u, gs_real_t out[3]);
+gs_status_t gs_ell_jacobi_phase(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3], gs_real_t sc[2]);
 gs_status_t gs_ell_sncndn(gs_real_t u, gs_real_t mc, gs_real_t out[3]);
 gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
 gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
@@ -171,7 +172,7 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
 typedef struct { gs_real_t J[3]; gs_real_t w0[3]; gs_real_t q_i[4]; } gs_asym_cfg_t;
 typedef struct {
     gs_asym_cfg_t cfg; int32_t kind; gs_real_t h; gs_real_t energy; gs_real_t t_max; gs_real_t mc;
-    gs_real_t lam; gs_real_t u0; gs_real_t omega; gs_real_t kappa; int32_t pole;
+    gs_real_t lam; gs_real_t u0; gs_real_t omega; gs_real_t kappa; int32_t pole; int32_t n_four;
     ...;
 } gs_asym_t;
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);

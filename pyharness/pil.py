@@ -423,6 +423,13 @@ class Target:
     def natural_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         return self._sample("gs_natural_eval", "GS_TGT_NATURAL_EVAL", t)
 
+    def asym_init(self, J: Sequence[float], w0: Sequence[float], q_i: Sequence[float] = (1, 0, 0, 0)) -> None:
+        self.run("gs_asym_init", "GS_TGT_ASYM_INIT",
+                 {"u.asym_init": {"J": list(J), "w0": list(w0), "q_i": list(q_i)}})
+
+    def asym_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        return self._sample("gs_asym_eval", "GS_TGT_ASYM_EVAL", t)
+
     def spin_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         return self._sample("gs_spin_eval", "GS_TGT_SPIN_EVAL", t)
 

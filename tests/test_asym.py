@@ -61,7 +61,7 @@ def test_c_against_reference(name, J, w0, q0):
     b = BINDINGS[name]
     J, w0, q0 = rounded(b, J, w0, unit(q0))
     ref = AsymMotion(J, w0, q0)
-    t = times_for(ref)
+    t = rounded(b, times_for(ref))[0]
     r, q, w = c_path(b, J, w0, q0, t)
     qr, wr = ref.eval(t)
     assert np.max(np.abs(q - qr)) <= TOL[name]
@@ -97,7 +97,7 @@ def test_c_against_truth(name, case):
     J, w0, q0 = rounded(b, case[0], case[1], case[2])
     q0 = unit(q0)
     ref = AsymMotion(J, w0, q0)
-    t = times_for(ref, n=9)
+    t = rounded(b, times_for(ref, n=9))[0]
     qt, wt = truth.torque_free(J, w0, q0, t)
     r, q, w = c_path(b, J, w0, q0, t)
     assert np.max(np.abs(q - qt)) <= TOL[name], r.family

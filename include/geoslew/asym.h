@@ -35,6 +35,18 @@
 #define GS_ASYM_AXI_TOL 1.2e-7f
 #endif
 
+/** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (FORMULAS §9,
+ *  "Fourier alternative"): b_k from a 16-point sine transform of P at init; used when
+ *  |kappa| times the two last coefficients stays below GS_ASYM_FOURIER_TOL [rad] (m not
+ *  near 1), else the Carlson RJ path (near the separatrix). Up to GS_ASYM_FOURIER_MAX terms. */
+#define GS_ASYM_FOURIER_N 16
+#define GS_ASYM_FOURIER_MAX 15
+#ifdef GS_REAL_DOUBLE
+#define GS_ASYM_FOURIER_TOL 1.0e-13
+#else
+#define GS_ASYM_FOURIER_TOL 1.0e-7f
+#endif
+
 #define GS_ASYM_KIND_ASYM 0    /**< three distinct inertias: elliptic closed form */
 #define GS_ASYM_KIND_SPIN 1    /**< constant rate about a principal axis (or at rest) */
 #define GS_ASYM_KIND_AXISYM 2  /**< axisymmetric family (natural.h) */
@@ -62,6 +74,8 @@ typedef struct {
     gs_real_t p_slope;       /**< 1 - Pi(-n|m)/K */
     gs_real_t omega, kappa;  /**< precession: phi = omega t + kappa (P(r) - P0) [rad/s, -] */
     gs_real_t p0;            /**< P(r(0)) */
+    int32_t n_four;          /**< Fourier terms used for P (0: the RJ path) */
+    gs_real_t four_b[GS_ASYM_FOURIER_MAX]; /**< b_1 .. b_n_four */
     gs_real_t eps;           /**< (A_x - A_y)/(A_x + A_y), pole z only */
     gs_real_t jn[3];         /**< J_k/M per triad axis (a, b, p) [s] */
     gs_real_t q_ih[4];       /**< constant left factor q_i (x) q_HB(0)* */

@@ -107,6 +107,18 @@ gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc);
 gs_status_t gs_ell_jacobi_reduced(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3]);
 
 /**
+ * As gs_ell_jacobi_reduced (|r| <= 1.0625 K, not on the separatrix), and also the sine and
+ * cosine of the Landen phase x = r pi/(2K) (the first step of the descent), from which
+ * sin(k pi r/K) follow by recurrence for Fourier series in the period (asym.c).
+ * @param jc   an initialised chain with m' > 0
+ * @param r    reduced argument
+ * @param out  {sn r, cn r, dn r}
+ * @param sc   {sin x, cos x}
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT, GS_ERR_NONFINITE, GS_ERR_RANGE.
+ */
+gs_status_t gs_ell_jacobi_phase(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t out[3], gs_real_t sc[2]);
+
+/**
  * sn, cn, dn of any u with |u| <= 2K GS_ELL_JACOBI_J_MAX (separatrix: |u| <= 40):
  * u = 2K j + r, |r| <= K, sn u = (-1)^j sn r, cn u = (-1)^j cn r, dn u = dn r.
  * The error grows as ulp(u): reduce large arguments with split constants in the caller.

@@ -20,6 +20,7 @@
 #include "geoslew/plan.h"
 #include "geoslew/track.h"
 #include "geoslew/fsw.h"
+#include "geoslew/asym.h"
 
 #define GS_TGT_MAGIC 0x47534C57u /* "GSLW": written by main once startup has run */
 
@@ -39,7 +40,9 @@ typedef enum {
     GS_TGT_FSW_RESET = 12,      /**< gs_fsw_reset */
     GS_TGT_FSW_COMMAND = 13,    /**< in fsw_command -> gs_fsw_command */
     GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
-    GS_TGT_CMD_COUNT = 15
+    GS_TGT_ASYM_INIT = 15,      /**< in asym_init -> gs_asym_init into the image's instance */
+    GS_TGT_ASYM_EVAL = 16,      /**< in sample.t, out sample.q/w: gs_asym_eval (direct) */
+    GS_TGT_CMD_COUNT = 17
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -90,6 +93,7 @@ typedef union {
     gs_fsw_cfg_t fsw_init;
     gs_fsw_cmd_t fsw_command;
     gs_tgt_fsw_step_t fsw_step;
+    gs_asym_cfg_t asym_init;
 } gs_tgt_io_t;
 
 typedef struct {

@@ -10,6 +10,7 @@ static gs_spin_t g_spin;
 static gs_coning_stepper_t g_stepper;
 static gs_track_t g_track;
 static gs_fsw_t g_fsw;
+static gs_asym_t g_asym;
 
 int main(void);
 
@@ -65,6 +66,12 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         break;
     case GS_TGT_FSW_STEP:
         st = gs_fsw_step(&g_fsw, &io->fsw_step.in, &io->fsw_step.out);
+        break;
+    case GS_TGT_ASYM_INIT:
+        st = gs_asym_init(&g_asym, &io->asym_init);
+        break;
+    case GS_TGT_ASYM_EVAL:
+        st = gs_asym_eval(&g_asym, io->sample.t, io->sample.q, io->sample.w);
         break;
     case GS_TGT_CMD_COUNT:
     default:
