@@ -1,5 +1,6 @@
 /* Asymmetric free rigid body (asym.h): FORMULAS §9, docs/derivations.md §9. */
 #include "geoslew/asym.h"
+#include "asym_internal.h"
 #include "inertia.h"
 #include "quat_inline.h"
 
@@ -210,7 +211,7 @@ static gs_status_t gsa_fourier(gs_asym_t *a)
 }
 
 static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3],
-                                 int32_t iA, int32_t iB, int32_t iC)
+                                 int32_t iA, int32_t iB, int32_t iC, int32_t fourier)
 {
     double Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, nx, nz, n, klam, Jp, M, lam2;
     gs_real_t ax, ay, az, lam, s, X, Y, F, K, rf, rj, pic, R[9], w_tmp[3], q_hb0[4], r0, scd[3];
@@ -307,8 +308,11 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     gsa_reduce(a, a->u0, &r0, &j0);
     st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
     if (st != GS_OK) { return st; }
-    st = gsa_fourier(a);
-    if (st != GS_OK) { return st; }
+    a->n_four = 0;
+    if (fourier != 0) {
+        st = gsa_fourier(a);
+        if (st != GS_OK) { return st; }
+    }
     a->p0 = GS_R(0.0);
     st = gs_ell_jacobi_phase(&a->jc, r0, scd, w_tmp);
     if (st != GS_OK) { return st; }
@@ -354,6 +358,11 @@ static gs_status_t gsa_init_axisym(gs_asym_t *a, const gs_real_t J[3], const gs_
 
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg)
 {
+    return gsa_init_opt(a, cfg, 1);
+}
+
+gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
+{
     gs_asym_t t;
     gs_status_t st;
     int32_t iA, iB, iC, nz, i;
@@ -398,7 +407,7 @@ gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg)
         if (st != GS_OK) { return st; }
     } else {
         t.kind = GS_ASYM_KIND_ASYM;
-        st = gsa_init_asym(&t, cfg->J, cfg->w0, iA, iB, iC);
+        st = gsa_init_asym(&t, cfg->J, cfg->w0, iA, iB, iC, fourier);
         if (st != GS_OK) { return st; }
     }
     *a = t;

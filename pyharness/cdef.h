@@ -3,10 +3,11 @@
  * gs_real_t is declared by the builder (float, or double for the GS_REAL_DOUBLE module). */
 
 typedef enum {
-    GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
+    GS_PENDING = 1, GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
     GS_ERR_ZERO_NORM = -4, GS_ERR_INERTIA = -5, GS_ERR_TIME = -6, GS_ERR_RANGE = -7,
     GS_ERR_NOT_INIT = -8, GS_ERR_NO_FEASIBLE_PLAN = -9, GS_ERR_NO_CONVERGENCE = -10,
-    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14
+    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14,
+    GS_ERR_WORK_CAP = -15
 } gs_status_t;
 const char *gs_status_str(gs_status_t status);
 
@@ -177,3 +178,21 @@ typedef struct {
 } gs_asym_t;
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
 gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+
+/* plan_asym.h (asym: planner for a body with three principal inertias) */
+#define GS_PLAN_ASYM_CAP 160
+#define GS_PLAN_ASYM_STEP_UNITS_MAX 8
+typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_asym_plan_progress_t;
+typedef struct {
+    gs_real_t J[3]; gs_real_t q_i[4]; gs_real_t q_f[4]; gs_real_t T; gs_real_t w_max; gs_cone_t cone;
+} gs_plan_asym_req_t;
+typedef struct {
+    gs_real_t w0[3]; gs_real_t q_T[4]; gs_real_t angle_error; gs_real_t energy; gs_real_t cone_margin;
+    uint32_t roots_found; uint32_t iterations; uint32_t evaluations;
+} gs_plan_asym_out_t;
+typedef struct { int32_t started; int32_t status; int32_t stage; uint32_t work_used; uint32_t n_seeds; ...; } gs_asym_planner_t;
+gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req);
+gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget);
+gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_progress_t *out);
+gs_status_t gs_asym_planner_result(const gs_asym_planner_t *p, gs_plan_asym_out_t *out);
+gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out);

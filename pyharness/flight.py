@@ -253,6 +253,21 @@ class Binding:
         self.call("gs_asym_init", inst, cfg)
         return AsymReference(self, inst, "asym")
 
+    def plan_asym(self, J: ArrayLike, q_i: ArrayLike, q_f: ArrayLike, T: float, w_max: float,
+                  cone: "Cone | None" = None) -> dict[str, Any]:
+        """Least-energy natural motion for any body (plan_asym.h, one-shot gs_plan_asym)."""
+        req = self.ffi.new("gs_plan_asym_req_t *")
+        req.J = list(self.array(J, 3))
+        req.q_i, req.q_f = list(self.array(q_i, 4)), list(self.array(q_f, 4))
+        req.T, req.w_max = T, w_max
+        self._cone(req.cone, cone)
+        out = self.ffi.new("gs_plan_asym_out_t *")
+        self.call("gs_plan_asym", req, out)
+        return {"w0": np.array(list(out.w0)), "q_T": np.array(list(out.q_T)),
+                "angle_error": float(out.angle_error), "energy": float(out.energy),
+                "cone_margin": float(out.cone_margin), "roots_found": int(out.roots_found),
+                "iterations": int(out.iterations), "evaluations": int(out.evaluations)}
+
 @dataclass(frozen=True)
 class Cone:
     """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone

@@ -1,0 +1,12 @@
+/* Internal entry of the asymmetric-body module for the planner (not installed). */
+#ifndef GEOSLEW_ASYM_INTERNAL_H
+#define GEOSLEW_ASYM_INTERNAL_H
+
+#include "geoslew/asym.h"
+
+/** gs_asym_init with the Fourier set-up of the precession integral optional: fourier = 0
+ *  keeps every sample on the Carlson RJ path (same results to rounding), which is the
+ *  cheaper choice for a motion sampled only a few times (the planner's forward model). */
+gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
+
+#endif /* GEOSLEW_ASYM_INTERNAL_H */

@@ -1,0 +1,412 @@
+/* Asymmetric-body natural-motion planner (plan_asym.h): continuation from the roots of the
+ * axisymmetrised body with Newton/Broyden on the attitude residual; resumable. */
+#include "geoslew/plan_asym.h"
+#include "asym_internal.h"
+#include "inertia.h"
+#include "quat_inline.h"
+
+/* Unit 3-vector of v (GS_ERR_NONFINITE / GS_ERR_ZERO_NORM). */
+static gs_status_t pa_unit3(const gs_real_t v[3], gs_real_t o[3])
+{
+    gs_real_t n;
+    if (!gs_all_finite(v, 3u)) { return GS_ERR_NONFINITE; }
+    n = gsv_norm(v);
+    if (!(n > GS_R(0.0)) || !gs_isfinite(n)) { return GS_ERR_ZERO_NORM; }
+    o[0] = v[0] / n; o[1] = v[1] / n; o[2] = v[2] / n;
+    return GS_OK;
+}
+
+/* Body -> natural-frame quaternion for the cyclic frame (isym, isym+1, isym+2). */
+static void pa_frame_quat(int32_t isym, gs_real_t q[4])
+{
+    /* a cyclic permutation of the axes is a rotation by 120 degrees about (1,1,1)/sqrt3 */
+    const gs_real_t h = GS_R(0.5);
+    if (isym == 0) { q[0] = GS_R(1.0); q[1] = q[2] = q[3] = GS_R(0.0); }
+    else if (isym == 1) { q[0] = h; q[1] = -h; q[2] = -h; q[3] = -h; } /* rows e1, e2, e0 */
+    else { q[0] = h; q[1] = h; q[2] = h; q[3] = h; }                    /* rows e2, e0, e1 */
+}
+
+/* Residual r = 2 sgn(e0) vec(q(T)* (x) q_mpf) at w0 = x on J(s); one forward evaluation. */
+static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_real_t s, gs_real_t r[3])
+{
+    gs_asym_cfg_t cfg;
+    gs_real_t qT[4], e[4], k;
+    gs_status_t st;
+    int32_t i;
+    p->evaluations++;
+    for (i = 0; i < 3; ++i) {
+        cfg.J[i] = p->J_axi[i] + s * (p->req.J[i] - p->J_axi[i]);
+        cfg.w0[i] = x[i];
+    }
+    if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
+    cfg.q_i[0] = GS_R(1.0); cfg.q_i[1] = cfg.q_i[2] = cfg.q_i[3] = GS_R(0.0);
+    st = gsa_init_opt(&p->mot, &cfg, 0);
+    if (st != GS_OK) { return st; }
+    st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
+    if (st != GS_OK) { return st; }
+    gsq_conj(qT, qT);
+    gsq_mul(qT, p->q_mpf, e);
+    k = (e[0] >= GS_R(0.0)) ? GS_R(2.0) : GS_R(-2.0);
+    r[0] = k * e[1]; r[1] = k * e[2]; r[2] = k * e[3];
+    return gs_all_finite(r, 3u) ? GS_OK : GS_ERR_NONFINITE;
+}
+
+/* Solve A d = b (3x3, Cramer); nonzero when A is singular to working precision. */
+static int pa_solve3(const gs_real_t A[9], const gs_real_t b[3], gs_real_t d[3])
+{
+    gs_real_t c0 = A[4] * A[8] - A[5] * A[7];
+    gs_real_t c1 = A[5] * A[6] - A[3] * A[8];
+    gs_real_t c2 = A[3] * A[7] - A[4] * A[6];
+    gs_real_t det = A[0] * c0 + A[1] * c1 + A[2] * c2, scale = GS_R(0.0);
+    int32_t i;
+    for (i = 0; i < 9; ++i) { scale = gs_max(scale, gs_fabs(A[i])); }
+    if (!(gs_fabs(det) > GS_R(1.0e-12) * scale * scale * scale) || !gs_isfinite(det)) { return 1; }
+    d[0] = (b[0] * c0 + b[1] * (A[2] * A[7] - A[1] * A[8]) + b[2] * (A[1] * A[5] - A[2] * A[4])) / det;
+    d[1] = (b[0] * c1 + b[1] * (A[0] * A[8] - A[2] * A[6]) + b[2] * (A[2] * A[3] - A[0] * A[5])) / det;
+    d[2] = (b[0] * c2 + b[1] * (A[1] * A[6] - A[0] * A[7]) + b[2] * (A[0] * A[4] - A[1] * A[3])) / det;
+    return gs_all_finite(d, 3u) ? 0 : 1;
+}
+
+static gs_real_t pa_tol(gs_real_t s)
+{
+    return (s >= GS_R(1.0)) ? GS_PLAN_ASYM_NEWTON_TOL : GS_PLAN_ASYM_PATH_TOL;
+}
+
+static void pa_fail_seed(gs_asym_planner_t *p, int32_t why)
+{
+    if (p->last_error != (int32_t)GS_ERR_NO_FEASIBLE_PLAN) { p->last_error = why; }
+    p->seed++;
+    p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
+    p->fd_k = 0u;
+    if (p->seed < p->n_seeds) {
+        p->s = GS_R(0.0); p->ds = GS_R(1.0); p->s_t = GS_R(1.0);
+        gs_copy(p->seeds[p->seed], p->x, 3u);
+        gs_copy(p->x, p->x_acc, 3u);
+    } else {
+        p->stage = GS_PLAN_ASYM_STAGE_DONE;
+    }
+}
+
+gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req)
+{
+    gs_asym_planner_t t;
+    gs_real_t qi[4], qf[4], d01, d12, d02, b[3], ax[3];
+    gs_status_t st;
+    int32_t i, lo, hi, mid;
+    if (p == 0 || req == 0) { return GS_ERR_NULL; }
+    st = gsi_check_principal(req->J);
+    if (st != GS_OK) { return st; }
+    if (!gs_isfinite(req->T) || !gs_isfinite(req->w_max)) { return GS_ERR_NONFINITE; }
+    st = gsq_check_unit(req->q_i, qi);
+    if (st == GS_OK) { st = gsq_check_unit(req->q_f, qf); }
+    if (st != GS_OK) { return st; }
+    if (!(req->T > GS_R(0.0))) { return GS_ERR_TIME; }
+    if (!(req->w_max > GS_R(0.0)) || req->w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
+    memset(&t, 0, sizeof t);
+    t.req = *req;
+    gs_copy(qi, t.req.q_i, 4u);
+    gs_copy(qf, t.req.q_f, 4u);
+    if (req->cone.kind != GS_CONE_NONE) {
+        if (req->cone.kind != GS_CONE_KEEP_OUT && req->cone.kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }
+        st = pa_unit3(req->cone.boresight_B, b);
+        if (st == GS_OK) { st = pa_unit3(req->cone.axis_R, ax); }
+        if (st != GS_OK) { return st; }
+        if (!gs_isfinite(req->cone.half_angle)) { return GS_ERR_NONFINITE; }
+        if (!(req->cone.half_angle > GS_R(0.0) && req->cone.half_angle < GS_PI)) { return GS_ERR_RANGE; }
+        gs_copy(b, t.req.cone.boresight_B, 3u);
+        gs_copy(ax, t.req.cone.axis_R, 3u);
+    }
+    /* axisymmetrise: the two nearest inertias get their mean; the third is the symmetry axis */
+    d01 = gs_fabs(req->J[0] - req->J[1]); d12 = gs_fabs(req->J[1] - req->J[2]); d02 = gs_fabs(req->J[0] - req->J[2]);
+    if (d12 <= d01 && d12 <= d02) { t.isym = 0; lo = 1; hi = 2; }
+    else if (d02 <= d01) { t.isym = 1; lo = 0; hi = 2; }
+    else { t.isym = 2; lo = 0; hi = 1; }
+    for (i = 0; i < 3; ++i) { t.J_axi[i] = req->J[i]; }
+    mid = lo; (void)mid;
+    t.J_axi[lo] = t.J_axi[hi] = GS_R(0.5) * (req->J[lo] + req->J[hi]);
+    gsq_conj(qi, qi);
+    gsq_mul(qi, qf, t.q_mpf);
+    t.started = 1;
+    t.status = (int32_t)GS_PENDING;
+    t.stage = GS_PLAN_ASYM_STAGE_SEED;
+    t.last_error = (int32_t)GS_ERR_NO_CONVERGENCE;
+    t.margin = GS_R(0.0);
+    *p = t;
+    return GS_OK;
+}
+
+/* One gs_plan_natural call for seed p->n_seeds of the axisymmetrised body. */
+static void pa_seed(gs_asym_planner_t *p)
+{
+    gs_plan_natural_req_t nr;
+    gs_plan_natural_out_t no;
+    gs_real_t qe[4], qc[4];
+    gs_status_t st;
+    int32_t k, o1 = (p->isym + 1) % 3, o2 = (p->isym + 2) % 3;
+    memset(&nr, 0, sizeof nr);
+    nr.J1 = p->J_axi[p->isym];
+    nr.Js = p->J_axi[o1];
+    pa_frame_quat(p->isym, qe);
+    gsq_conj(qe, qc);
+    /* plan from identity to q_mpf in the natural frame: q_n(0) = qe*, q_n(T) = q_mpf qe* */
+    gs_copy(qc, nr.q_i, 4u);
+    gsq_mul(p->q_mpf, qc, nr.q_f);
+    nr.T = p->req.T;
+    nr.w_max = p->req.w_max;
+    if (p->n_seeds > 0u) {
+        nr.w_max = gsv_norm(p->seeds[0]) * GS_R(0.999);
+    }
+    nr.cone.kind = GS_CONE_NONE;
+    st = gs_plan_natural(&nr, &no);
+    if (st == GS_OK) {
+        gs_real_t wn[3];
+        wn[0] = no.w0[0]; wn[1] = no.w0[1]; wn[2] = no.w0[2];
+        p->seeds[p->n_seeds][p->isym] = wn[0];
+        p->seeds[p->n_seeds][o1] = wn[1];
+        p->seeds[p->n_seeds][o2] = wn[2];
+        p->n_seeds++;
+    } else if (p->n_seeds == 0u) {
+        p->last_error = (int32_t)st;
+    }
+    k = (int32_t)p->n_seeds;
+    if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS || nr.w_max <= GS_R(0.0)) {
+        if (p->n_seeds == 0u) { p->stage = GS_PLAN_ASYM_STAGE_DONE; return; }
+        p->seed = 0u;
+        p->s = GS_R(0.0); p->ds = GS_R(1.0); p->s_t = GS_R(1.0);
+        gs_copy(p->seeds[0], p->x, 3u);
+        gs_copy(p->x, p->x_acc, 3u);
+        p->fd_k = 0u;
+        p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
+    }
+}
+
+/* Finite-difference column fd_k (0: the base residual) at s_t. */
+static void pa_jacobian(gs_asym_planner_t *p)
+{
+    gs_real_t xh[3], rh[3];
+    gs_real_t h = GS_R(1.0e-4) * p->req.w_max;
+    uint32_t k = p->fd_k;
+    gs_status_t st;
+#ifdef GS_REAL_DOUBLE
+    h = 1.0e-7 * p->req.w_max;
+#endif
+    if (k == 0u) {
+        st = pa_residual(p, p->x, p->s_t, p->r);
+        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+        p->rn = gsv_norm(p->r);
+        p->fd_k = 1u;
+        return;
+    }
+    gs_copy(p->x, xh, 3u);
+    xh[k - 1u] += h;
+    st = pa_residual(p, xh, p->s_t, rh);
+    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    p->jac[0 + (k - 1u)] = (rh[0] - p->r[0]) / h;
+    p->jac[3 + (k - 1u)] = (rh[1] - p->r[1]) / h;
+    p->jac[6 + (k - 1u)] = (rh[2] - p->r[2]) / h;
+    if (k == 3u) {
+        p->stage = GS_PLAN_ASYM_STAGE_NEWTON;
+        p->newton_k = 0u;
+    } else {
+        p->fd_k = k + 1u;
+    }
+}
+
+/* Halve the continuation step from the last accepted point; recompute the Jacobian. */
+static void pa_backtrack(gs_asym_planner_t *p)
+{
+    p->ds *= GS_R(0.5);
+    if (p->ds < GS_R(1.0) / (gs_real_t)GS_PLAN_ASYM_DS_DIV) {
+        pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE);
+        return;
+    }
+    gs_copy(p->x_acc, p->x, 3u);
+    p->s_t = gs_min(GS_R(1.0), p->s + p->ds);
+    p->fd_k = 0u;
+    p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
+}
+
+static void pa_newton(gs_asym_planner_t *p)
+{
+    gs_real_t d[3], xn[3], rn_v[3], rn, dx2, jd[3];
+    gs_status_t st;
+    int32_t i;
+    if (p->rn <= pa_tol(p->s_t)) {
+        /* converged at s_t */
+        p->s = p->s_t;
+        gs_copy(p->x, p->x_acc, 3u);
+        if (p->s >= GS_R(1.0)) {
+            p->stage = GS_PLAN_ASYM_STAGE_CHECK;
+            p->check_k = 0u;
+            p->margin = GS_R(0.0);
+            return;
+        }
+        p->ds = gs_min(GS_R(2.0) * p->ds, GS_R(1.0) - p->s);
+        p->s_t = gs_min(GS_R(1.0), p->s + p->ds);
+        st = pa_residual(p, p->x, p->s_t, p->r);
+        if (st != GS_OK) { pa_backtrack(p); return; }
+        p->rn = gsv_norm(p->r);
+        p->newton_k = 0u;
+        return;
+    }
+    if (p->newton_k >= GS_PLAN_ASYM_NEWTON_MAX || pa_solve3(p->jac, p->r, d) != 0) { pa_backtrack(p); return; }
+    for (i = 0; i < 3; ++i) { xn[i] = p->x[i] - d[i]; }
+    p->newton_k++;
+    p->iterations++;
+    st = pa_residual(p, xn, p->s_t, rn_v);
+    if (st != GS_OK) { pa_backtrack(p); return; }
+    rn = gsv_norm(rn_v);
+    if (!(rn < p->rn)) { pa_backtrack(p); return; }
+    /* Broyden: jac += ((r_new - r) - jac dx) dx^T / dx.dx, dx = -d */
+    dx2 = gsv_dot(d, d);
+    if (dx2 > GS_R(0.0)) {
+        for (i = 0; i < 3; ++i) {
+            jd[i] = (rn_v[i] - p->r[i]) + (p->jac[3 * i] * d[0] + p->jac[3 * i + 1] * d[1] + p->jac[3 * i + 2] * d[2]);
+        }
+        for (i = 0; i < 3; ++i) {
+            p->jac[3 * i] -= jd[i] * d[0] / dx2;
+            p->jac[3 * i + 1] -= jd[i] * d[1] / dx2;
+            p->jac[3 * i + 2] -= jd[i] * d[2] / dx2;
+        }
+    }
+    gs_copy(xn, p->x, 3u);
+    gs_copy(rn_v, p->r, 3u);
+    p->rn = rn;
+}
+
+/* Final check of the root at s = 1: unit 0 sets up the motion, then chunks of samples. */
+static void pa_check(gs_asym_planner_t *p)
+{
+    gs_real_t q[4], qb[4], d[3], c, ang, mg;
+    gs_asym_cfg_t cfg;
+    gs_status_t st;
+    uint32_t k, end;
+    int32_t i;
+    if (p->check_k == 0u) {
+        if (gsv_norm(p->x) > p->req.w_max) {
+            p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
+            pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
+            return;
+        }
+        for (i = 0; i < 3; ++i) { cfg.J[i] = p->req.J[i]; cfg.w0[i] = p->x[i]; }
+        gs_copy(p->req.q_i, cfg.q_i, 4u);
+        p->evaluations++;
+        st = gsa_init_opt(&p->mot, &cfg, 0);
+        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+        p->check_k = 1u;
+        if (p->req.cone.kind == GS_CONE_NONE) { p->check_k = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
+        return;
+    }
+    if (p->check_k <= GS_PLAN_ASYM_CHECK_POINTS) {
+        end = p->check_k + GS_PLAN_ASYM_CHUNK;
+        if (end > GS_PLAN_ASYM_CHECK_POINTS + 1u) { end = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
+        for (k = p->check_k; k < end; ++k) {
+            gs_real_t t = p->req.T * (gs_real_t)(k - 1u) / (gs_real_t)(GS_PLAN_ASYM_CHECK_POINTS - 1u);
+            st = gs_asym_eval(&p->mot, t, q, 0);
+            if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+            gsq_rotate(q, p->req.cone.boresight_B, d);
+            c = gs_clamp(gsv_dot(d, p->req.cone.axis_R), GS_R(-1.0), GS_R(1.0));
+            ang = gs_acos(c);
+            mg = (p->req.cone.kind == GS_CONE_KEEP_OUT) ? ang - p->req.cone.half_angle : p->req.cone.half_angle - ang;
+            if (k == 1u || mg < p->margin) { p->margin = mg; }
+        }
+        p->check_k = end;
+        return;
+    }
+    /* attitude at T, energy, cone verdict */
+    st = gs_asym_eval(&p->mot, p->req.T, q, 0);
+    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    gs_copy(p->req.q_f, qb, 4u);
+    {
+        gs_real_t dq = gs_fabs(gsq_dot4(q, qb));
+        gs_real_t vx[3], e[4], qc[4];
+        gsq_conj(q, qc);
+        gsq_mul(qc, qb, e);
+        vx[0] = e[1]; vx[1] = e[2]; vx[2] = e[3];
+        ang = GS_R(2.0) * gs_atan2(gsv_norm(vx), dq);
+    }
+    if (!(ang <= GS_PLAN_ASYM_ANGLE_TOL)) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    if (p->req.cone.kind != GS_CONE_NONE && p->margin < GS_R(0.0)) {
+        p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
+        pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
+        return;
+    }
+    p->roots++;
+    if (!p->have_best || p->mot.energy < p->best.energy) {
+        p->have_best = 1;
+        gs_copy(p->x, p->best.w0, 3u);
+        gs_copy(q, p->best.q_T, 4u);
+        p->best.angle_error = ang;
+        p->best.energy = p->mot.energy;
+        p->best.cone_margin = (p->req.cone.kind == GS_CONE_NONE) ? GS_R(0.0) : p->margin;
+    }
+    pa_fail_seed(p, p->last_error); /* next seed (not a failure: the status is kept) */
+}
+
+gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
+{
+    uint32_t spent = 0u, cost;
+    if (p == 0) { return GS_ERR_NULL; }
+    if (p->started != 1) { return GS_ERR_NOT_INIT; }
+    if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
+    if (budget == 0u) { return GS_ERR_RANGE; }
+    while (spent < budget) {
+        if (p->stage == GS_PLAN_ASYM_STAGE_DONE) {
+            p->status = p->have_best ? (int32_t)GS_OK : p->last_error;
+            if (p->have_best) {
+                p->best.roots_found = p->roots;
+                p->best.iterations = p->iterations;
+                p->best.evaluations = p->evaluations;
+            }
+            return (gs_status_t)p->status;
+        }
+        if (p->work_used >= GS_PLAN_ASYM_CAP) {
+            p->status = (int32_t)GS_ERR_WORK_CAP;
+            return GS_ERR_WORK_CAP;
+        }
+        cost = 1u;
+        switch (p->stage) {
+        case GS_PLAN_ASYM_STAGE_SEED: pa_seed(p); cost = GS_PLAN_ASYM_SEED_UNITS; break;
+        case GS_PLAN_ASYM_STAGE_JACOBIAN: pa_jacobian(p); break;
+        case GS_PLAN_ASYM_STAGE_NEWTON: pa_newton(p); break;
+        case GS_PLAN_ASYM_STAGE_CHECK: pa_check(p); break;
+        default: p->stage = GS_PLAN_ASYM_STAGE_DONE; break;
+        }
+        p->work_used += cost;
+        spent += cost;
+    }
+    return GS_PENDING;
+}
+
+gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_progress_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->started != 1) { return GS_ERR_NOT_INIT; }
+    out->work_used = p->work_used;
+    out->work_cap = GS_PLAN_ASYM_CAP;
+    out->stage = p->stage;
+    out->roots = p->roots;
+    return GS_OK;
+}
+
+gs_status_t gs_asym_planner_result(const gs_asym_planner_t *p, gs_plan_asym_out_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->started != 1) { return GS_ERR_NOT_INIT; }
+    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
+    *out = p->best;
+    return GS_OK;
+}
+
+gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out)
+{
+    gs_asym_planner_t p;
+    gs_status_t st;
+    if (req == 0 || out == 0) { return GS_ERR_NULL; }
+    st = gs_asym_planner_begin(&p, req);
+    if (st != GS_OK) { return st; }
+    st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX);
+    if (st == GS_PENDING) { st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_STEP_UNITS_MAX); }
+    if (st != GS_OK) { return (st == GS_PENDING) ? GS_ERR_WORK_CAP : st; }
+    return gs_asym_planner_result(&p, out);
+}

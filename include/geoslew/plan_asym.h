@@ -1,0 +1,150 @@
+/**
+ * @file plan_asym.h
+ * @brief Least-energy natural-motion planner for a body with three principal inertias
+ *        (issue 13), resumable and bounded (the pattern of docs/derivations.md §6 and the
+ *        resumable planner interface: begin / resume(budget) / progress / result).
+ *
+ * There is no scalar reduction for an asymmetric body (FORMULAS §6 needs J2 = J3), so the
+ * planner continues exact roots of the axisymmetrised body J_axi (the two nearest inertias
+ * replaced by their mean) along J(s) = J_axi + s (J - J_axi), s: 0 -> 1, with Newton on the
+ * attitude residual r(w0) = 2 sgn(e0) vec(e), e = q(T; J(s), w0)* (x) q_i* (x) q_f, where
+ * q(T) is the closed form of asym.h. Seeds: up to GS_PLAN_ASYM_SEEDS least-energy roots of
+ * the axisymmetrised problem from gs_plan_natural (the second with the rate bound just
+ * below the first root's |w0|). The Jacobian is finite-difference at each seed and Broyden
+ * updated; a Newton step that does not reduce |r| halves the continuation step (down to
+ * 1/GS_PLAN_ASYM_DS_DIV). Each converged root at s = 1 passes the final check: |w0| <=
+ * w_max (the axisymmetric planner's rate bound), the cone over GS_PLAN_ASYM_CHECK_POINTS
+ * samples of [0, T], and the attitude error at T below GS_PLAN_ASYM_ANGLE_TOL. The least
+ * kinetic energy passing root is the plan.
+ *
+ * Work units: one unit is one forward-model evaluation (asym init without the Fourier
+ * set-up + one sample) or one chunk of GS_PLAN_ASYM_CHUNK check samples; a seed call of
+ * gs_plan_natural counts GS_PLAN_ASYM_SEED_UNITS. resume(budget) may overshoot its budget by
+ * at most GS_PLAN_ASYM_STEP_UNITS_MAX units. The hard cap per plan is GS_PLAN_ASYM_CAP.
+ */
+#ifndef GEOSLEW_PLAN_ASYM_H
+#define GEOSLEW_PLAN_ASYM_H
+
+#include "geoslew/asym.h"
+#include "geoslew/plan.h"
+
+#define GS_PLAN_ASYM_SEEDS 2u
+#define GS_PLAN_ASYM_SEED_UNITS 8u
+#define GS_PLAN_ASYM_STEP_UNITS_MAX 8u
+#define GS_PLAN_ASYM_CAP 160u
+#define GS_PLAN_ASYM_NEWTON_MAX 8u      /**< Newton iterations per continuation step */
+#define GS_PLAN_ASYM_DS_DIV 64          /**< smallest continuation step 1/64 */
+#define GS_PLAN_ASYM_CHECK_POINTS 64u
+#define GS_PLAN_ASYM_CHUNK 8u
+#ifdef GS_REAL_DOUBLE
+#define GS_PLAN_ASYM_ANGLE_TOL 1.0e-9   /**< final attitude error [rad] */
+#define GS_PLAN_ASYM_NEWTON_TOL 1.0e-11 /**< |r| accepted at s = 1 [rad] */
+#define GS_PLAN_ASYM_PATH_TOL 1.0e-6    /**< |r| accepted at intermediate s [rad] */
+#else
+#define GS_PLAN_ASYM_ANGLE_TOL 1.0e-4f
+#define GS_PLAN_ASYM_NEWTON_TOL 1.0e-5f
+#define GS_PLAN_ASYM_PATH_TOL 1.0e-3f
+#endif
+
+/** Planner stages (gs_plan_progress_t.stage). */
+#define GS_PLAN_ASYM_STAGE_SETUP 0
+#define GS_PLAN_ASYM_STAGE_SEED 1
+#define GS_PLAN_ASYM_STAGE_JACOBIAN 2
+#define GS_PLAN_ASYM_STAGE_NEWTON 3
+#define GS_PLAN_ASYM_STAGE_CHECK 4
+#define GS_PLAN_ASYM_STAGE_DONE 5
+
+/** Progress for telemetry (the fields of the resumable interface's gs_plan_progress_t). */
+typedef struct {
+    uint32_t work_used;        /**< units spent so far */
+    uint32_t work_cap;         /**< hard cap (GS_PLAN_ASYM_CAP) */
+    int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
+    uint32_t roots;            /**< roots passed so far */
+} gs_asym_plan_progress_t;
+
+typedef struct {
+    gs_real_t J[3];            /**< principal inertias [kg m^2] (body axes), triangle inequality */
+    gs_real_t q_i[4];          /**< start attitude (unit) */
+    gs_real_t q_f[4];          /**< target attitude (unit; q_f and -q_f are the same) */
+    gs_real_t T;               /**< arrival time [s], > 0 */
+    gs_real_t w_max;           /**< bound on |w(0)| (2-norm) [rad/s], > 0, <= GS_RATE_MAX */
+    gs_cone_t cone;            /**< attitude constraint over [0, T] (kind GS_CONE_NONE for none) */
+} gs_plan_asym_req_t;
+
+typedef struct {
+    gs_real_t w0[3];           /**< planned body rate at t = 0 [rad/s] */
+    gs_real_t q_T[4];          /**< attitude the reference reaches at T */
+    gs_real_t angle_error;     /**< angle between q_T and q_f [rad] */
+    gs_real_t energy;          /**< kinetic energy 1/2 w.Jw [J] */
+    gs_real_t cone_margin;     /**< worst angular margin to the cone over the samples [rad] (0 unconstrained) */
+    uint32_t roots_found;      /**< roots continued to s = 1 that passed the final check */
+    uint32_t iterations;       /**< Newton iterations */
+    uint32_t evaluations;      /**< forward-model evaluations */
+} gs_plan_asym_out_t;
+
+/** Planner instance (caller-owned; no pointers into caller memory). */
+typedef struct {
+    gs_plan_asym_req_t req;
+    int32_t started;           /**< 1 after a successful begin */
+    int32_t status;            /**< GS_PENDING while running, then the final status */
+    int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
+    uint32_t work_used;
+    uint32_t seed;             /**< current seed index */
+    uint32_t n_seeds;          /**< seeds obtained */
+    gs_real_t seeds[GS_PLAN_ASYM_SEEDS][3];
+    gs_real_t J_axi[3];        /**< axisymmetrised inertias */
+    gs_real_t q_mpf[4];        /**< q_i* (x) q_f */
+    int32_t isym;              /**< symmetry axis of J_axi */
+    /* continuation state of the current seed */
+    gs_real_t s, ds;           /**< path parameter and step */
+    gs_real_t x[3], r[3];      /**< current w0 and residual at s */
+    gs_real_t rn;              /**< |r| */
+    gs_real_t jac[9];          /**< dr/dw0 (row-major), Broyden updated */
+    gs_real_t x_acc[3];        /**< last accepted point on the path */
+    uint32_t fd_k;             /**< finite-difference column in progress */
+    uint32_t newton_k;         /**< Newton iterations at this s */
+    uint32_t check_k;          /**< check samples done */
+    gs_real_t margin;          /**< worst cone margin so far */
+    gs_real_t s_t;             /**< path parameter the Newton iteration is solving at */
+    gs_asym_t mot;             /**< motion of the root being checked */
+    /* results */
+    int32_t have_best;
+    gs_plan_asym_out_t best;
+    uint32_t iterations, evaluations, roots;
+    int32_t last_error;        /**< most telling failure status, for the final error */
+} gs_asym_planner_t;
+
+/**
+ * Validate and start a plan (no heavy work).
+ * @param p    planner (left not started on error)
+ * @param req  request
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA; GS_ERR_NOT_UNIT (q_i, q_f);
+ *         GS_ERR_TIME (T <= 0); GS_ERR_RANGE (w_max <= 0 or > GS_RATE_MAX, a bad cone).
+ */
+gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req);
+
+/**
+ * Spend at most `budget` work units (budget >= 1; overshoot <= GS_PLAN_ASYM_STEP_UNITS_MAX).
+ * @return GS_PENDING while unfinished; GS_OK when done and checked; or the final error
+ *         (GS_ERR_NO_FEASIBLE_PLAN, GS_ERR_NO_CONVERGENCE, GS_ERR_RATE_LIMIT, GS_ERR_WORK_CAP).
+ *         Once final, further calls return the same status with no work. GS_ERR_NOT_INIT
+ *         for a planner never begun, GS_ERR_RANGE for budget 0, GS_ERR_NULL.
+ */
+gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget);
+
+/**
+ * Progress for telemetry.
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT.
+ */
+gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_progress_t *out);
+
+/**
+ * The plan, when finished with GS_OK; otherwise the planner's status (GS_PENDING or the
+ * final error), out untouched.
+ */
+gs_status_t gs_asym_planner_result(const gs_asym_planner_t *p, gs_plan_asym_out_t *out);
+
+/** One-shot: begin + resume(GS_PLAN_ASYM_CAP) + result. */
+gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out);
+
+#endif /* GEOSLEW_PLAN_ASYM_H */
