@@ -430,6 +430,14 @@ class Target:
     def asym_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         return self._sample("gs_asym_eval", "GS_TGT_ASYM_EVAL", t)
 
+    def plan_asym(self, J: Sequence[float], q_i: Sequence[float], q_f: Sequence[float], T: float,
+                  w_max: float) -> dict[str, Any]:
+        """gs_plan_asym (no cone) on the target; the plan's fields."""
+        self.run("gs_plan_asym", "GS_TGT_PLAN_ASYM", {"u.plan_asym.req": {
+            "J": list(J), "q_i": list(q_i), "q_f": list(q_f), "T": T, "w_max": w_max,
+            "cone": {"kind": "GS_CONE_NONE"}}})
+        return self.read("u.plan_asym.out")
+
     def spin_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         return self._sample("gs_spin_eval", "GS_TGT_SPIN_EVAL", t)
 

@@ -21,8 +21,10 @@ def register(sub: Any) -> None:
     kinds = p.add_subparsers(dest="kind", required=True, parser_class=type(p))
 
     nat = kinds.add_parser("natural", help="least-energy natural motion to a target attitude")
-    nat.add_argument("--J1", type=positive_float, required=True, help="inertia about body x [kg m^2]")
-    nat.add_argument("--Js", type=positive_float, required=True, help="transverse inertia [kg m^2]")
+    nat.add_argument("--J1", type=positive_float, help="inertia about body x [kg m^2]")
+    nat.add_argument("--Js", type=positive_float, help="transverse inertia [kg m^2]")
+    nat.add_argument("--J", type=positive_float, nargs=3, metavar="J",
+                     help="three principal inertias [kg m^2]: any body (plan_asym.h; replaces --J1/--Js)")
     _common(nat)
     nat.add_argument("--qf", type=finite_float, nargs=4, required=True, metavar="Q", help="target attitude")
     nat.set_defaults(func=run_natural)
@@ -85,6 +87,12 @@ def run_natural(args: argparse.Namespace) -> int:
     q0, qf = unit_quaternion(args.q0, "--q0"), unit_quaternion(args.qf, "--qf")
     _check_T(args.T)
     cone = _cone(args)
+    if args.J is not None:
+        if args.J1 is not None or args.Js is not None:
+            raise UsageError("--J: give either --J J1 J2 J3 or --J1 and --Js, not both")
+        return _run_asym(args, q0, qf, cone)
+    if args.J1 is None or args.Js is None:
+        raise UsageError("--J1/--Js: both are required (or --J J1 J2 J3 for any body)")
     try:
         r = FLOAT.plan_natural(args.J1, args.Js, q0, qf, args.T, args.w_max, cone)
     except GeoslewError as exc:
@@ -96,6 +104,24 @@ def run_natural(args: argparse.Namespace) -> int:
     if cone:
         out["cone_margin_rad"] = r["cone_margin_rad"]
     _print(out, args.json, "natural-motion plan")
+    return 0
+
+
+def _run_asym(args: argparse.Namespace, q0: np.ndarray, qf: np.ndarray, cone: Cone | None) -> int:
+    J = args.J
+    if max(J) > sum(J) - max(J):
+        raise UsageError(f"--J: {max(J):g} exceeds the sum of the other two inertias, which no rigid body has")
+    try:
+        r = FLOAT.plan_asym(J, q0, qf, args.T, args.w_max, cone)
+    except GeoslewError as exc:
+        return _fail(exc, f"roots of the axisymmetrised body with |w(0)| <= {args.w_max} rad/s continued to J"
+                          + (f", {cone.kind} cone checked on each" if cone else ""))
+    out = {"status": "ok", "w0": r["w0"], "q_T": r["q_T"], "angle_error_rad": r["angle_error"],
+           "energy_J": r["energy"], "roots_found": r["roots_found"], "iterations": r["iterations"],
+           "evaluations": r["evaluations"]}
+    if cone:
+        out["cone_margin_rad"] = r["cone_margin"]
+    _print(out, args.json, "natural-motion plan (asymmetric body)")
     return 0
 
 

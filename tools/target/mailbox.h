@@ -21,6 +21,7 @@
 #include "geoslew/track.h"
 #include "geoslew/fsw.h"
 #include "geoslew/asym.h"
+#include "geoslew/plan_asym.h"
 
 #define GS_TGT_MAGIC 0x47534C57u /* "GSLW": written by main once startup has run */
 
@@ -42,7 +43,8 @@ typedef enum {
     GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
     GS_TGT_ASYM_INIT = 15,      /**< in asym_init -> gs_asym_init into the image's instance */
     GS_TGT_ASYM_EVAL = 16,      /**< in sample.t, out sample.q/w: gs_asym_eval (direct) */
-    GS_TGT_CMD_COUNT = 17
+    GS_TGT_PLAN_ASYM = 17,      /**< plan_asym.req -> plan_asym.out: gs_plan_asym (one-shot) */
+    GS_TGT_CMD_COUNT = 18
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -81,6 +83,11 @@ typedef struct {
     gs_fsw_out_t out;
 } gs_tgt_fsw_step_t;
 
+typedef struct {
+    gs_plan_asym_req_t req;
+    gs_plan_asym_out_t out;
+} gs_tgt_plan_asym_t;
+
 typedef union {
     gs_natural_cfg_t natural_init;
     gs_spin_cfg_t spin_init;
@@ -94,6 +101,7 @@ typedef union {
     gs_fsw_cmd_t fsw_command;
     gs_tgt_fsw_step_t fsw_step;
     gs_asym_cfg_t asym_init;
+    gs_tgt_plan_asym_t plan_asym;
 } gs_tgt_io_t;
 
 typedef struct {

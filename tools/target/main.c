@@ -73,6 +73,9 @@ void gs_target_dispatch(gs_mailbox_t *mb)
     case GS_TGT_ASYM_EVAL:
         st = gs_asym_eval(&g_asym, io->sample.t, io->sample.q, io->sample.w);
         break;
+    case GS_TGT_PLAN_ASYM:
+        st = gs_plan_asym(&io->plan_asym.req, &io->plan_asym.out);
+        break;
     case GS_TGT_CMD_COUNT:
     default:
         mb->status = GS_TGT_BAD_COMMAND;
