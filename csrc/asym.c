@@ -4,25 +4,36 @@
 #include "inertia.h"
 #include "quat_inline.h"
 
-/* ---- double-double helpers for the energy terms (init only) ----------------------------
+/* ---- compensated (double-gs_real_t) helpers for the energy terms (init only) -------------
  * e_x, e_y, e_z are differences of products of four inputs; near the separatrix e_y is a
- * tiny difference of O(1) terms, so they are formed exactly enough in double-double. */
-typedef struct { double hi, lo; } gsa_dd_t;
+ * tiny difference of O(1) terms, so they are formed in twice the working precision by
+ * Dekker's exact product (Veltkamp split) and Knuth's two-sum: no fma and no double type,
+ * so float32 targets need no soft-double library. Exact-rounding arithmetic is required
+ * (the builds use -std=c11, so no contraction into fused multiply-adds). */
+typedef struct { gs_real_t hi, lo; } gsa_dd_t;
 
-static gsa_dd_t dd_two_sum(double a, double b)
+#ifdef GS_REAL_DOUBLE
+#define GSA_SPLIT 134217729.0 /* 2^27 + 1 */
+#else
+#define GSA_SPLIT 4097.0f     /* 2^12 + 1 */
+#endif
+
+static gsa_dd_t dd_two_sum(gs_real_t a, gs_real_t b)
 {
     gsa_dd_t r;
-    double s = a + b, bb = s - a;
+    gs_real_t s = a + b, bb = s - a;
     r.hi = s;
     r.lo = (a - (s - bb)) + (b - bb);
     return r;
 }
 
-static gsa_dd_t dd_prod(double a, double b)
+static gsa_dd_t dd_prod(gs_real_t a, gs_real_t b)
 {
     gsa_dd_t r;
+    gs_real_t ca = GSA_SPLIT * a, cb = GSA_SPLIT * b;
+    gs_real_t ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
     r.hi = a * b;
-    r.lo = gs_fma_d(a, b, -r.hi);
+    r.lo = ((ah * bh - r.hi) + ah * bl + al * bh) + al * bl;
     return r;
 }
 
@@ -40,8 +51,8 @@ static gsa_dd_t dd_add(gsa_dd_t a, gsa_dd_t b)
     return dd_two_sum(s.hi, s.lo);
 }
 
-/* J (Ja - Jb) w^2 in double-double. */
-static gsa_dd_t dd_term(double J, double Ja, double Jb, double w)
+/* J (Ja - Jb) w^2 in double working precision. */
+static gsa_dd_t dd_term(gs_real_t J, gs_real_t Ja, gs_real_t Jb, gs_real_t w)
 {
     gsa_dd_t d = dd_two_sum(Ja, -Jb);
     gsa_dd_t jd = dd_prod(J, d.hi);
@@ -49,7 +60,7 @@ static gsa_dd_t dd_term(double J, double Ja, double Jb, double w)
     return dd_mul(jd, dd_prod(w, w));
 }
 
-static double dd_val(gsa_dd_t a) { return a.hi + a.lo; }
+static gs_real_t dd_val(gsa_dd_t a) { return a.hi + a.lo; }
 
 /* Unit quaternion q with R(q) = R (row-major, proper rotation), Shepperd's method. */
 static void gsa_quat_from_dcm(const gs_real_t R[9], gs_real_t q[4])
@@ -213,43 +224,43 @@ static gs_status_t gsa_fourier(gs_asym_t *a)
 static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3],
                                  int32_t iA, int32_t iB, int32_t iC, int32_t fourier)
 {
-    double Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, nx, nz, n, klam, Jp, M, lam2;
+    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, nx, nz, n, klam, Jp, M, lam2;
     gs_real_t ax, ay, az, lam, s, X, Y, F, K, rf, rj, pic, R[9], w_tmp[3], q_hb0[4], r0, scd[3];
     int32_t ix, iy, iz, i, j0;
     gs_status_t st;
-    const double dA = (double)J[iA], dB = (double)J[iB], dC = (double)J[iC];
-    g = dd_val(dd_add(dd_term(dA, dA, dB, (double)w0[iA]), dd_term(dC, dC, dB, (double)w0[iC])));
-    if (g > 0.0) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
+    const gs_real_t dA = J[iA], dB = J[iB], dC = J[iC];
+    g = dd_val(dd_add(dd_term(dA, dA, dB, w0[iA]), dd_term(dC, dC, dB, w0[iC])));
+    if (g > GS_R(0.0)) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
     a->w_axis[0] = ix; a->w_axis[1] = iy; a->w_axis[2] = iz;
     a->w_sign[0] = GS_R(1.0); a->w_sign[1] = perm_sign(ix, iy, iz); a->w_sign[2] = GS_R(1.0);
-    Jx = (double)J[ix]; Jy = (double)J[iy]; Jz = (double)J[iz];
-    wx = (double)w0[ix]; wy = (double)(a->w_sign[1] * w0[iy]); wz = (double)w0[iz];
+    Jx = J[ix]; Jy = J[iy]; Jz = J[iz];
+    wx = w0[ix]; wy = a->w_sign[1] * w0[iy]; wz = w0[iz];
     ez = dd_val(dd_add(dd_term(Jx, Jz, Jx, wx), dd_term(Jy, Jz, Jy, wy)));
     ex = dd_val(dd_add(dd_term(Jy, Jy, Jx, wy), dd_term(Jz, Jz, Jx, wz)));
     ey = g; /* = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 in either frame */
-    if (!((Jz - Jy) * ex > 0.0)) { return GS_ERR_RANGE; }
+    if (!((Jz - Jy) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
     m = (Jy - Jx) * ez / ((Jz - Jy) * ex);
     mc = (Jz - Jx) * ey / ((Jz - Jy) * ex);
-    if (!(mc > 0.0)) { return GS_ERR_RANGE; } /* the exact separatrix */
-    if (mc > 1.0) { mc = 1.0; }
-    if (m < 0.0) { m = 0.0; }
-    st = gs_ell_jacobi_init(&a->jc, (gs_real_t)mc);
+    if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
+    if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
+    if (m < GS_R(0.0)) { m = GS_R(0.0); }
+    st = gs_ell_jacobi_init(&a->jc, mc);
     if (st != GS_OK) { return st; }
     if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
     K = a->jc.K;
-    ax = gs_sqrt((gs_real_t)(ez / (Jx * (Jz - Jx))));
-    ay = gs_sqrt((gs_real_t)(ez / (Jy * (Jz - Jy))));
-    az = gs_sqrt((gs_real_t)(ex / (Jz * (Jz - Jx))));
+    ax = gs_sqrt(ez / (Jx * (Jz - Jx)));
+    ay = gs_sqrt(ez / (Jy * (Jz - Jy)));
+    az = gs_sqrt(ex / (Jz * (Jz - Jx)));
     lam2 = (Jz - Jy) * ex / (Jx * Jy * Jz);
-    lam = gs_sqrt((gs_real_t)((lam2 > 0.0) ? lam2 : -lam2));
+    lam = gs_sqrt(gs_fabs(lam2));
     if (Jz < Jy) { lam = -lam; }
-    s = (wz >= 0.0) ? GS_R(1.0) : GS_R(-1.0);
+    s = (wz >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
     a->amp[0] = ax; a->amp[1] = s * ay; a->amp[2] = s * az;
     a->lam = lam;
     /* initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1) */
     if (ax > GS_R(0.0) && ay > GS_R(0.0)) {
-        X = gs_clamp((gs_real_t)wx / ax, GS_R(-1.0), GS_R(1.0));
-        Y = gs_clamp(s * (gs_real_t)wy / ay, GS_R(-1.0), GS_R(1.0));
+        X = gs_clamp(wx / ax, GS_R(-1.0), GS_R(1.0));
+        Y = gs_clamp(s * wy / ay, GS_R(-1.0), GS_R(1.0));
     } else {
         X = GS_R(1.0); Y = GS_R(0.0);
     }
@@ -259,12 +270,12 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     if (X >= GS_R(0.0)) { a->u0 = (Y >= GS_R(0.0)) ? F : -F; }
     else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
     a->k2_hi = GS_R(2.0) * K;
-    a->k2_lo = (gs_real_t)(3.14159265358979323846 / (double)a->jc.agm - (double)a->k2_hi);
+    a->k2_lo = GS_R(0.0); /* 2K = pi/agm is itself rounded once: nothing to carry */
     /* pole and triad */
-    M = (double)a->h;
+    M = a->h;
     nx = Jx * ez / (Jz * ex);
     nz = Jz * (Jy - Jx) / (Jx * (Jz - Jy));
-    if (nx < 1.0) {
+    if (nx < GS_R(1.0)) {
         a->pole = 0; n = nx;
         a->t_axis[0] = 1; a->t_axis[1] = 2; a->t_axis[2] = 0;
         a->t_sign[0] = s; a->t_sign[1] = s; a->t_sign[2] = GS_R(1.0);
@@ -275,13 +286,12 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
         a->t_sign[0] = GS_R(1.0); a->t_sign[1] = s; a->t_sign[2] = s;
         klam = M * (Jz - Jx) / (Jx * Jz); Jp = Jz;
     }
-    if (n < 0.0) { n = 0.0; }
-    a->rj_c[0] = (gs_real_t)(n / 3.0);
-    a->rj_c[1] = (gs_real_t)n;
-    a->rj_c[2] = (gs_real_t)(n * (1.0 + n) * (n + m));
-    if (n > 0.0) {
-        st = gs_ell_rj_delta(GS_R(0.0), a->jc.mc, GS_R(1.0), (gs_real_t)(1.0 + n),
-                             (gs_real_t)(n * (1.0 + n) * (n + m)), &rj);
+    if (n < GS_R(0.0)) { n = GS_R(0.0); }
+    a->rj_c[0] = n / GS_R(3.0);
+    a->rj_c[1] = n;
+    a->rj_c[2] = n * (GS_R(1.0) + n) * (n + m);
+    if (n > GS_R(0.0)) {
+        st = gs_ell_rj_delta(GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n, a->rj_c[2], &rj);
         if (st != GS_OK) { return st; }
         pic = K - a->rj_c[0] * rj;
         a->p_slope = a->rj_c[0] * rj / K; /* = 1 - Pi/K without the cancellation */
@@ -289,14 +299,14 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
         pic = K;
         a->p_slope = GS_R(0.0);
     }
-    a->omega = (gs_real_t)(M / Jp) + (gs_real_t)klam * (pic / K);
-    a->kappa = (gs_real_t)(klam / (double)lam);
+    a->omega = M / Jp + klam * (pic / K);
+    a->kappa = klam / lam;
     {
-        const double Jw[3] = { Jx, Jy, Jz };
+        const gs_real_t Jw[3] = { Jx, Jy, Jz };
         for (i = 0; i < 3; ++i) {
-            a->jn[i] = a->t_sign[i] * (gs_real_t)(Jw[a->t_axis[i]] / M);
+            a->jn[i] = a->t_sign[i] * (Jw[a->t_axis[i]] / M);
         }
-        a->eps = (gs_real_t)(((Jx * (double)ax) - (Jy * (double)ay)) / ((Jx * (double)ax) + (Jy * (double)ay)));
+        a->eps = ((Jx * ax) - (Jy * ay)) / ((Jx * ax) + (Jy * ay));
     }
     /* body -> triad: row k is triad axis k in body components */
     for (i = 0; i < 9; ++i) { R[i] = GS_R(0.0); }
@@ -377,14 +387,14 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
     st = gsq_check_unit(cfg->q_i, t.cfg.q_i);
     if (st != GS_OK) { return st; }
     {
-        double h2 = 0.0, e2 = 0.0;
+        gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0);
         for (i = 0; i < 3; ++i) {
-            double hw = (double)cfg->J[i] * (double)cfg->w0[i];
+            gs_real_t hw = cfg->J[i] * cfg->w0[i];
             h2 += hw * hw;
-            e2 += hw * (double)cfg->w0[i];
+            e2 += hw * cfg->w0[i];
         }
-        t.h = gs_sqrt((gs_real_t)h2);
-        t.energy = (gs_real_t)(0.5 * e2);
+        t.h = gs_sqrt(h2);
+        t.energy = GS_R(0.5) * e2;
     }
     if (!gs_isfinite(t.h) || !gs_isfinite(t.energy)) { return GS_ERR_NONFINITE; }
     /* sort A < B < C (stable) */

@@ -80,10 +80,6 @@ static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
 static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #endif
 
-/** Fused a b + c in double (one rounding), for compensated products in init code
- *  (asym.c energy terms); a library call where double is not native. */
-static inline double gs_fma_d(double a, double b, double c) { return fma(a, b, c); }
-
 /** Nonzero when x is neither NaN nor infinite: an exponent-bits test, which costs a few
  *  integer instructions where floating-point compares are software helpers (Cortex-M3). */
 static inline int gs_isfinite(gs_real_t x)
