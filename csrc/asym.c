@@ -146,7 +146,7 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
     }
     st = gsa_pint(a, r, scd, sc, &pr);
     if (st != GS_OK) { return st; }
-    gs_sincos(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch);
+    gs_sincos_fast(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch); /* |.| <= GS_PHASE_MAX */
     if (a->pole == 0) {
         gs_real_t st_ = gs_sqrt(nt[0] * nt[0] + nt[1] * nt[1]);
         gs_real_t den = gs_sqrt(GS_R(2.0) * st_ * (st_ + nt[1]));
@@ -299,7 +299,12 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
         pic = K;
         a->p_slope = GS_R(0.0);
     }
-    a->omega = M / Jp + klam * (pic / K);
+    /* Omega = M/J_p + kappa lambda Pi/K, rearranged without cancellation (the two terms
+     * nearly cancel for bodies close to symmetric about the pole's partner axis):
+     * pole x: (M/Jx)(1 - Pi/K) + (M/Jz) Pi/K; pole z: (M/Jz)(1 - Pi/K) + (M/Jx) Pi/K */
+    a->omega = (a->pole == 0) ? (M / Jx) * a->p_slope + (M / Jz) * (pic / K)
+                              : (M / Jz) * a->p_slope + (M / Jx) * (pic / K);
+    (void)Jp;
     a->kappa = klam / lam;
     {
         const gs_real_t Jw[3] = { Jx, Jy, Jz };

@@ -18,7 +18,7 @@
 #define GS_ELL_QF_RF 1.7818e1f
 #define GS_ELL_QF_RJ 2.5119e1f
 #define GS_ELL_QF_RC 8.7358e0f
-#define GS_ELL_RC_SERIES 1.0e-3f
+#define GS_ELL_RC_SERIES 2.0e-2f /* float: series to e^5, error < e^6/13 < 5e-12 */
 #endif
 
 static int ell_arg_ok(gs_real_t x)
@@ -123,7 +123,7 @@ static void ell_jacobi_core(const gs_ell_jacobi_t *jc, gs_real_t r, gs_real_t ou
         return;
     }
     u = r * jc->agm;
-    gs_sincos(u, &s, &co);
+    gs_sincos_fast(u, &s, &co); /* |u| <= 1.0625 pi/2 */
     if (sc != 0) { sc[0] = s; sc[1] = co; }
     a = co / s;
     c = jc->agm * a;

@@ -80,6 +80,34 @@ static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
 static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #endif
 
+/** sin x and cos x (NaN, Inf and |x| > 1e4 rad take gs_sincos): on float32 builds with an
+ *  FPU, a quadrant reduction with a three-part pi/2 (Cody-Waite) and Taylor polynomials of
+ *  degree 9/10 on [-pi/4, pi/4] (truncation < 2e-9; within 2e-7 of sinf/cosf over the
+ *  range), a fraction of newlib's sinf + cosf on Cortex-M4F; elsewhere (double,
+ *  GS_FIXED_KERNELS) it is gs_sincos. s and c must not alias. */
+static inline void gs_sincos_fast(gs_real_t x, gs_real_t *s, gs_real_t *c)
+{
+#if defined(GS_REAL_DOUBLE) || defined(GS_FIXED_KERNELS)
+    gs_sincos(x, s, c);
+#else
+    if (!(x <= 1.0e4f && x >= -1.0e4f)) { gs_sincos(x, s, c); return; }
+    const float k = (x >= 0.0f) ? x * 0.63661977236758134f + 0.5f : x * 0.63661977236758134f - 0.5f;
+    const int32_t q = (int32_t)k;
+    const float fq = (float)q;
+    /* Cody-Waite: pi/2 = 1.5703125 (9 bits: q c1 exact for |q| < 2^15) + c2 + c3 */
+    const float r = ((x - fq * 1.5703125f) - fq * 4.8382679233e-4f) - fq * 2.5632829e-12f;
+    const float r2 = r * r;
+    const float sp = r * (1.0f + r2 * (-1.6666667e-1f + r2 * (8.3333333e-3f + r2 * (-1.9841270e-4f + r2 * 2.7557319e-6f))));
+    const float cp = 1.0f + r2 * (-0.5f + r2 * (4.1666667e-2f + r2 * (-1.3888889e-3f + r2 * (2.4801587e-5f + r2 * -2.7557319e-7f))));
+    switch (q & 3) {
+    case 0: *s = sp; *c = cp; break;
+    case 1: *s = cp; *c = -sp; break;
+    case 2: *s = -sp; *c = -cp; break;
+    default: *s = -cp; *c = sp; break;
+    }
+#endif
+}
+
 /** Nonzero when x is neither NaN nor infinite: an exponent-bits test, which costs a few
  *  integer instructions where floating-point compares are software helpers (Cortex-M3). */
 static inline int gs_isfinite(gs_real_t x)
