@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h)
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan clean
+.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-plan-asym clean
 
 all: host
 
@@ -61,6 +61,11 @@ demo: setup
 # Planner benchmark: 1000 seeded manoeuvres against the scipy global method (figures + JSON).
 bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
+
+# Asymmetric-body planner benchmark (issue 13): spacecraft B, C planner vs multi-start
+# least-squares reference, same run (figures + JSON; long: ~6 s of reference per manoeuvre).
+bench-plan-asym: setup
+	$(PY) tools/bench_plan_asym.py --n 1000 --starts 16 --out out/bench_plan_asym.json
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o

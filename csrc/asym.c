@@ -187,7 +187,7 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
  * the Fourier path (a->n_four > 0) only when the last coefficients show convergence. */
 static gs_status_t gsa_fourier(gs_asym_t *a)
 {
-    gs_real_t pj[GS_ASYM_FOURIER_N], sn_tab[2 * GS_ASYM_FOURIER_N], scd[3], c, b, tail;
+    gs_real_t pj[GS_ASYM_FOURIER_N], sn_tab[2 * GS_ASYM_FOURIER_N], scd[3], c, b, tail, tol;
     int32_t j, k, nt;
     gs_status_t st;
     a->n_four = 0;
@@ -203,6 +203,19 @@ static gs_status_t gsa_fourier(gs_asym_t *a)
         st = gsa_pint(a, r, scd, 0, &pj[j]);
         if (st != GS_OK) { return st; }
     }
+    /* the samples carry rounding of relative size eps (as the RJ path's P does): the
+     * coefficients are resolved down to that floor, so the tolerance is the larger of
+     * GS_ASYM_FOURIER_TOL and 16 eps |kappa| max|P| */
+    {
+        gs_real_t pmax = GS_R(0.0);
+#ifdef GS_REAL_DOUBLE
+        const gs_real_t eps = 2.220446049250313e-16;
+#else
+        const gs_real_t eps = 1.1920929e-7f;
+#endif
+        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) { pmax = gs_max(pmax, gs_fabs(pj[j])); }
+        tol = gs_max(GS_ASYM_FOURIER_TOL, GS_R(16.0) * eps * gs_fabs(a->kappa) * pmax);
+    }
     nt = 0;
     tail = GS_R(0.0);
     for (k = 1; k < GS_ASYM_FOURIER_N; ++k) {
@@ -212,10 +225,10 @@ static gs_status_t gsa_fourier(gs_asym_t *a)
         }
         b *= GS_R(2.0) / (gs_real_t)GS_ASYM_FOURIER_N;
         a->four_b[k - 1] = b;
-        if (gs_fabs(a->kappa * b) > GS_R(0.25) * GS_ASYM_FOURIER_TOL) { nt = k; }
+        if (gs_fabs(a->kappa * b) > GS_R(0.25) * tol) { nt = k; }
         if (k >= GS_ASYM_FOURIER_N - 2) { tail += gs_fabs(a->kappa * b); }
     }
-    if (tail < GS_ASYM_FOURIER_TOL && nt < GS_ASYM_FOURIER_N - 2) {
+    if (tail < tol && nt < GS_ASYM_FOURIER_N - 2) {
         a->n_four = (nt > 0) ? nt : 1;
     }
     return GS_OK;

@@ -37,8 +37,9 @@
 
 /** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (FORMULAS §9,
  *  "Fourier alternative"): b_k from a 16-point sine transform of P at init; used when
- *  |kappa| times the two last coefficients stays below GS_ASYM_FOURIER_TOL [rad] (m not
- *  near 1), else the Carlson RJ path (near the separatrix). Up to GS_ASYM_FOURIER_MAX terms. */
+ *  |kappa| times the two last coefficients stays below max(GS_ASYM_FOURIER_TOL [rad],
+ *  16 eps |kappa| max|P|) (the samples' own rounding floor; m not near 1), else the
+ *  Carlson RJ path (near the separatrix). Up to GS_ASYM_FOURIER_MAX terms. */
 #define GS_ASYM_FOURIER_N 16
 #define GS_ASYM_FOURIER_MAX 15
 #ifdef GS_REAL_DOUBLE

@@ -32,6 +32,13 @@ TARGETS = {  # issue 6 budgets [instructions]
     ("sample_natural_recurrence", "cortex-m4f"): 150,
     ("plan_natural", "cortex-m4f"): 200_000, ("plan_natural", "cortex-m3"): 2_000_000,
 }
+# issue 13 (asymmetric body): direct sample away from the separatrix (Fourier path of the
+# precession integral), near it (m' 1e-4..1e-6, Carlson RJ path), and the asymmetric plan
+KERNELS = KERNELS + ("sample_asym_direct", "sample_asym_separatrix", "plan_asym")
+TARGETS.update({("sample_asym_direct", "cortex-m4f"): 1000, ("sample_asym_direct", "cortex-m3"): 12000,
+                ("sample_asym_separatrix", "cortex-m4f"): 1000, ("sample_asym_separatrix", "cortex-m3"): 12000,
+                ("plan_asym", "cortex-m4f"): 2_000_000})
+J_B = (0.0109, 0.0504, 0.0506)  # spacecraft B (nanosat_B_asymmetric)
 FLASH_BUDGET = 32 * 1024
 STACK_BUDGET = 2048
 
@@ -150,12 +157,43 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
         w.take()
     out["plan_spin"] = w.result()
 
+    ok_a = _bench_asym(t, overhead, cases, rng, out)
+
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
              "flight_step_with_onboard_plan": first_step,
              "flight_step_median_instructions": flight_step_median,
-             "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
+             "plans_ok": {"natural": ok_n, "spin": ok_s, "asym": ok_a, "of": len(cases)}}
     return out, extra
+
+
+def _bench_asym(t: Any, overhead: tuple[int, int], cases: list[dict], rng: Any, out: dict) -> int:
+    """Issue 13 figures: gs_asym_eval (two regimes) and gs_plan_asym on spacecraft B."""
+    bodies = [(J_B, 0.02), ((1.2, 2.1, 2.9), 0.1), ((3.0, 1.5, 2.2), 0.1), ((2.0, 2.001, 1.0), 0.05)]
+    w = _Worst(t, overhead)
+    for J, scale in bodies:
+        for _ in range(3):
+            q_i = rng.normal(size=4)
+            t.asym_init(J, rng.normal(scale=scale, size=3), q_i / np.linalg.norm(q_i))
+            for tt in rng.uniform(0.0, 200.0, size=6):
+                t.asym_eval(float(tt))
+                w.take()
+    out["sample_asym_direct"] = w.result()
+    w = _Worst(t, overhead)
+    for mc in (1e-4, 1e-6):
+        eps = float(np.sqrt(mc / 37.0))  # J = (1, 2, 2.5), w0 = (eps, 0.1, eps): m' ~ 37 eps^2
+        t.asym_init((1.0, 2.0, 2.5), (eps, 0.1, eps), (1.0, 0.0, 0.0, 0.0))
+        for tt in rng.uniform(0.0, 200.0, size=8):
+            t.asym_eval(float(tt))
+            w.take()
+    out["sample_asym_separatrix"] = w.result()
+    w = _Worst(t, overhead)
+    ok = 0
+    for m in cases:
+        ok += _guard(lambda: t.plan_asym(J_B, list(m["q_i"]), list(m["q_f"]), m["T"], W_MAX))
+        w.take()
+    out["plan_asym"] = w.result()
+    return ok
 
 
 def run(args: argparse.Namespace) -> int:
