@@ -389,6 +389,7 @@ gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_rea
     gs_real_t delta;
     if (out == 0) { return GS_ERR_NULL; }
     if (!gs_isfinite(x) || !gs_isfinite(y) || !gs_isfinite(z) || !gs_isfinite(p)) { return GS_ERR_NONFINITE; }
+    if (!ell_arg_ok(x) || !ell_arg_ok(y) || !ell_arg_ok(z) || !ell_arg_ok(p)) { return GS_ERR_RANGE; }
     delta = (p - x) * (p - y) * (p - z);
     return gs_ell_rj_delta(x, y, z, p, delta, out);
 }
