@@ -16,15 +16,18 @@
  * double 1e-15 relative, checked against scipy.special in tests/test_elliptic.py):
  * - AGM / Landen: stop when |a - b| <= GS_ELL_AGM_TOL a; the next mean is then within
  *   GS_ELL_AGM_TOL^2/16 relative of the limit (quadratic convergence). GS_ELL_AGM_TOL is
- *   3e-4 (float) / 1e-8 (double). Steps taken (float / double): m' = 0.97: 2/2, 0.5: 3/3,
- *   0.1: 3/4, 1e-2..1e-4: 4-5/5, 1e-6..1e-9: 5-6/6, 1e-12: 6/7, 1e-30: 7/8;
- *   the cap GS_ELL_LANDEN_MAX = 12 covers every m' >= the smallest normal number.
+ *   3e-4 (float) / 1e-8 (double). Steps taken, measured (float / double): m' = 1: 1/1,
+ *   0.97: 2/3, 0.5: 3/4, 0.1: 4/5, 1e-2: 4/5, 1e-4: 5/6, 1e-6: 6/7, 1e-9: 6/7, 1e-12: 6/7,
+ *   1e-30: 8/9; the cap GS_ELL_LANDEN_MAX = 12 covers every normal m' > 0.
  * - Carlson duplication: Carlson's rule (Numer. Algorithms 10, 1995): stop when
  *   4^-n Q < |A_n| with Q = (3r)^(-1/6) (RF), (r/4)^(-1/6) (RD, RJ), (3r)^(-1/8) (RC) times
- *   the initial spread, r = GS_ELL_CARLSON_R = 1e-8 (float) / 1e-16 (double); the
- *   truncated series is then within about r relative. Duplications taken for arguments in
- *   [1e-9, 1] (float / double): RF 3-6 / 6-10, RJ 3-6 / 6-10; cap GS_ELL_DUP_MAX = 40,
- *   which the domain below never reaches (GS_ERR_NO_CONVERGENCE if it were).
+ *   the initial spread, r = 1e-8 (float) / 1e-16 (double); the truncated series is then
+ *   within about r relative. Inside RJ, RC(1, 1 + e_m) is its series for |e| < 0.02 (float)
+ *   / 1e-3 (double). Cap GS_ELL_DUP_MAX = 40 (GS_ERR_NO_CONVERGENCE if reached; the
+ *   documented argument range needs fewer than 30).
+ * Accuracy (tests/test_elliptic.py): K 5e-8 / 2e-16 relative; sn, cn, dn 4e-7 + 1.2e-7 |u|
+ * (float, the argument's own rounding) / 1e-14 (double); RF, RD, RC 3e-7 / 7e-16 relative;
+ * RJ 2e-6 / 9e-15 for p >= 1e-3 (float RJ loses digits when p is far below x, y, z).
  */
 #ifndef GEOSLEW_ELLIPTIC_H
 #define GEOSLEW_ELLIPTIC_H
