@@ -43,7 +43,7 @@ typedef enum {
     GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
     GS_TGT_ASYM_INIT = 15,      /**< in asym_init -> gs_asym_init into the image's instance */
     GS_TGT_ASYM_EVAL = 16,      /**< in sample.t, out sample.q/w: gs_asym_eval (direct) */
-    GS_TGT_PLAN_ASYM = 17,      /**< plan_asym.req -> plan_asym.out: gs_plan_asym (one-shot) */
+    GS_TGT_PLAN_ASYM = 17,      /**< plan_asym.req -> plan_asym.out: the image's gs_asym_planner_t run to completion */
     GS_TGT_CMD_COUNT = 18
 } gs_tgt_cmd_t;
 

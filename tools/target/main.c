@@ -11,6 +11,7 @@ static gs_coning_stepper_t g_stepper;
 static gs_track_t g_track;
 static gs_fsw_t g_fsw;
 static gs_asym_t g_asym;
+static gs_asym_planner_t g_asym_planner; /* in .bss, as flight code would hold it: not on the stack */
 
 int main(void);
 
@@ -74,7 +75,12 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         st = gs_asym_eval(&g_asym, io->sample.t, io->sample.q, io->sample.w);
         break;
     case GS_TGT_PLAN_ASYM:
-        st = gs_plan_asym(&io->plan_asym.req, &io->plan_asym.out);
+        /* gs_plan_asym's sequence (begin + resume to the cap + result) on the image's instance */
+        st = gs_asym_planner_begin(&g_asym_planner, &io->plan_asym.req);
+        if (st == GS_OK) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX); }
+        if (st == GS_PENDING) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_STEP_UNITS_MAX); }
+        if (st == GS_PENDING) { st = GS_ERR_WORK_CAP; }
+        if (st == GS_OK) { st = gs_asym_planner_result(&g_asym_planner, &io->plan_asym.out); }
         break;
     case GS_TGT_CMD_COUNT:
     default:

@@ -41,6 +41,9 @@ ENTRY_POINTS = [
     "gs_spin_init", "gs_spin_eval", "gs_plan_natural", "gs_plan_spin",
     "gs_track_init", "gs_track_step", "gs_fsw_init", "gs_fsw_reset", "gs_fsw_command", "gs_fsw_step",
 ]
+# issue 13 (asymmetric body)
+ENTRY_POINTS += ["gs_asym_init", "gs_asym_eval", "gs_asym_planner_begin", "gs_asym_planner_resume",
+                 "gs_asym_planner_result"]
 
 _FUNC_RE = re.compile(r"^([0-9a-f]+) <([^>]+)>:$")
 _INSN_RE = re.compile(r"^\s*([0-9a-f]+):\s+((?:[0-9a-f]{4}\s?){1,2})\s+(\S+)\s*(.*)$")
