@@ -92,7 +92,7 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     gs_asym_planner_t t;
     gs_real_t qi[4], qf[4], d01, d12, d02, b[3], ax[3];
     gs_status_t st;
-    int32_t i, lo, hi, mid;
+    int32_t i, lo, hi;
     if (p == 0 || req == 0) { return GS_ERR_NULL; }
     st = gsi_check_principal(req->J);
     if (st != GS_OK) { return st; }
@@ -122,7 +122,6 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     else if (d02 <= d01) { t.isym = 1; lo = 0; hi = 2; }
     else { t.isym = 2; lo = 0; hi = 1; }
     for (i = 0; i < 3; ++i) { t.J_axi[i] = req->J[i]; }
-    mid = lo; (void)mid;
     t.J_axi[lo] = t.J_axi[hi] = GS_R(0.5) * (req->J[lo] + req->J[hi]);
     gsq_conj(qi, qi);
     gsq_mul(qi, qf, t.q_mpf);

@@ -51,3 +51,19 @@ def test_reference_natural_any_body_bad_input(capsys, extra, word):
     cap = capsys.readouterr()
     assert code == 2
     assert word in cap.err and "Traceback" not in cap.err
+
+
+def test_plan_natural_any_body(capsys):
+    argv = ["plan", "natural", "--J", "0.0109", "0.0504", "0.0506", "--q0", "0.208", "0.622", "0.431", "0.620",
+            "--qf", "1", "0", "0", "0", "--T", "100", "--json"]
+    code, out, _ = run(capsys, argv)
+    assert code == 0
+    d = json.loads(out)
+    assert d["status"] == "ok" and d["angle_error_rad"] < 1e-4
+    q0 = np.array([0.208, 0.622, 0.431, 0.620])
+    q, _ = AsymMotion([0.0109, 0.0504, 0.0506], d["w0"], q0 / np.linalg.norm(q0)).eval(100.0)
+    assert abs(abs(float(np.dot(q[0], [1, 0, 0, 0]))) - 1) < 1e-8
+    code, _, err = run(capsys, argv[:-1] + ["--w-max", "1e-4"])
+    assert code == 3 and "no feasible plan" in err
+    code, _, err = run(capsys, ["plan", "natural", "--J", "1", "2", "5", "--qf", "1", "0", "0", "0", "--T", "10"])
+    assert code == 2 and "--J" in err
