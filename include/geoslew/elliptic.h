@@ -26,7 +26,7 @@
  *   / 1e-3 (double). Cap GS_ELL_DUP_MAX = 40: GS_ERR_NO_CONVERGENCE if reached (only
  *   for extreme argument ratios).
  * Accuracy (tests/test_elliptic.py): K 5e-8 / 2e-16 relative; sn, cn, dn 4e-7 + 1.2e-7 |u|
- * (float, the argument's own rounding) / 1e-14 (double); RF, RD, RC 3e-7 / 7e-16 relative;
+ * (float, the argument's own rounding) / 1e-14 (double); RF, RD 3e-7 / 7e-16 relative (RC within 1.2e-6 / 2e-13);
  * RJ 2e-6 / 9e-15 for p >= 1e-3 (float RJ loses digits when p is far below x, y, z).
  */
 #ifndef GEOSLEW_ELLIPTIC_H
