@@ -11,7 +11,7 @@ C_SOURCES := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_con
 BUILD := build
 CMAKE_STRICT := -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-cli docs clean
+.PHONY: all setup ext toolchain host double arm image test demo bench bench-plan bench-cli docs bench-plan-asym clean
 
 all: host
 
@@ -77,6 +77,10 @@ docs:
 # Start-up time of the command line (benchmark figure; `geoslew --help` target 0.5 s).
 bench-cli: setup
 	$(PY) tools/bench_cli.py --n 7
+# Asymmetric-body planner benchmark (issue 13): spacecraft B, C planner vs multi-start
+# least-squares reference, same run (figures + JSON; long: ~6 s of reference per manoeuvre).
+bench-plan-asym: setup
+	$(PY) tools/bench_plan_asym.py --n 1000 --starts 16 --out out/bench_plan_asym.json
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o

@@ -257,6 +257,30 @@ class Binding:
                 "real_double": bool(info.real_double), "fixed_kernels": bool(info.fixed_kernels),
                 "sizeof_real": int(info.sizeof_real), "sizeof": sizes}
 
+    def asym(self, J: ArrayLike, w0: ArrayLike, q_i: ArrayLike = (1, 0, 0, 0)) -> "AsymReference":
+        """Torque-free motion of any rigid body (asym.h, FORMULAS §9): J principal inertias."""
+        cfg = self.ffi.new("gs_asym_cfg_t *")
+        cfg.J = list(self.array(J, 3))
+        cfg.w0 = list(self.array(w0, 3))
+        cfg.q_i = list(self.array(q_i, 4))
+        inst = self.ffi.new("gs_asym_t *")
+        self.call("gs_asym_init", inst, cfg)
+        return AsymReference(self, inst, "asym")
+
+    def plan_asym(self, J: ArrayLike, q_i: ArrayLike, q_f: ArrayLike, T: float, w_max: float,
+                  cone: "Cone | None" = None) -> dict[str, Any]:
+        """Least-energy natural motion for any body (plan_asym.h, one-shot gs_plan_asym)."""
+        req = self.ffi.new("gs_plan_asym_req_t *")
+        req.J = list(self.array(J, 3))
+        req.q_i, req.q_f = list(self.array(q_i, 4)), list(self.array(q_f, 4))
+        req.T, req.w_max = T, w_max
+        self._cone(req.cone, cone)
+        out = self.ffi.new("gs_plan_asym_out_t *")
+        self.call("gs_plan_asym", req, out)
+        return {"w0": np.array(list(out.w0)), "q_T": np.array(list(out.q_T)),
+                "angle_error": float(out.angle_error), "energy": float(out.energy),
+                "cone_margin": float(out.cone_margin), "roots_found": int(out.roots_found),
+                "iterations": int(out.iterations), "evaluations": int(out.evaluations)}
 
 @dataclass(frozen=True)
 class Cone:
@@ -399,6 +423,27 @@ class Fsw:
             i.w_oi_I = [float(x) for x in w_oi_I]
         st = int(self._step(self.inst, i, self.out))
         return st, self.out
+
+ASYM_KINDS = {0: "asym", 1: "spin", 2: "axisym"}
+
+
+class AsymReference(Reference):
+    """An initialised asymmetric-body motion (gs_asym_t); eval only (no grid path)."""
+
+    @property
+    def t_max(self) -> float:
+        return float(self.inst.t_max)
+
+    @property
+    def family(self) -> str:
+        """Which closed form the C chose: asym (elliptic), spin or axisym."""
+        return ASYM_KINDS[int(self.inst.kind)]
+
+    @property
+    def mc(self) -> float:
+        """Complementary parameter m' of the rate motion (1 for spin/axisym)."""
+        return float(self.inst.mc)
+
 
 FLOAT = Binding(_geoslew_f, np.float32)
 #: float32 with GS_SOFT_KERNELS: the integer math and stepper kernels that Cortex-M3 runs
