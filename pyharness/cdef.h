@@ -3,10 +3,11 @@
  * gs_real_t is declared by the builder (float, or double for the GS_REAL_DOUBLE module). */
 
 typedef enum {
-    GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
+    GS_PENDING = 1, GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
     GS_ERR_ZERO_NORM = -4, GS_ERR_INERTIA = -5, GS_ERR_TIME = -6, GS_ERR_RANGE = -7,
     GS_ERR_NOT_INIT = -8, GS_ERR_NO_FEASIBLE_PLAN = -9, GS_ERR_NO_CONVERGENCE = -10,
-    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14
+    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14,
+    GS_ERR_WORK_CAP = -15
 } gs_status_t;
 const char *gs_status_str(gs_status_t status);
 
@@ -163,3 +164,42 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out);
 gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t *out);
 gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
                             gs_real_t *out);
+
+/* se2.h (se2: SE(2) wheeled robot, Chapter 3) */
+#define GS_SE2_CIRCULATING ...
+#define GS_SE2_OSCILLATING ...
+#define GS_SE2_BRANCH_MAX ...
+#define GS_SE2_SCAN_CELLS ...
+#define GS_SE2_SOL_MAX ...
+#define GS_SE2_OBST_MAX ...
+#define GS_SE2_CHECK_SAMPLES ...
+#define GS_SE2_CAP_FREE ...
+#define GS_SE2_CAP_OBST ...
+#define GS_SE2_STAGE_DONE ...
+typedef struct {
+    gs_real_t H; gs_real_t M; gs_real_t c; gs_real_t cost; int32_t regime; int32_t branch;
+    gs_real_t mp; int32_t nhalf; gs_real_t r; gs_real_t scale; int32_t sv; int32_t sr;
+} gs_se2_sol_t;
+typedef struct { ...; } gs_se2_motion_t;
+typedef struct { gs_real_t X; gs_real_t Y; gs_real_t theta; gs_real_t v; gs_real_t omega; } gs_se2_state_t;
+typedef struct { gs_real_t x; gs_real_t y; gs_real_t r; } gs_se2_circle_t;
+typedef struct {
+    gs_real_t X; gs_real_t Y; gs_real_t theta; gs_real_t T; uint32_t n_obst; gs_se2_circle_t obst[...];
+} gs_se2_plan_req_t;
+typedef struct {
+    uint32_t n_found; int32_t n_seg; gs_se2_sol_t seg[2]; gs_real_t waypoint[3]; gs_real_t cost;
+    int32_t collision_free; gs_real_t clearance; gs_real_t end_err;
+} gs_se2_plan_out_t;
+typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_se2_progress_t;
+typedef struct { ...; } gs_se2_planner_t;
+gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs_real_t c, gs_real_t T);
+gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol, gs_real_t T);
+gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3], gs_real_t c, gs_real_t T);
+gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_state_t *out);
+gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *req);
+gs_status_t gs_se2_planner_resume(gs_se2_planner_t *p, uint32_t budget);
+gs_status_t gs_se2_planner_progress(const gs_se2_planner_t *p, gs_se2_progress_t *out);
+gs_status_t gs_se2_planner_result(const gs_se2_planner_t *p, gs_se2_plan_out_t *out);
+gs_status_t gs_se2_plan(gs_se2_planner_t *p, const gs_se2_plan_req_t *req, gs_se2_plan_out_t *out);
+gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t *z_out, gs_real_t *ratio_out);
+gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t *out);

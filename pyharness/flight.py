@@ -388,3 +388,110 @@ FLOAT = Binding(_geoslew_f, np.float32)
 #: float32 with GS_SOFT_KERNELS: the integer math and stepper kernels that Cortex-M3 runs
 SOFT = Binding(_geoslew_s, np.float32)
 DOUBLE = Binding(_geoslew_d, np.float64)
+
+
+# --------------------------------------------------------------------------- se2 (issue 15)
+SE2_REGIMES = {0: "circulating", 1: "oscillating"}
+
+
+def _se2_sol_dict(s: Any) -> dict[str, Any]:
+    return dict(H=float(s.H), M=float(s.M), c=float(s.c), cost=float(s.cost),
+                regime=SE2_REGIMES.get(int(s.regime), "?"), branch=int(s.branch), mp=float(s.mp),
+                nhalf=int(s.nhalf), r=float(s.r), scale=float(s.scale), sv=int(s.sv), sr=int(s.sr))
+
+
+class Se2:
+    """SE(2) robot of the C library (se2.h) through one binding: motions, planner, reach, unit speed."""
+
+    def __init__(self, binding: Binding) -> None:
+        self.b = binding
+        self.ffi, self.lib = binding.ffi, binding.lib
+
+    def _state(self, st: Any) -> dict[str, float]:
+        return dict(X=float(st.X), Y=float(st.Y), theta=float(st.theta), v=float(st.v), omega=float(st.omega))
+
+    def _sample(self, mo: Any, tau: ArrayLike) -> dict[str, np.ndarray]:
+        st = self.ffi.new("gs_se2_state_t *")
+        rows = []
+        for t in np.atleast_1d(np.asarray(tau, dtype=float)):
+            self.b.call("gs_se2_motion_eval", mo, float(t), st)
+            rows.append((st.X, st.Y, st.theta, st.v, st.omega))
+        a = np.array(rows, dtype=float).reshape(-1, 5)
+        return dict(X=a[:, 0], Y=a[:, 1], theta=a[:, 2], v=a[:, 3], omega=a[:, 4])
+
+    def motion(self, H: float, M: float, c: float, tau: ArrayLike, T: float = 1.0) -> dict[str, np.ndarray]:
+        mo = self.ffi.new("gs_se2_motion_t *")
+        self.b.call("gs_se2_motion_init", mo, float(H), float(M), float(c), float(T))
+        return self._sample(mo, tau)
+
+    def motion_costate(self, l0: ArrayLike, c: float, tau: ArrayLike, T: float = 1.0) -> dict[str, np.ndarray]:
+        mo = self.ffi.new("gs_se2_motion_t *")
+        self.b.call("gs_se2_motion_init_costate", mo, self.b.ptr(self.b.array(l0, 3)), float(c), float(T))
+        return self._sample(mo, tau)
+
+    def sol_path(self, sol: dict[str, Any], tau: ArrayLike, T: float) -> dict[str, np.ndarray]:
+        s = self.ffi.new("gs_se2_sol_t *")
+        for k in ("H", "M", "c", "cost", "mp", "r", "scale"):
+            setattr(s, k, float(sol[k]))
+        s.regime = 0 if sol["regime"] == "circulating" else 1
+        for k in ("branch", "nhalf", "sv", "sr"):
+            setattr(s, k, int(sol[k]))
+        mo = self.ffi.new("gs_se2_motion_t *")
+        self.b.call("gs_se2_motion_from_sol", mo, s, float(T))
+        return self._sample(mo, tau)
+
+    def _req(self, X: float, Y: float, theta: float, T: float, obstacles: Any = ()) -> Any:
+        q = self.ffi.new("gs_se2_plan_req_t *")
+        q.X, q.Y, q.theta, q.T = float(X), float(Y), float(theta), float(T)
+        obstacles = list(obstacles)
+        q.n_obst = len(obstacles)
+        if len(obstacles) > int(self.lib.GS_SE2_OBST_MAX):
+            raise GeoslewError("gs_se2_planner_begin", -7, "GS_ERR_RANGE", "too many obstacles")
+        for i, (ox, oy, r) in enumerate(obstacles):
+            q.obst[i].x, q.obst[i].y, q.obst[i].r = float(ox), float(oy), float(r)
+        return q
+
+    def planner(self) -> Any:
+        return self.ffi.new("gs_se2_planner_t *")
+
+    def plan(self, X: float, Y: float, theta: float, T: float = 1.0, obstacles: Any = (),
+             budget: int | None = None) -> dict[str, Any]:
+        """Plan through begin / resume(budget) / result; returns the result as a dict with
+        `status` (name), `work_used`, `resumes`."""
+        p = self.planner()
+        q = self._req(X, Y, theta, T, obstacles)
+        self.b.call("gs_se2_planner_begin", p, q)
+        resumes = 0
+        while True:
+            st = int(self.lib.gs_se2_planner_resume(p, int(budget) if budget else int(self.lib.GS_SE2_CAP_OBST) + 1))
+            resumes += 1
+            if st != int(self.lib.GS_PENDING):
+                break
+        out = self.ffi.new("gs_se2_plan_out_t *")
+        prog = self.ffi.new("gs_se2_progress_t *")
+        self.b.call("gs_se2_planner_progress", p, prog)
+        res: dict[str, Any] = dict(status=self.b.status_name(st), work_used=int(prog.work_used), resumes=resumes)
+        if st == 0:
+            self.b.call("gs_se2_planner_result", p, out)
+            res.update(n_found=int(out.n_found), n_seg=int(out.n_seg),
+                       seg=[_se2_sol_dict(out.seg[i]) for i in range(int(out.n_seg))],
+                       waypoint=[float(x) for x in out.waypoint], cost=float(out.cost),
+                       collision_free=bool(out.collision_free), clearance=float(out.clearance),
+                       end_err=float(out.end_err))
+        return res
+
+    def reach_ratio(self, theta: float, k: int = 0, n: int = 200) -> tuple[np.ndarray, np.ndarray]:
+        z = np.zeros(n, dtype=self.b.dtype)
+        r = np.zeros(n, dtype=self.b.dtype)
+        self.b.call("gs_se2_reach_ratio", float(theta), int(k), int(n), self.b.ptr(z), self.b.ptr(r))
+        return z.astype(float), r.astype(float)
+
+    def unit(self, l0: ArrayLike, t: ArrayLike) -> dict[str, np.ndarray]:
+        st = self.ffi.new("gs_se2_state_t *")
+        l = self.b.array(l0, 3)
+        rows = []
+        for x in np.atleast_1d(np.asarray(t, dtype=float)):
+            self.b.call("gs_se2_unit_eval", self.b.ptr(l), float(x), st)
+            rows.append((st.X, st.Y, st.theta, st.omega))
+        a = np.array(rows, dtype=float).reshape(-1, 4)
+        return dict(X=a[:, 0], Y=a[:, 1], theta=a[:, 2], omega=a[:, 3])

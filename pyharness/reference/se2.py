@@ -489,7 +489,7 @@ def unit_speed(l0, t):
         Y = t * np.sinc(th / (2 * math.pi)) * np.sin(th / 2) if l3 != 0 else np.zeros_like(t)
         return dict(X=X, Y=Y, theta=th, omega=np.full_like(t, l3))
     sM = math.sqrt(M)
-    beta = math.atan2(-l2, l1)          # p = √M (cos β, sin β): λ1 = √M cos(θ-β), λ2 = -√M sin(θ-β)
+    beta = math.atan2(l2, l1)           # p = R(θ)λ = √M (cos β, sin β): λ1 = √M cos(θ-β), λ2 = -√M sin(θ-β)
     phi0 = float(_wrap(-beta - math.pi))
     H = 0.5 * l3 * l3 + l1
     w0 = M ** 0.25

@@ -1,0 +1,1078 @@
+/* SE(2) wheeled robot (se2.h): thesis-family closed forms on m' = 1 - m, the resumable
+ * planner (one-variable root per winding branch, circle obstacles, two-segment fallback),
+ * the reachable-set ratio and the unit-speed elastica. docs/derivations.md §10. */
+#include "geoslew/se2.h"
+#include "geoslew/gsmath.h"
+
+#ifdef GS_REAL_DOUBLE
+#define SE2_PI_HI 3.141592653589793116
+#define SE2_PI_LO 1.224646799147353207e-16
+#define SE2_EPS 2.220446049250313e-16
+#define SE2_BIG 1.0e30
+#else
+#define SE2_PI_HI 3.14159274101257f
+#define SE2_PI_LO (-8.742278e-8f)
+#define SE2_EPS 1.1920929e-7f
+#define SE2_BIG 1.0e30f
+#endif
+#define SE2_HALF_PI (GS_R(0.5) * GS_PI)
+#define SE2_NB ((GS_SE2_BRANCH_MAX + 1) + (2 * GS_SE2_BRANCH_MAX + 2))
+#define SE2_LMAX GS_R(1.0e6)
+#define SE2_UNIT_TMAX GS_R(1.0e3)
+
+/* ------------------------------------------------------------------ elliptic helpers */
+typedef struct {
+    gs_real_t mp, m, K, D0;   /* m', m, K(m'), RD(0, m', 1) */
+} fe_ctx_t;
+
+static gs_status_t fe_init(fe_ctx_t *f, gs_real_t mp)
+{
+    gs_status_t st;
+    if (!(mp >= GS_SE2_MP_MIN) || mp > GS_R(1.0)) { return GS_ERR_RANGE; }
+    f->mp = mp;
+    f->m = GS_R(1.0) - mp;
+    st = gs_ell_kc(mp, &f->K);
+    if (st != GS_OK) { return st; }
+    return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
+}
+
+/* F and D = F - E of the amplitude n pi + r, |r| <= pi/2 (Carlson). */
+static gs_status_t fe_eval(const fe_ctx_t *f, int32_t n, gs_real_t r, gs_real_t *F, gs_real_t *D)
+{
+    gs_real_t s, c, x, y, rf, rd;
+    gs_status_t st;
+    gs_sincos(r, &s, &c);
+    x = c * c;
+    y = x + f->mp * s * s;
+    st = gs_ell_rf(x, y, GS_R(1.0), &rf);
+    if (st != GS_OK) { return st; }
+    st = gs_ell_rd(x, y, GS_R(1.0), &rd);
+    if (st != GS_OK) { return st; }
+    *F = GS_R(2.0) * (gs_real_t)n * f->K + s * rf;
+    *D = (f->m / GS_R(3.0)) * (GS_R(2.0) * (gs_real_t)n * f->D0 + s * s * s * rd);
+    return GS_OK;
+}
+
+/* phi = n pi + r with |r| <= pi/2 (|phi| bounded by the callers' range checks). */
+static void split_pi(gs_real_t phi, int32_t *n, gs_real_t *r)
+{
+    gs_real_t q = phi / GS_PI + GS_R(0.5);
+    int32_t k = (int32_t)q;
+    if ((gs_real_t)k > q) { k -= 1; }
+    *n = k;
+    *r = (phi - (gs_real_t)k * SE2_PI_HI) - (gs_real_t)k * SE2_PI_LO;
+}
+
+/* 1 - e^-z for z >= 0 without cancellation. */
+static gs_real_t em1(gs_real_t z)
+{
+    if (z < GS_R(1.0e-2)) {
+        return z * (GS_R(1.0) - z * (GS_R(0.5) - z * (GS_R(1.0) / GS_R(6.0) - z * GS_R(1.0) / GS_R(24.0))));
+    }
+    return GS_R(1.0) - gs_exp(-z);
+}
+
+static gs_real_t asin_r(gs_real_t x)
+{
+    gs_real_t c = GS_R(1.0) - x * x;
+    return gs_atan2(x, gs_sqrt(c > GS_R(0.0) ? c : GS_R(0.0)));
+}
+
+/* ------------------------------------------------------------------ motion */
+static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp)
+{
+    gs_status_t st;
+    t->regime = regime;
+    if (mp == GS_R(0.0)) {
+        /* separatrix: sn = tanh, cn = dn = sech; no period */
+        st = gs_ell_jacobi_init(&t->jc, mp);
+        if (st != GS_OK) { return st; }
+        t->K = GS_R(0.0);
+        t->m = GS_R(1.0);
+        return gs_ell_rd(GS_R(0.0), GS_R(1.0), GS_R(1.0), &t->D0); /* unused (no winding) */
+    } else {
+        fe_ctx_t f;
+        st = fe_init(&f, mp);
+        if (st != GS_OK) { return st; }
+        st = gs_ell_jacobi_init(&t->jc, mp);
+        if (st != GS_OK) { return st; }
+        t->K = f.K;
+        t->D0 = f.D0;
+        t->m = f.m;
+    }
+    return GS_OK;
+}
+
+/* am(u) = j pi + a and (sn, cn, dn) of u. */
+static gs_status_t motion_am(const gs_se2_motion_t *mo, gs_real_t u, int32_t *j, gs_real_t *a, gs_real_t scd[3])
+{
+    gs_real_t q, r;
+    int32_t k = 0;
+    gs_status_t st;
+    r = u;
+    if (mo->K > GS_R(0.0)) {
+        q = u / (GS_R(2.0) * mo->K);
+        if (!(gs_fabs(q) <= (gs_real_t)GS_ELL_JACOBI_J_MAX)) { return GS_ERR_RANGE; }
+        q = q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5));
+        k = (int32_t)q;
+        r = u - GS_R(2.0) * mo->K * (gs_real_t)k;
+    } else if (!(gs_fabs(u) <= GS_R(40.0))) {
+        return GS_ERR_RANGE;
+    }
+    st = gs_ell_jacobi_reduced(&mo->jc, r, scd);
+    if (st != GS_OK) { return st; }
+    *j = k;
+    *a = gs_atan2(scd[0], scd[1]);   /* cn r >= 0 for |r| <= K */
+    if ((k & 1) != 0) { scd[0] = -scd[0]; scd[1] = -scd[1]; }
+    return GS_OK;
+}
+
+/* force-frame point and heading at amplitude (n, a) with sn, cn, dn */
+static gs_status_t motion_point(const gs_se2_motion_t *mo, int32_t n, gs_real_t a, const gs_real_t scd[3],
+                                gs_real_t P[2], gs_real_t *psi)
+{
+    fe_ctx_t f;
+    gs_real_t F, D, sn = scd[0], cn = scd[1], dn = scd[2], smu, omc;
+    gs_status_t st;
+    f.mp = mo->jc.mc;
+    f.m = mo->m;
+    f.K = mo->K;
+    f.D0 = mo->D0;
+    st = fe_eval(&f, n, a, &F, &D);
+    if (st != GS_OK) { return st; }
+    (void)F;
+    if (mo->regime == GS_SE2_CIRCULATING) {
+        P[0] = mo->scale * mo->m * sn * sn / (GS_R(1.0) + dn);
+        P[1] = mo->scale * D;
+        *psi = (gs_real_t)n * GS_PI + a;
+    } else {
+        smu = gs_sqrt(mo->m);
+        omc = cn > GS_R(0.0) ? sn * sn / (GS_R(1.0) + cn) : GS_R(1.0) - cn;
+        P[0] = mo->scale * smu * omc;
+        P[1] = mo->scale * D;
+        *psi = gs_atan2(smu * sn, dn);
+    }
+    return GS_OK;
+}
+
+static gs_status_t check_T(gs_real_t T)
+{
+    if (!gs_isfinite(T)) { return GS_ERR_NONFINITE; }
+    if (!(T > GS_R(0.0)) || T > GS_SE2_T_MAX) { return GS_ERR_RANGE; }
+    return GS_OK;
+}
+
+static void motion_frame_identity(gs_se2_motion_t *t)
+{
+    t->u0 = GS_R(0.0);
+    t->dir = GS_R(1.0);
+    t->psi_base = GS_R(0.0);
+    t->cr = GS_R(1.0);
+    t->sr_ = GS_R(0.0);
+    t->P0[0] = GS_R(0.0);
+    t->P0[1] = GS_R(0.0);
+    t->fx = GS_R(1.0);
+    t->fy = GS_R(1.0);
+    t->fth = GS_R(1.0);
+    t->end_exact = 0;
+    t->end_n = 0;
+    t->end_r = GS_R(0.0);
+}
+
+gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs_real_t c, gs_real_t T)
+{
+    gs_se2_motion_t t;
+    gs_real_t mp, twoH;
+    int32_t reg;
+    gs_status_t st;
+    if (mo == 0) { return GS_ERR_NULL; }
+    if (!gs_isfinite(H) || !gs_isfinite(M) || !gs_isfinite(c)) { return GS_ERR_NONFINITE; }
+    st = check_T(T);
+    if (st != GS_OK) { return st; }
+    if (!(H > GS_R(0.0)) || H > SE2_LMAX || !(M >= GS_R(0.0)) || M > SE2_LMAX) { return GS_ERR_RANGE; }
+    if (!(c >= GS_SE2_C_MIN) || c > GS_SE2_C_MAX) { return GS_ERR_RANGE; }
+    if (M == GS_R(0.0)) { return GS_ERR_RANGE; }  /* rotation in place: no force direction */
+    memset(&t, 0, sizeof t);
+    motion_frame_identity(&t);
+    twoH = GS_R(2.0) * H;
+    if (M <= twoH) {
+        reg = GS_SE2_CIRCULATING;
+        mp = (twoH - M) / twoH;
+        t.rate = gs_sqrt(twoH / c);
+        t.scale = gs_sqrt(c * twoH / M);
+        t.vsc = gs_sqrt(M);
+        t.wsc = t.rate;
+    } else {
+        reg = GS_SE2_OSCILLATING;
+        mp = (M - twoH) / M;
+        t.rate = gs_sqrt(M / c);
+        t.scale = gs_sqrt(c);
+        t.vsc = gs_sqrt(twoH);
+        t.wsc = gs_sqrt(twoH / c);
+    }
+    if (mp != GS_R(0.0) && mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
+    st = motion_setup(&t, reg, mp);
+    if (st != GS_OK) { return st; }
+    t.T = T;
+    t.H = H; t.M = M; t.c = c;
+    t.ready = 1;
+    *mo = t;
+    return GS_OK;
+}
+
+static gs_status_t sol_ok(const gs_se2_sol_t *s)
+{
+    if (!gs_isfinite(s->mp) || !gs_isfinite(s->r) || !gs_isfinite(s->scale) || !gs_isfinite(s->H)
+        || !gs_isfinite(s->M) || !gs_isfinite(s->c)) { return GS_ERR_NONFINITE; }
+    if (s->regime != GS_SE2_CIRCULATING && s->regime != GS_SE2_OSCILLATING) { return GS_ERR_RANGE; }
+    if (!(s->mp >= GS_SE2_MP_MIN) || s->mp > GS_R(1.0)) { return GS_ERR_RANGE; }
+    if (s->nhalf < 0 || s->nhalf > 4 * GS_SE2_BRANCH_MAX + 4 || !(gs_fabs(s->r) <= GS_R(1.6))) { return GS_ERR_RANGE; }
+    if (!(s->scale > GS_R(0.0)) || s->scale > SE2_LMAX) { return GS_ERR_RANGE; }
+    if ((s->sv != 1 && s->sv != -1) || (s->sr != 1 && s->sr != -1)) { return GS_ERR_RANGE; }
+    if (!(s->H > GS_R(0.0)) || s->H > SE2_LMAX * SE2_LMAX || !(s->M > GS_R(0.0)) || s->M > SE2_LMAX * SE2_LMAX
+        || !(s->c > GS_R(0.0))) { return GS_ERR_RANGE; }
+    return GS_OK;
+}
+
+gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol, gs_real_t T)
+{
+    gs_se2_motion_t t;
+    fe_ctx_t f;
+    gs_real_t F, D;
+    gs_status_t st;
+    if (mo == 0 || sol == 0) { return GS_ERR_NULL; }
+    st = sol_ok(sol);
+    if (st != GS_OK) { return st; }
+    st = check_T(T);
+    if (st != GS_OK) { return st; }
+    memset(&t, 0, sizeof t);
+    motion_frame_identity(&t);
+    st = fe_init(&f, sol->mp);
+    if (st != GS_OK) { return st; }
+    st = fe_eval(&f, sol->nhalf, sol->r, &F, &D);
+    if (st != GS_OK) { return st; }
+    t.rate = F;
+    t.scale = sol->scale;
+    if (sol->regime == GS_SE2_CIRCULATING) {
+        t.vsc = gs_sqrt(sol->M);
+    } else {
+        t.vsc = gs_sqrt(GS_R(2.0) * sol->H);
+    }
+    t.wsc = gs_sqrt(GS_R(2.0) * sol->H / sol->c);
+    st = motion_setup(&t, sol->regime, sol->mp);
+    if (st != GS_OK) { return st; }
+    t.end_exact = 1;
+    t.end_n = sol->nhalf;
+    t.end_r = sol->r;
+    t.fx = (gs_real_t)sol->sv;
+    t.fy = (gs_real_t)sol->sr;
+    t.T = T;
+    t.H = sol->H; t.M = sol->M; t.c = sol->c;
+    t.ready = 1;
+    *mo = t;
+    return GS_OK;
+}
+
+gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3], gs_real_t c, gs_real_t T)
+{
+    gs_se2_motion_t t;
+    gs_real_t l1, l2, l3, M, H, twoH, mp, psi0, sp, cp, scd[3], a, d0, smu, sphi, cphi, phi, F, D, P[2], psi;
+    int32_t n, j, reg;
+    fe_ctx_t f;
+    gs_status_t st;
+    if (mo == 0 || l0 == 0) { return GS_ERR_NULL; }
+    if (!gs_all_finite(l0, 3u) || !gs_isfinite(c)) { return GS_ERR_NONFINITE; }
+    st = check_T(T);
+    if (st != GS_OK) { return st; }
+    l1 = l0[0]; l2 = l0[1]; l3 = l0[2];
+    if (gs_fabs(l1) > SE2_LMAX || gs_fabs(l2) > SE2_LMAX || gs_fabs(l3) > SE2_LMAX) { return GS_ERR_RANGE; }
+    if (!(c >= GS_SE2_C_MIN) || c > GS_SE2_C_MAX) { return GS_ERR_RANGE; }
+    M = l1 * l1 + l2 * l2;
+    H = GS_R(0.5) * (l1 * l1 + l3 * l3 / c);
+    if (!(M > GS_R(0.0)) || !(H > GS_R(0.0))) { return GS_ERR_RANGE; }
+    memset(&t, 0, sizeof t);
+    motion_frame_identity(&t);
+    twoH = GS_R(2.0) * H;
+    psi0 = gs_atan2(l1, l2);
+    gs_sincos(psi0, &sp, &cp);
+    t.cr = cp;
+    t.sr_ = sp;
+    if (M < twoH) {
+        reg = GS_SE2_CIRCULATING;
+        mp = (l3 * l3 / c - l2 * l2) / twoH;
+        if (mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
+        t.dir = l3 >= GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
+        t.rate = gs_sqrt(twoH / c);
+        t.scale = gs_sqrt(c * twoH / M);
+        t.vsc = gs_sqrt(M);
+        t.wsc = t.rate;
+        st = motion_setup(&t, reg, mp);
+        if (st != GS_OK) { return st; }
+        st = fe_init(&f, mp);
+        if (st != GS_OK) { return st; }
+        split_pi(t.dir * psi0, &n, &a);
+        st = fe_eval(&f, n, a, &F, &D);
+        if (st != GS_OK) { return st; }
+        t.u0 = F;
+    } else {
+        reg = GS_SE2_OSCILLATING;
+        mp = (M - twoH) / M;
+        if (mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
+        t.rate = gs_sqrt(M / c);
+        t.scale = gs_sqrt(c);
+        t.wsc = gs_sqrt(twoH / c);
+        st = motion_setup(&t, reg, mp);
+        if (st != GS_OK) { return st; }
+        /* centre psic = 0 or pi: the equilibrium of c psi'' = -(M/2) sin 2psi nearest psi0 */
+        if (cp >= GS_R(0.0)) { d0 = psi0; t.vsc = gs_sqrt(twoH); }
+        else { d0 = psi0 >= GS_R(0.0) ? psi0 - GS_PI : psi0 + GS_PI; t.vsc = -gs_sqrt(twoH); }
+        smu = gs_sqrt(t.m);
+        gs_sincos(d0, &sphi, &cphi);
+        sphi = gs_clamp(sphi / smu, GS_R(-1.0), GS_R(1.0));
+        cphi = gs_sqrt(gs_max(GS_R(0.0), GS_R(1.0) - sphi * sphi));
+        if (l3 < GS_R(0.0)) { cphi = -cphi; }
+        phi = gs_atan2(sphi, cphi);
+        st = fe_init(&f, mp);
+        if (st != GS_OK) { return st; }
+        split_pi(phi, &n, &a);
+        st = fe_eval(&f, n, a, &F, &D);
+        if (st != GS_OK) { return st; }
+        t.u0 = F;
+    }
+    st = motion_am(&t, t.u0, &j, &a, scd);
+    if (st != GS_OK) { return st; }
+    st = motion_point(&t, j, a, scd, P, &psi);
+    if (st != GS_OK) { return st; }
+    t.P0[0] = P[0];
+    t.P0[1] = P[1];
+    t.psi_base = psi;   /* am(u0), or asin(sqrt(mu) sn w0) about the oscillation centre */
+    t.T = T;
+    t.H = H; t.M = M; t.c = c;
+    t.ready = 1;
+    *mo = t;
+    return GS_OK;
+}
+
+gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_state_t *out)
+{
+    gs_real_t u, scd[3], a, P[2], psi, dx, dy, th, v, w, X, Y, s, cc;
+    int32_t j;
+    gs_status_t st;
+    if (mo == 0 || out == 0) { return GS_ERR_NULL; }
+    if (mo->ready != 1) { return GS_ERR_NOT_INIT; }
+    if (!gs_isfinite(tau)) { return GS_ERR_NONFINITE; }
+    if (!(tau >= GS_R(0.0)) || tau > mo->T) { return GS_ERR_TIME; }
+    if (mo->end_exact == 1 && tau == mo->T) {
+        j = mo->end_n;
+        a = mo->end_r;
+        gs_sincos(a, &s, &cc);
+        if ((j & 1) != 0) { s = -s; cc = -cc; }
+        scd[0] = s;
+        scd[1] = cc;
+        scd[2] = gs_sqrt(cc * cc + mo->jc.mc * s * s);   /* dn = sqrt(1 - m sn^2) */
+    } else {
+        u = mo->u0 + mo->rate * (tau / mo->T);
+        st = motion_am(mo, u, &j, &a, scd);
+        if (st != GS_OK) { return st; }
+    }
+    st = motion_point(mo, j, a, scd, P, &psi);
+    if (st != GS_OK) { return st; }
+    if (mo->regime == GS_SE2_CIRCULATING) {
+        dx = mo->dir * (P[0] - mo->P0[0]);
+        dy = P[1] - mo->P0[1];
+        th = mo->dir * (psi - mo->psi_base);
+        v = mo->dir * mo->vsc * scd[0];
+        w = mo->dir * mo->wsc * scd[2];
+    } else {
+        dx = P[0] - mo->P0[0];
+        dy = P[1] - mo->P0[1];
+        th = psi - mo->psi_base;
+        v = mo->vsc * scd[0];
+        w = mo->wsc * scd[1];
+    }
+    /* world = R(-psi0) force frame */
+    X = mo->cr * dx + mo->sr_ * dy;
+    Y = -mo->sr_ * dx + mo->cr * dy;
+    out->X = mo->fx * X;
+    out->Y = mo->fx * mo->fy * Y;
+    out->theta = mo->fy * th;
+    out->v = mo->fx * v / mo->T;
+    out->omega = mo->fy * w / mo->T;
+    if (!gs_isfinite(out->X) || !gs_isfinite(out->Y) || !gs_isfinite(out->theta) || !gs_isfinite(out->v)
+        || !gs_isfinite(out->omega)) { return GS_ERR_NONFINITE; }
+    return GS_OK;
+}
+
+/* ------------------------------------------------------------------ single-segment search */
+/* Branch b: 0..BRANCH_MAX circulating k = b; then oscillating j = b - (BRANCH_MAX + 1). */
+
+/* Ratio X/Y at z of branch b; also the amplitude (n, r) and m'. Returns GS_ERR_RANGE for
+ * a branch that does not exist for this target. */
+static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_real_t *ratio,
+                               int32_t *n_out, gs_real_t *r_out, gs_real_t *mp_out, fe_ctx_t *f)
+{
+    gs_real_t mp, r, sr, cr, dn, F, D, mu, smu, st2, ct2, a, omc;
+    int32_t n, n0, j, half;
+    gs_status_t st;
+    if (b <= GS_SE2_BRANCH_MAX) {
+        split_pi(s->th0, &n0, &r);
+        n = n0 + 2 * b;
+        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_RANGE; }
+        mp = gs_exp(-z);
+        st = fe_init(f, mp);
+        if (st != GS_OK) { return st; }
+        st = fe_eval(f, n, r, &F, &D);
+        if (st != GS_OK) { return st; }
+        gs_sincos(r, &sr, &cr);
+        dn = gs_sqrt(cr * cr + mp * sr * sr);
+        if (!(D > GS_R(0.0))) { return GS_ERR_RANGE; }
+        *ratio = f->m * sr * sr / ((GS_R(1.0) + dn) * D);
+    } else {
+        j = b - (GS_SE2_BRANCH_MAX + 1);
+        if (!(gs_fabs(s->thw) < SE2_HALF_PI)) { return GS_ERR_RANGE; }
+        gs_sincos(s->thw, &st2, &ct2);
+        mp = ct2 * ct2 * gs_exp(-z);
+        st = fe_init(f, mp);
+        if (st != GS_OK) { return st; }
+        mu = f->m;
+        smu = gs_sqrt(mu);
+        /* a = asin(sin th / sqrt(mu)), cos a = |cos th| sqrt(1 - e^-z) / sqrt(mu) */
+        a = gs_atan2(st2 / smu, ct2 * gs_sqrt(em1(z)) / smu);
+        half = j / 2;
+        if (s->thw >= GS_R(0.0)) {
+            if ((j & 1) == 0) { n = 2 * half; r = a; } else { n = 2 * half + 1; r = -a; }
+        } else {
+            if ((j & 1) == 0) { n = 2 * half + 1; r = -a; } else { n = 2 * half + 2; r = a; }
+        }
+        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_RANGE; }
+        st = fe_eval(f, n, r, &F, &D);
+        if (st != GS_OK) { return st; }
+        gs_sincos(r, &sr, &cr);
+        /* 1 - cos(n pi + r) */
+        omc = ((n & 1) == 0) ? sr * sr / (GS_R(1.0) + cr) : GS_R(1.0) + cr;
+        if (!(D > GS_R(0.0))) { return GS_ERR_RANGE; }
+        *ratio = smu * omc / D;
+    }
+    *n_out = n;
+    *r_out = r;
+    *mp_out = mp;
+    return GS_OK;
+}
+
+static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t th)
+{
+    gs_real_t q;
+    int32_t k;
+    memset(s, 0, sizeof *s);
+    s->X = X; s->Y = Y; s->theta = th;
+    s->sv = 1; s->sr = 1;
+    if (X < GS_R(0.0)) { X = -X; Y = -Y; s->sv = -1; }
+    if (Y < GS_R(0.0)) { Y = -Y; th = -th; s->sr = -1; }
+    s->Xr = X;
+    if (!(X > GS_R(0.0)) || !(Y > GS_R(0.0))) { s->done = 1; return; }
+    s->R = X / Y;
+    /* th0 = th mod 2 pi in (0, 2 pi]; thw = th wrapped to (-pi, pi] */
+    q = th / GS_TWO_PI;
+    k = (int32_t)q;
+    if ((gs_real_t)k > q) { k -= 1; }
+    s->th0 = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
+    if (!(s->th0 > GS_R(0.0))) { s->th0 += GS_TWO_PI; }
+    if (s->th0 > GS_TWO_PI) { s->th0 -= GS_TWO_PI; }
+    s->thw = s->th0 > GS_PI ? s->th0 - GS_TWO_PI : s->th0;
+    s->branch = 0;
+    s->cell = 0;
+}
+
+static gs_real_t cell_z(int32_t i)
+{
+    return GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / (gs_real_t)GS_SE2_SCAN_CELLS);
+}
+
+/* Build a solution from a root z of branch b; 0 on success. */
+static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_sol_t *o)
+{
+    fe_ctx_t f;
+    gs_real_t ratio, r, mp, sr, cr, F, D, dn, sc, omc;
+    int32_t n;
+    if (branch_eval(s, b, z, &ratio, &n, &r, &mp, &f) != GS_OK) { return 1; }
+    if (fe_eval(&f, n, r, &F, &D) != GS_OK) { return 1; }
+    gs_sincos(r, &sr, &cr);
+    memset(o, 0, sizeof *o);
+    o->mp = mp; o->nhalf = n; o->r = r; o->sv = s->sv; o->sr = s->sr;
+    if (b <= GS_SE2_BRANCH_MAX) {
+        dn = gs_sqrt(cr * cr + mp * sr * sr);
+        sc = s->Xr * (GS_R(1.0) + dn) / (f.m * sr * sr);
+        o->regime = GS_SE2_CIRCULATING;
+        o->branch = b;
+        o->scale = sc;
+        o->c = f.m * sc * sc;
+        o->H = GS_R(0.5) * F * F * o->c;
+        o->M = GS_R(2.0) * o->H * f.m;
+    } else {
+        omc = ((n & 1) == 0) ? sr * sr / (GS_R(1.0) + cr) : GS_R(1.0) + cr;
+        sc = s->Xr / (gs_sqrt(f.m) * omc);
+        o->regime = GS_SE2_OSCILLATING;
+        o->branch = b - (GS_SE2_BRANCH_MAX + 1);
+        o->scale = sc;
+        o->c = sc * sc;
+        o->M = o->c * F * F;
+        o->H = GS_R(0.5) * f.m * o->M;
+    }
+    o->cost = o->H;
+    return sol_ok(o) == GS_OK ? 0 : 1;
+}
+
+static void search_add(gs_se2_search_t *s, const gs_se2_sol_t *o)
+{
+    uint32_t i, pos;
+    s->found += 1u;
+    pos = s->nsol;
+    for (i = 0u; i < s->nsol; ++i) {
+        if (o->cost < s->sol[i].cost) { pos = i; break; }
+    }
+    if (pos >= (uint32_t)GS_SE2_SOL_MAX) { return; }
+    i = (s->nsol < (uint32_t)GS_SE2_SOL_MAX) ? s->nsol : (uint32_t)GS_SE2_SOL_MAX - 1u;
+    for (; i > pos; --i) { s->sol[i] = s->sol[i - 1u]; }
+    s->sol[pos] = *o;
+    if (s->nsol < (uint32_t)GS_SE2_SOL_MAX) { s->nsol += 1u; }
+}
+
+/* One unit of search work (one ratio evaluation). */
+static void search_step(gs_se2_search_t *s)
+{
+    fe_ctx_t f;
+    gs_real_t z, g, ratio, r, mp, tolz;
+    int32_t n;
+    gs_se2_sol_t o;
+    if (s->done) { return; }
+    if (s->rf_active) {
+        if (gs_fabs(s->rf_gb - s->rf_ga) > GS_R(0.0)) {
+            z = s->rf_b - s->rf_gb * (s->rf_b - s->rf_a) / (s->rf_gb - s->rf_ga);
+        } else {
+            z = GS_R(0.5) * (s->rf_a + s->rf_b);
+        }
+        if (!(z > gs_min(s->rf_a, s->rf_b)) || !(z < gs_max(s->rf_a, s->rf_b)) || (s->rf_iter % 4) == 3) {
+            z = GS_R(0.5) * (s->rf_a + s->rf_b);   /* bisection: guaranteed progress */
+        }
+        s->rf_iter += 1;
+        if (branch_eval(s, s->rf_branch, z, &ratio, &n, &r, &mp, &f) != GS_OK) {
+            s->rf_active = 0;
+            return;
+        }
+        g = ratio / s->R - GS_R(1.0);
+        if (g * s->rf_gb < GS_R(0.0)) {
+            s->rf_a = s->rf_b; s->rf_ga = s->rf_gb;
+        } else {
+            s->rf_ga *= GS_R(0.5);
+        }
+        s->rf_b = z; s->rf_gb = g;
+        tolz = GS_R(4.0) * SE2_EPS * gs_max(GS_R(1.0), z);
+        if (g == GS_R(0.0) || gs_fabs(s->rf_b - s->rf_a) <= tolz || gs_fabs(g) <= GS_R(2.0) * SE2_EPS
+            || s->rf_iter >= GS_SE2_REFINE_MAX) {
+            s->rf_active = 0;
+            if (search_make_sol(s, s->rf_branch, z, &o) == 0) { search_add(s, &o); }
+        }
+        return;
+    }
+    if (s->branch >= SE2_NB) { s->done = 1; return; }
+    z = cell_z(s->cell);
+    if (branch_eval(s, s->branch, z, &ratio, &n, &r, &mp, &f) != GS_OK) {
+        if (s->cell == 0) {   /* branch absent for this target: skip it */
+            s->branch += 1;
+            return;
+        }
+        g = SE2_BIG;          /* gap: no bracket across it */
+        s->z_prev = z; s->g_prev = g;
+    } else {
+        g = ratio / s->R - GS_R(1.0);
+        if (s->cell > 0 && s->g_prev != SE2_BIG) {
+            if (g == GS_R(0.0)) {
+                if (search_make_sol(s, s->branch, z, &o) == 0) { search_add(s, &o); }
+            } else if (g * s->g_prev < GS_R(0.0)) {
+                s->rf_active = 1; s->rf_iter = 0; s->rf_branch = s->branch;
+                s->rf_a = s->z_prev; s->rf_ga = s->g_prev;
+                s->rf_b = z; s->rf_gb = g;
+            }
+        }
+        s->z_prev = z; s->g_prev = g;
+    }
+    s->cell += 1;
+    if (s->cell > GS_SE2_SCAN_CELLS) {
+        s->cell = 0;
+        s->branch += 1;
+        s->g_prev = SE2_BIG;
+    }
+}
+
+/* ------------------------------------------------------------------ planner */
+/* Pose composition: world = p0 + R(th0) local. */
+static void pose_apply(const gs_real_t p0[3], gs_real_t x, gs_real_t y, gs_real_t *X, gs_real_t *Y)
+{
+    gs_real_t s, c;
+    gs_sincos(p0[2], &s, &c);
+    *X = p0[0] + c * x - s * y;
+    *Y = p0[1] + s * x + c * y;
+}
+
+/* Least distance to an obstacle surface (negative inside); *which = that obstacle. */
+static gs_real_t clearance_at(const gs_se2_plan_req_t *q, gs_real_t X, gs_real_t Y, uint32_t *which)
+{
+    uint32_t i;
+    gs_real_t best = SE2_BIG, dx, dy, d;
+    for (i = 0u; i < q->n_obst; ++i) {
+        dx = X - q->obst[i].x;
+        dy = Y - q->obst[i].y;
+        d = gs_sqrt(dx * dx + dy * dy) - q->obst[i].r;
+        if (d < best) { best = d; if (which != 0) { *which = i; } }
+    }
+    return best;
+}
+
+/* Largest scaled speed of a solution (sup |v| over the extremal). */
+static gs_real_t sol_vmax(const gs_se2_sol_t *o)
+{
+    return o->regime == GS_SE2_CIRCULATING ? gs_sqrt(o->M) : gs_sqrt(GS_R(2.0) * o->H);
+}
+
+static gs_real_t wrap_pi(gs_real_t a)
+{
+    int32_t i;
+    for (i = 0; i < 64 && a > GS_PI; ++i) { a -= GS_TWO_PI; }
+    for (i = 0; i < 64 && a <= -GS_PI; ++i) { a += GS_TWO_PI; }
+    return a;
+}
+
+static gs_status_t req_check(const gs_se2_plan_req_t *q)
+{
+    uint32_t i;
+    gs_real_t d;
+    if (!gs_isfinite(q->X) || !gs_isfinite(q->Y) || !gs_isfinite(q->theta) || !gs_isfinite(q->T)) { return GS_ERR_NONFINITE; }
+    if (gs_fabs(q->X) > GS_SE2_POS_MAX || gs_fabs(q->Y) > GS_SE2_POS_MAX || gs_fabs(q->theta) > GS_R(1.0e3)) { return GS_ERR_RANGE; }
+    if (!(q->T > GS_R(0.0)) || q->T > GS_SE2_T_MAX) { return GS_ERR_RANGE; }
+    if (q->n_obst > (uint32_t)GS_SE2_OBST_MAX) { return GS_ERR_RANGE; }
+    for (i = 0u; i < q->n_obst; ++i) {
+        if (!gs_isfinite(q->obst[i].x) || !gs_isfinite(q->obst[i].y) || !gs_isfinite(q->obst[i].r)) { return GS_ERR_NONFINITE; }
+        if (gs_fabs(q->obst[i].x) > GS_SE2_POS_MAX || gs_fabs(q->obst[i].y) > GS_SE2_POS_MAX
+            || !(q->obst[i].r > GS_R(0.0)) || q->obst[i].r > GS_SE2_POS_MAX) { return GS_ERR_RANGE; }
+    }
+    d = clearance_at(q, GS_R(0.0), GS_R(0.0), 0);
+    if (!(d > GS_R(0.0))) { return GS_ERR_RANGE; }
+    d = clearance_at(q, q->X, q->Y, 0);
+    if (!(d > GS_R(0.0))) { return GS_ERR_RANGE; }
+    return GS_OK;
+}
+
+gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *req)
+{
+    gs_status_t st;
+    if (p == 0 || req == 0) { return GS_ERR_NULL; }
+    st = req_check(req);
+    if (st != GS_OK) { return st; }
+    memset(p, 0, sizeof *p);
+    p->req = *req;
+    p->status = (int32_t)GS_PENDING;
+    p->stage = GS_SE2_STAGE_SCAN;
+    p->work_cap = req->n_obst > 0u ? GS_SE2_CAP_OBST : GS_SE2_CAP_FREE;
+    search_init(&p->s, req->X, req->Y, wrap_pi(req->theta));
+    p->s.theta = req->theta;
+    p->clr = SE2_BIG;
+    p->begun = 1;
+    return GS_OK;
+}
+
+/* Check of solution o of the current search, in frame p0 (segment time Tseg): one sample per
+ * call (or just the endpoint without obstacles). Returns 1 when the check of o is complete;
+ * then *ok_end and *free tell the outcome, *clr the clearance (minus the sampling margin). */
+static int check_step(gs_se2_planner_t *p, const gs_se2_sol_t *o, const gs_real_t p0[3], gs_real_t Tseg,
+                      const gs_real_t tgt[3], int *ok_end, int *is_free, gs_real_t *clr_out)
+{
+    gs_se2_state_t x;
+    gs_real_t X, Y, tau, d, tol, margin, e;
+    uint32_t w = 0u;
+    uint32_t nsamp = p->req.n_obst > 0u ? (uint32_t)GS_SE2_CHECK_SAMPLES : 0u;
+    if (p->ck == 0u) {
+        if (gs_se2_motion_from_sol(&p->mo, o, Tseg) != GS_OK) { *ok_end = 0; *is_free = 0; return 1; }
+        p->clr = SE2_BIG;
+    }
+    if (p->ck < nsamp) {
+        tau = Tseg * ((gs_real_t)p->ck / (gs_real_t)nsamp);
+        if (gs_se2_motion_eval(&p->mo, tau, &x) != GS_OK) { *ok_end = 0; *is_free = 0; p->ck = 0u; return 1; }
+        pose_apply(p0, x.X, x.Y, &X, &Y);
+        d = clearance_at(&p->req, X, Y, &w);
+        if (d < p->clr) { p->clr = d; p->clr_obst = w; }
+        p->ck += 1u;
+        return 0;
+    }
+    /* endpoint: the forward model at T against the target (in the segment frame) */
+    p->ck = 0u;
+    if (gs_se2_motion_eval(&p->mo, Tseg, &x) != GS_OK) { *ok_end = 0; *is_free = 0; return 1; }
+    tol = GS_SE2_END_TOL * gs_max(GS_R(1.0), gs_max(gs_fabs(tgt[0]), gs_fabs(tgt[1])));
+    e = gs_max(gs_fabs(x.X - tgt[0]), gs_fabs(x.Y - tgt[1]));
+    e = gs_max(e, gs_fabs(wrap_pi(x.theta - tgt[2])));
+    *ok_end = (e <= tol) ? 1 : 0;
+    if (nsamp > 0u) {
+        pose_apply(p0, x.X, x.Y, &X, &Y);
+        d = clearance_at(&p->req, X, Y, &w);
+        if (d < p->clr) { p->clr = d; p->clr_obst = w; }
+        /* between samples the robot moves at most vmax dt/2 (scaled speed, dt = 1/nsamp) */
+        margin = GS_R(0.5) * sol_vmax(o) / (gs_real_t)nsamp;
+        *clr_out = p->clr - margin;
+        *is_free = (*clr_out > GS_R(0.0)) ? 1 : 0;
+    } else {
+        *clr_out = SE2_BIG;
+        *is_free = 1;
+    }
+    p->chk_err = e;
+    return 1;
+}
+
+static const gs_real_t se2_zero_pose[3] = { GS_R(0.0), GS_R(0.0), GS_R(0.0) };
+
+/* Waypoint candidate i around the obstacle the least-cost path met (p->wp_obst): a point at
+ * 1.35 r or 1.9 r from its centre in one of GS_SE2_WP_DIRS directions, heading towards the
+ * target, halfway between the start->waypoint and waypoint->target directions, or halfway
+ * between the latter and the final heading. 0 when valid (outside every obstacle). */
+static int waypoint_pose(const gs_se2_planner_t *p, int32_t i, gs_real_t wp[3])
+{
+    const gs_se2_circle_t *ob = &p->req.obst[p->wp_obst];
+    int32_t id = i / (GS_SE2_WP_RADII * GS_SE2_WP_HEADINGS);
+    int32_t ir = (i / GS_SE2_WP_HEADINGS) % GS_SE2_WP_RADII;
+    int32_t ih = i % GS_SE2_WP_HEADINGS;
+    gs_real_t ang = GS_TWO_PI * (gs_real_t)id / (gs_real_t)GS_SE2_WP_DIRS;
+    gs_real_t rad = ob->r * (ir == 0 ? GS_R(1.35) : GS_R(1.9));
+    gs_real_t s, c, h1, h2;
+    gs_sincos(ang, &s, &c);
+    wp[0] = ob->x + rad * c;
+    wp[1] = ob->y + rad * s;
+    if (!(clearance_at(&p->req, wp[0], wp[1], 0) > GS_R(0.05) * ob->r)) { return 1; }
+    if (gs_fabs(wp[0]) > GS_SE2_POS_MAX || gs_fabs(wp[1]) > GS_SE2_POS_MAX) { return 1; }
+    h1 = gs_atan2(wp[1], wp[0]);
+    h2 = gs_atan2(p->req.Y - wp[1], p->req.X - wp[0]);
+    if (ih == 0) { wp[2] = h2; }
+    else if (ih == 1) { wp[2] = h1 + GS_R(0.5) * wrap_pi(h2 - h1); }
+    else { wp[2] = h2 + GS_R(0.5) * wrap_pi(p->req.theta - h2); }
+    wp[2] = wrap_pi(wp[2]);
+    return 0;
+}
+
+static gs_status_t finish(gs_se2_planner_t *p, gs_status_t st)
+{
+    p->status = (int32_t)st;
+    p->stage = GS_SE2_STAGE_DONE;
+    return st;
+}
+
+static void out_single(gs_se2_planner_t *p, const gs_se2_sol_t *o, gs_real_t clr)
+{
+    memset(&p->out, 0, sizeof p->out);
+    p->out.n_found = p->n_found0;
+    p->out.n_seg = 1;
+    p->out.seg[0] = *o;
+    p->out.cost = o->cost;
+    p->out.collision_free = 1;
+    p->out.clearance = clr;
+    p->out.end_err = p->chk_err;
+}
+
+/* One unit of planner work; returns GS_PENDING or a final status. */
+static gs_status_t planner_unit(gs_se2_planner_t *p)
+{
+    int ok_end = 0, is_free = 0;
+    gs_real_t clr = SE2_BIG, tgt[3], dx, dy, s, c, cost;
+    const int32_t ncand = GS_SE2_WP_DIRS * GS_SE2_WP_RADII * GS_SE2_WP_HEADINGS;
+    tgt[0] = p->req.X; tgt[1] = p->req.Y; tgt[2] = p->req.theta;
+    if (p->stage == GS_SE2_STAGE_SCAN) {
+        search_step(&p->s);
+        if (p->s.done) {
+            p->n_found0 = p->s.found;
+            if (p->s.nsol == 0u) { return finish(p, GS_ERR_NO_FEASIBLE_PLAN); }
+            p->stage = GS_SE2_STAGE_CHECK;
+            p->ci = 0u; p->ck = 0u;
+            p->wp_any = 0;
+        }
+        return GS_PENDING;
+    }
+    if (p->stage == GS_SE2_STAGE_CHECK) {
+        if (check_step(p, &p->s.sol[p->ci], se2_zero_pose, p->req.T, tgt, &ok_end, &is_free, &clr) == 0) {
+            return GS_PENDING;
+        }
+        if (ok_end && is_free) {
+            out_single(p, &p->s.sol[p->ci], clr);
+            return finish(p, GS_OK);
+        }
+        if (ok_end && p->wp_any == 0) { p->wp_any = 1; p->wp_obst = (int32_t)p->clr_obst; }
+        p->ci += 1u;
+        if (p->ci >= p->s.nsol) {
+            if (p->wp_any == 0) { return finish(p, GS_ERR_NO_CONVERGENCE); }
+            p->stage = GS_SE2_STAGE_WAYPOINT;
+            p->wp_idx = 0; p->wp_part = 0;
+            p->best_valid = 0;
+        }
+        return GS_PENDING;
+    }
+    if (p->stage == GS_SE2_STAGE_WAYPOINT) {
+        if (p->wp_idx >= ncand) {
+            if (p->best_valid) {
+                p->out = p->best;
+                p->out.n_found = p->n_found0;
+                return finish(p, GS_OK);
+            }
+            return finish(p, GS_ERR_NO_FEASIBLE_PLAN);
+        }
+        switch (p->wp_part) {
+        case 0:   /* first segment: origin -> waypoint */
+            if (waypoint_pose(p, p->wp_idx, p->wp_pose) != 0) { p->wp_idx += 1; return GS_PENDING; }
+            search_init(&p->s, p->wp_pose[0], p->wp_pose[1], p->wp_pose[2]);
+            p->wp_part = 1;
+            return GS_PENDING;
+        case 1:
+            search_step(&p->s);
+            if (p->s.done) {
+                if (p->s.nsol == 0u) { p->wp_idx += 1; p->wp_part = 0; }
+                else { p->wp_part = 2; p->ci = 0u; p->ck = 0u; }
+            }
+            return GS_PENDING;
+        case 2:
+            if (p->best_valid && p->s.sol[p->ci].cost * GS_R(2.0) >= p->best.cost) {
+                p->wp_idx += 1; p->wp_part = 0; return GS_PENDING;   /* cannot improve */
+            }
+            if (check_step(p, &p->s.sol[p->ci], se2_zero_pose, GS_R(0.5) * p->req.T, p->wp_pose,
+                           &ok_end, &is_free, &clr) == 0) {
+                return GS_PENDING;
+            }
+            if (ok_end && is_free) {
+                p->wp_first = p->s.sol[p->ci];
+                p->wp_err1 = p->chk_err;
+                p->wp_clr1 = clr;
+                p->wp_part = 3;
+                return GS_PENDING;
+            }
+            p->ci += 1u;
+            if (p->ci >= p->s.nsol) { p->wp_idx += 1; p->wp_part = 0; }
+            return GS_PENDING;
+        case 3:   /* second segment: waypoint -> target, in the waypoint frame */
+            gs_sincos(p->wp_pose[2], &s, &c);
+            dx = p->req.X - p->wp_pose[0];
+            dy = p->req.Y - p->wp_pose[1];
+            search_init(&p->s, c * dx + s * dy, -s * dx + c * dy, wrap_pi(p->req.theta - p->wp_pose[2]));
+            p->wp_part = 4;
+            return GS_PENDING;
+        case 4:
+            search_step(&p->s);
+            if (p->s.done) {
+                if (p->s.nsol == 0u) { p->wp_idx += 1; p->wp_part = 0; }
+                else { p->wp_part = 5; p->ci = 0u; p->ck = 0u; }
+            }
+            return GS_PENDING;
+        default:
+            cost = GS_R(2.0) * (p->wp_first.cost + p->s.sol[p->ci].cost);
+            if (p->best_valid && cost >= p->best.cost) { p->wp_idx += 1; p->wp_part = 0; return GS_PENDING; }
+            tgt[0] = p->s.X; tgt[1] = p->s.Y; tgt[2] = p->s.theta;
+            if (check_step(p, &p->s.sol[p->ci], p->wp_pose, GS_R(0.5) * p->req.T, tgt, &ok_end, &is_free, &clr) == 0) {
+                return GS_PENDING;
+            }
+            if (ok_end && is_free) {
+                memset(&p->best, 0, sizeof p->best);
+                p->best.n_seg = 2;
+                p->best.seg[0] = p->wp_first;
+                p->best.seg[1] = p->s.sol[p->ci];
+                p->best.waypoint[0] = p->wp_pose[0];
+                p->best.waypoint[1] = p->wp_pose[1];
+                p->best.waypoint[2] = p->wp_pose[2];
+                p->best.cost = cost;
+                p->best.collision_free = 1;
+                p->best.clearance = gs_min(clr, p->wp_clr1);
+                p->best.end_err = gs_max(p->chk_err, p->wp_err1);
+                p->best_valid = 1;
+                p->wp_idx += 1; p->wp_part = 0;
+                return GS_PENDING;
+            }
+            p->ci += 1u;
+            if (p->ci >= p->s.nsol) { p->wp_idx += 1; p->wp_part = 0; }
+            return GS_PENDING;
+        }
+    }
+    return finish(p, GS_ERR_CONFIG);
+}
+
+gs_status_t gs_se2_planner_resume(gs_se2_planner_t *p, uint32_t budget)
+{
+    uint32_t used = 0u;
+    gs_status_t st;
+    if (p == 0) { return GS_ERR_NULL; }
+    if (p->begun != 1) { return GS_ERR_NOT_INIT; }
+    if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
+    if (budget == 0u) { return GS_ERR_RANGE; }
+    while (used < budget) {
+        if (p->work_used >= p->work_cap) { return finish(p, GS_ERR_WORK_CAP); }
+        st = planner_unit(p);
+        p->work_used += 1u;
+        used += 1u;
+        if (st != GS_PENDING) { return st; }
+    }
+    return GS_PENDING;
+}
+
+gs_status_t gs_se2_planner_progress(const gs_se2_planner_t *p, gs_se2_progress_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->begun != 1) { return GS_ERR_NOT_INIT; }
+    out->work_used = p->work_used;
+    out->work_cap = p->work_cap;
+    out->stage = p->stage;
+    out->roots = p->stage == GS_SE2_STAGE_SCAN ? p->s.found : p->n_found0;
+    return GS_OK;
+}
+
+gs_status_t gs_se2_planner_result(const gs_se2_planner_t *p, gs_se2_plan_out_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->begun != 1) { return GS_ERR_NOT_INIT; }
+    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
+    *out = p->out;
+    return GS_OK;
+}
+
+gs_status_t gs_se2_plan(gs_se2_planner_t *p, const gs_se2_plan_req_t *req, gs_se2_plan_out_t *out)
+{
+    gs_status_t st;
+    if (p == 0 || req == 0 || out == 0) { return GS_ERR_NULL; }
+    st = gs_se2_planner_begin(p, req);
+    if (st != GS_OK) { return st; }
+    st = gs_se2_planner_resume(p, p->work_cap + 1u);
+    if (st != GS_OK) { return st; }
+    return gs_se2_planner_result(p, out);
+}
+
+/* ------------------------------------------------------------------ reachable set */
+gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t *z_out, gs_real_t *ratio_out)
+{
+    gs_se2_search_t s;
+    fe_ctx_t f;
+    gs_real_t z, ratio, r, mp;
+    int32_t nh;
+    uint32_t i;
+    gs_status_t st;
+    if (z_out == 0 || ratio_out == 0) { return GS_ERR_NULL; }
+    if (!gs_isfinite(theta)) { return GS_ERR_NONFINITE; }
+    if (gs_fabs(theta) > GS_R(1.0e3) || k < 0 || k > GS_SE2_BRANCH_MAX || n < 2u || n > 1024u) { return GS_ERR_RANGE; }
+    search_init(&s, GS_R(1.0), GS_R(1.0), wrap_pi(theta));
+    for (i = 0u; i < n; ++i) {
+        z = GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / (gs_real_t)(n - 1u));
+        st = branch_eval(&s, k, z, &ratio, &nh, &r, &mp, &f);
+        if (st != GS_OK) { return st; }
+        z_out[i] = z;
+        ratio_out[i] = ratio;
+    }
+    return GS_OK;
+}
+
+/* ------------------------------------------------------------------ unit speed */
+gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t *out)
+{
+    gs_ell_jacobi_t jc;
+    fe_ctx_t f;
+    gs_real_t l1, l2, l3, M, sM, beta, phi0, H, w0, k2, k, s0, c0, u0, u, scd[3], F, D, F0, D0, A, B, phi, om,
+        sg, q, gr, sgm, cgm, a, a0, E, E0, sn0, cn0, dn0, th, sn, cn;
+    int32_t n, n0, j;
+    gs_status_t st;
+    if (l0 == 0 || out == 0) { return GS_ERR_NULL; }
+    if (!gs_all_finite(l0, 3u) || !gs_isfinite(t)) { return GS_ERR_NONFINITE; }
+    l1 = l0[0]; l2 = l0[1]; l3 = l0[2];
+    if (gs_fabs(l1) > SE2_LMAX || gs_fabs(l2) > SE2_LMAX || gs_fabs(l3) > SE2_LMAX) { return GS_ERR_RANGE; }
+    if (!(t >= GS_R(0.0)) || t > SE2_UNIT_TMAX) { return GS_ERR_TIME; }
+    M = l1 * l1 + l2 * l2;
+    if (M == GS_R(0.0)) {   /* constant curvature */
+        th = l3 * t;
+        gs_sincos(GS_R(0.5) * th, &s0, &c0);
+        out->X = t * gs_sinc(GS_R(0.5) * th) * c0;
+        out->Y = t * gs_sinc(GS_R(0.5) * th) * s0;
+        out->theta = th; out->v = GS_R(1.0); out->omega = l3;
+        return GS_OK;
+    }
+    sM = gs_sqrt(M);
+    beta = gs_atan2(l2, l1);
+    phi0 = wrap_pi(-beta - GS_PI);
+    H = GS_R(0.5) * l3 * l3 + l1;
+    w0 = gs_sqrt(sM);
+    k2 = (H + sM) / (GS_R(2.0) * sM);
+    if (k2 < GS_R(1.0)) {
+        /* oscillation: sin(phi/2) = k sn(u | k2), phase from phi0 and the sign of phi' */
+        k = gs_sqrt(k2);
+        gs_sincos(GS_R(0.5) * phi0, &s0, &c0);
+        s0 = gs_clamp(s0 / k, GS_R(-1.0), GS_R(1.0));
+        c0 = gs_sqrt(gs_max(GS_R(0.0), GS_R(1.0) - s0 * s0));
+        if (l3 < GS_R(0.0)) { c0 = -c0; }
+        a0 = gs_atan2(s0, c0);
+        if (!(GS_R(1.0) - k2 >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
+        st = fe_init(&f, GS_R(1.0) - k2);
+        if (st != GS_OK) { return st; }
+        split_pi(a0, &n0, &a);
+        st = fe_eval(&f, n0, a, &F0, &D0);
+        if (st != GS_OK) { return st; }
+        u0 = F0;
+        u = w0 * t + u0;
+        st = gs_ell_jacobi_init(&jc, f.mp);
+        if (st != GS_OK) { return st; }
+        st = gs_ell_jacobi(&jc, u, scd);
+        if (st != GS_OK) { return st; }
+        sn = scd[0]; cn = scd[1];
+        /* am(u) for E(am u) */
+        q = u / (GS_R(2.0) * f.K);
+        if (!(gs_fabs(q) <= (gs_real_t)GS_ELL_JACOBI_J_MAX)) { return GS_ERR_RANGE; }
+        j = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
+        n = j;
+        a = gs_atan2((j & 1) != 0 ? -sn : sn, (j & 1) != 0 ? -cn : cn);
+        st = fe_eval(&f, n, a, &F, &D);
+        if (st != GS_OK) { return st; }
+        E = F - D; E0 = F0 - D0;
+        A = (GS_R(2.0) * E - u - (GS_R(2.0) * E0 - u0)) / w0;
+        gs_sincos(a0, &sn0, &cn0);   /* am(u0) = a0: cn(u0) = cos a0 */
+        B = GS_R(-2.0) * k * (cn - cn0) / w0;
+        phi = GS_R(2.0) * asin_r(gs_clamp(k * sn, GS_R(-1.0), GS_R(1.0)));
+        om = GS_R(2.0) * k * w0 * cn;
+    } else {
+        /* rotation: phi/2 = am(v | 1/k2) */
+        k = gs_sqrt(k2);
+        q = GS_R(1.0) / k2;
+        sg = l3 >= GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
+        if (!(GS_R(1.0) - q >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
+        st = fe_init(&f, (k2 - GS_R(1.0)) / k2);
+        if (st != GS_OK) { return st; }
+        split_pi(sg * GS_R(0.5) * phi0, &n0, &a0);
+        st = fe_eval(&f, n0, a0, &F0, &D0);
+        if (st != GS_OK) { return st; }
+        u0 = F0;
+        u = k * w0 * t + u0;
+        st = gs_ell_jacobi_init(&jc, f.mp);
+        if (st != GS_OK) { return st; }
+        st = gs_ell_jacobi(&jc, u, scd);
+        if (st != GS_OK) { return st; }
+        q = u / (GS_R(2.0) * f.K);
+        if (!(gs_fabs(q) <= (gs_real_t)GS_ELL_JACOBI_J_MAX)) { return GS_ERR_RANGE; }
+        j = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
+        n = j;
+        a = gs_atan2((j & 1) != 0 ? -scd[0] : scd[0], (j & 1) != 0 ? -scd[1] : scd[1]);
+        st = fe_eval(&f, n, a, &F, &D);
+        if (st != GS_OK) { return st; }
+        E = F - D; E0 = F0 - D0;
+        A = ((GS_R(1.0) - GS_R(2.0) * k2) * (u - u0) + GS_R(2.0) * k2 * (E - E0)) / (k * w0);
+        gs_sincos(a0, &sn0, &cn0);
+        dn0 = gs_sqrt(cn0 * cn0 + f.mp * sn0 * sn0);
+        B = -sg * GS_R(2.0) * k * (scd[2] - dn0) / w0;
+        phi = sg * GS_R(2.0) * ((gs_real_t)n * GS_PI + a);
+        om = sg * GS_R(2.0) * k * w0 * scd[2];
+    }
+    gr = beta + GS_PI;
+    gs_sincos(gr, &sgm, &cgm);
+    out->X = cgm * A - sgm * B;
+    out->Y = sgm * A + cgm * B;
+    out->theta = phi - phi0;
+    out->v = GS_R(1.0);
+    out->omega = om;
+    (void)dn0;
+    if (!gs_isfinite(out->X) || !gs_isfinite(out->Y) || !gs_isfinite(out->theta) || !gs_isfinite(out->omega)) {
+        return GS_ERR_NONFINITE;
+    }
+    return GS_OK;
+}

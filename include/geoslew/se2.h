@@ -1,0 +1,287 @@
+/**
+ * @file se2.h
+ * @brief SE(2) wheeled robot of Chapter 3: exact optimal motions, the resumable planner with
+ *        circle obstacles, the reachable set, and the unit-speed (elastica) motion.
+ *
+ * Model (docs/derivations.md §10, FORMULAS §10): X' = v cos θ, Y' = v sin θ, θ' = ω on the
+ * scaled time t = τ/T ∈ [0, 1], cost J = ½∫₀¹ (v² + c ω²) dt. Pontryagin: v = λ1,
+ * ω = λ3/c, H = ½(λ1² + λ3²/c), M = λ1² + λ2² (Casimir), and J = H along an extremal.
+ * Frames: world X, Y [m] with the start pose at the origin heading +X; θ [rad] from +X.
+ * Velocities returned by the evaluators are real-time [m/s], [rad/s] (scaled ones / T).
+ *
+ * The thesis's family ("force along +Y", v(0) = 0) in its internal form keeps the
+ * complementary parameter m' exactly (the planner meets roots with 1 - m ~ 1e-12):
+ * - circulating (m = M/2H < 1): θ = am(u|m), u = αt, α = √(2H/c), X = s m sn²/(1 + dn),
+ *   Y = s (F - E)(am u|m), s = √(c/m);
+ * - oscillating (m > 1, μ = 2H/M): w = √(M/c) t, θ = arcsin(√μ sn(w|μ)),
+ *   X = √c √μ (1 - cn w), Y = √c (F - E)(am w|μ).
+ * Other quadrants follow by v -> -v ((X,Y,θ) -> (-X,-Y,θ)) and the reflection about X
+ * ((X,Y,θ) -> (X,-Y,-θ)). The general extremal (any initial costate) is the same curve
+ * shifted in u and rotated (gs_se2_motion_init_costate).
+ *
+ * Elliptic kernels: elliptic.h (Landen sn/cn/dn on m', Carlson RF/RD); E and F of any
+ * amplitude are reduced by nπ (F = 2nK + F(r), F - E = (m/3)(2n RD(0,m',1) + sin³r RD(...))).
+ */
+#ifndef GEOSLEW_SE2_H
+#define GEOSLEW_SE2_H
+
+#include "geoslew/types.h"
+#include "geoslew/elliptic.h"
+
+/** Regimes of an extremal. */
+#define GS_SE2_CIRCULATING 0   /**< m < 1: θ = am, monotonic */
+#define GS_SE2_OSCILLATING 1   /**< m > 1: θ swings, |θ| < arcsin √μ */
+
+/** Largest circulating branch (full extra turns k = 0..GS_SE2_BRANCH_MAX); oscillating
+ *  crossings j = 0..2 GS_SE2_BRANCH_MAX + 1. */
+#define GS_SE2_BRANCH_MAX 8
+/** Scan cells per branch (uniform in z = -ln m' over [GS_SE2_Z_MIN, GS_SE2_Z_MAX]). */
+#define GS_SE2_SCAN_CELLS 48
+/** Refinement steps per bracketed root (Illinois regula falsi with bisection fallback). */
+#define GS_SE2_REFINE_MAX 60
+/** Solutions kept per plan (the cheapest; the count of all found is reported). */
+#define GS_SE2_SOL_MAX 24
+/** Circle obstacles per request. */
+#define GS_SE2_OBST_MAX 8
+/** Samples of the collision check per segment (with the speed-bound margin, see below). */
+#define GS_SE2_CHECK_SAMPLES 256
+/** Waypoint candidates for a two-segment plan: directions around the obstacle x radii x
+ *  waypoint headings. */
+#define GS_SE2_WP_DIRS 12
+#define GS_SE2_WP_RADII 2
+#define GS_SE2_WP_HEADINGS 3
+/** Work cap of one plan [units] without obstacles / with obstacles (GS_ERR_WORK_CAP). One
+ *  unit is one ratio evaluation (one RF + one RD) or one collision-check sample. */
+#define GS_SE2_CAP_FREE 8000u
+#define GS_SE2_CAP_OBST 400000u
+/** Largest overshoot of a resume budget [units]. */
+#define GS_SE2_STEP_UNITS_MAX 1u
+/** Largest |X|, |Y| of a target or obstacle [m], largest T [s], c range. */
+#define GS_SE2_POS_MAX GS_R(1.0e3)
+#define GS_SE2_T_MAX GS_R(1.0e6)
+#define GS_SE2_C_MIN GS_R(1.0e-6)
+#define GS_SE2_C_MAX GS_R(1.0e6)
+/** z = -ln m' range of the scan: m' down to e^-Z_MAX (float: 1e-9, the Carlson argument
+ *  floor GS_ELL_ARG_MIN with margin; double: 4e-18). */
+#define GS_SE2_Z_MIN GS_R(1.0e-6)
+#ifdef GS_REAL_DOUBLE
+#define GS_SE2_Z_MAX 40.0
+/** Smallest m' accepted by the evaluators. */
+#define GS_SE2_MP_MIN 1.0e-30
+/** Final check: endpoint of the forward model within this of the target [m, rad]. */
+#define GS_SE2_END_TOL 1.0e-9
+#else
+#define GS_SE2_Z_MAX 20.5f
+#define GS_SE2_MP_MIN 1.0e-9f
+#define GS_SE2_END_TOL 2.0e-5f
+#endif
+
+/** A solution of the thesis family in internal form (see the file comment). */
+typedef struct {
+    gs_real_t H;        /**< Hamiltonian (scaled time), = cost J */
+    gs_real_t M;        /**< Casimir λ1² + λ2² */
+    gs_real_t c;        /**< weight of ω² in the cost */
+    gs_real_t cost;     /**< J = ½∫₀¹(v² + c ω²) dt = H (scaled time) */
+    int32_t regime;     /**< GS_SE2_CIRCULATING or GS_SE2_OSCILLATING */
+    int32_t branch;     /**< circulating: extra full turns k; oscillating: crossing index j */
+    gs_real_t mp;       /**< 1 - m (circulating) or 1 - μ (oscillating), in (0, 1] */
+    int32_t nhalf;      /**< end amplitude = nhalf π + r (am(α|m) or am(w1|μ)) */
+    gs_real_t r;        /**< |r| <= π/2 */
+    gs_real_t scale;    /**< √(c/m) (circulating) or √c (oscillating) [m] */
+    int32_t sv;         /**< +1, or -1 when driven backwards (X, Y, v negated) */
+    int32_t sr;         /**< +1, or -1 when reflected about X (Y, θ, ω negated) */
+} gs_se2_sol_t;
+
+/** An evaluable extremal (no pointers; caller-owned). */
+typedef struct {
+    gs_ell_jacobi_t jc;   /**< Landen chain of m' */
+    gs_real_t K;          /**< K(m') */
+    gs_real_t D0;         /**< RD(0, m', 1)/3 */
+    gs_real_t m;          /**< 1 - m' */
+    int32_t regime;
+    gs_real_t rate;       /**< du/dt (scaled): α or √(M/c) */
+    gs_real_t u0;         /**< start argument */
+    int32_t end_exact;    /**< 1: the end amplitude below is exact (thesis family from a plan) */
+    int32_t end_n;
+    gs_real_t end_r;
+    gs_real_t scale;      /**< length scale of the force frame [m] */
+    gs_real_t vsc, wsc;   /**< v = vsc sn, ω = wsc dn|cn (scaled time) */
+    gs_real_t dir;        /**< +1 / -1: circulating direction (mirror of the force frame) */
+    gs_real_t psi_base;   /**< ψ(0) on the branch of the oscillation / rotation */
+    gs_real_t cr, sr_;    /**< world = R(-ψ0) (force frame) */
+    gs_real_t P0[2];      /**< force-frame point at u0 */
+    gs_real_t fx, fy, fth;/**< thesis-family flips (+-1) */
+    gs_real_t T;          /**< duration [s] */
+    gs_real_t H, M, c;
+    int32_t ready;
+} gs_se2_motion_t;
+
+/** Pose and velocities at one time. */
+typedef struct {
+    gs_real_t X, Y, theta;  /**< [m], [m], [rad] (θ continuous, θ(0) = 0) */
+    gs_real_t v, omega;     /**< [m/s], [rad/s] real time */
+} gs_se2_state_t;
+
+/** A circle obstacle [m]. */
+typedef struct { gs_real_t x, y, r; } gs_se2_circle_t;
+
+/** Plan request: reach (X, Y, θ) at T from the origin heading +X. */
+typedef struct {
+    gs_real_t X, Y, theta;   /**< target [m], [m], [rad] (θ taken modulo 2π) */
+    gs_real_t T;             /**< duration [s], (0, GS_SE2_T_MAX] */
+    uint32_t n_obst;         /**< 0..GS_SE2_OBST_MAX */
+    gs_se2_circle_t obst[GS_SE2_OBST_MAX];
+} gs_se2_plan_req_t;
+
+/** Plan result. */
+typedef struct {
+    uint32_t n_found;        /**< exact single-segment solutions found (all branches) */
+    int32_t n_seg;           /**< 1, or 2 (through waypoint) */
+    gs_se2_sol_t seg[2];     /**< segment 2 in the frame of the waypoint pose */
+    gs_real_t waypoint[3];   /**< X, Y, θ of the joint (n_seg = 2) */
+    gs_real_t cost;          /**< total J in the scaled time of the whole plan: Σ H_i T/T_i */
+    int32_t collision_free;  /**< 1 when no obstacle is touched (always 1 without obstacles) */
+    gs_real_t clearance;     /**< least distance to an obstacle surface minus margin [m] (1e30 none) */
+    gs_real_t end_err;       /**< forward-model endpoint error max(|dX|, |dY|, |dθ|) */
+} gs_se2_plan_out_t;
+
+/** Planner stages. */
+#define GS_SE2_STAGE_SETUP 0
+#define GS_SE2_STAGE_SCAN 1
+#define GS_SE2_STAGE_CHECK 2
+#define GS_SE2_STAGE_WAYPOINT 3
+#define GS_SE2_STAGE_DONE 4
+
+/** Progress for telemetry. */
+typedef struct {
+    uint32_t work_used, work_cap;
+    int32_t stage;
+    uint32_t roots;
+} gs_se2_progress_t;
+
+/** Scan state of one single-segment search (internal). */
+typedef struct {
+    gs_real_t X, Y, theta;   /**< target of this search */
+    gs_real_t Xr, R, thw, th0;
+    int32_t sv, sr;
+    int32_t branch;          /**< 0..2*BRANCH_MAX+... flat index */
+    int32_t cell;
+    gs_real_t z_prev, g_prev;
+    int32_t rf_active, rf_iter, rf_branch;   /**< root refinement in progress */
+    gs_real_t rf_a, rf_b, rf_ga, rf_gb;
+    uint32_t found;
+    uint32_t nsol;
+    gs_se2_sol_t sol[GS_SE2_SOL_MAX];
+    int32_t done;
+} gs_se2_search_t;
+
+/** Resumable planner instance (all state inside, no pointers). */
+typedef struct {
+    gs_se2_plan_req_t req;
+    int32_t status;            /**< gs_status_t: GS_PENDING while running */
+    int32_t stage;
+    uint32_t work_used, work_cap;
+    gs_se2_search_t s;         /**< the current search */
+    uint32_t n_found0;
+    /* check stage */
+    uint32_t ci;               /**< solution being checked */
+    uint32_t ck;               /**< sample index */
+    gs_real_t clr;             /**< clearance so far */
+    uint32_t clr_obst;         /**< obstacle of the least clearance */
+    gs_real_t chk_err;         /**< endpoint error of the last check */
+    gs_se2_motion_t mo;
+    /* waypoint stage */
+    int32_t wp_idx, wp_part, wp_obst, wp_any;
+    gs_se2_sol_t wp_first;
+    gs_real_t wp_err1, wp_clr1;
+    gs_real_t wp_pose[3];
+    int32_t best_valid;
+    gs_se2_plan_out_t best;
+    gs_se2_plan_out_t out;
+    int32_t begun;
+} gs_se2_planner_t;
+
+/**
+ * Thesis-family motion for given (H, M, c): force along +Y, heading +X, v(0) = 0, both
+ * regimes (m = M/(2H) < 1 and > 1; m = 1 exactly is the separatrix, accepted).
+ * @param mo  motion to fill (written only on GS_OK)
+ * @param H   Hamiltonian > 0 (scaled time), M >= 0 Casimir, c in [GS_SE2_C_MIN, GS_SE2_C_MAX]
+ * @param T   duration [s] in (0, GS_SE2_T_MAX]
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE (non-positive or too large,
+ *         |1 - m| below GS_SE2_MP_MIN but nonzero), or an elliptic-kernel status.
+ */
+gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs_real_t c, gs_real_t T);
+
+/**
+ * Motion of a planner solution (exact m' and end amplitude).
+ * @param mo   motion to fill; @param sol a solution from a plan; @param T duration [s]
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE.
+ */
+gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol, gs_real_t T);
+
+/**
+ * General extremal of the whole Pontryagin family from the initial costate (λ1, λ2, λ3)
+ * (force direction free, v(0) = λ1), weight c.
+ * @param mo  motion to fill; @param l0 costate (|λ| <= 1e6); @param c weight; @param T [s]
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE (zero costate, c or T out of range).
+ */
+gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3], gs_real_t c, gs_real_t T);
+
+/**
+ * Pose and velocities at real time tau in [0, T].
+ * @param mo   initialised motion; @param tau [s]; @param out state (written on GS_OK)
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT, GS_ERR_NONFINITE, GS_ERR_TIME (tau < 0 or > T),
+ *         or an elliptic-kernel status.
+ */
+gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_state_t *out);
+
+/**
+ * Begin a plan (thesis family: (H, M, c) unknown): validates and copies the request.
+ * @return GS_OK when started, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE (position beyond
+ *         GS_SE2_POS_MAX, T, n_obst, radius <= 0, an obstacle covering the start or the target).
+ */
+gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *req);
+
+/**
+ * Spend at most budget (>= 1) units, overshoot <= GS_SE2_STEP_UNITS_MAX.
+ * @return GS_PENDING while unfinished; GS_OK when done and checked; GS_ERR_NO_FEASIBLE_PLAN
+ *         (no root, or no collision-free plan), GS_ERR_WORK_CAP, GS_ERR_NO_CONVERGENCE
+ *         (final endpoint check failed), GS_ERR_RANGE (budget 0), GS_ERR_NOT_INIT.
+ *         Once final, the same status again without work.
+ */
+gs_status_t gs_se2_planner_resume(gs_se2_planner_t *p, uint32_t budget);
+
+/** Progress. @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT. */
+gs_status_t gs_se2_planner_progress(const gs_se2_planner_t *p, gs_se2_progress_t *out);
+
+/** Result, written only when the plan finished with GS_OK.
+ *  @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT, or the planner's status. */
+gs_status_t gs_se2_planner_result(const gs_se2_planner_t *p, gs_se2_plan_out_t *out);
+
+/** One-shot plan: begin + resume(cap) + result. The planner instance is caller-owned
+ *  (it is large: sizeof(gs_se2_planner_t)). @return as begin / resume / result. */
+gs_status_t gs_se2_plan(gs_se2_planner_t *p, const gs_se2_plan_req_t *req, gs_se2_plan_out_t *out);
+
+/**
+ * Reachable-set boundary for a final heading θ (thesis family, circulating branch k): the
+ * ratio X/Y = m sin²Θ/((1 + dn)(F - E)(Θ|m)), Θ = (θ mod 2π) + 2πk, at n values of
+ * z = -ln m' uniform in [GS_SE2_Z_MIN, GS_SE2_Z_MAX]; every point of the ray X/Y = ratio
+ * (X, Y > 0) is reached. Oscillating branches (|θ| < π/2) by gs_se2_reach_osc.
+ * @param theta heading [rad]; @param k branch 0..GS_SE2_BRANCH_MAX; @param n samples 2..1024
+ * @param z_out, ratio_out caller buffers of n (not aliased)
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE.
+ */
+gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t *z_out, gs_real_t *ratio_out);
+
+/**
+ * Unit-speed extremal (v = 1, J = ½∫ω² dt; §10 "unit speed"): real closed forms of the
+ * pendulum φ'' = -√M sin φ (φ = θ - β - π, β the force direction): k² = (H + √M)/(2√M);
+ * k² < 1: sin(φ/2) = k sn(M^¼ t + u0 | k²); k² > 1: φ/2 = am(k M^¼ t + v0 | 1/k²);
+ * X, Y by E(am) (elastica). Evaluated at scaled times (v = 1 per unit t).
+ * @param l0 initial costate (λ1, λ2, λ3), |λ| <= 1e6; @param t scaled time in [0, 1e3]
+ * @param out X, Y, θ, v = 1, ω
+ * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE, GS_ERR_TIME, kernel statuses.
+ */
+gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t *out);
+
+#endif /* GEOSLEW_SE2_H */
