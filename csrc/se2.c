@@ -326,11 +326,12 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         /* centre psic = 0 or pi: the equilibrium of c psi'' = -(M/2) sin 2psi nearest psi0 */
         if (cp >= GS_R(0.0)) { d0 = psi0; t.vsc = gs_sqrt(twoH); }
         else { d0 = psi0 >= GS_R(0.0) ? psi0 - GS_PI : psi0 + GS_PI; t.vsc = -gs_sqrt(twoH); }
-        smu = gs_sqrt(t.m);
-        gs_sincos(d0, &sphi, &cphi);
-        sphi = gs_clamp(sphi / smu, GS_R(-1.0), GS_R(1.0));
-        cphi = gs_sqrt(gs_max(GS_R(0.0), GS_R(1.0) - sphi * sphi));
-        if (l3 < GS_R(0.0)) { cphi = -cphi; }
+        /* sn w0 = sin(d0)/sqrt(mu) = +-l1/sqrt(2H), cn w0 = l3/sqrt(2Hc): no cancellation at
+         * the turning point (l3 = 0) */
+        (void)d0;
+        (void)smu;
+        sphi = (cp >= GS_R(0.0) ? l1 : -l1) / gs_sqrt(twoH);
+        cphi = l3 / gs_sqrt(twoH * c);
         phi = gs_atan2(sphi, cphi);
         st = fe_init(&f, mp);
         if (st != GS_OK) { return st; }
@@ -996,13 +997,19 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
     H = GS_R(0.5) * l3 * l3 + l1;
     w0 = gs_sqrt(sM);
     k2 = (H + sM) / (GS_R(2.0) * sM);
+    if (!(k2 > GS_R(0.0))) {
+        /* at rest in the stable equilibrium (heading opposite the force): a straight line */
+        out->X = t; out->Y = GS_R(0.0); out->theta = GS_R(0.0); out->v = GS_R(1.0); out->omega = GS_R(0.0);
+        return GS_OK;
+    }
     if (k2 < GS_R(1.0)) {
         /* oscillation: sin(phi/2) = k sn(u | k2), phase from phi0 and the sign of phi' */
         k = gs_sqrt(k2);
         gs_sincos(GS_R(0.5) * phi0, &s0, &c0);
-        s0 = gs_clamp(s0 / k, GS_R(-1.0), GS_R(1.0));
-        c0 = gs_sqrt(gs_max(GS_R(0.0), GS_R(1.0) - s0 * s0));
-        if (l3 < GS_R(0.0)) { c0 = -c0; }
+        /* sn u0 = sin(phi0/2)/k, cn u0 = l3/(2 k M^1/4) (k^2 cn^2 = (H + sqrt(M) cos phi0)/(2 sqrt(M))
+         * = l3^2/(4 sqrt(M)): exact at the turning point l3 = 0) */
+        s0 = s0 / k;
+        c0 = l3 / (GS_R(2.0) * k * w0);
         a0 = gs_atan2(s0, c0);
         if (!(GS_R(1.0) - k2 >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
         st = fe_init(&f, GS_R(1.0) - k2);

@@ -123,10 +123,9 @@ def extremal(l0, c, t):
         # oscillation centre: the equilibrium of c ψ'' = -(M/2) sin 2ψ nearest to ψ0
         psic = 0.0 if math.cos(psi0) >= 0.0 else math.pi
         d0 = float(_wrap(psi0 - psic))
-        sphi = min(1.0, max(-1.0, math.sin(d0) / math.sqrt(mu)))
-        cphi = math.sqrt(max(0.0, 1.0 - sphi * sphi))
-        if l3 < 0.0:
-            cphi = -cphi
+        # sn w0 = sin(d0)/√μ = ±λ1/√(2H), cn w0 = λ3/√(2Hc) (exact at the turning point λ3 = 0)
+        sphi = (l1 if psic == 0.0 else -l1) / math.sqrt(2.0 * H)
+        cphi = l3 / math.sqrt(2.0 * H * c)
         phi0 = math.atan2(sphi, cphi)
         w0 = float(ellipkinc(phi0, mu))
         w = rate * t + w0
@@ -494,11 +493,13 @@ def unit_speed(l0, t):
     H = 0.5 * l3 * l3 + l1
     w0 = M ** 0.25
     k2 = (H + sM) / (2.0 * sM)
+    if k2 <= 0.0:   # at rest in the stable equilibrium: a straight line
+        z = np.zeros_like(t)
+        return dict(X=t.copy(), Y=z, theta=z.copy(), omega=z.copy())
     if k2 < 1.0:
         k = math.sqrt(k2)
         s0 = math.sin(phi0 / 2) / k
-        s0 = max(-1.0, min(1.0, s0))
-        c0 = math.sqrt(max(0.0, 1 - s0 * s0)) * (1.0 if l3 >= 0 else -1.0)
+        c0 = l3 / (2.0 * k * w0)      # k² cn² u0 = (H + √M cos φ0)/(2√M) = λ3²/(4√M)
         u0 = float(ellipkinc(math.atan2(s0, c0), k2))
         u = w0 * t + u0
         sn, cn, dn, ph = _ellipj(u, k2)
