@@ -484,9 +484,12 @@ static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t 
     s->cell = 0;
 }
 
+/* Scan grid, quadratic in the cell index: fine near z = 0 (m or mu near its lower end,
+ * where a branch can fold back with two close roots), coarse near the separatrix. */
 static gs_real_t cell_z(int32_t i)
 {
-    return GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / (gs_real_t)GS_SE2_SCAN_CELLS);
+    gs_real_t x = (gs_real_t)i / (gs_real_t)GS_SE2_SCAN_CELLS;
+    return GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * x * x;
 }
 
 /* Build a solution from a root z of branch b; 0 on success. */
@@ -538,12 +541,29 @@ static void search_add(gs_se2_search_t *s, const gs_se2_sol_t *o)
     if (s->nsol < (uint32_t)GS_SE2_SOL_MAX) { s->nsol += 1u; }
 }
 
+static gs_status_t search_g(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_real_t *g)
+{
+    fe_ctx_t f;
+    gs_real_t ratio, r, mp;
+    int32_t n;
+    gs_status_t st = branch_eval(s, b, z, &ratio, &n, &r, &mp, &f);
+    if (st != GS_OK) { return st; }
+    *g = ratio / s->R - GS_R(1.0);
+    return GS_OK;
+}
+
+static void start_refine(gs_se2_search_t *s, int32_t b, gs_real_t za, gs_real_t ga, gs_real_t zb, gs_real_t gb)
+{
+    s->rf_active = 1; s->rf_iter = 0; s->rf_branch = b;
+    s->rf_a = za; s->rf_ga = ga; s->rf_b = zb; s->rf_gb = gb;
+}
+
+#define SE2_GOLD GS_R(0.6180339887498949)
+
 /* One unit of search work (one ratio evaluation). */
 static void search_step(gs_se2_search_t *s)
 {
-    fe_ctx_t f;
-    gs_real_t z, g, ratio, r, mp, tolz;
-    int32_t n;
+    gs_real_t z, g, tolz;
     gs_se2_sol_t o;
     if (s->done) { return; }
     if (s->rf_active) {
@@ -556,52 +576,93 @@ static void search_step(gs_se2_search_t *s)
             z = GS_R(0.5) * (s->rf_a + s->rf_b);   /* bisection: guaranteed progress */
         }
         s->rf_iter += 1;
-        if (branch_eval(s, s->rf_branch, z, &ratio, &n, &r, &mp, &f) != GS_OK) {
+        if (search_g(s, s->rf_branch, z, &g) != GS_OK) {
             s->rf_active = 0;
+        } else {
+            if (g * s->rf_gb < GS_R(0.0)) {
+                s->rf_a = s->rf_b; s->rf_ga = s->rf_gb;
+            } else {
+                s->rf_ga *= GS_R(0.5);
+            }
+            s->rf_b = z; s->rf_gb = g;
+            tolz = GS_R(4.0) * SE2_EPS * gs_max(GS_R(1.0), z);
+            if (g == GS_R(0.0) || gs_fabs(s->rf_b - s->rf_a) <= tolz || gs_fabs(g) <= GS_R(2.0) * SE2_EPS
+                || s->rf_iter >= GS_SE2_REFINE_MAX) {
+                s->rf_active = 0;
+                if (search_make_sol(s, s->rf_branch, z, &o) == 0) { search_add(s, &o); }
+            }
+        }
+        if (s->rf_active == 0 && s->q_n > 0) {
+            s->q_n = 0;
+            start_refine(s, s->rf_branch, s->q_a, s->q_ga, s->q_b, s->q_gb);
+        }
+        return;
+    }
+    if (s->gs_active) {
+        /* golden section for the minimum of sgn g on [gs_a, gs_b]: probe c first, then d,
+         * then whichever the last shrink left unevaluated (gs_next 0 = c, 1 = d) */
+        int32_t at_c = (s->gs_iter == 0) ? 1 : ((s->gs_iter == 1) ? 0 : (s->gs_next == 0));
+        z = at_c ? s->gs_c : s->gs_d;
+        if (search_g(s, s->branch, z, &g) != GS_OK) { s->gs_active = 0; return; }
+        if (at_c) { s->gs_fc = s->gs_sgn * g; } else { s->gs_fd = s->gs_sgn * g; }
+        s->gs_iter += 1;
+        if (s->gs_sgn * g < GS_R(0.0)) {
+            /* the other sign: two roots, on either side of z */
+            s->gs_active = 0;
+            start_refine(s, s->branch, s->gs_za, s->gs_ga, z, g);
+            s->q_n = 1;
+            s->q_a = z; s->q_ga = g; s->q_b = s->gs_zb; s->q_gb = s->gs_gb;
             return;
         }
-        g = ratio / s->R - GS_R(1.0);
-        if (g * s->rf_gb < GS_R(0.0)) {
-            s->rf_a = s->rf_b; s->rf_ga = s->rf_gb;
-        } else {
-            s->rf_ga *= GS_R(0.5);
+        if (s->gs_iter >= 2) {
+            if (s->gs_fc < s->gs_fd) {
+                s->gs_b = s->gs_d; s->gs_d = s->gs_c; s->gs_fd = s->gs_fc;
+                s->gs_c = s->gs_b - SE2_GOLD * (s->gs_b - s->gs_a);
+                s->gs_next = 0;
+            } else {
+                s->gs_a = s->gs_c; s->gs_c = s->gs_d; s->gs_fc = s->gs_fd;
+                s->gs_d = s->gs_a + SE2_GOLD * (s->gs_b - s->gs_a);
+                s->gs_next = 1;
+            }
         }
-        s->rf_b = z; s->rf_gb = g;
-        tolz = GS_R(4.0) * SE2_EPS * gs_max(GS_R(1.0), z);
-        if (g == GS_R(0.0) || gs_fabs(s->rf_b - s->rf_a) <= tolz || gs_fabs(g) <= GS_R(2.0) * SE2_EPS
-            || s->rf_iter >= GS_SE2_REFINE_MAX) {
-            s->rf_active = 0;
-            if (search_make_sol(s, s->rf_branch, z, &o) == 0) { search_add(s, &o); }
+        if (s->gs_iter >= GS_SE2_FOLD_MAX || (s->gs_b - s->gs_a) <= GS_R(8.0) * SE2_EPS * gs_max(GS_R(1.0), s->gs_b)) {
+            s->gs_active = 0;
         }
         return;
     }
     if (s->branch >= SE2_NB) { s->done = 1; return; }
     z = cell_z(s->cell);
-    if (branch_eval(s, s->branch, z, &ratio, &n, &r, &mp, &f) != GS_OK) {
+    if (search_g(s, s->branch, z, &g) != GS_OK) {
         if (s->cell == 0) {   /* branch absent for this target: skip it */
             s->branch += 1;
             return;
         }
         g = SE2_BIG;          /* gap: no bracket across it */
-        s->z_prev = z; s->g_prev = g;
-    } else {
-        g = ratio / s->R - GS_R(1.0);
-        if (s->cell > 0 && s->g_prev != SE2_BIG) {
-            if (g == GS_R(0.0)) {
-                if (search_make_sol(s, s->branch, z, &o) == 0) { search_add(s, &o); }
-            } else if (g * s->g_prev < GS_R(0.0)) {
-                s->rf_active = 1; s->rf_iter = 0; s->rf_branch = s->branch;
-                s->rf_a = s->z_prev; s->rf_ga = s->g_prev;
-                s->rf_b = z; s->rf_gb = g;
-            }
+    } else if (s->cell > 0 && s->g_prev != SE2_BIG) {
+        if (g == GS_R(0.0)) {
+            if (search_make_sol(s, s->branch, z, &o) == 0) { search_add(s, &o); }
+        } else if (g * s->g_prev < GS_R(0.0)) {
+            start_refine(s, s->branch, s->z_prev, s->g_prev, z, g);
+        } else if (s->cell > 1 && s->g_prev2 != SE2_BIG && g * s->g_prev2 > GS_R(0.0)
+                   && (s->g_prev - s->g_prev2) * (g - s->g_prev) < GS_R(0.0)
+                   && gs_fabs(s->g_prev) < gs_fabs(g) && gs_fabs(s->g_prev) < gs_fabs(s->g_prev2)) {
+            /* |g| has a local minimum near the previous cell: a fold may hide two roots */
+            s->gs_active = 1; s->gs_iter = 0;
+            s->gs_sgn = g > GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
+            s->gs_a = s->z_prev2; s->gs_b = z;
+            s->gs_za = s->z_prev2; s->gs_ga = s->g_prev2; s->gs_zb = z; s->gs_gb = g;
+            s->gs_c = s->gs_b - SE2_GOLD * (s->gs_b - s->gs_a);
+            s->gs_d = s->gs_a + SE2_GOLD * (s->gs_b - s->gs_a);
         }
-        s->z_prev = z; s->g_prev = g;
     }
+    s->z_prev2 = s->z_prev; s->g_prev2 = s->g_prev;
+    s->z_prev = z; s->g_prev = g;
     s->cell += 1;
     if (s->cell > GS_SE2_SCAN_CELLS) {
         s->cell = 0;
         s->branch += 1;
         s->g_prev = SE2_BIG;
+        s->g_prev2 = SE2_BIG;
     }
 }
 

@@ -35,10 +35,14 @@
 /** Largest circulating branch (full extra turns k = 0..GS_SE2_BRANCH_MAX); oscillating
  *  crossings j = 0..2 GS_SE2_BRANCH_MAX + 1. */
 #define GS_SE2_BRANCH_MAX 8
-/** Scan cells per branch (uniform in z = -ln m' over [GS_SE2_Z_MIN, GS_SE2_Z_MAX]). */
+/** Scan cells per branch, z = -ln m' = Z_MIN + (Z_MAX - Z_MIN)(i/CELLS)^2. */
 #define GS_SE2_SCAN_CELLS 48
 /** Refinement steps per bracketed root (Illinois regula falsi with bisection fallback). */
 #define GS_SE2_REFINE_MAX 60
+/** Golden-section steps of a fold search: three scan values of one sign with an extremum
+ *  between them may hide two close roots; the extremum is located and, when it has the
+ *  other sign, both roots are bracketed. */
+#define GS_SE2_FOLD_MAX 40
 /** Solutions kept per plan (the cheapest; the count of all found is reported). */
 #define GS_SE2_SOL_MAX 24
 /** Circle obstacles per request. */
@@ -169,6 +173,11 @@ typedef struct {
     gs_real_t z_prev, g_prev;
     int32_t rf_active, rf_iter, rf_branch;   /**< root refinement in progress */
     gs_real_t rf_a, rf_b, rf_ga, rf_gb;
+    gs_real_t z_prev2, g_prev2;              /**< the cell before the previous one */
+    int32_t gs_active, gs_iter, gs_next;     /**< fold search (golden section on sgn g) */
+    gs_real_t gs_a, gs_b, gs_c, gs_d, gs_fc, gs_fd, gs_sgn, gs_za, gs_zb, gs_ga, gs_gb;
+    int32_t q_n;                             /**< pending brackets (after a fold) */
+    gs_real_t q_a, q_b, q_ga, q_gb;
     uint32_t found;
     uint32_t nsol;
     gs_se2_sol_t sol[GS_SE2_SOL_MAX];

@@ -1,4 +1,7 @@
-"""`geoslew table 4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+
+- 3: Chapter 3, SE(2) robot: printed (H, M, c) of Section 3.4.1 and their miss beside the exact
+  parameters of the C planner (double), and the obstacle case (pyharness/commands/se2.py).
 
 Runs are closed-loop in the full environment with the stored tuned gains (thesis gains
 where none are stored). What is compared, per table:
@@ -25,7 +28,7 @@ from pyharness.cases import load_cases
 from pyharness.commands.common import UsageError
 from pyharness.report import format_table, saving_percent, write_csv
 
-TABLES = ("4.4", "4.6", "4.7", "4.8", "5.7", "5.8")
+TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
 # Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
@@ -49,6 +52,8 @@ def _in(r: cl.Result) -> float:
 
 
 def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, list[str], list[list]]:
+    if table == "3":
+        return _table_3()
     cases = load_cases()["natural_motion"]["cases"]
     jobs: list = []
     if table in ("4.4", "4.6", "5.8", "5.7"):
@@ -122,6 +127,12 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
                  ok(res[(n, "spin")])] for n in AXI]
         title = f"Table 5.8: QF, natural motion, spin repointing to rest, IN [N m s], {env} environment"
     return title, header, rows
+
+
+def _table_3() -> tuple[str, list[str], list[list]]:
+    """Chapter 3 (SE(2) robot): the printed examples and the obstacle case beside ours."""
+    from pyharness.commands.se2 import table3
+    return table3()
 
 
 def run(args) -> int:

@@ -210,18 +210,34 @@ def FE(phi, mp):
 
 
 def am(u, mp):
-    """Jacobi amplitude am(u|m), m = 1 - mp, continuous in u (Newton on F(am|m) = u from
-    scipy's ``ellipj`` phase)."""
-    u = np.asarray(u, dtype=np.float64)
-    ph = np.array(ellipj(u, 1.0 - mp)[3], dtype=np.float64)
-    for _ in range(40):
+    """Jacobi amplitude am(u|m), m = 1 - mp, continuous in u.
+
+    u = 2nK + r with |r| <= K; φ = nπ + φ_r, F(φ_r|m) = r solved on [-π/2, π/2] by Newton
+    (step (F - r) dn) safeguarded by bisection, from scipy's ``ellipj`` phase.  Robust down to
+    m' ~ 1e-18, where Cephes' near-separatrix expansion is not.
+    """
+    u = np.atleast_1d(np.asarray(u, dtype=np.float64))
+    K = float(elliprf(0.0, mp, 1.0))
+    n = np.floor(u / (2.0 * K) + 0.5)
+    r = u - 2.0 * K * n
+    lo = np.full_like(r, -0.5 * math.pi)
+    hi = np.full_like(r, 0.5 * math.pi)
+    ph = np.clip(np.array(ellipj(r, 1.0 - mp)[3], dtype=np.float64), lo, hi)
+    ph = np.where(np.isfinite(ph), ph, 0.0)
+    for _ in range(200):
         s_, c_ = np.sin(ph), np.cos(ph)
         d_ = np.sqrt(c_ * c_ + mp * s_ * s_)
-        step = (FE(ph, mp)[0] - u) * d_
-        ph = ph - step
-        if np.all(np.abs(step) <= 2e-16 * np.maximum(1.0, np.abs(ph))):
+        f = FE(ph, mp)[0] - r
+        lo = np.where(f < 0.0, ph, lo)
+        hi = np.where(f > 0.0, ph, hi)
+        new = ph - f * d_
+        bad = ~((new > lo) & (new < hi))
+        new = np.where(bad, 0.5 * (lo + hi), new)
+        done = np.abs(new - ph) <= 4e-16 * np.maximum(1.0, np.abs(ph))
+        ph = new
+        if np.all(done | (hi - lo <= 4e-16)):
             break
-    return ph
+    return n * math.pi + ph
 
 
 @dataclass
