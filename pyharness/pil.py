@@ -483,6 +483,18 @@ class Target:
             "coast_allowed": int(bool(coast_allowed))}})
         return self.read("u.track_step.out")
 
+    def se2_plan(self, X: float, Y: float, theta: float, T: float = 1.0,
+                 obstacles: Sequence[Sequence[float]] = ()) -> dict[str, Any]:
+        """gs_se2_plan (SE(2) robot, issue 15) on the image's planner instance."""
+        obst = [{"x": float(o[0]), "y": float(o[1]), "r": float(o[2])} for o in obstacles]
+        pad = [{"x": 0.0, "y": 0.0, "r": 0.0}] * (8 - len(obst))   # GS_SE2_OBST_MAX entries
+        self.run("gs_se2_plan", "GS_TGT_SE2_PLAN", {"u.se2_plan.req": {
+            "X": X, "Y": Y, "theta": theta, "T": T, "n_obst": len(obst), "obst": obst + pad}})
+        addr, at = self.field("u.se2_plan.out.seg")   # an array of structs: decode the first
+        s = _decode(at.elem, bytes(self.uc.mem_read(addr, at.elem.size)))  # type: ignore[union-attr]
+        o = {k: self.read(f"u.se2_plan.out.{k}") for k in ("cost", "n_found", "n_seg", "collision_free", "end_err")}
+        return {"H": s["H"], "M": s["M"], "c": s["c"], "branch": s["branch"], **o}
+
 
 class PilFsw:
     """The flight module (gs_fsw_t) inside the emulated image, with the interface of

@@ -4,7 +4,8 @@ Cortex-M3 and Cortex-M4F images (processor in the loop, pyharness/pil.py).
 Kernels: sample_natural_direct (gs_natural_eval), sample_natural_recurrence
 (gs_coning_stepper_next between re-anchors), sample_spin (gs_spin_eval), pd_step
 (gs_track_step: PD law + limits), flight_step (gs_fsw_step over the NM-A closed loop at
-10 Hz, the first step, which plans onboard, excluded), plan_natural and plan_spin (worst
+10 Hz, the first step, which plans onboard, excluded), se2_plan (gs_se2_plan, the SE(2)
+robot's one-shot plan, worst of two thesis targets), plan_natural and plan_spin (worst
 over the planner benchmark's seeded manoeuvres, tools/bench_plan.py). Every figure is the
 worst call seen, net of the mailbox round trip (the GS_TGT_NOP command's count).
 """
@@ -22,7 +23,7 @@ from pyharness.commands.common import UsageError, emit_json, print_table
 from pyharness.flight import FLOAT
 
 KERNELS = ("sample_natural_direct", "sample_natural_recurrence", "sample_spin", "pd_step",
-           "flight_step", "plan_natural", "plan_spin")
+           "flight_step", "plan_natural", "plan_spin", "se2_plan")
 CPU_HZ = 30e6
 J1, JS = 0.0109, 0.05        # nanosat A
 W_MAX = 0.05                 # rad/s, as tools/bench_plan.py
@@ -77,6 +78,20 @@ def _guard(fn: Callable[[], Any]) -> bool:
         return True
     except GeoslewError:
         return False
+
+
+# se2_plan (issue 15): worst of gs_se2_plan (SE(2) robot, thesis family, no obstacle, one-shot)
+# for two printed targets of thesis Section 3.4.1 ([0.4, 2, pi/2]: one circulating root;
+# [1, 3, pi/3]: oscillating, the most work of the printed three).
+SE2_TARGETS = [(0.4, 2.0, 1.5707963267948966), (1.0, 3.0, 1.0471975511965976)]
+
+
+def _bench_se2(t: Any, overhead: tuple[int, int]) -> dict[str, int]:
+    w = _Worst(t, overhead)
+    for X, Y, th in SE2_TARGETS:
+        if _guard(lambda: t.se2_plan(X, Y, th)):
+            w.take()
+    return w.result()
 
 
 def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
@@ -149,6 +164,8 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
         ok_s += _guard(lambda: t.plan_spin((J1, JS, JS), SPIN_V, m["q_i"], m["T"], W_MAX, q_f=m["q_f"]))
         w.take()
     out["plan_spin"] = w.result()
+
+    out["se2_plan"] = _bench_se2(t, overhead)
 
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},

@@ -20,6 +20,7 @@
 #include "geoslew/plan.h"
 #include "geoslew/track.h"
 #include "geoslew/fsw.h"
+#include "geoslew/se2.h"
 
 #define GS_TGT_MAGIC 0x47534C57u /* "GSLW": written by main once startup has run */
 
@@ -39,7 +40,8 @@ typedef enum {
     GS_TGT_FSW_RESET = 12,      /**< gs_fsw_reset */
     GS_TGT_FSW_COMMAND = 13,    /**< in fsw_command -> gs_fsw_command */
     GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
-    GS_TGT_CMD_COUNT = 15
+    GS_TGT_SE2_PLAN = 15,       /**< se2_plan.req -> se2_plan.out: gs_se2_plan (planner instance in .bss) */
+    GS_TGT_CMD_COUNT = 16
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -78,6 +80,11 @@ typedef struct {
     gs_fsw_out_t out;
 } gs_tgt_fsw_step_t;
 
+typedef struct {
+    gs_se2_plan_req_t req;
+    gs_se2_plan_out_t out;
+} gs_tgt_se2_plan_t;
+
 typedef union {
     gs_natural_cfg_t natural_init;
     gs_spin_cfg_t spin_init;
@@ -90,6 +97,7 @@ typedef union {
     gs_fsw_cfg_t fsw_init;
     gs_fsw_cmd_t fsw_command;
     gs_tgt_fsw_step_t fsw_step;
+    gs_tgt_se2_plan_t se2_plan;
 } gs_tgt_io_t;
 
 typedef struct {

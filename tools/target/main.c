@@ -10,6 +10,7 @@ static gs_spin_t g_spin;
 static gs_coning_stepper_t g_stepper;
 static gs_track_t g_track;
 static gs_fsw_t g_fsw;
+static gs_se2_planner_t g_se2;
 
 int main(void);
 
@@ -65,6 +66,9 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         break;
     case GS_TGT_FSW_STEP:
         st = gs_fsw_step(&g_fsw, &io->fsw_step.in, &io->fsw_step.out);
+        break;
+    case GS_TGT_SE2_PLAN:
+        st = gs_se2_plan(&g_se2, &io->se2_plan.req, &io->se2_plan.out);
         break;
     case GS_TGT_CMD_COUNT:
     default:
