@@ -45,6 +45,7 @@ def register(sub: Any) -> None:
     pl.add_argument("--obstacle", type=finite_float, nargs=3, action="append", default=[], metavar=("X", "Y", "R"),
                     help="circle obstacle (repeatable)")
     pl.add_argument("--samples", type=int, default=N_SAMPLES, help="samples in the output (default 101)")
+    pl.add_argument("--starts", type=int, default=200, help="--c C: least-squares starts of the search (default 200)")
     pl.add_argument("--double", action="store_true", help="use the double-precision C build")
     pl.add_argument("--json", action="store_true", help="machine-readable output")
     pl.add_argument("--plot", metavar="DIR", help="write a PNG of the path, obstacles and velocities")
@@ -54,6 +55,7 @@ def register(sub: Any) -> None:
     rc.add_argument("--branches", type=int, default=3, help="circulating branches to list (default 3)")
     rc.add_argument("--json", action="store_true")
     rc.add_argument("--plot", metavar="DIR", help="write a PNG of the reachable set and least-cost map")
+    rc.add_argument("--grid", type=int, default=61, help="targets per axis of the least-cost map (default 61)")
     rc.set_defaults(func=run_reach)
 
 
@@ -107,7 +109,9 @@ def run_plan(args: argparse.Namespace) -> int:
     if c is None:
         out, paths = _plan_free(b, X, Y, th, args.T, args.obstacle, n)
     else:
-        out, paths = _plan_fixed(b, X, Y, th, args.T, c, args.obstacle, n)
+        if not 1 <= args.starts <= 100000:
+            raise UsageError(f"--starts: {args.starts} must be between 1 and 100000")
+        out, paths = _plan_fixed(b, X, Y, th, args.T, c, args.obstacle, n, args.starts)
     if out is None:
         print(f"geoslew: no feasible plan: {paths}", file=sys.stderr)
         return EXIT_NO_PLAN
@@ -115,7 +119,8 @@ def run_plan(args: argparse.Namespace) -> int:
     if args.plot:
         base = None
         if args.obstacle:   # the least-cost path without the obstacles, for comparison
-            o2, p2 = (_plan_free(b, X, Y, th, args.T, [], n) if c is None else _plan_fixed(b, X, Y, th, args.T, c, [], n))
+            o2, p2 = (_plan_free(b, X, Y, th, args.T, [], n) if c is None
+                      else _plan_fixed(b, X, Y, th, args.T, c, [], n, args.starts))
             if o2 is not None:
                 base = _samples_from_motion(p2, args.T, n)
         out["plot"] = str(_plot_plan(Path(args.plot), out, args.obstacle, (X, Y, th), base))
@@ -141,8 +146,9 @@ def _plan_free(b: Se2, X, Y, th, T, obstacles, n):
     else:
         frames = [(0.0, 0.0, 0.0), tuple(r["waypoint"])]
         Ts = [T / 2, T / 2]
-    for s, Tk, fr in zip(segs, Ts, frames):
-        m = max(2, n // len(segs) + 1)
+    counts = [n] if len(segs) == 1 else [(n + 1) // 2, n - (n + 1) // 2 + 1]   # joint sample shared
+    for s, Tk, fr, m in zip(segs, Ts, frames, counts):
+        m = max(2, m)
         paths.append((b.sol_path(s, np.linspace(0, Tk, m), Tk), Tk, fr))
     end = paths[-1][0]
     fr = frames[-1]
@@ -161,10 +167,10 @@ def _plan_free(b: Se2, X, Y, th, T, obstacles, n):
     return out, paths
 
 
-def _plan_fixed(b: Se2, X, Y, th, T, c, obstacles, n):
-    sols = ref.plan_fixed(X, Y, th, c, n_starts=200, seed=0)
+def _plan_fixed(b: Se2, X, Y, th, T, c, obstacles, n, starts=200):
+    sols = ref.plan_fixed(X, Y, th, c, n_starts=starts, seed=0)
     if not sols:
-        return None, f"the reference search (200 least-squares starts) found no extremal with c = {c}"
+        return None, f"the reference search ({starts} least-squares starts) found no extremal with c = {c}"
     chosen, clr = None, None
     for s in sols:
         p = b.motion_costate(s.l0, c, np.linspace(0, T, max(n, 400)), T)
@@ -254,6 +260,8 @@ def reach_data(theta: float, branches: int, b: Se2 = Se2(DOUBLE)) -> list[dict]:
 
 
 def run_reach(args: argparse.Namespace) -> int:
+    if not 5 <= args.grid <= 401:
+        raise UsageError(f"--grid: {args.grid} must be between 5 and 401")
     if not 1 <= args.branches <= 9:
         raise UsageError(f"--branches: {args.branches} must be between 1 and 9")
     rows = reach_data(args.theta, args.branches)
@@ -263,7 +271,7 @@ def run_reach(args: argparse.Namespace) -> int:
                    "(the scale sqrt(c/m) is free); other quadrants by v -> -v and the reflection about X; "
                    "oscillating branches (|theta| < pi/2) add more"}
     if args.plot:
-        out["plot"] = str(_plot_reach(Path(args.plot), args.theta))
+        out["plot"] = str(_plot_reach(Path(args.plot), args.theta, args.grid))
     if args.json:
         emit_json(out)
         return 0
@@ -276,14 +284,14 @@ def run_reach(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot_reach(d: Path, theta: float) -> Path:
+def _plot_reach(d: Path, theta: float, grid: int = 61) -> Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
     d.mkdir(parents=True, exist_ok=True)
     b = Se2(DOUBLE)
-    g = np.linspace(-3.0, 3.0, 81)
+    g = np.linspace(-3.0, 3.0, grid)
     cost = np.full((g.size, g.size), np.nan)
     for i, y in enumerate(g):
         for j, x in enumerate(g):
