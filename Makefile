@@ -62,5 +62,11 @@ demo: setup
 bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
 
+# SE(2) robot planner benchmark (issue 15): 1000 seeded reachable targets, C double/float/soft
+# against the reference search, and the thesis's obstacle case (figures + JSON; minutes).
+.PHONY: bench-se2
+bench-se2: setup
+	$(PY) tools/bench_se2.py --n 1000 --json out/bench_se2.json
+
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o

@@ -16,6 +16,12 @@
 #define SE2_BIG 1.0e30f
 #endif
 #define SE2_HALF_PI (GS_R(0.5) * GS_PI)
+/* fixed-c search: two converged costates with H this close (relative) are one solution */
+#ifdef GS_REAL_DOUBLE
+#define SE2_DUP_REL 1.0e-7
+#else
+#define SE2_DUP_REL 1.0e-4f
+#endif
 #define SE2_NB ((GS_SE2_BRANCH_MAX + 1) + (2 * GS_SE2_BRANCH_MAX + 2))
 #define SE2_LMAX GS_R(1.0e6)
 #define SE2_UNIT_TMAX GS_R(1.0e3)
@@ -222,6 +228,12 @@ gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs
 
 static gs_status_t sol_ok(const gs_se2_sol_t *s)
 {
+    if (s->family == 1) {
+        if (!gs_all_finite(s->l0, 3u) || !gs_isfinite(s->c) || !gs_isfinite(s->H)) { return GS_ERR_NONFINITE; }
+        if (!(s->c >= GS_SE2_C_MIN) || s->c > GS_SE2_C_MAX || !(s->H > GS_R(0.0))) { return GS_ERR_RANGE; }
+        return GS_OK;
+    }
+    if (s->family != 0) { return GS_ERR_RANGE; }
     if (!gs_isfinite(s->mp) || !gs_isfinite(s->r) || !gs_isfinite(s->scale) || !gs_isfinite(s->H)
         || !gs_isfinite(s->M) || !gs_isfinite(s->c)) { return GS_ERR_NONFINITE; }
     if (s->regime != GS_SE2_CIRCULATING && s->regime != GS_SE2_OSCILLATING) { return GS_ERR_RANGE; }
@@ -245,6 +257,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
     if (st != GS_OK) { return st; }
     st = check_T(T);
     if (st != GS_OK) { return st; }
+    if (sol->family == 1) { return gs_se2_motion_init_costate(mo, sol->l0, sol->c, T); }
     memset(&t, 0, sizeof t);
     motion_frame_identity(&t);
     st = fe_init(&f, sol->mp);
@@ -712,6 +725,8 @@ static gs_status_t req_check(const gs_se2_plan_req_t *q)
     if (gs_fabs(q->X) > GS_SE2_POS_MAX || gs_fabs(q->Y) > GS_SE2_POS_MAX || gs_fabs(q->theta) > GS_R(1.0e3)) { return GS_ERR_RANGE; }
     if (!(q->T > GS_R(0.0)) || q->T > GS_SE2_T_MAX) { return GS_ERR_RANGE; }
     if (q->n_obst > (uint32_t)GS_SE2_OBST_MAX) { return GS_ERR_RANGE; }
+    if (!gs_isfinite(q->c)) { return GS_ERR_NONFINITE; }
+    if (q->c != GS_R(0.0) && (!(q->c >= GS_SE2_C_MIN) || q->c > GS_SE2_C_MAX)) { return GS_ERR_RANGE; }
     for (i = 0u; i < q->n_obst; ++i) {
         if (!gs_isfinite(q->obst[i].x) || !gs_isfinite(q->obst[i].y) || !gs_isfinite(q->obst[i].r)) { return GS_ERR_NONFINITE; }
         if (gs_fabs(q->obst[i].x) > GS_SE2_POS_MAX || gs_fabs(q->obst[i].y) > GS_SE2_POS_MAX
@@ -724,6 +739,8 @@ static gs_status_t req_check(const gs_se2_plan_req_t *q)
     return GS_OK;
 }
 
+static void fixed_seed(gs_se2_planner_t *p);
+
 gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *req)
 {
     gs_status_t st;
@@ -735,9 +752,11 @@ gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *r
     p->status = (int32_t)GS_PENDING;
     p->stage = GS_SE2_STAGE_SCAN;
     p->work_cap = req->n_obst > 0u ? GS_SE2_CAP_OBST : GS_SE2_CAP_FREE;
+    if (req->c != GS_R(0.0)) { p->work_cap = GS_SE2_CAP_FIXED + (req->n_obst > 0u ? 40000u : 0u); }
     search_init(&p->s, req->X, req->Y, wrap_pi(req->theta));
     p->s.theta = req->theta;
     p->clr = SE2_BIG;
+    if (req->c != GS_R(0.0)) { fixed_seed(p); }
     p->begun = 1;
     return GS_OK;
 }
@@ -817,6 +836,152 @@ static int waypoint_pose(const gs_se2_planner_t *p, int32_t i, gs_real_t wp[3])
     return 0;
 }
 
+/* ------------------------------------------------------------------ fixed-c search */
+/* Halton radical inverse of i in base b (i < 2^31: at most 31 digits). */
+static gs_real_t halton(uint32_t i, uint32_t b)
+{
+    gs_real_t f = GS_R(1.0), r = GS_R(0.0);
+    int32_t k;
+    for (k = 0; k < 32 && i > 0u; ++k) {
+        f = f / (gs_real_t)b;
+        r = r + f * (gs_real_t)(i % b);
+        i = i / b;
+    }
+    return r;
+}
+
+static void fixed_seed(gs_se2_planner_t *p)
+{
+    static const uint32_t base[3] = { 2u, 3u, 5u };
+    static const gs_real_t mult[3] = { GS_R(0.5), GS_R(2.0), GS_R(6.0) };
+    gs_real_t sc = gs_max(GS_R(1.0), gs_sqrt(p->req.X * p->req.X + p->req.Y * p->req.Y));
+    gs_real_t u, x, k = sc * mult[(uint32_t)p->fx_seed % 3u];
+    int32_t i;
+    for (i = 0; i < 3; ++i) {
+        u = halton((uint32_t)p->fx_seed + 1u, base[i]);
+        u = gs_clamp(u, GS_R(1.0e-3), GS_R(0.999));
+        /* a heavy-tailed quantile (no log in the math layer): (u - 1/2)/sqrt(u(1 - u)) */
+        x = GS_R(0.5) * (u - GS_R(0.5)) / gs_sqrt(u * (GS_R(1.0) - u));
+        p->fx_l[i] = x * k * (i == 2 ? gs_sqrt(p->req.c) : GS_R(1.0));
+    }
+    p->fx_iter = 0;
+    p->fx_phase = 0;
+}
+
+/* Endpoint residual of the extremal from costate l (scaled time, T = 1). */
+static gs_status_t fixed_res(const gs_se2_planner_t *p, const gs_real_t l[3], gs_real_t r[3], gs_real_t *th_end)
+{
+    gs_se2_motion_t mo;
+    gs_se2_state_t x;
+    gs_status_t st = gs_se2_motion_init_costate(&mo, l, p->req.c, GS_R(1.0));
+    if (st != GS_OK) { return st; }
+    st = gs_se2_motion_eval(&mo, GS_R(1.0), &x);
+    if (st != GS_OK) { return st; }
+    r[0] = x.X - p->req.X;
+    r[1] = x.Y - p->req.Y;
+    r[2] = wrap_pi(x.theta - p->req.theta);
+    *th_end = x.theta;
+    return GS_OK;
+}
+
+/* Solve J d = -r (3x3, partial pivoting); 0 on success. */
+static int solve3(const gs_real_t Jin[9], const gs_real_t r[3], gs_real_t d[3])
+{
+    gs_real_t A[3][4], t, f;
+    int32_t i, j, k, piv;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) { A[i][j] = Jin[3 * i + j]; }
+        A[i][3] = -r[i];
+    }
+    for (k = 0; k < 3; ++k) {
+        piv = k;
+        for (i = k + 1; i < 3; ++i) { if (gs_fabs(A[i][k]) > gs_fabs(A[piv][k])) { piv = i; } }
+        if (!(gs_fabs(A[piv][k]) > GS_R(1.0e-30))) { return 1; }
+        if (piv != k) { for (j = 0; j < 4; ++j) { t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t; } }
+        for (i = k + 1; i < 3; ++i) {
+            f = A[i][k] / A[k][k];
+            for (j = k; j < 4; ++j) { A[i][j] -= f * A[k][j]; }
+        }
+    }
+    for (i = 2; i >= 0; --i) {
+        t = A[i][3];
+        for (j = i + 1; j < 3; ++j) { t -= A[i][j] * d[j]; }
+        d[i] = t / A[i][i];
+    }
+    return gs_all_finite(d, 3u) ? 0 : 1;
+}
+
+static void fixed_accept(gs_se2_planner_t *p, gs_real_t th_end)
+{
+    gs_se2_sol_t o;
+    uint32_t i;
+    gs_real_t l1 = p->fx_l[0], l2 = p->fx_l[1], l3 = p->fx_l[2], c = p->req.c, H, M;
+    M = l1 * l1 + l2 * l2;
+    H = GS_R(0.5) * (l1 * l1 + l3 * l3 / c);
+    for (i = 0u; i < p->s.nsol; ++i) {
+        if (gs_fabs(p->s.sol[i].H - H) <= SE2_DUP_REL * gs_max(GS_R(1.0), H)
+            && gs_fabs(p->s.sol[i].l0[2] - l3) <= GS_R(1.0e-3) * gs_max(GS_R(1.0), gs_fabs(l3))) { return; }
+    }
+    memset(&o, 0, sizeof o);
+    o.family = 1;
+    o.l0[0] = l1; o.l0[1] = l2; o.l0[2] = l3;
+    o.H = H; o.M = M; o.c = c; o.cost = H;
+    o.regime = M < GS_R(2.0) * H ? GS_SE2_CIRCULATING : GS_SE2_OSCILLATING;
+    {
+        gs_real_t q = (th_end - wrap_pi(p->req.theta)) / GS_TWO_PI;
+        o.branch = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
+    }
+    o.sv = 1; o.sr = 1; o.mp = GS_R(1.0);
+    search_add(&p->s, &o);
+}
+
+/* One unit: one endpoint evaluation of the Newton shooting. */
+static void fixed_step(gs_se2_planner_t *p)
+{
+    gs_real_t l[3], r[3], d[3], th, h, tol, big, lim;
+    int32_t i, ph = p->fx_phase;
+    if (p->fx_seed >= GS_SE2_FIXED_SEEDS) { p->s.done = 1; return; }
+    if (ph == 0) {
+        if (fixed_res(p, p->fx_l, p->fx_r, &th) != GS_OK) { p->fx_seed += 1; fixed_seed(p); return; }
+#ifdef GS_REAL_DOUBLE
+        tol = GS_R(0.05) * GS_SE2_END_TOL * gs_max(GS_R(1.0), gs_max(gs_fabs(p->req.X), gs_fabs(p->req.Y)));
+#else
+        tol = GS_R(0.25) * GS_SE2_END_TOL * gs_max(GS_R(1.0), gs_max(gs_fabs(p->req.X), gs_fabs(p->req.Y)));
+#endif
+        big = gs_max(gs_fabs(p->fx_r[0]), gs_max(gs_fabs(p->fx_r[1]), gs_fabs(p->fx_r[2])));
+        if (big <= tol) {
+            fixed_accept(p, th);
+            p->fx_seed += 1; fixed_seed(p);
+            return;
+        }
+        if (p->fx_iter >= GS_SE2_FIXED_ITER) { p->fx_seed += 1; fixed_seed(p); return; }
+        p->fx_phase = 1;
+        return;
+    }
+    /* phases 1..3: Jacobian column ph-1 by a forward difference */
+    i = ph - 1;
+#ifdef GS_REAL_DOUBLE
+    h = GS_R(1.5e-8) * gs_max(GS_R(1.0), gs_fabs(p->fx_l[i]));
+#else
+    h = GS_R(1.0e-3) * gs_max(GS_R(1.0), gs_fabs(p->fx_l[i]));
+#endif
+    l[0] = p->fx_l[0]; l[1] = p->fx_l[1]; l[2] = p->fx_l[2];
+    l[i] += h;
+    if (fixed_res(p, l, r, &th) != GS_OK) { p->fx_seed += 1; fixed_seed(p); return; }
+    p->fx_J[0 * 3 + i] = (r[0] - p->fx_r[0]) / h;
+    p->fx_J[1 * 3 + i] = (r[1] - p->fx_r[1]) / h;
+    p->fx_J[2 * 3 + i] = wrap_pi(r[2] - p->fx_r[2]) / h;
+    if (ph < 3) { p->fx_phase = ph + 1; return; }
+    if (solve3(p->fx_J, p->fx_r, d) != 0) { p->fx_seed += 1; fixed_seed(p); return; }
+    /* damped: the step at most half the costate's size (and at least 1) */
+    big = gs_max(gs_fabs(d[0]), gs_max(gs_fabs(d[1]), gs_fabs(d[2])));
+    lim = GS_R(0.5) * gs_max(GS_R(1.0), gs_max(gs_fabs(p->fx_l[0]), gs_max(gs_fabs(p->fx_l[1]), gs_fabs(p->fx_l[2]))));
+    if (big > lim) { d[0] *= lim / big; d[1] *= lim / big; d[2] *= lim / big; }
+    p->fx_l[0] += d[0]; p->fx_l[1] += d[1]; p->fx_l[2] += d[2];
+    p->fx_iter += 1;
+    p->fx_phase = 0;
+}
+
 static gs_status_t finish(gs_se2_planner_t *p, gs_status_t st)
 {
     p->status = (int32_t)st;
@@ -844,7 +1009,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
     const int32_t ncand = GS_SE2_WP_DIRS * GS_SE2_WP_RADII * GS_SE2_WP_HEADINGS;
     tgt[0] = p->req.X; tgt[1] = p->req.Y; tgt[2] = p->req.theta;
     if (p->stage == GS_SE2_STAGE_SCAN) {
-        search_step(&p->s);
+        if (p->req.c != GS_R(0.0)) { fixed_step(p); } else { search_step(&p->s); }
         if (p->s.done) {
             p->n_found0 = p->s.found;
             if (p->s.nsol == 0u) { return finish(p, GS_ERR_NO_FEASIBLE_PLAN); }
@@ -866,6 +1031,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
         p->ci += 1u;
         if (p->ci >= p->s.nsol) {
             if (p->wp_any == 0) { return finish(p, GS_ERR_NO_CONVERGENCE); }
+            if (p->req.c != GS_R(0.0)) { return finish(p, GS_ERR_NO_FEASIBLE_PLAN); }  /* no waypoint for fixed c */
             p->stage = GS_SE2_STAGE_WAYPOINT;
             p->wp_idx = 0; p->wp_part = 0;
             p->best_valid = 0;

@@ -179,12 +179,13 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
 typedef struct {
     gs_real_t H; gs_real_t M; gs_real_t c; gs_real_t cost; int32_t regime; int32_t branch;
     gs_real_t mp; int32_t nhalf; gs_real_t r; gs_real_t scale; int32_t sv; int32_t sr;
+    int32_t family; gs_real_t l0[3];
 } gs_se2_sol_t;
 typedef struct { ...; } gs_se2_motion_t;
 typedef struct { gs_real_t X; gs_real_t Y; gs_real_t theta; gs_real_t v; gs_real_t omega; } gs_se2_state_t;
 typedef struct { gs_real_t x; gs_real_t y; gs_real_t r; } gs_se2_circle_t;
 typedef struct {
-    gs_real_t X; gs_real_t Y; gs_real_t theta; gs_real_t T; uint32_t n_obst; gs_se2_circle_t obst[...];
+    gs_real_t X; gs_real_t Y; gs_real_t theta; gs_real_t T; gs_real_t c; uint32_t n_obst; gs_se2_circle_t obst[...];
 } gs_se2_plan_req_t;
 typedef struct {
     uint32_t n_found; int32_t n_seg; gs_se2_sol_t seg[2]; gs_real_t waypoint[3]; gs_real_t cost;

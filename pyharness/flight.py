@@ -397,7 +397,8 @@ SE2_REGIMES = {0: "circulating", 1: "oscillating"}
 def _se2_sol_dict(s: Any) -> dict[str, Any]:
     return dict(H=float(s.H), M=float(s.M), c=float(s.c), cost=float(s.cost),
                 regime=SE2_REGIMES.get(int(s.regime), "?"), branch=int(s.branch), mp=float(s.mp),
-                nhalf=int(s.nhalf), r=float(s.r), scale=float(s.scale), sv=int(s.sv), sr=int(s.sr))
+                nhalf=int(s.nhalf), r=float(s.r), scale=float(s.scale), sv=int(s.sv), sr=int(s.sr),
+                family=int(s.family), l0=[float(x) for x in s.l0])
 
 
 class Se2:
@@ -436,13 +437,15 @@ class Se2:
         s.regime = 0 if sol["regime"] == "circulating" else 1
         for k in ("branch", "nhalf", "sv", "sr"):
             setattr(s, k, int(sol[k]))
+        s.family = int(sol.get("family", 0))
+        s.l0 = [float(x) for x in sol.get("l0", (0.0, 0.0, 0.0))]
         mo = self.ffi.new("gs_se2_motion_t *")
         self.b.call("gs_se2_motion_from_sol", mo, s, float(T))
         return self._sample(mo, tau)
 
-    def _req(self, X: float, Y: float, theta: float, T: float, obstacles: Any = ()) -> Any:
+    def _req(self, X: float, Y: float, theta: float, T: float, obstacles: Any = (), c: float = 0.0) -> Any:
         q = self.ffi.new("gs_se2_plan_req_t *")
-        q.X, q.Y, q.theta, q.T = float(X), float(Y), float(theta), float(T)
+        q.X, q.Y, q.theta, q.T, q.c = float(X), float(Y), float(theta), float(T), float(c)
         obstacles = list(obstacles)
         q.n_obst = len(obstacles)
         if len(obstacles) > int(self.lib.GS_SE2_OBST_MAX):
@@ -455,11 +458,12 @@ class Se2:
         return self.ffi.new("gs_se2_planner_t *")
 
     def plan(self, X: float, Y: float, theta: float, T: float = 1.0, obstacles: Any = (),
-             budget: int | None = None) -> dict[str, Any]:
-        """Plan through begin / resume(budget) / result; returns the result as a dict with
-        `status` (name), `work_used`, `resumes`."""
+             budget: int | None = None, c: float | None = None) -> dict[str, Any]:
+        """Plan through begin / resume(budget) / result (c None: thesis family, c free; a
+        number: fixed weight, whole family); returns the result as a dict with `status`
+        (name), `work_used`, `resumes`."""
         p = self.planner()
-        q = self._req(X, Y, theta, T, obstacles)
+        q = self._req(X, Y, theta, T, obstacles, 0.0 if c is None else c)
         self.b.call("gs_se2_planner_begin", p, q)
         resumes = 0
         while True:

@@ -60,7 +60,9 @@ def _req_cases(i):
         cases += nonfinite_fields(i, name)
     cases += [("X=1e4", set_field(i, "X", 1e4), "GS_ERR_RANGE"), ("T=0", set_field(i, "T", 0.0), "GS_ERR_RANGE"),
               ("T<0", set_field(i, "T", -1.0), "GS_ERR_RANGE"), ("n_obst=9", set_field(i, "n_obst", 9), "GS_ERR_RANGE"),
-              ("theta=1e4", set_field(i, "theta", 1e4), "GS_ERR_RANGE")]
+              ("theta=1e4", set_field(i, "theta", 1e4), "GS_ERR_RANGE"),
+              ("c=-1", set_field(i, "c", -1.0), "GS_ERR_RANGE"), ("c=1e7", set_field(i, "c", 1e7), "GS_ERR_RANGE")]
+    cases += nonfinite_fields(i, "c")
 
     def obst(x, y, r):
         def m(b, a):
@@ -95,7 +97,8 @@ def _sol_cases(i):
           ("mp=2", set_field(i, "mp", 2.0), "GS_ERR_RANGE"), ("nhalf=-1", set_field(i, "nhalf", -1), "GS_ERR_RANGE"),
           ("nhalf=1000", set_field(i, "nhalf", 1000), "GS_ERR_RANGE"), ("r=3", set_field(i, "r", 3.0), "GS_ERR_RANGE"),
           ("scale=0", set_field(i, "scale", 0.0), "GS_ERR_RANGE"), ("sv=0", set_field(i, "sv", 0), "GS_ERR_RANGE"),
-          ("sr=2", set_field(i, "sr", 2), "GS_ERR_RANGE"), ("H=0", set_field(i, "H", 0.0), "GS_ERR_RANGE")]
+          ("sr=2", set_field(i, "sr", 2), "GS_ERR_RANGE"), ("H=0", set_field(i, "H", 0.0), "GS_ERR_RANGE"),
+          ("family=2", set_field(i, "family", 2), "GS_ERR_RANGE")]
     return c
 
 

@@ -45,7 +45,7 @@ def test_plan_obstacle_case_and_plot(capsys, tmp_path):
 
 
 def test_plan_fixed_weight_searches_the_whole_family(capsys):
-    out = _json(capsys, ["se2", "plan", "--to", "0.4", "2", PI2, "--c", "0.16338", "--double", "--starts", "40"])
+    out = _json(capsys, ["se2", "plan", "--to", "0.4", "2", PI2, "--c", "0.16338", "--double"])
     assert out["c"] == 0.16338 and out["status"] == "GS_OK" and "l0" in out
     # the thesis family's solution for this c is (within the rounding of c) the least-cost one
     assert abs(out["H"] - 2.8901) < 1e-3 and out["end_error_m"] < 1e-8

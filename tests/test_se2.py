@@ -155,6 +155,22 @@ def test_planner_matches_reference_search(build):
         assert s["cost"] <= reachable[0].cost * (1 + (1e-6 if build == "double" else 1e-5)), (tgt, s, reachable[0])
 
 
+def test_fixed_weight_planner_matches_reference_least_squares():
+    """c fixed, whole family: the C Newton shooting (double) against the reference's
+    multi-start least squares; the C's least cost is at most the reference's best."""
+    b = BUILDS["double"]
+    for tgt, c in (((1.0, 3.0, math.pi / 3), 1.0), ((0.5, -1.0, 2.0), 0.3), ((0.4, 2.0, math.pi / 2), 0.16338)):
+        r = b.plan(*tgt, c=c)
+        best = ref.plan_fixed(*tgt, c, n_starts=60, seed=1)
+        assert r["status"] == "GS_OK" and best
+        s = r["seg"][0]
+        assert s["family"] == 1 and r["end_err"] < 1e-9
+        e = ref.truth(s["l0"], c, [1.0])           # the extremal, integrated
+        assert abs(e["X"][0] - tgt[0]) < 1e-8 and abs(e["Y"][0] - tgt[1]) < 1e-8
+        assert abs(math.remainder(e["theta"][0] - tgt[2], 2 * math.pi)) < 1e-8
+        assert s["cost"] <= best[0].cost * (1 + 1e-6), (tgt, s["cost"], best[0].cost)
+
+
 def test_planner_resumes_with_any_budget_and_reports_progress():
     b = BUILDS["double"]
     one = b.plan(1.0, 3.0, math.pi / 3)

@@ -58,6 +58,12 @@
  *  unit is one ratio evaluation (one RF + one RD) or one collision-check sample. */
 #define GS_SE2_CAP_FREE 8000u
 #define GS_SE2_CAP_OBST 400000u
+/** Fixed-c search: seeds of the Newton shooting on the initial costate (Halton points,
+ *  logistic-mapped, at three scales), Newton iterations per seed (4 units each: the endpoint
+ *  and a forward-difference Jacobian), and its work cap. */
+#define GS_SE2_FIXED_SEEDS 120
+#define GS_SE2_FIXED_ITER 30
+#define GS_SE2_CAP_FIXED 16000u
 /** Largest overshoot of a resume budget [units]. */
 #define GS_SE2_STEP_UNITS_MAX 1u
 /** Largest |X|, |Y| of a target or obstacle [m], largest T [s], c range. */
@@ -94,6 +100,9 @@ typedef struct {
     gs_real_t scale;    /**< √(c/m) (circulating) or √c (oscillating) [m] */
     int32_t sv;         /**< +1, or -1 when driven backwards (X, Y, v negated) */
     int32_t sr;         /**< +1, or -1 when reflected about X (Y, θ, ω negated) */
+    int32_t family;     /**< 0: thesis family (the internal form above); 1: general extremal of
+                             the fixed-c search, given by l0 and c (mp..sr unused) */
+    gs_real_t l0[3];    /**< initial costate (λ1, λ2, λ3) (scaled time); family 1 */
 } gs_se2_sol_t;
 
 /** An evaluable extremal (no pointers; caller-owned). */
@@ -133,6 +142,9 @@ typedef struct { gs_real_t x, y, r; } gs_se2_circle_t;
 typedef struct {
     gs_real_t X, Y, theta;   /**< target [m], [m], [rad] (θ taken modulo 2π) */
     gs_real_t T;             /**< duration [s], (0, GS_SE2_T_MAX] */
+    gs_real_t c;             /**< 0: c free, the thesis family with (H, M, c) unknown; in
+                                  [GS_SE2_C_MIN, GS_SE2_C_MAX]: the weight is fixed and the whole
+                                  Pontryagin family (force direction free, v(0) free) is searched */
     uint32_t n_obst;         /**< 0..GS_SE2_OBST_MAX */
     gs_se2_circle_t obst[GS_SE2_OBST_MAX];
 } gs_se2_plan_req_t;
@@ -208,6 +220,9 @@ typedef struct {
     gs_se2_plan_out_t best;
     gs_se2_plan_out_t out;
     int32_t begun;
+    /* fixed-c search */
+    int32_t fx_seed, fx_iter, fx_phase;
+    gs_real_t fx_l[3], fx_r[3], fx_J[9];
 } gs_se2_planner_t;
 
 /**

@@ -6,9 +6,10 @@ plan  --to X Y THETA [--T 1] [--c C | --c free] [--obstacle X Y R ...] [--json] 
       one root per winding branch, least cost J = H, obstacles by another branch or a
       two-segment plan through a waypoint (each segment T/2, heading kept exact).
       --c C: the weight is fixed and the whole Pontryagin family is searched (the force
-      direction is free, so v(0) need not be 0): the initial costate (λ1, λ2, λ3) is found by
-      the reference's multi-start least squares (pyharness.reference.se2.plan_fixed, double);
-      the samples come from the C closed form of that extremal (gs_se2_motion_init_costate).
+      direction is free, so v(0) need not be 0): the C planner's Newton shooting on the initial
+      costate (λ1, λ2, λ3) from seeded starts, closed-form forward model; least cost J = H.
+      In float, roots close to the separatrix (1 - m below ~1e-3) are lost to cancellation in
+      the costate form: use --double there.
 reach --theta TH [--plot DIR]: the reachable directions X/Y of the thesis family at final
       heading TH (per circulating branch, the C's gs_se2_reach_ratio), and with --plot a map
       of the least cost over a grid of targets planned by the C planner.
@@ -28,7 +29,7 @@ import numpy as np
 
 from pyharness.commands.common import UsageError, emit_json, finite_float
 from pyharness.flight import DOUBLE, FLOAT, Se2
-from pyharness.reference import se2 as ref
+from pyharness.reference import se2 as ref  # table 3, reach notes
 
 EXIT_NO_PLAN = 3
 N_SAMPLES = 101
@@ -45,7 +46,6 @@ def register(sub: Any) -> None:
     pl.add_argument("--obstacle", type=finite_float, nargs=3, action="append", default=[], metavar=("X", "Y", "R"),
                     help="circle obstacle (repeatable)")
     pl.add_argument("--samples", type=int, default=N_SAMPLES, help="samples in the output (default 101)")
-    pl.add_argument("--starts", type=int, default=200, help="--c C: least-squares starts of the search (default 200)")
     pl.add_argument("--double", action="store_true", help="use the double-precision C build")
     pl.add_argument("--json", action="store_true", help="machine-readable output")
     pl.add_argument("--plot", metavar="DIR", help="write a PNG of the path, obstacles and velocities")
@@ -109,9 +109,7 @@ def run_plan(args: argparse.Namespace) -> int:
     if c is None:
         out, paths = _plan_free(b, X, Y, th, args.T, args.obstacle, n)
     else:
-        if not 1 <= args.starts <= 100000:
-            raise UsageError(f"--starts: {args.starts} must be between 1 and 100000")
-        out, paths = _plan_fixed(b, X, Y, th, args.T, c, args.obstacle, n, args.starts)
+        out, paths = _plan_fixed(b, X, Y, th, args.T, c, args.obstacle, n)
     if out is None:
         print(f"geoslew: no feasible plan: {paths}", file=sys.stderr)
         return EXIT_NO_PLAN
@@ -120,7 +118,7 @@ def run_plan(args: argparse.Namespace) -> int:
         base = None
         if args.obstacle:   # the least-cost path without the obstacles, for comparison
             o2, p2 = (_plan_free(b, X, Y, th, args.T, [], n) if c is None
-                      else _plan_fixed(b, X, Y, th, args.T, c, [], n, args.starts))
+                      else _plan_fixed(b, X, Y, th, args.T, c, [], n))
             if o2 is not None:
                 base = _samples_from_motion(p2, args.T, n)
         out["plot"] = str(_plot_plan(Path(args.plot), out, args.obstacle, (X, Y, th), base))
@@ -167,30 +165,23 @@ def _plan_free(b: Se2, X, Y, th, T, obstacles, n):
     return out, paths
 
 
-def _plan_fixed(b: Se2, X, Y, th, T, c, obstacles, n, starts=200):
-    sols = ref.plan_fixed(X, Y, th, c, n_starts=starts, seed=0)
-    if not sols:
-        return None, f"the reference search ({starts} least-squares starts) found no extremal with c = {c}"
-    chosen, clr = None, None
-    for s in sols:
-        p = b.motion_costate(s.l0, c, np.linspace(0, T, max(n, 400)), T)
-        cl = ref.path_clearance(p["X"], p["Y"], obstacles) if obstacles else math.inf
-        if cl > 0.0:
-            chosen, clr = s, cl
-            break
-    free = chosen is not None
-    if chosen is None:
-        chosen = sols[0]
-    p = b.motion_costate(chosen.l0, c, np.linspace(0, T, n), T)
+def _plan_fixed(b: Se2, X, Y, th, T, c, obstacles, n, starts=0):
+    r = b.plan(X, Y, th, T, [tuple(o) for o in obstacles], c=c)
+    if r["status"] != "GS_OK":
+        why = {"GS_ERR_NO_FEASIBLE_PLAN": f"no extremal with c = {c} found by the Newton shooting"
+               + (" that clears the obstacles" if obstacles else "")}.get(r["status"], r["status"])
+        return None, f"{why} [{r['status']}]"
+    s = r["seg"][0]
+    p = b.sol_path(s, np.linspace(0, T, n), T)
     out = {"command": "se2 plan", "schema_version": 1, "status": "GS_OK",
            "family": "whole Pontryagin family (c fixed)",
-           "H": chosen.H, "M": chosen.M, "c": c, "branch": chosen.branch, "regime": chosen.regime,
-           "cost": chosen.cost, "collision_free": bool(free), "n_found": len(sols), "n_segments": 1,
-           "l0": [float(x) for x in chosen.l0], "v0_m_s": float(chosen.l0[0]) / T,
-           "clearance_m": clr if obstacles else None,
+           "H": s["H"], "M": s["M"], "c": c, "branch": s["branch"], "regime": s["regime"],
+           "cost": r["cost"], "collision_free": r["collision_free"], "n_found": r["n_found"], "n_segments": 1,
+           "l0": s["l0"], "v0_m_s": s["l0"][0] / T,
+           "clearance_m": r["clearance"] if obstacles else None,
            "heading_error_rad": abs(math.remainder(p["theta"][-1] - th, 2 * math.pi)),
-           "end_error_m": max(abs(p["X"][-1] - X), abs(p["Y"][-1] - Y)),
-           "search": "reference multi-start least squares (double); samples from the C closed form",
+           "end_error_m": r["end_err"], "work_units": r["work_used"],
+           "search": "C Newton shooting on the initial costate from GS_SE2_FIXED_SEEDS seeds",
            "build": "double" if b.b is DOUBLE else "float"}
     return out, [(p, T, (0.0, 0.0, 0.0))]
 
