@@ -3,8 +3,8 @@ float, soft) against the reference search, plus the thesis's obstacle case.
 
 Targets are endpoints of random thesis-family motions (H ~ e^U(-1, 2.5), m ~ U(0.05, 2.5),
 c ~ e^U(-3, 0.5), random quadrant), so every one is reachable. For each target:
-- the reference (pyharness.reference.se2.plan_free, scipy brentq on a 400-cell grid per
-  branch) gives all solutions and the least cost;
+- the reference (pyharness.reference.se2.plan_free, scipy brentq on a 300-cell grid per
+  branch, k_max = 12 as the C's GS_SE2_BRANCH_MAX) gives all solutions and the least cost;
 - each C build plans it (gs_se2 planner, one-shot); its solution is evaluated by the
   reference (double, exact m') for the endpoint error, and its cost compared with the
   reference's best (float: the best among roots with m' >= e^-20.5, the float scan range).
@@ -77,14 +77,14 @@ def main(argv=None) -> int:
             return x
     builds = {"double": Se2(DOUBLE), "float": Se2(FLOAT), "soft": Se2(SOFT)}
     tg = targets(a.n, a.seed)
-    stats = {b: dict(ok=0, fail=0, end_max=0.0, cost_rel_max=0.0, cost_worse=0, t=0.0, rel_end_max=0.0)
-             for b in builds}
+    stats = {b: dict(ok=0, fail=0, end_max=0.0, cost_rel_max=0.0, cost_worse=0, cost_worse5=0, t=0.0,
+                     rel_end_max=0.0, fails=[]) for b in builds}
     ref_t = 0.0
     ref_found = 0
     n_roots = []
     for X, Y, th in tqdm(tg, desc="se2 targets"):
         t0 = time.perf_counter()
-        sols = ref.plan_free(X, Y, th, n_grid=400)
+        sols = ref.plan_free(X, Y, th, n_grid=300)
         ref_t += time.perf_counter() - t0
         if not sols:
             continue
@@ -97,6 +97,7 @@ def main(argv=None) -> int:
             s["t"] += time.perf_counter() - t0
             if r["status"] != "GS_OK":
                 s["fail"] += 1
+                s["fails"].append([X, Y, th, r["status"]])
                 continue
             s["ok"] += 1
             d = r["seg"][0]
@@ -109,6 +110,8 @@ def main(argv=None) -> int:
                 s["cost_rel_max"] = max(s["cost_rel_max"], rel)
                 if rel > 1e-6:
                     s["cost_worse"] += 1
+                if rel > 1e-5:
+                    s["cost_worse5"] += 1
     # obstacle case of the thesis
     ob = [(0.66, 1.52, 0.3)]
     obst = {}
@@ -139,6 +142,7 @@ def main(argv=None) -> int:
                                    success_rate=s["ok"] / max(1, ref_found),
                                    endpoint_error_max=s["end_max"], endpoint_error_rel_max=s["rel_end_max"],
                                    cost_rel_excess_max=s["cost_rel_max"], cost_worse_than_1e6=s["cost_worse"],
+                                   cost_worse_than_1e5=s["cost_worse5"], failures=s["fails"],
                                    host_ms_per_plan=s["t"] / max(1, ref_found) * 1e3)
     print(json.dumps(res, indent=2))
     if a.json:

@@ -34,7 +34,7 @@
 
 /** Largest circulating branch (full extra turns k = 0..GS_SE2_BRANCH_MAX); oscillating
  *  crossings j = 0..2 GS_SE2_BRANCH_MAX + 1. */
-#define GS_SE2_BRANCH_MAX 8
+#define GS_SE2_BRANCH_MAX 12
 /** Scan cells per branch, z = -ln m' = Z_MIN + (Z_MAX - Z_MIN)(i/CELLS)^2. */
 #define GS_SE2_SCAN_CELLS 48
 /** Refinement steps per bracketed root (Illinois regula falsi with bisection fallback). */
@@ -72,15 +72,17 @@
 #define GS_SE2_C_MIN GS_R(1.0e-6)
 #define GS_SE2_C_MAX GS_R(1.0e6)
 /** z = -ln m' range of the scan: m' down to e^-Z_MAX (float: 1e-9, the Carlson argument
- *  floor GS_ELL_ARG_MIN with margin; double: 4e-18). */
-#define GS_SE2_Z_MIN GS_R(1.0e-6)
+ *  floor GS_ELL_ARG_MIN with margin; double: 4e-18); Z_MIN close to 0 because an
+ *  oscillating branch can have its root just beside the fold at z = 0 (mu = sin^2 theta). */
 #ifdef GS_REAL_DOUBLE
+#define GS_SE2_Z_MIN 1.0e-12
 #define GS_SE2_Z_MAX 40.0
 /** Smallest m' accepted by the evaluators. */
 #define GS_SE2_MP_MIN 1.0e-30
 /** Final check: endpoint of the forward model within this of the target [m, rad]. */
 #define GS_SE2_END_TOL 1.0e-9
 #else
+#define GS_SE2_Z_MIN 1.0e-9f
 #define GS_SE2_Z_MAX 20.5f
 #define GS_SE2_MP_MIN 1.0e-9f
 #define GS_SE2_END_TOL 2.0e-5f
