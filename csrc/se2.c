@@ -31,6 +31,18 @@ typedef struct {
     gs_real_t mp, m, K, D0;   /* m', m, K(m'), RD(0, m', 1) */
 } fe_ctx_t;
 
+/* m given separately (m = 1 - mp computed without cancellation by the caller). */
+static gs_status_t fe_init_m(fe_ctx_t *f, gs_real_t mp, gs_real_t m)
+{
+    gs_status_t st;
+    if (!(mp >= GS_SE2_MP_MIN) || mp > GS_R(1.0) || !(m >= GS_R(0.0)) || m > GS_R(1.0)) { return GS_ERR_RANGE; }
+    f->mp = mp;
+    f->m = m;
+    st = gs_ell_kc(mp, &f->K);
+    if (st != GS_OK) { return st; }
+    return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
+}
+
 static gs_status_t fe_init(fe_ctx_t *f, gs_real_t mp)
 {
     gs_status_t st;
@@ -431,9 +443,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
     if (b <= GS_SE2_BRANCH_MAX) {
         split_pi(s->th0, &n0, &r);
         n = n0 + 2 * b;
-        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_RANGE; }
+        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
         mp = gs_exp(-z);
-        st = fe_init(f, mp);
+        st = fe_init_m(f, mp, em1(z));
         if (st != GS_OK) { return st; }
         st = fe_eval(f, n, r, &F, &D);
         if (st != GS_OK) { return st; }
@@ -443,10 +455,10 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         *ratio = f->m * sr * sr / ((GS_R(1.0) + dn) * D);
     } else {
         j = b - (GS_SE2_BRANCH_MAX + 1);
-        if (!(gs_fabs(s->thw) < SE2_HALF_PI)) { return GS_ERR_RANGE; }
+        if (!(gs_fabs(s->thw) < SE2_HALF_PI)) { return GS_ERR_CONFIG; }   /* branch absent */
         gs_sincos(s->thw, &st2, &ct2);
         mp = ct2 * ct2 * gs_exp(-z);
-        st = fe_init(f, mp);
+        st = fe_init_m(f, mp, st2 * st2 + ct2 * ct2 * em1(z));
         if (st != GS_OK) { return st; }
         mu = f->m;
         smu = gs_sqrt(mu);
@@ -458,7 +470,7 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         } else {
             if ((j & 1) == 0) { n = 2 * half + 1; r = -a; } else { n = 2 * half + 2; r = a; }
         }
-        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_RANGE; }
+        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
         st = fe_eval(f, n, r, &F, &D);
         if (st != GS_OK) { return st; }
         gs_sincos(r, &sr, &cr);
@@ -577,6 +589,7 @@ static void start_refine(gs_se2_search_t *s, int32_t b, gs_real_t za, gs_real_t 
 static void search_step(gs_se2_search_t *s)
 {
     gs_real_t z, g, tolz;
+    gs_status_t st;
     gs_se2_sol_t o;
     if (s->done) { return; }
     if (s->rf_active) {
@@ -645,11 +658,15 @@ static void search_step(gs_se2_search_t *s)
     }
     if (s->branch >= SE2_NB) { s->done = 1; return; }
     z = cell_z(s->cell);
-    if (search_g(s, s->branch, z, &g) != GS_OK) {
-        if (s->cell == 0) {   /* branch absent for this target: skip it */
-            s->branch += 1;
-            return;
-        }
+    st = search_g(s, s->branch, z, &g);
+    if (st == GS_ERR_CONFIG) {   /* branch absent for this target: skip it */
+        s->cell = 0;
+        s->branch += 1;
+        s->g_prev = SE2_BIG;
+        s->g_prev2 = SE2_BIG;
+        return;
+    }
+    if (st != GS_OK) {
         g = SE2_BIG;          /* gap: no bracket across it */
     } else if (s->cell > 0 && s->g_prev != SE2_BIG) {
         if (g == GS_R(0.0)) {
@@ -1188,7 +1205,7 @@ gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t
     for (i = 0u; i < n; ++i) {
         z = GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / (gs_real_t)(n - 1u));
         st = branch_eval(&s, k, z, &ratio, &nh, &r, &mp, &f);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st == GS_ERR_CONFIG ? GS_ERR_RANGE : st; }   /* absent branch */
         z_out[i] = z;
         ratio_out[i] = ratio;
     }
