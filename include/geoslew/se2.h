@@ -55,7 +55,9 @@
 #define GS_SE2_WP_RADII 2
 #define GS_SE2_WP_HEADINGS 3
 /** Work cap of one plan [units] without obstacles / with obstacles (GS_ERR_WORK_CAP). One
- *  unit is one ratio evaluation (one RF + one RD) or one collision-check sample. */
+ *  unit is one ratio evaluation (K by AGM, RD(0, m', 1), one RF, one RD), one endpoint of the
+ *  fixed-c shooting, or one collision-check sample (about 2,000 / 30,000 instructions on
+ *  Cortex-M4F / M3 per ratio evaluation, measured through geoslew bench). */
 #define GS_SE2_CAP_FREE 8000u
 #define GS_SE2_CAP_OBST 400000u
 /** Fixed-c search: seeds of the Newton shooting on the initial costate (Halton points,
@@ -262,9 +264,16 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
 gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_state_t *out);
 
 /**
- * Begin a plan (thesis family: (H, M, c) unknown): validates and copies the request.
+ * Begin a plan: req->c = 0, the thesis family with (H, M, c) unknown (one root per winding
+ * branch, least cost J = H, obstacles by another branch or a two-segment waypoint plan);
+ * req->c > 0, the weight fixed and the whole Pontryagin family searched (Newton shooting on
+ * the initial costate, solutions of family 1; obstacles by another root only).
+ * Validates and copies the request; no heavy work.
+ * @param p    planner instance (caller-owned; written only on GS_OK)
+ * @param req  request (not aliased with p)
  * @return GS_OK when started, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE (position beyond
- *         GS_SE2_POS_MAX, T, n_obst, radius <= 0, an obstacle covering the start or the target).
+ *         GS_SE2_POS_MAX, |theta| > 1e3, T, c outside {0} u [GS_SE2_C_MIN, GS_SE2_C_MAX],
+ *         n_obst, radius <= 0, an obstacle covering the start or the target).
  */
 gs_status_t gs_se2_planner_begin(gs_se2_planner_t *p, const gs_se2_plan_req_t *req);
 
