@@ -81,6 +81,11 @@ bench-cli: setup
 # least-squares reference, same run (figures + JSON; long: ~6 s of reference per manoeuvre).
 bench-plan-asym: setup
 	$(PY) tools/bench_plan_asym.py --n 1000 --starts 16 --out out/bench_plan_asym.json
+# SE(2) robot planner benchmark (issue 15): 1000 seeded reachable targets, C double/float/soft
+# against the reference search, and the thesis's obstacle case (figures + JSON; minutes).
+.PHONY: bench-se2
+bench-se2: setup
+	$(PY) tools/bench_se2.py --n 1000 --json out/bench_se2.json
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o

@@ -23,7 +23,7 @@ from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADERS = ["build_info.h", "types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h",
-           "elliptic.h", "asym.h", "plan_asym.h"]
+           "elliptic.h", "asym.h", "plan_asym.h", "se2.h"]
 
 
 # The math layer's integer kernels exist in the float32 builds only.

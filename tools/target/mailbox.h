@@ -22,6 +22,7 @@
 #include "geoslew/fsw.h"
 #include "geoslew/asym.h"
 #include "geoslew/plan_asym.h"
+#include "geoslew/se2.h"
 
 #define GS_TGT_MAGIC 0x47534C57u /* "GSLW": written by main once startup has run */
 
@@ -44,7 +45,8 @@ typedef enum {
     GS_TGT_ASYM_INIT = 15,      /**< in asym_init -> gs_asym_init into the image's instance */
     GS_TGT_ASYM_EVAL = 16,      /**< in sample.t, out sample.q/w: gs_asym_eval (direct) */
     GS_TGT_PLAN_ASYM = 17,      /**< plan_asym.req -> plan_asym.out: the image's gs_asym_planner_t run to completion */
-    GS_TGT_CMD_COUNT = 18
+    GS_TGT_SE2_PLAN = 18,       /**< se2_plan.req -> se2_plan.out: gs_se2_plan (planner instance in .bss) */
+    GS_TGT_CMD_COUNT = 19
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -87,6 +89,9 @@ typedef struct {
     gs_plan_asym_req_t req;
     gs_plan_asym_out_t out;
 } gs_tgt_plan_asym_t;
+    gs_se2_plan_req_t req;
+    gs_se2_plan_out_t out;
+} gs_tgt_se2_plan_t;
 
 typedef union {
     gs_natural_cfg_t natural_init;
@@ -102,6 +107,7 @@ typedef union {
     gs_tgt_fsw_step_t fsw_step;
     gs_asym_cfg_t asym_init;
     gs_tgt_plan_asym_t plan_asym;
+    gs_tgt_se2_plan_t se2_plan;
 } gs_tgt_io_t;
 
 typedef struct {

@@ -12,6 +12,7 @@ static gs_track_t g_track;
 static gs_fsw_t g_fsw;
 static gs_asym_t g_asym;
 static gs_asym_planner_t g_asym_planner; /* in .bss, as flight code would hold it: not on the stack */
+static gs_se2_planner_t g_se2;
 
 int main(void);
 
@@ -81,6 +82,9 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         if (st == GS_PENDING) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_STEP_UNITS_MAX); }
         if (st == GS_PENDING) { st = GS_ERR_WORK_CAP; }
         if (st == GS_OK) { st = gs_asym_planner_result(&g_asym_planner, &io->plan_asym.out); }
+        break;
+    case GS_TGT_SE2_PLAN:
+        st = gs_se2_plan(&g_se2, &io->se2_plan.req, &io->se2_plan.out);
         break;
     case GS_TGT_CMD_COUNT:
     default:
