@@ -5,6 +5,8 @@ problem."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from pyharness import optimum as opt
@@ -27,3 +29,18 @@ def test_optimum_reintegrates_to_target_within_limits():
     assert r.in_nms >= 2.0 * h_coast * (1.0 - 1e-6)
     assert r.in_nms <= 2.0 * h_coast * 1.05
     assert r.primer["test"] == "ipopt_kkt" and r.primer["inf_du"] < 1e-6
+    # the CLI's JSON of this result follows its shipped schema
+    from pyharness.commands.optimum import to_json
+    from tests._schemas import validate
+
+    doc = json.loads(json.dumps({"command": "optimum", "schema_version": 1, **to_json(r)}, default=float))
+    validate(doc)
+
+
+def test_optimum_cli_refuses_bad_input_in_one_line(capsys):
+    from pyharness import cli
+
+    assert cli.main(["optimum", "--vehicle", "nanosat_A", "--q0", "1", "0", "0", "0", "--T", "60"]) == 2
+    assert "needs --vehicle, --q0, --qf and --T" in capsys.readouterr().err
+    assert cli.main(["optimum", "NM-A", "--starts", "0"]) == 2
+    assert cli.main(["optimum", "NM-Z"]) == 2

@@ -7,13 +7,11 @@ CasADi + IPOPT and verified by re-integration (pyharness.optimum, docs/derivatio
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any
 
-from pyharness.commands.common import UsageError, emit_json, finite_float, positive_float, unit_quaternion
-
-SCHEMA_VERSION = 1
+from pyharness.commands.common import (UsageError, check_output_dir, emit_json, finite_float, positive_float,
+                                       unit_quaternion)
 
 
 def register(sub: Any) -> None:
@@ -55,25 +53,12 @@ def _manoeuvre(args):
         raise UsageError(str(exc.args[0])) from None
 
 
-def _check_plot_dir(path: str | None) -> Path | None:
-    if path is None:
-        return None
-    d = Path(path)
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--plot: cannot create {path}: {exc.strerror}") from None
-    if not os.access(d, os.W_OK):
-        raise UsageError(f"--plot: {path} is not writable")
-    return d
-
-
 def to_json(r) -> dict:
     m = r.manoeuvre
     return {
-        "command": "optimum", "schema_version": SCHEMA_VERSION, "status": r.status,
+        "status": r.status,
         "manoeuvre": {"name": m.name, "inertia_kgm2": list(m.inertia_kgm2), "q0": list(m.q_i), "qf": list(m.q_f),
-                      "T_s": m.T_s, "u_max_nm": m.u_max_Nm, "du_max_nm_s": m.du_max_Nm_s},
+                      "t_s": m.T_s, "u_max_nm": m.u_max_Nm, "du_max_nm_s": m.du_max_Nm_s},
         "accounting": r.accounting,
         "in_nms": r.in_nms, "in_body_nms": r.in_body_nms, "in_motor_nms": r.in_motor_nms,
         "final_angle_error_rad": r.final_angle_error_rad, "final_rate_rad_s": r.final_rate_rad_s,
@@ -90,7 +75,6 @@ def plot(r, d: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     t = r.t_s
@@ -113,14 +97,13 @@ def plot(r, d: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-    _ = np
     return path
 
 
 def run(args) -> int:
     if args.starts < 1 or args.starts > 6:
         raise UsageError("--starts must be 1..6")
-    d = _check_plot_dir(args.plot)
+    d = check_output_dir(args.plot, "--plot") if args.plot else None
     m = _manoeuvre(args)
     from pyharness import optimum as opt
 
@@ -129,7 +112,7 @@ def run(args) -> int:
     if args.json:
         payload = to_json(r)
         payload["plots"] = plots
-        emit_json(payload)
+        emit_json("optimum", payload)
     else:
         print(f"{m.name}: least {args.accounting}-torque rest-to-rest manoeuvre, T = {m.T_s:g} s, "
               f"|u_i| <= {m.u_max_Nm:g} N m" + (f", |du_i/dt| <= {m.du_max_Nm_s:g} N m/s" if m.du_max_Nm_s else ""))

@@ -14,6 +14,8 @@ where none are stored). What is compared, per table:
 - 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the pure-spin
   benchmark (constant body rate, Lemma 7), both ending in a pure spin about body x.
 - 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
+- optimum: NM-A..E against the numerical least-torque optimum, both accountings
+  (pyharness/commands/table_optimum.py; disturbance-free, whatever --env says).
 """
 
 from __future__ import annotations
@@ -24,10 +26,10 @@ from tqdm import tqdm
 
 from pyharness import closed_loop as cl
 from pyharness.cases import load_cases
-from pyharness.commands.common import UsageError, check_output_file
+from pyharness.commands.common import UsageError, check_output_dir, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
 
-TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8")
+TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
 # Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
@@ -43,6 +45,7 @@ def register(sub: Any) -> None:
     p.add_argument("--csv", metavar="PATH", help="also write the table as CSV to PATH (default: no file)")
     p.add_argument("--env", choices=("full", "ideal"), default="full")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--plot", metavar="DIR", help="table optimum: also write a bar plot PNG to DIR")
     p.set_defaults(func=run)
 
 
@@ -53,6 +56,11 @@ def _in(r: cl.Result) -> float:
 def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, list[str], list[list]]:
     if table == "3":
         return _table_3()
+    if table == "optimum":
+        from pyharness.commands import table_optimum
+
+        title, header, rows, _ = table_optimum.build(progress)
+        return title, header, rows
     cases = load_cases()["natural_motion"]["cases"]
     jobs: list = []
     if table in ("4.4", "4.6", "5.8", "5.7"):
@@ -136,6 +144,9 @@ def _table_3() -> tuple[str, list[str], list[list]]:
 
 def run(args) -> int:
     path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
+    plot_dir = check_output_dir(args.plot, "--plot") if args.plot else None
+    if plot_dir is not None and args.table != "optimum":
+        raise UsageError("--plot is for table optimum")
     title, header, rows = build(args.table, args.env, progress=not args.no_progress)
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else s) for h, s in zip(header, specs)]
@@ -143,4 +154,8 @@ def run(args) -> int:
     if path is not None:
         write_csv(path, header, rows)
         print(f"wrote {path}")
+    if plot_dir is not None:
+        from pyharness.commands import table_optimum
+
+        print(f"wrote {table_optimum.plot(rows, plot_dir)}")
     return 0
