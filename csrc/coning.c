@@ -27,8 +27,11 @@ gs_status_t gs_coning_setup(gs_coning_t *mot)
     gsq_mul(qi, ahat, mot->qa);
     mot->amag = amag;
     rmax = gs_max(amag, gs_fabs(mot->b));
-    /* both half-phases |a| t/2, |b| t/2 stay under GS_PHASE_MAX */
-    mot->t_max = (rmax > GS_R(0.0)) ? GS_R(2.0) * GS_PHASE_MAX / rmax : GS_R(3.0e38);
+    /* both half-phases |a| t/2, |b| t/2 stay under GS_PHASE_MAX; capped at GS_CONING_T_CAP
+     * (rates below 2 GS_PHASE_MAX / GS_CONING_T_CAP, subnormal ones included, would give
+     * a t_max beyond the float range) so that every grid time t0 + k dt <= t_max is finite */
+    mot->t_max = (rmax > GS_R(2.0) * GS_PHASE_MAX / GS_CONING_T_CAP) ? GS_R(2.0) * GS_PHASE_MAX / rmax
+                                                                     : GS_CONING_T_CAP;
     return GS_OK;
 }
 
@@ -55,16 +58,28 @@ static void coning_compose(const gs_coning_t *m, gs_real_t ca, gs_real_t sa, gs_
     }
 }
 
+/* Output check of one sample r = [q, w] (the wanted parts: q or w may be NULL), then the
+ * copy: nothing is written unless every wanted value is finite. */
+static gs_status_t coning_put(const gs_real_t r[7], gs_real_t q[4], gs_real_t w[3])
+{
+    if (q != 0 && gsq_finite(r, 4u) != GS_OK) { return GS_ERR_NONFINITE; }
+    if (w != 0 && gsq_finite(&r[4], 3u) != GS_OK) { return GS_ERR_NONFINITE; }
+    if (q != 0) { gs_copy(r, q, 4u); }
+    if (w != 0) { gs_copy(&r[4], w, 3u); }
+    return GS_OK;
+}
+
 gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3])
 {
-    gs_real_t ca, sa, cb, sb;
+    gs_real_t ca, sa, cb, sb, r[7];
     if (mot == 0) { return GS_ERR_NULL; }
     if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
-    if (t < GS_R(0.0) || t > mot->t_max) { return GS_ERR_TIME; }
+    if (t < GS_R(0.0) || !(t <= mot->t_max)) { return GS_ERR_TIME; }
     gs_sincos(GS_R(0.5) * mot->amag * t, &sa, &ca);
     gs_sincos(GS_R(0.5) * mot->b * t, &sb, &cb);
-    coning_compose(mot, ca, sa, cb, sb, q, w);
-    return GS_OK;
+    coning_compose(mot, ca, sa, cb, sb, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
+    /* finite for a mot from gs_coning_setup; GS_ERR_NONFINITE for one changed since */
+    return coning_put(r, q, w);
 }
 
 /* The stepper's kernels, in one of two number formats with the same names: Q30 integers
@@ -134,7 +149,11 @@ static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
 {
     const int32_t c1 = gsx_mul2(*c, dc, -*s, ds);
     const int32_t s1 = gsx_mul2(*s, dc, *c, ds);
-    const int32_t g = (int32_t)(3u << 29) - (gsx_mul2(c1, c1, s1, s1) >> 1);
+    /* g = 1.5 - (c1^2 + s1^2)/2 in Q30; the sum of squares is about 2^30 (non-negative),
+     * the subtraction in uint32 so that no state, however produced, can overflow int32 */
+    const uint32_t n2 = (uint32_t)gsx_mul2(c1, c1, s1, s1);
+    const uint32_t gu = (3u << 29) - (n2 >> 1);
+    const int32_t g = (int32_t)gu;
     *c = gsx_mul(c1, g);
     *s = gsx_mul(s1, g);
 }
@@ -176,13 +195,15 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
     gs_real_t span;
     if (mot == 0 || st == 0) { return GS_ERR_NULL; }
     if (!gs_isfinite(t0) || !gs_isfinite(dt)) { return GS_ERR_NONFINITE; }
-    if (t0 < GS_R(0.0) || !(dt > GS_R(0.0)) || t0 > mot->t_max || dt > mot->t_max) { return GS_ERR_TIME; }
+    if (t0 < GS_R(0.0) || !(dt > GS_R(0.0)) || !(t0 <= mot->t_max) || !(dt <= mot->t_max)) { return GS_ERR_TIME; }
     st->mot = mot;
     st->t0 = t0;
     st->dt = dt;
     st->k = 0u;
+    /* span in [0, +Inf] here; compared in float before the conversion (an infinite span,
+     * from a subnormal dt, takes the cap) */
     span = (mot->t_max - t0) / dt;
-    st->k_max = (span >= GS_R(4.0e9)) ? 4000000000u : (uint32_t)span;
+    st->k_max = (span < GS_R(4.0e9)) ? (uint32_t)span : 4000000000u;
     stepper_prepare(st);
     stepper_anchor(st, 0u);
     stepper_anchor(st, 1u);
@@ -192,9 +213,15 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
     uint32_t ph;
+    gs_real_t r[7];
+    gs_status_t s;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
-    stepper_sample(st, q, w);
+    stepper_sample(st, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
+    /* output check (finite for a stepper on a mot from gs_coning_setup): on error the
+     * stepper and the outputs are unchanged */
+    s = coning_put(r, q, w);
+    if (s != GS_OK) { return s; }
     st->k += 1u;
     /* each rotation is re-anchored every GS_CONING_ANCHOR samples, the two half a period
      * apart so that no sample pays for both */
@@ -207,7 +234,8 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out)
 {
-    gs_coning_stepper_t st;
+    gs_coning_stepper_t st, chk;
+    gs_real_t q[4] = {GS_R(0.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)}, w[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t s;
     uint32_t k;
     if (mot == 0) { return GS_ERR_NULL; }
@@ -215,10 +243,17 @@ gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_
     s = gs_coning_stepper_init(mot, t0, dt, &st);
     if (s != GS_OK) { return s; }
     if (n - 1u > st.k_max) { return GS_ERR_TIME; }
+    /* two passes over the same deterministic recurrence: the first checks every sample
+     * (it can fail only for a mot changed since gs_coning_setup), the second writes, so
+     * that on any error nothing is written */
+    chk = st;
     for (k = 0u; k < n; ++k) {
-        s = gs_coning_stepper_next(&st, (q_out != 0) ? &q_out[4u * k] : 0,
-                                   (w_out != 0) ? &w_out[3u * k] : 0);
+        s = gs_coning_stepper_next(&chk, (q_out != 0) ? q : 0, (w_out != 0) ? w : 0);
         if (s != GS_OK) { return s; }
+    }
+    for (k = 0u; k < n; ++k) {
+        (void)gs_coning_stepper_next(&st, (q_out != 0) ? &q_out[4u * k] : 0,
+                                     (w_out != 0) ? &w_out[3u * k] : 0);
     }
     return GS_OK;
 }

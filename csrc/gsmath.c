@@ -34,8 +34,8 @@ static int32_t clz32(uint32_t v)
     return (int32_t)__builtin_clz(v);
 #else
     int32_t n = 0;
-    uint32_t i;
-    for (i = 0u; i < 31u && (v & 0x80000000u) == 0u; ++i) { v <<= 1; ++n; }
+    uint32_t i, x = v;
+    for (i = 0u; i < 31u && (x & 0x80000000u) == 0u; ++i) { x <<= 1; ++n; }
     return n;
 #endif
 }
@@ -44,29 +44,40 @@ static int32_t clz32(uint32_t v)
  * a signed zero, above it give infinity. */
 static float pack(uint32_t neg, uint32_t mag, int32_t e)
 {
-    uint32_t m, low;
+    uint32_t m, low, top;
     int32_t lz, E;
     if (mag == 0u) { return bitsf(neg << 31); }
     lz = clz32(mag);
-    mag <<= lz;                           /* leading 1 at bit 31 */
-    m = mag >> 8;                         /* 24-bit mantissa */
-    low = mag & 0xFFu;
+    top = mag << lz;                      /* leading 1 at bit 31 */
+    m = top >> 8;                         /* 24-bit mantissa */
+    low = top & 0xFFu;
     if (low > 0x80u || (low == 0x80u && (m & 1u) != 0u)) {
         m += 1u;
         if (m == 0x1000000u) { m >>= 1; lz -= 1; }
     }
-    E = e + 8 - lz + 150;                 /* value = m * 2^(8 - lz + e) */
+    E = e + 8 - lz + 150;                 /* value = m * 2^(8 - lz + e); callers keep |e| <= 300 */
     if (E <= 0) { return bitsf(neg << 31); }
     if (E >= 255) { return bitsf((neg << 31) | 0x7F800000u); }
     return bitsf((neg << 31) | ((uint32_t)E << 23) | (m & 0x7FFFFFu));
 }
 
+/* Scale exponents beyond +-FX_E_LIMIT give the same results as the limit itself (every
+ * finite float saturates, or rounds to 0, or packs to 0 or infinity), so the kernels clamp
+ * e there first and no exponent arithmetic can overflow. */
+#define FX_E_LIMIT 300
+
+static int32_t fx_clamp_e(int32_t e)
+{
+    return (e > FX_E_LIMIT) ? FX_E_LIMIT : ((e < -FX_E_LIMIT) ? -FX_E_LIMIT : e);
+}
+
 gs_q30_t gs_fx_from_real(float x, int32_t e)
 {
     const uint32_t b = fbits(x);
-    const int32_t E = (int32_t)((b >> 23) & 0xFFu);
+    const uint32_t Eu = (b >> 23) & 0xFFu;
+    const int32_t E = (int32_t)Eu;
     const uint32_t m = (b & 0x7FFFFFu) | 0x800000u;
-    const int32_t sh = E - 120 - e;       /* x 2^(30-e) = m 2^(E - 150 + 30 - e) */
+    const int32_t sh = E - 120 - fx_clamp_e(e);   /* x 2^(30-e) = m 2^(E - 150 + 30 - e) */
     uint32_t r;
     if (E == 0) { return 0; }             /* zero, subnormal */
     if (sh >= 8) {
@@ -83,7 +94,51 @@ gs_q30_t gs_fx_from_real(float x, int32_t e)
 
 float gs_fx_to_real(gs_q30_t v, int32_t e)
 {
-    return (v < 0) ? pack(1u, 0u - (uint32_t)v, e - 30) : pack(0u, (uint32_t)v, e - 30);
+    const int32_t pe = fx_clamp_e(e) - 30;
+    return (v < 0) ? pack(1u, 0u - (uint32_t)v, pe) : pack(0u, (uint32_t)v, pe);
+}
+
+/* Largest sum of squares of a quaternion's Q30 components that the Q30 product and
+ * rotation take: (1 + 2^-8) 2^60, a norm below 1.00195 (the unit contract allows 1.001).
+ * Below it no Q30 sum of those kernels leaves int32 (bounds at each kernel). */
+#define FX_UNIT_N2_MAX ((UINT64_C(1) << 60) + (UINT64_C(1) << 52))
+
+/* a = the Q30 components of x; nonzero when their squares sum to at most FX_UNIT_N2_MAX
+ * (zero for NaN, Inf or |x_i| >= 2, which saturate; each square < 2^62, so the sum of
+ * four fits uint64). */
+static int fx_unit_q30(const float x[4], int32_t a[4])
+{
+    uint64_t n2 = 0u;
+    uint32_t i;
+    for (i = 0u; i < 4u; ++i) {
+        a[i] = gs_fx_from_real(x[i], 0);
+        const int64_t sq = (int64_t)a[i] * a[i];   /* < 2^62, non-negative */
+        n2 += (uint64_t)sq;
+    }
+    return (n2 <= FX_UNIT_N2_MAX) ? 1 : 0;
+}
+
+/* The float32 formulas, for inputs outside the Q30 kernels' range (never on the flight
+ * path, whose quaternions are validated unit): IEEE arithmetic, so NaN propagates and
+ * overflow gives infinities, but nothing is undefined. */
+static void fx_qmul_float(const float p[4], const float q[4], float o[4])
+{
+    const float r0 = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
+    const float r1 = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
+    const float r2 = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
+    const float r3 = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
+    o[0] = r0; o[1] = r1; o[2] = r2; o[3] = r3;
+}
+
+static void fx_qrotate_float(const float q[4], const float v[3], float o[3])
+{
+    const float t0 = 2.0f * (q[2] * v[2] - q[3] * v[1]);
+    const float t1 = 2.0f * (q[3] * v[0] - q[1] * v[2]);
+    const float t2 = 2.0f * (q[1] * v[1] - q[2] * v[0]);
+    const float o0 = v[0] + q[0] * t0 + (q[2] * t2 - q[3] * t1);
+    const float o1 = v[1] + q[0] * t1 + (q[3] * t0 - q[1] * t2);
+    const float o2 = v[2] + q[0] * t2 + (q[1] * t1 - q[2] * t0);
+    o[0] = o0; o[1] = o1; o[2] = o2;
 }
 
 void gs_fx_qmul(const float p[4], const float q[4], float o[4])
@@ -91,7 +146,9 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4])
     int32_t a[4], b[4];
     int64_t r[4];
     uint32_t i;
-    for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(p[i], 0); b[i] = gs_fx_from_real(q[i], 0); }
+    const int ua = fx_unit_q30(p, a), ub = fx_unit_q30(q, b);
+    if (ua == 0 || ub == 0) { fx_qmul_float(p, q, o); return; }
+    /* |r_i| <= |a| |b| <= (1 + 2^-8) 2^60: rounded to Q30 it fits int32 */
     r[0] = (int64_t)a[0] * b[0] - (int64_t)a[1] * b[1] - (int64_t)a[2] * b[2] - (int64_t)a[3] * b[3];
     r[1] = (int64_t)a[0] * b[1] + (int64_t)a[1] * b[0] + (int64_t)a[2] * b[3] - (int64_t)a[3] * b[2];
     r[2] = (int64_t)a[0] * b[2] - (int64_t)a[1] * b[3] + (int64_t)a[2] * b[0] + (int64_t)a[3] * b[1];
@@ -102,14 +159,16 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4])
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
 {
     int32_t a[4], V[3], t[3], u[3], e;
-    uint32_t i, m = 0u;
+    uint32_t i, m = 0u, me;
     for (i = 0u; i < 3u; ++i) {                   /* largest |v_i|: finite magnitudes order as integers */
         const uint32_t b = fbits(v[i]) & 0x7FFFFFFFu;
         m = (b > m) ? b : m;
     }
-    e = (m == 0u) ? 0 : (int32_t)(m >> 23) - 124;  /* |v_i| < 2^(e-2): V below 2^28, t and u below 2^30 */
-    for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(q[i], 0); }
+    if (fx_unit_q30(q, a) == 0 || m >= 0x7F800000u) { fx_qrotate_float(q, v, o); return; }
+    me = m >> 23;
+    e = (m == 0u) ? 0 : (int32_t)me - 124;        /* |v_i| < 2^(e-2): V below 2^28 */
     for (i = 0u; i < 3u; ++i) { V[i] = gs_fx_from_real(v[i], e); }
+    /* |q| <= 1.00195: |t| < 3.48 2^28, |u| < 3.49 2^28 and V + q0 t + u < 1.5 2^30 */
     /* t = 2 qv x V, u = qv x t, o = V + q0 t + u */
     t[0] = gsx_round30(2 * ((int64_t)a[2] * V[2] - (int64_t)a[3] * V[1]));
     t[1] = gsx_round30(2 * ((int64_t)a[3] * V[0] - (int64_t)a[1] * V[2]));
@@ -129,30 +188,37 @@ static const int32_t cordic_atan[30] = {
 
 float gs_fx_atan2_unit(float y, float x)
 {
-    /* CORDIC vectoring with both inputs scaled so that the larger lies in [2^28, 2^29):
-     * the 1.65 gain then stays below 2^31 and the relative resolution is 2^-28 */
-    uint32_t bx = fbits(x) & 0x7FFFFFFFu, by = fbits(y) & 0x7FFFFFFFu, bm, i;
+    /* CORDIC vectoring on (|x|, y) with both scaled so that the larger lies in
+     * [2^28, 2^29): the 1.65 gain then stays below 2^31 whatever the rotation directions,
+     * and the relative resolution is 2^-28; a negative x is reflected at the end */
+    const uint32_t sx = fbits(x) >> 31, sy = fbits(y) >> 31;
+    float ax = bitsf(fbits(x) & 0x7FFFFFFFu), ys = y, r;
+    uint32_t bx = fbits(ax), by = fbits(y) & 0x7FFFFFFFu, bm, be, i;
     int32_t X, Y, e, z = 0;
     bm = (bx > by) ? bx : by;
-    if (bm == 0u) { return GS_R(0.0); }                  /* atan2(0, 0) = 0, as in C */
+    if (bm >= 0x7F800000u) { return bitsf(0x7FC00000u); }  /* NaN or infinite input: NaN */
+    if (bm == 0u) { return GS_R(0.0); }                  /* atan2(0, 0) = 0 (either sign) */
     if ((bm >> 23) < 32u) {
         /* larger input below 2^-95: the smaller may be subnormal, which gs_fx_from_real
          * reads as 0; scale both by 2^64 first (exact; never on the flight path) */
-        x *= GS_R(18446744073709551616.0);
-        y *= GS_R(18446744073709551616.0);
-        bx = fbits(x) & 0x7FFFFFFFu;
-        by = fbits(y) & 0x7FFFFFFFu;
+        ax *= GS_R(18446744073709551616.0);
+        ys *= GS_R(18446744073709551616.0);
+        bx = fbits(ax);
+        by = fbits(ys) & 0x7FFFFFFFu;
         bm = (bx > by) ? bx : by;
     }
-    e = (int32_t)(bm >> 23) - 125;
-    X = gs_fx_from_real(x, e);
-    Y = gs_fx_from_real(y, e);
+    be = bm >> 23;
+    e = (int32_t)be - 125;
+    X = gs_fx_from_real(ax, e);
+    Y = gs_fx_from_real(ys, e);
     for (i = 0u; i < 30u; ++i) {
-        const int32_t xs = X >> i, ys = Y >> i;
-        if (Y > 0) { X += ys; Y -= xs; z += cordic_atan[i]; }
-        else { X -= ys; Y += xs; z -= cordic_atan[i]; }
+        const int32_t xs = X >> i, yv = Y >> i;
+        if (Y > 0) { X += yv; Y -= xs; z += cordic_atan[i]; }
+        else { X -= yv; Y += xs; z -= cordic_atan[i]; }
     }
-    return gs_fx_to_real(z, 0);
+    r = gs_fx_to_real(z, 0);                             /* atan2(y, |x|), in [-pi/2, pi/2] */
+    if (sx != 0u) { r = ((sy != 0u) ? -GS_PI : GS_PI) - r; }
+    return r;
 }
 
 #define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */
@@ -162,7 +228,8 @@ void gs_fx_sincos(float x, float *s, float *c)
 {
     const uint32_t b = fbits(x);
     const uint32_t ax = b & 0x7FFFFFFFu;
-    const int32_t E = (int32_t)(ax >> 23);
+    const uint32_t Eu = ax >> 23;
+    const int32_t E = (int32_t)Eu;
     uint32_t rm, rneg = 0u, n = 0u, sm;
     int32_t re, t, S, C;
     float sr, cr;
@@ -174,7 +241,8 @@ void gs_fx_sincos(float x, float *s, float *c)
     } else {
         /* |x| in Q40 (exact below 2^22 rad; beyond, bounded but inaccurate), minus n pi/2 */
         const int32_t sh = (E > 148 ? 148 : E) - 110;
-        const uint64_t X = (uint64_t)((ax & 0x7FFFFFu) | 0x800000u) << sh;
+        const uint32_t mx = (ax & 0x7FFFFFu) | 0x800000u;
+        const uint64_t X = (uint64_t)mx << sh;
         int64_t r;
         uint64_t mag;
         n = (uint32_t)((((X >> 32) * FX_2OPI_Q32) + (UINT64_C(1) << 39)) >> 40);
@@ -237,7 +305,8 @@ static const uint32_t rsqrt_seed[12] = {
 float gs_fx_sqrt(float x)
 {
     const uint32_t b = fbits(x);
-    int32_t E = (int32_t)((b >> 23) & 0xFFu);
+    const uint32_t Eu = (b >> 23) & 0xFFu;
+    int32_t E = (int32_t)Eu;
     uint32_t m = b & 0x7FFFFFu, u, y, r;
     uint64_t N4, d;
     uint32_t i;
@@ -266,7 +335,10 @@ float gs_fx_sqrt(float x)
     if (d * d <= N4) { r += 1u; }
     d = 2u * (uint64_t)r - 1u;
     if (d * d > N4) { r -= 1u; }
-    return bitsf((uint32_t)(E / 2 + 127) << 23 | (r & 0x7FFFFFu));
+    {
+        const int32_t Eo = E / 2 + 127;                      /* in [52, 190] */
+        return bitsf(((uint32_t)Eo << 23) | (r & 0x7FFFFFu));
+    }
 }
 
 #else

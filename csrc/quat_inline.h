@@ -113,4 +113,20 @@ static inline void gs_copy(const gs_real_t *src, gs_real_t *dst, uint32_t n)
     for (i = 0u; i < n; ++i) { dst[i] = src[i]; }
 }
 
+/** The output check the public functions end with: GS_OK when all n results are finite,
+ *  else GS_ERR_NONFINITE (an overflow, or an instance changed since its init). */
+static inline gs_status_t gsq_finite(const gs_real_t *r, uint32_t n)
+{
+    return (gs_all_finite(r, n) != 0) ? GS_OK : GS_ERR_NONFINITE;
+}
+
+/** Output check, then the copy: out gets the n results r only when all are finite (on
+ *  GS_ERR_NONFINITE it is untouched). */
+static inline gs_status_t gsq_put_finite(const gs_real_t *r, gs_real_t *out, uint32_t n)
+{
+    const gs_status_t st = gsq_finite(r, n);
+    if (st == GS_OK) { gs_copy(r, out, n); }
+    return st;
+}
+
 #endif /* GEOSLEW_QUAT_INLINE_H */

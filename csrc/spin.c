@@ -60,9 +60,7 @@ gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t 
     r[0] = (J[2] - J[1]) * z * z * s * c;
     r[1] = z * c * (J[1] * a + (J[0] - J[2]) * v);
     r[2] = -z * s * (J[2] * a + (J[0] - J[1]) * v);
-    if (!gs_all_finite(r, 3u)) { return GS_ERR_NONFINITE; }
-    gs_copy(r, N, 3u);
-    return GS_OK;
+    return gsq_put_finite(r, N, 3u);   /* GS_ERR_NONFINITE on overflow (huge J) */
 }
 
 gs_real_t gsp_f2(const gs_real_t J[3], gs_real_t v, gs_real_t z, gs_real_t a, gs_real_t beta, gs_real_t T)
@@ -93,15 +91,13 @@ gs_status_t gs_spin_f2(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t T, g
     if (!gs_isfinite(T)) { return GS_ERR_NONFINITE; }
     if (T < GS_R(0.0) || T > sp->motion.t_max) { return GS_ERR_TIME; }
     r = gsp_f2(J, sp->cfg.v, sp->cfg.zeta, sp->alpha, sp->cfg.beta, T);
-    if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; }
-    *F2 = r;
-    return GS_OK;
+    return gsq_put_finite(&r, F2, 1u);   /* GS_ERR_NONFINITE on overflow (huge J or T) */
 }
 
 gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[3],
                                  const gs_real_t q_i[4], gs_spin_cfg_t *out)
 {
-    gs_real_t qi[4];
+    gs_real_t qi[4], r[4];
     gs_status_t st;
     if (w0 == 0 || q_i == 0 || out == 0) { return GS_ERR_NULL; }
     if (!gs_all_finite(w0, 3u)) { return GS_ERR_NONFINITE; }
@@ -110,10 +106,16 @@ gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[
     if (!gsv_rates_ok(w0)) { return GS_ERR_RANGE; }
     st = gsq_check_unit(q_i, qi);
     if (st != GS_OK) { return st; }
-    out->v = w0[0];
-    out->zeta = gs_sqrt(w0[1] * w0[1] + w0[2] * w0[2]);
-    out->psi = -(J1 / Js) * w0[0];
-    out->beta = gs_atan2(w0[1], w0[2]);
+    r[0] = w0[0];
+    r[1] = gs_sqrt(w0[1] * w0[1] + w0[2] * w0[2]);
+    r[2] = -(J1 / Js) * w0[0];     /* |J1/Js| <= 2 */
+    r[3] = gs_atan2(w0[1], w0[2]);
+    st = gsq_finite(r, 4u);
+    if (st != GS_OK) { return st; }
+    out->v = r[0];
+    out->zeta = r[1];
+    out->psi = r[2];
+    out->beta = r[3];
     gs_copy(qi, out->q_i, 4u);
     return GS_OK;
 }
@@ -131,6 +133,5 @@ gs_status_t gs_purespin_eval(const gs_real_t w[3], const gs_real_t q0[4], gs_rea
     v[0] = w[0] * t; v[1] = w[1] * t; v[2] = w[2] * t;
     gsq_exp(v, e);
     gsq_mul(qi, e, r);
-    gs_copy(r, q, 4u);
-    return GS_OK;
+    return gsq_put_finite(r, q, 4u);
 }

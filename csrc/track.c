@@ -17,6 +17,13 @@ gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
     if (!(cfg->J[0] > GS_R(0.0)) || !(cfg->J[1] > GS_R(0.0)) || !(cfg->J[2] > GS_R(0.0))) {
         return GS_ERR_INERTIA;
     }
+    /* the largest PD torque, J_i (2 GS_RATE_MAX k_w + k_q) (|w_e,i| <= 2 GS_RATE_MAX,
+     * |q_e,i| <= 1), with a factor 2 of margin, must be finite: no accepted configuration
+     * can give a non-finite torque (review finding: J0 = FLT_MAX, k_w = 10 gave u = -Inf) */
+    if (!gs_isfinite(GS_R(2.0) * gs_max(cfg->J[0], gs_max(cfg->J[1], cfg->J[2])) *
+                     (GS_R(2.0) * GS_RATE_MAX * cfg->k_w + cfg->k_q))) {
+        return GS_ERR_RANGE;
+    }
     if (cfg->k_w < GS_R(0.0) || cfg->k_q < GS_R(0.0) || !(cfg->u_max > GS_R(0.0)) ||
         !(cfg->du_max > GS_R(0.0)) || cfg->coast_off < GS_R(0.0) || cfg->coast_on < cfg->coast_off) {
         return GS_ERR_RANGE;
@@ -64,12 +71,18 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
                         gs_real_t *w_err, gs_real_t *angle_err)
 {
-    gs_real_t qn[4], qdn[4];
+    gs_real_t qn[4], qdn[4], r[5];
     gs_status_t st;
-    if (cfg == 0 || u == 0) { return GS_ERR_NULL; }
-    st = track_inputs(q, w, q_d, w_d, qn, qdn);
+    if (u == 0) { return GS_ERR_NULL; }
+    st = gs_track_check_cfg(cfg);
+    if (st == GS_OK) { st = track_inputs(q, w, q_d, w_d, qn, qdn); }
     if (st != GS_OK) { return st; }
-    track_law(cfg, qn, w, qdn, w_d, u, w_err, angle_err);
+    track_law(cfg, qn, w, qdn, w_d, r, &r[3], &r[4]);
+    st = gsq_finite(r, 5u);   /* output check (cannot fail for an accepted cfg: the bound above) */
+    if (st != GS_OK) { return st; }
+    gs_copy(r, u, 3u);
+    if (w_err != 0) { *w_err = r[3]; }
+    if (angle_err != 0) { *angle_err = r[4]; }
     return GS_OK;
 }
 
@@ -77,18 +90,22 @@ gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], 
                            gs_real_t dt, gs_real_t u[3], int32_t *limited)
 {
     gs_real_t step, r[3];
-    int32_t mask = 0;
+    uint32_t mask = 0u;
     uint32_t i;
-    if (cfg == 0 || u_cmd == 0 || u_prev == 0 || u == 0) { return GS_ERR_NULL; }
+    gs_status_t st;
+    if (u_cmd == 0 || u_prev == 0 || u == 0) { return GS_ERR_NULL; }
+    st = gs_track_check_cfg(cfg);
+    if (st != GS_OK) { return st; }
     if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
     if (!gs_all_finite(u_cmd, 3u) || !gs_all_finite(u_prev, 3u)) { return GS_ERR_NONFINITE; }
-    step = cfg->du_max * dt;
+    step = cfg->du_max * dt;   /* may be +Inf: then only the saturation acts */
     for (i = 0u; i < 3u; ++i) {
         r[i] = gs_clamp_finite(gs_clamp_finite(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
-        if (!gs_same_bits(r[i], u_cmd[i])) { mask |= (int32_t)(1u << i); }
+        if (gs_same_bits(r[i], u_cmd[i]) == 0) { mask |= 1u << i; }
     }
+    /* r is finite: a clamp of the finite u_cmd between bounds of which at most one is infinite */
     gs_copy(r, u, 3u);
-    if (limited != 0) { *limited = mask; }
+    if (limited != 0) { *limited = (int32_t)mask; }
     return GS_OK;
 }
 
@@ -145,14 +162,20 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
     gs_status_t st;
     track_law(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
     coasting = tr->coasting;
-    if (coast_allowed == 0 || !gs_lt(GS_R(0.0), tr->cfg.coast_off)) {
+    if (coast_allowed == 0 || gs_lt(GS_R(0.0), tr->cfg.coast_off) == 0) {
         coasting = 0;
     } else if (coasting != 0) {
-        if (gs_lt(tr->cfg.coast_on, o.w_err)) { coasting = 0; }
-    } else if (gs_lt(o.w_err, tr->cfg.coast_off)) {
+        if (gs_lt(tr->cfg.coast_on, o.w_err) != 0) { coasting = 0; }
+    } else if (gs_lt(o.w_err, tr->cfg.coast_off) != 0) {
         coasting = 1;
+    } else {
+        /* torque on and staying on */
     }
     st = gs_track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
+    if (st != GS_OK) { return st; }
+    /* output check: u_pd and w_err also while coasting (review finding: u_pd = -Inf) */
+    st = gsq_finite(o.u_pd, 3u);
+    if (st == GS_OK) { st = gsq_finite(&o.w_err, 1u); }
     if (st != GS_OK) { return st; }
     o.coasting = coasting;
     tr->coasting = coasting;

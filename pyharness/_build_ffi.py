@@ -7,11 +7,16 @@ All compile the same csrc/ that CMake builds, against the real public headers.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent.parent
+# GEOSLEW_COVERAGE=1 (make coverage, tools/coverage.py): -O0 with gcov instrumentation. The
+# flags below come after Python's own CFLAGS (-O3), so this -O0 is the one in effect.
+COVERAGE = os.environ.get("GEOSLEW_COVERAGE") == "1"
+OPT_FLAGS = ["-O0", "--coverage"] if COVERAGE else ["-O2"]
 HEADERS = ["types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h"]
 
 
@@ -36,10 +41,12 @@ def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> F
     ffi.set_source(
         f"pyharness.{module}",
         "\n".join(f'#include "geoslew/{h}"' for h in present),
-        sources=sorted(str(p.relative_to(ROOT)) for p in (ROOT / "csrc").glob("*.c")),
+        # absolute paths for the coverage builds, which compile in a directory of their own
+        sources=sorted(str(p if COVERAGE else p.relative_to(ROOT)) for p in (ROOT / "csrc").glob("*.c")),
         include_dirs=[str(ROOT / "include"), str(ROOT / "csrc")],
         define_macros=defines,
-        extra_compile_args=["-O2", "-std=c11", "-Wall"],
+        extra_compile_args=OPT_FLAGS + ["-std=c11", "-Wall"],
+        extra_link_args=["--coverage"] if COVERAGE else [],
         libraries=["m"],
     )
     return ffi

@@ -19,6 +19,10 @@
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
 #define GS_CONING_ANCHOR 250u
 
+/** Largest t_max [s]: the cap for slow (or zero) rates, whose phase bound would give a
+ *  t_max beyond the float range; every time up to it and t0 + k dt near it stay finite. */
+#define GS_CONING_T_CAP GS_R(3.0e38)
+
 typedef struct {
     gs_real_t a[3];      /**< rotation rate about the fixed direction, reference-frame axes of q_i [rad/s] */
     gs_real_t b;         /**< rotation rate about body x [rad/s] */
@@ -26,7 +30,7 @@ typedef struct {
     /* derived by gs_coning_setup */
     gs_real_t amag;      /**< |a| [rad/s] */
     gs_real_t qa[4];     /**< q_i (x) [0, a/|a|] (q_i (x) [0,1,0,0] when a = 0) */
-    gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
+    gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX, at most GS_CONING_T_CAP */
 } gs_coning_t;
 
 /* The stepper's layout follows GS_FIXED_KERNELS (gsmath.h, automatic per target): build

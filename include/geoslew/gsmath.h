@@ -23,29 +23,42 @@
 /** Q30 fixed point: v represents v 2^-30 (times 2^e where a scale exponent e is given). */
 typedef int32_t gs_q30_t;
 
-/** round(x 2^(30-e)) for |x| < 2^(e+1), e <= 127; larger |x|, NaN and Inf saturate to
- *  +-(2^31 - 1); subnormal x reads as 0. */
+/* The integer kernels are total: every input, in contract or not, gives a defined result
+ * (stated for each below) and no undefined behaviour; no integer expression can overflow
+ * (checked under UBSan by tests/test_totality.py). They cannot fail, so they return their
+ * result rather than a status; the checked public functions validate before calling them. */
+
+/** round(x 2^(30-e)) (ties away from zero) for |x| < 2^(e+1), any e; larger |x|, NaN and
+ *  Inf saturate to +-(2^31 - 1) (the sign of x, also for NaN); subnormal x reads as 0.
+ *  Never INT32_MIN. */
 gs_q30_t gs_fx_from_real(float x, int32_t e);
-/** v 2^(e-30), rounded to nearest; results below 2^-126 flush to a signed zero. */
+/** v 2^(e-30) for any v and e, rounded to nearest even; results below 2^-126 flush to a
+ *  signed zero, above FLT_MAX give +-Inf. */
 float gs_fx_to_real(gs_q30_t v, int32_t e);
 /** sin x and cos x in integer arithmetic (reduction by pi/2 in Q40, Taylor polynomials in
  *  Q30): within 4e-8 absolute for |x| < 7e4 rad (as sinf/cosf), 5e-7 below 2^22 rad,
- *  bounded but not accurate beyond; NaN for NaN or Inf. s and c must not alias. */
+ *  bounded (|s|, |c| <= 1, s^2 + c^2 within 1e-6 of 1) but not accurate beyond; NaN for
+ *  NaN or Inf. s and c must not alias. */
 void gs_fx_sincos(float x, float *s, float *c);
-/** Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of 1;
- *  the Q30 sums need |p||q| < 2): within 6e-8 per component of the exact product. o may
- *  alias p or q. */
+/** Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of 1):
+ *  within 6e-8 per component of the exact product. Outside the kernel's range (a norm
+ *  above 1.00195, a NaN or Inf component) the product is computed by the float32 formula
+ *  instead: NaN propagates, overflow gives +-Inf. o may alias p or q. */
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
 /** R(q) v for a unit q and a finite v, in Q30 with v scaled by its largest component:
  *  within 7e-8 |v| per component of the exact rotation for |v| above 2^-100 (components
- *  below 2^-126 count as zero). o may alias v. */
+ *  below 2^-126 count as zero). For a q of norm above 1.00195 or a non-finite q or v the
+ *  float32 formula v + 2 q0 (qv x v) + 2 qv x (qv x v) is used instead (not a rotation
+ *  for a non-unit q; NaN propagates, overflow gives +-Inf). o may alias v. */
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
-/** atan2(y, x) for finite y, x >= 0 (the half angle of a quaternion from the norm of its
- *  vector part and its |scalar| part) by integer CORDIC on inputs scaled to their larger
- *  one: within 1.2e-7 rad (angles resolve to about 4e-9 rad); 0 for (0, 0). */
+/** atan2(y, x) by integer CORDIC on (|x|, y) scaled to the larger one, for any finite y,
+ *  x (its flight use: the half angle of a quaternion from the norm of its vector part and
+ *  its |scalar| part, x >= 0): within 1.2e-7 rad for x >= 0 (angles resolve to about
+ *  4e-9 rad), the float reflection pi - r of that for x < 0; 0 for (0, 0) of either sign,
+ *  NaN when y or x is NaN or infinite. */
 float gs_fx_atan2_unit(float y, float x);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
- *  an exact rounding check); NaN for x < 0. */
+ *  an exact rounding check); +-0 for +-0, +Inf for +Inf, NaN for NaN and x < 0 (also -Inf). */
 float gs_fx_sqrt(float x);
 #endif
 
@@ -53,6 +66,11 @@ float gs_fx_sqrt(float x);
 
 #ifndef GS_MATH_CUSTOM
 #include <math.h>
+
+/* The inline helpers below are total as well: gs_sqrt, gs_atan2, gs_acos, gs_fabs and
+ * gs_sincos are the C library's (or the integer kernels', see above) with their IEEE
+ * results for NaN, Inf and out-of-domain arguments (NaN; gs_sincos of Inf is NaN); the
+ * compare helpers are integer or float compares, defined for every bit pattern. */
 
 #ifdef GS_REAL_DOUBLE
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrt(x); }
@@ -90,15 +108,25 @@ static inline int gs_isfinite(gs_real_t x)
 }
 
 /** Nonzero when a and b have the same bit pattern (for finite values: a == b, except
- *  that -0 and +0 differ); integer work where float compares are software helpers. */
+ *  that -0 and +0 differ; NaNs compare by payload); integer work where float compares are
+ *  software helpers. The patterns are compared as integers, not with memcmp on the floats
+ *  (MISRA C:2012 rule 21.16). */
 static inline int gs_same_bits(gs_real_t a, gs_real_t b)
 {
-    return memcmp(&a, &b, sizeof a) == 0;
+#ifdef GS_REAL_DOUBLE
+    uint64_t ba, bb;
+#else
+    uint32_t ba, bb;
+#endif
+    memcpy(&ba, &a, sizeof ba);
+    memcpy(&bb, &b, sizeof bb);
+    return (ba == bb) ? 1 : 0;
 }
 
 /** 1/sqrt(x) for x within 1% of 1 (re-normalising a nearly unit quaternion): the square
  *  root where it is cheap, else (GS_FIXED_KERNELS) three Newton steps from 1 (relative
- *  error < 1e-11, no square root). */
+ *  error < 1e-11, no square root). Any other x gives the IEEE result of the same
+ *  arithmetic (finite but not 1/sqrt(x) far from 1 under GS_FIXED_KERNELS; NaN for NaN). */
 static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
 {
 #if defined(GS_FIXED_KERNELS)
@@ -121,11 +149,13 @@ static inline gs_real_t gs_rsqrt_near1(gs_real_t x)
 #define GS_PI GS_R(3.14159265358979323846)
 #define GS_TWO_PI GS_R(6.28318530717958647692)
 
+/* min, max, clamp: plain float compares, defined for NaN (a NaN operand may be returned). */
 static inline gs_real_t gs_min(gs_real_t a, gs_real_t b) { return a < b ? a : b; }
 static inline gs_real_t gs_max(gs_real_t a, gs_real_t b) { return a > b ? a : b; }
 static inline gs_real_t gs_clamp(gs_real_t x, gs_real_t lo, gs_real_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
-/** sin(x)/x, accurate near 0 (series below |x| = 1e-2 in float, 1e-4 in double). */
+/** sin(x)/x, accurate near 0 (series below |x| = 1e-2 in float, 1e-4 in double); NaN for
+ *  NaN or Inf x. */
 static inline gs_real_t gs_sinc(gs_real_t x)
 {
     gs_real_t s, c;
@@ -185,7 +215,7 @@ GS_ALWAYS_INLINE gs_real_t gs_clamp_finite(gs_real_t x, gs_real_t lo, gs_real_t 
     return gs_lt(x, lo) ? lo : (gs_lt(hi, x) ? hi : x);
 }
 
-/** Nonzero when all n values are finite. */
+/** Nonzero when all n values are finite (1 for n = 0). */
 static inline int gs_all_finite(const gs_real_t *x, uint32_t n)
 {
     uint32_t i;

@@ -8,6 +8,8 @@
  * on GS_OK, so on any error the caller's previous outputs stay valid. Outputs may alias
  * inputs unless stated. Quaternion inputs documented as "unit" must have
  * |‖q‖ - 1| <= GS_QUAT_NORM_TOL (GS_ERR_NOT_UNIT otherwise) and are re-normalised.
+ * Every result is checked finite before it is written (GS_ERR_NONFINITE otherwise), so
+ * GS_OK always means finite outputs.
  */
 #ifndef GEOSLEW_QUAT_H
 #define GEOSLEW_QUAT_H
@@ -20,7 +22,8 @@ gs_status_t gs_quat_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t ou
 /** out = q* (conjugate). */
 gs_status_t gs_quat_conj(const gs_real_t q[4], gs_real_t out[4]);
 
-/** out = q / ‖q‖. GS_ERR_ZERO_NORM when ‖q‖ is 0 (or underflows). */
+/** out = q / ‖q‖ (scaled by its largest component first, so huge and subnormal q work).
+ *  GS_ERR_ZERO_NORM when q = 0. */
 gs_status_t gs_quat_normalize(const gs_real_t q[4], gs_real_t out[4]);
 
 /** Rotation vector v [rad] -> unit quaternion [cos(|v|/2), sin(|v|/2) v/|v|].
