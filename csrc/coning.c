@@ -145,6 +145,18 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     }
 }
 
+/* Nonzero while the four cos/sin states are at most 1.0625 in magnitude (sines and cosines
+ * with the recurrence's drift; a NaN anchor, from a time or rate changed since init,
+ * saturates to 2^31 - 1 and fails). x ^ (x >> 31) is |x| (minus one for negative x);
+ * (L - m) >> 31 is 1 exactly when m > L (m < 2^31): no branches. */
+static int stepper_state_ok(const gs_coning_stepper_t *st)
+{
+    const uint32_t L = 0x44000000u;
+    const uint32_t over = (L - (uint32_t)(st->ca ^ (st->ca >> 31))) | (L - (uint32_t)(st->sa ^ (st->sa >> 31))) |
+                          (L - (uint32_t)(st->cb ^ (st->cb >> 31))) | (L - (uint32_t)(st->sb ^ (st->sb >> 31)));
+    return (int)(1u - (over >> 31));
+}
+
 static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
 {
     const int32_t c1 = gsx_mul2(*c, dc, -*s, ds);
@@ -177,6 +189,12 @@ static void stepper_prepare(gs_coning_stepper_t *st)
 static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
     coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
+}
+
+/* Nonzero while the four cos/sin states are finite. */
+static int stepper_state_ok(const gs_coning_stepper_t *st)
+{
+    return gs_isfinite(st->ca) & gs_isfinite(st->sa) & gs_isfinite(st->cb) & gs_isfinite(st->sb);
 }
 
 static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t ds)
@@ -217,6 +235,7 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
     gs_status_t s;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
+    if (stepper_state_ok(st) == 0) { return GS_ERR_NONFINITE; }
     stepper_sample(st, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
     /* output check (finite for a stepper on a mot from gs_coning_setup): on error the
      * stepper and the outputs are unchanged */

@@ -186,15 +186,17 @@ static const int32_t cordic_atan[30] = {
     2048, 1024, 512, 256, 128, 64, 32, 16, 8, 4, 2,
 };
 
+#define FX_PI_Q29 1686629713   /* pi 2^29 */
+
 float gs_fx_atan2_unit(float y, float x)
 {
     /* CORDIC vectoring on (|x|, y) with both scaled so that the larger lies in
      * [2^28, 2^29): the 1.65 gain then stays below 2^31 whatever the rotation directions,
      * and the relative resolution is 2^-28; a negative x is reflected at the end */
     const uint32_t sx = fbits(x) >> 31, sy = fbits(y) >> 31;
-    float ax = bitsf(fbits(x) & 0x7FFFFFFFu), ys = y, r;
+    float ax = bitsf(fbits(x) & 0x7FFFFFFFu), ys = y;
     uint32_t bx = fbits(ax), by = fbits(y) & 0x7FFFFFFFu, bm, be, i;
-    int32_t X, Y, e, z = 0;
+    int32_t X, Y, e, zh, z = 0;
     bm = (bx > by) ? bx : by;
     if (bm >= 0x7F800000u) { return bitsf(0x7FC00000u); }  /* NaN or infinite input: NaN */
     if (bm == 0u) { return GS_R(0.0); }                  /* atan2(0, 0) = 0 (either sign) */
@@ -216,9 +218,10 @@ float gs_fx_atan2_unit(float y, float x)
         if (Y > 0) { X += yv; Y -= xs; z += cordic_atan[i]; }
         else { X -= yv; Y += xs; z -= cordic_atan[i]; }
     }
-    r = gs_fx_to_real(z, 0);                             /* atan2(y, |x|), in [-pi/2, pi/2] */
-    if (sx != 0u) { r = ((sy != 0u) ? -GS_PI : GS_PI) - r; }
-    return r;
+    if (sx == 0u) { return gs_fx_to_real(z, 0); }       /* atan2(y, x), in [-pi/2, pi/2] */
+    /* x < 0: +-pi - atan2(y, |x|), in Q29 (pi 2^30 exceeds int32) */
+    zh = z >> 1;
+    return gs_fx_to_real((sy != 0u) ? (-FX_PI_Q29 - zh) : (FX_PI_Q29 - zh), 1);
 }
 
 #define FX_PIO2_Q40 INT64_C(1727108826179)   /* pi/2 2^40 */

@@ -86,26 +86,38 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
     return GS_OK;
 }
 
+/* The limits on a validated cfg, finite u_cmd, u_prev and dt > 0 (no status: cannot fail).
+ * r is finite: a clamp of the finite u_cmd between bounds of which at most one is
+ * infinite (du_max dt may overflow: then only the saturation acts). */
+static void track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], const gs_real_t u_prev[3],
+                        gs_real_t dt, gs_real_t u[3], int32_t *limited)
+{
+    const gs_real_t step = cfg->du_max * dt;
+    gs_real_t r[3];
+    uint32_t mask = 0u;
+    uint32_t i;
+    for (i = 0u; i < 3u; ++i) {
+        r[i] = gs_clamp_finite(gs_clamp_finite(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
+        if (gs_same_bits(r[i], u_cmd[i]) == 0) { mask |= 1u << i; }
+    }
+    gs_copy(r, u, 3u);
+    *limited = (int32_t)mask;
+}
+
 gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], const gs_real_t u_prev[3],
                            gs_real_t dt, gs_real_t u[3], int32_t *limited)
 {
-    gs_real_t step, r[3];
-    uint32_t mask = 0u;
-    uint32_t i;
+    gs_real_t r[3];
+    int32_t mask;
     gs_status_t st;
     if (u_cmd == 0 || u_prev == 0 || u == 0) { return GS_ERR_NULL; }
     st = gs_track_check_cfg(cfg);
     if (st != GS_OK) { return st; }
     if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
     if (!gs_all_finite(u_cmd, 3u) || !gs_all_finite(u_prev, 3u)) { return GS_ERR_NONFINITE; }
-    step = cfg->du_max * dt;   /* may be +Inf: then only the saturation acts */
-    for (i = 0u; i < 3u; ++i) {
-        r[i] = gs_clamp_finite(gs_clamp_finite(u_cmd[i], -cfg->u_max, cfg->u_max), u_prev[i] - step, u_prev[i] + step);
-        if (gs_same_bits(r[i], u_cmd[i]) == 0) { mask |= 1u << i; }
-    }
-    /* r is finite: a clamp of the finite u_cmd between bounds of which at most one is infinite */
+    track_limit(cfg, u_cmd, u_prev, dt, r, &mask);
     gs_copy(r, u, 3u);
-    if (limited != 0) { *limited = (int32_t)mask; }
+    if (limited != 0) { *limited = mask; }
     return GS_OK;
 }
 
@@ -171,11 +183,12 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
     } else {
         /* torque on and staying on */
     }
-    st = gs_track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
-    if (st != GS_OK) { return st; }
-    /* output check: u_pd and w_err also while coasting (review finding: u_pd = -Inf) */
+    track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
+    /* output check: u_pd also while coasting (review finding: u_pd = -Inf), and u (finite
+     * for an instance changed only by init, reset and step); w_err and angle_err are
+     * bounded by the validated rates */
     st = gsq_finite(o.u_pd, 3u);
-    if (st == GS_OK) { st = gsq_finite(&o.w_err, 1u); }
+    if (st == GS_OK) { st = gsq_finite(o.u, 3u); }
     if (st != GS_OK) { return st; }
     o.coasting = coasting;
     tr->coasting = coasting;

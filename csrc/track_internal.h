@@ -6,7 +6,8 @@
 
 /** gs_track_step without the input validation, for callers that have validated q, q_d
  *  (unit), w, w_d (finite, within GS_RATE_MAX) and dt (> 0) themselves: gs_fsw_step.
- *  tr must be initialised. The limited torque is still checked by gs_track_limit. */
+ *  tr must be initialised. The outputs are still checked finite (GS_ERR_NONFINITE, state
+ *  and *out untouched). */
 gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                                    const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                                    int32_t coast_allowed, gs_track_out_t *out);

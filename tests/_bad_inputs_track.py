@@ -6,6 +6,7 @@ from test_c_bad_inputs import (
     Spec,
     arr,
     bad_unit_elems,
+    huge,
     nonfinite_elems,
     nonfinite_fields,
     out,
@@ -38,6 +39,9 @@ def _cfg_cases(i: int) -> list:
               ("coast_off<0", set_field(i, "coast_off", -0.1), "GS_ERR_RANGE"),
               ("coast_on < coast_off",
                lambda b, a: (set_field(i, "coast_off", 0.02)(b, a), set_field(i, "coast_on", 0.01)(b, a)), "GS_ERR_RANGE")]
+    # issue 10: a largest PD torque beyond the float range (J0 = FLT_MAX, k_w = 10 gave -Inf)
+    cases += [("PD torque bound overflows",
+               lambda b, a: (set_field(i, "J", huge, 0)(b, a), set_field(i, "k_w", 10.0)(b, a)), "GS_ERR_RANGE")]
     return cases
 
 
@@ -69,13 +73,12 @@ SPECS = {
     "gs_track_pd": Spec(
         lambda b: [_cfg(b), arr(b, Q), arr(b, [0.01, -0.02, 0.003]), arr(b, QD), arr(b, [0, 0, 0]),
                    out(b, 3), out(b, 1), out(b, 1)], (5, 6, 7),
-        # gs_track_pd / gs_track_limit do not validate cfg (a NaN or zero gain/limit is
-        # accepted; reported): only their other inputs are covered here
-        _state_cases(1, 2, 3, 4), optional_null=(6, 7)),
+        # gs_track_pd / gs_track_limit validate cfg as gs_track_check_cfg (issue 10)
+        _cfg_cases(0) + _state_cases(1, 2, 3, 4), optional_null=(6, 7)),
     "gs_track_limit": Spec(
         lambda b: [_cfg(b), arr(b, [2e-3, -1e-4, 5e-4]), arr(b, [0, 0, 0]), 0.1, out(b, 3),
                    b.ffi.new("int32_t *", 12345)], (4, 5),
-        nonfinite_elems(1, 3, "u_cmd") + nonfinite_elems(2, 3, "u_prev") + _dt_cases(3),
+        _cfg_cases(0) + nonfinite_elems(1, 3, "u_cmd") + nonfinite_elems(2, 3, "u_prev") + _dt_cases(3),
         optional_null=(5,)),
     "gs_track_reset": Spec(
         lambda b: [_inst(b), arr(b, [1e-4, 0, -1e-4])], (0,),

@@ -54,8 +54,8 @@ void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
 /** atan2(y, x) by integer CORDIC on (|x|, y) scaled to the larger one, for any finite y,
  *  x (its flight use: the half angle of a quaternion from the norm of its vector part and
  *  its |scalar| part, x >= 0): within 1.2e-7 rad for x >= 0 (angles resolve to about
- *  4e-9 rad), the float reflection pi - r of that for x < 0; 0 for (0, 0) of either sign,
- *  NaN when y or x is NaN or infinite. */
+ *  4e-9 rad), within 2.5e-7 rad for x < 0 (+-pi minus that angle, in Q29); 0 for (0, 0)
+ *  of either sign, NaN when y or x is NaN or infinite. */
 float gs_fx_atan2_unit(float y, float x);
 /** Correctly rounded square root in integer arithmetic (Newton on 1/sqrt in Q30, then
  *  an exact rounding check); +-0 for +-0, +Inf for +Inf, NaN for NaN and x < 0 (also -Inf). */

@@ -45,19 +45,23 @@ typedef struct {
 
 /** Validate a configuration: GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA (J_i <= 0),
  *  GS_ERR_RANGE (negative gains, u_max or du_max <= 0, coast thresholds negative or
- *  coast_on < coast_off). */
+ *  coast_on < coast_off, or a largest PD torque 2 max_i J_i (2 GS_RATE_MAX k_w + k_q)
+ *  beyond the float range). */
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg);
 
-/** Raw PD torque u [N m] with the short-way sign (pure). q, q_d unit (re-normalised);
- *  |w_i|, |w_d_i| <= GS_RATE_MAX. w_err [rad/s] and angle_err [rad] may be NULL.
- *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_RANGE; outputs written only on GS_OK. */
+/** Raw PD torque u [N m] with the short-way sign (pure). cfg as gs_track_check_cfg; q,
+ *  q_d unit (re-normalised); |w_i|, |w_d_i| <= GS_RATE_MAX. w_err [rad/s] and angle_err
+ *  [rad, 0..pi] may be NULL. GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_RANGE / the cfg
+ *  statuses; outputs written only on GS_OK, and then finite. */
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
                         gs_real_t *w_err, gs_real_t *angle_err);
 
 /** Actuator limits (pure): u = clamp(clamp(u_cmd, +-u_max), u_prev +- du_max dt).
- *  dt [s] > 0 (GS_ERR_DT otherwise); u_prev must be finite. limited (may be NULL) gets
- *  the bit mask of the axes that were changed. */
+ *  cfg as gs_track_check_cfg (its statuses otherwise); dt [s] > 0 (GS_ERR_DT otherwise);
+ *  u_cmd and u_prev finite. The rate limit always holds (|u_i - u_prev_i| <= du_max dt, to
+ *  float rounding); |u_i| <= u_max whenever |u_prev_i| <= u_max. limited (may be NULL)
+ *  gets the bit mask of the axes that were changed. */
 gs_status_t gs_track_limit(const gs_track_cfg_t *cfg, const gs_real_t u_cmd[3], const gs_real_t u_prev[3],
                            gs_real_t dt, gs_real_t u[3], int32_t *limited);
 
@@ -70,7 +74,9 @@ gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3]);
 
 /** One control cycle of length dt [s]: PD law, coast switch (only when coast_allowed is
  *  nonzero; otherwise the coast state is cleared), limits. The state and *out change only
- *  on GS_OK. GS_ERR_NOT_INIT before a successful init. */
+ *  on GS_OK, and then every output is finite (GS_ERR_NONFINITE for an instance whose cfg
+ *  or u_prev was changed since init to values that overflow). GS_ERR_NOT_INIT before a
+ *  successful init. */
 gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                           const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                           int32_t coast_allowed, gs_track_out_t *out);
