@@ -64,3 +64,24 @@ bench-plan: setup
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o
+
+# -- issue 10: coverage gate and static analysis ------------------------------------------
+# `make coverage`: the cffi extensions built with gcov (-O0 --coverage), one directory per
+# configuration under build/coverage/, the suite run on them, gcovr's per-file line and
+# branch figures for csrc/ (tools/coverage.py; exceptions in tools/coverage_exceptions.md).
+# `make lint`: cppcheck with its MISRA C:2012 addon (installed through apt when missing),
+# counts per rule and file, gate on the serious rules (tools/lint.py, deviations in
+# tools/misra_deviations.txt).
+.PHONY: coverage lint
+COV_STAMP := $(VENV)/.geoslew-coverage
+
+$(COV_STAMP): $(STAMP)
+	$(VENV)/bin/pip install -q -e ".[test,pil,igrf,coverage]"
+	touch $(COV_STAMP)
+
+coverage: setup $(COV_STAMP) host double arm image
+	$(PY) tools/coverage.py --json out/coverage.json
+
+lint:
+	@tools/ensure_cppcheck.sh
+	$(PYTHON) tools/lint.py --json out/lint.json

@@ -250,8 +250,10 @@ void gs_fx_sincos(float x, float *s, float *c)
         uint64_t mag;
         n = (uint32_t)((((X >> 32) * FX_2OPI_Q32) + (UINT64_C(1) << 39)) >> 40);
         r = (int64_t)X - (int64_t)n * FX_PIO2_Q40;
+        /* n never exceeds round(X / (pi/2)) (both constants and X >> 32 are truncated,
+         * and FX_PIO2_Q40 < pi/2 2^40), so r >= -FX_PIO2_Q40 / 2 already; n may be one
+         * short, which this corrects */
         if (r > FX_PIO2_Q40 / 2) { r -= FX_PIO2_Q40; n += 1u; }
-        if (r < -FX_PIO2_Q40 / 2) { r += FX_PIO2_Q40; n -= 1u; }
         rneg = (r < 0) ? 1u : 0u;
         mag = (uint64_t)(rneg != 0u ? -r : r);               /* < 2^40 */
         if ((mag >> 32) != 0u) {
@@ -267,9 +269,11 @@ void gs_fx_sincos(float x, float *s, float *c)
     {
         const int32_t lz = clz32(rm | 1u);
         const uint32_t top = rm << lz;                       /* r = top 2^(re - lz) */
-        const int32_t sh = 2 * (re - lz) + 30;               /* r^2 2^30 = top^2 2^(2(re - lz) + 30) */
+        /* r^2 2^30 = top^2 2^sh; |r| <= pi/4 < 1 with top >= 2^31 gives re - lz < -31, so
+         * sh < -32: the shift -sh is positive, and below 64 unless r^2 2^30 rounds to 0 */
+        const int32_t sh = 2 * (re - lz) + 30;
         const uint64_t sq = (uint64_t)top * top;             /* < 2^64 */
-        t = (sh <= 0 && sh > -64) ? (int32_t)(sq >> (-sh)) : 0;
+        t = (sh > -64) ? (int32_t)(sq >> (-sh)) : 0;
         rm = top >> 1;                                       /* keep 31 bits for the product below */
         re = re - lz + 1;
     }

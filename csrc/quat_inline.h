@@ -125,7 +125,10 @@ static inline gs_status_t gsq_finite(const gs_real_t *r, uint32_t n)
 static inline gs_status_t gsq_put_finite(const gs_real_t *r, gs_real_t *out, uint32_t n)
 {
     const gs_status_t st = gsq_finite(r, n);
-    if (st == GS_OK) { gs_copy(r, out, n); }
+    uint32_t i;
+    if (st == GS_OK) {
+        for (i = 0u; i < n; ++i) { out[i] = r[i]; }   /* gs_copy, written out (one call level less) */
+    }
     return st;
 }
 

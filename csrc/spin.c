@@ -110,8 +110,8 @@ gs_status_t gs_spin_from_natural(gs_real_t J1, gs_real_t Js, const gs_real_t w0[
     r[1] = gs_sqrt(w0[1] * w0[1] + w0[2] * w0[2]);
     r[2] = -(J1 / Js) * w0[0];     /* |J1/Js| <= 2 */
     r[3] = gs_atan2(w0[1], w0[2]);
-    st = gsq_finite(r, 4u);
-    if (st != GS_OK) { return st; }
+    st = gsq_finite(r, 4u);           /* output check: cannot fail for validated w0, J1/Js <= 2 */
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-2 */
     out->v = r[0];
     out->zeta = r[1];
     out->psi = r[2];

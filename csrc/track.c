@@ -77,9 +77,12 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
     st = gs_track_check_cfg(cfg);
     if (st == GS_OK) { st = track_inputs(q, w, q_d, w_d, qn, qdn); }
     if (st != GS_OK) { return st; }
-    track_law(cfg, qn, w, qdn, w_d, r, &r[3], &r[4]);
-    st = gsq_finite(r, 5u);   /* output check (cannot fail for an accepted cfg: the bound above) */
-    if (st != GS_OK) { return st; }
+    r[3] = GS_R(0.0);
+    r[4] = GS_R(0.0);
+    track_law(cfg, qn, w, qdn, w_d, r, (w_err != 0) ? &r[3] : 0, (angle_err != 0) ? &r[4] : 0);
+    /* output check: cannot fail for an accepted cfg (the torque bound of gs_track_check_cfg) */
+    st = gsq_finite(r, 5u);
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-1 */
     gs_copy(r, u, 3u);
     if (w_err != 0) { *w_err = r[3]; }
     if (angle_err != 0) { *angle_err = r[4]; }

@@ -300,3 +300,78 @@ def test_no_undefined_behaviour_under_sanitizers(build, tmp_path):
                        env={"UBSAN_OPTIONS": "print_stacktrace=1", "ASAN_OPTIONS": "detect_leaks=0"})
     assert r.returncode == 0, r.stderr[-4000:]
     assert "no violation" in r.stdout
+
+
+# -- branches the rest of the suite does not reach ------------------------------------------
+@ALL
+def test_stepper_output_check_with_a_sound_state(build):
+    # a motion changed after setup: the cos/sin state is sound, the sample is not; nothing
+    # written, the stepper does not advance. The float steppers read q_i, qa and a from the
+    # motion at every sample, the Q30 one converts them at init (w[0] = a[0] + b stays float).
+    b = BUILDS[build]
+    m = b.ffi.new("gs_coning_t *")
+    m.a, m.b, m.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
+    ok(b, b.lib.gs_coning_setup(m))
+    stp = b.ffi.new("gs_coning_stepper_t *")
+    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
+    if build == "soft":
+        m.a[0] = math.nan
+        ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
+    else:
+        ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
+        ok(b, b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3)))
+        m.qa[2] = math.nan
+        q4[:], w3[:] = 5.0, 5.0
+        assert b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3)) == status(b, "GS_ERR_NONFINITE")
+        ok(b, b.lib.gs_coning_stepper_next(stp, b.ffi.NULL, b.ptr(w3)))   # w does not use qa
+        m.a[0] = math.nan
+    k = stp.k
+    q4[:], w3[:] = 5.0, 5.0
+    assert b.lib.gs_coning_stepper_next(stp, b.ffi.NULL, b.ptr(w3)) == status(b, "GS_ERR_NONFINITE")
+    assert stp.k == k and np.all(w3 == 5.0)
+    if build == "soft":
+        ok(b, b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ffi.NULL))   # q does not use a[0]
+        assert np.all(np.isfinite(q4))
+
+
+def _qmul_f32(p, q):
+    p, q = np.float32(p), np.float32(q)
+    return np.array([p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
+                     p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2],
+                     p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1],
+                     p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0]], dtype=np.float32)
+
+
+@KERNELS
+@pytest.mark.parametrize("q", [[3.0, 0.0, 0.0, 0.0], [0.5, 1.2, -0.1, 0.9]])
+def test_fx_qmul_one_factor_out_of_range(build, q):
+    # p unit, q not: the float product (either factor out of range is enough)
+    b = BUILDS[build]
+    p, qq = np.array([0.5, 0.5, -0.5, 0.5], np.float32), np.array(q, np.float32)
+    for x, y in ((p, qq), (qq, p)):
+        o = np.zeros(4, np.float32)
+        b.lib.gs_fx_qmul(b.ptr(x), b.ptr(y), b.ptr(o))
+        np.testing.assert_allclose(o, _qmul_f32(x, y), rtol=1e-6, atol=1e-7)
+
+
+@ALL
+def test_track_step_coast_hysteresis(build):
+    # torque off below coast_off, held off up to coast_on, back on above it; no coasting
+    # when coast_off = 0 even with coasting allowed
+    b = BUILDS[build]
+    tr = b.ffi.new("gs_track_t *")
+    cfg = _track_cfg(b)
+    cfg.coast_off, cfg.coast_on = 0.01, 0.02
+    ok(b, b.lib.gs_track_init(tr, cfg))
+    q, qd, wd = b.array([1.0, 0, 0, 0]), b.array([1.0, 0, 0, 0]), b.array([0, 0, 0])
+    out = b.ffi.new("gs_track_out_t *")
+    seq = [(0.005, 1), (0.015, 1), (0.019, 1), (0.03, 0), (0.015, 0), (0.005, 1)]
+    for w_err, coasting in seq:
+        w = b.array([w_err, 0, 0])
+        ok(b, b.lib.gs_track_step(tr, b.ptr(q), b.ptr(w), b.ptr(qd), b.ptr(wd), 0.1, 1, out))
+        assert out.coasting == coasting, (w_err, coasting)
+    cfg.coast_off, cfg.coast_on = 0.0, 0.0
+    ok(b, b.lib.gs_track_init(tr, cfg))
+    w = b.array([0.0, 0, 0])
+    ok(b, b.lib.gs_track_step(tr, b.ptr(q), b.ptr(w), b.ptr(qd), b.ptr(wd), 0.1, 1, out))
+    assert out.coasting == 0

@@ -59,12 +59,20 @@ typedef struct {
 #endif
 } gs_coning_stepper_t;
 
-/** Fill the derived fields. GS_ERR_NONFINITE, GS_ERR_NOT_UNIT (q_i), GS_ERR_RANGE (a rate
- *  component beyond GS_RATE_MAX). mot may be passed with only a, b, q_i set. */
+/** Fill the derived fields (t_max = 2 GS_PHASE_MAX / max(|a|, |b|), at most
+ *  GS_CONING_T_CAP). GS_ERR_NONFINITE, GS_ERR_NOT_UNIT (q_i), GS_ERR_RANGE (a rate
+ *  component beyond GS_RATE_MAX, |b| beyond 2 GS_RATE_MAX). mot may be passed with only a,
+ *  b, q_i set.
+ *
+ *  The functions below take a mot prepared by gs_coning_setup and not changed since (the
+ *  derived fields must match a, b, q_i). For any other contents they still have no
+ *  undefined behaviour and every GS_OK result is finite (each sample is checked; a
+ *  non-finite one gives GS_ERR_NONFINITE with nothing written), but the samples are then
+ *  not the motion's. */
 gs_status_t gs_coning_setup(gs_coning_t *mot);
 
 /** q(t), w_B(t) at one time t [s], 0 <= t <= mot->t_max (GS_ERR_TIME otherwise).
- *  q or w may be NULL when not wanted. */
+ *  q or w may be NULL when not wanted (and are then neither computed nor checked). */
 gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
 /** Start a stepper on the grid t_k = t0 + k dt (dt > 0), k = 0 .. floor((t_max - t0)/dt).
@@ -75,11 +83,14 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
                                    gs_coning_stepper_t *st);
 
 /** Sample at the stepper's current grid time, then advance one step. GS_ERR_TIME once the
- *  grid passes t_max (nothing written). q or w may be NULL. */
+ *  grid passes t_max, GS_ERR_NONFINITE for a stepper state or sample that is not sound
+ *  (a stepper or motion changed since init); on either nothing is written and the stepper
+ *  does not advance. q or w may be NULL. */
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
 
 /** n samples on the grid t0 + k dt into q_out[4n] and w_out[3n] (either may be NULL) via
- *  the stepper. The whole grid is validated before anything is written. */
+ *  the stepper. The grid is validated, then every sample computed and checked in a first
+ *  pass, before a second pass writes them: on any error nothing is written. */
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out);
 

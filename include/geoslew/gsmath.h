@@ -179,12 +179,13 @@ static inline gs_real_t gs_sinc(gs_real_t x)
 #define GS_ALWAYS_INLINE static inline
 #endif
 #ifdef GS_FIXED_KERNELS
-/** Unsigned key ordered as the floats are (non-NaN x). */
+/** Unsigned key ordered as the floats are (non-NaN x): ~b for negative x, b | 2^31
+ *  otherwise, without a branch (0 - sign is all ones for negative x). */
 GS_ALWAYS_INLINE uint32_t gs_order_key(gs_real_t x)
 {
     uint32_t b;
     memcpy(&b, &x, sizeof b);
-    return ((b & 0x80000000u) != 0u) ? ~b : (b | 0x80000000u);
+    return b ^ ((0u - (b >> 31)) | 0x80000000u);
 }
 
 GS_ALWAYS_INLINE uint32_t gs_abs_bits(gs_real_t x)
