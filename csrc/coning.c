@@ -145,16 +145,23 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     }
 }
 
+/* |x| for x > INT32_MIN, |x| - 1 below 0 (one's complement), in unsigned arithmetic. */
+static uint32_t q30_mag(int32_t x)
+{
+    const uint32_t u = (uint32_t)x;
+    return u ^ (0u - (u >> 31));
+}
+
 /* Nonzero while the four cos/sin states are at most 1.0625 in magnitude (sines and cosines
  * with the recurrence's drift; a NaN anchor, from a time or rate changed since init,
- * saturates to 2^31 - 1 and fails). x ^ (x >> 31) is |x| (minus one for negative x);
- * (L - m) >> 31 is 1 exactly when m > L (m < 2^31): no branches. */
+ * saturates to 2^31 - 1 and fails). (L - m) >> 31 is 1 exactly when m > L (m < 2^31):
+ * no branches. */
 static int stepper_state_ok(const gs_coning_stepper_t *st)
 {
     const uint32_t L = 0x44000000u;
-    const uint32_t over = (L - (uint32_t)(st->ca ^ (st->ca >> 31))) | (L - (uint32_t)(st->sa ^ (st->sa >> 31))) |
-                          (L - (uint32_t)(st->cb ^ (st->cb >> 31))) | (L - (uint32_t)(st->sb ^ (st->sb >> 31)));
-    return (int)(1u - (over >> 31));
+    const uint32_t over = (L - q30_mag(st->ca)) | (L - q30_mag(st->sa)) | (L - q30_mag(st->cb)) | (L - q30_mag(st->sb));
+    const uint32_t ok = 1u - (over >> 31);
+    return (int)ok;
 }
 
 static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)

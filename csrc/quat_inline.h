@@ -125,8 +125,8 @@ static inline gs_status_t gsq_finite(const gs_real_t *r, uint32_t n)
 static inline gs_status_t gsq_put_finite(const gs_real_t *r, gs_real_t *out, uint32_t n)
 {
     const gs_status_t st = gsq_finite(r, n);
-    uint32_t i;
     if (st == GS_OK) {
+        uint32_t i;
         for (i = 0u; i < n; ++i) { out[i] = r[i]; }   /* gs_copy, written out (one call level less) */
     }
     return st;
