@@ -139,10 +139,9 @@ def test_block_counter_matches_per_instruction_hook(target):
         n_code = pil.count_with_code_hook(target, "GS_TGT_STEPPER_NEXT")
         n_block = target.last.instructions
         assert n_block >= n_code
-        if target.core == "cortex-m4f":
-            assert n_block == n_code
-        else:
-            assert n_block - n_code < 0.2 * n_block
+        # both cores have IT blocks (on Cortex-M4F a few, since the stepper's state and
+        # output checks of issue 10)
+        assert n_block - n_code < (0.02 if target.core == "cortex-m4f" else 0.2) * n_block
         assert target.last.cycles_est >= n_block
 
 
