@@ -58,12 +58,35 @@ static void coning_compose(const gs_coning_t *m, gs_real_t ca, gs_real_t sa, gs_
     }
 }
 
+/* Nonzero when the n values are finite: the exponent fields tested in one pass without a
+ * branch (an all-ones exponent plus one carries into the top bit), a few integer
+ * instructions per value on the sampling hot path. */
+static int coning_finite(const gs_real_t *r, uint32_t n)
+{
+    uint32_t i;
+#ifdef GS_REAL_DOUBLE
+    uint64_t b, acc = 0u;
+    for (i = 0u; i < n; ++i) {
+        memcpy(&b, &r[i], sizeof b);
+        acc |= (b & UINT64_C(0x7FF0000000000000)) + UINT64_C(0x0010000000000000);
+    }
+    return ((acc >> 63) == 0u) ? 1 : 0;
+#else
+    uint32_t b, acc = 0u;
+    for (i = 0u; i < n; ++i) {
+        memcpy(&b, &r[i], sizeof b);
+        acc |= (b & 0x7F800000u) + 0x00800000u;
+    }
+    return ((acc >> 31) == 0u) ? 1 : 0;
+#endif
+}
+
 /* Output check of one sample r = [q, w] (the wanted parts: q or w may be NULL), then the
  * copy: nothing is written unless every wanted value is finite. */
 static gs_status_t coning_put(const gs_real_t r[7], gs_real_t q[4], gs_real_t w[3])
 {
-    if (q != 0 && gsq_finite(r, 4u) != GS_OK) { return GS_ERR_NONFINITE; }
-    if (w != 0 && gsq_finite(&r[4], 3u) != GS_OK) { return GS_ERR_NONFINITE; }
+    if (q != 0 && coning_finite(r, 4u) == 0) { return GS_ERR_NONFINITE; }
+    if (w != 0 && coning_finite(&r[4], 3u) == 0) { return GS_ERR_NONFINITE; }
     if (q != 0) { gs_copy(r, q, 4u); }
     if (w != 0) { gs_copy(&r[4], w, 3u); }
     return GS_OK;
@@ -198,12 +221,6 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
 }
 
-/* Nonzero while the four cos/sin states are finite. */
-static int stepper_state_ok(const gs_coning_stepper_t *st)
-{
-    return gs_isfinite(st->ca) & gs_isfinite(st->sa) & gs_isfinite(st->cb) & gs_isfinite(st->sb);
-}
-
 static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t ds)
 {
     const gs_real_t c1 = *c * dc - *s * ds;
@@ -242,7 +259,11 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
     gs_status_t s;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
+#ifdef GS_FIXED_KERNELS
+    /* a NaN in the Q30 state would saturate, not propagate: checked here (in float the
+     * output check below sees it) */
     if (stepper_state_ok(st) == 0) { return GS_ERR_NONFINITE; }
+#endif
     stepper_sample(st, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
     /* output check (finite for a stepper on a mot from gs_coning_setup): on error the
      * stepper and the outputs are unchanged */
