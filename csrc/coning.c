@@ -168,25 +168,6 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     }
 }
 
-/* |x| for x > INT32_MIN, |x| - 1 below 0 (one's complement), in unsigned arithmetic. */
-static uint32_t q30_mag(int32_t x)
-{
-    const uint32_t u = (uint32_t)x;
-    return u ^ (0u - (u >> 31));
-}
-
-/* Nonzero while the four cos/sin states are at most 1.0625 in magnitude (sines and cosines
- * with the recurrence's drift; a NaN anchor, from a time or rate changed since init,
- * saturates to 2^31 - 1 and fails). (L - m) >> 31 is 1 exactly when m > L (m < 2^31):
- * no branches. */
-static int stepper_state_ok(const gs_coning_stepper_t *st)
-{
-    const uint32_t L = 0x44000000u;
-    const uint32_t over = (L - q30_mag(st->ca)) | (L - q30_mag(st->sa)) | (L - q30_mag(st->cb)) | (L - q30_mag(st->sb));
-    const uint32_t ok = 1u - (over >> 31);
-    return (int)ok;
-}
-
 static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
 {
     const int32_t c1 = gsx_mul2(*c, dc, -*s, ds);
@@ -231,11 +212,40 @@ static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t d
 }
 #endif
 
+/* The bounds under which every stepper sample is finite (checked once, at init, so that
+ * the per-sample path stays check-free): finite fields, rates within GS_RATE_MAX (b, |a|
+ * within twice that), components of q_i and qa within 1 + GS_QUAT_NORM_TOL, 0 <= t_max <=
+ * GS_CONING_T_CAP. Every mot from gs_coning_setup meets them; a mot changed since may not
+ * (GS_ERR_NONFINITE, GS_ERR_RANGE). */
+static gs_status_t coning_mot_ok(const gs_coning_t *m)
+{
+    const gs_real_t qmax = GS_R(1.0) + GS_QUAT_NORM_TOL;
+    gs_real_t f[14];
+    uint32_t i;
+    gs_copy(m->a, f, 3u);
+    gs_copy(m->q_i, &f[3], 4u);
+    gs_copy(m->qa, &f[7], 4u);
+    f[11] = m->b; f[12] = m->amag; f[13] = m->t_max;
+    if (gs_all_finite(f, 14u) == 0) { return GS_ERR_NONFINITE; }
+    if (gs_fabs(m->a[0]) > GS_RATE_MAX || gs_fabs(m->a[1]) > GS_RATE_MAX || gs_fabs(m->a[2]) > GS_RATE_MAX ||
+        gs_fabs(m->b) > GS_R(2.0) * GS_RATE_MAX || gs_fabs(m->amag) > GS_R(2.0) * GS_RATE_MAX ||
+        m->t_max < GS_R(0.0) || m->t_max > GS_CONING_T_CAP) {
+        return GS_ERR_RANGE;
+    }
+    for (i = 0u; i < 4u; ++i) {
+        if (gs_fabs(m->q_i[i]) > qmax || gs_fabs(m->qa[i]) > qmax) { return GS_ERR_RANGE; }
+    }
+    return GS_OK;
+}
+
 gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
                                    gs_coning_stepper_t *st)
 {
     gs_real_t span;
+    gs_status_t s;
     if (mot == 0 || st == 0) { return GS_ERR_NULL; }
+    s = coning_mot_ok(mot);
+    if (s != GS_OK) { return s; }
     if (!gs_isfinite(t0) || !gs_isfinite(dt)) { return GS_ERR_NONFINITE; }
     if (t0 < GS_R(0.0) || !(dt > GS_R(0.0)) || !(t0 <= mot->t_max) || !(dt <= mot->t_max)) { return GS_ERR_TIME; }
     st->mot = mot;
@@ -255,20 +265,12 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
     uint32_t ph;
-    gs_real_t r[7];
-    gs_status_t s;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
-#ifdef GS_FIXED_KERNELS
-    /* a NaN in the Q30 state would saturate, not propagate: checked here (in float the
-     * output check below sees it) */
-    if (stepper_state_ok(st) == 0) { return GS_ERR_NONFINITE; }
-#endif
-    stepper_sample(st, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
-    /* output check (finite for a stepper on a mot from gs_coning_setup): on error the
-     * stepper and the outputs are unchanged */
-    s = coning_put(r, q, w);
-    if (s != GS_OK) { return s; }
+    /* finite by construction, so written directly (the hot path: no per-sample check):
+     * stepper_init checked the motion's bounds (coning_mot_ok), t0 + k dt <= t_max keeps
+     * every anchor argument finite, and the recurrence keeps c^2 + s^2 at 1 */
+    stepper_sample(st, q, w);
     st->k += 1u;
     /* each rotation is re-anchored every GS_CONING_ANCHOR samples, the two half a period
      * apart so that no sample pays for both */
@@ -281,8 +283,7 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out)
 {
-    gs_coning_stepper_t st, chk;
-    gs_real_t q[4] = {GS_R(0.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)}, w[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    gs_coning_stepper_t st;
     gs_status_t s;
     uint32_t k;
     if (mot == 0) { return GS_ERR_NULL; }
@@ -290,14 +291,8 @@ gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_
     s = gs_coning_stepper_init(mot, t0, dt, &st);
     if (s != GS_OK) { return s; }
     if (n - 1u > st.k_max) { return GS_ERR_TIME; }
-    /* two passes over the same deterministic recurrence: the first checks every sample
-     * (it can fail only for a mot changed since gs_coning_setup), the second writes, so
-     * that on any error nothing is written */
-    chk = st;
-    for (k = 0u; k < n; ++k) {
-        s = gs_coning_stepper_next(&chk, (q_out != 0) ? q : 0, (w_out != 0) ? w : 0);
-        if (s != GS_OK) { return s; }
-    }
+    /* the grid and the motion are validated: every sample is finite and within t_max, so
+     * stepper_next cannot fail here and nothing is written on any error above */
     for (k = 0u; k < n; ++k) {
         (void)gs_coning_stepper_next(&st, (q_out != 0) ? &q_out[4u * k] : 0,
                                      (w_out != 0) ? &w_out[3u * k] : 0);

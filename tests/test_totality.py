@@ -217,8 +217,8 @@ def test_coning_t_max_finite_for_a_subnormal_rate(build):
 
 @ALL
 def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
-    # the review's NaN samples reproduced by a t_max set to +Inf after setup: the output
-    # checks report GS_ERR_NONFINITE and, for a grid, write nothing
+    # the review's NaN samples reproduced by a t_max set to +Inf after setup: the stepper
+    # and the grid check the motion's fields at init, eval checks its sample
     b = BUILDS[build]
     m = b.ffi.new("gs_coning_t *")
     m.a, m.b, m.q_i = [0.0, 0.0, 0.0], 1.03e-40, [1.0, 0.0, 0.0, 0.0]
@@ -229,24 +229,10 @@ def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
     st = b.lib.gs_coning_sample_grid(m, h, h, 200, b.ptr(q), b.ptr(w))
     assert st == status(b, "GS_ERR_NONFINITE"), b.status_name(st)
     assert np.all(q == 5.0) and np.all(w == 5.0)
-    # stepper: the sample that would be non-finite is not written, the stepper stays put
     stp = b.ffi.new("gs_coning_stepper_t *")
-    ok(b, b.lib.gs_coning_stepper_init(m, h, h, stp))
-    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
-    k = 0
-    while True:
-        st = b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3))
-        if st != b.lib.GS_OK:
-            break
-        assert np.all(np.isfinite(q4)) and np.all(np.isfinite(w3))
-        k += 1
-        assert k < 1000
-    assert st == status(b, "GS_ERR_NONFINITE") and k == 125   # the b rotation re-anchors at k = 125
-    q4[:], w3[:] = 5.0, 5.0
-    kk = stp.k
-    assert b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ffi.NULL) == status(b, "GS_ERR_NONFINITE")
-    assert stp.k == kk and np.all(q4 == 5.0)
+    assert b.lib.gs_coning_stepper_init(m, h, h, stp) == status(b, "GS_ERR_NONFINITE")
     # direct evaluation on a motion with a NaN derived field
+    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
     m2 = b.ffi.new("gs_coning_t *")
     m2.a, m2.b, m2.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
     ok(b, b.lib.gs_coning_setup(m2))
@@ -265,6 +251,35 @@ def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
     m3.qa[1] = math.nan
     ok(b, b.lib.gs_coning_eval(m3, 1.0, b.ffi.NULL, b.ptr(w3)))
     assert np.all(np.isfinite(w3))
+
+
+_FIELD_CASES = [("a", 0, 10.5), ("a", 1, -11.0), ("a", 2, 1e30), ("b", None, 20.5), ("amag", None, 25.0),
+                ("t_max", None, -1.0), ("t_max", None, 3.1e38), ("q_i", 0, 1.01), ("qa", 3, -1.5),
+                ("q_i", 2, math.nan), ("amag", None, math.inf)]
+
+
+@ALL
+@pytest.mark.parametrize("field, j, v", _FIELD_CASES)
+def test_stepper_init_checks_the_motion_bounds(build, field, j, v):
+    # the stepper's samples are written unchecked (the hot path), so its init checks the
+    # bounds that keep them finite; a motion changed since setup beyond them is refused
+    b = BUILDS[build]
+    m = b.ffi.new("gs_coning_t *")
+    m.a, m.b, m.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
+    ok(b, b.lib.gs_coning_setup(m))
+    stp = b.ffi.new("gs_coning_stepper_t *")
+    ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
+    if j is None:
+        setattr(m, field, v)
+    else:
+        getattr(m, field)[j] = v
+    before = bytes(b.ffi.buffer(stp))
+    expect = "GS_ERR_NONFINITE" if not math.isfinite(v) else "GS_ERR_RANGE"
+    assert b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp) == status(b, expect)
+    assert bytes(b.ffi.buffer(stp)) == before
+    q = b.array([5.0] * 8)
+    assert b.lib.gs_coning_sample_grid(m, 0.0, 0.1, 2, b.ptr(q), b.ffi.NULL) == status(b, expect)
+    assert np.all(q == 5.0)
 
 
 @ALL
@@ -303,37 +318,6 @@ def test_no_undefined_behaviour_under_sanitizers(build, tmp_path):
 
 
 # -- branches the rest of the suite does not reach ------------------------------------------
-@ALL
-def test_stepper_output_check_with_a_sound_state(build):
-    # a motion changed after setup: the cos/sin state is sound, the sample is not; nothing
-    # written, the stepper does not advance. The float steppers read q_i, qa and a from the
-    # motion at every sample, the Q30 one converts them at init (w[0] = a[0] + b stays float).
-    b = BUILDS[build]
-    m = b.ffi.new("gs_coning_t *")
-    m.a, m.b, m.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
-    ok(b, b.lib.gs_coning_setup(m))
-    stp = b.ffi.new("gs_coning_stepper_t *")
-    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
-    if build == "soft":
-        m.a[0] = math.nan
-        ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
-    else:
-        ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
-        ok(b, b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3)))
-        m.qa[2] = math.nan
-        q4[:], w3[:] = 5.0, 5.0
-        assert b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3)) == status(b, "GS_ERR_NONFINITE")
-        ok(b, b.lib.gs_coning_stepper_next(stp, b.ffi.NULL, b.ptr(w3)))   # w does not use qa
-        m.a[0] = math.nan
-    k = stp.k
-    q4[:], w3[:] = 5.0, 5.0
-    assert b.lib.gs_coning_stepper_next(stp, b.ffi.NULL, b.ptr(w3)) == status(b, "GS_ERR_NONFINITE")
-    assert stp.k == k and np.all(w3 == 5.0)
-    if build == "soft":
-        ok(b, b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ffi.NULL))   # q does not use a[0]
-        assert np.all(np.isfinite(q4))
-
-
 def _qmul_f32(p, q):
     p, q = np.float32(p), np.float32(q)
     return np.array([p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],

@@ -66,9 +66,10 @@ typedef struct {
  *
  *  The functions below take a mot prepared by gs_coning_setup and not changed since (the
  *  derived fields must match a, b, q_i). For any other contents they still have no
- *  undefined behaviour and every GS_OK result is finite (each sample is checked; a
- *  non-finite one gives GS_ERR_NONFINITE with nothing written), but the samples are then
- *  not the motion's. */
+ *  undefined behaviour and every GS_OK result is finite (gs_coning_eval checks its sample;
+ *  gs_coning_stepper_init and gs_coning_sample_grid check the motion's fields against the
+ *  bounds that keep every sample finite: GS_ERR_NONFINITE, GS_ERR_RANGE), but the samples
+ *  are then not the motion's. */
 gs_status_t gs_coning_setup(gs_coning_t *mot);
 
 /** q(t), w_B(t) at one time t [s], 0 <= t <= mot->t_max (GS_ERR_TIME otherwise).
@@ -83,14 +84,14 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
                                    gs_coning_stepper_t *st);
 
 /** Sample at the stepper's current grid time, then advance one step. GS_ERR_TIME once the
- *  grid passes t_max, GS_ERR_NONFINITE for a stepper state or sample that is not sound
- *  (a stepper or motion changed since init); on either nothing is written and the stepper
- *  does not advance. q or w may be NULL. */
+ *  grid passes t_max (nothing written, the stepper stays). q or w may be NULL. The samples
+ *  are finite by construction (no per-sample check on this hot path) as long as neither
+ *  the stepper nor its motion is changed between gs_coning_stepper_init and this call. */
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
 
 /** n samples on the grid t0 + k dt into q_out[4n] and w_out[3n] (either may be NULL) via
- *  the stepper. The grid is validated, then every sample computed and checked in a first
- *  pass, before a second pass writes them: on any error nothing is written. */
+ *  the stepper. The grid and the motion are validated before anything is written; every
+ *  sample is then finite. */
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out);
 
