@@ -118,27 +118,13 @@ static int fx_unit_q30(const float x[4], int32_t a[4])
     return (n2 <= FX_UNIT_N2_MAX) ? 1 : 0;
 }
 
-/* The float32 formulas, for inputs outside the Q30 kernels' range (never on the flight
- * path, whose quaternions are validated unit): IEEE arithmetic, so NaN propagates and
- * overflow gives infinities, but nothing is undefined. */
-static void fx_qmul_float(const float p[4], const float q[4], float o[4])
+/* Outside the Q30 kernels' range (never on the flight path, whose quaternions are
+ * validated unit) the product and rotation write NaN: a defined, visible result that the
+ * output checks downstream reject (and no float code on cores without an FPU). */
+static void fx_nan(float *o, uint32_t n)
 {
-    const float r0 = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
-    const float r1 = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
-    const float r2 = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
-    const float r3 = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
-    o[0] = r0; o[1] = r1; o[2] = r2; o[3] = r3;
-}
-
-static void fx_qrotate_float(const float q[4], const float v[3], float o[3])
-{
-    const float t0 = 2.0f * (q[2] * v[2] - q[3] * v[1]);
-    const float t1 = 2.0f * (q[3] * v[0] - q[1] * v[2]);
-    const float t2 = 2.0f * (q[1] * v[1] - q[2] * v[0]);
-    const float o0 = v[0] + q[0] * t0 + (q[2] * t2 - q[3] * t1);
-    const float o1 = v[1] + q[0] * t1 + (q[3] * t0 - q[1] * t2);
-    const float o2 = v[2] + q[0] * t2 + (q[1] * t1 - q[2] * t0);
-    o[0] = o0; o[1] = o1; o[2] = o2;
+    uint32_t i;
+    for (i = 0u; i < n; ++i) { o[i] = bitsf(0x7FC00000u); }
 }
 
 void gs_fx_qmul(const float p[4], const float q[4], float o[4])
@@ -147,7 +133,7 @@ void gs_fx_qmul(const float p[4], const float q[4], float o[4])
     int64_t r[4];
     uint32_t i;
     const int ua = fx_unit_q30(p, a), ub = fx_unit_q30(q, b);
-    if (ua == 0 || ub == 0) { fx_qmul_float(p, q, o); return; }
+    if (ua == 0 || ub == 0) { fx_nan(o, 4u); return; }
     /* |r_i| <= |a| |b| <= (1 + 2^-8) 2^60: rounded to Q30 it fits int32 */
     r[0] = (int64_t)a[0] * b[0] - (int64_t)a[1] * b[1] - (int64_t)a[2] * b[2] - (int64_t)a[3] * b[3];
     r[1] = (int64_t)a[0] * b[1] + (int64_t)a[1] * b[0] + (int64_t)a[2] * b[3] - (int64_t)a[3] * b[2];
@@ -164,7 +150,7 @@ void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
         const uint32_t b = fbits(v[i]) & 0x7FFFFFFFu;
         m = (b > m) ? b : m;
     }
-    if (fx_unit_q30(q, a) == 0 || m >= 0x7F800000u) { fx_qrotate_float(q, v, o); return; }
+    if (fx_unit_q30(q, a) == 0 || m >= 0x7F800000u) { fx_nan(o, 3u); return; }
     me = m >> 23;
     e = (m == 0u) ? 0 : (int32_t)me - 124;        /* |v_i| < 2^(e-2): V below 2^28 */
     for (i = 0u; i < 3u; ++i) { V[i] = gs_fx_from_real(v[i], e); }

@@ -62,51 +62,32 @@ def test_fx_conversions_at_extreme_exponents(build):
 
 
 # -- totality of the quaternion kernels outside their unit contract ------------------------
-def _rot_f32(q, v):
-    q, v = np.float32(q), np.float32(v)
-    t = np.float32(2) * np.array([q[2] * v[2] - q[3] * v[1], q[3] * v[0] - q[1] * v[2], q[1] * v[1] - q[2] * v[0]],
-                                 dtype=np.float32)
-    u = np.array([q[2] * t[2] - q[3] * t[1], q[3] * t[0] - q[1] * t[2], q[1] * t[1] - q[2] * t[0]], dtype=np.float32)
-    return v + q[0] * t + u
-
-
 @KERNELS
-@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [1.0, 1.0, 0.0, 0.0], [1.5, -0.2, 0.3, 0.1], [1e30, 0, 0, 1]])
-def test_fx_qrotate_non_unit_q_takes_the_float_formula(build, q):
-    # a non-unit q overflowed int32 in the Q30 sums; now the float32 formula is used
+@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [1.0, 1.0, 0.0, 0.0], [1.5, -0.2, 0.3, 0.1], [1e30, 0, 0, 1],
+                               [math.nan, 0, 0, 1], [math.inf, 0, 0, 0]])
+def test_fx_qrotate_outside_its_range_gives_nan(build, q):
+    # a non-unit q overflowed int32 in the Q30 sums; now the result is NaN (documented)
     b = BUILDS[build]
     qa, v = np.array(q, np.float32), np.array([0.5, -2.0, 1.25], np.float32)
     o = np.zeros(3, np.float32)
     b.lib.gs_fx_qrotate(b.ptr(qa), b.ptr(v), b.ptr(o))
-    with np.errstate(over="ignore", invalid="ignore"):
-        ref = _rot_f32(qa, v)
-    np.testing.assert_allclose(o, ref, rtol=2e-6)
+    assert np.all(np.isnan(o))
+    b.lib.gs_fx_qrotate(b.ptr(np.array([1, 0, 0, 0], np.float32)), b.ptr(np.array([math.inf, 0, 0], np.float32)),
+                        b.ptr(o))
+    assert np.all(np.isnan(o))
 
 
 @KERNELS
-def test_fx_qrotate_and_qmul_nonfinite_give_nan(build):
+@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [3.0, 0.0, 0.0, 0.0], [0.5, 1.2, -0.1, 0.9], [0, 0, 0, math.inf],
+                               [math.nan, 0, 0, 0]])
+def test_fx_qmul_outside_its_range_gives_nan(build, q):
+    # either factor outside the range is enough
     b = BUILDS[build]
-    o3, o4 = np.zeros(3, np.float32), np.zeros(4, np.float32)
-    q = np.array([1, 0, 0, 0], np.float32)
-    b.lib.gs_fx_qrotate(b.ptr(q), b.ptr(np.array([math.nan, 0, 0], np.float32)), b.ptr(o3))
-    assert math.isnan(o3[0])
-    b.lib.gs_fx_qrotate(b.ptr(np.array([math.inf, 0, 0, 0], np.float32)), b.ptr(np.ones(3, np.float32)), b.ptr(o3))
-    assert not np.all(np.isfinite(o3))
-    b.lib.gs_fx_qmul(b.ptr(np.array([math.nan, 0, 0, 0], np.float32)), b.ptr(q), b.ptr(o4))
-    assert math.isnan(o4[0])
-
-
-@KERNELS
-def test_fx_qmul_non_unit_is_the_float_product(build):
-    b = BUILDS[build]
-    p, q = np.array([1.9, 1.9, 1.9, 1.9], np.float32), np.array([1.2, -0.7, 0.4, 1.9], np.float32)
-    o = np.zeros(4, np.float32)
-    b.lib.gs_fx_qmul(b.ptr(p), b.ptr(q), b.ptr(o))
-    ref = np.array([p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
-                    p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2],
-                    p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1],
-                    p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0]], dtype=np.float32)
-    np.testing.assert_allclose(o, ref, rtol=1e-6)
+    p, qq = np.array([0.5, 0.5, -0.5, 0.5], np.float32), np.array(q, np.float32)
+    for x, y in ((p, qq), (qq, p)):
+        o = np.zeros(4, np.float32)
+        b.lib.gs_fx_qmul(b.ptr(x), b.ptr(y), b.ptr(o))
+        assert np.all(np.isnan(o))
 
 
 @KERNELS
@@ -318,26 +299,6 @@ def test_no_undefined_behaviour_under_sanitizers(build, tmp_path):
 
 
 # -- branches the rest of the suite does not reach ------------------------------------------
-def _qmul_f32(p, q):
-    p, q = np.float32(p), np.float32(q)
-    return np.array([p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
-                     p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2],
-                     p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1],
-                     p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0]], dtype=np.float32)
-
-
-@KERNELS
-@pytest.mark.parametrize("q", [[3.0, 0.0, 0.0, 0.0], [0.5, 1.2, -0.1, 0.9]])
-def test_fx_qmul_one_factor_out_of_range(build, q):
-    # p unit, q not: the float product (either factor out of range is enough)
-    b = BUILDS[build]
-    p, qq = np.array([0.5, 0.5, -0.5, 0.5], np.float32), np.array(q, np.float32)
-    for x, y in ((p, qq), (qq, p)):
-        o = np.zeros(4, np.float32)
-        b.lib.gs_fx_qmul(b.ptr(x), b.ptr(y), b.ptr(o))
-        np.testing.assert_allclose(o, _qmul_f32(x, y), rtol=1e-6, atol=1e-7)
-
-
 @ALL
 def test_track_step_coast_hysteresis(build):
     # torque off below coast_off, held off up to coast_on, back on above it; no coasting

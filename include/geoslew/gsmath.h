@@ -42,14 +42,12 @@ float gs_fx_to_real(gs_q30_t v, int32_t e);
 void gs_fx_sincos(float x, float *s, float *c);
 /** Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of 1):
  *  within 6e-8 per component of the exact product. Outside the kernel's range (a norm
- *  above 1.00195, a NaN or Inf component) the product is computed by the float32 formula
- *  instead: NaN propagates, overflow gives +-Inf. o may alias p or q. */
+ *  above 1.00195, a NaN or Inf component) every component of o is NaN. o may alias p or q. */
 void gs_fx_qmul(const float p[4], const float q[4], float o[4]);
 /** R(q) v for a unit q and a finite v, in Q30 with v scaled by its largest component:
  *  within 7e-8 |v| per component of the exact rotation for |v| above 2^-100 (components
- *  below 2^-126 count as zero). For a q of norm above 1.00195 or a non-finite q or v the
- *  float32 formula v + 2 q0 (qv x v) + 2 qv x (qv x v) is used instead (not a rotation
- *  for a non-unit q; NaN propagates, overflow gives +-Inf). o may alias v. */
+ *  below 2^-126 count as zero). For a q of norm above 1.00195 or a non-finite q or v every
+ *  component of o is NaN. o may alias v. */
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3]);
 /** atan2(y, x) by integer CORDIC on (|x|, y) scaled to the larger one, for any finite y,
  *  x (its flight use: the half angle of a quaternion from the norm of its vector part and
