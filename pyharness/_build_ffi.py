@@ -16,12 +16,17 @@ any `*.abi3.so` of an older scheme, which could otherwise be loaded instead.
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
 from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent.parent
+# GEOSLEW_COVERAGE=1 (make coverage, tools/coverage.py): -O0 with gcov instrumentation. The
+# flags below come after Python's own CFLAGS (-O3), so this -O0 is the one in effect.
+COVERAGE = os.environ.get("GEOSLEW_COVERAGE") == "1"
+OPT_FLAGS = ["-O0", "--coverage"] if COVERAGE else ["-O2"]
 HEADERS = ["build_info.h", "types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h",
            "elliptic.h", "asym.h", "plan_asym.h", "se2.h"]
 
@@ -66,11 +71,13 @@ def _builder(module: str, real: str, defines: list[tuple[str, str | None]]) -> F
     ffi.set_source(
         f"pyharness.{module}",
         "\n".join(f'#include "geoslew/{h}"' for h in present),
-        sources=sorted(str(p.relative_to(ROOT)) for p in (ROOT / "csrc").glob("*.c")),
+        # absolute paths for the coverage builds, which compile in a directory of their own
+        sources=sorted(str(p if COVERAGE else p.relative_to(ROOT)) for p in (ROOT / "csrc").glob("*.c")),
         include_dirs=[str(config_dir), str(ROOT / "include"), str(ROOT / "csrc")],
         define_macros=[],  # the configuration is in config.h
         py_limited_api=False,
-        extra_compile_args=["-O2", "-std=c11", "-Wall"],
+        extra_compile_args=OPT_FLAGS + ["-std=c11", "-Wall"],
+        extra_link_args=["--coverage"] if COVERAGE else [],
         libraries=["m"],
     )
     return ffi
@@ -96,7 +103,7 @@ def build_inplace() -> list[Path]:
             # setuptools wants sources relative to the project root; ffi.compile works in
             # tmpdir, so give it absolute paths (objects land under tmpdir, not in csrc/)
             kwds = ffi._assigned_source[3]
-            kwds["sources"] = [str(ROOT / src) for src in kwds["sources"]]
+            kwds["sources"] = [str(ROOT / src) for src in kwds["sources"]]  # (already absolute under COVERAGE)
             built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
             for stale in (ROOT / "pyharness").glob(f"{module}.*.so"):
                 stale.unlink()

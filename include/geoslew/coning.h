@@ -21,6 +21,10 @@
 /** Samples between direct re-evaluations in the stepper (bounds recurrence drift). */
 #define GS_CONING_ANCHOR 250u
 
+/** Largest t_max [s]: the cap for slow (or zero) rates, whose phase bound would give a
+ *  t_max beyond the float range; every time up to it and t0 + k dt near it stay finite. */
+#define GS_CONING_T_CAP GS_R(3.0e38)
+
 /** A coning motion q(t) = q_i (x) exp(t a) (x) exp(b t e_x): set a, b, q_i, then
  *  gs_coning_setup fills the derived fields. */
 typedef struct {
@@ -30,7 +34,7 @@ typedef struct {
     /* derived by gs_coning_setup */
     gs_real_t amag;      /**< |a| [rad/s] */
     gs_real_t qa[4];     /**< q_i (x) [0, a/|a|] (q_i (x) [0,1,0,0] when a = 0) */
-    gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX */
+    gs_real_t t_max;     /**< largest t [s] with phases under GS_PHASE_MAX, at most GS_CONING_T_CAP */
 } gs_coning_t;
 
 /* The stepper's layout follows GS_FIXED_KERNELS, recorded in geoslew/config.h when the
@@ -66,10 +70,18 @@ typedef struct {
 } gs_coning_stepper_t;
 
 /**
- * @brief Validate a, b, q_i and fill the derived fields (amag, qa, t_max).
+ * @brief Validate a, b, q_i and fill the derived fields (amag, qa, t_max =
+ *        2 GS_PHASE_MAX / max(|a|, |b|), at most GS_CONING_T_CAP).
+ *
+ * The functions below take a mot prepared by gs_coning_setup and not changed since (the
+ * derived fields must match a, b, q_i). For any other contents they still have no
+ * undefined behaviour and every GS_OK result is finite (gs_coning_eval checks its sample;
+ * gs_coning_stepper_init and gs_coning_sample_grid check the motion's fields against the
+ * bounds that keep every sample finite: GS_ERR_NONFINITE, GS_ERR_RANGE), but the samples
+ * are then not the motion's.
  * @param[in,out] mot the motion, with only a, b and q_i needed on input.
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT (q_i); GS_ERR_RANGE (a rate
- *         component beyond GS_RATE_MAX). On error *mot is unchanged.
+ *         component beyond GS_RATE_MAX, |b| beyond 2 GS_RATE_MAX). On error *mot is unchanged.
  */
 gs_status_t gs_coning_setup(gs_coning_t *mot);
 
@@ -77,9 +89,11 @@ gs_status_t gs_coning_setup(gs_coning_t *mot);
  * @brief q(t) and w_B(t) at one time by direct evaluation (two sin/cos pairs).
  * @param[in]  mot a set-up motion.
  * @param[in]  t   time [s], 0 <= t <= mot->t_max.
- * @param[out] q   attitude (body -> reference), or NULL when not wanted.
+ * @param[out] q   attitude (body -> reference), or NULL when not wanted (then neither
+ *                 computed nor checked).
  * @param[out] w   body rate [rad/s, body axes], or NULL.
- * @return GS_OK; GS_ERR_NULL (mot); GS_ERR_NONFINITE; GS_ERR_TIME outside [0, t_max].
+ * @return GS_OK (every written sample finite); GS_ERR_NULL (mot); GS_ERR_NONFINITE;
+ *         GS_ERR_TIME outside [0, t_max].
  */
 gs_status_t gs_coning_eval(const gs_coning_t *mot, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
@@ -100,26 +114,28 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
                                    gs_coning_stepper_t *st);
 
 /**
- * @brief Sample at the stepper's current grid time, then advance one step.
+ * @brief Sample at the stepper's current grid time, then advance one step. The samples are
+ *        finite by construction (no per-sample check on this hot path) as long as neither
+ *        the stepper nor its motion is changed between gs_coning_stepper_init and this call.
  * @param[in,out] st the stepper (advanced on GS_OK only).
  * @param[out]    q  attitude at the grid time, or NULL.
  * @param[out]    w  body rate [rad/s], or NULL.
  * @return GS_OK; GS_ERR_NULL (st, or a stepper without a motion); GS_ERR_TIME once the
- *         grid passes t_max (nothing written).
+ *         grid passes t_max (nothing written, the stepper stays).
  */
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3]);
 
 /**
- * @brief n samples on the grid t0 + k dt through the stepper; the whole grid is validated
- *        before anything is written.
+ * @brief n samples on the grid t0 + k dt through the stepper; the grid and the motion are
+ *        validated before anything is written, and every sample is then finite.
  * @param[in]  mot   a set-up motion.
  * @param[in]  t0    grid start [s], >= 0.
  * @param[in]  dt    grid step [s], > 0.
  * @param[in]  n     number of samples, >= 1, with t0 + (n - 1) dt <= t_max.
  * @param[out] q_out 4 n attitude components (sample-major), or NULL.
  * @param[out] w_out 3 n rate components [rad/s], or NULL.
- * @return GS_OK; GS_ERR_NULL (mot); GS_ERR_NONFINITE; GS_ERR_RANGE for n = 0; GS_ERR_TIME
- *         for a grid outside [0, t_max].
+ * @return GS_OK; GS_ERR_NULL (mot); GS_ERR_NONFINITE; GS_ERR_RANGE for n = 0 or a motion
+ *         outside its bounds; GS_ERR_TIME for a grid outside [0, t_max].
  */
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out);

@@ -53,13 +53,14 @@ typedef struct {
  * @param[in] cfg the configuration.
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA (J_i <= 0); GS_ERR_RANGE
  *         (negative gains, u_max or du_max <= 0, coast thresholds negative or
- *         coast_on < coast_off).
+ *         coast_on < coast_off, or a largest PD torque 2 max_i J_i (2 GS_RATE_MAX k_w + k_q)
+ *         beyond the float range).
  */
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg);
 
 /**
  * @brief Raw PD torque with the short-way sign (pure function; docs/derivations.md §7).
- * @param[in]  cfg       a valid configuration (gains and J).
+ * @param[in]  cfg       a valid configuration (gains and J; as gs_track_check_cfg).
  * @param[in]  q         attitude (body -> reference), unit (re-normalised).
  * @param[in]  w         body rate [rad/s, body axes], |w_i| <= GS_RATE_MAX.
  * @param[in]  q_d       desired attitude, unit.
@@ -68,7 +69,7 @@ gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg);
  * @param[out] w_err     |w - w_d| [rad/s], or NULL.
  * @param[out] angle_err attitude error angle [rad, 0..pi], or NULL.
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_NOT_UNIT; GS_ERR_RANGE; the cfg's
- *         statuses (gs_track_check_cfg). Outputs written only on GS_OK.
+ *         statuses (gs_track_check_cfg). Outputs written only on GS_OK, and then finite.
  */
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                         const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
@@ -76,8 +77,10 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
 
 /**
  * @brief Actuator limits (pure): u = clamp(clamp(u_cmd, +-u_max), u_prev +- du_max dt).
- * @param[in]  cfg     a valid configuration (u_max, du_max).
- * @param[in]  u_cmd   commanded torque [N m].
+ *        The rate limit always holds (|u_i - u_prev_i| <= du_max dt, to float rounding);
+ *        |u_i| <= u_max whenever |u_prev_i| <= u_max.
+ * @param[in]  cfg     a valid configuration (u_max, du_max; as gs_track_check_cfg).
+ * @param[in]  u_cmd   commanded torque [N m], finite.
  * @param[in]  u_prev  previous limited torque [N m], finite.
  * @param[in]  dt      control period [s], > 0.
  * @param[out] u       limited torque [N m]; may alias u_cmd.
@@ -106,7 +109,7 @@ gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3]);
 
 /**
  * @brief One control cycle: PD law, coast switch, limits. The state and *out change only
- *        on GS_OK.
+ *        on GS_OK, and then every output is finite.
  * @param[in,out] tr            an initialised instance.
  * @param[in]     q             attitude, unit.
  * @param[in]     w             body rate [rad/s].
@@ -117,7 +120,8 @@ gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3]);
  *                              state.
  * @param[out]    out           the cycle's outputs.
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NOT_INIT before a successful init; GS_ERR_DT;
- *         GS_ERR_NONFINITE; GS_ERR_NOT_UNIT; GS_ERR_RANGE.
+ *         GS_ERR_NONFINITE (also for an instance whose cfg or u_prev was changed since init
+ *         to values that overflow); GS_ERR_NOT_UNIT; GS_ERR_RANGE.
  */
 gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                           const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
