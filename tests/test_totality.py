@@ -279,7 +279,8 @@ def test_natural_init_reports_overflowing_momentum_or_energy(build):
 # -- undefined behaviour: the sanitizer run ----------------------------------------------------------
 DRIVER = ROOT / "tests" / "c" / "totality.c"
 SOURCES = ["gsmath.c", "quat.c", "coning.c", "natural.c", "spin.c", "track.c", "status.c"]
-DEFINES = {"float": [], "soft": ["-DGS_SOFT_KERNELS"], "double": ["-DGS_REAL_DOUBLE"]}
+# the build configuration lives in geoslew/config.h (rendered per build, as for the cffi builds)
+CONFIG = {"float": {}, "soft": {"fixed_kernels": True}, "double": {"real_double": True}}
 SANITIZE = ["-fsanitize=undefined,float-cast-overflow,address", "-fno-sanitize-recover=all", "-fno-wrapv"]
 
 
@@ -288,8 +289,12 @@ def test_no_undefined_behaviour_under_sanitizers(build, tmp_path):
     cc = shutil.which("gcc") or shutil.which("clang") or shutil.which("cc")
     assert cc, "a C compiler is needed (the cffi builds need one too)"
     exe = tmp_path / f"totality_{build}"
-    cmd = [cc, "-std=c11", "-O1", "-g", *DEFINES[build], *SANITIZE, "-Wall", "-Wextra", "-Werror",
-           "-Wno-unused-parameter", "-I", str(ROOT / "include"), "-I", str(ROOT / "csrc"), str(DRIVER),
+    from pyharness._build_ffi import write_config
+
+    write_config(tmp_path / "include", real_double=CONFIG[build].get("real_double", False),
+                 fixed_kernels=CONFIG[build].get("fixed_kernels", False))
+    cmd = [cc, "-std=c11", "-O1", "-g", *SANITIZE, "-Wall", "-Wextra", "-Werror",
+           "-Wno-unused-parameter", "-I", str(tmp_path / "include"), "-I", str(ROOT / "include"), "-I", str(ROOT / "csrc"), str(DRIVER),
            *[str(ROOT / "csrc" / s) for s in SOURCES], "-lm", "-o", str(exe)]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     r = subprocess.run([str(exe), "20000"], capture_output=True, text=True, timeout=300,
