@@ -1,4 +1,4 @@
-/* Asymmetric free rigid body (asym.h): FORMULAS §9, docs/derivations.md §9. */
+/* Asymmetric free rigid body (asym.h): docs/derivations.md §9. */
 #include "geoslew/asym.h"
 #include "asym_internal.h"
 #include "inertia.h"

@@ -258,7 +258,7 @@ class Binding:
                 "sizeof_real": int(info.sizeof_real), "sizeof": sizes}
 
     def asym(self, J: ArrayLike, w0: ArrayLike, q_i: ArrayLike = (1, 0, 0, 0)) -> "AsymReference":
-        """Torque-free motion of any rigid body (asym.h, FORMULAS §9): J principal inertias."""
+        """Torque-free motion of any rigid body (asym.h, docs/derivations.md §9): J principal inertias."""
         cfg = self.ffi.new("gs_asym_cfg_t *")
         cfg.J = list(self.array(J, 3))
         cfg.w0 = list(self.array(w0, 3))

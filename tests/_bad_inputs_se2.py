@@ -7,7 +7,7 @@ import math
 from test_c_bad_inputs import NONFINITE, Spec, arr, nonfinite_arg, nonfinite_elems, nonfinite_fields, out, set_arg, set_elem, set_field, struct
 
 NAN, INF = math.nan, math.inf
-# thesis example 1 (FORMULAS §10): reached exactly
+# thesis example 1 (docs/derivations.md §10): reached exactly
 H1, M1, C1 = 2.8901153228387, 5.7796000485425, 0.16337764031905
 TARGET = (0.4, 2.0, math.pi / 2)
 

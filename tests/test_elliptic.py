@@ -143,7 +143,7 @@ def test_carlson_against_scipy(name, lx, ly, lz, lp, zero):
     st_, v = _carlson(b, "gs_ell_rc", x, y)
     assert st_ == GS_OK and v == pytest.approx(sp.elliprc(x, y), rel=tol(b, 2))
     # RJ in float: the RC corrections lose digits as 1 + e -> 0, i.e. for p far below
-    # x, y, z (p >= 1e-3 here; FORMULAS §9 uses p = 1 + n sn^2 >= 1)
+    # x, y, z (p >= 1e-3 here; docs/derivations.md §9 uses p = 1 + n sn^2 >= 1)
     st_, v = _carlson(b, "gs_ell_rj", x, y, z, p)
     assert st_ == GS_OK and v == pytest.approx(sp.elliprj(x, y, z, p), rel=tol(b, 10))
     delta = (p - x) * (p - y) * (p - z)

@@ -193,7 +193,7 @@ def test_planner_resumes_with_any_budget_and_reports_progress():
 
 
 def test_thesis_examples_exact_parameters():
-    """FORMULAS §10: the exact (H, M, c) of the three printed targets."""
+    """docs/derivations.md §10: the exact (H, M, c) of the three printed targets."""
     b = BUILDS["double"]
     cases = [((0.4, 2.0, math.pi / 2), (2.8901, 5.7796, 0.16338)),
              ((0.18, 2.5, math.pi / 2), (3.5912, 7.1824, 0.0324)),
@@ -250,7 +250,7 @@ def _compose(r, t):
 
 
 def test_reach_ratio_bounds_pi_over_2():
-    """For theta_f = pi/2 only X/Y < 2/pi is reachable (FORMULAS §10)."""
+    """For theta_f = pi/2 only X/Y < 2/pi is reachable (docs/derivations.md §10)."""
     for build in ("float", "double"):
         z, r = BUILDS[build].reach_ratio(math.pi / 2, 0, 64)
         assert np.all(r < 2 / math.pi + 1e-6) and r[0] > 2 / math.pi - 1e-3

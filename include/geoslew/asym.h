@@ -1,10 +1,10 @@
 /**
  * @file asym.h
  * @brief Torque-free motion of a rigid body with three principal inertias: the closed form
- *        of FORMULAS §9 (thesis Lemma 5 corrected; docs/derivations.md §9).
+ *        of docs/derivations.md §9 (thesis Lemma 5 corrected).
  *
  * Body axes are principal axes, J = diag(J[0], J[1], J[2]) [kg m^2] in any order. From the
- * body rate w_B(0) [rad/s] and the start attitude q_i (body -> inertial, FORMULAS §1):
+ * body rate w_B(0) [rad/s] and the start attitude q_i (body -> inertial, docs/derivations.md §1):
  *   w(t)   = Jacobi sn/cn/dn of u = lambda t + u0 in the work frame (intermediate axis y),
  *   q(t)   = q_IH (x) q_HB(t), q_HB from the momentum direction in a triad with its pole
  *            >= 45 degrees from h, and the precession angle
@@ -15,9 +15,9 @@
  *
  * Degenerate cases take exact families instead (field `kind`):
  * - GS_ASYM_KIND_SPIN: w(0) = 0 or along a principal axis (at most one nonzero component),
- *   q(t) = q_i (x) exp(w0 t) (FORMULAS §4);
+ *   q(t) = q_i (x) exp(w0 t) (docs/derivations.md §4);
  * - GS_ASYM_KIND_AXISYM: two inertias within GS_ASYM_AXI_TOL relative (their mean is used),
- *   the axisymmetric family of natural.h (FORMULAS §2) in a permuted body frame;
+ *   the axisymmetric family of natural.h (docs/derivations.md §2) in a permuted body frame;
  * - the exact separatrix (m' = 0 after rounding, not a pure spin): GS_ERR_RANGE.
  */
 #ifndef GEOSLEW_ASYM_H
@@ -35,7 +35,7 @@
 #define GS_ASYM_AXI_TOL 1.2e-7f
 #endif
 
-/** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (FORMULAS §9,
+/** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (docs/derivations.md §9,
  *  "Fourier alternative"): b_k from a 16-point sine transform of P at init; used when
  *  |kappa| times the two last coefficients stays below max(GS_ASYM_FOURIER_TOL [rad],
  *  16 eps |kappa| max|P|) (the samples' own rounding floor; m not near 1), else the

@@ -3,14 +3,14 @@
  * @brief Elliptic kernels of the math layer: AGM, complete K(m) from m' = 1 - m, Jacobi
  *        sn/cn/dn by descending Landen, Carlson RF, RD, RJ (and RC, which RJ needs).
  *
- * Written for the asymmetric free rigid body (FORMULAS §9, docs/derivations.md §9) and the
+ * Written for the asymmetric free rigid body (docs/derivations.md §9) and the
  * SE(2) closed forms (§10). Every function is total: NULL, NaN/Inf and out-of-domain inputs
  * give a status and leave the outputs untouched; GS_OK means every output is finite.
  * No heap, no recursion; every loop has a fixed cap (below), enforced.
  *
  * Parameters are taken as the complementary parameter m' = 1 - m in [0, 1] so that the
  * neighbourhood of the separatrix (m -> 1) keeps its digits: pass m' computed directly
- * (e.g. FORMULAS §9 gives m' in closed form), never 1 - m.
+ * (e.g. docs/derivations.md §9 gives m' in closed form), never 1 - m.
  *
  * Iteration caps and stopping rules (chosen from the error targets, float32 1e-7 relative,
  * double 1e-15 relative, checked against scipy.special in tests/test_elliptic.py):
@@ -176,7 +176,7 @@ gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_rea
 
 /**
  * RJ with delta = (p - x)(p - y)(p - z) supplied by the caller in a cancellation-free form
- * (FORMULAS §9: delta = n(1+n)(n+m) sn^6 r for the precession integral). delta must equal
+ * (docs/derivations.md §9: delta = n(1+n)(n+m) sn^6 r for the precession integral). delta must equal
  * that product up to rounding; it is used only in the RC correction terms.
  * @param x, y, z, p  as gs_ell_rj
  * @param delta       (p - x)(p - y)(p - z), finite

@@ -4,7 +4,7 @@
  *        (issue 13), resumable and bounded (the pattern of docs/derivations.md §6 and the
  *        resumable planner interface: begin / resume(budget) / progress / result).
  *
- * There is no scalar reduction for an asymmetric body (FORMULAS §6 needs J2 = J3), so the
+ * There is no scalar reduction for an asymmetric body (docs/derivations.md §6 needs J2 = J3), so the
  * planner continues exact roots of the axisymmetrised body J_axi (the two nearest inertias
  * replaced by their mean) along J(s) = J_axi + s (J - J_axi), s: 0 -> 1, with Newton on the
  * attitude residual r(w0) = 2 sgn(e0) vec(e), e = q(T; J(s), w0)* (x) q_i* (x) q_f, where

@@ -3,7 +3,7 @@
  * @brief SE(2) wheeled robot of Chapter 3: exact optimal motions, the resumable planner with
  *        circle obstacles, the reachable set, and the unit-speed (elastica) motion.
  *
- * Model (docs/derivations.md §10, FORMULAS §10): X' = v cos θ, Y' = v sin θ, θ' = ω on the
+ * Model (docs/derivations.md §10): X' = v cos θ, Y' = v sin θ, θ' = ω on the
  * scaled time t = τ/T ∈ [0, 1], cost J = ½∫₀¹ (v² + c ω²) dt. Pontryagin: v = λ1,
  * ω = λ3/c, H = ½(λ1² + λ3²/c), M = λ1² + λ2² (Casimir), and J = H along an extremal.
  * Frames: world X, Y [m] with the start pose at the origin heading +X; θ [rad] from +X.

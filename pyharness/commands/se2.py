@@ -344,7 +344,7 @@ def table3() -> tuple[str, list[str], list[list]]:
                      f"{miss_p:.2e} / {miss_h:.2e}" + (f" (+{turns} turns)" if turns else ""),
                      f"{s['H']:.5g}, {s['M']:.5g}, {s['c']:.5g}", f"{s['regime'][:4]} {s['branch']}",
                      f"{r['end_err']:.1e}", str(r["n_found"])])
-    # obstacle case: the exact path, the thesis's increment method (FORMULAS §10), ours
+    # obstacle case: the exact path, the thesis's increment method (docs/derivations.md §10), ours
     tgt = PRINTED[2][0]
     free = b.plan(*tgt)
     t = np.linspace(0.0, 1.0, 20001)

@@ -1,4 +1,4 @@
-"""Asymmetric torque-free rigid body, closed form of FORMULAS §9 (thesis Lemma 5 corrected).
+"""Asymmetric torque-free rigid body, closed form of docs/derivations.md §9 (thesis Lemma 5 corrected).
 
 Independent double-precision numpy/scipy: scipy.special.ellipj / ellipk(m1) / elliprf /
 elliprj, never the C.  Near the separatrix ``ellipj`` takes m = 1 - m' and loses m' below
@@ -6,9 +6,9 @@ about 1e-8, so there (m' < 1e-6) sn/cn/dn come from the Jacobi imaginary / desce
 Landen transform evaluated here directly on m' (``_sncndn``), which ``scipy`` cannot do.
 
 ``AsymMotion(J, w0, q0).eval(t)`` gives ``q(t), w(t)`` (body rate, body axes; q maps body
-to inertial components, FORMULAS §1).  Pure spins about a principal axis, w0 = 0 and bodies
+to inertial components, docs/derivations.md §1).  Pure spins about a principal axis, w0 = 0 and bodies
 with two equal inertias (where the §9 frame degenerates) use constant rates / the
-axisymmetric family of FORMULAS §2 (reference/natural.py) in a permuted body frame.
+axisymmetric family of docs/derivations.md §2 (reference/natural.py) in a permuted body frame.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Reference planner for a body with three principal inertias: brute-force multi-start least
 squares (the baseline the onboard planner, include/geoslew/plan_asym.h, is measured against).
 
-No scalar reduction exists for an asymmetric body (FORMULAS §6 needs J2 = J3), so the
+No scalar reduction exists for an asymmetric body (docs/derivations.md §6 needs J2 = J3), so the
 reference searches the initial body rate w0 directly: ``n_starts`` seeded starting points
 uniform in the ball |w0| <= w_max, each refined by ``scipy.optimize.least_squares``
 (Levenberg-Marquardt) on the rotation-vector residual ``log(q(T)* ⊗ q_f)`` (short way), with

@@ -1,8 +1,8 @@
-"""SE(2) wheeled robot of Chapter 3 (FORMULAS §10): optimal motions, planner, unit speed.
+"""SE(2) wheeled robot of Chapter 3 (docs/derivations.md §10): optimal motions, planner, unit speed.
 
 Independent double-precision reference, written from the formulas with ``scipy.special``
 (``ellipj``, ``ellipkinc``, ``ellipeinc``; scipy's parameter is m = k², and ``ellipj`` is
-NaN for m > 1, hence the reciprocal (Jacobi real) transform of FORMULAS §10 for m > 1).
+NaN for m > 1, hence the reciprocal (Jacobi real) transform of docs/derivations.md §10 for m > 1).
 It never calls the C library.
 
 Model: X' = v cos θ, Y' = v sin θ, θ' = ω on t ∈ [0, 1] (t = τ/T), cost
@@ -19,7 +19,7 @@ c ψ'' = -M sin ψ cos ψ (a pendulum in 2ψ).  With m = M/(2H), α = √(2H/c):
   ψc ∈ {0, π}; X_f = √(2Hc/M)(cn w0 - cn w), Y_f = √c[(w - E(am w|μ)) - (w0 - E(am w0|μ))].
 
 The thesis's family (force along +Y, start heading +X, v(0) = 0) is ψ0 = 0, s = +1: the
-printed (3.13)/(3.14) and (3.28)/(3.29) with the typos of FORMULAS §10 corrected.
+printed (3.13)/(3.14) and (3.28)/(3.29) with the typos of docs/derivations.md §10 corrected.
 """
 
 from __future__ import annotations
@@ -378,7 +378,7 @@ Z_MAX = 40.0   # m' = e^-z down to 4e-18
 def plan_free(X, Y, theta, k_max=12, n_grid=400):
     """All solutions (H, M, c) of the thesis family reaching (X, Y, θ) at t = 1.
 
-    Per winding branch the problem is one equation in one unknown (FORMULAS §10): with
+    Per winding branch the problem is one equation in one unknown (docs/derivations.md §10): with
     Θ = θ + 2πk (circulating) the ratio X/Y = m sin²Θ/((1 + dn)(F(Θ|m) - E(Θ|m))) fixes m,
     then s = √(c/m) = X/(1 - dn), c = m s², α = F(Θ|m), H = α²c/2, M = 2Hm.  Oscillating: ψ1
     with sin ψ1 = sin θ/√μ on each crossing j, X/Y = √μ(1 - cos ψ1)/(F(ψ1|μ) - E(ψ1|μ))
