@@ -57,6 +57,7 @@ def test_reference_json(capsys, argv):
 def test_plan_json(capsys):
     doc = _json(capsys, PLAN_NAT)
     assert doc["status"] == "ok" and doc["plan_status"] == "GS_OK" and doc["energy_j"] > 0
+    assert isinstance(doc["branch"], int)  # --J1/--Js only (the schema does not require it: --J has none)
     doc = _json(capsys, PLAN_SPIN + ["--qf", "0.5", "0.5", "0.5", "0.5", "--k", "2"])
     assert doc["objective_rad"] == pytest.approx(doc["angle_error_rad"] + 2 * doc["f2_n2m2s"], rel=1e-6)
     _json(capsys, PLAN_SPIN + ["--axis", "0", "1", "0"])

@@ -118,13 +118,14 @@ def _run_asym(args: argparse.Namespace, q0: np.ndarray, qf: np.ndarray, cone: Co
         r = FLOAT.plan_asym(J, q0, qf, args.T, args.w_max, cone)
     except GeoslewError as exc:
         return _fail(exc, f"roots of the axisymmetrised body with |w(0)| <= {args.w_max} rad/s continued to J"
-                          + (f", {cone.kind} cone checked on each" if cone else ""))
-    out = {"status": "ok", "w0": r["w0"], "q_T": r["q_T"], "angle_error_rad": r["angle_error"],
-           "energy_J": r["energy"], "roots_found": r["roots_found"], "iterations": r["iterations"],
-           "evaluations": r["evaluations"]}
+                          + (f", {cone.kind} cone checked on each" if cone else ""), args)
+    # the keys of the axisymmetric plan (no branch: the roots are continued, not enumerated)
+    out = {"status": "ok", "plan_status": c_status_name(0), "t_s": args.T, "w0_rad_s": r["w0"],
+           "q_final": r["q_T"], "angle_error_rad": r["angle_error"], "energy_j": r["energy"],
+           "roots_found": r["roots_found"], "iterations": r["iterations"], "evaluations": r["evaluations"]}
     if cone:
         out["cone_margin_rad"] = r["cone_margin"]
-    _print(out, args.json, "natural-motion plan (asymmetric body)")
+    _print(out, args, "natural-motion plan (asymmetric body)")
     return 0
 
 
