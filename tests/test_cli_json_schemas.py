@@ -92,9 +92,23 @@ def test_every_json_command_ships_a_schema():
 
     json_cmds = [name for name, p in _leaves(cli.build_parser())
                  if any("--json" in a.option_strings for a in p._actions)]
-    assert {"reference natural", "plan spin", "simulate", "bench", "env"} <= set(json_cmds)
+    assert {"reference natural", "plan spin", "simulate", "bench", "env", "se2 plan", "se2 reach"} <= set(json_cmds)
     missing = [c for c in json_cmds if not schema_path(c).exists()]
     assert not missing, f"commands with --json but no pyharness/schemas/<command>.schema.json: {missing}"
+
+
+def test_issue_specified_keys_are_allowed_only_where_listed():
+    """The snake_case rule's one exception: keys an issue spells out (common.ISSUE_KEYS; issue
+    15's se2 plan keys), for that command only; any other non-snake key is still refused."""
+    from pyharness.commands.common import ISSUE_KEYS, bad_json_keys
+
+    assert set(ISSUE_KEYS) == {"se2 plan"}
+    assert ISSUE_KEYS["se2 plan"] == {"H", "M", "c", "branch", "cost", "collision_free", "samples",
+                                      "t", "X", "Y", "theta", "v", "omega"}
+    doc = {"command": "se2 plan", "H": 1.0, "M": 2.0, "samples": [{"t": 0.0, "X": 0.0, "Y": 0.0}]}
+    assert bad_json_keys(doc) == []
+    assert bad_json_keys(dict(doc, T_s=1.0)) == ["/T_s"]            # not issue-specified
+    assert bad_json_keys(dict(doc, command="plan natural")) == ["/H", "/M", "/samples[0]/X", "/samples[0]/Y"]
 
 
 def test_emit_json_style(capsys):

@@ -10,6 +10,11 @@ replaced by "_", e.g. plan_natural.schema.json):
 - keys snake_case (``^[a-z][a-z0-9_]*$``, also inside nested objects, so data names such
   as cores are written ``cortex_m3``) with the unit at the end: ``t_s``, ``w0_rad_s``,
   ``energy_j``, ``torque_nm``, ``in_nms``, ``f2_n2m2s``; unitless values carry none;
+- the one exception: keys an issue spells out as the command's interface keep that spelling,
+  listed in :data:`ISSUE_KEYS` per command (issue 15: ``geoslew se2 plan`` has ``H``, ``M``,
+  ``c``, ``branch``, ``cost``, ``collision_free`` and ``samples`` of ``t, X, Y, theta, v,
+  omega``; of these only ``H``, ``M``, ``X``, ``Y`` are not snake_case, and ``segments``
+  reuses ``H``, ``M`` for the same quantities per segment); every other key follows the rule;
 - ``"status"``: a name string, ``"ok"`` on success, otherwise the command's documented
   failure name (``"constraints_not_met"``, ...); C statuses in ``*_status`` fields are
   gs_status_t names (``"GS_OK"``, ``"GS_ERR_RANGE"``: :func:`c_status_name`);
@@ -46,6 +51,13 @@ EXIT_NO_PLAN = 3
 EXIT_IO = 4
 EXIT_PIPE = 141
 SNAKE_CASE = re.compile(r"^[a-z][a-z0-9_]*$")
+#: JSON keys an issue specifies verbatim for a command (they are its interface and keep
+#: their spelling; the snake_case check allows exactly these, for that command only)
+ISSUE_KEYS: dict[str, frozenset[str]] = {
+    # issue 15: "JSON with H, M, c, branch, cost, collision_free and samples of t, X, Y, theta, v, omega"
+    "se2 plan": frozenset({"H", "M", "c", "branch", "cost", "collision_free", "samples",
+                           "t", "X", "Y", "theta", "v", "omega"}),
+}
 
 
 class UsageError(Exception):
@@ -165,17 +177,22 @@ def c_status_name(code: int) -> str:
     return FLOAT.status_name(int(code))
 
 
-def bad_json_keys(obj: Any, path: str = "") -> list[str]:
-    """Keys anywhere in `obj` that are not snake_case (the schema test uses this)."""
+def bad_json_keys(obj: Any, path: str = "", allowed: frozenset[str] | None = None) -> list[str]:
+    """Keys anywhere in `obj` that are not snake_case (the schema test uses this).
+
+    With `allowed` unset and `obj` a command's output, the keys :data:`ISSUE_KEYS` lists for
+    its ``"command"`` are allowed too (and only those)."""
+    if allowed is None:
+        allowed = ISSUE_KEYS.get(str(obj.get("command")), frozenset()) if isinstance(obj, Mapping) else frozenset()
     bad: list[str] = []
     if isinstance(obj, Mapping):
         for k, v in obj.items():
-            if not SNAKE_CASE.match(str(k)):
+            if not SNAKE_CASE.match(str(k)) and str(k) not in allowed:
                 bad.append(f"{path}/{k}")
-            bad += bad_json_keys(v, f"{path}/{k}")
+            bad += bad_json_keys(v, f"{path}/{k}", allowed)
     elif isinstance(obj, list):
         for i, v in enumerate(obj):
-            bad += bad_json_keys(v, f"{path}[{i}]")
+            bad += bad_json_keys(v, f"{path}[{i}]", allowed)
     return bad
 
 

@@ -14,7 +14,13 @@ reach --theta TH [--plot DIR]: the reachable directions X/Y of the thesis family
       heading TH (per circulating branch, the C's gs_se2_reach_ratio), and with --plot a map
       of the least cost over a grid of targets planned by the C planner.
 
-Exit 3 when no plan is found; bad input exit 2 (one line on stderr).
+Exit 3 when no plan is found (with --json: {"status": "no_feasible_plan", "plan_status": the C
+status}); bad input exit 2 (one line on stderr).
+
+JSON (pyharness/schemas/se2_plan.schema.json, se2_reach.schema.json): the style of
+commands/common.py, except that `se2 plan` keeps the keys issue 15 specifies (H, M, c, branch,
+cost, collision_free, samples of t, X, Y, theta, v, omega: common.ISSUE_KEYS); float-build
+values at float32 precision.
 """
 
 from __future__ import annotations
@@ -27,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from pyharness.commands.common import UsageError, emit_json, finite_float
+from pyharness.commands.common import UsageError, c_status_name, emit_json, finite_float
 from pyharness.flight import DOUBLE, FLOAT, Se2
 from pyharness.reference import se2 as ref  # table 3, reach notes
 
@@ -111,7 +117,10 @@ def run_plan(args: argparse.Namespace) -> int:
     else:
         out, paths = _plan_fixed(b, X, Y, th, args.T, c, args.obstacle, n)
     if out is None:
-        print(f"geoslew: no feasible plan: {paths}", file=sys.stderr)
+        why, status = paths
+        print(f"geoslew: no feasible plan: {why}", file=sys.stderr)
+        if args.json:
+            emit_json("se2 plan", {"status": "no_feasible_plan", "plan_status": status})
         return EXIT_NO_PLAN
     out["samples"] = _samples_from_motion(paths, args.T, n)
     if args.plot:
@@ -123,7 +132,7 @@ def run_plan(args: argparse.Namespace) -> int:
                 base = _samples_from_motion(p2, args.T, n)
         out["plot"] = str(_plot_plan(Path(args.plot), out, args.obstacle, (X, Y, th), base))
     if args.json:
-        emit_json(out)
+        emit_json("se2 plan", out, float32=not args.double)  # float build: float32 precision
     else:
         _print_plan(out)
     return 0
@@ -135,7 +144,7 @@ def _plan_free(b: Se2, X, Y, th, T, obstacles, n):
         why = {"GS_ERR_NO_FEASIBLE_PLAN": "no exact solution of the thesis family reaches this pose "
                "(for theta = pi/2 only X/Y < 2/pi is reachable; see `geoslew se2 reach`)"
                + (" without touching an obstacle" if obstacles else "")}.get(r["status"], r["status"])
-        return None, f"{why} [{r['status']}]"
+        return None, (f"{why} [{r['status']}]", r["status"])
     segs = r["seg"]
     paths = []
     if r["n_seg"] == 1:
@@ -151,12 +160,12 @@ def _plan_free(b: Se2, X, Y, th, T, obstacles, n):
     end = paths[-1][0]
     fr = frames[-1]
     th_end = fr[2] + end["theta"][-1]
-    out = {"command": "se2 plan", "schema_version": 1, "status": "GS_OK", "family": "thesis (c free)",
+    out = {"status": "ok", "plan_status": c_status_name(0), "family": "thesis (c free)",
            "H": segs[0]["H"], "M": segs[0]["M"], "c": segs[0]["c"], "branch": segs[0]["branch"],
            "regime": segs[0]["regime"], "cost": r["cost"], "collision_free": r["collision_free"],
            "n_found": r["n_found"], "n_segments": r["n_seg"],
            "segments": [dict(H=s["H"], M=s["M"], c=s["c"], branch=s["branch"], regime=s["regime"], cost=s["cost"],
-                             one_minus_m=s["mp"], T_s=Tk) for s, Tk in zip(segs, Ts)],
+                             one_minus_m=s["mp"], duration_s=Tk) for s, Tk in zip(segs, Ts)],
            "waypoint": r["waypoint"] if r["n_seg"] == 2 else None,
            "clearance_m": r["clearance"] if obstacles else None,
            "heading_error_rad": abs(math.remainder(th_end - th, 2 * math.pi)),
@@ -170,11 +179,10 @@ def _plan_fixed(b: Se2, X, Y, th, T, c, obstacles, n, starts=0):
     if r["status"] != "GS_OK":
         why = {"GS_ERR_NO_FEASIBLE_PLAN": f"no extremal with c = {c} found by the Newton shooting"
                + (" that clears the obstacles" if obstacles else "")}.get(r["status"], r["status"])
-        return None, f"{why} [{r['status']}]"
+        return None, (f"{why} [{r['status']}]", r["status"])
     s = r["seg"][0]
     p = b.sol_path(s, np.linspace(0, T, n), T)
-    out = {"command": "se2 plan", "schema_version": 1, "status": "GS_OK",
-           "family": "whole Pontryagin family (c fixed)",
+    out = {"status": "ok", "plan_status": c_status_name(0), "family": "whole Pontryagin family (c fixed)",
            "H": s["H"], "M": s["M"], "c": c, "branch": s["branch"], "regime": s["regime"],
            "cost": r["cost"], "collision_free": r["collision_free"], "n_found": r["n_found"], "n_segments": 1,
            "l0": s["l0"], "v0_m_s": s["l0"][0] / T,
@@ -256,7 +264,7 @@ def run_reach(args: argparse.Namespace) -> int:
     if not 1 <= args.branches <= 9:
         raise UsageError(f"--branches: {args.branches} must be between 1 and 9")
     rows = reach_data(args.theta, args.branches)
-    out = {"command": "se2 reach", "schema_version": 1, "status": "GS_OK", "theta_rad": args.theta,
+    out = {"status": "ok", "theta_rad": args.theta,
            "circulating": rows,
            "note": "a target (X, Y) with X, Y > 0 is reached on branch k when X/Y lies in [ratio_min, ratio_max] "
                    "(the scale sqrt(c/m) is free); other quadrants by v -> -v and the reflection about X; "
@@ -264,7 +272,7 @@ def run_reach(args: argparse.Namespace) -> int:
     if args.plot:
         out["plot"] = str(_plot_reach(Path(args.plot), args.theta, args.grid))
     if args.json:
-        emit_json(out)
+        emit_json("se2 reach", out)  # the double build
         return 0
     print(f"Reachable set of the thesis family at theta = {args.theta:.6g} rad (circulating branches)")
     print(f"  {'branch':>6} {'X/Y min':>12} {'X/Y max':>12}")
