@@ -23,6 +23,8 @@
 #ifndef GEOSLEW_ASYM_H
 #define GEOSLEW_ASYM_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/elliptic.h"
 #include "geoslew/natural.h"
 

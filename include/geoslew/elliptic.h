@@ -32,6 +32,8 @@
 #ifndef GEOSLEW_ELLIPTIC_H
 #define GEOSLEW_ELLIPTIC_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/types.h"
 
 /** Largest number of Landen (AGM) steps; also the size of the Jacobi chain. */

@@ -25,6 +25,8 @@
 #ifndef GEOSLEW_PLAN_ASYM_H
 #define GEOSLEW_PLAN_ASYM_H
 
+#include "geoslew/config.h"
+
 #include "geoslew/asym.h"
 #include "geoslew/plan.h"
 
