@@ -1,10 +1,13 @@
 /* The library's own report of how it was built (build_info.h). */
 #include "geoslew/build_info.h"
 
+#include "geoslew/asym.h"
 #include "geoslew/coning.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
+#include "geoslew/plan_asym.h"
+#include "geoslew/se2.h"
 #include "geoslew/spin.h"
 #include "geoslew/track.h"
 
@@ -47,6 +50,22 @@ gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes)
         (uint32_t)sizeof(gs_fsw_out_t),
         (uint32_t)sizeof(gs_fsw_t),
         (uint32_t)sizeof(gs_build_info_t),
+        (uint32_t)sizeof(gs_ell_jacobi_t),
+        (uint32_t)sizeof(gs_asym_cfg_t),
+        (uint32_t)sizeof(gs_asym_t),
+        (uint32_t)sizeof(gs_asym_plan_progress_t),
+        (uint32_t)sizeof(gs_plan_asym_req_t),
+        (uint32_t)sizeof(gs_plan_asym_out_t),
+        (uint32_t)sizeof(gs_asym_planner_t),
+        (uint32_t)sizeof(gs_se2_sol_t),
+        (uint32_t)sizeof(gs_se2_motion_t),
+        (uint32_t)sizeof(gs_se2_state_t),
+        (uint32_t)sizeof(gs_se2_circle_t),
+        (uint32_t)sizeof(gs_se2_plan_req_t),
+        (uint32_t)sizeof(gs_se2_plan_out_t),
+        (uint32_t)sizeof(gs_se2_progress_t),
+        (uint32_t)sizeof(gs_se2_search_t),
+        (uint32_t)sizeof(gs_se2_planner_t),
     };
     if (bytes == NULL) {
         return GS_ERR_NULL;

@@ -99,6 +99,17 @@ def test_no_enum_typed_fields_in_public_structs():
     assert not offenders, offenders
 
 
+def test_every_public_struct_has_a_sizeof_id():
+    """The consumer test (tests/test_cmake_package.py, tests/consumer/main.c) compares sizeof of
+    every public struct with the library's gs_sizeof: each needs its GS_SIZEOF_* id."""
+    ids = set(re.findall(r"#define GS_SIZEOF_\w+ \d+\s+/\*\*< (gs_\w+_t) \*/",
+                         (ROOT / "include" / "geoslew" / "build_info.h").read_text()))
+    consumer = (ROOT / "tests" / "consumer" / "main.c").read_text()
+    structs = {n for h in HEADERS for n in re.findall(r"typedef struct\s*\{.*?\}\s*(gs_\w+_t)\s*;", h.read_text(), re.S)}
+    assert structs - ids == set(), f"public structs without a GS_SIZEOF_* id: {sorted(structs - ids)}"
+    assert not [n for n in ids if f", {n})" not in consumer], "tests/consumer/main.c lacks some GS_SIZEOF_* entries"
+
+
 @pytest.mark.skipif(shutil.which("doxygen") is None, reason="doxygen not installed (make docs installs it)")
 def test_doxygen_documents_every_public_function(tmp_path):
     conf = (ROOT / "docs" / "Doxyfile").read_text()

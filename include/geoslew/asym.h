@@ -42,18 +42,19 @@
  *  |kappa| times the two last coefficients stays below max(GS_ASYM_FOURIER_TOL [rad],
  *  16 eps |kappa| max|P|) (the samples' own rounding floor; m not near 1), else the
  *  Carlson RJ path (near the separatrix). Up to GS_ASYM_FOURIER_MAX terms. */
-#define GS_ASYM_FOURIER_N 16
-#define GS_ASYM_FOURIER_MAX 15
+#define GS_ASYM_FOURIER_N 16       /**< points of the sine transform at init */
+#define GS_ASYM_FOURIER_MAX 15     /**< most Fourier terms kept */
 #ifdef GS_REAL_DOUBLE
-#define GS_ASYM_FOURIER_TOL 1.0e-13
+#define GS_ASYM_FOURIER_TOL 1.0e-13   /**< Fourier tail accepted [rad] */
 #else
-#define GS_ASYM_FOURIER_TOL 1.0e-7f
+#define GS_ASYM_FOURIER_TOL 1.0e-7f   /**< Fourier tail accepted [rad] */
 #endif
 
 #define GS_ASYM_KIND_ASYM 0    /**< three distinct inertias: elliptic closed form */
 #define GS_ASYM_KIND_SPIN 1    /**< constant rate about a principal axis (or at rest) */
 #define GS_ASYM_KIND_AXISYM 2  /**< axisymmetric family (natural.h) */
 
+/** Request of gs_asym_init: inertias, initial rate and attitude. */
 typedef struct {
     gs_real_t J[3];      /**< principal inertias [kg m^2], positive, triangle inequality */
     gs_real_t w0[3];     /**< body rate at t = 0 [rad/s], |w0_i| <= GS_RATE_MAX */
@@ -71,11 +72,14 @@ typedef struct {
     /* elliptic closed form (kind ASYM) */
     gs_ell_jacobi_t jc;      /**< Landen chain for m' */
     gs_real_t amp[3];        /**< a_x, s a_y, s a_z [rad/s] */
-    gs_real_t lam, u0;       /**< u = lam t + u0 [1/s, -] */
-    gs_real_t k2_hi, k2_lo;  /**< 2K split in two parts for the reduction */
+    gs_real_t lam;           /**< u = lam t + u0: lam [1/s] */
+    gs_real_t u0;            /**< u at t = 0 */
+    gs_real_t k2_hi;         /**< 2K, high part (exact reduction of u by 2K) */
+    gs_real_t k2_lo;         /**< 2K, low part */
     gs_real_t rj_c[3];       /**< n/3, n, n(1+n)(n+m) */
     gs_real_t p_slope;       /**< 1 - Pi(-n|m)/K */
-    gs_real_t omega, kappa;  /**< precession: phi = omega t + kappa (P(r) - P0) [rad/s, -] */
+    gs_real_t omega;         /**< precession phi = omega t + kappa (P(r) - P0): omega [rad/s] */
+    gs_real_t kappa;         /**< precession coefficient kappa */
     gs_real_t p0;            /**< P(r(0)) */
     int32_t n_four;          /**< Fourier terms used for P (0: the RJ path) */
     gs_real_t four_b[GS_ASYM_FOURIER_MAX]; /**< b_1 .. b_n_four */

@@ -49,8 +49,24 @@ typedef struct {
 #define GS_SIZEOF_FSW_OUT 18          /**< gs_fsw_out_t */
 #define GS_SIZEOF_FSW 19              /**< gs_fsw_t */
 #define GS_SIZEOF_BUILD_INFO 20       /**< gs_build_info_t */
+#define GS_SIZEOF_ELL_JACOBI 21       /**< gs_ell_jacobi_t */
+#define GS_SIZEOF_ASYM_CFG 22         /**< gs_asym_cfg_t */
+#define GS_SIZEOF_ASYM 23             /**< gs_asym_t */
+#define GS_SIZEOF_ASYM_PLAN_PROGRESS 24 /**< gs_asym_plan_progress_t */
+#define GS_SIZEOF_PLAN_ASYM_REQ 25    /**< gs_plan_asym_req_t */
+#define GS_SIZEOF_PLAN_ASYM_OUT 26    /**< gs_plan_asym_out_t */
+#define GS_SIZEOF_ASYM_PLANNER 27     /**< gs_asym_planner_t */
+#define GS_SIZEOF_SE2_SOL 28          /**< gs_se2_sol_t */
+#define GS_SIZEOF_SE2_MOTION 29       /**< gs_se2_motion_t */
+#define GS_SIZEOF_SE2_STATE 30        /**< gs_se2_state_t */
+#define GS_SIZEOF_SE2_CIRCLE 31       /**< gs_se2_circle_t */
+#define GS_SIZEOF_SE2_PLAN_REQ 32     /**< gs_se2_plan_req_t */
+#define GS_SIZEOF_SE2_PLAN_OUT 33     /**< gs_se2_plan_out_t */
+#define GS_SIZEOF_SE2_PROGRESS 34     /**< gs_se2_progress_t */
+#define GS_SIZEOF_SE2_SEARCH 35       /**< gs_se2_search_t */
+#define GS_SIZEOF_SE2_PLANNER 36      /**< gs_se2_planner_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 20
+#define GS_SIZEOF_COUNT 36
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

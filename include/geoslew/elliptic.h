@@ -44,11 +44,11 @@
  *  accepted pairwise sum of its arguments (GS_ERR_RANGE outside: the integral is not
  *  finite, or its value or intermediates would over-/underflow in gs_real_t). */
 #ifdef GS_REAL_DOUBLE
-#define GS_ELL_ARG_MAX 1.0e100
-#define GS_ELL_ARG_MIN 1.0e-280
+#define GS_ELL_ARG_MAX 1.0e100    /**< largest Carlson argument */
+#define GS_ELL_ARG_MIN 1.0e-280   /**< smallest Carlson argument (pairwise sum) */
 #else
-#define GS_ELL_ARG_MAX 1.0e10f
-#define GS_ELL_ARG_MIN 1.0e-20f
+#define GS_ELL_ARG_MAX 1.0e10f    /**< largest Carlson argument */
+#define GS_ELL_ARG_MIN 1.0e-20f   /**< smallest Carlson argument (pairwise sum) */
 #endif
 /** Largest |u| accepted by gs_ell_jacobi: the reduction u = 2K j + r keeps
  *  |j| <= 2^20 and the absolute error of r is about ulp(u). */
@@ -154,7 +154,8 @@ gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
 
 /**
  * Carlson RD(x, y, z) = 3/2 int_0^inf dt / ((t+z) sqrt((t+x)(t+y)(t+z))) = RJ(x, y, z, z).
- * @param x, y  finite, >= 0, x + y >= GS_ELL_ARG_MIN; z >= GS_ELL_ARG_MIN; all <= GS_ELL_ARG_MAX
+ * @param x, y  finite, >= 0, x + y >= GS_ELL_ARG_MIN, <= GS_ELL_ARG_MAX
+ * @param z     finite, >= GS_ELL_ARG_MIN, <= GS_ELL_ARG_MAX
  * @param out   RD
  * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE, GS_ERR_NO_CONVERGENCE.
  */
@@ -162,7 +163,8 @@ gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out);
 
 /**
  * Carlson RC(x, y) = RF(x, y, y) for y > 0 (the Cauchy principal value is not provided).
- * @param x  finite, >= 0; y finite, >= GS_ELL_ARG_MIN; both <= GS_ELL_ARG_MAX
+ * @param x  finite, >= 0, <= GS_ELL_ARG_MAX
+ * @param y  finite, >= GS_ELL_ARG_MIN, <= GS_ELL_ARG_MAX
  * @param out RC
  * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE, GS_ERR_NO_CONVERGENCE.
  */
@@ -170,7 +172,8 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out);
 
 /**
  * Carlson RJ(x, y, z, p) = 3/2 int_0^inf dt / ((t+p) sqrt((t+x)(t+y)(t+z))) for p > 0.
- * @param x, y, z  as gs_ell_rf; p >= GS_ELL_ARG_MIN, <= GS_ELL_ARG_MAX
+ * @param x, y, z  as gs_ell_rf
+ * @param p        finite, >= GS_ELL_ARG_MIN, <= GS_ELL_ARG_MAX
  * @param out      RJ
  * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE, GS_ERR_NO_CONVERGENCE.
  */

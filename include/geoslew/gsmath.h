@@ -95,7 +95,9 @@ static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2(y, x);
 static inline gs_real_t gs_acos(gs_real_t x) { return acos(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabs(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sin(x); *c = cos(x); }
+/** e^x (exp / expf). @param x argument @return e^x (+Inf on overflow, 0 on underflow, NaN for NaN) */
 static inline gs_real_t gs_exp(gs_real_t x) { return exp(x); }
+/** tanh x (tanh / tanhf). @param x argument @return tanh x in [-1, 1] (NaN for NaN) */
 static inline gs_real_t gs_tanh(gs_real_t x) { return tanh(x); }
 #elif defined(GS_FIXED_KERNELS)
 static inline gs_real_t gs_sqrt(gs_real_t x) { return gs_fx_sqrt(x); }
@@ -103,7 +105,9 @@ static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x)
 static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { gs_fx_sincos(x, s, c); }
+/** e^x (exp / expf). @param x argument @return e^x (+Inf on overflow, 0 on underflow, NaN for NaN) */
 static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
+/** tanh x (tanh / tanhf). @param x argument @return tanh x in [-1, 1] (NaN for NaN) */
 static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #else
 static inline gs_real_t gs_sqrt(gs_real_t x) { return sqrtf(x); }
@@ -111,7 +115,9 @@ static inline gs_real_t gs_atan2(gs_real_t y, gs_real_t x) { return atan2f(y, x)
 static inline gs_real_t gs_acos(gs_real_t x) { return acosf(x); }
 static inline gs_real_t gs_fabs(gs_real_t x) { return fabsf(x); }
 static inline void gs_sincos(gs_real_t x, gs_real_t *s, gs_real_t *c) { *s = sinf(x); *c = cosf(x); }
+/** e^x (exp / expf). @param x argument @return e^x (+Inf on overflow, 0 on underflow, NaN for NaN) */
 static inline gs_real_t gs_exp(gs_real_t x) { return expf(x); }
+/** tanh x (tanh / tanhf). @param x argument @return tanh x in [-1, 1] (NaN for NaN) */
 static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
 #endif
 
@@ -119,7 +125,10 @@ static inline gs_real_t gs_tanh(gs_real_t x) { return tanhf(x); }
  *  FPU, a quadrant reduction with a three-part pi/2 (Cody-Waite) and Taylor polynomials of
  *  degree 9/10 on [-pi/4, pi/4] (truncation < 2e-9; within 2e-7 of sinf/cosf over the
  *  range), a fraction of newlib's sinf + cosf on Cortex-M4F; elsewhere (double,
- *  GS_FIXED_KERNELS) it is gs_sincos. s and c must not alias. */
+ *  GS_FIXED_KERNELS) it is gs_sincos. s and c must not alias.
+ *  @param x angle [rad], any value
+ *  @param s sin x (output; NaN for NaN or Inf x)
+ *  @param c cos x (output; NaN for NaN or Inf x) */
 static inline void gs_sincos_fast(gs_real_t x, gs_real_t *s, gs_real_t *c)
 {
 #if defined(GS_REAL_DOUBLE) || defined(GS_FIXED_KERNELS)

@@ -30,31 +30,31 @@
 #include "geoslew/asym.h"
 #include "geoslew/plan.h"
 
-#define GS_PLAN_ASYM_SEEDS 2u
-#define GS_PLAN_ASYM_SEED_UNITS 8u
-#define GS_PLAN_ASYM_STEP_UNITS_MAX 8u
-#define GS_PLAN_ASYM_CAP 160u
+#define GS_PLAN_ASYM_SEEDS 2u           /**< axisymmetrised roots continued */
+#define GS_PLAN_ASYM_SEED_UNITS 8u      /**< work units of one seed call of gs_plan_natural */
+#define GS_PLAN_ASYM_STEP_UNITS_MAX 8u  /**< largest overshoot of a resume budget [units] */
+#define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [units] (GS_ERR_WORK_CAP) */
 #define GS_PLAN_ASYM_NEWTON_MAX 8u      /**< Newton iterations per continuation step */
 #define GS_PLAN_ASYM_DS_DIV 64          /**< smallest continuation step 1/64 */
-#define GS_PLAN_ASYM_CHECK_POINTS 64u
-#define GS_PLAN_ASYM_CHUNK 8u
+#define GS_PLAN_ASYM_CHECK_POINTS 64u   /**< samples of [0, T] in the final cone check */
+#define GS_PLAN_ASYM_CHUNK 8u           /**< check samples per work unit */
 #ifdef GS_REAL_DOUBLE
 #define GS_PLAN_ASYM_ANGLE_TOL 1.0e-9   /**< final attitude error [rad] */
 #define GS_PLAN_ASYM_NEWTON_TOL 1.0e-11 /**< |r| accepted at s = 1 [rad] */
 #define GS_PLAN_ASYM_PATH_TOL 1.0e-6    /**< |r| accepted at intermediate s [rad] */
 #else
-#define GS_PLAN_ASYM_ANGLE_TOL 1.0e-4f
-#define GS_PLAN_ASYM_NEWTON_TOL 1.0e-5f
-#define GS_PLAN_ASYM_PATH_TOL 1.0e-3f
+#define GS_PLAN_ASYM_ANGLE_TOL 1.0e-4f  /**< final attitude error [rad] */
+#define GS_PLAN_ASYM_NEWTON_TOL 1.0e-5f /**< |r| accepted at s = 1 [rad] */
+#define GS_PLAN_ASYM_PATH_TOL 1.0e-3f   /**< |r| accepted at intermediate s [rad] */
 #endif
 
 /** Planner stages (gs_plan_progress_t.stage). */
-#define GS_PLAN_ASYM_STAGE_SETUP 0
-#define GS_PLAN_ASYM_STAGE_SEED 1
-#define GS_PLAN_ASYM_STAGE_JACOBIAN 2
-#define GS_PLAN_ASYM_STAGE_NEWTON 3
-#define GS_PLAN_ASYM_STAGE_CHECK 4
-#define GS_PLAN_ASYM_STAGE_DONE 5
+#define GS_PLAN_ASYM_STAGE_SETUP 0      /**< begun, nothing done */
+#define GS_PLAN_ASYM_STAGE_SEED 1       /**< axisymmetrised seed roots */
+#define GS_PLAN_ASYM_STAGE_JACOBIAN 2   /**< finite-difference Jacobian at a seed */
+#define GS_PLAN_ASYM_STAGE_NEWTON 3     /**< continuation with Newton/Broyden */
+#define GS_PLAN_ASYM_STAGE_CHECK 4      /**< final check of a converged root */
+#define GS_PLAN_ASYM_STAGE_DONE 5       /**< finished (see the status) */
 
 /** Progress for telemetry (the fields of the resumable interface's gs_plan_progress_t). */
 typedef struct {
@@ -64,6 +64,7 @@ typedef struct {
     uint32_t roots;            /**< roots passed so far */
 } gs_asym_plan_progress_t;
 
+/** Plan request (gs_asym_planner_begin, gs_plan_asym). */
 typedef struct {
     gs_real_t J[3];            /**< principal inertias [kg m^2] (body axes), triangle inequality */
     gs_real_t q_i[4];          /**< start attitude (unit) */
@@ -73,6 +74,7 @@ typedef struct {
     gs_cone_t cone;            /**< attitude constraint over [0, T] (kind GS_CONE_NONE for none) */
 } gs_plan_asym_req_t;
 
+/** The plan (gs_asym_planner_result, gs_plan_asym). */
 typedef struct {
     gs_real_t w0[3];           /**< planned body rate at t = 0 [rad/s] */
     gs_real_t q_T[4];          /**< attitude the reference reaches at T */
@@ -86,20 +88,22 @@ typedef struct {
 
 /** Planner instance (caller-owned; no pointers into caller memory). */
 typedef struct {
-    gs_plan_asym_req_t req;
+    gs_plan_asym_req_t req;    /**< the validated request */
     int32_t started;           /**< 1 after a successful begin */
     int32_t status;            /**< GS_PENDING while running, then the final status */
     int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
-    uint32_t work_used;
+    uint32_t work_used;        /**< units spent so far */
     uint32_t seed;             /**< current seed index */
     uint32_t n_seeds;          /**< seeds obtained */
-    gs_real_t seeds[GS_PLAN_ASYM_SEEDS][3];
+    gs_real_t seeds[GS_PLAN_ASYM_SEEDS][3];  /**< seed rates w0 of the axisymmetrised roots [rad/s] */
     gs_real_t J_axi[3];        /**< axisymmetrised inertias */
     gs_real_t q_mpf[4];        /**< q_i* (x) q_f */
     int32_t isym;              /**< symmetry axis of J_axi */
     /* continuation state of the current seed */
-    gs_real_t s, ds;           /**< path parameter and step */
-    gs_real_t x[3], r[3];      /**< current w0 and residual at s */
+    gs_real_t s;               /**< continuation parameter, 0 -> 1 */
+    gs_real_t ds;              /**< continuation step */
+    gs_real_t x[3];            /**< current w0 [rad/s] */
+    gs_real_t r[3];            /**< attitude residual at x [rad] */
     gs_real_t rn;              /**< |r| */
     gs_real_t jac[9];          /**< dr/dw0 (row-major), Broyden updated */
     gs_real_t x_acc[3];        /**< last accepted point on the path */
@@ -110,9 +114,11 @@ typedef struct {
     gs_real_t s_t;             /**< path parameter the Newton iteration is solving at */
     gs_asym_t mot;             /**< motion of the root being checked */
     /* results */
-    int32_t have_best;
-    gs_plan_asym_out_t best;
-    uint32_t iterations, evaluations, roots;
+    int32_t have_best;         /**< 1 when best holds a passing root */
+    gs_plan_asym_out_t best;   /**< least-energy passing root so far */
+    uint32_t iterations;       /**< Newton iterations so far */
+    uint32_t evaluations;      /**< forward-model evaluations so far */
+    uint32_t roots;            /**< roots passed so far */
     int32_t last_error;        /**< most telling failure status, for the final error */
 } gs_asym_planner_t;
 
@@ -127,6 +133,8 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
 
 /**
  * Spend at most `budget` work units (budget >= 1; overshoot <= GS_PLAN_ASYM_STEP_UNITS_MAX).
+ * @param p       planner begun by gs_asym_planner_begin
+ * @param budget  work units to spend, >= 1
  * @return GS_PENDING while unfinished; GS_OK when done and checked; or the final error
  *         (GS_ERR_NO_FEASIBLE_PLAN, GS_ERR_NO_CONVERGENCE, GS_ERR_RATE_LIMIT, GS_ERR_WORK_CAP).
  *         Once final, further calls return the same status with no work. GS_ERR_NOT_INIT
@@ -136,17 +144,27 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget);
 
 /**
  * Progress for telemetry.
+ * @param p    planner
+ * @param out  progress (written on GS_OK)
  * @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT.
  */
 gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_progress_t *out);
 
 /**
- * The plan, when finished with GS_OK; otherwise the planner's status (GS_PENDING or the
- * final error), out untouched.
+ * The plan, when finished with GS_OK.
+ * @param p    planner
+ * @param out  the plan (untouched unless GS_OK)
+ * @return GS_OK; otherwise the planner's status (GS_PENDING or the final error), or
+ *         GS_ERR_NULL, GS_ERR_NOT_INIT.
  */
 gs_status_t gs_asym_planner_result(const gs_asym_planner_t *p, gs_plan_asym_out_t *out);
 
-/** One-shot: begin + resume(GS_PLAN_ASYM_CAP) + result. */
+/**
+ * One-shot: begin + resume(GS_PLAN_ASYM_CAP) + result (the planner instance on the stack).
+ * @param req  request (as gs_asym_planner_begin)
+ * @param out  the plan (untouched unless GS_OK)
+ * @return as gs_asym_planner_begin / resume / result.
+ */
 gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out);
 
 #endif /* GEOSLEW_PLAN_ASYM_H */

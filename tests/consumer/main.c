@@ -3,11 +3,14 @@
  * (gs_sizeof). Exit status: 0 when everything matches, otherwise the number of
  * mismatches (+100 when the library cannot report). On the host it also prints the table.
  * The bare-metal build keeps the same checks; the test runs main() under emulation. */
+#include "geoslew/asym.h"
 #include "geoslew/build_info.h"
 #include "geoslew/coning.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
+#include "geoslew/plan_asym.h"
+#include "geoslew/se2.h"
 #include "geoslew/spin.h"
 #include "geoslew/track.h"
 
@@ -46,6 +49,22 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_FSW_OUT, gs_fsw_out_t),
     E(GS_SIZEOF_FSW, gs_fsw_t),
     E(GS_SIZEOF_BUILD_INFO, gs_build_info_t),
+    E(GS_SIZEOF_ELL_JACOBI, gs_ell_jacobi_t),
+    E(GS_SIZEOF_ASYM_CFG, gs_asym_cfg_t),
+    E(GS_SIZEOF_ASYM, gs_asym_t),
+    E(GS_SIZEOF_ASYM_PLAN_PROGRESS, gs_asym_plan_progress_t),
+    E(GS_SIZEOF_PLAN_ASYM_REQ, gs_plan_asym_req_t),
+    E(GS_SIZEOF_PLAN_ASYM_OUT, gs_plan_asym_out_t),
+    E(GS_SIZEOF_ASYM_PLANNER, gs_asym_planner_t),
+    E(GS_SIZEOF_SE2_SOL, gs_se2_sol_t),
+    E(GS_SIZEOF_SE2_MOTION, gs_se2_motion_t),
+    E(GS_SIZEOF_SE2_STATE, gs_se2_state_t),
+    E(GS_SIZEOF_SE2_CIRCLE, gs_se2_circle_t),
+    E(GS_SIZEOF_SE2_PLAN_REQ, gs_se2_plan_req_t),
+    E(GS_SIZEOF_SE2_PLAN_OUT, gs_se2_plan_out_t),
+    E(GS_SIZEOF_SE2_PROGRESS, gs_se2_progress_t),
+    E(GS_SIZEOF_SE2_SEARCH, gs_se2_search_t),
+    E(GS_SIZEOF_SE2_PLANNER, gs_se2_planner_t),
 };
 
 int main(void)
