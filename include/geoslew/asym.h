@@ -1,10 +1,10 @@
 /**
  * @file asym.h
  * @brief Torque-free motion of a rigid body with three principal inertias: the closed form
- *        of FORMULAS §9 (thesis Lemma 5 corrected; docs/derivations.md §9).
+ *        of docs/derivations.md §9 (thesis Lemma 5 corrected).
  *
  * Body axes are principal axes, J = diag(J[0], J[1], J[2]) [kg m^2] in any order. From the
- * body rate w_B(0) [rad/s] and the start attitude q_i (body -> inertial, FORMULAS §1):
+ * body rate w_B(0) [rad/s] and the start attitude q_i (body -> inertial, docs/derivations.md §1):
  *   w(t)   = Jacobi sn/cn/dn of u = lambda t + u0 in the work frame (intermediate axis y),
  *   q(t)   = q_IH (x) q_HB(t), q_HB from the momentum direction in a triad with its pole
  *            >= 45 degrees from h, and the precession angle
@@ -15,13 +15,15 @@
  *
  * Degenerate cases take exact families instead (field `kind`):
  * - GS_ASYM_KIND_SPIN: w(0) = 0 or along a principal axis (at most one nonzero component),
- *   q(t) = q_i (x) exp(w0 t) (FORMULAS §4);
+ *   q(t) = q_i (x) exp(w0 t) (docs/derivations.md §4);
  * - GS_ASYM_KIND_AXISYM: two inertias within GS_ASYM_AXI_TOL relative (their mean is used),
- *   the axisymmetric family of natural.h (FORMULAS §2) in a permuted body frame;
+ *   the axisymmetric family of natural.h (docs/derivations.md §2) in a permuted body frame;
  * - the exact separatrix (m' = 0 after rounding, not a pure spin): GS_ERR_RANGE.
  */
 #ifndef GEOSLEW_ASYM_H
 #define GEOSLEW_ASYM_H
+
+#include "geoslew/config.h"
 
 #include "geoslew/elliptic.h"
 #include "geoslew/natural.h"
@@ -35,23 +37,24 @@
 #define GS_ASYM_AXI_TOL 1.2e-7f
 #endif
 
-/** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (FORMULAS §9,
+/** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (docs/derivations.md §9,
  *  "Fourier alternative"): b_k from a 16-point sine transform of P at init; used when
  *  |kappa| times the two last coefficients stays below max(GS_ASYM_FOURIER_TOL [rad],
  *  16 eps |kappa| max|P|) (the samples' own rounding floor; m not near 1), else the
  *  Carlson RJ path (near the separatrix). Up to GS_ASYM_FOURIER_MAX terms. */
-#define GS_ASYM_FOURIER_N 16
-#define GS_ASYM_FOURIER_MAX 15
+#define GS_ASYM_FOURIER_N 16       /**< points of the sine transform at init */
+#define GS_ASYM_FOURIER_MAX 15     /**< most Fourier terms kept */
 #ifdef GS_REAL_DOUBLE
-#define GS_ASYM_FOURIER_TOL 1.0e-13
+#define GS_ASYM_FOURIER_TOL 1.0e-13   /**< Fourier tail accepted [rad] */
 #else
-#define GS_ASYM_FOURIER_TOL 1.0e-7f
+#define GS_ASYM_FOURIER_TOL 1.0e-7f   /**< Fourier tail accepted [rad] */
 #endif
 
 #define GS_ASYM_KIND_ASYM 0    /**< three distinct inertias: elliptic closed form */
 #define GS_ASYM_KIND_SPIN 1    /**< constant rate about a principal axis (or at rest) */
 #define GS_ASYM_KIND_AXISYM 2  /**< axisymmetric family (natural.h) */
 
+/** Request of gs_asym_init: inertias, initial rate and attitude. */
 typedef struct {
     gs_real_t J[3];      /**< principal inertias [kg m^2], positive, triangle inequality */
     gs_real_t w0[3];     /**< body rate at t = 0 [rad/s], |w0_i| <= GS_RATE_MAX */
@@ -69,11 +72,14 @@ typedef struct {
     /* elliptic closed form (kind ASYM) */
     gs_ell_jacobi_t jc;      /**< Landen chain for m' */
     gs_real_t amp[3];        /**< a_x, s a_y, s a_z [rad/s] */
-    gs_real_t lam, u0;       /**< u = lam t + u0 [1/s, -] */
-    gs_real_t k2_hi, k2_lo;  /**< 2K split in two parts for the reduction */
+    gs_real_t lam;           /**< u = lam t + u0: lam [1/s] */
+    gs_real_t u0;            /**< u at t = 0 */
+    gs_real_t k2_hi;         /**< 2K, high part (exact reduction of u by 2K) */
+    gs_real_t k2_lo;         /**< 2K, low part */
     gs_real_t rj_c[3];       /**< n/3, n, n(1+n)(n+m) */
     gs_real_t p_slope;       /**< 1 - Pi(-n|m)/K */
-    gs_real_t omega, kappa;  /**< precession: phi = omega t + kappa (P(r) - P0) [rad/s, -] */
+    gs_real_t omega;         /**< precession phi = omega t + kappa (P(r) - P0): omega [rad/s] */
+    gs_real_t kappa;         /**< precession coefficient kappa */
     gs_real_t p0;            /**< P(r(0)) */
     int32_t n_four;          /**< Fourier terms used for P (0: the RJ path) */
     gs_real_t four_b[GS_ASYM_FOURIER_MAX]; /**< b_1 .. b_n_four */
