@@ -17,30 +17,11 @@
 #define PLAN_AXIAL_DMIN GS_R(0.05)
 #define PLAN_VFREE_M_MAX 64
 
-typedef enum { PLAN_NATURAL = 0, PLAN_SPIN = 1 } plan_kind_t;
+#define PLAN_NATURAL 1
+#define PLAN_SPIN 2
+#define PLANNER_MAGIC 0x504C414Eu
 
-/* One planning problem: q(T) = q_i (x) exp(T a) (x) exp(T (b0 + b1 a_x) e_x). */
-typedef struct {
-    plan_kind_t kind;
-    gs_real_t qi[4], qf[4], Q[4];
-    gs_real_t T, b0, b1;
-    gs_real_t J[3];
-    gs_real_t v;              /* spin rate (spin plans) */
-    gs_real_t w_max;
-    gs_real_t psi_max;        /* spin plans: bound on |psi| [rad/s] */
-    int32_t effort;           /* spin plans: minimise the effort measure instead of F2 */
-    gs_real_t w_start[3], w_end[3];
-    gs_real_t A, gamma, Dmin;
-    gs_real_t s_max, u_max;
-    gs_cone_t cone;           /* unit vectors */
-    gs_real_t cos_cone;
-    /* best feasible root so far */
-    int32_t have;
-    gs_real_t est_min;
-    gs_real_t best_cost, best_a[3], best_b0, best_margin;
-    int32_t best_n;
-    uint32_t roots, iters, evals;
-} plan_ctx_t;
+typedef gs_plan_problem_t plan_ctx_t;
 
 /* ---- forward model ------------------------------------------------------------ */
 
@@ -370,7 +351,7 @@ static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
     int32_t nlo, nhi, n, nb;
     uint32_t npts, k;
 
-    nlo = (int32_t)gs_fabs(c->u_max / GS_TWO_PI) + 1;
+    nlo = (int32_t)gs_fabs(c->rot_max / GS_TWO_PI) + 1;
     nhi = nlo - 1;
     nlo = -nlo;
     nb = nhi - nlo + 1;
@@ -494,13 +475,13 @@ static gs_status_t plan_family(plan_ctx_t *c, int32_t v_free)
     const gs_real_t step = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
     int32_t nlo, nhi, n, m, mlo, mhi;
     uint32_t k, it;
-    nlo = (int32_t)gs_fabs(c->u_max / GS_TWO_PI) + 1;
+    nlo = (int32_t)gs_fabs(c->rot_max / GS_TWO_PI) + 1;
     nhi = nlo - 1;
     nlo = -nlo;
     if (nhi - nlo + 1 > 2 * GS_PLAN_BRANCH_MAX + 1) { return GS_ERR_RANGE; }
     mlo = 0; mhi = 0;
     if (v_free) {
-        mhi = (int32_t)((c->T * c->w_max + GS_R(4.0) * GS_PI + c->u_max) / (GS_R(2.0) * GS_TWO_PI)) + 1;
+        mhi = (int32_t)((c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI)) + 1;
         if (mhi > PLAN_VFREE_M_MAX) { return GS_ERR_RANGE; }
         mlo = -mhi;
     }
@@ -607,44 +588,92 @@ static gs_status_t plan_finish(plan_ctx_t *c, gs_real_t q_T[4])
     return st;
 }
 
-gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out)
+/* Size checks of the searches, in floating point before any conversion to an integer (NaN
+ * and Inf fail every compare): the branch count 2 floor(rot_max / 2 pi) + 2 of the scans and
+ * families, the grid of the h_n scan, and the spin-rate indices of the v-free family. */
+static gs_status_t plan_check_size(const plan_ctx_t *c)
 {
-    plan_ctx_t c;
-    gs_real_t q_T[4], err;
+    const gs_real_t nb = c->rot_max / GS_TWO_PI;
+    if (!(nb < (gs_real_t)GS_PLAN_BRANCH_MAX)) { return GS_ERR_RANGE; }
+    if (c->mode == GS_PLAN_MODE_NATURAL || c->mode == GS_PLAN_MODE_SPIN) {
+        const gs_real_t span = gs_fabs(c->b1) * c->s_max;
+        if (!(span <= GS_TWO_PI * (gs_real_t)(GS_PLAN_GRID_MAX - 8u) / (gs_real_t)GS_PLAN_GRID_PER_TURN)) {
+            return GS_ERR_RANGE;
+        }
+    }
+    if (c->mode == GS_PLAN_MODE_VFREE) {
+        const gs_real_t m = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
+        if (!(m < (gs_real_t)(PLAN_VFREE_M_MAX - 1))) { return GS_ERR_RANGE; }
+    }
+    return GS_OK;
+}
+
+static void planner_clear(gs_planner_t *p)
+{
+    p->magic = 0u;
+    p->status = (int32_t)GS_ERR_NOT_INIT;
+    p->stage = (int32_t)GS_PLAN_STAGE_IDLE;
+    p->work_used = 0u;
+    p->work_cap = 0u;
+}
+
+gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req)
+{
+    plan_ctx_t *c;
     gs_status_t st;
-    if (req == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p == 0 || req == 0) { return GS_ERR_NULL; }
+    planner_clear(p);
+    c = &p->pb;
     st = gsi_check_axisym(req->J1, req->Js);
     if (st != GS_OK) { return st; }
-    st = plan_setup(&c, req->q_i, req->q_f, req->T, req->w_max, &req->cone);
+    st = plan_setup(c, req->q_i, req->q_f, req->T, req->w_max, &req->cone);
     if (st != GS_OK) { return st; }
-    c.kind = PLAN_NATURAL;
-    c.J[0] = req->J1; c.J[1] = req->Js; c.J[2] = req->Js;
-    c.v = GS_R(0.0);
-    c.psi_max = GS_R(0.0);
-    c.effort = 0;
-    c.b0 = GS_R(0.0);
-    c.b1 = (req->Js - req->J1) / req->J1;
+    c->kind = PLAN_NATURAL;
+    c->mode = GS_PLAN_MODE_NATURAL;
+    c->J[0] = req->J1; c->J[1] = req->Js; c->J[2] = req->Js;
+    c->v = GS_R(0.0);
+    c->psi_max = GS_R(0.0);
+    c->effort = 0;
+    c->v_free = 0;
+    c->axis_target = 0;
+    c->b0 = GS_R(0.0);
+    c->b1 = (req->Js - req->J1) / req->J1;
     /* |w0| <= w_max bounds |c| = Js |a_x| / J1 and |a| <= w_max max(1, J1/Js) */
-    c.s_max = c.T * c.w_max * req->J1 / req->Js;
-    c.u_max = c.T * c.w_max * gs_max(GS_R(1.0), req->J1 / req->Js);
-    st = plan_enumerate(&c);
+    c->s_max = c->T * c->w_max * req->J1 / req->Js;
+    c->rot_max = c->T * c->w_max * gs_max(GS_R(1.0), req->J1 / req->Js);
+    st = plan_check_size(c);
     if (st != GS_OK) { return st; }
-    if (!c.have) { return (c.roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
-    st = plan_finish(&c, q_T);
+    p->nat_req = *req;
+    p->work_cap = GS_PLAN_CAP_NATURAL;
+    p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
+    p->status = (int32_t)GS_PENDING;
+    p->magic = PLANNER_MAGIC;
+    return GS_OK;
+}
+
+static gs_status_t planner_run_natural(gs_planner_t *p)
+{
+    plan_ctx_t *c = &p->pb;
+    gs_plan_natural_out_t *out = &p->nat_out;
+    gs_real_t q_T[4], err;
+    gs_status_t st = plan_enumerate(c);
     if (st != GS_OK) { return st; }
-    st = gs_quat_angle(q_T, c.qf, &err);
+    if (!c->have) { return (c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
+    st = plan_finish(c, q_T);
     if (st != GS_OK) { return st; }
-    out->w0[0] = req->Js * c.best_a[0] / req->J1;
-    out->w0[1] = c.best_a[1];
-    out->w0[2] = c.best_a[2];
+    st = gs_quat_angle(q_T, c->qf, &err);
+    if (st != GS_OK) { return st; }
+    out->w0[0] = c->J[1] * c->best_a[0] / c->J[0];
+    out->w0[1] = c->best_a[1];
+    out->w0[2] = c->best_a[2];
     gs_copy(q_T, out->q_T, 4u);
     out->angle_error = err;
-    out->energy = c.best_cost;
-    out->cone_margin = c.best_margin;
-    out->roots_found = c.roots;
-    out->iterations = c.iters;
-    out->evaluations = c.evals;
-    out->branch = c.best_n;
+    out->energy = c->best_cost;
+    out->cone_margin = c->best_margin;
+    out->roots_found = c->roots;
+    out->iterations = c->iters;
+    out->evaluations = c->evals;
+    out->branch = c->best_n;
     return GS_OK;
 }
 
@@ -661,79 +690,175 @@ static void plan_axis_attitude(const gs_real_t d[3], gs_real_t q[4])
     }
 }
 
-gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
+gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req)
 {
-    plan_ctx_t c;
-    gs_real_t qf[4], axis[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)}, q_T[4], err, bx[3], cr[3];
-    const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
+    plan_ctx_t *c;
+    gs_real_t qf[4], axis[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st;
-    if (req == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p == 0 || req == 0) { return GS_ERR_NULL; }
+    planner_clear(p);
+    c = &p->pb;
     st = gsi_check_principal(req->J);
     if (st != GS_OK) { return st; }
-    if (req->target != GS_TARGET_ATTITUDE && req->target != GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
-    if (req->v_free && req->target == GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
+    if (req->target != (int32_t)GS_TARGET_ATTITUDE && req->target != (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
+    if (req->v_free && req->target == (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->cost != (int32_t)GS_PLAN_COST_F2 && req->cost != (int32_t)GS_PLAN_COST_EFFORT) { return GS_ERR_CONFIG; }
     if (req->cost == (int32_t)GS_PLAN_COST_EFFORT &&
         (!gs_all_finite(req->w_start, 3u) || !gs_all_finite(req->w_end, 3u))) {
         return GS_ERR_NONFINITE;
     }
     if (!req->v_free && !gs_isfinite(req->v)) { return GS_ERR_NONFINITE; }
-    if (req->target == GS_TARGET_AXIS) {
+    if (req->target == (int32_t)GS_TARGET_AXIS) {
         st = plan_unit3(req->axis_R, axis);
         if (st != GS_OK) { return st; }
         plan_axis_attitude(axis, qf);
     } else {
         gs_copy(req->q_f, qf, 4u);
     }
-    st = plan_setup(&c, req->q_i, qf, req->T, req->w_max, &req->cone);
+    st = plan_setup(c, req->q_i, qf, req->T, req->w_max, &req->cone);
     if (st != GS_OK) { return st; }
-    c.kind = PLAN_SPIN;
-    gs_copy(req->J, c.J, 3u);
-    c.effort = (req->cost == (int32_t)GS_PLAN_COST_EFFORT) ? 1 : 0;
-    gs_copy(req->w_start, c.w_start, 3u);
-    gs_copy(req->w_end, c.w_end, 3u);
-    c.v = req->v_free ? GS_R(0.0) : req->v;
-    if (!req->v_free && !(gs_fabs(c.v) < c.w_max)) { return GS_ERR_RATE_LIMIT; }
-    c.b0 = c.v;
-    c.b1 = -GS_R(1.0);
+    c->kind = PLAN_SPIN;
+    gs_copy(req->J, c->J, 3u);
+    c->effort = (req->cost == (int32_t)GS_PLAN_COST_EFFORT) ? 1 : 0;
+    gs_copy(req->w_start, c->w_start, 3u);
+    gs_copy(req->w_end, c->w_end, 3u);
+    c->v = req->v_free ? GS_R(0.0) : req->v;
+    if (!req->v_free && !(gs_fabs(c->v) < c->w_max)) { return GS_ERR_RATE_LIMIT; }
+    c->v_free = req->v_free ? 1 : 0;
+    c->axis_target = (req->target == (int32_t)GS_TARGET_AXIS) ? 1 : 0;
+    gs_copy(axis, c->axis, 3u);
+    c->b0 = c->v;
+    c->b1 = -GS_R(1.0);
     /* zeta <= sqrt(w_max^2 - v^2); psi does not change |w|, so it gets its own bound,
      * |psi| <= w_max + |v| J1 / min(J2, J3), which keeps the torque-free psi = -J1 v / Js
      * inside (the same bound as pyharness.reference.plan); v free: |v| <= w_max */
-    c.psi_max = c.w_max + (req->v_free ? c.w_max : gs_fabs(c.v)) * c.J[0] / gs_min(c.J[1], c.J[2]);
-    c.s_max = c.T * c.psi_max;
-    c.u_max = c.T * gs_sqrt(c.psi_max * c.psi_max + c.w_max * c.w_max - c.v * c.v);
-    if (req->target == GS_TARGET_AXIS || req->v_free) {
-        st = plan_family(&c, req->v_free);
+    c->psi_max = c->w_max + (req->v_free ? c->w_max : gs_fabs(c->v)) * c->J[0] / gs_min(c->J[1], c->J[2]);
+    c->s_max = c->T * c->psi_max;
+    c->rot_max = c->T * gs_sqrt(c->psi_max * c->psi_max + c->w_max * c->w_max - c->v * c->v);
+    c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
+    st = plan_check_size(c);
+    if (st != GS_OK) { return st; }
+    p->spin_req = *req;
+    p->work_cap = (c->mode == GS_PLAN_MODE_VFREE) ? GS_PLAN_CAP_VFREE
+                : (c->mode == GS_PLAN_MODE_FAMILY) ? GS_PLAN_CAP_FAMILY : GS_PLAN_CAP_SPIN;
+    p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
+    p->status = (int32_t)GS_PENDING;
+    p->magic = PLANNER_MAGIC;
+    return GS_OK;
+}
+
+static gs_status_t planner_run_spin(gs_planner_t *p)
+{
+    plan_ctx_t *c = &p->pb;
+    gs_plan_spin_out_t *out = &p->spin_out;
+    gs_real_t q_T[4], err, bx[3], cr[3];
+    const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
+    gs_status_t st;
+    if (c->axis_target || c->v_free) {
+        st = plan_family(c, c->v_free);
     } else {
-        st = plan_enumerate(&c);
+        st = plan_enumerate(c);
     }
     if (st != GS_OK) { return st; }
-    if (!c.have) { return (c.roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
-    st = plan_finish(&c, q_T);
+    if (!c->have) { return (c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
+    st = plan_finish(c, q_T);
     if (st != GS_OK) { return st; }
-    if (req->target == GS_TARGET_AXIS) {
+    if (c->axis_target) {
         gsq_rotate(q_T, ex, bx);
-        gsv_cross(bx, axis, cr);
-        err = gs_atan2(gsv_norm(cr), gsv_dot(bx, axis));
+        gsv_cross(bx, c->axis, cr);
+        err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
     } else {
-        st = gs_quat_angle(q_T, c.qf, &err);
+        st = gs_quat_angle(q_T, c->qf, &err);
         if (st != GS_OK) { return st; }
     }
-    out->v = c.best_b0;
-    out->zeta = gs_sqrt(c.best_a[1] * c.best_a[1] + c.best_a[2] * c.best_a[2]);
-    out->psi = -c.best_a[0];
-    out->beta = gs_atan2(c.best_a[1], c.best_a[2]);
+    out->v = c->best_b0;
+    out->zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
+    out->psi = -c->best_a[0];
+    out->beta = gs_atan2(c->best_a[1], c->best_a[2]);
     gs_copy(q_T, out->q_T, 4u);
     out->angle_error = err;
     {
-        const gs_real_t F2 = plan_f2(&c, c.best_a, c.best_b0);
+        const gs_real_t F2 = plan_f2(c, c->best_a, c->best_b0);
         out->F2 = F2;
-        out->effort = plan_effort(&c, c.best_a, c.best_b0, F2);
+        out->effort = plan_effort(c, c->best_a, c->best_b0, F2);
     }
-    out->cone_margin = c.best_margin;
-    out->roots_found = c.roots;
-    out->iterations = c.iters;
-    out->evaluations = c.evals;
-    out->branch = c.best_n;
+    out->cone_margin = c->best_margin;
+    out->roots_found = c->roots;
+    out->iterations = c->iters;
+    out->evaluations = c->evals;
+    out->branch = c->best_n;
     return GS_OK;
+}
+
+gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget)
+{
+    gs_status_t st;
+    if (p == 0) { return GS_ERR_NULL; }
+    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
+    if (budget == 0u) { return GS_ERR_RANGE; }
+    st = (p->pb.kind == PLAN_NATURAL) ? planner_run_natural(p) : planner_run_spin(p);
+    p->work_used = p->pb.evals;
+    p->status = (int32_t)st;
+    p->stage = (int32_t)GS_PLAN_STAGE_DONE;
+    return st;
+}
+
+gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
+    out->work_used = p->work_used;
+    out->work_cap = p->work_cap;
+    out->stage = p->stage;
+    out->roots = p->pb.roots;
+    return GS_OK;
+}
+
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (p->pb.kind != PLAN_NATURAL) { return GS_ERR_CONFIG; }
+    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
+    *out = p->nat_out;
+    return GS_OK;
+}
+
+gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out)
+{
+    if (p == 0 || out == 0) { return GS_ERR_NULL; }
+    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (p->pb.kind != PLAN_SPIN) { return GS_ERR_CONFIG; }
+    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
+    *out = p->spin_out;
+    return GS_OK;
+}
+
+/* One-shot wrappers: begin + resume(cap) + result, with the planner on the caller's stack. */
+
+gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out)
+{
+    gs_planner_t pl;
+    gs_status_t st;
+    if (req == 0 || out == 0) { return GS_ERR_NULL; }
+    st = gs_planner_begin_natural(&pl, req);
+    while (st == GS_OK || st == GS_PENDING) {
+        st = gs_planner_resume(&pl, GS_PLAN_CAP_NATURAL);
+        if (st == GS_OK) { return gs_planner_result_natural(&pl, out); }
+    }
+    return st;
+}
+
+gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
+{
+    gs_planner_t pl;
+    gs_status_t st;
+    if (req == 0 || out == 0) { return GS_ERR_NULL; }
+    st = gs_planner_begin_spin(&pl, req);
+    while (st == GS_OK || st == GS_PENDING) {
+        st = gs_planner_resume(&pl, GS_PLAN_CAP_NATURAL);
+        if (st == GS_OK) { return gs_planner_result_spin(&pl, out); }
+    }
+    return st;
 }

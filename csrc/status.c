@@ -3,6 +3,7 @@
 const char *gs_status_str(gs_status_t status)
 {
     switch (status) {
+    case GS_PENDING: return "work pending: resume again";
     case GS_OK: return "ok";
     case GS_ERR_NULL: return "required pointer argument is NULL";
     case GS_ERR_NONFINITE: return "input is NaN or infinite, or result overflowed";
@@ -18,6 +19,7 @@ const char *gs_status_str(gs_status_t status)
     case GS_ERR_CONFIG: return "inconsistent or unsupported configuration";
     case GS_ERR_SENSOR: return "sensor input rejected";
     case GS_ERR_DT: return "control period invalid";
+    case GS_ERR_WORK_CAP: return "work cap reached before the work was done";
     default: return "unknown status";
     }
 }

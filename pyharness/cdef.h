@@ -3,10 +3,11 @@
  * gs_real_t is declared by the builder (float, or double for the GS_REAL_DOUBLE module). */
 
 typedef enum {
-    GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
+    GS_PENDING = 1, GS_OK = 0, GS_ERR_NULL = -1, GS_ERR_NONFINITE = -2, GS_ERR_NOT_UNIT = -3,
     GS_ERR_ZERO_NORM = -4, GS_ERR_INERTIA = -5, GS_ERR_TIME = -6, GS_ERR_RANGE = -7,
     GS_ERR_NOT_INIT = -8, GS_ERR_NO_FEASIBLE_PLAN = -9, GS_ERR_NO_CONVERGENCE = -10,
-    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14
+    GS_ERR_RATE_LIMIT = -11, GS_ERR_CONFIG = -12, GS_ERR_SENSOR = -13, GS_ERR_DT = -14,
+    GS_ERR_WORK_CAP = -15
 } gs_status_t;
 const char *gs_status_str(gs_status_t status);
 
@@ -70,7 +71,7 @@ gs_status_t gs_purespin_eval(const gs_real_t w[3], const gs_real_t q0[4], gs_rea
 #define GS_PLAN_CHECK_POINTS ...
 #define GS_PLAN_CONTINUUM_GRID ...
 typedef enum { GS_CONE_NONE = 0, GS_CONE_KEEP_OUT = 1, GS_CONE_KEEP_IN = 2 } gs_cone_kind_t;
-typedef struct { gs_cone_kind_t kind; gs_real_t boresight_B[3]; gs_real_t axis_R[3]; gs_real_t half_angle; } gs_cone_t;
+typedef struct { int32_t kind; gs_real_t boresight_B[3]; gs_real_t axis_R[3]; gs_real_t half_angle; } gs_cone_t;
 typedef struct {
     gs_real_t J1; gs_real_t Js; gs_real_t q_i[4]; gs_real_t q_f[4]; gs_real_t T; gs_real_t w_max; gs_cone_t cone;
 } gs_plan_natural_req_t;
@@ -80,7 +81,7 @@ typedef struct {
 } gs_plan_natural_out_t;
 typedef enum { GS_TARGET_ATTITUDE = 0, GS_TARGET_AXIS = 1 } gs_target_kind_t;
 typedef struct {
-    gs_real_t J[3]; gs_real_t v; gs_real_t q_i[4]; gs_target_kind_t target; gs_real_t q_f[4];
+    gs_real_t J[3]; gs_real_t v; gs_real_t q_i[4]; int32_t target; gs_real_t q_f[4];
     gs_real_t axis_R[3]; gs_real_t T; gs_real_t w_max; int32_t v_free; gs_cone_t cone;
     int32_t cost; gs_real_t w_start[3]; gs_real_t w_end[3];
 } gs_plan_spin_req_t;
@@ -144,3 +145,31 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out);
+
+/* plan.h: resumable planner */
+#define GS_PLAN_BRANCH_CHUNK ...
+#define GS_PLAN_CONE_CHUNK ...
+#define GS_PLAN_UNITS_FORWARD ...
+#define GS_PLAN_STEP_UNITS_MAX ...
+#define GS_PLAN_UNIT_INSN_M4F ...
+#define GS_PLAN_UNIT_INSN_M3 ...
+#define GS_PLAN_CAP_NATURAL ...
+#define GS_PLAN_CAP_SPIN ...
+#define GS_PLAN_CAP_FAMILY ...
+#define GS_PLAN_CAP_VFREE ...
+#define GS_PLAN_MODE_NATURAL ...
+#define GS_PLAN_MODE_SPIN ...
+#define GS_PLAN_MODE_FAMILY ...
+#define GS_PLAN_MODE_VFREE ...
+typedef enum {
+    GS_PLAN_STAGE_IDLE = 0, GS_PLAN_STAGE_SETUP = 1, GS_PLAN_STAGE_SCAN = 2, GS_PLAN_STAGE_REFINE = 3,
+    GS_PLAN_STAGE_FAMILY = 4, GS_PLAN_STAGE_CHECK = 5, GS_PLAN_STAGE_DONE = 6
+} gs_plan_stage_t;
+typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_plan_progress_t;
+typedef struct { ...; } gs_planner_t;
+gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req);
+gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req);
+gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget);
+gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out);
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out);
+gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out);

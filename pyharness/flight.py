@@ -38,7 +38,7 @@ class Binding:
         self.lib = module.lib
         self.dtype = np.dtype(dtype)
         self.ctype = "float" if self.dtype == np.float32 else "double"
-        self._names = {getattr(self.lib, n): n for n in dir(self.lib) if n.startswith("GS_OK") or n.startswith("GS_ERR_")}
+        self._names = {getattr(self.lib, n): n for n in dir(self.lib) if n in ("GS_OK", "GS_PENDING") or n.startswith("GS_ERR_")}
 
     # -- plumbing -------------------------------------------------------------
     def status_name(self, status: int) -> str:

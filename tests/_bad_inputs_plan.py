@@ -60,36 +60,106 @@ def _spin_req(b):
     return [r, struct(b, "gs_plan_spin_out_t *")]
 
 
-SPECS = {
-    "gs_plan_natural": Spec(
-        _nat_req, (1,),
-        nonfinite_fields(0, "J1") + nonfinite_fields(0, "Js") + [
-            ("J1=0", set_field(0, "J1", 0.0), "GS_ERR_INERTIA"),
-            ("J1=-1", set_field(0, "J1", -1.0), "GS_ERR_INERTIA"),
-            ("Js=0", set_field(0, "Js", 0.0), "GS_ERR_INERTIA"),
-            ("Js=-1", set_field(0, "Js", -1.0), "GS_ERR_INERTIA"),
-        ] + [c for c in bad_unit_fields(0, "q_i") + bad_unit_fields(0, "q_f") if c[2] != "GS_OK"]
-        + _time_rate(0) + _cone_cases(0)),
-    "gs_plan_spin": Spec(
-        _spin_req, (1,),
-        [(f"J[{j}]={v}", set_field(0, "J", v, j), "GS_ERR_NONFINITE") for j in range(3) for v in NONFINITE]
-        + [(f"J[{j}]={v}", set_field(0, "J", v, j), "GS_ERR_INERTIA") for j in range(3) for v in (0.0, -0.05)]
-        + nonfinite_fields(0, "v") + [
+def _nat_bad(i: int) -> list:
+    return (nonfinite_fields(i, "J1") + nonfinite_fields(i, "Js") + [
+            ("J1=0", set_field(i, "J1", 0.0), "GS_ERR_INERTIA"),
+            ("J1=-1", set_field(i, "J1", -1.0), "GS_ERR_INERTIA"),
+            ("Js=0", set_field(i, "Js", 0.0), "GS_ERR_INERTIA"),
+            ("Js=-1", set_field(i, "Js", -1.0), "GS_ERR_INERTIA"),
+        ] + [c for c in bad_unit_fields(i, "q_i") + bad_unit_fields(i, "q_f") if c[2] != "GS_OK"]
+        + _time_rate(i) + _cone_cases(i))
+
+
+def _spin_bad(i: int) -> list:
+    return ([(f"J[{j}]={v}", set_field(i, "J", v, j), "GS_ERR_NONFINITE") for j in range(3) for v in NONFINITE]
+        + [(f"J[{j}]={v}", set_field(i, "J", v, j), "GS_ERR_INERTIA") for j in range(3) for v in (0.0, -0.05)]
+        + nonfinite_fields(i, "v") + [
             # any sign of a fixed v is allowed (plan.h); |v| >= w_max is a rate-limit case
-            ("|v| >= w_max", set_field(0, "v", -0.06), "GS_ERR_RATE_LIMIT"),
-            ("unknown cost", set_field(0, "cost", 2), "GS_ERR_CONFIG"),
-            ("unknown target", set_field(0, "target", 2), "GS_ERR_CONFIG"),
+            ("|v| >= w_max", set_field(i, "v", -0.06), "GS_ERR_RATE_LIMIT"),
+            ("unknown cost", set_field(i, "cost", 2), "GS_ERR_CONFIG"),
+            ("unknown target", set_field(i, "target", 2), "GS_ERR_CONFIG"),
             ("effort cost with NaN w_start",
-             lambda b, a: (set_field(0, "cost", 1)(b, a), set_field(0, "w_start", float("nan"), 1)(b, a)),
+             lambda b, a: (set_field(i, "cost", 1)(b, a), set_field(i, "w_start", float("nan"), 1)(b, a)),
              "GS_ERR_NONFINITE"),
             ("effort cost with Inf w_end",
-             lambda b, a: (set_field(0, "cost", 1)(b, a), set_field(0, "w_end", float("inf"), 0)(b, a)),
+             lambda b, a: (set_field(i, "cost", 1)(b, a), set_field(i, "w_end", float("inf"), 0)(b, a)),
              "GS_ERR_NONFINITE"),
             ("v_free with an axis target",
-             lambda b, a: (set_field(0, "v_free", 1)(b, a), set_field(0, "target", 1)(b, a)), "GS_ERR_CONFIG"),
+             lambda b, a: (set_field(i, "v_free", 1)(b, a), set_field(i, "target", 1)(b, a)), "GS_ERR_CONFIG"),
             ("axis target with zero axis",
-             lambda b, a: (set_field(0, "target", 1)(b, a), set_field_arr(0, "axis_R", [0, 0, 0])(b, a)),
+             lambda b, a: (set_field(i, "target", 1)(b, a), set_field_arr(i, "axis_R", [0, 0, 0])(b, a)),
              "GS_ERR_ZERO_NORM"),
-        ] + [c for c in bad_unit_fields(0, "q_i") + bad_unit_fields(0, "q_f") if c[2] != "GS_OK"]
-        + _time_rate(0) + _cone_cases(0)),
+        ] + [c for c in bad_unit_fields(i, "q_i") + bad_unit_fields(i, "q_f") if c[2] != "GS_OK"]
+        + _time_rate(i) + _cone_cases(i))
+
+
+# -- the resumable planner ---------------------------------------------------------------------
+def _planner(b):
+    """A zeroed planner: never begun (its magic is 0)."""
+    return b.ffi.new("gs_planner_t *")
+
+
+def _begun_natural(b):
+    p = _planner(b)
+    assert b.lib.gs_planner_begin_natural(p, _nat_req(b)[0]) == b.lib.GS_OK
+    return p
+
+
+def _finished(b, kind):
+    p = _planner(b)
+    if kind == "natural":
+        assert b.lib.gs_planner_begin_natural(p, _nat_req(b)[0]) == b.lib.GS_OK
+    else:
+        assert b.lib.gs_planner_begin_spin(p, _spin_req(b)[0]) == b.lib.GS_OK
+    assert b.lib.gs_planner_resume(p, b.lib.GS_PLAN_CAP_NATURAL) == b.lib.GS_OK
+    return p
+
+
+def _not_begun(i: int):
+    def m(b, a):
+        a[i] = _planner(b)
+    return m
+
+
+def _pending(i: int, kind: str):
+    def m(b, a):
+        p = _planner(b)
+        if kind == "natural":
+            assert b.lib.gs_planner_begin_natural(p, _nat_req(b)[0]) == b.lib.GS_OK
+        else:
+            assert b.lib.gs_planner_begin_spin(p, _spin_req(b)[0]) == b.lib.GS_OK
+        a[i] = p
+    return m
+
+
+def _kind(i: int, kind: str):
+    def m(b, a):
+        a[i] = _finished(b, kind)
+    return m
+
+
+# begin: *p is overwritten (left not started) on error, so it is not an "untouched" output;
+# tests/test_plan_resumable.py checks that a failed begin leaves a planner resume refuses.
+SPECS = {
+    "gs_plan_natural": Spec(_nat_req, (1,), _nat_bad(0)),
+    "gs_plan_spin": Spec(_spin_req, (1,), _spin_bad(0)),
+    "gs_planner_begin_natural": Spec(lambda b: [_planner(b)] + _nat_req(b)[:1], (), _nat_bad(1)),
+    "gs_planner_begin_spin": Spec(lambda b: [_planner(b)] + _spin_req(b)[:1], (), _spin_bad(1)),
+    "gs_planner_resume": Spec(
+        lambda b: [_begun_natural(b), b.lib.GS_PLAN_CAP_NATURAL], (),
+        [("budget 0", lambda b, a: a.__setitem__(1, 0), "GS_ERR_RANGE"),
+         ("never begun", _not_begun(0), "GS_ERR_NOT_INIT")]),
+    "gs_planner_progress": Spec(
+        lambda b: [_begun_natural(b), struct(b, "gs_plan_progress_t *")], (1,),
+        [("never begun", _not_begun(0), "GS_ERR_NOT_INIT")]),
+    "gs_planner_result_natural": Spec(
+        lambda b: [_finished(b, "natural"), struct(b, "gs_plan_natural_out_t *")], (1,),
+        [("never begun", _not_begun(0), "GS_ERR_NOT_INIT"),
+         ("still pending", _pending(0, "natural"), "GS_PENDING"),
+         ("a spin plan", _kind(0, "spin"), "GS_ERR_CONFIG")]),
+    "gs_planner_result_spin": Spec(
+        lambda b: [_finished(b, "spin"), struct(b, "gs_plan_spin_out_t *")], (1,),
+        [("never begun", _not_begun(0), "GS_ERR_NOT_INIT"),
+         ("still pending", _pending(0, "spin"), "GS_PENDING"),
+         ("a natural plan", _kind(0, "natural"), "GS_ERR_CONFIG")]),
 }

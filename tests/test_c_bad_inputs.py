@@ -563,8 +563,8 @@ def test_null_pointers(build, name):
 @BOTH
 def test_status_strings(build):
     b = BINDINGS[build]
-    codes = {n: getattr(b.lib, n) for n in dir(b.lib) if n == "GS_OK" or n.startswith("GS_ERR_")}
-    assert len(set(codes.values())) == len(codes) >= 15
+    codes = {n: getattr(b.lib, n) for n in dir(b.lib) if n in ("GS_OK", "GS_PENDING") or n.startswith("GS_ERR_")}
+    assert len(set(codes.values())) == len(codes) >= 17
     texts = {}
     for n, c in codes.items():
         p = b.lib.gs_status_str(c)
@@ -573,6 +573,6 @@ def test_status_strings(build):
         assert s and s != "unknown status", n
         texts[n] = s
     assert len(set(texts.values())) == len(texts), texts
-    for c in (1, -15, -999, 2**31 - 1):
+    for c in (2, -16, -999, 2**31 - 1):
         p = b.lib.gs_status_str(c)
         assert p != b.ffi.NULL and b.ffi.string(p).decode() == "unknown status"

@@ -24,6 +24,7 @@
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
 
+#include "geoslew/coning.h"
 #include "geoslew/types.h"
 
 #define GS_PLAN_GRID_PER_TURN 32u
@@ -35,6 +36,42 @@
 #define GS_PLAN_CHECK_POINTS 128u
 #define GS_PLAN_CONTINUUM_GRID 96u
 
+/* ---- work accounting of the resumable planner (docs/derivations.md §6) ----
+ * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
+ * atan2); every atomic action of the planner is charged its units before it runs:
+ *   a grid point of the h_n scan or of a family scan ................ 1
+ *   GS_PLAN_BRANCH_CHUNK branch tests at one grid point .............. 1
+ *   a bracket estimate, a refinement step, a vertex test ............ 1
+ *   a forward-model evaluation (Gauss-Newton residual, final check) .. GS_PLAN_UNITS_FORWARD
+ *   GS_PLAN_CONE_CHUNK samples of a cone check ........................ 1
+ * A resume call stops as soon as its budget is spent, so it overshoots by less than the
+ * largest action, GS_PLAN_STEP_UNITS_MAX. GS_PLAN_UNIT_INSN_M4F / _M3 bound the instructions
+ * one unit costs on each core (measured under PIL, tests/test_pil_planner.py). */
+#define GS_PLAN_BRANCH_CHUNK 8
+#define GS_PLAN_CONE_CHUNK 4u
+#define GS_PLAN_UNITS_FORWARD 4u
+#define GS_PLAN_STEP_UNITS_MAX 4u
+#define GS_PLAN_UNIT_INSN_M4F 400u
+#define GS_PLAN_UNIT_INSN_M3 2000u
+/** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
+ *  GS_ERR_WORK_CAP. */
+#define GS_PLAN_CAP_NATURAL 200000u
+#define GS_PLAN_CAP_SPIN 200000u
+#define GS_PLAN_CAP_FAMILY 12000u
+#define GS_PLAN_CAP_VFREE 60000u
+/** Final check: largest attitude error at T [rad] of a GS_OK plan (axis target: body-x
+ *  pointing error), re-evaluated by the forward model. */
+#ifdef GS_REAL_DOUBLE
+#define GS_PLAN_ANGLE_TOL (1.0e-9)
+#else
+#define GS_PLAN_ANGLE_TOL (1.0e-3f)
+#endif
+/** Planning modes (each has its own cap). */
+#define GS_PLAN_MODE_NATURAL 1
+#define GS_PLAN_MODE_SPIN 2
+#define GS_PLAN_MODE_FAMILY 3
+#define GS_PLAN_MODE_VFREE 4
+
 /** Attitude constraint on a body boresight over the whole manoeuvre [0, T]. */
 typedef enum {
     GS_CONE_NONE = 0,      /**< unconstrained */
@@ -43,7 +80,7 @@ typedef enum {
 } gs_cone_kind_t;
 
 typedef struct {
-    gs_cone_kind_t kind;
+    int32_t kind;              /**< gs_cone_kind_t */
     gs_real_t boresight_B[3];  /**< boresight, body axes (any non-zero length) */
     gs_real_t axis_R[3];       /**< cone axis, reference-frame axes (any non-zero length) */
     gs_real_t half_angle;      /**< cone half angle [rad], 0 < half_angle < pi */
@@ -87,7 +124,7 @@ typedef struct {
     gs_real_t J[3];            /**< principal inertias [kg m^2], body x first */
     gs_real_t v;               /**< spin rate about body x [rad/s] (ignored when v_free) */
     gs_real_t q_i[4];          /**< start attitude (unit) */
-    gs_target_kind_t target;
+    int32_t target;            /**< gs_target_kind_t */
     gs_real_t q_f[4];          /**< target attitude (GS_TARGET_ATTITUDE) */
     gs_real_t axis_R[3];       /**< target direction of body x, reference axes (GS_TARGET_AXIS) */
     gs_real_t T;               /**< arrival time [s], > 0 */
@@ -112,6 +149,155 @@ typedef struct {
     uint32_t evaluations;
     int32_t branch;
 } gs_plan_spin_out_t;
+
+/* ---- resumable planner (docs/derivations.md §6) ------------------------------------ */
+
+/** Planning stages, reported in gs_plan_progress_t.stage. */
+typedef enum {
+    GS_PLAN_STAGE_IDLE = 0,    /**< never begun, or begin failed */
+    GS_PLAN_STAGE_SETUP = 1,   /**< request validated, nothing computed yet */
+    GS_PLAN_STAGE_SCAN = 2,    /**< grid scan of h_n counting roots (pass 0) */
+    GS_PLAN_STAGE_REFINE = 3,  /**< grid scan refining the roots that can win (pass 1, 2, axial roots) */
+    GS_PLAN_STAGE_FAMILY = 4,  /**< continuum family search (axis target or v free) */
+    GS_PLAN_STAGE_CHECK = 5,   /**< final forward-model check of the chosen plan */
+    GS_PLAN_STAGE_DONE = 6     /**< finished; the final status is kept */
+} gs_plan_stage_t;
+
+/** Planning progress, for telemetry. Work is counted in work units (see GS_PLAN_UNIT_*). */
+typedef struct {
+    uint32_t work_used;   /**< units spent so far */
+    uint32_t work_cap;    /**< hard cap for this plan (per mode, GS_PLAN_CAP_*) */
+    int32_t  stage;       /**< gs_plan_stage_t */
+    uint32_t roots;       /**< roots (or family branches) counted so far */
+} gs_plan_progress_t;
+
+/** Private: the planning problem q(T) = q_i (x) exp(T a) (x) exp(T (b0 + b1 a_x) e_x) and the
+ *  best feasible root so far. Not part of the API; fields may change. */
+typedef struct {
+    int32_t kind;               /* 1 natural, 2 spin */
+    int32_t mode;               /* GS_PLAN_MODE_* */
+    gs_real_t qi[4], qf[4], Q[4];
+    gs_real_t T, b0, b1;
+    gs_real_t J[3];
+    gs_real_t v;                /* spin rate (spin plans) [rad/s] */
+    gs_real_t w_max;            /* rate bound [rad/s] */
+    gs_real_t psi_max;          /* spin plans: bound on |psi| [rad/s] */
+    int32_t effort;             /* spin plans: minimise the effort measure instead of F2 */
+    int32_t v_free;
+    int32_t axis_target;
+    gs_real_t axis[3];          /* axis target, unit, reference axes */
+    gs_real_t w_start[3], w_end[3];
+    gs_real_t A, gamma, Dmin;
+    gs_real_t s_max;            /* bound on |s| = T |a_x| [rad] */
+    gs_real_t rot_max;          /* bound on |u| = T |a| (rotation angle of exp(T a)) [rad] */
+    gs_cone_t cone;             /* unit vectors */
+    gs_real_t cos_cone;
+    int32_t have;
+    gs_real_t est_min;
+    gs_real_t best_cost, best_a[3], best_b0, best_margin;
+    int32_t best_n;
+    uint32_t roots, iters, evals;
+} gs_plan_problem_t;
+
+/** Private: a bracket of h_n waiting to be refined. */
+typedef struct {
+    gs_real_t xa, ha, xb, hb;
+    int32_t n;
+} gs_plan_bracket_t;
+
+/** Private: one candidate's pipeline (refine -> rates -> polish -> offer with cone check). */
+typedef struct {
+    int32_t step;
+    int32_t n, count_only;
+    gs_real_t xa, ha, xb, hb, x;
+    int32_t side;
+    uint32_t it;
+    gs_real_t a[3], b0;
+    gs_real_t r[3], Jm[3][3], best, h, trial[3];
+    uint32_t gn_it, col;
+    gs_real_t cost;
+    gs_coning_t mot;
+    gs_coning_stepper_t stp;   /* stp.mot is re-pointed at mot on every resume */
+    gs_real_t sgn, dt, worst, lo, hi, x1, x2, g1, g2;
+    uint32_t ck, kw, cit;
+} gs_plan_job_t;
+
+/** Private: the driver loops (grid scan, axial roots, spherical branches, family search). */
+typedef struct {
+    int32_t step;
+    int32_t pass;
+    gs_real_t threshold;
+    int32_t nlo, nhi, n, m, mlo, mhi;
+    uint32_t npts, k;
+    gs_real_t chi_lo, step_chi, chi, sc, cc, dsc, dcc;
+    gs_real_t th, f, s, thp, sp, fp, thpp, spp, fpp;
+    gs_plan_bracket_t pend[2];
+    uint32_t npend;
+    gs_real_t fam_best, fam_chib, fam_lb;
+    int32_t fam_found;
+} gs_plan_driver_t;
+
+/** Planner instance: all state of one resumable plan, caller-owned, no pointers into caller
+ *  memory (it may be copied between calls). Fields are private; use the functions below. */
+typedef struct {
+    uint32_t magic;             /* set by a successful begin */
+    int32_t status;             /* GS_PENDING while running, else the final status */
+    int32_t stage;              /* gs_plan_stage_t */
+    uint32_t work_used, work_cap;
+    gs_plan_problem_t pb;
+    gs_plan_driver_t drv;
+    gs_plan_job_t job;
+    gs_plan_natural_req_t nat_req;
+    gs_plan_spin_req_t spin_req;
+    gs_plan_natural_out_t nat_out;
+    gs_plan_spin_out_t spin_out;
+} gs_planner_t;
+
+/** Start a natural-motion plan (same request and input statuses as gs_plan_natural); no heavy
+ *  work (validation and set-up only, at most a few dozen floating-point operations).
+ *  @param p    planner instance (caller-owned; overwritten)
+ *  @param req  request: inertia [kg m^2], attitudes (reference frame), T [s], w_max [rad/s], cone
+ *  @return GS_OK when started (then call gs_planner_resume), GS_ERR_NULL, or the input statuses
+ *          of gs_plan_natural; on error *p is left not started (gs_planner_resume then returns
+ *          GS_ERR_NOT_INIT). See docs/derivations.md §6. */
+gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req);
+
+/** Start a spin-repointing plan (full attitude, axis target / sail family, or v free).
+ *  @param p    planner instance (caller-owned; overwritten)
+ *  @param req  request (units as gs_plan_spin_req_t)
+ *  @return GS_OK when started, GS_ERR_NULL, or the input statuses of gs_plan_spin; on error
+ *          *p is left not started. See docs/derivations.md §6. */
+gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req);
+
+/** Spend at most `budget` work units on the plan (overshoot at most GS_PLAN_STEP_UNITS_MAX - 1).
+ *  @param p       a begun planner
+ *  @param budget  work units for this call, >= 1 (0 is GS_ERR_RANGE, no work)
+ *  @return GS_PENDING while unfinished; GS_OK when done and the final check passed (within
+ *          GS_PLAN_ANGLE_TOL); otherwise the final error (GS_ERR_RATE_LIMIT,
+ *          GS_ERR_NO_FEASIBLE_PLAN, GS_ERR_NO_CONVERGENCE, GS_ERR_WORK_CAP, GS_ERR_RANGE, ...).
+ *          Once final, further calls return the same status and do no work. GS_ERR_NULL,
+ *          GS_ERR_NOT_INIT for a planner never begun. See docs/derivations.md §6. */
+gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget);
+
+/** Progress of a plan, for telemetry.
+ *  @param p    planner (begun or not)
+ *  @param out  progress (written on GS_OK)
+ *  @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT for a planner never begun (*out untouched). */
+gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out);
+
+/** Result of a finished natural-motion plan.
+ *  @param p    planner
+ *  @param out  the plan (units as gs_plan_natural_out_t), written only on GS_OK
+ *  @return GS_OK when finished with GS_OK and begun by gs_planner_begin_natural; otherwise the
+ *          planner's status (GS_PENDING, the final error), GS_ERR_CONFIG for a spin plan,
+ *          GS_ERR_NOT_INIT, GS_ERR_NULL. */
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out);
+
+/** Result of a finished spin plan.
+ *  @param p    planner
+ *  @param out  the plan (units as gs_plan_spin_out_t), written only on GS_OK
+ *  @return as gs_planner_result_natural, GS_ERR_CONFIG for a natural plan. */
+gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out);
 
 /** Least-energy natural motion from q_i reaching q_f at T.
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) /

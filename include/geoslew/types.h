@@ -29,8 +29,10 @@ typedef float gs_real_t;
 /** Largest |branch| accepted by gs_quat_log. */
 #define GS_LOG_BRANCH_MAX 64
 
-/** Status of every fallible geoslew function: 0 is success, negatives are errors. */
+/** Status of every fallible geoslew function: 0 is success, negatives are errors, positive
+ *  (GS_PENDING) is resumable work still in progress. */
 typedef enum {
+    GS_PENDING = 1,                /**< resumable work not finished: call resume again (not an error) */
     GS_OK = 0,
     GS_ERR_NULL = -1,              /**< a required pointer argument is NULL */
     GS_ERR_NONFINITE = -2,         /**< an input is NaN or +-Inf, or a result overflowed */
@@ -45,7 +47,8 @@ typedef enum {
     GS_ERR_RATE_LIMIT = -11,       /**< rate bound too small for any solution */
     GS_ERR_CONFIG = -12,           /**< inconsistent configuration or unsupported option combination */
     GS_ERR_SENSOR = -13,           /**< sensor input rejected (non-finite, non-unit, stale) */
-    GS_ERR_DT = -14                /**< control period non-positive, too large or inconsistent */
+    GS_ERR_DT = -14,               /**< control period non-positive, too large or inconsistent */
+    GS_ERR_WORK_CAP = -15          /**< the documented work cap was reached before the work was done */
 } gs_status_t;
 
 /** Short constant description of a status; never NULL. */
