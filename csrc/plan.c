@@ -16,6 +16,12 @@
 #define PLAN_GOLDEN GS_R(0.38196601125010515)
 #define PLAN_AXIAL_DMIN GS_R(0.05)
 #define PLAN_VFREE_M_MAX 64
+/* units of the actions (plan.h, "work accounting") */
+#define PLAN_U_SCALAR 1u
+#define PLAN_U_COST 3u
+#define PLAN_U_BRANCHES 1u
+#define PLAN_U_BRACKET 2u
+#define PLAN_U_CONE 1u
 
 #define PLAN_NATURAL 1
 #define PLAN_SPIN 2
@@ -50,45 +56,6 @@ static gs_status_t plan_residual(plan_ctx_t *c, const gs_real_t a[3], gs_real_t 
 }
 
 /* Gauss-Newton on the full quaternion residual, forward-difference Jacobian, Cramer solve. */
-GS_NOINLINE static void plan_polish(plan_ctx_t *c, gs_real_t a[3])
-{
-    gs_real_t r[3], rp[3], Jm[3][3], best, h, det, d[3], trial[3], rt[3], nt;
-    uint32_t it, j;
-    if (plan_residual(c, a, c->b0, r) != GS_OK) { return; }
-    best = gsv_norm(r);
-    for (it = 0u; it < GS_PLAN_GN_MAX && best > PLAN_GN_TOL; ++it) {
-        c->iters += 1u;
-        h = GS_R(1.0e-3) * gsv_norm(a) + GS_R(1.0e-9);
-        for (j = 0u; j < 3u; ++j) {
-            gs_copy(a, trial, 3u);
-            trial[j] += h;
-            if (plan_residual(c, trial, c->b0, rp) != GS_OK) { return; }
-            Jm[0][j] = (rp[0] - r[0]) / h; Jm[1][j] = (rp[1] - r[1]) / h; Jm[2][j] = (rp[2] - r[2]) / h;
-        }
-        det = Jm[0][0] * (Jm[1][1] * Jm[2][2] - Jm[1][2] * Jm[2][1])
-            - Jm[0][1] * (Jm[1][0] * Jm[2][2] - Jm[1][2] * Jm[2][0])
-            + Jm[0][2] * (Jm[1][0] * Jm[2][1] - Jm[1][1] * Jm[2][0]);
-        if (!(gs_fabs(det) > GS_R(1.0e-30))) { return; }
-        /* Cramer: d = -J^-1 r */
-        d[0] = -(r[0] * (Jm[1][1] * Jm[2][2] - Jm[1][2] * Jm[2][1])
-               - Jm[0][1] * (r[1] * Jm[2][2] - Jm[1][2] * r[2])
-               + Jm[0][2] * (r[1] * Jm[2][1] - Jm[1][1] * r[2])) / det;
-        d[1] = -(Jm[0][0] * (r[1] * Jm[2][2] - Jm[1][2] * r[2])
-               - r[0] * (Jm[1][0] * Jm[2][2] - Jm[1][2] * Jm[2][0])
-               + Jm[0][2] * (Jm[1][0] * r[2] - r[1] * Jm[2][0])) / det;
-        d[2] = -(Jm[0][0] * (Jm[1][1] * r[2] - r[1] * Jm[2][1])
-               - Jm[0][1] * (Jm[1][0] * r[2] - r[1] * Jm[2][0])
-               + r[0] * (Jm[1][0] * Jm[2][1] - Jm[1][1] * Jm[2][0])) / det;
-        trial[0] = a[0] + d[0]; trial[1] = a[1] + d[1]; trial[2] = a[2] + d[2];
-        if (!gs_all_finite(trial, 3u) || plan_residual(c, trial, c->b0, rt) != GS_OK) { return; }
-        nt = gsv_norm(rt);
-        if (!(nt < best)) { return; }
-        gs_copy(trial, a, 3u);
-        gs_copy(rt, r, 3u);
-        best = nt;
-    }
-}
-
 /* ---- costs and bounds --------------------------------------------------------- */
 
 /* F2 of the spin-family member with rate vector a and spin rate b0: psi = -a_x,
@@ -132,6 +99,29 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
     }
 }
 
+/* |w(0)|^2 of the motion with rate vector a: the tie-break between plans of equal cost. */
+static gs_real_t plan_rate2(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    if (c->kind == PLAN_NATURAL) {
+        const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
+        return w1 * w1 + a[1] * a[1] + a[2] * a[2];
+    }
+    return b0 * b0 + a[1] * a[1] + a[2] * a[2];
+}
+
+/* A candidate of this cost beats the best so far: cheaper by more than ctol, or as cheap
+ * (within ctol) and gentler. */
+static gs_real_t plan_tol(const plan_ctx_t *c)
+{
+    return c->ctol + GS_R(1.0e-6) * c->best_cost;
+}
+
+static int32_t plan_better(const plan_ctx_t *c, gs_real_t cost, const gs_real_t a[3], gs_real_t b0)
+{
+    if (!c->have || cost < c->best_cost - plan_tol(c)) { return 1; }
+    return (cost <= c->best_cost + plan_tol(c) && plan_rate2(c, a, b0) < c->best_rate2) ? 1 : 0;
+}
+
 /* ---- attitude constraint ------------------------------------------------------ */
 
 static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t t)
@@ -140,59 +130,6 @@ static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t
     (void)gs_coning_eval(mot, t, q, 0);
     gsq_rotate(q, c->cone.boresight_B, d);
     return gsv_dot(d, c->cone.axis_R);
-}
-
-/* Worst margin [rad] to the cone over [0, T]: grid, then golden-section refinement around
- * the worst grid sample. Positive = constraint kept. */
-GS_NOINLINE static gs_real_t plan_cone_margin(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
-{
-    gs_coning_t mot;
-    gs_coning_stepper_t st;
-    gs_real_t q[4], d[3], g, worst, sgn, dt, lo, hi, x1, x2, g1, g2;
-    uint32_t k, kw, it;
-    if (c->cone.kind == GS_CONE_NONE) { return GS_R(0.0); }
-    if (plan_motion(c, a, b0, &mot) != GS_OK) { return -GS_PI; }
-    /* sgn*g is what must stay small: keep-out wants cos(angle) below cos_cone */
-    sgn = (c->cone.kind == GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
-    dt = c->T / (gs_real_t)(GS_PLAN_CHECK_POINTS - 1u);
-    if (gs_coning_stepper_init(&mot, GS_R(0.0), dt, &st) != GS_OK) { return -GS_PI; }
-    worst = -GS_R(2.0); kw = 0u;
-    for (k = 0u; k < GS_PLAN_CHECK_POINTS; ++k) {
-        if (gs_coning_stepper_next(&st, q, 0) != GS_OK) { return -GS_PI; }
-        gsq_rotate(q, c->cone.boresight_B, d);
-        g = sgn * gsv_dot(d, c->cone.axis_R);
-        if (g > worst) { worst = g; kw = k; }
-    }
-    c->evals += GS_PLAN_CHECK_POINTS;
-    lo = (kw > 0u) ? dt * (gs_real_t)(kw - 1u) : GS_R(0.0);
-    hi = gs_min(c->T, dt * (gs_real_t)(kw + 1u));
-    x1 = lo + PLAN_GOLDEN * (hi - lo); x2 = hi - PLAN_GOLDEN * (hi - lo);
-    g1 = sgn * cone_cos(c, &mot, x1); g2 = sgn * cone_cos(c, &mot, x2);
-    for (it = 0u; it < GS_PLAN_REFINE_MAX / 2u; ++it) {
-        if (g1 > g2) { hi = x2; x2 = x1; g2 = g1; x1 = lo + PLAN_GOLDEN * (hi - lo); g1 = sgn * cone_cos(c, &mot, x1); }
-        else { lo = x1; x1 = x2; g1 = g2; x2 = hi - PLAN_GOLDEN * (hi - lo); g2 = sgn * cone_cos(c, &mot, x2); }
-    }
-    c->evals += 2u + GS_PLAN_REFINE_MAX / 2u;
-    worst = gs_max(worst, gs_max(g1, g2));
-    /* angle margin: keep-out acos(g) - cone; keep-in cone - acos(-g') with g' = -g */
-    if (c->cone.kind == GS_CONE_KEEP_OUT) { return gs_acos(gs_clamp(worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone); }
-    return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
-}
-
-/* Offer a candidate rate vector: bound, cost, constraint (only if it would win). */
-static void plan_offer(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, int32_t n)
-{
-    gs_real_t cost, margin;
-    if (!plan_cost(c, a, b0, &cost)) { return; }
-    if (c->have && !(cost < c->best_cost)) { return; }
-    margin = plan_cone_margin(c, a, b0);
-    if (margin < GS_R(0.0)) { return; }
-    c->have = 1;
-    c->best_cost = cost;
-    gs_copy(a, c->best_a, 3u);
-    c->best_b0 = b0;
-    c->best_n = n;
-    c->best_margin = margin;
 }
 
 /* ---- the scalar equation ------------------------------------------------------ */
@@ -240,33 +177,6 @@ static void plan_rates(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t 
     a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
 }
 
-/* Illinois false position on h_n over [xa, xb] (ha, hb of opposite signs). */
-static gs_real_t plan_refine(plan_ctx_t *c, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb)
-{
-    gs_real_t x = xb, hx, th, sx;
-    int32_t side = 0;
-    uint32_t it;
-    if (hb == GS_R(0.0)) { return xb; }
-    for (it = 0u; it < GS_PLAN_REFINE_MAX; ++it) {
-        c->iters += 1u;
-        x = (ha * xb - hb * xa) / (ha - hb);
-        if (!(x > gs_min(xa, xb) && x < gs_max(xa, xb))) { x = GS_R(0.5) * (xa + xb); }
-        hx = plan_h(c, n, x, &th, &sx);
-        if (hx == GS_R(0.0)) { break; }
-        if ((hx > GS_R(0.0)) == (hb > GS_R(0.0))) {
-            xb = x; hb = hx;
-            if (side == -1) { ha *= GS_R(0.5); }
-            side = -1;
-        } else {
-            xa = x; ha = hx;
-            if (side == 1) { hb *= GS_R(0.5); }
-            side = 1;
-        }
-        if (gs_fabs(xb - xa) <= GS_R(4.0) * PLAN_EPS * (GS_R(1.0) + gs_fabs(x))) { break; }
-    }
-    return x;
-}
-
 /* Rate bound and cost estimated from a bracket by linear interpolation of s = T a_x and
  * |u| = |theta + 2 pi n| (no transcendental call): returns the estimated (|w| / w_max)^2
  * (spin: the larger of that and (|psi| / psi_max)^2); *cost is a natural-motion energy, or 0
@@ -299,239 +209,823 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
     return r2 / (c->w_max * c->w_max);
 }
 
-/* The exact solution at chi on branch n: polish it and offer it as the plan. */
-static void plan_take(plan_ctx_t *c, int32_t n, gs_real_t chi)
+/* Final check of the chosen plan (docs/derivations.md §6): the forward model re-evaluated at
+ * T must reach the target within GS_PLAN_ANGLE_TOL (axis target: the body-x pointing error),
+ * the rates must meet the bound, and every output must be finite; the result is written
+ * into the planner only then. */
+static gs_status_t plan_check(gs_planner_t *p)
 {
-    gs_real_t a[3];
-    plan_rates(c, n, chi, a);
-    plan_polish(c, a);
-    plan_offer(c, a, c->b0, n);
+    const plan_ctx_t *c = &p->pb;
+    gs_coning_t mot;
+    gs_real_t q_T[4], err, cost, bx[3], cr[3];
+    const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
+    gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
+    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, q_T, 0); }
+    if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
+    if (c->axis_target) {
+        gsq_rotate(q_T, ex, bx);
+        gsv_cross(bx, c->axis, cr);
+        err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
+    } else {
+        st = gs_quat_angle(q_T, c->qf, &err);
+        if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
+    }
+    if (!(err <= GS_PLAN_ANGLE_TOL) || !plan_cost(c, c->best_a, c->best_b0, &cost)) { return GS_ERR_NO_CONVERGENCE; }
+    if (c->kind == PLAN_NATURAL) {
+        gs_plan_natural_out_t o;
+        o.w0[0] = c->J[1] * c->best_a[0] / c->J[0];
+        o.w0[1] = c->best_a[1];
+        o.w0[2] = c->best_a[2];
+        gs_copy(q_T, o.q_T, 4u);
+        o.angle_error = err;
+        o.energy = c->best_cost;
+        o.cone_margin = c->best_margin;
+        o.roots_found = c->roots;
+        o.iterations = c->iters;
+        o.evaluations = c->evals;
+        o.branch = c->best_n;
+        if (!gs_all_finite(o.w0, 3u) || !gs_isfinite(o.energy) || !gs_isfinite(o.cone_margin) ||
+            !(o.energy >= GS_R(0.0))) {
+            return GS_ERR_NONFINITE;
+        }
+        p->nat_out = o;
+    } else {
+        gs_plan_spin_out_t o;
+        const gs_real_t F2 = plan_f2(c, c->best_a, c->best_b0);
+        o.v = c->best_b0;
+        o.zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
+        o.psi = -c->best_a[0];
+        o.beta = gs_atan2(c->best_a[1], c->best_a[2]);
+        gs_copy(q_T, o.q_T, 4u);
+        o.angle_error = err;
+        o.F2 = F2;
+        o.effort = plan_effort(c, c->best_a, c->best_b0, F2);
+        o.cone_margin = c->best_margin;
+        o.roots_found = c->roots;
+        o.iterations = c->iters;
+        o.evaluations = c->evals;
+        o.branch = c->best_n;
+        if (!gs_isfinite(o.v) || !gs_isfinite(o.zeta) || !gs_isfinite(o.psi) || !gs_isfinite(o.beta) ||
+            !gs_isfinite(o.F2) || !gs_isfinite(o.effort) || !gs_isfinite(o.cone_margin) || !(o.F2 >= GS_R(0.0))) {
+            return GS_ERR_NONFINITE;
+        }
+        p->spin_out = o;
+    }
+    return GS_OK;
 }
 
-/* A bracket [xa, xb] of h_n with its theta and s at both ends. Pass 0 counts roots inside
- * the bound and records the least estimated cost; pass 1 refines those whose estimated
- * cost is within the threshold. */
-static void plan_bracket(plan_ctx_t *c, int32_t pass, gs_real_t threshold, int32_t n,
-                         gs_real_t xa, gs_real_t ha, gs_real_t tha, gs_real_t sa,
-                         gs_real_t xb, gs_real_t hb, gs_real_t thb, gs_real_t sb)
+/* ---- the resumable engine ------------------------------------------------------
+ * Every action below does a bounded amount of work and returns the units it cost (plan.h,
+ * "work accounting"); gs_planner_resume runs actions until its budget is spent. The job
+ * (one candidate root) runs before the driver whenever it is active. */
+
+/* job steps */
+#define J_IDLE 0
+#define J_REFINE 1
+#define J_COUNT 2
+#define J_RATES 3
+#define J_GN_R0 4
+#define J_GN_COL 5
+#define J_GN_STEP 6
+#define J_OFFER 7
+#define J_CONE_INIT 8
+#define J_CONE_GRID 9
+#define J_CONE_G1 10
+#define J_CONE_G2 11
+#define J_CONE_GOLD 12
+
+/* driver steps */
+#define D_START 0
+#define D_SCAN_INIT 1
+#define D_SCAN_POINT 2
+#define D_SCAN_BRANCH 3
+#define D_BRACKET 4
+#define D_VERTEX 5
+#define D_SCAN_END 6
+#define D_AXIAL 7
+#define D_SPHERE 8
+#define D_FAM_INIT 9
+#define D_FAM_PICK 10
+#define D_FAM_GRID 11
+#define D_FAM_GOLD_INIT 12
+#define D_FAM_GOLD 13
+#define D_FAM_FINAL 14
+#define D_FAM_NEXT 15
+#define D_PT_RATES 16
+#define D_PT_COST 17
+#define D_FINISH 18
+#define D_CHECK 19
+
+/* family return points (after a family point was evaluated) */
+#define R_GRID 1
+#define R_GINIT1 2
+#define R_GINIT2 3
+#define R_GOLD_X1 4
+#define R_GOLD_X2 5
+#define R_FINAL 6
+
+#define PLAN_BIG GS_R(3.0e38)
+#define U1 1u
+
+static void job_idle(gs_plan_job_t *j) { j->step = J_IDLE; }
+
+/* Start the pipeline from a bracket [xa, xb] of h_n. */
+static void job_refine(gs_plan_job_t *j, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb,
+                       int32_t count_only)
+{
+    j->n = n; j->count_only = count_only;
+    j->xa = xa; j->ha = ha; j->xb = xb; j->hb = hb; j->x = xb;
+    j->side = 0; j->it = 0u;
+    j->step = (hb == GS_R(0.0)) ? (count_only ? J_COUNT : J_RATES) : J_REFINE;
+}
+
+/* Start at the polish of rate vector a (spin rate b0) on branch n. */
+static void job_polish(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_real_t b0)
+{
+    j->n = n; j->count_only = 0;
+    gs_copy(a, j->a, 3u); j->b0 = b0;
+    j->gn_it = 0u;
+    j->step = J_GN_R0;
+}
+
+static void job_offer(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_real_t b0)
+{
+    j->n = n; j->count_only = 0;
+    gs_copy(a, j->a, 3u); j->b0 = b0;
+    j->step = J_OFFER;
+}
+
+/* Cramer solve of the Gauss-Newton step d = -Jm^-1 r; 0 when Jm is singular. */
+static int32_t gn_solve(const gs_real_t Jm[3][3], const gs_real_t r[3], gs_real_t d[3])
+{
+    const gs_real_t det = Jm[0][0] * (Jm[1][1] * Jm[2][2] - Jm[1][2] * Jm[2][1])
+                        - Jm[0][1] * (Jm[1][0] * Jm[2][2] - Jm[1][2] * Jm[2][0])
+                        + Jm[0][2] * (Jm[1][0] * Jm[2][1] - Jm[1][1] * Jm[2][0]);
+    if (!(gs_fabs(det) > GS_R(1.0e-30))) { return 0; }
+    d[0] = -(r[0] * (Jm[1][1] * Jm[2][2] - Jm[1][2] * Jm[2][1])
+           - Jm[0][1] * (r[1] * Jm[2][2] - Jm[1][2] * r[2])
+           + Jm[0][2] * (r[1] * Jm[2][1] - Jm[1][1] * r[2])) / det;
+    d[1] = -(Jm[0][0] * (r[1] * Jm[2][2] - Jm[1][2] * r[2])
+           - r[0] * (Jm[1][0] * Jm[2][2] - Jm[1][2] * Jm[2][0])
+           + Jm[0][2] * (Jm[1][0] * r[2] - r[1] * Jm[2][0])) / det;
+    d[2] = -(Jm[0][0] * (Jm[1][1] * r[2] - r[1] * Jm[2][1])
+           - Jm[0][1] * (Jm[1][0] * r[2] - r[1] * Jm[2][0])
+           + r[0] * (Jm[1][0] * Jm[2][1] - Jm[1][1] * Jm[2][0])) / det;
+    return gs_all_finite(d, 3u);
+}
+
+static void plan_accept(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t margin)
+{
+    c->have = 1;
+    c->best_cost = j->cost;
+    gs_copy(j->a, c->best_a, 3u);
+    c->best_b0 = j->b0;
+    c->best_n = j->n;
+    c->best_margin = margin;
+    c->best_rate2 = plan_rate2(c, j->a, j->b0);
+}
+
+/* Angular margin [rad] of the worst sample sgn * cos(angle) = g (positive: constraint kept). */
+static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
+{
+    if (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) {
+        return gs_acos(gs_clamp(worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone);
+    }
+    return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
+}
+
+/* One action of the candidate pipeline. */
+GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
+{
+    gs_real_t th, sx, hx, rp[3], d[3], t[3], q[4], dv[3], g;
+    uint32_t i;
+    switch (j->step) {
+    case J_REFINE:
+        /* one Illinois false-position step on h_n over [xa, xb] */
+        c->iters += 1u;
+        j->x = (j->ha * j->xb - j->hb * j->xa) / (j->ha - j->hb);
+        if (!(j->x > gs_min(j->xa, j->xb) && j->x < gs_max(j->xa, j->xb))) { j->x = GS_R(0.5) * (j->xa + j->xb); }
+        hx = plan_h(c, j->n, j->x, &th, &sx);
+        j->it += 1u;
+        if (hx != GS_R(0.0)) {
+            if ((hx > GS_R(0.0)) == (j->hb > GS_R(0.0))) {
+                j->xb = j->x; j->hb = hx;
+                if (j->side == -1) { j->ha *= GS_R(0.5); }
+                j->side = -1;
+            } else {
+                j->xa = j->x; j->ha = hx;
+                if (j->side == 1) { j->hb *= GS_R(0.5); }
+                j->side = 1;
+            }
+        }
+        if (hx == GS_R(0.0) || j->it >= GS_PLAN_REFINE_MAX ||
+            gs_fabs(j->xb - j->xa) <= GS_R(4.0) * PLAN_EPS * (GS_R(1.0) + gs_fabs(j->x))) {
+            j->step = j->count_only ? J_COUNT : J_RATES;
+        }
+        return PLAN_U_SCALAR;
+    case J_COUNT:
+        /* near the rate bound: count the refined root exactly */
+        plan_rates(c, j->n, j->x, j->a);
+        if (plan_cost(c, j->a, c->b0, &j->cost)) { c->roots += 1u; }
+        job_idle(j);
+        return PLAN_U_SCALAR + PLAN_U_COST;
+    case J_RATES:
+        plan_rates(c, j->n, j->x, j->a);
+        j->b0 = c->b0;
+        j->gn_it = 0u;
+        j->step = J_GN_R0;
+        return PLAN_U_SCALAR;
+    case J_GN_R0:
+        /* Gauss-Newton on the full quaternion residual: residual at the start point */
+        if (plan_residual(c, j->a, j->b0, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD; }
+        j->best = gsv_norm(j->r);
+        j->col = 0u;
+        j->step = (j->best > PLAN_GN_TOL && GS_PLAN_GN_MAX > 0u) ? J_GN_COL : J_OFFER;
+        return GS_PLAN_UNITS_FORWARD;
+    case J_GN_COL:
+        /* one column of the forward-difference Jacobian */
+        if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
+        gs_copy(j->a, t, 3u);
+        t[j->col] += j->h;
+        if (plan_residual(c, t, j->b0, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD; }
+        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->h; }
+        j->col += 1u;
+        if (j->col >= 3u) { j->step = J_GN_STEP; }
+        return GS_PLAN_UNITS_FORWARD;
+    case J_GN_STEP:
+        j->step = J_OFFER;
+        if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
+        t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
+        if (!gs_all_finite(t, 3u) || plan_residual(c, t, j->b0, rp) != GS_OK) { return GS_PLAN_UNITS_FORWARD; }
+        g = gsv_norm(rp);
+        if (g < j->best) {
+            gs_copy(t, j->a, 3u);
+            gs_copy(rp, j->r, 3u);
+            j->best = g;
+            j->gn_it += 1u;
+            if (j->gn_it < GS_PLAN_GN_MAX && g > PLAN_GN_TOL) { j->col = 0u; j->step = J_GN_COL; }
+        }
+        return GS_PLAN_UNITS_FORWARD;
+    case J_OFFER:
+        /* bound and cost; the cone check only for a candidate that would win */
+        if (!plan_cost(c, j->a, j->b0, &j->cost) || !plan_better(c, j->cost, j->a, j->b0)) {
+            job_idle(j);
+        } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
+            plan_accept(c, j, GS_R(0.0));
+            job_idle(j);
+        } else {
+            j->step = J_CONE_INIT;
+        }
+        return PLAN_U_COST;
+    case J_CONE_INIT:
+        j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
+        j->dt = c->T / (gs_real_t)(GS_PLAN_CHECK_POINTS - 1u);
+        if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK ||
+            gs_coning_stepper_init(&j->mot, GS_R(0.0), j->dt, &j->stp) != GS_OK) {
+            job_idle(j);
+            return PLAN_U_SCALAR;
+        }
+        j->worst = -GS_R(2.0); j->kw = 0u; j->ck = 0u;
+        j->step = J_CONE_GRID;
+        return PLAN_U_SCALAR;
+    case J_CONE_GRID:
+        j->stp.mot = &j->mot;   /* the planner may have been copied since the last action */
+        for (i = 0u; i < GS_PLAN_CONE_CHUNK && j->ck < GS_PLAN_CHECK_POINTS; ++i) {
+            if (gs_coning_stepper_next(&j->stp, q, 0) != GS_OK) { job_idle(j); return PLAN_U_CONE; }
+            gsq_rotate(q, c->cone.boresight_B, dv);
+            g = j->sgn * gsv_dot(dv, c->cone.axis_R);
+            if (g > j->worst) { j->worst = g; j->kw = j->ck; }
+            j->ck += 1u;
+        }
+        c->evals += i;
+        if (j->ck >= GS_PLAN_CHECK_POINTS) {
+            j->lo = (j->kw > 0u) ? j->dt * (gs_real_t)(j->kw - 1u) : GS_R(0.0);
+            j->hi = gs_min(c->T, j->dt * (gs_real_t)(j->kw + 1u));
+            j->x1 = j->lo + PLAN_GOLDEN * (j->hi - j->lo); j->x2 = j->hi - PLAN_GOLDEN * (j->hi - j->lo);
+            j->step = J_CONE_G1;
+        }
+        return PLAN_U_CONE;
+    case J_CONE_G1:
+        j->g1 = j->sgn * cone_cos(c, &j->mot, j->x1);
+        c->evals += 1u;
+        j->step = J_CONE_G2;
+        return PLAN_U_SCALAR;
+    case J_CONE_G2:
+        j->g2 = j->sgn * cone_cos(c, &j->mot, j->x2);
+        c->evals += 1u;
+        j->cit = 0u;
+        j->step = J_CONE_GOLD;
+        return PLAN_U_SCALAR;
+    case J_CONE_GOLD:
+        /* golden section on the worst sample's neighbourhood */
+        if (j->g1 > j->g2) {
+            j->hi = j->x2; j->x2 = j->x1; j->g2 = j->g1; j->x1 = j->lo + PLAN_GOLDEN * (j->hi - j->lo);
+            j->g1 = j->sgn * cone_cos(c, &j->mot, j->x1);
+        } else {
+            j->lo = j->x1; j->x1 = j->x2; j->g1 = j->g2; j->x2 = j->hi - PLAN_GOLDEN * (j->hi - j->lo);
+            j->g2 = j->sgn * cone_cos(c, &j->mot, j->x2);
+        }
+        c->evals += 1u;
+        j->cit += 1u;
+        if (j->cit >= GS_PLAN_REFINE_MAX / 2u) {
+            const gs_real_t m = cone_margin_of(c, gs_max(j->worst, gs_max(j->g1, j->g2)));
+            if (m >= GS_R(0.0) && plan_better(c, j->cost, j->a, j->b0)) { plan_accept(c, j, m); }
+            job_idle(j);
+        }
+        return PLAN_U_SCALAR;
+    default:
+        job_idle(j);
+        return U1;
+    }
+}
+
+/* ---- driver: the h_n grid scan ---- */
+
+static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
+{
+    /* sizes validated in floating point by plan_check_size before these conversions */
+    const gs_real_t nbr = c->rot_max / GS_TWO_PI;
+    d->nlo = (int32_t)nbr + 1;
+    d->nhi = d->nlo - 1;
+    d->nlo = -d->nlo;
+    d->mmax = 0;
+    if (gs_fabs(c->b1) >= GS_R(1.0e-6)) {
+        const gs_real_t half = GS_R(0.5) * gs_fabs(c->b1) * c->s_max;
+        d->chi_lo = c->gamma - GS_R(0.5) * c->T * c->b0 - half;
+        d->npts = (uint32_t)(GS_R(2.0) * half / GS_TWO_PI * (gs_real_t)GS_PLAN_GRID_PER_TURN) + 8u;
+        d->dchi = GS_R(2.0) * half / (gs_real_t)(d->npts - 1u);
+    } else {
+        d->npts = 0u;
+        d->dchi = GS_R(0.0);
+        d->chi_lo = c->gamma - GS_R(0.5) * c->T * c->b0;
+    }
+}
+
+/* Bracket [xa, xb] of h_n with theta and s at both ends (plan_bracket of the one-shot
+ * planner): pass 0 counts roots inside the bound and records the least estimated cost (a
+ * near-bound root is refined to count it exactly); pass >= 1 refines those that can win. */
+static void scan_bracket(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j, int32_t n,
+                         gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb, gs_real_t ua, gs_real_t ub,
+                         gs_real_t sa, gs_real_t sb)
 {
     const gs_real_t lam = (hb == ha) ? GS_R(0.5) : ha / (ha - hb);
-    const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
     gs_real_t est;
-    const gs_real_t ratio = plan_estimate(c, lam, sa, sb, gs_fabs(tha + tn), gs_fabs(thb + tn), &est);
-    if (pass == 0) {
-        gs_real_t r2 = ratio;
+    const gs_real_t ratio = plan_estimate(c, lam, sa, sb, ua, ub, &est);
+    if (d->pass == 0) {
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
-            /* too close to the bound for the estimate: refine to count it exactly */
-            gs_real_t a[3], cost;
-            plan_rates(c, n, plan_refine(c, n, xa, ha, xb, hb), a);
-            r2 = plan_cost(c, a, c->b0, &cost) ? GS_R(0.0) : GS_R(2.0);
-        }
-        if (r2 <= GS_R(1.0)) {
+            job_refine(j, n, xa, ha, xb, hb, 1);
+        } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
         }
         return;
     }
-    /* 5% slack on the rate: the refined root decides (plan_offer checks the exact bound).
+    /* 5% slack on the rate: the refined root decides (the offer checks the exact bound).
      * Spin plans: est is a lower bound of F2, so a root that cannot beat the best so far
      * (5% margin for the interpolation) is not refined. */
-    if (ratio > GS_R(1.1025) || est > threshold) { return; }
+    if (ratio > GS_R(1.1025) || est > d->threshold) { return; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
-    plan_take(c, n, plan_refine(c, n, xa, ha, xb, hb));
+    job_refine(j, n, xa, ha, xb, hb, 0);
 }
 
-/* Scan every branch over the admissible chi interval and process each bracketed root. */
-static gs_status_t plan_scan(plan_ctx_t *c, int32_t pass, gs_real_t threshold)
+/* Branch tests at the current grid point, GS_PLAN_BRANCH_CHUNK at a time; a sign change or
+ * a vertex candidate ends the action (it is processed by the next one). */
+static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
 {
-    /* theta, f, s at the two previous grid points: h of any branch there is recomputed
-     * from them (bit-identical), so no per-branch history is stored */
-    gs_real_t chi_lo, chi_hi, step, chi, sc, cc, dsc, dcc, th, f, s, h, g, tmp, thp = GS_R(0.0), sp = GS_R(0.0);
-    gs_real_t thpp = GS_R(0.0), spp = GS_R(0.0), fp = GS_R(0.0), fpp = GS_R(0.0);
-    int32_t nlo, nhi, n, nb;
-    uint32_t npts, k;
-
-    nlo = (int32_t)gs_fabs(c->rot_max / GS_TWO_PI) + 1;
-    nhi = nlo - 1;
-    nlo = -nlo;
-    nb = nhi - nlo + 1;
-    if (nb > 2 * GS_PLAN_BRANCH_MAX + 1) { return GS_ERR_RANGE; }
-
-    if (gs_fabs(c->b1) < GS_R(1.0e-6)) {
-        /* phi does not depend on s (spherical inertia): chi is fixed, one root per branch */
-        chi = c->gamma - GS_R(0.5) * c->T * c->b0;
-        for (n = nlo; n <= nhi; ++n) {
-            if (pass == 0) { c->roots += 1u; } else { plan_take(c, n, chi); }
-        }
-        return GS_OK;
-    }
-
-    tmp = GS_R(0.5) * gs_fabs(c->b1) * c->s_max;
-    chi_lo = c->gamma - GS_R(0.5) * c->T * c->b0 - tmp;
-    chi_hi = chi_lo + GS_R(2.0) * tmp;
-    npts = (uint32_t)((chi_hi - chi_lo) / GS_TWO_PI * (gs_real_t)GS_PLAN_GRID_PER_TURN) + 8u;
-    if ((chi_hi - chi_lo) > GS_TWO_PI * (gs_real_t)GS_PLAN_GRID_MAX / (gs_real_t)GS_PLAN_GRID_PER_TURN ||
-        npts > GS_PLAN_GRID_MAX) {
-        return GS_ERR_RANGE;
-    }
-    step = (chi_hi - chi_lo) / (gs_real_t)(npts - 1u);
-    gs_sincos(chi_lo, &sc, &cc);
-    gs_sincos(step, &dsc, &dcc);
-    for (k = 0u; k < npts; ++k) {
-        chi = chi_lo + step * (gs_real_t)k;
-        if (k % 64u == 0u) { gs_sincos(chi, &sc, &cc); }  /* re-anchor the recurrence */
-        plan_base(c, chi, sc, cc, &th, &f, &s);
-        c->evals += 1u;
-        for (n = nlo; n <= nhi; ++n) {
-            const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
-            const gs_real_t hp = (thp + tn) * fp - sp;
-            h = (th + tn) * f - s;
-            if (k > 0u) {
-                const int32_t change = (hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0));
-                if (change) {
-                    if (c->roots >= GS_PLAN_ROOTS_MAX) { return GS_ERR_RANGE; }
-                    plan_bracket(c, pass, threshold, n, chi - step, hp, thp, sp, chi, h, th, s);
-                } else if (k > 1u) {
-                    const gs_real_t hpp = (thpp + tn) * fpp - spp;
-                    /* |h| has a local minimum at the previous point with no sign change on
-                     * either side: test the parabola's vertex for a hidden pair of roots */
-                    if (((hpp > GS_R(0.0)) == (hp > GS_R(0.0))) && gs_fabs(hp) < gs_fabs(hpp) && gs_fabs(hp) < gs_fabs(h)) {
-                        const gs_real_t den = hpp - GS_R(2.0) * hp + h;
-                        if (den != GS_R(0.0)) {
-                            const gs_real_t xv = (chi - step) + GS_R(0.5) * step * (hpp - h) / den;
-                            if (xv > chi - GS_R(2.0) * step && xv < chi) {
-                                gs_real_t thv, sv;
-                                g = plan_h(c, n, xv, &thv, &sv);
-                                if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
-                                    if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { return GS_ERR_RANGE; }
-                                    plan_bracket(c, pass, threshold, n, chi - GS_R(2.0) * step, hpp, thpp, spp, xv, g, thv, sv);
-                                    plan_bracket(c, pass, threshold, n, xv, g, thv, sv, chi, h, th, s);
-                                }
-                            }
+    int32_t i;
+    for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->n <= d->nhi; ++i) {
+        const int32_t n = d->n;
+        const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
+        const gs_real_t h = (d->th + tn) * d->f - d->s;
+        d->n += 1;
+        if (d->k > 0u) {
+            const gs_real_t hp = (d->thp + tn) * d->fp - d->sp;
+            if ((hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0))) {
+                if (c->roots + d->npend >= GS_PLAN_ROOTS_MAX) { return 0u; }
+                d->pend[0].n = n;
+                d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
+                d->pend[0].xb = d->chi; d->pend[0].hb = h;
+                d->npend = 1u; d->ipend = 0u;
+                d->step = D_BRACKET;
+                return PLAN_U_BRANCHES;
+            }
+            if (d->k > 1u) {
+                const gs_real_t hpp = (d->thpp + tn) * d->fpp - d->spp;
+                /* |h| has a local minimum at the previous point with no sign change on either
+                 * side: the parabola's vertex may hide a pair of roots (tested next action) */
+                if (((hpp > GS_R(0.0)) == (hp > GS_R(0.0))) && gs_fabs(hp) < gs_fabs(hpp) && gs_fabs(hp) < gs_fabs(h)) {
+                    const gs_real_t den = hpp - GS_R(2.0) * hp + h;
+                    if (den != GS_R(0.0)) {
+                        const gs_real_t xv = (d->chi - d->dchi) + GS_R(0.5) * d->dchi * (hpp - h) / den;
+                        if (xv > d->chi - GS_R(2.0) * d->dchi && xv < d->chi) {
+                            d->pend[0].n = n;
+                            d->pend[0].xa = d->chi - GS_R(2.0) * d->dchi; d->pend[0].ha = hpp;
+                            d->pend[0].xb = xv; d->pend[0].hb = hp;
+                            d->pend[1].n = n;
+                            d->pend[1].xa = xv; d->pend[1].xb = d->chi; d->pend[1].hb = h;
+                            d->step = D_VERTEX;
+                            return PLAN_U_BRANCHES;
                         }
                     }
                 }
             }
         }
-        thpp = thp; spp = sp; fpp = fp; thp = th; sp = s; fp = f;
+    }
+    if (d->n > d->nhi) {
+        gs_real_t tmp;
+        d->thpp = d->thp; d->spp = d->sp; d->fpp = d->fp;
+        d->thp = d->th; d->sp = d->s; d->fp = d->f;
         /* advance sin/cos of chi by one step */
-        tmp = sc * dcc + cc * dsc;
-        cc = cc * dcc - sc * dsc;
-        sc = tmp;
+        tmp = d->sc * d->dcc + d->cc * d->dsc;
+        d->cc = d->cc * d->dcc - d->sc * d->dsc;
+        d->sc = tmp;
+        d->k += 1u;
+        d->step = (d->k < d->npts) ? D_SCAN_POINT : D_SCAN_END;
     }
+    return PLAN_U_BRANCHES;
+}
 
-    /* near-axial targets: the smooth equation is steep there, so also try the axial roots */
-    if (pass == 1 && c->Dmin < PLAN_AXIAL_DMIN && gs_fabs(GS_R(1.0) + c->b1) > GS_R(1.0e-6)) {
-        int32_t m;
-        const int32_t mmax = (int32_t)(c->s_max * gs_fabs(GS_R(1.0) + c->b1) / GS_TWO_PI) + 2;
-        for (m = -mmax; m <= mmax && m <= GS_PLAN_BRANCH_MAX && m >= -GS_PLAN_BRANCH_MAX; ++m) {
-            gs_real_t a[3];
-            s = (GS_R(2.0) * c->gamma + GS_TWO_PI * (gs_real_t)m - c->T * c->b0) / (GS_R(1.0) + c->b1);
-            if (gs_fabs(s) > c->s_max) { continue; }
-            a[0] = s / c->T; a[1] = GS_R(0.0); a[2] = GS_R(0.0);
-            plan_polish(c, a);
-            plan_offer(c, a, c->b0, m);
+/* theta and s of h_n at a bracket end (recomputed: a bracket keeps only chi and h). */
+static void bracket_end(const plan_ctx_t *c, int32_t n, gs_real_t x, gs_real_t *u, gs_real_t *s)
+{
+    gs_real_t sc, cc, th, f;
+    gs_sincos(x, &sc, &cc);
+    plan_base(c, x, sc, cc, &th, &f, s);
+    *u = gs_fabs(th + GS_TWO_PI * (gs_real_t)n);
+}
+
+/* Distance of the interval [lo, hi] from 0. */
+static gs_real_t plan_dist0(gs_real_t lo, gs_real_t hi)
+{
+    return (lo > GS_R(0.0)) ? lo : ((hi < GS_R(0.0)) ? -hi : GS_R(0.0));
+}
+
+/* Branch of visiting index i: 0, -1, 1, -2, 2, ... */
+static int32_t plan_branch_of(int32_t i)
+{
+    return ((i % 2) == 0) ? (i / 2) : -((i + 1) / 2);
+}
+
+/* Lower bound of the family cost on branch n (and spin-rate index m, v free) from the ranges of
+ * |u| (theta in [0, 2 pi]), u_x (|u_x| <= |u|) and chi: F2 >= T z^2 min(g2^2, g3^2) with
+ * z >= |u|_min sqrt(1 - A^2) / T (docs/derivations.md §6); effort >= sqrt(T F2). PLAN_BIG when
+ * no member of the branch can meet the rate bound. */
+static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32_t n, int32_t m)
+{
+    const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
+    const gs_real_t umin = (n >= 0) ? tn : gs_max(-tn - GS_TWO_PI, GS_R(0.0));
+    const gs_real_t umax = gs_fabs(tn) + GS_TWO_PI;
+    const gs_real_t z = umin * d->zk / c->T;
+    gs_real_t glo2, glo3, ghi2, ghi3, g2, g3, f2, bl, bh;
+    if (c->v_free) {
+        /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [0, 2 pi); b0 = alpha + u_x / T */
+        const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
+        const gs_real_t alo = (GS_R(2.0) * (c->gamma - GS_TWO_PI - fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
+        const gs_real_t ahi = (GS_R(2.0) * (c->gamma + fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
+        const gs_real_t ux = c->A * umax / c->T;
+        bl = alo - ux; bh = ahi + ux;
+        /* g2 = J2 alpha + (J1 - J3) b0 = (J2 + J1 - J3) alpha + (J1 - J3) u_x / T, g3 likewise */
+        glo2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[2]) * ux;
+        ghi2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[2]) * ux;
+        glo3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[1]) * ux;
+        ghi3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[1]) * ux;
+        {
+            const gs_real_t bmin = (bl > GS_R(0.0)) ? bl : ((bh < GS_R(0.0)) ? -bh : GS_R(0.0));
+            if (bmin * bmin + z * z > c->w_max * c->w_max) { return PLAN_BIG; }
         }
+    } else {
+        /* alpha = v - u_x / T; g2 = (J2 + J1 - J3) v - J2 u_x / T, g3 = (J3 + J1 - J2) v - J3 u_x / T,
+         * with T |u_x| <= A |u| and, from the rate bound (T z)^2 = |u|^2 - (T u_x)^2 <= T^2 (w_max^2 - v^2),
+         * T |u_x| >= sqrt(umin^2 - T^2 (w_max^2 - v^2)) */
+        const gs_real_t uxhi = c->A * umax / c->T;
+        const gs_real_t r2 = umin * umin / (c->T * c->T) - (c->w_max * c->w_max - c->v * c->v);
+        const gs_real_t uxlo = (r2 > GS_R(0.0)) ? gs_sqrt(r2) : GS_R(0.0);
+        if (c->v * c->v + z * z > c->w_max * c->w_max || uxlo > uxhi) { return PLAN_BIG; }
+        g2 = gs_min(plan_dist0(d->gc2 * c->v - c->J[1] * uxhi, d->gc2 * c->v - c->J[1] * uxlo),
+                    plan_dist0(d->gc2 * c->v + c->J[1] * uxlo, d->gc2 * c->v + c->J[1] * uxhi));
+        g3 = gs_min(plan_dist0(d->gc3 * c->v - c->J[2] * uxhi, d->gc3 * c->v - c->J[2] * uxlo),
+                    plan_dist0(d->gc3 * c->v + c->J[2] * uxlo, d->gc3 * c->v + c->J[2] * uxhi));
+        f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
+        return c->effort ? gs_sqrt(c->T * f2) : f2;
     }
-    return GS_OK;
+    g2 = (glo2 > GS_R(0.0)) ? glo2 : ((ghi2 < GS_R(0.0)) ? -ghi2 : GS_R(0.0));
+    g3 = (glo3 > GS_R(0.0)) ? glo3 : ((ghi3 < GS_R(0.0)) ? -ghi3 : GS_R(0.0));
+    f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
+    return c->effort ? gs_sqrt(c->T * f2) : f2;
 }
 
-/* Two passes over the grid: count roots and find the least estimated cost, then refine
- * only the roots that can win (all of them for spin plans, or when a cone constraint may
- * reject the cheapest). The 10% margin covers the interpolation error of the estimate. */
-static gs_status_t plan_enumerate(plan_ctx_t *c)
-{
-    gs_status_t st;
-    gs_real_t threshold = GS_R(3.0e38);
-    c->est_min = GS_R(3.0e38);
-    st = plan_scan(c, 0, threshold);
-    if (st != GS_OK) { return st; }
-    if (c->kind == PLAN_NATURAL && c->cone.kind == GS_CONE_NONE) {
-        threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
-    }
-    st = plan_scan(c, 1, threshold);
-    if (st == GS_OK && !c->have && threshold < GS_R(3.0e38)) {
-        /* the estimate misled (should not happen): refine everything */
-        st = plan_scan(c, 1, GS_R(3.0e38));
-    }
-    return st;
-}
+/* Largest relative cost decrease the golden refinement is allowed to find below a family
+ * grid minimum: a branch whose grid minimum is above (1 + PLAN_FAM_SLACK) x best is not refined. */
+#define PLAN_FAM_SLACK GS_R(0.1)
 
-/* ---- continuum families (spin: axis target, or v free) -------------------------- */
-
-/* Cost over the one-parameter family at chi on branch n (and spin-rate index m for v free). */
-static int32_t plan_family_point(plan_ctx_t *c, int32_t n, int32_t m, int32_t v_free, gs_real_t chi,
-                                 gs_real_t a[3], gs_real_t *b0, gs_real_t *cost)
+/* One action of the driver. */
+GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
 {
-    plan_rates(c, n, chi, a);
-    c->evals += 1u;
-    /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m, with s = T a_x */
-    *b0 = v_free ? (GS_R(2.0) * (c->gamma - chi) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T + a[0] : c->v;
-    return plan_cost(c, a, *b0, cost);
-}
-
-static gs_status_t plan_family(plan_ctx_t *c, int32_t v_free)
-{
-    const gs_real_t step = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
-    int32_t nlo, nhi, n, m, mlo, mhi;
-    uint32_t k, it;
-    nlo = (int32_t)gs_fabs(c->rot_max / GS_TWO_PI) + 1;
-    nhi = nlo - 1;
-    nlo = -nlo;
-    if (nhi - nlo + 1 > 2 * GS_PLAN_BRANCH_MAX + 1) { return GS_ERR_RANGE; }
-    mlo = 0; mhi = 0;
-    if (v_free) {
-        mhi = (int32_t)((c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI)) + 1;
-        if (mhi > PLAN_VFREE_M_MAX) { return GS_ERR_RANGE; }
-        mlo = -mhi;
+    plan_ctx_t *c = &p->pb;
+    gs_plan_driver_t *d = &p->drv;
+    gs_plan_job_t *j = &p->job;
+    const gs_real_t fstep = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
+    switch (d->step) {
+    case D_START:
+        c->est_min = PLAN_BIG;
+        d->threshold = PLAN_BIG;
+        d->pass = 0;
+        d->npend = 0u;
+        if (c->mode == GS_PLAN_MODE_FAMILY || c->mode == GS_PLAN_MODE_VFREE) {
+            d->step = D_FAM_INIT;
+        } else {
+            scan_setup(c, d);
+            d->step = D_SCAN_INIT;
+        }
+        p->stage = (int32_t)GS_PLAN_STAGE_SCAN;
+        return U1;
+    case D_SCAN_INIT:
+        if (d->npts == 0u) {
+            /* phi does not depend on s (spherical inertia): chi is fixed, one root per branch */
+            d->n = d->nlo;
+            d->step = D_SPHERE;
+            return U1;
+        }
+        gs_sincos(d->chi_lo, &d->sc, &d->cc);
+        gs_sincos(d->dchi, &d->dsc, &d->dcc);
+        d->k = 0u;
+        d->step = D_SCAN_POINT;
+        return PLAN_U_SCALAR;
+    case D_SCAN_POINT:
+        d->chi = d->chi_lo + d->dchi * (gs_real_t)d->k;
+        if (d->k % 64u == 0u) { gs_sincos(d->chi, &d->sc, &d->cc); }  /* re-anchor the recurrence */
+        plan_base(c, d->chi, d->sc, d->cc, &d->th, &d->f, &d->s);
+        c->evals += 1u;
+        d->n = d->nlo;
+        d->step = D_SCAN_BRANCH;
+        return PLAN_U_SCALAR;
+    case D_SCAN_BRANCH: {
+        const uint32_t u = scan_branches(c, d);
+        if (u == 0u) { p->status = (int32_t)GS_ERR_RANGE; return U1; }   /* more than GS_PLAN_ROOTS_MAX roots */
+        return u;
     }
-    for (n = nlo; n <= nhi; ++n) {
-        for (m = mlo; m <= mhi; ++m) {
-            gs_real_t a[3], b0, cost, best = GS_R(0.0), chib = GS_R(0.0);
-            int32_t found = 0;
-            for (k = 0u; k < GS_PLAN_CONTINUUM_GRID; ++k) {
-                const gs_real_t chi = step * (gs_real_t)k;
-                if (plan_family_point(c, n, m, v_free, chi, a, &b0, &cost) && (!found || cost < best)) {
-                    best = cost; chib = chi; found = 1;
-                }
+    case D_VERTEX: {
+        /* evaluate h_n at the parabola's vertex: a sign change there splits two roots */
+        gs_real_t thv, sv;
+        const gs_real_t g = plan_h(c, d->pend[0].n, d->pend[0].xb, &thv, &sv);
+        const gs_real_t hp = d->pend[0].hb;
+        d->step = D_SCAN_BRANCH;
+        if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
+            if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { p->status = (int32_t)GS_ERR_RANGE; return PLAN_U_SCALAR; }
+            d->pend[0].hb = g;
+            d->pend[1].ha = g;
+            d->npend = 2u; d->ipend = 0u;
+            d->step = D_BRACKET;
+        }
+        return PLAN_U_SCALAR;
+    }
+    case D_BRACKET: {
+        const gs_plan_bracket_t *b = &d->pend[d->ipend];
+        gs_real_t ua, ub, sa, sb;
+        bracket_end(c, b->n, b->xa, &ua, &sa);
+        bracket_end(c, b->n, b->xb, &ub, &sb);
+        scan_bracket(c, d, j, b->n, b->xa, b->ha, b->xb, b->hb, ua, ub, sa, sb);
+        d->ipend += 1u;
+        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; }
+        return PLAN_U_BRACKET;
+    }
+    case D_SCAN_END:
+        if (d->pass == 0) {
+            if (c->kind == PLAN_NATURAL && c->cone.kind == (int32_t)GS_CONE_NONE) {
+                d->threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
             }
-            if (!found) { continue; }
-            c->roots += 1u;
+            d->pass = 1;
+            d->step = D_SCAN_POINT;
+        } else {
+            d->m = -GS_PLAN_BRANCH_MAX - 1;
+            d->step = D_AXIAL;
+        }
+        d->k = 0u;
+        gs_sincos(d->chi_lo, &d->sc, &d->cc);
+        p->stage = (int32_t)GS_PLAN_STAGE_REFINE;
+        return PLAN_U_SCALAR;
+    case D_AXIAL:
+        /* near-axial targets: the smooth equation is steep there, so also try the axial roots
+         * s = (2 gamma + 2 pi m - T b0) / (1 + b1), |m| <= min(mmax, GS_PLAN_BRANCH_MAX) */
+        if (d->m < -GS_PLAN_BRANCH_MAX) {
+            const gs_real_t k1 = gs_fabs(GS_R(1.0) + c->b1);
+            if (!(c->Dmin < PLAN_AXIAL_DMIN && k1 > GS_R(1.0e-6))) { d->mmax = -1; d->m = 0; return U1; }
             {
-                /* golden section on [chib - step, chib + step]; out-of-bound points rank last */
-                gs_real_t lo = chib - step, hi = chib + step, x1, x2, f1, f2;
-                x1 = lo + PLAN_GOLDEN * (hi - lo); x2 = hi - PLAN_GOLDEN * (hi - lo);
-                if (!plan_family_point(c, n, m, v_free, x1, a, &b0, &f1)) { f1 = GS_R(3.0e38); }
-                if (!plan_family_point(c, n, m, v_free, x2, a, &b0, &f2)) { f2 = GS_R(3.0e38); }
-                for (it = 0u; it < GS_PLAN_REFINE_MAX; ++it) {
-                    c->iters += 1u;
-                    if (f1 < f2) {
-                        hi = x2; x2 = x1; f2 = f1; x1 = lo + PLAN_GOLDEN * (hi - lo);
-                        if (!plan_family_point(c, n, m, v_free, x1, a, &b0, &f1)) { f1 = GS_R(3.0e38); }
-                    } else {
-                        lo = x1; x1 = x2; f1 = f2; x2 = hi - PLAN_GOLDEN * (hi - lo);
-                        if (!plan_family_point(c, n, m, v_free, x2, a, &b0, &f2)) { f2 = GS_R(3.0e38); }
-                    }
-                    if (hi - lo <= GS_R(8.0) * PLAN_EPS * (GS_R(1.0) + gs_fabs(lo))) { break; }
-                }
-                {
-                    const gs_real_t xb = (f1 < f2) ? x1 : x2;
-                    const gs_real_t fb = gs_min(f1, f2);
-                    gs_real_t xbest = (fb < best) ? xb : chib;
-                    if (plan_family_point(c, n, m, v_free, xbest, a, &b0, &cost)) {
-                        if (v_free) {
-                            c->b0 = b0;
-                            plan_polish(c, a);
-                        }
-                        plan_offer(c, a, b0, n);
-                    }
-                }
+                const gs_real_t mm = c->s_max * k1 / GS_TWO_PI + GS_R(2.0);
+                d->mmax = (mm < (gs_real_t)GS_PLAN_BRANCH_MAX) ? (int32_t)mm : GS_PLAN_BRANCH_MAX;
+            }
+            d->m = -d->mmax;
+            return U1;
+        }
+        if (d->m > d->mmax) {
+            if (d->pass == 1 && !c->have && d->threshold < PLAN_BIG) {
+                /* the estimate misled (should not happen): refine everything */
+                d->threshold = PLAN_BIG;
+                d->pass = 2;
+                d->step = D_SCAN_POINT;
+                d->k = 0u;
+                gs_sincos(d->chi_lo, &d->sc, &d->cc);
+                return U1;
+            }
+            d->step = D_FINISH;
+            return U1;
+        }
+        {
+            gs_real_t a[3];
+            const gs_real_t s = (GS_R(2.0) * c->gamma + GS_TWO_PI * (gs_real_t)d->m - c->T * c->b0) / (GS_R(1.0) + c->b1);
+            const int32_t m = d->m;
+            d->m += 1;
+            if (gs_fabs(s) <= c->s_max) {
+                a[0] = s / c->T; a[1] = GS_R(0.0); a[2] = GS_R(0.0);
+                job_polish(j, m, a, c->b0);
             }
         }
-    }
-    return GS_OK;
-}
+        return U1;
+    case D_SPHERE:
+        if (d->n > d->nhi) {
+            if (d->pass == 0) { d->pass = 1; d->n = d->nlo; p->stage = (int32_t)GS_PLAN_STAGE_REFINE; return U1; }
+            d->step = D_FINISH;
+            return U1;
+        }
+        if (d->pass == 0) {
+            c->roots += 1u;
+        } else {
+            j->x = d->chi_lo;
+            j->n = d->n;
+            j->count_only = 0;
+            j->step = J_RATES;
+        }
+        d->n += 1;
+        return U1;
 
+    /* ---- continuum families (axis target, or v free) ---- */
+    case D_FAM_INIT: {
+        const gs_real_t nbr = c->rot_max / GS_TWO_PI;
+        uint32_t i;
+        /* validated in floating point by plan_check_size */
+        d->nhi = (int32_t)nbr;
+        d->nlo = -d->nhi - 1;
+        d->mhi = 0;
+        if (c->v_free) {
+            const gs_real_t mh = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
+            d->mhi = (int32_t)mh + 1;
+        }
+        d->mlo = -d->mhi;
+        for (i = 0u; i < 33u; ++i) { d->done_bits[i] = 0u; }
+        d->zk = gs_sqrt(gs_max(GS_R(1.0) - c->A * c->A, GS_R(0.0)));
+        d->gc2 = c->J[1] + c->J[0] - c->J[2];
+        d->gc3 = c->J[2] + c->J[0] - c->J[1];
+        d->idx = 0; d->m = 0;
+        d->pick_idx = -1;
+        d->pick_lb = PLAN_BIG;
+        p->stage = (int32_t)GS_PLAN_STAGE_FAMILY;
+        d->step = D_FAM_PICK;
+        return U1;
+    }
+    case D_FAM_PICK: {
+        /* the next (n, m) to search, branches in the order n = 0, -1, 1, -2, 2, ... (|u| growing):
+         * axis target, the unvisited branch of least cost lower bound (GS_PLAN_BRANCH_CHUNK bounds
+         * per action), stopping when none can beat the best; v free, the next pair (m in the
+         * same order) whose bound can beat the best so far */
+        const int32_t nb = d->nhi - d->nlo + 1;
+        int32_t i;
+        if (c->v_free) {
+            const int32_t mb = 2 * d->mhi + 1;
+            for (i = 0; i < GS_PLAN_BRANCH_CHUNK; ++i) {
+                const int32_t n = plan_branch_of(d->idx), m = plan_branch_of(d->m);
+                gs_real_t lb;
+                if (d->idx >= nb) { d->step = D_FINISH; return PLAN_U_BRANCHES; }
+                lb = family_lb(c, d, n, m);
+                d->m += 1;
+                if (d->m >= mb) { d->m = 0; d->idx += 1; }
+                if (lb < PLAN_BIG && (!c->have || lb < c->best_cost - plan_tol(c))) {
+                    d->pick_n = n; d->pick_m = m;
+                    d->gk = 0u; d->found = 0;
+                    d->step = D_FAM_GRID;
+                    return PLAN_U_BRANCHES;
+                }
+            }
+            return PLAN_U_BRANCHES;
+        }
+        for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->idx < nb; ++i) {
+            const uint32_t bit = (uint32_t)d->idx;
+            if ((d->done_bits[bit >> 5u] & (1u << (bit & 31u))) == 0u) {
+                const gs_real_t lb = family_lb(c, d, plan_branch_of(d->idx), 0);
+                if (lb < d->pick_lb) { d->pick_lb = lb; d->pick_idx = d->idx; }
+            }
+            d->idx += 1;
+        }
+        if (d->idx >= nb) {
+            if (d->pick_idx < 0 || !(d->pick_lb < PLAN_BIG) || (c->have && !(d->pick_lb < c->best_cost - plan_tol(c)))) {
+                d->step = D_FINISH;   /* no unvisited branch can beat the best */
+            } else {
+                const uint32_t bit = (uint32_t)d->pick_idx;
+                d->done_bits[bit >> 5u] |= (1u << (bit & 31u));
+                d->pick_n = plan_branch_of(d->pick_idx);
+                d->pick_m = 0;
+                d->gk = 0u; d->found = 0;
+                d->step = D_FAM_GRID;
+            }
+        }
+        return PLAN_U_BRANCHES;
+    }
+    case D_FAM_GRID:
+        if (d->gk > 0u && d->pok && (!d->found || d->pcost < d->fbest)) {
+            d->fbest = d->pcost; d->chib = d->px; d->found = 1;
+        }
+        if (d->gk >= GS_PLAN_CONTINUUM_GRID) {
+            d->step = D_FAM_NEXT;
+            if (d->found) {
+                c->roots += 1u;
+                if (!c->have || d->fbest < (GS_R(1.0) + PLAN_FAM_SLACK) * c->best_cost + plan_tol(c)) { d->step = D_FAM_GOLD_INIT; }
+            }
+            return U1;
+        }
+        d->px = fstep * (gs_real_t)d->gk;
+        d->gk += 1u;
+        d->ret = R_GRID;
+        d->step = D_PT_RATES;
+        return U1;
+    case D_FAM_GOLD_INIT:
+        d->lo = d->chib - fstep; d->hi = d->chib + fstep;
+        d->x1 = d->lo + PLAN_GOLDEN * (d->hi - d->lo); d->x2 = d->hi - PLAN_GOLDEN * (d->hi - d->lo);
+        d->git = 0u;
+        d->px = d->x1; d->ret = R_GINIT1; d->step = D_PT_RATES;
+        return U1;
+    case D_FAM_GOLD:
+        /* golden section on [chib - step, chib + step]; out-of-bound points rank last */
+        if (d->git >= GS_PLAN_FAMILY_GOLDEN_MAX || d->hi - d->lo <= GS_R(8.0) * PLAN_EPS * (GS_R(1.0) + gs_fabs(d->lo))) {
+            const gs_real_t xb = (d->f1 < d->f2) ? d->x1 : d->x2;
+            d->px = (gs_min(d->f1, d->f2) < d->fbest) ? xb : d->chib;
+            d->ret = R_FINAL; d->step = D_PT_RATES;
+            return U1;
+        }
+        c->iters += 1u;
+        d->git += 1u;
+        if (d->f1 < d->f2) {
+            d->hi = d->x2; d->x2 = d->x1; d->f2 = d->f1; d->x1 = d->lo + PLAN_GOLDEN * (d->hi - d->lo);
+            d->px = d->x1; d->ret = R_GOLD_X1;
+        } else {
+            d->lo = d->x1; d->x1 = d->x2; d->f1 = d->f2; d->x2 = d->hi - PLAN_GOLDEN * (d->hi - d->lo);
+            d->px = d->x2; d->ret = R_GOLD_X2;
+        }
+        d->step = D_PT_RATES;
+        return U1;
+    case D_FAM_NEXT:
+        if (!c->v_free) { d->idx = 0; d->pick_idx = -1; d->pick_lb = PLAN_BIG; }
+        d->step = D_FAM_PICK;
+        return U1;
+    case D_PT_RATES:
+        /* a family point, part 1: the rates at chi = px on branch pick_n */
+        plan_rates(c, d->pick_n, d->px, d->pa);
+        c->evals += 1u;
+        /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m, with s = T a_x */
+        d->pb0 = c->v_free ? (GS_R(2.0) * (c->gamma - d->px) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)d->pick_m) / c->T + d->pa[0] : c->v;
+        d->step = D_PT_COST;
+        return PLAN_U_SCALAR;
+    case D_PT_COST:
+        /* part 2: bound and cost, then back to the caller */
+        d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
+        switch (d->ret) {
+        case R_GRID: d->step = D_FAM_GRID; break;
+        case R_GINIT1:
+            d->f1 = d->pok ? d->pcost : PLAN_BIG;
+            d->px = d->x2; d->ret = R_GINIT2; d->step = D_PT_RATES;
+            break;
+        case R_GINIT2:
+        case R_GOLD_X2:
+            d->f2 = d->pok ? d->pcost : PLAN_BIG;
+            d->step = D_FAM_GOLD;
+            break;
+        case R_GOLD_X1:
+            d->f1 = d->pok ? d->pcost : PLAN_BIG;
+            d->step = D_FAM_GOLD;
+            break;
+        default:
+            /* R_FINAL: offer the branch's best member (v free: polish it first) */
+            d->step = D_FAM_NEXT;
+            if (d->pok) {
+                if (c->v_free) { job_polish(j, d->pick_n, d->pa, d->pb0); }
+                else { job_offer(j, d->pick_n, d->pa, d->pb0); }
+            }
+            break;
+        }
+        return PLAN_U_COST;
+
+    /* ---- final check ---- */
+    case D_FINISH:
+        p->stage = (int32_t)GS_PLAN_STAGE_CHECK;
+        if (!c->have) {
+            p->status = (int32_t)((c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT);
+            return U1;
+        }
+        d->step = D_CHECK;
+        return U1;
+    default: /* D_CHECK */
+        p->status = (int32_t)plan_check(p);
+        return GS_PLAN_UNITS_FORWARD + PLAN_U_COST;
+    }
+}
 /* ---- set-up and validation ---------------------------------------------------- */
 
 static gs_status_t plan_unit3(const gs_real_t v[3], gs_real_t o[3])
@@ -579,22 +1073,14 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     return GS_OK;
 }
 
-/* Final check of the chosen plan: attitude reached and the error it leaves. */
-static gs_status_t plan_finish(plan_ctx_t *c, gs_real_t q_T[4])
-{
-    gs_coning_t mot;
-    gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, q_T, 0); }
-    return st;
-}
-
 /* Size checks of the searches, in floating point before any conversion to an integer (NaN
  * and Inf fail every compare): the branch count 2 floor(rot_max / 2 pi) + 2 of the scans and
  * families, the grid of the h_n scan, and the spin-rate indices of the v-free family. */
 static gs_status_t plan_check_size(const plan_ctx_t *c)
 {
     const gs_real_t nb = c->rot_max / GS_TWO_PI;
-    if (!(nb < (gs_real_t)GS_PLAN_BRANCH_MAX)) { return GS_ERR_RANGE; }
+    const int32_t nmax = (c->mode == GS_PLAN_MODE_FAMILY) ? GS_PLAN_FAMILY_BRANCH_MAX : GS_PLAN_BRANCH_MAX;
+    if (!(nb < (gs_real_t)nmax)) { return GS_ERR_RANGE; }
     if (c->mode == GS_PLAN_MODE_NATURAL || c->mode == GS_PLAN_MODE_SPIN) {
         const gs_real_t span = gs_fabs(c->b1) * c->s_max;
         if (!(span <= GS_TWO_PI * (gs_real_t)(GS_PLAN_GRID_MAX - 8u) / (gs_real_t)GS_PLAN_GRID_PER_TURN)) {
@@ -615,6 +1101,9 @@ static void planner_clear(gs_planner_t *p)
     p->stage = (int32_t)GS_PLAN_STAGE_IDLE;
     p->work_used = 0u;
     p->work_cap = 0u;
+    p->job.step = J_IDLE;
+    p->drv.step = D_START;
+    p->drv.npend = 0u;
 }
 
 gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req)
@@ -641,6 +1130,7 @@ gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_
     /* |w0| <= w_max bounds |c| = Js |a_x| / J1 and |a| <= w_max max(1, J1/Js) */
     c->s_max = c->T * c->w_max * req->J1 / req->Js;
     c->rot_max = c->T * c->w_max * gs_max(GS_R(1.0), req->J1 / req->Js);
+    c->ctol = GS_R(0.0);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
     p->nat_req = *req;
@@ -648,32 +1138,6 @@ gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_
     p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
     p->status = (int32_t)GS_PENDING;
     p->magic = PLANNER_MAGIC;
-    return GS_OK;
-}
-
-static gs_status_t planner_run_natural(gs_planner_t *p)
-{
-    plan_ctx_t *c = &p->pb;
-    gs_plan_natural_out_t *out = &p->nat_out;
-    gs_real_t q_T[4], err;
-    gs_status_t st = plan_enumerate(c);
-    if (st != GS_OK) { return st; }
-    if (!c->have) { return (c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
-    st = plan_finish(c, q_T);
-    if (st != GS_OK) { return st; }
-    st = gs_quat_angle(q_T, c->qf, &err);
-    if (st != GS_OK) { return st; }
-    out->w0[0] = c->J[1] * c->best_a[0] / c->J[0];
-    out->w0[1] = c->best_a[1];
-    out->w0[2] = c->best_a[2];
-    gs_copy(q_T, out->q_T, 4u);
-    out->angle_error = err;
-    out->energy = c->best_cost;
-    out->cone_margin = c->best_margin;
-    out->roots_found = c->roots;
-    out->iterations = c->iters;
-    out->evaluations = c->evals;
-    out->branch = c->best_n;
     return GS_OK;
 }
 
@@ -735,6 +1199,12 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     c->psi_max = c->w_max + (req->v_free ? c->w_max : gs_fabs(c->v)) * c->J[0] / gs_min(c->J[1], c->J[2]);
     c->s_max = c->T * c->psi_max;
     c->rot_max = c->T * gs_sqrt(c->psi_max * c->psi_max + c->w_max * c->w_max - c->v * c->v);
+    {
+        /* absolute part of the cost tie tolerance: 1e-10 of the scale T (J w_max^2)^2 of F2
+         * (effort: 1e-5 of T J w_max^2); plan_tol adds 1e-6 of the best cost */
+        const gs_real_t jw = gs_max(c->J[0], gs_max(c->J[1], c->J[2])) * c->w_max * c->w_max;
+        c->ctol = c->effort ? GS_R(1.0e-5) * c->T * jw : GS_R(1.0e-10) * c->T * jw * jw;
+    }
     c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
@@ -747,61 +1217,26 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     return GS_OK;
 }
 
-static gs_status_t planner_run_spin(gs_planner_t *p)
-{
-    plan_ctx_t *c = &p->pb;
-    gs_plan_spin_out_t *out = &p->spin_out;
-    gs_real_t q_T[4], err, bx[3], cr[3];
-    const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
-    gs_status_t st;
-    if (c->axis_target || c->v_free) {
-        st = plan_family(c, c->v_free);
-    } else {
-        st = plan_enumerate(c);
-    }
-    if (st != GS_OK) { return st; }
-    if (!c->have) { return (c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT; }
-    st = plan_finish(c, q_T);
-    if (st != GS_OK) { return st; }
-    if (c->axis_target) {
-        gsq_rotate(q_T, ex, bx);
-        gsv_cross(bx, c->axis, cr);
-        err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
-    } else {
-        st = gs_quat_angle(q_T, c->qf, &err);
-        if (st != GS_OK) { return st; }
-    }
-    out->v = c->best_b0;
-    out->zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
-    out->psi = -c->best_a[0];
-    out->beta = gs_atan2(c->best_a[1], c->best_a[2]);
-    gs_copy(q_T, out->q_T, 4u);
-    out->angle_error = err;
-    {
-        const gs_real_t F2 = plan_f2(c, c->best_a, c->best_b0);
-        out->F2 = F2;
-        out->effort = plan_effort(c, c->best_a, c->best_b0, F2);
-    }
-    out->cone_margin = c->best_margin;
-    out->roots_found = c->roots;
-    out->iterations = c->iters;
-    out->evaluations = c->evals;
-    out->branch = c->best_n;
-    return GS_OK;
-}
-
 gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget)
 {
-    gs_status_t st;
+    uint32_t spent = 0u;
     if (p == 0) { return GS_ERR_NULL; }
     if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
     if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
     if (budget == 0u) { return GS_ERR_RANGE; }
-    st = (p->pb.kind == PLAN_NATURAL) ? planner_run_natural(p) : planner_run_spin(p);
-    p->work_used = p->pb.evals;
-    p->status = (int32_t)st;
-    p->stage = (int32_t)GS_PLAN_STAGE_DONE;
-    return st;
+    /* spent <= work_used <= work_cap: no overflow whatever the budget */
+    while (spent < budget && p->status == (int32_t)GS_PENDING) {
+        uint32_t u;
+        if (p->work_used + GS_PLAN_STEP_UNITS_MAX > p->work_cap) {
+            p->status = (int32_t)GS_ERR_WORK_CAP;
+            break;
+        }
+        u = (p->job.step != J_IDLE) ? job_action(&p->pb, &p->job) : driver_action(p);
+        spent += u;
+        p->work_used += u;
+    }
+    if (p->status != (int32_t)GS_PENDING) { p->stage = (int32_t)GS_PLAN_STAGE_DONE; }
+    return (gs_status_t)p->status;
 }
 
 gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out)

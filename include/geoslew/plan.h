@@ -30,6 +30,9 @@
 #define GS_PLAN_GRID_PER_TURN 32u
 #define GS_PLAN_GRID_MAX 4096u
 #define GS_PLAN_BRANCH_MAX 128
+/** Largest |branch| of the continuum families (their branches are visited in order of a cost
+ *  lower bound, so most are never searched). */
+#define GS_PLAN_FAMILY_BRANCH_MAX 512
 #define GS_PLAN_ROOTS_MAX 512u
 #define GS_PLAN_REFINE_MAX 40u
 #define GS_PLAN_GN_MAX 4u
@@ -49,8 +52,10 @@
  * one unit costs on each core (measured under PIL, tests/test_pil_planner.py). */
 #define GS_PLAN_BRANCH_CHUNK 8
 #define GS_PLAN_CONE_CHUNK 4u
-#define GS_PLAN_UNITS_FORWARD 4u
-#define GS_PLAN_STEP_UNITS_MAX 4u
+#define GS_PLAN_UNITS_FORWARD 3u
+#define GS_PLAN_STEP_UNITS_MAX 6u
+/** Golden-section steps per family branch (from a bracket of two grid steps). */
+#define GS_PLAN_FAMILY_GOLDEN_MAX 24u
 #define GS_PLAN_UNIT_INSN_M4F 400u
 #define GS_PLAN_UNIT_INSN_M3 2000u
 /** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
@@ -194,7 +199,8 @@ typedef struct {
     gs_real_t cos_cone;
     int32_t have;
     gs_real_t est_min;
-    gs_real_t best_cost, best_a[3], best_b0, best_margin;
+    gs_real_t best_cost, best_a[3], best_b0, best_margin, best_rate2;
+    gs_real_t ctol;             /* costs closer than this tie (broken by the smaller |w|^2) */
     int32_t best_n;
     uint32_t roots, iters, evals;
 } gs_plan_problem_t;
@@ -205,36 +211,46 @@ typedef struct {
     int32_t n;
 } gs_plan_bracket_t;
 
-/** Private: one candidate's pipeline (refine -> rates -> polish -> offer with cone check). */
+/** Private: one candidate's pipeline (refine -> rates -> Gauss-Newton polish -> offer with
+ *  the cone check), one bounded action per call. */
 typedef struct {
-    int32_t step;
+    int32_t step;               /* 0: idle */
     int32_t n, count_only;
     gs_real_t xa, ha, xb, hb, x;
     int32_t side;
     uint32_t it;
     gs_real_t a[3], b0;
-    gs_real_t r[3], Jm[3][3], best, h, trial[3];
+    gs_real_t r[3], Jm[3][3], best, h;
     uint32_t gn_it, col;
     gs_real_t cost;
     gs_coning_t mot;
-    gs_coning_stepper_t stp;   /* stp.mot is re-pointed at mot on every resume */
+    gs_coning_stepper_t stp;    /* stp.mot is re-pointed at mot on every action */
     gs_real_t sgn, dt, worst, lo, hi, x1, x2, g1, g2;
     uint32_t ck, kw, cit;
 } gs_plan_job_t;
 
 /** Private: the driver loops (grid scan, axial roots, spherical branches, family search). */
 typedef struct {
-    int32_t step;
+    int32_t step, ret;
     int32_t pass;
     gs_real_t threshold;
-    int32_t nlo, nhi, n, m, mlo, mhi;
+    int32_t nlo, nhi, n, m, mlo, mhi, mmax;
     uint32_t npts, k;
-    gs_real_t chi_lo, step_chi, chi, sc, cc, dsc, dcc;
+    gs_real_t chi_lo, dchi, chi, sc, cc, dsc, dcc;
     gs_real_t th, f, s, thp, sp, fp, thpp, spp, fpp;
     gs_plan_bracket_t pend[2];
-    uint32_t npend;
-    gs_real_t fam_best, fam_chib, fam_lb;
-    int32_t fam_found;
+    uint32_t npend, ipend;
+    /* family search */
+    uint32_t done_bits[33];     /* branches visited (axis target), by visiting index */
+    int32_t idx, pick_idx;
+    int32_t pick_n, pick_m;
+    gs_real_t pick_lb;
+    gs_real_t lo, hi, x1, x2, f1, f2, fbest, chib;
+    uint32_t gk, git;
+    int32_t found;
+    gs_real_t px, pa[3], pb0, pcost;
+    int32_t pok;
+    gs_real_t zk, gc2, gc3;     /* lower-bound constants */
 } gs_plan_driver_t;
 
 /** Planner instance: all state of one resumable plan, caller-owned, no pointers into caller
