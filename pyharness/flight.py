@@ -158,13 +158,21 @@ class Binding:
     def plan_natural(self, J1: float, Js: float, q_i: ArrayLike, q_f: ArrayLike, T: float,
                      w_max: float, cone: "Cone | None" = None) -> dict[str, Any]:
         """Least-energy natural motion reaching q_f at T (see include/geoslew/plan.h)."""
+        req = self._natural_req(J1, Js, q_i, q_f, T, w_max, cone)
+        out = self.ffi.new("gs_plan_natural_out_t *")
+        self.call("gs_plan_natural", req, out)
+        return self._natural_out(out)
+
+    def _natural_req(self, J1: float, Js: float, q_i: ArrayLike, q_f: ArrayLike, T: float,
+                     w_max: float, cone: "Cone | None" = None) -> Any:
         req = self.ffi.new("gs_plan_natural_req_t *")
         req.J1, req.Js, req.T, req.w_max = J1, Js, T, w_max
         req.q_i = list(self.array(q_i, 4))
         req.q_f = list(self.array(q_f, 4))
         self._cone(req.cone, cone)
-        out = self.ffi.new("gs_plan_natural_out_t *")
-        self.call("gs_plan_natural", req, out)
+        return req
+
+    def _natural_out(self, out: Any) -> dict[str, Any]:
         return {
             "w0": np.array(list(out.w0)), "q_T": np.array(list(out.q_T)),
             "angle_error_rad": float(out.angle_error), "energy_J": float(out.energy),
@@ -178,6 +186,15 @@ class Binding:
                   w_end: ArrayLike = (0.0, 0.0, 0.0)) -> dict[str, Any]:
         """Least-F2 spin-repointing plan; v=None frees the spin rate; axis= for a sail target;
         cost="effort" minimises sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)|."""
+        req = self._spin_req(J, v, q_i, T, w_max, q_f, axis, cone, cost, w_start, w_end)
+        out = self.ffi.new("gs_plan_spin_out_t *")
+        self.call("gs_plan_spin", req, out)
+        return self._spin_out(out)
+
+    def _spin_req(self, J: ArrayLike, v: float | None, q_i: ArrayLike, T: float, w_max: float,
+                  q_f: ArrayLike | None = None, axis: ArrayLike | None = None,
+                  cone: "Cone | None" = None, cost: str = "F2", w_start: ArrayLike = (0.0, 0.0, 0.0),
+                  w_end: ArrayLike = (0.0, 0.0, 0.0)) -> Any:
         if cost not in ("F2", "effort"):
             raise ValueError(f"cost must be F2 or effort, not {cost!r}")
         if (q_f is None) == (axis is None):
@@ -199,8 +216,9 @@ class Binding:
         req.cost = self.lib.GS_PLAN_COST_EFFORT if cost == "effort" else self.lib.GS_PLAN_COST_F2
         req.w_start = list(self.array(w_start, 3))
         req.w_end = list(self.array(w_end, 3))
-        out = self.ffi.new("gs_plan_spin_out_t *")
-        self.call("gs_plan_spin", req, out)
+        return req
+
+    def _spin_out(self, out: Any) -> dict[str, Any]:
         return {
             "v": float(out.v), "zeta": float(out.zeta), "psi": float(out.psi), "beta": float(out.beta),
             "q_T": np.array(list(out.q_T)), "angle_error_rad": float(out.angle_error), "F2": float(out.F2),
@@ -208,6 +226,19 @@ class Binding:
             "cone_margin_rad": float(out.cone_margin), "roots_found": int(out.roots_found),
             "iterations": int(out.iterations), "evaluations": int(out.evaluations), "branch": int(out.branch),
         }
+
+    # -- resumable planner (gs_planner_*) -----------------------------------------------------
+    def planner_natural(self, *args: Any, **kw: Any) -> "Planner":
+        """A begun natural-motion planner (arguments as plan_natural); raises on a bad request."""
+        p = Planner(self, "natural")
+        self.call("gs_planner_begin_natural", p.ptr, self._natural_req(*args, **kw))
+        return p
+
+    def planner_spin(self, *args: Any, **kw: Any) -> "Planner":
+        """A begun spin planner (arguments as plan_spin); raises on a bad request."""
+        p = Planner(self, "spin")
+        self.call("gs_planner_begin_spin", p.ptr, self._spin_req(*args, **kw))
+        return p
 
 
     # -- tracking law and flight module (track.h, fsw.h) -------------------------
@@ -388,3 +419,40 @@ FLOAT = Binding(_geoslew_f, np.float32)
 #: float32 with GS_SOFT_KERNELS: the integer math and stepper kernels that Cortex-M3 runs
 SOFT = Binding(_geoslew_s, np.float32)
 DOUBLE = Binding(_geoslew_d, np.float64)
+
+
+class Planner:
+    """Thin wrapper of a caller-owned gs_planner_t (include/geoslew/plan.h): `resume(budget)`
+    returns the status name ("GS_PENDING" until done), `progress()` the telemetry, `result()`
+    the plan dict of plan_natural / plan_spin (raises GeoslewError unless finished with GS_OK),
+    `run(budget)` resumes until final and returns the number of calls."""
+
+    def __init__(self, binding: Binding, kind: str) -> None:
+        self.b = binding
+        self.kind = kind
+        self.ptr = binding.ffi.new("gs_planner_t *")
+
+    def resume(self, budget: int) -> str:
+        return self.b.status_name(int(self.b.lib.gs_planner_resume(self.ptr, int(budget))))
+
+    def run(self, budget: int, max_calls: int = 100_000_000) -> int:
+        n = 0
+        while n < max_calls and self.resume(budget) == "GS_PENDING":
+            n += 1
+        return n + 1
+
+    def progress(self) -> dict[str, int]:
+        out = self.b.ffi.new("gs_plan_progress_t *")
+        self.b.check("gs_planner_progress", self.b.lib.gs_planner_progress(self.ptr, out))
+        return {"work_used": int(out.work_used), "work_cap": int(out.work_cap), "stage": int(out.stage),
+                "roots": int(out.roots)}
+
+    def result(self) -> dict[str, Any]:
+        if self.kind == "natural":
+            out = self.b.ffi.new("gs_plan_natural_out_t *")
+            self.b.call("gs_planner_result_natural", self.ptr, out)
+            return self.b._natural_out(out)
+        out = self.b.ffi.new("gs_plan_spin_out_t *")
+        self.b.call("gs_planner_result_spin", self.ptr, out)
+        return self.b._spin_out(out)
+

@@ -435,8 +435,8 @@ class Target:
 
     def _cone(self, cone: Any) -> dict[str, Any]:
         if cone is None:
-            return {"kind": "GS_CONE_NONE"}
-        return {"kind": "GS_CONE_KEEP_OUT" if cone.kind == "keep-out" else "GS_CONE_KEEP_IN",
+            return {"kind": 0}  # gs_cone_t.kind is an int32_t (gs_cone_kind_t values)
+        return {"kind": 1 if cone.kind == "keep-out" else 2,
                 "boresight_B": list(cone.boresight_B), "axis_R": list(cone.axis_R),
                 "half_angle": float(cone.half_angle_rad)}
 
@@ -458,9 +458,9 @@ class Target:
         req: dict[str, Any] = {"J": list(J), "v": 0.0 if v is None else v, "v_free": 1 if v is None else 0,
                                "q_i": list(q_i), "T": T, "w_max": w_max, "cone": self._cone(cone)}
         if axis is not None:
-            req.update(target="GS_TARGET_AXIS", axis_R=list(axis), q_f=[1.0, 0.0, 0.0, 0.0])
+            req.update(target=1, axis_R=list(axis), q_f=[1.0, 0.0, 0.0, 0.0])  # GS_TARGET_AXIS
         else:
-            req.update(target="GS_TARGET_ATTITUDE", q_f=list(q_f))  # type: ignore[arg-type]
+            req.update(target=0, q_f=list(q_f))  # type: ignore[arg-type]  # GS_TARGET_ATTITUDE
         self.run("gs_plan_spin", "GS_TGT_PLAN_SPIN", {"u.plan_spin.req": req})
         o = self.read("u.plan_spin.out")
         return {"v": o["v"], "zeta": o["zeta"], "psi": o["psi"], "beta": o["beta"], "q_T": o["q_T"],
@@ -468,6 +468,53 @@ class Target:
                 "roots_found": o["roots_found"], "iterations": o["iterations"],
                 "evaluations": o["evaluations"], "branch": o["branch"]}
 
+
+    # -- resumable planner (gs_planner_*; the image's own gs_planner_t) -----------------------
+    def planner_begin_natural(self, J1: float, Js: float, q_i: Sequence[float], q_f: Sequence[float], T: float,
+                              w_max: float, cone: Any = None) -> int:
+        """gs_planner_begin_natural; returns the status (no exception)."""
+        return self.call("GS_TGT_PLANNER_BEGIN_NATURAL", {"u.plan_natural.req": {
+            "J1": J1, "Js": Js, "q_i": list(q_i), "q_f": list(q_f), "T": T, "w_max": w_max,
+            "cone": self._cone(cone)}})
+
+    def planner_begin_spin(self, J: Sequence[float], v: float | None, q_i: Sequence[float], T: float, w_max: float,
+                           q_f: Sequence[float] | None = None, axis: Sequence[float] | None = None,
+                           cone: Any = None, cost: int = 0, w_start: Sequence[float] = (0.0, 0.0, 0.0),
+                           w_end: Sequence[float] = (0.0, 0.0, 0.0)) -> int:
+        """gs_planner_begin_spin; returns the status (no exception)."""
+        req: dict[str, Any] = {"J": list(J), "v": 0.0 if v is None else v, "v_free": 1 if v is None else 0,
+                               "q_i": list(q_i), "T": T, "w_max": w_max, "cone": self._cone(cone), "cost": cost,
+                               "w_start": list(w_start), "w_end": list(w_end)}
+        if axis is not None:
+            req.update(target=1, axis_R=list(axis), q_f=[1.0, 0.0, 0.0, 0.0])  # GS_TARGET_AXIS
+        else:
+            req.update(target=0, q_f=list(q_f))  # type: ignore[arg-type]  # GS_TARGET_ATTITUDE
+        return self.call("GS_TGT_PLANNER_BEGIN_SPIN", {"u.plan_spin.req": req})
+
+    def planner_resume(self, budget: int) -> tuple[int, dict[str, Any]]:
+        """One gs_planner_resume call: (status, progress); self.last has its CallStats."""
+        st = self.call("GS_TGT_PLANNER_RESUME", {"u.planner_resume.budget": int(budget)})
+        return st, self.read("u.planner_resume.progress")
+
+    def planner_run(self, budget: int, max_calls: int = 10_000_000) -> dict[str, Any]:
+        """Resume with `budget` until the plan is final: status, calls, total and worst-call
+        instructions, work used, and the worst instructions per unit of one call."""
+        calls = total = worst = 0
+        per_unit = 0.0
+        used = 0
+        st, prog = 1, {}
+        while st == 1 and calls < max_calls:
+            st, prog = self.planner_resume(budget)
+            calls += 1
+            n = self.last.instructions
+            total += n
+            worst = max(worst, n)
+            du = int(prog["work_used"]) - used
+            used = int(prog["work_used"])
+            if du > 0:
+                per_unit = max(per_unit, n / du)
+        return {"status": st, "calls": calls, "total_instructions": total, "worst_call_instructions": worst,
+                "work_used": used, "work_cap": int(prog.get("work_cap", 0)), "worst_instructions_per_unit": per_unit}
 
     # -- tracking law and flight module ----------------------------------------------------
     def track_init(self, J: Sequence[float], k_w: float, k_q: float, u_max: float, du_max: float,

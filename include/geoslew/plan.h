@@ -56,8 +56,8 @@
 #define GS_PLAN_STEP_UNITS_MAX 6u
 /** Golden-section steps per family branch (from a bracket of two grid steps). */
 #define GS_PLAN_FAMILY_GOLDEN_MAX 24u
-#define GS_PLAN_UNIT_INSN_M4F 400u
-#define GS_PLAN_UNIT_INSN_M3 2000u
+#define GS_PLAN_UNIT_INSN_M4F 2500u
+#define GS_PLAN_UNIT_INSN_M3 20500u
 /** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
  *  GS_ERR_WORK_CAP. */
 #define GS_PLAN_CAP_NATURAL 200000u

@@ -39,7 +39,12 @@ typedef enum {
     GS_TGT_FSW_RESET = 12,      /**< gs_fsw_reset */
     GS_TGT_FSW_COMMAND = 13,    /**< in fsw_command -> gs_fsw_command */
     GS_TGT_FSW_STEP = 14,       /**< fsw_step.in -> fsw_step.out: gs_fsw_step (one control cycle) */
-    GS_TGT_CMD_COUNT = 15
+    GS_TGT_PLANNER_BEGIN_NATURAL = 15, /**< plan_natural.req -> gs_planner_begin_natural into the image's planner */
+    GS_TGT_PLANNER_BEGIN_SPIN = 16,    /**< plan_spin.req -> gs_planner_begin_spin */
+    GS_TGT_PLANNER_RESUME = 17,        /**< planner_resume.budget -> gs_planner_resume, then .progress */
+    GS_TGT_PLANNER_RESULT_NATURAL = 18,/**< -> plan_natural.out (gs_planner_result_natural) */
+    GS_TGT_PLANNER_RESULT_SPIN = 19,   /**< -> plan_spin.out (gs_planner_result_spin) */
+    GS_TGT_CMD_COUNT = 20
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -78,6 +83,11 @@ typedef struct {
     gs_fsw_out_t out;
 } gs_tgt_fsw_step_t;
 
+typedef struct {
+    uint32_t budget;              /**< in: work units for this call */
+    gs_plan_progress_t progress;  /**< out: progress after the call */
+} gs_tgt_planner_resume_t;
+
 typedef union {
     gs_natural_cfg_t natural_init;
     gs_spin_cfg_t spin_init;
@@ -90,6 +100,7 @@ typedef union {
     gs_fsw_cfg_t fsw_init;
     gs_fsw_cmd_t fsw_command;
     gs_tgt_fsw_step_t fsw_step;
+    gs_tgt_planner_resume_t planner_resume;
 } gs_tgt_io_t;
 
 typedef struct {

@@ -10,6 +10,7 @@ static gs_spin_t g_spin;
 static gs_coning_stepper_t g_stepper;
 static gs_track_t g_track;
 static gs_fsw_t g_fsw;
+static gs_planner_t g_planner;
 
 int main(void);
 
@@ -65,6 +66,22 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         break;
     case GS_TGT_FSW_STEP:
         st = gs_fsw_step(&g_fsw, &io->fsw_step.in, &io->fsw_step.out);
+        break;
+    case GS_TGT_PLANNER_BEGIN_NATURAL:
+        st = gs_planner_begin_natural(&g_planner, &io->plan_natural.req);
+        break;
+    case GS_TGT_PLANNER_BEGIN_SPIN:
+        st = gs_planner_begin_spin(&g_planner, &io->plan_spin.req);
+        break;
+    case GS_TGT_PLANNER_RESUME:
+        st = gs_planner_resume(&g_planner, io->planner_resume.budget);
+        (void)gs_planner_progress(&g_planner, &io->planner_resume.progress);
+        break;
+    case GS_TGT_PLANNER_RESULT_NATURAL:
+        st = gs_planner_result_natural(&g_planner, &io->plan_natural.out);
+        break;
+    case GS_TGT_PLANNER_RESULT_SPIN:
+        st = gs_planner_result_spin(&g_planner, &io->plan_spin.out);
         break;
     case GS_TGT_CMD_COUNT:
     default:
