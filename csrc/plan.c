@@ -20,7 +20,6 @@
 #define PLAN_U_SCALAR 1u
 #define PLAN_U_COST 3u
 #define PLAN_U_BRANCHES 1u
-#define PLAN_U_BRACKET 2u
 #define PLAN_U_CONE 1u
 
 #define PLAN_NATURAL 1
@@ -70,7 +69,7 @@ static gs_real_t plan_f2(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
 static gs_real_t plan_effort(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t F2)
 {
     gs_real_t s, co, d[3], e0, e1;
-    gs_sincos((b0 - a[0]) * c->T, &s, &co);
+    gs_sincos(gs_reduce_2pi((b0 - a[0]) * c->T), &s, &co);
     d[0] = c->J[0] * (b0 - c->w_start[0]); d[1] = c->J[1] * (a[1] - c->w_start[1]); d[2] = c->J[2] * (a[2] - c->w_start[2]);
     e0 = gsv_norm(d);
     d[0] = c->J[0] * (b0 - c->w_end[0]);
@@ -213,31 +212,38 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
  * T must reach the target within GS_PLAN_ANGLE_TOL (axis target: the body-x pointing error),
  * the rates must meet the bound, and every output must be finite; the result is written
  * into the planner only then. */
-static gs_status_t plan_check(gs_planner_t *p)
+static gs_status_t plan_check_forward(gs_planner_t *p)
 {
     const plan_ctx_t *c = &p->pb;
+    gs_plan_driver_t *d = &p->drv;
     gs_coning_t mot;
-    gs_real_t q_T[4], err, cost, bx[3], cr[3];
+    gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, q_T, 0); }
+    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, d->qT, 0); }
     if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
     if (c->axis_target) {
-        gsq_rotate(q_T, ex, bx);
+        gsq_rotate(d->qT, ex, bx);
         gsv_cross(bx, c->axis, cr);
-        err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
+        d->err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
     } else {
-        st = gs_quat_angle(q_T, c->qf, &err);
+        st = gs_quat_angle(d->qT, c->qf, &d->err);
         if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
     }
-    if (!(err <= GS_PLAN_ANGLE_TOL) || !plan_cost(c, c->best_a, c->best_b0, &cost)) { return GS_ERR_NO_CONVERGENCE; }
+    return (d->err <= GS_PLAN_ANGLE_TOL) ? GS_OK : GS_ERR_NO_CONVERGENCE;
+}
+
+static gs_status_t plan_check_outputs(gs_planner_t *p)
+{
+    const plan_ctx_t *c = &p->pb;
+    const gs_plan_driver_t *d = &p->drv;
     if (c->kind == PLAN_NATURAL) {
         gs_plan_natural_out_t o;
         o.w0[0] = c->J[1] * c->best_a[0] / c->J[0];
         o.w0[1] = c->best_a[1];
         o.w0[2] = c->best_a[2];
-        gs_copy(q_T, o.q_T, 4u);
-        o.angle_error = err;
+        gs_copy(d->qT, o.q_T, 4u);
+        o.angle_error = d->err;
         o.energy = c->best_cost;
         o.cone_margin = c->best_margin;
         o.roots_found = c->roots;
@@ -256,8 +262,8 @@ static gs_status_t plan_check(gs_planner_t *p)
         o.zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
         o.psi = -c->best_a[0];
         o.beta = gs_atan2(c->best_a[1], c->best_a[2]);
-        gs_copy(q_T, o.q_T, 4u);
-        o.angle_error = err;
+        gs_copy(d->qT, o.q_T, 4u);
+        o.angle_error = d->err;
         o.F2 = F2;
         o.effort = plan_effort(c, c->best_a, c->best_b0, F2);
         o.cone_margin = c->best_margin;
@@ -315,6 +321,10 @@ static gs_status_t plan_check(gs_planner_t *p)
 #define D_PT_COST 17
 #define D_FINISH 18
 #define D_CHECK 19
+#define D_CHECK_COST 20
+#define D_CHECK_OUT 21
+#define D_BRACKET_B 22
+#define D_BRACKET_EST 23
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -779,15 +789,21 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         }
         return PLAN_U_SCALAR;
     }
-    case D_BRACKET: {
+    case D_BRACKET:
+        /* theta and s at the bracket's two ends, then the estimate: three actions */
+        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xa, &d->ua, &d->sa);
+        d->step = D_BRACKET_B;
+        return PLAN_U_SCALAR;
+    case D_BRACKET_B:
+        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xb, &d->ub, &d->sb);
+        d->step = D_BRACKET_EST;
+        return PLAN_U_SCALAR;
+    case D_BRACKET_EST: {
         const gs_plan_bracket_t *b = &d->pend[d->ipend];
-        gs_real_t ua, ub, sa, sb;
-        bracket_end(c, b->n, b->xa, &ua, &sa);
-        bracket_end(c, b->n, b->xb, &ub, &sb);
-        scan_bracket(c, d, j, b->n, b->xa, b->ha, b->xb, b->hb, ua, ub, sa, sb);
+        scan_bracket(c, d, j, b->n, b->xa, b->ha, b->xb, b->hb, d->ua, d->ub, d->sa, d->sb);
         d->ipend += 1u;
-        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; }
-        return PLAN_U_BRACKET;
+        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; } else { d->step = D_BRACKET; }
+        return PLAN_U_SCALAR;
     }
     case D_SCAN_END:
         if (d->pass == 0) {
@@ -891,7 +907,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         int32_t i;
         if (c->v_free) {
             const int32_t mb = 2 * d->mhi + 1;
-            for (i = 0; i < GS_PLAN_BRANCH_CHUNK; ++i) {
+            for (i = 0; i < GS_PLAN_FAMILY_CHUNK; ++i) {
                 const int32_t n = plan_branch_of(d->idx), m = plan_branch_of(d->m);
                 gs_real_t lb;
                 if (d->idx >= nb) { d->step = D_FINISH; return PLAN_U_BRANCHES; }
@@ -907,7 +923,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             }
             return PLAN_U_BRANCHES;
         }
-        for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->idx < nb; ++i) {
+        for (i = 0; i < GS_PLAN_FAMILY_CHUNK && d->idx < nb; ++i) {
             const uint32_t bit = (uint32_t)d->idx;
             if ((d->done_bits[bit >> 5u] & (1u << (bit & 31u))) == 0u) {
                 const gs_real_t lb = family_lb(c, d, plan_branch_of(d->idx), 0);
@@ -1021,9 +1037,22 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         }
         d->step = D_CHECK;
         return U1;
-    default: /* D_CHECK */
-        p->status = (int32_t)plan_check(p);
-        return GS_PLAN_UNITS_FORWARD + PLAN_U_COST;
+    case D_CHECK: {
+        /* the forward model re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
+        const gs_status_t st = plan_check_forward(p);
+        if (st != GS_OK) { p->status = (int32_t)st; } else { d->step = D_CHECK_COST; }
+        return GS_PLAN_UNITS_FORWARD;
+    }
+    case D_CHECK_COST: {
+        /* the rate bound, re-checked on the final rates */
+        gs_real_t cost;
+        if (!plan_cost(c, c->best_a, c->best_b0, &cost)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        else { d->step = D_CHECK_OUT; }
+        return PLAN_U_COST;
+    }
+    default: /* D_CHECK_OUT: outputs, all finite and in range, or no plan */
+        p->status = (int32_t)plan_check_outputs(p);
+        return PLAN_U_COST;
     }
 }
 /* ---- set-up and validation ---------------------------------------------------- */

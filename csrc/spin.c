@@ -65,16 +65,29 @@ gs_status_t gs_spin_torque(const gs_spin_t *sp, const gs_real_t J[3], gs_real_t 
     return GS_OK;
 }
 
+/* sin(x)/x with sin taken at xr = gs_reduce_2pi(x). */
+static gs_real_t sinc_reduced(gs_real_t x, gs_real_t xr)
+{
+    gs_real_t s, c;
+    if (xr == x) { return gs_sinc(x); }
+    gs_sincos(xr, &s, &c);
+    (void)c;
+    return s / x;
+}
+
 gs_real_t gsp_f2(const gs_real_t J[3], gs_real_t v, gs_real_t z, gs_real_t a, gs_real_t beta, gs_real_t T)
 {
-    gs_real_t x, c1, c2, s1, s2, sx, t1, t2, t3, d1, g2, g3;
+    gs_real_t x, xr, x2r, c1, c2, s1, s2, sx, t1, t2, t3, d1, g2, g3;
     x = T * a;
+    /* the sines take arguments reduced by 2 pi k (library sin/cos are slow for large ones) */
+    xr = gs_reduce_2pi(x);
+    x2r = gs_reduce_2pi(GS_R(2.0) * x);
     /* sin A - sin B = 2 cos((A+B)/2) sin((A-B)/2) removes the 1/alpha of eq 5.44 exactly */
-    gs_sincos(GS_R(4.0) * beta + GS_R(2.0) * x, &s1, &c1);
-    gs_sincos(GS_R(2.0) * beta + x, &s2, &c2);
+    gs_sincos(GS_R(4.0) * beta + x2r, &s1, &c1);
+    gs_sincos(GS_R(2.0) * beta + xr, &s2, &c2);
     (void)s1; (void)s2;
-    sx = gs_sinc(x);
-    t1 = GS_R(4.0) * T * (GS_R(1.0) - c1 * gs_sinc(GS_R(2.0) * x));
+    sx = sinc_reduced(x, xr);
+    t1 = GS_R(4.0) * T * (GS_R(1.0) - c1 * sinc_reduced(GS_R(2.0) * x, x2r));
     t2 = GS_R(2.0) * T * (GS_R(1.0) + c2 * sx);
     t3 = GS_R(2.0) * T * (GS_R(1.0) - c2 * sx);
     d1 = J[1] - J[2];                  /* J1 delta1 */

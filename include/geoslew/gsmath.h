@@ -195,4 +195,19 @@ static inline int gs_all_finite(const gs_real_t *x, uint32_t n)
     return 1;
 }
 
+/** x - 2 pi k for the nearest integer k (Cody-Waite with 2 pi = 201/32 + C2, k 201/32 exact
+ *  for |k| < 2^15), for |x| in (pi, 2e5); other x (NaN, Inf included) unchanged. Sines of the
+ *  result equal those of x to ~1e-7 rad in float and cost what a small argument costs (the
+ *  library sin/cos take a slow path for large arguments). Added by the planner (issue 10). */
+static inline gs_real_t gs_reduce_2pi(gs_real_t x)
+{
+    gs_real_t kf;
+    int32_t k;
+    if (!(gs_fabs(x) > GS_PI) || !(gs_fabs(x) < GS_R(2.0e5))) { return x; }
+    kf = x / GS_TWO_PI;
+    k = (int32_t)(kf + ((kf >= GS_R(0.0)) ? GS_R(0.5) : -GS_R(0.5)));   /* |kf| < 3.2e4: checked above */
+    kf = (gs_real_t)k;
+    return (x - kf * GS_R(6.28125)) - kf * GS_R(1.9353071795864769e-3);
+}
+
 #endif /* GEOSLEW_GSMATH_H */

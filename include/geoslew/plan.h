@@ -51,9 +51,11 @@
  * largest action, GS_PLAN_STEP_UNITS_MAX. GS_PLAN_UNIT_INSN_M4F / _M3 bound the instructions
  * one unit costs on each core (measured under PIL, tests/test_pil_planner.py). */
 #define GS_PLAN_BRANCH_CHUNK 8
+/** Family branch lower bounds per unit. */
+#define GS_PLAN_FAMILY_CHUNK 2
 #define GS_PLAN_CONE_CHUNK 4u
 #define GS_PLAN_UNITS_FORWARD 3u
-#define GS_PLAN_STEP_UNITS_MAX 6u
+#define GS_PLAN_STEP_UNITS_MAX 4u
 /** Golden-section steps per family branch (from a bracket of two grid steps). */
 #define GS_PLAN_FAMILY_GOLDEN_MAX 24u
 #define GS_PLAN_UNIT_INSN_M4F 2500u
@@ -251,6 +253,8 @@ typedef struct {
     gs_real_t px, pa[3], pb0, pcost;
     int32_t pok;
     gs_real_t zk, gc2, gc3;     /* lower-bound constants */
+    gs_real_t ua, sa, ub, sb;   /* bracket ends being processed */
+    gs_real_t qT[4], err;       /* final check */
 } gs_plan_driver_t;
 
 /** Planner instance: all state of one resumable plan, caller-owned, no pointers into caller

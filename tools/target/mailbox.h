@@ -86,6 +86,8 @@ typedef struct {
 typedef struct {
     uint32_t budget;              /**< in: work units for this call */
     gs_plan_progress_t progress;  /**< out: progress after the call */
+    int32_t drv_step, job_step;   /**< out: the planner's private driver and job steps before the call
+                                       (diagnostics for the per-action instruction profile) */
 } gs_tgt_planner_resume_t;
 
 typedef union {

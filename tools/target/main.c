@@ -74,6 +74,8 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         st = gs_planner_begin_spin(&g_planner, &io->plan_spin.req);
         break;
     case GS_TGT_PLANNER_RESUME:
+        io->planner_resume.drv_step = g_planner.drv.step;
+        io->planner_resume.job_step = g_planner.job.step;
         st = gs_planner_resume(&g_planner, io->planner_resume.budget);
         (void)gs_planner_progress(&g_planner, &io->planner_resume.progress);
         break;
