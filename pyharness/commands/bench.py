@@ -150,7 +150,11 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
         w.take()
     out["plan_spin"] = w.result()
 
+    from pyharness.plan_bench import bench_modes
+
+    plan_modes = bench_modes(t, cases, J1, JS, W_MAX, SPIN_V)
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
+             "plan_modes": plan_modes,
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
              "flight_step_with_onboard_plan": first_step,
              "flight_step_median_instructions": flight_step_median,
@@ -228,6 +232,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"{c} image: text {im['text']:,} data {im['data']:,} bss {im['bss']:,} (+ {im['stack_region']:,} "
               f"stack region); flash {im['flash']:,} B vs 32 KiB {fl}; worst stack {im['stack_max']:,} B vs 2 KiB {sk}")
         print("   stack per entry point: " + ", ".join(f"{e} {v}" for e, v in im["stack_per_entry"].items()))
+    print()
+    print("resumable planner, budget 1 per resume call (worst over the modes' plans; sail family: every SR case):")
+    prow = []
+    for c in pil.CORES:
+        for mode, r in extras[c]["plan_modes"].items():
+            flag = "ok" if r["worst_total_instructions"] <= r["cap_instructions"] else "OVER"
+            prow.append([c, mode, f"{r['worst_total_instructions']:,}", f"{r['worst_work_units']:,} / {r['work_cap_units']:,}",
+                         flag, f"{r['worst_resume_call_instructions']:,}",
+                         ", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items()))])
+    print_table(["core", "mode", "worst total instructions", "worst units / cap", "cap", "worst resume call", "statuses"], prow)
     print()
     print(pil.CYCLE_MODEL)
     return 0
