@@ -212,6 +212,25 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
  * T must reach the target within GS_PLAN_ANGLE_TOL (axis target: the body-x pointing error),
  * the rates must meet the bound, and every output must be finite; the result is written
  * into the planner only then. */
+/* q(T) of a set-up motion: the product form of gs_coning_eval (docs/derivations.md §6,
+ * FORMULAS §2) with the two half-angle phases reduced by 2 pi first, the same attitude to
+ * ~1e-7 rad in float at the cost of small-argument sines (the final check's phases reach
+ * hundreds of rad, where the library's sin/cos take a slow path). */
+static gs_status_t plan_attitude_at_T(const plan_ctx_t *c, const gs_coning_t *m, gs_real_t q[4])
+{
+    gs_real_t ca, sa, cb, sb, e[4];
+    uint32_t i;
+    if (!(c->T <= m->t_max)) { return GS_ERR_TIME; }
+    gs_sincos(gs_reduce_2pi(GS_R(0.5) * m->amag * c->T), &sa, &ca);
+    gs_sincos(gs_reduce_2pi(GS_R(0.5) * m->b * c->T), &sb, &cb);
+    for (i = 0u; i < 4u; ++i) { e[i] = ca * m->q_i[i] + sa * m->qa[i]; }
+    q[0] = e[0] * cb - e[1] * sb;
+    q[1] = e[0] * sb + e[1] * cb;
+    q[2] = e[2] * cb + e[3] * sb;
+    q[3] = e[3] * cb - e[2] * sb;
+    return gs_all_finite(q, 4u) ? GS_OK : GS_ERR_NONFINITE;
+}
+
 static gs_status_t plan_check_forward(gs_planner_t *p)
 {
     const plan_ctx_t *c = &p->pb;
@@ -220,7 +239,7 @@ static gs_status_t plan_check_forward(gs_planner_t *p)
     gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, d->qT, 0); }
+    if (st == GS_OK) { st = plan_attitude_at_T(c, &mot, d->qT); }
     if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
     if (c->axis_target) {
         gsq_rotate(d->qT, ex, bx);
@@ -257,7 +276,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
         p->nat_out = o;
     } else {
         gs_plan_spin_out_t o;
-        const gs_real_t F2 = plan_f2(c, c->best_a, c->best_b0);
+        const gs_real_t F2 = d->pcost;   /* D_CHECK_F2 */
         o.v = c->best_b0;
         o.zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
         o.psi = -c->best_a[0];
@@ -299,6 +318,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_CONE_G1 10
 #define J_CONE_G2 11
 #define J_CONE_GOLD 12
+#define J_OFFER_EFFORT 13
 
 /* driver steps */
 #define D_START 0
@@ -325,6 +345,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK_OUT 21
 #define D_BRACKET_B 22
 #define D_BRACKET_EST 23
+#define D_CHECK_F2 24
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -404,6 +425,20 @@ static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
     return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
 }
 
+/* After the cost of the job's candidate (ok: inside the bound, finite): drop it, accept it, or
+ * go on to the cone check (only for a candidate that would win). */
+static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
+{
+    if (!ok || !plan_better(c, j->cost, j->a, j->b0)) {
+        job_idle(j);
+    } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
+        plan_accept(c, j, GS_R(0.0));
+        job_idle(j);
+    } else {
+        j->step = J_CONE_INIT;
+    }
+}
+
 /* One action of the candidate pipeline. */
 GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
 {
@@ -477,15 +512,18 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         return GS_PLAN_UNITS_FORWARD;
     case J_OFFER:
-        /* bound and cost; the cone check only for a candidate that would win */
-        if (!plan_cost(c, j->a, j->b0, &j->cost) || !plan_better(c, j->cost, j->a, j->b0)) {
-            job_idle(j);
-        } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
-            plan_accept(c, j, GS_R(0.0));
-            job_idle(j);
+        /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
+        if (c->kind == PLAN_SPIN && c->effort) {
+            c->effort = 0;
+            j->step = plan_cost(c, j->a, j->b0, &j->cost) ? J_OFFER_EFFORT : J_IDLE;
+            c->effort = 1;
         } else {
-            j->step = J_CONE_INIT;
+            offer_decide(c, j, plan_cost(c, j->a, j->b0, &j->cost));
         }
+        return PLAN_U_COST;
+    case J_OFFER_EFFORT:
+        j->cost = plan_effort(c, j->a, j->b0, j->cost);
+        offer_decide(c, j, gs_isfinite(j->cost));
         return PLAN_U_COST;
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
@@ -1047,9 +1085,13 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         /* the rate bound, re-checked on the final rates */
         gs_real_t cost;
         if (!plan_cost(c, c->best_a, c->best_b0, &cost)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
-        else { d->step = D_CHECK_OUT; }
+        else { d->step = D_CHECK_F2; }
         return PLAN_U_COST;
     }
+    case D_CHECK_F2:
+        d->pcost = (c->kind == PLAN_SPIN) ? plan_f2(c, c->best_a, c->best_b0) : GS_R(0.0);
+        d->step = D_CHECK_OUT;
+        return PLAN_U_COST;
     default: /* D_CHECK_OUT: outputs, all finite and in range, or no plan */
         p->status = (int32_t)plan_check_outputs(p);
         return PLAN_U_COST;

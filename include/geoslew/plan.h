@@ -53,13 +53,13 @@
 #define GS_PLAN_BRANCH_CHUNK 8
 /** Family branch lower bounds per unit. */
 #define GS_PLAN_FAMILY_CHUNK 2
-#define GS_PLAN_CONE_CHUNK 4u
+#define GS_PLAN_CONE_CHUNK 2u
 #define GS_PLAN_UNITS_FORWARD 3u
 #define GS_PLAN_STEP_UNITS_MAX 4u
 /** Golden-section steps per family branch (from a bracket of two grid steps). */
 #define GS_PLAN_FAMILY_GOLDEN_MAX 24u
-#define GS_PLAN_UNIT_INSN_M4F 2500u
-#define GS_PLAN_UNIT_INSN_M3 20500u
+#define GS_PLAN_UNIT_INSN_M4F 1000u
+#define GS_PLAN_UNIT_INSN_M3 6500u
 /** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
  *  GS_ERR_WORK_CAP. */
 #define GS_PLAN_CAP_NATURAL 200000u
