@@ -15,11 +15,22 @@
  * secant steps, polishes the full quaternion residual by Gauss-Newton in working precision,
  * and keeps the cheapest root that meets the rate bound and the attitude constraint.
  *
- * Work bound per plan: at most GS_PLAN_GRID_MAX grid points (each one atan2 + one sqrt,
- * plus a multiply-add per branch), GS_PLAN_ROOTS_MAX roots refined with at most
- * GS_PLAN_REFINE_MAX scalar evaluations and GS_PLAN_GN_MAX Gauss-Newton steps (4 forward
- * evaluations each), and GS_PLAN_CHECK_POINTS + GS_PLAN_REFINE_MAX constraint samples per
- * root whose cost beats the best feasible one so far. No heap, no recursion.
+ * Axis targets (sail family, spin phase free) and v free have a continuum of exact
+ * solutions per branch (and spin-rate index m): the planner visits the branches in order of a
+ * closed-form lower bound of their cost (F2 >= T z^2 min(g2^2, g3^2), z >= |u|_min sqrt(1 - A^2)
+ * / T, |T u_x| <= A |u|, and the rate bound; docs/derivations.md §6), searches a branch by a
+ * GS_PLAN_CONTINUUM_GRID-point scan plus at most GS_PLAN_FAMILY_GOLDEN_MAX golden-section
+ * steps, and stops as soon as no unvisited branch can beat the best plan found. Costs within
+ * a tolerance (1e-6 of the best plus 1e-10 of T (J w_max^2)^2) tie and are broken by the
+ * smaller |w|^2.
+ *
+ * Work: the planner is resumable (gs_planner_begin_* / gs_planner_resume / gs_planner_result_*):
+ * all state lives in a caller-owned gs_planner_t, work is counted in units (below) against a
+ * hard cap per mode (GS_PLAN_CAP_*, GS_ERR_WORK_CAP when reached), and a resume call stops
+ * after its budget. Every plan ends in a final check: the forward model re-evaluated at T
+ * must reach the target within GS_PLAN_ANGLE_TOL (else GS_ERR_NO_CONVERGENCE), the rates must
+ * meet the bound and every output must be finite. No heap, no recursion, no pointers into
+ * caller memory kept between calls.
  */
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
@@ -41,15 +52,21 @@
 
 /* ---- work accounting of the resumable planner (docs/derivations.md §6) ----
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
- * atan2); every atomic action of the planner is charged its units before it runs:
- *   a grid point of the h_n scan or of a family scan ................ 1
- *   GS_PLAN_BRANCH_CHUNK branch tests at one grid point .............. 1
- *   a bracket estimate, a refinement step, a vertex test ............ 1
- *   a forward-model evaluation (Gauss-Newton residual, final check) .. GS_PLAN_UNITS_FORWARD
- *   GS_PLAN_CONE_CHUNK samples of a cone check ........................ 1
- * A resume call stops as soon as its budget is spent, so it overshoots by less than the
- * largest action, GS_PLAN_STEP_UNITS_MAX. GS_PLAN_UNIT_INSN_M4F / _M3 bound the instructions
- * one unit costs on each core (measured under PIL, tests/test_pil_planner.py). */
+ * atan2). Every atomic action of the planner is charged its units:
+ *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; each end of
+ *     a bracket 1 and its estimate 1; a vertex test 1; a refinement step 1; a near-bound
+ *     root counted exactly 4
+ *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
+ *     column) GS_PLAN_UNITS_FORWARD; bound and cost 3 (least effort: 3 more); cone check:
+ *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
+ *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost)
+ *   final check: forward model at T GS_PLAN_UNITS_FORWARD, rate bound 3, F2 3, outputs 3
+ * A resume call runs actions while its spending is below its budget, so it spends at most
+ * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
+ * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
+ * the instructions per unit of one action on each core, measured under PIL (images of
+ * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
+ * resume(1) call measured 1,061 M4F / 8,035 M3 instructions (geoslew bench, plan_modes). */
 #define GS_PLAN_BRANCH_CHUNK 8
 /** Family branch lower bounds per unit. */
 #define GS_PLAN_FAMILY_CHUNK 2
@@ -319,18 +336,30 @@ gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out
  *  @return as gs_planner_result_natural, GS_ERR_CONFIG for a natural plan. */
 gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out);
 
-/** Least-energy natural motion from q_i reaching q_f at T.
- *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) /
- *  GS_ERR_ZERO_NORM (zero cone axis or boresight) / GS_ERR_RANGE (w_max <= 0, unknown cone
- *  kind, half angle outside (0, pi), or w_max T needing more than GS_PLAN_GRID_MAX grid
- *  points or GS_PLAN_ROOTS_MAX roots) for bad input; GS_ERR_RATE_LIMIT when no exact
- *  root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when roots exist but none keeps the cone
- *  constraint. *out is written only on GS_OK. */
+/** Least-energy natural motion from q_i reaching q_f at T, in one call: begin + resume up to
+ *  GS_PLAN_CAP_NATURAL units + result (docs/derivations.md §6); the planner lives on the
+ *  caller's stack (sizeof(gs_planner_t)). Not for a control step: use the resumable planner.
+ *  @param req  request: J1, Js [kg m^2], q_i, q_f (reference frame, unit), T [s], w_max [rad/s], cone
+ *  @param out  the plan, written only on GS_OK: w0 [rad/s, body], q_T, angle_error [rad], energy [J]
+ *  @return GS_OK (final check met); GS_ERR_NULL; GS_ERR_NONFINITE / GS_ERR_NOT_UNIT /
+ *          GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) / GS_ERR_ZERO_NORM (zero cone axis or
+ *          boresight) / GS_ERR_RANGE (w_max <= 0 or > GS_RATE_MAX, unknown cone kind, half
+ *          angle outside (0, pi), w_max T needing more than GS_PLAN_GRID_MAX grid points,
+ *          2 GS_PLAN_BRANCH_MAX + 1 branches or GS_PLAN_ROOTS_MAX roots) for bad input;
+ *          GS_ERR_RATE_LIMIT when no exact root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when
+ *          roots exist but none keeps the cone constraint; GS_ERR_NO_CONVERGENCE when the best
+ *          root misses q_f by more than GS_PLAN_ANGLE_TOL; GS_ERR_WORK_CAP. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
-/** Least-F2 (or least-effort, req->cost) spin-repointing plan. Statuses as gs_plan_natural,
- *  plus GS_ERR_CONFIG for v_free with an axis target, an unknown target kind or cost, GS_ERR_ZERO_NORM for a zero
- *  axis_R, and GS_ERR_RATE_LIMIT when a fixed |v| >= w_max (any sign of v is allowed). */
+/** Least-F2 (or least-effort, req->cost) spin-repointing plan in one call (begin + resume up to
+ *  the mode's cap + result; docs/derivations.md §6).
+ *  @param req  request (units as gs_plan_spin_req_t; body axes for J and rates, reference
+ *              frame for attitudes and axis_R)
+ *  @param out  the plan, written only on GS_OK
+ *  @return statuses as gs_plan_natural, plus GS_ERR_CONFIG for v_free with an axis target, an
+ *          unknown target kind or cost, GS_ERR_ZERO_NORM for a zero axis_R, GS_ERR_RATE_LIMIT
+ *          when a fixed |v| >= w_max (any sign of v is allowed); the axis family accepts up to
+ *          2 GS_PLAN_FAMILY_BRANCH_MAX + 1 branches. */
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
 
 #endif /* GEOSLEW_PLAN_H */
