@@ -491,9 +491,12 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         /* one column of the forward-difference Jacobian */
         if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
         gs_copy(j->a, t, 3u);
-        t[j->col] += j->h;
+        /* a_x also turns body x at (1 + b1) times its own rate (slender bodies: b1 >> 1), so
+         * its step is scaled down to keep the difference in the linear range */
+        g = (j->col == 0u) ? j->h / (GS_R(1.0) + gs_fabs(c->b1)) : j->h;
+        t[j->col] += g;
         if (plan_residual(c, t, j->b0, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD; }
-        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->h; }
+        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / g; }
         j->col += 1u;
         if (j->col >= 3u) { j->step = J_GN_STEP; }
         return GS_PLAN_UNITS_FORWARD;
