@@ -361,13 +361,12 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 static void job_idle(gs_plan_job_t *j) { j->step = J_IDLE; }
 
 /* Start the pipeline from a bracket [xa, xb] of h_n. */
-static void job_refine(gs_plan_job_t *j, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb,
-                       int32_t count_only)
+static void job_refine(gs_plan_job_t *j, const gs_plan_bracket_t *b, int32_t count_only)
 {
-    j->n = n; j->count_only = count_only;
-    j->xa = xa; j->ha = ha; j->xb = xb; j->hb = hb; j->x = xb;
+    j->n = b->n; j->count_only = count_only;
+    j->xa = b->xa; j->ha = b->ha; j->xb = b->xb; j->hb = b->hb; j->x = b->xb;
     j->side = 0; j->it = 0u;
-    j->step = (hb == GS_R(0.0)) ? (count_only ? J_COUNT : J_RATES) : J_REFINE;
+    j->step = (b->hb == GS_R(0.0)) ? (count_only ? J_COUNT : J_RATES) : J_REFINE;
 }
 
 /* Start at the polish of rate vector a (spin rate b0) on branch n. */
@@ -612,19 +611,18 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     }
 }
 
-/* Bracket [xa, xb] of h_n with theta and s at both ends (plan_bracket of the one-shot
- * planner): pass 0 counts roots inside the bound and records the least estimated cost (a
+/* The bracket d->pend[d->ipend] of h_n, with |theta + 2 pi n| and s at its ends in d->ua, d->sa,
+ * d->ub, d->sb: pass 0 counts roots inside the bound and records the least estimated cost (a
  * near-bound root is refined to count it exactly); pass >= 1 refines those that can win. */
-static void scan_bracket(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j, int32_t n,
-                         gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb, gs_real_t ua, gs_real_t ub,
-                         gs_real_t sa, gs_real_t sb)
+static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t *j)
 {
-    const gs_real_t lam = (hb == ha) ? GS_R(0.5) : ha / (ha - hb);
+    const gs_plan_bracket_t *b = &d->pend[d->ipend];
+    const gs_real_t lam = (b->hb == b->ha) ? GS_R(0.5) : b->ha / (b->ha - b->hb);
     gs_real_t est;
-    const gs_real_t ratio = plan_estimate(c, lam, sa, sb, ua, ub, &est);
+    const gs_real_t ratio = plan_estimate(c, lam, d->sa, d->sb, d->ua, d->ub, &est);
     if (d->pass == 0) {
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
-            job_refine(j, n, xa, ha, xb, hb, 1);
+            job_refine(j, b, 1);
         } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
@@ -636,7 +634,7 @@ static void scan_bracket(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j, i
      * (5% margin for the interpolation) is not refined. */
     if (ratio > GS_R(1.1025) || est > d->threshold) { return; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
-    job_refine(j, n, xa, ha, xb, hb, 0);
+    job_refine(j, b, 0);
 }
 
 /* Branch tests at the current grid point, GS_PLAN_BRANCH_CHUNK at a time; a sign change or
@@ -840,8 +838,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_BRACKET_EST;
         return PLAN_U_SCALAR;
     case D_BRACKET_EST: {
-        const gs_plan_bracket_t *b = &d->pend[d->ipend];
-        scan_bracket(c, d, j, b->n, b->xa, b->ha, b->xb, b->hb, d->ua, d->ub, d->sa, d->sb);
+        scan_bracket(c, d, j);
         d->ipend += 1u;
         if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; } else { d->step = D_BRACKET; }
         return PLAN_U_SCALAR;

@@ -165,3 +165,26 @@ def test_finding5_no_gs_ok_natural_plan_misses_q_f(build, log_ratio, q, T, w_max
     # float: w0 rounded to 2^-24 relative moves q(T) by up to |w0| T 2^-23 (phase rounding)
     slack = (float(np.linalg.norm(r["w0"])) * T * max(1.0, Js / J1) * 2.4e-7) if build != "double" else 1e-9
     assert miss <= TOL[build] + slack, (Js, miss, r["angle_error_rad"])
+
+
+# -- sail family: the bound-ordered branch search against the reference ------------------------
+SAIL = ("SR-A/1", "SR-B/1", "SR-C/1", "SR-E/1", "SR-G/1", "SR-H/1")
+
+
+@pytest.mark.parametrize("build", ["float", "double"])
+def test_sail_family_matches_reference_minimum(build):
+    """The axis-target family searched branch by branch in order of its cost lower bound (and
+    stopped when no unvisited branch can beat the best) reaches the least F2 of the reference's
+    exhaustive scan of every branch (pyharness.reference.plan.spin_axis_bruteforce), within 1e-4
+    relative plus 1e-7 of the F2 scale T (J w_max^2)^2 (the golden section's resolution on a
+    flat minimum), on every SR case of the set; SR-E/1 used to end in GS_ERR_RANGE."""
+    from pyharness.plan_bench import sail_requests
+    from pyharness.reference import plan as ref_plan
+
+    b = BUILDS[build]
+    for r in (x for x in sail_requests() if x["name"] in SAIL):
+        ref = ref_plan.spin_axis_bruteforce(np.array(r["J"]), r["v"], r["q_i"], r["axis"], r["T"], r["w_max"])
+        c = b.plan_spin(r["J"], r["v"], r["q_i"], r["T"], r["w_max"], axis=r["axis"])
+        scale = r["T"] * (max(r["J"]) * r["w_max"] ** 2) ** 2
+        assert c["F2"] <= ref["F2"] * (1 + 1e-4) + 1e-7 * scale, (r["name"], c["F2"], ref["F2"])
+        assert c["angle_error_rad"] <= TOL[build]
