@@ -188,3 +188,15 @@ def test_sail_family_matches_reference_minimum(build):
         scale = r["T"] * (max(r["J"]) * r["w_max"] ** 2) ** 2
         assert c["F2"] <= ref["F2"] * (1 + 1e-4) + 1e-7 * scale, (r["name"], c["F2"], ref["F2"])
         assert c["angle_error_rad"] <= TOL[build]
+
+
+@ALL
+def test_spherical_inertia_branch(build):
+    """J1 = Js: phi does not depend on s, one root per branch at a fixed chi (the scan's
+    spherical branch): the least-energy plan is the constant rate log(q_i* q_f) / T."""
+    b = BUILDS[build]
+    qf = _unit([0.5, 0.5, 0.5, 0.5])
+    r = b.plan_natural(0.05, 0.05, ID, qf, 100.0, 0.05)
+    assert r["angle_error_rad"] <= TOL[build]
+    u = rq.log(qf)
+    np.testing.assert_allclose(r["w0"], u / 100.0, rtol=1e-4, atol=1e-7)
