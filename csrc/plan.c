@@ -343,8 +343,6 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK 19
 #define D_CHECK_COST 20
 #define D_CHECK_OUT 21
-#define D_BRACKET_B 22
-#define D_BRACKET_EST 23
 #define D_CHECK_F2 24
 
 /* family return points (after a family point was evaluated) */
@@ -611,15 +609,14 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     }
 }
 
-/* The bracket d->pend[d->ipend] of h_n, with |theta + 2 pi n| and s at its ends in d->ua, d->sa,
- * d->ub, d->sb: pass 0 counts roots inside the bound and records the least estimated cost (a
+/* The bracket d->pend[d->ipend] of h_n: pass 0 counts roots inside the bound and records the least estimated cost (a
  * near-bound root is refined to count it exactly); pass >= 1 refines those that can win. */
 static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t *j)
 {
     const gs_plan_bracket_t *b = &d->pend[d->ipend];
     const gs_real_t lam = (b->hb == b->ha) ? GS_R(0.5) : b->ha / (b->ha - b->hb);
     gs_real_t est;
-    const gs_real_t ratio = plan_estimate(c, lam, d->sa, d->sb, d->ua, d->ub, &est);
+    const gs_real_t ratio = plan_estimate(c, lam, b->sa, b->sb, b->ua, b->ub, &est);
     if (d->pass == 0) {
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
             job_refine(j, b, 1);
@@ -653,7 +650,9 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
                 if (c->roots + d->npend >= GS_PLAN_ROOTS_MAX) { return 0u; }
                 d->pend[0].n = n;
                 d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
+                d->pend[0].ua = gs_fabs(d->thp + tn); d->pend[0].sa = d->sp;
                 d->pend[0].xb = d->chi; d->pend[0].hb = h;
+                d->pend[0].ub = gs_fabs(d->th + tn); d->pend[0].sb = d->s;
                 d->npend = 1u; d->ipend = 0u;
                 d->step = D_BRACKET;
                 return PLAN_U_BRANCHES;
@@ -669,9 +668,11 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
                         if (xv > d->chi - GS_R(2.0) * d->dchi && xv < d->chi) {
                             d->pend[0].n = n;
                             d->pend[0].xa = d->chi - GS_R(2.0) * d->dchi; d->pend[0].ha = hpp;
+                            d->pend[0].ua = gs_fabs(d->thpp + tn); d->pend[0].sa = d->spp;
                             d->pend[0].xb = xv; d->pend[0].hb = hp;
                             d->pend[1].n = n;
                             d->pend[1].xa = xv; d->pend[1].xb = d->chi; d->pend[1].hb = h;
+                            d->pend[1].ub = gs_fabs(d->th + tn); d->pend[1].sb = d->s;
                             d->step = D_VERTEX;
                             return PLAN_U_BRANCHES;
                         }
@@ -692,15 +693,6 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
         d->step = (d->k < d->npts) ? D_SCAN_POINT : D_SCAN_END;
     }
     return PLAN_U_BRANCHES;
-}
-
-/* theta and s of h_n at a bracket end (recomputed: a bracket keeps only chi and h). */
-static void bracket_end(const plan_ctx_t *c, int32_t n, gs_real_t x, gs_real_t *u, gs_real_t *s)
-{
-    gs_real_t sc, cc, th, f;
-    gs_sincos(x, &sc, &cc);
-    plan_base(c, x, sc, cc, &th, &f, s);
-    *u = gs_fabs(th + GS_TWO_PI * (gs_real_t)n);
 }
 
 /* Distance of the interval [lo, hi] from 0. */
@@ -820,27 +812,19 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         const gs_real_t hp = d->pend[0].hb;
         d->step = D_SCAN_BRANCH;
         if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
+            const gs_real_t uv = gs_fabs(thv + GS_TWO_PI * (gs_real_t)d->pend[0].n);
             if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { p->status = (int32_t)GS_ERR_RANGE; return PLAN_U_SCALAR; }
-            d->pend[0].hb = g;
-            d->pend[1].ha = g;
+            d->pend[0].hb = g; d->pend[0].ub = uv; d->pend[0].sb = sv;
+            d->pend[1].ha = g; d->pend[1].ua = uv; d->pend[1].sa = sv;
             d->npend = 2u; d->ipend = 0u;
             d->step = D_BRACKET;
         }
         return PLAN_U_SCALAR;
     }
-    case D_BRACKET:
-        /* theta and s at the bracket's two ends, then the estimate: three actions */
-        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xa, &d->ua, &d->sa);
-        d->step = D_BRACKET_B;
-        return PLAN_U_SCALAR;
-    case D_BRACKET_B:
-        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xb, &d->ub, &d->sb);
-        d->step = D_BRACKET_EST;
-        return PLAN_U_SCALAR;
-    case D_BRACKET_EST: {
+    case D_BRACKET: {
         scan_bracket(c, d, j);
         d->ipend += 1u;
-        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; } else { d->step = D_BRACKET; }
+        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; }
         return PLAN_U_SCALAR;
     }
     case D_SCAN_END:

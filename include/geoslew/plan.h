@@ -53,9 +53,8 @@
 /* ---- work accounting of the resumable planner (docs/derivations.md §6) ----
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
  * atan2). Every atomic action of the planner is charged its units:
- *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; each end of
- *     a bracket 1 and its estimate 1; a vertex test 1; a refinement step 1; a near-bound
- *     root counted exactly 4
+ *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
+ *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD; bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
@@ -224,9 +223,9 @@ typedef struct {
     uint32_t roots, iters, evals;
 } gs_plan_problem_t;
 
-/** Private: a bracket of h_n waiting to be refined. */
+/** Private: a bracket of h_n waiting to be refined, with |theta + 2 pi n| (u) and s at its ends. */
 typedef struct {
-    gs_real_t xa, ha, xb, hb;
+    gs_real_t xa, ha, ua, sa, xb, hb, ub, sb;
     int32_t n;
 } gs_plan_bracket_t;
 
@@ -270,7 +269,6 @@ typedef struct {
     gs_real_t px, pa[3], pb0, pcost;
     int32_t pok;
     gs_real_t zk, gc2, gc3;     /* lower-bound constants */
-    gs_real_t ua, sa, ub, sb;   /* bracket ends being processed */
     gs_real_t qT[4], err;       /* final check */
 } gs_plan_driver_t;
 
