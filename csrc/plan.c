@@ -38,23 +38,6 @@ static gs_status_t plan_motion(const plan_ctx_t *c, const gs_real_t a[3], gs_rea
     return gs_coning_setup(mot);
 }
 
-/* Residual r = vec(q_f* (x) q(T)) with the scalar made >= 0 (half the rotation-vector error). */
-static gs_status_t plan_residual(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t r[3])
-{
-    gs_coning_t mot;
-    gs_real_t q[4], e[4], fc[4];
-    gs_status_t st = plan_motion(c, a, b0, &mot);
-    c->evals += 1u;
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, q, 0); }
-    if (st != GS_OK) { return st; }
-    gsq_conj(c->qf, fc);
-    gsq_mul(fc, q, e);
-    if (e[0] < GS_R(0.0)) { e[1] = -e[1]; e[2] = -e[2]; e[3] = -e[3]; }
-    r[0] = e[1]; r[1] = e[2]; r[2] = e[3];
-    return GS_OK;
-}
-
-/* Gauss-Newton on the full quaternion residual, forward-difference Jacobian, Cramer solve. */
 /* ---- costs and bounds --------------------------------------------------------- */
 
 /* F2 of the spin-family member with rate vector a and spin rate b0: psi = -a_x,
@@ -77,6 +60,17 @@ static gs_real_t plan_effort(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
     d[2] = c->J[2] * (a[2] * co - a[1] * s - c->w_end[2]);
     e1 = gsv_norm(d);
     return gs_sqrt(c->T * gs_max(F2, GS_R(0.0))) + e0 + e1;
+}
+
+/* The rate bound alone (plan_cost's first test). */
+static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    const gs_real_t t2 = a[1] * a[1] + a[2] * a[2];
+    if (c->kind == PLAN_NATURAL) {
+        const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
+        return (w1 * w1 + t2 <= c->w_max * c->w_max) ? 1 : 0;
+    }
+    return (b0 * b0 + t2 <= c->w_max * c->w_max && gs_fabs(a[0]) <= c->psi_max) ? 1 : 0;
 }
 
 /* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans).
@@ -235,11 +229,9 @@ static gs_status_t plan_check_forward(gs_planner_t *p)
 {
     const plan_ctx_t *c = &p->pb;
     gs_plan_driver_t *d = &p->drv;
-    gs_coning_t mot;
     gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
-    gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
-    if (st == GS_OK) { st = plan_attitude_at_T(c, &mot, d->qT); }
+    gs_status_t st = plan_attitude_at_T(c, &p->job.mot, d->qT);   /* set up by D_CHECK */
     if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
     if (c->axis_target) {
         gsq_rotate(d->qT, ex, bx);
@@ -344,6 +336,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK_COST 20
 #define D_CHECK_OUT 21
 #define D_CHECK_F2 24
+#define D_CHECK_EVAL 25
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -373,6 +366,7 @@ static void job_polish(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_rea
     j->n = n; j->count_only = 0;
     gs_copy(a, j->a, 3u); j->b0 = b0;
     j->gn_it = 0u;
+    j->fwd = 0;
     j->step = J_GN_R0;
 }
 
@@ -420,6 +414,29 @@ static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
         return gs_acos(gs_clamp(worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone);
     }
     return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
+}
+
+/* The forward model in two actions: set up the motion with rates t in j->mot (1: done, j->fwd
+ * set), then evaluate the residual r = vec(q_f* (x) q(T)) (scalar made >= 0) from it. */
+static int32_t job_fwd_setup(const plan_ctx_t *c, gs_plan_job_t *j, const gs_real_t t[3])
+{
+    gs_copy(t, j->tp, 3u);
+    if (plan_motion(c, t, j->b0, &j->mot) != GS_OK) { return 0; }
+    j->fwd = 1;
+    return 1;
+}
+
+static gs_status_t job_fwd_eval(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t r[3])
+{
+    gs_real_t q[4], e[4], fc[4];
+    const gs_status_t st = gs_coning_eval(&j->mot, c->T, q, 0);
+    c->evals += 1u;
+    if (st != GS_OK) { return st; }
+    gsq_conj(c->qf, fc);
+    gsq_mul(fc, q, e);
+    if (e[0] < GS_R(0.0)) { e[1] = -e[1]; e[2] = -e[2]; e[3] = -e[3]; }
+    r[0] = e[1]; r[1] = e[2]; r[2] = e[3];
+    return GS_OK;
 }
 
 /* After the cost of the job's candidate (ok: inside the bound, finite): drop it, accept it, or
@@ -475,42 +492,59 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         plan_rates(c, j->n, j->x, j->a);
         j->b0 = c->b0;
         j->gn_it = 0u;
+        j->fwd = 0;
         j->step = J_GN_R0;
         return PLAN_U_SCALAR;
     case J_GN_R0:
         /* Gauss-Newton on the full quaternion residual: residual at the start point */
-        if (plan_residual(c, j->a, j->b0, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD; }
+        if (!j->fwd) {
+            if (!job_fwd_setup(c, j, j->a)) { job_idle(j); }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
+        if (job_fwd_eval(c, j, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD - 1u; }
         j->best = gsv_norm(j->r);
         j->col = 0u;
         j->step = (j->best > PLAN_GN_TOL && GS_PLAN_GN_MAX > 0u) ? J_GN_COL : J_OFFER;
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_GN_COL:
         /* one column of the forward-difference Jacobian */
-        if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
-        gs_copy(j->a, t, 3u);
-        /* a_x also turns body x at (1 + b1) times its own rate (slender bodies: b1 >> 1), so
-         * its step is scaled down to keep the difference in the linear range */
-        g = (j->col == 0u) ? j->h / (GS_R(1.0) + gs_fabs(c->b1)) : j->h;
-        t[j->col] += g;
-        if (plan_residual(c, t, j->b0, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD; }
-        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / g; }
+        if (!j->fwd) {
+            if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
+            gs_copy(j->a, t, 3u);
+            /* a_x also turns body x at (1 + b1) times its own rate (slender bodies: b1 >> 1), so
+             * its step is scaled down to keep the difference in the linear range */
+            j->gstep = (j->col == 0u) ? j->h / (GS_R(1.0) + gs_fabs(c->b1)) : j->h;
+            t[j->col] += j->gstep;
+            if (!job_fwd_setup(c, j, t)) { j->step = J_OFFER; }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
+        if (job_fwd_eval(c, j, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD - 1u; }
+        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->gstep; }
         j->col += 1u;
         if (j->col >= 3u) { j->step = J_GN_STEP; }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_GN_STEP:
+        if (!j->fwd) {
+            j->step = J_OFFER;
+            if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
+            t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
+            if (gs_all_finite(t, 3u) && job_fwd_setup(c, j, t)) { j->step = J_GN_STEP; }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
         j->step = J_OFFER;
-        if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
-        t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
-        if (!gs_all_finite(t, 3u) || plan_residual(c, t, j->b0, rp) != GS_OK) { return GS_PLAN_UNITS_FORWARD; }
+        if (job_fwd_eval(c, j, rp) != GS_OK) { return GS_PLAN_UNITS_FORWARD - 1u; }
         g = gsv_norm(rp);
         if (g < j->best) {
-            gs_copy(t, j->a, 3u);
+            gs_copy(j->tp, j->a, 3u);
             gs_copy(rp, j->r, 3u);
             j->best = g;
             j->gn_it += 1u;
             if (j->gn_it < GS_PLAN_GN_MAX && g > PLAN_GN_TOL) { j->col = 0u; j->step = J_GN_COL; }
         }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_OFFER:
         /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
         if (c->kind == PLAN_SPIN && c->effort) {
@@ -1059,19 +1093,22 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         }
         d->step = D_CHECK;
         return U1;
-    case D_CHECK: {
-        /* the forward model re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
+    case D_CHECK:
+        /* the forward model of the chosen plan, set up (the job is idle: its motion is free) */
+        if (plan_motion(c, c->best_a, c->best_b0, &j->mot) != GS_OK) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        else { d->step = D_CHECK_EVAL; }
+        return PLAN_U_SCALAR;
+    case D_CHECK_EVAL: {
+        /* ... re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
         const gs_status_t st = plan_check_forward(p);
         if (st != GS_OK) { p->status = (int32_t)st; } else { d->step = D_CHECK_COST; }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     }
-    case D_CHECK_COST: {
+    case D_CHECK_COST:
         /* the rate bound, re-checked on the final rates */
-        gs_real_t cost;
-        if (!plan_cost(c, c->best_a, c->best_b0, &cost)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        if (!plan_bound_ok(c, c->best_a, c->best_b0)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
         else { d->step = D_CHECK_F2; }
-        return PLAN_U_COST;
-    }
+        return PLAN_U_SCALAR;
     case D_CHECK_F2:
         d->pcost = (c->kind == PLAN_SPIN) ? plan_f2(c, c->best_a, c->best_b0) : GS_R(0.0);
         d->step = D_CHECK_OUT;

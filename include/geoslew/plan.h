@@ -56,10 +56,10 @@
  *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
  *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
- *     column) GS_PLAN_UNITS_FORWARD; bound and cost 3 (least effort: 3 more); cone check:
+ *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
  *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost)
- *   final check: forward model at T GS_PLAN_UNITS_FORWARD, rate bound 3, F2 3, outputs 3
+ *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, evaluation 2), rate bound 1, F2 3, outputs 3
  * A resume call runs actions while its spending is below its budget, so it spends at most
  * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
@@ -238,8 +238,9 @@ typedef struct {
     int32_t side;
     uint32_t it;
     gs_real_t a[3], b0;
-    gs_real_t r[3], Jm[3][3], best, h;
+    gs_real_t r[3], Jm[3][3], best, h, tp[3], gstep;
     uint32_t gn_it, col;
+    int32_t fwd;                /* 1: the forward model at tp is set up in mot, evaluation next */
     gs_real_t cost;
     gs_coning_t mot;
     gs_coning_stepper_t stp;    /* stp.mot is re-pointed at mot on every action */
