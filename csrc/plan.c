@@ -77,19 +77,15 @@ static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
  * Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
 {
+    if (!plan_bound_ok(c, a, b0)) { return 0; }
     if (c->kind == PLAN_NATURAL) {
         const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
-        const gs_real_t wt2 = a[1] * a[1] + a[2] * a[2];
-        if (w1 * w1 + wt2 > c->w_max * c->w_max) { return 0; }
-        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * wt2);
-        return 1;
+        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
     } else {
-        const gs_real_t z2 = a[1] * a[1] + a[2] * a[2];
-        if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
         *cost = plan_f2(c, a, b0);
         if (c->effort) { *cost = plan_effort(c, a, b0, *cost); }
-        return gs_isfinite(*cost);
     }
+    return gs_isfinite(*cost);
 }
 
 /* |w(0)|^2 of the motion with rate vector a: the tie-break between plans of equal cost. */
@@ -410,10 +406,9 @@ static void plan_accept(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t margin)
 /* Angular margin [rad] of the worst sample sgn * cos(angle) = g (positive: constraint kept). */
 static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
 {
-    if (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) {
-        return gs_acos(gs_clamp(worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone);
-    }
-    return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
+    /* keep-out (s = 1): acos(g) - cone; keep-in (s = -1): cone - acos(-g) */
+    const gs_real_t sg = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : -GS_R(1.0);
+    return sg * (gs_acos(gs_clamp(sg * worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone));
 }
 
 /* The forward model in two actions: set up the motion with rates t in j->mot (1: done, j->fwd
@@ -751,41 +746,44 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
     const gs_real_t umin = (n >= 0) ? tn : gs_max(-tn - GS_TWO_PI, GS_R(0.0));
     const gs_real_t umax = gs_fabs(tn) + GS_TWO_PI;
     const gs_real_t z = umin * d->zk / c->T;
-    gs_real_t glo2, glo3, ghi2, ghi3, g2, g3, f2, bl, bh;
+    const gs_real_t ux = c->A * umax / c->T;   /* |u_x| <= A |u| / T */
+    gs_real_t g2min = PLAN_BIG, f2, alo, ahi, uxlo = GS_R(0.0);
+    uint32_t i;
     if (c->v_free) {
-        /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [0, 2 pi); b0 = alpha + u_x / T */
+        /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [-step, 2 pi + step] (the golden
+         * section may leave [0, 2 pi) by a grid step); b0 = alpha + u_x */
         const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
-        const gs_real_t alo = (GS_R(2.0) * (c->gamma - GS_TWO_PI - fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
-        const gs_real_t ahi = (GS_R(2.0) * (c->gamma + fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
-        const gs_real_t ux = c->A * umax / c->T;
-        bl = alo - ux; bh = ahi + ux;
-        /* g2 = J2 alpha + (J1 - J3) b0 = (J2 + J1 - J3) alpha + (J1 - J3) u_x / T, g3 likewise */
-        glo2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[2]) * ux;
-        ghi2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[2]) * ux;
-        glo3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[1]) * ux;
-        ghi3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[1]) * ux;
+        alo = (GS_R(2.0) * (c->gamma - GS_TWO_PI - fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
+        ahi = (GS_R(2.0) * (c->gamma + fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
         {
-            const gs_real_t bmin = (bl > GS_R(0.0)) ? bl : ((bh < GS_R(0.0)) ? -bh : GS_R(0.0));
-            if (bmin * bmin + z * z > c->w_max * c->w_max) { return PLAN_BIG; }
+            const gs_real_t b0min = plan_dist0(alo - ux, ahi + ux);
+            if (b0min * b0min + z * z > c->w_max * c->w_max) { return PLAN_BIG; }
         }
     } else {
-        /* alpha = v - u_x / T; g2 = (J2 + J1 - J3) v - J2 u_x / T, g3 = (J3 + J1 - J2) v - J3 u_x / T,
-         * with T |u_x| <= A |u| and, from the rate bound (T z)^2 = |u|^2 - (T u_x)^2 <= T^2 (w_max^2 - v^2),
-         * T |u_x| >= sqrt(umin^2 - T^2 (w_max^2 - v^2)) */
-        const gs_real_t uxhi = c->A * umax / c->T;
+        /* alpha = v - u_x, and from the rate bound (T z)^2 = |u|^2 - (T u_x)^2 <= T^2 (w_max^2 - v^2):
+         * |u_x| >= sqrt(umin^2 / T^2 - (w_max^2 - v^2)) */
         const gs_real_t r2 = umin * umin / (c->T * c->T) - (c->w_max * c->w_max - c->v * c->v);
-        const gs_real_t uxlo = (r2 > GS_R(0.0)) ? gs_sqrt(r2) : GS_R(0.0);
-        if (c->v * c->v + z * z > c->w_max * c->w_max || uxlo > uxhi) { return PLAN_BIG; }
-        g2 = gs_min(plan_dist0(d->gc2 * c->v - c->J[1] * uxhi, d->gc2 * c->v - c->J[1] * uxlo),
-                    plan_dist0(d->gc2 * c->v + c->J[1] * uxlo, d->gc2 * c->v + c->J[1] * uxhi));
-        g3 = gs_min(plan_dist0(d->gc3 * c->v - c->J[2] * uxhi, d->gc3 * c->v - c->J[2] * uxlo),
-                    plan_dist0(d->gc3 * c->v + c->J[2] * uxlo, d->gc3 * c->v + c->J[2] * uxhi));
-        f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
-        return c->effort ? gs_sqrt(c->T * f2) : f2;
+        if (r2 > GS_R(0.0)) { uxlo = gs_sqrt(r2); }
+        if (c->v * c->v + z * z > c->w_max * c->w_max || uxlo > ux) { return PLAN_BIG; }
+        alo = c->v; ahi = c->v;
     }
-    g2 = (glo2 > GS_R(0.0)) ? glo2 : ((ghi2 < GS_R(0.0)) ? -ghi2 : GS_R(0.0));
-    g3 = (glo3 > GS_R(0.0)) ? glo3 : ((ghi3 < GS_R(0.0)) ? -ghi3 : GS_R(0.0));
-    f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
+    for (i = 0u; i < 2u; ++i) {
+        /* i = 0: g2 = (J2 + J1 - J3) alpha + (J1 - J3) b0 (v free) or (J2 + J1 - J3) v - J2 u_x;
+         * i = 1: g3 likewise with J2 and J3 exchanged */
+        const gs_real_t gc = (i == 0u) ? d->gc2 : d->gc3;
+        gs_real_t g;
+        if (c->v_free) {
+            const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
+            g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
+        } else {
+            const gs_real_t Ji = c->J[1u + i];
+            g = gs_min(plan_dist0(gc * c->v - Ji * ux, gc * c->v - Ji * uxlo),
+                       plan_dist0(gc * c->v + Ji * uxlo, gc * c->v + Ji * ux));
+        }
+        g2min = gs_min(g2min, g * g);
+    }
+    /* F2 >= T z^2 min(g2^2, g3^2); effort >= sqrt(T F2) */
+    f2 = c->T * z * z * g2min;
     return c->effort ? gs_sqrt(c->T * f2) : f2;
 }
 
@@ -821,8 +819,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->step = D_SPHERE;
             return U1;
         }
-        gs_sincos(d->chi_lo, &d->sc, &d->cc);
-        gs_sincos(d->dchi, &d->dsc, &d->dcc);
+        gs_sincos(d->dchi, &d->dsc, &d->dcc);   /* sin/cos of chi itself: anchored at k = 0 */
         d->k = 0u;
         d->step = D_SCAN_POINT;
         return PLAN_U_SCALAR;
@@ -873,7 +870,6 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->step = D_AXIAL;
         }
         d->k = 0u;
-        gs_sincos(d->chi_lo, &d->sc, &d->cc);
         p->stage = (int32_t)GS_PLAN_STAGE_REFINE;
         return PLAN_U_SCALAR;
     case D_AXIAL:
@@ -896,7 +892,6 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
                 d->pass = 2;
                 d->step = D_SCAN_POINT;
                 d->k = 0u;
-                gs_sincos(d->chi_lo, &d->sc, &d->cc);
                 return U1;
             }
             d->step = D_FINISH;
@@ -1225,7 +1220,6 @@ gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_
     c->ctol = GS_R(0.0);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
-    p->nat_req = *req;
     p->work_cap = GS_PLAN_CAP_NATURAL;
     p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
     p->status = (int32_t)GS_PENDING;
@@ -1300,7 +1294,6 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
-    p->spin_req = *req;
     p->work_cap = (c->mode == GS_PLAN_MODE_VFREE) ? GS_PLAN_CAP_VFREE
                 : (c->mode == GS_PLAN_MODE_FAMILY) ? GS_PLAN_CAP_FAMILY : GS_PLAN_CAP_SPIN;
     p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
@@ -1342,24 +1335,27 @@ gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out)
     return GS_OK;
 }
 
-gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out)
+/* GS_OK when p finished with GS_OK as a plan of this kind, else the status to return. */
+static gs_status_t planner_result_status(const gs_planner_t *p, const void *out, int32_t kind)
 {
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
-    if (p->pb.kind != PLAN_NATURAL) { return GS_ERR_CONFIG; }
-    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
-    *out = p->nat_out;
-    return GS_OK;
+    if (p->pb.kind != kind) { return GS_ERR_CONFIG; }
+    return (gs_status_t)p->status;
+}
+
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out)
+{
+    const gs_status_t st = planner_result_status(p, out, PLAN_NATURAL);
+    if (st == GS_OK) { *out = p->nat_out; }
+    return st;
 }
 
 gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out)
 {
-    if (p == 0 || out == 0) { return GS_ERR_NULL; }
-    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
-    if (p->pb.kind != PLAN_SPIN) { return GS_ERR_CONFIG; }
-    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
-    *out = p->spin_out;
-    return GS_OK;
+    const gs_status_t st = planner_result_status(p, out, PLAN_SPIN);
+    if (st == GS_OK) { *out = p->spin_out; }
+    return st;
 }
 
 /* One-shot wrappers: begin + resume(cap) + result, with the planner on the caller's stack. */

@@ -283,8 +283,6 @@ typedef struct {
     gs_plan_problem_t pb;
     gs_plan_driver_t drv;
     gs_plan_job_t job;
-    gs_plan_natural_req_t nat_req;
-    gs_plan_spin_req_t spin_req;
     gs_plan_natural_out_t nat_out;
     gs_plan_spin_out_t spin_out;
 } gs_planner_t;
