@@ -508,8 +508,9 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
             gs_copy(j->a, t, 3u);
             /* a_x also turns body x at (1 + b1) times its own rate (slender bodies: b1 >> 1), so
-             * its step is scaled down to keep the difference in the linear range */
-            j->gstep = (j->col == 0u) ? j->h / (GS_R(1.0) + gs_fabs(c->b1)) : j->h;
+             * its step is scaled by min(1, 4 / (1 + |b1|)) to keep the difference in the linear range
+             * (not below: near-axial targets need the full step against float rounding) */
+            j->gstep = (j->col == 0u) ? j->h * gs_min(GS_R(1.0), GS_R(4.0) / (GS_R(1.0) + gs_fabs(c->b1))) : j->h;
             t[j->col] += j->gstep;
             if (!job_fwd_setup(c, j, t)) { j->step = J_OFFER; }
             return PLAN_U_SCALAR;

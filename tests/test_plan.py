@@ -134,9 +134,15 @@ def test_plan_truth_round_trip(q0, qf, T):
     q0, qf = _unit(q0), _unit(qf)
     roots = ref_plan.natural_roots_bruteforce(J1, JS, q0, qf, T, W_MAX)
     if not roots:
-        with pytest.raises(GeoslewError) as exc:
-            FLOAT.plan_natural(J1, JS, q0, qf, T, W_MAX)
-        assert exc.value.name == "GS_ERR_RATE_LIMIT"
+        try:
+            r = FLOAT.plan_natural(J1, JS, q0, qf, T, W_MAX)
+        except GeoslewError as exc:
+            assert exc.name == "GS_ERR_RATE_LIMIT"
+            return
+        # the enumeration can miss a root at degenerate inputs (e.g. a subnormal component,
+        # q0 = [0, 0, 1, 5e-324]); a C plan must then be a verified exact one
+        assert rq.angle_between(_truth_final(r["w0"], q0, T), qf) <= 1e-5
+        assert np.linalg.norm(r["w0"]) <= W_MAX * (1 + 1e-6)
         return
     r = FLOAT.plan_natural(J1, JS, q0, qf, T, W_MAX)
     assert r["angle_error_rad"] <= 1e-5
