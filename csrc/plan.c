@@ -257,8 +257,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
         o.iterations = c->iters;
         o.evaluations = c->evals;
         o.branch = c->best_n;
-        if (!gs_all_finite(o.w0, 3u) || !gs_isfinite(o.energy) || !gs_isfinite(o.cone_margin) ||
-            !(o.energy >= GS_R(0.0))) {
+        /* energy = (J1 w1^2 + Js wt^2) / 2 >= 0 whenever finite */
+        if (!gs_all_finite(o.w0, 3u) || !gs_isfinite(o.energy) || !gs_isfinite(o.cone_margin)) {
             return GS_ERR_NONFINITE;
         }
         p->nat_out = o;

@@ -65,7 +65,7 @@
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
  * the instructions per unit of one action on each core, measured under PIL (images of
  * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
- * resume(1) call measured 1,061 M4F / 8,035 M3 instructions (geoslew bench, plan_modes). */
+ * resume(1) call measured 909 M4F / 7,013 M3 instructions (geoslew bench, plan_modes). */
 #define GS_PLAN_BRANCH_CHUNK 8
 /** Family branch lower bounds per unit. */
 #define GS_PLAN_FAMILY_CHUNK 2
