@@ -15,27 +15,87 @@
  * secant steps, polishes the full quaternion residual by Gauss-Newton in working precision,
  * and keeps the cheapest root that meets the rate bound and the attitude constraint.
  *
- * Work bound per plan: at most GS_PLAN_GRID_MAX grid points (each one atan2 + one sqrt,
- * plus a multiply-add per branch), GS_PLAN_ROOTS_MAX roots refined with at most
- * GS_PLAN_REFINE_MAX scalar evaluations and GS_PLAN_GN_MAX Gauss-Newton steps (4 forward
- * evaluations each), and GS_PLAN_CHECK_POINTS + GS_PLAN_REFINE_MAX constraint samples per
- * root whose cost beats the best feasible one so far. No heap, no recursion.
+ * Axis targets (sail family, spin phase free) and v free have a continuum of exact
+ * solutions per branch (and spin-rate index m): the planner visits the branches in order of a
+ * closed-form lower bound of their cost (F2 >= T z^2 min(g2^2, g3^2), z >= |u|_min sqrt(1 - A^2)
+ * / T, |T u_x| <= A |u|, and the rate bound; docs/derivations.md §6), searches a branch by a
+ * GS_PLAN_CONTINUUM_GRID-point scan plus at most GS_PLAN_FAMILY_GOLDEN_MAX golden-section
+ * steps, and stops as soon as no unvisited branch can beat the best plan found. Costs within
+ * a tolerance (1e-6 of the best plus 1e-10 of T (J w_max^2)^2) tie and are broken by the
+ * smaller |w|^2.
+ *
+ * Work: the planner is resumable (gs_planner_begin_* / gs_planner_resume / gs_planner_result_*):
+ * all state lives in a caller-owned gs_planner_t, work is counted in units (below) against a
+ * hard cap per mode (GS_PLAN_CAP_*, GS_ERR_WORK_CAP when reached), and a resume call stops
+ * after its budget. Every plan ends in a final check: the forward model re-evaluated at T
+ * must reach the target within GS_PLAN_ANGLE_TOL (else GS_ERR_NO_CONVERGENCE), the rates must
+ * meet the bound and every output must be finite. No heap, no recursion, no pointers into
+ * caller memory kept between calls.
  */
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
 
 #include "geoslew/config.h"
 
+#include "geoslew/coning.h"
 #include "geoslew/types.h"
 
 #define GS_PLAN_GRID_PER_TURN 32u
 #define GS_PLAN_GRID_MAX 4096u
 #define GS_PLAN_BRANCH_MAX 128
+/** Largest |branch| of the continuum families (their branches are visited in order of a cost
+ *  lower bound, so most are never searched). */
+#define GS_PLAN_FAMILY_BRANCH_MAX 512
 #define GS_PLAN_ROOTS_MAX 512u
 #define GS_PLAN_REFINE_MAX 40u
 #define GS_PLAN_GN_MAX 4u
 #define GS_PLAN_CHECK_POINTS 128u
 #define GS_PLAN_CONTINUUM_GRID 96u
+
+/* ---- work accounting of the resumable planner (docs/derivations.md §6) ----
+ * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
+ * atan2). Every atomic action of the planner is charged its units:
+ *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
+ *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4
+ *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
+ *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
+ *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
+ *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost)
+ *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, evaluation 2), rate bound 1, F2 3, outputs 3
+ * A resume call runs actions while its spending is below its budget, so it spends at most
+ * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
+ * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
+ * the instructions per unit of one action on each core, measured under PIL (images of
+ * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
+ * resume(1) call measured 909 M4F / 7,013 M3 instructions (geoslew bench, plan_modes). */
+#define GS_PLAN_BRANCH_CHUNK 8
+/** Family branch lower bounds per unit. */
+#define GS_PLAN_FAMILY_CHUNK 2
+#define GS_PLAN_CONE_CHUNK 2u
+#define GS_PLAN_UNITS_FORWARD 3u
+#define GS_PLAN_STEP_UNITS_MAX 4u
+/** Golden-section steps per family branch (from a bracket of two grid steps). */
+#define GS_PLAN_FAMILY_GOLDEN_MAX 24u
+#define GS_PLAN_UNIT_INSN_M4F 1000u
+#define GS_PLAN_UNIT_INSN_M3 6500u
+/** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
+ *  GS_ERR_WORK_CAP. */
+#define GS_PLAN_CAP_NATURAL 200000u
+#define GS_PLAN_CAP_SPIN 200000u
+#define GS_PLAN_CAP_FAMILY 12000u
+#define GS_PLAN_CAP_VFREE 60000u
+/** Final check: largest attitude error at T [rad] of a GS_OK plan (axis target: body-x
+ *  pointing error), re-evaluated by the forward model. */
+#ifdef GS_REAL_DOUBLE
+#define GS_PLAN_ANGLE_TOL (1.0e-9)
+#else
+#define GS_PLAN_ANGLE_TOL (1.0e-3f)
+#endif
+/** Planning modes (each has its own cap). */
+#define GS_PLAN_MODE_NATURAL 1
+#define GS_PLAN_MODE_SPIN 2
+#define GS_PLAN_MODE_FAMILY 3
+#define GS_PLAN_MODE_VFREE 4
 
 /** Attitude constraint on a body boresight over the whole manoeuvre [0, T]. */
 typedef enum {
@@ -45,7 +105,7 @@ typedef enum {
 } gs_cone_kind_t;
 
 typedef struct {
-    gs_cone_kind_t kind;
+    int32_t kind;              /**< gs_cone_kind_t */
     gs_real_t boresight_B[3];  /**< boresight, body axes (any non-zero length) */
     gs_real_t axis_R[3];       /**< cone axis, reference-frame axes (any non-zero length) */
     gs_real_t half_angle;      /**< cone half angle [rad], 0 < half_angle < pi */
@@ -89,7 +149,7 @@ typedef struct {
     gs_real_t J[3];            /**< principal inertias [kg m^2], body x first */
     gs_real_t v;               /**< spin rate about body x [rad/s] (ignored when v_free) */
     gs_real_t q_i[4];          /**< start attitude (unit) */
-    gs_target_kind_t target;
+    int32_t target;            /**< gs_target_kind_t */
     gs_real_t q_f[4];          /**< target attitude (GS_TARGET_ATTITUDE) */
     gs_real_t axis_R[3];       /**< target direction of body x, reference axes (GS_TARGET_AXIS) */
     gs_real_t T;               /**< arrival time [s], > 0 */
@@ -115,18 +175,190 @@ typedef struct {
     int32_t branch;
 } gs_plan_spin_out_t;
 
-/** Least-energy natural motion from q_i reaching q_f at T.
- *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT / GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) /
- *  GS_ERR_ZERO_NORM (zero cone axis or boresight) / GS_ERR_RANGE (w_max <= 0, unknown cone
- *  kind, half angle outside (0, pi), or w_max T needing more than GS_PLAN_GRID_MAX grid
- *  points or GS_PLAN_ROOTS_MAX roots) for bad input; GS_ERR_RATE_LIMIT when no exact
- *  root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when roots exist but none keeps the cone
- *  constraint. *out is written only on GS_OK. */
+/* ---- resumable planner (docs/derivations.md §6) ------------------------------------ */
+
+/** Planning stages, reported in gs_plan_progress_t.stage. */
+typedef enum {
+    GS_PLAN_STAGE_IDLE = 0,    /**< never begun, or begin failed */
+    GS_PLAN_STAGE_SETUP = 1,   /**< request validated, nothing computed yet */
+    GS_PLAN_STAGE_SCAN = 2,    /**< grid scan of h_n counting roots (pass 0) */
+    GS_PLAN_STAGE_REFINE = 3,  /**< grid scan refining the roots that can win (pass 1, 2, axial roots) */
+    GS_PLAN_STAGE_FAMILY = 4,  /**< continuum family search (axis target or v free) */
+    GS_PLAN_STAGE_CHECK = 5,   /**< final forward-model check of the chosen plan */
+    GS_PLAN_STAGE_DONE = 6     /**< finished; the final status is kept */
+} gs_plan_stage_t;
+
+/** Planning progress, for telemetry. Work is counted in work units (see GS_PLAN_UNIT_*). */
+typedef struct {
+    uint32_t work_used;   /**< units spent so far */
+    uint32_t work_cap;    /**< hard cap for this plan (per mode, GS_PLAN_CAP_*) */
+    int32_t  stage;       /**< gs_plan_stage_t */
+    uint32_t roots;       /**< roots (or family branches) counted so far */
+} gs_plan_progress_t;
+
+/** Private: the planning problem q(T) = q_i (x) exp(T a) (x) exp(T (b0 + b1 a_x) e_x) and the
+ *  best feasible root so far. Not part of the API; fields may change. */
+typedef struct {
+    int32_t kind;               /* 1 natural, 2 spin */
+    int32_t mode;               /* GS_PLAN_MODE_* */
+    gs_real_t qi[4], qf[4], Q[4];
+    gs_real_t T, b0, b1;
+    gs_real_t J[3];
+    gs_real_t v;                /* spin rate (spin plans) [rad/s] */
+    gs_real_t w_max;            /* rate bound [rad/s] */
+    gs_real_t psi_max;          /* spin plans: bound on |psi| [rad/s] */
+    int32_t effort;             /* spin plans: minimise the effort measure instead of F2 */
+    int32_t v_free;
+    int32_t axis_target;
+    gs_real_t axis[3];          /* axis target, unit, reference axes */
+    gs_real_t w_start[3], w_end[3];
+    gs_real_t A, gamma, Dmin;
+    gs_real_t s_max;            /* bound on |s| = T |a_x| [rad] */
+    gs_real_t rot_max;          /* bound on |u| = T |a| (rotation angle of exp(T a)) [rad] */
+    gs_cone_t cone;             /* unit vectors */
+    gs_real_t cos_cone;
+    int32_t have;
+    gs_real_t est_min;
+    gs_real_t best_cost, best_a[3], best_b0, best_margin, best_rate2;
+    gs_real_t ctol;             /* costs closer than this tie (broken by the smaller |w|^2) */
+    int32_t best_n;
+    uint32_t roots, iters, evals;
+} gs_plan_problem_t;
+
+/** Private: a bracket of h_n waiting to be refined, with |theta + 2 pi n| (u) and s at its ends. */
+typedef struct {
+    gs_real_t xa, ha, ua, sa, xb, hb, ub, sb;
+    int32_t n;
+} gs_plan_bracket_t;
+
+/** Private: one candidate's pipeline (refine -> rates -> Gauss-Newton polish -> offer with
+ *  the cone check), one bounded action per call. */
+typedef struct {
+    int32_t step;               /* 0: idle */
+    int32_t n, count_only;
+    gs_real_t xa, ha, xb, hb, x;
+    int32_t side;
+    uint32_t it;
+    gs_real_t a[3], b0;
+    gs_real_t r[3], Jm[3][3], best, h, tp[3], gstep;
+    uint32_t gn_it, col;
+    int32_t fwd;                /* 1: the forward model at tp is set up in mot, evaluation next */
+    gs_real_t cost;
+    gs_coning_t mot;
+    gs_coning_stepper_t stp;    /* stp.mot is re-pointed at mot on every action */
+    gs_real_t sgn, dt, worst, lo, hi, x1, x2, g1, g2;
+    uint32_t ck, kw, cit;
+} gs_plan_job_t;
+
+/** Private: the driver loops (grid scan, axial roots, spherical branches, family search). */
+typedef struct {
+    int32_t step, ret;
+    int32_t pass;
+    gs_real_t threshold;
+    int32_t nlo, nhi, n, m, mlo, mhi, mmax;
+    uint32_t npts, k;
+    gs_real_t chi_lo, dchi, chi, sc, cc, dsc, dcc;
+    gs_real_t th, f, s, thp, sp, fp, thpp, spp, fpp;
+    gs_plan_bracket_t pend[2];
+    uint32_t npend, ipend;
+    /* family search */
+    uint32_t done_bits[33];     /* branches visited (axis target), by visiting index */
+    int32_t idx, pick_idx;
+    int32_t pick_n, pick_m;
+    gs_real_t pick_lb;
+    gs_real_t lo, hi, x1, x2, f1, f2, fbest, chib;
+    uint32_t gk, git;
+    int32_t found;
+    gs_real_t px, pa[3], pb0, pcost;
+    int32_t pok;
+    gs_real_t zk, gc2, gc3;     /* lower-bound constants */
+    gs_real_t qT[4], err;       /* final check */
+} gs_plan_driver_t;
+
+/** Planner instance: all state of one resumable plan, caller-owned, no pointers into caller
+ *  memory (it may be copied between calls). Fields are private; use the functions below. */
+typedef struct {
+    uint32_t magic;             /* set by a successful begin */
+    int32_t status;             /* GS_PENDING while running, else the final status */
+    int32_t stage;              /* gs_plan_stage_t */
+    uint32_t work_used, work_cap;
+    gs_plan_problem_t pb;
+    gs_plan_driver_t drv;
+    gs_plan_job_t job;
+    gs_plan_natural_out_t nat_out;
+    gs_plan_spin_out_t spin_out;
+} gs_planner_t;
+
+/** Start a natural-motion plan (same request and input statuses as gs_plan_natural); no heavy
+ *  work (validation and set-up only, at most a few dozen floating-point operations).
+ *  @param p    planner instance (caller-owned; overwritten)
+ *  @param req  request: inertia [kg m^2], attitudes (reference frame), T [s], w_max [rad/s], cone
+ *  @return GS_OK when started (then call gs_planner_resume), GS_ERR_NULL, or the input statuses
+ *          of gs_plan_natural; on error *p is left not started (gs_planner_resume then returns
+ *          GS_ERR_NOT_INIT). See docs/derivations.md §6. */
+gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req);
+
+/** Start a spin-repointing plan (full attitude, axis target / sail family, or v free).
+ *  @param p    planner instance (caller-owned; overwritten)
+ *  @param req  request (units as gs_plan_spin_req_t)
+ *  @return GS_OK when started, GS_ERR_NULL, or the input statuses of gs_plan_spin; on error
+ *          *p is left not started. See docs/derivations.md §6. */
+gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req);
+
+/** Spend at most `budget` work units on the plan (overshoot at most GS_PLAN_STEP_UNITS_MAX - 1).
+ *  @param p       a begun planner
+ *  @param budget  work units for this call, >= 1 (0 is GS_ERR_RANGE, no work)
+ *  @return GS_PENDING while unfinished; GS_OK when done and the final check passed (within
+ *          GS_PLAN_ANGLE_TOL); otherwise the final error (GS_ERR_RATE_LIMIT,
+ *          GS_ERR_NO_FEASIBLE_PLAN, GS_ERR_NO_CONVERGENCE, GS_ERR_WORK_CAP, GS_ERR_RANGE, ...).
+ *          Once final, further calls return the same status and do no work. GS_ERR_NULL,
+ *          GS_ERR_NOT_INIT for a planner never begun. See docs/derivations.md §6. */
+gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget);
+
+/** Progress of a plan, for telemetry.
+ *  @param p    planner (begun or not)
+ *  @param out  progress (written on GS_OK)
+ *  @return GS_OK, GS_ERR_NULL, GS_ERR_NOT_INIT for a planner never begun (*out untouched). */
+gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out);
+
+/** Result of a finished natural-motion plan.
+ *  @param p    planner
+ *  @param out  the plan (units as gs_plan_natural_out_t), written only on GS_OK
+ *  @return GS_OK when finished with GS_OK and begun by gs_planner_begin_natural; otherwise the
+ *          planner's status (GS_PENDING, the final error), GS_ERR_CONFIG for a spin plan,
+ *          GS_ERR_NOT_INIT, GS_ERR_NULL. */
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out);
+
+/** Result of a finished spin plan.
+ *  @param p    planner
+ *  @param out  the plan (units as gs_plan_spin_out_t), written only on GS_OK
+ *  @return as gs_planner_result_natural, GS_ERR_CONFIG for a natural plan. */
+gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out);
+
+/** Least-energy natural motion from q_i reaching q_f at T, in one call: begin + resume up to
+ *  GS_PLAN_CAP_NATURAL units + result (docs/derivations.md §6); the planner lives on the
+ *  caller's stack (sizeof(gs_planner_t)). Not for a control step: use the resumable planner.
+ *  @param req  request: J1, Js [kg m^2], q_i, q_f (reference frame, unit), T [s], w_max [rad/s], cone
+ *  @param out  the plan, written only on GS_OK: w0 [rad/s, body], q_T, angle_error [rad], energy [J]
+ *  @return GS_OK (final check met); GS_ERR_NULL; GS_ERR_NONFINITE / GS_ERR_NOT_UNIT /
+ *          GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) / GS_ERR_ZERO_NORM (zero cone axis or
+ *          boresight) / GS_ERR_RANGE (w_max <= 0 or > GS_RATE_MAX, unknown cone kind, half
+ *          angle outside (0, pi), w_max T needing more than GS_PLAN_GRID_MAX grid points,
+ *          2 GS_PLAN_BRANCH_MAX + 1 branches or GS_PLAN_ROOTS_MAX roots) for bad input;
+ *          GS_ERR_RATE_LIMIT when no exact root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when
+ *          roots exist but none keeps the cone constraint; GS_ERR_NO_CONVERGENCE when the best
+ *          root misses q_f by more than GS_PLAN_ANGLE_TOL; GS_ERR_WORK_CAP. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
-/** Least-F2 (or least-effort, req->cost) spin-repointing plan. Statuses as gs_plan_natural,
- *  plus GS_ERR_CONFIG for v_free with an axis target, an unknown target kind or cost, GS_ERR_ZERO_NORM for a zero
- *  axis_R, and GS_ERR_RATE_LIMIT when a fixed |v| >= w_max (any sign of v is allowed). */
+/** Least-F2 (or least-effort, req->cost) spin-repointing plan in one call (begin + resume up to
+ *  the mode's cap + result; docs/derivations.md §6).
+ *  @param req  request (units as gs_plan_spin_req_t; body axes for J and rates, reference
+ *              frame for attitudes and axis_R)
+ *  @param out  the plan, written only on GS_OK
+ *  @return statuses as gs_plan_natural, plus GS_ERR_CONFIG for v_free with an axis target, an
+ *          unknown target kind or cost, GS_ERR_ZERO_NORM for a zero axis_R, GS_ERR_RATE_LIMIT
+ *          when a fixed |v| >= w_max (any sign of v is allowed); the axis family accepts up to
+ *          2 GS_PLAN_FAMILY_BRANCH_MAX + 1 branches. */
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
 
 #endif /* GEOSLEW_PLAN_H */

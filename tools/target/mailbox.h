@@ -46,7 +46,12 @@ typedef enum {
     GS_TGT_ASYM_EVAL = 16,      /**< in sample.t, out sample.q/w: gs_asym_eval (direct) */
     GS_TGT_PLAN_ASYM = 17,      /**< plan_asym.req -> plan_asym.out: the image's gs_asym_planner_t run to completion */
     GS_TGT_SE2_PLAN = 18,       /**< se2_plan.req -> se2_plan.out: gs_se2_plan (planner instance in .bss) */
-    GS_TGT_CMD_COUNT = 19
+    GS_TGT_PLANNER_BEGIN_NATURAL = 19, /**< plan_natural.req -> gs_planner_begin_natural into the image's planner */
+    GS_TGT_PLANNER_BEGIN_SPIN = 20,    /**< plan_spin.req -> gs_planner_begin_spin */
+    GS_TGT_PLANNER_RESUME = 21,        /**< planner_resume.budget -> gs_planner_resume, then .progress */
+    GS_TGT_PLANNER_RESULT_NATURAL = 22,/**< -> plan_natural.out (gs_planner_result_natural) */
+    GS_TGT_PLANNER_RESULT_SPIN = 23,   /**< -> plan_spin.out (gs_planner_result_spin) */
+    GS_TGT_CMD_COUNT = 24
 } gs_tgt_cmd_t;
 
 #define GS_TGT_BAD_COMMAND (-100) /**< status for an unknown command id */
@@ -89,9 +94,18 @@ typedef struct {
     gs_plan_asym_req_t req;
     gs_plan_asym_out_t out;
 } gs_tgt_plan_asym_t;
+
+typedef struct {
     gs_se2_plan_req_t req;
     gs_se2_plan_out_t out;
 } gs_tgt_se2_plan_t;
+
+typedef struct {
+    uint32_t budget;              /**< in: work units for this call */
+    gs_plan_progress_t progress;  /**< out: progress after the call */
+    int32_t drv_step, job_step;   /**< out: the planner's private driver and job steps before the call
+                                       (diagnostics for the per-action instruction profile) */
+} gs_tgt_planner_resume_t;
 
 typedef union {
     gs_natural_cfg_t natural_init;
@@ -108,6 +122,7 @@ typedef union {
     gs_asym_cfg_t asym_init;
     gs_tgt_plan_asym_t plan_asym;
     gs_tgt_se2_plan_t se2_plan;
+    gs_tgt_planner_resume_t planner_resume;
 } gs_tgt_io_t;
 
 typedef struct {

@@ -13,6 +13,7 @@ static gs_fsw_t g_fsw;
 static gs_asym_t g_asym;
 static gs_asym_planner_t g_asym_planner; /* in .bss, as flight code would hold it: not on the stack */
 static gs_se2_planner_t g_se2;
+static gs_planner_t g_planner;
 
 int main(void);
 
@@ -85,6 +86,24 @@ void gs_target_dispatch(gs_mailbox_t *mb)
         break;
     case GS_TGT_SE2_PLAN:
         st = gs_se2_plan(&g_se2, &io->se2_plan.req, &io->se2_plan.out);
+        break;
+    case GS_TGT_PLANNER_BEGIN_NATURAL:
+        st = gs_planner_begin_natural(&g_planner, &io->plan_natural.req);
+        break;
+    case GS_TGT_PLANNER_BEGIN_SPIN:
+        st = gs_planner_begin_spin(&g_planner, &io->plan_spin.req);
+        break;
+    case GS_TGT_PLANNER_RESUME:
+        io->planner_resume.drv_step = g_planner.drv.step;
+        io->planner_resume.job_step = g_planner.job.step;
+        st = gs_planner_resume(&g_planner, io->planner_resume.budget);
+        (void)gs_planner_progress(&g_planner, &io->planner_resume.progress);
+        break;
+    case GS_TGT_PLANNER_RESULT_NATURAL:
+        st = gs_planner_result_natural(&g_planner, &io->plan_natural.out);
+        break;
+    case GS_TGT_PLANNER_RESULT_SPIN:
+        st = gs_planner_result_spin(&g_planner, &io->plan_spin.out);
         break;
     case GS_TGT_CMD_COUNT:
     default:
