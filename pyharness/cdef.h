@@ -117,18 +117,25 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
 typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2, GS_FSW_CTRL_PURESPIN = 3 } gs_fsw_ctrl_t;
 typedef enum { GS_FSW_END_REST = 0, GS_FSW_END_SPIN = 1 } gs_fsw_end_t;
 typedef enum { GS_FSW_PHASE_IDLE = 0, GS_FSW_PHASE_QF = 1, GS_FSW_PHASE_TRACK = 2, GS_FSW_PHASE_HOLD = 3,
-               GS_FSW_PHASE_SPIN = 4 } gs_fsw_phase_t;
+               GS_FSW_PHASE_SPIN = 4, GS_FSW_PHASE_PLAN = 5 } gs_fsw_phase_t;
 typedef enum { GS_FSW_FALLBACK_NONE = 0, GS_FSW_FALLBACK_PLAN = 1, GS_FSW_FALLBACK_LIMITS = 2,
-               GS_FSW_FALLBACK_TRACKING = 3 } gs_fsw_fallback_t;
+               GS_FSW_FALLBACK_TRACKING = 3, GS_FSW_FALLBACK_PLAN_MISS = 4,
+               GS_FSW_FALLBACK_PLAN_TIME = 5 } gs_fsw_fallback_t;
+typedef enum { GS_FSW_TARGET_ATTITUDE = 0, GS_FSW_TARGET_AXIS = 1 } gs_fsw_target_t;
+#define GS_FSW_PLAN_BUDGET_DEFAULT ...
+#define GS_FSW_PLAN_BUDGET_MAX ...
 typedef struct {
     gs_real_t J[3]; gs_real_t J_plan[3]; gs_real_t dt;
     gs_real_t k_w_qf, k_q_qf; gs_real_t k_w_track, k_q_track;
     gs_real_t u_max; gs_real_t du_max; gs_real_t h_max; gs_real_t w_max; gs_real_t tau;
     gs_real_t spinup_frac; gs_real_t track_err_max; gs_real_t coast_off, coast_on;
     gs_real_t k_desat; gs_real_t dipole_max; gs_real_t h_wd[3];
-    uint32_t max_missed; int32_t orbital_frame;
+    uint32_t max_missed; int32_t orbital_frame; uint32_t plan_budget; gs_real_t plan_reserve;
 } gs_fsw_cfg_t;
-typedef struct { int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v; } gs_fsw_cmd_t;
+typedef struct {
+    int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v;
+    int32_t target; gs_real_t axis[3];
+} gs_fsw_cmd_t;
 typedef struct {
     uint32_t t_ms; gs_real_t q[4]; gs_real_t w[3]; gs_real_t h_w[3]; gs_real_t b_B[3];
     gs_real_t q_oi[4]; gs_real_t w_oi_I[3];
@@ -138,6 +145,7 @@ typedef struct {
     gs_real_t angle_err; gs_real_t w_err; gs_real_t t_man;
     int32_t status; int32_t phase; int32_t fallback; int32_t plan_status; int32_t coasting;
     uint32_t missed; uint32_t faults;
+    uint32_t plan_work; uint32_t plan_cap; int32_t plan_stage; uint32_t plan_cycles;
 } gs_fsw_out_t;
 typedef struct { ...; } gs_fsw_t;
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);

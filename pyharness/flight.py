@@ -313,11 +313,16 @@ FSW_DEFAULTS: dict[str, Any] = {
     "w_max": 0.2, "tau": 20.0, "spinup_frac": 0.5, "track_err_max": 0.0, "coast_off": 0.0,
     "coast_on": 0.0, "k_desat": 0.0, "dipole_max": 0.0, "h_wd": (0.0, 0.0, 0.0),
     "max_missed": 5, "orbital_frame": 0,
+    # planning out of the control step: work units per step (0: GS_FSW_PLAN_BUDGET_DEFAULT)
+    # and the time from the command to the start of the planned reference [s]
+    "plan_budget": 0, "plan_reserve": 2.0,
 }
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
-PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin"}
-FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking"}
+PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
+FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
+#: gs_plan_stage_t names (plan.h)
+PLAN_STAGES = {0: "idle", 1: "setup", 2: "scan", 3: "refine", 4: "family", 5: "check", 6: "done"}
 
 
 def fsw_config(**cfg: Any) -> dict[str, Any]:
@@ -360,12 +365,17 @@ class Fsw:
         self.b.call("gs_fsw_reset", self.inst)
 
     def command(self, controller: str | int, q_f: ArrayLike, T: float, spin_v: float = 0.0,
-                end: str = "rest") -> None:
+                end: str = "rest", axis: ArrayLike | None = None) -> None:
+        """Latch a manoeuvre; `axis` (spin controller) points body x along it instead of
+        reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free)."""
         cmd = self.b.ffi.new("gs_fsw_cmd_t *")
         cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
         cmd.end = {"rest": 0, "spin": 1}[end]
         cmd.q_f = [float(x) for x in q_f]
         cmd.T, cmd.spin_v = T, spin_v
+        if axis is not None:
+            cmd.target = 1
+            cmd.axis = [float(x) for x in axis]
         self.b.call("gs_fsw_command", self.inst, cmd)
 
     def step(self, t_ms: int, q: ArrayLike, w: ArrayLike, h_w: ArrayLike = (0.0, 0.0, 0.0),

@@ -506,12 +506,14 @@ class PilFsw:
         self.t.run("gs_fsw_reset", "GS_TGT_FSW_RESET")
 
     def command(self, controller: str | int, q_f: Sequence[float], T: float, spin_v: float = 0.0,
-                end: str = "rest") -> None:
+                end: str = "rest", axis: Sequence[float] | None = None) -> None:
         from pyharness.flight import CONTROLLERS
 
         self.t.run("gs_fsw_command", "GS_TGT_FSW_COMMAND", {"u.fsw_command": {
             "controller": CONTROLLERS[controller] if isinstance(controller, str) else int(controller),
-            "end": {"rest": 0, "spin": 1}[end], "q_f": [float(x) for x in q_f], "T": T, "spin_v": spin_v}})
+            "end": {"rest": 0, "spin": 1}[end], "q_f": [float(x) for x in q_f], "T": T, "spin_v": spin_v,
+            "target": 0 if axis is None else 1,
+            "axis": [1.0, 0.0, 0.0] if axis is None else [float(x) for x in axis]}})
 
     def step(self, t_ms: int, q: Sequence[float], w: Sequence[float], h_w: Sequence[float] = (0.0, 0.0, 0.0),
              b_B: Sequence[float] = (0.0, 0.0, 0.0), q_oi: Sequence[float] | None = None,

@@ -29,6 +29,17 @@ def _spun_up(b, controller="natural", **cfg):
     return f, o
 
 
+def _plan_done(f, t0_ms=0, q=(1, 0, 0, 0), w=(0, 0, 0), max_steps=2000):
+    """Step at 10 Hz from t0_ms while the module is in its PLAN phase; (next stamp, out)."""
+    t = t0_ms
+    for _ in range(max_steps):
+        st, o = f.step(t, q, w)
+        t += 100
+        if o.phase != 5:
+            return t, o
+    raise AssertionError("still planning")
+
+
 def _finite(o):
     return all(math.isfinite(x) for x in [*o.torque, *o.dipole, *o.q_d, *o.w_d, o.angle_err, o.w_err, o.t_man])
 
@@ -131,8 +142,8 @@ def test_fallback_when_plan_fails():
     quaternion feedback and says why."""
     f = FLOAT.fsw(J=J_A, w_max=1e-4)
     f.command("natural", QF, 120.0)
-    st, o = f.step(0, (1, 0, 0, 0), (0, 0, 0))
-    assert st == 0 and o.phase == 1 and o.fallback == 1
+    _, o = _plan_done(f)
+    assert o.status == 0 and o.phase == 1 and o.fallback == 1
     assert FLOAT.status_name(o.plan_status) in ("GS_ERR_RATE_LIMIT", "GS_ERR_NO_FEASIBLE_PLAN", "GS_ERR_RANGE")
     assert list(o.q_d) == pytest.approx([0.5, 0.5, 0.5, 0.5]) and list(o.w_d) == [0, 0, 0]
 
@@ -140,9 +151,9 @@ def test_fallback_when_plan_fails():
 def test_fallback_when_reference_exceeds_wheels():
     """A 10 s natural-motion slew needs more wheel momentum / spin-up than Table 4.2 gives."""
     f = FLOAT.fsw(J=J_A, w_max=2.0)
-    f.command("natural", QF, 25.0)          # T - tau = 5 s
-    st, o = f.step(0, (1, 0, 0, 0), (0, 0, 0))
-    assert st == 0 and o.phase == 1 and o.fallback == 2 and o.plan_status == 0
+    f.command("natural", QF, 25.0)          # T - tau - plan_reserve = 3 s
+    _, o = _plan_done(f)
+    assert o.status == 0 and o.phase == 1 and o.fallback == 2 and o.plan_status == 0
 
 
 def test_fallback_when_tau_leaves_no_time():
@@ -161,7 +172,7 @@ def test_fallback_on_tracking_error():
     for k in range(400):
         _, o = f.step(100 * k, (1, 0, 0, 0), (0, 0, 0))
         phases.append(o.phase)
-    assert phases[0] == 2 and phases[-1] == 1 and o.fallback == 3
+    assert phases[0] == 5 and 2 in phases and phases[-1] == 1 and o.fallback == 3
 
 
 def test_phase_switch_at_T_minus_tau_and_pure_spin_end():
@@ -171,7 +182,8 @@ def test_phase_switch_at_T_minus_tau_and_pure_spin_end():
     for k in range(1201):
         _, o = f.step(100 * k, (1, 0, 0, 0), (0, 0, 0))
         seen.setdefault(o.phase, k)
-    assert seen[2] == 0 and seen[3] == 1000
+    reserve = f.cfg.plan_reserve
+    assert seen[5] == 0 and seen[2] == round(reserve / 0.1) and seen[3] == 1000
     g = FLOAT.fsw(J=J_A, w_max=0.2)
     g.command("spin", QF, 120.0, spin_v=5.236e-3, end="spin")
     for k in range(1001):

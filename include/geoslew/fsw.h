@@ -19,12 +19,46 @@
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
+ * Planning out of the control step (docs/derivations.md §6): the natural and spin
+ * controllers plan with the resumable planner embedded in the instance (gs_planner_t);
+ * every step spends at most cfg.plan_budget work units on it (gs_planner_resume) and
+ * meanwhile flies the PLAN phase. Timeline of a planned manoeuvre commanded at t = 0
+ * (the first good step after gs_fsw_command), with R = cfg.plan_reserve:
+ *   [0, R)        PLAN: hold the motion measured at command time, q_d(t) = q_c (x) exp(t w_c),
+ *                 w_d = w_c (q_c, w_c: attitude and body rate relative to the plan frame at
+ *                 t = 0). From rest this is quaternion feedback on the attitude at command
+ *                 time, at rest; a body that was commanded in a pure spin about a principal
+ *                 axis (the solar sails of Chapter 5) keeps spinning instead of being despun
+ *                 and spun up again. Either way the state at R is known when planning starts,
+ *                 so the plan starts from q_c (x) exp(R w_c) (rate w_c) and is valid whenever
+ *                 it finishes before R. Gains (k_w_track, k_q_track).
+ *   [R, T - tau)  TRACK: the planned reference, arrival T_a = T - tau - R after its start, so
+ *                 the manoeuvre still ends at the commanded T (the planned arrival is
+ *                 shortened by the configured reserve, not by the time planning happened
+ *                 to take, which keeps the reference and the IN figures deterministic).
+ *   [T - tau, ..) HOLD at the target (or SPIN about body x).
+ * A plan that finishes early waits in PLAN until R. A plan not finished by R is abandoned
+ * (GS_FSW_FALLBACK_PLAN_TIME, quaternion feedback to the target); a planner error is
+ * GS_FSW_FALLBACK_PLAN (the planner status, e.g. GS_ERR_WORK_CAP, in plan_status). The
+ * flight module re-evaluates the reference it will fly at T_a and checks its miss
+ * against GS_FSW_PLAN_MISS_TOL (the attitude error; for an axis target the body-x
+ * pointing error), as well as the planner's own angle_error: beyond it
+ * GS_FSW_FALLBACK_PLAN_MISS. The pure-spin benchmark is closed form (no planner, no
+ * reserve): it is set up in the command step and tracked from t = 0.
+ * Progress (work used, cap, stage) is reported in gs_fsw_out_t on every step.
+ * Gains are selected when the phase changes (PLAN, TRACK, HOLD, SPIN: k_*_track; QF:
+ * k_*_qf; IDLE: zero), never rewritten in between.
+ *
  * Fallback to quaternion feedback (reported in gs_fsw_out_t.fallback, the planner status
  * in plan_status): the plan fails (GS_FSW_FALLBACK_PLAN); the plan needs more than the
  * actuators give (GS_FSW_FALLBACK_LIMITS: wheel momentum |J_i w_ref,i| > h_max, a spin-up
- * time max_i J_i |w0_i|/u_max + u_max/du_max beyond spinup_frac (T - tau), or a
- * spin-family torque bound above half of u_max); or, while tracking, the attitude error
- * exceeds track_err_max (GS_FSW_FALLBACK_TRACKING).
+ * time max_i J_i |w0_i|/u_max + u_max/du_max beyond spinup_frac (T - tau - R), or a
+ * spin-family torque bound above half of u_max); the plan misses its target
+ * (GS_FSW_FALLBACK_PLAN_MISS) or is not ready by R (GS_FSW_FALLBACK_PLAN_TIME); or, while
+ * tracking, the attitude error exceeds track_err_max (GS_FSW_FALLBACK_TRACKING), or the
+ * reference cannot be sampled (GS_FSW_FALLBACK_PLAN with the stepper's status). The
+ * fallback target is q_f, or for an axis target the command-time attitude turned the
+ * shortest way to point body x along the axis.
  *
  * Orbital-frame option (orbital_frame != 0, Chapter 5): attitudes are planned and tracked
  * relative to the orbit frame O, q_BO = q_oi* (x) q, and w_oi is added to the rate
@@ -37,13 +71,15 @@
  * backwards stamp does not). Gaps of n > 1 periods count n - 1 missed cycles.
  *
  * Safe output: on any non-OK step status (GS_ERR_SENSOR for a non-finite value, a
- * non-unit quaternion or |w_i| > GS_RATE_MAX; GS_ERR_DT; GS_ERR_NOT_INIT; GS_ERR_NULL
- * with out non-NULL) the torque is the previous command moved towards zero by at most
+ * non-unit quaternion, |w_i| or |w_oi_I,i| > GS_RATE_MAX; GS_ERR_RANGE when the rate
+ * reference w_d (reference plus orbit rate) leaves +-GS_RATE_MAX; GS_ERR_NONFINITE when any
+ * output would not be finite; GS_ERR_DT; GS_ERR_NOT_INIT; GS_ERR_NULL with out non-NULL) the torque is the previous command moved towards zero by at most
  * du_max dt_cfg per axis, the dipole is zero, and q_d, w_d keep their last values. No
  * output is ever non-finite.
  *
- * The instance holds one internal pointer (the stepper's pointer to the reference motion);
- * it is re-pointed at every step, so the instance may be copied between steps.
+ * The instance holds internal pointers (the steppers' pointers to their motions); they are
+ * re-pointed at every step, so the instance may be copied between steps. GS_OK means
+ * every field of gs_fsw_out_t is finite (checked at the end of the step).
  */
 #ifndef GEOSLEW_FSW_H
 #define GEOSLEW_FSW_H
@@ -71,15 +107,39 @@ typedef enum {
     GS_FSW_PHASE_QF = 1,       /**< quaternion feedback to q_f */
     GS_FSW_PHASE_TRACK = 2,    /**< tracking the planned reference, t < T - tau */
     GS_FSW_PHASE_HOLD = 3,     /**< holding q_f at rest, t >= T - tau */
-    GS_FSW_PHASE_SPIN = 4      /**< pure spin about body x, t >= T - tau */
+    GS_FSW_PHASE_SPIN = 4,     /**< pure spin about body x, t >= T - tau */
+    GS_FSW_PHASE_PLAN = 5      /**< planning: holding the command-time motion, t < plan_reserve */
 } gs_fsw_phase_t;
 
 typedef enum {
     GS_FSW_FALLBACK_NONE = 0,
     GS_FSW_FALLBACK_PLAN = 1,      /**< the onboard planner returned an error */
     GS_FSW_FALLBACK_LIMITS = 2,    /**< the plan exceeds the actuator limits */
-    GS_FSW_FALLBACK_TRACKING = 3   /**< tracking error beyond track_err_max */
+    GS_FSW_FALLBACK_TRACKING = 3,  /**< tracking error beyond track_err_max */
+    GS_FSW_FALLBACK_PLAN_MISS = 4, /**< the plan misses its target by more than GS_FSW_PLAN_MISS_TOL */
+    GS_FSW_FALLBACK_PLAN_TIME = 5  /**< the plan was not ready by plan_reserve */
 } gs_fsw_fallback_t;
+
+/** What a spin command points (gs_fsw_cmd_t.target). */
+typedef enum {
+    GS_FSW_TARGET_ATTITUDE = 0,    /**< reach q_f */
+    GS_FSW_TARGET_AXIS = 1         /**< point body x along axis (spin controller: the sail family, spin phase free) */
+} gs_fsw_target_t;
+
+/** Largest miss [rad] of a plan the flight module flies: the reference it samples,
+ *  re-evaluated directly at its arrival, and the planner's reported angle_error. 1e-3 rad
+ *  (float; 1e-6 double) is well above the float planner's own final-check tolerance and
+ *  the float error of a direct evaluation at GS_PHASE_MAX (~6e-5 rad), and small enough
+ *  for the HOLD phase (tau) to remove before T. */
+#ifdef GS_REAL_DOUBLE
+#define GS_FSW_PLAN_MISS_TOL (1.0e-6)
+#else
+#define GS_FSW_PLAN_MISS_TOL (1.0e-3f)
+#endif
+/** Per-cycle planning budget [work units] used when cfg.plan_budget is 0. */
+#define GS_FSW_PLAN_BUDGET_DEFAULT 8u
+/** Largest accepted cfg.plan_budget [work units]. */
+#define GS_FSW_PLAN_BUDGET_MAX 4096u
 
 typedef struct {
     gs_real_t J[3];          /**< principal inertias for the gains K = k J [kg m^2] */
@@ -100,6 +160,9 @@ typedef struct {
     gs_real_t h_wd[3];       /**< desired wheel momentum [N m s, body] */
     uint32_t max_missed;     /**< most consecutive missed cycles bridged, <= 100 */
     int32_t orbital_frame;   /**< nonzero: plan and track relative to the orbit frame */
+    uint32_t plan_budget;    /**< planning work units per step, <= GS_FSW_PLAN_BUDGET_MAX; 0: GS_FSW_PLAN_BUDGET_DEFAULT */
+    gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s], >= 0
+                                  (the plan must be ready by then; its arrival is T - tau - plan_reserve) */
 } gs_fsw_cfg_t;
 
 typedef struct {
@@ -108,6 +171,8 @@ typedef struct {
     gs_real_t q_f[4];        /**< target attitude (unit), body -> reference (or orbit) frame */
     gs_real_t T;             /**< manoeuvre time [s], > 0 */
     gs_real_t spin_v;        /**< spin rate about body x [rad/s] (spin controller, or any end in a spin), > 0 */
+    int32_t target;          /**< gs_fsw_target_t (0: attitude q_f; GS_FSW_TARGET_AXIS: spin controller only) */
+    gs_real_t axis[3];       /**< target direction of body x, reference (or orbit) axes, non-zero (axis target) */
 } gs_fsw_cmd_t;
 
 typedef struct {
@@ -135,18 +200,30 @@ typedef struct {
     int32_t coasting;        /**< nonzero while the coast switch holds the torque off */
     uint32_t missed;         /**< missed cycles counted since reset */
     uint32_t faults;         /**< non-OK steps since reset */
+    uint32_t plan_work;      /**< planner work units spent on the current manoeuvre */
+    uint32_t plan_cap;       /**< the planner's hard cap for it (0 before any plan) */
+    int32_t plan_stage;      /**< gs_plan_stage_t of the planner (GS_PLAN_STAGE_IDLE when none) */
+    uint32_t plan_cycles;    /**< steps that spent planning work on the current manoeuvre */
 } gs_fsw_out_t;
 
+/** Flight-module instance: caller-owned, all state inside (fields private). */
 typedef struct {
     gs_fsw_cfg_t cfg;
     gs_track_t track;
     gs_fsw_cmd_t cmd;
     int32_t cmd_pending;
     int32_t phase, fallback, plan_status;
-    gs_coning_t ref;
-    gs_coning_stepper_t st;
+    gs_real_t q_goal[4];     /**< target of HOLD/SPIN/QF: q_f, or the plan's q_T for an axis target */
+    gs_coning_t ref;         /**< the reference flown in TRACK */
+    gs_coning_t hold;        /**< the command-time motion flown in PLAN */
+    gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
     int32_t st_sync;
+    gs_real_t t_ref;         /**< start of the planned reference, plan_reserve (0 for pure spin) [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
+    gs_real_t T_a;           /**< arrival of the reference after its start [s] */
+    uint32_t plan_cycles;
+    int32_t planning;        /**< nonzero while the planner has work left */
+    int32_t plan_begun;      /**< nonzero when the current manoeuvre began the planner */
     uint32_t t0_ms, t_prev_ms;
     int32_t have_prev;
     uint32_t d_nom_lo, d_nom_hi;  /**< gaps [ms] the timing check takes as one nominal period */
@@ -154,25 +231,28 @@ typedef struct {
     gs_real_t u[3];
     uint32_t missed, faults;
     uint32_t magic;
-    /** Planner scratch, kept in the instance rather than on the stack (target stack budget). */
-    union {
-        struct { gs_plan_natural_req_t req; gs_plan_natural_out_t out; gs_natural_cfg_t cfg; gs_natural_t nm; } nat;
-        struct { gs_plan_spin_req_t req; gs_plan_spin_out_t out; gs_spin_cfg_t cfg; gs_spin_t sp; } spin;
-    } scratch;
+    gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
 } gs_fsw_t;
 
-/** Validate and copy cfg, then reset. GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA,
- *  GS_ERR_DT (dt outside (0, 10]), GS_ERR_RANGE (a limit or gain out of range),
+/** Validate and copy cfg, then reset.
+ *  @param fsw  instance (caller-owned)
+ *  @param cfg  configuration (units in gs_fsw_cfg_t)
+ *  @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA, GS_ERR_DT (dt outside
+ *  (0, 10]), GS_ERR_RANGE (a limit or gain out of range, plan_budget above
+ *  GS_FSW_PLAN_BUDGET_MAX, plan_reserve negative or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 
 /** Back to IDLE: no command, zero torque memory, clock and counters cleared. */
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 
-/** Latch a manoeuvre; the next good step plans it from the measured attitude and starts
- *  the clock. GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f), GS_ERR_TIME (T <= 0),
- *  GS_ERR_CONFIG (unknown controller or end, END_SPIN with QF or natural motion),
- *  GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin controller or an end in a spin). */
+/** Latch a manoeuvre; the next good step starts planning it from the measured state and
+ *  starts the clock. GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
+ *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
+ *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
+ *  an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
+ *  non-finite-length axis), GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin
+ *  controller or an end in a spin). */
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 
 /** One control cycle. Returns the step status (also in out->status); *out is always

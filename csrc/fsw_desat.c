@@ -1,0 +1,28 @@
+/* Flight module: momentum desaturation through the magnetorquers (csrc/fsw_desat.h). */
+#include "fsw_desat.h"
+
+#include "geoslew/gsmath.h"
+#include "quat_inline.h"
+
+/* |B|^2 [T^2] below which no dipole is commanded. */
+#define GS_FSW_B2_MIN GS_R(1.0e-20)
+
+void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_real_t b_B[3], gs_real_t dip[3])
+{
+    uint32_t i;
+    dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
+    if (gs_lt(GS_R(0.0), cfg->k_desat)) {
+        gs_real_t ud[3], b2 = gsv_dot(b_B, b_B);
+        for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (h_w[i] - cfg->h_wd[i]); }
+        if (gs_lt(GS_FSW_B2_MIN, b2)) {
+            const gs_real_t inv_b2 = GS_R(1.0) / b2;   /* one division (software on Cortex-M3) */
+            gsv_cross(b_B, ud, dip);
+            for (i = 0u; i < 3u; ++i) { dip[i] *= inv_b2; }
+        }
+        if (gs_all_finite(dip, 3u)) {
+            for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp_finite(dip[i], -cfg->dipole_max, cfg->dipole_max); }
+        } else {
+            dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
+        }
+    }
+}

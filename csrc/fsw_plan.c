@@ -1,0 +1,260 @@
+/* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
+#include "fsw_plan.h"
+
+#include "geoslew/natural.h"
+#include "geoslew/quat.h"
+#include "geoslew/spin.h"
+#include "quat_inline.h"
+
+/* Fraction of u_max a spin-family reference may need (the PD loop keeps the rest). */
+#define GS_FSW_REF_TORQUE_FRAC GS_R(0.5)
+
+/* Feasibility of a reference with start rate w0 and per-axis rate amplitudes amp [rad/s]
+ * against the actuator limits. Returns nonzero when trackable. */
+static int within_limits(const gs_fsw_cfg_t *cfg, const gs_real_t w0[3], const gs_real_t amp[3],
+                         gs_real_t t_avail)
+{
+    gs_real_t t_up = GS_R(0.0);
+    uint32_t i;
+    for (i = 0u; i < 3u; ++i) {
+        if (cfg->J[i] * amp[i] > cfg->h_max) { return 0; }
+        t_up = gs_max(t_up, cfg->J[i] * gs_fabs(w0[i]) / cfg->u_max);
+    }
+    t_up += cfg->u_max / cfg->du_max;
+    return t_up <= cfg->spinup_frac * t_avail;
+}
+
+static void no_cone(gs_cone_t *c)
+{
+    c->kind = (int32_t)GS_CONE_NONE;
+    c->boresight_B[0] = GS_R(1.0); c->boresight_B[1] = GS_R(0.0); c->boresight_B[2] = GS_R(0.0);
+    c->axis_R[0] = GS_R(1.0); c->axis_R[1] = GS_R(0.0); c->axis_R[2] = GS_R(0.0);
+    c->half_angle = GS_R(0.5);
+}
+
+static void planner_inertia(const gs_fsw_cfg_t *cfg, gs_real_t Jp[3])
+{
+    if (cfg->J_plan[0] > GS_R(0.0)) { gs_copy(cfg->J_plan, Jp, 3u); } else { gs_copy(cfg->J, Jp, 3u); }
+}
+
+/* Body x of unit q in reference axes: R(q) e_x. */
+static void body_x(const gs_real_t q[4], gs_real_t x[3])
+{
+    x[0] = GS_R(1.0) - GS_R(2.0) * (q[2] * q[2] + q[3] * q[3]);
+    x[1] = GS_R(2.0) * (q[1] * q[2] + q[0] * q[3]);
+    x[2] = GS_R(2.0) * (q[1] * q[3] - q[0] * q[2]);
+}
+
+/* Angle [rad] between body x of q and the unit axis: atan2(|x x a|, x . a), in [0, pi]. */
+static gs_real_t axis_miss(const gs_real_t q[4], const gs_real_t axis[3])
+{
+    gs_real_t x[3], c[3];
+    body_x(q, x);
+    gsv_cross(x, axis, c);
+    return gs_atan2(gsv_norm(c), gsv_dot(x, axis));
+}
+
+/* The attitude q turned the shortest way so that body x points along the unit axis: the
+ * fallback target of an axis command. q_r = [1 + x.a, x x a] normalised; when x is within
+ * ~1e-3 rad of -a any perpendicular half turn does (about body y or z of q, the larger). */
+static void axis_goal(const gs_real_t q[4], const gs_real_t axis[3], gs_real_t o[4])
+{
+    gs_real_t x[3], r[4], n2;
+    body_x(q, x);
+    r[0] = GS_R(1.0) + gsv_dot(x, axis);
+    gsv_cross(x, axis, &r[1]);
+    n2 = gsq_dot4(r, r);
+    if (r[0] < GS_R(1.0e-6)) {
+        /* anti-parallel: a half turn about the reference-frame axis perpendicular to x */
+        gs_real_t p[3], e[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+        const uint32_t k = (gs_fabs(x[1]) < gs_fabs(x[2])) ? 1u : 2u;
+        e[k] = GS_R(1.0);
+        gsv_cross(x, e, p);
+        r[0] = GS_R(0.0); r[1] = p[0]; r[2] = p[1]; r[3] = p[2];
+        n2 = gsv_dot(p, p);
+    }
+    n2 = GS_R(1.0) / gs_sqrt(n2);
+    r[0] *= n2; r[1] *= n2; r[2] *= n2; r[3] *= n2;
+    gsq_mul(r, q, o);
+}
+
+/* Pure-spin benchmark (Lemma 7): the constant body rate a = log(q_i* (x) q_f) / T_a of the
+ * shorter way round, i.e. q(t) = q_i (x) exp(t a), a coning motion with b = 0. */
+static gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int32_t *fb)
+{
+    gs_coning_t *mot = &fsw->ref;
+    const gs_real_t T_a = fsw->T_a;
+    gs_real_t Q[4], u[3], amp[3];
+    gs_status_t st;
+    /* short-way relative rotation q_i* (x) q_f (scalar >= 0), then its principal log */
+    st = gs_quat_error(q_i, fsw->cmd.q_f, Q);
+    if (st == GS_OK) { st = gs_quat_log(Q, 0, u); }
+    if (st != GS_OK) { return st; }
+    mot->a[0] = u[0] / T_a; mot->a[1] = u[1] / T_a; mot->a[2] = u[2] / T_a;
+    mot->b = GS_R(0.0);
+    gs_copy(q_i, mot->q_i, 4u);
+    st = gs_coning_setup(mot);
+    if (st == GS_OK) {
+        amp[0] = gs_fabs(mot->a[0]); amp[1] = gs_fabs(mot->a[1]); amp[2] = gs_fabs(mot->a[2]);
+        *fb = within_limits(&fsw->cfg, mot->a, amp, T_a) ? (int32_t)GS_FSW_FALLBACK_NONE
+                                                         : (int32_t)GS_FSW_FALLBACK_LIMITS;
+    }
+    return st;
+}
+
+static GS_NOINLINE gs_status_t begin_natural(gs_fsw_t *fsw, const gs_real_t q_i[4])
+{
+    gs_plan_natural_req_t req;
+    gs_real_t Jp[3];
+    planner_inertia(&fsw->cfg, Jp);
+    req.J1 = Jp[0];
+    req.Js = GS_R(0.5) * (Jp[1] + Jp[2]);
+    gs_copy(q_i, req.q_i, 4u);
+    gs_copy(fsw->cmd.q_f, req.q_f, 4u);
+    req.T = fsw->T_a;
+    req.w_max = fsw->cfg.w_max;
+    no_cone(&req.cone);
+    return gs_planner_begin_natural(&fsw->planner, &req);
+}
+
+static GS_NOINLINE gs_status_t begin_spin(gs_fsw_t *fsw, const gs_real_t q_i[4], const gs_real_t w_i[3])
+{
+    gs_plan_spin_req_t req;
+    planner_inertia(&fsw->cfg, req.J);
+    req.v = fsw->cmd.spin_v;
+    gs_copy(q_i, req.q_i, 4u);
+    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) {
+        req.target = (int32_t)GS_TARGET_AXIS;
+        req.q_f[0] = GS_R(1.0); req.q_f[1] = GS_R(0.0); req.q_f[2] = GS_R(0.0); req.q_f[3] = GS_R(0.0);
+        gs_copy(fsw->cmd.axis, req.axis_R, 3u);
+    } else {
+        req.target = (int32_t)GS_TARGET_ATTITUDE;
+        gs_copy(fsw->cmd.q_f, req.q_f, 4u);
+        req.axis_R[0] = GS_R(1.0); req.axis_R[1] = GS_R(0.0); req.axis_R[2] = GS_R(0.0);
+    }
+    req.T = fsw->T_a;
+    req.w_max = fsw->cfg.w_max;
+    req.v_free = 0;
+    no_cone(&req.cone);
+    /* least effort: the reference's torque bound plus joining it from the hold's rate and
+     * leaving it for rest or the final spin (least F2 alone ignores both) */
+    req.cost = (int32_t)GS_PLAN_COST_EFFORT;
+    gs_copy(w_i, req.w_start, 3u);
+    req.w_end[0] = (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? fsw->cmd.spin_v : GS_R(0.0);
+    req.w_end[1] = GS_R(0.0); req.w_end[2] = GS_R(0.0);
+    return gs_planner_begin_spin(&fsw->planner, &req);
+}
+
+gs_status_t gsf_plan_begin(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3], int32_t *ready,
+                           int32_t *fb)
+{
+    const gs_fsw_cmd_t *cmd = &fsw->cmd;
+    gs_real_t q_i[4];
+    gs_status_t st;
+    *ready = 0;
+    *fb = (int32_t)GS_FSW_FALLBACK_NONE;
+    /* the hold: the command-time motion (rest: the command-time attitude) */
+    gs_copy(w_c, fsw->hold.a, 3u);
+    fsw->hold.b = GS_R(0.0);
+    gs_copy(q_c, fsw->hold.q_i, 4u);
+    if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
+        axis_goal(q_c, cmd->axis, fsw->q_goal);
+    } else {
+        gs_copy(cmd->q_f, fsw->q_goal, 4u);
+    }
+    st = gs_coning_setup(&fsw->hold);
+    if (st != GS_OK) { return st; }
+    fsw->t_ref = (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? GS_R(0.0) : fsw->cfg.plan_reserve;
+    fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
+    if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
+    if (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
+        *ready = 1;
+        return purespin_ref(fsw, q_c, fb);
+    }
+    /* the plan starts from the state the hold reaches at t_ref */
+    st = gs_coning_eval(&fsw->hold, fsw->t_ref, q_i, 0);
+    if (st != GS_OK) { return st; }
+    return (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, q_i)
+                                                             : begin_spin(fsw, q_i, w_c);
+}
+
+/* Natural-motion result -> reference (inertia diag(J1, Js, Js) of the request). */
+static GS_NOINLINE gs_status_t finish_natural(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t *miss, int *ok)
+{
+    gs_plan_natural_out_t po;
+    gs_natural_cfg_t nc;
+    gs_natural_t nm;
+    gs_real_t amp[3], Jp[3];
+    gs_status_t st = gs_planner_result_natural(&fsw->planner, &po);
+    if (st != GS_OK) { return st; }
+    planner_inertia(&fsw->cfg, Jp);
+    nc.J1 = Jp[0]; nc.Js = GS_R(0.5) * (Jp[1] + Jp[2]);
+    gs_copy(po.w0, nc.w0, 3u);
+    gs_copy(q_i, nc.q_i, 4u);
+    st = gs_natural_init(&nm, &nc);
+    if (st != GS_OK) { return st; }
+    amp[0] = gs_fabs(po.w0[0]);
+    amp[1] = nm.sigma1; amp[2] = nm.sigma1;
+    *ok = within_limits(&fsw->cfg, po.w0, amp, fsw->T_a);
+    *miss = po.angle_error;
+    fsw->ref = nm.motion;
+    return GS_OK;
+}
+
+/* Spin-repointing result -> reference, with the peak torque bounds of eq 5.43. */
+static GS_NOINLINE gs_status_t finish_spin(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t *miss, int *ok)
+{
+    gs_plan_spin_out_t po;
+    gs_spin_cfg_t sc;
+    gs_spin_t sp;
+    gs_real_t w0[3], amp[3], Jp[3], sb, cb, alpha, n1, n2, n3, lim;
+    gs_status_t st = gs_planner_result_spin(&fsw->planner, &po);
+    if (st != GS_OK) { return st; }
+    sc.v = po.v; sc.zeta = po.zeta; sc.psi = po.psi; sc.beta = po.beta;
+    gs_copy(q_i, sc.q_i, 4u);
+    st = gs_spin_init(&sp, &sc);
+    if (st != GS_OK) { return st; }
+    planner_inertia(&fsw->cfg, Jp);
+    gs_sincos(po.beta, &sb, &cb);
+    w0[0] = po.v; w0[1] = po.zeta * sb; w0[2] = po.zeta * cb;
+    amp[0] = gs_fabs(po.v); amp[1] = gs_fabs(po.zeta); amp[2] = gs_fabs(po.zeta);
+    *ok = within_limits(&fsw->cfg, w0, amp, fsw->T_a);
+    alpha = po.v + po.psi;
+    n1 = GS_R(0.5) * gs_fabs(Jp[2] - Jp[1]) * po.zeta * po.zeta;
+    n2 = gs_fabs(po.zeta * (Jp[1] * alpha + (Jp[0] - Jp[2]) * po.v));
+    n3 = gs_fabs(po.zeta * (Jp[2] * alpha + (Jp[0] - Jp[1]) * po.v));
+    lim = GS_FSW_REF_TORQUE_FRAC * fsw->cfg.u_max;
+    if (!(n1 <= lim && n2 <= lim && n3 <= lim)) { *ok = 0; }
+    *miss = po.angle_error;
+    fsw->ref = sp.motion;
+    return GS_OK;
+}
+
+gs_status_t gsf_plan_finish(gs_fsw_t *fsw, int32_t *fb)
+{
+    gs_real_t q_i[4], q_T[4], miss = GS_R(0.0), own;
+    gs_status_t st;
+    int ok = 0;
+    *fb = (int32_t)GS_FSW_FALLBACK_NONE;
+    st = gs_coning_eval(&fsw->hold, fsw->t_ref, q_i, 0);
+    if (st != GS_OK) { return st; }
+    st = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? finish_natural(fsw, q_i, &miss, &ok)
+                                                               : finish_spin(fsw, q_i, &miss, &ok);
+    if (st != GS_OK) { return st; }
+    /* the miss of the reference that will be flown, evaluated directly at its arrival */
+    st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
+    if (st != GS_OK) { return st; }
+    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) {
+        own = axis_miss(q_T, fsw->cmd.axis);
+    } else {
+        st = gs_quat_angle(q_T, fsw->cmd.q_f, &own);
+        if (st != GS_OK) { return st; }
+    }
+    if (!(own <= GS_FSW_PLAN_MISS_TOL) || !(gs_fabs(miss) <= GS_FSW_PLAN_MISS_TOL)) {
+        *fb = (int32_t)GS_FSW_FALLBACK_PLAN_MISS;
+        return GS_OK;
+    }
+    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) { gs_copy(q_T, fsw->q_goal, 4u); }
+    if (!ok) { *fb = (int32_t)GS_FSW_FALLBACK_LIMITS; }
+    return GS_OK;
+}
