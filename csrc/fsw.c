@@ -12,7 +12,12 @@
 #define GS_FSW_MAGIC 0x5F3D2C11u
 #define GS_FSW_MISSED_MAX 100u
 #define GS_FSW_DT_MAX GS_R(10.0)
-/* Largest plan_reserve [s] (and largest T, gs_fsw_command). */
+/* fsw->planning: the planning sub-step the next PLAN step does (one a step, fsw_plan.h). */
+#define GS_FSW_PLANNING_START 1
+#define GS_FSW_PLANNING_RESUME 2
+#define GS_FSW_PLANNING_REFERENCE 3
+#define GS_FSW_PLANNING_CHECK 4
+/* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
@@ -81,10 +86,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
         (cfg->k_desat > GS_R(0.0) && !(cfg->dipole_max > GS_R(0.0)))) {
         return GS_ERR_RANGE;
     }
-    if (cfg->plan_budget > GS_FSW_PLAN_BUDGET_MAX || !gs_isfinite(cfg->plan_reserve) ||
-        !nonneg_finite(cfg->plan_reserve) || cfg->plan_reserve > GS_FSW_TIME_MAX) {
-        return GS_ERR_RANGE;
-    }
+    if (cfg->plan_budget > GS_FSW_PLAN_BUDGET_MAX) { return GS_ERR_RANGE; }
     if (cfg->max_missed > GS_FSW_MISSED_MAX) { return GS_ERR_CONFIG; }
     st = gs_track_init(&fsw->track, &tc);
     if (st != GS_OK) { return st; }
@@ -134,8 +136,11 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     c = *cmd;
     st = gsq_check_unit(cmd->q_f, c.q_f);
     if (st != GS_OK) { return st; }
-    if (!gs_isfinite(cmd->T) || !gs_isfinite(cmd->spin_v)) { return GS_ERR_NONFINITE; }
+    if (!gs_isfinite(cmd->T) || !gs_isfinite(cmd->spin_v) || !gs_isfinite(cmd->plan_reserve)) {
+        return GS_ERR_NONFINITE;
+    }
     if (!(cmd->T > GS_R(0.0)) || cmd->T > GS_FSW_TIME_MAX) { return GS_ERR_TIME; }
+    if (!nonneg_finite(cmd->plan_reserve) || !(cmd->plan_reserve < cmd->T)) { return GS_ERR_RANGE; }
     if (cmd->controller != (int32_t)GS_FSW_CTRL_QF && cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
         cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
         return GS_ERR_CONFIG;
@@ -185,36 +190,49 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
         set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
         return;
     }
-    st = gsf_plan_begin(fsw, q_c, w_c, &ready, &fb);
+    st = gsf_plan_setup(fsw, q_c, w_c, &ready, &fb);
     fsw->plan_status = (int32_t)st;
     if (st != GS_OK) {
         fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
     } else if (ready != 0) {
         if (fb != (int32_t)GS_FSW_FALLBACK_NONE) { fall_back(fsw, fb); } else { set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK); }
     } else {
-        fsw->plan_begun = 1;
-        fsw->planning = 1;
+        fsw->planning = GS_FSW_PLANNING_START;
         fsw->plan_status = (int32_t)GS_PENDING;
         set_phase(fsw, (int32_t)GS_FSW_PHASE_PLAN);
     }
 }
 
-/* The planning part of a PLAN step: at most cfg.plan_budget work units (out of line: the
- * planner's frames are not on the stack together with the control part's). */
+/* The planning part of a PLAN step, one sub-step a step (fsw_plan.h): begin the planner,
+ * spend at most cfg.plan_budget work units on it (gs_planner_resume), turn the finished
+ * plan into the reference, check its miss. Out of line: the planner's frames are not on
+ * the stack together with the control part's. */
 static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
 {
-    gs_status_t st = gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
+    gs_status_t st;
     int32_t fb = (int32_t)GS_FSW_FALLBACK_NONE;
-    ++fsw->plan_cycles;
-    if (st == GS_PENDING) { return; }
-    fsw->planning = 0;
-    if (st == GS_OK) { st = gsf_plan_finish(fsw, &fb); }
-    fsw->plan_status = (int32_t)st;
-    if (st != GS_OK) {
-        fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
-    } else if (fb != (int32_t)GS_FSW_FALLBACK_NONE) {
-        fall_back(fsw, fb);
+    const int32_t sub = fsw->planning;
+    if (sub == GS_FSW_PLANNING_START) {
+        st = gsf_plan_start(fsw);
+        if (st == GS_OK) { fsw->plan_begun = 1; fsw->planning = GS_FSW_PLANNING_RESUME; }
+    } else if (sub == GS_FSW_PLANNING_RESUME) {
+        st = gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
+        ++fsw->plan_cycles;
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
+    } else if (sub == GS_FSW_PLANNING_REFERENCE) {
+        st = gsf_plan_reference(fsw);
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
+    } else {
+        st = gsf_plan_check(fsw, &fb);
+        if (st == GS_OK) { fsw->planning = 0; }
     }
+    if (st == GS_OK || st == GS_PENDING) {
+        fsw->plan_status = (fsw->planning == 0) ? (int32_t)GS_OK : (int32_t)GS_PENDING;
+        if (fb != (int32_t)GS_FSW_FALLBACK_NONE) { fall_back(fsw, fb); }
+        return;
+    }
+    fsw->plan_status = (int32_t)st;
+    fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
 }
 
 static void progress_out(const gs_fsw_t *fsw, gs_fsw_out_t *out)
@@ -457,9 +475,10 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         for (i = 0u; i < 3u; ++i) { w_rel[i] = in->w[i] - w_off[i]; }  /* rate relative to the plan frame */
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
-        start_manoeuvre(fsw, q_rel, w_rel);
+        start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
+        plan_work(fsw);
     }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) { plan_work(fsw); }
 
     return fsw_control(fsw, in, q_rel, w_off, dt, out);
 }

@@ -145,11 +145,10 @@ static GS_NOINLINE gs_status_t begin_spin(gs_fsw_t *fsw, const gs_real_t q_i[4],
     return gs_planner_begin_spin(&fsw->planner, &req);
 }
 
-gs_status_t gsf_plan_begin(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3], int32_t *ready,
+gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3], int32_t *ready,
                            int32_t *fb)
 {
     const gs_fsw_cmd_t *cmd = &fsw->cmd;
-    gs_real_t q_i[4];
     gs_status_t st;
     *ready = 0;
     *fb = (int32_t)GS_FSW_FALLBACK_NONE;
@@ -162,20 +161,25 @@ gs_status_t gsf_plan_begin(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     } else {
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
-    st = gs_coning_setup(&fsw->hold);
-    if (st != GS_OK) { return st; }
-    fsw->t_ref = (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? GS_R(0.0) : fsw->cfg.plan_reserve;
+    fsw->t_ref = (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? GS_R(0.0) : cmd->plan_reserve;
     fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
     if (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
         *ready = 1;
         return purespin_ref(fsw, q_c, fb);
     }
-    /* the plan starts from the state the hold reaches at t_ref */
-    st = gs_coning_eval(&fsw->hold, fsw->t_ref, q_i, 0);
+    st = gs_coning_setup(&fsw->hold);
+    if (st == GS_OK && !(fsw->t_ref <= fsw->hold.t_max)) { st = GS_ERR_TIME; }
+    return st;
+}
+
+gs_status_t gsf_plan_start(gs_fsw_t *fsw)
+{
+    /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
+    gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
     if (st != GS_OK) { return st; }
-    return (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, q_i)
-                                                             : begin_spin(fsw, q_i, w_c);
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
+                                                                  : begin_spin(fsw, fsw->q_start, fsw->hold.a);
 }
 
 /* Natural-motion result -> reference (inertia diag(J1, Js, Js) of the request). */
@@ -230,17 +234,22 @@ static GS_NOINLINE gs_status_t finish_spin(gs_fsw_t *fsw, const gs_real_t q_i[4]
     return GS_OK;
 }
 
-gs_status_t gsf_plan_finish(gs_fsw_t *fsw, int32_t *fb)
+gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
 {
-    gs_real_t q_i[4], q_T[4], miss = GS_R(0.0), own;
     gs_status_t st;
     int ok = 0;
+    fsw->plan_miss = GS_R(0.0);
+    st = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok)
+                                                               : finish_spin(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+    fsw->plan_ok = (st == GS_OK && ok) ? 1 : 0;
+    return st;
+}
+
+gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
+{
+    gs_real_t q_T[4], own;
+    gs_status_t st;
     *fb = (int32_t)GS_FSW_FALLBACK_NONE;
-    st = gs_coning_eval(&fsw->hold, fsw->t_ref, q_i, 0);
-    if (st != GS_OK) { return st; }
-    st = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? finish_natural(fsw, q_i, &miss, &ok)
-                                                               : finish_spin(fsw, q_i, &miss, &ok);
-    if (st != GS_OK) { return st; }
     /* the miss of the reference that will be flown, evaluated directly at its arrival */
     st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
     if (st != GS_OK) { return st; }
@@ -250,11 +259,11 @@ gs_status_t gsf_plan_finish(gs_fsw_t *fsw, int32_t *fb)
         st = gs_quat_angle(q_T, fsw->cmd.q_f, &own);
         if (st != GS_OK) { return st; }
     }
-    if (!(own <= GS_FSW_PLAN_MISS_TOL) || !(gs_fabs(miss) <= GS_FSW_PLAN_MISS_TOL)) {
+    if (!(own <= GS_FSW_PLAN_MISS_TOL) || !(gs_fabs(fsw->plan_miss) <= GS_FSW_PLAN_MISS_TOL)) {
         *fb = (int32_t)GS_FSW_FALLBACK_PLAN_MISS;
         return GS_OK;
     }
     if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) { gs_copy(q_T, fsw->q_goal, 4u); }
-    if (!ok) { *fb = (int32_t)GS_FSW_FALLBACK_LIMITS; }
+    if (fsw->plan_ok == 0) { *fb = (int32_t)GS_FSW_FALLBACK_LIMITS; }
     return GS_OK;
 }

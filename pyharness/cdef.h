@@ -131,11 +131,11 @@ typedef struct {
     gs_real_t u_max; gs_real_t du_max; gs_real_t h_max; gs_real_t w_max; gs_real_t tau;
     gs_real_t spinup_frac; gs_real_t track_err_max; gs_real_t coast_off, coast_on;
     gs_real_t k_desat; gs_real_t dipole_max; gs_real_t h_wd[3];
-    uint32_t max_missed; int32_t orbital_frame; uint32_t plan_budget; gs_real_t plan_reserve;
+    uint32_t max_missed; int32_t orbital_frame; uint32_t plan_budget;
 } gs_fsw_cfg_t;
 typedef struct {
     int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v;
-    int32_t target; gs_real_t axis[3];
+    int32_t target; gs_real_t axis[3]; gs_real_t plan_reserve;
 } gs_fsw_cmd_t;
 typedef struct {
     uint32_t t_ms; gs_real_t q[4]; gs_real_t w[3]; gs_real_t h_w[3]; gs_real_t b_B[3];

@@ -26,7 +26,7 @@ import numpy as np
 
 from pyharness.cases import load_cases
 from pyharness.environment.space_environment import SpaceEnvironment
-from pyharness.flight import FLOAT, FALLBACKS, PHASES, Binding
+from pyharness.flight import FLOAT, FALLBACKS, PHASES, PLAN_STAGES, Binding
 from pyharness.environment.orbit import rtn_quaternion
 from pyharness.reference.quat import conj as quat_conj
 from pyharness.reference.quat import mul as quat_mul
@@ -41,6 +41,9 @@ Q_TOL = 1e-4
 W_TOL = 1e-4
 #: Spin rate of the nanosat spin-repointing runs (Section 5.5) [rad/s].
 NANOSAT_SPIN_V = 5.236e-3
+#: gs_fsw_cmd_t.plan_reserve of the solar-sail runs [s]: their plans need up to ~2e4 work
+#: units, 2,500 steps at the default budget (README, "Planning out of the control step").
+SAIL_PLAN_RESERVE_S = 300.0
 
 _VEHICLE_SHORT = {v: k for k, v in VEHICLE_NAMES.items()}
 
@@ -187,6 +190,13 @@ class Result:
     switch_time_s: float | None
     coast_fraction: float
     record: SimulationRecord | None = field(default=None, repr=False)
+    # planning out of the control step (gs_fsw_out_t plan_*): work units spent, the plan's
+    # cap, steps that planned, and how long the PLAN phase lasted
+    plan_work_units: int = 0
+    plan_cap_units: int = 0
+    plan_cycles: int = 0
+    plan_phase_s: float = 0.0
+    plan_stage: str = "idle"              # gs_plan_stage_t name at the end of the run
     fsw_log: dict[str, np.ndarray] | None = field(default=None, repr=False)
 
     @property
@@ -208,6 +218,8 @@ class Result:
             "fallback": self.fallback, "plan_status": self.plan_status,
             "fsw_faults": self.fsw_faults, "switch_time_s": self.switch_time_s,
             "coast_fraction": self.coast_fraction,
+            "plan_work_units": self.plan_work_units, "plan_cap_units": self.plan_cap_units,
+            "plan_cycles": self.plan_cycles, "plan_phase_s": self.plan_phase_s, "plan_stage": self.plan_stage,
         }
 
 
@@ -232,15 +244,18 @@ class FswController:
         dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
         if self.log:
             self.rows.append((t_s, st, o.phase, o.fallback, o.coasting, float(o.angle_err), float(o.w_err),
-                              *[float(x) for x in o.q_d], *[float(x) for x in o.w_d], o.plan_status))
+                              *[float(x) for x in o.q_d], *[float(x) for x in o.w_d], o.plan_status,
+                              o.plan_work, o.plan_cap, o.plan_stage, o.plan_cycles))
         return Command(torque, dip if np.any(dip != 0.0) else None)
 
     def table(self) -> dict[str, np.ndarray]:
-        a = np.array(self.rows, dtype=float).reshape(-1, 15)
+        a = np.array(self.rows, dtype=float).reshape(-1, 19)
         return {"t_s": a[:, 0], "status": a[:, 1].astype(int), "phase": a[:, 2].astype(int),
                 "fallback": a[:, 3].astype(int), "coasting": a[:, 4].astype(int),
                 "angle_err_rad": a[:, 5], "w_err_rad_s": a[:, 6], "q_d": a[:, 7:11], "w_d": a[:, 11:14],
-                "plan_status": a[:, 14].astype(int)}
+                "plan_status": a[:, 14].astype(int), "plan_work": a[:, 15].astype(int),
+                "plan_cap": a[:, 16].astype(int), "plan_stage": a[:, 17].astype(int),
+                "plan_cycles": a[:, 18].astype(int)}
 
 
 def make_environment(vehicle, environment: str) -> SpaceEnvironment:
@@ -257,7 +272,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
-        ideal_actuators: bool = False, orbital_frame: bool = False) -> Result:
+        ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
+        plan_reserve_s: float | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
     constant-rate benchmark of Section 5.5.1).
 
@@ -267,6 +283,11 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     wheel torque, rate and momentum limits (plant and flight module) by a factor 1e6.
     `orbital_frame`: q0, qf are body -> RTN orbit frame; the module tracks relative to it
     (w_oi added to the rate reference) and the final errors are taken in that frame.
+    `axis_target` (spin controller): command only the direction of body x at qf, R(qf) e_x,
+    spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
+    against the attitude the flight module holds (its plan's arrival).
+    `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve (default: pyharness.flight.PLAN_RESERVE_S of
+    the controller; SAIL_PLAN_RESERVE_S for the solar-sail cases, whose plans take longer).
     """
     if controller not in ("qf", "natural", "spin", "purespin"):
         raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
@@ -311,7 +332,11 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if fsw_overrides:
         cfg.update(fsw_overrides)
     fsw = binding.fsw(**cfg)
-    fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end)
+    axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
+    if plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
+        plan_reserve_s = SAIL_PLAN_RESERVE_S
+    fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
+                plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
     ctrl = FswController(fsw, orbital_frame=orbital_frame)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
@@ -337,7 +362,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         target_w = np.array([spin_v, 0.0, 0.0])
     else:
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
-    return _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+    if axis_target and len(log["q_d"]):  # spin phase free: the attitude the module arrived at and holds
+        target_q = np.asarray(log["q_d"][-1], dtype=float)
+    res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+    if len(log["t_s"]):
+        res.plan_work_units = int(np.max(log["plan_work"]))
+        res.plan_cap_units = int(np.max(log["plan_cap"]))
+        res.plan_cycles = int(np.max(log["plan_cycles"]))
+        res.plan_phase_s = float(np.sum(log["phase"] == 5)) * dt_s
+        res.plan_stage = PLAN_STAGES.get(int(log["plan_stage"][-1]), str(int(log["plan_stage"][-1])))
+    return res
 
 
 def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:

@@ -314,15 +314,26 @@ FSW_DEFAULTS: dict[str, Any] = {
     "coast_on": 0.0, "k_desat": 0.0, "dipole_max": 0.0, "h_wd": (0.0, 0.0, 0.0),
     "max_missed": 5, "orbital_frame": 0,
     # planning out of the control step: work units per step (0: GS_FSW_PLAN_BUDGET_DEFAULT)
-    # and the time from the command to the start of the planned reference [s]
-    "plan_budget": 0, "plan_reserve": 2.0,
+    "plan_budget": 0,
 }
+#: Default gs_fsw_cmd_t.plan_reserve [s] per controller: the time from the command to the
+#: start of the planned reference, sized for the nanosat manoeuvres' planning work at the
+#: default budget (README, "Planning out of the control step"); pure spin needs none.
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 3.0, "spin": 8.0, "purespin": 0.0}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
 #: gs_plan_stage_t names (plan.h)
 PLAN_STAGES = {0: "idle", 1: "setup", 2: "scan", 3: "refine", 4: "family", 5: "check", 6: "done"}
+
+
+def plan_reserve_for(controller: str | int, plan_reserve: float | None) -> float:
+    """gs_fsw_cmd_t.plan_reserve: the given one, else PLAN_RESERVE_S of the controller."""
+    if plan_reserve is not None:
+        return float(plan_reserve)
+    names = {v: k for k, v in CONTROLLERS.items()}
+    return PLAN_RESERVE_S.get(controller if isinstance(controller, str) else names.get(int(controller), "qf"), 0.0)
 
 
 def fsw_config(**cfg: Any) -> dict[str, Any]:
@@ -365,9 +376,10 @@ class Fsw:
         self.b.call("gs_fsw_reset", self.inst)
 
     def command(self, controller: str | int, q_f: ArrayLike, T: float, spin_v: float = 0.0,
-                end: str = "rest", axis: ArrayLike | None = None) -> None:
+                end: str = "rest", axis: ArrayLike | None = None, plan_reserve: float | None = None) -> None:
         """Latch a manoeuvre; `axis` (spin controller) points body x along it instead of
-        reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free)."""
+        reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free); `plan_reserve`
+        [s] defaults to PLAN_RESERVE_S of the controller."""
         cmd = self.b.ffi.new("gs_fsw_cmd_t *")
         cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
         cmd.end = {"rest": 0, "spin": 1}[end]
@@ -376,6 +388,7 @@ class Fsw:
         if axis is not None:
             cmd.target = 1
             cmd.axis = [float(x) for x in axis]
+        cmd.plan_reserve = plan_reserve_for(controller, plan_reserve)
         self.b.call("gs_fsw_command", self.inst, cmd)
 
     def step(self, t_ms: int, q: ArrayLike, w: ArrayLike, h_w: ArrayLike = (0.0, 0.0, 0.0),

@@ -75,11 +75,13 @@ def test_full_environment_natural_and_coast():
 
 def test_fallback_path_closed_loop():
     """Planning impossible (rate bound 1e-4 rad/s): the module flies quaternion feedback
-    with the QF gains, reports the fallback, and still arrives."""
+    with the QF gains, reports the fallback, and still arrives. It holds the start attitude
+    (at rest, no torque needed) for the cycles the planner took to fail, so its figure is
+    QF's from that slightly later start."""
     r = cl.run(cl.scenario("NM-A"), "natural", environment="ideal", fsw_overrides={"w_max": 1e-4})
-    assert r.fallback == "plan"
+    assert r.fallback == "plan" and r.plan_cycles >= 1
     q = cl.run(cl.scenario("NM-A"), "qf", environment="ideal")
-    assert r.accumulated_torque_Nms == pytest.approx(q.accumulated_torque_Nms, rel=1e-9)
+    assert r.accumulated_torque_Nms == pytest.approx(q.accumulated_torque_Nms, rel=1e-3)
     assert r.final_q_error_max < 2e-4
 
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, GeoslewError, SOFT
+from pyharness.flight import DOUBLE, FLOAT, PLAN_RESERVE_S, GeoslewError, SOFT
 
 J_A = (0.0109, 0.05, 0.05)
 QF = (0.5, 0.5, 0.5, 0.5)
@@ -20,9 +20,9 @@ def _name(b, st):
 
 
 def _spun_up(b, controller="natural", **cfg):
-    """An instance that has planned and run 30 good cycles from rest at identity."""
+    """An instance that has planned (reserve 1 s) and run 30 good cycles from rest at identity."""
     f = b.fsw(J=J_A, **cfg)
-    f.command(controller, QF, 120.0)
+    f.command(controller, QF, 120.0, plan_reserve=1.0)
     for k in range(30):
         st, o = f.step(100 * k, (1, 0, 0, 0), (0, 0, 0))
         assert st == 0
@@ -182,7 +182,7 @@ def test_phase_switch_at_T_minus_tau_and_pure_spin_end():
     for k in range(1201):
         _, o = f.step(100 * k, (1, 0, 0, 0), (0, 0, 0))
         seen.setdefault(o.phase, k)
-    reserve = f.cfg.plan_reserve
+    reserve = PLAN_RESERVE_S["natural"]
     assert seen[5] == 0 and seen[2] == round(reserve / 0.1) and seen[3] == 1000
     g = FLOAT.fsw(J=J_A, w_max=0.2)
     g.command("spin", QF, 120.0, spin_v=5.236e-3, end="spin")

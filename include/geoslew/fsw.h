@@ -23,7 +23,9 @@
  * controllers plan with the resumable planner embedded in the instance (gs_planner_t);
  * every step spends at most cfg.plan_budget work units on it (gs_planner_resume) and
  * meanwhile flies the PLAN phase. Timeline of a planned manoeuvre commanded at t = 0
- * (the first good step after gs_fsw_command), with R = cfg.plan_reserve:
+ * (the first good step after gs_fsw_command), with R = cmd.plan_reserve (a per-command
+ * figure: the ground sizes it from the mode's planning work and cfg.plan_budget, see the
+ * README's flight-step-while-planning table):
  *   [0, R)        PLAN: hold the motion measured at command time, q_d(t) = q_c (x) exp(t w_c),
  *                 w_d = w_c (q_c, w_c: attitude and body rate relative to the plan frame at
  *                 t = 0). From rest this is quaternion feedback on the attitude at command
@@ -161,8 +163,6 @@ typedef struct {
     uint32_t max_missed;     /**< most consecutive missed cycles bridged, <= 100 */
     int32_t orbital_frame;   /**< nonzero: plan and track relative to the orbit frame */
     uint32_t plan_budget;    /**< planning work units per step, <= GS_FSW_PLAN_BUDGET_MAX; 0: GS_FSW_PLAN_BUDGET_DEFAULT */
-    gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s], >= 0
-                                  (the plan must be ready by then; its arrival is T - tau - plan_reserve) */
 } gs_fsw_cfg_t;
 
 typedef struct {
@@ -173,6 +173,9 @@ typedef struct {
     gs_real_t spin_v;        /**< spin rate about body x [rad/s] (spin controller, or any end in a spin), > 0 */
     int32_t target;          /**< gs_fsw_target_t (0: attitude q_f; GS_FSW_TARGET_AXIS: spin controller only) */
     gs_real_t axis[3];       /**< target direction of body x, reference (or orbit) axes, non-zero (axis target) */
+    gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s],
+                                  0 <= plan_reserve < T (natural and spin controllers; the plan
+                                  must be ready by then, its arrival is T - tau - plan_reserve) */
 } gs_fsw_cmd_t;
 
 typedef struct {
@@ -216,13 +219,16 @@ typedef struct {
     gs_real_t q_goal[4];     /**< target of HOLD/SPIN/QF: q_f, or the plan's q_T for an axis target */
     gs_coning_t ref;         /**< the reference flown in TRACK */
     gs_coning_t hold;        /**< the command-time motion flown in PLAN */
+    gs_real_t q_start[4];    /**< start of the planned reference: the hold at t_ref */
     gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
     int32_t st_sync;
     gs_real_t t_ref;         /**< start of the planned reference, plan_reserve (0 for pure spin) [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
     gs_real_t T_a;           /**< arrival of the reference after its start [s] */
     uint32_t plan_cycles;
-    int32_t planning;        /**< nonzero while the planner has work left */
+    int32_t planning;        /**< planning sub-step due next (fsw.c GS_FSW_PLANNING_*), 0 when none */
+    int32_t plan_ok;         /**< actuator-limit verdict of the reference built from the plan */
+    gs_real_t plan_miss;     /**< the planner's reported miss of that plan [rad] */
     int32_t plan_begun;      /**< nonzero when the current manoeuvre began the planner */
     uint32_t t0_ms, t_prev_ms;
     int32_t have_prev;
@@ -239,7 +245,7 @@ typedef struct {
  *  @param cfg  configuration (units in gs_fsw_cfg_t)
  *  @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA, GS_ERR_DT (dt outside
  *  (0, 10]), GS_ERR_RANGE (a limit or gain out of range, plan_budget above
- *  GS_FSW_PLAN_BUDGET_MAX, plan_reserve negative or above GS_PHASE_MAX * 1000 s),
+ *  GS_FSW_PLAN_BUDGET_MAX),
  *  GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 
@@ -252,7 +258,9 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
  *  an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
  *  non-finite-length axis), GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin
- *  controller or an end in a spin). */
+ *  controller or an end in a spin; plan_reserve negative or not below T). A reserve that
+ *  leaves no time for the reference (plan_reserve >= T - tau) is reported when the step
+ *  starts the manoeuvre: GS_FSW_FALLBACK_PLAN with plan_status GS_ERR_TIME. */
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 
 /** One control cycle. Returns the step status (also in out->status); *out is always
