@@ -382,7 +382,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN || fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
         const int32_t track = (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? 1 : 0;
-        st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold, track ? t_man - fsw->t_ref : t_man, q_d, w_d);
+        /* motion time >= 0: the PLAN -> TRACK change is taken up to dt/4 early */
+        st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold, track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man,
+                        q_d, w_d);
         if (st != GS_OK) {
             fsw->plan_status = (int32_t)st;
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);

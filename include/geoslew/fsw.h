@@ -129,14 +129,16 @@ typedef enum {
 } gs_fsw_target_t;
 
 /** Largest miss [rad] of a plan the flight module flies: the reference it samples,
- *  re-evaluated directly at its arrival, and the planner's reported angle_error. 1e-3 rad
- *  (float; 1e-6 double) is well above the float planner's own final-check tolerance and
- *  the float error of a direct evaluation at GS_PHASE_MAX (~6e-5 rad), and small enough
- *  for the HOLD phase (tau) to remove before T. */
+ *  re-evaluated directly at its arrival (axis target: the body-x pointing error), and the
+ *  planner's reported angle_error. 1e-4 rad in float: tighter than the planner's own
+ *  GS_OK bound (GS_PLAN_ANGLE_TOL, 1e-3 rad), above the float error of a direct
+ *  evaluation up to GS_PHASE_MAX (~6e-5 rad), and about the closed loop's final attitude
+ *  constraint (1e-4 per quaternion component), so that the HOLD phase starts on target.
+ *  1e-7 rad in double. */
 #ifdef GS_REAL_DOUBLE
-#define GS_FSW_PLAN_MISS_TOL (1.0e-6)
+#define GS_FSW_PLAN_MISS_TOL (1.0e-7)
 #else
-#define GS_FSW_PLAN_MISS_TOL (1.0e-3f)
+#define GS_FSW_PLAN_MISS_TOL (1.0e-4f)
 #endif
 /** Per-cycle planning budget [work units] used when cfg.plan_budget is 0. */
 #define GS_FSW_PLAN_BUDGET_DEFAULT 8u
