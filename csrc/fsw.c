@@ -176,7 +176,6 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
 static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3])
 {
     gs_status_t st;
-    int32_t ready = 0, fb = (int32_t)GS_FSW_FALLBACK_NONE;
     fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
     fsw->plan_status = (int32_t)GS_OK;
     fsw->st_sync = 0;
@@ -190,12 +189,10 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
         set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
         return;
     }
-    st = gsf_plan_setup(fsw, q_c, w_c, &ready, &fb);
+    st = gsf_plan_setup(fsw, q_c, w_c);
     fsw->plan_status = (int32_t)st;
     if (st != GS_OK) {
         fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
-    } else if (ready != 0) {
-        if (fb != (int32_t)GS_FSW_FALLBACK_NONE) { fall_back(fsw, fb); } else { set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK); }
     } else {
         fsw->planning = GS_FSW_PLANNING_START;
         fsw->plan_status = (int32_t)GS_PENDING;
@@ -214,7 +211,12 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
     const int32_t sub = fsw->planning;
     if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
-        if (st == GS_OK) { fsw->plan_begun = 1; fsw->planning = GS_FSW_PLANNING_RESUME; }
+        if (st == GS_OK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
+            fsw->planning = GS_FSW_PLANNING_REFERENCE;   /* closed form: no planner */
+        } else if (st == GS_OK) {
+            fsw->plan_begun = 1;
+            fsw->planning = GS_FSW_PLANNING_RESUME;
+        }
     } else if (sub == GS_FSW_PLANNING_RESUME) {
         st = gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
         ++fsw->plan_cycles;

@@ -10,18 +10,19 @@
 #define GS_FSW_REF_TORQUE_FRAC GS_R(0.5)
 
 /* Feasibility of a reference with start rate w0 and per-axis rate amplitudes amp [rad/s]
- * against the actuator limits. Returns nonzero when trackable. */
+ * against the actuator limits: wheel momentum J_i amp_i <= h_max, and the spin-up time
+ * max_i J_i |w0_i| / u_max + u_max / du_max <= spinup_frac t_avail, compared multiplied
+ * through by u_max (one division: software on Cortex-M3). Nonzero when trackable. */
 static int within_limits(const gs_fsw_cfg_t *cfg, const gs_real_t w0[3], const gs_real_t amp[3],
                          gs_real_t t_avail)
 {
-    gs_real_t t_up = GS_R(0.0);
+    gs_real_t h_up = GS_R(0.0);
     uint32_t i;
     for (i = 0u; i < 3u; ++i) {
         if (cfg->J[i] * amp[i] > cfg->h_max) { return 0; }
-        t_up = gs_max(t_up, cfg->J[i] * gs_fabs(w0[i]) / cfg->u_max);
+        h_up = gs_max(h_up, cfg->J[i] * gs_fabs(w0[i]));
     }
-    t_up += cfg->u_max / cfg->du_max;
-    return t_up <= cfg->spinup_frac * t_avail;
+    return h_up <= cfg->u_max * (cfg->spinup_frac * t_avail - cfg->u_max / cfg->du_max);
 }
 
 static void no_cone(gs_cone_t *c)
@@ -79,25 +80,28 @@ static void axis_goal(const gs_real_t q[4], const gs_real_t axis[3], gs_real_t o
 }
 
 /* Pure-spin benchmark (Lemma 7): the constant body rate a = log(q_i* (x) q_f) / T_a of the
- * shorter way round, i.e. q(t) = q_i (x) exp(t a), a coning motion with b = 0. */
-static gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int32_t *fb)
+ * shorter way round, i.e. q(t) = q_i (x) exp(t a), a coning motion with b = 0. Closed form:
+ * no planner work. */
+static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int *ok)
 {
     gs_coning_t *mot = &fsw->ref;
-    const gs_real_t T_a = fsw->T_a;
+    const gs_real_t inv_T = GS_R(1.0) / fsw->T_a;
     gs_real_t Q[4], u[3], amp[3];
     gs_status_t st;
-    /* short-way relative rotation q_i* (x) q_f (scalar >= 0), then its principal log */
-    st = gs_quat_error(q_i, fsw->cmd.q_f, Q);
-    if (st == GS_OK) { st = gs_quat_log(Q, 0, u); }
+    /* short-way relative rotation q_i* (x) q_f (scalar >= 0; both unit, validated), then its
+     * principal log */
+    gsq_conj(q_i, Q);
+    gsq_mul_unit(Q, fsw->cmd.q_f, Q);
+    if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
+    st = gs_quat_log(Q, 0, u);
     if (st != GS_OK) { return st; }
-    mot->a[0] = u[0] / T_a; mot->a[1] = u[1] / T_a; mot->a[2] = u[2] / T_a;
+    mot->a[0] = u[0] * inv_T; mot->a[1] = u[1] * inv_T; mot->a[2] = u[2] * inv_T;
     mot->b = GS_R(0.0);
     gs_copy(q_i, mot->q_i, 4u);
     st = gs_coning_setup(mot);
     if (st == GS_OK) {
         amp[0] = gs_fabs(mot->a[0]); amp[1] = gs_fabs(mot->a[1]); amp[2] = gs_fabs(mot->a[2]);
-        *fb = within_limits(&fsw->cfg, mot->a, amp, T_a) ? (int32_t)GS_FSW_FALLBACK_NONE
-                                                         : (int32_t)GS_FSW_FALLBACK_LIMITS;
+        *ok = within_limits(&fsw->cfg, mot->a, amp, fsw->T_a);
     }
     return st;
 }
@@ -145,13 +149,10 @@ static GS_NOINLINE gs_status_t begin_spin(gs_fsw_t *fsw, const gs_real_t q_i[4],
     return gs_planner_begin_spin(&fsw->planner, &req);
 }
 
-gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3], int32_t *ready,
-                           int32_t *fb)
+gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3])
 {
     const gs_fsw_cmd_t *cmd = &fsw->cmd;
     gs_status_t st;
-    *ready = 0;
-    *fb = (int32_t)GS_FSW_FALLBACK_NONE;
     /* the hold: the command-time motion (rest: the command-time attitude) */
     gs_copy(w_c, fsw->hold.a, 3u);
     fsw->hold.b = GS_R(0.0);
@@ -161,13 +162,9 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     } else {
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
-    fsw->t_ref = (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? GS_R(0.0) : cmd->plan_reserve;
+    fsw->t_ref = cmd->plan_reserve;
     fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
-    if (cmd->controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
-        *ready = 1;
-        return purespin_ref(fsw, q_c, fb);
-    }
     st = gs_coning_setup(&fsw->hold);
     if (st == GS_OK && !(fsw->t_ref <= fsw->hold.t_max)) { st = GS_ERR_TIME; }
     return st;
@@ -177,7 +174,7 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 {
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK || fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) { return st; }
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
                                                                   : begin_spin(fsw, fsw->q_start, fsw->hold.a);
 }
@@ -239,8 +236,13 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
     gs_status_t st;
     int ok = 0;
     fsw->plan_miss = GS_R(0.0);
-    st = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok)
-                                                               : finish_spin(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
+        st = purespin_ref(fsw, fsw->q_start, &ok);
+    } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
+        st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+    } else {
+        st = finish_spin(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+    }
     fsw->plan_ok = (st == GS_OK && ok) ? 1 : 0;
     return st;
 }

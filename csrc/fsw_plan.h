@@ -8,25 +8,26 @@
 
 /* The planning of one manoeuvre runs over several steps, each doing one of these (plus
  * the control part), so that no step pays for two: setup (the step that latches the
- * command), start, gs_planner_resume as often as needed, reference, check. */
+ * command), start, gs_planner_resume as often as needed (not for the pure spin), reference,
+ * check. */
 
 /** Set up the command fsw->cmd (natural, spin or pure-spin controller) from the
  *  command-time state q_c (unit) and w_c [rad/s, body] relative to the plan frame: sets
- *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref, fsw->T_a and
- *  fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the axis). For
- *  the pure-spin benchmark it builds fsw->ref at once (t_ref = 0, *ready = 1, *fb the
- *  feasibility verdict: GS_FSW_FALLBACK_NONE or GS_FSW_FALLBACK_LIMITS); otherwise *ready = 0.
+ *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref (cmd plan_reserve),
+ *  fsw->T_a and fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the
+ *  axis).
  *  @return GS_OK, GS_ERR_TIME (no time left for the reference: T - tau - t_ref <= 0, or a
  *          hold whose phase would pass GS_PHASE_MAX before t_ref), or the set-up status. */
-gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3], int32_t *ready,
-                           int32_t *fb);
+gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3]);
 
-/** Begin the planner (natural or spin request, arrival T_a) from the hold's state at t_ref
- *  (stored in fsw->q_start). @return GS_OK, or the planner's begin status (plan failed). */
+/** Evaluate the hold's state at t_ref into fsw->q_start (the start of the reference) and,
+ *  for the natural and spin controllers, begin the planner on it (request arrival T_a).
+ *  @return GS_OK, or the evaluation's / planner's begin status (plan failed). */
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
 
-/** After gs_planner_resume returned GS_OK: fetch the result and build fsw->ref (start
- *  fsw->q_start), with the actuator-limit verdict kept for gsf_plan_check.
+/** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), or,
+ *  after gs_planner_resume returned GS_OK, the planner's result; the actuator-limit verdict
+ *  is kept for gsf_plan_check.
  *  @return GS_OK, or the status of the result / reference set-up (plan failed). */
 gs_status_t gsf_plan_reference(gs_fsw_t *fsw);
 

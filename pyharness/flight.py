@@ -318,8 +318,9 @@ FSW_DEFAULTS: dict[str, Any] = {
 }
 #: Default gs_fsw_cmd_t.plan_reserve [s] per controller: the time from the command to the
 #: start of the planned reference, sized for the nanosat manoeuvres' planning work at the
-#: default budget (README, "Planning out of the control step"); pure spin needs none.
-PLAN_RESERVE_S = {"qf": 0.0, "natural": 3.0, "spin": 8.0, "purespin": 0.0}
+#: default budget (README, "Planning out of the control step"); the closed-form pure spin
+#: needs only its three planning sub-steps.
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 3.0, "spin": 8.0, "purespin": 0.5}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}

@@ -435,8 +435,8 @@ class Target:
 
     def _cone(self, cone: Any) -> dict[str, Any]:
         if cone is None:
-            return {"kind": "GS_CONE_NONE"}
-        return {"kind": "GS_CONE_KEEP_OUT" if cone.kind == "keep-out" else "GS_CONE_KEEP_IN",
+            return {"kind": 0}  # gs_cone_t.kind is an int32_t (gs_cone_kind_t values)
+        return {"kind": 1 if cone.kind == "keep-out" else 2,
                 "boresight_B": list(cone.boresight_B), "axis_R": list(cone.axis_R),
                 "half_angle": float(cone.half_angle_rad)}
 
@@ -458,9 +458,9 @@ class Target:
         req: dict[str, Any] = {"J": list(J), "v": 0.0 if v is None else v, "v_free": 1 if v is None else 0,
                                "q_i": list(q_i), "T": T, "w_max": w_max, "cone": self._cone(cone)}
         if axis is not None:
-            req.update(target="GS_TARGET_AXIS", axis_R=list(axis), q_f=[1.0, 0.0, 0.0, 0.0])
+            req.update(target=1, axis_R=list(axis), q_f=[1.0, 0.0, 0.0, 0.0])  # GS_TARGET_AXIS
         else:
-            req.update(target="GS_TARGET_ATTITUDE", q_f=list(q_f))  # type: ignore[arg-type]
+            req.update(target=0, q_f=list(q_f))  # type: ignore[arg-type]  # GS_TARGET_ATTITUDE
         self.run("gs_plan_spin", "GS_TGT_PLAN_SPIN", {"u.plan_spin.req": req})
         o = self.read("u.plan_spin.out")
         return {"v": o["v"], "zeta": o["zeta"], "psi": o["psi"], "beta": o["beta"], "q_T": o["q_T"],

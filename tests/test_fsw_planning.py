@@ -117,24 +117,28 @@ def test_gains_follow_the_phase(b):
 
 @BINDINGS
 def test_purespin_reference_is_the_constant_rate_eigenaxis_motion(b):
-    """plan_purespin_ref (Lemma 7): q_d(t) = q_i (x) exp(t a), a = log(q_i* (x) q_f) / (T - tau),
-    w_d = a; set up in the command step (no planner, no reserve), arriving at q_f."""
+    """plan_purespin_ref (Lemma 7): q_d(t) = q_i (x) exp((t - R) a), a = log(q_i* (x) q_f) / T_a,
+    T_a = T - tau - R, w_d = a; built in the PLAN phase (no planner work), arriving at q_f."""
     q_i = np.array([math.cos(0.3), 0.0, 0.0, math.sin(0.3)])
+    R = 0.5
     f = b.fsw(J=J_A)
-    f.command("purespin", QF, 120.0)
+    f.command("purespin", QF, 120.0, plan_reserve=R)
     Q = mul(conj(q_i), np.array(QF))
     Q = Q if Q[0] >= 0 else -Q
-    a = qlog(Q) / 100.0
+    a = qlog(Q) / (100.0 - R)
     for k in range(1000):
         st, o = f.step(100 * k, q_i, (0, 0, 0))
-        if k not in (0, 1, 250, 999):
+        assert st == 0 and o.plan_work == 0 and o.fallback == 0
+        if k < 5:
+            assert o.phase == PLAN and np.allclose(list(o.q_d), q_i, atol=_tol(b))
             continue
-        assert st == 0 and o.phase == TRACK and o.plan_work == 0 and o.fallback == 0
-        want = mul(q_i, qexp(0.1 * k * a))
-        want = want if float(want @ np.array(list(o.q_d))) >= 0 else -want
-        assert np.allclose(list(o.q_d), want, atol=_tol(b, 5e-6)), k
-        assert np.allclose(list(o.w_d), a, rtol=_tol(b, 1e-5)), k    # constant body rate
-    end = mul(q_i, qexp(100.0 * a))
+        assert o.phase == TRACK
+        if k in (5, 6, 250, 999):
+            want = mul(q_i, qexp((0.1 * k - R) * a))
+            want = want if float(want @ np.array(list(o.q_d))) >= 0 else -want
+            assert np.allclose(list(o.q_d), want, atol=_tol(b, 5e-6)), k
+            assert np.allclose(list(o.w_d), a, rtol=_tol(b, 1e-5)), k    # constant body rate
+    end = mul(q_i, qexp((100.0 - R) * a))
     assert abs(float(end @ np.array(QF))) == pytest.approx(1.0, abs=1e-12)
     st, o = f.step(100 * 1000, q_i, (0, 0, 0))
     assert o.phase == HOLD and np.allclose(list(o.q_d), QF, atol=1e-6)
@@ -184,7 +188,7 @@ def test_finding4_rate_reference_beyond_the_rate_bound_is_rejected(b):
     rate the tracking law was not validated for."""
     f = b.fsw(J=J_A, orbital_frame=1, w_max=10.0)
     f.command("purespin", (1, 0, 0, 0), 30.0, spin_v=9.0, end="spin")
-    st, o = f.step(0, (1, 0, 0, 0), (0, 0, 0), q_oi=(1, 0, 0, 0), w_oi_I=(5.0, 0.0, 0.0))
+    st, o = f.step(0, (1, 0, 0, 0), (0, 0, 0), q_oi=(1, 0, 0, 0), w_oi_I=(0.0, 0.0, 0.0))
     saw = []
     for k in range(1, 400):
         st, o = f.step(100 * k, (1, 0, 0, 0), (9.0, 0, 0), q_oi=(1, 0, 0, 0), w_oi_I=(5.0, 0.0, 0.0))
@@ -201,7 +205,8 @@ def test_finding8_spin_end_phase_after_days(b):
     unit quaternion about body x at the spin rate."""
     f = b.fsw(J=J_A, w_max=10.0)
     f.command("purespin", (1, 0, 0, 0), 30.0, spin_v=9.0, end="spin")
-    f.step(0, (1, 0, 0, 0), (0, 0, 0))
+    rows = _fly(f, 120)                                        # into the spin end (T - tau = 10 s)
+    assert rows[-1]["phase"] == SPIN
     t_late = 4_200_000_000
     for t in (2_100_000_000, t_late):                          # too-long gaps: resync
         st, o = f.step(t, (1, 0, 0, 0), (9.0, 0, 0))

@@ -45,8 +45,9 @@
  * flight module re-evaluates the reference it will fly at T_a and checks its miss
  * against GS_FSW_PLAN_MISS_TOL (the attitude error; for an axis target the body-x
  * pointing error), as well as the planner's own angle_error: beyond it
- * GS_FSW_FALLBACK_PLAN_MISS. The pure-spin benchmark is closed form (no planner, no
- * reserve): it is set up in the command step and tracked from t = 0.
+ * GS_FSW_FALLBACK_PLAN_MISS. The pure-spin benchmark is closed form (no planner work) and
+ * follows the same timeline: its reference, from the hold's state at R, is built in the
+ * PLAN phase (three sub-steps: R of at least three control periods).
  * Progress (work used, cap, stage) is reported in gs_fsw_out_t on every step.
  * Gains are selected when the phase changes (PLAN, TRACK, HOLD, SPIN: k_*_track; QF:
  * k_*_qf; IDLE: zero), never rewritten in between.
@@ -176,7 +177,7 @@ typedef struct {
     int32_t target;          /**< gs_fsw_target_t (0: attitude q_f; GS_FSW_TARGET_AXIS: spin controller only) */
     gs_real_t axis[3];       /**< target direction of body x, reference (or orbit) axes, non-zero (axis target) */
     gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s],
-                                  0 <= plan_reserve < T (natural and spin controllers; the plan
+                                  0 <= plan_reserve < T (every controller but QF; the plan
                                   must be ready by then, its arrival is T - tau - plan_reserve) */
 } gs_fsw_cmd_t;
 

@@ -7,6 +7,14 @@ Kernels: sample_natural_direct (gs_natural_eval), sample_natural_recurrence
 10 Hz, the first step, which plans onboard, excluded), plan_natural and plan_spin (worst
 over the planner benchmark's seeded manoeuvres, tools/bench_plan.py). Every figure is the
 worst call seen, net of the mailbox round trip (the GS_TGT_NOP command's count).
+
+flight_step_while_planning (issue 10): per core and planning mode (natural; spin with a
+full attitude; the sail axis family, GS_FSW_TARGET_AXIS; pure spin), the worst and median
+instructions of the flight steps from the command until the planner's last sub-step
+(fsw.h "Planning out of the control step"), in the closed loop of every natural-motion
+and solar-sail case (pyharness.closed_loop scenarios; --while-planning picks a subset),
+with how many steps and seconds at 10 Hz the plan took. flight_step (the nominal
+tracking budget) is now the worst NM-A step after planning ended.
 """
 
 from __future__ import annotations
@@ -36,11 +44,21 @@ FLASH_BUDGET = 32 * 1024
 STACK_BUDGET = 2048
 
 
+#: issue 10: no flight step above these while a plan is in progress [instructions]
+WHILE_PLANNING_TARGETS = {"cortex-m4f": 3000, "cortex-m3": 15000}
+#: planning modes of flight_step_while_planning: (controller, axis target)
+PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False),
+                  "sail_family": ("spin", True), "purespin": ("purespin", False)}
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="instruction counts of the flight kernels on emulated Cortex-M3/M4F")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
     p.add_argument("--n", type=int, default=100, help="planner-benchmark manoeuvres for the plan figures (default 100)")
     p.add_argument("--seed", type=int, default=2026, help="planner-benchmark seed (default 2026, as tools/bench_plan.py)")
+    p.add_argument("--while-planning", default="all", metavar="CASES",
+                   help="scenarios of flight_step_while_planning: 'all' (every NM and SR case, default) or a "
+                        "comma-separated list of names (e.g. NM-A,SR-E/2)")
     p.set_defaults(func=run)
 
 
@@ -79,7 +97,109 @@ def _guard(fn: Callable[[], Any]) -> bool:
         return False
 
 
-def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
+class _PlanningDone(Exception):
+    """Raised by _PhaseFsw.step once the planner's last sub-step has run (stop_after_plan)."""
+
+
+def _phase_fsw_class():
+    from pyharness import pil
+
+    class _PhaseFsw(pil.PilFsw):
+        """PilFsw that also keeps each step's (phase, plan_status, plan_work, plan_cycles), and
+        with stop_after_plan ends the closed loop once planning is over."""
+
+        def __init__(self, target: Any, stop_after_plan: bool = False, **cfg: Any) -> None:
+            super().__init__(target, **cfg)
+            self.rows: list[tuple[int, int, int, int]] = []
+            self.stop_after_plan = stop_after_plan
+
+        def step(self, *args: Any, **kw: Any) -> tuple[int, Any]:
+            st, o = super().step(*args, **kw)
+            self.rows.append((int(o.phase), int(o.plan_status), int(o.plan_work), int(o.plan_cycles)))
+            if self.stop_after_plan and int(o.plan_status) != int(FLOAT.lib.GS_PENDING):
+                raise _PlanningDone()
+            return st, o
+
+    return _PhaseFsw
+
+
+class _PhaseBinding:
+    """pil.PilBinding whose flight module is a _PhaseFsw."""
+
+    def __init__(self, core: str, target: Any, stop_after_plan: bool = False) -> None:
+        self.target = target
+        self.stop_after_plan = stop_after_plan
+        self.last_fsw: Any = None
+
+    def fsw(self, **cfg: Any) -> Any:
+        self.last_fsw = _phase_fsw_class()(self.target, stop_after_plan=self.stop_after_plan, **cfg)
+        return self.last_fsw
+
+
+def _planning_steps(rows: list[tuple[int, int, int, int]]) -> list[int]:
+    """Indices of the steps while a plan is in progress: the command step and every later
+    step up to the one that ran the planner's last sub-step (the plan status left
+    GS_PENDING, or the PLAN phase ended)."""
+    pending = int(FLOAT.lib.GS_PENDING)
+    out = [0]
+    for k in range(1, len(rows)):
+        if rows[k - 1][1] != pending:
+            break
+        out.append(k)
+    return out
+
+
+def _while_planning_cases(spec: str) -> list[str]:
+    from pyharness import closed_loop
+
+    names = closed_loop.scenario_names()
+    if spec == "all":
+        return names
+    picked = [n.strip() for n in spec.split(",") if n.strip()]
+    bad = [n for n in picked if n not in names]
+    if bad or not picked:
+        raise UsageError(f"--while-planning: unknown scenario(s) {', '.join(bad) or spec!r}; choose from "
+                         f"{', '.join(names)}")
+    return picked
+
+
+def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: list[str]) -> dict[str, Any]:
+    """flight_step_while_planning for one core: per planning mode, the worst and median
+    instructions of the steps while a plan is in progress over the closed loops of `names`,
+    and the longest planning (steps, seconds at the 10 Hz control rate)."""
+    from pyharness import closed_loop
+
+    res: dict[str, Any] = {}
+    for mode, (controller, axis) in PLANNING_MODES.items():
+        ins: list[int] = []
+        longest, worst_case, per_case = 0, "", {}
+        for name in names:
+            sc = closed_loop.scenario(name)
+            end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin") else "rest"
+            b = _PhaseBinding(core, target=t, stop_after_plan=True)
+            try:
+                closed_loop.run(sc, controller, binding=b, end=end, keep_record=False, axis_target=axis)
+            except _PlanningDone:
+                pass
+            fsw = b.last_fsw
+            idx = _planning_steps(fsw.rows)
+            case_ins = [fsw.stats[k].instructions - overhead[0] for k in idx]
+            ins += case_ins
+            last = fsw.rows[idx[-1]]
+            per_case[name] = {"worst_instructions": max(case_ins), "steps": len(idx), "plan_work_units": last[2],
+                              "plan_status": FLOAT.status_name(last[1]) if last[1] <= 0 else "GS_PENDING"}
+            if max(case_ins) >= max(ins):
+                worst_case = name
+            longest = max(longest, len(idx))
+        ins.sort()
+        res[mode] = {"instructions": ins[-1], "median_instructions": ins[len(ins) // 2], "worst_case": worst_case,
+                     "steps_max": longest, "seconds_at_10Hz_max": longest * 0.1,
+                     "target": WHILE_PLANNING_TARGETS[core], "cases": per_case}
+    return res
+
+
+def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None
+               ) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
     from pyharness import closed_loop, pil
 
     t = pil.Target(core)
@@ -127,13 +247,15 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
         w.take()
     out["pd_step"] = w.result()
 
-    b = pil.PilBinding(core, target=t)
+    b = _PhaseBinding(core, target=t)
     closed_loop.run(closed_loop.scenario("NM-A"), "natural", binding=b, keep_record=False)
-    stats = b.last_fsw.stats  # type: ignore[union-attr]
-    out["flight_step"] = {"instructions": max(s.instructions for s in stats[1:]) - overhead[0],
-                          "cycles_est": max(s.cycles_est for s in stats[1:]) - overhead[1]}
-    first_step = stats[0].instructions - overhead[0]
-    steps = sorted(s.instructions - overhead[0] for s in stats[1:])
+    fsw = b.last_fsw
+    planning = _planning_steps(fsw.rows)
+    tracking = [s for k, s in enumerate(fsw.stats) if k not in planning]
+    out["flight_step"] = {"instructions": max(s.instructions for s in tracking) - overhead[0],
+                          "cycles_est": max(s.cycles_est for s in tracking) - overhead[1]}
+    first_step = max(fsw.stats[k].instructions for k in planning) - overhead[0]
+    steps = sorted(s.instructions - overhead[0] for s in tracking)
     flight_step_median = steps[len(steps) // 2]
 
     w = _Worst(t, overhead)
@@ -152,9 +274,11 @@ def bench_core(core: str, cases: list[dict]) -> tuple[dict[str, dict[str, int]],
 
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
-             "flight_step_with_onboard_plan": first_step,
+             "flight_step_with_onboard_plan": first_step,   # NM-A: worst step while planning
              "flight_step_median_instructions": flight_step_median,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "of": len(cases)}}
+    if while_planning:
+        extra["flight_step_while_planning"] = bench_while_planning(core, t, overhead, while_planning)
     return out, extra
 
 
@@ -169,11 +293,12 @@ def run(args: argparse.Namespace) -> int:
         except pil.PilError as exc:
             raise UsageError(str(exc)) from None
     cases = _manoeuvres(args.n, args.seed)
+    wp_names = _while_planning_cases(args.while_planning)
     kernels: dict[str, dict[str, dict[str, int]]] = {k: {} for k in KERNELS}
     extras: dict[str, Any] = {}
     per_core_image: dict[str, Any] = {}
     for core in pil.CORES:
-        res, extra = bench_core(core, cases)
+        res, extra = bench_core(core, cases, wp_names)
         for k in KERNELS:
             kernels[k][core] = res[k]
         extras[core] = extra
@@ -185,8 +310,11 @@ def run(args: argparse.Namespace) -> int:
     image["per_core"] = per_core_image
     shares = {c: {f"{hz}Hz": kernels["flight_step"][c]["cycles_est"] * hz / CPU_HZ for hz in (1, 10)} for c in pil.CORES}
     plan_s = {c: {k: kernels[k][c]["cycles_est"] / CPU_HZ for k in ("plan_natural", "plan_spin")} for c in pil.CORES}
+    while_planning = {c: extras[c].pop("flight_step_while_planning") for c in pil.CORES}
     payload = {
         "kernels": kernels, "image": image,
+        "flight_step_while_planning": while_planning,
+        "while_planning_cases": wp_names,
         "cpu_hz": CPU_HZ, "flight_step_cpu_share": shares, "plan_time_s_at_30MHz": plan_s,
         "targets": {f"{k}@{c}": v for (k, c), v in TARGETS.items()},
         "manoeuvres": {"n": args.n, "seed": args.seed, "source": "tools/bench_plan.py manoeuvres()",
@@ -212,6 +340,19 @@ def run(args: argparse.Namespace) -> int:
             row += [f"{r['instructions']:,}{flag}", f"{r['cycles_est']:,}"]
         rows.append(row)
     print_table(["kernel", "M3 instructions", "M3 cycles", "M4F instructions", "M4F cycles"], rows)
+    print()
+    print(f"flight step while a plan is in progress (worst / median instructions; longest plan in steps and "
+          f"seconds at 10 Hz), over {len(wp_names)} closed-loop cases:")
+    rows = []
+    for mode in PLANNING_MODES:
+        row: list[Any] = [mode]
+        for c in pil.CORES:
+            r = while_planning[c][mode]
+            flag = "ok" if r["instructions"] <= r["target"] else "OVER"
+            row += [f"{r['instructions']:,} / {r['median_instructions']:,} (<= {r['target']:,} {flag})",
+                    f"{r['steps_max']} ({r['seconds_at_10Hz_max']:.1f} s)"]
+        rows.append(row)
+    print_table(["mode", "M3 worst / median", "M3 longest", "M4F worst / median", "M4F longest"], rows)
     print()
     for c in pil.CORES:
         print(f"{c}: flight step {shares[c]['1Hz'] * 100:.3f} % of a 30 MHz CPU at 1 Hz, "
