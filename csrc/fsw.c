@@ -368,6 +368,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     t_late = t_man + GS_R(0.25) * cfg->dt;
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
         if (fsw->planning != 0) {
+            fsw->plan_status = (int32_t)GS_ERR_TIME;
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN_TIME);
         } else {
             fsw->st_sync = 0;

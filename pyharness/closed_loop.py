@@ -41,9 +41,15 @@ Q_TOL = 1e-4
 W_TOL = 1e-4
 #: Spin rate of the nanosat spin-repointing runs (Section 5.5) [rad/s].
 NANOSAT_SPIN_V = 5.236e-3
-#: gs_fsw_cmd_t.plan_reserve of the solar-sail runs [s]: their plans need up to ~2e4 work
-#: units, 2,500 steps at the default budget (README, "Planning out of the control step").
-SAIL_PLAN_RESERVE_S = 300.0
+#: gs_fsw_cmd_t.plan_reserve of the solar-sail runs, as a fraction of T - tau: their plans
+#: need up to ~1e5 work units, tens of thousands of steps at the default budget (README,
+#: "Planning out of the control step").
+SAIL_PLAN_RESERVE_FRAC = 0.5
+#: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
+#: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
+#: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
+#: need under 0.05 rad/s at T = 120 s.
+NANOSAT_W_MAX_T_RAD = 7.2
 
 _VEHICLE_SHORT = {v: k for k, v in VEHICLE_NAMES.items()}
 
@@ -287,7 +293,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
     against the attitude the flight module holds (its plan's arrival).
     `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve (default: pyharness.flight.PLAN_RESERVE_S of
-    the controller; SAIL_PLAN_RESERVE_S for the solar-sail cases, whose plans take longer).
+    the controller; SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans
+    take longer). Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
     """
     if controller not in ("qf", "natural", "spin", "purespin"):
         raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
@@ -327,6 +334,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     )
     if sc.spin_v is not None:  # plan within 1.5 spin rates (the sail manoeuvres are slow)
         cfg["w_max"] = 1.5 * sc.spin_v
+    else:
+        cfg["w_max"] = min(0.2, NANOSAT_W_MAX_T_RAD / sc.T_s)
     if orbital_frame:
         cfg["orbital_frame"] = 1
     if fsw_overrides:
@@ -334,7 +343,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     fsw = binding.fsw(**cfg)
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     if plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
-        plan_reserve_s = SAIL_PLAN_RESERVE_S
+        plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
                 plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
     ctrl = FswController(fsw, orbital_frame=orbital_frame)

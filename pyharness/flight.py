@@ -351,7 +351,7 @@ FSW_DEFAULTS: dict[str, Any] = {
 #: start of the planned reference, sized for the nanosat manoeuvres' planning work at the
 #: default budget (README, "Planning out of the control step"); the closed-form pure spin
 #: needs only its three planning sub-steps.
-PLAN_RESERVE_S = {"qf": 0.0, "natural": 3.0, "spin": 8.0, "purespin": 0.5}
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}

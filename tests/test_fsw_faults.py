@@ -20,7 +20,9 @@ def _name(b, st):
 
 
 def _spun_up(b, controller="natural", **cfg):
-    """An instance that has planned (reserve 1 s) and run 30 good cycles from rest at identity."""
+    """An instance that has planned (a budget that plans in one step, reserve 1 s) and run 30
+    good cycles from rest at identity."""
+    cfg.setdefault("plan_budget", 4096)
     f = b.fsw(J=J_A, **cfg)
     f.command(controller, QF, 120.0, plan_reserve=1.0)
     for k in range(30):
@@ -110,8 +112,8 @@ def test_dt_faults(b):
 def test_missed_cycles_keep_reference_on_time(b):
     """Dropping cycles re-anchors the stepper: the reference equals the one of a run with
     no drops at the same time stamp."""
-    f1 = b.fsw(J=J_A)
-    f2 = b.fsw(J=J_A)
+    f1 = b.fsw(J=J_A, plan_budget=4096)
+    f2 = b.fsw(J=J_A, plan_budget=4096)
     for f in (f1, f2):
         f.command("natural", QF, 120.0)
     for k in range(202):  # 200 % 7 == 4 is dropped, 201 is not: end on a common stamp
@@ -150,8 +152,8 @@ def test_fallback_when_plan_fails():
 
 def test_fallback_when_reference_exceeds_wheels():
     """A 10 s natural-motion slew needs more wheel momentum / spin-up than Table 4.2 gives."""
-    f = FLOAT.fsw(J=J_A, w_max=2.0)
-    f.command("natural", QF, 25.0)          # T - tau - plan_reserve = 3 s
+    f = FLOAT.fsw(J=J_A, w_max=2.0, plan_budget=4096)
+    f.command("natural", QF, 25.0, plan_reserve=1.0)   # T - tau - plan_reserve = 4 s
     _, o = _plan_done(f)
     assert o.status == 0 and o.phase == 1 and o.fallback == 2 and o.plan_status == 0
 
@@ -166,7 +168,7 @@ def test_fallback_when_tau_leaves_no_time():
 def test_fallback_on_tracking_error():
     """The body does not follow (the plant is frozen at identity): beyond track_err_max the
     module drops to quaternion feedback."""
-    f = FLOAT.fsw(J=J_A, track_err_max=0.05)
+    f = FLOAT.fsw(J=J_A, track_err_max=0.05, plan_budget=4096)
     f.command("natural", QF, 120.0)
     phases = []
     for k in range(400):
@@ -176,7 +178,7 @@ def test_fallback_on_tracking_error():
 
 
 def test_phase_switch_at_T_minus_tau_and_pure_spin_end():
-    f = FLOAT.fsw(J=J_A)
+    f = FLOAT.fsw(J=J_A, plan_budget=4096)
     f.command("natural", QF, 120.0)
     seen = {}
     for k in range(1201):
@@ -184,7 +186,7 @@ def test_phase_switch_at_T_minus_tau_and_pure_spin_end():
         seen.setdefault(o.phase, k)
     reserve = PLAN_RESERVE_S["natural"]
     assert seen[5] == 0 and seen[2] == round(reserve / 0.1) and seen[3] == 1000
-    g = FLOAT.fsw(J=J_A, w_max=0.2)
+    g = FLOAT.fsw(J=J_A, w_max=0.2, plan_budget=4096)
     g.command("spin", QF, 120.0, spin_v=5.236e-3, end="spin")
     for k in range(1001):
         _, o = g.step(100 * k, (1, 0, 0, 0), (0, 0, 0))

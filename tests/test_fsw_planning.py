@@ -43,7 +43,7 @@ def test_plan_phase_holds_the_start_attitude_then_tracks_on_time(b):
     """Timeline: PLAN (holding the command-time attitude at rest) for exactly plan_reserve,
     work and cap reported while planning, then the planned reference from plan_reserve to
     T - tau, then the hold; the reference arrives at q_f at T - tau."""
-    f = b.fsw(J=J_A, plan_budget=8)
+    f = b.fsw(J=J_A, plan_budget=8, w_max=0.05)
     q0 = (math.cos(0.2), 0.0, math.sin(0.2), 0.0)
     f.command("natural", QF, 120.0, plan_reserve=3.0)
     rows = _fly(f, 1001, q=q0)
@@ -66,9 +66,9 @@ def test_plan_phase_holds_the_start_attitude_then_tracks_on_time(b):
 def test_budget_bounds_the_work_of_every_step(b):
     """No step spends more than cfg.plan_budget + GS_PLAN_STEP_UNITS_MAX - 1 work units."""
     budget = 3
-    f = b.fsw(J=J_A, plan_budget=budget)
-    f.command("spin", QF, 120.0, spin_v=5.236e-3, plan_reserve=60.0)
-    rows = _fly(f, 600)
+    f = b.fsw(J=J_A, plan_budget=budget, w_max=0.05)
+    f.command("spin", QF, 200.0, spin_v=5.236e-3, plan_reserve=60.0)
+    rows = _fly(f, 620)
     work = [r["work"] for r in rows]
     over = int(b.lib.GS_PLAN_STEP_UNITS_MAX) - 1
     assert max(np.diff(work)) <= budget + over
@@ -241,7 +241,7 @@ def test_axis_target_points_body_x_and_holds_the_plans_arrival(b):
     """Sail family (GS_FSW_TARGET_AXIS): only the direction of body x is commanded; the module
     holds the attitude its plan reaches, whose body x is along the axis."""
     axis = rotate(np.array(QF), np.array([1.0, 0.0, 0.0]))
-    f = b.fsw(J=J_A, w_max=0.2)
+    f = b.fsw(J=J_A, w_max=0.05, plan_budget=256)
     f.command("spin", QF, 150.0, spin_v=5.236e-3, axis=axis, plan_reserve=30.0)
     rows = _fly(f, 1400)
     assert rows[-1]["phase"] == HOLD and rows[-1]["fallback"] == 0, rows[-1]

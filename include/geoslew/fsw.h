@@ -120,7 +120,7 @@ typedef enum {
     GS_FSW_FALLBACK_LIMITS = 2,    /**< the plan exceeds the actuator limits */
     GS_FSW_FALLBACK_TRACKING = 3,  /**< tracking error beyond track_err_max */
     GS_FSW_FALLBACK_PLAN_MISS = 4, /**< the plan misses its target by more than GS_FSW_PLAN_MISS_TOL */
-    GS_FSW_FALLBACK_PLAN_TIME = 5  /**< the plan was not ready by plan_reserve */
+    GS_FSW_FALLBACK_PLAN_TIME = 5  /**< the plan was not ready by plan_reserve (plan_status GS_ERR_TIME) */
 } gs_fsw_fallback_t;
 
 /** What a spin command points (gs_fsw_cmd_t.target). */
@@ -141,8 +141,15 @@ typedef enum {
 #else
 #define GS_FSW_PLAN_MISS_TOL (1.0e-4f)
 #endif
-/** Per-cycle planning budget [work units] used when cfg.plan_budget is 0. */
-#define GS_FSW_PLAN_BUDGET_DEFAULT 8u
+/** Per-cycle planning budget [work units] used when cfg.plan_budget is 0, chosen from the
+ *  processor-in-the-loop measurements (README "Planning out of the control step"): the
+ *  largest budget whose natural-motion planning steps stay within 15,000 instructions on
+ *  Cortex-M3 (integer kernels, GS_FIXED_KERNELS: 2 units) and 3,000 on Cortex-M4F (4 units). */
+#ifdef GS_FIXED_KERNELS
+#define GS_FSW_PLAN_BUDGET_DEFAULT 2u
+#else
+#define GS_FSW_PLAN_BUDGET_DEFAULT 4u
+#endif
 /** Largest accepted cfg.plan_budget [work units]. */
 #define GS_FSW_PLAN_BUDGET_MAX 4096u
 

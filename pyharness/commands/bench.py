@@ -116,7 +116,7 @@ def _phase_fsw_class():
         def step(self, *args: Any, **kw: Any) -> tuple[int, Any]:
             st, o = super().step(*args, **kw)
             self.rows.append((int(o.phase), int(o.plan_status), int(o.plan_work), int(o.plan_cycles)))
-            if self.stop_after_plan and int(o.plan_status) != int(FLOAT.lib.GS_PENDING):
+            if self.stop_after_plan and (int(o.plan_status) != int(FLOAT.lib.GS_PENDING) or int(o.phase) != 5):
                 raise _PlanningDone()
             return st, o
 
@@ -143,7 +143,7 @@ def _planning_steps(rows: list[tuple[int, int, int, int]]) -> list[int]:
     pending = int(FLOAT.lib.GS_PENDING)
     out = [0]
     for k in range(1, len(rows)):
-        if rows[k - 1][1] != pending:
+        if rows[k - 1][1] != pending or rows[k - 1][0] != 5:
             break
         out.append(k)
     return out
