@@ -237,6 +237,20 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
     fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
 }
 
+/* plan_reserve = 0: the ground accepts the planning inside the command step (software in
+ * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
+ * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
+ * Bounded: at most the four sub-steps start, resume, reference, check. */
+static GS_NOINLINE void plan_in_command_step(gs_fsw_t *fsw)
+{
+    uint32_t i;
+    for (i = 0u; i < 4u && fsw->planning != 0; ++i) {
+        const int32_t sub = fsw->planning;
+        plan_work(fsw);
+        if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }
+    }
+}
+
 static void progress_out(const gs_fsw_t *fsw, gs_fsw_out_t *out)
 {
     gs_plan_progress_t pr;
@@ -481,6 +495,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
         start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
+        if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
         plan_work(fsw);
     }

@@ -41,7 +41,10 @@ Q_TOL = 1e-4
 W_TOL = 1e-4
 #: Spin rate of the nanosat spin-repointing runs (Section 5.5) [rad/s].
 NANOSAT_SPIN_V = 5.236e-3
-#: gs_fsw_cmd_t.plan_reserve of the solar-sail runs, as a fraction of T - tau: their plans
+#: Planning budget of the host (software-in-the-loop) runs [units]: GS_FSW_PLAN_BUDGET_MAX, so
+#: that a plan_reserve of 0 (planning in the command step) finishes every nanosat plan.
+SIL_PLAN_BUDGET = 4096
+#: gs_fsw_cmd_t.plan_reserve of the solar-sail runs on an emulated core, as a fraction of T - tau: their plans
 #: need up to ~1e5 work units, tens of thousands of steps at the default budget (README,
 #: "Planning out of the control step").
 SAIL_PLAN_RESERVE_FRAC = 0.5
@@ -292,9 +295,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `axis_target` (spin controller): command only the direction of body x at qf, R(qf) e_x,
     spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
     against the attitude the flight module holds (its plan's arrival).
-    `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve (default: pyharness.flight.PLAN_RESERVE_S of
-    the controller; SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans
-    take longer). Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
+    `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve. Default on a host binding: 0 with the budget
+    SIL_PLAN_BUDGET (planned in the command step: the manoeuvre as commanded); on an emulated
+    core (pil.PilBinding), its flight configuration: the default budget and
+    pyharness.flight.PLAN_RESERVE_S (_FIXED on Cortex-M3) of the controller, or
+    SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans take longer.
+    Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
     """
     if controller not in ("qf", "natural", "spin", "purespin"):
         raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
@@ -340,10 +346,15 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         cfg["orbital_frame"] = 1
     if fsw_overrides:
         cfg.update(fsw_overrides)
+    if plan_reserve_s is None and isinstance(binding, Binding):
+        # software in the loop on the host: planned in the command step (the host is no
+        # 30 MHz core), so the closed-loop figures are those of the manoeuvre as commanded
+        plan_reserve_s = 0.0
+        cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
+    elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
+        plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
     fsw = binding.fsw(**cfg)
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
-    if plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
-        plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
                 plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
     ctrl = FswController(fsw, orbital_frame=orbital_frame)

@@ -39,6 +39,10 @@
  *                 shortened by the configured reserve, not by the time planning happened
  *                 to take, which keeps the reference and the IN figures deterministic).
  *   [T - tau, ..) HOLD at the target (or SPIN about body x).
+ * R = 0 is the ground accepting the planning inside the command step (software in the
+ * loop on a host, or a computer fast enough): all planning sub-steps run in that step, the
+ * planner resumed once with cfg.plan_budget, and the reference starts at once; flight
+ * configurations use R > 0 so that no step does more than one sub-step.
  * A plan that finishes early waits in PLAN until R. A plan not finished by R is abandoned
  * (GS_FSW_FALLBACK_PLAN_TIME, quaternion feedback to the target); a planner error is
  * GS_FSW_FALLBACK_PLAN (the planner status, e.g. GS_ERR_WORK_CAP, in plan_status). The
