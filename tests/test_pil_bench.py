@@ -6,15 +6,24 @@ from __future__ import annotations
 import json
 
 from pyharness import cli, pil
-from pyharness.commands.bench import KERNELS
+from pyharness.commands.bench import KERNELS, PLANNING_MODES
 from tests._pil_common import require
 
 
 def test_bench_json(capsys):
     for core in pil.CORES:
         require(core)
-    assert cli.main(["bench", "--json", "--n", "2"]) == 0
+    assert cli.main(["bench", "--json", "--n", "2", "--while-planning", "NM-A"]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert out["while_planning_cases"] == ["NM-A"]
+    for core in pil.CORES:
+        wp = out["flight_step_while_planning"][core]
+        assert set(wp) == set(PLANNING_MODES)
+        for mode, r in wp.items():
+            assert 0 < r["median_instructions"] <= r["instructions"] and r["steps_max"] >= 1, (core, mode)
+            assert r["cases"]["NM-A"]["steps"] == r["steps_max"]
+        # a plan takes many steps, the closed-form pure spin only its sub-steps
+        assert wp["natural"]["steps_max"] > wp["purespin"]["steps_max"]
     assert set(out["kernels"]) == set(KERNELS)
     for k in KERNELS:
         m3, m4 = out["kernels"][k]["cortex-m3"], out["kernels"][k]["cortex-m4f"]
@@ -33,6 +42,7 @@ def test_bench_json(capsys):
 
 def test_bench_rejects_bad_n(capsys):
     assert cli.main(["bench", "--n", "0"]) == 2
+    assert cli.main(["bench", "--while-planning", "NM-Z"]) == 2
 
 
 def test_binding_for_targets():
