@@ -17,7 +17,8 @@ _CFG_RANGE = [("dt", 0.0, "GS_ERR_DT"), ("dt", -0.1, "GS_ERR_DT"), ("dt", 11.0, 
               ("w_max", 0.0, "GS_ERR_RANGE"), ("w_max", 11.0, "GS_ERR_RANGE"), ("tau", -1.0, "GS_ERR_RANGE"),
               ("spinup_frac", 0.0, "GS_ERR_RANGE"), ("spinup_frac", 1.5, "GS_ERR_RANGE"),
               ("track_err_max", -0.1, "GS_ERR_RANGE"), ("k_desat", -1.0, "GS_ERR_RANGE"),
-              ("coast_off", -1e-4, "GS_ERR_RANGE"), ("max_missed", 101, "GS_ERR_CONFIG")]
+              ("coast_off", -1e-4, "GS_ERR_RANGE"), ("max_missed", 101, "GS_ERR_CONFIG"),
+              ("plan_budget", 4097, "GS_ERR_RANGE")]
 _SCALARS = ("dt", "k_w_qf", "k_q_qf", "k_w_track", "k_q_track", "u_max", "du_max", "h_max", "w_max", "tau",
             "spinup_frac", "track_err_max", "coast_off", "coast_on", "k_desat", "dipole_max")
 
@@ -80,6 +81,15 @@ def _purespin_spin_end_v0(b, a):
     set_field(1, "end", 1)(b, a)
 
 
+def _axis_spin(axis):
+    def mod(b, a):
+        set_field(1, "controller", 2)(b, a)
+        set_field(1, "spin_v", 0.01)(b, a)
+        set_field(1, "target", 1)(b, a)
+        a[1].axis = list(axis)
+    return mod
+
+
 def _not_init(b, a):
     a[0] = b.ffi.new("gs_fsw_t *")  # zeroed: never initialised
 
@@ -103,7 +113,14 @@ SPECS = {
            ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
            ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),
            ("spin with v=0", set_field(1, "controller", 2), "GS_ERR_RANGE"),
-           ("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
+           ("never initialised", _not_init, "GS_ERR_NOT_INIT")]
+        + nonfinite_fields(1, "plan_reserve")
+        + [("plan_reserve<0", set_field(1, "plan_reserve", -1.0), "GS_ERR_RANGE"),
+           ("plan_reserve=T", set_field(1, "plan_reserve", 120.0), "GS_ERR_RANGE"),
+           ("target=2 (unknown)", set_field(1, "target", 2), "GS_ERR_CONFIG"),
+           ("axis target with natural motion", set_field(1, "target", 1), "GS_ERR_CONFIG"),
+           ("axis target, zero axis", _axis_spin((0.0, 0.0, 0.0)), "GS_ERR_ZERO_NORM"),
+           ("axis target, NaN axis", _axis_spin((float("nan"), 0.0, 0.0)), "GS_ERR_NONFINITE")]),
     # outputs (): the step always writes *out (safe output on error), see the module doc
     "gs_fsw_step": Spec(lambda b: [_inst(b), _inp(b), b.ffi.new("gs_fsw_out_t *")], (),
                         _sensor_cases(1) + [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
