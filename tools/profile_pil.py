@@ -51,8 +51,9 @@ def main() -> int:
 
     case = load_cases()["natural_motion"]["cases"]["NM-A"]
     fsw = pil.PilFsw(t, J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
-                     u_max=1e-3, du_max=1e-2, h_max=7e-3, w_max=0.05, tau=20.0)
-    fsw.command("natural", np.array(case["qf"]) / np.linalg.norm(case["qf"]), 120.0)
+                     u_max=1e-3, du_max=1e-2, h_max=7e-3, w_max=0.05, tau=20.0, plan_budget=4096)
+    # plan_reserve 0: planned in the command step, so the profiled steps are tracking steps
+    fsw.command("natural", np.array(case["qf"]) / np.linalg.norm(case["qf"]), 120.0, plan_reserve=0.0)
     q = np.array(case["q0"], float)
     fsw.step(0, q, [0.0, 0.0, 0.0])  # plans
     h = t.uc.hook_add(UC_HOOK_BLOCK, hook)

@@ -163,17 +163,25 @@ def _while_planning_cases(spec: str) -> list[str]:
     return picked
 
 
-def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: list[str]) -> dict[str, Any]:
+def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: list[str],
+                         modes: dict[str, tuple[str, bool]] | None = None) -> dict[str, Any]:
     """flight_step_while_planning for one core: per planning mode, the worst and median
     instructions of the steps while a plan is in progress over the closed loops of `names`,
     and the longest planning (steps, seconds at the 10 Hz control rate)."""
     from pyharness import closed_loop
 
+    from tqdm import tqdm
+
     res: dict[str, Any] = {}
-    for mode, (controller, axis) in PLANNING_MODES.items():
+    modes = modes or PLANNING_MODES
+    bar = tqdm(total=len(modes) * len(names), desc=f"{core} while planning", unit="run",
+               file=sys.stderr, leave=False)
+    for mode, (controller, axis) in modes.items():
         ins: list[int] = []
         longest, worst_case, per_case = 0, "", {}
         for name in names:
+            bar.set_postfix_str(f"{mode} {name}")
+            bar.update(1)
             sc = closed_loop.scenario(name)
             end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin") else "rest"
             b = _PhaseBinding(core, target=t, stop_after_plan=True)
@@ -195,6 +203,7 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
         res[mode] = {"instructions": ins[-1], "median_instructions": ins[len(ins) // 2], "worst_case": worst_case,
                      "steps_max": longest, "seconds_at_10Hz_max": longest * 0.1,
                      "target": WHILE_PLANNING_TARGETS[core], "cases": per_case}
+    bar.close()
     return res
 
 
