@@ -298,7 +298,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve. Default on a host binding: 0 with the budget
     SIL_PLAN_BUDGET (planned in the command step: the manoeuvre as commanded); on an emulated
     core (pil.PilBinding), its flight configuration: the default budget and
-    pyharness.flight.PLAN_RESERVE_S (_FIXED on Cortex-M3) of the controller, or
+    pyharness.flight.PLAN_RESERVE_S of the controller, or
     SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans take longer.
     Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
     """

@@ -349,12 +349,11 @@ FSW_DEFAULTS: dict[str, Any] = {
 }
 #: Default gs_fsw_cmd_t.plan_reserve [s] per controller for a flight computer: the time from
 #: the command to the start of the planned reference, sized for the nanosat manoeuvres'
-#: planning work (at most ~210 units natural, ~250 spin at w_max T = 7.2 rad) at the default
-#: budget (GS_FSW_PLAN_BUDGET_DEFAULT: 4 units a step with an FPU, 2 with the integer kernels
-#: of Cortex-M3, PLAN_RESERVE_S_FIXED) plus the five planning sub-steps, with margin (README,
-#: "Planning out of the control step"); the closed-form pure spin needs only its sub-steps.
-PLAN_RESERVE_S = {"qf": 0.0, "natural": 6.0, "spin": 8.0, "purespin": 0.5}
-PLAN_RESERVE_S_FIXED = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
+#: planning work (at most ~210 units natural, ~250 spin at w_max T = 7.2 rad: ~105 and ~130
+#: steps at the default budget of 2 units, GS_FSW_PLAN_BUDGET_DEFAULT, plus the planning
+#: sub-steps) with margin (README, "Planning out of the control step"); the closed-form pure
+#: spin needs only its sub-steps.
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
@@ -363,14 +362,12 @@ FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5
 PLAN_STAGES = {0: "idle", 1: "setup", 2: "scan", 3: "refine", 4: "family", 5: "check", 6: "done"}
 
 
-def plan_reserve_for(controller: str | int, plan_reserve: float | None, fixed_kernels: bool = False) -> float:
-    """gs_fsw_cmd_t.plan_reserve: the given one, else PLAN_RESERVE_S (PLAN_RESERVE_S_FIXED for
-    an integer-kernel computer) of the controller."""
+def plan_reserve_for(controller: str | int, plan_reserve: float | None) -> float:
+    """gs_fsw_cmd_t.plan_reserve: the given one, else PLAN_RESERVE_S of the controller."""
     if plan_reserve is not None:
         return float(plan_reserve)
     names = {v: k for k, v in CONTROLLERS.items()}
-    table = PLAN_RESERVE_S_FIXED if fixed_kernels else PLAN_RESERVE_S
-    return table.get(controller if isinstance(controller, str) else names.get(int(controller), "qf"), 0.0)
+    return PLAN_RESERVE_S.get(controller if isinstance(controller, str) else names.get(int(controller), "qf"), 0.0)
 
 
 def fsw_config(**cfg: Any) -> dict[str, Any]:
@@ -425,7 +422,7 @@ class Fsw:
         if axis is not None:
             cmd.target = 1
             cmd.axis = [float(x) for x in axis]
-        cmd.plan_reserve = plan_reserve_for(controller, plan_reserve, fixed_kernels=self.b is SOFT)
+        cmd.plan_reserve = plan_reserve_for(controller, plan_reserve)
         self.b.call("gs_fsw_command", self.inst, cmd)
 
     def step(self, t_ms: int, q: ArrayLike, w: ArrayLike, h_w: ArrayLike = (0.0, 0.0, 0.0),

@@ -561,7 +561,7 @@ class PilFsw:
             "end": {"rest": 0, "spin": 1}[end], "q_f": [float(x) for x in q_f], "T": T, "spin_v": spin_v,
             "target": 0 if axis is None else 1,
             "axis": [1.0, 0.0, 0.0] if axis is None else [float(x) for x in axis],
-            "plan_reserve": plan_reserve_for(controller, plan_reserve, fixed_kernels=self.t.core == "cortex-m3")}})
+            "plan_reserve": plan_reserve_for(controller, plan_reserve)}})
 
     def step(self, t_ms: int, q: Sequence[float], w: Sequence[float], h_w: Sequence[float] = (0.0, 0.0, 0.0),
              b_B: Sequence[float] = (0.0, 0.0, 0.0), q_oi: Sequence[float] | None = None,

@@ -3,8 +3,7 @@ under emulation against the Python plant, matching the host (cffi, float32) run.
 
 Full setting: 10 Hz control, 2 RK4 substeps, full environment, T = 120 s (1,200 flight
 steps per core). The emulated cores fly their flight configuration: the default planning
-budget and the Cortex-M3 reserve (12 s, the longer of the two), the host run the same
-reserve and its own default budget, so every run tracks the same reference."""
+budget and reserve (12 s), the host run the same, so every run tracks the same reference."""
 
 from __future__ import annotations
 
@@ -12,10 +11,10 @@ import numpy as np
 import pytest
 
 from pyharness import closed_loop, pil
-from pyharness.flight import PLAN_RESERVE_S_FIXED
+from pyharness.flight import PLAN_RESERVE_S
 from tests._pil_common import require
 
-RESERVE = PLAN_RESERVE_S_FIXED["natural"]
+RESERVE = PLAN_RESERVE_S["natural"]
 FLIGHT = {"plan_budget": 0}   # gs_fsw_cfg_t default: GS_FSW_PLAN_BUDGET_DEFAULT of the build
 
 

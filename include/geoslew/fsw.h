@@ -146,14 +146,12 @@ typedef enum {
 #define GS_FSW_PLAN_MISS_TOL (1.0e-4f)
 #endif
 /** Per-cycle planning budget [work units] used when cfg.plan_budget is 0, chosen from the
- *  processor-in-the-loop measurements (README "Planning out of the control step"): the
- *  largest budget whose natural-motion planning steps stay within 15,000 instructions on
- *  Cortex-M3 (integer kernels, GS_FIXED_KERNELS: 2 units) and 3,000 on Cortex-M4F (4 units). */
-#ifdef GS_FIXED_KERNELS
+ *  processor-in-the-loop measurements (README "Planning out of the control step"): with 2
+ *  units the natural-motion planning steps stay within 15,000 instructions on Cortex-M3
+ *  (NM cases: worst 13.3k) and 3,000 on Cortex-M4F (2.2k); more units put the M3 steps
+ *  over (4 units: 20.6k), and fewer do not lower the worst steps, which one planner action
+ *  sets. */
 #define GS_FSW_PLAN_BUDGET_DEFAULT 2u
-#else
-#define GS_FSW_PLAN_BUDGET_DEFAULT 4u
-#endif
 /** Largest accepted cfg.plan_budget [work units]. */
 #define GS_FSW_PLAN_BUDGET_MAX 4096u
 
