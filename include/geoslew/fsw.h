@@ -234,7 +234,7 @@ typedef struct {
     gs_real_t q_start[4];    /**< start of the planned reference: the hold at t_ref */
     gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
     int32_t st_sync;
-    gs_real_t t_ref;         /**< start of the planned reference, plan_reserve (0 for pure spin) [s] */
+    gs_real_t t_ref;         /**< start of the planned reference: the command's plan_reserve [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
     gs_real_t T_a;           /**< arrival of the reference after its start [s] */
     uint32_t plan_cycles;
