@@ -64,3 +64,6 @@ bench-plan: setup
 
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o
+
+# --- fuzzing (issue 10, fuzz/README.md): fuzz-build, fuzz -----------------------------
+include fuzz/fuzz.mk

@@ -1,0 +1,52 @@
+# libFuzzer harnesses (fuzz/README.md), included by the top-level Makefile.
+#   make fuzz-build   build every harness in the float, soft and double configurations into
+#                     build/fuzz-<config>/ (installs clang + libFuzzer through apt if missing)
+#   make fuzz         run each harness FUZZ_SECONDS per configuration (default 60; nice,
+#                     one job), then merge the new inputs into the minimised corpora
+#                     fuzz/corpus/<harness>/ (-merge=1). Logs: build/fuzz-<config>/logs/.
+# `make test` replays the corpora and runs a short smoke run (tests/test_fuzz.py).
+
+FUZZ_CC ?= clang
+FUZZ_CONFIGS := float soft double
+FUZZ_HARNESSES := status gsmath quat coning natural spin plan track fsw $(FUZZ_EXTRA)
+FUZZ_SECONDS ?= 60
+FUZZ_MAX_LEN ?= 512
+FUZZ_TIMEOUT ?= 25
+FUZZ_SAN := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+FUZZ_CFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -Iinclude -Ifuzz \
+	-Wall -Wextra -Wno-unused-function
+FUZZ_DEF_float :=
+FUZZ_DEF_soft := -DGS_SOFT_KERNELS
+FUZZ_DEF_double := -DGS_REAL_DOUBLE
+FUZZ_LIB_SRC := $(wildcard csrc/*.c)
+FUZZ_HDRS := $(wildcard csrc/*.h include/geoslew/*.h fuzz/*.h)
+FUZZ_STAMP := $(BUILD)/fuzz-clang.ok
+
+.PHONY: fuzz fuzz-build fuzz-clang
+
+$(FUZZ_STAMP): tools/ensure_clang.sh
+	@FUZZ_CC=$(FUZZ_CC) tools/ensure_clang.sh
+	@mkdir -p $(BUILD) && touch $@
+
+fuzz-clang: $(FUZZ_STAMP)
+
+# one object set of the library per configuration, then one binary per harness
+define FUZZ_CONFIG_RULES
+$(BUILD)/fuzz-$(1)/lib/%.o: csrc/%.c $(FUZZ_HDRS) | $(FUZZ_STAMP)
+	@mkdir -p $$(dir $$@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer-no-link -c $$< -o $$@
+
+$(BUILD)/fuzz-$(1)/fuzz_%: fuzz/fuzz_%.c $(patsubst csrc/%.c,$(BUILD)/fuzz-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) $(FUZZ_HDRS)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer $$< $(patsubst csrc/%.c,$(BUILD)/fuzz-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) -lm -o $$@
+endef
+$(foreach c,$(FUZZ_CONFIGS),$(eval $(call FUZZ_CONFIG_RULES,$(c))))
+
+FUZZ_OBJS := $(foreach c,$(FUZZ_CONFIGS),$(patsubst csrc/%.c,$(BUILD)/fuzz-$(c)/lib/%.o,$(FUZZ_LIB_SRC)))
+.SECONDARY: $(FUZZ_OBJS)
+FUZZ_BINS := $(foreach c,$(FUZZ_CONFIGS),$(foreach h,$(FUZZ_HARNESSES),$(BUILD)/fuzz-$(c)/fuzz_$(h)))
+fuzz-build: $(FUZZ_STAMP) $(FUZZ_BINS)
+
+fuzz: fuzz-build
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_MAX_LEN=$(FUZZ_MAX_LEN) FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) \
+		FUZZ_CONFIGS="$(FUZZ_CONFIGS)" FUZZ_HARNESSES="$(FUZZ_HARNESSES)" BUILD=$(BUILD) \
+		nice -n 10 tools/fuzz_campaign.sh
