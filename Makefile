@@ -52,7 +52,7 @@ image: toolchain
 	$(MAKE) -f tools/target/image.mk CORE=cortex-m3
 	$(MAKE) -f tools/target/image.mk CORE=cortex-m4f
 
-test: setup host double arm image
+test: setup host double arm image fuzz-build
 	$(PY) -m pytest -q
 
 demo: setup

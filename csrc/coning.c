@@ -4,6 +4,13 @@
 #include "fixed_inline.h"
 #endif
 
+/* Below this |a| [rad/s] the squares in |a| leave the normal range (float: |a_i| < 1.1e-19). */
+#ifdef GS_REAL_DOUBLE
+#define GS_CONING_TINY_RATE 1.0e-150
+#else
+#define GS_CONING_TINY_RATE 1.0e-18f
+#endif
+
 gs_status_t gs_coning_setup(gs_coning_t *mot)
 {
     gs_real_t qi[4], ahat[4], amag, rmax;
@@ -18,10 +25,21 @@ gs_status_t gs_coning_setup(gs_coning_t *mot)
     }
     amag = gsv_norm(mot->a);
     ahat[0] = GS_R(0.0);
-    if (amag > GS_R(0.0)) {
+    ahat[1] = GS_R(1.0); ahat[2] = GS_R(0.0); ahat[3] = GS_R(0.0);   /* a = 0: body x */
+    if (amag >= GS_CONING_TINY_RATE) {
         ahat[1] = mot->a[0] / amag; ahat[2] = mot->a[1] / amag; ahat[3] = mot->a[2] / amag;
     } else {
-        ahat[1] = GS_R(1.0); ahat[2] = GS_R(0.0); ahat[3] = GS_R(0.0);
+        /* squares below the normal range: |a| and a/|a| from a scaled by its largest
+         * component, so that tiny rates keep their length and a unit axis */
+        const gs_real_t m = gs_max(gs_fabs(mot->a[0]), gs_max(gs_fabs(mot->a[1]), gs_fabs(mot->a[2])));
+        amag = GS_R(0.0);
+        if (m > GS_R(0.0)) {
+            gs_real_t s[3], n;
+            s[0] = mot->a[0] / m; s[1] = mot->a[1] / m; s[2] = mot->a[2] / m;
+            n = gsv_norm(s);
+            amag = m * n;
+            ahat[1] = s[0] / n; ahat[2] = s[1] / n; ahat[3] = s[2] / n;
+        }
     }
     gs_copy(qi, mot->q_i, 4u);
     gsq_mul(qi, ahat, mot->qa);

@@ -86,17 +86,26 @@ float gs_fx_to_real(gs_q30_t v, int32_t e)
     return (v < 0) ? pack(1u, 0u - (uint32_t)v, e - 30) : pack(0u, (uint32_t)v, e - 30);
 }
 
+/* x0 + x1 + x2 + x3 (Q60 products, each below 2^62 in magnitude) back to Q30, rounded as
+ * gsx_round30. The sum is formed modulo 2^64, so that inputs outside the unit contract
+ * (saturated Q30 values, sums up to 2^64) wrap instead of overflowing; unit inputs never
+ * wrap and round exactly as before. */
+static int32_t fx_sum4_round30(int64_t x0, int64_t x1, int64_t x2, int64_t x3)
+{
+    const uint64_t u = (uint64_t)x0 + (uint64_t)x1 + (uint64_t)x2 + (uint64_t)x3 + (UINT64_C(1) << 29);
+    return (int32_t)((int64_t)u >> 30);
+}
+
 void gs_fx_qmul(const float p[4], const float q[4], float o[4])
 {
-    int32_t a[4], b[4];
-    int64_t r[4];
+    int32_t a[4], b[4], r[4];
     uint32_t i;
     for (i = 0u; i < 4u; ++i) { a[i] = gs_fx_from_real(p[i], 0); b[i] = gs_fx_from_real(q[i], 0); }
-    r[0] = (int64_t)a[0] * b[0] - (int64_t)a[1] * b[1] - (int64_t)a[2] * b[2] - (int64_t)a[3] * b[3];
-    r[1] = (int64_t)a[0] * b[1] + (int64_t)a[1] * b[0] + (int64_t)a[2] * b[3] - (int64_t)a[3] * b[2];
-    r[2] = (int64_t)a[0] * b[2] - (int64_t)a[1] * b[3] + (int64_t)a[2] * b[0] + (int64_t)a[3] * b[1];
-    r[3] = (int64_t)a[0] * b[3] + (int64_t)a[1] * b[2] - (int64_t)a[2] * b[1] + (int64_t)a[3] * b[0];
-    for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real(gsx_round30(r[i]), 0); }
+    r[0] = fx_sum4_round30((int64_t)a[0] * b[0], -(int64_t)a[1] * b[1], -(int64_t)a[2] * b[2], -(int64_t)a[3] * b[3]);
+    r[1] = fx_sum4_round30((int64_t)a[0] * b[1], (int64_t)a[1] * b[0], (int64_t)a[2] * b[3], -(int64_t)a[3] * b[2]);
+    r[2] = fx_sum4_round30((int64_t)a[0] * b[2], -(int64_t)a[1] * b[3], (int64_t)a[2] * b[0], (int64_t)a[3] * b[1]);
+    r[3] = fx_sum4_round30((int64_t)a[0] * b[3], (int64_t)a[1] * b[2], -(int64_t)a[2] * b[1], (int64_t)a[3] * b[0]);
+    for (i = 0u; i < 4u; ++i) { o[i] = gs_fx_to_real(r[i], 0); }
 }
 
 void gs_fx_qrotate(const float q[4], const float v[3], float o[3])
@@ -152,6 +161,9 @@ float gs_fx_atan2_unit(float y, float x)
         if (Y > 0) { X += ys; Y -= xs; z += cordic_atan[i]; }
         else { X -= ys; Y += xs; z -= cordic_atan[i]; }
     }
+    /* the last rotations may end a few units below 0 for y ~ 0: keep the sign of y (an
+     * angle from a norm, y >= 0, is never negative) */
+    if ((fbits(y) >> 31) == 0u && z < 0) { z = 0; }
     return gs_fx_to_real(z, 0);
 }
 

@@ -7,19 +7,22 @@
 # `make test` replays the corpora and runs a short smoke run (tests/test_fuzz.py).
 
 FUZZ_CC ?= clang
+# harness sources and binary prefix (a campaign may build patched copies elsewhere)
+FUZZ_SRC ?= fuzz
+FUZZ_OUT ?= $(BUILD)/fuzz
 FUZZ_CONFIGS := float soft double
-FUZZ_HARNESSES := status gsmath quat coning natural spin plan track fsw $(FUZZ_EXTRA)
+FUZZ_HARNESSES := status gsmath quat coning natural spin plan planner track fsw $(FUZZ_EXTRA)
 FUZZ_SECONDS ?= 60
 FUZZ_MAX_LEN ?= 512
 FUZZ_TIMEOUT ?= 25
 FUZZ_SAN := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-FUZZ_CFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -Iinclude -Ifuzz \
+FUZZ_CFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -Iinclude -I$(FUZZ_SRC) \
 	-Wall -Wextra -Wno-unused-function
 FUZZ_DEF_float :=
 FUZZ_DEF_soft := -DGS_SOFT_KERNELS
 FUZZ_DEF_double := -DGS_REAL_DOUBLE
 FUZZ_LIB_SRC := $(wildcard csrc/*.c)
-FUZZ_HDRS := $(wildcard csrc/*.h include/geoslew/*.h fuzz/*.h)
+FUZZ_HDRS := $(wildcard csrc/*.h include/geoslew/*.h $(FUZZ_SRC)/*.h)
 FUZZ_STAMP := $(BUILD)/fuzz-clang.ok
 
 .PHONY: fuzz fuzz-build fuzz-clang
@@ -32,21 +35,21 @@ fuzz-clang: $(FUZZ_STAMP)
 
 # one object set of the library per configuration, then one binary per harness
 define FUZZ_CONFIG_RULES
-$(BUILD)/fuzz-$(1)/lib/%.o: csrc/%.c $(FUZZ_HDRS) | $(FUZZ_STAMP)
+$(FUZZ_OUT)-$(1)/lib/%.o: csrc/%.c $(FUZZ_HDRS) | $(FUZZ_STAMP)
 	@mkdir -p $$(dir $$@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer-no-link -c $$< -o $$@
 
-$(BUILD)/fuzz-$(1)/fuzz_%: fuzz/fuzz_%.c $(patsubst csrc/%.c,$(BUILD)/fuzz-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) $(FUZZ_HDRS)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer $$< $(patsubst csrc/%.c,$(BUILD)/fuzz-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) -lm -o $$@
+$(FUZZ_OUT)-$(1)/fuzz_%: $(FUZZ_SRC)/fuzz_%.c $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) $(FUZZ_HDRS)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer $$< $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) -lm -o $$@
 endef
 $(foreach c,$(FUZZ_CONFIGS),$(eval $(call FUZZ_CONFIG_RULES,$(c))))
 
-FUZZ_OBJS := $(foreach c,$(FUZZ_CONFIGS),$(patsubst csrc/%.c,$(BUILD)/fuzz-$(c)/lib/%.o,$(FUZZ_LIB_SRC)))
+FUZZ_OBJS := $(foreach c,$(FUZZ_CONFIGS),$(patsubst csrc/%.c,$(FUZZ_OUT)-$(c)/lib/%.o,$(FUZZ_LIB_SRC)))
 .SECONDARY: $(FUZZ_OBJS)
-FUZZ_BINS := $(foreach c,$(FUZZ_CONFIGS),$(foreach h,$(FUZZ_HARNESSES),$(BUILD)/fuzz-$(c)/fuzz_$(h)))
+FUZZ_BINS := $(foreach c,$(FUZZ_CONFIGS),$(foreach h,$(FUZZ_HARNESSES),$(FUZZ_OUT)-$(c)/fuzz_$(h)))
 fuzz-build: $(FUZZ_STAMP) $(FUZZ_BINS)
 
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_MAX_LEN=$(FUZZ_MAX_LEN) FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) \
-		FUZZ_CONFIGS="$(FUZZ_CONFIGS)" FUZZ_HARNESSES="$(FUZZ_HARNESSES)" BUILD=$(BUILD) \
+		FUZZ_CONFIGS="$(FUZZ_CONFIGS)" FUZZ_HARNESSES="$(FUZZ_HARNESSES)" BUILD=$(BUILD) FUZZ_BIN_PREFIX=$(FUZZ_OUT) \
 		nice -n 10 tools/fuzz_campaign.sh

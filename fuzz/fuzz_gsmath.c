@@ -196,6 +196,7 @@ static void check_atan2(fz_t *f)
     float r;
     if (!isfinite(y) || !isfinite(x) || x < 0.0f) { return; }   /* contract */
     r = gs_fx_atan2_unit(y, x);
+    if (y == 0.0f && x == 0.0f) { FZ_CHECK(r == 0.0f, "gs_fx_atan2_unit(0, 0) = %a, documented 0", (double)r); return; }
     FZ_CHECK(fabs((double)r - atan2((double)y, (double)x)) <= 1.2e-7, "gs_fx_atan2_unit(%a, %a) = %.9g", (double)y, (double)x, (double)r);
 }
 

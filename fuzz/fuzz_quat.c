@@ -99,10 +99,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             st = gs_quat_rotate(p, v, out);
             FZ_STATUS(st);
             if (st == GS_OK) {
-                const double vn = fz_norm(v, 3), on = fz_norm(out, 3);
+                /* both norms on one scale: no overflow near the top of the range */
+                gs_real_t vs[3], os[3];
+                double m = 0.0, vn, on;
+                for (i = 0; i < 3; ++i) { m = fmax(m, fmax(fabs((double)v[i]), fabs((double)out[i]))); }
+                if (!(m > 0.0)) { m = 1.0; }
+                for (i = 0; i < 3; ++i) { vs[i] = (gs_real_t)((double)v[i] / m); os[i] = (gs_real_t)((double)out[i] / m); }
+                vn = fz_norm(vs, 3); on = fz_norm(os, 3);
                 FZ_FINITE(out, 3);
                 FZ_CHECK(in_unit(p), "rotate accepted a non-unit q");
-                FZ_CHECK(fabs(on - vn) <= 1e-5 * vn + 1e-30, "rotate |v| %.9g -> %.9g", vn, on);
+                FZ_CHECK(fabs(on - vn) <= 1e-5 * vn + 1e-30 / m, "rotate |v| %.9g -> %.9g (scale %g)", vn, on, m);
                 memcpy(alias, v, sizeof v);
                 st2 = gs_quat_rotate(p, alias, alias);
                 FZ_CHECK(st2 == GS_OK && memcmp(alias, out, 3 * sizeof *out) == 0, "rotate alias");

@@ -1,0 +1,132 @@
+"""The libFuzzer harnesses (fuzz/, `make fuzz`): corpus replay and a short smoke run.
+
+Each harness asserts its invariants itself (abort on violation) and is built with ASan,
+UBSan and float-cast-overflow, no recover, in the float, soft (GS_SOFT_KERNELS) and double
+(GS_REAL_DOUBLE) configurations, into build/fuzz-<config>/ (`make fuzz-build`, which
+`make test` runs first; this module builds them itself when they are missing). Replaying
+runs every input of fuzz/corpus/<harness>/ once (the regression inputs of the findings
+included); the smoke run fuzzes FUZZ_SMOKE_SECONDS per harness and configuration with new
+inputs and crash artifacts written under tmp_path only. Also here: the regression tests of
+the findings fixed in csrc/ (fuzz/README.md), on the three cffi builds.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ("float", "soft", "double")
+HARNESSES = ("status", "gsmath", "quat", "coning", "natural", "spin", "plan", "planner", "track", "fsw")
+SMOKE_SECONDS = int(os.environ.get("FUZZ_SMOKE_SECONDS", "1"))
+ENV = dict(os.environ, UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1",
+           ASAN_OPTIONS="abort_on_error=1:detect_leaks=0")
+
+
+def binary(config: str, harness: str) -> Path:
+    return ROOT / "build" / f"fuzz-{config}" / f"fuzz_{harness}"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def built() -> None:
+    """Build the harnesses when missing or stale (make is a no-op when they are current)."""
+    subprocess.run(["make", "-s", "fuzz-build"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+
+
+def run(cmd: list[str], tmp_path: Path, timeout: float) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(cmd, cwd=tmp_path, env=ENV, capture_output=True, text=True, timeout=timeout)
+
+
+def tail(p: subprocess.CompletedProcess[str]) -> str:
+    return "\n".join((p.stdout + p.stderr).splitlines()[-40:])
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("harness", HARNESSES)
+def test_fuzz_corpus_replay_and_smoke(harness: str, config: str, tmp_path: Path) -> None:
+    corpus = ROOT / "fuzz" / "corpus" / harness
+    assert corpus.is_dir() and any(corpus.iterdir()), f"no corpus for {harness}"
+    new = tmp_path / "new"
+    new.mkdir()
+    # replay: every corpus input once (-runs=0 loads, i.e. executes, the corpus and stops)
+    p = run([str(binary(config, harness)), "-runs=0", "-timeout=25", f"-artifact_prefix={tmp_path}/",
+             str(new), str(corpus)], tmp_path, timeout=120)
+    assert p.returncode == 0, f"replay of fuzz/corpus/{harness} ({config}):\n{tail(p)}"
+    n = len(list(corpus.iterdir()))
+    assert f"INITED" in p.stderr or n == 0, tail(p)
+    # smoke: a short fuzzing run from the corpus, new inputs into tmp_path only
+    p = run([str(binary(config, harness)), f"-max_total_time={SMOKE_SECONDS}", "-max_len=512", "-timeout=25",
+             f"-artifact_prefix={tmp_path}/", str(new), str(corpus)], tmp_path, timeout=120)
+    assert p.returncode == 0, f"smoke run of {harness} ({config}):\n{tail(p)}"
+    assert "Done" in p.stderr, tail(p)
+
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_tiny_rates_keep_unit_axis_and_length(name: str) -> None:
+    """Finding (fuzz_coning, fuzz_natural): |a| below 1e-19 rad/s squared to zero in float,
+    so gs_coning_setup gave amag = 0 (or a non-unit axis) and natural samples with |q| = 0.948
+    on the soft build. Now |a| is taken from a scaled by its largest component."""
+    b = BUILDS[name]
+    w = 2.0 ** -75
+    ref = b.natural(2.0 ** -27, 2.0 ** -27, [w, w, w], [0.5, 0.5, 0.5, 0.5])
+    q, _ = ref.sample_grid(0.0, 1.0e20, 300)
+    assert np.all(np.abs(np.linalg.norm(q.astype(np.float64), axis=1) - 1.0) < 1e-5)
+    q1, _ = ref.eval(1.0e20)
+    assert abs(np.linalg.norm(q1.astype(np.float64)) - 1.0) < 1e-5
+    # |a| itself: sqrt(3) 2^-75 (the squares are subnormal in float32)
+    assert abs(float(ref.inst.motion.amag) / (math.sqrt(3.0) * w) - 1.0) < 1e-6
+    assert ref.t_max > 4e25   # 2 GS_PHASE_MAX / |a|
+
+
+def test_cordic_half_angle_never_negative() -> None:
+    """Finding (fuzz_fsw, soft build): the CORDIC half angle (gs_fx_atan2_unit, the tracking
+    error telemetry under GS_FIXED_KERNELS) ended a few Q30 units below 0 for a vector part
+    near 1.9e-9, so angle_err came out -5.6e-9 rad (3,725 of these 200,000 inputs before the
+    fix); it is now clamped at 0 for y >= 0, and the tracking law's angle stays >= 0."""
+    lib = FLOAT.lib
+    y = np.arange(200000, dtype=np.float64) * 1e-12
+    r = np.array([lib.gs_fx_atan2_unit(float(np.float32(v)), 1.0) for v in y])
+    assert np.all(r >= 0.0)
+    assert np.max(np.abs(r - np.arctan2(y.astype(np.float32), 1.0))) <= 1.2e-7
+    q = np.array([1.0, 1.9e-9, 0.0, 0.0])
+    for b in (FLOAT, SOFT, DOUBLE):
+        for eps in (0.0, 1e-12, 1e-9, 3e-8, 1e-7):
+            qd = np.array([1.0, eps, 0.0, 0.0])
+            _, _, ang = b.track_pd([1.0, 1.0, 1.0], 1.0, 1.0, q, [0.0, 0.0, 0.0], qd / np.linalg.norm(qd), [0.0, 0.0, 0.0])
+            assert ang >= 0.0
+
+
+def test_fx_qmul_saturated_inputs_defined() -> None:
+    """Finding (fuzz_gsmath): gs_fx_qmul of inputs outside its unit contract (saturated Q30
+    components) overflowed int64 in its sums; they now wrap (defined), unit inputs unchanged.
+    The UB itself is caught by the replayed corpus under UBSan; here the results stay finite
+    and the unit products exact to 6e-8."""
+    ffi, lib = FLOAT.ffi, FLOAT.lib
+    p = ffi.new("float[4]", [-2.0, 2.0, 2.0, 2.0])
+    q = ffi.new("float[4]", [2.0, 2.0, 2.0, 2.0])
+    o = ffi.new("float[4]")
+    lib.gs_fx_qmul(p, q, o)
+    assert all(np.isfinite(o[i]) for i in range(4))
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        a, c = rng.normal(size=4), rng.normal(size=4)
+        a /= np.linalg.norm(a)
+        c /= np.linalg.norm(c)
+        pa, pc = ffi.new("float[4]", a.astype(np.float32).tolist()), ffi.new("float[4]", c.astype(np.float32).tolist())
+        lib.gs_fx_qmul(pa, pc, o)
+        x, y = a.astype(np.float32).astype(np.float64), c.astype(np.float32).astype(np.float64)
+        want = np.array([x[0] * y[0] - x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
+                         x[0] * y[1] + x[1] * y[0] + x[2] * y[3] - x[3] * y[2],
+                         x[0] * y[2] - x[1] * y[3] + x[2] * y[0] + x[3] * y[1],
+                         x[0] * y[3] + x[1] * y[2] - x[2] * y[1] + x[3] * y[0]])
+        assert np.max(np.abs(np.array([o[i] for i in range(4)]) - want)) <= 6e-8
