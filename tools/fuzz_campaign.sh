@@ -35,7 +35,7 @@ for c in $FUZZ_CONFIGS; do
     printf '%s\t%s\t%s\t%s\t%s\n' "$h" "$c" "$FUZZ_SECONDS" "$execs" "$st" >> "$stats"
     printf 'fuzz %-8s %-6s %8s s %12s executions  %s\n' "$h" "$c" "$FUZZ_SECONDS" "$execs" "$st"
     # keep the corpus minimal: only inputs that add coverage for the committed binary
-    "$BUILD/fuzz-$c/fuzz_$h" -merge=1 -max_len="$FUZZ_MAX_LEN" -timeout="$FUZZ_TIMEOUT" \
+    "$BUILD/fuzz-$c/fuzz_$h" -merge=1 -max_len="$FUZZ_MAX_LEN" -timeout="$FUZZ_TIMEOUT" -artifact_prefix="$art/merge-" \
       "fuzz/corpus/$h" "$work" >> "$log.merge" 2>&1 || true
     rm -rf "$work"
   done
