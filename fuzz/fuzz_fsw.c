@@ -10,7 +10,10 @@
  *    allowance); dipole finite within dipole_max; q_d unit, w_d finite, angle_err in
  *    [0, pi], w_err >= 0, t_man >= 0; phase, fallback, plan_status in range;
  *  - a non-OK step gives the safe output: zero dipole, torque moved towards zero;
- *  - a GS_OK step only on a gap the timing rule accepts.
+ *  - a GS_OK step only on a gap the timing rule accepts;
+ *  - planning out of the control step: one step spends at most the configured budget
+ *    (cfg.plan_budget, or GS_FSW_PLAN_BUDGET_DEFAULT) + GS_PLAN_STEP_UNITS_MAX - 1 units, a
+ *    plan never more than its GS_PLAN_CAP_*; the stage is a gs_plan_stage_t.
  * Time: each step (planning included) within the campaign's -timeout. */
 #include "fuzz_common.h"
 
@@ -53,6 +56,7 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
         for (i = 0; i < 25u; ++i) { *cfg_field(c, i) = fz_real(f); }
         c->max_missed = fz_u32(f);
         c->orbital_frame = fz_i32(f);
+        c->plan_budget = fz_u32(f);
         return;
     }
     n = (mode >> 4) & 7u;          /* up to 7 fuzzed fields */
@@ -61,6 +65,10 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
         *cfg_field(c, k) = fz_real(f);
     }
     if (mode & 0x80u) { c->max_missed = fz_u8(f); }
+    {
+        const uint8_t b = fz_u8(f);
+        c->plan_budget = (b < 0x80u) ? 0u : ((b < 0xF0u) ? (uint32_t)(b - 0x7Fu) * 8u : fz_u32(f));
+    }
 }
 
 static void read_cmd(fz_t *f, gs_fsw_cmd_t *c)
@@ -71,6 +79,12 @@ static void read_cmd(fz_t *f, gs_fsw_cmd_t *c)
     fz_quat(f, c->q_f);
     c->T = (fz_u8(f) & 1u) ? fz_real(f) : (gs_real_t)(6.0 + (double)fz_u16(f) * (60.0 / 65535.0));
     c->spin_v = (fz_u8(f) & 1u) ? fz_real(f) : (gs_real_t)((double)(1 + fz_u8(f)) * 2e-3);
+    {
+        const uint8_t t = fz_u8(f);
+        c->target = (t < 0xC0u) ? 0 : ((t < 0xF8u) ? 1 : fz_i32(f));
+        fz_reals(f, c->axis, 3);
+        c->plan_reserve = (t & 1u) ? fz_real(f) : (gs_real_t)((double)c->T * (double)fz_u8(f) / 512.0);
+    }
 }
 
 static void plant_step(plant_t *p, const gs_fsw_cfg_t *c, const gs_real_t u[3], double dt)
@@ -91,6 +105,24 @@ static void plant_step(plant_t *p, const gs_fsw_cfg_t *c, const gs_real_t u[3], 
         const double J = (fz_finite(c->J[i]) && c->J[i] > 0) ? (double)c->J[i] : 1.0;
         p->w[i] = fmax(-5.0, fmin(5.0, p->w[i] + (double)u[i] / J * dt));
     }
+}
+
+static int known_cap(uint32_t c)
+{
+    return c == 0u || c == GS_PLAN_CAP_NATURAL || c == GS_PLAN_CAP_SPIN || c == GS_PLAN_CAP_FAMILY || c == GS_PLAN_CAP_VFREE;
+}
+
+/* planning work: within the plan's cap, and at most the per-cycle budget (+ the largest
+ * action) spent by one step */
+static void check_plan_work(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, uint32_t prev_work)
+{
+    const uint32_t budget = (c->plan_budget == 0u) ? GS_FSW_PLAN_BUDGET_DEFAULT : c->plan_budget;
+    const uint32_t spent = (o->plan_work >= prev_work) ? o->plan_work - prev_work : o->plan_work;
+    FZ_CHECK(known_cap(o->plan_cap), "plan_cap %u", (unsigned)o->plan_cap);
+    FZ_CHECK(o->plan_cap == 0u || o->plan_work <= o->plan_cap + GS_PLAN_STEP_UNITS_MAX - 1u, "plan_work %u beyond cap %u",
+             (unsigned)o->plan_work, (unsigned)o->plan_cap);
+    FZ_CHECK(spent <= budget + GS_PLAN_STEP_UNITS_MAX - 1u, "one step spent %u planning units (budget %u)", (unsigned)spent, (unsigned)budget);
+    FZ_CHECK(o->plan_stage >= 0 && o->plan_stage <= 6, "plan_stage %d", (int)o->plan_stage);
 }
 
 static void check_out(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, gs_status_t st, const gs_real_t prev[3],
@@ -116,7 +148,7 @@ static void check_out(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, gs_status_t 
     FZ_CHECK(fz_finite(o->angle_err) && o->angle_err >= 0 && (double)o->angle_err <= M_PI * (1 + 4 * FZ_EPS), "angle_err %g", (double)o->angle_err);
     FZ_CHECK(fz_finite(o->w_err) && o->w_err >= 0, "w_err %g", (double)o->w_err);
     FZ_CHECK(fz_finite(o->t_man) && o->t_man >= 0, "t_man %g", (double)o->t_man);
-    FZ_CHECK(o->phase >= 0 && o->phase <= 15 && o->fallback >= 0 && o->fallback <= 15, "phase %d fallback %d", (int)o->phase, (int)o->fallback);
+    FZ_CHECK(o->phase >= 0 && o->phase <= 5 && o->fallback >= 0 && o->fallback <= 5, "phase %d fallback %d", (int)o->phase, (int)o->fallback);
     FZ_CHECK(fz_status_known((gs_status_t)o->plan_status, 1), "plan_status %d", (int)o->plan_status);
     FZ_CHECK(o->coasting == 0 || o->coasting == 1, "coasting %d", (int)o->coasting);
     if (st != GS_OK) {
@@ -137,7 +169,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     gs_fsw_out_t out;
     gs_real_t prev[3] = {0, 0, 0};
     plant_t pl;
-    uint32_t t_ms, t_prev = 0u;
+    uint32_t t_ms, t_prev = 0u, prev_work = 0u;
     int have_prev = 0, steps = 0;
     gs_status_t s;
     read_cfg(&f, &cfg);
@@ -219,6 +251,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                              "GS_OK step on a gap of %u ms (dt %g, max_missed %u)", (unsigned)gap, (double)cfg.dt, (unsigned)cfg.max_missed);
                 }
                 check_out(&cfg, &out, s, prev, dt_used);
+                check_plan_work(&cfg, &out, prev_work);
+                prev_work = out.plan_work;
                 for (i = 0; i < 3; ++i) { prev[i] = out.torque[i]; }
                 /* mirror the documented clock rule */
                 if (!use_null) {
