@@ -25,7 +25,7 @@ FUZZ_LIB_SRC := $(wildcard csrc/*.c)
 FUZZ_HDRS := $(wildcard csrc/*.h include/geoslew/*.h $(FUZZ_SRC)/*.h)
 FUZZ_STAMP := $(BUILD)/fuzz-clang.ok
 
-.PHONY: fuzz fuzz-build fuzz-clang
+.PHONY: fuzz fuzz-build fuzz-clang fuzz-minimize
 
 $(FUZZ_STAMP): tools/ensure_clang.sh
 	@FUZZ_CC=$(FUZZ_CC) tools/ensure_clang.sh
@@ -52,4 +52,9 @@ fuzz-build: $(FUZZ_STAMP) $(FUZZ_BINS)
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_MAX_LEN=$(FUZZ_MAX_LEN) FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) \
 		FUZZ_CONFIGS="$(FUZZ_CONFIGS)" FUZZ_HARNESSES="$(FUZZ_HARNESSES)" BUILD=$(BUILD) FUZZ_BIN_PREFIX=$(FUZZ_OUT) \
-		nice -n 10 tools/fuzz_campaign.sh
+		nice -n 10 tools/fuzz_campaign.sh; rc=$$?; \
+	BUILD=$(BUILD) FUZZ_HARNESSES="$(FUZZ_HARNESSES)" nice -n 10 tools/fuzz_minimize.sh; exit $$rc
+
+# minimise the corpora over the three configurations (also the last step of `make fuzz`)
+fuzz-minimize: fuzz-build
+	@BUILD=$(BUILD) FUZZ_HARNESSES="$(FUZZ_HARNESSES)" nice -n 10 tools/fuzz_minimize.sh

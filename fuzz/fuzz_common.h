@@ -65,11 +65,14 @@ static inline int fz_all_finite(const gs_real_t *x, size_t n)
 #define FZ_EPS DBL_EPSILON
 #define FZ_REAL_MAX DBL_MAX
 #define FZ_TINY 1e-300
+#define FZ_DENORM 4.9406564584124654e-324
 #else
 #define FZ_EPS ((double)FLT_EPSILON)
 #define FZ_REAL_MAX ((double)FLT_MAX)
 /** Absolute rounding allowance where products of subnormals enter (float: ~ FLT_MIN / 10). */
 #define FZ_TINY 1e-36
+/** The smallest subnormal: the rounding step of results below the normal range. */
+#define FZ_DENORM 1.401298464324817e-45
 #endif
 
 /** 2-norm in double, scaled by the largest component (no overflow for finite x). */

@@ -139,7 +139,7 @@ static void check_out(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, gs_status_t 
     for (i = 0; i < 3; ++i) {
         const double u = o->torque[i], d = fabs(u - (double)prev[i]);
         FZ_CHECK(fabs(u) <= (double)c->u_max, "axis %d: |torque| %.9g > u_max %.9g (status %d, phase %d)", i, u, (double)c->u_max, (int)st, (int)o->phase);
-        FZ_CHECK(d <= step * (1.0 + 4.0 * FZ_EPS) + 4.0 * FZ_EPS * (fabs(u) + fabs((double)prev[i])),
+        FZ_CHECK(d <= step * (1.0 + 4.0 * FZ_EPS) + 4.0 * FZ_EPS * (fabs(u) + fabs((double)prev[i])) + 4.0 * FZ_DENORM,
                  "axis %d: torque step %.9g > du_max dt %.9g (status %d, phase %d)", i, d, step, (int)st, (int)o->phase);
         FZ_CHECK(fabs((double)o->dipole[i]) <= (double)c->dipole_max || (c->k_desat <= 0 && o->dipole[i] == 0),
                  "axis %d: dipole %g beyond %g", i, (double)o->dipole[i], (double)c->dipole_max);

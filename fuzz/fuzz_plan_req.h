@@ -69,7 +69,9 @@ static void check_natural(const gs_plan_natural_req_t *r, const gs_plan_natural_
         memcpy(nc.q_i, r->q_i, sizeof nc.q_i);
         if (gs_natural_init(&nm, &nc) == GS_OK && gs_natural_eval(&nm, r->T, q, 0) == GS_OK &&
             gs_quat_angle(q, r->q_f, &ang) == GS_OK) {
-            FZ_CHECK(ang <= MISS_MAX, "GS_OK natural plan misses q_f by %g rad (reported %g)", (double)ang, (double)o->angle_error);
+            FZ_CHECK(ang <= MISS_MAX, "GS_OK natural plan misses q_f by %g rad (reported %g; J1 %a Js %a T %a w_max %a w0 %a %a %a t_max %a)",
+                     (double)ang, (double)o->angle_error, (double)r->J1, (double)r->Js, (double)r->T, (double)r->w_max,
+                     (double)o->w0[0], (double)o->w0[1], (double)o->w0[2], (double)nm.motion.t_max);
         }
     }
 }
@@ -100,7 +102,8 @@ static void check_spin(const gs_plan_spin_req_t *r, const gs_plan_spin_out_t *o)
     FZ_FINITE(o->q_T, 4);
     FZ_CHECK(o->zeta >= 0, "zeta %g", (double)o->zeta);
     FZ_CHECK(sqrt((double)o->v * o->v + (double)o->zeta * o->zeta) <= (double)r->w_max * (1.0 + 1e-5),
-             "|w| %g > w_max %g", sqrt((double)o->v * o->v + (double)o->zeta * o->zeta), (double)r->w_max);
+             "|w| %g > w_max %g (v %a zeta %a, v_free %d target %d J %a %a %a T %a)", sqrt((double)o->v * o->v + (double)o->zeta * o->zeta), (double)r->w_max,
+             (double)o->v, (double)o->zeta, (int)r->v_free, (int)r->target, (double)r->J[0], (double)r->J[1], (double)r->J[2], (double)r->T);
     if (!r->v_free) { FZ_CHECK(o->v == r->v, "v %g changed to %g", (double)r->v, (double)o->v); }
     FZ_CHECK(fz_unit(o->q_T, 1e-4), "q_T not unit");
     FZ_CHECK(fz_finite(o->angle_error) && o->angle_error >= 0, "angle_error %g", (double)o->angle_error);

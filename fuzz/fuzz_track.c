@@ -17,7 +17,7 @@ static void read_cfg(fz_t *f, gs_track_cfg_t *c)
     if (fz_u8(f) & 1u) { c->coast_off = 0; c->coast_on = 0; }
 }
 
-static double ulp4(double x) { return 4.0 * FZ_EPS * fabs(x); }
+static double ulp4(double x) { return 4.0 * FZ_EPS * fabs(x) + 2.0 * FZ_DENORM; }
 
 static void check_limited(const gs_track_cfg_t *c, const gs_real_t u[3], const gs_real_t prev[3], gs_real_t dt)
 {
