@@ -12,13 +12,15 @@
 static void check_sample(const gs_natural_t *nm, const gs_real_t q[4], const gs_real_t w[3])
 {
     const double J1 = nm->cfg.J1, Js = nm->cfg.Js;
-    const double e = 0.5 * (J1 * w[0] * w[0] + Js * ((double)w[1] * w[1] + (double)w[2] * w[2]));
+    /* in long double: 1/2 w.Jw of the double build may pass DBL_MAX on the way */
+    const long double el = 0.5L * ((long double)J1 * w[0] * w[0] + (long double)Js * ((long double)w[1] * w[1] + (long double)w[2] * w[2]));
+    const double e = (el > (long double)DBL_MAX) ? (double)INFINITY : (double)el;
     FZ_FINITE(q, 4);
     FZ_FINITE(w, 3);
     FZ_CHECK(fz_unit(q, 1e-4), "natural sample |q| = %.9g (J1 %a Js %a w0 %a %a %a, q_i %a %a %a %a, a %a %a %a b %a)", fz_norm(q, 4),
              J1, Js, (double)nm->cfg.w0[0], (double)nm->cfg.w0[1], (double)nm->cfg.w0[2], (double)nm->cfg.q_i[0], (double)nm->cfg.q_i[1],
              (double)nm->cfg.q_i[2], (double)nm->cfg.q_i[3], (double)nm->motion.a[0], (double)nm->motion.a[1], (double)nm->motion.a[2], (double)nm->motion.b);
-    FZ_CHECK(fabs(e - (double)nm->energy) <= 1e-4 * (double)nm->energy + (1.0 + J1 + Js) * FZ_TINY, "energy %.9g vs %.9g", e, (double)nm->energy);
+    FZ_CHECK(fabsl(el - (long double)nm->energy) <= 1e-4L * (long double)nm->energy + (1.0L + J1 + Js) * FZ_TINY, "energy %.9g vs %.9g", e, (double)nm->energy);
     FZ_CHECK(fabs((double)w[0] - (double)nm->cfg.w0[0]) <= 1e-4 * fabs((double)nm->cfg.w0[0]) + FZ_TINY,
              "w1 %.9g vs c %.9g", (double)w[0], (double)nm->cfg.w0[0]);
 }

@@ -133,7 +133,10 @@ static void check_spin(const gs_plan_spin_req_t *r, const gs_plan_spin_out_t *o)
                 if (gs_quat_rotate(q, ex, bx) == GS_OK && an > 0 && isfinite(an)) {
                     const double c = ((double)bx[0] * r->axis_R[0] + (double)bx[1] * r->axis_R[1] + (double)bx[2] * r->axis_R[2]) / an;
                     const double e = acos(fmin(1.0, fmax(-1.0, c / fz_norm(bx, 3))));
-                    FZ_CHECK(e <= MISS_MAX + 1e-3, "GS_OK axis plan misses the axis by %g rad (reported %g)", e, (double)o->angle_error);
+                    FZ_CHECK(e <= MISS_MAX + 1e-3, "GS_OK axis plan misses the axis by %g rad (reported %g; J %a %a %a v %a T %a w_max %a axis %a %a %a -> v %a zeta %a psi %a beta %a q_T %a %a %a %a)",
+                             e, (double)o->angle_error, (double)r->J[0], (double)r->J[1], (double)r->J[2], (double)r->v, (double)r->T, (double)r->w_max,
+                             (double)r->axis_R[0], (double)r->axis_R[1], (double)r->axis_R[2], (double)o->v, (double)o->zeta, (double)o->psi, (double)o->beta,
+                             (double)o->q_T[0], (double)o->q_T[1], (double)o->q_T[2], (double)o->q_T[3]);
                 }
             }
         }

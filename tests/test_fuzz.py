@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 from pathlib import Path
 
@@ -51,21 +52,20 @@ def tail(p: subprocess.CompletedProcess[str]) -> str:
 @pytest.mark.parametrize("config", CONFIGS)
 @pytest.mark.parametrize("harness", HARNESSES)
 def test_fuzz_corpus_replay_and_smoke(harness: str, config: str, tmp_path: Path) -> None:
+    """libFuzzer first executes every input of the corpus (INITED: the replay, regression
+    inputs of the findings included), then fuzzes until FUZZ_SMOKE_SECONDS; new inputs and
+    crash artifacts go to tmp_path only (the first corpus directory is the writable one)."""
     corpus = ROOT / "fuzz" / "corpus" / harness
     assert corpus.is_dir() and any(corpus.iterdir()), f"no corpus for {harness}"
     new = tmp_path / "new"
     new.mkdir()
-    # replay: every corpus input once (-runs=0 loads, i.e. executes, the corpus and stops)
-    p = run([str(binary(config, harness)), "-runs=0", "-timeout=25", f"-artifact_prefix={tmp_path}/",
-             str(new), str(corpus)], tmp_path, timeout=120)
-    assert p.returncode == 0, f"replay of fuzz/corpus/{harness} ({config}):\n{tail(p)}"
-    n = len(list(corpus.iterdir()))
-    assert f"INITED" in p.stderr or n == 0, tail(p)
-    # smoke: a short fuzzing run from the corpus, new inputs into tmp_path only
     p = run([str(binary(config, harness)), f"-max_total_time={SMOKE_SECONDS}", "-max_len=512", "-timeout=25",
-             f"-artifact_prefix={tmp_path}/", str(new), str(corpus)], tmp_path, timeout=120)
-    assert p.returncode == 0, f"smoke run of {harness} ({config}):\n{tail(p)}"
-    assert "Done" in p.stderr, tail(p)
+             f"-artifact_prefix={tmp_path}/", str(new), str(corpus)], tmp_path, timeout=180)
+    assert p.returncode == 0, f"fuzz_{harness} ({config}) on fuzz/corpus/{harness}:\n{tail(p)}"
+    assert "INITED" in p.stderr and "Done" in p.stderr, tail(p)
+    # every corpus input was read (libFuzzer reports the count it loaded)
+    n = len(list(corpus.iterdir()))
+    assert re.search(rf"\s{n} files found in {re.escape(str(corpus))}", p.stderr), tail(p)
 
 
 BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
