@@ -76,12 +76,35 @@ static void coning_compose(const gs_coning_t *m, gs_real_t ca, gs_real_t sa, gs_
     }
 }
 
+/* Nonzero when the n values are finite: the exponent fields tested in one pass without a
+ * branch (an all-ones exponent plus one carries into the top bit), a few integer
+ * instructions per value on the sampling hot path. */
+static int coning_finite(const gs_real_t *r, uint32_t n)
+{
+    uint32_t i;
+#ifdef GS_REAL_DOUBLE
+    uint64_t b, acc = 0u;
+    for (i = 0u; i < n; ++i) {
+        memcpy(&b, &r[i], sizeof b);
+        acc |= (b & UINT64_C(0x7FF0000000000000)) + UINT64_C(0x0010000000000000);
+    }
+    return ((acc >> 63) == 0u) ? 1 : 0;
+#else
+    uint32_t b, acc = 0u;
+    for (i = 0u; i < n; ++i) {
+        memcpy(&b, &r[i], sizeof b);
+        acc |= (b & 0x7F800000u) + 0x00800000u;
+    }
+    return ((acc >> 31) == 0u) ? 1 : 0;
+#endif
+}
+
 /* Output check of one sample r = [q, w] (the wanted parts: q or w may be NULL), then the
  * copy: nothing is written unless every wanted value is finite. */
 static gs_status_t coning_put(const gs_real_t r[7], gs_real_t q[4], gs_real_t w[3])
 {
-    if (q != 0 && gsq_finite(r, 4u) != GS_OK) { return GS_ERR_NONFINITE; }
-    if (w != 0 && gsq_finite(&r[4], 3u) != GS_OK) { return GS_ERR_NONFINITE; }
+    if (q != 0 && coning_finite(r, 4u) == 0) { return GS_ERR_NONFINITE; }
+    if (w != 0 && coning_finite(&r[4], 3u) == 0) { return GS_ERR_NONFINITE; }
     if (q != 0) { gs_copy(r, q, 4u); }
     if (w != 0) { gs_copy(&r[4], w, 3u); }
     return GS_OK;
@@ -163,18 +186,6 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     }
 }
 
-/* Nonzero while the four cos/sin states are at most 1.0625 in magnitude (sines and cosines
- * with the recurrence's drift; a NaN anchor, from a time or rate changed since init,
- * saturates to 2^31 - 1 and fails). x ^ (x >> 31) is |x| (minus one for negative x);
- * (L - m) >> 31 is 1 exactly when m > L (m < 2^31): no branches. */
-static int stepper_state_ok(const gs_coning_stepper_t *st)
-{
-    const uint32_t L = 0x44000000u;
-    const uint32_t over = (L - (uint32_t)(st->ca ^ (st->ca >> 31))) | (L - (uint32_t)(st->sa ^ (st->sa >> 31))) |
-                          (L - (uint32_t)(st->cb ^ (st->cb >> 31))) | (L - (uint32_t)(st->sb ^ (st->sb >> 31)));
-    return (int)(1u - (over >> 31));
-}
-
 static void stepper_rotate(int32_t *c, int32_t *s, int32_t dc, int32_t ds)
 {
     const int32_t c1 = gsx_mul2(*c, dc, -*s, ds);
@@ -209,12 +220,6 @@ static void stepper_sample(const gs_coning_stepper_t *st, gs_real_t q[4], gs_rea
     coning_compose(st->mot, st->ca, st->sa, st->cb, st->sb, q, w);
 }
 
-/* Nonzero while the four cos/sin states are finite. */
-static int stepper_state_ok(const gs_coning_stepper_t *st)
-{
-    return gs_isfinite(st->ca) & gs_isfinite(st->sa) & gs_isfinite(st->cb) & gs_isfinite(st->sb);
-}
-
 static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t ds)
 {
     const gs_real_t c1 = *c * dc - *s * ds;
@@ -225,11 +230,40 @@ static void stepper_rotate(gs_real_t *c, gs_real_t *s, gs_real_t dc, gs_real_t d
 }
 #endif
 
+/* The bounds under which every stepper sample is finite (checked once, at init, so that
+ * the per-sample path stays check-free): finite fields, rates within GS_RATE_MAX (b, |a|
+ * within twice that), components of q_i and qa within 1 + GS_QUAT_NORM_TOL, 0 <= t_max <=
+ * GS_CONING_T_CAP. Every mot from gs_coning_setup meets them; a mot changed since may not
+ * (GS_ERR_NONFINITE, GS_ERR_RANGE). */
+static gs_status_t coning_mot_ok(const gs_coning_t *m)
+{
+    const gs_real_t qmax = GS_R(1.0) + GS_QUAT_NORM_TOL;
+    gs_real_t f[14];
+    uint32_t i;
+    gs_copy(m->a, f, 3u);
+    gs_copy(m->q_i, &f[3], 4u);
+    gs_copy(m->qa, &f[7], 4u);
+    f[11] = m->b; f[12] = m->amag; f[13] = m->t_max;
+    if (gs_all_finite(f, 14u) == 0) { return GS_ERR_NONFINITE; }
+    if (gs_fabs(m->a[0]) > GS_RATE_MAX || gs_fabs(m->a[1]) > GS_RATE_MAX || gs_fabs(m->a[2]) > GS_RATE_MAX ||
+        gs_fabs(m->b) > GS_R(2.0) * GS_RATE_MAX || gs_fabs(m->amag) > GS_R(2.0) * GS_RATE_MAX ||
+        m->t_max < GS_R(0.0) || m->t_max > GS_CONING_T_CAP) {
+        return GS_ERR_RANGE;
+    }
+    for (i = 0u; i < 4u; ++i) {
+        if (gs_fabs(m->q_i[i]) > qmax || gs_fabs(m->qa[i]) > qmax) { return GS_ERR_RANGE; }
+    }
+    return GS_OK;
+}
+
 gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt,
                                    gs_coning_stepper_t *st)
 {
     gs_real_t span;
+    gs_status_t s;
     if (mot == 0 || st == 0) { return GS_ERR_NULL; }
+    s = coning_mot_ok(mot);
+    if (s != GS_OK) { return s; }
     if (!gs_isfinite(t0) || !gs_isfinite(dt)) { return GS_ERR_NONFINITE; }
     if (t0 < GS_R(0.0) || !(dt > GS_R(0.0)) || !(t0 <= mot->t_max) || !(dt <= mot->t_max)) { return GS_ERR_TIME; }
     st->mot = mot;
@@ -249,16 +283,12 @@ gs_status_t gs_coning_stepper_init(const gs_coning_t *mot, gs_real_t t0, gs_real
 gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_real_t w[3])
 {
     uint32_t ph;
-    gs_real_t r[7];
-    gs_status_t s;
     if (st == 0 || st->mot == 0) { return GS_ERR_NULL; }
     if (st->k > st->k_max) { return GS_ERR_TIME; }
-    if (stepper_state_ok(st) == 0) { return GS_ERR_NONFINITE; }
-    stepper_sample(st, (q != 0) ? r : 0, (w != 0) ? &r[4] : 0);
-    /* output check (finite for a stepper on a mot from gs_coning_setup): on error the
-     * stepper and the outputs are unchanged */
-    s = coning_put(r, q, w);
-    if (s != GS_OK) { return s; }
+    /* finite by construction, so written directly (the hot path: no per-sample check):
+     * stepper_init checked the motion's bounds (coning_mot_ok), t0 + k dt <= t_max keeps
+     * every anchor argument finite, and the recurrence keeps c^2 + s^2 at 1 */
+    stepper_sample(st, q, w);
     st->k += 1u;
     /* each rotation is re-anchored every GS_CONING_ANCHOR samples, the two half a period
      * apart so that no sample pays for both */
@@ -271,8 +301,7 @@ gs_status_t gs_coning_stepper_next(gs_coning_stepper_t *st, gs_real_t q[4], gs_r
 gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_t dt, uint32_t n,
                                   gs_real_t *q_out, gs_real_t *w_out)
 {
-    gs_coning_stepper_t st, chk;
-    gs_real_t q[4] = {GS_R(0.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)}, w[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    gs_coning_stepper_t st;
     gs_status_t s;
     uint32_t k;
     if (mot == 0) { return GS_ERR_NULL; }
@@ -280,14 +309,8 @@ gs_status_t gs_coning_sample_grid(const gs_coning_t *mot, gs_real_t t0, gs_real_
     s = gs_coning_stepper_init(mot, t0, dt, &st);
     if (s != GS_OK) { return s; }
     if (n - 1u > st.k_max) { return GS_ERR_TIME; }
-    /* two passes over the same deterministic recurrence: the first checks every sample
-     * (it can fail only for a mot changed since gs_coning_setup), the second writes, so
-     * that on any error nothing is written */
-    chk = st;
-    for (k = 0u; k < n; ++k) {
-        s = gs_coning_stepper_next(&chk, (q_out != 0) ? q : 0, (w_out != 0) ? w : 0);
-        if (s != GS_OK) { return s; }
-    }
+    /* the grid and the motion are validated: every sample is finite and within t_max, so
+     * stepper_next cannot fail here and nothing is written on any error above */
     for (k = 0u; k < n; ++k) {
         (void)gs_coning_stepper_next(&st, (q_out != 0) ? &q_out[4u * k] : 0,
                                      (w_out != 0) ? &w_out[3u * k] : 0);

@@ -62,51 +62,32 @@ def test_fx_conversions_at_extreme_exponents(build):
 
 
 # -- totality of the quaternion kernels outside their unit contract ------------------------
-def _rot_f32(q, v):
-    q, v = np.float32(q), np.float32(v)
-    t = np.float32(2) * np.array([q[2] * v[2] - q[3] * v[1], q[3] * v[0] - q[1] * v[2], q[1] * v[1] - q[2] * v[0]],
-                                 dtype=np.float32)
-    u = np.array([q[2] * t[2] - q[3] * t[1], q[3] * t[0] - q[1] * t[2], q[1] * t[1] - q[2] * t[0]], dtype=np.float32)
-    return v + q[0] * t + u
-
-
 @KERNELS
-@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [1.0, 1.0, 0.0, 0.0], [1.5, -0.2, 0.3, 0.1], [1e30, 0, 0, 1]])
-def test_fx_qrotate_non_unit_q_takes_the_float_formula(build, q):
-    # a non-unit q overflowed int32 in the Q30 sums; now the float32 formula is used
+@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [1.0, 1.0, 0.0, 0.0], [1.5, -0.2, 0.3, 0.1], [1e30, 0, 0, 1],
+                               [math.nan, 0, 0, 1], [math.inf, 0, 0, 0]])
+def test_fx_qrotate_outside_its_range_gives_nan(build, q):
+    # a non-unit q overflowed int32 in the Q30 sums; now the result is NaN (documented)
     b = BUILDS[build]
     qa, v = np.array(q, np.float32), np.array([0.5, -2.0, 1.25], np.float32)
     o = np.zeros(3, np.float32)
     b.lib.gs_fx_qrotate(b.ptr(qa), b.ptr(v), b.ptr(o))
-    with np.errstate(over="ignore", invalid="ignore"):
-        ref = _rot_f32(qa, v)
-    np.testing.assert_allclose(o, ref, rtol=2e-6)
+    assert np.all(np.isnan(o))
+    b.lib.gs_fx_qrotate(b.ptr(np.array([1, 0, 0, 0], np.float32)), b.ptr(np.array([math.inf, 0, 0], np.float32)),
+                        b.ptr(o))
+    assert np.all(np.isnan(o))
 
 
 @KERNELS
-def test_fx_qrotate_and_qmul_nonfinite_give_nan(build):
+@pytest.mark.parametrize("q", [[1.9, 1.9, 1.9, 1.9], [3.0, 0.0, 0.0, 0.0], [0.5, 1.2, -0.1, 0.9], [0, 0, 0, math.inf],
+                               [math.nan, 0, 0, 0]])
+def test_fx_qmul_outside_its_range_gives_nan(build, q):
+    # either factor outside the range is enough
     b = BUILDS[build]
-    o3, o4 = np.zeros(3, np.float32), np.zeros(4, np.float32)
-    q = np.array([1, 0, 0, 0], np.float32)
-    b.lib.gs_fx_qrotate(b.ptr(q), b.ptr(np.array([math.nan, 0, 0], np.float32)), b.ptr(o3))
-    assert math.isnan(o3[0])
-    b.lib.gs_fx_qrotate(b.ptr(np.array([math.inf, 0, 0, 0], np.float32)), b.ptr(np.ones(3, np.float32)), b.ptr(o3))
-    assert not np.all(np.isfinite(o3))
-    b.lib.gs_fx_qmul(b.ptr(np.array([math.nan, 0, 0, 0], np.float32)), b.ptr(q), b.ptr(o4))
-    assert math.isnan(o4[0])
-
-
-@KERNELS
-def test_fx_qmul_non_unit_is_the_float_product(build):
-    b = BUILDS[build]
-    p, q = np.array([1.9, 1.9, 1.9, 1.9], np.float32), np.array([1.2, -0.7, 0.4, 1.9], np.float32)
-    o = np.zeros(4, np.float32)
-    b.lib.gs_fx_qmul(b.ptr(p), b.ptr(q), b.ptr(o))
-    ref = np.array([p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
-                    p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2],
-                    p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1],
-                    p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0]], dtype=np.float32)
-    np.testing.assert_allclose(o, ref, rtol=1e-6)
+    p, qq = np.array([0.5, 0.5, -0.5, 0.5], np.float32), np.array(q, np.float32)
+    for x, y in ((p, qq), (qq, p)):
+        o = np.zeros(4, np.float32)
+        b.lib.gs_fx_qmul(b.ptr(x), b.ptr(y), b.ptr(o))
+        assert np.all(np.isnan(o))
 
 
 @KERNELS
@@ -217,8 +198,8 @@ def test_coning_t_max_finite_for_a_subnormal_rate(build):
 
 @ALL
 def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
-    # the review's NaN samples reproduced by a t_max set to +Inf after setup: the output
-    # checks report GS_ERR_NONFINITE and, for a grid, write nothing
+    # the review's NaN samples reproduced by a t_max set to +Inf after setup: the stepper
+    # and the grid check the motion's fields at init, eval checks its sample
     b = BUILDS[build]
     m = b.ffi.new("gs_coning_t *")
     m.a, m.b, m.q_i = [0.0, 0.0, 0.0], 1.03e-40, [1.0, 0.0, 0.0, 0.0]
@@ -229,24 +210,10 @@ def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
     st = b.lib.gs_coning_sample_grid(m, h, h, 200, b.ptr(q), b.ptr(w))
     assert st == status(b, "GS_ERR_NONFINITE"), b.status_name(st)
     assert np.all(q == 5.0) and np.all(w == 5.0)
-    # stepper: the sample that would be non-finite is not written, the stepper stays put
     stp = b.ffi.new("gs_coning_stepper_t *")
-    ok(b, b.lib.gs_coning_stepper_init(m, h, h, stp))
-    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
-    k = 0
-    while True:
-        st = b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ptr(w3))
-        if st != b.lib.GS_OK:
-            break
-        assert np.all(np.isfinite(q4)) and np.all(np.isfinite(w3))
-        k += 1
-        assert k < 1000
-    assert st == status(b, "GS_ERR_NONFINITE") and k == 125   # the b rotation re-anchors at k = 125
-    q4[:], w3[:] = 5.0, 5.0
-    kk = stp.k
-    assert b.lib.gs_coning_stepper_next(stp, b.ptr(q4), b.ffi.NULL) == status(b, "GS_ERR_NONFINITE")
-    assert stp.k == kk and np.all(q4 == 5.0)
+    assert b.lib.gs_coning_stepper_init(m, h, h, stp) == status(b, "GS_ERR_NONFINITE")
     # direct evaluation on a motion with a NaN derived field
+    q4, w3 = b.array([5.0] * 4), b.array([5.0] * 3)
     m2 = b.ffi.new("gs_coning_t *")
     m2.a, m2.b, m2.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
     ok(b, b.lib.gs_coning_setup(m2))
@@ -265,6 +232,35 @@ def test_coning_changed_after_setup_never_gives_nonfinite_ok(build):
     m3.qa[1] = math.nan
     ok(b, b.lib.gs_coning_eval(m3, 1.0, b.ffi.NULL, b.ptr(w3)))
     assert np.all(np.isfinite(w3))
+
+
+_FIELD_CASES = [("a", 0, 10.5), ("a", 1, -11.0), ("a", 2, 1e30), ("b", None, 20.5), ("amag", None, 25.0),
+                ("t_max", None, -1.0), ("t_max", None, 3.1e38), ("q_i", 0, 1.01), ("qa", 3, -1.5),
+                ("q_i", 2, math.nan), ("amag", None, math.inf)]
+
+
+@ALL
+@pytest.mark.parametrize("field, j, v", _FIELD_CASES)
+def test_stepper_init_checks_the_motion_bounds(build, field, j, v):
+    # the stepper's samples are written unchecked (the hot path), so its init checks the
+    # bounds that keep them finite; a motion changed since setup beyond them is refused
+    b = BUILDS[build]
+    m = b.ffi.new("gs_coning_t *")
+    m.a, m.b, m.q_i = [0.01, 0.02, -0.03], 0.05, [1.0, 0.0, 0.0, 0.0]
+    ok(b, b.lib.gs_coning_setup(m))
+    stp = b.ffi.new("gs_coning_stepper_t *")
+    ok(b, b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp))
+    if j is None:
+        setattr(m, field, v)
+    else:
+        getattr(m, field)[j] = v
+    before = bytes(b.ffi.buffer(stp))
+    expect = "GS_ERR_NONFINITE" if not math.isfinite(v) else "GS_ERR_RANGE"
+    assert b.lib.gs_coning_stepper_init(m, 0.0, 0.1, stp) == status(b, expect)
+    assert bytes(b.ffi.buffer(stp)) == before
+    q = b.array([5.0] * 8)
+    assert b.lib.gs_coning_sample_grid(m, 0.0, 0.1, 2, b.ptr(q), b.ffi.NULL) == status(b, expect)
+    assert np.all(q == 5.0)
 
 
 @ALL
@@ -300,3 +296,27 @@ def test_no_undefined_behaviour_under_sanitizers(build, tmp_path):
                        env={"UBSAN_OPTIONS": "print_stacktrace=1", "ASAN_OPTIONS": "detect_leaks=0"})
     assert r.returncode == 0, r.stderr[-4000:]
     assert "no violation" in r.stdout
+
+
+# -- branches the rest of the suite does not reach ------------------------------------------
+@ALL
+def test_track_step_coast_hysteresis(build):
+    # torque off below coast_off, held off up to coast_on, back on above it; no coasting
+    # when coast_off = 0 even with coasting allowed
+    b = BUILDS[build]
+    tr = b.ffi.new("gs_track_t *")
+    cfg = _track_cfg(b)
+    cfg.coast_off, cfg.coast_on = 0.01, 0.02
+    ok(b, b.lib.gs_track_init(tr, cfg))
+    q, qd, wd = b.array([1.0, 0, 0, 0]), b.array([1.0, 0, 0, 0]), b.array([0, 0, 0])
+    out = b.ffi.new("gs_track_out_t *")
+    seq = [(0.005, 1), (0.015, 1), (0.019, 1), (0.03, 0), (0.015, 0), (0.005, 1)]
+    for w_err, coasting in seq:
+        w = b.array([w_err, 0, 0])
+        ok(b, b.lib.gs_track_step(tr, b.ptr(q), b.ptr(w), b.ptr(qd), b.ptr(wd), 0.1, 1, out))
+        assert out.coasting == coasting, (w_err, coasting)
+    cfg.coast_off, cfg.coast_on = 0.0, 0.0
+    ok(b, b.lib.gs_track_init(tr, cfg))
+    w = b.array([0.0, 0, 0])
+    ok(b, b.lib.gs_track_step(tr, b.ptr(q), b.ptr(w), b.ptr(qd), b.ptr(wd), 0.1, 1, out))
+    assert out.coasting == 0
