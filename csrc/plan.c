@@ -38,23 +38,6 @@ static gs_status_t plan_motion(const plan_ctx_t *c, const gs_real_t a[3], gs_rea
     return gs_coning_setup(mot);
 }
 
-/* Residual r = vec(q_f* (x) q(T)) with the scalar made >= 0 (half the rotation-vector error). */
-static gs_status_t plan_residual(plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t r[3])
-{
-    gs_coning_t mot;
-    gs_real_t q[4], e[4], fc[4];
-    gs_status_t st = plan_motion(c, a, b0, &mot);
-    c->evals += 1u;
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, q, 0); }
-    if (st != GS_OK) { return st; }
-    gsq_conj(c->qf, fc);
-    gsq_mul(fc, q, e);
-    if (e[0] < GS_R(0.0)) { e[1] = -e[1]; e[2] = -e[2]; e[3] = -e[3]; }
-    r[0] = e[1]; r[1] = e[2]; r[2] = e[3];
-    return GS_OK;
-}
-
-/* Gauss-Newton on the full quaternion residual, forward-difference Jacobian, Cramer solve. */
 /* ---- costs and bounds --------------------------------------------------------- */
 
 /* F2 of the spin-family member with rate vector a and spin rate b0: psi = -a_x,
@@ -79,23 +62,30 @@ static gs_real_t plan_effort(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
     return gs_sqrt(c->T * gs_max(F2, GS_R(0.0))) + e0 + e1;
 }
 
+/* The rate bound alone (plan_cost's first test). */
+static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    const gs_real_t t2 = a[1] * a[1] + a[2] * a[2];
+    if (c->kind == PLAN_NATURAL) {
+        const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
+        return (w1 * w1 + t2 <= c->w_max * c->w_max) ? 1 : 0;
+    }
+    return (b0 * b0 + t2 <= c->w_max * c->w_max && gs_fabs(a[0]) <= c->psi_max) ? 1 : 0;
+}
+
 /* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans).
  * Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
 {
+    if (!plan_bound_ok(c, a, b0)) { return 0; }
     if (c->kind == PLAN_NATURAL) {
         const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
-        const gs_real_t wt2 = a[1] * a[1] + a[2] * a[2];
-        if (w1 * w1 + wt2 > c->w_max * c->w_max) { return 0; }
-        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * wt2);
-        return 1;
+        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
     } else {
-        const gs_real_t z2 = a[1] * a[1] + a[2] * a[2];
-        if (b0 * b0 + z2 > c->w_max * c->w_max || gs_fabs(a[0]) > c->psi_max) { return 0; }
         *cost = plan_f2(c, a, b0);
         if (c->effort) { *cost = plan_effort(c, a, b0, *cost); }
-        return gs_isfinite(*cost);
     }
+    return gs_isfinite(*cost);
 }
 
 /* |w(0)|^2 of the motion with rate vector a: the tie-break between plans of equal cost. */
@@ -212,15 +202,32 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
  * T must reach the target within GS_PLAN_ANGLE_TOL (axis target: the body-x pointing error),
  * the rates must meet the bound, and every output must be finite; the result is written
  * into the planner only then. */
+/* q(T) of a set-up motion: the product form of gs_coning_eval (docs/derivations.md §6,
+ * FORMULAS §2) with the two half-angle phases reduced by 2 pi first, the same attitude to
+ * ~1e-7 rad in float at the cost of small-argument sines (the final check's phases reach
+ * hundreds of rad, where the library's sin/cos take a slow path). */
+static gs_status_t plan_attitude_at_T(const plan_ctx_t *c, const gs_coning_t *m, gs_real_t q[4])
+{
+    gs_real_t ca, sa, cb, sb, e[4];
+    uint32_t i;
+    if (!(c->T <= m->t_max)) { return GS_ERR_TIME; }
+    gs_sincos(gs_reduce_2pi(GS_R(0.5) * m->amag * c->T), &sa, &ca);
+    gs_sincos(gs_reduce_2pi(GS_R(0.5) * m->b * c->T), &sb, &cb);
+    for (i = 0u; i < 4u; ++i) { e[i] = ca * m->q_i[i] + sa * m->qa[i]; }
+    q[0] = e[0] * cb - e[1] * sb;
+    q[1] = e[0] * sb + e[1] * cb;
+    q[2] = e[2] * cb + e[3] * sb;
+    q[3] = e[3] * cb - e[2] * sb;
+    return gs_all_finite(q, 4u) ? GS_OK : GS_ERR_NONFINITE;
+}
+
 static gs_status_t plan_check_forward(gs_planner_t *p)
 {
     const plan_ctx_t *c = &p->pb;
     gs_plan_driver_t *d = &p->drv;
-    gs_coning_t mot;
     gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
-    gs_status_t st = plan_motion(c, c->best_a, c->best_b0, &mot);
-    if (st == GS_OK) { st = gs_coning_eval(&mot, c->T, d->qT, 0); }
+    gs_status_t st = plan_attitude_at_T(c, &p->job.mot, d->qT);   /* set up by D_CHECK */
     if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
     if (c->axis_target) {
         gsq_rotate(d->qT, ex, bx);
@@ -257,7 +264,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
         p->nat_out = o;
     } else {
         gs_plan_spin_out_t o;
-        const gs_real_t F2 = plan_f2(c, c->best_a, c->best_b0);
+        const gs_real_t F2 = d->pcost;   /* D_CHECK_F2 */
         o.v = c->best_b0;
         o.zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
         o.psi = -c->best_a[0];
@@ -299,6 +306,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_CONE_G1 10
 #define J_CONE_G2 11
 #define J_CONE_GOLD 12
+#define J_OFFER_EFFORT 13
 
 /* driver steps */
 #define D_START 0
@@ -323,8 +331,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK 19
 #define D_CHECK_COST 20
 #define D_CHECK_OUT 21
-#define D_BRACKET_B 22
-#define D_BRACKET_EST 23
+#define D_CHECK_F2 24
+#define D_CHECK_EVAL 25
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -340,13 +348,12 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 static void job_idle(gs_plan_job_t *j) { j->step = J_IDLE; }
 
 /* Start the pipeline from a bracket [xa, xb] of h_n. */
-static void job_refine(gs_plan_job_t *j, int32_t n, gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb,
-                       int32_t count_only)
+static void job_refine(gs_plan_job_t *j, const gs_plan_bracket_t *b, int32_t count_only)
 {
-    j->n = n; j->count_only = count_only;
-    j->xa = xa; j->ha = ha; j->xb = xb; j->hb = hb; j->x = xb;
+    j->n = b->n; j->count_only = count_only;
+    j->xa = b->xa; j->ha = b->ha; j->xb = b->xb; j->hb = b->hb; j->x = b->xb;
     j->side = 0; j->it = 0u;
-    j->step = (hb == GS_R(0.0)) ? (count_only ? J_COUNT : J_RATES) : J_REFINE;
+    j->step = (b->hb == GS_R(0.0)) ? (count_only ? J_COUNT : J_RATES) : J_REFINE;
 }
 
 /* Start at the polish of rate vector a (spin rate b0) on branch n. */
@@ -355,6 +362,7 @@ static void job_polish(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_rea
     j->n = n; j->count_only = 0;
     gs_copy(a, j->a, 3u); j->b0 = b0;
     j->gn_it = 0u;
+    j->fwd = 0;
     j->step = J_GN_R0;
 }
 
@@ -398,10 +406,46 @@ static void plan_accept(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t margin)
 /* Angular margin [rad] of the worst sample sgn * cos(angle) = g (positive: constraint kept). */
 static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
 {
-    if (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) {
-        return gs_acos(gs_clamp(worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone);
+    /* keep-out (s = 1): acos(g) - cone; keep-in (s = -1): cone - acos(-g) */
+    const gs_real_t sg = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : -GS_R(1.0);
+    return sg * (gs_acos(gs_clamp(sg * worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone));
+}
+
+/* The forward model in two actions: set up the motion with rates t in j->mot (1: done, j->fwd
+ * set), then evaluate the residual r = vec(q_f* (x) q(T)) (scalar made >= 0) from it. */
+static int32_t job_fwd_setup(const plan_ctx_t *c, gs_plan_job_t *j, const gs_real_t t[3])
+{
+    gs_copy(t, j->tp, 3u);
+    if (plan_motion(c, t, j->b0, &j->mot) != GS_OK) { return 0; }
+    j->fwd = 1;
+    return 1;
+}
+
+static gs_status_t job_fwd_eval(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t r[3])
+{
+    gs_real_t q[4], e[4], fc[4];
+    const gs_status_t st = gs_coning_eval(&j->mot, c->T, q, 0);
+    c->evals += 1u;
+    if (st != GS_OK) { return st; }
+    gsq_conj(c->qf, fc);
+    gsq_mul(fc, q, e);
+    if (e[0] < GS_R(0.0)) { e[1] = -e[1]; e[2] = -e[2]; e[3] = -e[3]; }
+    r[0] = e[1]; r[1] = e[2]; r[2] = e[3];
+    return GS_OK;
+}
+
+/* After the cost of the job's candidate (ok: inside the bound, finite): drop it, accept it, or
+ * go on to the cone check (only for a candidate that would win). */
+static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
+{
+    if (!ok || !plan_better(c, j->cost, j->a, j->b0)) {
+        job_idle(j);
+    } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
+        plan_accept(c, j, GS_R(0.0));
+        job_idle(j);
+    } else {
+        j->step = J_CONE_INIT;
     }
-    return gs_acos(c->cos_cone) - gs_acos(gs_clamp(-worst, -GS_R(1.0), GS_R(1.0)));
 }
 
 /* One action of the candidate pipeline. */
@@ -443,49 +487,73 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         plan_rates(c, j->n, j->x, j->a);
         j->b0 = c->b0;
         j->gn_it = 0u;
+        j->fwd = 0;
         j->step = J_GN_R0;
         return PLAN_U_SCALAR;
     case J_GN_R0:
         /* Gauss-Newton on the full quaternion residual: residual at the start point */
-        if (plan_residual(c, j->a, j->b0, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD; }
+        if (!j->fwd) {
+            if (!job_fwd_setup(c, j, j->a)) { job_idle(j); }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
+        if (job_fwd_eval(c, j, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD - 1u; }
         j->best = gsv_norm(j->r);
         j->col = 0u;
         j->step = (j->best > PLAN_GN_TOL && GS_PLAN_GN_MAX > 0u) ? J_GN_COL : J_OFFER;
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_GN_COL:
         /* one column of the forward-difference Jacobian */
-        if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
-        gs_copy(j->a, t, 3u);
-        t[j->col] += j->h;
-        if (plan_residual(c, t, j->b0, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD; }
-        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->h; }
+        if (!j->fwd) {
+            if (j->col == 0u) { c->iters += 1u; j->h = GS_R(1.0e-3) * gsv_norm(j->a) + GS_R(1.0e-9); }
+            gs_copy(j->a, t, 3u);
+            /* a_x also turns body x at (1 + b1) times its own rate (slender bodies: b1 >> 1), so
+             * its step is scaled by min(1, 4 / (1 + |b1|)) to keep the difference in the linear range
+             * (not below: near-axial targets need the full step against float rounding) */
+            j->gstep = (j->col == 0u) ? j->h * gs_min(GS_R(1.0), GS_R(4.0) / (GS_R(1.0) + gs_fabs(c->b1))) : j->h;
+            t[j->col] += j->gstep;
+            if (!job_fwd_setup(c, j, t)) { j->step = J_OFFER; }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
+        if (job_fwd_eval(c, j, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD - 1u; }
+        for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->gstep; }
         j->col += 1u;
         if (j->col >= 3u) { j->step = J_GN_STEP; }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_GN_STEP:
+        if (!j->fwd) {
+            j->step = J_OFFER;
+            if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
+            t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
+            if (gs_all_finite(t, 3u) && job_fwd_setup(c, j, t)) { j->step = J_GN_STEP; }
+            return PLAN_U_SCALAR;
+        }
+        j->fwd = 0;
         j->step = J_OFFER;
-        if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
-        t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
-        if (!gs_all_finite(t, 3u) || plan_residual(c, t, j->b0, rp) != GS_OK) { return GS_PLAN_UNITS_FORWARD; }
+        if (job_fwd_eval(c, j, rp) != GS_OK) { return GS_PLAN_UNITS_FORWARD - 1u; }
         g = gsv_norm(rp);
         if (g < j->best) {
-            gs_copy(t, j->a, 3u);
+            gs_copy(j->tp, j->a, 3u);
             gs_copy(rp, j->r, 3u);
             j->best = g;
             j->gn_it += 1u;
             if (j->gn_it < GS_PLAN_GN_MAX && g > PLAN_GN_TOL) { j->col = 0u; j->step = J_GN_COL; }
         }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     case J_OFFER:
-        /* bound and cost; the cone check only for a candidate that would win */
-        if (!plan_cost(c, j->a, j->b0, &j->cost) || !plan_better(c, j->cost, j->a, j->b0)) {
-            job_idle(j);
-        } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
-            plan_accept(c, j, GS_R(0.0));
-            job_idle(j);
+        /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
+        if (c->kind == PLAN_SPIN && c->effort) {
+            c->effort = 0;
+            j->step = plan_cost(c, j->a, j->b0, &j->cost) ? J_OFFER_EFFORT : J_IDLE;
+            c->effort = 1;
         } else {
-            j->step = J_CONE_INIT;
+            offer_decide(c, j, plan_cost(c, j->a, j->b0, &j->cost));
         }
+        return PLAN_U_COST;
+    case J_OFFER_EFFORT:
+        j->cost = plan_effort(c, j->a, j->b0, j->cost);
+        offer_decide(c, j, gs_isfinite(j->cost));
         return PLAN_U_COST;
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
@@ -571,19 +639,17 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     }
 }
 
-/* Bracket [xa, xb] of h_n with theta and s at both ends (plan_bracket of the one-shot
- * planner): pass 0 counts roots inside the bound and records the least estimated cost (a
+/* The bracket d->pend[d->ipend] of h_n: pass 0 counts roots inside the bound and records the least estimated cost (a
  * near-bound root is refined to count it exactly); pass >= 1 refines those that can win. */
-static void scan_bracket(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j, int32_t n,
-                         gs_real_t xa, gs_real_t ha, gs_real_t xb, gs_real_t hb, gs_real_t ua, gs_real_t ub,
-                         gs_real_t sa, gs_real_t sb)
+static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t *j)
 {
-    const gs_real_t lam = (hb == ha) ? GS_R(0.5) : ha / (ha - hb);
+    const gs_plan_bracket_t *b = &d->pend[d->ipend];
+    const gs_real_t lam = (b->hb == b->ha) ? GS_R(0.5) : b->ha / (b->ha - b->hb);
     gs_real_t est;
-    const gs_real_t ratio = plan_estimate(c, lam, sa, sb, ua, ub, &est);
+    const gs_real_t ratio = plan_estimate(c, lam, b->sa, b->sb, b->ua, b->ub, &est);
     if (d->pass == 0) {
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
-            job_refine(j, n, xa, ha, xb, hb, 1);
+            job_refine(j, b, 1);
         } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
@@ -595,7 +661,7 @@ static void scan_bracket(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j, i
      * (5% margin for the interpolation) is not refined. */
     if (ratio > GS_R(1.1025) || est > d->threshold) { return; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
-    job_refine(j, n, xa, ha, xb, hb, 0);
+    job_refine(j, b, 0);
 }
 
 /* Branch tests at the current grid point, GS_PLAN_BRANCH_CHUNK at a time; a sign change or
@@ -614,7 +680,9 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
                 if (c->roots + d->npend >= GS_PLAN_ROOTS_MAX) { return 0u; }
                 d->pend[0].n = n;
                 d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
+                d->pend[0].ua = gs_fabs(d->thp + tn); d->pend[0].sa = d->sp;
                 d->pend[0].xb = d->chi; d->pend[0].hb = h;
+                d->pend[0].ub = gs_fabs(d->th + tn); d->pend[0].sb = d->s;
                 d->npend = 1u; d->ipend = 0u;
                 d->step = D_BRACKET;
                 return PLAN_U_BRANCHES;
@@ -630,9 +698,11 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
                         if (xv > d->chi - GS_R(2.0) * d->dchi && xv < d->chi) {
                             d->pend[0].n = n;
                             d->pend[0].xa = d->chi - GS_R(2.0) * d->dchi; d->pend[0].ha = hpp;
+                            d->pend[0].ua = gs_fabs(d->thpp + tn); d->pend[0].sa = d->spp;
                             d->pend[0].xb = xv; d->pend[0].hb = hp;
                             d->pend[1].n = n;
                             d->pend[1].xa = xv; d->pend[1].xb = d->chi; d->pend[1].hb = h;
+                            d->pend[1].ub = gs_fabs(d->th + tn); d->pend[1].sb = d->s;
                             d->step = D_VERTEX;
                             return PLAN_U_BRANCHES;
                         }
@@ -653,15 +723,6 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
         d->step = (d->k < d->npts) ? D_SCAN_POINT : D_SCAN_END;
     }
     return PLAN_U_BRANCHES;
-}
-
-/* theta and s of h_n at a bracket end (recomputed: a bracket keeps only chi and h). */
-static void bracket_end(const plan_ctx_t *c, int32_t n, gs_real_t x, gs_real_t *u, gs_real_t *s)
-{
-    gs_real_t sc, cc, th, f;
-    gs_sincos(x, &sc, &cc);
-    plan_base(c, x, sc, cc, &th, &f, s);
-    *u = gs_fabs(th + GS_TWO_PI * (gs_real_t)n);
 }
 
 /* Distance of the interval [lo, hi] from 0. */
@@ -686,41 +747,44 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
     const gs_real_t umin = (n >= 0) ? tn : gs_max(-tn - GS_TWO_PI, GS_R(0.0));
     const gs_real_t umax = gs_fabs(tn) + GS_TWO_PI;
     const gs_real_t z = umin * d->zk / c->T;
-    gs_real_t glo2, glo3, ghi2, ghi3, g2, g3, f2, bl, bh;
+    const gs_real_t ux = c->A * umax / c->T;   /* |u_x| <= A |u| / T */
+    gs_real_t g2min = PLAN_BIG, f2, alo, ahi, uxlo = GS_R(0.0);
+    uint32_t i;
     if (c->v_free) {
-        /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [0, 2 pi); b0 = alpha + u_x / T */
+        /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [-step, 2 pi + step] (the golden
+         * section may leave [0, 2 pi) by a grid step); b0 = alpha + u_x */
         const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
-        const gs_real_t alo = (GS_R(2.0) * (c->gamma - GS_TWO_PI - fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
-        const gs_real_t ahi = (GS_R(2.0) * (c->gamma + fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
-        const gs_real_t ux = c->A * umax / c->T;
-        bl = alo - ux; bh = ahi + ux;
-        /* g2 = J2 alpha + (J1 - J3) b0 = (J2 + J1 - J3) alpha + (J1 - J3) u_x / T, g3 likewise */
-        glo2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[2]) * ux;
-        ghi2 = d->gc2 * ((d->gc2 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[2]) * ux;
-        glo3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? alo : ahi) - gs_fabs(c->J[0] - c->J[1]) * ux;
-        ghi3 = d->gc3 * ((d->gc3 >= GS_R(0.0)) ? ahi : alo) + gs_fabs(c->J[0] - c->J[1]) * ux;
+        alo = (GS_R(2.0) * (c->gamma - GS_TWO_PI - fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
+        ahi = (GS_R(2.0) * (c->gamma + fs) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)m) / c->T;
         {
-            const gs_real_t bmin = (bl > GS_R(0.0)) ? bl : ((bh < GS_R(0.0)) ? -bh : GS_R(0.0));
-            if (bmin * bmin + z * z > c->w_max * c->w_max) { return PLAN_BIG; }
+            const gs_real_t b0min = plan_dist0(alo - ux, ahi + ux);
+            if (b0min * b0min + z * z > c->w_max * c->w_max) { return PLAN_BIG; }
         }
     } else {
-        /* alpha = v - u_x / T; g2 = (J2 + J1 - J3) v - J2 u_x / T, g3 = (J3 + J1 - J2) v - J3 u_x / T,
-         * with T |u_x| <= A |u| and, from the rate bound (T z)^2 = |u|^2 - (T u_x)^2 <= T^2 (w_max^2 - v^2),
-         * T |u_x| >= sqrt(umin^2 - T^2 (w_max^2 - v^2)) */
-        const gs_real_t uxhi = c->A * umax / c->T;
+        /* alpha = v - u_x, and from the rate bound (T z)^2 = |u|^2 - (T u_x)^2 <= T^2 (w_max^2 - v^2):
+         * |u_x| >= sqrt(umin^2 / T^2 - (w_max^2 - v^2)) */
         const gs_real_t r2 = umin * umin / (c->T * c->T) - (c->w_max * c->w_max - c->v * c->v);
-        const gs_real_t uxlo = (r2 > GS_R(0.0)) ? gs_sqrt(r2) : GS_R(0.0);
-        if (c->v * c->v + z * z > c->w_max * c->w_max || uxlo > uxhi) { return PLAN_BIG; }
-        g2 = gs_min(plan_dist0(d->gc2 * c->v - c->J[1] * uxhi, d->gc2 * c->v - c->J[1] * uxlo),
-                    plan_dist0(d->gc2 * c->v + c->J[1] * uxlo, d->gc2 * c->v + c->J[1] * uxhi));
-        g3 = gs_min(plan_dist0(d->gc3 * c->v - c->J[2] * uxhi, d->gc3 * c->v - c->J[2] * uxlo),
-                    plan_dist0(d->gc3 * c->v + c->J[2] * uxlo, d->gc3 * c->v + c->J[2] * uxhi));
-        f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
-        return c->effort ? gs_sqrt(c->T * f2) : f2;
+        if (r2 > GS_R(0.0)) { uxlo = gs_sqrt(r2); }
+        if (c->v * c->v + z * z > c->w_max * c->w_max || uxlo > ux) { return PLAN_BIG; }
+        alo = c->v; ahi = c->v;
     }
-    g2 = (glo2 > GS_R(0.0)) ? glo2 : ((ghi2 < GS_R(0.0)) ? -ghi2 : GS_R(0.0));
-    g3 = (glo3 > GS_R(0.0)) ? glo3 : ((ghi3 < GS_R(0.0)) ? -ghi3 : GS_R(0.0));
-    f2 = c->T * z * z * gs_min(g2 * g2, g3 * g3);
+    for (i = 0u; i < 2u; ++i) {
+        /* i = 0: g2 = (J2 + J1 - J3) alpha + (J1 - J3) b0 (v free) or (J2 + J1 - J3) v - J2 u_x;
+         * i = 1: g3 likewise with J2 and J3 exchanged */
+        const gs_real_t gc = (i == 0u) ? d->gc2 : d->gc3;
+        gs_real_t g;
+        if (c->v_free) {
+            const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
+            g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
+        } else {
+            const gs_real_t Ji = c->J[1u + i];
+            g = gs_min(plan_dist0(gc * c->v - Ji * ux, gc * c->v - Ji * uxlo),
+                       plan_dist0(gc * c->v + Ji * uxlo, gc * c->v + Ji * ux));
+        }
+        g2min = gs_min(g2min, g * g);
+    }
+    /* F2 >= T z^2 min(g2^2, g3^2); effort >= sqrt(T F2) */
+    f2 = c->T * z * z * g2min;
     return c->effort ? gs_sqrt(c->T * f2) : f2;
 }
 
@@ -756,8 +820,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->step = D_SPHERE;
             return U1;
         }
-        gs_sincos(d->chi_lo, &d->sc, &d->cc);
-        gs_sincos(d->dchi, &d->dsc, &d->dcc);
+        gs_sincos(d->dchi, &d->dsc, &d->dcc);   /* sin/cos of chi itself: anchored at k = 0 */
         d->k = 0u;
         d->step = D_SCAN_POINT;
         return PLAN_U_SCALAR;
@@ -781,28 +844,19 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         const gs_real_t hp = d->pend[0].hb;
         d->step = D_SCAN_BRANCH;
         if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
+            const gs_real_t uv = gs_fabs(thv + GS_TWO_PI * (gs_real_t)d->pend[0].n);
             if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { p->status = (int32_t)GS_ERR_RANGE; return PLAN_U_SCALAR; }
-            d->pend[0].hb = g;
-            d->pend[1].ha = g;
+            d->pend[0].hb = g; d->pend[0].ub = uv; d->pend[0].sb = sv;
+            d->pend[1].ha = g; d->pend[1].ua = uv; d->pend[1].sa = sv;
             d->npend = 2u; d->ipend = 0u;
             d->step = D_BRACKET;
         }
         return PLAN_U_SCALAR;
     }
-    case D_BRACKET:
-        /* theta and s at the bracket's two ends, then the estimate: three actions */
-        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xa, &d->ua, &d->sa);
-        d->step = D_BRACKET_B;
-        return PLAN_U_SCALAR;
-    case D_BRACKET_B:
-        bracket_end(c, d->pend[d->ipend].n, d->pend[d->ipend].xb, &d->ub, &d->sb);
-        d->step = D_BRACKET_EST;
-        return PLAN_U_SCALAR;
-    case D_BRACKET_EST: {
-        const gs_plan_bracket_t *b = &d->pend[d->ipend];
-        scan_bracket(c, d, j, b->n, b->xa, b->ha, b->xb, b->hb, d->ua, d->ub, d->sa, d->sb);
+    case D_BRACKET: {
+        scan_bracket(c, d, j);
         d->ipend += 1u;
-        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; } else { d->step = D_BRACKET; }
+        if (d->ipend >= d->npend) { d->npend = 0u; d->step = D_SCAN_BRANCH; }
         return PLAN_U_SCALAR;
     }
     case D_SCAN_END:
@@ -817,7 +871,6 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->step = D_AXIAL;
         }
         d->k = 0u;
-        gs_sincos(d->chi_lo, &d->sc, &d->cc);
         p->stage = (int32_t)GS_PLAN_STAGE_REFINE;
         return PLAN_U_SCALAR;
     case D_AXIAL:
@@ -840,7 +893,6 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
                 d->pass = 2;
                 d->step = D_SCAN_POINT;
                 d->k = 0u;
-                gs_sincos(d->chi_lo, &d->sc, &d->cc);
                 return U1;
             }
             d->step = D_FINISH;
@@ -1037,19 +1089,26 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         }
         d->step = D_CHECK;
         return U1;
-    case D_CHECK: {
-        /* the forward model re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
+    case D_CHECK:
+        /* the forward model of the chosen plan, set up (the job is idle: its motion is free) */
+        if (plan_motion(c, c->best_a, c->best_b0, &j->mot) != GS_OK) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        else { d->step = D_CHECK_EVAL; }
+        return PLAN_U_SCALAR;
+    case D_CHECK_EVAL: {
+        /* ... re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
         const gs_status_t st = plan_check_forward(p);
         if (st != GS_OK) { p->status = (int32_t)st; } else { d->step = D_CHECK_COST; }
-        return GS_PLAN_UNITS_FORWARD;
+        return GS_PLAN_UNITS_FORWARD - 1u;
     }
-    case D_CHECK_COST: {
+    case D_CHECK_COST:
         /* the rate bound, re-checked on the final rates */
-        gs_real_t cost;
-        if (!plan_cost(c, c->best_a, c->best_b0, &cost)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
-        else { d->step = D_CHECK_OUT; }
+        if (!plan_bound_ok(c, c->best_a, c->best_b0)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        else { d->step = D_CHECK_F2; }
+        return PLAN_U_SCALAR;
+    case D_CHECK_F2:
+        d->pcost = (c->kind == PLAN_SPIN) ? plan_f2(c, c->best_a, c->best_b0) : GS_R(0.0);
+        d->step = D_CHECK_OUT;
         return PLAN_U_COST;
-    }
     default: /* D_CHECK_OUT: outputs, all finite and in range, or no plan */
         p->status = (int32_t)plan_check_outputs(p);
         return PLAN_U_COST;
@@ -1162,7 +1221,6 @@ gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_
     c->ctol = GS_R(0.0);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
-    p->nat_req = *req;
     p->work_cap = GS_PLAN_CAP_NATURAL;
     p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
     p->status = (int32_t)GS_PENDING;
@@ -1237,7 +1295,6 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
-    p->spin_req = *req;
     p->work_cap = (c->mode == GS_PLAN_MODE_VFREE) ? GS_PLAN_CAP_VFREE
                 : (c->mode == GS_PLAN_MODE_FAMILY) ? GS_PLAN_CAP_FAMILY : GS_PLAN_CAP_SPIN;
     p->stage = (int32_t)GS_PLAN_STAGE_SETUP;
@@ -1279,24 +1336,27 @@ gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out)
     return GS_OK;
 }
 
-gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out)
+/* GS_OK when p finished with GS_OK as a plan of this kind, else the status to return. */
+static gs_status_t planner_result_status(const gs_planner_t *p, const void *out, int32_t kind)
 {
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
-    if (p->pb.kind != PLAN_NATURAL) { return GS_ERR_CONFIG; }
-    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
-    *out = p->nat_out;
-    return GS_OK;
+    if (p->pb.kind != kind) { return GS_ERR_CONFIG; }
+    return (gs_status_t)p->status;
+}
+
+gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out)
+{
+    const gs_status_t st = planner_result_status(p, out, PLAN_NATURAL);
+    if (st == GS_OK) { *out = p->nat_out; }
+    return st;
 }
 
 gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out)
 {
-    if (p == 0 || out == 0) { return GS_ERR_NULL; }
-    if (p->magic != PLANNER_MAGIC) { return GS_ERR_NOT_INIT; }
-    if (p->pb.kind != PLAN_SPIN) { return GS_ERR_CONFIG; }
-    if (p->status != (int32_t)GS_OK) { return (gs_status_t)p->status; }
-    *out = p->spin_out;
-    return GS_OK;
+    const gs_status_t st = planner_result_status(p, out, PLAN_SPIN);
+    if (st == GS_OK) { *out = p->spin_out; }
+    return st;
 }
 
 /* One-shot wrappers: begin + resume(cap) + result, with the planner on the caller's stack. */
