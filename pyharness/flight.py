@@ -347,10 +347,12 @@ FSW_DEFAULTS: dict[str, Any] = {
     # planning out of the control step: work units per step (0: GS_FSW_PLAN_BUDGET_DEFAULT)
     "plan_budget": 0,
 }
-#: Default gs_fsw_cmd_t.plan_reserve [s] per controller: the time from the command to the
-#: start of the planned reference, sized for the nanosat manoeuvres' planning work at the
-#: default budget (README, "Planning out of the control step"); the closed-form pure spin
-#: needs only its three planning sub-steps.
+#: Default gs_fsw_cmd_t.plan_reserve [s] per controller for a flight computer: the time from
+#: the command to the start of the planned reference, sized for the nanosat manoeuvres'
+#: planning work (at most ~210 units natural, ~250 spin at w_max T = 7.2 rad: ~105 and ~130
+#: steps at the default budget of 2 units, GS_FSW_PLAN_BUDGET_DEFAULT, plus the planning
+#: sub-steps) with margin (README, "Planning out of the control step"); the closed-form pure
+#: spin needs only its sub-steps.
 PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
