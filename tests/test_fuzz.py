@@ -124,15 +124,15 @@ def test_cordic_half_angle_never_negative() -> None:
 
 def test_fx_qmul_saturated_inputs_defined() -> None:
     """Finding (fuzz_gsmath): gs_fx_qmul of inputs outside its unit contract (saturated Q30
-    components) overflowed int64 in its sums; they now wrap (defined), unit inputs unchanged.
-    The UB itself is caught by the replayed corpus under UBSan; here the results stay finite
-    and the unit products exact to 6e-8."""
+    components) overflowed int64 in its sums (fixed on branch total: NaN outside the integer
+    range). The UB itself is caught by the replayed corpus under UBSan; here the saturated
+    case gives NaN (not a wrong finite product) and the unit products stay exact to 6e-8."""
     ffi, lib = FLOAT.ffi, FLOAT.lib
     p = ffi.new("float[4]", [-2.0, 2.0, 2.0, 2.0])
     q = ffi.new("float[4]", [2.0, 2.0, 2.0, 2.0])
     o = ffi.new("float[4]")
     lib.gs_fx_qmul(p, q, o)
-    assert all(np.isfinite(o[i]) for i in range(4))
+    assert all(np.isnan(o[i]) for i in range(4))
     rng = np.random.default_rng(3)
     for _ in range(200):
         a, c = rng.normal(size=4), rng.normal(size=4)
