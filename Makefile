@@ -54,7 +54,7 @@ image: toolchain
 	$(MAKE) -f tools/target/image.mk CORE=cortex-m3
 	$(MAKE) -f tools/target/image.mk CORE=cortex-m4f
 
-test: setup host double arm image
+test: setup host double arm image fuzz-build
 	$(PY) -m pytest -q
 
 demo: setup
@@ -110,3 +110,6 @@ coverage: setup $(COV_STAMP) host double arm image
 lint:
 	@tools/ensure_cppcheck.sh
 	$(PYTHON) tools/lint.py --json out/lint.json
+
+# --- fuzzing (issue 10, fuzz/README.md): fuzz-build, fuzz -----------------------------
+include fuzz/fuzz.mk

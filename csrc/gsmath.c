@@ -204,6 +204,9 @@ float gs_fx_atan2_unit(float y, float x)
         if (Y > 0) { X += yv; Y -= xs; z += cordic_atan[i]; }
         else { X -= yv; Y += xs; z -= cordic_atan[i]; }
     }
+    /* the last rotations may end a few units past 0 when y ~ 0: keep the sign of y (an
+     * angle from a norm, y >= 0, is never negative) */
+    if ((sy == 0u && z < 0) || (sy != 0u && z > 0)) { z = 0; }
     if (sx == 0u) { return gs_fx_to_real(z, 0); }       /* atan2(y, x), in [-pi/2, pi/2] */
     /* x < 0: +-pi - atan2(y, |x|), in Q29 (pi 2^30 exceeds int32) */
     zh = z >> 1;
