@@ -68,7 +68,8 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
         !gs_isfinite(cfg->h_max) || !gs_isfinite(cfg->w_max) || !gs_isfinite(cfg->tau) ||
         !gs_isfinite(cfg->spinup_frac) || !gs_isfinite(cfg->track_err_max) ||
         !gs_isfinite(cfg->coast_off) || !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_desat) ||
-        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u)) {
+        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u) || !gs_isfinite(cfg->k_i_qf) ||
+        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone)) {
         return GS_ERR_NONFINITE;
     }
     for (i = 0u; i < 3u; ++i) {
@@ -81,9 +82,10 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     tc.k_w = cfg->k_w_qf; tc.k_q = cfg->k_q_qf;
     tc.u_max = cfg->u_max; tc.du_max = cfg->du_max;
     tc.coast_off = cfg->coast_off; tc.coast_on = cfg->coast_on;
+    tc.k_i = cfg->k_i_qf; tc.i_max = cfg->i_max; tc.i_zone = cfg->i_zone;
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
-    tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track;
+    tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track; tc.k_i = cfg->k_i_hold;
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
     if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||
@@ -116,6 +118,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     fsw->t_switch = GS_R(0.0);
     fsw->t0_ms = 0u;
     fsw->t_prev_ms = 0u;
+    fsw->i_phase = -1;
     fsw->have_prev = 0;
     gs_copy(k_qid, fsw->q_d, 4u);
     fsw->w_d[0] = GS_R(0.0); fsw->w_d[1] = GS_R(0.0); fsw->w_d[2] = GS_R(0.0);
@@ -383,6 +386,19 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
     return 1;
 }
 
+/* Integral gain of the current phase (QF and HOLD only, track.h) and an integrator that
+ * starts from zero on every phase change (a manoeuvre start included). */
+static void fsw_integral_phase(gs_fsw_t *fsw)
+{
+    const int32_t ph = fsw->phase;
+    fsw->track.cfg.k_i = (ph == (int32_t)GS_FSW_PHASE_QF) ? fsw->cfg.k_i_qf
+                       : ((ph == (int32_t)GS_FSW_PHASE_HOLD) ? fsw->cfg.k_i_hold : GS_R(0.0));
+    if (ph != fsw->i_phase) {
+        (void)gs_track_reset_integral(&fsw->track);
+        fsw->i_phase = ph;
+    }
+}
+
 /* The control part of a step (reference, tracking law, desaturation, outputs), out of line
  * so that its locals are not on the stack while the step plans a new manoeuvre. */
 static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in, const gs_real_t q_rel[4],
@@ -441,6 +457,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }
+    fsw_integral_phase(fsw);
     if (cfg->orbital_frame != 0) {
         for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
     } else {
@@ -554,6 +571,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         plan_manoeuvre(fsw, q_rel, w_dt);
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
+        fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero */
     }
 
     return fsw_control(fsw, in, q_rel, w_off, dt, out);

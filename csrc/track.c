@@ -6,12 +6,59 @@
 
 #define GS_TRACK_MAGIC 0x7A4C3B01u
 
+/* The integrator's configuration (track.h): k_i >= 0, 0 <= i_max <= u_max, i_zone >= 0,
+ * and a positive bound and zone whenever the integrator is on. Finite values checked by the caller. */
+static gs_status_t track_check_integral(const gs_track_cfg_t *cfg)
+{
+    if (cfg->k_i < GS_R(0.0) || cfg->i_max < GS_R(0.0) || cfg->i_zone < GS_R(0.0) ||
+        cfg->i_max > cfg->u_max ||
+        (cfg->k_i > GS_R(0.0) && (!(cfg->i_max > GS_R(0.0)) || !(cfg->i_zone > GS_R(0.0))))) {
+        return GS_ERR_RANGE;
+    }
+    return GS_OK;
+}
+
+/* Integral action with anti-windup (track.h, docs/derivations.md §7): update z from the
+ * short-way error vector sq (= s q_e,vec) and the rate error we over dt, then the integral
+ * torque u_int. The
+ * state z is bounded by z_max_i = i_max / (k_i J_i), so |u_int_i| <= i_max. Runs only with
+ * k_i > 0, the error angle below i_zone and the torque on (not coasting); an axis whose last
+ * command was limited keeps z_i unless the update shrinks |z_i|. */
+static void track_integral(const gs_track_t *tr, const gs_real_t sq[3], const gs_real_t we[3],
+                           gs_real_t angle_err, int32_t coasting, gs_real_t dt, gs_real_t z[3], gs_real_t u_int[3])
+{
+    const gs_track_cfg_t *cfg = &tr->cfg;
+    gs_real_t zn, zmax, disc, r, c = GS_R(0.0);
+    uint32_t i;
+    for (i = 0u; i < 3u; ++i) {
+        z[i] = tr->z[i];
+        u_int[i] = GS_R(0.0);
+    }
+    if (!gs_lt(GS_R(0.0), cfg->k_i)) { return; }
+    /* slowest root r of the PD loop theta'' + k_w theta' + k_q/2 theta = 0; the integrand
+     * s q_e + w_e / (2 r) vanishes along that mode (no windup on the approach) */
+    disc = cfg->k_w * cfg->k_w - GS_R(2.0) * cfg->k_q;
+    r = GS_R(0.5) * (cfg->k_w - ((disc > GS_R(0.0)) ? gs_sqrt(disc) : GS_R(0.0)));
+    if (r > GS_R(0.0)) { c = GS_R(0.5) / r; }
+    for (i = 0u; i < 3u; ++i) {
+        zmax = cfg->i_max / (cfg->k_i * cfg->J[i]);
+        if (coasting == 0 && gs_lt(angle_err, cfg->i_zone)) {
+            zn = z[i] + (sq[i] + c * we[i]) * dt;
+            if ((tr->limited_prev & (int32_t)(1u << i)) == 0 || gs_fabs(zn) < gs_fabs(z[i])) {
+                z[i] = gs_clamp_finite(zn, -zmax, zmax);
+            }
+        }
+        u_int[i] = -cfg->k_i * cfg->J[i] * z[i];
+    }
+}
+
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
 {
     if (cfg == 0) { return GS_ERR_NULL; }
     if (!gs_all_finite(cfg->J, 3u) || !gs_isfinite(cfg->k_w) || !gs_isfinite(cfg->k_q) ||
         !gs_isfinite(cfg->u_max) || !gs_isfinite(cfg->du_max) || !gs_isfinite(cfg->coast_off) ||
-        !gs_isfinite(cfg->coast_on)) {
+        !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_i) || !gs_isfinite(cfg->i_max) ||
+        !gs_isfinite(cfg->i_zone)) {
         return GS_ERR_NONFINITE;
     }
     if (!(cfg->J[0] > GS_R(0.0)) || !(cfg->J[1] > GS_R(0.0)) || !(cfg->J[2] > GS_R(0.0))) {
@@ -21,13 +68,13 @@ gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
         !(cfg->du_max > GS_R(0.0)) || cfg->coast_off < GS_R(0.0) || cfg->coast_on < cfg->coast_off) {
         return GS_ERR_RANGE;
     }
-    return GS_OK;
+    return track_check_integral(cfg);
 }
 
 /* The PD law itself (eq 4.80, short way), on validated unit quaternions and finite rates. */
 static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
                       const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t u[3],
-                      gs_real_t *w_err, gs_real_t *angle_err)
+                      gs_real_t *w_err, gs_real_t *angle_err, gs_real_t sq[3], gs_real_t we_out[3])
 {
     gs_real_t qdc[4], qe[4], we[3], kq, vn;
     uint32_t i;
@@ -43,6 +90,10 @@ static void track_law(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_
         vn = gsv_norm(&qe[1]);
         *angle_err = GS_R(2.0) * gs_atan2_unit(vn, gs_fabs(qe[0]));
     }
+    if (sq != 0) {
+        for (i = 0u; i < 3u; ++i) { sq[i] = (qe[0] < GS_R(0.0)) ? -qe[i + 1u] : qe[i + 1u]; }
+    }
+    if (we_out != 0) { gs_copy(we, we_out, 3u); }
 }
 
 /* Validate the law's inputs: unit q, q_d (re-normalised into qn, qdn), finite w, w_d
@@ -69,7 +120,7 @@ gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const g
     if (cfg == 0 || u == 0) { return GS_ERR_NULL; }
     st = track_inputs(q, w, q_d, w_d, qn, qdn);
     if (st != GS_OK) { return st; }
-    track_law(cfg, qn, w, qdn, w_d, u, w_err, angle_err);
+    track_law(cfg, qn, w, qdn, w_d, u, w_err, angle_err, 0, 0);
     return GS_OK;
 }
 
@@ -118,6 +169,15 @@ gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3])
         tr->u_prev[0] = GS_R(0.0); tr->u_prev[1] = GS_R(0.0); tr->u_prev[2] = GS_R(0.0);
     }
     tr->coasting = 0;
+    return gs_track_reset_integral(tr);
+}
+
+gs_status_t gs_track_reset_integral(gs_track_t *tr)
+{
+    if (tr == 0) { return GS_ERR_NULL; }
+    if (tr->magic != GS_TRACK_MAGIC) { return GS_ERR_NOT_INIT; }
+    tr->z[0] = GS_R(0.0); tr->z[1] = GS_R(0.0); tr->z[2] = GS_R(0.0);
+    tr->limited_prev = 0;
     return GS_OK;
 }
 
@@ -141,9 +201,11 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
 {
     gs_track_out_t o;
     gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    gs_real_t sq[3], we[3], z[3];
     int32_t coasting;
+    uint32_t i;
     gs_status_t st;
-    track_law(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err);
+    track_law(&tr->cfg, q, w, q_d, w_d, o.u_pd, &o.w_err, &o.angle_err, sq, we);
     coasting = tr->coasting;
     if (coast_allowed == 0 || !gs_lt(GS_R(0.0), tr->cfg.coast_off)) {
         coasting = 0;
@@ -152,10 +214,14 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
     } else if (gs_lt(o.w_err, tr->cfg.coast_off)) {
         coasting = 1;
     }
+    track_integral(tr, sq, we, o.angle_err, coasting, dt, z, o.u_int);
+    for (i = 0u; i < 3u; ++i) { o.u_pd[i] += o.u_int[i]; }
     st = gs_track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
     if (st != GS_OK) { return st; }
     o.coasting = coasting;
     tr->coasting = coasting;
+    gs_copy(z, tr->z, 3u);
+    tr->limited_prev = o.limited;
     gs_copy(o.u, tr->u_prev, 3u);
     *out = o;
     return GS_OK;

@@ -96,10 +96,13 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
 typedef struct {
     gs_real_t J[3]; gs_real_t k_w; gs_real_t k_q; gs_real_t u_max; gs_real_t du_max;
     gs_real_t coast_off; gs_real_t coast_on;
+    gs_real_t k_i; gs_real_t i_max; gs_real_t i_zone;
 } gs_track_cfg_t;
-typedef struct { gs_track_cfg_t cfg; gs_real_t u_prev[3]; int32_t coasting; uint32_t magic; } gs_track_t;
+typedef struct { gs_track_cfg_t cfg; gs_real_t u_prev[3]; int32_t coasting; uint32_t magic;
+                 gs_real_t z[3]; int32_t limited_prev; } gs_track_t;
 typedef struct {
     gs_real_t u[3]; gs_real_t u_pd[3]; gs_real_t w_err; gs_real_t angle_err; int32_t coasting; int32_t limited;
+    gs_real_t u_int[3];
 } gs_track_out_t;
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg);
 gs_status_t gs_track_pd(const gs_track_cfg_t *cfg, const gs_real_t q[4], const gs_real_t w[3],
@@ -112,6 +115,7 @@ gs_status_t gs_track_reset(gs_track_t *tr, const gs_real_t u_prev[3]);
 gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                           const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                           int32_t coast_allowed, gs_track_out_t *out);
+gs_status_t gs_track_reset_integral(gs_track_t *tr);
 
 /* fsw.h */
 typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2, GS_FSW_CTRL_PURESPIN = 3 } gs_fsw_ctrl_t;
@@ -127,6 +131,7 @@ typedef struct {
     gs_real_t spinup_frac; gs_real_t track_err_max; gs_real_t coast_off, coast_on;
     gs_real_t k_desat; gs_real_t dipole_max; gs_real_t h_wd[3];
     uint32_t max_missed; int32_t orbital_frame;
+    gs_real_t k_i_qf, k_i_hold; gs_real_t i_max; gs_real_t i_zone;
 } gs_fsw_cfg_t;
 typedef struct { int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v; } gs_fsw_cmd_t;
 typedef struct {

@@ -313,6 +313,7 @@ FSW_DEFAULTS: dict[str, Any] = {
     "w_max": 0.2, "tau": 20.0, "spinup_frac": 0.5, "track_err_max": 0.0, "coast_off": 0.0,
     "coast_on": 0.0, "k_desat": 0.0, "dipole_max": 0.0, "h_wd": (0.0, 0.0, 0.0),
     "max_missed": 5, "orbital_frame": 0,
+    "k_i_qf": 0.0, "k_i_hold": 0.0, "i_max": 0.0, "i_zone": 0.0,
 }
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}

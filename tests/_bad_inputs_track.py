@@ -29,13 +29,16 @@ def _cfg_cases(i: int) -> list:
     cases = [(f"J[{j}]={v}", set_field(i, "J", v, j), "GS_ERR_NONFINITE") for j in range(3)
              for v in (float("nan"), float("inf"))]
     cases += [(f"J[{j}]={v}", set_field(i, "J", v, j), "GS_ERR_INERTIA") for j in range(3) for v in (0.0, -0.05)]
-    for name in ("k_w", "k_q", "u_max", "du_max", "coast_off", "coast_on"):
+    for name in ("k_w", "k_q", "u_max", "du_max", "coast_off", "coast_on", "k_i", "i_max", "i_zone"):
         cases += nonfinite_fields(i, name)
     cases += [("k_w<0", set_field(i, "k_w", -1.0), "GS_ERR_RANGE"),
               ("k_q<0", set_field(i, "k_q", -1.0), "GS_ERR_RANGE"),
               ("u_max=0", set_field(i, "u_max", 0.0), "GS_ERR_RANGE"),
               ("du_max=-1", set_field(i, "du_max", -1.0), "GS_ERR_RANGE"),
               ("coast_off<0", set_field(i, "coast_off", -0.1), "GS_ERR_RANGE"),
+              ("k_i<0", set_field(i, "k_i", -1.0), "GS_ERR_RANGE"),
+              ("i_max > u_max", set_field(i, "i_max", 2e-3), "GS_ERR_RANGE"),
+              ("k_i>0, i_max=0", set_field(i, "k_i", 0.1), "GS_ERR_RANGE"),
               ("coast_on < coast_off",
                lambda b, a: (set_field(i, "coast_off", 0.02)(b, a), set_field(i, "coast_on", 0.01)(b, a)), "GS_ERR_RANGE")]
     return cases
@@ -82,6 +85,7 @@ SPECS = {
         nonfinite_elems(1, 3, "u_prev") + [("u_prev beyond u_max", set_elem(1, 0, 2e-3), "GS_ERR_RANGE"),
                                            ("never initialised", _not_init, "GS_ERR_NOT_INIT")],
         optional_null=(1,), inout=(1,)),
+    "gs_track_reset_integral": Spec(lambda b: [_inst(b)], (), [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
     "gs_track_step": Spec(
         lambda b: [_inst(b), arr(b, Q), arr(b, [0.01, -0.02, 0.003]), arr(b, QD), arr(b, [0, 0, 0]), 0.1, 0,
                    struct(b, "gs_track_out_t *")], (0, 7),

@@ -127,3 +127,54 @@ def test_track_cfg_validation():
         cfg = FLOAT._track_cfg(**args)
         tr = FLOAT.ffi.new("gs_track_t *")
         assert FLOAT.status_name(FLOAT.lib.gs_track_init(tr, cfg)) == status
+
+
+@pytest.mark.parametrize("binding", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
+def test_track_step_integral_matches_reference(binding):
+    """Integral action with anti-windup (bounded z, zone, conditional integration on limited
+    axes, reset) against the independent double reference, step by step."""
+    rng = np.random.default_rng(11)
+    k_i, i_max, i_zone = 0.05, 2e-4, 0.1
+    cfg = binding._track_cfg(J_A, 0.6, 0.12, 1e-3, 1e-2)
+    cfg.k_i, cfg.i_max, cfg.i_zone = k_i, i_max, i_zone
+    tr = binding.ffi.new("gs_track_t *")
+    binding.call("gs_track_init", tr, cfg)
+    ref = control.ReferenceController(J_A, 0.6, 0.12, 1e-3, 1e-2, k_i=k_i, i_max=i_max, i_zone=i_zone)
+    out = binding.ffi.new("gs_track_out_t *")
+    q_d = np.array([0.5, 0.5, -0.5, 0.5])
+    bias = np.array([0.02, -0.01, 0.015])   # a persistent error: the integrator reaches its bound
+    saw_bound = saw_limited = saw_frozen = 0
+    for k in range(600):
+        if k == 300:
+            binding.call("gs_track_reset_integral", tr)
+            ref.reset_integral()
+        dq = np.concatenate([[1.0], bias * (10.0 if k % 100 < 10 else 1.0) + rng.normal(scale=2e-3, size=3)])
+        dq /= np.linalg.norm(dq)
+        q = mul(q_d, dq)
+        w = rng.normal(scale=1e-3, size=3)
+        a = [binding.array(x, n) for x, n in ((q, 4), (w, 3), (q_d, 4), (np.zeros(3), 3))]
+        binding.call("gs_track_step", tr, *[binding.ptr(x) for x in a], 0.1, 0, out)
+        u_ref = ref.step(q, w, q_d, np.zeros(3), 0.1, False)
+        atol = 1e-15 if binding is DOUBLE else 5e-8
+        assert np.allclose(list(out.u), u_ref, rtol=0.0, atol=atol), k
+        assert np.allclose(list(tr.z), ref.z, rtol=1e-4 if binding is not DOUBLE else 1e-12, atol=1e-9), k
+        u_int = np.array(list(out.u_int))
+        assert np.all(np.abs(u_int) <= i_max * (1 + 1e-6))
+        saw_bound += bool(np.any(np.abs(u_int) >= i_max * (1 - 1e-6)))
+        saw_limited += out.limited != 0
+        saw_frozen += bool(np.any(ref.limited_prev))
+    assert saw_bound > 10 and saw_limited > 5 and saw_frozen > 5
+    binding.call("gs_track_reset", tr, binding.ffi.NULL)
+    assert list(tr.z) == [0.0, 0.0, 0.0]
+
+
+def test_track_integral_cfg_validation():
+    for kw, status in (({"k_i": -1.0}, "GS_ERR_RANGE"), ({"k_i": 0.1, "i_max": 0.0, "i_zone": 0.1}, "GS_ERR_RANGE"),
+                       ({"k_i": 0.1, "i_max": 1e-4, "i_zone": 0.0}, "GS_ERR_RANGE"),
+                       ({"k_i": 0.1, "i_max": 2e-3, "i_zone": 0.1}, "GS_ERR_RANGE"),
+                       ({"i_zone": float("nan")}, "GS_ERR_NONFINITE"), ({"k_i": 0.1, "i_max": 1e-4, "i_zone": 0.1}, "GS_OK")):
+        cfg = FLOAT._track_cfg(J_A, 1.0, 1.0, 1e-3, 1e-2)
+        for k, v in kw.items():
+            setattr(cfg, k, v)
+        tr = FLOAT.ffi.new("gs_track_t *")
+        assert FLOAT.status_name(FLOAT.lib.gs_track_init(tr, cfg)) == status

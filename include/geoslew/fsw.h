@@ -100,6 +100,10 @@ typedef struct {
     gs_real_t h_wd[3];       /**< desired wheel momentum [N m s, body] */
     uint32_t max_missed;     /**< most consecutive missed cycles bridged, <= 100 */
     int32_t orbital_frame;   /**< nonzero: plan and track relative to the orbit frame */
+    gs_real_t k_i_qf, k_i_hold;  /**< integral gains [1/s^3] of quaternion feedback and of the hold
+                                      phase (track.h; none while tracking); 0 disables */
+    gs_real_t i_max;         /**< integral torque bound per axis [N m], 0 <= i_max <= u_max */
+    gs_real_t i_zone;        /**< the integrator runs while the error angle < i_zone [rad]; reset on every phase change */
 } gs_fsw_cfg_t;
 
 typedef struct {
@@ -153,6 +157,7 @@ typedef struct {
     gs_real_t q_d[4], w_d[3];
     gs_real_t u[3];
     uint32_t missed, faults;
+    int32_t i_phase;         /**< phase the integrator belongs to (reset on a change) */
     uint32_t magic;
     /** Planner scratch, kept in the instance rather than on the stack (target stack budget). */
     union {

@@ -5,6 +5,14 @@ written from the formulas to check the C `gs_track_*` functions.
     u   = -k_w J w_e - k_q J s q_e,vec          (J = diag of principal inertias)
     u   = clip(clip(u, -u_max, u_max), u_prev - du_max dt, u_prev + du_max dt)
 
+Integral action with anti-windup (track.h; the hold phases and quaternion feedback):
+
+    r    = (k_w - sqrt(max(k_w^2 - 2 k_q, 0))) / 2     (slowest root of the PD loop)
+    z_i <- clip(z_i + (s q_e,i + w_e,i / (2 r)) dt, -z_max_i, z_max_i),  z_max_i = i_max / (k_i J_i)
+           only while angle < i_zone, the torque is on (not coasting), and, on an axis whose
+           previous limited command differed from its request, only if |z_i| shrinks
+    u    = u_pd - k_i J z                    (then the limits as above)
+
 Units: rad/s, N m, s; quaternions scalar first, body -> reference frame.
 """
 
@@ -34,24 +42,50 @@ def limit(u_cmd, u_prev, dt: float, u_max: float, du_max: float) -> np.ndarray:
     return np.clip(u, p - step, p + step)
 
 
+def short_way_error(q, q_d) -> np.ndarray:
+    """s q_e,vec: the vector part of q_d* (x) q with the sign that makes the scalar >= 0."""
+    qe = mul(conj(normalize(np.asarray(q_d, dtype=float))), normalize(np.asarray(q, dtype=float)))
+    return -qe[1:] if qe[0] < 0.0 else qe[1:]
+
+
 class ReferenceController:
-    """Stateful reference: PD + limits + coast hysteresis, one call per cycle."""
+    """Stateful reference: PD (+ optional integral) + limits + coast hysteresis, one call per cycle."""
 
     def __init__(self, J, k_w: float, k_q: float, u_max: float, du_max: float,
-                 coast_off: float = 0.0, coast_on: float = 0.0) -> None:
+                 coast_off: float = 0.0, coast_on: float = 0.0, k_i: float = 0.0, i_max: float = 0.0,
+                 i_zone: float = 0.0) -> None:
         self.J, self.k_w, self.k_q = np.asarray(J, dtype=float), k_w, k_q
         self.u_max, self.du_max = u_max, du_max
         self.coast_off, self.coast_on = coast_off, coast_on
+        self.k_i, self.i_max, self.i_zone = k_i, i_max, i_zone
         self.u_prev = np.zeros(3)
         self.coasting = False
+        self.z = np.zeros(3)
+        self.limited_prev = np.zeros(3, dtype=bool)
+
+    def reset_integral(self) -> None:
+        self.z = np.zeros(3)
+        self.limited_prev = np.zeros(3, dtype=bool)
 
     def step(self, q, w, q_d, w_d, dt: float, coast_allowed: bool = False) -> np.ndarray:
-        u, werr, _ = pd_torque(self.J, self.k_w, self.k_q, q, w, q_d, w_d)
+        u, werr, angle = pd_torque(self.J, self.k_w, self.k_q, q, w, q_d, w_d)
         if not coast_allowed or self.coast_off <= 0.0:
             self.coasting = False
         elif self.coasting:
             self.coasting = not (werr > self.coast_on)
         else:
             self.coasting = werr < self.coast_off
-        self.u_prev = limit(np.zeros(3) if self.coasting else u, self.u_prev, dt, self.u_max, self.du_max)
+        if self.k_i > 0.0:
+            if not self.coasting and angle < self.i_zone:
+                z_max = self.i_max / (self.k_i * self.J)
+                r = 0.5 * (self.k_w - np.sqrt(max(self.k_w**2 - 2.0 * self.k_q, 0.0)))
+                c = 0.5 / r if r > 0.0 else 0.0
+                we = np.asarray(w, dtype=float) - np.asarray(w_d, dtype=float)
+                zn = self.z + (short_way_error(q, q_d) + c * we) * dt
+                grow = self.limited_prev & ~(np.abs(zn) < np.abs(self.z))
+                self.z = np.where(grow, self.z, np.clip(zn, -z_max, z_max))
+            u = u - self.k_i * self.J * self.z
+        request = np.zeros(3) if self.coasting else u
+        self.u_prev = limit(request, self.u_prev, dt, self.u_max, self.du_max)
+        self.limited_prev = self.u_prev != request
         return self.u_prev.copy()
