@@ -34,6 +34,9 @@ from pyharness.reference.quat import rotate as quat_rotate
 from pyharness.plant import Command, Measurement, Plant, SimulationRecord, initial_state, simulate
 from pyharness.sensors import Sensors
 from pyharness.vehicles import VEHICLE_NAMES, load_vehicle
+from pyharness import gain_design
+from pyharness.dispersions import Dispersion
+from pyharness.gain_design import DesignParams, params_for
 
 #: Final constraints of the thesis (Section 4.4): each quaternion component within 1e-4 of
 #: the target, |w(T)| <= 1e-4 rad/s.
@@ -186,6 +189,8 @@ class Result:
     fsw_faults: int
     switch_time_s: float | None
     coast_fraction: float
+    nonfinite_commands: int = 0
+    missed_cycles: int = 0
     record: SimulationRecord | None = field(default=None, repr=False)
     fsw_log: dict[str, np.ndarray] | None = field(default=None, repr=False)
 
@@ -216,13 +221,38 @@ class Result:
 class FswController:
     """Plant controller that calls the C flight module once per cycle."""
 
-    def __init__(self, fsw, log: bool = True, orbital_frame: bool = False) -> None:
+    def __init__(self, fsw, log: bool = True, orbital_frame: bool = False,
+                 actuator_matrix: np.ndarray | None = None, missed_prob: float = 0.0, missed_seed: int = 0) -> None:
         self.fsw = fsw
         self.log = log
         self.orbital_frame = orbital_frame
         self.rows: list[tuple] = []
+        # dispersions (pyharness.dispersions): applied torque M u; missed cycles hold the command
+        self.actuator_matrix = actuator_matrix
+        self.missed_prob = missed_prob
+        self._rng = np.random.default_rng(missed_seed) if missed_prob > 0.0 else None
+        self._skip = 0
+        self._last: Command | None = None
+        self.nonfinite_commands = 0
 
     def __call__(self, t_s: float, m: Measurement) -> Command:
+        if self._rng is not None and self._last is not None:
+            if self._skip == 0 and self._rng.random() < self.missed_prob:
+                self._skip = int(self._rng.integers(1, 4))
+            if self._skip > 0:
+                self._skip -= 1
+                return self._last
+        cmd = self._call(t_s, m)
+        if not (np.all(np.isfinite(cmd.torque_B_Nm)) and
+                (cmd.dipole_B_Am2 is None or np.all(np.isfinite(cmd.dipole_B_Am2)))):
+            self.nonfinite_commands += 1
+            cmd = Command(np.zeros(3))
+        if self.actuator_matrix is not None:
+            cmd = Command(self.actuator_matrix @ cmd.torque_B_Nm, cmd.dipole_B_Am2)
+        self._last = cmd
+        return cmd
+
+    def _call(self, t_s: float, m: Measurement) -> Command:
         if self.orbital_frame:
             st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms, m.field_B_T,
                                   m.q_rtn_to_inertial, m.w_oi_I_rad_s)
@@ -243,8 +273,8 @@ class FswController:
                 "plan_status": a[:, 14].astype(int)}
 
 
-def make_environment(vehicle, environment: str) -> SpaceEnvironment:
-    env = SpaceEnvironment.for_vehicle(vehicle)
+def make_environment(vehicle, environment: str, epoch=None) -> SpaceEnvironment:
+    env = SpaceEnvironment.for_vehicle(vehicle) if epoch is None else SpaceEnvironment.for_vehicle(vehicle, epoch=epoch)
     if environment == "ideal":
         return env.ideal()
     if environment != "full":
@@ -257,11 +287,18 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
-        ideal_actuators: bool = False, orbital_frame: bool = False) -> Result:
+        ideal_actuators: bool = False, orbital_frame: bool = False,
+        design: DesignParams | None = None, dispersion: Dispersion | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
     constant-rate benchmark of Section 5.5.1).
 
-    Gains: explicit, else the stored tuned gains for this scenario, else the thesis's.
+    Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
+    or the vehicle's stored robust tuning) for this manoeuvre's T and tau, integral action
+    included; orbit-frame (sail) scenarios take the Section 5.4 gains. `gains=(k_w, k_q)`
+    sets the tracking gains explicitly; `gains="thesis-tuned"` takes the per-case gains tuned
+    to reproduce the thesis's tables (pyharness/data/tuned_gains.json, else the thesis's).
+    `dispersion` (pyharness.dispersions) perturbs the plant, sensors, actuators, orbit and
+    control timing of the run.
     `coast_rad_s` > 0 switches the torque off while |w - w_d| < coast_rad_s (track phase).
     `duration_s` (default T) runs on past T holding the target; `ideal_actuators` lifts the
     wheel torque, rate and momentum limits (plant and flight module) by a factor 1e6.
@@ -280,15 +317,38 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                                                   max_momentum_Nms=w.max_momentum_Nms * 1e6))
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
-    if gains is None:
-        # runs that end spinning about body x are tuned separately ("<controller>-spinend")
-        gains = (tuned_gains(sc.name, controller + ("-spinend" if end == "spin" else ""), sc.T_s)
-                 or (sail_gains(controller) if sc.orbit_frame else thesis_gains(controller)))
-    # the quaternion-feedback gains are also those of the fallback
-    gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s)
-                                                 or (sail_gains("qf") if sc.orbit_frame else thesis_gains("qf")))
+    d = dispersion or Dispersion()
+    if d.inertia_kgm2 is not None:   # the plant's body differs; the flight module keeps J_true
+        vehicle = replace(vehicle, inertia_kgm2=np.asarray(d.inertia_kgm2, dtype=float))
+    if sensors is None and (d.gyro_noise_rad_s or d.attitude_noise_rad or np.any(d.gyro_bias_rad_s)):
+        sensors = Sensors(gyro_noise_std_rad_s=d.gyro_noise_rad_s, gyro_bias_rad_s=np.asarray(d.gyro_bias_rad_s),
+                          gyro_bias_walk_rad_s_sqrt_s=d.gyro_bias_walk, attitude_noise_std_rad=d.attitude_noise_rad,
+                          seed=d.sensor_seed)
     nm = load_cases()["natural_motion"]
     tau = float(nm["stabilise_tau_s"]) if tau_s is None else float(tau_s)
+    designed: dict[str, float] = {}
+    if isinstance(gains, str):
+        if gains != "thesis-tuned":
+            raise ValueError(f"gains must be (k_w, k_q), None or 'thesis-tuned', not {gains!r}")
+        # per-case tuning of the thesis's tables; runs that end spinning are tuned separately
+        gains = (tuned_gains(sc.name, controller + ("-spinend" if end == "spin" else ""), sc.T_s)
+                 or (sail_gains(controller) if sc.orbit_frame else thesis_gains(controller)))
+        gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s)
+                                                     or (sail_gains("qf") if sc.orbit_frame else thesis_gains("qf")))
+    elif sc.orbit_frame:
+        gains = gains or sail_gains(controller)
+        gains_qf = gains if controller == "qf" else sail_gains("qf")
+    else:
+        p = design or params_for(vehicle.name, "qf" if controller == "qf" else "natural")
+        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p)
+        gains_qf = (designed["k_w_qf"], designed["k_q_qf"])
+        if gains is None:
+            gains = gains_qf if controller == "qf" else (designed["k_w_track"], designed["k_q_track"])
+        elif controller == "qf":
+            gains_qf = tuple(gains)
+            designed = {k: v for k, v in designed.items() if k in ("w_max",)}
+        else:
+            designed = {k: v for k, v in designed.items() if k not in ("k_w_track", "k_q_track", "k_i_hold")}
     wheels = vehicle.wheels
     if wheels is not None:
         u_max, du_max, h_max = wheels.max_torque_Nm, wheels.torque_rate_limit_Nm_s, wheels.max_momentum_Nms
@@ -304,6 +364,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         k_w_track=gains[0], k_q_track=gains[1], u_max=u_max, du_max=du_max, h_max=h_max, tau=tau,
         coast_off=coast_rad_s, coast_on=coast_rad_s,
     )
+    cfg.update({k: v for k, v in designed.items() if k not in ("k_w_qf", "k_q_qf", "k_w_track", "k_q_track")})
     if sc.spin_v is not None:  # plan within 1.5 spin rates (the sail manoeuvres are slow)
         cfg["w_max"] = 1.5 * sc.spin_v
     if orbital_frame:
@@ -312,9 +373,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         cfg.update(fsw_overrides)
     fsw = binding.fsw(**cfg)
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end)
-    ctrl = FswController(fsw, orbital_frame=orbital_frame)
-    state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
-                          arg_lat_rad=sc.arg_lat_rad)
+    ctrl = FswController(fsw, orbital_frame=orbital_frame, actuator_matrix=d.actuator_matrix,
+                         missed_prob=d.missed_prob, missed_seed=d.missed_seed)
+    state = initial_state(vehicle, q=sc.q0, w_B_rad_s=d.w0_rad_s,
+                          altitude_m=d.altitude_m if d.altitude_m is not None else sc.altitude_m,
+                          inclination_rad=d.inclination_rad if d.inclination_rad is not None else sc.inclination_rad,
+                          arg_lat_rad=d.arg_lat_rad if d.altitude_m is not None else sc.arg_lat_rad)
     if orbital_frame:  # start at q0 relative to the orbit frame, co-rotating with it
         q_oi = rtn_quaternion(state.r_I_m, state.v_I_m_s)
         q_bi = quat_mul(q_oi, np.asarray(sc.q0))
@@ -324,7 +388,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if sc.spin_v is not None:  # a sail case starts in its pure spin about body x (Chapter 5)
         state.w_B_rad_s = state.w_B_rad_s + np.array([sc.spin_v, 0.0, 0.0])
     plant = Plant(vehicle, state)
-    rec = simulate(plant, make_environment(vehicle, environment), ctrl,
+    rec = simulate(plant, make_environment(vehicle, environment, d.epoch), ctrl,
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
     log = ctrl.table()
@@ -337,7 +401,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         target_w = np.array([spin_v, 0.0, 0.0])
     else:
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
-    return _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+    res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+    res.nonfinite_commands = ctrl.nonfinite_commands
+    res.missed_cycles = int(fsw.out.missed)
+    return res
 
 
 def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:
