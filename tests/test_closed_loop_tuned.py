@@ -22,7 +22,7 @@ def tuned_runs():
     for n in CASES:
         for c in ("qf", "natural"):
             g = stored[n][c]
-            r = cl.run(cl.scenario(n), c, keep_record=False)
+            r = cl.run(cl.scenario(n), c, gains="thesis-tuned", keep_record=False)
             assert r.gains == pytest.approx((g["k_w"], g["k_q"]))  # the loader picks them up
             out[(n, c)] = r
     return out
@@ -81,8 +81,8 @@ def test_table_4_7_trend_axisymmetric_references_on_other_inertias():
     for J, *_ in T47:
         sc = cl.Scenario("NM-A", "nanosat_A", base.q0, base.qf, 120.0, inertia_kgm2=J,
                          fsw_inertia_kgm2=(0.0109, 0.05, 0.05))
-        nm = cl.run(sc, "natural", keep_record=False)
-        qf = cl.run(sc, "qf", keep_record=False)
+        nm = cl.run(sc, "natural", gains="thesis-tuned", keep_record=False)
+        qf = cl.run(sc, "qf", gains="thesis-tuned", keep_record=False)
         assert nm.fallback == "none"
         assert nm.accumulated_torque_Nms < qf.accumulated_torque_Nms
         ins.append(nm.accumulated_torque_Nms)
@@ -113,7 +113,7 @@ def test_stored_spin_and_pure_spin_gains_meet_constraints(controller, end):
     key = controller + ("-spinend" if end == "spin" else "")
     for n in CASES:
         stored = cl.stored_gains()["gains"][n][key]
-        r = cl.run(cl.scenario(n), controller, end=end, keep_record=False)
+        r = cl.run(cl.scenario(n), controller, end=end, gains="thesis-tuned", keep_record=False)
         assert r.gains == pytest.approx((stored["k_w"], stored["k_q"]))
         assert r.meets_constraints and r.fallback == "none", (n, key, r.final_q_error_max, r.final_rate_rad_s)
         assert r.accumulated_torque_Nms == pytest.approx(stored["IN_Nms"], rel=1e-3)
@@ -123,5 +123,5 @@ def test_table_5_8_ordering_spin_repointing_between_natural_and_qf(tuned_runs):
     """Thesis Table 5.8: rest-to-rest spin repointing costs less than quaternion feedback
     and more than natural motion, case by case."""
     for n in CASES:
-        sr = cl.run(cl.scenario(n), "spin", keep_record=False).accumulated_torque_Nms
+        sr = cl.run(cl.scenario(n), "spin", gains="thesis-tuned", keep_record=False).accumulated_torque_Nms
         assert tuned_runs[(n, "natural")].accumulated_torque_Nms < sr < tuned_runs[(n, "qf")].accumulated_torque_Nms, n

@@ -1,3 +1,3 @@
 """CLI sub-commands. Add a module name here when you add a command."""
 
-COMMAND_MODULES: list[str] = ["plan", "env", "reference", "bench", "simulate", "table", "demo"]
+COMMAND_MODULES: list[str] = ["plan", "env", "reference", "bench", "simulate", "table", "demo", "campaign"]

@@ -150,7 +150,7 @@ def section_closed_loop(name: str, plot_dir: str) -> None:
 
     _title(f"{name}: closed loop, full environment, C flight module in the loop")
     case = load_cases()["natural_motion"]["cases"][name]
-    runs = {c: cl.run(cl.scenario(name), c) for c in ("qf", "natural")}
+    runs = {c: cl.run(cl.scenario(name), c, gains="thesis-tuned") for c in ("qf", "natural")}
     print(f"{'controller':>10s} {'k_w':>7s} {'k_q':>7s} {'IN [N m s]':>11s} {'thesis IN':>10s} "
           f"{'max |dq|':>9s} {'|w(T)|':>9s} {'meets':>6s} {'fallback':>8s}")
     for c, r in runs.items():

@@ -70,10 +70,13 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
             g = cl.tuned_gains("NM-A", c) or cl.thesis_gains(c)
             res[(key, c)] = cl.run(sc, c, gains=g, environment=env, keep_record=False)
         elif table == "4.8":
-            res[(key, c)] = cl.run(cl.scenario("NM-A", key), c, environment=env, keep_record=False)
+            res[(key, c)] = cl.run(cl.scenario("NM-A", key), c, gains="thesis-tuned", environment=env,
+                                   keep_record=False)
         else:
             end = "spin" if table == "5.7" else "rest"
-            res[(key, c)] = cl.run(cl.scenario(key), c, environment=env, end=end, keep_record=False)
+            # the thesis tuned per case: its tables are reproduced with the per-case gains
+            res[(key, c)] = cl.run(cl.scenario(key), c, gains="thesis-tuned", environment=env, end=end,
+                                   keep_record=False)
 
     def ok(r: cl.Result) -> str:
         return "yes" if r.meets_constraints else "NO"
