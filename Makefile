@@ -62,5 +62,16 @@ demo: setup
 bench-plan: setup
 	$(PY) tools/bench_plan.py --n 1000 --de-n 20 --out out/bench_plan.json
 
+# Issue 11: the dispersed Monte Carlo campaigns (nominal 1000 runs per vehicle and controller,
+# every dispersion class on nanosat_A, 1-vs-2-worker throughput) and the plant speed benchmark.
+CAMPAIGN_N ?= 1000
+CAMPAIGN_N_CLASS ?= 100
+.PHONY: campaign bench-plant
+campaign: setup
+	$(PY) tools/run_campaigns.py --n $(CAMPAIGN_N) --n-class $(CAMPAIGN_N_CLASS) --out out/campaign
+
+bench-plant: setup
+	$(PY) tools/bench_plant.py
+
 clean:
 	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o

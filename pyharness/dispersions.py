@@ -81,7 +81,7 @@ class Dispersion:
         """Scalar description for the per-run rows."""
         return {
             "w0_rad_s": float(np.linalg.norm(self.w0_rad_s)),
-            "altitude_km": (self.altitude_m / 1e3) if self.altitude_m is not None else float("nan"),
+            "altitude_km": (self.altitude_m / 1e3) if self.altitude_m is not None else None,
             "failed_wheel": int(self.failed_wheel),
         }
 

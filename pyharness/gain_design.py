@@ -13,9 +13,9 @@ Design rule (`design`):
 - Quaternion feedback: the loop must settle the whole manoeuvre inside T, so its bandwidth
   scales with 1/T: w_qf = c_T / min(T, T_cap) (a long manoeuvre keeps the bandwidth of
   T_cap, which the disturbance rejection needs), zeta_qf (the thesis's NM-A gains are w_n = 0.105 rad/s,
-  zeta = 1.0 at T = 120 s, c_T = 12.6). Two caps: the torque authority, w_qf^2 theta_max / 2
-  <= a = u_max / J_max for the largest angle theta_max = pi (the response then stays
-  linear instead of saturating into a long coast), and the control period, w dt <= 0.2.
+  zeta = 1.0 at T = 120 s, c_T = 12.6). Two caps: the torque authority, w_qf^2 theta_sat / 2
+  <= a = u_max / J_max (the response stays linear up to an error angle theta_sat instead of
+  saturating into a long coast), and the control period, w dt <= 0.2.
 - Hold phase (natural motion): the hold loop must settle the tracking residual inside tau:
   w_hold = c_tau / tau, zeta_hold, capped by w dt <= 0.2. The same gains track the
   reference on [0, T - tau).
@@ -52,11 +52,12 @@ W_DT_MAX = 0.2
 
 @dataclass(frozen=True)
 class DesignParams:
-    c_T: float = 12.6          # QF bandwidth x T [rad]
+    c_T: float = 16.0          # QF bandwidth x T [rad]
     T_qf_cap_s: float = 150.0  # QF bandwidth no lower than c_T / T_qf_cap_s (disturbance rejection)
+    theta_sat_rad: float = 1.0  # QF stays linear (unsaturated) up to this error angle
     zeta_qf: float = 1.0
-    c_tau: float = 13.0        # hold bandwidth x tau [rad]
-    zeta_hold: float = 1.9
+    c_tau: float = 18.0        # hold bandwidth x tau [rad]
+    zeta_hold: float = 1.3
     c_i: float = 8.0           # integrator gain k_i = c_i 2 w^3
     c_i_hold: float = 0.0      # integrator of the hold phase (natural motion), same form
     i_zone_rad: float = 0.03
@@ -77,7 +78,7 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams) -> d
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
     w_cap = W_DT_MAX / dt_s
-    w_qf = min(p.c_T / min(T_s, p.T_qf_cap_s), math.sqrt(2.0 * a / math.pi), w_cap)
+    w_qf = min(p.c_T / min(T_s, p.T_qf_cap_s), math.sqrt(2.0 * a / p.theta_sat_rad), w_cap)
     w_h = min(p.c_tau / max(tau_s, 1e-3), w_cap)
     out = {
         "k_w_qf": 2.0 * p.zeta_qf * w_qf, "k_q_qf": 2.0 * w_qf ** 2,
