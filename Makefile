@@ -22,8 +22,9 @@ $(STAMP): pyproject.toml setup.py
 	touch $(STAMP) $(EXT_STAMP)
 
 # Rebuild the cffi extension in place whenever the C sources or the cdef change.
-$(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py
+$(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py pyharness/csim/plant_rhs.c pyharness/csim/_build.py
 	$(PY) -c "import sys; sys.path.insert(0, 'pyharness'); import _build_ffi as b; [f.compile(tmpdir='.', verbose=False) for f in (b.ffi_float, b.ffi_soft, b.ffi_double)]"
+	$(PY) pyharness/csim/_build.py
 	touch $(EXT_STAMP)
 
 setup: $(EXT_STAMP)
@@ -74,4 +75,4 @@ bench-plant: setup
 	$(PY) tools/bench_plant.py
 
 clean:
-	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o
+	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o pyharness/csim/_plant_c.*

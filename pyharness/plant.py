@@ -523,12 +523,15 @@ def _sample_ahead(env: SpaceEnvironment, vehicle: Vehicle, c: _Constants, t: flo
 
 
 def simulate(plant: Plant, env: SpaceEnvironment, controller: Controller | None, duration_s: float,
-             control_dt_s: float = 0.1, substeps: int = 2, sensors: Sensors | None = None) -> SimulationRecord:
+             control_dt_s: float = 0.1, substeps: int = 2, sensors: Sensors | None = None,
+             compiled: bool | None = None) -> SimulationRecord:
     """Run the closed loop for `duration_s` (a whole number of control cycles).
 
     `controller(t_s, measurement)` is called once per cycle (None: zero command) and may
     wrap Python, C through cffi or emulated target code. `substeps` RK4 steps are taken
     per cycle. `plant.state` is left at the final state. Returns the `SimulationRecord`.
+    `compiled` (default: when built) integrates with the harness-side compiled twin of the
+    right-hand side (`pyharness.csim`); False runs this module's Python model, the reference.
     """
     if not (control_dt_s > 0.0 and math.isfinite(control_dt_s)):
         raise ValueError(f"control_dt_s must be positive, got {control_dt_s}")
@@ -548,6 +551,10 @@ def simulate(plant: Plant, env: SpaceEnvironment, controller: Controller | None,
     need_density = c.drag
     need_sample = need_field or need_density or c.srp
 
+    from pyharness import csim
+    if compiled is None:
+        compiled = csim.available()
+    fast = csim.CompiledPlant(c) if compiled else None
     s = plant.state
     t0 = float(s.t_s)
     y = [*map(float, s.q), *map(float, s.w_B_rad_s), *map(float, s.h_w_B_Nms), *map(float, s.r_I_m),
@@ -600,7 +607,11 @@ def simulate(plant: Plant, env: SpaceEnvironment, controller: Controller | None,
             dip = tuple(_clip(d, -lim, lim) for d in _vector3(cmd.dipole_B_Am2, "dipole command"))
             if dip != _ZERO3:
                 held.dipole = dip
-        gg, mag, drag, srp, mtq, _ = _disturbances(y, m, c, held)
+        if fast is not None:
+            fast.set_held(held, _ZERO3)
+            gg, mag, drag, srp, mtq, _ = fast.disturbances(y)
+        else:
+            gg, mag, drag, srp, mtq, _ = _disturbances(y, m, c, held)
         tau = held.motor
         act = held.actuator
         if wheels is not None:
@@ -612,7 +623,7 @@ def simulate(plant: Plant, env: SpaceEnvironment, controller: Controller | None,
                      nw[0] + mtq[0] + act[0], nw[1] + mtq[1] + act[1], nw[2] + mtq[2] + act[2],
                      *gg, *mag, *drag, *srp))
 
-        y = _rk4(_make_rhs(c, held), y, step, substeps)
+        y = fast.rk4(y, step, substeps) if fast is not None else _rk4(_make_rhs(c, held), y, step, substeps)
         motor_total += math.sqrt(tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]) * control_dt_s
         if wheels is not None:  # remove round-off beyond the momentum limit
             hmax = wheels.max_momentum_Nms
