@@ -54,7 +54,7 @@ W_DT_MAX = 0.2
 class DesignParams:
     c_T: float = 16.0          # QF bandwidth x T [rad]
     T_qf_cap_s: float = 150.0  # QF bandwidth no lower than c_T / T_qf_cap_s (disturbance rejection)
-    theta_sat_rad: float = 1.0  # QF stays linear (unsaturated) up to this error angle
+    theta_sat_rad: float = 0.5  # QF stays linear (unsaturated) up to this error angle
     zeta_qf: float = 1.0
     c_tau: float = 18.0        # hold bandwidth x tau [rad]
     zeta_hold: float = 1.3
