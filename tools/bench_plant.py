@@ -21,16 +21,21 @@ def main() -> int:
     out = {}
     for compiled in (False, True):
         cl.simulate = lambda *a, _c=compiled, **k: orig(*a, compiled=_c, **k)
-        sim = wall = 0.0
+        sim = wall = cpu = 0.0
         for ctrl in ("natural", "qf"):
             for q0, qf, T in mans:
-                t = time.perf_counter()
+                t, c = time.perf_counter(), time.process_time()
                 cl.run(cl.custom("nanosat_A", q0, qf, T), ctrl, keep_record=False)
                 wall += time.perf_counter() - t
+                cpu += time.process_time() - c
                 sim += T
-        out["compiled" if compiled else "python"] = {"simulated_s": sim, "wall_s": wall, "realtime_factor": sim / wall}
+        # wall: on this shared machine other jobs take the core too; cpu: this process's own
+        # CPU time, the real-time factor of one worker that has its core
+        out["compiled" if compiled else "python"] = {"simulated_s": sim, "wall_s": wall, "cpu_s": cpu,
+                                                     "realtime_factor_wall": sim / wall,
+                                                     "realtime_factor_cpu": sim / cpu}
     cl.simulate = orig
-    out["speedup"] = out["compiled"]["realtime_factor"] / out["python"]["realtime_factor"]
+    out["speedup_cpu"] = out["compiled"]["realtime_factor_cpu"] / out["python"]["realtime_factor_cpu"]
     print(json.dumps(out, indent=1))
     return 0
 
