@@ -65,6 +65,11 @@ class Scenario:
     arg_lat_rad: float = 0.0
     spin_v: float | None = None        # spin rate of the case (solar-sail cases) [rad/s]
     orbit_frame: bool = False          # q0, qf relative to the RTN orbit frame (Chapter 5)
+    # how the scenario is flown unless `run` is told otherwise: gains ((k_w, k_q),
+    # "thesis-tuned", or None for the vehicle's design rule), design-rule parameters, end
+    gains: tuple[float, float] | str | None = None
+    design: DesignParams | None = None
+    end: str | None = None             # "rest" or "spin"
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -284,7 +289,7 @@ def make_environment(vehicle, environment: str, epoch=None) -> SpaceEnvironment:
 
 def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | None = None,
         environment: str = "full", dt_s: float = 0.1, substeps: int = 2, tau_s: float | None = None,
-        coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str = "rest",
+        coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str | None = None,
         binding: Binding = FLOAT, sensors: Sensors | None = None, keep_record: bool = True,
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
         ideal_actuators: bool = False, orbital_frame: bool = False,
@@ -292,6 +297,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
     constant-rate benchmark of Section 5.5.1).
 
+    `gains`, `design` and `end` default to the scenario's own (`Scenario.gains` ...).
     Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
     or the vehicle's stored robust tuning) for this manoeuvre's T and tau, integral action
     included; orbit-frame (sail) scenarios take the Section 5.4 gains. `gains=(k_w, k_q)`
@@ -307,6 +313,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     """
     if controller not in ("qf", "natural", "spin", "purespin"):
         raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
+    # the scenario carries its gains, design parameters and end condition; arguments override
+    gains = sc.gains if gains is None else gains
+    design = sc.design if design is None else design
+    end = end or sc.end or "rest"
     vehicle = load_vehicle(sc.vehicle)
     if sc.inertia_kgm2 is not None:
         vehicle = replace(vehicle, inertia_kgm2=np.diag(np.asarray(sc.inertia_kgm2, dtype=float)))

@@ -27,7 +27,7 @@ def register(sub: Any) -> None:
     p.add_argument("--qf", type=finite_float, nargs=4, metavar="Q", help="custom: target attitude")
     p.add_argument("--env", choices=("full", "ideal"), default="full", help="disturbances on (full) or off")
     p.add_argument("--gains", type=positive_float, nargs=2, metavar=("KW", "KQ"),
-                   help="PD gains (default: stored tuned gains, else the thesis's)")
+                   help="PD gains (default: the vehicle's design rule, pyharness/gain_design.py)")
     p.add_argument("--coast", type=positive_float, help="coast switch-off threshold on |w - w_d| [rad/s]")
     p.add_argument("--spin-v", type=positive_float,
                    help=f"spin rate [rad/s] (default: the sail case's, else {cl.NANOSAT_SPIN_V})")
