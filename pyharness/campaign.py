@@ -80,8 +80,10 @@ class CampaignResult:
         return self.simulated_s / max(self.wall_s, 1e-9) / max(self.workers, 1)
 
 
-def tasks_for(vehicle: str, controllers: Iterable[str], classes: Iterable[str], n: int, seed: int) -> list[tuple]:
-    return [(vehicle, c, k, seed, i) for k in classes for c in controllers for i in range(n)]
+def tasks_for(vehicle: str, controllers: Iterable[str], classes: Iterable[str], n: int, seed: int,
+              start: int = 0) -> list[tuple]:
+    """Runs start .. start + n - 1 of every class and controller (a run depends on its index only)."""
+    return [(vehicle, c, k, seed, i) for k in classes for c in controllers for i in range(start, start + n)]
 
 
 def run_campaign(tasks: list[tuple], workers: int | None = None, scheduler: str | None = None,

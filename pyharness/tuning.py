@@ -9,7 +9,10 @@ it runs offline:
 
     python -m pyharness.tuning [--jobs 2] [--maxfev 45]
 
-and writes pyharness/data/tuned_gains.json, which `closed_loop.run` uses by default.
+and writes pyharness/data/tuned_gains.json. These per-case gains exist to reproduce the
+thesis's tables, where the thesis tuned per case: `closed_loop.run(..., gains="thesis-tuned")`
+(`geoslew table`, `geoslew demo`). Any other manoeuvre, and the default path, takes the
+vehicle's design rule (pyharness/gain_design.py, pyharness/data/vehicle_gains.json).
 """
 
 from __future__ import annotations
@@ -118,7 +121,9 @@ def main(argv=None) -> int:
         print(f"{key:12s} {r['controller']:8s} k_w={r['k_w']:.4f} k_q={r['k_q']:.4f} IN={r['IN']:.5f} "
               f"({r['seconds']} s)")
     payload = {
-        "_about": "Tuned PD gains (k_w [1/s], k_q [1/s^2]; K = k J) minimising the accumulated torque "
+        "_about": "PER-CASE gains, kept only to reproduce the thesis's tables (closed_loop.run gains='thesis-tuned'; "
+                  "the default path uses the vehicle's design rule, pyharness/gain_design.py). "
+                  "Tuned PD gains (k_w [1/s], k_q [1/s^2]; K = k J) minimising the accumulated torque "
                   "subject to the final constraints (|q_i(T) - q_f,i| <= 1e-4, |w(T)| <= 1e-4 rad/s, "
                   f"tightened by {MARGIN}) in the full 600 km environment, 10 Hz, Table 4.2 wheels, tau = 20 s. "
                   "Written by `python -m pyharness.tuning` (scipy Nelder-Mead in log-gain space from the "

@@ -1,6 +1,8 @@
-"""The issue-11 campaigns (`make campaign`): nominal dispersed runs of natural motion and
-quaternion feedback on nanosat_A and nanosat_B, every dispersion class on nanosat_A, and the
-1-vs-2-worker throughput measured in the same run. Figures to out/campaign/."""
+"""The issue-11 campaigns (`make campaign`): every dispersion class on nanosat_A, nominal
+dispersed runs of natural motion and quaternion feedback on nanosat_A and nanosat_B, and the
+1-vs-2-worker throughput measured in the same run. Figures to out/campaign/ (report.json is
+rewritten after every block of runs, so an interrupted campaign keeps what it finished; a
+run depends only on its seed and index, so the blocks give the same rows as one campaign)."""
 
 from __future__ import annotations
 
@@ -16,34 +18,44 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1000, help="nominal runs per vehicle and controller")
     ap.add_argument("--n-class", type=int, default=100, help="runs per dispersion class and controller (nanosat_A)")
-    ap.add_argument("--n-throughput", type=int, default=12)
+    ap.add_argument("--n-throughput", type=int, default=16, help="runs of the 1-vs-2-worker measurement (0: skip)")
+    ap.add_argument("--block", type=int, default=250, help="runs per controller in one block")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="out/campaign")
     a = ap.parse_args()
     out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
     report: dict = {}
-    tp = cp.tasks_for("nanosat_A", ["natural", "qf"], ["nominal"], a.n_throughput // 2, a.seed + 1000)
-    r1 = cp.run_campaign(tp, workers=1, progress=False)
-    r2 = cp.run_campaign(tp, workers=2, progress=False)
-    report["throughput"] = {"runs": len(tp), "wall_1_worker_s": r1.wall_s, "wall_2_workers_s": r2.wall_s,
-                            "speedup": r1.wall_s / r2.wall_s, "same_rows": r1.rows == r2.rows,
-                            "realtime_factor_1_worker": r1.realtime_factor_per_worker}
-    print(json.dumps(report["throughput"]), flush=True)
-    for vehicle in ("nanosat_A", "nanosat_B"):
-        res = cp.run_campaign(cp.tasks_for(vehicle, ["natural", "qf"], ["nominal"], a.n, a.seed), workers=2)
-        s = cp.summarise(res.rows)
-        cp.write_outputs(res.rows, s, out / f"{vehicle}_nominal")
-        report[f"{vehicle}_nominal"] = {"summary": s, "wall_s": res.wall_s,
-                                        "realtime_factor_per_worker": res.realtime_factor_per_worker}
-        print(json.dumps({vehicle: s["by_class"]["nominal"]}), flush=True)
+
+    def save() -> None:
         (out / "report.json").write_text(json.dumps(report, indent=1) + "\n")
-    classes = [c for c in CLASSES if c != "nominal"]
-    res = cp.run_campaign(cp.tasks_for("nanosat_A", ["natural", "qf"], classes, a.n_class, a.seed), workers=2)
-    s = cp.summarise(res.rows)
-    cp.write_outputs(res.rows, s, out / "nanosat_A_classes")
-    report["nanosat_A_classes"] = {"summary": s, "wall_s": res.wall_s}
-    print(json.dumps(s), flush=True)
-    (out / "report.json").write_text(json.dumps(report, indent=1) + "\n")
+
+    if a.n_throughput:
+        tp = cp.tasks_for("nanosat_A", ["natural", "qf"], ["nominal"], a.n_throughput // 2, a.seed + 1000)
+        r1 = cp.run_campaign(tp, workers=1, progress=False)
+        r2 = cp.run_campaign(tp, workers=2, progress=False)
+        report["throughput"] = {"runs": len(tp), "wall_1_worker_s": r1.wall_s, "wall_2_workers_s": r2.wall_s,
+                                "speedup": r1.wall_s / r2.wall_s, "same_rows": r1.rows == r2.rows}
+        print(json.dumps(report["throughput"]), flush=True)
+        save()
+    blocks = [("nanosat_A_classes", "nanosat_A", [c for c in CLASSES if c != "nominal"], a.n_class),
+              ("nanosat_A_nominal", "nanosat_A", ["nominal"], a.n), ("nanosat_B_nominal", "nanosat_B", ["nominal"], a.n)]
+    for name, vehicle, classes, n in blocks:
+        rows: list = []
+        wall = sim = 0.0
+        for start in range(0, n, a.block):
+            res = cp.run_campaign(cp.tasks_for(vehicle, ["natural", "qf"], classes, min(a.block, n - start), a.seed,
+                                               start), workers=2)
+            rows += res.rows
+            wall += res.wall_s
+            sim += res.simulated_s
+            rows.sort(key=lambda r: (r["class"], r["controller"], r["index"]))
+            s = cp.summarise(rows)
+            cp.write_outputs(rows, s, out / name)
+            report[name] = {"summary": s, "runs": len(rows), "wall_s": wall, "workers": 2,
+                            "realtime_factor_per_worker_wall": sim / wall / 2}
+            save()
+            print(json.dumps({name: len(rows)}), flush=True)
     return 0
 
 
