@@ -38,24 +38,27 @@ def main() -> int:
                                 "speedup": r1.wall_s / r2.wall_s, "same_rows": r1.rows == r2.rows}
         print(json.dumps(report["throughput"]), flush=True)
         save()
-    blocks = [("nanosat_A_classes", "nanosat_A", [c for c in CLASSES if c != "nominal"], a.n_class),
-              ("nanosat_A_nominal", "nanosat_A", ["nominal"], a.n), ("nanosat_B_nominal", "nanosat_B", ["nominal"], a.n)]
-    for name, vehicle, classes, n in blocks:
-        rows: list = []
-        wall = sim = 0.0
-        for start in range(0, n, a.block):
-            res = cp.run_campaign(cp.tasks_for(vehicle, ["natural", "qf"], classes, min(a.block, n - start), a.seed,
-                                               start), workers=2)
-            rows += res.rows
-            wall += res.wall_s
-            sim += res.simulated_s
-            rows.sort(key=lambda r: (r["class"], r["controller"], r["index"]))
-            s = cp.summarise(rows)
-            cp.write_outputs(rows, s, out / name)
-            report[name] = {"summary": s, "runs": len(rows), "wall_s": wall, "workers": 2,
-                            "realtime_factor_per_worker_wall": sim / wall / 2}
-            save()
-            print(json.dumps({name: len(rows)}), flush=True)
+    # classes first, then the two vehicles' nominal runs interleaved block by block, so that an
+    # interrupted campaign has as many nominal runs of each
+    plan = [("nanosat_A_classes", "nanosat_A", [c for c in CLASSES if c != "nominal"], start, min(a.block, a.n_class - start))
+            for start in range(0, a.n_class, a.block)]
+    for start in range(0, a.n, a.block):
+        for vehicle in ("nanosat_A", "nanosat_B"):
+            plan.append((f"{vehicle}_nominal", vehicle, ["nominal"], start, min(a.block, a.n - start)))
+    rows_of: dict = {}
+    for name, vehicle, classes, start, count in plan:
+        res = cp.run_campaign(cp.tasks_for(vehicle, ["natural", "qf"], classes, count, a.seed, start), workers=2)
+        acc = rows_of.setdefault(name, {"rows": [], "wall": 0.0, "sim": 0.0})
+        acc["rows"] += res.rows
+        acc["wall"] += res.wall_s
+        acc["sim"] += res.simulated_s
+        rows = sorted(acc["rows"], key=lambda r: (r["class"], r["controller"], r["index"]))
+        s = cp.summarise(rows)
+        cp.write_outputs(rows, s, out / name)
+        report[name] = {"summary": s, "runs": len(rows), "wall_s": acc["wall"], "workers": 2,
+                        "realtime_factor_per_worker_wall": acc["sim"] / acc["wall"] / 2}
+        save()
+        print(json.dumps({name: len(rows)}), flush=True)
     return 0
 
 
