@@ -23,9 +23,11 @@ $(STAMP): pyproject.toml setup.py
 
 # Rebuild the cffi extensions whenever the C sources or the cdef change: objects and the
 # generated config.h under build/ffi/, the extensions copied into pyharness/ with the same
-# names `pip install` gives them (stale ones of another naming scheme removed).
-$(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py
+# names `pip install` gives them (stale ones of another naming scheme removed); and the
+# harness-side compiled plant (pyharness/csim, issue 11).
+$(EXT_STAMP): $(STAMP) $(C_SOURCES) pyharness/cdef.h pyharness/_build_ffi.py pyharness/csim/plant_rhs.c pyharness/csim/_build.py
 	$(PY) pyharness/_build_ffi.py >/dev/null
+	$(PY) pyharness/csim/_build.py
 	touch $(EXT_STAMP)
 
 setup: $(EXT_STAMP)
@@ -88,7 +90,7 @@ bench-se2: setup
 	$(PY) tools/bench_se2.py --n 1000 --json out/bench_se2.json
 
 clean:
-	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o
+	rm -rf $(BUILD) pyharness/_geoslew_*.so pyharness/_geoslew_*.c pyharness/_geoslew_*.o csrc/*.o pyharness/csim/_plant_c.*
 
 # -- issue 10: coverage gate and static analysis ------------------------------------------
 # `make coverage`: the cffi extensions built with gcov (-O0 --coverage), one directory per
@@ -113,3 +115,15 @@ lint:
 
 # --- fuzzing (issue 10, fuzz/README.md): fuzz-build, fuzz -----------------------------
 include fuzz/fuzz.mk
+
+# Issue 11: the dispersed Monte Carlo campaigns (nominal 1000 runs per vehicle and controller,
+# every dispersion class on nanosat_A, 1-vs-2-worker throughput) and the plant speed benchmark.
+CAMPAIGN_N ?= 1000
+CAMPAIGN_N_CLASS ?= 100
+.PHONY: campaign bench-plant
+campaign: setup
+	$(PY) tools/run_campaigns.py --n $(CAMPAIGN_N) --n-class $(CAMPAIGN_N_CLASS) --out out/campaign
+
+bench-plant: setup
+	$(PY) tools/bench_plant.py
+

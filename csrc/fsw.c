@@ -39,6 +39,14 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }
+    /* integral action in quaternion feedback and the hold only (track.h), from zero on every
+     * phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
+    fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
+                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD) ? cfg->k_i_hold : GS_R(0.0));
+    if (phase != fsw->i_phase) {
+        (void)gs_track_reset_integral(&fsw->track);
+        fsw->i_phase = phase;
+    }
 }
 
 /* Fall back to quaternion feedback towards the goal, with the reason. */
@@ -62,7 +70,8 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
         !gs_isfinite(cfg->h_max) || !gs_isfinite(cfg->w_max) || !gs_isfinite(cfg->tau) ||
         !gs_isfinite(cfg->spinup_frac) || !gs_isfinite(cfg->track_err_max) ||
         !gs_isfinite(cfg->coast_off) || !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_desat) ||
-        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u)) {
+        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u) || !gs_isfinite(cfg->k_i_qf) ||
+        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone)) {
         return GS_ERR_NONFINITE;
     }
     for (i = 0u; i < 3u; ++i) {
@@ -75,9 +84,10 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     tc.k_w = cfg->k_w_qf; tc.k_q = cfg->k_q_qf;
     tc.u_max = cfg->u_max; tc.du_max = cfg->du_max;
     tc.coast_off = cfg->coast_off; tc.coast_on = cfg->coast_on;
+    tc.k_i = cfg->k_i_qf; tc.i_max = cfg->i_max; tc.i_zone = cfg->i_zone;
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
-    tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track;
+    tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track; tc.k_i = cfg->k_i_hold;
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
     if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||
@@ -105,6 +115,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     st = gs_track_reset(&fsw->track, 0);
     if (st != GS_OK) { return st; }
     fsw->cmd_pending = 0;
+    fsw->i_phase = -1;
     set_phase(fsw, (int32_t)GS_FSW_PHASE_IDLE);
     fsw->planning = 0;
     fsw->plan_begun = 0;
@@ -494,6 +505,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         for (i = 0u; i < 3u; ++i) { w_rel[i] = in->w[i] - w_off[i]; }  /* rate relative to the plan frame */
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
+        fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (set_phase) */
         start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
