@@ -280,6 +280,10 @@ typedef enum {
     GS_PLAN_STAGE_FAMILY = 4, GS_PLAN_STAGE_CHECK = 5, GS_PLAN_STAGE_DONE = 6
 } gs_plan_stage_t;
 typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_plan_progress_t;
+typedef struct { ...; } gs_plan_bracket_t;
+typedef struct { ...; } gs_plan_problem_t;
+typedef struct { ...; } gs_plan_job_t;
+typedef struct { ...; } gs_plan_driver_t;
 typedef struct { ...; } gs_planner_t;
 gs_status_t gs_planner_begin_natural(gs_planner_t *p, const gs_plan_natural_req_t *req);
 gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req);

@@ -1,7 +1,7 @@
 """Gains for a vehicle, not for a case (issue 11): a design rule from the vehicle, its
 actuators and the manoeuvre, with per-vehicle parameters from a robust tuning.
 
-Small-angle model of one axis under the tracking law (track.h, FORMULAS §7), theta the
+Small-angle model of one axis under the tracking law (track.h, docs/derivations.md §7), theta the
 error angle (q_e,vec = theta / 2), K = k J:
 
     theta'' + k_w theta' + (k_q / 2) theta = d / J        (PD: natural frequency w_n,

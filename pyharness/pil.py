@@ -435,7 +435,7 @@ class Target:
         """gs_plan_asym (no cone) on the target; the plan's fields."""
         self.run("gs_plan_asym", "GS_TGT_PLAN_ASYM", {"u.plan_asym.req": {
             "J": list(J), "q_i": list(q_i), "q_f": list(q_f), "T": T, "w_max": w_max,
-            "cone": {"kind": "GS_CONE_NONE"}}})
+            "cone": {"kind": 0}}})
         return self.read("u.plan_asym.out")
 
     def spin_eval(self, t: float) -> tuple[np.ndarray, np.ndarray]:

@@ -1,5 +1,5 @@
 """Plant dynamics (split out of pyharness/plant.py, issue 11): the constants and held
-values of a run, the disturbance torques and the right-hand side of FORMULAS §1 / §7 and
+values of a run, the disturbance torques and the right-hand side of docs/derivations.md §1 / §7 and
 thesis eqs 2.29, 4.1, 4.3, 4.4, on Python floats (the reference model; the compiled twin is
 pyharness/csim). See pyharness/plant.py for the equations and frames."""
 

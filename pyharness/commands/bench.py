@@ -229,6 +229,25 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
     return res
 
 
+def _json_details(details: dict[str, Any]) -> dict[str, Any]:
+    """The per-core details with the planner modes' status counts and per-case rows as lists
+    (status and case names are values, not JSON keys)."""
+    out = {}
+    for core, d in details.items():
+        d = dict(d)
+        if "plan_modes" in d:
+            modes = {}
+            for mode, r in d["plan_modes"].items():
+                r = dict(r)
+                r["statuses"] = [{"status": k, "count": v} for k, v in sorted(r.get("statuses", {}).items())]
+                if "per_case" in r:
+                    r["per_case"] = [{"case": k, **v} for k, v in r["per_case"].items()]
+                modes[mode] = r
+            d["plan_modes"] = modes
+        out[core] = d
+    return out
+
+
 def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None
                ) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
     from pyharness import closed_loop, pil
@@ -404,7 +423,7 @@ def run(args: argparse.Namespace) -> int:
         "targets_instructions": targets,
         "manoeuvres": {"n": args.n, "seed": args.seed, "source": "tools/bench_plan.py manoeuvres()",
                        "w_max_rad_s": W_MAX, "spin_v_rad_s": SPIN_V},
-        "cycle_model": pil.CYCLE_MODEL, "details": core_keys(extras),
+        "cycle_model": pil.CYCLE_MODEL, "details": _json_details(core_keys(extras)),
         "notes": "instructions: issued, including IT-block instructions whose condition failed; "
                  "every figure is the worst call, net of the mailbox round trip (dispatch_overhead); "
                  "images built -Os (Cortex-M3) and -O2 (Cortex-M4F), tools/target/image.mk",
