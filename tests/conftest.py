@@ -1,6 +1,7 @@
 """Test-suite settings: nothing is written into the checkout. pytest's cache provider is off
 (pyproject.toml); hypothesis keeps its example database in memory and its home directory
-(other caches) in a temporary directory."""
+(other caches) in a temporary directory; examples are derandomised, so every run of the suite
+tries the same inputs (CI is reproducible; `make fuzz` and the benchmarks do the exploring)."""
 
 import tempfile
 
@@ -9,5 +10,5 @@ from hypothesis.configuration import set_hypothesis_home_dir
 from hypothesis.database import InMemoryExampleDatabase
 
 set_hypothesis_home_dir(tempfile.mkdtemp(prefix="geoslew-hypothesis-"))
-settings.register_profile("geoslew", database=InMemoryExampleDatabase())
+settings.register_profile("geoslew", database=InMemoryExampleDatabase(), derandomize=True)
 settings.load_profile("geoslew")
