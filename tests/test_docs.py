@@ -15,9 +15,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DERIV = ROOT / "docs" / "derivations.md"
 SHARED_FORMULAS = ROOT.parents[1] / "shared" / "spec" / "FORMULAS.md"
 HEADERS = sorted((ROOT / "include" / "geoslew").glob("*.h"))
-# Headers being rewritten on other branches (planner, flight module): their Doxygen
-# comments and enum fields are finished after the merge; empty this set then.
-PENDING = {"plan.h", "fsw.h"}
+# Headers exempt from the Doxygen and enum-field checks while being rewritten on another
+# branch (none: plan.h and fsw.h are documented in full, issue 16 item 7).
+PENDING: set[str] = set()
 
 
 def _sources() -> list[Path]:

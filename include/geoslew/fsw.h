@@ -99,18 +99,22 @@
 #include "geoslew/spin.h"
 #include "geoslew/track.h"
 
+/** Controller of a manoeuvre (gs_fsw_cmd_t.controller; see the file comment and
+ *  docs/derivations.md §7). */
 typedef enum {
-    GS_FSW_CTRL_QF = 0,
-    GS_FSW_CTRL_NATURAL = 1,
-    GS_FSW_CTRL_SPIN = 2,
-    GS_FSW_CTRL_PURESPIN = 3
+    GS_FSW_CTRL_QF = 0,        /**< quaternion feedback to q_f, no planning (gains k_*_qf) */
+    GS_FSW_CTRL_NATURAL = 1,   /**< least-energy natural motion planned onboard (gs_plan_natural), tracked */
+    GS_FSW_CTRL_SPIN = 2,      /**< least-effort spin-repointing plan (gs_plan_spin, GS_PLAN_COST_EFFORT), tracked */
+    GS_FSW_CTRL_PURESPIN = 3   /**< pure-spin benchmark (Lemma 7): constant body rate, closed form, no planner work */
 } gs_fsw_ctrl_t;
 
+/** What follows the arrival at t = T - tau (gs_fsw_cmd_t.end). */
 typedef enum {
     GS_FSW_END_REST = 0,   /**< stop at the target */
     GS_FSW_END_SPIN = 1    /**< pure spin about body x at spin_v (spin and pure-spin controllers) */
 } gs_fsw_end_t;
 
+/** Phase of the flight module (gs_fsw_out_t.phase); the gains follow the phase. */
 typedef enum {
     GS_FSW_PHASE_IDLE = 0,     /**< no manoeuvre commanded: zero torque (rate-limited) */
     GS_FSW_PHASE_QF = 1,       /**< quaternion feedback to q_f */
@@ -120,8 +124,10 @@ typedef enum {
     GS_FSW_PHASE_PLAN = 5      /**< planning: holding the command-time motion, t < plan_reserve */
 } gs_fsw_phase_t;
 
+/** Why the module fell back to quaternion feedback (gs_fsw_out_t.fallback; the planner
+ *  or stepper status is in gs_fsw_out_t.plan_status). */
 typedef enum {
-    GS_FSW_FALLBACK_NONE = 0,
+    GS_FSW_FALLBACK_NONE = 0,      /**< no fallback */
     GS_FSW_FALLBACK_PLAN = 1,      /**< the onboard planner returned an error */
     GS_FSW_FALLBACK_LIMITS = 2,    /**< the plan exceeds the actuator limits */
     GS_FSW_FALLBACK_TRACKING = 3,  /**< tracking error beyond track_err_max */
@@ -157,12 +163,16 @@ typedef enum {
 /** Largest accepted cfg.plan_budget [work units]. */
 #define GS_FSW_PLAN_BUDGET_MAX 4096u
 
+/** Flight-module configuration (gs_fsw_init validates and copies it). Rates in body axes;
+ *  the gains enter the tracking law of docs/derivations.md §7. */
 typedef struct {
     gs_real_t J[3];          /**< principal inertias for the gains K = k J [kg m^2] */
     gs_real_t J_plan[3];     /**< inertias the planner assumes [kg m^2]; all 0: use J */
     gs_real_t dt;            /**< control period [s], 0 < dt <= 10 */
-    gs_real_t k_w_qf, k_q_qf;        /**< quaternion-feedback gains [1/s, 1/s^2] */
-    gs_real_t k_w_track, k_q_track;  /**< tracking and hold gains [1/s, 1/s^2] */
+    gs_real_t k_w_qf;        /**< quaternion-feedback rate gain [1/s] (torque k_w J (w_d - w)) */
+    gs_real_t k_q_qf;        /**< quaternion-feedback attitude gain [1/s^2] */
+    gs_real_t k_w_track;     /**< tracking and hold rate gain [1/s] (PLAN, TRACK, HOLD, SPIN phases) */
+    gs_real_t k_q_track;     /**< tracking and hold attitude gain [1/s^2] */
     gs_real_t u_max;         /**< per-axis wheel torque limit [N m] */
     gs_real_t du_max;        /**< per-axis torque-rate limit [N m/s] */
     gs_real_t h_max;         /**< per-axis wheel momentum limit [N m s] */
@@ -170,7 +180,8 @@ typedef struct {
     gs_real_t tau;           /**< stabilisation time before T [s], >= 0 */
     gs_real_t spinup_frac;   /**< largest spin-up time as a fraction of T - tau, (0, 1] */
     gs_real_t track_err_max; /**< tracking-error fallback threshold [rad]; 0 disables */
-    gs_real_t coast_off, coast_on;   /**< coast thresholds on |w - w_d| [rad/s] (track phase only); 0 disables */
+    gs_real_t coast_off;     /**< coast threshold on |w - w_d| [rad/s]: the torque goes off below it (TRACK phase only); 0 disables */
+    gs_real_t coast_on;      /**< coast threshold on |w - w_d| [rad/s]: the torque comes back on above it */
     gs_real_t k_desat;       /**< desaturation gain [1/s]; 0 disables */
     gs_real_t dipole_max;    /**< per-axis magnetorquer dipole limit [A m^2] */
     gs_real_t h_wd[3];       /**< desired wheel momentum [N m s, body] */
@@ -179,6 +190,7 @@ typedef struct {
     uint32_t plan_budget;    /**< planning work units per step, <= GS_FSW_PLAN_BUDGET_MAX; 0: GS_FSW_PLAN_BUDGET_DEFAULT */
 } gs_fsw_cfg_t;
 
+/** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
 typedef struct {
     int32_t controller;      /**< gs_fsw_ctrl_t */
     int32_t end;             /**< gs_fsw_end_t */
@@ -192,6 +204,7 @@ typedef struct {
                                   must be ready by then, its arrival is T - tau - plan_reserve) */
 } gs_fsw_cmd_t;
 
+/** Sensor inputs of one control step (read only; see gs_fsw_step for the checks). */
 typedef struct {
     uint32_t t_ms;           /**< time stamp [ms], monotonic (wraps) */
     gs_real_t q[4];          /**< attitude estimate, body -> inertial */
@@ -202,6 +215,7 @@ typedef struct {
     gs_real_t w_oi_I[3];     /**< orbit-frame rate [rad/s, inertial] (checked when orbital_frame) */
 } gs_fsw_in_t;
 
+/** Outputs of one control step: commands, references and telemetry (all finite on GS_OK). */
 typedef struct {
     gs_real_t torque[3];     /**< wheel torque command on the body [N m, body], limited */
     gs_real_t dipole[3];     /**< magnetorquer dipole [A m^2, body] */
@@ -225,49 +239,66 @@ typedef struct {
 
 /** Flight-module instance: caller-owned, all state inside (fields private). */
 typedef struct {
-    gs_fsw_cfg_t cfg;
-    gs_track_t track;
-    gs_fsw_cmd_t cmd;
-    int32_t cmd_pending;
-    int32_t phase, fallback, plan_status;
+    gs_fsw_cfg_t cfg;        /**< validated configuration (plan_budget 0 replaced by GS_FSW_PLAN_BUDGET_DEFAULT) */
+    gs_track_t track;        /**< the tracking law (docs/derivations.md §7), gains set by the phase */
+    gs_fsw_cmd_t cmd;        /**< the latched command (axis normalised) */
+    int32_t cmd_pending;     /**< nonzero: a command waits for the next good step to start it */
+    int32_t phase;           /**< gs_fsw_phase_t */
+    int32_t fallback;        /**< gs_fsw_fallback_t of the current manoeuvre */
+    int32_t plan_status;     /**< gs_status_t of the onboard plan (GS_PENDING while planning) */
     gs_real_t q_goal[4];     /**< target of HOLD/SPIN/QF: q_f, or the plan's q_T for an axis target */
     gs_coning_t ref;         /**< the reference flown in TRACK */
     gs_coning_t hold;        /**< the command-time motion flown in PLAN */
     gs_real_t q_start[4];    /**< start of the planned reference: the hold at t_ref */
     gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
-    int32_t st_sync;
+    int32_t st_sync;         /**< nonzero while st is synchronised with the clock; 0 re-anchors it on a direct evaluation */
     gs_real_t t_ref;         /**< start of the planned reference: the command's plan_reserve [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
     gs_real_t T_a;           /**< arrival of the reference after its start [s] */
-    uint32_t plan_cycles;
+    uint32_t plan_cycles;    /**< steps that resumed the planner on the current manoeuvre */
     int32_t planning;        /**< planning sub-step due next (fsw.c GS_FSW_PLANNING_*), 0 when none */
     int32_t plan_ok;         /**< actuator-limit verdict of the reference built from the plan */
     gs_real_t plan_miss;     /**< the planner's reported miss of that plan [rad] */
     int32_t plan_begun;      /**< nonzero when the current manoeuvre began the planner */
-    uint32_t t0_ms, t_prev_ms;
-    int32_t have_prev;
-    uint32_t d_nom_lo, d_nom_hi;  /**< gaps [ms] the timing check takes as one nominal period */
-    gs_real_t q_d[4], w_d[3];
-    gs_real_t u[3];
-    uint32_t missed, faults;
-    uint32_t magic;
+    uint32_t t0_ms;          /**< time stamp of the step that started the manoeuvre [ms] */
+    uint32_t t_prev_ms;      /**< time stamp of the last accepted step [ms] */
+    int32_t have_prev;       /**< nonzero once a step has been accepted since init/reset */
+    uint32_t d_nom_lo;       /**< shortest gap [ms] the timing check takes as one nominal period */
+    uint32_t d_nom_hi;       /**< longest gap [ms] the timing check takes as one nominal period */
+    gs_real_t q_d[4];        /**< last good attitude reference (held by the safe output) */
+    gs_real_t w_d[3];        /**< last good rate reference [rad/s, body] (held by the safe output) */
+    gs_real_t u[3];          /**< last torque command [N m, body] (the safe output ramps it to zero) */
+    uint32_t missed;         /**< missed cycles counted since reset */
+    uint32_t faults;         /**< non-OK steps since reset */
+    uint32_t magic;          /**< set by a successful gs_fsw_init */
     gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
 } gs_fsw_t;
 
-/** Validate and copy cfg, then reset.
- *  @param fsw  instance (caller-owned)
- *  @param cfg  configuration (units in gs_fsw_cfg_t)
- *  @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_INERTIA, GS_ERR_DT (dt outside
- *  (0, 10]), GS_ERR_RANGE (a limit or gain out of range, plan_budget above
- *  GS_FSW_PLAN_BUDGET_MAX),
- *  GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
+/** Validate and copy cfg, then reset (docs/derivations.md §7).
+ *  @param fsw  instance (caller-owned; written on GS_OK)
+ *  @param cfg  configuration (units in gs_fsw_cfg_t); copied, may be reused or freed after the call
+ *  @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE (any non-finite field); GS_ERR_INERTIA (J not
+ *          positive, a negative J_plan component, or J_plan neither all zero nor all positive);
+ *          GS_ERR_DT (dt outside (0, 10]); GS_ERR_RANGE (a gain or limit out of range, h_max or
+ *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat or dipole_max negative,
+ *          k_desat > 0 with dipole_max 0, spinup_frac outside (0, 1], plan_budget above
+ *          GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 
-/** Back to IDLE: no command, zero torque memory, clock and counters cleared. */
+/** Back to IDLE: no command, zero torque memory, clock and counters cleared (the
+ *  configuration is kept).
+ *  @param fsw  an initialised instance
+ *  @return GS_OK; GS_ERR_NULL; GS_ERR_NOT_INIT for an instance gs_fsw_init never accepted
+ *          (then *fsw is unchanged). */
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
 
 /** Latch a manoeuvre; the next good step starts planning it from the measured state and
- *  starts the clock. GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
+ *  starts the clock (timeline in the file comment; docs/derivations.md §6 and §7).
+ *  @param fsw  an initialised instance
+ *  @param cmd  the command (units and frames in gs_fsw_cmd_t); copied, q_f and axis
+ *              normalised; a later command replaces a pending one
+ *  @return GS_OK (latched); GS_ERR_NULL; GS_ERR_NOT_INIT; on error the instance is unchanged:
+ *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
  *  an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
@@ -277,8 +308,21 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  starts the manoeuvre: GS_FSW_FALLBACK_PLAN with plan_status GS_ERR_TIME. */
 gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd);
 
-/** One control cycle. Returns the step status (also in out->status); *out is always
- *  written when out is non-NULL, with the safe output on error (see the file comment). */
+/** One control cycle: timing check, sensor checks, at most one planning sub-step, phase
+ *  changes, reference, tracking law (docs/derivations.md §7), desaturation dipole (eq 5.50).
+ *  @param fsw  an initialised instance
+ *  @param in   sensor inputs (units and frames in gs_fsw_in_t); read only
+ *  @param out  outputs; always written when non-NULL (the safe output on error, zeros and
+ *              phase IDLE for GS_ERR_NULL with fsw NULL and for GS_ERR_NOT_INIT); must not
+ *              overlap *in or *fsw
+ *  @return the step status, also in out->status: GS_OK (every output finite); GS_ERR_NULL
+ *          (out or fsw NULL: nothing written when out is NULL; in NULL: safe output);
+ *          GS_ERR_NOT_INIT; GS_ERR_DT (time stamp repeated, early, backwards or gap above
+ *          (max_missed + 1.5) dt); GS_ERR_SENSOR (non-finite or non-unit q, |w_i| >
+ *          GS_RATE_MAX, non-finite h_w or b_B with k_desat > 0, bad q_oi or w_oi_I with
+ *          orbital_frame); GS_ERR_RANGE (the rate reference w_d leaves +-GS_RATE_MAX);
+ *          GS_ERR_NONFINITE (a reference, torque or output would not be finite). Planner
+ *          errors are not step errors: they are reported in out->fallback and out->plan_status. */
 gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out);
 
 #endif /* GEOSLEW_FSW_H */
