@@ -202,8 +202,8 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
  * T must reach the target within GS_PLAN_ANGLE_TOL (axis target: the body-x pointing error),
  * the rates must meet the bound, and every output must be finite; the result is written
  * into the planner only then. */
-/* q(T) of a set-up motion: the product form of gs_coning_eval (docs/derivations.md §6,
- * FORMULAS §2) with the two half-angle phases reduced by 2 pi first, the same attitude to
+/* q(T) of a set-up motion: the product form of gs_coning_eval (docs/derivations.md §2 and
+ * §6) with the two half-angle phases reduced by 2 pi first, the same attitude to
  * ~1e-7 rad in float at the cost of small-argument sines (the final check's phases reach
  * hundreds of rad, where the library's sin/cos take a slow path). */
 static gs_status_t plan_attitude_at_T(const plan_ctx_t *c, const gs_coning_t *m, gs_real_t q[4])
