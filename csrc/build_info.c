@@ -66,6 +66,12 @@ gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes)
         (uint32_t)sizeof(gs_se2_progress_t),
         (uint32_t)sizeof(gs_se2_search_t),
         (uint32_t)sizeof(gs_se2_planner_t),
+        (uint32_t)sizeof(gs_plan_progress_t),
+        (uint32_t)sizeof(gs_plan_problem_t),
+        (uint32_t)sizeof(gs_plan_bracket_t),
+        (uint32_t)sizeof(gs_plan_job_t),
+        (uint32_t)sizeof(gs_plan_driver_t),
+        (uint32_t)sizeof(gs_planner_t),
     };
     if (bytes == NULL) {
         return GS_ERR_NULL;

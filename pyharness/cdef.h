@@ -282,3 +282,9 @@ gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget);
 gs_status_t gs_planner_progress(const gs_planner_t *p, gs_plan_progress_t *out);
 gs_status_t gs_planner_result_natural(const gs_planner_t *p, gs_plan_natural_out_t *out);
 gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *out);
+
+/* ---- plan.h private structs (docs, issue 16 item 7): opaque, gs_sizeof / build_info.h only ---- */
+typedef struct { ...; } gs_plan_problem_t;
+typedef struct { ...; } gs_plan_bracket_t;
+typedef struct { ...; } gs_plan_job_t;
+typedef struct { ...; } gs_plan_driver_t;

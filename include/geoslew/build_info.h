@@ -65,8 +65,14 @@ typedef struct {
 #define GS_SIZEOF_SE2_PROGRESS 34     /**< gs_se2_progress_t */
 #define GS_SIZEOF_SE2_SEARCH 35       /**< gs_se2_search_t */
 #define GS_SIZEOF_SE2_PLANNER 36      /**< gs_se2_planner_t */
+#define GS_SIZEOF_PLAN_PROGRESS 37    /**< gs_plan_progress_t */
+#define GS_SIZEOF_PLAN_PROBLEM 38     /**< gs_plan_problem_t */
+#define GS_SIZEOF_PLAN_BRACKET 39     /**< gs_plan_bracket_t */
+#define GS_SIZEOF_PLAN_JOB 40         /**< gs_plan_job_t */
+#define GS_SIZEOF_PLAN_DRIVER 41      /**< gs_plan_driver_t */
+#define GS_SIZEOF_PLANNER 42          /**< gs_planner_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 36
+#define GS_SIZEOF_COUNT 42
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

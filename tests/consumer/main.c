@@ -65,6 +65,12 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_SE2_PROGRESS, gs_se2_progress_t),
     E(GS_SIZEOF_SE2_SEARCH, gs_se2_search_t),
     E(GS_SIZEOF_SE2_PLANNER, gs_se2_planner_t),
+    E(GS_SIZEOF_PLAN_PROGRESS, gs_plan_progress_t),
+    E(GS_SIZEOF_PLAN_PROBLEM, gs_plan_problem_t),
+    E(GS_SIZEOF_PLAN_BRACKET, gs_plan_bracket_t),
+    E(GS_SIZEOF_PLAN_JOB, gs_plan_job_t),
+    E(GS_SIZEOF_PLAN_DRIVER, gs_plan_driver_t),
+    E(GS_SIZEOF_PLANNER, gs_planner_t),
 };
 
 int main(void)
