@@ -169,7 +169,7 @@ typedef struct {
     gs_real_t J[3];          /**< principal inertias for the gains K = k J [kg m^2] */
     gs_real_t J_plan[3];     /**< inertias the planner assumes [kg m^2]; all 0: use J */
     gs_real_t dt;            /**< control period [s], 0 < dt <= 10 */
-    gs_real_t k_w_qf;        /**< quaternion-feedback rate gain [1/s] (torque k_w J (w_d - w)) */
+    gs_real_t k_w_qf;        /**< quaternion-feedback rate gain [1/s] (u = -k_w J (w - w_d) - k_q J q_e,vec) */
     gs_real_t k_q_qf;        /**< quaternion-feedback attitude gain [1/s^2] */
     gs_real_t k_w_track;     /**< tracking and hold rate gain [1/s] (PLAN, TRACK, HOLD, SPIN phases) */
     gs_real_t k_q_track;     /**< tracking and hold attitude gain [1/s^2] */
@@ -180,8 +180,8 @@ typedef struct {
     gs_real_t tau;           /**< stabilisation time before T [s], >= 0 */
     gs_real_t spinup_frac;   /**< largest spin-up time as a fraction of T - tau, (0, 1] */
     gs_real_t track_err_max; /**< tracking-error fallback threshold [rad]; 0 disables */
-    gs_real_t coast_off;     /**< coast threshold on |w - w_d| [rad/s]: the torque goes off below it (TRACK phase only); 0 disables */
-    gs_real_t coast_on;      /**< coast threshold on |w - w_d| [rad/s]: the torque comes back on above it */
+    gs_real_t coast_off;     /**< coast threshold on |w - w_d| [rad/s]: the torque goes off below it (TRACK phase only); 0 disables coasting */
+    gs_real_t coast_on;      /**< coast threshold on |w - w_d| [rad/s]: the torque comes back on above it (track.h: >= coast_off) */
     gs_real_t k_desat;       /**< desaturation gain [1/s]; 0 disables */
     gs_real_t dipole_max;    /**< per-axis magnetorquer dipole limit [A m^2] */
     gs_real_t h_wd[3];       /**< desired wheel momentum [N m s, body] */
@@ -261,7 +261,7 @@ typedef struct {
     gs_real_t plan_miss;     /**< the planner's reported miss of that plan [rad] */
     int32_t plan_begun;      /**< nonzero when the current manoeuvre began the planner */
     uint32_t t0_ms;          /**< time stamp of the step that started the manoeuvre [ms] */
-    uint32_t t_prev_ms;      /**< time stamp of the last accepted step [ms] */
+    uint32_t t_prev_ms;      /**< time stamp of the last accepted step, or of a too-long gap that re-synchronised the clock [ms] */
     int32_t have_prev;       /**< nonzero once a step has been accepted since init/reset */
     uint32_t d_nom_lo;       /**< shortest gap [ms] the timing check takes as one nominal period */
     uint32_t d_nom_hi;       /**< longest gap [ms] the timing check takes as one nominal period */

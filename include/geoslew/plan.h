@@ -94,7 +94,7 @@
  *  PIL: tests/test_pil_planner.py). */
 #define GS_PLAN_UNIT_INSN_M4F 1000u
 /** Bound on the instructions per work unit of one action on Cortex-M3 (worst measured 5,819,
- *  software floating point). */
+ *  no FPU). */
 #define GS_PLAN_UNIT_INSN_M3 6500u
 /** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
  *  GS_ERR_WORK_CAP. */
