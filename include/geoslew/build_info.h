@@ -66,8 +66,8 @@ typedef struct {
 #define GS_SIZEOF_SE2_SEARCH 35       /**< gs_se2_search_t */
 #define GS_SIZEOF_SE2_PLANNER 36      /**< gs_se2_planner_t */
 #define GS_SIZEOF_PLAN_PROGRESS 37    /**< gs_plan_progress_t */
-#define GS_SIZEOF_PLAN_BRACKET 38     /**< gs_plan_bracket_t */
-#define GS_SIZEOF_PLAN_PROBLEM 39     /**< gs_plan_problem_t */
+#define GS_SIZEOF_PLAN_PROBLEM 38     /**< gs_plan_problem_t */
+#define GS_SIZEOF_PLAN_BRACKET 39     /**< gs_plan_bracket_t */
 #define GS_SIZEOF_PLAN_JOB 40         /**< gs_plan_job_t */
 #define GS_SIZEOF_PLAN_DRIVER 41      /**< gs_plan_driver_t */
 #define GS_SIZEOF_PLANNER 42          /**< gs_planner_t */
