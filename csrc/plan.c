@@ -221,6 +221,72 @@ static gs_status_t plan_attitude_at_T(const plan_ctx_t *c, const gs_coning_t *m,
     return gs_all_finite(q, 4u) ? GS_OK : GS_ERR_NONFINITE;
 }
 
+/* |(x, y, z)| scaled by its largest component first: no square underflows or overflows
+ * (the rate bound of the final check holds for the reported rates at any scale). */
+static gs_real_t plan_norm_scaled(gs_real_t x, gs_real_t y, gs_real_t z)
+{
+    const gs_real_t m = gs_max(gs_fabs(x), gs_max(gs_fabs(y), gs_fabs(z)));
+    gs_real_t u, v, w;
+    if (!(m > GS_R(0.0))) { return m; }   /* 0 (or NaN, which fails every bound) */
+    u = x / m; v = y / m; w = z / m;
+    return m * gs_sqrt(u * u + v * v + w * w);
+}
+
+/* The reported plan (docs/derivations.md §6), computed at D_FINISH: natural w0 = [(Js/J1) a_x,
+ * a_y, a_z] into d->pa, spin (v, zeta, psi, beta) into d->pa[0..2] = (zeta, psi, beta) and
+ * d->pb0 = v; and the motion of exactly these numbers, as gs_natural_init and gs_spin_init
+ * set it up, into the idle job's j->tp (rate vector a) and j->h (spin rate b), which the final
+ * check flies (so an output that underflowed or lost its value is caught). */
+static void plan_report_rates(const plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
+{
+    if (c->kind == PLAN_NATURAL) {
+        d->pa[0] = (c->J[1] / c->J[0]) * c->best_a[0];
+        d->pa[1] = c->best_a[1];
+        d->pa[2] = c->best_a[2];
+        d->pb0 = GS_R(0.0);
+        j->tp[0] = (c->J[0] / c->J[1]) * d->pa[0];
+        j->tp[1] = d->pa[1];
+        j->tp[2] = d->pa[2];
+        j->h = d->pa[0] * ((c->J[1] - c->J[0]) / c->J[1]);
+    } else {
+        gs_real_t sb, cb;
+        d->pa[0] = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
+        d->pa[1] = -c->best_a[0];
+        d->pa[2] = gs_atan2(c->best_a[1], c->best_a[2]);
+        d->pb0 = c->best_b0;
+        if (!(d->pa[0] > GS_R(0.0))) {
+            /* zeta underflowed (or is 0): scaled, as plan_norm_scaled */
+            d->pa[0] = plan_norm_scaled(GS_R(0.0), c->best_a[1], c->best_a[2]);
+        }
+        gs_sincos(d->pa[2], &sb, &cb);
+        j->tp[0] = -d->pa[1];
+        j->tp[1] = d->pa[0] * sb;
+        j->tp[2] = d->pa[0] * cb;
+        j->h = d->pb0 + d->pa[1];
+    }
+}
+
+/* The forward model of the reported plan (plan_report_rates). */
+static gs_status_t plan_report_motion(const plan_ctx_t *c, const gs_plan_job_t *j, gs_coning_t *mot)
+{
+    gs_copy(j->tp, mot->a, 3u);
+    mot->b = j->h;
+    gs_copy(c->qi, mot->q_i, 4u);
+    return gs_coning_setup(mot);
+}
+
+/* The rate bound on the reported rates, exact up to rounding (4 eps): natural |w0| <= w_max;
+ * spin sqrt(v^2 + zeta^2) <= w_max and |psi| <= psi_max. */
+static int32_t plan_report_bound_ok(const plan_ctx_t *c, const gs_plan_driver_t *d)
+{
+    const gs_real_t slack = GS_R(1.0) + GS_R(4.0) * PLAN_EPS;
+    if (c->kind == PLAN_NATURAL) {
+        return (plan_norm_scaled(d->pa[0], d->pa[1], d->pa[2]) <= c->w_max * slack) ? 1 : 0;
+    }
+    return (plan_norm_scaled(d->pb0, d->pa[0], GS_R(0.0)) <= c->w_max * slack &&
+            gs_fabs(d->pa[1]) <= c->psi_max * slack) ? 1 : 0;
+}
+
 static gs_status_t plan_check_forward(gs_planner_t *p)
 {
     const plan_ctx_t *c = &p->pb;
@@ -246,14 +312,12 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
     const gs_plan_driver_t *d = &p->drv;
     if (c->kind == PLAN_NATURAL) {
         gs_plan_natural_out_t o;
-        o.w0[0] = c->J[1] * c->best_a[0] / c->J[0];
-        o.w0[1] = c->best_a[1];
-        o.w0[2] = c->best_a[2];
+        gs_copy(d->pa, o.w0, 3u);   /* the reported rates the final check flew */
         gs_copy(d->qT, o.q_T, 4u);
         o.angle_error = d->err;
         o.energy = c->best_cost;
         o.cone_margin = c->best_margin;
-        o.roots_found = c->roots;
+        o.roots_found = (c->roots > 0u) ? c->roots : 1u;   /* plan.h: >= 1 on GS_OK */
         o.iterations = c->iters;
         o.evaluations = c->evals;
         o.branch = c->best_n;
@@ -265,16 +329,16 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
     } else {
         gs_plan_spin_out_t o;
         const gs_real_t F2 = d->pcost;   /* D_CHECK_F2 */
-        o.v = c->best_b0;
-        o.zeta = gs_sqrt(c->best_a[1] * c->best_a[1] + c->best_a[2] * c->best_a[2]);
-        o.psi = -c->best_a[0];
-        o.beta = gs_atan2(c->best_a[1], c->best_a[2]);
+        o.v = d->pb0;          /* the reported parameters the final check flew */
+        o.zeta = d->pa[0];
+        o.psi = d->pa[1];
+        o.beta = d->pa[2];
         gs_copy(d->qT, o.q_T, 4u);
         o.angle_error = d->err;
         o.F2 = F2;
         o.effort = plan_effort(c, c->best_a, c->best_b0, F2);
         o.cone_margin = c->best_margin;
-        o.roots_found = c->roots;
+        o.roots_found = (c->roots > 0u) ? c->roots : 1u;   /* plan.h: >= 1 on GS_OK */
         o.iterations = c->iters;
         o.evaluations = c->evals;
         o.branch = c->best_n;
@@ -1087,11 +1151,12 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             p->status = (int32_t)((c->roots > 0u) ? GS_ERR_NO_FEASIBLE_PLAN : GS_ERR_RATE_LIMIT);
             return U1;
         }
+        plan_report_rates(c, d, j);   /* the outputs as they will be reported */
         d->step = D_CHECK;
         return U1;
     case D_CHECK:
-        /* the forward model of the chosen plan, set up (the job is idle: its motion is free) */
-        if (plan_motion(c, c->best_a, c->best_b0, &j->mot) != GS_OK) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        /* the forward model of the reported plan, set up (the job is idle: its motion is free) */
+        if (plan_report_motion(c, j, &j->mot) != GS_OK) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
         else { d->step = D_CHECK_EVAL; }
         return PLAN_U_SCALAR;
     case D_CHECK_EVAL: {
@@ -1101,8 +1166,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         return GS_PLAN_UNITS_FORWARD - 1u;
     }
     case D_CHECK_COST:
-        /* the rate bound, re-checked on the final rates */
-        if (!plan_bound_ok(c, c->best_a, c->best_b0)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        /* the rate bound, re-checked on the reported rates (scaled: exact at any scale) */
+        if (!plan_bound_ok(c, c->best_a, c->best_b0) || !plan_report_bound_ok(c, d)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
         else { d->step = D_CHECK_F2; }
         return PLAN_U_SCALAR;
     case D_CHECK_F2:
@@ -1116,13 +1181,17 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
 }
 /* ---- set-up and validation ---------------------------------------------------- */
 
+/* v / |v|, scaled by its largest component first (plan.h): no square overflows (1e222 in
+ * double, 2^127 in float) or underflows (2^-121 in float); GS_ERR_ZERO_NORM only for v = 0. */
 static gs_status_t plan_unit3(const gs_real_t v[3], gs_real_t o[3])
 {
-    gs_real_t n;
+    gs_real_t m, w[3], n;
     if (!gs_all_finite(v, 3u)) { return GS_ERR_NONFINITE; }
-    n = gsv_norm(v);
-    if (!(n > GS_R(1.0e-12))) { return GS_ERR_ZERO_NORM; }
-    o[0] = v[0] / n; o[1] = v[1] / n; o[2] = v[2] / n;
+    m = gs_max(gs_fabs(v[0]), gs_max(gs_fabs(v[1]), gs_fabs(v[2])));
+    if (!(m > GS_R(0.0))) { return GS_ERR_ZERO_NORM; }
+    w[0] = v[0] / m; w[1] = v[1] / m; w[2] = v[2] / m;   /* largest |component| exactly 1 */
+    n = gsv_norm(w);                                     /* in [1, sqrt 3] */
+    o[0] = w[0] / n; o[1] = w[1] / n; o[2] = w[2] / n;
     return GS_OK;
 }
 
@@ -1137,7 +1206,7 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     st = gsq_check_unit(qf, c->qf);
     if (st != GS_OK) { return st; }
     if (!(T > GS_R(0.0))) { return GS_ERR_TIME; }
-    if (!(w_max > GS_R(0.0)) || w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
+    if (!(w_max >= GS_PLAN_W_MAX_MIN) || w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
     c->cone.kind = cone->kind;
     if (cone->kind != GS_CONE_NONE) {
         if (cone->kind != GS_CONE_KEEP_OUT && cone->kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }

@@ -21,6 +21,10 @@ FUZZ_CFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -Iinclude -I$
 FUZZ_DEF_float :=
 FUZZ_DEF_soft := -DGS_SOFT_KERNELS
 FUZZ_DEF_double := -DGS_REAL_DOUBLE
+# geoslew/config.h of each configuration (pyharness/_config_h.py renders it as CMake does)
+FUZZ_CFG_float :=
+FUZZ_CFG_soft := --soft
+FUZZ_CFG_double := --double
 FUZZ_LIB_SRC := $(wildcard csrc/*.c)
 FUZZ_HDRS := $(wildcard csrc/*.h include/geoslew/*.h $(FUZZ_SRC)/*.h)
 FUZZ_STAMP := $(BUILD)/fuzz-clang.ok
@@ -35,12 +39,15 @@ fuzz-clang: $(FUZZ_STAMP)
 
 # one object set of the library per configuration, then one binary per harness
 define FUZZ_CONFIG_RULES
-$(FUZZ_OUT)-$(1)/lib/%.o: csrc/%.c $(FUZZ_HDRS) | $(FUZZ_STAMP)
-	@mkdir -p $$(dir $$@)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer-no-link -c $$< -o $$@
+$(FUZZ_OUT)-$(1)/include/geoslew/config.h: cmake/geoslew_config.h.in pyharness/_config_h.py CMakeLists.txt
+	python3 pyharness/_config_h.py $(FUZZ_OUT)-$(1)/include $(FUZZ_CFG_$(1))
 
-$(FUZZ_OUT)-$(1)/fuzz_%: $(FUZZ_SRC)/fuzz_%.c $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) $(FUZZ_HDRS)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer $$< $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) -lm -o $$@
+$(FUZZ_OUT)-$(1)/lib/%.o: csrc/%.c $(FUZZ_HDRS) $(FUZZ_OUT)-$(1)/include/geoslew/config.h | $(FUZZ_STAMP)
+	@mkdir -p $$(dir $$@)
+	$(FUZZ_CC) -I$(FUZZ_OUT)-$(1)/include $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer-no-link -c $$< -o $$@
+
+$(FUZZ_OUT)-$(1)/fuzz_%: $(FUZZ_SRC)/fuzz_%.c $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) $(FUZZ_HDRS) $(FUZZ_OUT)-$(1)/include/geoslew/config.h
+	$(FUZZ_CC) -I$(FUZZ_OUT)-$(1)/include $(FUZZ_CFLAGS) $(FUZZ_DEF_$(1)) -fsanitize=fuzzer $$< $(patsubst csrc/%.c,$(FUZZ_OUT)-$(1)/lib/%.o,$(FUZZ_LIB_SRC)) -lm -o $$@
 endef
 $(foreach c,$(FUZZ_CONFIGS),$(eval $(call FUZZ_CONFIG_RULES,$(c))))
 

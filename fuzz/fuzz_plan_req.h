@@ -57,9 +57,7 @@ static void check_natural(const gs_plan_natural_req_t *r, const gs_plan_natural_
     FZ_CHECK(fz_finite(o->energy) && o->energy >= 0, "energy %g", (double)o->energy);
     FZ_CHECK(fz_finite(o->cone_margin), "cone margin %g", (double)o->cone_margin);
     if (r->cone.kind != 0) { FZ_CHECK(o->cone_margin >= 0, "GS_OK plan violates the cone: margin %g", (double)o->cone_margin); }
-    /* roots_found counts the roots of h_n; the rest plan (w0 = 0, q_i = +-q_f) is found
-     * without one and reported with 0 (noted to the planning engineer) */
-    if (!(o->w0[0] == 0 && o->w0[1] == 0 && o->w0[2] == 0))
+    /* plan.h: roots_found >= 1 on GS_OK (the rest plan, w0 = 0 and q_i = +-q_f, counts 1) */
     FZ_CHECK(o->roots_found >= 1u, "GS_OK with no root (T %a w_max %a, q_i %a %a %a %a, q_f %a %a %a %a)", (double)r->T, (double)r->w_max,
              (double)r->q_i[0], (double)r->q_i[1], (double)r->q_i[2], (double)r->q_i[3], (double)r->q_f[0], (double)r->q_f[1], (double)r->q_f[2], (double)r->q_f[3]);
     {
@@ -116,8 +114,7 @@ static void check_spin(const gs_plan_spin_req_t *r, const gs_plan_spin_out_t *o)
     FZ_CHECK(fz_finite(o->F2) && o->F2 >= 0 && fz_finite(o->effort) && o->effort >= 0, "F2 %g effort %g", (double)o->F2, (double)o->effort);
     FZ_CHECK(fz_finite(o->cone_margin), "cone margin");
     if (r->cone.kind != 0) { FZ_CHECK(o->cone_margin >= 0, "GS_OK spin plan violates the cone: margin %g", (double)o->cone_margin); }
-    /* the pure spin about body x (zeta = psi = 0) is found without a root of h_n */
-    if (!(o->zeta == 0 && o->psi == 0))
+    /* plan.h: roots_found >= 1 on GS_OK (the pure spin about body x counts 1) */
     FZ_CHECK(o->roots_found >= 1u, "GS_OK with no root (T %a w_max %a, q_i %a %a %a %a, q_f %a %a %a %a)", (double)r->T, (double)r->w_max,
              (double)r->q_i[0], (double)r->q_i[1], (double)r->q_i[2], (double)r->q_i[3], (double)r->q_f[0], (double)r->q_f[1], (double)r->q_f[2], (double)r->q_f[3]);
     {

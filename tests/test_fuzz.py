@@ -31,16 +31,6 @@ ENV = dict(os.environ, UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1",
            ASAN_OPTIONS="abort_on_error=1:detect_leaks=0")
 
 
-#: Invariant messages of findings the fuzzers report in code other branches own (plan.c,
-#: being rewritten on branch plan: report only), by harness. A smoke run that reaches one
-#: of them after a clean corpus replay is an expected failure (xfail) until it is fixed;
-#: the replay itself must always pass.
-OPEN_FINDINGS: dict[str, tuple[str, ...]] = {
-    "plan": ("GS_OK axis plan misses the axis", "GS_OK natural plan misses q_f", "> w_max"),
-    "planner": ("GS_OK axis plan misses the axis", "GS_OK natural plan misses q_f", "> w_max"),
-}
-
-
 def binary(config: str, harness: str) -> Path:
     return ROOT / "build" / f"fuzz-{config}" / f"fuzz_{harness}"
 
@@ -72,11 +62,6 @@ def test_fuzz_corpus_replay_and_smoke(harness: str, config: str, tmp_path: Path)
     p = run([str(binary(config, harness)), f"-max_total_time={SMOKE_SECONDS}", "-max_len=512", "-timeout=25",
              f"-artifact_prefix={tmp_path}/", str(new), str(corpus)], tmp_path, timeout=180)
     inited = "INITED" in p.stderr
-    if p.returncode != 0 and inited and any(sig in p.stderr for sig in OPEN_FINDINGS.get(harness, ())):
-        # the corpus replayed clean; the smoke run's mutations reached a finding reported
-        # to its owner and not fixed yet (fuzz/README.md, "Open findings")
-        pytest.xfail(f"open finding in fuzz_{harness} ({config}): "
-                     + next(line for line in p.stderr.splitlines() if "INVARIANT" in line or "runtime error" in line))
     assert p.returncode == 0, f"fuzz_{harness} ({config}) on fuzz/corpus/{harness}:\n{tail(p)}"
     assert inited and "Done" in p.stderr, tail(p)
     # every corpus input was read (libFuzzer reports the count it loaded)

@@ -200,3 +200,85 @@ def test_spherical_inertia_branch(build):
     assert r["angle_error_rad"] <= TOL[build]
     u = rq.log(qf)
     np.testing.assert_allclose(r["w0"], u / 100.0, rtol=1e-4, atol=1e-7)
+
+
+# ---- fuzzing findings in plan.c (fuzz/README.md, "Fixed findings"), on every host build ----
+
+_AX = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+_QF = np.array([math.cos(0.3), *(math.sin(0.3) * _AX)])   # 0.6 rad about _AX
+
+
+@ALL
+def test_fuzz_finding_tiny_w_max_is_a_range_error(build):
+    """Finding (fuzz_plan, float spin v free / soft natural): for w_max = 2.3e-38 (7.1e-30)
+    the squared rates of the bound underflowed to 0 <= 0, so GS_OK plans had |w| = 5e-27
+    (9.7e-30) above w_max. Now w_max < GS_PLAN_W_MAX_MIN = 1e-9 rad/s is GS_ERR_RANGE, and
+    at the limit the final check on the reported rates (scaled norm) holds."""
+    b = BUILDS[build]
+    assert _name(b, lambda: b.plan_spin([2.0, 3.14159265, 2.0], None, ID, 6.2e26, 2.35e-38, q_f=_QF)) == "GS_ERR_RANGE"
+    assert _name(b, lambda: b.plan_natural(1.0, 1.2, ID, _QF, 100.0, 7.05e-30)) == "GS_ERR_RANGE"
+    assert _name(b, lambda: b.plan_natural(1.0, 1.2, ID, _QF, 1e9, 0.99e-9)) == "GS_ERR_RANGE"
+    with pytest.raises(GeoslewError):
+        b.planner_natural(1.0, 1.2, ID, _QF, 100.0, 7.05e-30)
+    r = b.plan_natural(1.0, 1.2, ID, _QF, 1e9, 1e-9)   # w_max = GS_PLAN_W_MAX_MIN: accepted
+    assert np.linalg.norm(r["w0"]) <= 1e-9 * (1 + 1e-6)
+    q, _ = b.natural(1.0, 1.2, r["w0"], ID).eval(1e9)
+    assert rq.angle_between(np.asarray(q, float), _QF) <= 2 * TOL[build]
+
+
+@ALL
+def test_fuzz_finding_subnormal_inertia_reported_w0_reaches_q_f(build):
+    """Finding (fuzz_plan, float): J1 = Js = 2^-149 (subnormal in float32): w0[0] = Js a_x / J1
+    underflowed to 0, so the plan flown missed q_f by 0.70 rad while reporting 4e-8. Now the
+    reported w0 is (Js / J1) a_x and the final check flies the reported w0 as gs_natural_init
+    does, so the reported plan is the one checked."""
+    b = BUILDS[build]
+    J = 2.0 ** -149
+    r = b.plan_natural(J, J, ID, _QF, 87.3, 0.087)
+    assert r["roots_found"] >= 1 and r["angle_error_rad"] <= TOL[build]
+    q, _ = b.natural(J, J, r["w0"], ID).eval(87.3)
+    assert rq.angle_between(np.asarray(q, float), _QF) <= TOL[build] + 1e-6
+    np.testing.assert_allclose(r["w0"], 0.6 / 87.3 * _AX, rtol=1e-5)
+
+
+@ALL
+@pytest.mark.parametrize("scale", [2.0 ** 127, 2.0 ** -121, 1e222])
+def test_fuzz_finding_axis_target_huge_or_tiny_component(build, scale):
+    """Finding (fuzz_plan, double 1e222, float 2^127 / 2^-121): axis_R was normalised by a norm
+    whose square overflowed or underflowed, so the planner aimed at a zero axis and reported
+    GS_OK with error 0 while missing the axis by pi/2 or pi. Now it is scaled by its largest
+    component first; the pointing error of the plan as reported (flown by gs_spin) is checked."""
+    b = BUILDS[build]
+    if scale > 3e38 and build != "double":
+        pytest.skip("not a float32 number")
+    d = list(np.array([0.3, -0.5, 0.8]) * scale)
+    r = b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, axis=d)
+    ref = b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, axis=list(_AX))
+    assert r["angle_error_rad"] <= TOL[build] and r["roots_found"] >= 1
+    q, _ = b.spin(r["v"], r["zeta"], r["psi"], r["beta"], ID).eval(100.0)
+    bx = rq.rotate(np.asarray(q, float), [1.0, 0.0, 0.0])
+    assert math.acos(min(1.0, float(np.dot(bx, _AX)) / float(np.linalg.norm(bx)))) <= TOL[build] + 1e-6
+    assert abs(r["F2"] - ref["F2"]) <= 1e-4 * ref["F2"] + 1e-12
+
+
+@ALL
+def test_fuzz_finding_roots_found_at_least_one_on_gs_ok(build):
+    """Finding (fuzz_plan): roots_found was 0 on GS_OK plans that need no root of h_n (the rest
+    plan for q_i = q_f, input 0a2c810a; axial roots). plan.h: roots_found >= 1 on GS_OK, the
+    chosen plan being one exact solution; the one-shot and resumable results agree."""
+    b = BUILDS[build]
+    r = b.plan_natural(1.0, 1.2, _QF, _QF, 100.0, 0.05)
+    assert r["roots_found"] == 1 and np.all(r["w0"] == 0.0)
+    r = b.plan_natural(1.0, 1.2, _QF, -_QF, 100.0, 0.05)
+    assert r["roots_found"] >= 1
+    qx = [math.cos(0.25), math.sin(0.25), 0.0, 0.0]   # 0.5 rad about body x: axial roots
+    q1 = [math.cos(0.5), math.sin(0.5), 0.0, 0.0]     # T v = 1 rad about body x
+    assert b.plan_natural(1.0, 1.2, ID, qx, 100.0, 0.05)["roots_found"] >= 1
+    assert b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, q_f=q1)["roots_found"] >= 1
+    # the pure spin about body x (zeta = psi = 0): v free, and an axis target already met
+    for res in (b.plan_spin([1.0, 2.0, 2.0], None, ID, 100.0, 0.05, q_f=qx),
+                b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, axis=[1.0, 0.0, 0.0])):
+        assert res["zeta"] == 0.0 and res["psi"] == 0.0 and res["roots_found"] == 1
+    p = b.planner_natural(1.0, 1.2, _QF, _QF, 100.0, 0.05)
+    p.run(7)
+    assert p.result()["roots_found"] == 1

@@ -27,10 +27,18 @@
  * Work: the planner is resumable (gs_planner_begin_* / gs_planner_resume / gs_planner_result_*):
  * all state lives in a caller-owned gs_planner_t, work is counted in units (below) against a
  * hard cap per mode (GS_PLAN_CAP_*, GS_ERR_WORK_CAP when reached), and a resume call stops
- * after its budget. Every plan ends in a final check: the forward model re-evaluated at T
- * must reach the target within GS_PLAN_ANGLE_TOL (else GS_ERR_NO_CONVERGENCE), the rates must
- * meet the bound and every output must be finite. No heap, no recursion, no pointers into
- * caller memory kept between calls.
+ * after its budget. Every plan ends in a final check made on the outputs as reported (the
+ * natural w0, or the spin v, zeta, psi, beta, flown as gs_natural_init / gs_spin_init set them
+ * up): the forward model re-evaluated at T must reach the target within GS_PLAN_ANGLE_TOL
+ * (axis target: the body-x pointing error against the unit axis), the reported rates must meet
+ * the bound (|w| computed scaled by its largest component, so no square underflows: exact up
+ * to 4 eps of w_max) and every output must be finite; otherwise GS_ERR_NO_CONVERGENCE, never a
+ * wrong GS_OK. No heap, no recursion, no pointers into caller memory kept between calls.
+ *
+ * Scale limits (validated in floating point at begin): w_max >= GS_PLAN_W_MAX_MIN (else
+ * GS_ERR_RANGE: below it the squared rates of the search leave the normal range of float32);
+ * axis_R, the cone axis and boresight are normalised after scaling by their largest |component|,
+ * so any finite non-zero vector is accepted (1e222 in double, 2^127 or 2^-121 in float).
  */
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
@@ -51,6 +59,13 @@
 #define GS_PLAN_GN_MAX 4u
 #define GS_PLAN_CHECK_POINTS 128u
 #define GS_PLAN_CONTINUUM_GRID 96u
+/** Smallest accepted rate bound w_max [rad/s] (GS_ERR_RANGE below; about 2e-4 arcsec/s): its
+ *  square 1e-18 and those of the rates near the bound stay normal in float32. */
+#ifdef GS_REAL_DOUBLE
+#define GS_PLAN_W_MAX_MIN (1.0e-9)
+#else
+#define GS_PLAN_W_MAX_MIN (1.0e-9f)
+#endif
 
 /* ---- work accounting of the resumable planner (docs/derivations.md §6) ----
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
@@ -116,7 +131,7 @@ typedef struct {
     gs_real_t q_i[4];          /**< start attitude (unit) */
     gs_real_t q_f[4];          /**< target attitude (unit; q_f and -q_f are the same) */
     gs_real_t T;               /**< arrival time [s] (the manoeuvre's T - tau), > 0 */
-    gs_real_t w_max;           /**< bound on |w(0)| (2-norm) [rad/s], > 0 */
+    gs_real_t w_max;           /**< bound on |w(0)| (2-norm) [rad/s], GS_PLAN_W_MAX_MIN to GS_RATE_MAX */
     gs_cone_t cone;            /**< attitude constraint (kind GS_CONE_NONE for none) */
 } gs_plan_natural_req_t;
 
@@ -126,7 +141,9 @@ typedef struct {
     gs_real_t angle_error;     /**< angle between q_T and q_f [rad] */
     gs_real_t energy;          /**< kinetic energy 1/2 w.Jw [J] */
     gs_real_t cone_margin;     /**< worst angular margin to the cone over [0, T] [rad] (0 when unconstrained) */
-    uint32_t roots_found;      /**< exact roots found inside the rate bound */
+    uint32_t roots_found;      /**< exact solutions found inside the rate bound: the roots of h_n
+                                    the scan counted; >= 1 on GS_OK (the chosen plan is one: a rest
+                                    plan or an axial root, which the scan does not count, gives 1) */
     uint32_t iterations;       /**< refinement iterations (secant + Gauss-Newton) */
     uint32_t evaluations;      /**< scalar-equation plus forward-model evaluations */
     int32_t branch;            /**< logarithm branch n of the chosen root */
@@ -169,7 +186,9 @@ typedef struct {
     gs_real_t F2;              /**< integral of |N|^2 over [0, T] [N^2 m^2 s] */
     gs_real_t effort;          /**< the GS_PLAN_COST_EFFORT measure of the chosen plan [N m s] */
     gs_real_t cone_margin;     /**< worst angular margin to the cone [rad] */
-    uint32_t roots_found;      /**< exact roots (or continuum branches) inside the bounds */
+    uint32_t roots_found;      /**< exact roots (or continuum branches with a feasible member)
+                                    inside the bounds; >= 1 on GS_OK (as gs_plan_natural_out_t:
+                                    a pure spin about body x, an axial root, counts 1) */
     uint32_t iterations;
     uint32_t evaluations;
     int32_t branch;
@@ -342,12 +361,14 @@ gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *ou
  *  @param out  the plan, written only on GS_OK: w0 [rad/s, body], q_T, angle_error [rad], energy [J]
  *  @return GS_OK (final check met); GS_ERR_NULL; GS_ERR_NONFINITE / GS_ERR_NOT_UNIT /
  *          GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) / GS_ERR_ZERO_NORM (zero cone axis or
- *          boresight) / GS_ERR_RANGE (w_max <= 0 or > GS_RATE_MAX, unknown cone kind, half
+ *          boresight) / GS_ERR_RANGE (w_max < GS_PLAN_W_MAX_MIN or > GS_RATE_MAX, unknown cone kind, half
  *          angle outside (0, pi), w_max T needing more than GS_PLAN_GRID_MAX grid points,
  *          2 GS_PLAN_BRANCH_MAX + 1 branches or GS_PLAN_ROOTS_MAX roots) for bad input;
  *          GS_ERR_RATE_LIMIT when no exact root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when
  *          roots exist but none keeps the cone constraint; GS_ERR_NO_CONVERGENCE when the best
- *          root misses q_f by more than GS_PLAN_ANGLE_TOL; GS_ERR_WORK_CAP. */
+ *          root misses q_f by more than GS_PLAN_ANGLE_TOL, or the final check (on the outputs as
+ *          reported: the forward model of w0 as gs_natural_init flies it, the scaled rate
+ *          bound, finite outputs) fails; GS_ERR_WORK_CAP. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
 /** Least-F2 (or least-effort, req->cost) spin-repointing plan in one call (begin + resume up to
