@@ -232,7 +232,7 @@ static gs_real_t plan_norm_scaled(gs_real_t x, gs_real_t y, gs_real_t z)
     return m * gs_sqrt(u * u + v * v + w * w);
 }
 
-/* The reported plan (docs/derivations.md §6), computed at D_FINISH: natural w0 = [(Js/J1) a_x,
+/* The reported plan (docs/derivations.md §6), computed at D_FINISH: natural w0 = [a_x / (J1/Js),
  * a_y, a_z] into d->pa, spin (v, zeta, psi, beta) into d->pa[0..2] = (zeta, psi, beta) and
  * d->pb0 = v; and the motion of exactly these numbers, as gs_natural_init and gs_spin_init
  * set it up, into the idle job's j->tp (rate vector a) and j->h (spin rate b), which the final
@@ -240,11 +240,14 @@ static gs_real_t plan_norm_scaled(gs_real_t x, gs_real_t y, gs_real_t z)
 static void plan_report_rates(const plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
 {
     if (c->kind == PLAN_NATURAL) {
-        d->pa[0] = (c->J[1] / c->J[0]) * c->best_a[0];
+        /* r = J1 / Js in (0, 2] (Js / J1 may overflow); r = 0 with a_x != 0 gives a
+         * non-finite w0, refused by the output check */
+        const gs_real_t r = c->J[0] / c->J[1];
+        d->pa[0] = (c->best_a[0] == GS_R(0.0)) ? GS_R(0.0) : c->best_a[0] / r;
         d->pa[1] = c->best_a[1];
         d->pa[2] = c->best_a[2];
         d->pb0 = GS_R(0.0);
-        j->tp[0] = (c->J[0] / c->J[1]) * d->pa[0];
+        j->tp[0] = r * d->pa[0];
         j->tp[1] = d->pa[1];
         j->tp[2] = d->pa[2];
         j->h = d->pa[0] * ((c->J[1] - c->J[0]) / c->J[1]);
