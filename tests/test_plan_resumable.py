@@ -241,16 +241,17 @@ def test_fuzz_finding_subnormal_inertia_reported_w0_reaches_q_f(build):
     np.testing.assert_allclose(r["w0"], 0.6 / 87.3 * _AX, rtol=1e-5)
 
 
-@ALL
-@pytest.mark.parametrize("scale", [2.0 ** 127, 2.0 ** -121, 1e222])
+# every scale on the build whose gs_real_t holds it (1e222 is not a float32 number)
+AXIS_SCALES = [(bd, sc) for bd in BUILDS for sc in (2.0 ** 127, 2.0 ** -121, 1e222) if sc < 3e38 or bd == "double"]
+
+
+@pytest.mark.parametrize("build,scale", AXIS_SCALES)
 def test_fuzz_finding_axis_target_huge_or_tiny_component(build, scale):
     """Finding (fuzz_plan, double 1e222, float 2^127 / 2^-121): axis_R was normalised by a norm
     whose square overflowed or underflowed, so the planner aimed at a zero axis and reported
     GS_OK with error 0 while missing the axis by pi/2 or pi. Now it is scaled by its largest
     component first; the pointing error of the plan as reported (flown by gs_spin) is checked."""
     b = BUILDS[build]
-    if scale > 3e38 and build != "double":
-        pytest.skip("not a float32 number")
     d = list(np.array([0.3, -0.5, 0.8]) * scale)
     r = b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, axis=d)
     ref = b.plan_spin([1.0, 2.0, 2.0], 0.01, ID, 100.0, 0.05, axis=list(_AX))
