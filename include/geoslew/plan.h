@@ -133,7 +133,7 @@
 #define GS_PLAN_MODE_SPIN 2
 /** Planning mode: spin repointing to an axis target (continuum family, GS_PLAN_CAP_FAMILY). */
 #define GS_PLAN_MODE_FAMILY 3
-/** Planning mode: spin repointing with v free (continuum family, GS_PLAN_CAP_VFREE). */
+/** Planning mode: spin repointing with a free v: continuum family, GS_PLAN_CAP_VFREE. */
 #define GS_PLAN_MODE_VFREE 4
 
 /** Attitude constraint on a body boresight over the whole manoeuvre [0, T]. */
@@ -268,7 +268,7 @@ typedef struct {
     gs_real_t w_max;            /**< rate bound [rad/s] */
     gs_real_t psi_max;          /**< spin plans: bound on |psi| [rad/s] */
     int32_t effort;             /**< spin plans: minimise the effort measure instead of F2 */
-    int32_t v_free;             /**< nonzero: v is free (GS_PLAN_MODE_VFREE) */
+    int32_t v_free;             /**< nonzero: v is a free parameter, GS_PLAN_MODE_VFREE */
     int32_t axis_target;        /**< nonzero: axis target (GS_PLAN_MODE_FAMILY) */
     gs_real_t axis[3];          /**< axis target, unit, reference axes */
     gs_real_t w_start[3];       /**< body rate before the manoeuvre [rad/s] (effort measure) */
