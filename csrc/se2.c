@@ -71,11 +71,22 @@ static gs_status_t fe_eval(const fe_ctx_t *f, int32_t n, gs_real_t r, gs_real_t 
     return GS_OK;
 }
 
+/* (int32_t)q for a q the callers' range checks bound far inside the int32 range; a q outside
+ * +-2^30 (or NaN, which no validated input gives) saturates there, so the conversion is
+ * never undefined behaviour whatever the input. */
+static int32_t se2_trunc(gs_real_t q)
+{
+    const gs_real_t lim = GS_R(1073741824.0);
+    if (!(q < lim)) { return (q > GS_R(0.0)) ? (int32_t)1073741824 : (int32_t)-1073741824; }
+    if (!(q > -lim)) { return (int32_t)-1073741824; }
+    return (int32_t)q;
+}
+
 /* phi = n pi + r with |r| <= pi/2 (|phi| bounded by the callers' range checks). */
 static void split_pi(gs_real_t phi, int32_t *n, gs_real_t *r)
 {
     gs_real_t q = phi / GS_PI + GS_R(0.5);
-    int32_t k = (int32_t)q;
+    int32_t k = se2_trunc(q);
     if ((gs_real_t)k > q) { k -= 1; }
     *n = k;
     *r = (phi - (gs_real_t)k * SE2_PI_HI) - (gs_real_t)k * SE2_PI_LO;
@@ -499,7 +510,7 @@ static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t 
     s->R = X / Y;
     /* th0 = th mod 2 pi in (0, 2 pi]; thw = th wrapped to (-pi, pi] */
     q = th / GS_TWO_PI;
-    k = (int32_t)q;
+    k = se2_trunc(q);
     if ((gs_real_t)k > q) { k -= 1; }
     s->th0 = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
     if (!(s->th0 > GS_R(0.0))) { s->th0 += GS_TWO_PI; }
@@ -946,7 +957,7 @@ static void fixed_accept(gs_se2_planner_t *p, gs_real_t th_end)
     o.regime = M < GS_R(2.0) * H ? GS_SE2_CIRCULATING : GS_SE2_OSCILLATING;
     {
         gs_real_t q = (th_end - wrap_pi(p->req.theta)) / GS_TWO_PI;
-        o.branch = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
+        o.branch = se2_trunc(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
     }
     o.sv = 1; o.sr = 1; o.mp = GS_R(1.0);
     search_add(&p->s, &o);
