@@ -153,7 +153,8 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     if (!(cmd->T > GS_R(0.0)) || cmd->T > GS_FSW_TIME_MAX) { return GS_ERR_TIME; }
     if (!nonneg_finite(cmd->plan_reserve) || !(cmd->plan_reserve < cmd->T)) { return GS_ERR_RANGE; }
     if (cmd->controller != (int32_t)GS_FSW_CTRL_QF && cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN &&
+        cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET) {
         return GS_ERR_CONFIG;
     }
     if (cmd->end != (int32_t)GS_FSW_END_REST && cmd->end != (int32_t)GS_FSW_END_SPIN) { return GS_ERR_CONFIG; }
@@ -170,7 +171,10 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
         c.axis[0] = cmd->axis[0] * n; c.axis[1] = cmd->axis[1] * n; c.axis[2] = cmd->axis[2] * n;
     }
     if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET) {
+        return GS_ERR_CONFIG;
+    }
+    if (cmd->controller == (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->end != (int32_t)GS_FSW_END_SPIN) {
         return GS_ERR_CONFIG;
     }
     if ((cmd->controller == (int32_t)GS_FSW_CTRL_SPIN || cmd->end == (int32_t)GS_FSW_END_SPIN) &&
@@ -180,6 +184,14 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     fsw->cmd = c;
     fsw->cmd_pending = 1;
     return GS_OK;
+}
+
+/* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
+ * the SPIN phase (spin_end_ref: q_goal (x) exp(v (t - t_switch) e_x), w_d = v e_x) on the
+ * whole manoeuvre; closed form, no planner, no fallback. */
+static void start_spin_target(gs_fsw_t *fsw)
+{
+    set_phase(fsw, (int32_t)GS_FSW_PHASE_SPIN);
 }
 
 /* Latch the manoeuvre at the first good step after gs_fsw_command: the clock starts, and
@@ -198,6 +210,10 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
     gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF) {
         set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
+        return;
+    }
+    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPINTARGET) {
+        start_spin_target(fsw);
         return;
     }
     st = gsf_plan_setup(fsw, q_c, w_c);

@@ -119,7 +119,7 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
 gs_status_t gs_track_reset_integral(gs_track_t *tr);
 
 /* fsw.h */
-typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2, GS_FSW_CTRL_PURESPIN = 3 } gs_fsw_ctrl_t;
+typedef enum { GS_FSW_CTRL_QF = 0, GS_FSW_CTRL_NATURAL = 1, GS_FSW_CTRL_SPIN = 2, GS_FSW_CTRL_PURESPIN = 3, GS_FSW_CTRL_SPINTARGET = 4 } gs_fsw_ctrl_t;
 typedef enum { GS_FSW_END_REST = 0, GS_FSW_END_SPIN = 1 } gs_fsw_end_t;
 typedef enum { GS_FSW_PHASE_IDLE = 0, GS_FSW_PHASE_QF = 1, GS_FSW_PHASE_TRACK = 2, GS_FSW_PHASE_HOLD = 3,
                GS_FSW_PHASE_SPIN = 4, GS_FSW_PHASE_PLAN = 5 } gs_fsw_phase_t;

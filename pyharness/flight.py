@@ -394,9 +394,9 @@ FSW_DEFAULTS: dict[str, Any] = {
 #: steps at the default budget of 2 units, GS_FSW_PLAN_BUDGET_DEFAULT, plus the planning
 #: sub-steps) with margin (README, "Planning out of the control step"); the closed-form pure
 #: spin needs only its sub-steps.
-PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5, "spintarget": 0.0}
 
-CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
+CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3, "spintarget": 4}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
 #: gs_plan_stage_t names (plan.h)

@@ -16,6 +16,10 @@
  *  - GS_FSW_CTRL_PURESPIN: the pure-spin benchmark (Lemma 7, thesis Section 5.5.1):
  *    constant body rate a = log(q_i* (x) q_f)/(T - tau), the shorter way round, then rest
  *    or the pure spin about body x as for GS_FSW_CTRL_SPIN.
+ *  - GS_FSW_CTRL_SPINTARGET: the thesis's pure-spin reference read as the target's pure
+ *    spin from the start (docs/derivations.md §12, Lemma 7 with w1 = v, Section 5.5.1):
+ *    q_d = q_f (x) exp((t - T + tau) v e_x), w_d = [v, 0, 0] on the whole manoeuvre (the
+ *    SPIN phase from t = 0, gains k_*_track), no planning; needs GS_FSW_END_SPIN.
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
@@ -105,7 +109,8 @@ typedef enum {
     GS_FSW_CTRL_QF = 0,        /**< quaternion feedback to q_f, no planning (gains k_*_qf) */
     GS_FSW_CTRL_NATURAL = 1,   /**< least-energy natural motion planned onboard (gs_plan_natural), tracked */
     GS_FSW_CTRL_SPIN = 2,      /**< least-effort spin-repointing plan (gs_plan_spin, GS_PLAN_COST_EFFORT), tracked */
-    GS_FSW_CTRL_PURESPIN = 3   /**< pure-spin benchmark (Lemma 7): constant body rate, closed form, no planner work */
+    GS_FSW_CTRL_PURESPIN = 3,  /**< pure-spin benchmark (Lemma 7): constant body rate, closed form, no planner work */
+    GS_FSW_CTRL_SPINTARGET = 4 /**< the target's pure spin about body x from t = 0 (Table 5.7 benchmark), no planner work */
 } gs_fsw_ctrl_t;
 
 /** What follows the arrival at t = T - tau (gs_fsw_cmd_t.end). */
@@ -306,7 +311,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
- *  an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
+ *  SPINTARGET without END_SPIN; an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
  *  non-finite-length axis), GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin
  *  controller or an end in a spin; plan_reserve negative or not below T). A reserve that
  *  leaves no time for the reference (plan_reserve >= T - tau) is reported when the step
