@@ -40,6 +40,8 @@ P_1AU_N_M2 = float(load_cases()["environment_constants"]["solar_pressure_1au_N_m
 VANES = 4
 #: |F1| below this fraction of its run maximum: the sail is edge-on, no sliding-mass torque
 EDGE_ON_FRACTION = 1e-3
+#: gs_fsw_phase_t of quaternion feedback (include/geoslew/fsw.h)
+PHASE_QF = 1
 #: samples within this many control steps of a phase change are left out of the reference
 #: demand (the reference rate jumps where one reference joins the next)
 SWITCH_GUARD_STEPS = 2
@@ -169,6 +171,8 @@ def inputs_from_run(res, environment=None) -> StudyInputs:
     for k in change:
         Nref[max(0, k - SWITCH_GUARD_STEPS + 1):k + SWITCH_GUARD_STEPS + 1] = np.nan
     Nref[:SWITCH_GUARD_STEPS] = np.nan   # the first samples difference the command-time rate
+    # after a fallback the module holds q_f at rest (quaternion feedback): no reference to demand
+    Nref[:m][ph == PHASE_QF] = np.nan
     return StudyInputs(t, np.asarray(rec.control_torque_Nm, dtype=float), Nref, F, Nsrp, B_B,
                        np.asarray(sample.sun_distance_m, dtype=float),
                        np.asarray(rec.magnetorquer_dipole_Am2, dtype=float))
@@ -177,6 +181,11 @@ def inputs_from_run(res, environment=None) -> StudyInputs:
 def _nanmax(a) -> float:
     a = np.asarray(a, dtype=float)
     return float(np.nanmax(a)) if a.size and np.any(np.isfinite(a)) else float("nan")
+
+
+def _nanpct(a, p: float) -> float:
+    a = np.asarray(a, dtype=float)
+    return float(np.nanpercentile(a, p)) if a.size and np.any(np.isfinite(a)) else float("nan")
 
 
 def thesis_figures(vehicle_key: str) -> dict[str, Any]:
@@ -228,6 +237,7 @@ def summarise(inp: StudyInputs, vehicle, source: str) -> dict[str, Any]:
             "max_f1_srp_n": f1_max,
             "required_offset_m": r_thesis_rule,
             "max_offset_history_m": r_hist_max,
+            "p95_offset_history_m": _nanpct(np.abs(r_t[:, 1:]), 95.0),
             "edge_on_fraction": float(1.0 - np.mean(lit)) if len(lit) else 0.0,
             "travel_m": travel,
             "mass_at_travel_kg": sliding_mass_for_travel(r_thesis_rule, travel, vehicle.mass_kg),
@@ -251,11 +261,12 @@ def summarise(inp: StudyInputs, vehicle, source: str) -> dict[str, Any]:
         M, npar = magnetorquer_dipole(Nn, inp.field_B_T)
         M = np.where(ok[:, None], M, np.nan)
         mmax = float(load_cases()["vehicles"]["sail_A_magnetorquers"]["max_dipole_Am2_per_axis"])
+        m_row = np.max(np.abs(M[ok]), axis=1) if np.any(ok) else np.zeros(0)
         out["magnetorquer"] = {
-            "max_dipole_am2": _nanmax(np.abs(M)),
-            "median_dipole_am2": float(np.nanmedian(np.max(np.abs(M), axis=1))) if np.any(ok) else float("nan"),
+            "max_dipole_am2": _nanmax(m_row),
+            "median_dipole_am2": float(np.median(m_row)) if m_row.size else float("nan"),
             "limit_am2": mmax,
-            "fraction_over_limit": float(np.mean(np.nanmax(np.abs(M), axis=1) > mmax)) if np.any(ok) else 0.0,
+            "fraction_over_limit": float(np.mean(m_row > mmax)) if m_row.size else 0.0,
             "max_along_field_torque_nm": _nanmax(np.where(ok, npar, np.nan)),
             "max_desat_dipole_applied_am2": _nanmax(np.abs(inp.dipole_applied_Am2)),
         }

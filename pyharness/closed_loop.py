@@ -360,11 +360,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     vehicle = load_vehicle(sc.vehicle)
     if sc.inertia_kgm2 is not None:
         vehicle = replace(vehicle, inertia_kgm2=np.diag(np.asarray(sc.inertia_kgm2, dtype=float)))
-    if ideal_actuators:
+    if ideal_actuators and vehicle.wheels is not None:
         w = vehicle.wheels
         vehicle = replace(vehicle, wheels=replace(w, max_torque_Nm=w.max_torque_Nm * 1e6,
                                                   torque_rate_limit_Nm_s=w.torque_rate_limit_Nm_s * 1e6,
                                                   max_momentum_Nms=w.max_momentum_Nms * 1e6))
+    elif ideal_actuators and vehicle.torque_actuator is not None:   # sail B's continuous actuator
+        a = vehicle.torque_actuator
+        vehicle = replace(vehicle, torque_actuator=replace(
+            a, torque_rate_limit_Nm_s=a.torque_rate_limit_Nm_s * 1e6,
+            max_torque_Nm=None if a.max_torque_Nm is None else a.max_torque_Nm * 1e6))
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
     d = dispersion or Dispersion()

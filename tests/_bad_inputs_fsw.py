@@ -83,6 +83,11 @@ def _purespin_spin_end_v0(b, a):
     set_field(1, "end", 1)(b, a)
 
 
+def _spintarget_spin_end_v0(b, a):
+    set_field(1, "controller", 4)(b, a)
+    set_field(1, "end", 1)(b, a)
+
+
 def _axis_spin(axis):
     def mod(b, a):
         set_field(1, "controller", 2)(b, a)
@@ -110,7 +115,9 @@ SPECS = {
         lambda b: [_inst(b), _cmd(b)], (0,),
         bad_unit_fields(1, "q_f") + nonfinite_fields(1, "T") + nonfinite_fields(1, "spin_v")
         + [("T=0", set_field(1, "T", 0.0), "GS_ERR_TIME"), ("T<0", set_field(1, "T", -5.0), "GS_ERR_TIME"),
-           ("controller=4 (unknown)", set_field(1, "controller", 4), "GS_ERR_CONFIG"),
+           ("controller=5 (unknown)", set_field(1, "controller", 5), "GS_ERR_CONFIG"),
+           ("spin target (controller 4) ending at rest", set_field(1, "controller", 4), "GS_ERR_CONFIG"),
+           ("spin target ending in a spin without a spin rate", _spintarget_spin_end_v0, "GS_ERR_RANGE"),
            ("pure spin ending in a spin without a spin rate", _purespin_spin_end_v0, "GS_ERR_RANGE"),
            ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
            ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),

@@ -1,4 +1,4 @@
-"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8|optimum|actuators`: the thesis's figures beside ours, % saving, CSV.
 
 - 3: Chapter 3, SE(2) robot: printed (H, M, c) of Section 3.4.1 and their miss beside the exact
   parameters of the C planner (double), and the obstacle case (pyharness/commands/se2.py).
@@ -11,8 +11,11 @@ where none are stored). What is compared, per table:
   axisymmetric reference planned for diag(J1, mean(J2, J3)).
 - 4.7: NM-A references planned for spacecraft A flown on bodies with other inertias.
 - 4.8: NM-A with T = 50, 120, 220, 420 s.
-- 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the pure-spin
-  benchmark (constant body rate, Lemma 7), both ending in a pure spin about body x.
+- 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the thesis's
+  pure-spin benchmark rebuilt from its text, one row per reading of the text, and our
+  eigen-axis constant-rate pure spin as a labelled extra (pyharness/commands/table_spin.py).
+- actuators: Section 5.6, sliding masses, control vanes and magnetorquers sized from the
+  sail runs' torque histories (pyharness/commands/table_actuators.py).
 - 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
 - optimum: NM-A..E against the numerical least-torque optimum, both accountings
   (pyharness/commands/table_optimum.py; disturbance-free, whatever --env says).
@@ -29,7 +32,9 @@ from pyharness.cases import load_cases
 from pyharness.commands.common import UsageError, check_output_dir, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
 
-TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum")
+TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum", "actuators")
+#: tables with a --json payload (command "table", schema pyharness/schemas/table.schema.json)
+JSON_TABLES = ("5.7", "actuators")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
 # Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
@@ -45,7 +50,15 @@ def register(sub: Any) -> None:
     p.add_argument("--csv", metavar="PATH", help="also write the table as CSV to PATH (default: no file)")
     p.add_argument("--env", choices=("full", "ideal"), default="full")
     p.add_argument("--no-progress", action="store_true")
-    p.add_argument("--plot", metavar="DIR", help="table optimum: also write a bar plot PNG to DIR")
+    p.add_argument("--plot", metavar="DIR", help="tables optimum, 5.7, actuators: also write PNG plots to DIR")
+    p.add_argument("--json", action="store_true", help="tables 5.7 and actuators: one JSON object on stdout")
+    p.add_argument("--cases", metavar="LIST", help="comma-separated cases (5.7: NM-A..E; actuators: SR-x/k, "
+                   "default all 16)")
+    p.add_argument("--controller", choices=("spin", "purespin", "qf"), default="spin",
+                   help="table actuators: the controller of the sail runs (default spin)")
+    p.add_argument("--actuators", choices=("ideal", "limited"), default="ideal",
+                   help="table actuators: fly with the vehicle's limits lifted (ideal, default: the plan is "
+                   "flown and its torque demand sized) or with its own actuators (limited)")
     p.set_defaults(func=run)
 
 
@@ -145,11 +158,62 @@ def _table_3() -> tuple[str, list[str], list[list]]:
     return table3()
 
 
+def _run_json_table(args, path, plot_dir) -> int:
+    """Tables 5.7 and actuators: human table (default), --json, --csv, --plot."""
+    from pyharness.commands.common import emit_json
+
+    cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
+    progress = not args.no_progress and not args.json
+    if args.table == "5.7":
+        from pyharness.commands import table_spin as mod
+
+        if cases and any(c not in mod.CASES for c in cases):
+            raise UsageError(f"table 5.7 cases are {', '.join(mod.CASES)}")
+        doc = mod.compute(cases, args.env, progress)
+        header, rows = mod.HEADER, mod.rows_of(doc)
+        title = (f"Table 5.7: pure spin (P.S.) vs spin repointing (S.R.), v = {doc['v_rad_s']:g} rad/s, "
+                 f"T = {doc['t_s']:g} s, IN [N m s], {args.env} environment")
+        extra = mod.verdict_lines(doc)
+        if plot_dir is not None:
+            doc["plots"] = [str(mod.plot(doc, plot_dir))]
+    else:
+        from pyharness.commands import table_actuators as mod
+
+        doc = mod.compute(cases, args.controller, args.env, progress, plot_dir=plot_dir, actuators=args.actuators)
+        header, rows = mod.HEADER, mod.rows_of(doc)
+        title = (f"Section 5.6 actuator study ({args.controller} runs, {args.actuators} actuators, {args.env} "
+                 "environment): sliding masses "
+                 "(eq 5.51/5.52), control vanes (eq 5.53, four vanes), magnetorquer dipole (eq 5.4)")
+        extra = ["closed_loop: the control torque the run applied; reference: J dw_d/dt + w_d x J w_d of the "
+                 "reference flown (none after a fallback to quaternion feedback)"]
+    if path is not None:
+        write_csv(path, header, rows)
+        doc["csv"] = str(path)
+    if args.json:
+        emit_json("table", doc)
+        return 0
+    specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else ".4g") for h in header]
+    print(format_table(title, header, rows, specs))
+    for line in extra:
+        print(line)
+    if path is not None:
+        print(f"wrote {path}")
+    for p in doc.get("plots", []):
+        print(f"wrote {p}")
+    return 0
+
+
 def run(args) -> int:
     path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
     plot_dir = check_output_dir(args.plot, "--plot") if args.plot else None
+    if args.table in JSON_TABLES:
+        return _run_json_table(args, path, plot_dir)
+    if args.json:
+        raise UsageError(f"--json is for tables {', '.join(JSON_TABLES)}")
+    if args.cases:
+        raise UsageError(f"--cases is for tables {', '.join(JSON_TABLES)}")
     if plot_dir is not None and args.table != "optimum":
-        raise UsageError("--plot is for table optimum")
+        raise UsageError("--plot is for tables optimum, 5.7 and actuators")
     title, header, rows = build(args.table, args.env, progress=not args.no_progress)
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else s) for h, s in zip(header, specs)]

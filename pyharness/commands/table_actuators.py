@@ -1,0 +1,148 @@
+"""`geoslew table actuators`: the Section 5.6 actuator study from our sail runs
+(pyharness/actuator_study.py, docs/derivations.md §13), the thesis's figures beside ours.
+
+Each chosen sail case is flown closed loop (spin repointing by default, the module's default
+gains, whatever they are on this branch) and its torque histories turned into the sliding-mass
+offsets and travel, the control-vane areas and Sun angles and the magnetorquer dipoles that
+would produce them. Two torque sources per run: the control torque the closed loop applied
+("closed_loop") and the reference's own demand J dw_d/dt + w_d x J w_d ("reference"), which
+does not depend on how well the run tracked (the sail runs do not all meet their final
+constraints yet: the run's status is reported beside its figures).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from pyharness import actuator_study as act
+from pyharness import closed_loop as cl
+from pyharness.commands.common import UsageError
+from pyharness.vehicles import load_vehicle
+
+SOURCES = ("closed_loop", "reference")
+
+
+def sail_cases() -> list[str]:
+    return [n for n in cl.scenario_names() if n.startswith("SR-")]
+
+
+def compute(cases: list[str] | None = None, controller: str = "spin", env: str = "full", progress: bool = True,
+            duration_s: float | None = None, plot_dir: Path | None = None,
+            actuators: str = "ideal") -> dict[str, Any]:
+    """Fly each case and size its actuators. `actuators`: "ideal" lifts the vehicle's torque,
+    rate and momentum limits (closed_loop.run ideal_actuators) so that the module accepts and
+    flies its plan (the torque the reference needs, as the thesis sizes it); "limited" flies
+    the vehicle's own actuators (a plan beyond them falls back to quaternion feedback, and
+    then there is no reference demand)."""
+    if actuators not in ("ideal", "limited"):
+        raise UsageError(f"actuators must be ideal or limited, not {actuators!r}")
+    names = cases or sail_cases()
+    bad = [n for n in names if n not in sail_cases()]
+    if bad:
+        raise UsageError(f"not a sail case: {', '.join(bad)} (choose from {', '.join(sail_cases())})")
+    rows = []
+    plots: list[str] = []
+    for n in tqdm(names, desc="table actuators", disable=not progress, leave=False):
+        sc = cl.scenario(n)
+        r = cl.run(sc, controller, environment=env, keep_record=True, duration_s=duration_s,
+                   ideal_actuators=actuators == "ideal")
+        inp = act.inputs_from_run(r)
+        veh = load_vehicle(sc.vehicle)
+        rows.append({"case": n, "vehicle": veh.name, "controller": controller,
+                     "run": {"status": r.status, "in_nms": r.accumulated_torque_Nms, "fallback": r.fallback,
+                             "duration_s": float(inp.t_s[-1] + (inp.t_s[1] - inp.t_s[0] if len(inp.t_s) > 1 else 0.0)),
+                             "final_angle_error_rad": r.final_angle_error_rad,
+                             "max_wheel_momentum_nms": r.max_wheel_momentum_Nms},
+                     "sources": {s: act.summarise(inp, veh, s) for s in SOURCES}})
+        if plot_dir is not None:
+            plots.append(str(plot_case(n, inp, veh, plot_dir)))
+    # the thesis's figures with snake_case keys (thesis_cases.json spells a few in capitals)
+    thesis = {k: {_snake(n): x for n, x in v.items()} for k, v in act.load_cases()["solar_sail"]["actuator_study"].items()}
+    out: dict[str, Any] = {"status": "ok", "table": "actuators", "environment": env, "actuators": actuators,
+                           "controller": controller, "cases": rows,
+                           "thesis": {"geocentric": thesis["geocentric"], "heliocentric": thesis["heliocentric"]}}
+    if plot_dir is not None:
+        out["plots"] = plots
+    return out
+
+
+def _snake(key: str) -> str:
+    return key.lower().replace("-", "_")
+
+
+HEADER = ["case", "source", "run", "peak_N_Nm", "F1max_N", "offset_m", "mass@travel_kg", "travel_thesis_mass_m",
+          "vane_each_m2", "vanes/sail_%", "srp_dist_Nm", "vane_dist_m2", "dipole_max_Am2", "dipole>100_%"]
+
+
+def _thesis_row(label: str, th: dict[str, Any], area_m2: float) -> list:
+    mass = next(v for k, v in th.items() if k.startswith("sliding_mass_kg_at_"))
+    return [label, "thesis", "", th["required_peak_torque_nm"], th["max_f1_srp_n"], th["required_offset_m"], mass,
+            None, th["vane_area_each_m2"], 100.0 * act.VANES * th["vane_area_each_m2"] / area_m2,
+            th["max_srp_disturbance_nm"], th["vane_area_to_cancel_disturbance_m2"], None, None]
+
+
+def rows_of(doc: dict[str, Any]) -> list[list]:
+    rows: list[list] = []
+    seen: set[str] = set()
+    for c in doc["cases"]:
+        geo = load_vehicle(c["vehicle"]).central_body == "earth"
+        key = "geocentric" if geo else "heliocentric"
+        if key not in seen:
+            seen.add(key)
+            veh = load_vehicle(c["vehicle"])
+            rows.append(_thesis_row(f"thesis ({'sail A' if geo else 'sail B'})", doc["thesis"][key],
+                                    float(np.sum(veh.faces.areas_m2) / 2.0)))
+        for s in SOURCES:
+            f = c["sources"][s]
+            sm, cv, mq = f["sliding_mass"], f["control_vane"], f["magnetorquer"]
+            run = c["run"]["status"] + ("" if c["run"]["fallback"] == "none" else f" ({c['run']['fallback']})")
+            rows.append([c["case"], s, run, f["peak_torque_nm"], sm["max_f1_srp_n"],
+                         sm["required_offset_m"], sm["mass_at_travel_kg"], sm["max_displacement_thesis_mass_m"],
+                         cv["area_each_m2"], 100.0 * cv["area_fraction_of_sail"], f["max_srp_disturbance_nm"],
+                         cv["area_to_cancel_disturbance_m2"], mq["max_dipole_am2"] if mq else None,
+                         100.0 * mq["fraction_over_limit"] if mq else None])
+    return rows
+
+
+def plot_case(name: str, inp: act.StudyInputs, vehicle, directory: Path) -> Path:
+    """One PNG per case: torque, sliding-mass travel (thesis's mass), vane Sun angle, dipole."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    panels = 4 if np.any(np.linalg.norm(inp.field_B_T, axis=1) > 0.0) else 3
+    fig, axes = plt.subplots(panels, 1, figsize=(9, 2.4 * panels), sharex=True)
+    for s, style in zip(SOURCES, ("-", ":")):
+        h = act.histories(inp, vehicle, s)
+        t = h["t_s"]
+        for i, lab in enumerate("xyz"):
+            axes[0].plot(t, h["torque_nm"][:, i], style, lw=0.8, label=f"N_{lab} {s}")
+        for i, lab in ((1, "y"), (2, "z")):
+            axes[1].plot(t, h["travel_m"][:, i], style, lw=0.8, label=f"{lab} {s}")
+        axes[2].plot(t, np.degrees(h["vane_angle_rad"]), style, lw=0.8, label=s)
+        if panels == 4:
+            axes[3].plot(t, np.max(np.abs(h["dipole_am2"]), axis=1), style, lw=0.8, label=f"max |M_i| {s}")
+    lim = act.histories(inp, vehicle, SOURCES[0])["travel_limit_m"]
+    axes[1].axhline(lim, color="k", lw=0.5, ls="--")
+    axes[1].axhline(-lim, color="k", lw=0.5, ls="--")
+    axes[0].set_ylabel("torque [N m]")
+    axes[1].set_ylabel("mass travel [m]")
+    axes[2].set_ylabel("vane Sun angle [deg]")
+    if panels == 4:
+        axes[3].axhline(100.0, color="k", lw=0.5, ls="--")
+        axes[3].set_yscale("log")
+        axes[3].set_ylabel("dipole [A m^2]")
+    for ax in axes:
+        ax.legend(fontsize=6, ncol=3)
+    axes[-1].set_xlabel("t [s]")
+    axes[0].set_title(f"{name}: actuators that would produce the torque (Section 5.6)")
+    fig.tight_layout()
+    path = Path(directory) / f"actuators_{name.replace('/', '_')}.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
