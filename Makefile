@@ -127,3 +127,13 @@ campaign: setup
 bench-plant: setup
 	$(PY) tools/bench_plant.py
 
+
+# issue 14 items 4 and 5 (spin57): Table 5.7 with every reading of the pure-spin benchmark
+# (about a minute) and the Section 5.6 actuator study over the 16 sail cases (several minutes)
+.PHONY: table-5-7 table-actuators
+table-5-7: setup
+	mkdir -p out/issue14
+	$(PY) -m pyharness table 5.7 --csv out/issue14/table_5_7.csv --plot out/issue14
+table-actuators: setup
+	mkdir -p out/issue14
+	$(PY) -m pyharness table actuators --csv out/issue14/actuators.csv --plot out/issue14

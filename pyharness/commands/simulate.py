@@ -21,8 +21,9 @@ JSON_KEYS = ("status", "accumulated_torque_nms", "accumulated_motor_torque_nms",
 def register(sub: Any) -> None:
     p = sub.add_parser("simulate", help="closed-loop manoeuvre: onboard plan + C flight module + plant")
     p.add_argument("scenario", nargs="?", help=f"case name ({', '.join(cl.scenario_names())})")
-    p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin"), default="natural",
-                   help="purespin: the constant-rate benchmark of thesis Section 5.5.1")
+    p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin", "spintarget"), default="natural",
+                   help="purespin: the eigen-axis constant-rate slew; spintarget: the thesis's pure-spin benchmark "
+                   "of Section 5.5.1 (the target's pure spin about body x from t = 0, needs --end spin)")
     p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
     p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
     p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")
@@ -64,10 +65,12 @@ def run(args) -> int:
     if args.plot:
         check_output_dir(args.plot, "--plot")  # before the run, not after it
     sc = _scenario(args)
-    spinning = args.controller in ("spin", "purespin")
-    end = args.end or ("spin" if sc.spin_v is not None and spinning else "rest")
+    spinning = args.controller in ("spin", "purespin", "spintarget")
+    end = args.end or ("spin" if (sc.spin_v is not None and spinning) or args.controller == "spintarget" else "rest")
     if end == "spin" and not spinning:
-        raise UsageError("--end spin needs --controller spin or purespin")
+        raise UsageError("--end spin needs --controller spin, purespin or spintarget")
+    if end == "rest" and args.controller == "spintarget":
+        raise UsageError("--controller spintarget ends in the pure spin (--end spin)")
     spin_v = args.spin_v or (sc.spin_v if sc.spin_v is not None else cl.NANOSAT_SPIN_V)
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
                coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target))
