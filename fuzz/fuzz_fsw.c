@@ -74,7 +74,7 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
 static void read_cmd(fz_t *f, gs_fsw_cmd_t *c)
 {
     const uint8_t m = fz_u8(f);
-    c->controller = (m & 0x80u) ? fz_i32(f) : (int32_t)(m % 4u);
+    c->controller = (m & 0x80u) ? fz_i32(f) : (int32_t)(m % 5u);   /* 4: GS_FSW_CTRL_SPINTARGET */
     c->end = (m & 0x40u) ? (int32_t)((m >> 2) % 3u) : 0;
     fz_quat(f, c->q_f);
     c->T = (fz_u8(f) & 1u) ? fz_real(f) : (gs_real_t)(6.0 + (double)fz_u16(f) * (60.0 / 65535.0));

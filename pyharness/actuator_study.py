@@ -231,6 +231,7 @@ def summarise(inp: StudyInputs, vehicle, source: str) -> dict[str, Any]:
         "source": source,
         "samples": int(np.sum(ok)),
         "peak_torque_nm": peak,
+        "p99_torque_nm": _nanpct(np.max(np.abs(N), axis=1), 99.0),
         "peak_transverse_torque_nm": _nanmax(np.where(ok, n_perp, np.nan)),
         "max_srp_disturbance_nm": dist,
         "sliding_mass": {

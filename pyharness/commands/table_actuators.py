@@ -74,13 +74,13 @@ def _snake(key: str) -> str:
     return key.lower().replace("-", "_")
 
 
-HEADER = ["case", "source", "run", "peak_N_Nm", "F1max_N", "offset_m", "mass@travel_kg", "travel_thesis_mass_m",
+HEADER = ["case", "source", "run", "peak_N_Nm", "p99_N_Nm", "F1max_N", "offset_m", "mass@travel_kg", "travel_thesis_mass_m",
           "vane_each_m2", "vanes/sail_%", "srp_dist_Nm", "vane_dist_m2", "dipole_max_Am2", "dipole>100_%"]
 
 
 def _thesis_row(label: str, th: dict[str, Any], area_m2: float) -> list:
     mass = next(v for k, v in th.items() if k.startswith("sliding_mass_kg_at_"))
-    return [label, "thesis", "", th["required_peak_torque_nm"], th["max_f1_srp_n"], th["required_offset_m"], mass,
+    return [label, "thesis", "", th["required_peak_torque_nm"], None, th["max_f1_srp_n"], th["required_offset_m"], mass,
             None, th["vane_area_each_m2"], 100.0 * act.VANES * th["vane_area_each_m2"] / area_m2,
             th["max_srp_disturbance_nm"], th["vane_area_to_cancel_disturbance_m2"], None, None]
 
@@ -100,7 +100,7 @@ def rows_of(doc: dict[str, Any]) -> list[list]:
             f = c["sources"][s]
             sm, cv, mq = f["sliding_mass"], f["control_vane"], f["magnetorquer"]
             run = c["run"]["status"] + ("" if c["run"]["fallback"] == "none" else f" ({c['run']['fallback']})")
-            rows.append([c["case"], s, run, f["peak_torque_nm"], sm["max_f1_srp_n"],
+            rows.append([c["case"], s, run, f["peak_torque_nm"], f["p99_torque_nm"], sm["max_f1_srp_n"],
                          sm["required_offset_m"], sm["mass_at_travel_kg"], sm["max_displacement_thesis_mass_m"],
                          cv["area_each_m2"], 100.0 * cv["area_fraction_of_sail"], f["max_srp_disturbance_nm"],
                          cv["area_to_cancel_disturbance_m2"], mq["max_dipole_am2"] if mq else None,
@@ -130,6 +130,7 @@ def plot_case(name: str, inp: act.StudyInputs, vehicle, directory: Path) -> Path
     lim = act.histories(inp, vehicle, SOURCES[0])["travel_limit_m"]
     axes[1].axhline(lim, color="k", lw=0.5, ls="--")
     axes[1].axhline(-lim, color="k", lw=0.5, ls="--")
+    axes[1].set_ylim(-4.0 * lim, 4.0 * lim)   # off scale where the sail is near edge-on (F1 -> 0)
     axes[0].set_ylabel("torque [N m]")
     axes[1].set_ylabel("mass travel [m]")
     axes[2].set_ylabel("vane Sun angle [deg]")
