@@ -164,4 +164,8 @@ def test_actuator_study_short_sail_run_and_schema(capsys):
     assert ref["magnetorquer"]["max_dipole_am2"] > 0
     assert out["thesis"]["geocentric"]["max_f1_srp_n"] == 0.009351
     rows = ta.rows_of(doc)
-    assert rows[0][0] == "thesis (sail A)" and [r[1] for r in rows[1:]] == ["closed_loop", "reference"]
+    assert rows[0][0] == "thesis (sail A)" and rows[1][0] == "ours (sail A, worst SR-C/2)"
+    assert [r[1] for r in rows[2:]] == ["closed_loop", "reference"]
+    sm = out["summary"]["geocentric"]
+    assert sm["cases_flown"] == 1 and sm["required_peak_torque_nm"] == ref["peak_torque_nm"]
+    assert sm["mass_at_travel_kg"] == pytest.approx(sm["required_offset_m"] * 85.0 / 28.0, rel=1e-12)

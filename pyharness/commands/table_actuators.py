@@ -21,6 +21,7 @@ from tqdm import tqdm
 from pyharness import actuator_study as act
 from pyharness import closed_loop as cl
 from pyharness.commands.common import UsageError
+from pyharness.environment.constants import ASTRONOMICAL_UNIT_M
 from pyharness.vehicles import load_vehicle
 
 SOURCES = ("closed_loop", "reference")
@@ -65,8 +66,45 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     out: dict[str, Any] = {"status": "ok", "table": "actuators", "environment": env, "actuators": actuators,
                            "controller": controller, "cases": rows,
                            "thesis": {"geocentric": thesis["geocentric"], "heliocentric": thesis["heliocentric"]}}
+    out["summary"] = sail_summary(out)
     if plot_dir is not None:
         out["plots"] = plots
+    return out
+
+
+def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
+    """Per sail, the thesis's way of sizing (Section 5.6): the largest reference torque demand
+    over the sail's cases whose plan was flown (no fallback), and what it needs: the offset
+    N_max / F1_max, the mass over the thesis's travel, the vane area per vane (4 vanes) and its
+    share of the sail, the largest SRP disturbance and the vane area and offset that cancel it."""
+    out: dict[str, Any] = {}
+    for key in ("geocentric", "heliocentric"):
+        cs = [c for c in doc["cases"] if (load_vehicle(c["vehicle"]).central_body == "earth") == (key == "geocentric")]
+        if not cs:
+            continue
+        veh = load_vehicle(cs[0]["vehicle"])
+        th = doc["thesis"][key]
+        travel = float(next(k for k in th if k.startswith("sliding_mass_kg_at_"))[len("sliding_mass_kg_at_"):].rstrip("m"))
+        flown = [c for c in cs if c["run"]["fallback"] == "none" and c["sources"]["reference"]["peak_torque_nm"] is not None
+                 and np.isfinite(c["sources"]["reference"]["peak_torque_nm"])]
+        f1 = max(c["sources"]["reference"]["sliding_mass"]["max_f1_srp_n"] for c in cs)
+        dist = max(c["sources"]["reference"]["max_srp_disturbance_nm"] for c in cs)
+        arm = float(th["vane_moment_arm_m"])
+        area = float(np.sum(veh.faces.areas_m2) / 2.0)
+        d_sun = (ASTRONOMICAL_UNIT_M if key == "geocentric" else ASTRONOMICAL_UNIT_M * 0.24)
+        entry: dict[str, Any] = {"cases": len(cs), "cases_flown": len(flown), "max_f1_srp_n": f1,
+                                 "max_srp_disturbance_nm": dist, "disturbance_offset_m": dist / f1,
+                                 "vane_area_to_cancel_disturbance_m2": float(act.vane_area_for_torque(dist, arm, d_sun)),
+                                 "sun_distance_au": d_sun / ASTRONOMICAL_UNIT_M}
+        if flown:
+            worst = max(flown, key=lambda c: c["sources"]["reference"]["peak_torque_nm"])
+            n = float(worst["sources"]["reference"]["peak_torque_nm"])
+            a_each = float(act.vane_area_for_torque(n, arm, d_sun))
+            entry.update({"worst_case": worst["case"], "required_peak_torque_nm": n, "required_offset_m": n / f1,
+                          "mass_at_travel_kg": act.sliding_mass_for_travel(n / f1, travel, veh.mass_kg),
+                          "travel_m": travel, "vane_area_each_m2": a_each,
+                          "vane_area_fraction_of_sail": act.VANES * a_each / area})
+        out[key] = entry
     return out
 
 
@@ -88,6 +126,7 @@ def _thesis_row(label: str, th: dict[str, Any], area_m2: float) -> list:
 def rows_of(doc: dict[str, Any]) -> list[list]:
     rows: list[list] = []
     seen: set[str] = set()
+    summary = doc.get("summary") or sail_summary(doc)
     for c in doc["cases"]:
         geo = load_vehicle(c["vehicle"]).central_body == "earth"
         key = "geocentric" if geo else "heliocentric"
@@ -96,6 +135,13 @@ def rows_of(doc: dict[str, Any]) -> list[list]:
             veh = load_vehicle(c["vehicle"])
             rows.append(_thesis_row(f"thesis ({'sail A' if geo else 'sail B'})", doc["thesis"][key],
                                     float(np.sum(veh.faces.areas_m2) / 2.0)))
+            sm = summary.get(key, {})
+            if "required_peak_torque_nm" in sm:
+                rows.append([f"ours ({'sail A' if geo else 'sail B'}, worst {sm['worst_case']})", "reference", "",
+                             sm["required_peak_torque_nm"], None, sm["max_f1_srp_n"], sm["required_offset_m"],
+                             sm["mass_at_travel_kg"], None, sm["vane_area_each_m2"],
+                             100.0 * sm["vane_area_fraction_of_sail"], sm["max_srp_disturbance_nm"],
+                             sm["vane_area_to_cancel_disturbance_m2"], None, None])
         for s in SOURCES:
             f = c["sources"][s]
             sm, cv, mq = f["sliding_mass"], f["control_vane"], f["magnetorquer"]
