@@ -59,6 +59,8 @@ def register(sub: Any) -> None:
     p.add_argument("--actuators", choices=("ideal", "limited"), default="ideal",
                    help="table actuators: fly with the vehicle's limits lifted (ideal, default: the plan is "
                    "flown and its torque demand sized) or with its own actuators (limited)")
+    p.add_argument("--dt", type=float, default=1.0, metavar="S",
+                   help="table actuators: control period of the sail runs [s] (default 1; 0.1 as the other tables)")
     p.set_defaults(func=run)
 
 
@@ -179,10 +181,11 @@ def _run_json_table(args, path, plot_dir) -> int:
     else:
         from pyharness.commands import table_actuators as mod
 
-        doc = mod.compute(cases, args.controller, args.env, progress, plot_dir=plot_dir, actuators=args.actuators)
+        doc = mod.compute(cases, args.controller, args.env, progress, plot_dir=plot_dir, actuators=args.actuators,
+                          dt_s=args.dt)
         header, rows = mod.HEADER, mod.rows_of(doc)
-        title = (f"Section 5.6 actuator study ({args.controller} runs, {args.actuators} actuators, {args.env} "
-                 "environment): sliding masses "
+        title = (f"Section 5.6 actuator study ({args.controller} runs, {args.actuators} actuators, dt {args.dt:g} s, "
+                 f"{args.env} environment): sliding masses "
                  "(eq 5.51/5.52), control vanes (eq 5.53, four vanes), magnetorquer dipole (eq 5.4)")
         extra = ["closed_loop: the control torque the run applied; reference: J dw_d/dt + w_d x J w_d of the "
                  "reference flown (none after a fallback to quaternion feedback)"]

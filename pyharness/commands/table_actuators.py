@@ -33,12 +33,17 @@ def sail_cases() -> list[str]:
 
 def compute(cases: list[str] | None = None, controller: str = "spin", env: str = "full", progress: bool = True,
             duration_s: float | None = None, plot_dir: Path | None = None,
-            actuators: str = "ideal") -> dict[str, Any]:
+            actuators: str = "ideal", dt_s: float = 1.0) -> dict[str, Any]:
     """Fly each case and size its actuators. `actuators`: "ideal" lifts the vehicle's torque,
     rate and momentum limits (closed_loop.run ideal_actuators) so that the module accepts and
     flies its plan (the torque the reference needs, as the thesis sizes it); "limited" flies
     the vehicle's own actuators (a plan beyond them falls back to quaternion feedback, and
-    then there is no reference demand)."""
+    then there is no reference demand). `dt_s`: the control period of the runs; the default
+    1 s samples the slow sail references finely enough (SR-C/2: the reference's peak demand
+    0.0935 N m and its dipole 3,397 A m^2 agree with the 10 Hz run to 5 digits) at a tenth
+    of the 10 Hz run's cost."""
+    if not (dt_s > 0.0 and dt_s <= 10.0):
+        raise UsageError(f"--dt must be in (0, 10] s, not {dt_s}")
     if actuators not in ("ideal", "limited"):
         raise UsageError(f"actuators must be ideal or limited, not {actuators!r}")
     names = cases or sail_cases()
@@ -50,7 +55,7 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     for n in tqdm(names, desc="table actuators", disable=not progress, leave=False):
         sc = cl.scenario(n)
         r = cl.run(sc, controller, environment=env, keep_record=True, duration_s=duration_s,
-                   ideal_actuators=actuators == "ideal")
+                   ideal_actuators=actuators == "ideal", dt_s=dt_s)
         inp = act.inputs_from_run(r)
         veh = load_vehicle(sc.vehicle)
         rows.append({"case": n, "vehicle": veh.name, "controller": controller,
@@ -64,6 +69,7 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     # the thesis's figures with snake_case keys (thesis_cases.json spells a few in capitals)
     thesis = {k: {_snake(n): x for n, x in v.items()} for k, v in act.load_cases()["solar_sail"]["actuator_study"].items()}
     out: dict[str, Any] = {"status": "ok", "table": "actuators", "environment": env, "actuators": actuators,
+                           "control_dt_s": dt_s,
                            "controller": controller, "cases": rows,
                            "thesis": {"geocentric": thesis["geocentric"], "heliocentric": thesis["heliocentric"]}}
     out["summary"] = sail_summary(out)
