@@ -61,6 +61,9 @@ def register(sub: Any) -> None:
                    "flown and its torque demand sized) or with its own actuators (limited)")
     p.add_argument("--dt", type=float, default=1.0, metavar="S",
                    help="table actuators: control period of the sail runs [s] (default 1; 0.1 as the other tables)")
+    p.add_argument("--plan-reserve", type=float, default=100.0, metavar="S",
+                   help="table actuators: plan onboard over the first S seconds of each run (default 100; 0: the "
+                   "run's own planning, in the command step)")
     p.set_defaults(func=run)
 
 
@@ -182,7 +185,7 @@ def _run_json_table(args, path, plot_dir) -> int:
         from pyharness.commands import table_actuators as mod
 
         doc = mod.compute(cases, args.controller, args.env, progress, plot_dir=plot_dir, actuators=args.actuators,
-                          dt_s=args.dt)
+                          dt_s=args.dt, plan_reserve_s=args.plan_reserve)
         header, rows = mod.HEADER, mod.rows_of(doc)
         title = (f"Section 5.6 actuator study ({args.controller} runs, {args.actuators} actuators, dt {args.dt:g} s, "
                  f"{args.env} environment): sliding masses "

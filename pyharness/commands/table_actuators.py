@@ -20,7 +20,7 @@ from tqdm import tqdm
 
 from pyharness import actuator_study as act
 from pyharness import closed_loop as cl
-from pyharness.commands.common import UsageError
+from pyharness.commands.common import UsageError, c_status_name
 from pyharness.environment.constants import ASTRONOMICAL_UNIT_M
 from pyharness.vehicles import load_vehicle
 
@@ -33,7 +33,7 @@ def sail_cases() -> list[str]:
 
 def compute(cases: list[str] | None = None, controller: str = "spin", env: str = "full", progress: bool = True,
             duration_s: float | None = None, plot_dir: Path | None = None,
-            actuators: str = "ideal", dt_s: float = 1.0) -> dict[str, Any]:
+            actuators: str = "ideal", dt_s: float = 1.0, plan_reserve_s: float = 100.0) -> dict[str, Any]:
     """Fly each case and size its actuators. `actuators`: "ideal" lifts the vehicle's torque,
     rate and momentum limits (closed_loop.run ideal_actuators) so that the module accepts and
     flies its plan (the torque the reference needs, as the thesis sizes it); "limited" flies
@@ -41,7 +41,12 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     then there is no reference demand). `dt_s`: the control period of the runs; the default
     1 s samples the slow sail references finely enough (SR-C/2: the reference's peak demand
     0.0935 N m and its dipole 3,397 A m^2 agree with the 10 Hz run to 5 digits) at a tenth
-    of the 10 Hz run's cost."""
+    of the 10 Hz run's cost. `plan_reserve_s` > 0: the module plans onboard over the first
+    plan_reserve_s seconds (PLAN phase, closed_loop.SIL_PLAN_BUDGET work units a step), so
+    that a sail plan larger than one step's budget is flown instead of falling back with
+    GS_ERR_TIME; 0 keeps closed_loop.run's own planning configuration."""
+    if not (plan_reserve_s >= 0.0):
+        raise UsageError(f"--plan-reserve must be >= 0 s, not {plan_reserve_s}")
     if not (dt_s > 0.0 and dt_s <= 10.0):
         raise UsageError(f"--dt must be in (0, 10] s, not {dt_s}")
     if actuators not in ("ideal", "limited"):
@@ -54,14 +59,19 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     plots: list[str] = []
     for n in tqdm(names, desc="table actuators", disable=not progress, leave=False):
         sc = cl.scenario(n)
+        if plan_reserve_s >= 0.5 * sc.T_s:
+            raise UsageError(f"--plan-reserve {plan_reserve_s:g} s is not below half of {n}'s T = {sc.T_s:g} s")
+        plan = ({"plan_reserve_s": plan_reserve_s, "fsw_overrides": {"plan_budget": cl.SIL_PLAN_BUDGET}}
+                if plan_reserve_s > 0.0 and controller != "qf" else {})
         r = cl.run(sc, controller, environment=env, keep_record=True, duration_s=duration_s,
-                   ideal_actuators=actuators == "ideal", dt_s=dt_s)
+                   ideal_actuators=actuators == "ideal", dt_s=dt_s, **plan)
         inp = act.inputs_from_run(r)
         veh = load_vehicle(sc.vehicle)
         rows.append({"case": n, "vehicle": veh.name, "controller": controller,
                      "run": {"status": r.status, "in_nms": r.accumulated_torque_Nms, "fallback": r.fallback,
                              "duration_s": float(inp.t_s[-1] + (inp.t_s[1] - inp.t_s[0] if len(inp.t_s) > 1 else 0.0)),
                              "final_angle_error_rad": r.final_angle_error_rad,
+                             "plan_status": c_status_name(r.plan_status),
                              "max_wheel_momentum_nms": r.max_wheel_momentum_Nms},
                      "sources": {s: act.summarise(inp, veh, s) for s in SOURCES}})
         if plot_dir is not None:
@@ -69,7 +79,7 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     # the thesis's figures with snake_case keys (thesis_cases.json spells a few in capitals)
     thesis = {k: {_snake(n): x for n, x in v.items()} for k, v in act.load_cases()["solar_sail"]["actuator_study"].items()}
     out: dict[str, Any] = {"status": "ok", "table": "actuators", "environment": env, "actuators": actuators,
-                           "control_dt_s": dt_s,
+                           "control_dt_s": dt_s, "plan_reserve_s": plan_reserve_s,
                            "controller": controller, "cases": rows,
                            "thesis": {"geocentric": thesis["geocentric"], "heliocentric": thesis["heliocentric"]}}
     out["summary"] = sail_summary(out)
@@ -93,8 +103,8 @@ def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
         travel = float(next(k for k in th if k.startswith("sliding_mass_kg_at_"))[len("sliding_mass_kg_at_"):].rstrip("m"))
         flown = [c for c in cs if c["run"]["fallback"] == "none" and c["sources"]["reference"]["peak_torque_nm"] is not None
                  and np.isfinite(c["sources"]["reference"]["peak_torque_nm"])]
-        f1 = max(c["sources"]["reference"]["sliding_mass"]["max_f1_srp_n"] for c in cs)
-        dist = max(c["sources"]["reference"]["max_srp_disturbance_nm"] for c in cs)
+        f1 = max(c["sources"]["closed_loop"]["sliding_mass"]["max_f1_srp_n"] for c in cs)
+        dist = max(c["sources"]["closed_loop"]["max_srp_disturbance_nm"] for c in cs)
         arm = float(th["vane_moment_arm_m"])
         area = float(np.sum(veh.faces.areas_m2) / 2.0)
         d_sun = (ASTRONOMICAL_UNIT_M if key == "geocentric" else ASTRONOMICAL_UNIT_M * 0.24)
@@ -129,7 +139,13 @@ def _thesis_row(label: str, th: dict[str, Any], area_m2: float) -> list:
             th["max_srp_disturbance_nm"], th["vane_area_to_cancel_disturbance_m2"], None, None]
 
 
+def _pct(x: float | None) -> float | None:
+    """A fraction as a percentage; None (JSON null: NaN) stays None."""
+    return None if x is None else 100.0 * x
+
+
 def rows_of(doc: dict[str, Any]) -> list[list]:
+    """Human/CSV rows from the `compute` payload (in memory, or read back from its JSON)."""
     rows: list[list] = []
     seen: set[str] = set()
     summary = doc.get("summary") or sail_summary(doc)
@@ -154,9 +170,9 @@ def rows_of(doc: dict[str, Any]) -> list[list]:
             run = c["run"]["status"] + ("" if c["run"]["fallback"] == "none" else f" ({c['run']['fallback']})")
             rows.append([c["case"], s, run, f["peak_torque_nm"], f["p99_torque_nm"], sm["max_f1_srp_n"],
                          sm["required_offset_m"], sm["mass_at_travel_kg"], sm["max_displacement_thesis_mass_m"],
-                         cv["area_each_m2"], 100.0 * cv["area_fraction_of_sail"], f["max_srp_disturbance_nm"],
+                         cv["area_each_m2"], _pct(cv["area_fraction_of_sail"]), f["max_srp_disturbance_nm"],
                          cv["area_to_cancel_disturbance_m2"], mq["max_dipole_am2"] if mq else None,
-                         100.0 * mq["fraction_over_limit"] if mq else None])
+                         _pct(mq["fraction_over_limit"]) if mq else None])
     return rows
 
 
