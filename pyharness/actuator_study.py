@@ -171,8 +171,12 @@ def inputs_from_run(res, environment=None) -> StudyInputs:
     for k in change:
         Nref[max(0, k - SWITCH_GUARD_STEPS + 1):k + SWITCH_GUARD_STEPS + 1] = np.nan
     Nref[:SWITCH_GUARD_STEPS] = np.nan   # the first samples difference the command-time rate
-    # after a fallback the module holds q_f at rest (quaternion feedback): no reference to demand
+    # after a fallback the module holds q_f at rest (quaternion feedback): no reference to
+    # demand; a run that fell back has no planned reference at all (its PLAN-phase hold is
+    # not the manoeuvre), so its reference demand is left out whole
     Nref[:m][ph == PHASE_QF] = np.nan
+    if res.fallback != "none":
+        Nref[:] = np.nan
     return StudyInputs(t, np.asarray(rec.control_torque_Nm, dtype=float), Nref, F, Nsrp, B_B,
                        np.asarray(sample.sun_distance_m, dtype=float),
                        np.asarray(rec.magnetorquer_dipole_Am2, dtype=float))
@@ -282,11 +286,13 @@ def histories(inp: StudyInputs, vehicle, source: str) -> dict[str, np.ndarray]:
     th = thesis_figures(vehicle.name)
     travel, m_thesis = _travel_and_mass(vehicle.name, th)
     r, _ = sliding_mass_offset(N, inp.srp_force_B_N)
-    peak = _nanmax(np.abs(N))
-    a_each = float(vane_area_for_torque(peak, float(th["vane_moment_arm_m"]), float(np.min(inp.sun_distance_m))))
+    # the plotted vane is sized on the 99th percentile of |N| (the closed loop's phase-switch
+    # spikes would leave every other sample near 90 degrees)
+    p99 = _nanpct(np.max(np.abs(N), axis=1), 99.0)
+    a_each = float(vane_area_for_torque(p99, float(th["vane_moment_arm_m"]), float(np.min(inp.sun_distance_m))))
     theta = vane_angle_rad(np.hypot(N[:, 1], N[:, 2]), a_each, float(th["vane_moment_arm_m"]), inp.sun_distance_m)
     out = {"t_s": inp.t_s, "torque_nm": N, "offset_m": r, "travel_m": sliding_mass_travel(r, m_thesis, vehicle.mass_kg),
-           "travel_limit_m": travel, "vane_angle_rad": theta}
+           "travel_limit_m": travel, "vane_angle_rad": theta, "p99_torque_nm": p99}
     if np.any(np.linalg.norm(inp.field_B_T, axis=1) > 0.0):
         out["dipole_am2"] = magnetorquer_dipole(N, inp.field_B_T)[0]
     return out

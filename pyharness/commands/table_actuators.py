@@ -185,9 +185,12 @@ def plot_case(name: str, inp: act.StudyInputs, vehicle, directory: Path) -> Path
 
     panels = 4 if np.any(np.linalg.norm(inp.field_B_T, axis=1) > 0.0) else 3
     fig, axes = plt.subplots(panels, 1, figsize=(9, 2.4 * panels), sharex=True)
+    ylim = 0.0
     for s, style in zip(SOURCES, ("-", ":")):
         h = act.histories(inp, vehicle, s)
         t = h["t_s"]
+        if np.isfinite(h["p99_torque_nm"]):
+            ylim = max(ylim, 1.5 * h["p99_torque_nm"])
         for i, lab in enumerate("xyz"):
             axes[0].plot(t, h["torque_nm"][:, i], style, lw=0.8, label=f"N_{lab} {s}")
         for i, lab in ((1, "y"), (2, "z")):
@@ -199,9 +202,11 @@ def plot_case(name: str, inp: act.StudyInputs, vehicle, directory: Path) -> Path
     axes[1].axhline(lim, color="k", lw=0.5, ls="--")
     axes[1].axhline(-lim, color="k", lw=0.5, ls="--")
     axes[1].set_ylim(-4.0 * lim, 4.0 * lim)   # off scale where the sail is near edge-on (F1 -> 0)
+    if ylim > 0.0:
+        axes[0].set_ylim(-ylim, ylim)   # the ideal-actuator closed loop's switch spikes go off scale
     axes[0].set_ylabel("torque [N m]")
     axes[1].set_ylabel("mass travel [m]")
-    axes[2].set_ylabel("vane Sun angle [deg]")
+    axes[2].set_ylabel("vane Sun angle [deg]\n(vane sized on p99 |N|)")
     if panels == 4:
         axes[3].axhline(100.0, color="k", lw=0.5, ls="--")
         axes[3].set_yscale("log")
