@@ -108,7 +108,9 @@ static gs_real_t asin_r(gs_real_t x)
 }
 
 /* ------------------------------------------------------------------ motion */
-static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp)
+/* m = 1 - mp is passed separately: where m is small, 1 - mp in floating point has lost its
+ * relative precision (float: an absolute 6e-8), the callers have it from M/(2H) or 2H/M. */
+static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp, gs_real_t m)
 {
     gs_status_t st;
     t->regime = regime;
@@ -121,7 +123,7 @@ static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp
         return gs_ell_rd(GS_R(0.0), GS_R(1.0), GS_R(1.0), &t->D0); /* unused (no winding) */
     } else {
         fe_ctx_t f;
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, m);
         if (st != GS_OK) { return st; }
         st = gs_ell_jacobi_init(&t->jc, mp);
         if (st != GS_OK) { return st; }
@@ -240,7 +242,7 @@ gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs
         t.wsc = gs_sqrt(twoH / c);
     }
     if (mp != GS_R(0.0) && mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
-    st = motion_setup(&t, reg, mp);
+    st = motion_setup(&t, reg, mp, reg == GS_SE2_CIRCULATING ? M / twoH : twoH / M);
     if (st != GS_OK) { return st; }
     t.T = T;
     t.H = H; t.M = M; t.c = c;
@@ -273,7 +275,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
 {
     gs_se2_motion_t t;
     fe_ctx_t f;
-    gs_real_t F, D;
+    gs_real_t F, D, m;
     gs_status_t st;
     if (mo == 0 || sol == 0) { return GS_ERR_NULL; }
     st = sol_ok(sol);
@@ -283,7 +285,11 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
     if (sol->family == 1) { return gs_se2_motion_init_costate(mo, sol->l0, sol->c, T); }
     memset(&t, 0, sizeof t);
     motion_frame_identity(&t);
-    st = fe_init(&f, sol->mp);
+    /* m from the solution's own M/(2H) (2H/M oscillating) when it agrees with 1 - mp: it
+     * keeps its relative precision where m is small */
+    m = (sol->regime == GS_SE2_CIRCULATING) ? sol->M / (GS_R(2.0) * sol->H) : (GS_R(2.0) * sol->H) / sol->M;
+    if (!(gs_fabs(m - (GS_R(1.0) - sol->mp)) <= GS_R(1.0e-4)) || m > GS_R(1.0)) { m = GS_R(1.0) - sol->mp; }
+    st = fe_init_m(&f, sol->mp, m);
     if (st != GS_OK) { return st; }
     st = fe_eval(&f, sol->nhalf, sol->r, &F, &D);
     if (st != GS_OK) { return st; }
@@ -295,7 +301,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
         t.vsc = gs_sqrt(GS_R(2.0) * sol->H);
     }
     t.wsc = gs_sqrt(GS_R(2.0) * sol->H / sol->c);
-    st = motion_setup(&t, sol->regime, sol->mp);
+    st = motion_setup(&t, sol->regime, sol->mp, m);
     if (st != GS_OK) { return st; }
     t.end_exact = 1;
     t.end_n = sol->nhalf;
@@ -342,9 +348,9 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.scale = gs_sqrt(c * twoH / M);
         t.vsc = gs_sqrt(M);
         t.wsc = t.rate;
-        st = motion_setup(&t, reg, mp);
+        st = motion_setup(&t, reg, mp, M / twoH);
         if (st != GS_OK) { return st; }
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, M / twoH);
         if (st != GS_OK) { return st; }
         split_pi(t.dir * psi0, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
@@ -357,7 +363,7 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.rate = gs_sqrt(M / c);
         t.scale = gs_sqrt(c);
         t.wsc = gs_sqrt(twoH / c);
-        st = motion_setup(&t, reg, mp);
+        st = motion_setup(&t, reg, mp, twoH / M);
         if (st != GS_OK) { return st; }
         /* centre psic = 0 or pi: the equilibrium of c psi'' = -(M/2) sin 2psi nearest psi0 */
         if (cp >= GS_R(0.0)) { d0 = psi0; t.vsc = gs_sqrt(twoH); }
@@ -369,7 +375,7 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         sphi = (cp >= GS_R(0.0) ? l1 : -l1) / gs_sqrt(twoH);
         cphi = l3 / gs_sqrt(twoH * c);
         phi = gs_atan2(sphi, cphi);
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, twoH / M);
         if (st != GS_OK) { return st; }
         split_pi(phi, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
@@ -469,7 +475,11 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         if (!(gs_fabs(s->thw) < SE2_HALF_PI)) { return GS_ERR_CONFIG; }   /* branch absent */
         gs_sincos(s->thw, &st2, &ct2);
         mp = ct2 * ct2 * gs_exp(-z);
-        st = fe_init_m(f, mp, st2 * st2 + ct2 * ct2 * em1(z));
+        /* mu = 1 - mp: directly while mp <= 1/2 (no cancellation; sin^2 + cos^2 (1 - e^-z)
+         * rounds above 1 once e^-z is below an ulp, which lost the roots near the
+         * separatrix), by the sum where mu is small */
+        mu = (mp <= GS_R(0.5)) ? GS_R(1.0) - mp : gs_min(GS_R(1.0), st2 * st2 + ct2 * ct2 * em1(z));
+        st = fe_init_m(f, mp, mu);
         if (st != GS_OK) { return st; }
         mu = f->m;
         smu = gs_sqrt(mu);
@@ -599,7 +609,7 @@ static void start_refine(gs_se2_search_t *s, int32_t b, gs_real_t za, gs_real_t 
 /* One unit of search work (one ratio evaluation). */
 static void search_step(gs_se2_search_t *s)
 {
-    gs_real_t z, g, tolz;
+    gs_real_t z, g, tolz, lo, hi;
     gs_status_t st;
     gs_se2_sol_t o;
     if (s->done) { return; }
@@ -610,7 +620,12 @@ static void search_step(gs_se2_search_t *s)
             z = GS_R(0.5) * (s->rf_a + s->rf_b);
         }
         if (!(z > gs_min(s->rf_a, s->rf_b)) || !(z < gs_max(s->rf_a, s->rf_b)) || (s->rf_iter % 4) == 3) {
-            z = GS_R(0.5) * (s->rf_a + s->rf_b);   /* bisection: guaranteed progress */
+            /* bisection: guaranteed progress; geometric while the bracket spans more than a
+             * factor 8 (a root at z ~ 1e-7 in the first cell, a fold of the oscillating
+             * branches where the ratio goes as sqrt z) */
+            lo = gs_min(s->rf_a, s->rf_b);
+            hi = gs_max(s->rf_a, s->rf_b);
+            z = (lo > GS_R(0.0) && hi > GS_R(8.0) * lo) ? gs_sqrt(lo) * gs_sqrt(hi) : GS_R(0.5) * (lo + hi);
         }
         s->rf_iter += 1;
         if (search_g(s, s->rf_branch, z, &g) != GS_OK) {
@@ -622,7 +637,8 @@ static void search_step(gs_se2_search_t *s)
                 s->rf_ga *= GS_R(0.5);
             }
             s->rf_b = z; s->rf_gb = g;
-            tolz = GS_R(4.0) * SE2_EPS * gs_max(GS_R(1.0), z);
+            /* relative in z: the solution's amplitude goes as sqrt z near z = 0 */
+            tolz = GS_R(4.0) * SE2_EPS * gs_max((gs_real_t)GS_SE2_Z_MIN, z);
             if (g == GS_R(0.0) || gs_fabs(s->rf_b - s->rf_a) <= tolz || gs_fabs(g) <= GS_R(2.0) * SE2_EPS
                 || s->rf_iter >= GS_SE2_REFINE_MAX) {
                 s->rf_active = 0;
