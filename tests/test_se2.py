@@ -155,6 +155,28 @@ def test_planner_matches_reference_search(build):
         assert s["cost"] <= reachable[0].cost * (1 + (1e-6 if build == "double" else 1e-5)), (tgt, s, reachable[0])
 
 
+def test_planner_campaign_regressions():
+    """Two targets of `make bench-se2` (tools/bench_se2.py, seed 15) the planner got wrong:
+    #645, whose least-cost root lies on oscillating crossing 8 at m' = 3.9e-17, where
+    sin^2 + cos^2 (1 - e^-z) rounded above 1 and the double build returned a root 2.2 %
+    dearer; #253, a float root at z ~ 7e-8 on the oscillating fold (amplitude ~ sqrt z),
+    which the absolute z tolerance left 0.1 rad off (GS_ERR_NO_CONVERGENCE)."""
+    tgt = (0.008577867810452375, 1.4953606579477405, -0.1389247832681014)
+    best = ref.plan_free(*tgt, n_grid=300)[0]
+    s = BUILDS["double"].plan(*tgt)["seg"][0]
+    assert (s["regime"], s["branch"]) == ("oscillating", 8) and abs(s["cost"] / best.cost - 1) < 1e-9
+    tgt = (-0.5154769392495065, 0.3521431243817095, -0.7609350732204485)
+    best = ref.plan_free(*tgt, n_grid=300)[0]
+    for build in ("float", "soft", "double"):
+        r = BUILDS[build].plan(*tgt)
+        assert r["status"] == "GS_OK", (build, r)
+        e = ref.path(_refsol(r["seg"][0]), [1.0])
+        err = max(abs(e["X"][0] - tgt[0]), abs(e["Y"][0] - tgt[1]), abs(math.remainder(e["theta"][0] - tgt[2], 2 * math.pi)))
+        assert err <= END[build], (build, err)
+        # float: cost conditioning kappa_1 = 6.8 (tools/bench_se2.py), 4 kappa_1 u = 1.6e-6
+        assert abs(r["seg"][0]["cost"] / best.cost - 1) < (1e-9 if build == "double" else 5e-6), build
+
+
 def test_fixed_weight_planner_matches_reference_least_squares():
     """c fixed, whole family: the C Newton shooting (double) against the reference's
     multi-start least squares; the C's least cost is at most the reference's best."""

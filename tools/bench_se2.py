@@ -8,6 +8,12 @@ c ~ e^U(-3, 0.5), random quadrant), so every one is reachable. For each target:
 - each C build plans it (gs_se2 planner, one-shot); its solution is evaluated by the
   reference (double, exact m') for the endpoint error, and its cost compared with the
   reference's best (float: the best among roots with m' >= e^-20.5, the float scan range).
+Cost conditioning (float): kappa_1 = sum |d ln J / d ln x| over x = X, Y, theta of the
+reference's best root, and the relative change of that optimum when the target is rounded to
+float32 (what the float planner is given: its own exact optimum). A float cost that misses
+1e-6 on a target whose float32 rounding alone moves the optimum by more than 1e-6 cannot be
+met by any float32-input planner; the float cost is also compared with the optimum of its
+float32 target, in units of kappa_1 u (u = 2^-24).
 Host time per plan: C double / float and the reference, measured in the same run.
 
 Usage: python tools/bench_se2.py [--n 1000] [--seed 15] [--json PATH]
@@ -26,10 +32,79 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from scipy.optimize import brentq  # noqa: E402
+
 from pyharness.flight import DOUBLE, FLOAT, SOFT, Se2  # noqa: E402
 from pyharness.reference import se2 as ref  # noqa: E402
 
 FLOAT_MP_MIN = math.exp(-20.5)
+U32 = 2.0 ** -24
+
+
+def _branch_f(X, Y, th, regime, branch):
+    """f(z) of one branch of the reference's search (as in ref.plan_free) and the solution at z."""
+    Xr, Yr, thr, sv, sr = ref._quadrant(X, Y, th)
+    R = Xr / Yr
+    if regime == "circulating":
+        Th = thr % (2 * math.pi) + 2 * math.pi * branch
+
+        def f(z):
+            return ref.free_ratio("circulating", math.exp(-z), Th) - R
+
+        def sol(z):
+            mp = math.exp(-z)
+            sn, cn = math.sin(Th), math.cos(Th)
+            dn = math.sqrt(cn * cn + mp * sn * sn)
+            return ref.solution_from("circulating", mp, Th, Xr * (1.0 + dn) / ((1.0 - mp) * sn * sn), branch, (sv, sr))
+        return f, sol
+    thw = float(ref._wrap(thr))
+    c2 = 1.0 - math.sin(thw) ** 2
+
+    def f(z):
+        mp = c2 * math.exp(-z)
+        return ref.free_ratio("oscillating", mp, ref._osc_psi1(1.0 - mp, thw, branch)) - R
+
+    def sol(z):
+        mp = c2 * math.exp(-z)
+        ps = ref._osc_psi1(1.0 - mp, thw, branch)
+        return ref.solution_from("oscillating", mp, ps, Xr / (math.sqrt(1.0 - mp) * (1.0 - math.cos(ps))), branch, (sv, sr))
+    return f, sol
+
+
+def branch_cost(X, Y, th, regime, branch, z0):
+    """Cost of the root of one branch nearest z0 (bracket grown about z0, brentq); nan if none."""
+    f, sol = _branch_f(X, Y, th, regime, branch)
+    f0 = f(z0)
+    if f0 == 0.0:
+        return sol(z0).cost
+    for k in range(60):
+        d = 1e-9 * max(z0, 1e-9) * 2.0 ** k
+        for a, b in ((z0 - d, z0), (z0, z0 + d)):
+            if a <= 0.0:
+                continue
+            fa, fb = f(a), f(b)
+            if np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0.0:
+                return sol(brentq(f, a, b, xtol=1e-300, rtol=1e-15, maxiter=300)).cost
+    return float("nan")
+
+
+def cost_conditioning(X, Y, th, s):
+    """kappa_1 = sum |d ln J / d ln x| over x = X, Y, theta of the reference's best root s (one
+    branch, root followed by brentq; relative steps 1e-6) and the relative cost change when the
+    target is rounded to float32 (what the float planner is given)."""
+    z0 = -math.log(s.mp) if s.regime == "circulating" else \
+        -math.log(s.mp / (1.0 - math.sin(float(ref._wrap(ref._quadrant(X, Y, th)[2]))) ** 2))
+    J0 = branch_cost(X, Y, th, s.regime, s.branch, z0)
+    kap = 0.0
+    for i in range(3):
+        p = [X, Y, th]
+        h = 1e-6 * abs(p[i])
+        p[i] += h
+        J = branch_cost(*p, s.regime, s.branch, z0)
+        kap += abs((J - J0) / J0) / 1e-6
+    p32 = [float(np.float32(v)) for v in (X, Y, th)]
+    d_in = (branch_cost(*p32, s.regime, s.branch, z0) - J0) / J0
+    return kap, d_in
 
 
 def targets(n: int, seed: int) -> list[tuple[float, float, float]]:
@@ -78,7 +153,9 @@ def main(argv=None) -> int:
     builds = {"double": Se2(DOUBLE), "float": Se2(FLOAT), "soft": Se2(SOFT)}
     tg = targets(a.n, a.seed)
     stats = {b: dict(ok=0, fail=0, end_max=0.0, cost_rel_max=0.0, cost_worse=0, cost_worse5=0, t=0.0,
-                     rel_end_max=0.0, fails=[]) for b in builds}
+                     rel_end_max=0.0, fails=[], work=[], input_limited=0, rel32=[], kappa_units=[],
+                     worse_rows=[]) for b in builds}
+    kappas = []
     ref_t = 0.0
     ref_found = 0
     n_roots = []
@@ -90,6 +167,7 @@ def main(argv=None) -> int:
             continue
         ref_found += 1
         n_roots.append(len(sols))
+        cond = None
         for name, b in builds.items():
             s = stats[name]
             t0 = time.perf_counter()
@@ -100,6 +178,7 @@ def main(argv=None) -> int:
                 s["fails"].append([X, Y, th, r["status"]])
                 continue
             s["ok"] += 1
+            s["work"].append(r["work_used"])
             d = r["seg"][0]
             err = end_error(d, (X, Y, th))
             s["end_max"] = max(s["end_max"], err)
@@ -112,6 +191,19 @@ def main(argv=None) -> int:
                     s["cost_worse"] += 1
                 if rel > 1e-5:
                     s["cost_worse5"] += 1
+                if name != "double":
+                    if cond is None:
+                        cond = cost_conditioning(X, Y, th, best[0])
+                        kappas.append(cond[0])
+                    kap, d_in = cond
+                    rel32 = (d["cost"] - best[0].cost * (1.0 + d_in)) / (best[0].cost * (1.0 + d_in))
+                    s["rel32"].append(rel32)
+                    s["kappa_units"].append(abs(rel32) / max(kap * U32, 1e-300))
+                    if rel > 1e-6:
+                        s["worse_rows"].append(dict(target=[X, Y, th], cost_rel_excess=rel, kappa_1=kap,
+                                                    input_rounding_shift=d_in, cost_rel_vs_f32_target=rel32))
+                        if abs(d_in) > 1e-6:
+                            s["input_limited"] += 1
     # obstacle case of the thesis
     ob = [(0.66, 1.52, 0.3)]
     obst = {}
@@ -137,13 +229,29 @@ def main(argv=None) -> int:
                           host_ms=dt * 1e3)
     res = dict(n_targets=len(tg), reference_found=ref_found, roots_per_target_mean=float(np.mean(n_roots)),
                reference_ms_per_plan=ref_t / len(tg) * 1e3, builds={}, obstacle_case=obst)
+    kap = np.array(kappas) if kappas else np.zeros(1)
+    res["float_cost_conditioning"] = dict(
+        targets=len(kappas), kappa_1_median=float(np.median(kap)), kappa_1_max=float(kap.max()),
+        kappa_u_above_1e6=int((kap * U32 > 1e-6).sum()))
     for name, s in stats.items():
+        r32 = np.abs(np.array(s["rel32"])) if s["rel32"] else np.zeros(1)
+        ku = np.array(s["kappa_units"]) if s["kappa_units"] else np.zeros(1)
+        wk = np.array(s["work"]) if s["work"] else np.zeros(1)
         res["builds"][name] = dict(success=s["ok"], failed=s["fail"],
                                    success_rate=s["ok"] / max(1, ref_found),
                                    endpoint_error_max=s["end_max"], endpoint_error_rel_max=s["rel_end_max"],
                                    cost_rel_excess_max=s["cost_rel_max"], cost_worse_than_1e6=s["cost_worse"],
                                    cost_worse_than_1e5=s["cost_worse5"], failures=s["fails"],
-                                   host_ms_per_plan=s["t"] / max(1, ref_found) * 1e3)
+                                   host_ms_per_plan=s["t"] / max(1, ref_found) * 1e3,
+                                   work_units_mean=float(wk.mean()), work_units_max=int(wk.max()))
+        if name != "double":
+            res["builds"][name].update(
+                cost_misses_input_limited=s["input_limited"],
+                cost_rel_vs_f32_target_max=float(r32.max()),
+                cost_vs_f32_target_worse_than_1e6=int((r32 > 1e-6).sum()),
+                cost_error_in_kappa_u_max=float(ku.max()),
+                cost_error_in_kappa_u_p99=float(np.percentile(ku, 99)),
+                cost_misses=s["worse_rows"])
     print(json.dumps(res, indent=2))
     if a.json:
         a.json.write_text(json.dumps(res, indent=2))
