@@ -458,7 +458,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
     int32_t n, n0, j, half;
     gs_status_t st;
     if (b <= GS_SE2_BRANCH_MAX) {
-        split_pi(s->th0, &n0, &r);
+        /* th0 = thw (+ 2 pi when thw <= 0): the amplitude of thw, two half-turns up */
+        split_pi(s->thw, &n0, &r);
+        if (!(s->thw > GS_R(0.0))) { n0 += 2; }
         n = n0 + 2 * b;
         if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
         mp = gs_exp(-z);
@@ -518,14 +520,16 @@ static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t 
     s->Xr = X;
     if (!(X > GS_R(0.0)) || !(Y > GS_R(0.0))) { s->done = 1; return; }
     s->R = X / Y;
-    /* th0 = th mod 2 pi in (0, 2 pi]; thw = th wrapped to (-pi, pi] */
-    q = th / GS_TWO_PI;
+    /* thw = th wrapped to (-pi, pi] (exact for a th already there: no rounding of th + 2 pi,
+     * which in float moved a negative heading by up to 2.4e-7 rad, a cost error of up to
+     * 1e-4 on ill-conditioned targets); th0 = thw mod 2 pi in (0, 2 pi] */
+    q = th / GS_TWO_PI + GS_R(0.5);
     k = se2_trunc(q);
     if ((gs_real_t)k > q) { k -= 1; }
-    s->th0 = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
-    if (!(s->th0 > GS_R(0.0))) { s->th0 += GS_TWO_PI; }
-    if (s->th0 > GS_TWO_PI) { s->th0 -= GS_TWO_PI; }
-    s->thw = s->th0 > GS_PI ? s->th0 - GS_TWO_PI : s->th0;
+    s->thw = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
+    if (!(s->thw > -GS_PI)) { s->thw = (s->thw + GS_R(2.0) * SE2_PI_HI) + GS_R(2.0) * SE2_PI_LO; }
+    if (s->thw > GS_PI) { s->thw = (s->thw - GS_R(2.0) * SE2_PI_HI) - GS_R(2.0) * SE2_PI_LO; }
+    s->th0 = s->thw > GS_R(0.0) ? s->thw : s->thw + GS_TWO_PI;
     s->branch = 0;
     s->cell = 0;
 }
