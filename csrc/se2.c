@@ -542,6 +542,313 @@ static gs_real_t cell_z(int32_t i)
     return GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * x * x;
 }
 
+#ifndef GS_REAL_DOUBLE
+/* ------------------------------------------------------------------ float: root polish in
+ * double-float (docs/derivations.md §10, "Float cost conditioning"). A float root of the
+ * ratio equation carries the noise of ~10 float elliptic operations, and the least cost is
+ * conditioned by kappa_1 = sum |d ln J / d ln x| up to ~1e3 on the seeded targets, so float
+ * costs missed the optimum by up to 14 kappa_1 u. The polish re-solves the root in
+ * double-float arithmetic (pairs hi + lo of floats, error-free transforms: only correctly
+ * rounded + - * /, no fused multiply-add assumed, no double), from the float inputs Xr, Yr
+ * and the wrapped heading, in the variable p = e^-z or q = 1 - e^-z (whichever is <= 1/2,
+ * the other is 1 minus it without cancellation), by SE2_DD_NEWTON chord-Newton steps; then
+ * the cost and parameters in double-float, rounded once. Bounded: fixed step count, the
+ * Carlson loops capped at GS_ELL_DUP_MAX. */
+typedef struct { gs_real_t h, l; } dd_t;
+
+#define SE2_DD_NEWTON 3
+#define SE2_DD_QF_RF 200.0f   /* (3 r)^(-1/6), r ~ 2^-46: duplication stop of RF */
+#define SE2_DD_QF_RD 300.0f   /* (r/4)^(-1/6): duplication stop of RD */
+
+static dd_t dd_f(gs_real_t a) { dd_t r; r.h = a; r.l = 0.0f; return r; }
+
+static dd_t dd_qts(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    r.h = a + b;
+    r.l = b - (r.h - a);
+    return r;
+}
+
+static dd_t dd_ts(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    gs_real_t bb;
+    r.h = a + b;
+    bb = r.h - a;
+    r.l = (a - (r.h - bb)) + (b - bb);
+    return r;
+}
+
+static void dd_split(gs_real_t a, gs_real_t *hi, gs_real_t *lo)
+{
+    gs_real_t t = 4097.0f * a;   /* 2^12 + 1: Dekker's split of a 24-bit significand */
+    *hi = t - (t - a);
+    *lo = a - *hi;
+}
+
+static dd_t dd_tp(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    gs_real_t ah, al, bh, bl;
+    r.h = a * b;
+    dd_split(a, &ah, &al);
+    dd_split(b, &bh, &bl);
+    r.l = ((ah * bh - r.h) + ah * bl + al * bh) + al * bl;
+    return r;
+}
+
+static dd_t dd_add(dd_t x, dd_t y)
+{
+    dd_t s = dd_ts(x.h, y.h);
+    dd_t t = dd_ts(x.l, y.l);
+    s.l += t.h;
+    s = dd_qts(s.h, s.l);
+    s.l += t.l;
+    return dd_qts(s.h, s.l);
+}
+
+static dd_t dd_neg(dd_t x) { x.h = -x.h; x.l = -x.l; return x; }
+static dd_t dd_sub(dd_t x, dd_t y) { return dd_add(x, dd_neg(y)); }
+
+static dd_t dd_mul(dd_t x, dd_t y)
+{
+    dd_t p = dd_tp(x.h, y.h);
+    p.l += x.h * y.l + x.l * y.h;
+    return dd_qts(p.h, p.l);
+}
+
+static dd_t dd_mulf(dd_t x, gs_real_t b)
+{
+    dd_t p = dd_tp(x.h, b);
+    p.l += x.l * b;
+    return dd_qts(p.h, p.l);
+}
+
+static dd_t dd_div(dd_t x, dd_t y)
+{
+    gs_real_t q1 = x.h / y.h, q2, q3;
+    dd_t r = dd_sub(x, dd_mulf(y, q1));
+    q2 = r.h / y.h;
+    r = dd_sub(r, dd_mulf(y, q2));
+    q3 = r.h / y.h;
+    r = dd_qts(q1, q2);
+    return dd_add(r, dd_f(q3));
+}
+
+static dd_t dd_sqrt(dd_t x)
+{
+    gs_real_t s;
+    dd_t e;
+    if (!(x.h > 0.0f)) { return dd_f(0.0f); }
+    s = gs_sqrt(x.h);
+    e = dd_sub(x, dd_tp(s, s));
+    return dd_add(dd_f(s), dd_f(e.h / (2.0f * s)));
+}
+
+/* sin and cos of |x| <= 1.6 (Horner on exact integer denominators, to x^27 / x^28). */
+static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
+{
+    dd_t x2 = dd_mul(x, x), ts = dd_f(1.0f), tc = dd_f(1.0f);
+    int32_t k;
+    for (k = 13; k >= 1; --k) {
+        ts = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, ts), dd_f((gs_real_t)((2 * k) * (2 * k + 1)))));
+        tc = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, tc), dd_f((gs_real_t)((2 * k - 1) * (2 * k)))));
+    }
+    *s = dd_mul(x, ts);
+    *c = tc;
+}
+
+/* Carlson RF(x, y, 1) (rd = 0) or RD(x, y, 1) (rd = 1), x, y >= 0, x + y > 0: duplication in
+ * double-float, the closing series in float (its terms are below 1e-5 there). */
+static gs_status_t dd_carlson(dd_t x, dd_t y, int32_t rd, dd_t *out)
+{
+    dd_t z = dd_f(1.0f), a0, a, lam, sx, sy, sz, sum = dd_f(0.0f), r;
+    gs_real_t q, f = 1.0f, X, Y, Z, e2, e3, e4, e5, xy, z2, ser;
+    int32_t n;
+    if (rd == 0) { a0 = dd_div(dd_add(dd_add(x, y), z), dd_f(3.0f)); }
+    else { a0 = dd_div(dd_add(dd_add(x, y), dd_f(3.0f)), dd_f(5.0f)); }
+    q = (rd == 0 ? SE2_DD_QF_RF : SE2_DD_QF_RD)
+        * gs_max(gs_fabs(dd_sub(a0, x).h), gs_max(gs_fabs(dd_sub(a0, y).h), gs_fabs(dd_sub(a0, z).h)));
+    X = dd_sub(a0, x).h;
+    Y = dd_sub(a0, y).h;
+    a = a0;
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+        if (f * q < gs_fabs(a.h)) { break; }
+        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
+        sx = dd_sqrt(x); sy = dd_sqrt(y); sz = dd_sqrt(z);
+        lam = dd_add(dd_add(dd_mul(sx, sy), dd_mul(sx, sz)), dd_mul(sy, sz));
+        if (rd != 0) { sum = dd_add(sum, dd_div(dd_f(f), dd_mul(sz, dd_add(z, lam)))); }
+        x = dd_mulf(dd_add(x, lam), 0.25f);
+        y = dd_mulf(dd_add(y, lam), 0.25f);
+        z = dd_mulf(dd_add(z, lam), 0.25f);
+        a = dd_mulf(dd_add(a, lam), 0.25f);
+        f *= 0.25f;
+    }
+    X = X * f / a.h;
+    Y = Y * f / a.h;
+    if (rd == 0) {
+        Z = -(X + Y);
+        e2 = X * Y - Z * Z;
+        e3 = X * Y * Z;
+        ser = -e2 / 10.0f + e3 / 14.0f + e2 * e2 / 24.0f - 3.0f * e2 * e3 / 44.0f;
+        r = dd_div(dd_add(dd_f(1.0f), dd_f(ser)), dd_sqrt(a));
+    } else {
+        Z = -(X + Y) / 3.0f;
+        xy = X * Y; z2 = Z * Z;
+        e2 = xy - 6.0f * z2;
+        e3 = (3.0f * xy - 8.0f * z2) * Z;
+        e4 = 3.0f * (xy - z2) * z2;
+        e5 = xy * z2 * Z;
+        ser = -3.0f * e2 / 14.0f + e3 / 6.0f + 9.0f * e2 * e2 / 88.0f - 3.0f * e4 / 22.0f
+              - 9.0f * e2 * e3 / 52.0f + 3.0f * e5 / 26.0f;
+        r = dd_div(dd_mulf(dd_add(dd_f(1.0f), dd_f(ser)), f), dd_mul(a, dd_sqrt(a)));
+        r = dd_add(r, dd_mulf(sum, 3.0f));
+    }
+    if (!gs_isfinite(r.h) || !gs_isfinite(r.l)) { return GS_ERR_NONFINITE; }
+    *out = r;
+    return GS_OK;
+}
+
+/* Branch data of the polish: amplitude n pi + r (r as sin / cos; circulating from the exact
+ * heading, oscillating from the unknown) and the parameters at the unknown v. */
+typedef struct {
+    int32_t osc, n, var_q;     /* regime, half-turns, the unknown is q (1) or p (0) */
+    gs_real_t sgn;             /* oscillating: r = sgn a */
+    dd_t sr, cr, s2, c2, X, Y; /* circulating sin/cos r; oscillating sin^2 / cos^2 of thw */
+} dd_branch_t;
+
+/* p = e^-z, q = 1 - p from the unknown v; mp, m of the elliptic integrals; oscillating sin r,
+ * cos r, 1 - cos(n pi + r). */
+static void dd_params(const dd_branch_t *b, dd_t v, dd_t *mp, dd_t *m, dd_t *sr, dd_t *cr, dd_t *omc)
+{
+    dd_t p = b->var_q ? dd_sub(dd_f(1.0f), v) : v;
+    dd_t q = b->var_q ? v : dd_sub(dd_f(1.0f), v);
+    dd_t sa;
+    if (b->osc == 0) {
+        *mp = p; *m = q; *sr = b->sr; *cr = b->cr;
+        *omc = dd_f(0.0f);
+        return;
+    }
+    *mp = dd_mul(b->c2, p);
+    *m = dd_add(b->s2, dd_mul(b->c2, q));
+    /* sin a = sin thw / sqrt(mu), cos a = cos thw sqrt(q / mu) */
+    sa = dd_sqrt(dd_div(b->s2, *m));
+    *sr = b->sgn > 0.0f ? sa : dd_neg(sa);
+    *cr = dd_sqrt(dd_div(dd_mul(b->c2, q), *m));
+    if ((b->n & 1) == 0) { *omc = dd_div(dd_mul(*sr, *sr), dd_add(dd_f(1.0f), *cr)); }
+    else { *omc = dd_add(dd_f(1.0f), *cr); }
+}
+
+/* D = (m/3)(2 n RD(0, mp, 1) + sin^3 r RD(cos^2 r, cos^2 r + mp sin^2 r, 1)), optionally F. */
+static gs_status_t dd_fd(int32_t n, dd_t mp, dd_t m, dd_t sr, dd_t cr, dd_t *D, dd_t *F)
+{
+    dd_t c2 = dd_mul(cr, cr), y = dd_add(c2, dd_mul(mp, dd_mul(sr, sr))), d0, rd, k, rf;
+    gs_status_t st = dd_carlson(dd_f(0.0f), mp, 1, &d0);
+    if (st == GS_OK) { st = dd_carlson(c2, y, 1, &rd); }
+    if (st != GS_OK) { return st; }
+    *D = dd_div(dd_mul(m, dd_add(dd_mulf(d0, (gs_real_t)(2 * n)), dd_mul(dd_mul(sr, dd_mul(sr, sr)), rd))), dd_f(3.0f));
+    if (F != 0) {
+        st = dd_carlson(dd_f(0.0f), mp, 0, &k);
+        if (st == GS_OK) { st = dd_carlson(c2, y, 0, &rf); }
+        if (st != GS_OK) { return st; }
+        *F = dd_add(dd_mulf(k, (gs_real_t)(2 * n)), dd_mul(sr, rf));
+    }
+    return GS_OK;
+}
+
+/* Relative residual of the ratio equation: (Y X_end - X Y_end) / (Y X_end) in the scale-free
+ * form (circulating X_end ~ m sin^2 r / (1 + dn), oscillating sqrt(mu)(1 - cos); Y_end ~ D). */
+static gs_status_t dd_res(const dd_branch_t *b, dd_t v, gs_real_t *g)
+{
+    dd_t mp, m, sr, cr, omc, D, xe, dn, r;
+    gs_status_t st;
+    dd_params(b, v, &mp, &m, &sr, &cr, &omc);
+    st = dd_fd(b->n, mp, m, sr, cr, &D, 0);
+    if (st != GS_OK) { return st; }
+    if (b->osc == 0) {
+        dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
+        xe = dd_div(dd_mul(m, dd_mul(sr, sr)), dd_add(dd_f(1.0f), dn));
+    } else {
+        xe = dd_mul(dd_sqrt(m), omc);
+    }
+    r = dd_sub(dd_mul(b->Y, xe), dd_mul(b->X, D));
+    *g = r.h / dd_mul(b->Y, xe).h;
+    return gs_isfinite(*g) ? GS_OK : GS_ERR_NONFINITE;
+}
+
+/* Polish the float solution o of branch b (root z) in place; o untouched on any failure. */
+static void dd_polish(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_sol_t *o)
+{
+    dd_branch_t br;
+    dd_t v, v2, mp, m, sr, cr, omc, D, F, sc, c, H, M, dn, th;
+    gs_real_t g0, g1, g, dv, slope, p0;
+    int32_t i, n0;
+    gs_se2_sol_t t = *o;
+    memset(&br, 0, sizeof br);
+    br.X = dd_f(s->Xr);
+    br.Y = dd_f(gs_fabs(s->Y));   /* the reduced Y: |Y| (the quadrant flips keep it) */
+    br.n = o->nhalf;
+    p0 = gs_exp(-z);
+    if (b <= GS_SE2_BRANCH_MAX) {
+        /* r = thw - n0' pi exactly (pi as hi + lo), n0' the unadjusted half-turns of thw */
+        split_pi(s->thw, &n0, &g);
+        th = dd_add(dd_f(s->thw), dd_neg(dd_tp((gs_real_t)n0, SE2_PI_HI)));
+        th = dd_sub(th, dd_tp((gs_real_t)n0, SE2_PI_LO));
+        dd_sincos(th, &br.sr, &br.cr);
+        br.var_q = (p0 > 0.5f) ? 1 : 0;
+        v = br.var_q ? dd_f(em1(z)) : dd_f(p0);
+    } else {
+        br.osc = 1;
+        th = dd_f(s->thw);
+        dd_sincos(th, &sr, &cr);
+        br.s2 = dd_mul(sr, sr);
+        br.c2 = dd_mul(cr, cr);
+        br.sgn = (o->r >= 0.0f) ? 1.0f : -1.0f;
+        br.var_q = (p0 > 0.5f) ? 1 : 0;
+        v = br.var_q ? dd_f(em1(z)) : dd_f(p0);
+    }
+    if (!(v.h > 0.0f)) { return; }
+    /* chord Newton: slope from a relative step 1e-3 at the float root, then fixed */
+    if (dd_res(&br, v, &g0) != GS_OK) { return; }
+    v2 = dd_mulf(v, 1.001f);
+    if (!(v2.h < 1.0f) || dd_res(&br, v2, &g1) != GS_OK) { return; }
+    slope = (g1 - g0) / (v2.h - v.h);
+    if (!(gs_fabs(slope) > 0.0f) || !gs_isfinite(slope)) { return; }
+    g = g0;
+    for (i = 0; i < SE2_DD_NEWTON; ++i) {
+        dv = -g / slope;
+        if (!(gs_fabs(dv) <= 1.0e-3f * v.h)) { return; }   /* not the float root's neighbourhood */
+        v = dd_add(v, dd_f(dv));
+        if (dd_res(&br, v, &g) != GS_OK) { return; }
+    }
+    if (!(gs_fabs(g) <= gs_fabs(g0)) && !(gs_fabs(g) <= 1.0e-9f)) { return; }
+    dd_params(&br, v, &mp, &m, &sr, &cr, &omc);
+    if (dd_fd(br.n, mp, m, sr, cr, &D, &F) != GS_OK) { return; }
+    if (br.osc == 0) {
+        dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
+        sc = dd_div(dd_mul(br.X, dd_add(dd_f(1.0f), dn)), dd_mul(m, dd_mul(sr, sr)));
+        c = dd_mul(m, dd_mul(sc, sc));
+        H = dd_mulf(dd_mul(dd_mul(F, F), c), 0.5f);
+        M = dd_mul(dd_mulf(H, 2.0f), m);
+    } else {
+        sc = dd_div(br.X, dd_mul(dd_sqrt(m), omc));
+        c = dd_mul(sc, sc);
+        M = dd_mul(c, dd_mul(F, F));
+        H = dd_mulf(dd_mul(m, M), 0.5f);
+        t.r = br.sgn * gs_atan2(gs_fabs(sr.h), cr.h);
+    }
+    t.mp = mp.h;
+    t.scale = sc.h;
+    t.c = c.h;
+    t.H = H.h;
+    t.M = M.h;
+    t.cost = t.H;
+    if (b <= GS_SE2_BRANCH_MAX) { t.r = (gs_real_t)th.h; }
+    if (sol_ok(&t) == GS_OK && gs_fabs(t.H - o->H) <= 1.0e-3f * o->H) { *o = t; }
+}
+#endif
+
 /* Build a solution from a root z of branch b; 0 on success. */
 static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_sol_t *o)
 {
@@ -573,7 +880,11 @@ static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_
         o->H = GS_R(0.5) * f.m * o->M;
     }
     o->cost = o->H;
-    return sol_ok(o) == GS_OK ? 0 : 1;
+    if (sol_ok(o) != GS_OK) { return 1; }
+#ifndef GS_REAL_DOUBLE
+    dd_polish(s, b, z, o);
+#endif
+    return 0;
 }
 
 static void search_add(gs_se2_search_t *s, const gs_se2_sol_t *o)

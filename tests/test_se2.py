@@ -177,6 +177,20 @@ def test_planner_campaign_regressions():
         assert abs(r["seg"][0]["cost"] / best.cost - 1) < (1e-9 if build == "double" else 5e-6), build
 
 
+@pytest.mark.parametrize("build", ["float", "soft"])
+def test_float_cost_polished_to_the_float32_target_optimum(build):
+    """Float builds polish each root in double-float (docs/derivations.md §10): on bench target
+    #51 (cost conditioning kappa_1 = 1114: a float32 rounding of the target alone moves the
+    optimum by 8.6e-6) the float cost is the exact optimum of the float32 target within 1e-6
+    (it was 3e-5 off before the polish, 14 kappa_1 u)."""
+    tgt = (-0.0064950230024197865, -0.5032515081756136, -2.935906391346747)
+    t32 = tuple(float(np.float32(v)) for v in tgt)
+    best = ref.plan_free(*t32, n_grid=300)[0]
+    r = BUILDS[build].plan(*tgt)
+    assert r["status"] == "GS_OK"
+    assert abs(r["seg"][0]["cost"] / best.cost - 1) < 1e-6, (r["seg"][0]["cost"], best.cost)
+
+
 def test_fixed_weight_planner_matches_reference_least_squares():
     """c fixed, whole family: the C Newton shooting (double) against the reference's
     multi-start least squares; the C's least cost is at most the reference's best."""
