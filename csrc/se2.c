@@ -108,7 +108,9 @@ static gs_real_t asin_r(gs_real_t x)
 }
 
 /* ------------------------------------------------------------------ motion */
-static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp)
+/* m = 1 - mp is passed separately: where m is small, 1 - mp in floating point has lost its
+ * relative precision (float: an absolute 6e-8), the callers have it from M/(2H) or 2H/M. */
+static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp, gs_real_t m)
 {
     gs_status_t st;
     t->regime = regime;
@@ -121,7 +123,7 @@ static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp
         return gs_ell_rd(GS_R(0.0), GS_R(1.0), GS_R(1.0), &t->D0); /* unused (no winding) */
     } else {
         fe_ctx_t f;
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, m);
         if (st != GS_OK) { return st; }
         st = gs_ell_jacobi_init(&t->jc, mp);
         if (st != GS_OK) { return st; }
@@ -240,7 +242,7 @@ gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs
         t.wsc = gs_sqrt(twoH / c);
     }
     if (mp != GS_R(0.0) && mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
-    st = motion_setup(&t, reg, mp);
+    st = motion_setup(&t, reg, mp, reg == GS_SE2_CIRCULATING ? M / twoH : twoH / M);
     if (st != GS_OK) { return st; }
     t.T = T;
     t.H = H; t.M = M; t.c = c;
@@ -273,7 +275,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
 {
     gs_se2_motion_t t;
     fe_ctx_t f;
-    gs_real_t F, D;
+    gs_real_t F, D, m;
     gs_status_t st;
     if (mo == 0 || sol == 0) { return GS_ERR_NULL; }
     st = sol_ok(sol);
@@ -283,7 +285,11 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
     if (sol->family == 1) { return gs_se2_motion_init_costate(mo, sol->l0, sol->c, T); }
     memset(&t, 0, sizeof t);
     motion_frame_identity(&t);
-    st = fe_init(&f, sol->mp);
+    /* m from the solution's own M/(2H) (2H/M oscillating) when it agrees with 1 - mp: it
+     * keeps its relative precision where m is small */
+    m = (sol->regime == GS_SE2_CIRCULATING) ? sol->M / (GS_R(2.0) * sol->H) : (GS_R(2.0) * sol->H) / sol->M;
+    if (!(gs_fabs(m - (GS_R(1.0) - sol->mp)) <= GS_R(1.0e-4)) || m > GS_R(1.0)) { m = GS_R(1.0) - sol->mp; }
+    st = fe_init_m(&f, sol->mp, m);
     if (st != GS_OK) { return st; }
     st = fe_eval(&f, sol->nhalf, sol->r, &F, &D);
     if (st != GS_OK) { return st; }
@@ -295,7 +301,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
         t.vsc = gs_sqrt(GS_R(2.0) * sol->H);
     }
     t.wsc = gs_sqrt(GS_R(2.0) * sol->H / sol->c);
-    st = motion_setup(&t, sol->regime, sol->mp);
+    st = motion_setup(&t, sol->regime, sol->mp, m);
     if (st != GS_OK) { return st; }
     t.end_exact = 1;
     t.end_n = sol->nhalf;
@@ -342,9 +348,9 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.scale = gs_sqrt(c * twoH / M);
         t.vsc = gs_sqrt(M);
         t.wsc = t.rate;
-        st = motion_setup(&t, reg, mp);
+        st = motion_setup(&t, reg, mp, M / twoH);
         if (st != GS_OK) { return st; }
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, M / twoH);
         if (st != GS_OK) { return st; }
         split_pi(t.dir * psi0, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
@@ -357,7 +363,7 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.rate = gs_sqrt(M / c);
         t.scale = gs_sqrt(c);
         t.wsc = gs_sqrt(twoH / c);
-        st = motion_setup(&t, reg, mp);
+        st = motion_setup(&t, reg, mp, twoH / M);
         if (st != GS_OK) { return st; }
         /* centre psic = 0 or pi: the equilibrium of c psi'' = -(M/2) sin 2psi nearest psi0 */
         if (cp >= GS_R(0.0)) { d0 = psi0; t.vsc = gs_sqrt(twoH); }
@@ -369,7 +375,7 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         sphi = (cp >= GS_R(0.0) ? l1 : -l1) / gs_sqrt(twoH);
         cphi = l3 / gs_sqrt(twoH * c);
         phi = gs_atan2(sphi, cphi);
-        st = fe_init(&f, mp);
+        st = fe_init_m(&f, mp, twoH / M);
         if (st != GS_OK) { return st; }
         split_pi(phi, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
@@ -452,7 +458,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
     int32_t n, n0, j, half;
     gs_status_t st;
     if (b <= GS_SE2_BRANCH_MAX) {
-        split_pi(s->th0, &n0, &r);
+        /* th0 = thw (+ 2 pi when thw <= 0): the amplitude of thw, two half-turns up */
+        split_pi(s->thw, &n0, &r);
+        if (!(s->thw > GS_R(0.0))) { n0 += 2; }
         n = n0 + 2 * b;
         if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
         mp = gs_exp(-z);
@@ -469,7 +477,11 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         if (!(gs_fabs(s->thw) < SE2_HALF_PI)) { return GS_ERR_CONFIG; }   /* branch absent */
         gs_sincos(s->thw, &st2, &ct2);
         mp = ct2 * ct2 * gs_exp(-z);
-        st = fe_init_m(f, mp, st2 * st2 + ct2 * ct2 * em1(z));
+        /* mu = 1 - mp: directly while mp <= 1/2 (no cancellation; sin^2 + cos^2 (1 - e^-z)
+         * rounds above 1 once e^-z is below an ulp, which lost the roots near the
+         * separatrix), by the sum where mu is small */
+        mu = (mp <= GS_R(0.5)) ? GS_R(1.0) - mp : gs_min(GS_R(1.0), st2 * st2 + ct2 * ct2 * em1(z));
+        st = fe_init_m(f, mp, mu);
         if (st != GS_OK) { return st; }
         mu = f->m;
         smu = gs_sqrt(mu);
@@ -508,14 +520,16 @@ static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t 
     s->Xr = X;
     if (!(X > GS_R(0.0)) || !(Y > GS_R(0.0))) { s->done = 1; return; }
     s->R = X / Y;
-    /* th0 = th mod 2 pi in (0, 2 pi]; thw = th wrapped to (-pi, pi] */
-    q = th / GS_TWO_PI;
+    /* thw = th wrapped to (-pi, pi] (exact for a th already there: no rounding of th + 2 pi,
+     * which in float moved a negative heading by up to 2.4e-7 rad, a cost error of up to
+     * 1e-4 on ill-conditioned targets); th0 = thw mod 2 pi in (0, 2 pi] */
+    q = th / GS_TWO_PI + GS_R(0.5);
     k = se2_trunc(q);
     if ((gs_real_t)k > q) { k -= 1; }
-    s->th0 = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
-    if (!(s->th0 > GS_R(0.0))) { s->th0 += GS_TWO_PI; }
-    if (s->th0 > GS_TWO_PI) { s->th0 -= GS_TWO_PI; }
-    s->thw = s->th0 > GS_PI ? s->th0 - GS_TWO_PI : s->th0;
+    s->thw = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
+    if (!(s->thw > -GS_PI)) { s->thw = (s->thw + GS_R(2.0) * SE2_PI_HI) + GS_R(2.0) * SE2_PI_LO; }
+    if (s->thw > GS_PI) { s->thw = (s->thw - GS_R(2.0) * SE2_PI_HI) - GS_R(2.0) * SE2_PI_LO; }
+    s->th0 = s->thw > GS_R(0.0) ? s->thw : s->thw + GS_TWO_PI;
     s->branch = 0;
     s->cell = 0;
 }
@@ -527,6 +541,313 @@ static gs_real_t cell_z(int32_t i)
     gs_real_t x = (gs_real_t)i / (gs_real_t)GS_SE2_SCAN_CELLS;
     return GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * x * x;
 }
+
+#ifndef GS_REAL_DOUBLE
+/* ------------------------------------------------------------------ float: root polish in
+ * double-float (docs/derivations.md §10, "Float cost conditioning"). A float root of the
+ * ratio equation carries the noise of ~10 float elliptic operations, and the least cost is
+ * conditioned by kappa_1 = sum |d ln J / d ln x| up to ~1e3 on the seeded targets, so float
+ * costs missed the optimum by up to 14 kappa_1 u. The polish re-solves the root in
+ * double-float arithmetic (pairs hi + lo of floats, error-free transforms: only correctly
+ * rounded + - * /, no fused multiply-add assumed, no double), from the float inputs Xr, Yr
+ * and the wrapped heading, in the variable p = e^-z or q = 1 - e^-z (whichever is <= 1/2,
+ * the other is 1 minus it without cancellation), by SE2_DD_NEWTON chord-Newton steps; then
+ * the cost and parameters in double-float, rounded once. Bounded: fixed step count, the
+ * Carlson loops capped at GS_ELL_DUP_MAX. */
+typedef struct { gs_real_t h, l; } dd_t;
+
+#define SE2_DD_NEWTON 3
+#define SE2_DD_QF_RF 200.0f   /* (3 r)^(-1/6), r ~ 2^-46: duplication stop of RF */
+#define SE2_DD_QF_RD 300.0f   /* (r/4)^(-1/6): duplication stop of RD */
+
+static dd_t dd_f(gs_real_t a) { dd_t r; r.h = a; r.l = 0.0f; return r; }
+
+static dd_t dd_qts(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    r.h = a + b;
+    r.l = b - (r.h - a);
+    return r;
+}
+
+static dd_t dd_ts(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    gs_real_t bb;
+    r.h = a + b;
+    bb = r.h - a;
+    r.l = (a - (r.h - bb)) + (b - bb);
+    return r;
+}
+
+static void dd_split(gs_real_t a, gs_real_t *hi, gs_real_t *lo)
+{
+    gs_real_t t = 4097.0f * a;   /* 2^12 + 1: Dekker's split of a 24-bit significand */
+    *hi = t - (t - a);
+    *lo = a - *hi;
+}
+
+static dd_t dd_tp(gs_real_t a, gs_real_t b)
+{
+    dd_t r;
+    gs_real_t ah, al, bh, bl;
+    r.h = a * b;
+    dd_split(a, &ah, &al);
+    dd_split(b, &bh, &bl);
+    r.l = ((ah * bh - r.h) + ah * bl + al * bh) + al * bl;
+    return r;
+}
+
+static dd_t dd_add(dd_t x, dd_t y)
+{
+    dd_t s = dd_ts(x.h, y.h);
+    dd_t t = dd_ts(x.l, y.l);
+    s.l += t.h;
+    s = dd_qts(s.h, s.l);
+    s.l += t.l;
+    return dd_qts(s.h, s.l);
+}
+
+static dd_t dd_neg(dd_t x) { x.h = -x.h; x.l = -x.l; return x; }
+static dd_t dd_sub(dd_t x, dd_t y) { return dd_add(x, dd_neg(y)); }
+
+static dd_t dd_mul(dd_t x, dd_t y)
+{
+    dd_t p = dd_tp(x.h, y.h);
+    p.l += x.h * y.l + x.l * y.h;
+    return dd_qts(p.h, p.l);
+}
+
+static dd_t dd_mulf(dd_t x, gs_real_t b)
+{
+    dd_t p = dd_tp(x.h, b);
+    p.l += x.l * b;
+    return dd_qts(p.h, p.l);
+}
+
+static dd_t dd_div(dd_t x, dd_t y)
+{
+    gs_real_t q1 = x.h / y.h, q2, q3;
+    dd_t r = dd_sub(x, dd_mulf(y, q1));
+    q2 = r.h / y.h;
+    r = dd_sub(r, dd_mulf(y, q2));
+    q3 = r.h / y.h;
+    r = dd_qts(q1, q2);
+    return dd_add(r, dd_f(q3));
+}
+
+static dd_t dd_sqrt(dd_t x)
+{
+    gs_real_t s;
+    dd_t e;
+    if (!(x.h > 0.0f)) { return dd_f(0.0f); }
+    s = gs_sqrt(x.h);
+    e = dd_sub(x, dd_tp(s, s));
+    return dd_add(dd_f(s), dd_f(e.h / (2.0f * s)));
+}
+
+/* sin and cos of |x| <= 1.6 (Horner on exact integer denominators, to x^27 / x^28). */
+static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
+{
+    dd_t x2 = dd_mul(x, x), ts = dd_f(1.0f), tc = dd_f(1.0f);
+    int32_t k;
+    for (k = 13; k >= 1; --k) {
+        ts = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, ts), dd_f((gs_real_t)((2 * k) * (2 * k + 1)))));
+        tc = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, tc), dd_f((gs_real_t)((2 * k - 1) * (2 * k)))));
+    }
+    *s = dd_mul(x, ts);
+    *c = tc;
+}
+
+/* Carlson RF(x, y, 1) (rd = 0) or RD(x, y, 1) (rd = 1), x, y >= 0, x + y > 0: duplication in
+ * double-float, the closing series in float (its terms are below 1e-5 there). */
+static gs_status_t dd_carlson(dd_t x, dd_t y, int32_t rd, dd_t *out)
+{
+    dd_t z = dd_f(1.0f), a0, a, lam, sx, sy, sz, sum = dd_f(0.0f), r;
+    gs_real_t q, f = 1.0f, X, Y, Z, e2, e3, e4, e5, xy, z2, ser;
+    int32_t n;
+    if (rd == 0) { a0 = dd_div(dd_add(dd_add(x, y), z), dd_f(3.0f)); }
+    else { a0 = dd_div(dd_add(dd_add(x, y), dd_f(3.0f)), dd_f(5.0f)); }
+    q = (rd == 0 ? SE2_DD_QF_RF : SE2_DD_QF_RD)
+        * gs_max(gs_fabs(dd_sub(a0, x).h), gs_max(gs_fabs(dd_sub(a0, y).h), gs_fabs(dd_sub(a0, z).h)));
+    X = dd_sub(a0, x).h;
+    Y = dd_sub(a0, y).h;
+    a = a0;
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+        if (f * q < gs_fabs(a.h)) { break; }
+        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
+        sx = dd_sqrt(x); sy = dd_sqrt(y); sz = dd_sqrt(z);
+        lam = dd_add(dd_add(dd_mul(sx, sy), dd_mul(sx, sz)), dd_mul(sy, sz));
+        if (rd != 0) { sum = dd_add(sum, dd_div(dd_f(f), dd_mul(sz, dd_add(z, lam)))); }
+        x = dd_mulf(dd_add(x, lam), 0.25f);
+        y = dd_mulf(dd_add(y, lam), 0.25f);
+        z = dd_mulf(dd_add(z, lam), 0.25f);
+        a = dd_mulf(dd_add(a, lam), 0.25f);
+        f *= 0.25f;
+    }
+    X = X * f / a.h;
+    Y = Y * f / a.h;
+    if (rd == 0) {
+        Z = -(X + Y);
+        e2 = X * Y - Z * Z;
+        e3 = X * Y * Z;
+        ser = -e2 / 10.0f + e3 / 14.0f + e2 * e2 / 24.0f - 3.0f * e2 * e3 / 44.0f;
+        r = dd_div(dd_add(dd_f(1.0f), dd_f(ser)), dd_sqrt(a));
+    } else {
+        Z = -(X + Y) / 3.0f;
+        xy = X * Y; z2 = Z * Z;
+        e2 = xy - 6.0f * z2;
+        e3 = (3.0f * xy - 8.0f * z2) * Z;
+        e4 = 3.0f * (xy - z2) * z2;
+        e5 = xy * z2 * Z;
+        ser = -3.0f * e2 / 14.0f + e3 / 6.0f + 9.0f * e2 * e2 / 88.0f - 3.0f * e4 / 22.0f
+              - 9.0f * e2 * e3 / 52.0f + 3.0f * e5 / 26.0f;
+        r = dd_div(dd_mulf(dd_add(dd_f(1.0f), dd_f(ser)), f), dd_mul(a, dd_sqrt(a)));
+        r = dd_add(r, dd_mulf(sum, 3.0f));
+    }
+    if (!gs_isfinite(r.h) || !gs_isfinite(r.l)) { return GS_ERR_NONFINITE; }
+    *out = r;
+    return GS_OK;
+}
+
+/* Branch data of the polish: amplitude n pi + r (r as sin / cos; circulating from the exact
+ * heading, oscillating from the unknown) and the parameters at the unknown v. */
+typedef struct {
+    int32_t osc, n, var_q;     /* regime, half-turns, the unknown is q (1) or p (0) */
+    gs_real_t sgn;             /* oscillating: r = sgn a */
+    dd_t sr, cr, s2, c2, X, Y; /* circulating sin/cos r; oscillating sin^2 / cos^2 of thw */
+} dd_branch_t;
+
+/* p = e^-z, q = 1 - p from the unknown v; mp, m of the elliptic integrals; oscillating sin r,
+ * cos r, 1 - cos(n pi + r). */
+static void dd_params(const dd_branch_t *b, dd_t v, dd_t *mp, dd_t *m, dd_t *sr, dd_t *cr, dd_t *omc)
+{
+    dd_t p = b->var_q ? dd_sub(dd_f(1.0f), v) : v;
+    dd_t q = b->var_q ? v : dd_sub(dd_f(1.0f), v);
+    dd_t sa;
+    if (b->osc == 0) {
+        *mp = p; *m = q; *sr = b->sr; *cr = b->cr;
+        *omc = dd_f(0.0f);
+        return;
+    }
+    *mp = dd_mul(b->c2, p);
+    *m = dd_add(b->s2, dd_mul(b->c2, q));
+    /* sin a = sin thw / sqrt(mu), cos a = cos thw sqrt(q / mu) */
+    sa = dd_sqrt(dd_div(b->s2, *m));
+    *sr = b->sgn > 0.0f ? sa : dd_neg(sa);
+    *cr = dd_sqrt(dd_div(dd_mul(b->c2, q), *m));
+    if ((b->n & 1) == 0) { *omc = dd_div(dd_mul(*sr, *sr), dd_add(dd_f(1.0f), *cr)); }
+    else { *omc = dd_add(dd_f(1.0f), *cr); }
+}
+
+/* D = (m/3)(2 n RD(0, mp, 1) + sin^3 r RD(cos^2 r, cos^2 r + mp sin^2 r, 1)), optionally F. */
+static gs_status_t dd_fd(int32_t n, dd_t mp, dd_t m, dd_t sr, dd_t cr, dd_t *D, dd_t *F)
+{
+    dd_t c2 = dd_mul(cr, cr), y = dd_add(c2, dd_mul(mp, dd_mul(sr, sr))), d0, rd, k, rf;
+    gs_status_t st = dd_carlson(dd_f(0.0f), mp, 1, &d0);
+    if (st == GS_OK) { st = dd_carlson(c2, y, 1, &rd); }
+    if (st != GS_OK) { return st; }
+    *D = dd_div(dd_mul(m, dd_add(dd_mulf(d0, (gs_real_t)(2 * n)), dd_mul(dd_mul(sr, dd_mul(sr, sr)), rd))), dd_f(3.0f));
+    if (F != 0) {
+        st = dd_carlson(dd_f(0.0f), mp, 0, &k);
+        if (st == GS_OK) { st = dd_carlson(c2, y, 0, &rf); }
+        if (st != GS_OK) { return st; }
+        *F = dd_add(dd_mulf(k, (gs_real_t)(2 * n)), dd_mul(sr, rf));
+    }
+    return GS_OK;
+}
+
+/* Relative residual of the ratio equation: (Y X_end - X Y_end) / (Y X_end) in the scale-free
+ * form (circulating X_end ~ m sin^2 r / (1 + dn), oscillating sqrt(mu)(1 - cos); Y_end ~ D). */
+static gs_status_t dd_res(const dd_branch_t *b, dd_t v, gs_real_t *g)
+{
+    dd_t mp, m, sr, cr, omc, D, xe, dn, r;
+    gs_status_t st;
+    dd_params(b, v, &mp, &m, &sr, &cr, &omc);
+    st = dd_fd(b->n, mp, m, sr, cr, &D, 0);
+    if (st != GS_OK) { return st; }
+    if (b->osc == 0) {
+        dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
+        xe = dd_div(dd_mul(m, dd_mul(sr, sr)), dd_add(dd_f(1.0f), dn));
+    } else {
+        xe = dd_mul(dd_sqrt(m), omc);
+    }
+    r = dd_sub(dd_mul(b->Y, xe), dd_mul(b->X, D));
+    *g = r.h / dd_mul(b->Y, xe).h;
+    return gs_isfinite(*g) ? GS_OK : GS_ERR_NONFINITE;
+}
+
+/* Polish the float solution o of branch b (root z) in place; o untouched on any failure. */
+static void dd_polish(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_sol_t *o)
+{
+    dd_branch_t br;
+    dd_t v, v2, mp, m, sr, cr, omc, D, F, sc, c, H, M, dn, th;
+    gs_real_t g0, g1, g, dv, slope, p0;
+    int32_t i, n0;
+    gs_se2_sol_t t = *o;
+    memset(&br, 0, sizeof br);
+    br.X = dd_f(s->Xr);
+    br.Y = dd_f(gs_fabs(s->Y));   /* the reduced Y: |Y| (the quadrant flips keep it) */
+    br.n = o->nhalf;
+    p0 = gs_exp(-z);
+    if (b <= GS_SE2_BRANCH_MAX) {
+        /* r = thw - n0' pi exactly (pi as hi + lo), n0' the unadjusted half-turns of thw */
+        split_pi(s->thw, &n0, &g);
+        th = dd_add(dd_f(s->thw), dd_neg(dd_tp((gs_real_t)n0, SE2_PI_HI)));
+        th = dd_sub(th, dd_tp((gs_real_t)n0, SE2_PI_LO));
+        dd_sincos(th, &br.sr, &br.cr);
+        br.var_q = (p0 > 0.5f) ? 1 : 0;
+        v = br.var_q ? dd_f(em1(z)) : dd_f(p0);
+    } else {
+        br.osc = 1;
+        th = dd_f(s->thw);
+        dd_sincos(th, &sr, &cr);
+        br.s2 = dd_mul(sr, sr);
+        br.c2 = dd_mul(cr, cr);
+        br.sgn = (o->r >= 0.0f) ? 1.0f : -1.0f;
+        br.var_q = (p0 > 0.5f) ? 1 : 0;
+        v = br.var_q ? dd_f(em1(z)) : dd_f(p0);
+    }
+    if (!(v.h > 0.0f)) { return; }
+    /* chord Newton: slope from a relative step 1e-3 at the float root, then fixed */
+    if (dd_res(&br, v, &g0) != GS_OK) { return; }
+    v2 = dd_mulf(v, 1.001f);
+    if (!(v2.h < 1.0f) || dd_res(&br, v2, &g1) != GS_OK) { return; }
+    slope = (g1 - g0) / (v2.h - v.h);
+    if (!(gs_fabs(slope) > 0.0f) || !gs_isfinite(slope)) { return; }
+    g = g0;
+    for (i = 0; i < SE2_DD_NEWTON; ++i) {
+        dv = -g / slope;
+        if (!(gs_fabs(dv) <= 1.0e-3f * v.h)) { return; }   /* not the float root's neighbourhood */
+        v = dd_add(v, dd_f(dv));
+        if (dd_res(&br, v, &g) != GS_OK) { return; }
+    }
+    if (!(gs_fabs(g) <= gs_fabs(g0)) && !(gs_fabs(g) <= 1.0e-9f)) { return; }
+    dd_params(&br, v, &mp, &m, &sr, &cr, &omc);
+    if (dd_fd(br.n, mp, m, sr, cr, &D, &F) != GS_OK) { return; }
+    if (br.osc == 0) {
+        dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
+        sc = dd_div(dd_mul(br.X, dd_add(dd_f(1.0f), dn)), dd_mul(m, dd_mul(sr, sr)));
+        c = dd_mul(m, dd_mul(sc, sc));
+        H = dd_mulf(dd_mul(dd_mul(F, F), c), 0.5f);
+        M = dd_mul(dd_mulf(H, 2.0f), m);
+    } else {
+        sc = dd_div(br.X, dd_mul(dd_sqrt(m), omc));
+        c = dd_mul(sc, sc);
+        M = dd_mul(c, dd_mul(F, F));
+        H = dd_mulf(dd_mul(m, M), 0.5f);
+        t.r = br.sgn * gs_atan2(gs_fabs(sr.h), cr.h);
+    }
+    t.mp = mp.h;
+    t.scale = sc.h;
+    t.c = c.h;
+    t.H = H.h;
+    t.M = M.h;
+    t.cost = t.H;
+    if (b <= GS_SE2_BRANCH_MAX) { t.r = (gs_real_t)th.h; }
+    if (sol_ok(&t) == GS_OK && gs_fabs(t.H - o->H) <= 1.0e-3f * o->H) { *o = t; }
+}
+#endif
 
 /* Build a solution from a root z of branch b; 0 on success. */
 static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_sol_t *o)
@@ -559,7 +880,11 @@ static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_
         o->H = GS_R(0.5) * f.m * o->M;
     }
     o->cost = o->H;
-    return sol_ok(o) == GS_OK ? 0 : 1;
+    if (sol_ok(o) != GS_OK) { return 1; }
+#ifndef GS_REAL_DOUBLE
+    dd_polish(s, b, z, o);
+#endif
+    return 0;
 }
 
 static void search_add(gs_se2_search_t *s, const gs_se2_sol_t *o)
@@ -599,7 +924,7 @@ static void start_refine(gs_se2_search_t *s, int32_t b, gs_real_t za, gs_real_t 
 /* One unit of search work (one ratio evaluation). */
 static void search_step(gs_se2_search_t *s)
 {
-    gs_real_t z, g, tolz;
+    gs_real_t z, g, tolz, lo, hi;
     gs_status_t st;
     gs_se2_sol_t o;
     if (s->done) { return; }
@@ -610,7 +935,12 @@ static void search_step(gs_se2_search_t *s)
             z = GS_R(0.5) * (s->rf_a + s->rf_b);
         }
         if (!(z > gs_min(s->rf_a, s->rf_b)) || !(z < gs_max(s->rf_a, s->rf_b)) || (s->rf_iter % 4) == 3) {
-            z = GS_R(0.5) * (s->rf_a + s->rf_b);   /* bisection: guaranteed progress */
+            /* bisection: guaranteed progress; geometric while the bracket spans more than a
+             * factor 8 (a root at z ~ 1e-7 in the first cell, a fold of the oscillating
+             * branches where the ratio goes as sqrt z) */
+            lo = gs_min(s->rf_a, s->rf_b);
+            hi = gs_max(s->rf_a, s->rf_b);
+            z = (lo > GS_R(0.0) && hi > GS_R(8.0) * lo) ? gs_sqrt(lo) * gs_sqrt(hi) : GS_R(0.5) * (lo + hi);
         }
         s->rf_iter += 1;
         if (search_g(s, s->rf_branch, z, &g) != GS_OK) {
@@ -622,7 +952,8 @@ static void search_step(gs_se2_search_t *s)
                 s->rf_ga *= GS_R(0.5);
             }
             s->rf_b = z; s->rf_gb = g;
-            tolz = GS_R(4.0) * SE2_EPS * gs_max(GS_R(1.0), z);
+            /* relative in z: the solution's amplitude goes as sqrt z near z = 0 */
+            tolz = GS_R(4.0) * SE2_EPS * gs_max((gs_real_t)GS_SE2_Z_MIN, z);
             if (g == GS_R(0.0) || gs_fabs(s->rf_b - s->rf_a) <= tolz || gs_fabs(g) <= GS_R(2.0) * SE2_EPS
                 || s->rf_iter >= GS_SE2_REFINE_MAX) {
                 s->rf_active = 0;
