@@ -9,18 +9,23 @@
 /* Fraction of u_max a spin-family reference may need (the PD loop keeps the rest). */
 #define GS_FSW_REF_TORQUE_FRAC GS_R(0.5)
 
-/* Feasibility of a reference with start rate w0 and per-axis rate amplitudes amp [rad/s]
- * against the actuator limits: wheel momentum J_i amp_i <= h_max, and the spin-up time
- * max_i J_i |w0_i| / u_max + u_max / du_max <= spinup_frac t_avail, compared multiplied
- * through by u_max (one division: software on Cortex-M3). Nonzero when trackable. */
-static int within_limits(const gs_fsw_cfg_t *cfg, const gs_real_t w0[3], const gs_real_t amp[3],
-                         gs_real_t t_avail)
+/* Feasibility of a reference against the actuator limits, for a vehicle that enters it at
+ * the hold's rate w_c (fsw->hold.a). The wheels carry only the change of body momentum, not
+ * the momentum the body already has: a sail commanded while it spins about body x keeps its
+ * spin J_1 v in the body (docs/derivations.md §7). dev[i] bounds |w_ref,i(t) - w_c,i| over
+ * the reference [rad/s] (a constant component c: |c - w_c,i|; an oscillating one of
+ * amplitude A: A + |w_c,i|). Checks: wheel momentum J_i dev_i <= h_max, and the spin-up
+ * time max_i J_i |w0_i - w_c,i| / u_max + u_max / du_max <= spinup_frac t_avail, compared
+ * multiplied through by u_max (one division: software on Cortex-M3). From rest (w_c = 0)
+ * these are the checks on J_i |w_ref,i| and J_i |w0_i|. Nonzero when trackable. */
+static int within_limits(const gs_fsw_cfg_t *cfg, const gs_real_t w_c[3], const gs_real_t w0[3],
+                         const gs_real_t dev[3], gs_real_t t_avail)
 {
     gs_real_t h_up = GS_R(0.0);
     uint32_t i;
     for (i = 0u; i < 3u; ++i) {
-        if (cfg->J[i] * amp[i] > cfg->h_max) { return 0; }
-        h_up = gs_max(h_up, cfg->J[i] * gs_fabs(w0[i]));
+        if (cfg->J[i] * dev[i] > cfg->h_max) { return 0; }
+        h_up = gs_max(h_up, cfg->J[i] * gs_fabs(w0[i] - w_c[i]));
     }
     return h_up <= cfg->u_max * (cfg->spinup_frac * t_avail - cfg->u_max / cfg->du_max);
 }
@@ -100,8 +105,9 @@ static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4
     gs_copy(q_i, mot->q_i, 4u);
     st = gs_coning_setup(mot);
     if (st == GS_OK) {
-        amp[0] = gs_fabs(mot->a[0]); amp[1] = gs_fabs(mot->a[1]); amp[2] = gs_fabs(mot->a[2]);
-        *ok = within_limits(&fsw->cfg, mot->a, amp, fsw->T_a);
+        amp[0] = gs_fabs(mot->a[0] - fsw->hold.a[0]); amp[1] = gs_fabs(mot->a[1] - fsw->hold.a[1]);
+        amp[2] = gs_fabs(mot->a[2] - fsw->hold.a[2]);
+        *ok = within_limits(&fsw->cfg, fsw->hold.a, mot->a, amp, fsw->T_a);
     }
     return st;
 }
@@ -194,9 +200,9 @@ static GS_NOINLINE gs_status_t finish_natural(gs_fsw_t *fsw, const gs_real_t q_i
     gs_copy(q_i, nc.q_i, 4u);
     st = gs_natural_init(&nm, &nc);
     if (st != GS_OK) { return st; }
-    amp[0] = gs_fabs(po.w0[0]);
-    amp[1] = nm.sigma1; amp[2] = nm.sigma1;
-    *ok = within_limits(&fsw->cfg, po.w0, amp, fsw->T_a);
+    amp[0] = gs_fabs(po.w0[0] - fsw->hold.a[0]);
+    amp[1] = nm.sigma1 + gs_fabs(fsw->hold.a[1]); amp[2] = nm.sigma1 + gs_fabs(fsw->hold.a[2]);
+    *ok = within_limits(&fsw->cfg, fsw->hold.a, po.w0, amp, fsw->T_a);
     *miss = po.angle_error;
     fsw->ref = nm.motion;
     return GS_OK;
@@ -218,8 +224,9 @@ static GS_NOINLINE gs_status_t finish_spin(gs_fsw_t *fsw, const gs_real_t q_i[4]
     planner_inertia(&fsw->cfg, Jp);
     gs_sincos(po.beta, &sb, &cb);
     w0[0] = po.v; w0[1] = po.zeta * sb; w0[2] = po.zeta * cb;
-    amp[0] = gs_fabs(po.v); amp[1] = gs_fabs(po.zeta); amp[2] = gs_fabs(po.zeta);
-    *ok = within_limits(&fsw->cfg, w0, amp, fsw->T_a);
+    amp[0] = gs_fabs(po.v - fsw->hold.a[0]);
+    amp[1] = gs_fabs(po.zeta) + gs_fabs(fsw->hold.a[1]); amp[2] = gs_fabs(po.zeta) + gs_fabs(fsw->hold.a[2]);
+    *ok = within_limits(&fsw->cfg, fsw->hold.a, w0, amp, fsw->T_a);
     alpha = po.v + po.psi;
     n1 = GS_R(0.5) * gs_fabs(Jp[2] - Jp[1]) * po.zeta * po.zeta;
     n2 = gs_fabs(po.zeta * (Jp[1] * alpha + (Jp[0] - Jp[2]) * po.v));

@@ -82,6 +82,8 @@ class Scenario:
     gains: tuple[float, float] | str | None = None
     design: DesignParams | None = None
     end: str | None = None             # "rest" or "spin"
+    axis_target: bool = False          # command only the direction of body x (the sail family)
+    wheel_momentum: str = "limited"    # "unlimited": the plant does not bound the wheel momentum
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -323,7 +325,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
         ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
         plan_reserve_s: float | None = None,
-        design: DesignParams | None = None, dispersion: Dispersion | None = None) -> Result:
+        design: DesignParams | None = None, dispersion: Dispersion | None = None,
+        wheel_momentum: str | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
     constant-rate benchmark of Section 5.5.1).
 
@@ -364,6 +367,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         vehicle = replace(vehicle, wheels=replace(w, max_torque_Nm=w.max_torque_Nm * 1e6,
                                                   torque_rate_limit_Nm_s=w.torque_rate_limit_Nm_s * 1e6,
                                                   max_momentum_Nms=w.max_momentum_Nms * 1e6))
+    wheel_momentum = wheel_momentum or sc.wheel_momentum
+    if wheel_momentum not in ("limited", "unlimited"):
+        raise ValueError(f"wheel_momentum must be 'limited' or 'unlimited', not {wheel_momentum!r}")
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
     d = dispersion or Dispersion()
@@ -430,6 +436,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
     fsw = binding.fsw(**cfg)
+    axis_target = axis_target or (sc.axis_target and controller == "spin")
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
                 plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
@@ -447,7 +454,13 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
     if sc.spin_v is not None:  # a sail case starts in its pure spin about body x (Chapter 5)
         state.w_B_rad_s = state.w_B_rad_s + np.array([sc.spin_v, 0.0, 0.0])
-    plant = Plant(vehicle, state)
+    plant_vehicle = vehicle
+    if wheel_momentum == "unlimited" and vehicle.wheels is not None:
+        # the thesis's accounting of Table 5.4 (Section 5.4.1: "both methods ... quickly result
+        # in momentum saturation"): the wheels keep their torque and rate limits, their momentum
+        # is not bounded by the plant (max_wheel_momentum_Nms reports what they needed)
+        plant_vehicle = replace(vehicle, wheels=replace(vehicle.wheels, max_momentum_Nms=1e12))
+    plant = Plant(plant_vehicle, state)
     rec = simulate(plant, make_environment(vehicle, environment, d.epoch), ctrl,
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
@@ -476,13 +489,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
 
 
 def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:
-    q = np.empty_like(rec.q)
-    w = np.empty_like(rec.w_B_rad_s)
-    for k in range(len(rec.t_s)):
-        q_oi = rtn_quaternion(rec.r_I_m[k], rec.v_I_m_s[k])
-        q[k] = quat_mul(quat_conj(q_oi), rec.q[k])
-        w_oi = np.cross(rec.r_I_m[k], rec.v_I_m_s[k]) / float(rec.r_I_m[k] @ rec.r_I_m[k])
-        w[k] = rec.w_B_rad_s[k] - quat_rotate(quat_conj(rec.q[k]), w_oi)
+    """The record's attitude and rate relative to the RTN orbit frame (vectorised over the
+    samples: the per-sample loop took 60 % of a sail run's wall time)."""
+    q_oi = rtn_quaternion(rec.r_I_m, rec.v_I_m_s)
+    q = quat_mul(quat_conj(q_oi), rec.q)
+    w_oi = np.cross(rec.r_I_m, rec.v_I_m_s) / np.sum(rec.r_I_m * rec.r_I_m, axis=-1, keepdims=True)
+    w = rec.w_B_rad_s - quat_rotate(quat_conj(rec.q), w_oi)
     return replace(rec, q=q, w_B_rad_s=w)
 
 

@@ -60,7 +60,7 @@ from pyharness.environment.constants import (
     MU_EARTH_M3_S2,
     MU_SUN_M3_S2,
 )
-from pyharness.environment.orbit import circular_orbit, rtn_quaternion
+from pyharness.environment.orbit import circular_orbit, rtn_quaternion, rtn_quaternion_scalar
 from pyharness.environment.space_environment import SpaceEnvironment
 from pyharness.environment.torques import solar_pressure_N_m2
 from pyharness.sensors import Sensors
@@ -160,7 +160,7 @@ class Measurement:
     @property
     def q_rtn_to_inertial(self) -> np.ndarray:
         """Quaternion of the RTN frame (maps RTN components to inertial)."""
-        return rtn_quaternion(self.r_I_m, self.v_I_m_s)
+        return np.array(rtn_quaternion_scalar(self.r_I_m, self.v_I_m_s))
 
 
 class Controller(Protocol):

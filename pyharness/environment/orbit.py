@@ -9,6 +9,7 @@ them through the `acceleration` callback of `propagate`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable
 
@@ -151,6 +152,42 @@ def dcm_to_quaternion(dcm: np.ndarray) -> np.ndarray:
         q[sel] = options[k][sel]
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., :1] < 0.0, -q, q)
+
+
+def rtn_quaternion_scalar(r_m, v_m_s) -> tuple[float, float, float, float]:
+    """`rtn_quaternion` of one state on Python floats (the per-cycle call of the closed loop;
+    a numpy call on 3-vectors costs ~50x this). The same frame and Shepperd branch rule,
+    q0 >= 0; tests/test_orbit.py checks it against the vectorised version."""
+    x, y, z = (float(a) for a in r_m)
+    vx, vy, vz = (float(a) for a in v_m_s)
+    rn = math.sqrt(x * x + y * y + z * z)
+    r0, r1, r2 = x / rn, y / rn, z / rn
+    h0, h1, h2 = y * vz - z * vy, z * vx - x * vz, x * vy - y * vx
+    hn = math.sqrt(h0 * h0 + h1 * h1 + h2 * h2)
+    n0, n1, n2 = h0 / hn, h1 / hn, h2 / hn
+    t0, t1, t2 = n1 * r2 - n2 * r1, n2 * r0 - n0 * r2, n0 * r1 - n1 * r0
+    # columns R, T, N: m[i][j] = (R, T, N)[j][i]
+    m00, m01, m02 = r0, t0, n0
+    m10, m11, m12 = r1, t1, n1
+    m20, m21, m22 = r2, t2, n2
+    tr = m00 + m11 + m22
+    pick = max(range(4), key=(tr, m00, m11, m22).__getitem__)
+    if pick == 0:
+        b = math.sqrt(max(1.0 + tr, 0.0)) * 0.5
+        q = (b, (m21 - m12) / (4 * b), (m02 - m20) / (4 * b), (m10 - m01) / (4 * b))
+    elif pick == 1:
+        b = math.sqrt(max(1.0 + 2 * m00 - tr, 0.0)) * 0.5
+        q = ((m21 - m12) / (4 * b), b, (m01 + m10) / (4 * b), (m02 + m20) / (4 * b))
+    elif pick == 2:
+        b = math.sqrt(max(1.0 + 2 * m11 - tr, 0.0)) * 0.5
+        q = ((m02 - m20) / (4 * b), (m01 + m10) / (4 * b), b, (m12 + m21) / (4 * b))
+    else:
+        b = math.sqrt(max(1.0 + 2 * m22 - tr, 0.0)) * 0.5
+        q = ((m10 - m01) / (4 * b), (m02 + m20) / (4 * b), (m12 + m21) / (4 * b), b)
+    s = 1.0 / math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if q[0] < 0.0:
+        s = -s
+    return (q[0] * s, q[1] * s, q[2] * s, q[3] * s)
 
 
 AccelerationFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
