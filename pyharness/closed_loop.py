@@ -123,7 +123,9 @@ def _quaternion(value: Any) -> tuple[float, float, float, float]:
 def scenario(name: str, T_s: float | None = None) -> Scenario:
     """A case of thesis_cases.json by name: a natural-motion case (NM-A ... NM-J), or a
     solar-sail case SR-A..H with the index of its (v, T) pair, e.g. "SR-A/2" (default /1).
-    Sail cases are relative to the RTN orbit frame and end in a pure spin at v."""
+    Sail cases are relative to the RTN orbit frame and end in a pure spin at v; their spin
+    repointing commands only the direction of body x (thesis Section 5.4: "only the final
+    attitude of the sail normal (the body x-axis) is of concern")."""
     nm = load_cases()["natural_motion"]
     if name in nm["cases"]:
         c = nm["cases"][name]
@@ -136,7 +138,8 @@ def scenario(name: str, T_s: float | None = None) -> Scenario:
         res = c["results"][int(idx or "1") - 1]
         return Scenario(f"{base}/{idx or '1'}", _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]),
                         _quaternion(c["q0"]), _quaternion(c["qf"]),
-                        float(T_s if T_s is not None else res["T_s"]), spin_v=float(res["v"]), orbit_frame=True)
+                        float(T_s if T_s is not None else res["T_s"]), spin_v=float(res["v"]), orbit_frame=True,
+                        axis_target=True)
     raise KeyError(f"unknown scenario {name!r}; choose one of {', '.join(scenario_names())}")
 
 
@@ -390,12 +393,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                  or (sail_gains(controller) if sc.orbit_frame else thesis_gains(controller)))
         gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s)
                                                      or (sail_gains("qf") if sc.orbit_frame else thesis_gains("qf")))
-    elif sc.orbit_frame:
-        gains = gains or sail_gains(controller)
-        gains_qf = gains if controller == "qf" else sail_gains("qf")
     else:
-        p = design or params_for(vehicle.name, "qf" if controller == "qf" else "natural")
-        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p)
+        # the vehicle's design rule; a vehicle with its own tuning per controller (the sails)
+        # uses it, the nanosats the natural-motion tuning for every reference controller
+        p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
+                       params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
+                       params_for(vehicle.name, "natural"))
+        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v)
+        if tau_s is None and "tau" in designed:
+            tau = designed["tau"]
+        designed.pop("tau", None)
         gains_qf = (designed["k_w_qf"], designed["k_q_qf"])
         if gains is None:
             gains = gains_qf if controller == "qf" else (designed["k_w_track"], designed["k_q_track"])
@@ -476,6 +483,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
     if axis_target and len(log["q_d"]):  # spin phase free: the attitude the module arrived at and holds
         target_q = np.asarray(log["q_d"][-1], dtype=float)
+        if end == "spin":  # the last reference is one control period before T: spin it on to T
+            th = spin_v * (sc.T_s if duration_s is None else float(duration_s)) - spin_v * float(log["t_s"][-1])
+            target_q = quat_mul(target_q, np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
     res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
     res.nonfinite_commands = ctrl.nonfinite_commands
     res.missed_cycles = int(fsw.out.missed)

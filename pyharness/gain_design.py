@@ -22,6 +22,15 @@ Design rule (`design`):
 - Integral action (track.h): k_i = c_i 2 w^3 (an integrator root near c_i w in the
   linearised loop), bounded by i_max = f_i u_max, active inside i_zone.
 - Planning bound w_max = min(0.2, h_max / J_max) (the wheel momentum).
+- Slow, torque-poor vehicles (the solar sails, issue 14; `theta_sat_track_rad` > 0): both
+  loops are also capped so that they stay linear up to an error angle theta_sat, by the
+  torque, J w^2 theta_sat <= u_max, and by the torque rate, J w^3 theta_sat <= du_max (sail
+  B's actuator is rate-limited, 1 N m/s: above that bandwidth the rate limit turns the PD
+  loop into a limit cycle); and the hold time is tau = max(tau, tau_frac T), the time the
+  vehicle needs to leave the reference's transverse rate zeta (a constant of the spin
+  family, J zeta of momentum) for the final pure spin. A manoeuvre ending in a pure spin
+  fixed in the orbit frame (`theta_hold_rad` > 0) needs the hold stiff enough to make the
+  precession torque d = |w_oi| J_1 v from an error below theta_hold: w^2 >= d / (J_t theta_hold).
 
 The dimensionless parameters (c_T, zeta_qf, c_tau, zeta_hold, c_i, i_zone, f_i) are chosen
 per vehicle and controller by `python -m pyharness.gain_design --vehicle V` over a seeded
@@ -62,6 +71,10 @@ class DesignParams:
     c_i_hold: float = 0.0      # integrator of the hold phase (natural motion), same form
     i_zone_rad: float = 0.03
     f_i: float = 0.02          # i_max = f_i u_max
+    # slow, torque-poor vehicles (the sails, issue 14); 0 keeps the rule above unchanged
+    theta_sat_track_rad: float = 0.0  # track/hold loop linear up to this error: torque and torque-rate caps
+    tau_frac: float = 0.0      # hold time tau = max(tau, tau_frac T): time to leave the reference for the end state
+    theta_hold_rad: float = 0.0  # spin end: the hold keeps the precession torque's offset below this angle
 
 
 def actuator_limits(vehicle) -> tuple[float, float, float]:
@@ -72,14 +85,41 @@ def actuator_limits(vehicle) -> tuple[float, float, float]:
     return (act.max_torque_Nm if act.max_torque_Nm is not None else 1e3), act.torque_rate_limit_Nm_s, 1e12
 
 
-def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams) -> dict[str, float]:
-    """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s."""
+def orbit_rate(vehicle) -> float:
+    """Mean motion [rad/s] of the vehicle's default circular orbit (the RTN frame's rate)."""
+    from pyharness.environment.constants import EARTH_EQUATORIAL_RADIUS_M, MU_EARTH_M3_S2, MU_SUN_M3_S2
+    if vehicle.central_body == "earth":
+        r = EARTH_EQUATORIAL_RADIUS_M + float(vehicle.default_altitude_m or 0.0)
+        return math.sqrt(MU_EARTH_M3_S2 / r ** 3)
+    return math.sqrt(MU_SUN_M3_S2 / float(vehicle.default_radius_m) ** 3)
+
+
+def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
+           spin_v: float | None = None) -> dict[str, float]:
+    """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
+    (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame)."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
     w_cap = W_DT_MAX / dt_s
     w_qf = min(p.c_T / min(T_s, p.T_qf_cap_s), math.sqrt(2.0 * a / p.theta_sat_rad), w_cap)
+    if p.tau_frac > 0.0:
+        tau_s = max(tau_s, p.tau_frac * T_s)
     w_h = min(p.c_tau / max(tau_s, 1e-3), w_cap)
+    if p.theta_sat_track_rad > 0.0:
+        # the loop stays linear for an error angle theta_sat: its torque J w^2 theta_sat <= u_max
+        # and its torque rate J w^3 theta_sat <= du_max (a rate-limited actuator, sail B)
+        th = p.theta_sat_track_rad
+        w_h = min(w_h, math.sqrt(2.0 * a / th), (_du_max / (J_max * th)) ** (1.0 / 3.0))
+        w_qf = min(w_qf, math.sqrt(2.0 * a / th), (_du_max / (J_max * th)) ** (1.0 / 3.0))
+    if p.theta_hold_rad > 0.0 and spin_v:
+        # a spin about body x held fixed in the rotating orbit frame needs the torque
+        # d = |w_oi| J_1 v (the spin momentum precessing with the frame), which the PD law
+        # without a gyroscopic term (thesis Section 5.4) makes from an error:
+        # k_q J_t theta / 2 = d, so w^2 = k_q / 2 >= d / (J_t theta_hold)
+        J_eig = np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))
+        d = orbit_rate(vehicle) * J_max * spin_v
+        w_h = max(w_h, min(math.sqrt(d / (float(J_eig[0]) * p.theta_hold_rad)), w_cap))
     out = {
         "k_w_qf": 2.0 * p.zeta_qf * w_qf, "k_q_qf": 2.0 * w_qf ** 2,
         "k_w_track": 2.0 * p.zeta_hold * w_h, "k_q_track": 2.0 * w_h ** 2,
@@ -88,7 +128,26 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams) -> d
         "i_zone": p.i_zone_rad if (p.c_i > 0 or p.c_i_hold > 0) else 0.0,
         "w_max": min(0.2, h_max / J_max),
     }
+    if p.tau_frac > 0.0:
+        out["tau"] = tau_s
+    out.update(desat_design(vehicle))
     return out
+
+
+def desat_design(vehicle) -> dict[str, float]:
+    """Magnetorquer desaturation of eq 5.50 (u_des = -K_desat (h_w - h_wd), dipole
+    M = B x u_des / |B|^2 saturated at M_max per axis), for a vehicle with magnetorquers
+    and wheels: K_desat = M_max B_eq / h_max, so that the dipole reaches its limit when the
+    wheel momentum reaches the wheels' limit, with B_eq = mu_m / r^3 the dipole field on the
+    magnetic equator at the vehicle's orbit radius (the weakest field of the orbit, eq 4.7),
+    h_wd = 0. Empty for a vehicle without them (sail B, heliocentric: no field)."""
+    if vehicle.magnetorquers is None or vehicle.wheels is None or vehicle.central_body != "earth":
+        return {}
+    from pyharness.environment.constants import EARTH_DIPOLE_STRENGTH_WB_M, EARTH_EQUATORIAL_RADIUS_M
+    r = EARTH_EQUATORIAL_RADIUS_M + float(vehicle.default_altitude_m or 0.0)
+    b_eq = EARTH_DIPOLE_STRENGTH_WB_M / r ** 3
+    m_max = vehicle.magnetorquers.max_dipole_Am2
+    return {"k_desat": m_max * b_eq / vehicle.wheels.max_momentum_Nms, "dipole_max": m_max}
 
 
 def stored() -> dict[str, Any]:
@@ -98,9 +157,11 @@ def stored() -> dict[str, Any]:
         return {}
 
 
-def params_for(vehicle_name: str, controller: str) -> DesignParams:
-    """The stored robust tuning of a vehicle and controller (defaults when none is stored)."""
-    entry = stored().get("vehicles", {}).get(vehicle_name, {}).get(controller)
+def params_for(vehicle_name: str, controller: str, fallback: str | None = None) -> DesignParams:
+    """The stored robust tuning of a vehicle and controller (else of `fallback`, else the
+    defaults)."""
+    entries = stored().get("vehicles", {}).get(vehicle_name, {})
+    entry = entries.get(controller) or (entries.get(fallback) if fallback else None)
     return DesignParams(**entry) if entry else DesignParams()
 
 

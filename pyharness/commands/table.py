@@ -29,7 +29,7 @@ from pyharness.cases import load_cases
 from pyharness.commands.common import UsageError, check_output_dir, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
 
-TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum")
+TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum", "5.4", "5.6")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
 # Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
@@ -45,7 +45,9 @@ def register(sub: Any) -> None:
     p.add_argument("--csv", metavar="PATH", help="also write the table as CSV to PATH (default: no file)")
     p.add_argument("--env", choices=("full", "ideal"), default="full")
     p.add_argument("--no-progress", action="store_true")
-    p.add_argument("--plot", metavar="DIR", help="table optimum: also write a bar plot PNG to DIR")
+    p.add_argument("--plot", metavar="DIR", help="table optimum: also write a bar plot PNG to DIR; "
+                   "5.4/5.6: one PNG per case (body x on the sphere, rates, torques, wheel momentum)")
+    p.add_argument("--json", action="store_true", help="5.4/5.6: print the table as one JSON object")
     p.set_defaults(func=run)
 
 
@@ -148,6 +150,10 @@ def _table_3() -> tuple[str, list[str], list[list]]:
 def run(args) -> int:
     path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
     plot_dir = check_output_dir(args.plot, "--plot") if args.plot else None
+    if args.table in ("5.4", "5.6"):
+        return _run_sails(args, path, plot_dir)
+    if getattr(args, "json", False):
+        raise UsageError("--json is for tables 5.4 and 5.6")
     if plot_dir is not None and args.table != "optimum":
         raise UsageError("--plot is for table optimum")
     title, header, rows = build(args.table, args.env, progress=not args.no_progress)
@@ -161,4 +167,25 @@ def run(args) -> int:
         from pyharness.commands import table_optimum
 
         print(f"wrote {table_optimum.plot(rows, plot_dir)}")
+    return 0
+
+
+def _run_sails(args, path, plot_dir) -> int:
+    """Tables 5.4 / 5.6 (pyharness/commands/table_sails.py)."""
+    from pyharness.commands import table_sails
+    from pyharness.commands.common import emit_json
+
+    title, header, rows, plots = table_sails.build(args.table, args.env, progress=not args.no_progress,
+                                                   plot_dir=plot_dir)
+    if path is not None:
+        write_csv(path, header, rows)
+    if args.json:
+        emit_json("table", table_sails.to_json(args.table, args.env, header, rows, plots))
+        return 0
+    specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
+    print(format_table(title, header, rows, specs))
+    if path is not None:
+        print(f"wrote {path}")
+    for p in plots:
+        print(f"wrote {p}")
     return 0
