@@ -127,3 +127,11 @@ campaign: setup
 bench-plant: setup
 	$(PY) tools/bench_plant.py
 
+
+# Solar sails (issue 14): Tables 5.4 and 5.6, all 16 SR cases (spin repointing, pure spin,
+# quaternion feedback), CSV, JSON and per-case plots under out/sails/ (README "Solar sails").
+.PHONY: table-sails
+table-sails: setup
+	mkdir -p out/sails
+	$(VENV)/bin/geoslew table 5.4 --csv out/sails/table_5.4.csv --plot out/sails/plots
+	$(VENV)/bin/geoslew table 5.6 --csv out/sails/table_5.6.csv --plot out/sails/plots

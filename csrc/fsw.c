@@ -381,7 +381,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3];
+    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3];
     gs_real_t t_man = GS_R(0.0), t_late;
     gs_status_t st;
     uint32_t i;
@@ -436,8 +436,14 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
      * re-validating (track_internal.h) */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
-    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                                fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
+    if (cfg->orbital_frame != 0 &&
+        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
+        gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
+        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
+    } else {
+        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
+                                    fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, 0, &to);
+    }
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {

@@ -1,4 +1,5 @@
-/* Flight module: momentum desaturation through the magnetorquers (csrc/fsw_desat.h). */
+/* Flight module: momentum desaturation through the magnetorquers and the orbit-frame
+ * feedforward of the sails (csrc/fsw_desat.h). */
 #include "fsw_desat.h"
 
 #include "geoslew/gsmath.h"
@@ -25,4 +26,18 @@ void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_
             dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
         }
     }
+}
+
+void gsf_frame_feedforward(const gs_fsw_cfg_t *cfg, const gs_real_t w_rel[3], const gs_real_t w_off[3],
+                           gs_real_t u_ff[3])
+{
+    gs_real_t c[3], wr[3], jw[3], g[3];
+    uint32_t i;
+    gsv_cross(w_rel, w_off, c);
+    for (i = 0u; i < 3u; ++i) {
+        wr[i] = w_rel[i] + w_off[i];
+        jw[i] = cfg->J[i] * wr[i];
+    }
+    gsv_cross(wr, jw, g);
+    for (i = 0u; i < 3u; ++i) { u_ff[i] = g[i] - cfg->J[i] * c[i]; }
 }

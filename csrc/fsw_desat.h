@@ -14,4 +14,19 @@
  *  @param dip  out: dipole [A m^2, body] (may not alias h_w or b_B) */
 void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_real_t b_B[3], gs_real_t dip[3]);
 
+/** Feedforward torque of a reference that is stationary in the rotating orbit frame (the
+ *  spin end and hold of the orbital-frame option: the sails of Chapter 5), from Euler's
+ *  equation for the reference motion, docs/derivations.md §7:
+ *  u_ff = -J (w_rel x w_off) + w_r x (J w_r), w_r = w_rel + w_off, with w_rel the
+ *  reference's rate relative to the orbit frame (constant in body axes: the pure spin v e_x,
+ *  or zero) and w_off the orbit frame's rate in body axes. For an axisymmetric body spinning
+ *  at v this is w_off x J_1 v e_x, the precession torque of the spin momentum carried with
+ *  the frame, which the PD law alone would make from an attitude error.
+ *  @param cfg    validated configuration (J [kg m^2])
+ *  @param w_rel  reference rate relative to the orbit frame [rad/s, body], finite
+ *  @param w_off  orbit-frame rate [rad/s, body], finite
+ *  @param u_ff   out: torque [N m, body] (may not alias the inputs) */
+void gsf_frame_feedforward(const gs_fsw_cfg_t *cfg, const gs_real_t w_rel[3], const gs_real_t w_off[3],
+                           gs_real_t u_ff[3]);
+
 #endif /* GEOSLEW_FSW_DESAT_H */

@@ -8,6 +8,10 @@
 
 /* Fraction of u_max a spin-family reference may need (the PD loop keeps the rest). */
 #define GS_FSW_REF_TORQUE_FRAC GS_R(0.5)
+/* The same relative to the orbit frame (the sails of Chapter 5): the thesis's criterion of
+ * Section 5.4.1, a reference whose peak torque exceeds the actuator limit is not flown
+ * ("NA" in Table 5.4); slow sail references leave the PD loop the time the limit takes. */
+#define GS_FSW_REF_TORQUE_FRAC_ORBIT GS_R(1.0)
 
 /* Feasibility of a reference against the actuator limits, for a vehicle that enters it at
  * the hold's rate w_c (fsw->hold.a). The wheels carry only the change of body momentum, not
@@ -231,7 +235,7 @@ static GS_NOINLINE gs_status_t finish_spin(gs_fsw_t *fsw, const gs_real_t q_i[4]
     n1 = GS_R(0.5) * gs_fabs(Jp[2] - Jp[1]) * po.zeta * po.zeta;
     n2 = gs_fabs(po.zeta * (Jp[1] * alpha + (Jp[0] - Jp[2]) * po.v));
     n3 = gs_fabs(po.zeta * (Jp[2] * alpha + (Jp[0] - Jp[1]) * po.v));
-    lim = GS_FSW_REF_TORQUE_FRAC * fsw->cfg.u_max;
+    lim = ((fsw->cfg.orbital_frame != 0) ? GS_FSW_REF_TORQUE_FRAC_ORBIT : GS_FSW_REF_TORQUE_FRAC) * fsw->cfg.u_max;
     if (!(n1 <= lim && n2 <= lim && n3 <= lim)) { *ok = 0; }
     *miss = po.angle_error;
     fsw->ref = sp.motion;

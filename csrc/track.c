@@ -224,12 +224,12 @@ gs_status_t gs_track_step(gs_track_t *tr, const gs_real_t q[4], const gs_real_t 
     if (!gs_isfinite(dt) || !(dt > GS_R(0.0))) { return GS_ERR_DT; }
     st = track_inputs(q, w, q_d, w_d, qn, qdn);
     if (st != GS_OK) { return st; }
-    return gst_track_step_trusted(tr, qn, w, qdn, w_d, dt, coast_allowed, out);
+    return gst_track_step_trusted(tr, qn, w, qdn, w_d, dt, coast_allowed, 0, out);
 }
 
 gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
                                    const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
-                                   int32_t coast_allowed, gs_track_out_t *out)
+                                   int32_t coast_allowed, const gs_real_t *u_ff, gs_track_out_t *out)
 {
     gs_track_out_t o;
     gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
@@ -250,6 +250,9 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
     }
     track_integral(tr, sq, we, o.angle_err, coasting, dt, z, o.u_int);
     for (i = 0u; i < 3u; ++i) { o.u_pd[i] += o.u_int[i]; }
+    if (u_ff != 0) {
+        for (i = 0u; i < 3u; ++i) { o.u_pd[i] += u_ff[i]; }
+    }
     track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
     /* output check: u_pd (with the bounded integral torque) also while coasting (review
      * finding: u_pd = -Inf), and u (finite for an instance changed only by init, reset and

@@ -51,6 +51,9 @@ SIL_PLAN_BUDGET = 4096
 #: need up to ~1e5 work units, tens of thousands of steps at the default budget (README,
 #: "Planning out of the control step").
 SAIL_PLAN_RESERVE_FRAC = 0.5
+#: gs_fsw_cmd_t.plan_reserve of the solar-sail spin plans on the host [s]: 10 control steps of
+#: SIL_PLAN_BUDGET units (40,960), for the sail plans beyond one step's budget.
+SAIL_SIL_PLAN_RESERVE_S = 1.0
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
@@ -279,8 +282,9 @@ class FswController:
                 self._skip -= 1
                 return self._last
         cmd = self._call(t_s, m)
-        if not (np.all(np.isfinite(cmd.torque_B_Nm)) and
-                (cmd.dipole_B_Am2 is None or np.all(np.isfinite(cmd.dipole_B_Am2)))):
+        # math.isfinite on the floats: two numpy reductions cost more than the C step
+        if not (all(map(math.isfinite, cmd.torque_B_Nm.tolist())) and
+                (cmd.dipole_B_Am2 is None or all(map(math.isfinite, cmd.dipole_B_Am2.tolist())))):
             self.nonfinite_commands += 1
             cmd = Command(np.zeros(3))
         if self.actuator_matrix is not None:
@@ -295,12 +299,13 @@ class FswController:
         else:
             st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms, m.field_B_T)
         torque = np.array([o.torque[0], o.torque[1], o.torque[2]], dtype=float)
-        dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
+        d0, d1, d2 = o.dipole[0], o.dipole[1], o.dipole[2]
+        dip = np.array([d0, d1, d2], dtype=float) if (d0 != 0.0 or d1 != 0.0 or d2 != 0.0) else None
         if self.log:
             self.rows.append((t_s, st, o.phase, o.fallback, o.coasting, float(o.angle_err), float(o.w_err),
                               *[float(x) for x in o.q_d], *[float(x) for x in o.w_d], o.plan_status,
                               o.plan_work, o.plan_cap, o.plan_stage, o.plan_cycles))
-        return Command(torque, dip if np.any(dip != 0.0) else None)
+        return Command(torque, dip)
 
     def table(self) -> dict[str, np.ndarray]:
         a = np.array(self.rows, dtype=float).reshape(-1, 19)
@@ -439,6 +444,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         # software in the loop on the host: planned in the command step (the host is no
         # 30 MHz core), so the closed-loop figures are those of the manoeuvre as commanded
         plan_reserve_s = 0.0
+        if sc.spin_v is not None and controller == "spin":
+            # a sail plan may need more than one resume of the largest budget (SR-F/1: over
+            # 4,096 units): SAIL_SIL_PLAN_RESERVE_S of steps at that budget
+            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)

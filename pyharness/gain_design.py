@@ -24,7 +24,7 @@ Design rule (`design`):
 - Planning bound w_max = min(0.2, h_max / J_max) (the wheel momentum).
 - Slow, torque-poor vehicles (the solar sails, issue 14; `theta_sat_track_rad` > 0): both
   loops are also capped so that they stay linear up to an error angle theta_sat, by the
-  torque, J w^2 theta_sat <= u_max, and by the torque rate, J w^3 theta_sat <= du_max (sail
+  torque, J w^2 theta_sat / 2 <= u_max (as for quaternion feedback), and by the torque rate, J w^3 theta_sat <= du_max (sail
   B's actuator is rate-limited, 1 N m/s: above that bandwidth the rate limit turns the PD
   loop into a limit cycle); and the hold time is tau = max(tau, tau_frac T), the time the
   vehicle needs to leave the reference's transverse rate zeta (a constant of the spin
@@ -107,7 +107,7 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         tau_s = max(tau_s, p.tau_frac * T_s)
     w_h = min(p.c_tau / max(tau_s, 1e-3), w_cap)
     if p.theta_sat_track_rad > 0.0:
-        # the loop stays linear for an error angle theta_sat: its torque J w^2 theta_sat <= u_max
+        # the loop stays linear for an error angle theta_sat: J w^2 theta_sat / 2 <= u_max (the QF rule)
         # and its torque rate J w^3 theta_sat <= du_max (a rate-limited actuator, sail B)
         th = p.theta_sat_track_rad
         w_h = min(w_h, math.sqrt(2.0 * a / th), (_du_max / (J_max * th)) ** (1.0 / 3.0))

@@ -91,6 +91,11 @@ NANOSAT_SIZE_M = (0.34, 0.10, 0.10)
 NANOSAT_MASS_KG = 4.0
 NANOSAT_COP_DIRECTION_B = np.array([1.0, 0.0, 0.0])
 SAIL_A_DRAG_COEFFICIENT = 2.2
+#: Per-axis bound of sail B's continuous torque actuator [N m]. The thesis gives only its
+#: rate limit (1 N m/s, Section 5.1.3; the size "to be determined") and finds peak torques of
+#: 3-7 N m for the 70 m sail (Section 5.6); 10 N m keeps those, and gives the flight module
+#: a finite ramp time u_max / du_max = 10 s for its spin-up check.
+SAIL_B_TORQUE_BOUND_NM = 10.0
 
 
 def _wheels(data: dict) -> WheelSpec:
@@ -143,10 +148,13 @@ def _sail(name: str, key: str, cases: dict) -> Vehicle:
         magnetorquers=(MagnetorquerSpec(float(v["sail_A_magnetorquers"]["max_dipole_Am2_per_axis"]))
                        if geocentric else None),
         torque_actuator=(None if geocentric else
-                         TorqueActuatorSpec(float(v["sail_B_actuators"]["torque_rate_limit_Nm_s"]))),
+                         TorqueActuatorSpec(float(v["sail_B_actuators"]["torque_rate_limit_Nm_s"]),
+                                            SAIL_B_TORQUE_BOUND_NM)),
         assumptions=(("flat plate, normal body x", "no residual dipole (not given)",
                       "drag coefficient 2.2 (not given)") if geocentric else
-                     ("flat plate, normal body x", "heliocentric: SRP and gravity gradient only")),
+                     ("flat plate, normal body x", "heliocentric: SRP and gravity gradient only",
+                      "actuator torque bounded at 10 N m per axis (thesis: 'to be determined'; its "
+                      "Section 5.6 finds 3-7 N m peaks)")),
     )
 
 

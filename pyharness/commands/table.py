@@ -48,6 +48,8 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", metavar="DIR", help="table optimum: also write a bar plot PNG to DIR; "
                    "5.4/5.6: one PNG per case (body x on the sphere, rates, torques, wheel momentum)")
     p.add_argument("--json", action="store_true", help="5.4/5.6: print the table as one JSON object")
+    p.add_argument("--controllers", nargs="+", choices=("spin", "purespin", "qf"), default=None,
+                   help="5.4/5.6: which controllers to fly (default: spin purespin qf; spin is always flown)")
     p.set_defaults(func=run)
 
 
@@ -175,12 +177,13 @@ def _run_sails(args, path, plot_dir) -> int:
     from pyharness.commands import table_sails
     from pyharness.commands.common import emit_json
 
+    ctrls = tuple(dict.fromkeys(["spin", *(args.controllers or table_sails.CONTROLLERS)]))
     title, header, rows, plots = table_sails.build(args.table, args.env, progress=not args.no_progress,
-                                                   plot_dir=plot_dir)
+                                                   plot_dir=plot_dir, controllers=ctrls)
     if path is not None:
         write_csv(path, header, rows)
     if args.json:
-        emit_json("table", table_sails.to_json(args.table, args.env, header, rows, plots))
+        emit_json(f"table {args.table}", table_sails.to_json(args.table, args.env, header, rows, plots))
         return 0
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     print(format_table(title, header, rows, specs))

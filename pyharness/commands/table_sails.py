@@ -26,7 +26,7 @@ from pyharness.cases import load_cases
 
 TABLE_CASES = {"5.4": ("SR-A", "SR-B", "SR-C"), "5.6": ("SR-D", "SR-E", "SR-F", "SR-G", "SR-H")}
 CONTROLLERS = ("spin", "purespin", "qf")
-HEADER = ["case", "v_rad_s", "T_s", "thesis_in_ps_nms", "thesis_in_sr_nms", "ours_in_sr_nms", "ours_in_ps_nms",
+HEADER = ["case", "v_rad_s", "t_s", "thesis_in_ps_nms", "thesis_in_sr_nms", "ours_in_sr_nms", "ours_in_ps_nms",
           "ours_in_qf_nms", "sr_over_thesis", "ps_over_thesis", "sr_over_qf", "sr_meets", "ps_meets", "qf_meets",
           "sr_q_error_max", "sr_rate_error_rad_s", "sr_body_x_error_rad", "sr_fallback", "sr_plan_status",
           "sr_max_wheel_momentum_nms", "sr_peak_torque_nm", "wall_s_per_run"]
