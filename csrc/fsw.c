@@ -39,10 +39,12 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }
-    /* integral action in quaternion feedback and the hold only (track.h), from zero on every
-     * phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
+    /* integral action in quaternion feedback, the hold and the spin end only (track.h; the
+     * spin end holds a pure spin: a sail's SRP torque is constant in body axes there), from
+     * zero on every phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
     fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
-                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD) ? cfg->k_i_hold : GS_R(0.0));
+                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD || phase == (int32_t)GS_FSW_PHASE_SPIN)
+                          ? cfg->k_i_hold : GS_R(0.0));
     if (phase != fsw->i_phase) {
         (void)gs_track_reset_integral(&fsw->track);
         fsw->i_phase = phase;

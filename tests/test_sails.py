@@ -79,9 +79,16 @@ def test_sail_b_reduced_horizon_tracks_the_onboard_plan():
     r = cl.run(sc, "spin", end="spin", duration_s=400.0)
     log = r.fsw_log
     assert r.fallback == "none" and r.plan_status == 0
-    assert np.all(log["phase"] == 2)
+    plan = log["t_s"] < cl.SAIL_SIL_PLAN_RESERVE_S - 1e-9   # planned over the first steps (host reserve)
+    assert np.all(log["phase"][plan] == 5) and np.all(log["phase"][~plan] == 2)
     assert np.max(log["angle_err_rad"]) < 0.05
     u = r.record.control_torque_Nm
     assert np.max(np.abs(np.diff(u, axis=0))) <= 1.0 * 0.1 * (1 + 1e-9)
     assert r.max_torque_Nm < 7.0
     assert abs(r.record.w_B_rad_s[-1][0] - sc.spin_v) < 1e-3
+
+
+def test_table_json_is_for_the_sail_tables_only(capsys):
+    from pyharness import cli
+    assert cli.main(["table", "4.4", "--json"]) == 2
+    assert "--json is for tables 5.4 and 5.6" in capsys.readouterr().err

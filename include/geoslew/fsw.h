@@ -189,7 +189,7 @@ typedef struct {
     int32_t orbital_frame;   /**< nonzero: plan and track relative to the orbit frame */
     uint32_t plan_budget;    /**< planning work units per step, <= GS_FSW_PLAN_BUDGET_MAX; 0: GS_FSW_PLAN_BUDGET_DEFAULT */
     gs_real_t k_i_qf;        /**< integral gain [1/s^3] of quaternion feedback (track.h, docs/derivations.md §7); 0 disables */
-    gs_real_t k_i_hold;      /**< integral gain [1/s^3] of the hold phase (none while tracking); 0 disables */
+    gs_real_t k_i_hold;      /**< integral gain [1/s^3] of the hold and spin-end phases (none while tracking); 0 disables */
     gs_real_t i_max;         /**< integral torque bound per axis [N m], 0 <= i_max <= u_max */
     gs_real_t i_zone;        /**< the integrator runs while the error angle < i_zone [rad]; reset on every phase change */
 } gs_fsw_cfg_t;

@@ -183,7 +183,7 @@ def _run_sails(args, path, plot_dir) -> int:
     if path is not None:
         write_csv(path, header, rows)
     if args.json:
-        emit_json(f"table {args.table}", table_sails.to_json(args.table, args.env, header, rows, plots))
+        emit_json("table", table_sails.to_json(args.table, args.env, header, rows, plots))
         return 0
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     print(format_table(title, header, rows, specs))
