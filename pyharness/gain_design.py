@@ -26,7 +26,7 @@ Design rule (`design`):
   loops are also capped so that they stay linear up to an error angle theta_sat, by the
   torque, J w^2 theta_sat / 2 <= u_max (as for quaternion feedback), and by the torque rate, J w^3 theta_sat <= du_max (sail
   B's actuator is rate-limited, 1 N m/s: above that bandwidth the rate limit turns the PD
-  loop into a limit cycle); and the hold time is tau = max(tau, tau_frac T, tau_min), the time the
+  loop into a limit cycle); and the hold time is tau = max(tau, min(max(tau_frac T, tau_min), T/2)), the time the
   vehicle needs to leave the reference's transverse rate zeta (a constant of the spin
   family, J zeta of momentum) for the final pure spin. A manoeuvre ending in a pure spin
   fixed in the orbit frame (`theta_hold_rad` > 0) needs the hold stiff enough to make the
@@ -104,8 +104,8 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
     a = u_max / J_max
     w_cap = W_DT_MAX / dt_s
     w_qf = min(p.c_T / min(T_s, p.T_qf_cap_s), math.sqrt(2.0 * a / p.theta_sat_rad), w_cap)
-    if p.tau_frac > 0.0:
-        tau_s = max(tau_s, p.tau_frac * T_s, p.tau_min_s)
+    if p.tau_frac > 0.0:   # at most half the manoeuvre (a short custom manoeuvre keeps a reference)
+        tau_s = max(tau_s, min(max(p.tau_frac * T_s, p.tau_min_s), 0.5 * T_s))
     w_h = min(p.c_tau / max(tau_s, 1e-3), w_cap)
     if p.theta_sat_track_rad > 0.0:
         # the loop stays linear for an error angle theta_sat: J w^2 theta_sat / 2 <= u_max (the QF rule)

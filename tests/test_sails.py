@@ -52,7 +52,7 @@ def test_sail_gain_design_keeps_the_loops_linear_within_the_actuators():
             w = math.sqrt(d["k_q_track"] / 2.0)
             assert J * w ** 2 * p.theta_sat_track_rad / 2.0 <= u_max * (1 + 1e-9)   # as the QF rule
             assert J * w ** 3 * p.theta_sat_track_rad <= du_max * (1 + 1e-9)
-            assert d["tau"] == pytest.approx(max(20.0, p.tau_frac * T, p.tau_min_s))
+            assert d["tau"] == pytest.approx(max(20.0, min(max(p.tau_frac * T, p.tau_min_s), 0.5 * T)))
     # the nanosats' rule is unchanged by the sail parameters (all zero by default)
     nano = gain_design.design(load_vehicle("nanosat_A"), 120.0, 20.0, 0.1, gain_design.params_for("nanosat_A", "natural"))
     assert nano["k_q_track"] == pytest.approx(2.0 * (18.0 / 20.0) ** 2) and "tau" not in nano and "k_desat" not in nano
