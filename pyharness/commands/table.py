@@ -1,4 +1,4 @@
-"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8`: the thesis's figures beside ours, % saving, CSV.
+"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8|5.4|5.6`: the thesis's figures beside ours, % saving, CSV.
 
 - 3: Chapter 3, SE(2) robot: printed (H, M, c) of Section 3.4.1 and their miss beside the exact
   parameters of the C planner (double), and the obstacle case (pyharness/commands/se2.py).
@@ -14,6 +14,8 @@ where none are stored). What is compared, per table:
 - 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the pure-spin
   benchmark (constant body rate, Lemma 7), both ending in a pure spin about body x.
 - 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
+- 5.4, 5.6: the solar-sail cases SR-A..C and SR-D..H (pyharness/commands/table_sails.py:
+  designed gains, not per-case ones; --json, --plot DIR, --controllers).
 - optimum: NM-A..E against the numerical least-torque optimum, both accountings
   (pyharness/commands/table_optimum.py; disturbance-free, whatever --env says).
 """
