@@ -153,7 +153,11 @@ def test_stepper_failure_falls_back_with_its_status(b):
     phase_max = 1.0e6 if b is DOUBLE else 1024.0
     t_ref = 20_000.0 if b is not DOUBLE else 250_000.0
     w_c = 2.0 * phase_max / (t_ref + 1.0)           # t_max (coning.h) just past the reserve
-    f = b.fsw(J=J_A, dt=10.0)
+    # the plan leaves the hold's rate w_c (8 rad/s in double): since issue 14 the feasibility
+    # check counts that change of body rate as wheel momentum, so the actuators must carry it
+    # for the plan to be accepted and the stepper path to be reached
+    big = {"u_max": 1.0, "du_max": 100.0, "h_max": 1.0} if b is DOUBLE else {}
+    f = b.fsw(J=J_A, dt=10.0, **big)
     f.command("natural", QF, t_ref + 20.0 + 100.0, plan_reserve=t_ref)
     q, w = (1, 0, 0, 0), (w_c, 0.0, 0.0)
     last = None
