@@ -137,3 +137,11 @@ table-5-7: setup
 table-actuators: setup
 	mkdir -p out/issue14
 	$(PY) -m pyharness table actuators --csv out/issue14/actuators.csv --plot out/issue14
+
+# Solar sails (issue 14): Tables 5.4 and 5.6, all 16 SR cases (spin repointing, pure spin,
+# quaternion feedback), CSV, JSON and per-case plots under out/sails/ (README "Solar sails").
+.PHONY: table-sails
+table-sails: setup
+	mkdir -p out/sails
+	$(VENV)/bin/geoslew table 5.4 --csv out/sails/table_5.4.csv --plot out/sails/plots
+	$(VENV)/bin/geoslew table 5.6 --csv out/sails/table_5.6.csv --plot out/sails/plots

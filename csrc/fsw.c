@@ -39,10 +39,12 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }
-    /* integral action in quaternion feedback and the hold only (track.h), from zero on every
-     * phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
+    /* integral action in quaternion feedback, the hold and the spin end only (track.h; the
+     * spin end holds a pure spin: a sail's SRP torque is constant in body axes there), from
+     * zero on every phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
     fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
-                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD) ? cfg->k_i_hold : GS_R(0.0));
+                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD || phase == (int32_t)GS_FSW_PHASE_SPIN)
+                          ? cfg->k_i_hold : GS_R(0.0));
     if (phase != fsw->i_phase) {
         (void)gs_track_reset_integral(&fsw->track);
         fsw->i_phase = phase;
@@ -397,7 +399,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3];
+    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3];
     gs_real_t t_man = GS_R(0.0), t_late;
     gs_status_t st;
     uint32_t i;
@@ -452,8 +454,14 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
      * re-validating (track_internal.h) */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
-    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                                fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
+    if (cfg->orbital_frame != 0 &&
+        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
+        gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
+        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
+    } else {
+        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
+                                    fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, 0, &to);
+    }
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {

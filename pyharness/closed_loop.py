@@ -51,6 +51,9 @@ SIL_PLAN_BUDGET = 4096
 #: need up to ~1e5 work units, tens of thousands of steps at the default budget (README,
 #: "Planning out of the control step").
 SAIL_PLAN_RESERVE_FRAC = 0.5
+#: gs_fsw_cmd_t.plan_reserve of the solar-sail spin plans on the host [s]: 10 control steps of
+#: SIL_PLAN_BUDGET units (40,960), for the sail plans beyond one step's budget.
+SAIL_SIL_PLAN_RESERVE_S = 1.0
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
@@ -82,6 +85,8 @@ class Scenario:
     gains: tuple[float, float] | str | None = None
     design: DesignParams | None = None
     end: str | None = None             # "rest" or "spin"
+    axis_target: bool = False          # command only the direction of body x (the sail family)
+    wheel_momentum: str = "limited"    # "unlimited": the plant does not bound the wheel momentum
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -121,7 +126,9 @@ def _quaternion(value: Any) -> tuple[float, float, float, float]:
 def scenario(name: str, T_s: float | None = None) -> Scenario:
     """A case of thesis_cases.json by name: a natural-motion case (NM-A ... NM-J), or a
     solar-sail case SR-A..H with the index of its (v, T) pair, e.g. "SR-A/2" (default /1).
-    Sail cases are relative to the RTN orbit frame and end in a pure spin at v."""
+    Sail cases are relative to the RTN orbit frame and end in a pure spin at v; their spin
+    repointing commands only the direction of body x (thesis Section 5.4: "only the final
+    attitude of the sail normal (the body x-axis) is of concern")."""
     nm = load_cases()["natural_motion"]
     if name in nm["cases"]:
         c = nm["cases"][name]
@@ -134,7 +141,8 @@ def scenario(name: str, T_s: float | None = None) -> Scenario:
         res = c["results"][int(idx or "1") - 1]
         return Scenario(f"{base}/{idx or '1'}", _VEHICLE_SHORT.get(c["vehicle"], c["vehicle"]),
                         _quaternion(c["q0"]), _quaternion(c["qf"]),
-                        float(T_s if T_s is not None else res["T_s"]), spin_v=float(res["v"]), orbit_frame=True)
+                        float(T_s if T_s is not None else res["T_s"]), spin_v=float(res["v"]), orbit_frame=True,
+                        axis_target=True)
     raise KeyError(f"unknown scenario {name!r}; choose one of {', '.join(scenario_names())}")
 
 
@@ -274,8 +282,9 @@ class FswController:
                 self._skip -= 1
                 return self._last
         cmd = self._call(t_s, m)
-        if not (np.all(np.isfinite(cmd.torque_B_Nm)) and
-                (cmd.dipole_B_Am2 is None or np.all(np.isfinite(cmd.dipole_B_Am2)))):
+        # math.isfinite on the floats: two numpy reductions cost more than the C step
+        if not (all(map(math.isfinite, cmd.torque_B_Nm.tolist())) and
+                (cmd.dipole_B_Am2 is None or all(map(math.isfinite, cmd.dipole_B_Am2.tolist())))):
             self.nonfinite_commands += 1
             cmd = Command(np.zeros(3))
         if self.actuator_matrix is not None:
@@ -290,12 +299,13 @@ class FswController:
         else:
             st, o = self.fsw.step(int(round(t_s * 1000.0)), m.q, m.w_B_rad_s, m.h_w_B_Nms, m.field_B_T)
         torque = np.array([o.torque[0], o.torque[1], o.torque[2]], dtype=float)
-        dip = np.array([o.dipole[0], o.dipole[1], o.dipole[2]], dtype=float)
+        d0, d1, d2 = o.dipole[0], o.dipole[1], o.dipole[2]
+        dip = np.array([d0, d1, d2], dtype=float) if (d0 != 0.0 or d1 != 0.0 or d2 != 0.0) else None
         if self.log:
             self.rows.append((t_s, st, o.phase, o.fallback, o.coasting, float(o.angle_err), float(o.w_err),
                               *[float(x) for x in o.q_d], *[float(x) for x in o.w_d], o.plan_status,
                               o.plan_work, o.plan_cap, o.plan_stage, o.plan_cycles))
-        return Command(torque, dip if np.any(dip != 0.0) else None)
+        return Command(torque, dip)
 
     def table(self) -> dict[str, np.ndarray]:
         a = np.array(self.rows, dtype=float).reshape(-1, 19)
@@ -323,7 +333,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
         ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
         plan_reserve_s: float | None = None,
-        design: DesignParams | None = None, dispersion: Dispersion | None = None) -> Result:
+        design: DesignParams | None = None, dispersion: Dispersion | None = None,
+        wheel_momentum: str | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", "purespin", the
     constant-rate benchmark of Section 5.5.1, or "spintarget", the target's pure spin about
     body x from t = 0, which needs end="spin"; docs/derivations.md §12).
@@ -370,6 +381,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         vehicle = replace(vehicle, torque_actuator=replace(
             a, torque_rate_limit_Nm_s=a.torque_rate_limit_Nm_s * 1e6,
             max_torque_Nm=None if a.max_torque_Nm is None else a.max_torque_Nm * 1e6))
+    wheel_momentum = wheel_momentum or sc.wheel_momentum
+    if wheel_momentum not in ("limited", "unlimited"):
+        raise ValueError(f"wheel_momentum must be 'limited' or 'unlimited', not {wheel_momentum!r}")
     J_true = np.diag(vehicle.inertia_kgm2)
     J_fsw = np.asarray(sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else J_true, dtype=float)
     d = dispersion or Dispersion()
@@ -390,12 +404,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                  or (sail_gains(controller) if sc.orbit_frame else thesis_gains(controller)))
         gains_qf = gains if controller == "qf" else (tuned_gains(sc.name, "qf", sc.T_s)
                                                      or (sail_gains("qf") if sc.orbit_frame else thesis_gains("qf")))
-    elif sc.orbit_frame:
-        gains = gains or sail_gains(controller)
-        gains_qf = gains if controller == "qf" else sail_gains("qf")
     else:
-        p = design or params_for(vehicle.name, "qf" if controller == "qf" else "natural")
-        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p)
+        # the vehicle's design rule; a vehicle with its own tuning per controller (the sails)
+        # uses it, the nanosats the natural-motion tuning for every reference controller
+        p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
+                       params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
+                       params_for(vehicle.name, "natural"))
+        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v)
+        if tau_s is None and "tau" in designed:
+            tau = designed["tau"]
+        designed.pop("tau", None)
         gains_qf = (designed["k_w_qf"], designed["k_q_qf"])
         if gains is None:
             gains = gains_qf if controller == "qf" else (designed["k_w_track"], designed["k_q_track"])
@@ -432,10 +450,15 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         # software in the loop on the host: planned in the command step (the host is no
         # 30 MHz core), so the closed-loop figures are those of the manoeuvre as commanded
         plan_reserve_s = 0.0
+        if sc.spin_v is not None and controller == "spin":
+            # a sail plan may need more than one resume of the largest budget (SR-F/1: over
+            # 4,096 units): SAIL_SIL_PLAN_RESERVE_S of steps at that budget
+            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
     fsw = binding.fsw(**cfg)
+    axis_target = axis_target or (sc.axis_target and controller == "spin")
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
                 plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
@@ -453,7 +476,13 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
     if sc.spin_v is not None:  # a sail case starts in its pure spin about body x (Chapter 5)
         state.w_B_rad_s = state.w_B_rad_s + np.array([sc.spin_v, 0.0, 0.0])
-    plant = Plant(vehicle, state)
+    plant_vehicle = vehicle
+    if wheel_momentum == "unlimited" and vehicle.wheels is not None:
+        # the thesis's accounting of Table 5.4 (Section 5.4.1: "both methods ... quickly result
+        # in momentum saturation"): the wheels keep their torque and rate limits, their momentum
+        # is not bounded by the plant (max_wheel_momentum_Nms reports what they needed)
+        plant_vehicle = replace(vehicle, wheels=replace(vehicle.wheels, max_momentum_Nms=1e12))
+    plant = Plant(plant_vehicle, state)
     rec = simulate(plant, make_environment(vehicle, environment, d.epoch), ctrl,
                    sc.T_s if duration_s is None else float(duration_s), control_dt_s=dt_s,
                    substeps=substeps, sensors=sensors)
@@ -469,6 +498,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
     if axis_target and len(log["q_d"]):  # spin phase free: the attitude the module arrived at and holds
         target_q = np.asarray(log["q_d"][-1], dtype=float)
+        if end == "spin":  # the last reference is one control period before T: spin it on to T
+            th = spin_v * (sc.T_s if duration_s is None else float(duration_s)) - spin_v * float(log["t_s"][-1])
+            target_q = quat_mul(target_q, np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
     res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
     res.nonfinite_commands = ctrl.nonfinite_commands
     res.missed_cycles = int(fsw.out.missed)
@@ -482,13 +514,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
 
 
 def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:
-    q = np.empty_like(rec.q)
-    w = np.empty_like(rec.w_B_rad_s)
-    for k in range(len(rec.t_s)):
-        q_oi = rtn_quaternion(rec.r_I_m[k], rec.v_I_m_s[k])
-        q[k] = quat_mul(quat_conj(q_oi), rec.q[k])
-        w_oi = np.cross(rec.r_I_m[k], rec.v_I_m_s[k]) / float(rec.r_I_m[k] @ rec.r_I_m[k])
-        w[k] = rec.w_B_rad_s[k] - quat_rotate(quat_conj(rec.q[k]), w_oi)
+    """The record's attitude and rate relative to the RTN orbit frame (vectorised over the
+    samples: the per-sample loop took 60 % of a sail run's wall time)."""
+    q_oi = rtn_quaternion(rec.r_I_m, rec.v_I_m_s)
+    q = quat_mul(quat_conj(q_oi), rec.q)
+    w_oi = np.cross(rec.r_I_m, rec.v_I_m_s) / np.sum(rec.r_I_m * rec.r_I_m, axis=-1, keepdims=True)
+    w = rec.w_B_rad_s - quat_rotate(quat_conj(rec.q), w_oi)
     return replace(rec, q=q, w_B_rad_s=w)
 
 

@@ -1,4 +1,4 @@
-"""`geoslew table 3|4.4|4.6|4.7|4.8|5.7|5.8|optimum|actuators`: the thesis's figures beside ours, % saving, CSV.
+"""`geoslew table 3|4.4|4.6|4.7|4.8|5.4|5.6|5.7|5.8|optimum|actuators`: the thesis's figures beside ours, % saving, CSV.
 
 - 3: Chapter 3, SE(2) robot: printed (H, M, c) of Section 3.4.1 and their miss beside the exact
   parameters of the C planner (double), and the obstacle case (pyharness/commands/se2.py).
@@ -17,6 +17,8 @@ where none are stored). What is compared, per table:
 - actuators: Section 5.6, sliding masses, control vanes and magnetorquers sized from the
   sail runs' torque histories (pyharness/commands/table_actuators.py).
 - 5.8: NM-A..E, QF vs natural vs spin repointing brought to rest.
+- 5.4, 5.6: the solar-sail cases SR-A..C and SR-D..H (pyharness/commands/table_sails.py:
+  designed gains, not per-case ones; --json, --plot DIR, --controllers).
 - optimum: NM-A..E against the numerical least-torque optimum, both accountings
   (pyharness/commands/table_optimum.py; disturbance-free, whatever --env says).
 """
@@ -32,9 +34,9 @@ from pyharness.cases import load_cases
 from pyharness.commands.common import UsageError, check_output_dir, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
 
-TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum", "actuators")
+TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.4", "5.6", "5.7", "5.8", "optimum", "actuators")
 #: tables with a --json payload (command "table", schema pyharness/schemas/table.schema.json)
-JSON_TABLES = ("5.7", "actuators")
+JSON_TABLES = ("5.4", "5.6", "5.7", "actuators")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 ASY = ["NM-F", "NM-G", "NM-H", "NM-I", "NM-J"]
 # Table 4.7 inertias and the thesis's IN for N.M(Axi), N.M(Asy), Q.F.
@@ -50,8 +52,9 @@ def register(sub: Any) -> None:
     p.add_argument("--csv", metavar="PATH", help="also write the table as CSV to PATH (default: no file)")
     p.add_argument("--env", choices=("full", "ideal"), default="full")
     p.add_argument("--no-progress", action="store_true")
-    p.add_argument("--plot", metavar="DIR", help="tables optimum, 5.7, actuators: also write PNG plots to DIR")
-    p.add_argument("--json", action="store_true", help="tables 5.7 and actuators: one JSON object on stdout")
+    p.add_argument("--plot", metavar="DIR", help="tables optimum, 5.7, actuators: also write PNG plots to DIR; "
+                   "5.4/5.6: one PNG per case (body x on the sphere, rates, torques, wheel momentum)")
+    p.add_argument("--json", action="store_true", help="tables 5.4, 5.6, 5.7 and actuators: one JSON object on stdout")
     p.add_argument("--cases", metavar="LIST", help="comma-separated cases (5.7: NM-A..E; actuators: SR-x/k, "
                    "default all 16)")
     p.add_argument("--controller", choices=("spin", "purespin", "qf"), default="spin",
@@ -64,6 +67,8 @@ def register(sub: Any) -> None:
     p.add_argument("--plan-reserve", type=float, default=100.0, metavar="S",
                    help="table actuators: plan onboard over the first S seconds of each run (default 100; 0: the "
                    "run's own planning, in the command step)")
+    p.add_argument("--controllers", nargs="+", choices=("spin", "purespin", "qf"), default=None,
+                   help="5.4/5.6: which controllers to fly (default: spin purespin qf; spin is always flown)")
     p.set_defaults(func=run)
 
 
@@ -212,14 +217,16 @@ def _run_json_table(args, path, plot_dir) -> int:
 def run(args) -> int:
     path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
     plot_dir = check_output_dir(args.plot, "--plot") if args.plot else None
+    if args.table in ("5.4", "5.6"):
+        return _run_sails(args, path, plot_dir)
     if args.table in JSON_TABLES:
         return _run_json_table(args, path, plot_dir)
     if args.json:
         raise UsageError(f"--json is for tables {', '.join(JSON_TABLES)}")
     if args.cases:
-        raise UsageError(f"--cases is for tables {', '.join(JSON_TABLES)}")
+        raise UsageError("--cases is for tables 5.7 and actuators")
     if plot_dir is not None and args.table != "optimum":
-        raise UsageError("--plot is for tables optimum, 5.7 and actuators")
+        raise UsageError("--plot is for tables optimum, 5.4, 5.6, 5.7 and actuators")
     title, header, rows = build(args.table, args.env, progress=not args.no_progress)
     specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
     specs = [(".1f" if h.endswith("_%") else ".3f" if "/" in h else s) for h, s in zip(header, specs)]
@@ -231,4 +238,26 @@ def run(args) -> int:
         from pyharness.commands import table_optimum
 
         print(f"wrote {table_optimum.plot(rows, plot_dir)}")
+    return 0
+
+
+def _run_sails(args, path, plot_dir) -> int:
+    """Tables 5.4 / 5.6 (pyharness/commands/table_sails.py)."""
+    from pyharness.commands import table_sails
+    from pyharness.commands.common import emit_json
+
+    ctrls = tuple(dict.fromkeys(["spin", *(args.controllers or table_sails.CONTROLLERS)]))
+    title, header, rows, plots = table_sails.build(args.table, args.env, progress=not args.no_progress,
+                                                   plot_dir=plot_dir, controllers=ctrls)
+    if path is not None:
+        write_csv(path, header, rows)
+    if args.json:
+        emit_json("table", table_sails.to_json(args.table, args.env, header, rows, plots))
+        return 0
+    specs = [".4g" if isinstance(v, float) else "" for v in rows[0]]
+    print(format_table(title, header, rows, specs))
+    if path is not None:
+        print(f"wrote {path}")
+    for p in plots:
+        print(f"wrote {p}")
     return 0
