@@ -88,7 +88,7 @@ def test_sail_b_reduced_horizon_tracks_the_onboard_plan():
     assert abs(r.record.w_B_rad_s[-1][0] - sc.spin_v) < 1e-3
 
 
-def test_table_json_is_for_the_sail_tables_only(capsys):
+def test_table_json_is_for_the_json_tables_only(capsys):
     from pyharness import cli
     assert cli.main(["table", "4.4", "--json"]) == 2
-    assert "--json is for tables 5.4 and 5.6" in capsys.readouterr().err
+    assert "--json is for tables 5.4, 5.6, 5.7, actuators" in capsys.readouterr().err
