@@ -166,6 +166,22 @@ static void plan_rates(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t 
     a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
 }
 
+/* |sin(x) / x| for the bracket estimate, with sin taken at x reduced by 2 pi k
+ * (gs_reduce_2pi): the library's sinf takes its multi-word reduction beyond |x| ~ 200 rad,
+ * thousands of instructions inside one unit on Cortex-M4F (docs/derivations.md §6). Beyond
+ * the reduction's range (|x| >= 2e5, or a non-finite x) the bound 1/|x| (>= |sinc x|, so F2
+ * stays a lower bound; 0 for an infinite x, NaN for NaN). */
+static gs_real_t plan_sinc_abs(gs_real_t x)
+{
+    gs_real_t s, c;
+    const gs_real_t ax = gs_fabs(x);
+    if (!(ax > GS_PI)) { return gs_fabs(gs_sinc(x)); }
+    if (!(ax < GS_R(2.0e5))) { return GS_R(1.0) / ax; }
+    gs_sincos(gs_reduce_2pi(x), &s, &c);
+    (void)c;
+    return gs_fabs(s) / ax;
+}
+
 /* Rate bound and cost estimated from a bracket by linear interpolation of s = T a_x and
  * |u| = |theta + 2 pi n| (no transcendental call): returns the estimated (|w| / w_max)^2
  * (spin: the larger of that and (|psi| / psi_max)^2); *cost is a natural-motion energy, or 0
@@ -187,7 +203,7 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
         const gs_real_t z2 = t2;
         const gs_real_t al = c->b0 - ax;
         const gs_real_t x = c->T * al;
-        const gs_real_t s1 = gs_fabs(gs_sinc(x)), s2 = gs_fabs(gs_sinc(GS_R(2.0) * x));
+        const gs_real_t s1 = plan_sinc_abs(x), s2 = plan_sinc_abs(GS_R(2.0) * x);
         const gs_real_t d1 = c->J[1] - c->J[2];
         const gs_real_t g2 = c->J[1] * al + (c->J[0] - c->J[2]) * c->b0;
         const gs_real_t g3 = c->J[2] * al + (c->J[0] - c->J[1]) * c->b0;

@@ -36,7 +36,7 @@ LDFLAGS := $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-se
 LIB_SRC := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_config.h.in
 
 .PHONY: all
-all: $(OUT)/stack.json $(OUT)/size.txt
+all: $(OUT)/stack.json $(OUT)/size.txt $(OUT)/flight-size.txt
 
 $(LIBDIR)/libgeoslew.a: $(LIB_SRC) CMakeLists.txt tools/arm-none-eabi.cmake $(TGT)/image.mk
 	cmake --no-warn-unused-cli -S . -B $(LIBDIR) -DCMAKE_TOOLCHAIN_FILE=tools/arm-none-eabi.cmake -DGS_ARM_CPU=$(CORE) \
@@ -60,3 +60,17 @@ $(OUT)/size.txt: $(OUT)/geoslew.elf
 
 $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 	python3 $(TGT)/stack_usage.py --core $(CORE) --elf $< --su-dir $(OUT) --out $@
+
+# Flight image (issue 10): tools/target/flight_main.c, the flight module and only what it
+# links (--gc-sections), the same flags; flight.map is what tests/test_flight_image.py reads.
+# Its objects live in $(OUT)/flight/, apart from the PIL image's .su/.ci files (stack.json).
+$(OUT)/flight/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
+	@mkdir -p $(OUT)/flight
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(OUT)/flight.elf: $(OUT)/flight/flight_main.o $(OUT)/startup.o $(LIBDIR)/libgeoslew.a $(TGT)/link.ld
+	$(CC) $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(OUT)/flight.map \
+	  -o $@ $(OUT)/startup.o $(OUT)/flight/flight_main.o $(LIBDIR)/libgeoslew.a -lm
+
+$(OUT)/flight-size.txt: $(OUT)/flight.elf
+	arm-none-eabi-size $< | tee $@
