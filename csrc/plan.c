@@ -390,6 +390,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_CONE_G2 11
 #define J_CONE_GOLD 12
 #define J_OFFER_EFFORT 13
+#define J_COUNT_BOUND 14
 
 /* driver steps */
 #define D_START 0
@@ -452,6 +453,7 @@ static void job_polish(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_rea
 static void job_offer(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_real_t b0)
 {
     j->n = n; j->count_only = 0;
+    j->best = GS_R(0.0);   /* a family member: exact by construction, no residual */
     gs_copy(a, j->a, 3u); j->b0 = b0;
     j->step = J_OFFER;
 }
@@ -561,11 +563,14 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         return PLAN_U_SCALAR;
     case J_COUNT:
-        /* near the rate bound: count the refined root exactly */
+        /* near the rate bound: count the refined root exactly (its rates; the bound next) */
         plan_rates(c, j->n, j->x, j->a);
+        j->step = J_COUNT_BOUND;
+        return PLAN_U_SCALAR;
+    case J_COUNT_BOUND:
         if (plan_cost(c, j->a, c->b0, &j->cost)) { c->roots += 1u; }
         job_idle(j);
-        return PLAN_U_SCALAR + PLAN_U_COST;
+        return PLAN_U_COST;
     case J_RATES:
         plan_rates(c, j->n, j->x, j->a);
         j->b0 = c->b0;
@@ -625,6 +630,11 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         return GS_PLAN_UNITS_FORWARD - 1u;
     case J_OFFER:
+        /* a polished candidate whose quaternion residual |r| = sin(miss / 2) is beyond the final
+         * check's tolerance is no plan: dropped here, so that it cannot displace a converged
+         * root (e.g. the rest point polished towards a rotation about a transverse axis, where
+         * the Jacobian at a = 0 is singular in float32) and fail the final check */
+        if (!(j->best <= GS_R(0.5) * GS_PLAN_ANGLE_TOL)) { job_idle(j); return PLAN_U_COST; }
         /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
         if (c->kind == PLAN_SPIN && c->effort) {
             c->effort = 0;

@@ -51,6 +51,11 @@ SIL_PLAN_BUDGET = 4096
 #: need up to ~1e5 work units, tens of thousands of steps at the default budget (README,
 #: "Planning out of the control step").
 SAIL_PLAN_RESERVE_FRAC = 0.5
+#: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
+#: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
+#: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
+#: control step"); the long sail reserves absorb the slower planning.
+SAIL_PLAN_BUDGET = {"cortex-m3": 1}
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
@@ -429,6 +434,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
+    if sc.spin_v is not None and not isinstance(binding, Binding):
+        core = getattr(getattr(binding, "target", None), "core", None)
+        if core in SAIL_PLAN_BUDGET:
+            cfg.setdefault("plan_budget", SAIL_PLAN_BUDGET[core])
     fsw = binding.fsw(**cfg)
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,

@@ -144,19 +144,7 @@ def test_plan_truth_round_trip(q0, qf, T):
         assert rq.angle_between(_truth_final(r["w0"], q0, T), qf) <= 1e-5
         assert np.linalg.norm(r["w0"]) <= W_MAX * (1 + 1e-6)
         return
-    Q = rq.mul(rq.conj(q0), qf)
-    try:
-        r = FLOAT.plan_natural(J1, JS, q0, qf, T, W_MAX)
-    except GeoslewError as exc:
-        # Known defect (README, issue 10 note): the float planner cannot yet plan a rotation
-        # about a transverse body axis (q_i* (x) q_f with no x component, e.g. q0 = [1, 0, 0, 1],
-        # qf = [0.8125, 0, 0, 0.75] at T = 50 s). It refuses it honestly (the final check);
-        # before the final check existed it returned GS_OK with w0 = 0 and a 0.08 rad miss.
-        # Only that case and only that status are let through; the double build must plan it.
-        assert exc.name == "GS_ERR_NO_CONVERGENCE" and abs(Q[1]) <= 1e-9 * np.linalg.norm(Q), exc
-        rd = DOUBLE.plan_natural(J1, JS, q0, qf, T, W_MAX)
-        assert rq.angle_between(_truth_final(rd["w0"], q0, T), qf) <= 1e-9
-        return
+    r = FLOAT.plan_natural(J1, JS, q0, qf, T, W_MAX)
     assert r["angle_error_rad"] <= 1e-5
     assert rq.angle_between(_truth_final(r["w0"], q0, T), qf) <= 1e-5
     assert np.linalg.norm(r["w0"]) <= W_MAX * (1 + 1e-6)
@@ -164,6 +152,29 @@ def test_plan_truth_round_trip(q0, qf, T):
     # small manoeuvres lose relative energy precision in float (2 x 5e-7 / angle)
     rel_tol = 2e-6 + 1e-6 / max(rq.angle_between(q0, qf), 1e-3)
     assert abs(r["energy_J"] - roots[0]["energy"]) <= rel_tol * roots[0]["energy"] + 1e-14
+
+
+@pytest.mark.parametrize("b", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
+@pytest.mark.parametrize("seed", range(4))
+def test_rotation_about_a_transverse_axis_is_planned(b, seed):
+    """Rotations about a transverse body axis (q_i* (x) q_f with no x component), the float
+    planner's former defect (the rest point, polished towards such a rotation, failed to
+    converge and displaced the exact root, then the final check refused the plan): the review's
+    case and random ones, every build plans them to the truth model within 1e-5 rad."""
+    rng = np.random.default_rng(seed)
+    if seed == 0:   # the case of the issue-10 note: q0 = [1, 0, 0, 1]/sqrt 2, T = 50 s
+        q0, qf, T = _unit([1.0, 0.0, 0.0, 1.0]), _unit([0.8125, 0.0, 0.0, 0.75]), 50.0
+    else:
+        q0 = _unit(rng.normal(size=4))
+        ang, ph = rng.uniform(0.01, 2.5), rng.uniform(0.0, 2.0 * math.pi)
+        dq = np.array([math.cos(ang / 2), 0.0, math.sin(ang / 2) * math.cos(ph), math.sin(ang / 2) * math.sin(ph)])
+        qf, T = rq.mul(q0, dq), float(rng.uniform(50.0, 300.0))
+    Q = rq.mul(rq.conj(q0), qf)
+    assert abs(Q[1]) <= 1e-9
+    r = b.plan_natural(J1, JS, q0, qf, T, W_MAX)
+    assert r["angle_error_rad"] <= 1e-5
+    assert rq.angle_between(_truth_final(r["w0"], q0, T), qf) <= 1e-5
+    assert np.linalg.norm(r["w0"]) <= W_MAX * (1 + 1e-6)
 
 
 V_SPIN = load_cases()["natural_motion"]["pure_spin_and_spin_repoint_rate_rad_s"]  # 5.236e-3

@@ -80,7 +80,7 @@
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
  * atan2). Every atomic action of the planner is charged its units:
  *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
- *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4
+ *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4 (rates 1, bound 3)
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
@@ -93,7 +93,7 @@
  * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
  * resume(1) call measured 909 M4F / 7,013 M3 instructions (geoslew bench, plan_modes). */
 /** Branch tests of the h_n scan charged as one work unit (at one grid point). */
-#define GS_PLAN_BRANCH_CHUNK 8
+#define GS_PLAN_BRANCH_CHUNK 4
 /** Family branch lower bounds per unit. */
 #define GS_PLAN_FAMILY_CHUNK 2
 /** Cone-check samples charged as one work unit. */

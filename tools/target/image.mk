@@ -12,6 +12,8 @@
 
 CORE ?= cortex-m4f
 OUT := build/image-$(CORE)
+# the flight image (below): its own directory, apart from the PIL image's .su/.ci files
+FLT := build/flight-$(CORE)
 LIBDIR := $(OUT)/lib
 TGT := tools/target
 
@@ -36,7 +38,7 @@ LDFLAGS := $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-se
 LIB_SRC := $(wildcard csrc/*.c csrc/*.h include/geoslew/*.h) cmake/geoslew_config.h.in
 
 .PHONY: all
-all: $(OUT)/stack.json $(OUT)/size.txt $(OUT)/flight-size.txt
+all: $(OUT)/stack.json $(OUT)/size.txt $(FLT)/size.txt
 
 $(LIBDIR)/libgeoslew.a: $(LIB_SRC) CMakeLists.txt tools/arm-none-eabi.cmake $(TGT)/image.mk
 	cmake --no-warn-unused-cli -S . -B $(LIBDIR) -DCMAKE_TOOLCHAIN_FILE=tools/arm-none-eabi.cmake -DGS_ARM_CPU=$(CORE) \
@@ -62,15 +64,15 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 	python3 $(TGT)/stack_usage.py --core $(CORE) --elf $< --su-dir $(OUT) --out $@
 
 # Flight image (issue 10): tools/target/flight_main.c, the flight module and only what it
-# links (--gc-sections), the same flags; flight.map is what tests/test_flight_image.py reads.
-# Its objects live in $(OUT)/flight/, apart from the PIL image's .su/.ci files (stack.json).
-$(OUT)/flight/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
-	@mkdir -p $(OUT)/flight
+# links (--gc-sections), the same flags, in build/flight-$(CORE)/ (flight.elf, flight.map,
+# size.txt); flight.map is what tests/test_flight_image.py reads.
+$(FLT)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
+	@mkdir -p $(FLT)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(OUT)/flight.elf: $(OUT)/flight/flight_main.o $(OUT)/startup.o $(LIBDIR)/libgeoslew.a $(TGT)/link.ld
-	$(CC) $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(OUT)/flight.map \
-	  -o $@ $(OUT)/startup.o $(OUT)/flight/flight_main.o $(LIBDIR)/libgeoslew.a -lm
+$(FLT)/flight.elf: $(FLT)/flight_main.o $(OUT)/startup.o $(LIBDIR)/libgeoslew.a $(TGT)/link.ld
+	$(CC) $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(FLT)/flight.map \
+	  -o $@ $(OUT)/startup.o $(FLT)/flight_main.o $(LIBDIR)/libgeoslew.a -lm
 
-$(OUT)/flight-size.txt: $(OUT)/flight.elf
+$(FLT)/size.txt: $(FLT)/flight.elf
 	arm-none-eabi-size $< | tee $@
