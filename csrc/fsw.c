@@ -17,6 +17,7 @@
 #define GS_FSW_PLANNING_RESUME 2
 #define GS_FSW_PLANNING_REFERENCE 3
 #define GS_FSW_PLANNING_CHECK 4
+#define GS_FSW_PLANNING_BEGIN 5
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
@@ -222,9 +223,16 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
     const int32_t sub = fsw->planning;
     if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
-        if (st == GS_OK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
-            fsw->planning = GS_FSW_PLANNING_REFERENCE;   /* closed form: no planner */
-        } else if (st == GS_OK) {
+        if (st == GS_OK) {
+            /* the pure spin is closed form: no planner */
+            fsw->planning = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? GS_FSW_PLANNING_REFERENCE
+                                                                                   : GS_FSW_PLANNING_BEGIN;
+        }
+    } else if (sub == GS_FSW_PLANNING_BEGIN) {
+        /* a sub-step of its own: the planner's validation and set-up cost about a control
+         * step on Cortex-M3 */
+        st = gsf_plan_begin(fsw);
+        if (st == GS_OK) {
             fsw->plan_begun = 1;
             fsw->planning = GS_FSW_PLANNING_RESUME;
         }
@@ -251,11 +259,11 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
 /* plan_reserve = 0: the ground accepts the planning inside the command step (software in
  * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
  * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
- * Bounded: at most the four sub-steps start, resume, reference, check. */
+ * Bounded: at most the five sub-steps start, begin, resume, reference, check. */
 static GS_NOINLINE void plan_in_command_step(gs_fsw_t *fsw)
 {
     uint32_t i;
-    for (i = 0u; i < 4u && fsw->planning != 0; ++i) {
+    for (i = 0u; i < 5u && fsw->planning != 0; ++i) {
         const int32_t sub = fsw->planning;
         plan_work(fsw);
         if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }

@@ -81,12 +81,13 @@ static void axis_goal(const gs_real_t q[4], const gs_real_t axis[3], gs_real_t o
 
 /* Pure-spin benchmark (Lemma 7): the constant body rate a = log(q_i* (x) q_f) / T_a of the
  * shorter way round, i.e. q(t) = q_i (x) exp(t a), a coning motion with b = 0. Closed form:
- * no planner work. */
-static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int *ok)
+ * no planner work. Two sub-steps (Cortex-M3: each about half of it): the rate in the START
+ * sub-step (purespin_rate), the motion's set-up and the limits in REFERENCE (purespin_ref). */
+static GS_NOINLINE gs_status_t purespin_rate(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
     gs_coning_t *mot = &fsw->ref;
     const gs_real_t inv_T = GS_R(1.0) / fsw->T_a;
-    gs_real_t Q[4], u[3], amp[3];
+    gs_real_t Q[4], u[3];
     gs_status_t st;
     /* short-way relative rotation q_i* (x) q_f (scalar >= 0; both unit, validated), then its
      * principal log */
@@ -98,7 +99,14 @@ static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4
     mot->a[0] = u[0] * inv_T; mot->a[1] = u[1] * inv_T; mot->a[2] = u[2] * inv_T;
     mot->b = GS_R(0.0);
     gs_copy(q_i, mot->q_i, 4u);
-    st = gs_coning_setup(mot);
+    return GS_OK;
+}
+
+static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, int *ok)
+{
+    gs_coning_t *mot = &fsw->ref;
+    gs_real_t amp[3];
+    const gs_status_t st = gs_coning_setup(mot);
     if (st == GS_OK) {
         amp[0] = gs_fabs(mot->a[0]); amp[1] = gs_fabs(mot->a[1]); amp[2] = gs_fabs(mot->a[2]);
         *ok = within_limits(&fsw->cfg, mot->a, amp, fsw->T_a);
@@ -174,7 +182,12 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 {
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
-    if (st != GS_OK || fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) { return st; }
+    if (st != GS_OK) { return st; }
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? purespin_rate(fsw, fsw->q_start) : GS_OK;
+}
+
+gs_status_t gsf_plan_begin(gs_fsw_t *fsw)
+{
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
                                                                   : begin_spin(fsw, fsw->q_start, fsw->hold.a);
 }
@@ -237,7 +250,7 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
     int ok = 0;
     fsw->plan_miss = GS_R(0.0);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
-        st = purespin_ref(fsw, fsw->q_start, &ok);
+        st = purespin_ref(fsw, &ok);
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     } else {

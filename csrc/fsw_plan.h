@@ -20,10 +20,16 @@
  *          hold whose phase would pass GS_PHASE_MAX before t_ref), or the set-up status. */
 gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3]);
 
-/** Evaluate the hold's state at t_ref into fsw->q_start (the start of the reference) and,
- *  for the natural and spin controllers, begin the planner on it (request arrival T_a).
- *  @return GS_OK, or the evaluation's / planner's begin status (plan failed). */
+/** Evaluate the hold's state at t_ref into fsw->q_start (the start of the reference); for
+ *  the pure spin also its constant rate (fsw->ref.a, the set-up follows in gsf_plan_reference).
+ *  @return GS_OK, or the evaluation's / the logarithm's status (plan failed). */
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
+
+/** For the natural and spin controllers, begin the planner on fsw->q_start (request arrival
+ *  T_a): a sub-step of its own after gsf_plan_start (the begin's validation and set-up cost
+ *  about a control step on Cortex-M3).
+ *  @return GS_OK, or the planner's begin status (plan failed). */
+gs_status_t gsf_plan_begin(gs_fsw_t *fsw);
 
 /** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), or,
  *  after gs_planner_resume returned GS_OK, the planner's result; the actuator-limit verdict

@@ -417,6 +417,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK_OUT 21
 #define D_CHECK_F2 24
 #define D_CHECK_EVAL 25
+#define D_PT_EFFORT 26
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -506,10 +507,19 @@ static int32_t job_fwd_setup(const plan_ctx_t *c, gs_plan_job_t *j, const gs_rea
     return 1;
 }
 
+/* Largest half-angle phase [rad] the forward model takes to gs_coning_eval: beyond it (a
+ * root on a high branch, |u| = theta + 2 pi n of hundreds of rad) newlib's sinf/cosf switch to
+ * their multi-word reduction, about 1,700 instructions each on Cortex-M4F, so the model takes
+ * plan_attitude_at_T (phases reduced by 2 pi first; the same attitude to ~1e-7 rad in float).
+ * 2^7 pi/2 ~ 201 rad is where that reduction starts; below it the result is gs_coning_eval's. */
+#define PLAN_PHASE_FAST GS_R(200.0)
+
 static gs_status_t job_fwd_eval(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t r[3])
 {
     gs_real_t q[4], e[4], fc[4];
-    const gs_status_t st = gs_coning_eval(&j->mot, c->T, q, 0);
+    const gs_real_t pa = GS_R(0.5) * j->mot.amag * c->T, pb = GS_R(0.5) * j->mot.b * c->T;
+    const gs_status_t st = (gs_fabs(pa) <= PLAN_PHASE_FAST && gs_fabs(pb) <= PLAN_PHASE_FAST)
+                           ? gs_coning_eval(&j->mot, c->T, q, 0) : plan_attitude_at_T(c, &j->mot, q);
     c->evals += 1u;
     if (st != GS_OK) { return st; }
     gsq_conj(c->qf, fc);
@@ -885,6 +895,35 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
  * grid minimum: a branch whose grid minimum is above (1 + PLAN_FAM_SLACK) x best is not refined. */
 #define PLAN_FAM_SLACK GS_R(0.1)
 
+/* A family point's cost is known (d->pok, d->pcost): back to the step that asked for it. */
+static void fam_point_return(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
+{
+    switch (d->ret) {
+    case R_GRID: d->step = D_FAM_GRID; break;
+    case R_GINIT1:
+        d->f1 = d->pok ? d->pcost : PLAN_BIG;
+        d->px = d->x2; d->ret = R_GINIT2; d->step = D_PT_RATES;
+        break;
+    case R_GINIT2:
+    case R_GOLD_X2:
+        d->f2 = d->pok ? d->pcost : PLAN_BIG;
+        d->step = D_FAM_GOLD;
+        break;
+    case R_GOLD_X1:
+        d->f1 = d->pok ? d->pcost : PLAN_BIG;
+        d->step = D_FAM_GOLD;
+        break;
+    default:
+        /* R_FINAL: offer the branch's best member (v free: polish it first) */
+        d->step = D_FAM_NEXT;
+        if (d->pok) {
+            if (c->v_free) { job_polish(j, d->pick_n, d->pa, d->pb0); }
+            else { job_offer(j, d->pick_n, d->pa, d->pb0); }
+        }
+        break;
+    }
+}
+
 /* One action of the driver. */
 GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
 {
@@ -1145,32 +1184,23 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_PT_COST;
         return PLAN_U_SCALAR;
     case D_PT_COST:
-        /* part 2: bound and cost, then back to the caller */
-        d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
-        switch (d->ret) {
-        case R_GRID: d->step = D_FAM_GRID; break;
-        case R_GINIT1:
-            d->f1 = d->pok ? d->pcost : PLAN_BIG;
-            d->px = d->x2; d->ret = R_GINIT2; d->step = D_PT_RATES;
-            break;
-        case R_GINIT2:
-        case R_GOLD_X2:
-            d->f2 = d->pok ? d->pcost : PLAN_BIG;
-            d->step = D_FAM_GOLD;
-            break;
-        case R_GOLD_X1:
-            d->f1 = d->pok ? d->pcost : PLAN_BIG;
-            d->step = D_FAM_GOLD;
-            break;
-        default:
-            /* R_FINAL: offer the branch's best member (v free: polish it first) */
-            d->step = D_FAM_NEXT;
-            if (d->pok) {
-                if (c->v_free) { job_polish(j, d->pick_n, d->pa, d->pb0); }
-                else { job_offer(j, d->pick_n, d->pa, d->pb0); }
-            }
-            break;
+        /* part 2: bound and cost (least-effort spin plans: F2 here, the effort measure in part 3),
+         * then back to the caller */
+        if (c->kind == PLAN_SPIN && c->effort) {
+            c->effort = 0;
+            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
+            c->effort = 1;
+            if (d->pok) { d->step = D_PT_EFFORT; return PLAN_U_COST; }
+        } else {
+            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
         }
+        fam_point_return(c, d, j);
+        return PLAN_U_COST;
+    case D_PT_EFFORT:
+        /* part 3 (least effort): the effort measure from F2, then back to the caller */
+        d->pcost = plan_effort(c, d->pa, d->pb0, d->pcost);
+        d->pok = gs_isfinite(d->pcost);
+        fam_point_return(c, d, j);
         return PLAN_U_COST;
 
     /* ---- final check ---- */

@@ -84,7 +84,7 @@
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
- *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost)
+ *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost; least effort: 3 more, F2 and the effort measure in two actions)
  *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, evaluation 2), rate bound 1, F2 3, outputs 3
  * A resume call runs actions while its spending is below its budget, so it spends at most
  * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
