@@ -22,6 +22,16 @@
 #define PLAN_U_BRANCHES 1u
 #define PLAN_U_CONE 1u
 
+/* GS_PLAN_FLIGHT (geoslew/config.h): the planner of the flight module only, which commands
+ * neither an attitude constraint nor a free v: their code is compiled out and such requests
+ * are GS_ERR_CONFIG (flight images, tools/target/flight_main.c; README, issue 10). */
+#ifdef GS_PLAN_FLIGHT
+#define PLAN_VFREE(c) 0
+#define PLAN_CONE_NONE(c) 1
+#else
+#define PLAN_VFREE(c) ((c)->v_free)
+#define PLAN_CONE_NONE(c) ((c)->cone.kind == (int32_t)GS_CONE_NONE)
+#endif
 #define PLAN_NATURAL 1
 #define PLAN_SPIN 2
 #define PLANNER_MAGIC 0x504C414Eu
@@ -113,6 +123,7 @@ static int32_t plan_better(const plan_ctx_t *c, gs_real_t cost, const gs_real_t 
 
 /* ---- attitude constraint ------------------------------------------------------ */
 
+#ifndef GS_PLAN_FLIGHT
 static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t t)
 {
     gs_real_t q[4], d[3];
@@ -120,6 +131,7 @@ static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t
     gsq_rotate(q, c->cone.boresight_B, d);
     return gsv_dot(d, c->cone.axis_R);
 }
+#endif
 
 /* ---- the scalar equation ------------------------------------------------------ */
 
@@ -489,6 +501,7 @@ static void plan_accept(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t margin)
     c->best_rate2 = plan_rate2(c, j->a, j->b0);
 }
 
+#ifndef GS_PLAN_FLIGHT
 /* Angular margin [rad] of the worst sample sgn * cos(angle) = g (positive: constraint kept). */
 static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
 {
@@ -496,6 +509,7 @@ static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
     const gs_real_t sg = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : -GS_R(1.0);
     return sg * (gs_acos(gs_clamp(sg * worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone));
 }
+#endif
 
 /* The forward model in two actions: set up the motion with rates t in j->mot (1: done, j->fwd
  * set), then evaluate the residual r = vec(q_f* (x) q(T)) (scalar made >= 0) from it. */
@@ -535,7 +549,7 @@ static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
 {
     if (!ok || !plan_better(c, j->cost, j->a, j->b0)) {
         job_idle(j);
-    } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
+    } else if (PLAN_CONE_NONE(c)) {
         plan_accept(c, j, GS_R(0.0));
         job_idle(j);
     } else {
@@ -546,7 +560,10 @@ static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
 /* One action of the candidate pipeline. */
 GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
 {
-    gs_real_t th, sx, hx, rp[3], d[3], t[3], q[4], dv[3], g;
+    gs_real_t th, sx, hx, rp[3], d[3], t[3], g;
+#ifndef GS_PLAN_FLIGHT
+    gs_real_t q[4], dv[3];
+#endif
     uint32_t i;
     switch (j->step) {
     case J_REFINE:
@@ -658,6 +675,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->cost = plan_effort(c, j->a, j->b0, j->cost);
         offer_decide(c, j, gs_isfinite(j->cost));
         return PLAN_U_COST;
+#ifndef GS_PLAN_FLIGHT
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
         j->dt = c->T / (gs_real_t)(GS_PLAN_CHECK_POINTS - 1u);
@@ -714,6 +732,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             job_idle(j);
         }
         return PLAN_U_SCALAR;
+#endif
     default:
         job_idle(j);
         return U1;
@@ -853,7 +872,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
     const gs_real_t ux = c->A * umax / c->T;   /* |u_x| <= A |u| / T */
     gs_real_t g2min = PLAN_BIG, f2, alo, ahi, uxlo = GS_R(0.0);
     uint32_t i;
-    if (c->v_free) {
+    if (PLAN_VFREE(c)) {
         /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [-step, 2 pi + step] (the golden
          * section may leave [0, 2 pi) by a grid step); b0 = alpha + u_x */
         const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
@@ -876,7 +895,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
          * i = 1: g3 likewise with J2 and J3 exchanged */
         const gs_real_t gc = (i == 0u) ? d->gc2 : d->gc3;
         gs_real_t g;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
             g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
         } else {
@@ -896,8 +915,9 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
 #define PLAN_FAM_SLACK GS_R(0.1)
 
 /* A family point's cost is known (d->pok, d->pcost): back to the step that asked for it. */
-static void fam_point_return(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
+static void fam_point_return(const plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
 {
+    (void)c;   /* unused under GS_PLAN_FLIGHT */
     switch (d->ret) {
     case R_GRID: d->step = D_FAM_GRID; break;
     case R_GINIT1:
@@ -917,7 +937,7 @@ static void fam_point_return(plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *
         /* R_FINAL: offer the branch's best member (v free: polish it first) */
         d->step = D_FAM_NEXT;
         if (d->pok) {
-            if (c->v_free) { job_polish(j, d->pick_n, d->pa, d->pb0); }
+            if (PLAN_VFREE(c)) { job_polish(j, d->pick_n, d->pa, d->pb0); }
             else { job_offer(j, d->pick_n, d->pa, d->pb0); }
         }
         break;
@@ -993,7 +1013,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     }
     case D_SCAN_END:
         if (d->pass == 0) {
-            if (c->kind == PLAN_NATURAL && c->cone.kind == (int32_t)GS_CONE_NONE) {
+            if (c->kind == PLAN_NATURAL && PLAN_CONE_NONE(c)) {
                 d->threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
             }
             d->pass = 1;
@@ -1066,7 +1086,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->nhi = (int32_t)nbr;
         d->nlo = -d->nhi - 1;
         d->mhi = 0;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const gs_real_t mh = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
             d->mhi = (int32_t)mh + 1;
         }
@@ -1089,7 +1109,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
          * same order) whose bound can beat the best so far */
         const int32_t nb = d->nhi - d->nlo + 1;
         int32_t i;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const int32_t mb = 2 * d->mhi + 1;
             for (i = 0; i < GS_PLAN_FAMILY_CHUNK; ++i) {
                 const int32_t n = plan_branch_of(d->idx), m = plan_branch_of(d->m);
@@ -1172,7 +1192,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_PT_RATES;
         return U1;
     case D_FAM_NEXT:
-        if (!c->v_free) { d->idx = 0; d->pick_idx = -1; d->pick_lb = PLAN_BIG; }
+        if (!PLAN_VFREE(c)) { d->idx = 0; d->pick_idx = -1; d->pick_lb = PLAN_BIG; }
         d->step = D_FAM_PICK;
         return U1;
     case D_PT_RATES:
@@ -1180,7 +1200,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         plan_rates(c, d->pick_n, d->px, d->pa);
         c->evals += 1u;
         /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m, with s = T a_x */
-        d->pb0 = c->v_free ? (GS_R(2.0) * (c->gamma - d->px) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)d->pick_m) / c->T + d->pa[0] : c->v;
+        d->pb0 = PLAN_VFREE(c) ? (GS_R(2.0) * (c->gamma - d->px) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)d->pick_m) / c->T + d->pa[0] : c->v;
         d->step = D_PT_COST;
         return PLAN_U_SCALAR;
     case D_PT_COST:
@@ -1267,6 +1287,9 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     if (!(T > GS_R(0.0))) { return GS_ERR_TIME; }
     if (!(w_max >= GS_PLAN_W_MAX_MIN) || w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
     c->cone.kind = cone->kind;
+#ifdef GS_PLAN_FLIGHT
+    if (cone->kind != GS_CONE_NONE) { return GS_ERR_CONFIG; }
+#endif
     if (cone->kind != GS_CONE_NONE) {
         if (cone->kind != GS_CONE_KEEP_OUT && cone->kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }
         st = plan_unit3(cone->boresight_B, c->cone.boresight_B);
@@ -1381,6 +1404,9 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     if (st != GS_OK) { return st; }
     if (req->target != (int32_t)GS_TARGET_ATTITUDE && req->target != (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->v_free && req->target == (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
+#ifdef GS_PLAN_FLIGHT
+    if (req->v_free) { return GS_ERR_CONFIG; }
+#endif
     if (req->cost != (int32_t)GS_PLAN_COST_F2 && req->cost != (int32_t)GS_PLAN_COST_EFFORT) { return GS_ERR_CONFIG; }
     if (req->cost == (int32_t)GS_PLAN_COST_EFFORT &&
         (!gs_all_finite(req->w_start, 3u) || !gs_all_finite(req->w_end, 3u))) {
@@ -1420,7 +1446,7 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
         const gs_real_t jw = gs_max(c->J[0], gs_max(c->J[1], c->J[2])) * c->w_max * c->w_max;
         c->ctol = c->effort ? GS_R(1.0e-5) * c->T * jw : GS_R(1.0e-10) * c->T * jw * jw;
     }
-    c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
+    c->mode = PLAN_VFREE(c) ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
     p->work_cap = (c->mode == GS_PLAN_MODE_VFREE) ? GS_PLAN_CAP_VFREE

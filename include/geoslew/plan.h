@@ -39,6 +39,8 @@
  * GS_ERR_RANGE: below it the squared rates of the search leave the normal range of float32);
  * axis_R, the cone axis and boresight are normalised after scaling by their largest |component|,
  * so any finite non-zero vector is accepted (1e222 in double, 2^127 or 2^-121 in float).
+ * Built with GS_PLAN_FLIGHT defined (the flight image, tools/target/image.mk), the planner is the
+ * flight module's only: no cone check and no free v (a request with either is GS_ERR_CONFIG).
  */
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H

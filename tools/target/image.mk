@@ -64,15 +64,33 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 	python3 $(TGT)/stack_usage.py --core $(CORE) --elf $< --su-dir $(OUT) --out $@
 
 # Flight image (issue 10): tools/target/flight_main.c, the flight module and only what it
-# links (--gc-sections), the same flags, in build/flight-$(CORE)/ (flight.elf, flight.map,
-# size.txt); flight.map is what tests/test_flight_image.py reads.
+# links, configured as a spacecraft flies it: the library's sources compiled for the image
+# with link-time optimisation and --gc-sections, and GS_PLAN_FLIGHT (the planner without the
+# cone check and the free-v mode, which the flight module never commands; plan.c). Cortex-M3
+# at -Os throughout; Cortex-M4F at -O2 for the control step's modules and -Os for the planner,
+# the plan adapters and the spin / natural set-ups (FLIGHT_OS). In build/flight-$(CORE)/:
+# flight.elf, flight.map (what tests/test_flight_image.py reads) and size.txt.
+FLIGHT_SRC := $(wildcard csrc/*.c) $(TGT)/flight_main.c
+ifeq ($(CORE),cortex-m3)
+FLIGHT_OS := $(basename $(notdir $(FLIGHT_SRC)))
+else
+FLIGHT_OS := plan fsw_plan spin natural
+endif
+FLIGHT_OBJ := $(patsubst %.c,$(FLT)/%.o,$(notdir $(FLIGHT_SRC)))
+FLIGHT_CFLAGS := $(CPU) -std=c11 -DNDEBUG -DGS_PLAN_FLIGHT -flto $(WARN) -ffunction-sections -fdata-sections -fno-common \
+  -I$(LIBDIR)/include -Iinclude -Icsrc
+
+$(FLT)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
+	@mkdir -p $(FLT)
+	$(CC) $(FLIGHT_CFLAGS) $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+
 $(FLT)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
 	@mkdir -p $(FLT)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(FLIGHT_CFLAGS) -Os -c $< -o $@
 
-$(FLT)/flight.elf: $(FLT)/flight_main.o $(OUT)/startup.o $(LIBDIR)/libgeoslew.a $(TGT)/link.ld
-	$(CC) $(CPU) -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(FLT)/flight.map \
-	  -o $@ $(OUT)/startup.o $(FLT)/flight_main.o $(LIBDIR)/libgeoslew.a -lm
+$(FLT)/flight.elf: $(FLIGHT_OBJ) $(OUT)/startup.o $(TGT)/link.ld
+	$(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(FLT)/flight.map \
+	  -o $@ $(OUT)/startup.o $(FLIGHT_OBJ) -lm
 
 $(FLT)/size.txt: $(FLT)/flight.elf
 	arm-none-eabi-size $< | tee $@
