@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 from elftools.elf.elffile import ELFFile
 
@@ -59,3 +60,58 @@ def test_map_parser_counts_split_lines():
             ".ARM.exidx\n                0x08001040        0x8\n"
             ".data           0x20000000       0x10 load address 0x08001048\n.bss            0x20000010      0x100\n")
     assert flash_bytes(text) == {".isr_vector": 0x40, ".text": 0x1000, ".ARM.exidx": 8, ".data": 0x10}
+
+
+PROBE = r"""
+#include <stdio.h>
+#include "geoslew/plan.h"
+int main(void) {
+    gs_plan_natural_req_t r = {0};
+    gs_plan_natural_out_t o;
+    gs_plan_spin_req_t s = {0};
+    gs_plan_spin_out_t so;
+    int st;
+    r.J1 = 0.0109f; r.Js = 0.05f; r.q_i[0] = 1.0f; r.q_f[0] = 0.5f; r.q_f[1] = 0.5f; r.q_f[2] = 0.5f; r.q_f[3] = 0.5f;
+    r.T = 100.0f; r.w_max = 0.05f; r.cone.kind = 0;
+    st = gs_plan_natural(&r, &o);
+    printf("%d %.9g %.9g %.9g\n", st, (double)o.w0[0], (double)o.w0[1], (double)o.w0[2]);
+    r.cone.kind = 1; r.cone.boresight_B[0] = 1.0f; r.cone.axis_R[2] = 1.0f; r.cone.half_angle = 0.3f;
+    printf("%d\n", (int)gs_plan_natural(&r, &o));
+    s.J[0] = 0.0109f; s.J[1] = 0.05f; s.J[2] = 0.05f; s.v = 5.236e-3f; s.q_i[0] = 1.0f; s.q_f[0] = 1.0f;
+    s.target = 1; s.axis_R[1] = 1.0f; s.T = 150.0f; s.w_max = 0.05f;
+    st = gs_plan_spin(&s, &so);
+    printf("%d %.9g %.9g %.9g %.9g\n", st, (double)so.v, (double)so.zeta, (double)so.psi, (double)so.beta);
+    s.target = 0; s.q_f[0] = 0.5f; s.q_f[1] = 0.5f; s.q_f[2] = 0.5f; s.q_f[3] = 0.5f; s.v_free = 1;
+    printf("%d\n", (int)gs_plan_spin(&s, &so));
+    return 0;
+}
+"""
+
+
+def test_flight_planner_configuration_plans_as_the_library_and_refuses_the_rest(tmp_path):
+    """GS_PLAN_FLIGHT (the flight image's planner) built for the host float configuration: a
+    natural plan and a sail-family plan as the library's (FLOAT build), a cone request and a
+    free-v request GS_ERR_CONFIG."""
+    import subprocess
+
+    from pyharness.flight import FLOAT
+
+    inc = ROOT / "build" / "host" / "include"
+    if not (inc / "geoslew" / "config.h").is_file():
+        pytest.fail("build/host/include/geoslew/config.h missing: run `make host`")
+    src = tmp_path / "probe.c"
+    src.write_text(PROBE)
+    exe = tmp_path / "probe"
+    subprocess.run(["cc", "-std=c11", "-O1", "-DGS_PLAN_FLIGHT", f"-I{inc}", f"-I{ROOT / 'include'}", f"-I{ROOT / 'csrc'}",
+                    str(src), *(str(ROOT / "csrc" / f"{m}.c") for m in ("plan", "coning", "spin", "natural", "quat", "gsmath")), "-lm", "-o", str(exe)], check=True)
+    lines = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split("\n")
+    config = int(FLOAT.lib.GS_ERR_CONFIG)
+    nat = lines[0].split()
+    ref = FLOAT.plan_natural(0.0109, 0.05, (1, 0, 0, 0), (0.5, 0.5, 0.5, 0.5), 100.0, 0.05)
+    assert int(nat[0]) == 0 and np.allclose([float(x) for x in nat[1:]], ref["w0"], rtol=1e-5, atol=1e-9)
+    assert int(lines[1]) == config
+    sp = lines[2].split()
+    ref = FLOAT.plan_spin((0.0109, 0.05, 0.05), 5.236e-3, (1, 0, 0, 0), 150.0, 0.05, axis=(0.0, 1.0, 0.0))
+    assert int(sp[0]) == 0
+    assert np.allclose([float(x) for x in sp[1:]], [ref["v"], ref["zeta"], ref["psi"], ref["beta"]], rtol=1e-4, atol=1e-7)
+    assert int(lines[3]) == config
