@@ -953,6 +953,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     const gs_real_t fstep = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
     switch (d->step) {
     case D_START:
+        c->gamma = gs_atan2(c->Q[1], c->Q[0]);
+        c->Dmin = gs_sqrt(gs_max(GS_R(1.0) - c->A * c->A, GS_R(0.0)));
         c->est_min = PLAN_BIG;
         d->threshold = PLAN_BIG;
         d->pass = 0;
@@ -1305,8 +1307,8 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     gsq_conj(c->qi, t);
     gsq_mul(t, c->qf, c->Q);
     c->A = gs_min(gs_sqrt(c->Q[0] * c->Q[0] + c->Q[1] * c->Q[1]), GS_R(1.0));
-    c->gamma = gs_atan2(c->Q[1], c->Q[0]);
-    c->Dmin = gs_sqrt(gs_max(GS_R(1.0) - c->A * c->A, GS_R(0.0)));
+    /* gamma and Dmin: the first resume action (D_START), not begin (its atan2 is ~1,500
+     * instructions of soft float on Cortex-M3, and begin runs inside one flight step) */
     c->have = 0;
     c->roots = 0u; c->iters = 0u; c->evals = 0u;
     return GS_OK;
