@@ -403,6 +403,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_CONE_GOLD 12
 #define J_OFFER_EFFORT 13
 #define J_COUNT_BOUND 14
+#define J_COUNT_EFFORT 15
 
 /* driver steps */
 #define D_START 0
@@ -595,7 +596,21 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->step = J_COUNT_BOUND;
         return PLAN_U_SCALAR;
     case J_COUNT_BOUND:
+        if (c->kind == PLAN_SPIN && c->effort) {
+            /* least effort: the bound and F2 here, the effort measure next action */
+            if (plan_bound_ok(c, j->a, c->b0)) {
+                j->cost = plan_f2(c, j->a, c->b0);
+                j->step = J_COUNT_EFFORT;
+            } else {
+                job_idle(j);
+            }
+            return PLAN_U_COST;
+        }
         if (plan_cost(c, j->a, c->b0, &j->cost)) { c->roots += 1u; }
+        job_idle(j);
+        return PLAN_U_COST;
+    case J_COUNT_EFFORT:
+        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost))) { c->roots += 1u; }
         job_idle(j);
         return PLAN_U_COST;
     case J_RATES:

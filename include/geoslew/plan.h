@@ -82,7 +82,7 @@
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
  * atan2). Every atomic action of the planner is charged its units:
  *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
- *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4 (rates 1, bound 3)
+ *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4 (rates 1, bound 3; least effort: 3 more, F2 and the effort measure in two actions)
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
