@@ -93,7 +93,8 @@
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
  * the instructions per unit of one action on each core, measured under PIL (images of
  * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
- * resume(1) call measured 909 M4F / 7,013 M3 instructions (geoslew bench, plan_modes). */
+ * resume(1) call measured 959 M4F / 7,038 M3 instructions (geoslew bench, plan_modes); per
+ * action over the SR cases of the flight module 924 M4F / 6,784 M3 (README, issue 10, bounded steps). */
 /** Branch tests of the h_n scan charged as one work unit (at one grid point). */
 #define GS_PLAN_BRANCH_CHUNK 4
 /** Family branch lower bounds per unit. */
