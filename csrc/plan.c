@@ -22,6 +22,16 @@
 #define PLAN_U_BRANCHES 1u
 #define PLAN_U_CONE 1u
 
+/* GS_PLAN_FLIGHT (geoslew/config.h): the planner of the flight module only, which commands
+ * neither an attitude constraint nor a free v: their code is compiled out and such requests
+ * are GS_ERR_CONFIG (flight images, tools/target/flight_main.c; README, issue 10). */
+#ifdef GS_PLAN_FLIGHT
+#define PLAN_VFREE(c) 0
+#define PLAN_CONE_NONE(c) 1
+#else
+#define PLAN_VFREE(c) ((c)->v_free)
+#define PLAN_CONE_NONE(c) ((c)->cone.kind == (int32_t)GS_CONE_NONE)
+#endif
 #define PLAN_NATURAL 1
 #define PLAN_SPIN 2
 #define PLANNER_MAGIC 0x504C414Eu
@@ -113,6 +123,7 @@ static int32_t plan_better(const plan_ctx_t *c, gs_real_t cost, const gs_real_t 
 
 /* ---- attitude constraint ------------------------------------------------------ */
 
+#ifndef GS_PLAN_FLIGHT
 static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t t)
 {
     gs_real_t q[4], d[3];
@@ -120,6 +131,7 @@ static gs_real_t cone_cos(const plan_ctx_t *c, const gs_coning_t *mot, gs_real_t
     gsq_rotate(q, c->cone.boresight_B, d);
     return gsv_dot(d, c->cone.axis_R);
 }
+#endif
 
 /* ---- the scalar equation ------------------------------------------------------ */
 
@@ -166,6 +178,22 @@ static void plan_rates(const plan_ctx_t *c, int32_t n, gs_real_t chi, gs_real_t 
     a[0] = u[0] / c->T; a[1] = u[1] / c->T; a[2] = u[2] / c->T;
 }
 
+/* |sin(x) / x| for the bracket estimate, with sin taken at x reduced by 2 pi k
+ * (gs_reduce_2pi): the library's sinf takes its multi-word reduction beyond |x| ~ 200 rad,
+ * thousands of instructions inside one unit on Cortex-M4F (docs/derivations.md §6). Beyond
+ * the reduction's range (|x| >= 2e5, or a non-finite x) the bound 1/|x| (>= |sinc x|, so F2
+ * stays a lower bound; 0 for an infinite x, NaN for NaN). */
+static gs_real_t plan_sinc_abs(gs_real_t x)
+{
+    gs_real_t s, c;
+    const gs_real_t ax = gs_fabs(x);
+    if (!(ax > GS_PI)) { return gs_fabs(gs_sinc(x)); }
+    if (!(ax < GS_R(2.0e5))) { return GS_R(1.0) / ax; }
+    gs_sincos(gs_reduce_2pi(x), &s, &c);
+    (void)c;
+    return gs_fabs(s) / ax;
+}
+
 /* Rate bound and cost estimated from a bracket by linear interpolation of s = T a_x and
  * |u| = |theta + 2 pi n| (no transcendental call): returns the estimated (|w| / w_max)^2
  * (spin: the larger of that and (|psi| / psi_max)^2); *cost is a natural-motion energy, or 0
@@ -187,7 +215,7 @@ static gs_real_t plan_estimate(const plan_ctx_t *c, gs_real_t lam, gs_real_t sa,
         const gs_real_t z2 = t2;
         const gs_real_t al = c->b0 - ax;
         const gs_real_t x = c->T * al;
-        const gs_real_t s1 = gs_fabs(gs_sinc(x)), s2 = gs_fabs(gs_sinc(GS_R(2.0) * x));
+        const gs_real_t s1 = plan_sinc_abs(x), s2 = plan_sinc_abs(GS_R(2.0) * x);
         const gs_real_t d1 = c->J[1] - c->J[2];
         const gs_real_t g2 = c->J[1] * al + (c->J[0] - c->J[2]) * c->b0;
         const gs_real_t g3 = c->J[2] * al + (c->J[0] - c->J[1]) * c->b0;
@@ -374,6 +402,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_CONE_G2 11
 #define J_CONE_GOLD 12
 #define J_OFFER_EFFORT 13
+#define J_COUNT_BOUND 14
+#define J_COUNT_EFFORT 15
 
 /* driver steps */
 #define D_START 0
@@ -400,6 +430,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK_OUT 21
 #define D_CHECK_F2 24
 #define D_CHECK_EVAL 25
+#define D_PT_EFFORT 26
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -436,6 +467,7 @@ static void job_polish(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_rea
 static void job_offer(gs_plan_job_t *j, int32_t n, const gs_real_t a[3], gs_real_t b0)
 {
     j->n = n; j->count_only = 0;
+    j->best = GS_R(0.0);   /* a family member: exact by construction, no residual */
     gs_copy(a, j->a, 3u); j->b0 = b0;
     j->step = J_OFFER;
 }
@@ -470,6 +502,7 @@ static void plan_accept(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t margin)
     c->best_rate2 = plan_rate2(c, j->a, j->b0);
 }
 
+#ifndef GS_PLAN_FLIGHT
 /* Angular margin [rad] of the worst sample sgn * cos(angle) = g (positive: constraint kept). */
 static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
 {
@@ -477,6 +510,7 @@ static gs_real_t cone_margin_of(const plan_ctx_t *c, gs_real_t worst)
     const gs_real_t sg = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : -GS_R(1.0);
     return sg * (gs_acos(gs_clamp(sg * worst, -GS_R(1.0), GS_R(1.0))) - gs_acos(c->cos_cone));
 }
+#endif
 
 /* The forward model in two actions: set up the motion with rates t in j->mot (1: done, j->fwd
  * set), then evaluate the residual r = vec(q_f* (x) q(T)) (scalar made >= 0) from it. */
@@ -488,10 +522,19 @@ static int32_t job_fwd_setup(const plan_ctx_t *c, gs_plan_job_t *j, const gs_rea
     return 1;
 }
 
+/* Largest half-angle phase [rad] the forward model takes to gs_coning_eval: beyond it (a
+ * root on a high branch, |u| = theta + 2 pi n of hundreds of rad) newlib's sinf/cosf switch to
+ * their multi-word reduction, about 1,700 instructions each on Cortex-M4F, so the model takes
+ * plan_attitude_at_T (phases reduced by 2 pi first; the same attitude to ~1e-7 rad in float).
+ * 2^7 pi/2 ~ 201 rad is where that reduction starts; below it the result is gs_coning_eval's. */
+#define PLAN_PHASE_FAST GS_R(200.0)
+
 static gs_status_t job_fwd_eval(plan_ctx_t *c, const gs_plan_job_t *j, gs_real_t r[3])
 {
     gs_real_t q[4], e[4], fc[4];
-    const gs_status_t st = gs_coning_eval(&j->mot, c->T, q, 0);
+    const gs_real_t pa = GS_R(0.5) * j->mot.amag * c->T, pb = GS_R(0.5) * j->mot.b * c->T;
+    const gs_status_t st = (gs_fabs(pa) <= PLAN_PHASE_FAST && gs_fabs(pb) <= PLAN_PHASE_FAST)
+                           ? gs_coning_eval(&j->mot, c->T, q, 0) : plan_attitude_at_T(c, &j->mot, q);
     c->evals += 1u;
     if (st != GS_OK) { return st; }
     gsq_conj(c->qf, fc);
@@ -507,7 +550,7 @@ static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
 {
     if (!ok || !plan_better(c, j->cost, j->a, j->b0)) {
         job_idle(j);
-    } else if (c->cone.kind == (int32_t)GS_CONE_NONE) {
+    } else if (PLAN_CONE_NONE(c)) {
         plan_accept(c, j, GS_R(0.0));
         job_idle(j);
     } else {
@@ -518,7 +561,10 @@ static void offer_decide(plan_ctx_t *c, gs_plan_job_t *j, int32_t ok)
 /* One action of the candidate pipeline. */
 GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
 {
-    gs_real_t th, sx, hx, rp[3], d[3], t[3], q[4], dv[3], g;
+    gs_real_t th, sx, hx, rp[3], d[3], t[3], g;
+#ifndef GS_PLAN_FLIGHT
+    gs_real_t q[4], dv[3];
+#endif
     uint32_t i;
     switch (j->step) {
     case J_REFINE:
@@ -545,11 +591,28 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         return PLAN_U_SCALAR;
     case J_COUNT:
-        /* near the rate bound: count the refined root exactly */
+        /* near the rate bound: count the refined root exactly (its rates; the bound next) */
         plan_rates(c, j->n, j->x, j->a);
+        j->step = J_COUNT_BOUND;
+        return PLAN_U_SCALAR;
+    case J_COUNT_BOUND:
+        if (c->kind == PLAN_SPIN && c->effort) {
+            /* least effort: the bound and F2 here, the effort measure next action */
+            if (plan_bound_ok(c, j->a, c->b0)) {
+                j->cost = plan_f2(c, j->a, c->b0);
+                j->step = J_COUNT_EFFORT;
+            } else {
+                job_idle(j);
+            }
+            return PLAN_U_COST;
+        }
         if (plan_cost(c, j->a, c->b0, &j->cost)) { c->roots += 1u; }
         job_idle(j);
-        return PLAN_U_SCALAR + PLAN_U_COST;
+        return PLAN_U_COST;
+    case J_COUNT_EFFORT:
+        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost))) { c->roots += 1u; }
+        job_idle(j);
+        return PLAN_U_COST;
     case J_RATES:
         plan_rates(c, j->n, j->x, j->a);
         j->b0 = c->b0;
@@ -609,6 +672,11 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         return GS_PLAN_UNITS_FORWARD - 1u;
     case J_OFFER:
+        /* a polished candidate whose quaternion residual |r| = sin(miss / 2) is beyond the final
+         * check's tolerance is no plan: dropped here, so that it cannot displace a converged
+         * root (e.g. the rest point polished towards a rotation about a transverse axis, where
+         * the Jacobian at a = 0 is singular in float32) and fail the final check */
+        if (!(j->best <= GS_R(0.5) * GS_PLAN_ANGLE_TOL)) { job_idle(j); return PLAN_U_COST; }
         /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
         if (c->kind == PLAN_SPIN && c->effort) {
             c->effort = 0;
@@ -622,6 +690,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->cost = plan_effort(c, j->a, j->b0, j->cost);
         offer_decide(c, j, gs_isfinite(j->cost));
         return PLAN_U_COST;
+#ifndef GS_PLAN_FLIGHT
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
         j->dt = c->T / (gs_real_t)(GS_PLAN_CHECK_POINTS - 1u);
@@ -678,6 +747,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             job_idle(j);
         }
         return PLAN_U_SCALAR;
+#endif
     default:
         job_idle(j);
         return U1;
@@ -817,7 +887,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
     const gs_real_t ux = c->A * umax / c->T;   /* |u_x| <= A |u| / T */
     gs_real_t g2min = PLAN_BIG, f2, alo, ahi, uxlo = GS_R(0.0);
     uint32_t i;
-    if (c->v_free) {
+    if (PLAN_VFREE(c)) {
         /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [-step, 2 pi + step] (the golden
          * section may leave [0, 2 pi) by a grid step); b0 = alpha + u_x */
         const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
@@ -840,7 +910,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
          * i = 1: g3 likewise with J2 and J3 exchanged */
         const gs_real_t gc = (i == 0u) ? d->gc2 : d->gc3;
         gs_real_t g;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
             g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
         } else {
@@ -859,6 +929,36 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
  * grid minimum: a branch whose grid minimum is above (1 + PLAN_FAM_SLACK) x best is not refined. */
 #define PLAN_FAM_SLACK GS_R(0.1)
 
+/* A family point's cost is known (d->pok, d->pcost): back to the step that asked for it. */
+static void fam_point_return(const plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_job_t *j)
+{
+    (void)c;   /* unused under GS_PLAN_FLIGHT */
+    switch (d->ret) {
+    case R_GRID: d->step = D_FAM_GRID; break;
+    case R_GINIT1:
+        d->f1 = d->pok ? d->pcost : PLAN_BIG;
+        d->px = d->x2; d->ret = R_GINIT2; d->step = D_PT_RATES;
+        break;
+    case R_GINIT2:
+    case R_GOLD_X2:
+        d->f2 = d->pok ? d->pcost : PLAN_BIG;
+        d->step = D_FAM_GOLD;
+        break;
+    case R_GOLD_X1:
+        d->f1 = d->pok ? d->pcost : PLAN_BIG;
+        d->step = D_FAM_GOLD;
+        break;
+    default:
+        /* R_FINAL: offer the branch's best member (v free: polish it first) */
+        d->step = D_FAM_NEXT;
+        if (d->pok) {
+            if (PLAN_VFREE(c)) { job_polish(j, d->pick_n, d->pa, d->pb0); }
+            else { job_offer(j, d->pick_n, d->pa, d->pb0); }
+        }
+        break;
+    }
+}
+
 /* One action of the driver. */
 GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
 {
@@ -868,6 +968,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     const gs_real_t fstep = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
     switch (d->step) {
     case D_START:
+        c->gamma = gs_atan2(c->Q[1], c->Q[0]);
+        c->Dmin = gs_sqrt(gs_max(GS_R(1.0) - c->A * c->A, GS_R(0.0)));
         c->est_min = PLAN_BIG;
         d->threshold = PLAN_BIG;
         d->pass = 0;
@@ -928,7 +1030,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     }
     case D_SCAN_END:
         if (d->pass == 0) {
-            if (c->kind == PLAN_NATURAL && c->cone.kind == (int32_t)GS_CONE_NONE) {
+            if (c->kind == PLAN_NATURAL && PLAN_CONE_NONE(c)) {
                 d->threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
             }
             d->pass = 1;
@@ -1001,7 +1103,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->nhi = (int32_t)nbr;
         d->nlo = -d->nhi - 1;
         d->mhi = 0;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const gs_real_t mh = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
             d->mhi = (int32_t)mh + 1;
         }
@@ -1024,7 +1126,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
          * same order) whose bound can beat the best so far */
         const int32_t nb = d->nhi - d->nlo + 1;
         int32_t i;
-        if (c->v_free) {
+        if (PLAN_VFREE(c)) {
             const int32_t mb = 2 * d->mhi + 1;
             for (i = 0; i < GS_PLAN_FAMILY_CHUNK; ++i) {
                 const int32_t n = plan_branch_of(d->idx), m = plan_branch_of(d->m);
@@ -1107,7 +1209,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_PT_RATES;
         return U1;
     case D_FAM_NEXT:
-        if (!c->v_free) { d->idx = 0; d->pick_idx = -1; d->pick_lb = PLAN_BIG; }
+        if (!PLAN_VFREE(c)) { d->idx = 0; d->pick_idx = -1; d->pick_lb = PLAN_BIG; }
         d->step = D_FAM_PICK;
         return U1;
     case D_PT_RATES:
@@ -1115,36 +1217,27 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         plan_rates(c, d->pick_n, d->px, d->pa);
         c->evals += 1u;
         /* v free: phi = T v - s = 2 (gamma - chi) + 4 pi m, with s = T a_x */
-        d->pb0 = c->v_free ? (GS_R(2.0) * (c->gamma - d->px) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)d->pick_m) / c->T + d->pa[0] : c->v;
+        d->pb0 = PLAN_VFREE(c) ? (GS_R(2.0) * (c->gamma - d->px) + GS_R(2.0) * GS_TWO_PI * (gs_real_t)d->pick_m) / c->T + d->pa[0] : c->v;
         d->step = D_PT_COST;
         return PLAN_U_SCALAR;
     case D_PT_COST:
-        /* part 2: bound and cost, then back to the caller */
-        d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
-        switch (d->ret) {
-        case R_GRID: d->step = D_FAM_GRID; break;
-        case R_GINIT1:
-            d->f1 = d->pok ? d->pcost : PLAN_BIG;
-            d->px = d->x2; d->ret = R_GINIT2; d->step = D_PT_RATES;
-            break;
-        case R_GINIT2:
-        case R_GOLD_X2:
-            d->f2 = d->pok ? d->pcost : PLAN_BIG;
-            d->step = D_FAM_GOLD;
-            break;
-        case R_GOLD_X1:
-            d->f1 = d->pok ? d->pcost : PLAN_BIG;
-            d->step = D_FAM_GOLD;
-            break;
-        default:
-            /* R_FINAL: offer the branch's best member (v free: polish it first) */
-            d->step = D_FAM_NEXT;
-            if (d->pok) {
-                if (c->v_free) { job_polish(j, d->pick_n, d->pa, d->pb0); }
-                else { job_offer(j, d->pick_n, d->pa, d->pb0); }
-            }
-            break;
+        /* part 2: bound and cost (least-effort spin plans: F2 here, the effort measure in part 3),
+         * then back to the caller */
+        if (c->kind == PLAN_SPIN && c->effort) {
+            c->effort = 0;
+            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
+            c->effort = 1;
+            if (d->pok) { d->step = D_PT_EFFORT; return PLAN_U_COST; }
+        } else {
+            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
         }
+        fam_point_return(c, d, j);
+        return PLAN_U_COST;
+    case D_PT_EFFORT:
+        /* part 3 (least effort): the effort measure from F2, then back to the caller */
+        d->pcost = plan_effort(c, d->pa, d->pb0, d->pcost);
+        d->pok = gs_isfinite(d->pcost);
+        fam_point_return(c, d, j);
         return PLAN_U_COST;
 
     /* ---- final check ---- */
@@ -1211,6 +1304,9 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     if (!(T > GS_R(0.0))) { return GS_ERR_TIME; }
     if (!(w_max >= GS_PLAN_W_MAX_MIN) || w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
     c->cone.kind = cone->kind;
+#ifdef GS_PLAN_FLIGHT
+    if (cone->kind != GS_CONE_NONE) { return GS_ERR_CONFIG; }
+#endif
     if (cone->kind != GS_CONE_NONE) {
         if (cone->kind != GS_CONE_KEEP_OUT && cone->kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }
         st = plan_unit3(cone->boresight_B, c->cone.boresight_B);
@@ -1226,8 +1322,8 @@ static gs_status_t plan_setup(plan_ctx_t *c, const gs_real_t qi[4], const gs_rea
     gsq_conj(c->qi, t);
     gsq_mul(t, c->qf, c->Q);
     c->A = gs_min(gs_sqrt(c->Q[0] * c->Q[0] + c->Q[1] * c->Q[1]), GS_R(1.0));
-    c->gamma = gs_atan2(c->Q[1], c->Q[0]);
-    c->Dmin = gs_sqrt(gs_max(GS_R(1.0) - c->A * c->A, GS_R(0.0)));
+    /* gamma and Dmin: the first resume action (D_START), not begin (its atan2 is ~1,500
+     * instructions of soft float on Cortex-M3, and begin runs inside one flight step) */
     c->have = 0;
     c->roots = 0u; c->iters = 0u; c->evals = 0u;
     return GS_OK;
@@ -1325,6 +1421,9 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     if (st != GS_OK) { return st; }
     if (req->target != (int32_t)GS_TARGET_ATTITUDE && req->target != (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->v_free && req->target == (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
+#ifdef GS_PLAN_FLIGHT
+    if (req->v_free) { return GS_ERR_CONFIG; }
+#endif
     if (req->cost != (int32_t)GS_PLAN_COST_F2 && req->cost != (int32_t)GS_PLAN_COST_EFFORT) { return GS_ERR_CONFIG; }
     if (req->cost == (int32_t)GS_PLAN_COST_EFFORT &&
         (!gs_all_finite(req->w_start, 3u) || !gs_all_finite(req->w_end, 3u))) {
@@ -1364,7 +1463,7 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
         const gs_real_t jw = gs_max(c->J[0], gs_max(c->J[1], c->J[2])) * c->w_max * c->w_max;
         c->ctol = c->effort ? GS_R(1.0e-5) * c->T * jw : GS_R(1.0e-10) * c->T * jw * jw;
     }
-    c->mode = c->v_free ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
+    c->mode = PLAN_VFREE(c) ? GS_PLAN_MODE_VFREE : (c->axis_target ? GS_PLAN_MODE_FAMILY : GS_PLAN_MODE_SPIN);
     st = plan_check_size(c);
     if (st != GS_OK) { return st; }
     p->work_cap = (c->mode == GS_PLAN_MODE_VFREE) ? GS_PLAN_CAP_VFREE

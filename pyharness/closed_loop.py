@@ -54,6 +54,11 @@ SAIL_PLAN_RESERVE_FRAC = 0.5
 #: gs_fsw_cmd_t.plan_reserve of the solar-sail spin plans on the host [s]: 10 control steps of
 #: SIL_PLAN_BUDGET units (40,960), for the sail plans beyond one step's budget.
 SAIL_SIL_PLAN_RESERVE_S = 1.0
+#: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
+#: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
+#: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
+#: control step"); the long sail reserves absorb the slower planning.
+SAIL_PLAN_BUDGET = {"cortex-m3": 1}
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
@@ -457,6 +462,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
+    if sc.spin_v is not None and not isinstance(binding, Binding):
+        core = getattr(getattr(binding, "target", None), "core", None)
+        if core in SAIL_PLAN_BUDGET:
+            cfg.setdefault("plan_budget", SAIL_PLAN_BUDGET[core])
     fsw = binding.fsw(**cfg)
     axis_target = axis_target or (sc.axis_target and controller == "spin")
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None

@@ -39,6 +39,8 @@
  * GS_ERR_RANGE: below it the squared rates of the search leave the normal range of float32);
  * axis_R, the cone axis and boresight are normalised after scaling by their largest |component|,
  * so any finite non-zero vector is accepted (1e222 in double, 2^127 or 2^-121 in float).
+ * Built with GS_PLAN_FLIGHT defined (the flight image, tools/target/image.mk), the planner is the
+ * flight module's only: no cone check and no free v (a request with either is GS_ERR_CONFIG).
  */
 #ifndef GEOSLEW_PLAN_H
 #define GEOSLEW_PLAN_H
@@ -80,20 +82,21 @@
  * One work unit is about one scalar-equation evaluation (one sin/cos pair, one sqrt, one
  * atan2). Every atomic action of the planner is charged its units:
  *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
- *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4
+ *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4 (rates 1, bound 3; least effort: 3 more, F2 and the effort measure in two actions)
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
- *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost)
+ *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost; least effort: 3 more, F2 and the effort measure in two actions)
  *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, evaluation 2), rate bound 1, F2 3, outputs 3
  * A resume call runs actions while its spending is below its budget, so it spends at most
  * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
  * the instructions per unit of one action on each core, measured under PIL (images of
  * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
- * resume(1) call measured 909 M4F / 7,013 M3 instructions (geoslew bench, plan_modes). */
+ * resume(1) call measured 959 M4F / 7,038 M3 instructions (geoslew bench, plan_modes); per
+ * action over the SR cases of the flight module 924 M4F / 6,784 M3 (README, issue 10, bounded steps). */
 /** Branch tests of the h_n scan charged as one work unit (at one grid point). */
-#define GS_PLAN_BRANCH_CHUNK 8
+#define GS_PLAN_BRANCH_CHUNK 4
 /** Family branch lower bounds per unit. */
 #define GS_PLAN_FAMILY_CHUNK 2
 /** Cone-check samples charged as one work unit. */
