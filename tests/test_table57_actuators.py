@@ -150,7 +150,7 @@ def test_actuator_study_short_sail_run_and_schema(capsys):
     from pyharness.commands import table_actuators as ta
     from pyharness.commands.common import emit_json
 
-    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, plan_reserve_s=0.0)
+    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, plan_reserve_s=5.0)
     emit_json("table", doc)
     out = json.loads(capsys.readouterr().out)
     validate(out)
