@@ -3,6 +3,7 @@
 
 #include "geoslew/asym.h"
 #include "geoslew/coning.h"
+#include "geoslew/eigen.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
@@ -72,6 +73,8 @@ gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes)
         (uint32_t)sizeof(gs_plan_job_t),
         (uint32_t)sizeof(gs_plan_driver_t),
         (uint32_t)sizeof(gs_planner_t),
+        (uint32_t)sizeof(gs_eigen_req_t),
+        (uint32_t)sizeof(gs_eigen_t),
     };
     if (bytes == NULL) {
         return GS_ERR_NULL;

@@ -153,7 +153,8 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     if (!(cmd->T > GS_R(0.0)) || cmd->T > GS_FSW_TIME_MAX) { return GS_ERR_TIME; }
     if (!nonneg_finite(cmd->plan_reserve) || !(cmd->plan_reserve < cmd->T)) { return GS_ERR_RANGE; }
     if (cmd->controller != (int32_t)GS_FSW_CTRL_QF && cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN &&
+        cmd->controller != (int32_t)GS_FSW_CTRL_EIGEN) {
         return GS_ERR_CONFIG;
     }
     if (cmd->end != (int32_t)GS_FSW_END_REST && cmd->end != (int32_t)GS_FSW_END_SPIN) { return GS_ERR_CONFIG; }
@@ -194,7 +195,8 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
     fsw->plan_begun = 0;
     fsw->plan_cycles = 0u;
     fsw->t_ref = GS_R(0.0);
-    fsw->t_switch = fsw->cmd.T - fsw->cfg.tau;
+    /* the eigen-axis profile arrives at rest at T: no stabilisation time */
+    fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);
     gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF) {
         set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
@@ -222,7 +224,8 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
     const int32_t sub = fsw->planning;
     if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
-        if (st == GS_OK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
+        if (st == GS_OK && (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN ||
+                            fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN)) {
             fsw->planning = GS_FSW_PLANNING_REFERENCE;   /* closed form: no planner */
         } else if (st == GS_OK) {
             fsw->plan_begun = 1;
@@ -411,8 +414,13 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN || fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
         const int32_t track = (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? 1 : 0;
         /* motion time >= 0: the PLAN -> TRACK change is taken up to dt/4 early */
-        st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold, track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man,
-                        q_d, w_d);
+        if (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
+            st = gs_eigen_track_ref(&fsw->eigen, cfg->J, cfg->k_w_track, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
+                                    cfg->dt, q_d, w_d);
+        } else {
+            st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold,
+                            track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man, q_d, w_d);
+        }
         if (st != GS_OK) {
             fsw->plan_status = (int32_t)st;
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);

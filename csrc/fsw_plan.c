@@ -1,6 +1,7 @@
 /* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
 #include "fsw_plan.h"
 
+#include "geoslew/eigen.h"
 #include "geoslew/natural.h"
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
@@ -106,6 +107,24 @@ static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, const gs_real_t q_i[4
     return st;
 }
 
+/* Eigen-axis profile (eigen.h, docs/derivations.md §12) from q_i at rest to q_f at T_a, with
+ * GS_FSW_EIGEN_FRAC of the torque and torque-rate limits; momentum checked against h_max. */
+static GS_NOINLINE gs_status_t eigen_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int *ok)
+{
+    gs_eigen_req_t req;
+    gs_status_t st;
+    planner_inertia(&fsw->cfg, req.J);
+    req.u_max = fsw->cfg.u_max;
+    req.du_max = fsw->cfg.du_max;
+    req.frac = GS_FSW_EIGEN_FRAC;
+    gs_copy(q_i, req.q_i, 4u);
+    gs_copy(fsw->cmd.q_f, req.q_f, 4u);
+    req.T = fsw->T_a;
+    st = gs_eigen_design(&req, &fsw->eigen);
+    if (st == GS_OK) { *ok = (fsw->eigen.h_peak <= fsw->cfg.h_max) ? 1 : 0; }
+    return st;
+}
+
 static GS_NOINLINE gs_status_t begin_natural(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
     gs_plan_natural_req_t req;
@@ -163,7 +182,7 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
     fsw->t_ref = cmd->plan_reserve;
-    fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
+    fsw->T_a = cmd->T - ((cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau) - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
     st = gs_coning_setup(&fsw->hold);
     if (st == GS_OK && !(fsw->t_ref <= fsw->hold.t_max)) { st = GS_ERR_TIME; }
@@ -174,7 +193,10 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 {
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
-    if (st != GS_OK || fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) { return st; }
+    if (st != GS_OK || fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN ||
+        fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
+        return st;
+    }
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
                                                                   : begin_spin(fsw, fsw->q_start, fsw->hold.a);
 }
@@ -238,6 +260,8 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
     fsw->plan_miss = GS_R(0.0);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
         st = purespin_ref(fsw, fsw->q_start, &ok);
+    } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
+        st = eigen_ref(fsw, fsw->q_start, &ok);
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     } else {
@@ -253,7 +277,8 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
     gs_status_t st;
     *fb = (int32_t)GS_FSW_FALLBACK_NONE;
     /* the miss of the reference that will be flown, evaluated directly at its arrival */
-    st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
+    st = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? gs_eigen_eval(&fsw->eigen, fsw->T_a, q_T, 0, 0)
+                                                            : gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
     if (st != GS_OK) { return st; }
     if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) {
         own = axis_miss(q_T, fsw->cmd.axis);

@@ -293,3 +293,20 @@ typedef struct { ...; } gs_plan_problem_t;
 typedef struct { ...; } gs_plan_bracket_t;
 typedef struct { ...; } gs_plan_job_t;
 typedef struct { ...; } gs_plan_driver_t;
+
+/* ---- eigen.h (issue 12 item 2: eigen-axis rate-limited bang-coast-bang profile) ---- */
+#define GS_EIGEN_ITER_MAX ...
+typedef struct {
+    gs_real_t J[3]; gs_real_t u_max; gs_real_t du_max; gs_real_t frac;
+    gs_real_t q_i[4]; gs_real_t q_f[4]; gs_real_t T;
+} gs_eigen_req_t;
+typedef struct {
+    gs_real_t J[3]; gs_real_t q_i[4]; gs_real_t e[3]; gs_real_t theta; gs_real_t T;
+    gs_real_t t_r; gs_real_t t_b; gs_real_t a_pk; gs_real_t jerk; gs_real_t w_c; gs_real_t th_b;
+    gs_real_t u_peak; gs_real_t du_peak; gs_real_t h_peak; uint32_t iters; uint32_t magic;
+} gs_eigen_t;
+gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p);
+gs_status_t gs_eigen_profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *phi, gs_real_t *dphi, gs_real_t *ddphi);
+gs_status_t gs_eigen_eval(const gs_eigen_t *p, gs_real_t t, gs_real_t q[4], gs_real_t w[3], gs_real_t dw[3]);
+gs_status_t gs_eigen_track_ref(const gs_eigen_t *p, const gs_real_t J_g[3], gs_real_t k_w, gs_real_t t,
+                               gs_real_t dt, gs_real_t q_d[4], gs_real_t w_d[3]);

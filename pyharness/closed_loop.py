@@ -324,8 +324,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
         plan_reserve_s: float | None = None,
         design: DesignParams | None = None, dispersion: Dispersion | None = None) -> Result:
-    """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
-    constant-rate benchmark of Section 5.5.1).
+    """Plan and fly `sc` with `controller` ("qf", "natural", "spin", "purespin", the
+    constant-rate benchmark of Section 5.5.1, or "eigen", the eigen-axis rate-limited
+    bang-coast-bang slew arriving at T, include/geoslew/eigen.h; it takes the tracking gains
+    of natural motion).
 
     `gains`, `design` and `end` default to the scenario's own (`Scenario.gains` ...).
     Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
@@ -350,8 +352,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans take longer.
     Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
     """
-    if controller not in ("qf", "natural", "spin", "purespin"):
-        raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
+    if controller not in ("qf", "natural", "spin", "purespin", "eigen"):
+        raise ValueError(f"controller must be qf, natural, spin, purespin or eigen, not {controller!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
     gains = sc.gains if gains is None else gains
     design = sc.design if design is None else design

@@ -313,6 +313,18 @@ class Binding:
                 "cone_margin": float(out.cone_margin), "roots_found": int(out.roots_found),
                 "iterations": int(out.iterations), "evaluations": int(out.evaluations)}
 
+    def eigen(self, J: ArrayLike, u_max: float, du_max: float, q_i: ArrayLike, q_f: ArrayLike, T: float,
+              frac: float = 1.0) -> "EigenProfile":
+        """Eigen-axis rate-limited bang-coast-bang profile (eigen.h, gs_eigen_design)."""
+        req = self.ffi.new("gs_eigen_req_t *")
+        req.J = list(self.array(J, 3))
+        req.u_max, req.du_max, req.frac = u_max, du_max, frac
+        req.q_i, req.q_f = list(self.array(q_i, 4)), list(self.array(q_f, 4))
+        req.T = T
+        inst = self.ffi.new("gs_eigen_t *")
+        self.call("gs_eigen_design", req, inst)
+        return EigenProfile(self, inst)
+
 @dataclass(frozen=True)
 class Cone:
     """Attitude constraint: body boresight outside ("keep-out") or inside ("keep-in") a cone
@@ -394,9 +406,9 @@ FSW_DEFAULTS: dict[str, Any] = {
 #: steps at the default budget of 2 units, GS_FSW_PLAN_BUDGET_DEFAULT, plus the planning
 #: sub-steps) with margin (README, "Planning out of the control step"); the closed-form pure
 #: spin needs only its sub-steps.
-PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
+PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5, "eigen": 0.5}
 
-CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
+CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3, "eigen": 4}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
 #: gs_plan_stage_t names (plan.h)
@@ -653,3 +665,37 @@ class Planner:
         self.b.call("gs_planner_result_spin", self.ptr, out)
         return self.b._spin_out(out)
 
+
+
+class EigenProfile:
+    """A designed gs_eigen_t (eigen.h): the scalar profile, the slew, the PD reference."""
+
+    FIELDS = ("theta", "T", "t_r", "t_b", "a_pk", "jerk", "w_c", "th_b", "u_peak", "du_peak", "h_peak")
+
+    def __init__(self, binding: Binding, inst: Any) -> None:
+        self.b = binding
+        self.inst = inst
+
+    @property
+    def params(self) -> dict[str, Any]:
+        d = {k: float(getattr(self.inst, k)) for k in self.FIELDS}
+        d["e"] = np.array(list(self.inst.e), dtype=float)
+        d["iters"] = int(self.inst.iters)
+        return d
+
+    def profile(self, t: float) -> tuple[float, float, float]:
+        ffi = self.b.ffi
+        f, df, ddf = (ffi.new(f"{self.b.ctype} *") for _ in range(3))
+        self.b.call("gs_eigen_profile", self.inst, t, f, df, ddf)
+        return float(f[0]), float(df[0]), float(ddf[0])
+
+    def eval(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        q, w, dw = (np.zeros(n, dtype=self.b.dtype) for n in (4, 3, 3))
+        self.b.call("gs_eigen_eval", self.inst, t, self.b.ptr(q), self.b.ptr(w), self.b.ptr(dw))
+        return q.astype(float), w.astype(float), dw.astype(float)
+
+    def track_ref(self, J_g: ArrayLike, k_w: float, t: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        a = self.b.array(J_g, 3)
+        q, w = np.zeros(4, dtype=self.b.dtype), np.zeros(3, dtype=self.b.dtype)
+        self.b.call("gs_eigen_track_ref", self.inst, self.b.ptr(a), k_w, t, dt, self.b.ptr(q), self.b.ptr(w))
+        return q.astype(float), w.astype(float)

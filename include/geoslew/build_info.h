@@ -71,8 +71,10 @@ typedef struct {
 #define GS_SIZEOF_PLAN_JOB 40         /**< gs_plan_job_t */
 #define GS_SIZEOF_PLAN_DRIVER 41      /**< gs_plan_driver_t */
 #define GS_SIZEOF_PLANNER 42          /**< gs_planner_t */
+#define GS_SIZEOF_EIGEN_REQ 43        /**< gs_eigen_req_t */
+#define GS_SIZEOF_EIGEN 44            /**< gs_eigen_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 42
+#define GS_SIZEOF_COUNT 44
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

@@ -16,6 +16,15 @@
  *  - GS_FSW_CTRL_PURESPIN: the pure-spin benchmark (Lemma 7, thesis Section 5.5.1):
  *    constant body rate a = log(q_i* (x) q_f)/(T - tau), the shorter way round, then rest
  *    or the pure spin about body x as for GS_FSW_CTRL_SPIN.
+ *  - GS_FSW_CTRL_EIGEN: rest to rest about the eigen-axis of q_start* (x) q_f with the
+ *    rate-limited bang-coast-bang profile of eigen.h (designed onboard, closed form, using
+ *    GS_FSW_EIGEN_FRAC of u_max and du_max), arriving at T (no tau: the profile ends at
+ *    rest, T_a = T - plan_reserve), then the target is held at rest. Tracked by the same
+ *    PD (k_*_track) with the profile's feed-forward torque folded into the rate reference
+ *    (gs_eigen_track_ref: out->w_d includes it). Ends at rest only; a command-time rate is
+ *    taken up by the feedback. Limits: the momentum J_i |e_i| w_c <= h_max, else
+ *    GS_FSW_FALLBACK_LIMITS; a profile the limits cannot fly in T is GS_FSW_FALLBACK_PLAN
+ *    with the design status (docs/derivations.md §12).
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
@@ -94,6 +103,7 @@
 #include "geoslew/config.h"
 
 #include "geoslew/coning.h"
+#include "geoslew/eigen.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
 #include "geoslew/spin.h"
@@ -105,7 +115,8 @@ typedef enum {
     GS_FSW_CTRL_QF = 0,        /**< quaternion feedback to q_f, no planning (gains k_*_qf) */
     GS_FSW_CTRL_NATURAL = 1,   /**< least-energy natural motion planned onboard (gs_plan_natural), tracked */
     GS_FSW_CTRL_SPIN = 2,      /**< least-effort spin-repointing plan (gs_plan_spin, GS_PLAN_COST_EFFORT), tracked */
-    GS_FSW_CTRL_PURESPIN = 3   /**< pure-spin benchmark (Lemma 7): constant body rate, closed form, no planner work */
+    GS_FSW_CTRL_PURESPIN = 3,  /**< pure-spin benchmark (Lemma 7): constant body rate, closed form, no planner work */
+    GS_FSW_CTRL_EIGEN = 4      /**< eigen-axis rest to rest, rate-limited bang-coast-bang (eigen.h), arriving at T, no planner work */
 } gs_fsw_ctrl_t;
 
 /** What follows the arrival at t = T - tau (gs_fsw_cmd_t.end). */
@@ -153,6 +164,10 @@ typedef enum {
 #else
 #define GS_FSW_PLAN_MISS_TOL (1.0e-4f)
 #endif
+/** Fraction of u_max and du_max the eigen-axis profile uses (GS_FSW_CTRL_EIGEN); the
+ *  rest is the feedback's margin. At 0.8 a 120 s nanosat slew's burns last about 1 s, and
+ *  the coast rate is within 0.3 % of the limit profile's (docs/derivations.md §12). */
+#define GS_FSW_EIGEN_FRAC GS_R(0.8)
 /** Per-cycle planning budget [work units] used when cfg.plan_budget is 0, chosen from the
  *  processor-in-the-loop measurements (README "Planning out of the control step"): with 2
  *  units the natural-motion planning steps stay within 15,000 instructions on Cortex-M3
@@ -277,6 +292,7 @@ typedef struct {
     int32_t i_phase;         /**< phase the integrator belongs to (set_phase resets it on a change; -1: none) */
     uint32_t magic;          /**< set by a successful gs_fsw_init */
     gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
+    gs_eigen_t eigen;        /**< the eigen-axis profile flown in TRACK (GS_FSW_CTRL_EIGEN) */
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset (docs/derivations.md §7).

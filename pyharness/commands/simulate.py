@@ -21,8 +21,9 @@ JSON_KEYS = ("status", "accumulated_torque_nms", "accumulated_motor_torque_nms",
 def register(sub: Any) -> None:
     p = sub.add_parser("simulate", help="closed-loop manoeuvre: onboard plan + C flight module + plant")
     p.add_argument("scenario", nargs="?", help=f"case name ({', '.join(cl.scenario_names())})")
-    p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin"), default="natural",
-                   help="purespin: the constant-rate benchmark of thesis Section 5.5.1")
+    p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin", "eigen"), default="natural",
+                   help="purespin: the constant-rate benchmark of thesis Section 5.5.1; eigen: rest to rest "
+                        "about the eigen-axis, rate-limited bang-coast-bang arriving at T (issue 12)")
     p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
     p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
     p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")

@@ -71,6 +71,8 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_PLAN_JOB, gs_plan_job_t),
     E(GS_SIZEOF_PLAN_DRIVER, gs_plan_driver_t),
     E(GS_SIZEOF_PLANNER, gs_planner_t),
+    E(GS_SIZEOF_EIGEN_REQ, gs_eigen_req_t),
+    E(GS_SIZEOF_EIGEN, gs_eigen_t),
 };
 
 int main(void)

@@ -1,0 +1,260 @@
+/* Eigen-axis rest-to-rest slew with a rate-limited bang-coast-bang profile
+ * (include/geoslew/eigen.h, docs/derivations.md §12). */
+#include "geoslew/eigen.h"
+
+#include "quat_inline.h"
+
+#define GS_EIGEN_MAGIC 0x3E16A815u
+/* |q_vec| of the relative rotation below this: no slew (theta < 2e-12 rad). */
+#define GS_EIGEN_N_MIN GS_R(1.0e-12)
+/* relative step that ends the cubic's Newton iteration (a few float / double ulps) */
+#ifdef GS_REAL_DOUBLE
+#define GS_EIGEN_REL_TOL (1.0e-14)
+#else
+#define GS_EIGEN_REL_TOL (4.0e-7f)
+#endif
+
+static gs_real_t max3(gs_real_t a, gs_real_t b, gs_real_t c) { return gs_max(a, gs_max(b, c)); }
+
+/* The burn's smallest time s = t_b / 2 with j s^2 (T - 2 s) = theta on [0, s_hi], s_hi <= T/4,
+ * where the left side increases (derivative 2 j s (T - 3 s) > 0): Newton from s_hi with a
+ * bisection safeguard on the bracket [lo, hi] (docs/derivations.md §12). */
+static gs_status_t solve_triangle(gs_real_t j, gs_real_t T, gs_real_t theta, gs_real_t s_hi, gs_real_t *s_out,
+                                  uint32_t *iters)
+{
+    gs_real_t lo = GS_R(0.0), hi = s_hi, s = s_hi;
+    uint32_t k;
+    for (k = 0u; k < GS_EIGEN_ITER_MAX; ++k) {
+        const gs_real_t g = j * s * s * (T - GS_R(2.0) * s) - theta;
+        const gs_real_t dg = GS_R(2.0) * j * s * (T - GS_R(3.0) * s);
+        gs_real_t sn;
+        if (g > GS_R(0.0)) { hi = s; } else if (g < GS_R(0.0)) { lo = s; } else { *s_out = s; *iters = k; return GS_OK; }
+        sn = (dg > GS_R(0.0)) ? s - g / dg : GS_R(0.5) * (lo + hi);
+        if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }
+        if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * sn || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {
+            *s_out = sn; *iters = k + 1u; return GS_OK;
+        }
+        s = sn;
+    }
+    return GS_ERR_NO_CONVERGENCE;
+}
+
+gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
+{
+    gs_eigen_t o;
+    gs_real_t qi[4], qf[4], Q[4], n, m, a, j, t_j, s_hi, Je[3], c[3], u_pk, du_pk, h_pk;
+    gs_status_t st;
+    uint32_t i;
+    if (req == 0 || p == 0) { return GS_ERR_NULL; }
+    if (!gs_all_finite(req->J, 3u) || !gs_isfinite(req->u_max) || !gs_isfinite(req->du_max) ||
+        !gs_isfinite(req->frac) || !gs_all_finite(req->q_i, 4u) || !gs_all_finite(req->q_f, 4u) ||
+        !gs_isfinite(req->T)) {
+        return GS_ERR_NONFINITE;
+    }
+    st = gsq_check_unit(req->q_i, qi);
+    if (st == GS_OK) { st = gsq_check_unit(req->q_f, qf); }
+    if (st != GS_OK) { return st; }
+    if (!(req->J[0] > GS_R(0.0)) || !(req->J[1] > GS_R(0.0)) || !(req->J[2] > GS_R(0.0))) { return GS_ERR_INERTIA; }
+    if (!(req->T > GS_R(0.0)) || req->T > GS_EIGEN_T_MAX) { return GS_ERR_TIME; }
+    if (!(req->u_max > GS_R(0.0)) || !(req->du_max > GS_R(0.0)) || !(req->frac > GS_R(0.0)) ||
+        req->frac > GS_R(1.0)) {
+        return GS_ERR_RANGE;
+    }
+    gs_copy(req->J, o.J, 3u);
+    gs_copy(qi, o.q_i, 4u);
+    o.T = req->T;
+    o.iters = 0u;
+    /* the short-way relative rotation q_i* (x) q_f = [cos(theta/2), e sin(theta/2)] */
+    gsq_conj(qi, Q);
+    gsq_mul(Q, qf, Q);
+    if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
+    n = gsv_norm(&Q[1]);
+    if (!(n > GS_EIGEN_N_MIN)) {
+        o.e[0] = GS_R(1.0); o.e[1] = GS_R(0.0); o.e[2] = GS_R(0.0);
+        o.theta = GS_R(0.0); o.t_r = GS_R(0.0); o.t_b = GS_R(0.0); o.a_pk = GS_R(0.0);
+        o.jerk = GS_R(0.0); o.w_c = GS_R(0.0); o.th_b = GS_R(0.0);
+        o.u_peak = GS_R(0.0); o.du_peak = GS_R(0.0); o.h_peak = GS_R(0.0);
+        o.magic = GS_EIGEN_MAGIC;
+        *p = o;
+        return GS_OK;
+    }
+    o.e[0] = Q[1] / n; o.e[1] = Q[2] / n; o.e[2] = Q[3] / n;
+    o.theta = GS_R(2.0) * gs_atan2(n, Q[0]);
+    for (i = 0u; i < 3u; ++i) { Je[i] = o.J[i] * o.e[i]; }
+    gsv_cross(o.e, Je, c);     /* gyroscopic direction: the torque w x J w = phi'^2 (e x J e) */
+    m = max3(gs_fabs(Je[0]), gs_fabs(Je[1]), gs_fabs(Je[2]));
+    /* limits of phi'' and phi''' from the per-axis torque and torque-rate limits */
+    a = req->frac * req->u_max / m;
+    j = req->frac * req->du_max / m;
+    t_j = a / j;
+    s_hi = gs_min(t_j, GS_R(0.25) * o.T);
+    if (!(gs_isfinite(a) && gs_isfinite(j) && gs_isfinite(t_j))) { return GS_ERR_RANGE; }
+    if (o.theta <= j * s_hi * s_hi * (o.T - GS_R(2.0) * s_hi)) {
+        /* the burn never reaches a: triangular acceleration, t_b = 2 s (a cubic in s) */
+        gs_real_t s = GS_R(0.0);
+        st = solve_triangle(j, o.T, o.theta, s_hi, &s, &o.iters);
+        if (st != GS_OK) { return st; }
+        o.t_b = GS_R(2.0) * s;
+        o.t_r = s;
+    } else if (t_j < GS_R(0.25) * o.T) {
+        /* trapezoid: theta = w (T - t_j) - w^2 / a, the smaller root in its stable form */
+        const gs_real_t A = o.T - t_j;
+        const gs_real_t D = A * A - GS_R(4.0) * o.theta / a;
+        gs_real_t w;
+        if (!(D >= GS_R(0.0))) { return GS_ERR_RANGE; }
+        w = GS_R(2.0) * o.theta / (A + gs_sqrt(D));
+        o.t_b = w / a + t_j;
+        o.t_r = gs_min(t_j, GS_R(0.5) * o.t_b);
+    } else {
+        return GS_ERR_RANGE;   /* more than the largest turn with t_c = 0 */
+    }
+    if (!(GS_R(2.0) * o.t_b <= o.T) || !(o.t_r > GS_R(0.0))) { return GS_ERR_RANGE; }
+    /* the coast rate that makes the profile arrive exactly at theta, and the burn shape that
+     * reaches it in t_b with ramps t_r (equal to the limits up to rounding) */
+    o.w_c = o.theta / (o.T - o.t_b);
+    o.a_pk = o.w_c / (o.t_b - o.t_r);
+    o.jerk = o.a_pk / o.t_r;
+    o.th_b = GS_R(0.5) * o.w_c * o.t_b;
+    if (!(o.w_c <= GS_RATE_MAX)) { return GS_ERR_RANGE; }
+    u_pk = GS_R(0.0); du_pk = GS_R(0.0); h_pk = GS_R(0.0);
+    for (i = 0u; i < 3u; ++i) {
+        const gs_real_t ci = gs_fabs(c[i]);
+        u_pk = gs_max(u_pk, gs_fabs(Je[i]) * o.a_pk + o.w_c * o.w_c * ci);
+        du_pk = gs_max(du_pk, gs_fabs(Je[i]) * o.jerk + GS_R(2.0) * o.w_c * o.a_pk * ci);
+        h_pk = gs_max(h_pk, gs_fabs(Je[i]) * o.w_c);
+    }
+    o.u_peak = u_pk; o.du_peak = du_pk; o.h_peak = h_pk;
+    if (!(u_pk <= req->u_max) || !(du_pk <= req->du_max)) { return GS_ERR_RANGE; }
+    if (!gs_all_finite(o.e, 3u) || !gs_isfinite(o.theta) || !gs_isfinite(o.t_b) || !gs_isfinite(o.a_pk) ||
+        !gs_isfinite(o.jerk) || !gs_isfinite(o.w_c) || !gs_isfinite(o.th_b) || !gs_isfinite(h_pk)) {
+        return GS_ERR_NONFINITE;
+    }
+    o.magic = GS_EIGEN_MAGIC;
+    *p = o;
+    return GS_OK;
+}
+
+/* First half of a burn, 0 <= t <= t_b / 2: jerk ramp on [0, t_r], then a_pk. */
+static void half_burn(const gs_eigen_t *p, gs_real_t t, gs_real_t *f, gs_real_t *df, gs_real_t *ddf)
+{
+    if (t <= p->t_r) {
+        *ddf = p->jerk * t;
+        *df = GS_R(0.5) * p->jerk * t * t;
+        *f = p->jerk * t * t * t / GS_R(6.0);
+    } else {
+        const gs_real_t tau = t - p->t_r;
+        const gs_real_t w_r = GS_R(0.5) * p->a_pk * p->t_r;
+        *ddf = p->a_pk;
+        *df = w_r + p->a_pk * tau;
+        *f = p->a_pk * p->t_r * p->t_r / GS_R(6.0) + w_r * tau + GS_R(0.5) * p->a_pk * tau * tau;
+    }
+}
+
+/* Spin-up, 0 <= t <= t_b: the second half mirrors the first (phi'' symmetric about t_b/2). */
+static void spin_up(const gs_eigen_t *p, gs_real_t t, gs_real_t *f, gs_real_t *df, gs_real_t *ddf)
+{
+    if (t <= GS_R(0.5) * p->t_b) {
+        half_burn(p, t, f, df, ddf);
+    } else {
+        gs_real_t g, dg, ddg;
+        half_burn(p, p->t_b - t, &g, &dg, &ddg);
+        *f = p->w_c * t - p->th_b + g;
+        *df = p->w_c - dg;
+        *ddf = ddg;
+    }
+}
+
+static void profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *f, gs_real_t *df, gs_real_t *ddf)
+{
+    if (!(t < p->T) || !(p->t_b > GS_R(0.0))) {
+        *f = (t < p->T) ? GS_R(0.0) : p->theta; *df = GS_R(0.0); *ddf = GS_R(0.0);
+    } else if (t <= p->t_b) {
+        spin_up(p, t, f, df, ddf);
+    } else if (t < p->T - p->t_b) {
+        *f = p->th_b + p->w_c * (t - p->t_b); *df = p->w_c; *ddf = GS_R(0.0);
+    } else {
+        gs_real_t g, dg, ddg;
+        spin_up(p, p->T - t, &g, &dg, &ddg);
+        *f = p->theta - g; *df = dg; *ddf = -ddg;
+    }
+}
+
+static gs_status_t check_t(const gs_eigen_t *p, gs_real_t t)
+{
+    if (p == 0) { return GS_ERR_NULL; }
+    if (p->magic != GS_EIGEN_MAGIC) { return GS_ERR_NOT_INIT; }
+    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
+    if (t < GS_R(0.0)) { return GS_ERR_TIME; }
+    return GS_OK;
+}
+
+gs_status_t gs_eigen_profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *phi, gs_real_t *dphi, gs_real_t *ddphi)
+{
+    gs_real_t f, df, ddf;
+    const gs_status_t st = check_t(p, t);
+    if (st != GS_OK) { return st; }
+    profile(p, t, &f, &df, &ddf);
+    if (phi != 0) { *phi = f; }
+    if (dphi != 0) { *dphi = df; }
+    if (ddphi != 0) { *ddphi = ddf; }
+    return GS_OK;
+}
+
+/* q_i (x) [cos(phi/2), e sin(phi/2)] */
+static void attitude(const gs_eigen_t *p, gs_real_t phi, gs_real_t q[4])
+{
+    gs_real_t s, c, r[4];
+    gs_sincos(GS_R(0.5) * phi, &s, &c);
+    r[0] = c; r[1] = p->e[0] * s; r[2] = p->e[1] * s; r[3] = p->e[2] * s;
+    gsq_mul_unit(p->q_i, r, q);
+}
+
+gs_status_t gs_eigen_eval(const gs_eigen_t *p, gs_real_t t, gs_real_t q[4], gs_real_t w[3], gs_real_t dw[3])
+{
+    gs_real_t f, df, ddf, qo[4];
+    uint32_t i;
+    const gs_status_t st = check_t(p, t);
+    if (st != GS_OK) { return st; }
+    profile(p, t, &f, &df, &ddf);
+    attitude(p, f, qo);
+    if (q != 0) { gs_copy(qo, q, 4u); }
+    for (i = 0u; i < 3u; ++i) {
+        if (w != 0) { w[i] = df * p->e[i]; }
+        if (dw != 0) { dw[i] = ddf * p->e[i]; }
+    }
+    return GS_OK;
+}
+
+gs_status_t gs_eigen_track_ref(const gs_eigen_t *p, const gs_real_t J_g[3], gs_real_t k_w, gs_real_t t,
+                               gs_real_t dt, gs_real_t q_d[4], gs_real_t w_d[3])
+{
+    gs_real_t f, df, ddf, f1, df1, dd1, qo[4], w[3], Jw[3], g[3], r[7];
+    uint32_t i;
+    gs_status_t st;
+    if (J_g == 0 || q_d == 0 || w_d == 0) { return GS_ERR_NULL; }
+    st = check_t(p, t);
+    if (st != GS_OK) { return st; }
+    if (!gs_all_finite(J_g, 3u) || !gs_isfinite(k_w) || !gs_isfinite(dt) || !gs_isfinite(t + dt)) {
+        return GS_ERR_NONFINITE;
+    }
+    if (!(J_g[0] > GS_R(0.0)) || !(J_g[1] > GS_R(0.0)) || !(J_g[2] > GS_R(0.0))) { return GS_ERR_INERTIA; }
+    if (k_w < GS_R(0.0) || !(dt > GS_R(0.0))) { return GS_ERR_RANGE; }
+    profile(p, t, &f, &df, &ddf);
+    profile(p, t + dt, &f1, &df1, &dd1);   /* only the rate at the cycle's end is used */
+    attitude(p, f, qo);
+    for (i = 0u; i < 3u; ++i) { w[i] = df * p->e[i]; Jw[i] = p->J[i] * w[i]; }
+    gsv_cross(w, Jw, g);
+    /* mean acceleration over the cycle (the held torque transfers exactly this rate change) */
+    (void)f1; (void)dd1;
+    ddf = (df1 - df) / dt;
+    gs_copy(qo, r, 4u);
+    for (i = 0u; i < 3u; ++i) {
+        const gs_real_t u_ff = p->J[i] * p->e[i] * ddf + g[i];
+        r[4u + i] = (k_w > GS_R(0.0)) ? w[i] + u_ff / (k_w * J_g[i]) : w[i];
+    }
+    st = gsq_finite(r, 7u);
+    if (st != GS_OK) { return st; }
+    gs_copy(r, q_d, 4u);
+    gs_copy(&r[4], w_d, 3u);
+    return GS_OK;
+}
