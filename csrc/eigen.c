@@ -10,9 +10,14 @@
 /* relative step that ends the cubic's Newton iteration (a few float / double ulps) */
 #ifdef GS_REAL_DOUBLE
 #define GS_EIGEN_REL_TOL (1.0e-14)
+#define GS_EIGEN_SHRINK (1.0 - 1.0e-12)
 #else
 #define GS_EIGEN_REL_TOL (4.0e-7f)
+#define GS_EIGEN_SHRINK (1.0f - 1.0e-5f)
 #endif
+/* (GS_EIGEN_SHRINK: the design's acceleration and jerk limits are taken this much inside
+ * frac u_max and frac du_max, so that the rounding of the burn shape rebuilt from the
+ * coast rate never puts the checked peaks over the limits at frac = 1) */
 
 static gs_real_t max3(gs_real_t a, gs_real_t b, gs_real_t c) { return gs_max(a, gs_max(b, c)); }
 
@@ -84,8 +89,8 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
     gsv_cross(o.e, Je, c);     /* gyroscopic direction: the torque w x J w = phi'^2 (e x J e) */
     m = max3(gs_fabs(Je[0]), gs_fabs(Je[1]), gs_fabs(Je[2]));
     /* limits of phi'' and phi''' from the per-axis torque and torque-rate limits */
-    a = req->frac * req->u_max / m;
-    j = req->frac * req->du_max / m;
+    a = GS_EIGEN_SHRINK * req->frac * req->u_max / m;
+    j = GS_EIGEN_SHRINK * req->frac * req->du_max / m;
     t_j = a / j;
     s_hi = gs_min(t_j, GS_R(0.25) * o.T);
     if (!(gs_isfinite(a) && gs_isfinite(j) && gs_isfinite(t_j))) { return GS_ERR_RANGE; }

@@ -7,7 +7,8 @@ against it:
 - :mod:`.natural`  axisymmetric natural motion, explicit formulas (docs/derivations.md §2);
 - :mod:`.spin`     spin repointing, pure spin, theoretical torque, F2 (docs/derivations.md §3-§5);
 - :mod:`.plan`     brute-force exact-root planners and the thesis's global optimiser
-                   (docs/derivations.md §6), to check the onboard planner.
+                   (docs/derivations.md §6), to check the onboard planner;
+- :mod:`.eigen`    eigen-axis rate-limited bang-coast-bang slew (docs/derivations.md §12).
 
 The numerical truth they are tested against is :mod:`pyharness.truth`.
 """
@@ -15,7 +16,7 @@ The numerical truth they are tested against is :mod:`pyharness.truth`.
 import importlib
 from typing import Any
 
-__all__ = ["quat", "natural", "spin", "plan"]
+__all__ = ["quat", "natural", "spin", "plan", "eigen"]
 
 
 def __getattr__(name: str) -> Any:
