@@ -47,7 +47,7 @@ static gs_status_t solve_triangle(gs_real_t j, gs_real_t T, gs_real_t theta, gs_
 gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
 {
     gs_eigen_t o;
-    gs_real_t qi[4], qf[4], Q[4], n, m, a, j, t_j, s_hi, Je[3], c[3], u_pk, du_pk, h_pk;
+    gs_real_t qi[4], qf[4], Q[4], n, inv, m, G, a, j, inv_a, t_j, s_hi, Je[3], c[3];
     gs_status_t st;
     uint32_t i;
     if (req == 0 || p == 0) { return GS_ERR_NULL; }
@@ -71,7 +71,7 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
     o.iters = 0u;
     /* the short-way relative rotation q_i* (x) q_f = [cos(theta/2), e sin(theta/2)] */
     gsq_conj(qi, Q);
-    gsq_mul(Q, qf, Q);
+    gsq_mul_unit(Q, qf, Q);   /* both unit (checked): the Q30 kernel on cores without an FPU */
     if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
     n = gsv_norm(&Q[1]);
     if (!(n > GS_EIGEN_N_MIN)) {
@@ -83,17 +83,21 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
         *p = o;
         return GS_OK;
     }
-    o.e[0] = Q[1] / n; o.e[1] = Q[2] / n; o.e[2] = Q[3] / n;
-    o.theta = GS_R(2.0) * gs_atan2(n, Q[0]);
+    inv = GS_R(1.0) / n;
+    o.e[0] = Q[1] * inv; o.e[1] = Q[2] * inv; o.e[2] = Q[3] * inv;
+    o.theta = GS_R(2.0) * gs_atan2_unit(n, Q[0]);   /* n >= 0, Q[0] >= 0 */
     for (i = 0u; i < 3u; ++i) { Je[i] = o.J[i] * o.e[i]; }
     gsv_cross(o.e, Je, c);     /* gyroscopic direction: the torque w x J w = phi'^2 (e x J e) */
     m = max3(gs_fabs(Je[0]), gs_fabs(Je[1]), gs_fabs(Je[2]));
+    G = max3(gs_fabs(c[0]), gs_fabs(c[1]), gs_fabs(c[2]));
     /* limits of phi'' and phi''' from the per-axis torque and torque-rate limits */
-    a = GS_EIGEN_SHRINK * req->frac * req->u_max / m;
-    j = GS_EIGEN_SHRINK * req->frac * req->du_max / m;
-    t_j = a / j;
+    inv = GS_EIGEN_SHRINK * req->frac / m;
+    a = inv * req->u_max;
+    j = inv * req->du_max;
+    t_j = req->u_max / req->du_max;   /* a / j */
+    inv_a = GS_R(1.0) / a;
     s_hi = gs_min(t_j, GS_R(0.25) * o.T);
-    if (!(gs_isfinite(a) && gs_isfinite(j) && gs_isfinite(t_j))) { return GS_ERR_RANGE; }
+    if (!(gs_isfinite(a) && gs_isfinite(j) && gs_isfinite(t_j) && gs_isfinite(inv_a))) { return GS_ERR_RANGE; }
     if (o.theta <= j * s_hi * s_hi * (o.T - GS_R(2.0) * s_hi)) {
         /* the burn never reaches a: triangular acceleration, t_b = 2 s (a cubic in s) */
         gs_real_t s = GS_R(0.0);
@@ -104,11 +108,11 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
     } else if (t_j < GS_R(0.25) * o.T) {
         /* trapezoid: theta = w (T - t_j) - w^2 / a, the smaller root in its stable form */
         const gs_real_t A = o.T - t_j;
-        const gs_real_t D = A * A - GS_R(4.0) * o.theta / a;
+        const gs_real_t D = A * A - GS_R(4.0) * o.theta * inv_a;
         gs_real_t w;
         if (!(D >= GS_R(0.0))) { return GS_ERR_RANGE; }
         w = GS_R(2.0) * o.theta / (A + gs_sqrt(D));
-        o.t_b = w / a + t_j;
+        o.t_b = w * inv_a + t_j;
         o.t_r = gs_min(t_j, GS_R(0.5) * o.t_b);
     } else {
         return GS_ERR_RANGE;   /* more than the largest turn with t_c = 0 */
@@ -121,17 +125,14 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
     o.jerk = o.a_pk / o.t_r;
     o.th_b = GS_R(0.5) * o.w_c * o.t_b;
     if (!(o.w_c <= GS_RATE_MAX)) { return GS_ERR_RANGE; }
-    u_pk = GS_R(0.0); du_pk = GS_R(0.0); h_pk = GS_R(0.0);
-    for (i = 0u; i < 3u; ++i) {
-        const gs_real_t ci = gs_fabs(c[i]);
-        u_pk = gs_max(u_pk, gs_fabs(Je[i]) * o.a_pk + o.w_c * o.w_c * ci);
-        du_pk = gs_max(du_pk, gs_fabs(Je[i]) * o.jerk + GS_R(2.0) * o.w_c * o.a_pk * ci);
-        h_pk = gs_max(h_pk, gs_fabs(Je[i]) * o.w_c);
-    }
-    o.u_peak = u_pk; o.du_peak = du_pk; o.h_peak = h_pk;
-    if (!(u_pk <= req->u_max) || !(du_pk <= req->du_max)) { return GS_ERR_RANGE; }
+    /* per-axis bounds, max_i of each term (|J_i e_i| <= m, |(e x J e)_i| <= G): torque
+     * m a_pk + G w_c^2, its rate m jerk + 2 G w_c a_pk, momentum m w_c */
+    o.u_peak = m * o.a_pk + G * o.w_c * o.w_c;
+    o.du_peak = m * o.jerk + GS_R(2.0) * G * o.w_c * o.a_pk;
+    o.h_peak = m * o.w_c;
+    if (!(o.u_peak <= req->u_max) || !(o.du_peak <= req->du_max)) { return GS_ERR_RANGE; }
     if (!gs_all_finite(o.e, 3u) || !gs_isfinite(o.theta) || !gs_isfinite(o.t_b) || !gs_isfinite(o.a_pk) ||
-        !gs_isfinite(o.jerk) || !gs_isfinite(o.w_c) || !gs_isfinite(o.th_b) || !gs_isfinite(h_pk)) {
+        !gs_isfinite(o.jerk) || !gs_isfinite(o.w_c) || !gs_isfinite(o.th_b) || !gs_isfinite(o.h_peak)) {
         return GS_ERR_NONFINITE;
     }
     o.magic = GS_EIGEN_MAGIC;

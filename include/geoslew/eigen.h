@@ -14,8 +14,8 @@
  * for t_r, holds a_pk for t_b - 2 t_r, ramps back to zero (spin-up, duration t_b), the rate
  * coasts at w_c, and the spin-down mirrors the spin-up, ending at rest at T with
  * phi(T) = theta. The body torque of the reference, J e phi'' + phi'^2 (e x J e), stays
- * within frac u_max per axis and its rate within frac du_max per axis (checked, reported as
- * u_peak and du_peak). Design (gs_eigen_design, docs/derivations.md §12): the least coast
+ * within frac u_max per axis and its rate within frac du_max per axis (checked on the bounds
+ * max_i |J_i e_i| a_pk + max_i |(e x J e)_i| w_c^2 and its rate, reported as u_peak and du_peak). Design (gs_eigen_design, docs/derivations.md §12): the least coast
  * rate that arrives at T under these limits, i.e. the shortest burns; closed form (the root
  * of a quadratic) when the burn reaches the acceleration limit, otherwise the root of a
  * cubic by a safeguarded Newton iteration of at most GS_EIGEN_ITER_MAX steps.

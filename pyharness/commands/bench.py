@@ -57,6 +57,11 @@ WHILE_PLANNING_TARGETS = {"cortex-m4f": 3000, "cortex-m3": 15000}
 #: planning modes of flight_step_while_planning: (controller, axis target)
 PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False),
                   "sail_family": ("spin", True), "purespin": ("purespin", False)}
+# issue 12 item 2: the eigen-axis flight step (GS_FSW_CTRL_EIGEN), worst step of the whole
+# closed loop (design sub-steps, tracking with the folded feed-forward, hold) over NM-A..E
+KERNELS = KERNELS + ("flight_step_eigen",)
+TARGETS.update({("flight_step_eigen", "cortex-m4f"): 3000, ("flight_step_eigen", "cortex-m3"): 15000})
+EIGEN_CASES = ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -308,6 +313,8 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
     steps = sorted(s.instructions - overhead[0] for s in tracking)
     flight_step_median = steps[len(steps) // 2]
 
+    out["flight_step_eigen"], eigen_median = _bench_eigen(t, overhead)
+
     w = _Worst(t, overhead)
     ok_n = 0
     for m in cases:
@@ -333,10 +340,27 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
              "flight_step_with_onboard_plan": first_step,   # NM-A: worst step while planning
              "flight_step_median_instructions": flight_step_median,
+             "flight_step_eigen_median_instructions": eigen_median,
              "plans_ok": {"natural": ok_n, "spin": ok_s, "asym": ok_a, "of": len(cases)}}
     if while_planning:
         extra["flight_step_while_planning"] = bench_while_planning(core, t, overhead, while_planning)
     return out, extra
+
+
+def _bench_eigen(t: Any, overhead: tuple[int, int]) -> tuple[dict[str, int], int]:
+    """flight_step_eigen: worst (and median) gs_fsw_step of the eigen-axis closed loops of
+    EIGEN_CASES in their flight configuration (plan_reserve 0.5 s, pyharness.flight)."""
+    from pyharness import closed_loop
+
+    ins: list[int] = []
+    cyc = 0
+    for name in EIGEN_CASES:
+        b = _PhaseBinding("", target=t)
+        closed_loop.run(closed_loop.scenario(name), "eigen", binding=b, keep_record=False)
+        ins += [s.instructions - overhead[0] for s in b.last_fsw.stats]
+        cyc = max(cyc, max(s.cycles_est for s in b.last_fsw.stats) - overhead[1])
+    ins.sort()
+    return {"instructions": int(ins[-1]), "cycles_est": int(cyc)}, int(ins[len(ins) // 2])
 
 
 def _bench_asym(t: Any, overhead: tuple[int, int], cases: list[dict], rng: Any, out: dict) -> int:
