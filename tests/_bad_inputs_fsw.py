@@ -110,7 +110,11 @@ SPECS = {
         lambda b: [_inst(b), _cmd(b)], (0,),
         bad_unit_fields(1, "q_f") + nonfinite_fields(1, "T") + nonfinite_fields(1, "spin_v")
         + [("T=0", set_field(1, "T", 0.0), "GS_ERR_TIME"), ("T<0", set_field(1, "T", -5.0), "GS_ERR_TIME"),
-           ("controller=4 (unknown)", set_field(1, "controller", 4), "GS_ERR_CONFIG"),
+           ("controller=99 (unknown)", set_field(1, "controller", 99), "GS_ERR_CONFIG"),
+           ("controller=-1 (unknown)", set_field(1, "controller", -1), "GS_ERR_CONFIG"),
+           ("eigen-axis ending in a spin", lambda b, a: (set_field(1, "controller", 4)(b, a),
+                                                        set_field(1, "spin_v", 0.01)(b, a),
+                                                        set_field(1, "end", 1)(b, a)), "GS_ERR_CONFIG"),
            ("pure spin ending in a spin without a spin rate", _purespin_spin_end_v0, "GS_ERR_RANGE"),
            ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
            ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),
