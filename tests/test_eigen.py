@@ -151,3 +151,28 @@ def test_eigen_controller_limits_and_config():
     f = FLOAT.fsw(J=(0.0109, 0.05, 0.05))
     with pytest.raises(GeoslewError, match="GS_ERR_CONFIG"):
         f.command("eigen", [1, 0, 0, 0], 100.0, spin_v=0.01, end="spin")
+
+
+@pytest.mark.parametrize("core", ["cortex-m4f", "cortex-m3"])
+def test_eigen_flight_step_on_the_emulated_cores(core):
+    """NM-A with the eigen-axis controller as emulated Cortex-M code (flight configuration:
+    plan_reserve 0.5 s): every step within the issue's budget (3,000 M4F / 15,000 M3,
+    measured 1,930 / 11,811), the run as on the host build the core matches (M4F: FLOAT,
+    M3: SOFT, the same integer kernels), constraints met."""
+    from pyharness import pil
+    from tests._pil_common import require
+
+    require(core)
+    b = pil.PilBinding(core)
+    sc = cl.scenario("NM-A")
+    r = cl.run(sc, "eigen", binding=b, keep_record=False, environment="ideal")
+    h = cl.run(sc, "eigen", binding=FLOAT if core == "cortex-m4f" else SOFT, keep_record=False, environment="ideal",
+               plan_reserve_s=0.5, fsw_overrides={"plan_budget": 0})
+    b.target.run("nop", "GS_TGT_NOP")   # the mailbox round trip, netted out as in geoslew bench
+    overhead = b.target.last.instructions
+    worst = max(s.instructions for s in b.last_fsw.stats) - overhead
+    assert worst <= {"cortex-m4f": 3000, "cortex-m3": 15000}[core]
+    assert r.meets_constraints and r.fallback == "none" and r.fsw_faults == 0
+    assert r.accumulated_motor_torque_Nms == pytest.approx(h.accumulated_motor_torque_Nms, rel=1e-3)
+    qh, qr = np.array(h.final_q), np.array(r.final_q)
+    assert 2.0 * np.arccos(min(1.0, abs(float(qh @ qr)))) <= 1e-5
