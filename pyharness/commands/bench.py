@@ -59,6 +59,7 @@ PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False
                   "sail_family": ("spin", True), "purespin": ("purespin", False)}
 # issue 12 item 2: the eigen-axis flight step (GS_FSW_CTRL_EIGEN), worst step of the whole
 # closed loop (design sub-steps, tracking with the folded feed-forward, hold) over NM-A..E
+# (those of them --while-planning names; NM-A when it names none)
 KERNELS = KERNELS + ("flight_step_eigen",)
 TARGETS.update({("flight_step_eigen", "cortex-m4f"): 3000, ("flight_step_eigen", "cortex-m3"): 15000})
 EIGEN_CASES = ("NM-A", "NM-B", "NM-C", "NM-D", "NM-E")
@@ -313,7 +314,8 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
     steps = sorted(s.instructions - overhead[0] for s in tracking)
     flight_step_median = steps[len(steps) // 2]
 
-    out["flight_step_eigen"], eigen_median = _bench_eigen(t, overhead)
+    eigen_cases = [n for n in EIGEN_CASES if n in (while_planning or EIGEN_CASES)] or ["NM-A"]
+    out["flight_step_eigen"], eigen_median = _bench_eigen(t, overhead, eigen_cases)
 
     w = _Worst(t, overhead)
     ok_n = 0
@@ -347,14 +349,15 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
     return out, extra
 
 
-def _bench_eigen(t: Any, overhead: tuple[int, int]) -> tuple[dict[str, int], int]:
+def _bench_eigen(t: Any, overhead: tuple[int, int], names: list[str]) -> tuple[dict[str, int], int]:
     """flight_step_eigen: worst (and median) gs_fsw_step of the eigen-axis closed loops of
-    EIGEN_CASES in their flight configuration (plan_reserve 0.5 s, pyharness.flight)."""
+    `names` (the cases of EIGEN_CASES among --while-planning's, NM-A when none) in their
+    flight configuration (plan_reserve 0.5 s, pyharness.flight)."""
     from pyharness import closed_loop
 
     ins: list[int] = []
     cyc = 0
-    for name in EIGEN_CASES:
+    for name in names:
         b = _PhaseBinding("", target=t)
         closed_loop.run(closed_loop.scenario(name), "eigen", binding=b, keep_record=False)
         ins += [s.instructions - overhead[0] for s in b.last_fsw.stats]
