@@ -196,13 +196,15 @@ static gs_status_t check_t(const gs_eigen_t *p, gs_real_t t)
 
 gs_status_t gs_eigen_profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *phi, gs_real_t *dphi, gs_real_t *ddphi)
 {
-    gs_real_t f, df, ddf;
-    const gs_status_t st = check_t(p, t);
+    gs_real_t r[3];
+    gs_status_t st = check_t(p, t);
     if (st != GS_OK) { return st; }
-    profile(p, t, &f, &df, &ddf);
-    if (phi != 0) { *phi = f; }
-    if (dphi != 0) { *dphi = df; }
-    if (ddphi != 0) { *ddphi = ddf; }
+    profile(p, t, &r[0], &r[1], &r[2]);
+    st = gsq_finite(r, 3u);   /* an instance changed after its design */
+    if (st != GS_OK) { return st; }
+    if (phi != 0) { *phi = r[0]; }
+    if (dphi != 0) { *dphi = r[1]; }
+    if (ddphi != 0) { *ddphi = r[2]; }
     return GS_OK;
 }
 
@@ -217,17 +219,18 @@ static void attitude(const gs_eigen_t *p, gs_real_t phi, gs_real_t q[4])
 
 gs_status_t gs_eigen_eval(const gs_eigen_t *p, gs_real_t t, gs_real_t q[4], gs_real_t w[3], gs_real_t dw[3])
 {
-    gs_real_t f, df, ddf, qo[4];
+    gs_real_t f, df, ddf, r[10];
     uint32_t i;
-    const gs_status_t st = check_t(p, t);
+    gs_status_t st = check_t(p, t);
     if (st != GS_OK) { return st; }
     profile(p, t, &f, &df, &ddf);
-    attitude(p, f, qo);
-    if (q != 0) { gs_copy(qo, q, 4u); }
-    for (i = 0u; i < 3u; ++i) {
-        if (w != 0) { w[i] = df * p->e[i]; }
-        if (dw != 0) { dw[i] = ddf * p->e[i]; }
-    }
+    attitude(p, f, r);
+    for (i = 0u; i < 3u; ++i) { r[4u + i] = df * p->e[i]; r[7u + i] = ddf * p->e[i]; }
+    st = gsq_finite(r, 10u);   /* an instance changed after its design */
+    if (st != GS_OK) { return st; }
+    if (q != 0) { gs_copy(r, q, 4u); }
+    if (w != 0) { gs_copy(&r[4], w, 3u); }
+    if (dw != 0) { gs_copy(&r[7], dw, 3u); }
     return GS_OK;
 }
 

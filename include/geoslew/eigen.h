@@ -92,7 +92,7 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p);
  * @param[out] phi   angle [rad], or NULL.
  * @param[out] dphi  rate [rad/s], or NULL.
  * @param[out] ddphi acceleration [rad/s^2], or NULL.
- * @return GS_OK; GS_ERR_NULL (p); GS_ERR_NOT_INIT (p not designed); GS_ERR_NONFINITE (t);
+ * @return GS_OK; GS_ERR_NULL (p); GS_ERR_NOT_INIT (p not designed); GS_ERR_NONFINITE (t, or a non-finite result from an instance changed after its design);
  *         GS_ERR_TIME (t < 0). Outputs untouched on error.
  */
 gs_status_t gs_eigen_profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *phi, gs_real_t *dphi, gs_real_t *ddphi);

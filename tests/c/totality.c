@@ -1,6 +1,6 @@
 /* Totality driver for the math layer, quaternions, coning, natural, spin and tracking
- * modules: every public function of gsmath.h, quat.h, coning.h, natural.h, spin.h, track.h
- * and types.h called on the review's inputs and on a seeded stream of adversarial ones
+ * modules: every public function of gsmath.h, quat.h, coning.h, natural.h, spin.h, track.h,
+ * eigen.h and types.h called on the review's inputs and on a seeded stream of adversarial ones
  * (NaN, +-Inf, +-0, subnormals, the extremes of the type, raw bit patterns, near-unit and
  * far-from-unit quaternions, instances changed after their init). Built and run by
  * tests/test_totality.py with UBSan (float-cast-overflow included) and ASan, no recover,
@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "geoslew/coning.h"
+#include "geoslew/eigen.h"
 #include "geoslew/gsmath.h"
 #include "geoslew/natural.h"
 #include "geoslew/quat.h"
@@ -510,6 +511,53 @@ static void track(unsigned long iters)
     }
 }
 
+/* -- eigen.h ------------------------------------------------------------------------------- */
+static void eigen(unsigned long iters)
+{
+    unsigned long k;
+    where = "eigen.h";
+    for (k = 0; k < iters; ++k) {
+        gs_eigen_req_t req;
+        gs_eigen_t p;
+        outs_t o;
+        gs_status_t s;
+        uint32_t i;
+        for (i = 0u; i < 3u; ++i) { req.J[i] = (rnd(4u) == 0u) ? rval() : (R)unif(0.001, 3.0); }
+        req.u_max = (rnd(4u) == 0u) ? rval() : (R)unif(1e-5, 0.1);
+        req.du_max = (rnd(4u) == 0u) ? rval() : (R)unif(1e-4, 1.0);
+        req.frac = (rnd(4u) == 0u) ? rval() : (R)unif(0.0, 1.0);
+        req.T = (rnd(4u) == 0u) ? rval() : (R)unif(0.0, 3000.0);
+        rquat(req.q_i); rquat(req.q_f);
+        memset(&o, 0, sizeof o); outs_add(&o, &p, sizeof p);
+        s = gs_eigen_design(&req, &p); check_status(s); outs_untouched(&o, s);
+        if (s != GS_OK) { continue; }
+        if (!(finite_n(p.e, 3u) && isfinite(p.theta) && isfinite(p.w_c) && isfinite(p.t_b) && isfinite(p.a_pk) &&
+              p.u_peak <= req.u_max && p.du_peak <= req.du_max && 2 * p.t_b <= p.T)) {
+            FAIL("gs_eigen_design GS_OK out of its contract");
+        }
+        for (i = 0u; i < 4u; ++i) {
+            R q[4], w[3], dw[3], f, df, ddf, qd[4], wd[3], Jg[3];
+            const R t = (rnd(3u) == 0u) ? rval() : (R)unif(0.0, 1.2 * (double)p.T);
+            memset(&o, 0, sizeof o); outs_add(&o, q, sizeof q); outs_add(&o, w, sizeof w); outs_add(&o, dw, sizeof dw);
+            s = gs_eigen_eval(&p, t, q, w, dw); check_status(s); outs_untouched(&o, s);
+            if (s == GS_OK) { unit_range(q); if (!(finite_n(w, 3u) && finite_n(dw, 3u))) { FAIL("gs_eigen_eval"); } }
+            memset(&o, 0, sizeof o); outs_add(&o, &f, sizeof f); outs_add(&o, &df, sizeof df); outs_add(&o, &ddf, sizeof ddf);
+            s = gs_eigen_profile(&p, t, &f, &df, &ddf); check_status(s); outs_untouched(&o, s);
+            if (s == GS_OK && !(isfinite(f) && isfinite(df) && isfinite(ddf))) { FAIL("gs_eigen_profile"); }
+            rvec(Jg, 0);
+            memset(&o, 0, sizeof o); outs_add(&o, qd, sizeof qd); outs_add(&o, wd, sizeof wd);
+            s = gs_eigen_track_ref(&p, Jg, rval(), t, rval(), qd, wd); check_status(s); outs_untouched(&o, s);
+            if (s == GS_OK) { unit_range(qd); if (!finite_n(wd, 3u)) { FAIL("gs_eigen_track_ref"); } }
+        }
+        tamper(&p.theta, 11u);   /* an instance changed after its design: still total */
+        {
+            R q[4];
+            memset(&o, 0, sizeof o); outs_add(&o, q, sizeof q);
+            s = gs_eigen_eval(&p, rval(), q, 0, 0); check_status(s); outs_untouched(&o, s);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     const unsigned long iters = (argc > 1) ? strtoul(argv[1], 0, 10) : 20000ul;
@@ -517,6 +565,7 @@ int main(int argc, char **argv)
     quat(iters);
     coning(iters / 4u);
     track(iters);
+    eigen(iters / 4u);
     where = "types.h";
     {
         int s;
