@@ -127,3 +127,9 @@ campaign: setup
 bench-plant: setup
 	$(PY) tools/bench_plant.py
 
+
+# Issue 12 item 2: the eigen-axis controller's closed-loop figures (NM-A..E and seeded random
+# manoeuvres, both environments; README "Eigen-axis controller").
+.PHONY: eigen-figures
+eigen-figures: setup
+	$(PY) tools/eigen_figures.py --json out/eigen_figures.json
