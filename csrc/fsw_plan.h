@@ -11,7 +11,8 @@
  * command), start, gs_planner_resume as often as needed (not for the pure spin), reference,
  * check. */
 
-/** Set up the command fsw->cmd (natural, spin or pure-spin controller) from the
+/** Set up the command fsw->cmd (natural, spin, pure-spin or eigen-axis controller; the
+ *  eigen-axis arrival is T - t_ref, without tau) from the
  *  command-time state q_c (unit) and w_c [rad/s, body] relative to the plan frame: sets
  *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref (cmd plan_reserve),
  *  fsw->T_a and fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the
@@ -25,13 +26,14 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
  *  @return GS_OK, or the evaluation's / planner's begin status (plan failed). */
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
 
-/** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), or,
+/** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
+ *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,
  *  after gs_planner_resume returned GS_OK, the planner's result; the actuator-limit verdict
  *  is kept for gsf_plan_check.
  *  @return GS_OK, or the status of the result / reference set-up (plan failed). */
 gs_status_t gsf_plan_reference(gs_fsw_t *fsw);
 
-/** Re-evaluate fsw->ref directly at T_a and check its miss (and the planner's angle_error)
+/** Re-evaluate fsw->ref (the eigen-axis controller: fsw->eigen) directly at T_a and check its miss (and the planner's angle_error)
  *  against GS_FSW_PLAN_MISS_TOL, then the limits. For an axis target fsw->q_goal becomes
  *  the reference's attitude at T_a.
  *  @param fb  out: GS_FSW_FALLBACK_NONE (fly it), _PLAN_MISS or _LIMITS
