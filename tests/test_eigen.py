@@ -176,3 +176,23 @@ def test_eigen_flight_step_on_the_emulated_cores(core):
     assert r.accumulated_motor_torque_Nms == pytest.approx(h.accumulated_motor_torque_Nms, rel=1e-3)
     qh, qr = np.array(h.final_q), np.array(r.final_q)
     assert 2.0 * np.arccos(min(1.0, abs(float(qh @ qr)))) <= 1e-5
+
+
+def test_table_optimum_fills_the_eigen_axis_column(monkeypatch):
+    """`geoslew table optimum` assembly (the ten optimum solves replaced by a fixed figure,
+    the flown runs real): the eigen-axis column is the eigen controller's IN in each
+    accounting and eigen_axis/opt its ratio."""
+    from types import SimpleNamespace
+
+    from pyharness import optimum as opt
+    from pyharness.commands import table_optimum
+
+    monkeypatch.setattr(opt, "solve", lambda m, acc, starts=1: SimpleNamespace(
+        in_nms=1.449e-3, primer={"test": "ipopt_kkt"}, status="ok"))
+    _, header, rows, _ = table_optimum.build(progress=False, cases=["NM-A"])
+    assert all(len(r) == len(header) for r in rows)
+    r = cl.run(cl.scenario("NM-A"), "eigen", environment="ideal", keep_record=False)
+    col, ratio = header.index("eigen_axis"), header.index("eigen_axis/opt")
+    body, motor = rows
+    assert body[col] == r.accumulated_torque_Nms and motor[col] == r.accumulated_motor_torque_Nms
+    assert motor[ratio] == pytest.approx(r.accumulated_motor_torque_Nms / 1.449e-3) and motor[ratio] <= 1.05
