@@ -35,10 +35,12 @@ static gs_status_t solve_triangle(gs_real_t j, gs_real_t T, gs_real_t theta, gs_
         gs_real_t sn;
         if (g > GS_R(0.0)) { hi = s; } else if (g < GS_R(0.0)) { lo = s; } else { *s_out = s; *iters = k; return GS_OK; }
         sn = (dg > GS_R(0.0)) ? s - g / dg : GS_R(0.5) * (lo + hi);
-        if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }
-        if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * sn || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {
-            *s_out = sn; *iters = k + 1u; return GS_OK;
+        /* converged: a Newton step within a few ulps (checked before the safeguard, which
+         * would otherwise bisect the whole bracket when the step lands on its end) */
+        if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * s || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {
+            *s_out = (sn > lo && sn <= hi) ? sn : s; *iters = k + 1u; return GS_OK;
         }
+        if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }
         s = sn;
     }
     return GS_ERR_NO_CONVERGENCE;

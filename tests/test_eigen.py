@@ -196,3 +196,17 @@ def test_table_optimum_fills_the_eigen_axis_column(monkeypatch):
     body, motor = rows
     assert body[col] == r.accumulated_torque_Nms and motor[col] == r.accumulated_motor_torque_Nms
     assert motor[ratio] == pytest.approx(r.accumulated_motor_torque_Nms / 1.449e-3) and motor[ratio] <= 1.05
+
+
+@pytest.mark.parametrize("build", list(BUILDS))
+def test_cubic_converges_when_newton_lands_on_the_bracket_end(build):
+    """Regression (make test, hypothesis): in double the Newton step landed on the bracket's
+    end at convergence, the safeguard bisected the whole bracket, and the 40-step cap gave
+    GS_ERR_NO_CONVERGENCE; convergence is now checked before the safeguard."""
+    q_i = _unit([0.59375, -0.7946572348021812, 0.0390625, 0.0])
+    q_f = _unit([-0.96269696, 0.26810052, 0.0, 0.0365606])
+    J, u_max = [0.140625, 1.0, 1.0], 0.09072553305576596
+    p = BUILDS[build].eigen(J, u_max, u_max * 78.890625, q_i, q_f, 648.0, 0.5)
+    r = ref.design(J, u_max, u_max * 78.890625, q_i, q_f, 648.0, 0.5, SHRINK[build])
+    assert 0 < p.params["iters"] <= 10
+    assert p.params["w_c"] == pytest.approx(r.w_c, rel=REL[build] + ANG[build] / r.theta)
