@@ -157,7 +157,7 @@ def test_eigen_controller_limits_and_config():
 def test_eigen_flight_step_on_the_emulated_cores(core):
     """NM-A with the eigen-axis controller as emulated Cortex-M code (flight configuration:
     plan_reserve 0.5 s): every step within the issue's budget (3,000 M4F / 15,000 M3,
-    measured 1,930 / 11,811), the run as on the host build the core matches (M4F: FLOAT,
+    measured 1,930 / 11,813), the run as on the host build the core matches (M4F: FLOAT,
     M3: SOFT, the same integer kernels), constraints met."""
     from pyharness import pil
     from tests._pil_common import require
