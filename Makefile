@@ -145,3 +145,9 @@ table-sails: setup
 	mkdir -p out/sails
 	$(VENV)/bin/geoslew table 5.4 --csv out/sails/table_5.4.csv --plot out/sails/plots
 	$(VENV)/bin/geoslew table 5.6 --csv out/sails/table_5.6.csv --plot out/sails/plots
+
+# Issue 12 item 2: the eigen-axis controller's closed-loop figures (NM-A..E and seeded random
+# manoeuvres, both environments; README "Eigen-axis controller").
+.PHONY: eigen-figures
+eigen-figures: setup
+	$(PY) tools/eigen_figures.py --json out/eigen_figures.json

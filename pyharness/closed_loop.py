@@ -341,8 +341,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         design: DesignParams | None = None, dispersion: Dispersion | None = None,
         wheel_momentum: str | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", "purespin", the
-    constant-rate benchmark of Section 5.5.1, or "spintarget", the target's pure spin about
-    body x from t = 0, which needs end="spin"; docs/derivations.md §12).
+    constant-rate benchmark of Section 5.5.1, "spintarget", the target's pure spin about
+    body x from t = 0, which needs end="spin"; docs/derivations.md §12, or "eigen", the
+    eigen-axis rate-limited bang-coast-bang slew arriving at T, include/geoslew/eigen.h; it
+    takes the tracking gains of natural motion).
 
     `gains`, `design` and `end` default to the scenario's own (`Scenario.gains` ...).
     Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
@@ -367,8 +369,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     SAIL_PLAN_RESERVE_FRAC of T - tau for the solar-sail cases, whose plans take longer.
     Nanosat plans use w_max = NANOSAT_W_MAX_T_RAD / T unless overridden.
     """
-    if controller not in ("qf", "natural", "spin", "purespin", "spintarget"):
-        raise ValueError(f"controller must be qf, natural, spin, purespin or spintarget, not {controller!r}")
+    if controller not in ("qf", "natural", "spin", "purespin", "spintarget", "eigen"):
+        raise ValueError(f"controller must be qf, natural, spin, purespin, spintarget or eigen, not {controller!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
     gains = sc.gains if gains is None else gains
     design = sc.design if design is None else design
