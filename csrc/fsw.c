@@ -119,6 +119,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     set_phase(fsw, (int32_t)GS_FSW_PHASE_IDLE);
     fsw->planning = 0;
     fsw->plan_begun = 0;
+    fsw->plan_asym = 0;
     fsw->plan_cycles = 0u;
     fsw->t_ref = GS_R(0.0);
     fsw->T_a = GS_R(0.0);
@@ -192,6 +193,7 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
     fsw->st_sync = 0;
     fsw->planning = 0;
     fsw->plan_begun = 0;
+    fsw->plan_asym = 0;
     fsw->plan_cycles = 0u;
     fsw->t_ref = GS_R(0.0);
     fsw->t_switch = fsw->cmd.T - fsw->cfg.tau;
@@ -229,7 +231,7 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
             fsw->planning = GS_FSW_PLANNING_RESUME;
         }
     } else if (sub == GS_FSW_PLANNING_RESUME) {
-        st = gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
+        st = gsf_plan_resume(fsw);
         ++fsw->plan_cycles;
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
     } else if (sub == GS_FSW_PLANNING_REFERENCE) {
@@ -268,7 +270,7 @@ static void progress_out(const gs_fsw_t *fsw, gs_fsw_out_t *out)
     out->plan_work = 0u; out->plan_cap = 0u;
     out->plan_stage = (int32_t)GS_PLAN_STAGE_IDLE;
     out->plan_cycles = fsw->plan_cycles;
-    if (fsw->plan_begun != 0 && gs_planner_progress(&fsw->planner, &pr) == GS_OK) {
+    if (fsw->plan_begun != 0 && gsf_plan_progress(fsw, &pr) == GS_OK) {
         out->plan_work = pr.work_used; out->plan_cap = pr.work_cap; out->plan_stage = pr.stage;
     }
 }
@@ -359,6 +361,7 @@ static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4],
 static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     gs_status_t st = GS_OK;
+    if (mot == &fsw->ref && fsw->plan_asym != 0) { return gsf_plan_sample(fsw, t, q_d, w_d); }
     if (fsw->st_sync == 0) {
         st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
         fsw->st_sync = (st == GS_OK) ? 1 : 0;

@@ -1,7 +1,9 @@
 /* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
 #include "fsw_plan.h"
 
+#include "geoslew/asym.h"
 #include "geoslew/natural.h"
+#include "geoslew/plan_asym.h"
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
 #include "quat_inline.h"
@@ -121,6 +123,25 @@ static GS_NOINLINE gs_status_t begin_natural(gs_fsw_t *fsw, const gs_real_t q_i[
     return gs_planner_begin_natural(&fsw->planner, &req);
 }
 
+/* Nonzero when the planning inertia Jp is axisymmetric about body x within GS_FSW_AXI_TOL
+ * (the existing family); otherwise the natural controller plans the asymmetric family. */
+static int axisym_about_x(const gs_real_t Jp[3])
+{
+    return gs_fabs(Jp[1] - Jp[2]) <= GS_FSW_AXI_TOL * gs_max(Jp[1], Jp[2]);
+}
+
+static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
+{
+    gs_plan_asym_req_t req;
+    planner_inertia(&fsw->cfg, req.J);
+    gs_copy(q_i, req.q_i, 4u);
+    gs_copy(fsw->cmd.q_f, req.q_f, 4u);
+    req.T = fsw->T_a;
+    req.w_max = fsw->cfg.w_max;
+    no_cone(&req.cone);
+    return gs_asym_planner_begin(&fsw->aplanner, &req);
+}
+
 static GS_NOINLINE gs_status_t begin_spin(gs_fsw_t *fsw, const gs_real_t q_i[4], const gs_real_t w_i[3])
 {
     gs_plan_spin_req_t req;
@@ -162,6 +183,11 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     } else {
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
+    {
+        gs_real_t Jp[3];
+        planner_inertia(&fsw->cfg, Jp);
+        fsw->plan_asym = (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !axisym_about_x(Jp)) ? 1 : 0;
+    }
     fsw->t_ref = cmd->plan_reserve;
     fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
@@ -175,8 +201,67 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
     if (st != GS_OK || fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) { return st; }
+    if (fsw->plan_asym != 0) { return begin_asym(fsw, fsw->q_start); }
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
                                                                   : begin_spin(fsw, fsw->q_start, fsw->hold.a);
+}
+
+gs_status_t gsf_plan_resume(gs_fsw_t *fsw)
+{
+    return (fsw->plan_asym != 0) ? gs_asym_planner_resume(&fsw->aplanner, fsw->cfg.plan_budget)
+                                 : gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
+}
+
+gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out)
+{
+    gs_asym_plan_progress_t ap;
+    gs_status_t st;
+    if (fsw->plan_asym == 0) { return gs_planner_progress(&fsw->planner, out); }
+    st = gs_asym_planner_progress(&fsw->aplanner, &ap);
+    if (st != GS_OK) { return st; }
+    out->work_used = ap.work_used;
+    out->work_cap = ap.work_cap;
+    out->roots = ap.roots;
+    /* asymmetric stages in the terms of gs_plan_stage_t: seeds = the seed planner's scan,
+     * Jacobian and Newton = refine, check, done */
+    if (ap.stage == GS_PLAN_ASYM_STAGE_SETUP) { out->stage = (int32_t)GS_PLAN_STAGE_SETUP; }
+    else if (ap.stage == GS_PLAN_ASYM_STAGE_SEED) { out->stage = (int32_t)GS_PLAN_STAGE_SCAN; }
+    else if (ap.stage == GS_PLAN_ASYM_STAGE_CHECK) { out->stage = (int32_t)GS_PLAN_STAGE_CHECK; }
+    else if (ap.stage == GS_PLAN_ASYM_STAGE_DONE) { out->stage = (int32_t)GS_PLAN_STAGE_DONE; }
+    else { out->stage = (int32_t)GS_PLAN_STAGE_REFINE; }
+    return GS_OK;
+}
+
+gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs_real_t w[3])
+{
+    return gs_asym_eval(&fsw->aref, t, q, w);
+}
+
+/* Asymmetric-family result -> reference fsw->aref (closed form of asym.h on J_plan), with
+ * the per-axis rate amplitudes of its motion for the limit check. */
+static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t *miss, int *ok)
+{
+    gs_plan_asym_out_t po;
+    gs_asym_cfg_t ac;
+    gs_real_t amp[3];
+    gs_asym_t *a = &fsw->aref;
+    gs_status_t st = gs_asym_planner_result(&fsw->aplanner, &po);
+    uint32_t k;
+    if (st != GS_OK) { return st; }
+    planner_inertia(&fsw->cfg, ac.J);
+    gs_copy(po.w0, ac.w0, 3u);
+    gs_copy(q_i, ac.q_i, 4u);
+    st = gs_asym_init(a, &ac);
+    if (st != GS_OK) { return st; }
+    for (k = 0u; k < 3u; ++k) { amp[k] = gs_fabs(po.w0[k]); }
+    if (a->kind == GS_ASYM_KIND_ASYM) {
+        for (k = 0u; k < 3u; ++k) { amp[a->w_axis[k]] = gs_fabs(a->amp[k]); }
+    } else if (a->kind == GS_ASYM_KIND_AXISYM) {
+        amp[a->n_axis[1]] = a->nat.sigma1; amp[a->n_axis[2]] = a->nat.sigma1;
+    }
+    *ok = within_limits(&fsw->cfg, po.w0, amp, fsw->T_a);
+    *miss = po.angle_error;
+    return GS_OK;
 }
 
 /* Natural-motion result -> reference (inertia diag(J1, Js, Js) of the request). */
@@ -238,6 +323,8 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
     fsw->plan_miss = GS_R(0.0);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
         st = purespin_ref(fsw, fsw->q_start, &ok);
+    } else if (fsw->plan_asym != 0) {
+        st = finish_asym(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     } else {
@@ -253,7 +340,7 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
     gs_status_t st;
     *fb = (int32_t)GS_FSW_FALLBACK_NONE;
     /* the miss of the reference that will be flown, evaluated directly at its arrival */
-    st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
+    st = (fsw->plan_asym != 0) ? gs_asym_eval(&fsw->aref, fsw->T_a, q_T, 0) : gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
     if (st != GS_OK) { return st; }
     if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) {
         own = axis_miss(q_T, fsw->cmd.axis);

@@ -11,7 +11,8 @@
  * command), start, gs_planner_resume as often as needed (not for the pure spin), reference,
  * check. */
 
-/** Set up the command fsw->cmd (natural, spin or pure-spin controller) from the
+/** Set up the command fsw->cmd (natural, spin or pure-spin controller; fsw->plan_asym for a
+ *  natural command whose planning inertia is not axisymmetric about body x) from the
  *  command-time state q_c (unit) and w_c [rad/s, body] relative to the plan frame: sets
  *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref (cmd plan_reserve),
  *  fsw->T_a and fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the
@@ -24,6 +25,21 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
  *  for the natural and spin controllers, begin the planner on it (request arrival T_a).
  *  @return GS_OK, or the evaluation's / planner's begin status (plan failed). */
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
+
+/** Spend cfg.plan_budget work units on the plan begun by gsf_plan_start: the asymmetric
+ *  planner (fsw->plan_asym) or the embedded gs_planner_t.
+ *  @return as gs_planner_resume / gs_asym_planner_resume (GS_PENDING while unfinished). */
+gs_status_t gsf_plan_resume(gs_fsw_t *fsw);
+
+/** Progress of the current plan in the terms of gs_plan_progress_t (the asymmetric
+ *  planner's stages mapped onto gs_plan_stage_t: seeds SCAN, continuation REFINE, CHECK, DONE).
+ *  @return GS_OK, or GS_ERR_NOT_INIT for a planner never begun (*out untouched). */
+gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out);
+
+/** Direct sample of the asymmetric reference fsw->aref at motion time t [s] (TRACK phase
+ *  when fsw->plan_asym; no stepper: every sample is the closed form of asym.h).
+ *  @return as gs_asym_eval (q, w untouched on error). */
+gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
 /** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), or,
  *  after gs_planner_resume returned GS_OK, the planner's result; the actuator-limit verdict

@@ -134,42 +134,63 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     return GS_OK;
 }
 
-/* One gs_plan_natural call for seed p->n_seeds of the axisymmetrised body. */
-static void pa_seed(gs_asym_planner_t *p)
+/* Seed p->n_seeds of the axisymmetrised body by the resumable planner p->seed_pl: the
+ * first call begins it (the request below), later calls resume it with `budget` units.
+ * Returns the units spent (the begin counts GS_PLAN_ASYM_SEED_UNITS). */
+static uint32_t pa_seed(gs_asym_planner_t *p, uint32_t budget)
 {
     gs_plan_natural_req_t nr;
     gs_plan_natural_out_t no;
-    gs_real_t qe[4], qc[4];
+    gs_plan_progress_t pr;
     gs_status_t st;
+    uint32_t before, spent, used = GS_PLAN_ASYM_SEED_UNITS;
     int32_t k, o1 = (p->isym + 1) % 3, o2 = (p->isym + 2) % 3;
-    memset(&nr, 0, sizeof nr);
-    nr.J1 = p->J_axi[p->isym];
-    nr.Js = p->J_axi[o1];
-    pa_frame_quat(p->isym, qe);
-    gsq_conj(qe, qc);
-    /* plan from identity to q_mpf in the natural frame: q_n(0) = qe*, q_n(T) = q_mpf qe* */
-    gs_copy(qc, nr.q_i, 4u);
-    gsq_mul(p->q_mpf, qc, nr.q_f);
-    nr.T = p->req.T;
-    nr.w_max = p->req.w_max;
-    if (p->n_seeds > 0u) {
-        nr.w_max = gsv_norm(p->seeds[0]) * GS_R(0.999);
+    if (p->seed_begun == 0) {
+        gs_real_t qe[4], qc[4];
+        memset(&nr, 0, sizeof nr);
+        nr.J1 = p->J_axi[p->isym];
+        nr.Js = p->J_axi[o1];
+        pa_frame_quat(p->isym, qe);
+        gsq_conj(qe, qc);
+        /* plan from identity to q_mpf in the natural frame: q_n(0) = qe*, q_n(T) = q_mpf qe* */
+        gs_copy(qc, nr.q_i, 4u);
+        gsq_mul(p->q_mpf, qc, nr.q_f);
+        nr.T = p->req.T;
+        nr.w_max = p->req.w_max;
+        if (p->n_seeds > 0u) {
+            nr.w_max = gsv_norm(p->seeds[0]) * GS_R(0.999);
+        }
+        nr.cone.kind = GS_CONE_NONE;
+        if (nr.w_max > GS_R(0.0)) {
+            st = gs_planner_begin_natural(&p->seed_pl, &nr);
+        } else {
+            st = GS_ERR_RATE_LIMIT;
+        }
+        if (st == GS_OK) {
+            p->seed_begun = 1;
+            return GS_PLAN_ASYM_SEED_UNITS;
+        }
+    } else {
+        before = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK) ? pr.work_used : 0u;
+        st = gs_planner_resume(&p->seed_pl, budget);
+        spent = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK && pr.work_used >= before) ? pr.work_used - before : 1u;
+        if (spent == 0u) { spent = 1u; }
+        p->seed_work += spent;
+        if (st == GS_PENDING) { return spent; }
+        p->seed_begun = 0;
+        if (st == GS_OK) { st = gs_planner_result_natural(&p->seed_pl, &no); }
+        if (st == GS_OK) {
+            p->seeds[p->n_seeds][p->isym] = no.w0[0];
+            p->seeds[p->n_seeds][o1] = no.w0[1];
+            p->seeds[p->n_seeds][o2] = no.w0[2];
+            p->n_seeds++;
+        }
+        used = spent;
     }
-    nr.cone.kind = GS_CONE_NONE;
-    st = gs_plan_natural(&nr, &no);
-    if (st == GS_OK) {
-        gs_real_t wn[3];
-        wn[0] = no.w0[0]; wn[1] = no.w0[1]; wn[2] = no.w0[2];
-        p->seeds[p->n_seeds][p->isym] = wn[0];
-        p->seeds[p->n_seeds][o1] = wn[1];
-        p->seeds[p->n_seeds][o2] = wn[2];
-        p->n_seeds++;
-    } else if (p->n_seeds == 0u) {
-        p->last_error = (int32_t)st;
-    }
+    if (st != GS_OK && p->n_seeds == 0u) { p->last_error = (int32_t)st; }
     k = (int32_t)p->n_seeds;
-    if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS || nr.w_max <= GS_R(0.0)) {
-        if (p->n_seeds == 0u) { p->stage = GS_PLAN_ASYM_STAGE_DONE; return; }
+    if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS) {
+        if (p->n_seeds == 0u) { p->stage = GS_PLAN_ASYM_STAGE_DONE; return used; }
         p->seed = 0u;
         p->s = GS_R(0.0); p->ds = GS_R(1.0); p->s_t = GS_R(1.0);
         gs_copy(p->seeds[0], p->x, 3u);
@@ -177,6 +198,7 @@ static void pa_seed(gs_asym_planner_t *p)
         p->fd_k = 0u;
         p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
     }
+    return used;
 }
 
 /* Finite-difference column fd_k (0: the base residual) at s_t. */
@@ -364,8 +386,12 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
             return GS_ERR_WORK_CAP;
         }
         cost = 1u;
+        if (p->stage == GS_PLAN_ASYM_STAGE_SEED) {
+            /* the seed planner's units do not count against GS_PLAN_ASYM_CAP (it has its own) */
+            spent += pa_seed(p, budget - spent);
+            continue;
+        }
         switch (p->stage) {
-        case GS_PLAN_ASYM_STAGE_SEED: pa_seed(p); cost = GS_PLAN_ASYM_SEED_UNITS; break;
         case GS_PLAN_ASYM_STAGE_JACOBIAN: pa_jacobian(p); break;
         case GS_PLAN_ASYM_STAGE_NEWTON: pa_newton(p); break;
         case GS_PLAN_ASYM_STAGE_CHECK: pa_check(p); break;
@@ -381,8 +407,8 @@ gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_pr
 {
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->started != 1) { return GS_ERR_NOT_INIT; }
-    out->work_used = p->work_used;
-    out->work_cap = GS_PLAN_ASYM_CAP;
+    out->work_used = p->work_used + p->seed_work;
+    out->work_cap = GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
     out->stage = p->stage;
     out->roots = p->roots;
     return GS_OK;
@@ -404,7 +430,7 @@ gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out)
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
     st = gs_asym_planner_begin(&p, req);
     if (st != GS_OK) { return st; }
-    st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX);
+    st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_WORK_MAX);
     if (st == GS_PENDING) { st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_STEP_UNITS_MAX); }
     if (st != GS_OK) { return (st == GS_PENDING) ? GS_ERR_WORK_CAP : st; }
     return gs_asym_planner_result(&p, out);

@@ -26,7 +26,7 @@ import numpy as np
 
 from pyharness.cases import load_cases
 from pyharness.environment.space_environment import SpaceEnvironment
-from pyharness.flight import FLOAT, FALLBACKS, PHASES, PLAN_STAGES, Binding
+from pyharness.flight import FLOAT, FALLBACKS, PHASES, PLAN_RESERVE_ASYM_S, PLAN_STAGES, Binding, plans_asymmetric
 from pyharness.environment.orbit import rtn_quaternion
 from pyharness.reference.quat import conj as quat_conj
 from pyharness.reference.quat import mul as quat_mul
@@ -429,6 +429,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
+    elif plan_reserve_s is None and controller == "natural" and plans_asymmetric(J_fsw):
+        plan_reserve_s = PLAN_RESERVE_ASYM_S   # emulated core: the asymmetric plan takes longer
     fsw = binding.fsw(**cfg)
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,

@@ -395,6 +395,18 @@ FSW_DEFAULTS: dict[str, Any] = {
 #: sub-steps) with margin (README, "Planning out of the control step"); the closed-form pure
 #: spin needs only its sub-steps.
 PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
+#: natural motion of a body that is not axisymmetric about body x (fsw.h GS_FSW_AXI_TOL):
+#: two axisymmetric seed plans and the continuation (plan_asym.h), about twice the work
+PLAN_RESERVE_ASYM_S = 28.0
+#: fsw.h GS_FSW_AXI_TOL (float build): planning inertias within it are axisymmetric about x
+FSW_AXI_TOL = 1.0e-5
+
+
+def plans_asymmetric(J_plan: ArrayLike) -> bool:
+    """True when the flight module's natural controller plans the asymmetric family for this
+    planning inertia (|J2 - J3| > GS_FSW_AXI_TOL max(J2, J3), fsw.h)."""
+    j = [float(x) for x in J_plan]
+    return abs(j[1] - j[2]) > FSW_AXI_TOL * max(j[1], j[2])
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}

@@ -104,7 +104,7 @@ def test_resumable_matches_one_shot():
         if st != b.lib.GS_PENDING:
             break
         assert b.lib.gs_asym_planner_result(p, out) == b.lib.GS_PENDING
-        assert calls < 1000
+        assert calls < 5000
     assert st == 0 and calls > 3
     assert b.lib.gs_asym_planner_resume(p, 5) == 0 and b.lib.gs_asym_planner_progress(p, prog) == 0
     assert prog.work_used == last

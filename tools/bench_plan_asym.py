@@ -79,12 +79,29 @@ def main() -> int:
             if roots:
                 row["energy_rel"] = (out["energy"] - roots[0]["energy"]) / roots[0]["energy"]
         rows.append(row)
+        if args.out is not None and len(rows) % 25 == 0:   # partial results survive a stopped run
+            _write(args.out, _summary(args, J, rows, len(rows), t_c, t_ref), rows)
+    summary = _summary(args, J, rows, len(cases), t_c, t_ref)
+    for k, v in summary.items():
+        print(f"{k:28s} {v}")
+    if args.out is not None:
+        _write(args.out, summary, rows)
+    return 0
+
+
+def _write(path: Path, summary: dict, rows: list) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"summary": summary, "rows": rows}, indent=1))
+
+
+def _summary(args: argparse.Namespace, J: list, rows: list, n_done: int, t_c: float, t_ref: float) -> dict:
+    """Figures over the first n_done manoeuvres (all of them at the end of the run)."""
     with_root = [r for r in rows if r["ref_roots"] > 0]
     ok = [r for r in with_root if r["status"] == "GS_OK"]
     rel = np.array([r["energy_rel"] for r in ok])
-    summary = {
-        "command": "bench_plan_asym", "schema_version": 1, "status": "ok",
-        "vehicle_J_kgm2": J, "n": args.n, "reference_starts": args.starts,
+    return {
+        "command": "bench_plan_asym", "schema_version": 1, "status": "ok" if n_done == args.n else "partial",
+        "vehicle_J_kgm2": J, "n": args.n, "n_done": n_done, "reference_starts": args.starts,
         "reference_found_root": len(with_root), "c_success": len(ok),
         "success_rate": len(ok) / max(len(with_root), 1),
         "energy_rel_max": float(np.max(rel)) if rel.size else None,
@@ -94,16 +111,10 @@ def main() -> int:
         "angle_error_rad_max": max((r["angle_error_rad"] for r in rows if "angle_error_rad" in r), default=None),
         "evaluations_mean": float(np.mean([r["evaluations"] for r in rows if "evaluations" in r] or [0])),
         "evaluations_max": max((r["evaluations"] for r in rows if "evaluations" in r), default=0),
-        "host_s_per_plan_c": t_c / len(cases), "host_s_per_plan_reference": t_ref / len(cases),
+        "host_s_per_plan_c": t_c / max(n_done, 1), "host_s_per_plan_reference": t_ref / max(n_done, 1),
         "speedup": t_ref / max(t_c, 1e-12),
         "c_failures": {s: sum(1 for r in with_root if r["status"] == s) for s in {r["status"] for r in with_root} if s != "GS_OK"},
     }
-    for k, v in summary.items():
-        print(f"{k:28s} {v}")
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(json.dumps({"summary": summary, "rows": rows}, indent=1))
-    return 0
 
 
 if __name__ == "__main__":

@@ -6,9 +6,13 @@
  * Controllers (gs_fsw_cmd_t.controller):
  *  - GS_FSW_CTRL_QF: quaternion feedback, q_d = q_f, w_d = 0 on the whole manoeuvre,
  *    gains (k_w_qf, k_q_qf).
- *  - GS_FSW_CTRL_NATURAL: least-energy natural motion planned onboard (gs_plan_natural,
- *    inertia J_plan axisymmetrised) to reach q_f at T - tau; tracked on [0, T - tau), then
- *    the target is held at rest (q_d = q_f, w_d = 0). Gains (k_w_track, k_q_track).
+ *  - GS_FSW_CTRL_NATURAL: least-energy natural motion planned onboard to reach q_f at
+ *    T - tau; tracked on [0, T - tau), then the target is held at rest (q_d = q_f, w_d = 0).
+ *    Gains (k_w_track, k_q_track). A planning inertia J_plan axisymmetric about body x within
+ *    GS_FSW_AXI_TOL plans the axisymmetric family (gs_plan_natural for diag(J1, mean(J2, J3)),
+ *    sampled by the coning stepper); any other body plans the asymmetric family
+ *    (gs_asym_planner_t, plan_asym.h, same budget per step) and its reference is the closed
+ *    form of asym.h (docs/derivations.md §9), sampled directly every step.
  *  - GS_FSW_CTRL_SPIN: least-effort spin-repointing plan (gs_plan_spin with
  *    GS_PLAN_COST_EFFORT from the measured rate to the end rate, spin rate spin_v) to
  *    reach q_f at T - tau; then either rest at q_f (GS_FSW_END_REST) or the pure spin
@@ -93,9 +97,11 @@
 
 #include "geoslew/config.h"
 
+#include "geoslew/asym.h"
 #include "geoslew/coning.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
+#include "geoslew/plan_asym.h"
 #include "geoslew/spin.h"
 #include "geoslew/track.h"
 
@@ -152,6 +158,19 @@ typedef enum {
 #define GS_FSW_PLAN_MISS_TOL (1.0e-7)
 #else
 #define GS_FSW_PLAN_MISS_TOL (1.0e-4f)
+#endif
+/** Relative tolerance below which the planning inertia counts as axisymmetric about body x,
+ *  |J_plan[1] - J_plan[2]| <= GS_FSW_AXI_TOL max(J_plan[1], J_plan[2]): the natural controller
+ *  then plans the axisymmetric family for diag(J1, mean(J2, J3)) (gs_plan_natural); any other
+ *  body (three distinct inertias, or symmetric about body y or z) plans the asymmetric family
+ *  (plan_asym.h, docs/derivations.md §9) and flies its closed form (asym.h). Flying the
+ *  axisymmetrised plan on the true body misses by about 5 rad times the relative difference
+ *  (NM-F..J on spacecraft B, 4e-3: 1.5e-3 to 2.1e-2 rad), so 1e-5 keeps that miss near
+ *  5e-5 rad, inside GS_FSW_PLAN_MISS_TOL (1e-8 in double, against 1e-7 rad). */
+#ifdef GS_REAL_DOUBLE
+#define GS_FSW_AXI_TOL (1.0e-8)
+#else
+#define GS_FSW_AXI_TOL (1.0e-5f)
 #endif
 /** Per-cycle planning budget [work units] used when cfg.plan_budget is 0, chosen from the
  *  processor-in-the-loop measurements (README "Planning out of the control step"): with 2
@@ -277,6 +296,9 @@ typedef struct {
     int32_t i_phase;         /**< phase the integrator belongs to (set_phase resets it on a change; -1: none) */
     uint32_t magic;          /**< set by a successful gs_fsw_init */
     gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
+    int32_t plan_asym;       /**< nonzero: this natural manoeuvre plans and flies the asymmetric family (J_plan not axisymmetric about body x within GS_FSW_AXI_TOL) */
+    gs_asym_t aref;          /**< the asymmetric natural reference flown in TRACK when plan_asym (direct samples, asym.h) */
+    gs_asym_planner_t aplanner; /**< the resumable asymmetric-body planner (plan_asym.h) used when plan_asym */
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset (docs/derivations.md §7).

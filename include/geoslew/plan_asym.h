@@ -18,9 +18,13 @@
  * kinetic energy passing root is the plan.
  *
  * Work units: one unit is one forward-model evaluation (asym init without the Fourier
- * set-up + one sample) or one chunk of GS_PLAN_ASYM_CHUNK check samples; a seed call of
- * gs_plan_natural counts GS_PLAN_ASYM_SEED_UNITS. resume(budget) may overshoot its budget by
- * at most GS_PLAN_ASYM_STEP_UNITS_MAX units. The hard cap per plan is GS_PLAN_ASYM_CAP.
+ * set-up + one sample) or one chunk of GS_PLAN_ASYM_CHUNK check samples. The seeds are
+ * planned by the resumable axisymmetric planner embedded in the instance (gs_planner_t,
+ * begun with one unit, then resumed with what is left of each budget, its own units counted
+ * one for one), so no resume call does a whole seed plan. resume(budget) may overshoot its
+ * budget by at most GS_PLAN_ASYM_STEP_UNITS_MAX units. The hard cap per plan is
+ * GS_PLAN_ASYM_CAP units of the continuation and check, plus the seed planner's own cap
+ * (GS_PLAN_CAP_NATURAL) per seed.
  */
 #ifndef GEOSLEW_PLAN_ASYM_H
 #define GEOSLEW_PLAN_ASYM_H
@@ -31,9 +35,11 @@
 #include "geoslew/plan.h"
 
 #define GS_PLAN_ASYM_SEEDS 2u           /**< axisymmetrised roots continued */
-#define GS_PLAN_ASYM_SEED_UNITS 8u      /**< work units of one seed call of gs_plan_natural */
-#define GS_PLAN_ASYM_STEP_UNITS_MAX 8u  /**< largest overshoot of a resume budget [units] */
-#define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [units] (GS_ERR_WORK_CAP) */
+#define GS_PLAN_ASYM_SEED_UNITS 1u      /**< work units of beginning one seed plan (the seed planner's own units follow) */
+#define GS_PLAN_ASYM_STEP_UNITS_MAX GS_PLAN_STEP_UNITS_MAX  /**< largest overshoot of a resume budget [units] (the seed planner's) */
+#define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [units] of the continuation and check (GS_ERR_WORK_CAP) */
+/** Most units one plan can spend, seeds included (a resume budget that finishes any plan). */
+#define GS_PLAN_ASYM_WORK_MAX (GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX) + GS_PLAN_ASYM_STEP_UNITS_MAX)
 #define GS_PLAN_ASYM_NEWTON_MAX 8u      /**< Newton iterations per continuation step */
 #define GS_PLAN_ASYM_DS_DIV 64          /**< smallest continuation step 1/64 */
 #define GS_PLAN_ASYM_CHECK_POINTS 64u   /**< samples of [0, T] in the final cone check */
@@ -58,8 +64,8 @@
 
 /** Progress for telemetry (the fields of the resumable interface's gs_plan_progress_t). */
 typedef struct {
-    uint32_t work_used;        /**< units spent so far */
-    uint32_t work_cap;         /**< hard cap (GS_PLAN_ASYM_CAP) */
+    uint32_t work_used;        /**< units spent so far, seeds included */
+    uint32_t work_cap;         /**< most units the plan can spend (GS_PLAN_ASYM_CAP plus the seed planner's cap per seed) */
     int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
     uint32_t roots;            /**< roots passed so far */
 } gs_asym_plan_progress_t;
@@ -120,6 +126,9 @@ typedef struct {
     uint32_t evaluations;      /**< forward-model evaluations so far */
     uint32_t roots;            /**< roots passed so far */
     int32_t last_error;        /**< most telling failure status, for the final error */
+    int32_t seed_begun;        /**< nonzero while seed_pl plans seed n_seeds */
+    uint32_t seed_work;        /**< units the seed planner spent, all seeds */
+    gs_planner_t seed_pl;      /**< resumable axisymmetric planner for the seeds (plan.h) */
 } gs_asym_planner_t;
 
 /**
@@ -160,7 +169,7 @@ gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_pr
 gs_status_t gs_asym_planner_result(const gs_asym_planner_t *p, gs_plan_asym_out_t *out);
 
 /**
- * One-shot: begin + resume(GS_PLAN_ASYM_CAP) + result (the planner instance on the stack).
+ * One-shot: begin + resume(GS_PLAN_ASYM_WORK_MAX) + result (the planner instance on the stack).
  * @param req  request (as gs_asym_planner_begin)
  * @param out  the plan (untouched unless GS_OK)
  * @return as gs_asym_planner_begin / resume / result.

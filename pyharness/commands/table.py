@@ -6,9 +6,11 @@
 Runs are closed-loop in the full environment with the stored tuned gains (thesis gains
 where none are stored). What is compared, per table:
 - 4.4: NM-A..E, quaternion feedback vs natural-motion tracking (T = 120 s).
-- 4.6: NM-F..J on the slightly asymmetric spacecraft B. The thesis tracks asymmetric
-  natural motions; we have only the axisymmetric planner, so "ours" tracks the
-  axisymmetric reference planned for diag(J1, mean(J2, J3)).
+- 4.6: NM-F..J on the slightly asymmetric spacecraft B, as the thesis: the flight module
+  plans and tracks the asymmetric natural motion (plan_asym.h, asym.h: its planning inertia
+  is not axisymmetric, fsw.h GS_FSW_AXI_TOL), beside the axisymmetric reference planned for
+  diag(J1, mean(J2, J3)) flown on the same true body, and quaternion feedback. All three fly
+  the vehicle's designed default gains (pyharness/gain_design.py, nothing per case).
 - 4.7: NM-A references planned for spacecraft A flown on bodies with other inertias.
 - 4.8: NM-A with T = 50, 120, 220, 420 s.
 - 5.7: NM-A..E, spin-repointing references (v = 5.236e-3 rad/s) against the pure-spin
@@ -22,12 +24,16 @@ from __future__ import annotations
 
 from typing import Any
 
+from dataclasses import replace
+
+import numpy as np
 from tqdm import tqdm
 
 from pyharness import closed_loop as cl
 from pyharness.cases import load_cases
 from pyharness.commands.common import UsageError, check_output_dir, check_output_file
 from pyharness.report import format_table, saving_percent, write_csv
+from pyharness.vehicles import load_vehicle
 
 TABLES = ("3", "4.4", "4.6", "4.7", "4.8", "5.7", "5.8", "optimum")
 AXI = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
@@ -65,7 +71,7 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
     jobs: list = []
     if table in ("4.4", "4.6", "5.8", "5.7"):
         names = ASY if table == "4.6" else AXI
-        ctrls = {"4.4": ["qf", "natural"], "4.6": ["qf", "natural"], "5.8": ["qf", "natural", "spin"],
+        ctrls = {"4.4": ["qf", "natural"], "4.6": ["qf", "natural", "natural-axi"], "5.8": ["qf", "natural", "spin"],
                  "5.7": ["purespin", "spin"]}[table]
         jobs = [(n, c) for n in names for c in ctrls]
     elif table == "4.7":
@@ -84,6 +90,12 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
         elif table == "4.8":
             res[(key, c)] = cl.run(cl.scenario("NM-A", key), c, gains="thesis-tuned", environment=env,
                                    keep_record=False)
+        elif table == "4.6":
+            sc = cl.scenario(key)
+            if c == "natural-axi":   # the same true body; the flight module plans its axisymmetrised inertia
+                j = np.diag(load_vehicle(sc.vehicle).inertia_kgm2)
+                sc = replace(sc, fsw_inertia_kgm2=(float(j[0]), *(2 * [float(0.5 * (j[1] + j[2]))])))
+            res[(key, c)] = cl.run(sc, c.split("-")[0], environment=env, keep_record=False)
         else:
             end = "spin" if table == "5.7" else "rest"
             # the thesis tuned per case: its tables are reproduced with the per-case gains
@@ -93,12 +105,24 @@ def build(table: str, env: str = "full", progress: bool = True) -> tuple[str, li
     def ok(r: cl.Result) -> str:
         return "yes" if r.meets_constraints else "NO"
 
-    if table in ("4.4", "4.6"):
-        th = "IN_natural" if table == "4.4" else "IN_natural_asym"
+    if table == "4.6":
+        header = ["case", "thesis_QF", "thesis_NM", "thesis_saving_%", "ours_QF", "ours_NM_asym", "ours_saving_%",
+                  "ours_NM_axi", "asym/axi", "QF_meets", "NM_asym_meets", "NM_axi_meets", "NM_asym_fallback",
+                  "NM_axi_fallback"]
+        rows = []
+        for n in ASY:
+            q, m, a = res[(n, "qf")], res[(n, "natural")], res[(n, "natural-axi")]
+            rows.append([n, cases[n]["IN_qf"], cases[n]["IN_natural_asym"],
+                         saving_percent(cases[n]["IN_qf"], cases[n]["IN_natural_asym"]),
+                         _in(q), _in(m), saving_percent(_in(q), _in(m)), _in(a), _in(m) / _in(a),
+                         ok(q), ok(m), ok(a), m.fallback, a.fallback])
+        title = f"Table 4.6: spacecraft B, IN [N m s], T = 120 s, designed default gains, {env} environment"
+    elif table == "4.4":
+        th = "IN_natural"
         header = ["case", "thesis_QF", "thesis_NM", "thesis_saving_%", "ours_QF", "ours_NM", "ours_saving_%",
                   "ours_NM/QF", "QF_meets", "NM_meets"]
         rows = []
-        for n in (AXI if table == "4.4" else ASY):
+        for n in AXI:
             q, m = res[(n, "qf")], res[(n, "natural")]
             rows.append([n, cases[n]["IN_qf"], cases[n][th], saving_percent(cases[n]["IN_qf"], cases[n][th]),
                          _in(q), _in(m), saving_percent(_in(q), _in(m)), _in(m) / _in(q), ok(q), ok(m)])

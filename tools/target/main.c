@@ -79,7 +79,7 @@ void gs_target_dispatch(gs_mailbox_t *mb)
     case GS_TGT_PLAN_ASYM:
         /* gs_plan_asym's sequence (begin + resume to the cap + result) on the image's instance */
         st = gs_asym_planner_begin(&g_asym_planner, &io->plan_asym.req);
-        if (st == GS_OK) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX); }
+        if (st == GS_OK) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_WORK_MAX); }
         if (st == GS_PENDING) { st = gs_asym_planner_resume(&g_asym_planner, GS_PLAN_ASYM_STEP_UNITS_MAX); }
         if (st == GS_PENDING) { st = GS_ERR_WORK_CAP; }
         if (st == GS_OK) { st = gs_asym_planner_result(&g_asym_planner, &io->plan_asym.out); }
