@@ -108,6 +108,25 @@ static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd
         *out = y1 * GS_R(2.0) * sc[0] * sc[1];
         return GS_OK;
     }
+    if (a->n_herm > 0) {
+        /* cubic Hermite on the table of G = P - r p_slope (odd: interpolate at |r|) */
+        const gs_real_t ar = gs_fabs(r);
+        gs_real_t x = ar * a->herm_inv_h, tt, g;
+        int32_t k;
+        if (!(x >= GS_R(0.0))) { x = GS_R(0.0); }                       /* NaN too */
+        if (!(x <= (gs_real_t)a->n_herm)) { x = (gs_real_t)a->n_herm; }  /* |r| <= K + rounding */
+        k = (int32_t)x;
+        if (k >= a->n_herm) { k = a->n_herm - 1; }
+        tt = x - (gs_real_t)k;
+        {
+            const gs_real_t t2 = tt * tt, t3 = t2 * tt;
+            const gs_real_t h01 = GS_R(3.0) * t2 - GS_R(2.0) * t3;
+            g = a->herm_g[k] + h01 * (a->herm_g[k + 1] - a->herm_g[k])
+                + (t3 - GS_R(2.0) * t2 + tt) * a->herm_d[k] + (t3 - t2) * a->herm_d[k + 1];
+        }
+        *out = r * a->p_slope + ((r < GS_R(0.0)) ? -g : g);
+        return GS_OK;
+    }
     if (a->rj_c[1] == GS_R(0.0) || scd[0] == GS_R(0.0)) { *out = r * a->p_slope; return GS_OK; }
     s2 = scd[0] * scd[0];
     st = gs_ell_rj_delta(scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
@@ -234,6 +253,41 @@ static gs_status_t gsa_fourier(gs_asym_t *a)
     return GS_OK;
 }
 
+/* The Hermite table of G(r) = P(r) - r p_slope at r_k = k K/N (N = GS_ASYM_HERM_N), for
+ * the float builds when the Fourier path is not taken: one RJ per node here, none per
+ * sample (asym.h GS_ASYM_HERM_N). */
+static gs_status_t gsa_hermite(gs_asym_t *a)
+{
+#ifdef GS_REAL_DOUBLE
+    (void)a;
+    return GS_OK;
+#else
+    const int32_t nn = (int32_t)GS_ASYM_HERM_N;
+    const gs_real_t h = a->jc.K / (gs_real_t)nn;
+    gs_real_t scd[3], pr, s2;
+    gs_status_t st;
+    int32_t k;
+    a->n_herm = 0;
+    if (a->rj_c[1] == GS_R(0.0)) { return GS_OK; } /* n = 0: P is the linear term only */
+    for (k = 0; k <= nn; ++k) {
+        const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
+        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+        if (st != GS_OK) { return st; }
+        st = gsa_pint(a, r, scd, 0, &pr);
+        if (st != GS_OK) { return st; }
+        s2 = scd[0] * scd[0];
+        a->herm_g[k] = pr - r * a->p_slope;
+        a->herm_d[k] = -h * a->rj_c[1] * s2 / (GS_R(1.0) + a->rj_c[1] * s2);
+    }
+    if (!gs_all_finite(a->herm_g, (uint32_t)nn + 1u) || !gs_all_finite(a->herm_d, (uint32_t)nn + 1u)) {
+        return GS_ERR_NONFINITE;
+    }
+    a->herm_inv_h = (gs_real_t)nn / a->jc.K;
+    a->n_herm = nn;
+    return GS_OK;
+#endif
+}
+
 static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3],
                                  int32_t iA, int32_t iB, int32_t iC, int32_t fourier)
 {
@@ -340,6 +394,10 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     if (fourier != 0) {
         st = gsa_fourier(a);
         if (st != GS_OK) { return st; }
+        if (a->n_four == 0) {
+            st = gsa_hermite(a);
+            if (st != GS_OK) { return st; }
+        }
     }
     a->p0 = GS_R(0.0);
     st = gs_ell_jacobi_phase(&a->jc, r0, scd, w_tmp);
@@ -393,16 +451,39 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
 {
     gs_asym_t t;
     gs_status_t st;
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    st = gsa_init_inplace(&t, cfg, fourier);
+    if (st == GS_OK) { *a = t; }
+    return st;
+}
+
+static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
+
+gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
+{
+    gs_status_t st;
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    st = gsa_init_core(a, cfg, fourier);
+    if (st != GS_OK) { a->kind = -1; a->t_max = GS_R(0.0); }   /* not initialised: gs_asym_eval refuses it */
+    return st;
+}
+
+static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
+{
+    gs_asym_cfg_t c;
+    gs_status_t st;
     int32_t iA, iB, iC, nz, i;
     gs_real_t wn;
     if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    c = *cfg;              /* cfg may lie inside *a */
+    cfg = &c;
     if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
     st = gsi_check_principal(cfg->J);
     if (st != GS_OK) { return st; }
     if (!gsv_rates_ok(cfg->w0)) { return GS_ERR_RANGE; }
-    memset(&t, 0, sizeof t);
-    t.cfg = *cfg;
-    st = gsq_check_unit(cfg->q_i, t.cfg.q_i);
+    memset(a, 0, sizeof *a);
+    a->cfg = *cfg;
+    st = gsq_check_unit(cfg->q_i, a->cfg.q_i);
     if (st != GS_OK) { return st; }
     {
         gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0);
@@ -411,10 +492,10 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
             h2 += hw * hw;
             e2 += hw * cfg->w0[i];
         }
-        t.h = gs_sqrt(h2);
-        t.energy = GS_R(0.5) * e2;
+        a->h = gs_sqrt(h2);
+        a->energy = GS_R(0.5) * e2;
     }
-    if (!gs_isfinite(t.h) || !gs_isfinite(t.energy)) { return GS_ERR_NONFINITE; }
+    if (!gs_isfinite(a->h) || !gs_isfinite(a->energy)) { return GS_ERR_NONFINITE; }
     /* sort A < B < C (stable) */
     iA = 0; iB = 1; iC = 2;
     if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
@@ -422,23 +503,22 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
     if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
     nz = 0;
     for (i = 0; i < 3; ++i) { if (cfg->w0[i] != GS_R(0.0)) { ++nz; } }
-    t.mc = GS_R(1.0);
+    a->mc = GS_R(1.0);
     if (nz <= 1) {
-        t.kind = GS_ASYM_KIND_SPIN;
+        a->kind = GS_ASYM_KIND_SPIN;
         wn = gs_sqrt(gsv_dot(cfg->w0, cfg->w0));
-        t.t_max = GS_PHASE_MAX / gs_max(wn, GS_R(1.0e-6));
+        a->t_max = GS_PHASE_MAX / gs_max(wn, GS_R(1.0e-6));
     } else if (cfg->J[iB] - cfg->J[iA] <= GS_ASYM_AXI_TOL * cfg->J[iB] ||
                cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) {
-        t.kind = GS_ASYM_KIND_AXISYM;
-        st = gsa_init_axisym(&t, cfg->J, cfg->w0,
+        a->kind = GS_ASYM_KIND_AXISYM;
+        st = gsa_init_axisym(a, cfg->J, cfg->w0,
                              (cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) ? iA : iC);
         if (st != GS_OK) { return st; }
     } else {
-        t.kind = GS_ASYM_KIND_ASYM;
-        st = gsa_init_asym(&t, cfg->J, cfg->w0, iA, iB, iC, fourier);
+        a->kind = GS_ASYM_KIND_ASYM;
+        st = gsa_init_asym(a, cfg->J, cfg->w0, iA, iB, iC, fourier);
         if (st != GS_OK) { return st; }
     }
-    *a = t;
     return GS_OK;
 }
 

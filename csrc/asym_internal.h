@@ -9,4 +9,10 @@
  *  cheaper choice for a motion sampled only a few times (the planner's forward model). */
 gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
 
+/** gsa_init_opt writing *a in place (no gs_asym_t copy on the stack, for the planner's and
+ *  the flight module's own instances): on error *a is left not initialised (gs_asym_eval
+ *  then returns GS_ERR_NOT_INIT or is not to be called) instead of untouched. cfg may lie
+ *  inside *a (it is copied first). */
+gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
+
 #endif /* GEOSLEW_ASYM_INTERNAL_H */

@@ -1,6 +1,8 @@
 /* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
 #include "fsw_plan.h"
 
+#include "asym_internal.h"
+
 #include "geoslew/asym.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan_asym.h"
@@ -251,7 +253,7 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
     planner_inertia(&fsw->cfg, ac.J);
     gs_copy(po.w0, ac.w0, 3u);
     gs_copy(q_i, ac.q_i, 4u);
-    st = gs_asym_init(a, &ac);
+    st = gsa_init_inplace(a, &ac, 1);   /* the module's own instance: no copy on the stack */
     if (st != GS_OK) { return st; }
     for (k = 0u; k < 3u; ++k) { amp[k] = gs_fabs(po.w0[k]); }
     if (a->kind == GS_ASYM_KIND_ASYM) {

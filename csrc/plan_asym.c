@@ -40,7 +40,7 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
     }
     if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
     cfg.q_i[0] = GS_R(1.0); cfg.q_i[1] = cfg.q_i[2] = cfg.q_i[3] = GS_R(0.0);
-    st = gsa_init_opt(&p->mot, &cfg, 0);
+    st = gsa_init_inplace(&p->mot, &cfg, 0);
     if (st != GS_OK) { return st; }
     st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
     if (st != GS_OK) { return st; }
@@ -89,10 +89,10 @@ static void pa_fail_seed(gs_asym_planner_t *p, int32_t why)
 
 gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req)
 {
-    gs_asym_planner_t t;
+    gs_plan_asym_req_t rq;
     gs_real_t qi[4], qf[4], d01, d12, d02, b[3], ax[3];
     gs_status_t st;
-    int32_t i, lo, hi;
+    int32_t i, lo, hi, isym;
     if (p == 0 || req == 0) { return GS_ERR_NULL; }
     st = gsi_check_principal(req->J);
     if (st != GS_OK) { return st; }
@@ -102,10 +102,8 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     if (st != GS_OK) { return st; }
     if (!(req->T > GS_R(0.0))) { return GS_ERR_TIME; }
     if (!(req->w_max > GS_R(0.0)) || req->w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
-    memset(&t, 0, sizeof t);
-    t.req = *req;
-    gs_copy(qi, t.req.q_i, 4u);
-    gs_copy(qf, t.req.q_f, 4u);
+    b[0] = GS_R(1.0); b[1] = b[2] = GS_R(0.0);
+    ax[0] = GS_R(1.0); ax[1] = ax[2] = GS_R(0.0);
     if (req->cone.kind != GS_CONE_NONE) {
         if (req->cone.kind != GS_CONE_KEEP_OUT && req->cone.kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }
         st = pa_unit3(req->cone.boresight_B, b);
@@ -113,24 +111,33 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
         if (st != GS_OK) { return st; }
         if (!gs_isfinite(req->cone.half_angle)) { return GS_ERR_NONFINITE; }
         if (!(req->cone.half_angle > GS_R(0.0) && req->cone.half_angle < GS_PI)) { return GS_ERR_RANGE; }
-        gs_copy(b, t.req.cone.boresight_B, 3u);
-        gs_copy(ax, t.req.cone.axis_R, 3u);
+    }
+    /* validated: from here on *p is written in place (no instance-sized copy on the stack);
+     * the request is copied first, so that it may lie inside *p */
+    rq = *req;
+    memset(p, 0, sizeof *p);
+    p->req = rq;
+    gs_copy(qi, p->req.q_i, 4u);
+    gs_copy(qf, p->req.q_f, 4u);
+    if (rq.cone.kind != GS_CONE_NONE) {
+        gs_copy(b, p->req.cone.boresight_B, 3u);
+        gs_copy(ax, p->req.cone.axis_R, 3u);
     }
     /* axisymmetrise: the two nearest inertias get their mean; the third is the symmetry axis */
-    d01 = gs_fabs(req->J[0] - req->J[1]); d12 = gs_fabs(req->J[1] - req->J[2]); d02 = gs_fabs(req->J[0] - req->J[2]);
-    if (d12 <= d01 && d12 <= d02) { t.isym = 0; lo = 1; hi = 2; }
-    else if (d02 <= d01) { t.isym = 1; lo = 0; hi = 2; }
-    else { t.isym = 2; lo = 0; hi = 1; }
-    for (i = 0; i < 3; ++i) { t.J_axi[i] = req->J[i]; }
-    t.J_axi[lo] = t.J_axi[hi] = GS_R(0.5) * (req->J[lo] + req->J[hi]);
+    d01 = gs_fabs(rq.J[0] - rq.J[1]); d12 = gs_fabs(rq.J[1] - rq.J[2]); d02 = gs_fabs(rq.J[0] - rq.J[2]);
+    if (d12 <= d01 && d12 <= d02) { isym = 0; lo = 1; hi = 2; }
+    else if (d02 <= d01) { isym = 1; lo = 0; hi = 2; }
+    else { isym = 2; lo = 0; hi = 1; }
+    p->isym = isym;
+    for (i = 0; i < 3; ++i) { p->J_axi[i] = p->req.J[i]; }
+    p->J_axi[lo] = p->J_axi[hi] = GS_R(0.5) * (p->req.J[lo] + p->req.J[hi]);
     gsq_conj(qi, qi);
-    gsq_mul(qi, qf, t.q_mpf);
-    t.started = 1;
-    t.status = (int32_t)GS_PENDING;
-    t.stage = GS_PLAN_ASYM_STAGE_SEED;
-    t.last_error = (int32_t)GS_ERR_NO_CONVERGENCE;
-    t.margin = GS_R(0.0);
-    *p = t;
+    gsq_mul(qi, qf, p->q_mpf);
+    p->status = (int32_t)GS_PENDING;
+    p->stage = GS_PLAN_ASYM_STAGE_SEED;
+    p->last_error = (int32_t)GS_ERR_NO_CONVERGENCE;
+    p->margin = GS_R(0.0);
+    p->started = 1;
     return GS_OK;
 }
 
@@ -312,7 +319,7 @@ static void pa_check(gs_asym_planner_t *p)
         for (i = 0; i < 3; ++i) { cfg.J[i] = p->req.J[i]; cfg.w0[i] = p->x[i]; }
         gs_copy(p->req.q_i, cfg.q_i, 4u);
         p->evaluations++;
-        st = gsa_init_opt(&p->mot, &cfg, 0);
+        st = gsa_init_inplace(&p->mot, &cfg, 0);
         if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
         p->check_k = 1u;
         if (p->req.cone.kind == GS_CONE_NONE) { p->check_k = GS_PLAN_ASYM_CHECK_POINTS + 1u; }

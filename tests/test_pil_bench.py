@@ -18,7 +18,7 @@ def test_bench_json(capsys):
     assert out["while_planning_cases"] == ["NM-A"]
     for core in pil.CORES:
         wp = out["flight_step_while_planning"][core.replace("-", "_")]
-        assert set(wp) == set(PLANNING_MODES)
+        assert set(wp) == set(PLANNING_MODES) - {"natural_asym"}   # NM-A plans the axisymmetric family
         for mode, r in wp.items():
             assert 0 < r["median_instructions"] <= r["instructions"] and r["steps_max"] >= 1, (core, mode)
             assert [c["case"] for c in r["cases"]] == ["NM-A"]

@@ -50,6 +50,22 @@
 #define GS_ASYM_FOURIER_TOL 1.0e-7f   /**< Fourier tail accepted [rad] */
 #endif
 
+/** Cubic Hermite table of the precession integral on [0, K] (docs/derivations.md §9,
+ *  "Hermite table near the separatrix"), float builds only: where the Fourier series does
+ *  not converge in GS_ASYM_FOURIER_MAX terms (m' below about 0.05), gs_asym_init tabulates
+ *  G(r) = P(r) - r (1 - Pi/K) and h G'(r) at GS_ASYM_HERM_N + 1 equally spaced nodes (one
+ *  Carlson RJ each, at init), and a sample interpolates instead of evaluating RJ. The
+ *  interpolation error is h^4/384 max|G^(4)| (h = K/GS_ASYM_HERM_N); |kappa| times it,
+ *  measured against the double formula: 1.8e-6 rad at m' = 1e-6, 6.7e-6 rad at m' = 1e-9,
+ *  below 5e-7 rad for m' >= 1e-4 (half of it in the quaternion). The double build keeps the
+ *  RJ path (its 1e-10 target would need thousands of nodes): GS_ASYM_HERM_N is 1 there and
+ *  the table is unused. */
+#ifdef GS_REAL_DOUBLE
+#define GS_ASYM_HERM_N 1
+#else
+#define GS_ASYM_HERM_N 64
+#endif
+
 #define GS_ASYM_KIND_ASYM 0    /**< three distinct inertias: elliptic closed form */
 #define GS_ASYM_KIND_SPIN 1    /**< constant rate about a principal axis (or at rest) */
 #define GS_ASYM_KIND_AXISYM 2  /**< axisymmetric family (natural.h) */
@@ -83,6 +99,10 @@ typedef struct {
     gs_real_t p0;            /**< P(r(0)) */
     int32_t n_four;          /**< Fourier terms used for P (0: the RJ path) */
     gs_real_t four_b[GS_ASYM_FOURIER_MAX]; /**< b_1 .. b_n_four */
+    int32_t n_herm;          /**< Hermite intervals used for P (0: not used; float builds only) */
+    gs_real_t herm_inv_h;    /**< n_herm / K: node index per unit of r */
+    gs_real_t herm_g[GS_ASYM_HERM_N + 1];  /**< G(r_k) = P(r_k) - r_k (1 - Pi/K) at r_k = k K/n_herm */
+    gs_real_t herm_d[GS_ASYM_HERM_N + 1];  /**< h G'(r_k) = -h n sn^2/(1 + n sn^2) at the nodes */
     gs_real_t eps;           /**< (A_x - A_y)/(A_x + A_y), pole z only */
     gs_real_t jn[3];         /**< J_k/M per triad axis (a, b, p) [s] */
     gs_real_t q_ih[4];       /**< constant left factor q_i (x) q_HB(0)* */

@@ -9,8 +9,10 @@ robot's one-shot plan, worst of two thesis targets), plan_natural and plan_spin 
 over the planner benchmark's seeded manoeuvres, tools/bench_plan.py). Every figure is the
 worst call seen, net of the mailbox round trip (the GS_TGT_NOP command's count).
 
-flight_step_while_planning (issue 10): per core and planning mode (natural; spin with a
-full attitude; the sail axis family, GS_FSW_TARGET_AXIS; pure spin), the worst and median
+flight_step_while_planning (issue 10): per core and planning mode (natural, axisymmetric
+family; natural_asym, the asymmetric family of a planning inertia that is not axisymmetric,
+issue 13; spin with a full attitude; the sail axis family, GS_FSW_TARGET_AXIS; pure spin;
+a mode with no case among the scenarios is left out), the worst and median
 instructions of the flight steps from the command until the planner's last sub-step
 (fsw.h "Planning out of the control step"), in the closed loop of every natural-motion
 and solar-sail case (pyharness.closed_loop scenarios; --while-planning picks a subset),
@@ -56,7 +58,11 @@ STACK_BUDGET = 2048
 WHILE_PLANNING_TARGETS = {"cortex-m4f": 3000, "cortex-m3": 15000}
 #: planning modes of flight_step_while_planning: (controller, axis target)
 PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False),
-                  "sail_family": ("spin", True), "purespin": ("purespin", False)}
+                  "sail_family": ("spin", True), "purespin": ("purespin", False),
+                  "natural_asym": ("natural", False)}
+#: issue 13: natural motion splits by the family the flight module plans (fsw.h GS_FSW_AXI_TOL):
+#: "natural" the axisymmetric planner, "natural_asym" the asymmetric one (spacecraft B, NM-F..J)
+ASYM_MODES = {"natural": False, "natural_asym": True}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -205,6 +211,8 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
             bar.set_postfix_str(f"{mode} {name}")
             bar.update(1)
             sc = closed_loop.scenario(name)
+            if mode in ASYM_MODES and _plans_asym(sc) != ASYM_MODES[mode]:
+                continue
             end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin") else "rest"
             b = _PhaseBinding(core, target=t, stop_after_plan=True)
             try:
@@ -221,12 +229,23 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
             if max(case_ins) >= max(ins):
                 worst_case = name
             longest = max(longest, len(idx))
+        if not ins:   # no scenario of this mode among `names`
+            continue
         ins.sort()
         res[mode] = {"instructions": ins[-1], "median_instructions": ins[len(ins) // 2], "worst_case": worst_case,
                      "steps_max": longest, "seconds_at_10_hz_max": longest * 0.1,
                      "target": WHILE_PLANNING_TARGETS[core], "cases": per_case}
     bar.close()
     return res
+
+
+def _plans_asym(sc: Any) -> bool:
+    """Whether the natural controller plans the asymmetric family for this scenario."""
+    from pyharness.flight import plans_asymmetric
+    from pyharness.vehicles import load_vehicle
+
+    J = sc.fsw_inertia_kgm2 if sc.fsw_inertia_kgm2 is not None else np.diag(load_vehicle(sc.vehicle).inertia_kgm2)
+    return plans_asymmetric(J)
 
 
 def _json_details(details: dict[str, Any]) -> dict[str, Any]:
@@ -449,6 +468,8 @@ def run(args: argparse.Namespace) -> int:
           f"seconds at 10 Hz), over {len(wp_names)} closed-loop cases:")
     rows = []
     for mode in PLANNING_MODES:
+        if any(mode not in while_planning[c] for c in pil.CORES):
+            continue   # no case of this mode among --while-planning
         row: list[Any] = [mode]
         for c in pil.CORES:
             r = while_planning[c][mode]
