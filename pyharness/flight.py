@@ -396,8 +396,9 @@ FSW_DEFAULTS: dict[str, Any] = {
 #: spin needs only its sub-steps.
 PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
 #: natural motion of a body that is not axisymmetric about body x (fsw.h GS_FSW_AXI_TOL):
-#: two axisymmetric seed plans and the continuation (plan_asym.h), about twice the work
-PLAN_RESERVE_ASYM_S = 28.0
+#: two axisymmetric seed plans and the continuation (plan_asym.h): NM-F..J take at most 136
+#: steps at budget 2 (13.6 s at 10 Hz, README issue 13), hence 18 s
+PLAN_RESERVE_ASYM_S = 18.0
 #: fsw.h GS_FSW_AXI_TOL (float build): planning inertias within it are axisymmetric about x
 FSW_AXI_TOL = 1.0e-5
 

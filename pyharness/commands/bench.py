@@ -342,6 +342,13 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
     out["plan_spin"] = w.result()
 
     ok_a = _bench_asym(t, overhead, cases, rng, out)
+    # issue 13: the nominal flight step while tracking an asymmetric reference (NM-F on
+    # spacecraft B: direct closed-form samples, no stepper), after planning ended
+    b = _PhaseBinding(core, target=t)
+    closed_loop.run(closed_loop.scenario("NM-F"), "natural", binding=b, keep_record=False)
+    fsw = b.last_fsw
+    planning = set(_planning_steps(fsw.rows))
+    asym_steps = sorted(s.instructions - overhead[0] for k, s in enumerate(fsw.stats) if k not in planning)
     out["se2_plan"] = _bench_se2(t, overhead)
 
     from pyharness.plan_bench import bench_modes
@@ -352,6 +359,8 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
              "flight_step_with_onboard_plan": first_step,   # NM-A: worst step while planning
              "flight_step_median_instructions": flight_step_median,
+             "flight_step_asym": {"instructions": asym_steps[-1], "median_instructions": asym_steps[len(asym_steps) // 2],
+                                  "case": "NM-F"},
              "plans_ok": {"natural": ok_n, "spin": ok_s, "asym": ok_a, "of": len(cases)}}
     if while_planning:
         extra["flight_step_while_planning"] = bench_while_planning(core, t, overhead, while_planning)
@@ -486,6 +495,10 @@ def run(args: argparse.Namespace) -> int:
               f"flight step that plans onboard {extras[c]['flight_step_with_onboard_plan']:,} instructions; "
               f"median flight step {extras[c]['flight_step_median_instructions']:,} (the worst one re-anchors "
               f"the reference recurrence)")
+    for c in pil.CORES:
+        fa = extras[c]["flight_step_asym"]
+        print(f"{c}: flight step tracking an asymmetric reference ({fa['case']}, direct closed-form samples): "
+              f"worst {fa['instructions']:,}, median {fa['median_instructions']:,} instructions")
     print()
     for c in pil.CORES:
         im = per_core_image[c]
