@@ -12,7 +12,8 @@
  * check. */
 
 /** Set up the command fsw->cmd (natural, spin, pure-spin or eigen-axis controller; the
- *  eigen-axis arrival is T - t_ref, without tau) from the
+ *  eigen-axis arrival is T - t_ref, without tau; fsw->plan_asym for a natural command whose
+ *  planning inertia is not axisymmetric about body x) from the
  *  command-time state q_c (unit) and w_c [rad/s, body] relative to the plan frame: sets
  *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref (cmd plan_reserve),
  *  fsw->T_a and fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the
@@ -27,10 +28,27 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
 
 /** For the natural and spin controllers, begin the planner on fsw->q_start (request arrival
- *  T_a): a sub-step of its own after gsf_plan_start (the begin's validation and set-up cost
+ *  T_a; the asymmetric planner when fsw->plan_asym): a sub-step of its own after gsf_plan_start (the begin's validation and set-up cost
  *  about a control step on Cortex-M3).
  *  @return GS_OK, or the planner's begin status (plan failed). */
 gs_status_t gsf_plan_begin(gs_fsw_t *fsw);
+
+/** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
+ *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,
+/** Spend cfg.plan_budget work units on the plan begun by gsf_plan_start: the asymmetric
+ *  planner (fsw->plan_asym) or the embedded gs_planner_t.
+ *  @return as gs_planner_resume / gs_asym_planner_resume (GS_PENDING while unfinished). */
+gs_status_t gsf_plan_resume(gs_fsw_t *fsw);
+
+/** Progress of the current plan in the terms of gs_plan_progress_t (the asymmetric
+ *  planner's stages mapped onto gs_plan_stage_t: seeds SCAN, continuation REFINE, CHECK, DONE).
+ *  @return GS_OK, or GS_ERR_NOT_INIT for a planner never begun (*out untouched). */
+gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out);
+
+/** Direct sample of the asymmetric reference fsw->aref at motion time t [s] (TRACK phase
+ *  when fsw->plan_asym; no stepper: every sample is the closed form of asym.h).
+ *  @return as gs_asym_eval (q, w untouched on error). */
+gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
 
 /** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
  *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,

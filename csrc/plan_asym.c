@@ -40,7 +40,7 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
     }
     if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
     cfg.q_i[0] = GS_R(1.0); cfg.q_i[1] = cfg.q_i[2] = cfg.q_i[3] = GS_R(0.0);
-    st = gsa_init_opt(&p->mot, &cfg, 0);
+    st = gsa_init_inplace(&p->mot, &cfg, 0);
     if (st != GS_OK) { return st; }
     st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
     if (st != GS_OK) { return st; }
@@ -89,10 +89,10 @@ static void pa_fail_seed(gs_asym_planner_t *p, int32_t why)
 
 gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req)
 {
-    gs_asym_planner_t t;
+    gs_plan_asym_req_t rq;
     gs_real_t qi[4], qf[4], d01, d12, d02, b[3], ax[3];
     gs_status_t st;
-    int32_t i, lo, hi;
+    int32_t i, lo, hi, isym;
     if (p == 0 || req == 0) { return GS_ERR_NULL; }
     st = gsi_check_principal(req->J);
     if (st != GS_OK) { return st; }
@@ -102,10 +102,8 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     if (st != GS_OK) { return st; }
     if (!(req->T > GS_R(0.0))) { return GS_ERR_TIME; }
     if (!(req->w_max > GS_R(0.0)) || req->w_max > GS_RATE_MAX) { return GS_ERR_RANGE; }
-    memset(&t, 0, sizeof t);
-    t.req = *req;
-    gs_copy(qi, t.req.q_i, 4u);
-    gs_copy(qf, t.req.q_f, 4u);
+    b[0] = GS_R(1.0); b[1] = b[2] = GS_R(0.0);
+    ax[0] = GS_R(1.0); ax[1] = ax[2] = GS_R(0.0);
     if (req->cone.kind != GS_CONE_NONE) {
         if (req->cone.kind != GS_CONE_KEEP_OUT && req->cone.kind != GS_CONE_KEEP_IN) { return GS_ERR_RANGE; }
         st = pa_unit3(req->cone.boresight_B, b);
@@ -113,63 +111,93 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
         if (st != GS_OK) { return st; }
         if (!gs_isfinite(req->cone.half_angle)) { return GS_ERR_NONFINITE; }
         if (!(req->cone.half_angle > GS_R(0.0) && req->cone.half_angle < GS_PI)) { return GS_ERR_RANGE; }
-        gs_copy(b, t.req.cone.boresight_B, 3u);
-        gs_copy(ax, t.req.cone.axis_R, 3u);
+    }
+    /* validated: from here on *p is written in place (no instance-sized copy on the stack);
+     * the request is copied first, so that it may lie inside *p */
+    rq = *req;
+    memset(p, 0, sizeof *p);
+    p->req = rq;
+    gs_copy(qi, p->req.q_i, 4u);
+    gs_copy(qf, p->req.q_f, 4u);
+    if (rq.cone.kind != GS_CONE_NONE) {
+        gs_copy(b, p->req.cone.boresight_B, 3u);
+        gs_copy(ax, p->req.cone.axis_R, 3u);
     }
     /* axisymmetrise: the two nearest inertias get their mean; the third is the symmetry axis */
-    d01 = gs_fabs(req->J[0] - req->J[1]); d12 = gs_fabs(req->J[1] - req->J[2]); d02 = gs_fabs(req->J[0] - req->J[2]);
-    if (d12 <= d01 && d12 <= d02) { t.isym = 0; lo = 1; hi = 2; }
-    else if (d02 <= d01) { t.isym = 1; lo = 0; hi = 2; }
-    else { t.isym = 2; lo = 0; hi = 1; }
-    for (i = 0; i < 3; ++i) { t.J_axi[i] = req->J[i]; }
-    t.J_axi[lo] = t.J_axi[hi] = GS_R(0.5) * (req->J[lo] + req->J[hi]);
+    d01 = gs_fabs(rq.J[0] - rq.J[1]); d12 = gs_fabs(rq.J[1] - rq.J[2]); d02 = gs_fabs(rq.J[0] - rq.J[2]);
+    if (d12 <= d01 && d12 <= d02) { isym = 0; lo = 1; hi = 2; }
+    else if (d02 <= d01) { isym = 1; lo = 0; hi = 2; }
+    else { isym = 2; lo = 0; hi = 1; }
+    p->isym = isym;
+    for (i = 0; i < 3; ++i) { p->J_axi[i] = p->req.J[i]; }
+    p->J_axi[lo] = p->J_axi[hi] = GS_R(0.5) * (p->req.J[lo] + p->req.J[hi]);
     gsq_conj(qi, qi);
-    gsq_mul(qi, qf, t.q_mpf);
-    t.started = 1;
-    t.status = (int32_t)GS_PENDING;
-    t.stage = GS_PLAN_ASYM_STAGE_SEED;
-    t.last_error = (int32_t)GS_ERR_NO_CONVERGENCE;
-    t.margin = GS_R(0.0);
-    *p = t;
+    gsq_mul(qi, qf, p->q_mpf);
+    p->status = (int32_t)GS_PENDING;
+    p->stage = GS_PLAN_ASYM_STAGE_SEED;
+    p->last_error = (int32_t)GS_ERR_NO_CONVERGENCE;
+    p->margin = GS_R(0.0);
+    p->started = 1;
     return GS_OK;
 }
 
-/* One gs_plan_natural call for seed p->n_seeds of the axisymmetrised body. */
-static void pa_seed(gs_asym_planner_t *p)
+/* Seed p->n_seeds of the axisymmetrised body by the resumable planner p->seed_pl: the
+ * first call begins it (the request below), later calls resume it with `budget` units.
+ * Returns the units spent (the begin counts GS_PLAN_ASYM_SEED_UNITS). */
+static uint32_t pa_seed(gs_asym_planner_t *p, uint32_t budget)
 {
     gs_plan_natural_req_t nr;
     gs_plan_natural_out_t no;
-    gs_real_t qe[4], qc[4];
+    gs_plan_progress_t pr;
     gs_status_t st;
+    uint32_t before, spent, used = GS_PLAN_ASYM_SEED_UNITS;
     int32_t k, o1 = (p->isym + 1) % 3, o2 = (p->isym + 2) % 3;
-    memset(&nr, 0, sizeof nr);
-    nr.J1 = p->J_axi[p->isym];
-    nr.Js = p->J_axi[o1];
-    pa_frame_quat(p->isym, qe);
-    gsq_conj(qe, qc);
-    /* plan from identity to q_mpf in the natural frame: q_n(0) = qe*, q_n(T) = q_mpf qe* */
-    gs_copy(qc, nr.q_i, 4u);
-    gsq_mul(p->q_mpf, qc, nr.q_f);
-    nr.T = p->req.T;
-    nr.w_max = p->req.w_max;
-    if (p->n_seeds > 0u) {
-        nr.w_max = gsv_norm(p->seeds[0]) * GS_R(0.999);
+    if (p->seed_begun == 0) {
+        gs_real_t qe[4], qc[4];
+        memset(&nr, 0, sizeof nr);
+        nr.J1 = p->J_axi[p->isym];
+        nr.Js = p->J_axi[o1];
+        pa_frame_quat(p->isym, qe);
+        gsq_conj(qe, qc);
+        /* plan from identity to q_mpf in the natural frame: q_n(0) = qe*, q_n(T) = q_mpf qe* */
+        gs_copy(qc, nr.q_i, 4u);
+        gsq_mul(p->q_mpf, qc, nr.q_f);
+        nr.T = p->req.T;
+        nr.w_max = p->req.w_max;
+        if (p->n_seeds > 0u) {
+            nr.w_max = gsv_norm(p->seeds[0]) * GS_R(0.999);
+        }
+        nr.cone.kind = GS_CONE_NONE;
+        if (nr.w_max > GS_R(0.0)) {
+            st = gs_planner_begin_natural(&p->seed_pl, &nr);
+        } else {
+            st = GS_ERR_RATE_LIMIT;
+        }
+        if (st == GS_OK) {
+            p->seed_begun = 1;
+            return GS_PLAN_ASYM_SEED_UNITS;
+        }
+    } else {
+        before = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK) ? pr.work_used : 0u;
+        st = gs_planner_resume(&p->seed_pl, budget);
+        spent = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK && pr.work_used >= before) ? pr.work_used - before : 1u;
+        if (spent == 0u) { spent = 1u; }
+        p->seed_work += spent;
+        if (st == GS_PENDING) { return spent; }
+        p->seed_begun = 0;
+        if (st == GS_OK) { st = gs_planner_result_natural(&p->seed_pl, &no); }
+        if (st == GS_OK) {
+            p->seeds[p->n_seeds][p->isym] = no.w0[0];
+            p->seeds[p->n_seeds][o1] = no.w0[1];
+            p->seeds[p->n_seeds][o2] = no.w0[2];
+            p->n_seeds++;
+        }
+        used = spent;
     }
-    nr.cone.kind = GS_CONE_NONE;
-    st = gs_plan_natural(&nr, &no);
-    if (st == GS_OK) {
-        gs_real_t wn[3];
-        wn[0] = no.w0[0]; wn[1] = no.w0[1]; wn[2] = no.w0[2];
-        p->seeds[p->n_seeds][p->isym] = wn[0];
-        p->seeds[p->n_seeds][o1] = wn[1];
-        p->seeds[p->n_seeds][o2] = wn[2];
-        p->n_seeds++;
-    } else if (p->n_seeds == 0u) {
-        p->last_error = (int32_t)st;
-    }
+    if (st != GS_OK && p->n_seeds == 0u) { p->last_error = (int32_t)st; }
     k = (int32_t)p->n_seeds;
-    if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS || nr.w_max <= GS_R(0.0)) {
-        if (p->n_seeds == 0u) { p->stage = GS_PLAN_ASYM_STAGE_DONE; return; }
+    if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS) {
+        if (p->n_seeds == 0u) { p->stage = GS_PLAN_ASYM_STAGE_DONE; return used; }
         p->seed = 0u;
         p->s = GS_R(0.0); p->ds = GS_R(1.0); p->s_t = GS_R(1.0);
         gs_copy(p->seeds[0], p->x, 3u);
@@ -177,6 +205,7 @@ static void pa_seed(gs_asym_planner_t *p)
         p->fd_k = 0u;
         p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
     }
+    return used;
 }
 
 /* Finite-difference column fd_k (0: the base residual) at s_t. */
@@ -290,7 +319,7 @@ static void pa_check(gs_asym_planner_t *p)
         for (i = 0; i < 3; ++i) { cfg.J[i] = p->req.J[i]; cfg.w0[i] = p->x[i]; }
         gs_copy(p->req.q_i, cfg.q_i, 4u);
         p->evaluations++;
-        st = gsa_init_opt(&p->mot, &cfg, 0);
+        st = gsa_init_inplace(&p->mot, &cfg, 0);
         if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
         p->check_k = 1u;
         if (p->req.cone.kind == GS_CONE_NONE) { p->check_k = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
@@ -364,8 +393,12 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
             return GS_ERR_WORK_CAP;
         }
         cost = 1u;
+        if (p->stage == GS_PLAN_ASYM_STAGE_SEED) {
+            /* the seed planner's units do not count against GS_PLAN_ASYM_CAP (it has its own) */
+            spent += pa_seed(p, budget - spent);
+            continue;
+        }
         switch (p->stage) {
-        case GS_PLAN_ASYM_STAGE_SEED: pa_seed(p); cost = GS_PLAN_ASYM_SEED_UNITS; break;
         case GS_PLAN_ASYM_STAGE_JACOBIAN: pa_jacobian(p); break;
         case GS_PLAN_ASYM_STAGE_NEWTON: pa_newton(p); break;
         case GS_PLAN_ASYM_STAGE_CHECK: pa_check(p); break;
@@ -381,8 +414,8 @@ gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_pr
 {
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->started != 1) { return GS_ERR_NOT_INIT; }
-    out->work_used = p->work_used;
-    out->work_cap = GS_PLAN_ASYM_CAP;
+    out->work_used = p->work_used + p->seed_work;
+    out->work_cap = GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
     out->stage = p->stage;
     out->roots = p->roots;
     return GS_OK;
@@ -404,7 +437,7 @@ gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out)
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
     st = gs_asym_planner_begin(&p, req);
     if (st != GS_OK) { return st; }
-    st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX);
+    st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_WORK_MAX);
     if (st == GS_PENDING) { st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_STEP_UNITS_MAX); }
     if (st != GS_OK) { return (st == GS_PENDING) ? GS_ERR_WORK_CAP : st; }
     return gs_asym_planner_result(&p, out);
