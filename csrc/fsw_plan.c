@@ -303,7 +303,7 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
     } else if (a->kind == GS_ASYM_KIND_AXISYM) {
         amp[a->n_axis[1]] = a->nat.sigma1; amp[a->n_axis[2]] = a->nat.sigma1;
     }
-    *ok = within_limits(&fsw->cfg, po.w0, amp, fsw->T_a);
+    *ok = within_limits(&fsw->cfg, fsw->hold.a, po.w0, amp, fsw->T_a);
     *miss = po.angle_error;
     return GS_OK;
 }

@@ -75,6 +75,7 @@ def test_axisymmetric_body_keeps_the_axisymmetric_planner(b):
         f.command("natural", QF, 120.0, plan_reserve=5.0)
         st, o = f.step(0, Q0, (0.0, 0.0, 0.0))
         st, o = f.step(100, Q0, (0.0, 0.0, 0.0))
+        st, o = f.step(200, Q0, (0.0, 0.0, 0.0))   # the planner's begin is a sub-step of its own
         assert st == 0 and o.phase == PLAN
         assert o.plan_cap == (_caps(b) if asym else int(lib.GS_PLAN_CAP_NATURAL)), (dj, asym)
 
