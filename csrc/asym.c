@@ -405,13 +405,20 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
     st = gsq_check_unit(cfg->q_i, t.cfg.q_i);
     if (st != GS_OK) { return st; }
     {
-        gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0);
+        /* |J w| scaled by its largest component: the squares underflow for tiny momenta
+         * (h = 0 or 6 % low in float for |J w| ~ 1e-23) */
+        gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0), hw[3], hm = GS_R(0.0);
         for (i = 0; i < 3; ++i) {
-            gs_real_t hw = cfg->J[i] * cfg->w0[i];
-            h2 += hw * hw;
-            e2 += hw * cfg->w0[i];
+            hw[i] = cfg->J[i] * cfg->w0[i];
+            hm = gs_max(hm, gs_fabs(hw[i]));
+            e2 += hw[i] * cfg->w0[i];
         }
-        t.h = gs_sqrt(h2);
+        if (hm > GS_R(0.0) && gs_isfinite(hm)) {
+            for (i = 0; i < 3; ++i) { h2 += (hw[i] / hm) * (hw[i] / hm); }
+            t.h = hm * gs_sqrt(h2);
+        } else {
+            t.h = hm;
+        }
         t.energy = GS_R(0.5) * e2;
     }
     if (!gs_isfinite(t.h) || !gs_isfinite(t.energy)) { return GS_ERR_NONFINITE; }
@@ -435,6 +442,7 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
         if (st != GS_OK) { return st; }
     } else {
         t.kind = GS_ASYM_KIND_ASYM;
+        if (!(t.h >= GS_ASYM_H_MIN)) { return GS_ERR_RANGE; } /* energy terms would underflow */
         st = gsa_init_asym(&t, cfg->J, cfg->w0, iA, iB, iC, fourier);
         if (st != GS_OK) { return st; }
     }

@@ -26,8 +26,9 @@ static int ell_arg_ok(gs_real_t x)
     return x >= GS_R(0.0) && x <= GS_ELL_ARG_MAX;
 }
 
-gs_status_t gs_ell_agm(gs_real_t a, gs_real_t b, gs_real_t *out)
+gs_status_t gs_ell_agm(gs_real_t a_in, gs_real_t b_in, gs_real_t *out)
 {
+    gs_real_t a = a_in, b = b_in; /* working copies (MISRA 17.8) */
     int32_t i;
     gs_real_t c;
     if (out == 0) { return GS_ERR_NULL; }
@@ -36,11 +37,12 @@ gs_status_t gs_ell_agm(gs_real_t a, gs_real_t b, gs_real_t *out)
     if (a == GS_R(0.0) || b == GS_R(0.0)) { *out = GS_R(0.0); return GS_OK; }
     for (i = 0; i < GS_ELL_LANDEN_MAX; ++i) {
         c = GS_R(0.5) * (a + b);
-        if (gs_fabs(a - b) <= GS_ELL_AGM_TOL * gs_max(a, b)) {
+        /* (or the means are adjacent numbers, as among subnormals: no step can move them) */
+        if (gs_fabs(a - b) <= GS_ELL_AGM_TOL * gs_max(a, b) || c == a || c == b) {
             *out = c;
             return GS_OK;
         }
-        b = gs_sqrt(a * b);
+        b = gs_sqrt(a) * gs_sqrt(b); /* not sqrt(a b): the product underflows for subnormal a, b */
         a = c;
     }
     return GS_ERR_NO_CONVERGENCE;
@@ -158,6 +160,8 @@ gs_status_t gs_ell_jacobi_reduced(const gs_ell_jacobi_t *jc, gs_real_t r, gs_rea
         if (gs_fabs(r) > GS_R(40.0)) { return GS_ERR_RANGE; }
     } else if (gs_fabs(r) > GS_R(1.0625) * jc->K) {
         return GS_ERR_RANGE;
+    } else {
+        /* inside the reduced range */
     }
     ell_jacobi_core(jc, r, o, 0);
     if (!gs_all_finite(o, 3u)) { return GS_ERR_NONFINITE; }
@@ -222,8 +226,9 @@ static gs_status_t carlson_xyz_check(gs_real_t x, gs_real_t y, gs_real_t z)
     return GS_OK;
 }
 
-gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
+gs_status_t gs_ell_rf(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t *out)
 {
+    gs_real_t x = x_in, y = y_in, z = z_in; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, X, Y, Z, e2, e3, r;
     int32_t n;
     gs_status_t st;
@@ -254,8 +259,9 @@ gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
 }
 
 /* RC(x, y) for validated x >= 0, y > 0 (duplication). */
-static gs_status_t carlson_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
+static gs_status_t carlson_rc(gs_real_t x_in, gs_real_t y_in, gs_real_t *out)
 {
+    gs_real_t x = x_in, y = y_in; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, s, y0;
     int32_t n;
     a0 = (x + GS_R(2.0) * y) / GS_R(3.0);
@@ -291,8 +297,9 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
     return GS_OK;
 }
 
-gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
+gs_status_t gs_ell_rd(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t *out)
 {
+    gs_real_t x = x_in, y = y_in, z = z_in; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, sum, X, Y, Z, xy, z2, e2, e3, e4, e5, r;
     int32_t n;
     if (out == 0) { return GS_ERR_NULL; }
@@ -339,9 +346,10 @@ static gs_status_t carlson_rc1(gs_real_t e, gs_real_t *out)
     return carlson_rc(GS_R(1.0), GS_R(1.0) + e, out);
 }
 
-gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
+gs_status_t gs_ell_rj_delta(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t p_in, gs_real_t delta,
                             gs_real_t *out)
 {
+    gs_real_t x = x_in, y = y_in, z = z_in, p = p_in; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, sp, d, e, rc, sum, X, Y, Z, P, p2, e2, e3, e4, e5, r;
     int32_t n;
     gs_status_t st;

@@ -11,15 +11,15 @@ void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_
 {
     uint32_t i;
     dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);
-    if (gs_lt(GS_R(0.0), cfg->k_desat)) {
+    if (gs_lt(GS_R(0.0), cfg->k_desat) != 0) {
         gs_real_t ud[3], b2 = gsv_dot(b_B, b_B);
         for (i = 0u; i < 3u; ++i) { ud[i] = -cfg->k_desat * (h_w[i] - cfg->h_wd[i]); }
-        if (gs_lt(GS_FSW_B2_MIN, b2)) {
+        if (gs_lt(GS_FSW_B2_MIN, b2) != 0) {
             const gs_real_t inv_b2 = GS_R(1.0) / b2;   /* one division (software on Cortex-M3) */
             gsv_cross(b_B, ud, dip);
             for (i = 0u; i < 3u; ++i) { dip[i] *= inv_b2; }
         }
-        if (gs_all_finite(dip, 3u)) {
+        if (gs_all_finite(dip, 3u) != 0) {
             for (i = 0u; i < 3u; ++i) { dip[i] = gs_clamp_finite(dip[i], -cfg->dipole_max, cfg->dipole_max); }
         } else {
             dip[0] = GS_R(0.0); dip[1] = GS_R(0.0); dip[2] = GS_R(0.0);

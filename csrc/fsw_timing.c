@@ -12,7 +12,10 @@ static int32_t timing_check(const gs_fsw_cfg_t *cfg, uint32_t d, uint32_t *n)
     const gs_real_t dt = (gs_real_t)d * GS_R(0.001);
     if (dt < GS_R(0.5) * cfg->dt) { return -1; }
     if (dt > ((gs_real_t)cfg->max_missed + GS_R(1.5)) * cfg->dt) { return -2; }
-    *n = (uint32_t)(dt / cfg->dt + GS_R(0.5));
+    {
+        const gs_real_t nr = dt / cfg->dt + GS_R(0.5);   /* in [0, max_missed + 2]: checked above */
+        *n = (uint32_t)nr;
+    }
     return (*n != 1u || gs_fabs(dt - cfg->dt) > GS_R(1.0e-3) * cfg->dt) ? 1 : 0;
 }
 

@@ -166,6 +166,8 @@ static void pa_seed(gs_asym_planner_t *p)
         p->n_seeds++;
     } else if (p->n_seeds == 0u) {
         p->last_error = (int32_t)st;
+    } else {
+        /* a later seed failed: the first one's status stands */
     }
     k = (int32_t)p->n_seeds;
     if (st != GS_OK || k >= (int32_t)GS_PLAN_ASYM_SEEDS || nr.w_max <= GS_R(0.0)) {
@@ -300,7 +302,7 @@ static void pa_check(gs_asym_planner_t *p)
         end = p->check_k + GS_PLAN_ASYM_CHUNK;
         if (end > GS_PLAN_ASYM_CHECK_POINTS + 1u) { end = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
         for (k = p->check_k; k < end; ++k) {
-            gs_real_t t = p->req.T * (gs_real_t)(k - 1u) / (gs_real_t)(GS_PLAN_ASYM_CHECK_POINTS - 1u);
+            gs_real_t t = p->req.T * ((gs_real_t)k - GS_R(1.0)) / ((gs_real_t)GS_PLAN_ASYM_CHECK_POINTS - GS_R(1.0)); /* k >= 1 */
             st = gs_asym_eval(&p->mot, t, q, 0);
             if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
             gsq_rotate(q, p->req.cone.boresight_B, d);
@@ -351,8 +353,8 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
     if (budget == 0u) { return GS_ERR_RANGE; }
     while (spent < budget) {
         if (p->stage == GS_PLAN_ASYM_STAGE_DONE) {
-            p->status = p->have_best ? (int32_t)GS_OK : p->last_error;
-            if (p->have_best) {
+            p->status = (p->have_best != 0) ? (int32_t)GS_OK : p->last_error;
+            if (p->have_best != 0) {
                 p->best.roots_found = p->roots;
                 p->best.iterations = p->iterations;
                 p->best.evaluations = p->evaluations;

@@ -44,7 +44,7 @@ static void track_integral(const gs_track_t *tr, const gs_real_t sq[3], const gs
         zmax = cfg->i_max / (cfg->k_i * cfg->J[i]);
         if (coasting == 0 && gs_lt(angle_err, cfg->i_zone)) {
             zn = z[i] + (sq[i] + c * we[i]) * dt;
-            if ((tr->limited_prev & (int32_t)(1u << i)) == 0 || gs_fabs(zn) < gs_fabs(z[i])) {
+            if ((((uint32_t)tr->limited_prev >> i) & 1u) == 0u || gs_fabs(zn) < gs_fabs(z[i])) {
                 z[i] = gs_clamp_finite(zn, -zmax, zmax);
             }
         }

@@ -21,11 +21,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, SOFT
+from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ("float", "soft", "double")
-HARNESSES = ("status", "gsmath", "quat", "coning", "natural", "spin", "plan", "planner", "track", "fsw")
+HARNESSES = ("status", "gsmath", "quat", "coning", "natural", "spin", "plan", "planner", "track", "fsw",
+             "elliptic", "asym", "plan_asym", "se2", "build_info")
 SMOKE_SECONDS = int(os.environ.get("FUZZ_SMOKE_SECONDS", "1"))
 ENV = dict(os.environ, UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1",
            ASAN_OPTIONS="abort_on_error=1:detect_leaks=0")
@@ -131,3 +132,62 @@ def test_fx_qmul_saturated_inputs_defined() -> None:
                          x[0] * y[2] - x[1] * y[3] + x[2] * y[0] + x[3] * y[1],
                          x[0] * y[3] + x[1] * y[2] - x[2] * y[1] + x[3] * y[0]])
         assert np.max(np.abs(np.array([o[i] for i in range(4)]) - want)) <= 6e-8
+
+
+# ---- findings of the harnesses elliptic, asym (issue 10, gate) -------------------------------
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_agm_of_subnormal_arguments_between_them(name: str) -> None:
+    """Finding (fuzz_elliptic, float): gs_ell_agm(2^-149, 1.3125 2^-144) returned GS_OK with 0
+    (sqrt(a b) of the product underflowed), outside [min(a, b), max(a, b)]; the geometric mean
+    is now sqrt(a) sqrt(b). The mean of any positive pair lies between them."""
+    b = BUILDS[name]
+    ffi, lib = b.ffi, b.lib
+    real = "double" if name == "double" else "float"
+    dt = np.float64 if name == "double" else np.float32
+    o = ffi.new(f"{real} *")
+    tiny = 4.9406564584124654e-324 if name == "double" else 2.0 ** -149
+    for a, c in ((2.0 ** -149, 1.3125 * 2.0 ** -144), (tiny, 32 * tiny), (tiny, 1.0), (1e-30, 1e-20), (1.0, 2.0)):
+        assert lib.gs_ell_agm(a, c, o) == lib.GS_OK
+        lo, hi = float(dt(min(a, c))), float(dt(max(a, c)))
+        assert lo <= o[0] <= hi, (a, c, o[0])
+        assert o[0] > 0.0
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_asym_momentum_of_tiny_rates(name: str) -> None:
+    """Finding (fuzz_asym): h = |J w| was the root of a sum of squares that underflowed for
+    tiny momenta (float: h 6 % low at |J w| ~ 4e-23, h = 0 on the soft build at 1.2e-24);
+    now scaled by the largest component. Pure spin: h = J w to rounding."""
+    b = BUILDS[name]
+    dt = np.float64 if name == "double" else np.float32
+    for w in (2.0 ** -75, 1e-30, 3e-40 if name == "double" else 3e-39):
+        r = b.asym([0.15, 0.16, 0.2], [w, 0.0, 0.0])
+        assert r.family == "spin"
+        assert float(r.inst.h) == pytest.approx(float(dt(0.15)) * float(dt(w)), rel=1e-6)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_asym_elliptic_form_refuses_underflowing_momentum(name: str) -> None:
+    """Finding (fuzz_asym, float and soft): three distinct inertias with |w0_i| = 7e-21 rad/s
+    gave GS_OK samples with |q| = 0.9994 (the energy terms J_i (J_i - J_j) w_i^2 underflow).
+    Below GS_ASYM_H_MIN (float 1e-12, double 1e-139 N m s) the elliptic closed form is now
+    GS_ERR_RANGE; just above it the samples are unit quaternions and conserve |J w|."""
+    b = BUILDS[name]
+    J = [0.1379, 0.1637, 0.1953]
+    q0 = [0.5, 0.5, 0.5, 0.5]
+    w_bad = 2.0 ** -67
+    h_min = 1e-139 if name == "double" else 1e-12
+    if name == "double":
+        w_bad = 1e-141
+    with pytest.raises(GeoslewError) as e:
+        b.asym(J, [w_bad, w_bad, w_bad], q0)
+    assert e.value.name == "GS_ERR_RANGE"
+    w_ok = 4.0 * h_min / 0.1637
+    r = b.asym(J, [w_ok, w_ok, w_ok], q0)
+    assert r.family == "asym"
+    for t in np.linspace(0.0, min(r.t_max, 1e3 / w_ok), 7):
+        q, wt = r.eval(float(t))
+        assert abs(np.linalg.norm(q.astype(np.float64)) - 1.0) < 1e-5
+        h = np.linalg.norm(np.array(J) * wt.astype(np.float64))
+        assert h == pytest.approx(float(r.inst.h), rel=1e-4)

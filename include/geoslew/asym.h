@@ -37,6 +37,18 @@
 #define GS_ASYM_AXI_TOL 1.2e-7f
 #endif
 
+/** Smallest angular momentum |J w0| [N m s] of the elliptic closed form (three distinct
+ *  inertias; GS_ERR_RANGE below): its energy terms J_i (J_i - J_j) w_i^2 are of size
+ *  h^2 GS_ASYM_AXI_TOL at least, and stay normal numbers with a full mantissa of headroom
+ *  only above sqrt(min normal / (eps GS_ASYM_AXI_TOL)) (float 9e-13, double 3e-140). Below
+ *  it they underflowed: GS_OK samples with |q| = 0.9994 at |w0_i| = 7e-21 rad/s (issue 10
+ *  fuzzing). Pure spins and axisymmetric bodies have no such floor. */
+#ifdef GS_REAL_DOUBLE
+#define GS_ASYM_H_MIN 1.0e-139
+#else
+#define GS_ASYM_H_MIN 1.0e-12f
+#endif
+
 /** Fourier path for the precession integral P(r) = sum_k b_k sin(k pi r/K) (docs/derivations.md §9,
  *  "Fourier alternative"): b_k from a 16-point sine transform of P at init; used when
  *  |kappa| times the two last coefficients stays below max(GS_ASYM_FOURIER_TOL [rad],
@@ -104,7 +116,8 @@ typedef struct {
  * @param cfg  inertias, w(0), q(0)
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA (non-positive or violating
  *         the triangle inequality); GS_ERR_RANGE (|w0_i| > GS_RATE_MAX, or the exact
- *         separatrix m' = 0 that is not a pure spin); GS_ERR_NOT_UNIT (q_i).
+ *         separatrix m' = 0 that is not a pure spin, or three distinct inertias with
+ *         |J w0| below GS_ASYM_H_MIN); GS_ERR_NOT_UNIT (q_i).
  */
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
 
