@@ -82,7 +82,7 @@ gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc)
         b2 = a * b;
         a = c;
     }
-    return GS_ERR_RANGE; /* m' below about 1e-300: not reached for normal numbers */
+    return GS_ERR_RANGE; /* not reached: the smallest m' converges within the cap */ /* GCOVR_EXCL_LINE COV-3 */
 }
 
 gs_status_t gs_ell_kc(gs_real_t mc, gs_real_t *out)

@@ -80,7 +80,8 @@ typedef struct {
  * @param a, b  finite, a >= 0, b >= 0, max(a, b) <= GS_ELL_ARG_MAX
  * @param out   the mean (0 when a or b is 0)
  * @return GS_OK, GS_ERR_NULL, GS_ERR_NONFINITE, GS_ERR_RANGE (negative or too large),
- *         GS_ERR_NO_CONVERGENCE (cap GS_ELL_LANDEN_MAX, only for ratios b/a below 1e-300).
+ *         GS_ERR_NO_CONVERGENCE (cap GS_ELL_LANDEN_MAX: double only, for ratios b/a below
+ *         about 1e-200; every float ratio of the accepted range converges).
  */
 gs_status_t gs_ell_agm(gs_real_t a, gs_real_t b, gs_real_t *out);
 
