@@ -26,24 +26,24 @@ static int ell_arg_ok(gs_real_t x)
     return x >= GS_R(0.0) && x <= GS_ELL_ARG_MAX;
 }
 
-gs_status_t gs_ell_agm(gs_real_t a_in, gs_real_t b_in, gs_real_t *out)
+gs_status_t gs_ell_agm(gs_real_t a, gs_real_t b, gs_real_t *out)
 {
-    gs_real_t a = a_in, b = b_in; /* working copies (MISRA 17.8) */
+    gs_real_t aw = a, bw = b; /* working copies (MISRA 17.8) */
     int32_t i;
     gs_real_t c;
     if (out == 0) { return GS_ERR_NULL; }
-    if (!gs_isfinite(a) || !gs_isfinite(b)) { return GS_ERR_NONFINITE; }
-    if (!ell_arg_ok(a) || !ell_arg_ok(b)) { return GS_ERR_RANGE; }
-    if (a == GS_R(0.0) || b == GS_R(0.0)) { *out = GS_R(0.0); return GS_OK; }
+    if (!gs_isfinite(aw) || !gs_isfinite(bw)) { return GS_ERR_NONFINITE; }
+    if (!ell_arg_ok(aw) || !ell_arg_ok(bw)) { return GS_ERR_RANGE; }
+    if (aw == GS_R(0.0) || bw == GS_R(0.0)) { *out = GS_R(0.0); return GS_OK; }
     for (i = 0; i < GS_ELL_LANDEN_MAX; ++i) {
-        c = GS_R(0.5) * (a + b);
+        c = GS_R(0.5) * (aw + bw);
         /* (or the means are adjacent numbers, as among subnormals: no step can move them) */
-        if (gs_fabs(a - b) <= GS_ELL_AGM_TOL * gs_max(a, b) || c == a || c == b) {
+        if (gs_fabs(aw - bw) <= GS_ELL_AGM_TOL * gs_max(aw, bw) || c == aw || c == bw) {
             *out = c;
             return GS_OK;
         }
-        b = gs_sqrt(a) * gs_sqrt(b); /* not sqrt(a b): the product underflows for subnormal a, b */
-        a = c;
+        bw = gs_sqrt(aw) * gs_sqrt(bw); /* not sqrt(a b): the product underflows for subnormal a, b */
+        aw = c;
     }
     return GS_ERR_NO_CONVERGENCE;
 }
@@ -226,25 +226,25 @@ static gs_status_t carlson_xyz_check(gs_real_t x, gs_real_t y, gs_real_t z)
     return GS_OK;
 }
 
-gs_status_t gs_ell_rf(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t *out)
+gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
 {
-    gs_real_t x = x_in, y = y_in, z = z_in; /* working copies (MISRA 17.8) */
+    gs_real_t xw = x, yw = y, zw = z; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, X, Y, Z, e2, e3, r;
     int32_t n;
     gs_status_t st;
     if (out == 0) { return GS_ERR_NULL; }
-    st = carlson_xyz_check(x, y, z);
+    st = carlson_xyz_check(xw, yw, zw);
     if (st != GS_OK) { return st; }
-    a0 = (x + y + z) / GS_R(3.0);
-    q = GS_ELL_QF_RF * max3(gs_fabs(a0 - x), gs_fabs(a0 - y), gs_fabs(a0 - z));
-    X = a0 - x; Y = a0 - y;
+    a0 = (xw + yw + zw) / GS_R(3.0);
+    q = GS_ELL_QF_RF * max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw));
+    X = a0 - xw; Y = a0 - yw;
     a = a0; f = GS_R(1.0);
     for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
-        sx = gs_sqrt(x); sy = gs_sqrt(y); sz = gs_sqrt(z);
+        sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw);
         lam = sx * sy + sx * sz + sy * sz;
-        x = GS_R(0.25) * (x + lam); y = GS_R(0.25) * (y + lam); z = GS_R(0.25) * (z + lam);
+        xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam); zw = GS_R(0.25) * (zw + lam);
         a = GS_R(0.25) * (a + lam);
         f *= GS_R(0.25);
     }
@@ -259,20 +259,20 @@ gs_status_t gs_ell_rf(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t 
 }
 
 /* RC(x, y) for validated x >= 0, y > 0 (duplication). */
-static gs_status_t carlson_rc(gs_real_t x_in, gs_real_t y_in, gs_real_t *out)
+static gs_status_t carlson_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
 {
-    gs_real_t x = x_in, y = y_in; /* working copies (MISRA 17.8) */
+    gs_real_t xw = x, yw = y; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, s, y0;
     int32_t n;
-    a0 = (x + GS_R(2.0) * y) / GS_R(3.0);
-    q = GS_ELL_QF_RC * gs_fabs(a0 - x);
-    y0 = y;
+    a0 = (xw + GS_R(2.0) * yw) / GS_R(3.0);
+    q = GS_ELL_QF_RC * gs_fabs(a0 - xw);
+    y0 = yw;
     a = a0; f = GS_R(1.0);
     for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
-        lam = GS_R(2.0) * gs_sqrt(x) * gs_sqrt(y) + y;
-        x = GS_R(0.25) * (x + lam); y = GS_R(0.25) * (y + lam);
+        lam = GS_R(2.0) * gs_sqrt(xw) * gs_sqrt(yw) + yw;
+        xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam);
         a = GS_R(0.25) * (a + lam);
         f *= GS_R(0.25);
     }
@@ -297,26 +297,26 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
     return GS_OK;
 }
 
-gs_status_t gs_ell_rd(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t *out)
+gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
 {
-    gs_real_t x = x_in, y = y_in, z = z_in; /* working copies (MISRA 17.8) */
+    gs_real_t xw = x, yw = y, zw = z; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, sum, X, Y, Z, xy, z2, e2, e3, e4, e5, r;
     int32_t n;
     if (out == 0) { return GS_ERR_NULL; }
-    if (!gs_isfinite(x) || !gs_isfinite(y) || !gs_isfinite(z)) { return GS_ERR_NONFINITE; }
-    if (!ell_arg_ok(x) || !ell_arg_ok(y) || !ell_arg_ok(z)) { return GS_ERR_RANGE; }
-    if (x + y < GS_ELL_ARG_MIN || z < GS_ELL_ARG_MIN) { return GS_ERR_RANGE; }
-    a0 = (x + y + GS_R(3.0) * z) / GS_R(5.0);
-    q = GS_ELL_QF_RJ * max3(gs_fabs(a0 - x), gs_fabs(a0 - y), gs_fabs(a0 - z));
-    X = a0 - x; Y = a0 - y;
+    if (!gs_isfinite(xw) || !gs_isfinite(yw) || !gs_isfinite(zw)) { return GS_ERR_NONFINITE; }
+    if (!ell_arg_ok(xw) || !ell_arg_ok(yw) || !ell_arg_ok(zw)) { return GS_ERR_RANGE; }
+    if (xw + yw < GS_ELL_ARG_MIN || zw < GS_ELL_ARG_MIN) { return GS_ERR_RANGE; }
+    a0 = (xw + yw + GS_R(3.0) * zw) / GS_R(5.0);
+    q = GS_ELL_QF_RJ * max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw));
+    X = a0 - xw; Y = a0 - yw;
     a = a0; f = GS_R(1.0); sum = GS_R(0.0);
     for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
-        sx = gs_sqrt(x); sy = gs_sqrt(y); sz = gs_sqrt(z);
+        sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw);
         lam = sx * sy + sx * sz + sy * sz;
-        sum += f / (sz * (z + lam));
-        x = GS_R(0.25) * (x + lam); y = GS_R(0.25) * (y + lam); z = GS_R(0.25) * (z + lam);
+        sum += f / (sz * (zw + lam));
+        xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam); zw = GS_R(0.25) * (zw + lam);
         a = GS_R(0.25) * (a + lam);
         f *= GS_R(0.25);
     }
@@ -346,34 +346,34 @@ static gs_status_t carlson_rc1(gs_real_t e, gs_real_t *out)
     return carlson_rc(GS_R(1.0), GS_R(1.0) + e, out);
 }
 
-gs_status_t gs_ell_rj_delta(gs_real_t x_in, gs_real_t y_in, gs_real_t z_in, gs_real_t p_in, gs_real_t delta,
+gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
                             gs_real_t *out)
 {
-    gs_real_t x = x_in, y = y_in, z = z_in, p = p_in; /* working copies (MISRA 17.8) */
+    gs_real_t xw = x, yw = y, zw = z, pw = p; /* working copies (MISRA 17.8) */
     gs_real_t a0, a, q, f, lam, sx, sy, sz, sp, d, e, rc, sum, X, Y, Z, P, p2, e2, e3, e4, e5, r;
     int32_t n;
     gs_status_t st;
     if (out == 0) { return GS_ERR_NULL; }
-    st = carlson_xyz_check(x, y, z);
+    st = carlson_xyz_check(xw, yw, zw);
     if (st != GS_OK) { return st; }
-    if (!gs_isfinite(p) || !gs_isfinite(delta)) { return GS_ERR_NONFINITE; }
-    if (p < GS_ELL_ARG_MIN || p > GS_ELL_ARG_MAX) { return GS_ERR_RANGE; }
-    a0 = (x + y + z + GS_R(2.0) * p) / GS_R(5.0);
-    q = GS_ELL_QF_RJ * gs_max(max3(gs_fabs(a0 - x), gs_fabs(a0 - y), gs_fabs(a0 - z)), gs_fabs(a0 - p));
-    X = a0 - x; Y = a0 - y; Z = a0 - z;
+    if (!gs_isfinite(pw) || !gs_isfinite(delta)) { return GS_ERR_NONFINITE; }
+    if (pw < GS_ELL_ARG_MIN || pw > GS_ELL_ARG_MAX) { return GS_ERR_RANGE; }
+    a0 = (xw + yw + zw + GS_R(2.0) * pw) / GS_R(5.0);
+    q = GS_ELL_QF_RJ * gs_max(max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw)), gs_fabs(a0 - pw));
+    X = a0 - xw; Y = a0 - yw; Z = a0 - zw;
     a = a0; f = GS_R(1.0); sum = GS_R(0.0);
     for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
-        sx = gs_sqrt(x); sy = gs_sqrt(y); sz = gs_sqrt(z); sp = gs_sqrt(p);
+        sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw); sp = gs_sqrt(pw);
         lam = sx * sy + sx * sz + sy * sz;
         d = (sp + sx) * (sp + sy) * (sp + sz);
         e = f * f * f * delta / (d * d);
         st = carlson_rc1(e, &rc);
         if (st != GS_OK) { return st; }
         sum += f * rc / d;
-        x = GS_R(0.25) * (x + lam); y = GS_R(0.25) * (y + lam); z = GS_R(0.25) * (z + lam);
-        p = GS_R(0.25) * (p + lam);
+        xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam); zw = GS_R(0.25) * (zw + lam);
+        pw = GS_R(0.25) * (pw + lam);
         a = GS_R(0.25) * (a + lam);
         f *= GS_R(0.25);
     }
