@@ -430,13 +430,18 @@ gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_
     /* world = R(-psi0) force frame */
     X = mo->cr * dx + mo->sr_ * dy;
     Y = -mo->sr_ * dx + mo->cr * dy;
-    out->X = mo->fx * X;
-    out->Y = mo->fx * mo->fy * Y;
-    out->theta = mo->fy * th;
-    out->v = mo->fx * v / mo->T;
-    out->omega = mo->fy * w / mo->T;
-    if (!gs_isfinite(out->X) || !gs_isfinite(out->Y) || !gs_isfinite(out->theta) || !gs_isfinite(out->v)
-        || !gs_isfinite(out->omega)) { return GS_ERR_NONFINITE; }
+    {
+        /* checked before it is written: *out untouched on error */
+        gs_se2_state_t o;
+        o.X = mo->fx * X;
+        o.Y = mo->fx * mo->fy * Y;
+        o.theta = mo->fy * th;
+        o.v = mo->fx * v / mo->T;
+        o.omega = mo->fy * w / mo->T;
+        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y) || !gs_isfinite(o.theta) || !gs_isfinite(o.v)
+            || !gs_isfinite(o.omega)) { return GS_ERR_NONFINITE; }
+        *out = o;
+    }
     return GS_OK;
 }
 
@@ -1327,14 +1332,19 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
     }
     gr = beta + GS_PI;
     gs_sincos(gr, &sgm, &cgm);
-    out->X = cgm * A - sgm * B;
-    out->Y = sgm * A + cgm * B;
-    out->theta = phi - phi0;
-    out->v = GS_R(1.0);
-    out->omega = om;
     (void)dn0;
-    if (!gs_isfinite(out->X) || !gs_isfinite(out->Y) || !gs_isfinite(out->theta) || !gs_isfinite(out->omega)) {
-        return GS_ERR_NONFINITE;
+    {
+        /* checked before it is written: *out untouched on error */
+        gs_se2_state_t o;
+        o.X = cgm * A - sgm * B;
+        o.Y = sgm * A + cgm * B;
+        o.theta = phi - phi0;
+        o.v = GS_R(1.0);
+        o.omega = om;
+        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y) || !gs_isfinite(o.theta) || !gs_isfinite(o.omega)) {
+            return GS_ERR_NONFINITE;
+        }
+        *out = o;
     }
     return GS_OK;
 }

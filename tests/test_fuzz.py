@@ -147,7 +147,10 @@ def test_agm_of_subnormal_arguments_between_them(name: str) -> None:
     dt = np.float64 if name == "double" else np.float32
     o = ffi.new(f"{real} *")
     tiny = 4.9406564584124654e-324 if name == "double" else 2.0 ** -149
-    for a, c in ((2.0 ** -149, 1.3125 * 2.0 ** -144), (tiny, 32 * tiny), (tiny, 1.0), (1e-30, 1e-20), (1.0, 2.0)):
+    pairs = [(2.0 ** -149, 1.3125 * 2.0 ** -144), (tiny, 32 * tiny), (1e-30, 1e-20), (1.0, 2.0)]
+    if name != "double":
+        pairs.append((tiny, 1.0))   # double: a ratio of 5e-324 is beyond the cap (GS_ERR_NO_CONVERGENCE, documented)
+    for a, c in pairs:
         assert lib.gs_ell_agm(a, c, o) == lib.GS_OK
         lo, hi = float(dt(min(a, c))), float(dt(max(a, c)))
         assert lo <= o[0] <= hi, (a, c, o[0])
@@ -191,3 +194,25 @@ def test_asym_elliptic_form_refuses_underflowing_momentum(name: str) -> None:
         assert abs(np.linalg.norm(q.astype(np.float64)) - 1.0) < 1e-5
         h = np.linalg.norm(np.array(J) * wt.astype(np.float64))
         assert h == pytest.approx(float(r.inst.h), rel=1e-4)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_se2_samples_untouched_when_not_finite(name: str) -> None:
+    """Finding (fuzz_se2, make test's smoke run): gs_se2_motion_eval wrote the state, then
+    returned GS_ERR_NONFINITE (H = M = c = 0.7071, T = 2^-133 s: the turn rate omega/T
+    overflows at tau = 0); gs_se2_unit_eval likewise. Both now check a local state before
+    writing it (regression input fuzz/corpus/se2/regress-eval-untouched-subnormal-T)."""
+    b = BUILDS[name]
+    ffi, lib = b.ffi, b.lib
+    h = float(np.float32(0.70710678))
+    T = 1e-310 if name == "double" else 2.0 ** -133
+    mo = ffi.new("gs_se2_motion_t *")
+    assert lib.gs_se2_motion_init(mo, h, h, h, T) == lib.GS_OK
+    st = ffi.new("gs_se2_state_t *")
+    st.X, st.Y, st.theta, st.v, st.omega = 1.0, 2.0, 3.0, 4.0, 5.0
+    assert lib.gs_se2_motion_eval(mo, 0.0, st) == lib.GS_ERR_NONFINITE
+    assert (st.X, st.Y, st.theta, st.v, st.omega) == (1.0, 2.0, 3.0, 4.0, 5.0)
+    # a normal duration samples the same motion finitely
+    assert lib.gs_se2_motion_init(mo, h, h, h, 1.0) == lib.GS_OK
+    assert lib.gs_se2_motion_eval(mo, 0.5, st) == lib.GS_OK
+    assert all(np.isfinite(v) for v in (st.X, st.Y, st.theta, st.v, st.omega))
