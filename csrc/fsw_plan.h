@@ -28,15 +28,14 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);
 
 /** For the natural and spin controllers, begin the planner on fsw->q_start (request arrival
- *  T_a; the asymmetric planner when fsw->plan_asym): a sub-step of its own after gsf_plan_start (the begin's validation and set-up cost
+ *  T_a; the asymmetric planner when fsw->plan_asym): a sub-step of its own after
+ *  gsf_plan_start (the begin's validation and set-up cost
  *  about a control step on Cortex-M3).
  *  @return GS_OK, or the planner's begin status (plan failed). */
 gs_status_t gsf_plan_begin(gs_fsw_t *fsw);
 
-/** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
- *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,
 /** Spend cfg.plan_budget work units on the plan begun by gsf_plan_start: the asymmetric
- *  planner (fsw->plan_asym) or the embedded gs_planner_t.
+ *  planner (fsw->plan_asym) or the embedded gs_planner_t (begun by gsf_plan_begin).
  *  @return as gs_planner_resume / gs_asym_planner_resume (GS_PENDING while unfinished). */
 gs_status_t gsf_plan_resume(gs_fsw_t *fsw);
 
