@@ -2,6 +2,7 @@
 #include "geoslew/build_info.h"
 
 #include "geoslew/asym.h"
+#include "geoslew/burn.h"
 #include "geoslew/coning.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
@@ -72,6 +73,7 @@ gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes)
         (uint32_t)sizeof(gs_plan_job_t),
         (uint32_t)sizeof(gs_plan_driver_t),
         (uint32_t)sizeof(gs_planner_t),
+        (uint32_t)sizeof(gs_burn_t),
     };
     if (bytes == NULL) {
         return GS_ERR_NULL;

@@ -3,6 +3,7 @@
 #include "geoslew/fsw.h"
 
 #include "fsw_desat.h"
+#include "fsw_optimal.h"
 #include "fsw_plan.h"
 #include "fsw_timing.h"
 #include "geoslew/quat.h"
@@ -158,6 +159,10 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     }
     if (cmd->end != (int32_t)GS_FSW_END_REST && cmd->end != (int32_t)GS_FSW_END_SPIN) { return GS_ERR_CONFIG; }
     if (cmd->target != (int32_t)GS_FSW_TARGET_ATTITUDE && cmd->target != (int32_t)GS_FSW_TARGET_AXIS) {
+        return GS_ERR_CONFIG;
+    }
+    if (cmd->execution != (int32_t)GS_FSW_EXEC_TAU &&
+        (cmd->execution != (int32_t)GS_FSW_EXEC_OPTIMAL || cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL)) {
         return GS_ERR_CONFIG;
     }
     if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
@@ -381,8 +386,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3];
+    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_real_t t_man = GS_R(0.0), t_late;
+    int32_t coast_ok = 1;
     gs_status_t st;
     uint32_t i;
 
@@ -411,8 +417,12 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN || fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
         const int32_t track = (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? 1 : 0;
         /* motion time >= 0: the PLAN -> TRACK change is taken up to dt/4 early */
-        st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold, track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man,
-                        q_d, w_d);
+        if (track && gsf_opt_active(fsw)) {   /* burns, coast, burns (fsw_optimal.h) */
+            st = gsf_opt_reference(fsw, gs_max(t_man - fsw->t_ref, GS_R(0.0)), q_d, w_d, u_ff, &coast_ok);
+        } else {
+            st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold, track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man,
+                            q_d, w_d);
+        }
         if (st != GS_OK) {
             fsw->plan_status = (int32_t)st;
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
@@ -436,8 +446,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
      * re-validating (track_internal.h) */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
-    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                                fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, &to);
+    if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) { u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0); }
+    st = gst_track_step_ff(&fsw->track, q_rel, in->w, q_d, w_dt, u_ff, dt,
+                           (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && coast_ok) ? 1 : 0, &to);
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {

@@ -1,6 +1,7 @@
 /* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
 #include "fsw_plan.h"
 
+#include "fsw_optimal.h"
 #include "geoslew/natural.h"
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
@@ -163,7 +164,7 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
     fsw->t_ref = cmd->plan_reserve;
-    fsw->T_a = cmd->T - fsw->cfg.tau - fsw->t_ref;
+    fsw->T_a = cmd->T - (gsf_opt_active(fsw) ? GS_R(0.0) : fsw->cfg.tau) - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
     st = gs_coning_setup(&fsw->hold);
     if (st == GS_OK && !(fsw->t_ref <= fsw->hold.t_max)) { st = GS_ERR_TIME; }
@@ -240,6 +241,7 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
         st = purespin_ref(fsw, fsw->q_start, &ok);
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+        if (st == GS_OK && gsf_opt_active(fsw)) { st = gsf_opt_setup(fsw, &ok); }
     } else {
         st = finish_spin(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     }

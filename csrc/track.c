@@ -231,6 +231,14 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
                                    const gs_real_t q_d[4], const gs_real_t w_d[3], gs_real_t dt,
                                    int32_t coast_allowed, gs_track_out_t *out)
 {
+    const gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    return gst_track_step_ff(tr, q, w, q_d, w_d, zero, dt, coast_allowed, out);
+}
+
+gs_status_t gst_track_step_ff(gs_track_t *tr, const gs_real_t q[4], const gs_real_t w[3],
+                              const gs_real_t q_d[4], const gs_real_t w_d[3], const gs_real_t u_ff[3],
+                              gs_real_t dt, int32_t coast_allowed, gs_track_out_t *out)
+{
     gs_track_out_t o;
     gs_real_t zero[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_real_t sq[3], we[3], z[3];
@@ -249,7 +257,7 @@ gs_status_t gst_track_step_trusted(gs_track_t *tr, const gs_real_t q[4], const g
         /* torque on and staying on */
     }
     track_integral(tr, sq, we, o.angle_err, coasting, dt, z, o.u_int);
-    for (i = 0u; i < 3u; ++i) { o.u_pd[i] += o.u_int[i]; }
+    for (i = 0u; i < 3u; ++i) { o.u_pd[i] += o.u_int[i] + u_ff[i]; }
     track_limit(&tr->cfg, coasting != 0 ? zero : o.u_pd, tr->u_prev, dt, o.u, &o.limited);
     /* output check: u_pd (with the bounded integral torque) also while coasting (review
      * finding: u_pd = -Inf), and u (finite for an instance changed only by init, reset and

@@ -28,7 +28,8 @@ ROOT = Path(__file__).resolve().parent.parent
 COVERAGE = os.environ.get("GEOSLEW_COVERAGE") == "1"
 OPT_FLAGS = ["-O0", "--coverage"] if COVERAGE else ["-O2"]
 HEADERS = ["build_info.h", "types.h", "quat.h", "coning.h", "natural.h", "spin.h", "plan.h", "track.h", "fsw.h",
-           "elliptic.h", "asym.h", "plan_asym.h", "se2.h"]
+           "elliptic.h", "asym.h", "plan_asym.h", "se2.h",
+           "burn.h"]
 
 
 # The math layer's integer kernels exist in the float32 builds only.

@@ -141,6 +141,7 @@ typedef struct {
 typedef struct {
     int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v;
     int32_t target; gs_real_t axis[3]; gs_real_t plan_reserve;
+    int32_t execution;
 } gs_fsw_cmd_t;
 typedef struct {
     uint32_t t_ms; gs_real_t q[4]; gs_real_t w[3]; gs_real_t h_w[3]; gs_real_t b_B[3];
@@ -293,3 +294,14 @@ typedef struct { ...; } gs_plan_problem_t;
 typedef struct { ...; } gs_plan_bracket_t;
 typedef struct { ...; } gs_plan_job_t;
 typedef struct { ...; } gs_plan_driver_t;
+
+/* ---- burn.h (issue 12: optimal execution of natural motion, feed-forward burns) ---- */
+typedef enum { GS_FSW_EXEC_TAU = 0, GS_FSW_EXEC_OPTIMAL = 1 } gs_fsw_exec_t;
+typedef struct { gs_real_t t_b; gs_real_t t_r; gs_real_t g_max; } gs_burn_t;
+gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t du_lim, gs_real_t t_min,
+                           gs_burn_t *b);
+gs_status_t gs_burn_eval(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma);
+gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t *r, gs_real_t *g,
+                         gs_real_t *sigma);
+gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_lim, gs_real_t du_lim,
+                         gs_burn_t *b, gs_real_t *scale);

@@ -323,7 +323,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         fsw_overrides: dict[str, Any] | None = None, duration_s: float | None = None,
         ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
         plan_reserve_s: float | None = None,
-        design: DesignParams | None = None, dispersion: Dispersion | None = None) -> Result:
+        design: DesignParams | None = None, dispersion: Dispersion | None = None,
+        execution: str = "tau") -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", or "purespin", the
     constant-rate benchmark of Section 5.5.1).
 
@@ -343,6 +344,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `axis_target` (spin controller): command only the direction of body x at qf, R(qf) e_x,
     spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
     against the attitude the flight module holds (its plan's arrival).
+    `execution` (natural controller): "tau" (default, the thesis's T - tau arrival and hold) or
+    "optimal" (GS_FSW_EXEC_OPTIMAL: feed-forward burns around the natural motion for the
+    full T, docs/derivations.md §12).
     `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve. Default on a host binding: 0 with the budget
     SIL_PLAN_BUDGET (planned in the command step: the manoeuvre as commanded); on an emulated
     core (pil.PilBinding), its flight configuration: the default budget and
@@ -352,6 +356,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     """
     if controller not in ("qf", "natural", "spin", "purespin"):
         raise ValueError(f"controller must be qf, natural, spin or purespin, not {controller!r}")
+    if execution not in ("tau", "optimal") or (execution == "optimal" and controller != "natural"):
+        raise ValueError(f"execution must be tau, or optimal with the natural controller, not {execution!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
     gains = sc.gains if gains is None else gains
     design = sc.design if design is None else design
@@ -432,7 +438,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     fsw = binding.fsw(**cfg)
     axis = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0])) if axis_target else None
     fsw.command(controller, sc.qf, sc.T_s, spin_v=spin_v if controller == "spin" or end == "spin" else 0.0, end=end,
-                plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}))
+                plan_reserve=plan_reserve_s, **({} if axis is None else {"axis": axis}),
+                **({} if execution == "tau" else {"execution": execution}))
     ctrl = FswController(fsw, orbital_frame=orbital_frame, actuator_matrix=d.actuator_matrix,
                          missed_prob=d.missed_prob, missed_seed=d.missed_seed)
     state = initial_state(vehicle, q=sc.q0, w_B_rad_s=d.w0_rad_s,

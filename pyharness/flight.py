@@ -397,6 +397,8 @@ FSW_DEFAULTS: dict[str, Any] = {
 PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5}
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3}
+#: gs_fsw_cmd_t.execution (gs_fsw_exec_t) of the natural controller (issue 12).
+EXECUTIONS = {"tau": 0, "optimal": 1}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
 #: gs_plan_stage_t names (plan.h)
@@ -451,10 +453,13 @@ class Fsw:
         self.b.call("gs_fsw_reset", self.inst)
 
     def command(self, controller: str | int, q_f: ArrayLike, T: float, spin_v: float = 0.0,
-                end: str = "rest", axis: ArrayLike | None = None, plan_reserve: float | None = None) -> None:
+                end: str = "rest", axis: ArrayLike | None = None, plan_reserve: float | None = None,
+                execution: str = "tau") -> None:
         """Latch a manoeuvre; `axis` (spin controller) points body x along it instead of
         reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free); `plan_reserve`
-        [s] defaults to PLAN_RESERVE_S of the controller."""
+        [s] defaults to PLAN_RESERVE_S of the controller; `execution` (natural controller):
+        "tau" (the thesis's, default) or "optimal" (feed-forward burns, natural motion for
+        the full T: GS_FSW_EXEC_OPTIMAL, docs/derivations.md §12)."""
         cmd = self.b.ffi.new("gs_fsw_cmd_t *")
         cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
         cmd.end = {"rest": 0, "spin": 1}[end]
@@ -464,6 +469,7 @@ class Fsw:
             cmd.target = 1
             cmd.axis = [float(x) for x in axis]
         cmd.plan_reserve = plan_reserve_for(controller, plan_reserve)
+        cmd.execution = EXECUTIONS[execution]
         self.b.call("gs_fsw_command", self.inst, cmd)
 
     def step(self, t_ms: int, q: ArrayLike, w: ArrayLike, h_w: ArrayLike = (0.0, 0.0, 0.0),

@@ -580,15 +580,16 @@ class PilFsw:
         self.t.run("gs_fsw_reset", "GS_TGT_FSW_RESET")
 
     def command(self, controller: str | int, q_f: Sequence[float], T: float, spin_v: float = 0.0,
-                end: str = "rest", axis: Sequence[float] | None = None, plan_reserve: float | None = None) -> None:
-        from pyharness.flight import CONTROLLERS, plan_reserve_for
+                end: str = "rest", axis: Sequence[float] | None = None, plan_reserve: float | None = None,
+                execution: str = "tau") -> None:
+        from pyharness.flight import CONTROLLERS, EXECUTIONS, plan_reserve_for
 
         self.t.run("gs_fsw_command", "GS_TGT_FSW_COMMAND", {"u.fsw_command": {
             "controller": CONTROLLERS[controller] if isinstance(controller, str) else int(controller),
             "end": {"rest": 0, "spin": 1}[end], "q_f": [float(x) for x in q_f], "T": T, "spin_v": spin_v,
             "target": 0 if axis is None else 1,
             "axis": [1.0, 0.0, 0.0] if axis is None else [float(x) for x in axis],
-            "plan_reserve": plan_reserve_for(controller, plan_reserve)}})
+            "plan_reserve": plan_reserve_for(controller, plan_reserve), "execution": EXECUTIONS[execution]}})
 
     def step(self, t_ms: int, q: Sequence[float], w: Sequence[float], h_w: Sequence[float] = (0.0, 0.0, 0.0),
              b_B: Sequence[float] = (0.0, 0.0, 0.0), q_oi: Sequence[float] | None = None,

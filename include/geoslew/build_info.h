@@ -71,8 +71,9 @@ typedef struct {
 #define GS_SIZEOF_PLAN_JOB 40         /**< gs_plan_job_t */
 #define GS_SIZEOF_PLAN_DRIVER 41      /**< gs_plan_driver_t */
 #define GS_SIZEOF_PLANNER 42          /**< gs_planner_t */
+#define GS_SIZEOF_BURN 43             /**< gs_burn_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 42
+#define GS_SIZEOF_COUNT 43
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

@@ -16,6 +16,12 @@
  *  - GS_FSW_CTRL_PURESPIN: the pure-spin benchmark (Lemma 7, thesis Section 5.5.1):
  *    constant body rate a = log(q_i* (x) q_f)/(T - tau), the shorter way round, then rest
  *    or the pure spin about body x as for GS_FSW_CTRL_SPIN.
+ *  - GS_FSW_CTRL_NATURAL with execution GS_FSW_EXEC_OPTIMAL (docs/derivations.md §12): the
+ *    plan for arrival T - R (no tau) is rescaled to arrive at T_c = T - R - t_b, with burns
+ *    of t_b designed onboard (gs_burn_plan, 0.9 u_max and 0.9 du_max); the reference is that
+ *    motion at the warped time sigma(t) (gs_burn_warp), reaching q_f at rest at T, and the
+ *    feed-forward torque g J N_w(sigma) averaged over each cycle is added to the PD before
+ *    the limits; TRACK lasts until T (no coasting in the burns), HOLD after it.
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
@@ -93,6 +99,7 @@
 
 #include "geoslew/config.h"
 
+#include "geoslew/burn.h"
 #include "geoslew/coning.h"
 #include "geoslew/natural.h"
 #include "geoslew/plan.h"
@@ -134,6 +141,15 @@ typedef enum {
     GS_FSW_FALLBACK_PLAN_MISS = 4, /**< the plan misses its target by more than GS_FSW_PLAN_MISS_TOL */
     GS_FSW_FALLBACK_PLAN_TIME = 5  /**< the plan was not ready by plan_reserve (plan_status GS_ERR_TIME) */
 } gs_fsw_fallback_t;
+
+/** How the natural-motion controller flies its plan (gs_fsw_cmd_t.execution;
+ *  docs/derivations.md §7 and §12). */
+typedef enum {
+    GS_FSW_EXEC_TAU = 0,       /**< the thesis's: track the plan arriving at T - tau, then hold (default) */
+    GS_FSW_EXEC_OPTIMAL = 1    /**< least accumulated torque: feed-forward spin-up and spin-down burns
+                                    (include/geoslew/burn.h) around the natural motion for the full
+                                    T (no tau hold), the PD on the residual; then hold after T */
+} gs_fsw_exec_t;
 
 /** What a spin command points (gs_fsw_cmd_t.target). */
 typedef enum {
@@ -206,6 +222,7 @@ typedef struct {
     gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s],
                                   0 <= plan_reserve < T (every controller but QF; the plan
                                   must be ready by then, its arrival is T - tau - plan_reserve) */
+    int32_t execution;       /**< gs_fsw_exec_t (0: tau); GS_FSW_EXEC_OPTIMAL with the natural controller only */
 } gs_fsw_cmd_t;
 
 /** Sensor inputs of one control step (read only; see gs_fsw_step for the checks). */
@@ -277,6 +294,7 @@ typedef struct {
     int32_t i_phase;         /**< phase the integrator belongs to (set_phase resets it on a change; -1: none) */
     uint32_t magic;          /**< set by a successful gs_fsw_init */
     gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
+    gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b) */
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset (docs/derivations.md §7).
@@ -305,7 +323,8 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  @return GS_OK (latched); GS_ERR_NULL; GS_ERR_NOT_INIT; on error the instance is unchanged:
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
- *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
+ *  GS_ERR_CONFIG (unknown controller, end, target or execution; GS_FSW_EXEC_OPTIMAL
+ *  with another controller than natural motion; END_SPIN with QF or natural motion;
  *  an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
  *  non-finite-length axis), GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin
  *  controller or an end in a spin; plan_reserve negative or not below T). A reserve that

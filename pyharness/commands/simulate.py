@@ -23,6 +23,9 @@ def register(sub: Any) -> None:
     p.add_argument("scenario", nargs="?", help=f"case name ({', '.join(cl.scenario_names())})")
     p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin"), default="natural",
                    help="purespin: the constant-rate benchmark of thesis Section 5.5.1")
+    p.add_argument("--execution", choices=("tau", "optimal"), default="tau",
+                   help="natural controller: tau (the thesis's arrival at T - tau and hold) or optimal "
+                        "(feed-forward burns, natural motion for the full T; issue 12)")
     p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
     p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
     p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")
@@ -69,8 +72,11 @@ def run(args) -> int:
     if end == "spin" and not spinning:
         raise UsageError("--end spin needs --controller spin or purespin")
     spin_v = args.spin_v or (sc.spin_v if sc.spin_v is not None else cl.NANOSAT_SPIN_V)
+    if args.execution == "optimal" and args.controller != "natural":
+        raise UsageError("--execution optimal needs --controller natural")
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
-               coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target))
+               coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target),
+               execution=args.execution)
     plots = []
     if args.plot:
         from pyharness.report import plot_run
@@ -80,7 +86,7 @@ def run(args) -> int:
         payload["plots"] = plots
         emit_json("simulate", payload)
     else:
-        print(f"{sc.name}: {args.controller}, T = {sc.T_s:g} s, {args.env} environment, "
+        print(f"{sc.name}: {args.controller}{' (optimal execution)' if args.execution == 'optimal' else ''}, T = {sc.T_s:g} s, {args.env} environment, "
               f"gains k_w = {r.gains[0]:.4g}, k_q = {r.gains[1]:.4g}")
         print(f"  status                 {r.status} (fallback: {r.fallback})")
         print(f"  accumulated torque IN  {r.accumulated_torque_Nms:.5f} N m s (motors {r.accumulated_motor_torque_Nms:.5f})")

@@ -5,6 +5,7 @@
  * The bare-metal build keeps the same checks; the test runs main() under emulation. */
 #include "geoslew/asym.h"
 #include "geoslew/build_info.h"
+#include "geoslew/burn.h"
 #include "geoslew/coning.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
@@ -71,6 +72,7 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_PLAN_JOB, gs_plan_job_t),
     E(GS_SIZEOF_PLAN_DRIVER, gs_plan_driver_t),
     E(GS_SIZEOF_PLANNER, gs_planner_t),
+    E(GS_SIZEOF_BURN, gs_burn_t),
 };
 
 int main(void)

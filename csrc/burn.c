@@ -1,0 +1,152 @@
+/* Feed-forward burns of the optimal execution of natural motion (include/geoslew/burn.h,
+ * docs/derivations.md §12). Pure maths: no state, bounded loops, total. */
+#include "geoslew/burn.h"
+
+#include "geoslew/gsmath.h"
+
+static int fin(gs_real_t x) { return gs_isfinite(x) ? 1 : 0; }
+
+/* A burn as gs_burn_design returns it: finite, 0 <= t_r <= t_b / 2, t_b <= GS_BURN_T_MAX,
+ * g_max = 1 / (t_b - t_r) > 0 when t_b > 0. */
+static gs_status_t burn_check(const gs_burn_t *b)
+{
+    if (!fin(b->t_b) || !fin(b->t_r) || !fin(b->g_max)) { return GS_ERR_NONFINITE; }
+    if (b->t_b < GS_R(0.0) || b->t_b > GS_BURN_T_MAX || b->t_r < GS_R(0.0) ||
+        b->t_r > GS_R(0.5) * b->t_b || b->g_max < GS_R(0.0)) {
+        return GS_ERR_RANGE;
+    }
+    if (b->t_b > GS_R(0.0) && !(b->g_max > GS_R(0.0))) { return GS_ERR_RANGE; }
+    return GS_OK;
+}
+
+gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t du_lim, gs_real_t t_min,
+                           gs_burn_t *b)
+{
+    gs_real_t g, t_r = GS_R(0.0), tb = GS_R(0.0), den;
+    if (b == 0) { return GS_ERR_NULL; }
+    if (!fin(H) || !fin(D) || !fin(u_lim) || !fin(du_lim) || !fin(t_min)) { return GS_ERR_NONFINITE; }
+    if (H < GS_R(0.0) || D < GS_R(0.0) || t_min < GS_R(0.0) || !(u_lim > GS_R(0.0)) || !(du_lim > GS_R(0.0)) ||
+        t_min > GS_BURN_T_MAX) {
+        return GS_ERR_RANGE;
+    }
+    if (H > GS_R(0.0)) {
+        /* trapezoid at the torque bound: g = u_lim / H, ramps where (g / t_r) H + g^2 D = du_lim */
+        g = u_lim / H;
+        den = du_lim - D * g * g;
+        if (fin(g) && den > GS_R(0.0)) { t_r = H * g / den; }
+        if (fin(g) && den > GS_R(0.0) && fin(t_r) && t_r * g <= GS_R(1.0)) {
+            tb = GS_R(1.0) / g + t_r;
+        } else {
+            /* triangle: (H + D) g^2 = du_lim, below the torque bound (docs/derivations.md §12) */
+            g = gs_sqrt(du_lim / (H + D));
+            t_r = GS_R(1.0) / g;
+            tb = GS_R(2.0) * t_r;
+        }
+        if (!fin(tb) || !fin(t_r) || tb > GS_BURN_T_MAX) { return GS_ERR_RANGE; }
+    }
+    /* stretched: the same ramps, a longer plateau (both bounds only loosen) */
+    if (t_min > tb) {
+        if (!(t_r > GS_R(0.0))) { t_r = GS_R(0.5) * t_min; }
+        tb = t_min;
+    }
+    b->t_b = tb;
+    b->t_r = t_r;
+    b->g_max = (tb > GS_R(0.0)) ? GS_R(1.0) / (tb - t_r) : GS_R(0.0);
+    return GS_OK;
+}
+
+/* The up-burn on a checked burn, t in [0, t_b] (docs/derivations.md §12). */
+static void burn_up(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
+{
+    const gs_real_t gm = b->g_max, tr = b->t_r;
+    gs_real_t k, v, u;
+    if (!(b->t_b > GS_R(0.0))) { *r = GS_R(1.0); *g = GS_R(0.0); *sigma = GS_R(0.0); return; }
+    k = (tr > GS_R(0.0)) ? gm / tr : GS_R(0.0);
+    v = b->t_b - t;
+    if (t <= tr) {
+        *g = k * t; *r = GS_R(0.5) * k * t * t; *sigma = k * t * t * t / GS_R(6.0);
+    } else if (v <= tr) {
+        *g = k * v; *r = GS_R(1.0) - GS_R(0.5) * k * v * v;
+        *sigma = t - GS_R(0.5) * b->t_b + k * v * v * v / GS_R(6.0);
+    } else {
+        u = t - tr;
+        *g = gm;
+        *r = gm * (GS_R(0.5) * tr + u);
+        *sigma = gm * (tr * tr / GS_R(6.0) + GS_R(0.5) * tr * u + GS_R(0.5) * u * u);
+    }
+    /* clamp the rounding: r in [0, 1], sigma in [0, t_b / 2] */
+    *r = (*r < GS_R(0.0)) ? GS_R(0.0) : ((*r > GS_R(1.0)) ? GS_R(1.0) : *r);
+    *sigma = (*sigma < GS_R(0.0)) ? GS_R(0.0) : ((*sigma > GS_R(0.5) * b->t_b) ? GS_R(0.5) * b->t_b : *sigma);
+}
+
+gs_status_t gs_burn_eval(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
+{
+    gs_status_t st;
+    if (b == 0 || r == 0 || g == 0 || sigma == 0) { return GS_ERR_NULL; }
+    st = burn_check(b);
+    if (st != GS_OK) { return st; }
+    if (!fin(t)) { return GS_ERR_NONFINITE; }
+    t = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > b->t_b) ? b->t_b : t);
+    burn_up(b, t, r, g, sigma);
+    return GS_OK;
+}
+
+gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t *r, gs_real_t *g,
+                         gs_real_t *sigma)
+{
+    gs_real_t rr, gg, ss;
+    gs_status_t st;
+    if (b == 0 || r == 0 || g == 0 || sigma == 0) { return GS_ERR_NULL; }
+    st = burn_check(b);
+    if (st != GS_OK) { return st; }
+    if (!fin(T) || !fin(t)) { return GS_ERR_NONFINITE; }
+    if (!(T >= GS_R(2.0) * b->t_b)) { return GS_ERR_TIME; }
+    t = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > T) ? T : t);
+    if (t < b->t_b) {
+        burn_up(b, t, &rr, &gg, &ss);
+    } else if (t > T - b->t_b) {
+        burn_up(b, T - t, &rr, &gg, &ss);
+        gg = -gg;
+        ss = (T - b->t_b) - ss;
+    } else {
+        rr = GS_R(1.0); gg = GS_R(0.0); ss = t - GS_R(0.5) * b->t_b;
+    }
+    *r = rr; *g = gg; *sigma = ss;
+    return GS_OK;
+}
+
+gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_lim, gs_real_t du_lim,
+                         gs_burn_t *b, gs_real_t *scale)
+{
+    gs_burn_t d;
+    gs_real_t t = GS_R(0.0), s = GS_R(1.0), t_f;
+    gs_status_t st;
+    uint32_t k;
+    int conv = 0;
+    if (b == 0 || scale == 0) { return GS_ERR_NULL; }
+    if (!fin(H0) || !fin(D0) || !fin(T) || !fin(u_lim) || !fin(du_lim)) { return GS_ERR_NONFINITE; }
+    if (!(T > GS_R(0.0)) || T > GS_BURN_T_MAX) { return GS_ERR_RANGE; }
+    /* t_b(s(t)) is increasing in t and about t_b / T steep: from 0 the iterates rise to the
+     * fixed point; the last is then lengthened by a relative 1e-4 so that the burn designed
+     * for its own scale (never longer: the map is increasing) is stretched onto it */
+    for (k = 0u; k < GS_BURN_PLAN_ITER_MAX; ++k) {
+        s = T / (T - t);
+        st = gs_burn_design(H0 * s, D0 * s * s, u_lim, du_lim, GS_R(0.0), &d);
+        if (st != GS_OK) { return st; }
+        if (!(GS_R(2.0) * d.t_b < T)) { return GS_ERR_TIME; }
+        if (gs_fabs(d.t_b - t) <= GS_R(1.0e-5) * d.t_b) { conv = 1; t = d.t_b; break; }
+        t = d.t_b;
+    }
+    if (!conv) { return GS_ERR_NO_CONVERGENCE; }
+    t_f = t * GS_R(1.0001);
+    if (!(GS_R(2.0) * t_f < T)) { return GS_ERR_TIME; }
+    s = T / (T - t_f);
+    st = gs_burn_design(H0 * s, D0 * s * s, u_lim, du_lim, t_f, &d);
+    if (st != GS_OK) { return st; }
+    if (!(d.t_b <= t_f)) { return GS_ERR_NO_CONVERGENCE; }   /* defensive: the map is increasing */
+    d.t_b = t_f;   /* exactly: sigma(T) = T - t_f is the arrival the motion was scaled to */
+    d.g_max = (t_f > GS_R(0.0)) ? GS_R(1.0) / (t_f - d.t_r) : GS_R(0.0);
+    *b = d;
+    *scale = s;
+    return GS_OK;
+}

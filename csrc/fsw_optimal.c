@@ -1,0 +1,84 @@
+/* Flight module: optimal execution of natural motion (csrc/fsw_optimal.h, docs/derivations.md §12):
+ * the natural motion for the full T, joined and left by feed-forward burns designed onboard
+ * (include/geoslew/burn.h), the PD acting on the residual. */
+#include "fsw_optimal.h"
+
+#include "geoslew/burn.h"
+
+/* Fraction of u_max and du_max the feed-forward burns may use (the PD keeps the rest). */
+#define GS_FSW_BURN_FRAC GS_R(0.9)
+
+int gsf_opt_active(const gs_fsw_t *fsw)
+{
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL &&
+            fsw->cmd.execution == (int32_t)GS_FSW_EXEC_OPTIMAL) ? 1 : 0;
+}
+
+/* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w = [a_x + b,
+ * (a_y, a_z) turned by -b t about x], so |w_1| = |a_x + b| and |(w_2, w_3)| = |(a_y, a_z)|. */
+gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int *ok)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    gs_coning_t *mot = &fsw->ref;
+    const gs_real_t T = fsw->T_a;
+    gs_real_t w1, wt, Jt, H0, D0, s;
+    gs_burn_t b;
+    gs_status_t st;
+    w1 = gs_fabs(mot->a[0] + mot->b);
+    wt = gs_sqrt(mot->a[1] * mot->a[1] + mot->a[2] * mot->a[2]);
+    Jt = gs_max(cfg->J[1], cfg->J[2]);
+    H0 = gs_max(cfg->J[0] * w1, Jt * wt);
+    D0 = Jt * wt * gs_fabs(mot->b);
+    st = gs_burn_plan(H0, D0, T, GS_FSW_BURN_FRAC * cfg->u_max, GS_FSW_BURN_FRAC * cfg->du_max, &b, &s);
+    if (st != GS_OK) { return st; }
+    mot->a[0] *= s; mot->a[1] *= s; mot->a[2] *= s; mot->b *= s;
+    st = gs_coning_setup(mot);
+    if (st != GS_OK) { return st; }
+    if (!(cfg->J[0] * w1 * s <= cfg->h_max) || !(cfg->J[1] * wt * s <= cfg->h_max) ||
+        !(cfg->J[2] * wt * s <= cfg->h_max) || !((w1 + wt) * s <= GS_RATE_MAX)) {
+        *ok = 0;
+    }
+    fsw->burn = b;
+    fsw->T_a = T - b.t_b;
+    fsw->t_switch = fsw->cmd.T;
+    return GS_OK;
+}
+
+gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],
+                              gs_real_t u_ff[3], int32_t *coast)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    const gs_real_t Tm = fsw->T_a + fsw->burn.t_b, dt = cfg->dt;
+    gs_real_t r0, r1, g, s0, s1, wn[3], qm[4], k;
+    gs_status_t st;
+    uint32_t i;
+    st = gs_burn_warp(&fsw->burn, Tm, t_m, &r0, &g, &s0);
+    if (st != GS_OK) { return st; }
+    u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
+    if (!(t_m < fsw->burn.t_b) && !(t_m + dt > Tm - fsw->burn.t_b)) {
+        /* coast: the stepper on sigma = t_m - t_b / 2 (uniform in time) */
+        *coast = 1;
+        if (fsw->st_sync == 0) {
+            st = gs_coning_stepper_init(&fsw->ref, s0, dt, &fsw->st);
+            fsw->st_sync = (st == GS_OK) ? 1 : 0;
+        }
+        fsw->st.mot = &fsw->ref;
+        if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
+        return st;
+    }
+    /* burn: direct evaluation, the stepper re-anchored when the coast starts */
+    *coast = 0;
+    fsw->st_sync = 0;
+    st = gs_coning_eval(&fsw->ref, s0, q_d, wn);
+    if (st != GS_OK) { return st; }
+    for (i = 0u; i < 3u; ++i) { w_d[i] = r0 * wn[i]; }
+    /* held torque delivering the momentum of the cycle: J N_w(sigma at mid-cycle) times
+     * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
+    st = gs_burn_warp(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
+    if (st == GS_OK) { st = gs_burn_warp(&fsw->burn, Tm, t_m + dt, &r1, &g, &s0); }
+    if (st == GS_OK) { st = gs_coning_eval(&fsw->ref, s1, qm, wn); }
+    if (st != GS_OK) { return st; }
+    k = (r1 - r0) / dt;
+    for (i = 0u; i < 3u; ++i) { u_ff[i] = k * cfg->J[i] * wn[i]; }
+    return GS_OK;
+}

@@ -1,0 +1,28 @@
+/* Internal: the optimal execution of natural motion in the flight module (csrc/fsw_optimal.c;
+ * not installed; include/geoslew/fsw.h GS_FSW_EXEC_OPTIMAL, docs/derivations.md §12). The
+ * burn design itself is the public module include/geoslew/burn.h. */
+#ifndef GEOSLEW_FSW_OPTIMAL_H
+#define GEOSLEW_FSW_OPTIMAL_H
+
+#include "geoslew/fsw.h"
+
+/** Nonzero when the latched command flies the optimal execution. */
+int gsf_opt_active(const gs_fsw_t *fsw);
+
+/** After the natural plan for arrival T_a = T - t_ref became fsw->ref: design the burns
+ *  (gs_burn_plan with cfg.u_max, cfg.du_max times GS_FSW_BURN_FRAC), rescale fsw->ref to
+ *  the arrival T_c = T_a - t_b (the same end attitude), set fsw->T_a = T_c (so the plan
+ *  check re-evaluates the motion flown at its arrival) and fsw->t_switch = T.
+ *  @param ok  in/out: cleared when the rescaled motion exceeds h_max or GS_RATE_MAX
+ *  @return GS_OK, or the status of gs_burn_plan / gs_coning_setup (plan failed). */
+gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int *ok);
+
+/** The optimal-execution reference at motion time t_m = t_man - t_ref [s]: q_d, w_d of the
+ *  warped natural motion and the feed-forward torque u_ff [N m, body] averaged over the
+ *  cycle [t_m, t_m + dt]; *coast nonzero on the coast (no burn in the cycle: u_ff = 0).
+ *  Uses the stepper on the coast (re-anchored when it starts), direct evaluations in burns.
+ *  @return GS_OK, or the warp's / motion's status. */
+gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],
+                              gs_real_t u_ff[3], int32_t *coast);
+
+#endif /* GEOSLEW_FSW_OPTIMAL_H */
