@@ -22,7 +22,7 @@ static gs_status_t burn_check(const gs_burn_t *b)
 gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t du_lim, gs_real_t t_min,
                            gs_burn_t *b)
 {
-    gs_real_t g, t_r = GS_R(0.0), tb = GS_R(0.0), den;
+    gs_real_t g, t_r = GS_R(0.0), tb = GS_R(0.0), den, inv;
     if (b == 0) { return GS_ERR_NULL; }
     if (!fin(H) || !fin(D) || !fin(u_lim) || !fin(du_lim) || !fin(t_min)) { return GS_ERR_NONFINITE; }
     if (H < GS_R(0.0) || D < GS_R(0.0) || t_min < GS_R(0.0) || !(u_lim > GS_R(0.0)) || !(du_lim > GS_R(0.0)) ||
@@ -30,19 +30,24 @@ gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t 
         return GS_ERR_RANGE;
     }
     if (H > GS_R(0.0)) {
-        /* trapezoid at the torque bound: g = u_lim / H, ramps where (g / t_r) H + g^2 D = du_lim */
-        g = u_lim / H;
+        /* least t_b = t_r + 1/g with t_r = g H / (du_lim - D g^2) (rate bound tight): the
+         * unconstrained minimum g*^2 = 2 du_lim / (H + 2 D + sqrt(H^2 + 8 H D)) (below the
+         * triangle's du_lim / (H + D), so t_r g < 1), or the torque bound g = u_lim / H when
+         * that is smaller (docs/derivations.md §12) */
+        const gs_real_t x = GS_R(2.0) * du_lim / (H + GS_R(2.0) * D + gs_sqrt(H * H + GS_R(8.0) * H * D));
+        g = gs_sqrt(x);
+        if (u_lim / H < g) { g = u_lim / H; }
         den = du_lim - D * g * g;
-        if (fin(g) && den > GS_R(0.0)) { t_r = H * g / den; }
-        if (fin(g) && den > GS_R(0.0) && fin(t_r) && t_r * g <= GS_R(1.0)) {
-            tb = GS_R(1.0) / g + t_r;
-        } else {
-            /* triangle: (H + D) g^2 = du_lim, below the torque bound (docs/derivations.md §12) */
-            g = gs_sqrt(du_lim / (H + D));
-            t_r = GS_R(1.0) / g;
-            tb = GS_R(2.0) * t_r;
+        t_r = (den > GS_R(0.0)) ? H * g / den : GS_R(0.0);
+        inv = GS_R(1.0) / g;
+        if (t_r > inv) { t_r = inv; }   /* the triangle (D = 0), up to rounding */
+        tb = t_r + inv;
+        /* a momentum too small (or large) for a positive, finite duration in this precision
+         * is out of range (the bounds could not be shown to hold) */
+        if (!fin(g) || !fin(tb) || !fin(t_r) || !(g > GS_R(0.0)) || !(t_r > GS_R(0.0)) ||
+            t_r > GS_R(0.5) * tb || tb > GS_BURN_T_MAX) {
+            return GS_ERR_RANGE;
         }
-        if (!fin(tb) || !fin(t_r) || tb > GS_BURN_T_MAX) { return GS_ERR_RANGE; }
     }
     /* stretched: the same ramps, a longer plateau (both bounds only loosen) */
     if (t_min > tb) {

@@ -76,6 +76,7 @@ static void read_cmd(fz_t *f, gs_fsw_cmd_t *c)
     const uint8_t m = fz_u8(f);
     c->controller = (m & 0x80u) ? fz_i32(f) : (int32_t)(m % 4u);
     c->end = (m & 0x40u) ? (int32_t)((m >> 2) % 3u) : 0;
+    c->execution = (m & 0x20u) ? (int32_t)((m >> 4) % 3u) : 0;   /* issue 12: 0 tau, 1 optimal, 2 unknown */
     fz_quat(f, c->q_f);
     c->T = (fz_u8(f) & 1u) ? fz_real(f) : (gs_real_t)(6.0 + (double)fz_u16(f) * (60.0 / 65535.0));
     c->spin_v = (fz_u8(f) & 1u) ? fz_real(f) : (gs_real_t)((double)(1 + fz_u8(f)) * 2e-3);

@@ -122,7 +122,12 @@ SPECS = {
            ("target=2 (unknown)", set_field(1, "target", 2), "GS_ERR_CONFIG"),
            ("axis target with natural motion", set_field(1, "target", 1), "GS_ERR_CONFIG"),
            ("axis target, zero axis", _axis_spin((0.0, 0.0, 0.0)), "GS_ERR_ZERO_NORM"),
-           ("axis target, NaN axis", _axis_spin((float("nan"), 0.0, 0.0)), "GS_ERR_NONFINITE")]),
+           ("axis target, NaN axis", _axis_spin((float("nan"), 0.0, 0.0)), "GS_ERR_NONFINITE")]
+        # issue 12: the execution of natural motion
+        + [("execution=2 (unknown)", set_field(1, "execution", 2), "GS_ERR_CONFIG"),
+           ("execution=-1 (unknown)", set_field(1, "execution", -1), "GS_ERR_CONFIG"),
+           ("optimal execution with QF",
+            lambda b, a: (set_field(1, "execution", 1)(b, a), set_field(1, "controller", 0)(b, a)), "GS_ERR_CONFIG")]),
     # outputs (): the step always writes *out (safe output on error), see the module doc
     "gs_fsw_step": Spec(lambda b: [_inst(b), _inp(b), b.ffi.new("gs_fsw_out_t *")], (),
                         _sensor_cases(1) + [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),

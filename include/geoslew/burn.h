@@ -33,8 +33,9 @@
 
 /** Largest burn duration [s] gs_burn_design returns (larger: GS_ERR_RANGE). */
 #define GS_BURN_T_MAX GS_R(1.0e6)
-/** Fixed-point iterations of gs_burn_plan (the contraction factor is about t_b / T). */
-#define GS_BURN_PLAN_ITER_MAX 12u
+/** Fixed-point iterations of gs_burn_plan (the contraction factor is about t_b / (T - t_b):
+ *  below 1e-2 for the nanosat manoeuvres, 0.4 for burns of a fifth of T). */
+#define GS_BURN_PLAN_ITER_MAX 40u
 
 /** A burn: the normalised torque shape of docs/derivations.md §12 (see the file comment). */
 typedef struct {
