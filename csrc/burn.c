@@ -2,7 +2,10 @@
  * docs/derivations.md §12). Pure maths: no state, bounded loops, total. */
 #include "geoslew/burn.h"
 
+#include "burn_internal.h"
 #include "geoslew/gsmath.h"
+
+#define GS_BURN_SIXTH GS_R(0.16666666666666667)
 
 static int fin(gs_real_t x) { return gs_isfinite(x) ? 1 : 0; }
 
@@ -69,15 +72,15 @@ static void burn_up(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g,
     k = (tr > GS_R(0.0)) ? gm / tr : GS_R(0.0);
     v = b->t_b - t;
     if (t <= tr) {
-        *g = k * t; *r = GS_R(0.5) * k * t * t; *sigma = k * t * t * t / GS_R(6.0);
+        *g = k * t; *r = GS_R(0.5) * k * t * t; *sigma = k * t * t * t * GS_BURN_SIXTH;
     } else if (v <= tr) {
         *g = k * v; *r = GS_R(1.0) - GS_R(0.5) * k * v * v;
-        *sigma = t - GS_R(0.5) * b->t_b + k * v * v * v / GS_R(6.0);
+        *sigma = t - GS_R(0.5) * b->t_b + k * v * v * v * GS_BURN_SIXTH;
     } else {
         u = t - tr;
         *g = gm;
         *r = gm * (GS_R(0.5) * tr + u);
-        *sigma = gm * (tr * tr / GS_R(6.0) + GS_R(0.5) * tr * u + GS_R(0.5) * u * u);
+        *sigma = gm * (tr * tr * GS_BURN_SIXTH + GS_R(0.5) * tr * u + GS_R(0.5) * u * u);
     }
     /* clamp the rounding: r in [0, 1], sigma in [0, t_b / 2] */
     *r = (*r < GS_R(0.0)) ? GS_R(0.0) : ((*r > GS_R(1.0)) ? GS_R(1.0) : *r);
@@ -99,13 +102,19 @@ gs_status_t gs_burn_eval(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_
 gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t *r, gs_real_t *g,
                          gs_real_t *sigma)
 {
-    gs_real_t rr, gg, ss;
     gs_status_t st;
     if (b == 0 || r == 0 || g == 0 || sigma == 0) { return GS_ERR_NULL; }
     st = burn_check(b);
     if (st != GS_OK) { return st; }
     if (!fin(T) || !fin(t)) { return GS_ERR_NONFINITE; }
     if (!(T >= GS_R(2.0) * b->t_b)) { return GS_ERR_TIME; }
+    gsb_warp_trusted(b, T, t, r, g, sigma);
+    return GS_OK;
+}
+
+void gsb_warp_trusted(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
+{
+    gs_real_t rr, gg, ss;
     t = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > T) ? T : t);
     if (t < b->t_b) {
         burn_up(b, t, &rr, &gg, &ss);
@@ -117,7 +126,6 @@ gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t
         rr = GS_R(1.0); gg = GS_R(0.0); ss = t - GS_R(0.5) * b->t_b;
     }
     *r = rr; *g = gg; *sigma = ss;
-    return GS_OK;
 }
 
 gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_lim, gs_real_t du_lim,
@@ -131,9 +139,24 @@ gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_li
     if (b == 0 || scale == 0) { return GS_ERR_NULL; }
     if (!fin(H0) || !fin(D0) || !fin(T) || !fin(u_lim) || !fin(du_lim)) { return GS_ERR_NONFINITE; }
     if (!(T > GS_R(0.0)) || T > GS_BURN_T_MAX) { return GS_ERR_RANGE; }
-    /* t_b(s(t)) is increasing in t and about t_b / T steep: from 0 the iterates rise to the
-     * fixed point; the last is then lengthened by a relative 1e-4 so that the burn designed
-     * for its own scale (never longer: the map is increasing) is stretched onto it */
+    if (H0 > GS_R(0.0) && D0 >= GS_R(0.0) && u_lim > GS_R(0.0)) {
+        /* start from the closed form of the torque-bound regime (g = u_lim / H): there
+         * t_r = u_lim / (du_lim - D0 u_lim^2 / H0^2) does not depend on s, and t_b = H0 s /
+         * u_lim + t_r with s = T / (T - t_b) is the smaller root of
+         * t_b^2 - (T + t_r) t_b + T (H0 / u_lim + t_r) = 0 (docs/derivations.md §12); the
+         * loop below confirms it in one design, or iterates when the regime is the other */
+        const gs_real_t q = H0 / u_lim, den = du_lim - D0 * u_lim * u_lim / (H0 * H0);
+        if (fin(q) && fin(den) && den > GS_R(0.0)) {
+            const gs_real_t tr = u_lim / den, B = T + tr, c = T * (q + tr), disc = B * B - GS_R(4.0) * c;
+            if (fin(tr) && fin(disc) && disc > GS_R(0.0)) {
+                const gs_real_t t0 = GS_R(2.0) * c / (B + gs_sqrt(disc));
+                if (fin(t0) && t0 > GS_R(0.0) && GS_R(2.0) * t0 < T) { t = t0; }
+            }
+        }
+    }
+    /* t_b(s(t)) is increasing in t and about t_b / (T - t_b) steep: the iterates approach
+     * the fixed point monotonically; the last is then lengthened by a relative 1e-4 so that
+     * the burn designed for its own scale (not longer: a contraction) is stretched onto it */
     for (k = 0u; k < GS_BURN_PLAN_ITER_MAX; ++k) {
         s = T / (T - t);
         st = gs_burn_design(H0 * s, D0 * s * s, u_lim, du_lim, GS_R(0.0), &d);

@@ -3,7 +3,7 @@
  * (include/geoslew/burn.h), the PD acting on the residual. */
 #include "fsw_optimal.h"
 
-#include "geoslew/burn.h"
+#include "burn_internal.h"
 
 /* Fraction of u_max and du_max the feed-forward burns may use (the PD keeps the rest). */
 #define GS_FSW_BURN_FRAC GS_R(0.9)
@@ -16,7 +16,7 @@ int gsf_opt_active(const gs_fsw_t *fsw)
 
 /* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w = [a_x + b,
  * (a_y, a_z) turned by -b t about x], so |w_1| = |a_x + b| and |(w_2, w_3)| = |(a_y, a_z)|. */
-gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int *ok)
+gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_coning_t *mot = &fsw->ref;
@@ -49,11 +49,11 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_real_t Tm = fsw->T_a + fsw->burn.t_b, dt = cfg->dt;
-    gs_real_t r0, r1, g, s0, s1, wn[3], qm[4], k;
-    gs_status_t st;
+    gs_real_t r0, r1, g, s0, s1, wn[3], k, d, c, sn, y;
+    gs_status_t st = GS_OK;
     uint32_t i;
-    st = gs_burn_warp(&fsw->burn, Tm, t_m, &r0, &g, &s0);
-    if (st != GS_OK) { return st; }
+    /* the burn came from gs_burn_plan for this Tm (gsf_opt_setup), t_m is finite */
+    gsb_warp_trusted(&fsw->burn, Tm, t_m, &r0, &g, &s0);
     u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
     if (!(t_m < fsw->burn.t_b) && !(t_m + dt > Tm - fsw->burn.t_b)) {
         /* coast: the stepper on sigma = t_m - t_b / 2 (uniform in time) */
@@ -74,10 +74,21 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     for (i = 0u; i < 3u; ++i) { w_d[i] = r0 * wn[i]; }
     /* held torque delivering the momentum of the cycle: J N_w(sigma at mid-cycle) times
      * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
-    st = gs_burn_warp(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
-    if (st == GS_OK) { st = gs_burn_warp(&fsw->burn, Tm, t_m + dt, &r1, &g, &s0); }
-    if (st == GS_OK) { st = gs_coning_eval(&fsw->ref, s1, qm, wn); }
-    if (st != GS_OK) { return st; }
+    gsb_warp_trusted(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
+    gsb_warp_trusted(&fsw->burn, Tm, t_m + dt, &r1, &g, &y);
+    /* N_w at mid-cycle: the transverse rate turned by d = b (s1 - s0) about body x (the
+     * coning motion's body rate [a_x + b, (a_y, a_z) turned by b sigma]); |d| <= |b| dt / 2 */
+    d = fsw->ref.b * (s1 - s0);
+    if (gs_fabs(d) <= GS_R(0.1)) {
+        const gs_real_t d2 = d * d;
+        c = GS_R(1.0) - GS_R(0.5) * d2 * (GS_R(1.0) - d2 / GS_R(12.0));
+        sn = d * (GS_R(1.0) - d2 / GS_R(6.0) * (GS_R(1.0) - d2 / GS_R(20.0)));
+    } else {
+        gs_sincos(d, &sn, &c);
+    }
+    y = c * wn[1] + sn * wn[2];
+    wn[2] = c * wn[2] - sn * wn[1];
+    wn[1] = y;
     k = (r1 - r0) / dt;
     for (i = 0u; i < 3u; ++i) { u_ff[i] = k * cfg->J[i] * wn[i]; }
     return GS_OK;

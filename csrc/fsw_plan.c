@@ -1,7 +1,7 @@
 /* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
 #include "fsw_plan.h"
 
-#include "fsw_optimal.h"
+#include "fsw_optimal.h"   /* gsf_opt_active: the optimal execution plans for the full T */
 #include "geoslew/natural.h"
 #include "geoslew/quat.h"
 #include "geoslew/spin.h"
@@ -241,7 +241,6 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
         st = purespin_ref(fsw, fsw->q_start, &ok);
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
-        if (st == GS_OK && gsf_opt_active(fsw)) { st = gsf_opt_setup(fsw, &ok); }
     } else {
         st = finish_spin(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     }
