@@ -18,7 +18,8 @@
 #define GS_FSW_PLANNING_RESUME 2
 #define GS_FSW_PLANNING_REFERENCE 3
 #define GS_FSW_PLANNING_CHECK 4
-#define GS_FSW_PLANNING_BURN 5      /* optimal execution: the burns and the rescaled motion (fsw_optimal.h) */
+#define GS_FSW_PLANNING_BURN 5      /* optimal execution: the burns and the motion's rate scale (fsw_optimal.h) */
+#define GS_FSW_PLANNING_RESCALE 6   /* optimal execution: the rescaled motion set up */
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
@@ -243,6 +244,9 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
         if (st == GS_OK) { fsw->planning = gsf_opt_active(fsw) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK; }
     } else if (sub == GS_FSW_PLANNING_BURN) {
         st = gsf_opt_setup(fsw, &fsw->plan_ok);
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_RESCALE; }
+    } else if (sub == GS_FSW_PLANNING_RESCALE) {
+        st = gsf_opt_rescale(fsw);
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
     } else {
         st = gsf_plan_check(fsw, &fb);
@@ -260,11 +264,12 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
 /* plan_reserve = 0: the ground accepts the planning inside the command step (software in
  * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
  * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
- * Bounded: at most the five sub-steps start, resume, reference, burn (optimal execution), check. */
+ * Bounded: at most the six sub-steps start, resume, reference, burn and rescale (optimal
+ * execution), check. */
 static GS_NOINLINE void plan_in_command_step(gs_fsw_t *fsw)
 {
     uint32_t i;
-    for (i = 0u; i < 5u && fsw->planning != 0; ++i) {
+    for (i = 0u; i < 6u && fsw->planning != 0; ++i) {
         const int32_t sub = fsw->planning;
         plan_work(fsw);
         if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }

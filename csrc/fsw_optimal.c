@@ -31,9 +31,7 @@ gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
     D0 = Jt * wt * gs_fabs(mot->b);
     st = gs_burn_plan(H0, D0, T, GS_FSW_BURN_FRAC * cfg->u_max, GS_FSW_BURN_FRAC * cfg->du_max, &b, &s);
     if (st != GS_OK) { return st; }
-    mot->a[0] *= s; mot->a[1] *= s; mot->a[2] *= s; mot->b *= s;
-    st = gs_coning_setup(mot);
-    if (st != GS_OK) { return st; }
+    mot->a[0] *= s; mot->a[1] *= s; mot->a[2] *= s; mot->b *= s;   /* set up by gsf_opt_rescale */
     if (!(cfg->J[0] * w1 * s <= cfg->h_max) || !(cfg->J[1] * wt * s <= cfg->h_max) ||
         !(cfg->J[2] * wt * s <= cfg->h_max) || !((w1 + wt) * s <= GS_RATE_MAX)) {
         *ok = 0;
@@ -42,6 +40,11 @@ gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
     fsw->T_a = T - b.t_b;
     fsw->t_switch = fsw->cmd.T;
     return GS_OK;
+}
+
+gs_status_t gsf_opt_rescale(gs_fsw_t *fsw)
+{
+    return gs_coning_setup(&fsw->ref);
 }
 
 gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],

@@ -12,11 +12,17 @@ int gsf_opt_active(const gs_fsw_t *fsw);
 /** The planning sub-step after the natural plan for arrival T_a = T - t_ref became fsw->ref
  *  (fsw.c GS_FSW_PLANNING_BURN): design the burns
  *  (gs_burn_plan with cfg.u_max, cfg.du_max times GS_FSW_BURN_FRAC), rescale fsw->ref to
- *  the arrival T_c = T_a - t_b (the same end attitude), set fsw->T_a = T_c (so the plan
- *  check re-evaluates the motion flown at its arrival) and fsw->t_switch = T.
+ *  the arrival T_c = T_a - t_b (the same end attitude: its rates a, b times T_a / T_c, set
+ *  up by gsf_opt_rescale in the next sub-step), set fsw->T_a = T_c (so the plan check
+ *  re-evaluates the motion flown at its arrival) and fsw->t_switch = T.
  *  @param ok  in/out: cleared when the rescaled motion exceeds h_max or GS_RATE_MAX
  *  @return GS_OK, or the status of gs_burn_plan / gs_coning_setup (plan failed). */
 gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok);
+
+/** The planning sub-step after gsf_opt_setup (fsw.c GS_FSW_PLANNING_RESCALE): set up the
+ *  rescaled fsw->ref (gs_coning_setup), a sub-step of its own so that no step pays for both.
+ *  @return GS_OK, or the set-up status (plan failed). */
+gs_status_t gsf_opt_rescale(gs_fsw_t *fsw);
 
 /** The optimal-execution reference at motion time t_m = t_man - t_ref [s]: q_d, w_d of the
  *  warped natural motion and the feed-forward torque u_ff [N m, body] averaged over the
