@@ -127,3 +127,14 @@ campaign: setup
 bench-plant: setup
 	$(PY) tools/bench_plant.py
 
+
+# Issue 12 item 1: the optimal execution of natural motion. campaign-optimal: 20 seeded random
+# manoeuvres of nanosat_A flown with the optimal and the tau execution against the numerical
+# optimum (one IPOPT solve each, about 2 minutes; out/optimal_execution_campaign.jsonl);
+# bench-optimal: its flight steps on the emulated cores (out/bench_optimal_execution.json).
+.PHONY: campaign-optimal bench-optimal
+campaign-optimal: setup
+	$(PY) tools/optimal_execution_campaign.py --n 20 --seed 12 --out out/optimal_execution_campaign.jsonl
+
+bench-optimal: setup image
+	$(PY) tools/bench_optimal_execution.py --out out/bench_optimal_execution.json

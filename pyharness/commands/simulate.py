@@ -83,6 +83,7 @@ def run(args) -> int:
         plots = [str(p) for p in plot_run(r, args.plot)]
     if args.json:
         payload = r.to_json()
+        payload["execution"] = args.execution
         payload["plots"] = plots
         emit_json("simulate", payload)
     else:

@@ -4,7 +4,9 @@ as IN and as a ratio to the optimum, in both accountings (body torque, the thesi
 torque of zero-momentum wheels).
 
 Columns that need flight code not yet in the library are reported as absent (None, "n/a"):
-the optimal execution of natural motion and the eigen-axis controller (issue 12).
+the eigen-axis controller (issue 12). The optimal execution of natural motion (issue 12
+item 1: `closed_loop.run(..., execution="optimal")`) has its IN and its ratio to the optimum
+("optimal_execution/opt", the last column).
 The ten optimum solves take several minutes each on a loaded two-core machine.
 """
 
@@ -19,7 +21,7 @@ from pyharness.cases import load_cases
 
 CASES = ["NM-A", "NM-B", "NM-C", "NM-D", "NM-E"]
 HEADER = ["case", "accounting", "thesis_NM", "natural_tau", "optimal_execution", "eigen_axis", "QF", "optimum",
-          "natural_tau/opt", "QF/opt", "thesis_NM/opt", "optimum_check"]
+          "natural_tau/opt", "QF/opt", "thesis_NM/opt", "optimum_check", "optimal_execution/opt"]
 
 
 def build(progress: bool = True, cases: list[str] | None = None) -> tuple[str, list[str], list[list], list]:
@@ -35,14 +37,17 @@ def build(progress: bool = True, cases: list[str] | None = None) -> tuple[str, l
         if n not in flown:
             sc = cl.scenario(n)
             flown[n] = {c: cl.run(sc, c, environment="ideal", keep_record=False) for c in ("natural", "qf")}
+            flown[n]["natural_optimal"] = cl.run(sc, "natural", environment="ideal", keep_record=False,
+                                                 execution="optimal")
         o = opt.solve(opt.manoeuvre_for_case(n), acc, starts=1)
         optima.append(o)
         key = "accumulated_torque_Nms" if acc == "body" else "accumulated_motor_torque_Nms"
         nat, qf = getattr(flown[n]["natural"], key), getattr(flown[n]["qf"], key)
+        oex = getattr(flown[n]["natural_optimal"], key)
         th = thesis[n]["IN_natural"] if acc == "body" else None
         check = o.primer.get("test", "") + ("" if o.status == "ok" else f" ({o.status})")
-        rows.append([n, acc, th, nat, None, None, qf, o.in_nms, nat / o.in_nms, qf / o.in_nms,
-                     (th / o.in_nms) if th is not None else None, check])
+        rows.append([n, acc, th, nat, oex, None, qf, o.in_nms, nat / o.in_nms, qf / o.in_nms,
+                     (th / o.in_nms) if th is not None else None, check, oex / o.in_nms])
     title = ("Least accumulated torque, rest to rest in 120 s, disturbance-free (--env ideal): IN [N m s] and "
              "ratio to the numerical optimum (CasADi/IPOPT, re-integrated; a local optimum)")
     return title, HEADER, rows, optima
@@ -60,11 +65,11 @@ def plot(rows: list[list], directory: Path) -> Path:
     for ax, acc in zip(axes, ("body", "motor")):
         sel = [r for r in rows if r[1] == acc]
         x = np.arange(len(sel))
-        series = [("thesis NM", 10), ("natural (tau)", 8), ("QF", 9)]
-        width = 0.27
+        series = [("thesis NM", 10), ("natural (tau)", 8), ("QF", 9), ("optimal execution", 12)]
+        width = 0.2
         for k, (label, col) in enumerate(series):
             vals = [r[col] if r[col] is not None else np.nan for r in sel]
-            ax.bar(x + (k - 1) * width, vals, width, label=label)
+            ax.bar(x + (k - (len(series) - 1) / 2) * width, vals, width, label=label)
         ax.axhline(1.0, color="k", lw=1, ls="--", label="optimum")
         ax.set_xticks(x, [r[0] for r in sel])
         ax.set_title(f"{acc} torque")
