@@ -34,10 +34,13 @@ def _sections(text: str) -> dict[int, str]:
 
 def test_derivations_has_the_formula_sections():
     secs = _sections(DERIV.read_text())
-    assert sorted(secs) == list(range(1, 12))
+    # sections 1-11 are the shared spec's; the project's own derivations follow them, numbered
+    # on (12: the optimal execution of natural motion, issue 12)
+    assert sorted(secs) == list(range(1, len(secs) + 1)) and len(secs) >= 11
     if SHARED_FORMULAS.exists():  # the same numbers and topics, so citations map one to one
         ours = {n: t.split(" (")[0] for n, t in secs.items()}
-        assert ours == {n: t.split(" (")[0] for n, t in _sections(SHARED_FORMULAS.read_text()).items()}
+        shared = {n: t.split(" (")[0] for n, t in _sections(SHARED_FORMULAS.read_text()).items()}
+        assert {n: ours[n] for n in shared if n in ours} == shared
 
 
 def test_citations_point_at_docs_derivations():
