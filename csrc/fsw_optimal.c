@@ -14,8 +14,9 @@ int gsf_opt_active(const gs_fsw_t *fsw)
             fsw->cmd.execution == (int32_t)GS_FSW_EXEC_OPTIMAL) ? 1 : 0;
 }
 
-/* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w = [a_x + b,
- * (a_y, a_z) turned by -b t about x], so |w_1| = |a_x + b| and |(w_2, w_3)| = |(a_y, a_z)|. */
+/* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w(t) = [a_x + b,
+ * c a_y + s a_z, c a_z - s a_y] with (c, s) = (cos, sin)(b t), so |w_1| = |a_x + b| and
+ * |(w_2, w_3)| = |(a_y, a_z)| (docs/derivations.md §12). */
 gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
@@ -79,8 +80,8 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
      * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
     gsb_warp_trusted(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
     gsb_warp_trusted(&fsw->burn, Tm, t_m + dt, &r1, &g, &y);
-    /* N_w at mid-cycle: the transverse rate turned by d = b (s1 - s0) about body x (the
-     * coning motion's body rate [a_x + b, (a_y, a_z) turned by b sigma]); |d| <= |b| dt / 2 */
+    /* N_w at mid-cycle: the transverse rate turned on by d = b (s1 - s0) (the body rate of
+     * gsf_opt_setup's comment); |d| <= |b| dt / 2, a series below 0.1 rad (error d^7 / 5040) */
     d = fsw->ref.b * (s1 - s0);
     if (gs_fabs(d) <= GS_R(0.1)) {
         const gs_real_t d2 = d * d;

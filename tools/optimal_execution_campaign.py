@@ -43,6 +43,7 @@ def main() -> int:
     ap.add_argument("--vehicle", default="nanosat_A")
     ap.add_argument("--end-step", type=float, default=0.1)
     ap.add_argument("--mid-step", type=float, default=4.0)
+    ap.add_argument("--start", type=int, default=0, help="first manoeuvre index (resume a campaign into another file)")
     ap.add_argument("--out", default="out/optimal_execution_campaign.jsonl")
     a = ap.parse_args()
     path = Path(a.out)
@@ -51,6 +52,8 @@ def main() -> int:
     rows = []
     with path.open("w") as fh:
         for i, (q0, qf) in enumerate(manoeuvres(a.n, a.seed)):
+            if i < a.start:
+                continue
             t0 = time.time()
             sc = cl.custom(a.vehicle, q0, qf, a.T, name=f"random-{a.seed}-{i}")
             r_opt = cl.run(sc, "natural", environment="ideal", execution="optimal", keep_record=False)
