@@ -81,7 +81,7 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     gsb_warp_trusted(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
     gsb_warp_trusted(&fsw->burn, Tm, t_m + dt, &r1, &g, &y);
     /* N_w at mid-cycle: the transverse rate turned on by d = b (s1 - s0) (the body rate of
-     * gsf_opt_setup's comment); |d| <= |b| dt / 2, a series below 0.1 rad (error d^7 / 5040) */
+     * gsf_opt_setup's comment); |d| <= |b| dt / 2, a series below 0.1 rad (error at most d^6 / 720) */
     d = fsw->ref.b * (s1 - s0);
     if (gs_fabs(d) <= GS_R(0.1)) {
         const gs_real_t d2 = d * d;
