@@ -134,6 +134,7 @@ bench-plant: setup
 # bench-optimal: its flight steps on the emulated cores (out/bench_optimal_execution.json).
 .PHONY: campaign-optimal bench-optimal
 campaign-optimal: setup
+	$(PY) tools/optimal_execution_campaign.py --n 20 --seed 12 --roots-only
 	$(PY) tools/optimal_execution_campaign.py --n 20 --seed 12 --out out/optimal_execution_campaign.jsonl
 
 bench-optimal: setup image

@@ -43,12 +43,31 @@ def main() -> int:
     ap.add_argument("--vehicle", default="nanosat_A")
     ap.add_argument("--end-step", type=float, default=0.1)
     ap.add_argument("--mid-step", type=float, default=4.0)
+    ap.add_argument("--roots-only", action="store_true",
+                    help="no IPOPT: the optimal execution's IN against 2 min|h| of the exact roots for T (the "
+                         "impulsive natural-motion cost, pyharness.optimum's least-|h| roots), seconds per manoeuvre")
     ap.add_argument("--start", type=int, default=0, help="first manoeuvre index (resume a campaign into another file)")
     ap.add_argument("--out", default="out/optimal_execution_campaign.jsonl")
     a = ap.parse_args()
     path = Path(a.out)
     path.parent.mkdir(parents=True, exist_ok=True)
     vehicle = load_vehicle(a.vehicle)
+    if a.roots_only:
+        J = np.diag(vehicle.inertia_kgm2)
+        out = []
+        for i, (q0, qf) in enumerate(manoeuvres(a.n, a.seed)):
+            hs = [float(np.linalg.norm(J * w)) for w in opt._least_momentum_roots(opt.manoeuvre_for(vehicle, q0, qf, a.T), 3)]
+            r = cl.run(cl.custom(a.vehicle, q0, qf, a.T), "natural", environment="ideal", execution="optimal",
+                       keep_record=False)
+            out.append({"index": i, "optimal_execution_in_nms": r.accumulated_torque_Nms, "status": r.status,
+                        "two_h_min_nms": 2 * hs[0], "ratio_to_two_h_min": r.accumulated_torque_Nms / (2 * hs[0]),
+                        "two_h_next_roots_nms": [2 * h for h in hs[1:]]})
+            print(json.dumps(out[-1]), flush=True)
+        ratios = [o["ratio_to_two_h_min"] for o in out]
+        print(json.dumps({"command": "campaign-optimal", "schema_version": 1, "status": "ok", "n": len(out),
+                          "ratio_to_two_h_min_max": max(ratios), "ratio_to_two_h_min_min": min(ratios),
+                          "constraints_met": sum(o["status"] == "ok" for o in out)}))
+        return 0
     rows = []
     with path.open("w") as fh:
         for i, (q0, qf) in enumerate(manoeuvres(a.n, a.seed)):
