@@ -3,6 +3,7 @@
 #include "geoslew/fsw.h"
 
 #include "fsw_desat.h"
+#include "fsw_optimal.h"
 #include "fsw_plan.h"
 #include "fsw_timing.h"
 #include "geoslew/quat.h"
@@ -18,6 +19,8 @@
 #define GS_FSW_PLANNING_REFERENCE 3
 #define GS_FSW_PLANNING_CHECK 4
 #define GS_FSW_PLANNING_BEGIN 5
+#define GS_FSW_PLANNING_BURN 6      /* optimal execution: the burns and the motion's rate scale (fsw_optimal.h) */
+#define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
@@ -165,6 +168,10 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     if (cmd->target != (int32_t)GS_FSW_TARGET_ATTITUDE && cmd->target != (int32_t)GS_FSW_TARGET_AXIS) {
         return GS_ERR_CONFIG;
     }
+    if (cmd->execution != (int32_t)GS_FSW_EXEC_TAU &&
+        (cmd->execution != (int32_t)GS_FSW_EXEC_OPTIMAL || cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL)) {
+        return GS_ERR_CONFIG;
+    }
     if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
         gs_real_t n;
         if (cmd->controller != (int32_t)GS_FSW_CTRL_SPIN) { return GS_ERR_CONFIG; }
@@ -264,6 +271,12 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
     } else if (sub == GS_FSW_PLANNING_REFERENCE) {
         st = gsf_plan_reference(fsw);
+        if (st == GS_OK) { fsw->planning = gsf_opt_active(fsw) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK; }
+    } else if (sub == GS_FSW_PLANNING_BURN) {
+        st = gsf_opt_setup(fsw, &fsw->plan_ok);
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_RESCALE; }
+    } else if (sub == GS_FSW_PLANNING_RESCALE) {
+        st = gsf_opt_rescale(fsw);
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
     } else {
         st = gsf_plan_check(fsw, &fb);
@@ -281,11 +294,12 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
 /* plan_reserve = 0: the ground accepts the planning inside the command step (software in
  * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
  * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
- * Bounded: at most the five sub-steps start, begin, resume, reference, check. */
+ * Bounded: at most the seven sub-steps start, begin, resume, reference, burn and rescale
+ * (optimal execution), check. */
 static GS_NOINLINE void plan_in_command_step(gs_fsw_t *fsw)
 {
     uint32_t i;
-    for (i = 0u; i < 5u && fsw->planning != 0; ++i) {
+    for (i = 0u; i < 7u && fsw->planning != 0; ++i) {
         const int32_t sub = fsw->planning;
         plan_work(fsw);
         if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }
@@ -412,8 +426,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3];
+    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_real_t t_man = GS_R(0.0), t_late;
+    int32_t coast_ok = 1;
     gs_status_t st;
     uint32_t i;
 
@@ -445,6 +460,8 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         if (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
             st = gs_eigen_track_ref(&fsw->eigen, cfg->J, cfg->k_w_track, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
                                     cfg->dt, q_d, w_d);
+        } else if (track != 0 && gsf_opt_active(fsw)) {   /* burns, coast, burns (fsw_optimal.h) */
+            st = gsf_opt_reference(fsw, gs_max(t_man - fsw->t_ref, GS_R(0.0)), q_d, w_d, u_ff, &coast_ok);
         } else {
             st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold,
                             track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man, q_d, w_d);
@@ -477,8 +494,10 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
         st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
     } else {
+        /* the optimal execution's burn torque is fed forward in TRACK only */
+        if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) { u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0); }
         st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                                    fsw->phase == (int32_t)GS_FSW_PHASE_TRACK ? 1 : 0, 0, &to);
+                                    (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && coast_ok != 0) ? 1 : 0, u_ff, &to);
     }
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&

@@ -5,6 +5,7 @@
 
 #include "geoslew/asym.h"
 #include "geoslew/eigen.h"
+#include "fsw_optimal.h"   /* gsf_opt_active: the optimal execution plans for the full T */
 #include "geoslew/natural.h"
 #include "geoslew/plan_asym.h"
 #include "geoslew/quat.h"
@@ -228,7 +229,8 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
         fsw->plan_asym = (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !axisym_about_x(Jp)) ? 1 : 0;
     }
     fsw->t_ref = cmd->plan_reserve;
-    fsw->T_a = cmd->T - ((cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau) - fsw->t_ref;
+    fsw->T_a = cmd->T - ((cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN || gsf_opt_active(fsw)) ? GS_R(0.0) : fsw->cfg.tau)
+               - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
     st = gs_coning_setup(&fsw->hold);
     if (st == GS_OK && !(fsw->t_ref <= fsw->hold.t_max)) { st = GS_ERR_TIME; }

@@ -73,8 +73,9 @@ typedef struct {
 #define GS_SIZEOF_PLANNER 42          /**< gs_planner_t */
 #define GS_SIZEOF_EIGEN_REQ 43        /**< gs_eigen_req_t */
 #define GS_SIZEOF_EIGEN 44            /**< gs_eigen_t */
+#define GS_SIZEOF_BURN 45             /**< gs_burn_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 44
+#define GS_SIZEOF_COUNT 45
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

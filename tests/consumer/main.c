@@ -5,6 +5,7 @@
  * The bare-metal build keeps the same checks; the test runs main() under emulation. */
 #include "geoslew/asym.h"
 #include "geoslew/build_info.h"
+#include "geoslew/burn.h"
 #include "geoslew/coning.h"
 #include "geoslew/fsw.h"
 #include "geoslew/natural.h"
@@ -73,6 +74,7 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_PLANNER, gs_planner_t),
     E(GS_SIZEOF_EIGEN_REQ, gs_eigen_req_t),
     E(GS_SIZEOF_EIGEN, gs_eigen_t),
+    E(GS_SIZEOF_BURN, gs_burn_t),
 };
 
 int main(void)
