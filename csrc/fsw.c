@@ -181,6 +181,14 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     if (cmd->controller == (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->end != (int32_t)GS_FSW_END_SPIN) {
         return GS_ERR_CONFIG;
     }
+#if !GS_FSW_EIGEN
+    /* built without the eigen-axis controller (geoslew/config.h, fsw.h) */
+    if (cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) { return GS_ERR_CONFIG; }
+#endif
+#if !GS_FSW_ASYM
+    /* built without the asymmetric natural family: refused, not flown axisymmetrised (fsw.h) */
+    if (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !gsf_plan_axisym(&fsw->cfg)) { return GS_ERR_CONFIG; }
+#endif
     if ((cmd->controller == (int32_t)GS_FSW_CTRL_SPIN || cmd->end == (int32_t)GS_FSW_END_SPIN) &&
         (!(cmd->spin_v > GS_R(0.0)) || cmd->spin_v > GS_RATE_MAX)) {
         return GS_ERR_RANGE;
@@ -389,7 +397,9 @@ static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4],
 static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     gs_status_t st = GS_OK;
+#if GS_FSW_ASYM
     if (mot == &fsw->ref && fsw->plan_asym != 0) { return gsf_plan_sample(fsw, t, q_d, w_d); }
+#endif
     if (fsw->st_sync == 0) {
         st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
         fsw->st_sync = (st == GS_OK) ? 1 : 0;
@@ -442,9 +452,12 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN || fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
         const int32_t track = (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? 1 : 0;
         /* motion time >= 0: the PLAN -> TRACK change is taken up to dt/4 early */
-        if (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
+        if (0) {
+#if GS_FSW_EIGEN
+        } else if (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
             st = gs_eigen_track_ref(&fsw->eigen, cfg->J, cfg->k_w_track, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
                                     cfg->dt, q_d, w_d);
+#endif
         } else {
             st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold,
                             track ? gs_max(t_man - fsw->t_ref, GS_R(0.0)) : t_man, q_d, w_d);

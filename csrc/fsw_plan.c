@@ -129,6 +129,7 @@ static GS_NOINLINE gs_status_t purespin_ref(gs_fsw_t *fsw, int *ok)
     return st;
 }
 
+#if GS_FSW_EIGEN
 /* Eigen-axis profile (eigen.h, docs/derivations.md §14) from q_i at rest to q_f at T_a, with
  * GS_FSW_EIGEN_FRAC of the torque and torque-rate limits; momentum checked against h_max. */
 static GS_NOINLINE gs_status_t eigen_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], int *ok)
@@ -146,6 +147,7 @@ static GS_NOINLINE gs_status_t eigen_ref(gs_fsw_t *fsw, const gs_real_t q_i[4], 
     if (st == GS_OK) { *ok = (fsw->eigen.h_peak <= fsw->cfg.h_max) ? 1 : 0; }
     return st;
 }
+#endif /* GS_FSW_EIGEN */
 
 static GS_NOINLINE gs_status_t begin_natural(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
@@ -169,6 +171,14 @@ static int axisym_about_x(const gs_real_t Jp[3])
     return gs_fabs(Jp[1] - Jp[2]) <= GS_FSW_AXI_TOL * gs_max(Jp[1], Jp[2]);
 }
 
+int gsf_plan_axisym(const gs_fsw_cfg_t *cfg)
+{
+    gs_real_t Jp[3];
+    planner_inertia(cfg, Jp);
+    return axisym_about_x(Jp);
+}
+
+#if GS_FSW_ASYM
 static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
     gs_plan_asym_req_t req;
@@ -180,6 +190,7 @@ static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
     no_cone(&req.cone);
     return gs_asym_planner_begin(&fsw->aplanner, &req);
 }
+#endif /* GS_FSW_ASYM */
 
 static GS_NOINLINE gs_status_t begin_spin(gs_fsw_t *fsw, const gs_real_t q_i[4], const gs_real_t w_i[3])
 {
@@ -222,11 +233,11 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     } else {
         gs_copy(cmd->q_f, fsw->q_goal, 4u);
     }
-    {
-        gs_real_t Jp[3];
-        planner_inertia(&fsw->cfg, Jp);
-        fsw->plan_asym = (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !axisym_about_x(Jp)) ? 1 : 0;
-    }
+#if GS_FSW_ASYM
+    fsw->plan_asym = (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !gsf_plan_axisym(&fsw->cfg)) ? 1 : 0;
+#else
+    fsw->plan_asym = 0;   /* gs_fsw_command refused a natural command on such a body */
+#endif
     fsw->t_ref = cmd->plan_reserve;
     fsw->T_a = cmd->T - ((cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau) - fsw->t_ref;
     if (!(fsw->T_a > GS_R(0.0))) { return GS_ERR_TIME; }
@@ -245,22 +256,29 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 
 gs_status_t gsf_plan_begin(gs_fsw_t *fsw)
 {
+#if GS_FSW_ASYM
     if (fsw->plan_asym != 0) { return begin_asym(fsw, fsw->q_start); }
+#endif
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) ? begin_natural(fsw, fsw->q_start)
                                                                   : begin_spin(fsw, fsw->q_start, fsw->hold.a);
 }
 
 gs_status_t gsf_plan_resume(gs_fsw_t *fsw)
 {
-    return (fsw->plan_asym != 0) ? gs_asym_planner_resume(&fsw->aplanner, fsw->cfg.plan_budget)
-                                 : gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
+#if GS_FSW_ASYM
+    if (fsw->plan_asym != 0) { return gs_asym_planner_resume(&fsw->aplanner, fsw->cfg.plan_budget); }
+#endif
+    return gs_planner_resume(&fsw->planner, fsw->cfg.plan_budget);
 }
 
 gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out)
 {
+#if GS_FSW_ASYM
     gs_asym_plan_progress_t ap;
     gs_status_t st;
+#endif
     if (fsw->plan_asym == 0) { return gs_planner_progress(&fsw->planner, out); }
+#if GS_FSW_ASYM
     st = gs_asym_planner_progress(&fsw->aplanner, &ap);
     if (st != GS_OK) { return st; }
     out->work_used = ap.work_used;
@@ -274,8 +292,12 @@ gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out)
     else if (ap.stage == GS_PLAN_ASYM_STAGE_DONE) { out->stage = (int32_t)GS_PLAN_STAGE_DONE; }
     else { out->stage = (int32_t)GS_PLAN_STAGE_REFINE; }
     return GS_OK;
+#else
+    return GS_ERR_CONFIG;   /* unreachable: plan_asym is always 0 without GS_FSW_ASYM */
+#endif
 }
 
+#if GS_FSW_ASYM
 gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs_real_t w[3])
 {
     return gs_asym_eval(&fsw->aref, t, q, w);
@@ -307,6 +329,7 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
     *miss = po.angle_error;
     return GS_OK;
 }
+#endif /* GS_FSW_ASYM */
 
 /* Natural-motion result -> reference (inertia diag(J1, Js, Js) of the request). */
 static GS_NOINLINE gs_status_t finish_natural(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t *miss, int *ok)
@@ -368,10 +391,14 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw)
     fsw->plan_miss = GS_R(0.0);
     if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) {
         st = purespin_ref(fsw, &ok);
+#if GS_FSW_EIGEN
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
         st = eigen_ref(fsw, fsw->q_start, &ok);
+#endif
+#if GS_FSW_ASYM
     } else if (fsw->plan_asym != 0) {
         st = finish_asym(fsw, fsw->q_start, &fsw->plan_miss, &ok);
+#endif
     } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_NATURAL) {
         st = finish_natural(fsw, fsw->q_start, &fsw->plan_miss, &ok);
     } else {
@@ -387,10 +414,15 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
     gs_status_t st;
     *fb = (int32_t)GS_FSW_FALLBACK_NONE;
     /* the miss of the reference that will be flown, evaluated directly at its arrival */
-    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
+    if (0) {
+#if GS_FSW_EIGEN
+    } else if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
         st = gs_eigen_eval(&fsw->eigen, fsw->T_a, q_T, 0, 0);
+#endif
+#if GS_FSW_ASYM
     } else if (fsw->plan_asym != 0) {
         st = gs_asym_eval(&fsw->aref, fsw->T_a, q_T, 0);
+#endif
     } else {
         st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);
     }

@@ -44,10 +44,17 @@ gs_status_t gsf_plan_resume(gs_fsw_t *fsw);
  *  @return GS_OK, or GS_ERR_NOT_INIT for a planner never begun (*out untouched). */
 gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out);
 
+/** Nonzero when the planning inertia of cfg (J_plan, or J when J_plan is all zero) is
+ *  axisymmetric about body x within GS_FSW_AXI_TOL (the natural controller's axisymmetric
+ *  family; otherwise the asymmetric family, GS_FSW_ASYM). */
+int gsf_plan_axisym(const gs_fsw_cfg_t *cfg);
+
+#if GS_FSW_ASYM
 /** Direct sample of the asymmetric reference fsw->aref at motion time t [s] (TRACK phase
  *  when fsw->plan_asym; no stepper: every sample is the closed form of asym.h).
  *  @return as gs_asym_eval (q, w untouched on error). */
 gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs_real_t w[3]);
+#endif
 
 /** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
  *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,

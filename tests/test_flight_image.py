@@ -1,8 +1,11 @@
-"""The flight image fits the issue-6 flash budget (issue 10): tools/target/flight_main.c with
-the flight module gs_fsw and only what it links (tools/target/image.mk: link-time optimisation,
---gc-sections, GS_PLAN_FLIGHT), its flash (vector table, code, constants, the initialised data's
-load image) read from the linker map, at most 32 KiB on each core. A size check, not a timing
-test; `make image` builds the map (a missing one fails, it is not skipped)."""
+"""The flight images (issue 10): tools/target/flight_main.c with the flight module gs_fsw and only
+what it links (tools/target/image.mk: link-time optimisation, --gc-sections, GS_PLAN_FLIGHT), their
+flash (vector table, code, constants, the initialised data's load image) read from the linker map.
+The minimal image (build/flight-<core>/: the flight-module features GS_FSW_ASYM and GS_FSW_EIGEN
+off in its geoslew/config.h) fits the issue-6 budget of 32 KiB on each core; the full image
+(build/flight-full-<core>/, every feature on) fits FULL_FLASH_BUDGET, and its size and the
+features' cost are recorded (pytest's record_property; README "Flight image"). Size checks, not
+timing tests; `make image` builds the maps (a missing one fails, it is not skipped)."""
 
 from __future__ import annotations
 
@@ -17,6 +20,10 @@ from pyharness import pil
 
 ROOT = Path(__file__).resolve().parents[1]
 FLASH_BUDGET = 32 * 1024
+#: the full flight image's budget (every flight-module feature): measured 57.5 KB on Cortex-M3
+#: and 58.6 KB on Cortex-M4F when the features came in; 64 KiB is the next flash size of the
+#: parts the nanosat family uses, and leaves ~6 KiB for what the features still grow
+FULL_FLASH_BUDGET = 64 * 1024
 #: output sections that occupy flash: placed there, or (.data) loaded from it
 FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.extab", ".ARM.exidx", ".data")
 _SECTION = re.compile(r"^(\.[A-Za-z_.]+)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)", re.M)
@@ -34,8 +41,22 @@ def flash_bytes(map_text: str) -> dict[str, int]:
     return sizes
 
 
-def _map(core: str) -> str:
-    path = ROOT / "build" / f"flight-{core}" / "flight.map"
+def _map(core: str, image: str = "flight") -> str:
+    path = ROOT / "build" / f"{image}-{core}" / "flight.map"
+    if not path.is_file():
+        pytest.fail(f"{path.relative_to(ROOT)} missing: run `make image`")
+    return path.read_text()
+
+
+def _symbols(core: str, image: str = "flight") -> set[str]:
+    """Symbol names of the image (with link-time optimisation a function may carry a
+    .constprop/.isra suffix: cut)."""
+    with open(ROOT / "build" / f"{image}-{core}" / "flight.elf", "rb") as fh:
+        return {s.name.split(".")[0] for s in ELFFile(fh).get_section_by_name(".symtab").iter_symbols() if s.name}
+
+
+def _config(core: str) -> str:
+    path = ROOT / "build" / f"flight-{core}" / "cfg" / "include" / "geoslew" / "config.h"
     if not path.is_file():
         pytest.fail(f"{path.relative_to(ROOT)} missing: run `make image`")
     return path.read_text()
@@ -47,12 +68,33 @@ def test_flight_image_within_the_flash_budget(core):
     sizes = flash_bytes(text)
     assert {".isr_vector", ".text", ".data"} <= set(sizes), sizes
     assert sum(sizes.values()) <= FLASH_BUDGET, sizes
-    # the flight image holds the flight module, its planner and what they link, not the PIL
-    # dispatcher or the modules the flight module does not call (asymmetric body, SE(2) robot);
-    # with link-time optimisation a function may carry a .constprop/.isra suffix
-    with open(ROOT / "build" / f"flight-{core}" / "flight.elf", "rb") as fh:
-        names = {s.name.split(".")[0] for s in ELFFile(fh).get_section_by_name(".symtab").iter_symbols() if s.name}
-    assert "gs_target_dispatch" not in names and not any(n.startswith(("gs_asym", "gs_se2", "gsa_")) for n in names)
+    # built with the flight-module features off, recorded in its generated configuration
+    cfg = _config(core)
+    assert "#define GS_CONFIG_FSW_ASYM 0" in cfg and "#define GS_CONFIG_FSW_EIGEN 0" in cfg
+    # the minimal image holds the flight module, its planner and what they link, not the PIL
+    # dispatcher or what the compiled-out features and the flight module never call
+    # (asymmetric family and its elliptic functions, eigen-axis controller, SE(2) robot)
+    names = _symbols(core)
+    assert "gs_target_dispatch" not in names
+    assert not any(n.startswith(("gs_asym", "gsa_", "gs_ell", "gs_eigen", "gs_se2")) for n in names)
+    assert "driver_action" in names and "job_action" in names and "fsw_control" in names
+
+
+@pytest.mark.parametrize("core", pil.CORES)
+def test_full_flight_image_within_its_budget(core, record_property):
+    """Every feature on: the asymmetric natural family (its resumable planner and closed form)
+    and the eigen-axis controller are linked; its flash and the features' cost recorded."""
+    sizes = flash_bytes(_map(core, "flight-full"))
+    assert {".isr_vector", ".text", ".data"} <= set(sizes), sizes
+    full = sum(sizes.values())
+    minimal = sum(flash_bytes(_map(core)).values())
+    record_property(f"flash_full_{core}_bytes", full)
+    record_property(f"flash_minimal_{core}_bytes", minimal)
+    print(f"{core}: full flight image {full} B, minimal {minimal} B, features {full - minimal} B")
+    assert minimal < full <= FULL_FLASH_BUDGET, (minimal, sizes)
+    names = _symbols(core, "flight-full")
+    assert "gs_target_dispatch" not in names and not any(n.startswith("gs_se2") for n in names)
+    assert any(n.startswith(("gs_asym_planner", "gsa_")) for n in names) and any(n.startswith("gs_eigen") for n in names)
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
 
 def test_map_parser_counts_split_lines():

@@ -33,6 +33,20 @@
  *    taken up by the feedback. Limits: the momentum J_i |e_i| w_c <= h_max, else
  *    GS_FSW_FALLBACK_LIMITS; a profile the limits cannot fly in T is GS_FSW_FALLBACK_PLAN
  *    with the design status (docs/derivations.md §14).
+ *
+ * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM and GS_FSW_EIGEN,
+ * default ON; the minimal flight image builds with both OFF, README "Flight image"):
+ *  - without GS_FSW_EIGEN, gs_fsw_command refuses GS_FSW_CTRL_EIGEN with GS_ERR_CONFIG
+ *    (instance unchanged) and gs_fsw_t has no eigen-axis profile;
+ *  - without GS_FSW_ASYM, gs_fsw_command refuses a GS_FSW_CTRL_NATURAL command with
+ *    GS_ERR_CONFIG when the planning inertia (J_plan, or J) is not axisymmetric about
+ *    body x within GS_FSW_AXI_TOL, and gs_fsw_t has no asymmetric planner or reference.
+ *    Refusing is the safer choice than flying the axisymmetrised plan: the flight module's
+ *    miss check re-evaluates the reference on the planning model, so it cannot see the
+ *    miss of an axisymmetrised plan on the true body (about 5 rad times the relative
+ *    inertia difference, GS_FSW_AXI_TOL), and the ground learns at command time, not from
+ *    a fallback in flight. The other controllers (QF, spin, pure spin, spin target) plan
+ *    the full J_plan and fly any body either way.
  * Reference samples come from the coning stepper (cheap recurrences), re-anchored on a
  * direct evaluation after a missed cycle or timing jitter.
  *
@@ -316,10 +330,14 @@ typedef struct {
     int32_t i_phase;         /**< phase the integrator belongs to (set_phase resets it on a change; -1: none) */
     uint32_t magic;          /**< set by a successful gs_fsw_init */
     gs_planner_t planner;    /**< the resumable planner (all its state; no scratch elsewhere) */
+#if GS_FSW_EIGEN
     gs_eigen_t eigen;        /**< the eigen-axis profile flown in TRACK (GS_FSW_CTRL_EIGEN) */
-    int32_t plan_asym;       /**< nonzero: this natural manoeuvre plans and flies the asymmetric family (J_plan not axisymmetric about body x within GS_FSW_AXI_TOL) */
+#endif
+    int32_t plan_asym;       /**< nonzero: this natural manoeuvre plans and flies the asymmetric family (J_plan not axisymmetric about body x within GS_FSW_AXI_TOL); always 0 without GS_FSW_ASYM */
+#if GS_FSW_ASYM
     gs_asym_t aref;          /**< the asymmetric natural reference flown in TRACK when plan_asym (direct samples, asym.h) */
     gs_asym_planner_t aplanner; /**< the resumable asymmetric-body planner (plan_asym.h) used when plan_asym */
+#endif
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset (docs/derivations.md §7).
@@ -349,7 +367,9 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (unknown controller, end or target; END_SPIN with QF or natural motion;
- *  SPINTARGET without END_SPIN; an axis target with another controller than spin), GS_ERR_ZERO_NORM (zero or
+ *  SPINTARGET without END_SPIN; an axis target with another controller than spin; EIGEN in a
+ *  build without GS_FSW_EIGEN; NATURAL for a planning inertia not axisymmetric about body x
+ *  within GS_FSW_AXI_TOL in a build without GS_FSW_ASYM), GS_ERR_ZERO_NORM (zero or
  *  non-finite-length axis), GS_ERR_RANGE (spin_v <= 0 or > GS_RATE_MAX for the spin
  *  controller or an end in a spin; plan_reserve negative or not below T). A reserve that
  *  leaves no time for the reference (plan_reserve >= T - tau) is reported when the step

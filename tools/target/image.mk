@@ -63,13 +63,22 @@ $(OUT)/size.txt: $(OUT)/geoslew.elf
 $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 	python3 $(TGT)/stack_usage.py --core $(CORE) --elf $< --su-dir $(OUT) --out $@
 
-# Flight image (issue 10): tools/target/flight_main.c, the flight module and only what it
+# Flight images (issue 10): tools/target/flight_main.c, the flight module and only what it
 # links, configured as a spacecraft flies it: the library's sources compiled for the image
 # with link-time optimisation and --gc-sections, and GS_PLAN_FLIGHT (the planner without the
 # cone check and the free-v mode, which the flight module never commands; plan.c). Cortex-M3
 # at -Os throughout; Cortex-M4F at -O2 for the control step's modules and -Os for the planner,
-# the plan adapters and the spin / natural set-ups (FLIGHT_OS). In build/flight-$(CORE)/:
-# flight.elf, flight.map (what tests/test_flight_image.py reads) and size.txt.
+# the plan adapters and the spin / natural set-ups (FLIGHT_OS). Two images per core:
+#   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
+#                               features GS_FSW_ASYM and GS_FSW_EIGEN OFF (QF, axisymmetric
+#                               natural motion, spin, pure spin, spin target), its
+#                               geoslew/config.h from a CMake configure of its own in cfg/;
+#                               it must fit the issue-6 budget of 32 KiB;
+#   build/flight-full-$(CORE)/  every feature ON (the library's default, $(LIBDIR)'s config.h):
+#                               adds the asymmetric natural family and the eigen-axis controller;
+#                               its budget is FULL_FLASH_BUDGET in tests/test_flight_image.py.
+# Each holds flight.elf, flight.map (what tests/test_flight_image.py reads) and size.txt.
+FLF := build/flight-full-$(CORE)
 FLIGHT_SRC := $(wildcard csrc/*.c) $(TGT)/flight_main.c
 ifeq ($(CORE),cortex-m3)
 FLIGHT_OS := $(basename $(notdir $(FLIGHT_SRC)))
@@ -77,20 +86,43 @@ else
 FLIGHT_OS := plan fsw_plan spin natural
 endif
 FLIGHT_OBJ := $(patsubst %.c,$(FLT)/%.o,$(notdir $(FLIGHT_SRC)))
+FLIGHT_FULL_OBJ := $(patsubst %.c,$(FLF)/%.o,$(notdir $(FLIGHT_SRC)))
 FLIGHT_CFLAGS := $(CPU) -std=c11 -DNDEBUG -DGS_PLAN_FLIGHT -flto $(WARN) -ffunction-sections -fdata-sections -fno-common \
-  -I$(LIBDIR)/include -Iinclude -Icsrc
+  -Iinclude -Icsrc
+FLIGHT_LD = $(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections
+# the minimal image's configuration: the library's CMake configure (same toolchain and core,
+# so the same real type and kernels) with the flight-module features off; configure only
+FLT_CONFIG := $(FLT)/cfg/include/geoslew/config.h
 
-$(FLT)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
-	@mkdir -p $(FLT)
-	$(CC) $(FLIGHT_CFLAGS) $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+all: $(FLF)/size.txt
 
-$(FLT)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
-	@mkdir -p $(FLT)
-	$(CC) $(FLIGHT_CFLAGS) -Os -c $< -o $@
+$(FLT_CONFIG): CMakeLists.txt cmake/geoslew_config.h.in tools/arm-none-eabi.cmake $(TGT)/image.mk
+	cmake --no-warn-unused-cli -S . -B $(FLT)/cfg -DCMAKE_TOOLCHAIN_FILE=tools/arm-none-eabi.cmake -DGS_ARM_CPU=$(CORE) \
+	  -DCMAKE_BUILD_TYPE=Release -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF >/dev/null
+	touch $@
+
+$(FLT)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(FLT_CONFIG)
+	$(CC) $(FLIGHT_CFLAGS) -I$(FLT)/cfg/include $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+
+$(FLT)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(FLT_CONFIG)
+	$(CC) $(FLIGHT_CFLAGS) -I$(FLT)/cfg/include -Os -c $< -o $@
 
 $(FLT)/flight.elf: $(FLIGHT_OBJ) $(OUT)/startup.o $(TGT)/link.ld
-	$(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)/link.ld -Wl,--gc-sections -Wl,-Map=$(FLT)/flight.map \
-	  -o $@ $(OUT)/startup.o $(FLIGHT_OBJ) -lm
+	$(FLIGHT_LD) -Wl,-Map=$(FLT)/flight.map -o $@ $(OUT)/startup.o $(FLIGHT_OBJ) -lm
 
 $(FLT)/size.txt: $(FLT)/flight.elf
+	arm-none-eabi-size $< | tee $@
+
+$(FLF)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
+	@mkdir -p $(FLF)
+	$(CC) $(FLIGHT_CFLAGS) -I$(LIBDIR)/include $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+
+$(FLF)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
+	@mkdir -p $(FLF)
+	$(CC) $(FLIGHT_CFLAGS) -I$(LIBDIR)/include -Os -c $< -o $@
+
+$(FLF)/flight.elf: $(FLIGHT_FULL_OBJ) $(OUT)/startup.o $(TGT)/link.ld
+	$(FLIGHT_LD) -Wl,-Map=$(FLF)/flight.map -o $@ $(OUT)/startup.o $(FLIGHT_FULL_OBJ) -lm
+
+$(FLF)/size.txt: $(FLF)/flight.elf
 	arm-none-eabi-size $< | tee $@
