@@ -20,9 +20,9 @@ from pyharness import pil
 
 ROOT = Path(__file__).resolve().parents[1]
 FLASH_BUDGET = 32 * 1024
-#: the full flight image's budget (every flight-module feature): measured 57.5 KB on Cortex-M3
-#: and 58.6 KB on Cortex-M4F when the features came in; 64 KiB is the next flash size of the
-#: parts the nanosat family uses, and leaves ~6 KiB for what the features still grow
+#: the full flight image's budget (every flight-module feature): measured 50,068 B on Cortex-M3
+#: and 56,672 B on Cortex-M4F (README "Flight image"); 64 KiB, the next flash size up of the
+#: usual Cortex-M parts, leaves 8.9 KiB on M4F for what the features still grow
 FULL_FLASH_BUDGET = 64 * 1024
 #: output sections that occupy flash: placed there, or (.data) loaded from it
 FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.extab", ".ARM.exidx", ".data")
@@ -76,7 +76,7 @@ def test_flight_image_within_the_flash_budget(core):
     # (asymmetric family and its elliptic functions, eigen-axis controller, SE(2) robot)
     names = _symbols(core)
     assert "gs_target_dispatch" not in names
-    assert not any(n.startswith(("gs_asym", "gsa_", "gs_ell", "gs_eigen", "gs_se2")) for n in names)
+    assert not any("asym" in n or "eigen" in n or n.startswith(("gsa_", "gs_ell", "ell_", "gs_se2")) for n in names)
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
 
 
@@ -94,7 +94,8 @@ def test_full_flight_image_within_its_budget(core, record_property):
     assert minimal < full <= FULL_FLASH_BUDGET, (minimal, sizes)
     names = _symbols(core, "flight-full")
     assert "gs_target_dispatch" not in names and not any(n.startswith("gs_se2") for n in names)
-    assert any(n.startswith(("gs_asym_planner", "gsa_")) for n in names) and any(n.startswith("gs_eigen") for n in names)
+    # (link-time optimisation inlines some into the flight module's adapters: begin_asym, eigen_ref)
+    assert any(n.startswith("gsa_") for n in names) and "begin_asym" in names and "eigen_ref" in names
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
 
 def test_map_parser_counts_split_lines():

@@ -68,7 +68,9 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # with link-time optimisation and --gc-sections, and GS_PLAN_FLIGHT (the planner without the
 # cone check and the free-v mode, which the flight module never commands; plan.c). Cortex-M3
 # at -Os throughout; Cortex-M4F at -O2 for the control step's modules and -Os for the planner,
-# the plan adapters and the spin / natural set-ups (FLIGHT_OS). Two images per core:
+# the plan adapters, the spin / natural set-ups and quat.c (FLIGHT_OS; the control step uses
+# only the inline quaternion kernels of quat_inline.h, compiled in its own modules; quat.c's
+# angle / log serve the planning and the miss check: -844 B on M4F). Two images per core:
 #   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
 #                               features GS_FSW_ASYM and GS_FSW_EIGEN OFF (QF, axisymmetric
 #                               natural motion, spin, pure spin, spin target), its
@@ -83,7 +85,7 @@ FLIGHT_SRC := $(wildcard csrc/*.c) $(TGT)/flight_main.c
 ifeq ($(CORE),cortex-m3)
 FLIGHT_OS := $(basename $(notdir $(FLIGHT_SRC)))
 else
-FLIGHT_OS := plan fsw_plan spin natural
+FLIGHT_OS := plan fsw_plan spin natural quat
 endif
 FLIGHT_OBJ := $(patsubst %.c,$(FLT)/%.o,$(notdir $(FLIGHT_SRC)))
 FLIGHT_FULL_OBJ := $(patsubst %.c,$(FLF)/%.o,$(notdir $(FLIGHT_SRC)))
@@ -93,12 +95,14 @@ FLIGHT_LD = $(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)
 # the minimal image's configuration: the library's CMake configure (same toolchain and core,
 # so the same real type and kernels) with the flight-module features off; configure only
 FLT_CONFIG := $(FLT)/cfg/include/geoslew/config.h
+# the minimal image's features (override with FLT= to measure one feature's cost)
+FLT_FEATURES ?= -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF
 
 all: $(FLF)/size.txt
 
 $(FLT_CONFIG): CMakeLists.txt cmake/geoslew_config.h.in tools/arm-none-eabi.cmake $(TGT)/image.mk
 	cmake --no-warn-unused-cli -S . -B $(FLT)/cfg -DCMAKE_TOOLCHAIN_FILE=tools/arm-none-eabi.cmake -DGS_ARM_CPU=$(CORE) \
-	  -DCMAKE_BUILD_TYPE=Release -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF >/dev/null
+	  -DCMAKE_BUILD_TYPE=Release $(FLT_FEATURES) >/dev/null
 	touch $@
 
 $(FLT)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(FLT_CONFIG)
