@@ -192,6 +192,13 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     /* built without the eigen-axis controller (geoslew/config.h, fsw.h) */
     if (cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) { return GS_ERR_CONFIG; }
 #endif
+#if !GS_FSW_OPTIMAL
+    /* built without the optimal execution of natural motion (geoslew/config.h, fsw.h) */
+    if (cmd->execution == (int32_t)GS_FSW_EXEC_OPTIMAL) { return GS_ERR_CONFIG; }
+#endif
+    /* the optimal execution rescales the axisymmetric family's coning motion (fsw_optimal.c):
+     * a planning inertia that is not axisymmetric about body x flies the tau execution only */
+    if (cmd->execution == (int32_t)GS_FSW_EXEC_OPTIMAL && !gsf_plan_axisym(&fsw->cfg)) { return GS_ERR_CONFIG; }
 #if !GS_FSW_ASYM
     /* built without the asymmetric natural family: refused, not flown axisymmetrised (fsw.h) */
     if (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !gsf_plan_axisym(&fsw->cfg)) { return GS_ERR_CONFIG; }
@@ -467,11 +474,13 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN || fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) {
         const int32_t track = (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? 1 : 0;
         /* motion time >= 0: the PLAN -> TRACK change is taken up to dt/4 early */
-        if (0) {
+        const int32_t eigen = (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? 1 : 0;
+        if (eigen != 0) {
 #if GS_FSW_EIGEN
-        } else if (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) {
             st = gs_eigen_track_ref(&fsw->eigen, cfg->J, cfg->k_w_track, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
                                     cfg->dt, q_d, w_d);
+#else
+            st = GS_ERR_CONFIG;   /* unreachable: gs_fsw_command refuses EIGEN in this build */
 #endif
         } else if (track != 0 && gsf_opt_active(fsw)) {   /* burns, coast, burns (fsw_optimal.h) */
             st = gsf_opt_reference(fsw, gs_max(t_man - fsw->t_ref, GS_R(0.0)), q_d, w_d, u_ff, &coast_ok);

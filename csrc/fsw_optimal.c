@@ -14,6 +14,8 @@ int gsf_opt_active(const gs_fsw_t *fsw)
             fsw->cmd.execution == (int32_t)GS_FSW_EXEC_OPTIMAL) ? 1 : 0;
 }
 
+#if GS_FSW_OPTIMAL
+
 /* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w(t) = [a_x + b,
  * c a_y + s a_z, c a_z - s a_y] with (c, s) = (cos, sin)(b t), so |w_1| = |a_x + b| and
  * |(w_2, w_3)| = |(a_y, a_z)| (docs/derivations.md §15). */
@@ -97,3 +99,27 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     for (i = 0u; i < 3u; ++i) { u_ff[i] = k * cfg->J[i] * wn[i]; }
     return GS_OK;
 }
+
+#else /* !GS_FSW_OPTIMAL: gs_fsw_command refuses GS_FSW_EXEC_OPTIMAL, these are never reached */
+
+gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
+{
+    (void)fsw;
+    (void)ok;
+    return GS_ERR_CONFIG;
+}
+
+gs_status_t gsf_opt_rescale(gs_fsw_t *fsw)
+{
+    (void)fsw;
+    return GS_ERR_CONFIG;
+}
+
+gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],
+                              gs_real_t u_ff[3], int32_t *coast)
+{
+    (void)fsw; (void)t_m; (void)q_d; (void)w_d; (void)u_ff; (void)coast;
+    return GS_ERR_CONFIG;
+}
+
+#endif /* GS_FSW_OPTIMAL */

@@ -134,7 +134,9 @@ def test_stretched_burn_keeps_its_ramps(build):
     assert status == b.lib.GS_OK and z.t_b == 0.0
 
 
-NM = [n for n in cl.scenario_names() if n.startswith("NM-")]
+#: the NM cases of axisymmetric spacecraft (NM-A..E); NM-F..J (spacecraft B, three distinct
+#: inertias) plan the asymmetric family, which the optimal execution does not fly (fsw.h)
+NM = [n for n in cl.scenario_names() if n.startswith("NM-") and n <= "NM-E"]
 
 
 @pytest.mark.parametrize("case", NM)
@@ -167,3 +169,19 @@ def test_optimal_execution_is_refused_for_other_controllers():
     cmd.controller = 1
     assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_OK
     assert not math.isnan(float(cmd.T))
+
+
+@pytest.mark.parametrize("b", [FLOAT], ids=["float"])
+def test_optimal_execution_is_refused_for_an_asymmetric_planning_inertia(b):
+    """The optimal execution rescales the axisymmetric family's motion: a planning inertia with
+    three distinct moments (spacecraft B, NM-F..J) is refused at command time with
+    GS_ERR_CONFIG and nothing latched; the tau execution of the same command is accepted."""
+    f = b.fsw(J=(0.0109, 0.0504, 0.0506), dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
+              u_max=U_MAX, du_max=DU_MAX, h_max=7e-3, tau=20.0)
+    cmd = b.ffi.new("gs_fsw_cmd_t *")
+    cmd.controller, cmd.q_f, cmd.T, cmd.execution = 1, [0.5, 0.5, 0.5, 0.5], 120.0, 1
+    assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_ERR_CONFIG
+    cmd.execution = 0
+    assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_OK
+    with pytest.raises(Exception):
+        cl.run(cl.scenario("NM-F"), "natural", environment="ideal", execution="optimal", duration_s=1.0)

@@ -1,4 +1,4 @@
-"""The flight module's compile-time features (geoslew/config.h: GS_FSW_ASYM, GS_FSW_EIGEN; fsw.h
+"""The flight module's compile-time features (geoslew/config.h: GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL; fsw.h
 "Compile-time features"): the library built on the host with both OFF, as the minimal flight
 image is, stays total. A command that needs a compiled-out feature is refused with
 GS_ERR_CONFIG (the eigen-axis controller; a natural command on a planning inertia that is not
@@ -80,6 +80,9 @@ int main(void)
     m = cmd_for(GS_FSW_CTRL_EIGEN);
     printf("eigen_axi %d\n", (int)gs_fsw_command(&f, &m));
     m = cmd_for(GS_FSW_CTRL_NATURAL);
+    m.execution = GS_FSW_EXEC_OPTIMAL;
+    printf("optimal_axi %d pending %d\n", (int)gs_fsw_command(&f, &m), (int)f.cmd_pending);
+    m = cmd_for(GS_FSW_CTRL_NATURAL);
     printf("natural_axi %d\n", (int)gs_fsw_command(&f, &m));
     memset(&in, 0, sizeof in);
     in.q[0] = 1.0f; in.q_oi[0] = 1.0f;
@@ -92,7 +95,7 @@ int main(void)
 
     st = (int)gs_sizeof(GS_SIZEOF_FSW, &n);
     printf("sizeof %d %u %u\n", st, (unsigned)n, (unsigned)sizeof(gs_fsw_t));
-    printf("config %d %d\n", (int)GS_FSW_ASYM, (int)GS_FSW_EIGEN);
+    printf("config %d %d %d\n", (int)GS_FSW_ASYM, (int)GS_FSW_EIGEN, (int)GS_FSW_OPTIMAL);
     return 0;
 }
 """
@@ -100,10 +103,10 @@ int main(void)
 
 @pytest.fixture(scope="module")
 def features_off(tmp_path_factory):
-    """The library and the probe compiled with GS_FSW_ASYM and GS_FSW_EIGEN off; its output."""
+    """The library and the probe compiled with GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL off; its output."""
     tmp = tmp_path_factory.mktemp("fsw_features")
     inc = tmp / "include"
-    write_config(inc, real_double=False, fixed_kernels=False, fsw_asym=False, fsw_eigen=False)
+    write_config(inc, real_double=False, fixed_kernels=False, fsw_asym=False, fsw_eigen=False, fsw_optimal=False)
     (tmp / "probe.c").write_text(PROBE)
     exe = tmp / "probe"
     warn = ["-Wall", "-Wextra", "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-Wstrict-prototypes", "-Werror"]
@@ -119,13 +122,14 @@ def test_compiled_out_features_are_refused_with_gs_err_config(features_off):
 
     r, _ = features_off
     ok, config = 0, int(FLOAT.lib.GS_ERR_CONFIG)
-    assert r["config"] == ["0", "0"]
+    assert r["config"] == ["0", "0", "0"]
     assert int(r["init_asym"][0]) == ok
     # refused at command time, nothing latched (on error the instance is unchanged)
     assert r["natural_asym"] == [str(config), "pending", "0"]
     assert r["eigen_asym"] == [str(config), "pending", "0"]
     assert int(r["natural_jplan_asym"][0]) == config
     assert int(r["eigen_axi"][0]) == config
+    assert r["optimal_axi"] == [str(config), "pending", "0"]
     # what the minimal build flies: spin and QF on any body, natural motion on an axisymmetric one
     assert int(r["spin_asym"][0]) == ok and int(r["qf_asym"][0]) == ok
     assert int(r["natural_axi"][0]) == ok
@@ -145,7 +149,7 @@ def test_compiled_out_members_shrink_gs_fsw_t_and_gs_sizeof_agrees(features_off)
     assert consumer_n < full - int(FLOAT.ffi.sizeof("gs_eigen_t"))
 
 
-@pytest.mark.parametrize("define", ["-DGS_FSW_ASYM", "-DGS_FSW_EIGEN=1"])
+@pytest.mark.parametrize("define", ["-DGS_FSW_ASYM", "-DGS_FSW_EIGEN=1", "-DGS_FSW_OPTIMAL"])
 def test_a_contradicting_define_is_an_error(features_off, tmp_path, define):
     _, inc = features_off
     src = tmp_path / "x.c"

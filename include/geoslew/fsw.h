@@ -38,10 +38,15 @@
  *    of t_b designed onboard (gs_burn_plan, 0.9 u_max and 0.9 du_max); the reference is that
  *    motion at the warped time sigma(t) (gs_burn_warp), reaching q_f at rest at T, and the
  *    feed-forward torque g J N_w(sigma) averaged over each cycle is added to the PD before
- *    the limits; TRACK lasts until T (no coasting in the burns), HOLD after it.
+ *    the limits; TRACK lasts until T (no coasting in the burns), HOLD after it. It needs
+ *    the axisymmetric family: for a planning inertia not axisymmetric about body x within
+ *    GS_FSW_AXI_TOL gs_fsw_command refuses it with GS_ERR_CONFIG (fly GS_FSW_EXEC_TAU).
  *
- * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM and GS_FSW_EIGEN,
- * default ON; the minimal flight image builds with both OFF, README "Flight image"):
+ * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM, GS_FSW_EIGEN and
+ * GS_FSW_OPTIMAL, default ON; the minimal flight image builds with all OFF, README
+ * "Flight image"):
+ *  - without GS_FSW_OPTIMAL, gs_fsw_command refuses GS_FSW_EXEC_OPTIMAL with GS_ERR_CONFIG
+ *    (instance unchanged) and gs_fsw_t has no burns;
  *  - without GS_FSW_EIGEN, gs_fsw_command refuses GS_FSW_CTRL_EIGEN with GS_ERR_CONFIG
  *    (instance unchanged) and gs_fsw_t has no eigen-axis profile;
  *  - without GS_FSW_ASYM, gs_fsw_command refuses a GS_FSW_CTRL_NATURAL command with
@@ -355,7 +360,9 @@ typedef struct {
     gs_asym_t aref;          /**< the asymmetric natural reference flown in TRACK when plan_asym (direct samples, asym.h) */
     gs_asym_planner_t aplanner; /**< the resumable asymmetric-body planner (plan_asym.h) used when plan_asym */
 #endif
+#if GS_FSW_OPTIMAL
     gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b) */
+#endif
 } gs_fsw_t;
 
 /** Validate and copy cfg, then reset (docs/derivations.md §7).

@@ -72,12 +72,13 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # only the inline quaternion kernels of quat_inline.h, compiled in its own modules; quat.c's
 # angle / log serve the planning and the miss check: -844 B on M4F). Two images per core:
 #   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
-#                               features GS_FSW_ASYM and GS_FSW_EIGEN OFF (QF, axisymmetric
+#                               features GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL OFF (QF, axisymmetric
 #                               natural motion, spin, pure spin, spin target), its
 #                               geoslew/config.h from a CMake configure of its own in cfg/;
 #                               it must fit the issue-6 budget of 32 KiB;
 #   build/flight-full-$(CORE)/  every feature ON (the library's default, $(LIBDIR)'s config.h):
-#                               adds the asymmetric natural family and the eigen-axis controller;
+#                               adds the asymmetric natural family, the eigen-axis controller
+#                               and the optimal execution of natural motion;
 #                               its budget is FULL_FLASH_BUDGET in tests/test_flight_image.py.
 # Each holds flight.elf, flight.map (what tests/test_flight_image.py reads) and size.txt.
 FLF := build/flight-full-$(CORE)
@@ -96,7 +97,7 @@ FLIGHT_LD = $(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)
 # so the same real type and kernels) with the flight-module features off; configure only
 FLT_CONFIG := $(FLT)/cfg/include/geoslew/config.h
 # the minimal image's features (override with FLT= to measure one feature's cost)
-FLT_FEATURES ?= -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF
+FLT_FEATURES ?= -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF -DGS_FSW_OPTIMAL=OFF
 
 all: $(FLF)/size.txt
 
