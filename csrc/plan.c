@@ -93,7 +93,7 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
         *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
     } else {
         *cost = plan_f2(c, a, b0);
-        if (c->effort) { *cost = plan_effort(c, a, b0, *cost); }
+        if (c->effort != 0) { *cost = plan_effort(c, a, b0, *cost); }
     }
     return gs_isfinite(*cost);
 }
@@ -326,7 +326,7 @@ static gs_status_t plan_check_forward(gs_planner_t *p)
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st = plan_attitude_at_T(c, &p->job.mot, d->qT);   /* set up by D_CHECK */
     if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
-    if (c->axis_target) {
+    if (c->axis_target != 0) {
         gsq_rotate(d->qT, ex, bx);
         gsv_cross(bx, c->axis, cr);
         d->err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
@@ -598,7 +598,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
     case J_COUNT_BOUND:
         if (c->kind == PLAN_SPIN && c->effort) {
             /* least effort: the bound and F2 here, the effort measure next action */
-            if (plan_bound_ok(c, j->a, c->b0)) {
+            if (plan_bound_ok(c, j->a, c->b0) != 0) {
                 j->cost = plan_f2(c, j->a, c->b0);
                 j->step = J_COUNT_EFFORT;
             } else {
@@ -606,11 +606,11 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             }
             return PLAN_U_COST;
         }
-        if (plan_cost(c, j->a, c->b0, &j->cost)) { c->roots += 1u; }
+        if (plan_cost(c, j->a, c->b0, &j->cost) != 0) { c->roots += 1u; }
         job_idle(j);
         return PLAN_U_COST;
     case J_COUNT_EFFORT:
-        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost))) { c->roots += 1u; }
+        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost)) != 0) { c->roots += 1u; }
         job_idle(j);
         return PLAN_U_COST;
     case J_RATES:
@@ -693,7 +693,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
 #ifndef GS_PLAN_FLIGHT
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
-        j->dt = c->T / (gs_real_t)(GS_PLAN_CHECK_POINTS - 1u);
+        j->dt = c->T / ((gs_real_t)GS_PLAN_CHECK_POINTS - GS_R(1.0));
         if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK ||
             gs_coning_stepper_init(&j->mot, GS_R(0.0), j->dt, &j->stp) != GS_OK) {
             job_idle(j);
@@ -713,8 +713,8 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         c->evals += i;
         if (j->ck >= GS_PLAN_CHECK_POINTS) {
-            j->lo = (j->kw > 0u) ? j->dt * (gs_real_t)(j->kw - 1u) : GS_R(0.0);
-            j->hi = gs_min(c->T, j->dt * (gs_real_t)(j->kw + 1u));
+            j->lo = (j->kw > 0u) ? j->dt * ((gs_real_t)j->kw - GS_R(1.0)) : GS_R(0.0);
+            j->hi = gs_min(c->T, j->dt * ((gs_real_t)j->kw + GS_R(1.0)));
             j->x1 = j->lo + PLAN_GOLDEN * (j->hi - j->lo); j->x2 = j->hi - PLAN_GOLDEN * (j->hi - j->lo);
             j->step = J_CONE_G1;
         }
@@ -767,8 +767,9 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     if (gs_fabs(c->b1) >= GS_R(1.0e-6)) {
         const gs_real_t half = GS_R(0.5) * gs_fabs(c->b1) * c->s_max;
         d->chi_lo = c->gamma - GS_R(0.5) * c->T * c->b0 - half;
-        d->npts = (uint32_t)(GS_R(2.0) * half / GS_TWO_PI * (gs_real_t)GS_PLAN_GRID_PER_TURN) + 8u;
-        d->dchi = GS_R(2.0) * half / (gs_real_t)(d->npts - 1u);
+        const gs_real_t ngrid = GS_R(2.0) * half / GS_TWO_PI * (gs_real_t)GS_PLAN_GRID_PER_TURN;
+        d->npts = (uint32_t)ngrid + 8u;
+        d->dchi = GS_R(2.0) * half / ((gs_real_t)d->npts - GS_R(1.0)); /* npts <= GS_PLAN_GRID_MAX: exact */
     } else {
         d->npts = 0u;
         d->dchi = GS_R(0.0);
@@ -790,6 +791,8 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
         } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
+        } else {
+            /* outside the rate bound (or NaN): not a root */
         }
         return;
     }
@@ -887,7 +890,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
     const gs_real_t ux = c->A * umax / c->T;   /* |u_x| <= A |u| / T */
     gs_real_t g2min = PLAN_BIG, f2, alo, ahi, uxlo = GS_R(0.0);
     uint32_t i;
-    if (PLAN_VFREE(c)) {
+    if (PLAN_VFREE(c) != 0) {
         /* alpha = (2 (gamma - chi) + 4 pi m) / T over chi in [-step, 2 pi + step] (the golden
          * section may leave [0, 2 pi) by a grid step); b0 = alpha + u_x */
         const gs_real_t fs = GS_TWO_PI / (gs_real_t)GS_PLAN_CONTINUUM_GRID;
@@ -910,7 +913,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
          * i = 1: g3 likewise with J2 and J3 exchanged */
         const gs_real_t gc = (i == 0u) ? d->gc2 : d->gc3;
         gs_real_t g;
-        if (PLAN_VFREE(c)) {
+        if (PLAN_VFREE(c) != 0) {
             const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
             g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
         } else {
@@ -951,8 +954,8 @@ static void fam_point_return(const plan_ctx_t *c, gs_plan_driver_t *d, gs_plan_j
     default:
         /* R_FINAL: offer the branch's best member (v free: polish it first) */
         d->step = D_FAM_NEXT;
-        if (d->pok) {
-            if (PLAN_VFREE(c)) { job_polish(j, d->pick_n, d->pa, d->pb0); }
+        if (d->pok != 0) {
+            if (PLAN_VFREE(c) != 0) { job_polish(j, d->pick_n, d->pa, d->pb0); }
             else { job_offer(j, d->pick_n, d->pa, d->pb0); }
         }
         break;
@@ -1103,7 +1106,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->nhi = (int32_t)nbr;
         d->nlo = -d->nhi - 1;
         d->mhi = 0;
-        if (PLAN_VFREE(c)) {
+        if (PLAN_VFREE(c) != 0) {
             const gs_real_t mh = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
             d->mhi = (int32_t)mh + 1;
         }
@@ -1126,7 +1129,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
          * same order) whose bound can beat the best so far */
         const int32_t nb = d->nhi - d->nlo + 1;
         int32_t i;
-        if (PLAN_VFREE(c)) {
+        if (PLAN_VFREE(c) != 0) {
             const int32_t mb = 2 * d->mhi + 1;
             for (i = 0; i < GS_PLAN_FAMILY_CHUNK; ++i) {
                 const int32_t n = plan_branch_of(d->idx), m = plan_branch_of(d->m);
@@ -1172,7 +1175,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         }
         if (d->gk >= GS_PLAN_CONTINUUM_GRID) {
             d->step = D_FAM_NEXT;
-            if (d->found) {
+            if (d->found != 0) {
                 c->roots += 1u;
                 if (!c->have || d->fbest < (GS_R(1.0) + PLAN_FAM_SLACK) * c->best_cost + plan_tol(c)) { d->step = D_FAM_GOLD_INIT; }
             }
@@ -1227,7 +1230,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             c->effort = 0;
             d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
             c->effort = 1;
-            if (d->pok) { d->step = D_PT_EFFORT; return PLAN_U_COST; }
+            if (d->pok != 0) { d->step = D_PT_EFFORT; return PLAN_U_COST; }
         } else {
             d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
         }
@@ -1339,13 +1342,13 @@ static gs_status_t plan_check_size(const plan_ctx_t *c)
     if (!(nb < (gs_real_t)nmax)) { return GS_ERR_RANGE; }
     if (c->mode == GS_PLAN_MODE_NATURAL || c->mode == GS_PLAN_MODE_SPIN) {
         const gs_real_t span = gs_fabs(c->b1) * c->s_max;
-        if (!(span <= GS_TWO_PI * (gs_real_t)(GS_PLAN_GRID_MAX - 8u) / (gs_real_t)GS_PLAN_GRID_PER_TURN)) {
+        if (!(span <= GS_TWO_PI * ((gs_real_t)GS_PLAN_GRID_MAX - GS_R(8.0)) / (gs_real_t)GS_PLAN_GRID_PER_TURN)) {
             return GS_ERR_RANGE;
         }
     }
     if (c->mode == GS_PLAN_MODE_VFREE) {
         const gs_real_t m = (c->T * c->w_max + GS_R(4.0) * GS_PI + c->rot_max) / (GS_R(2.0) * GS_TWO_PI);
-        if (!(m < (gs_real_t)(PLAN_VFREE_M_MAX - 1))) { return GS_ERR_RANGE; }
+        if (!(m < ((gs_real_t)PLAN_VFREE_M_MAX - GS_R(1.0)))) { return GS_ERR_RANGE; }
     }
     return GS_OK;
 }
@@ -1422,7 +1425,7 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
     if (req->target != (int32_t)GS_TARGET_ATTITUDE && req->target != (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
     if (req->v_free && req->target == (int32_t)GS_TARGET_AXIS) { return GS_ERR_CONFIG; }
 #ifdef GS_PLAN_FLIGHT
-    if (req->v_free) { return GS_ERR_CONFIG; }
+    if (req->v_free != 0) { return GS_ERR_CONFIG; }
 #endif
     if (req->cost != (int32_t)GS_PLAN_COST_F2 && req->cost != (int32_t)GS_PLAN_COST_EFFORT) { return GS_ERR_CONFIG; }
     if (req->cost == (int32_t)GS_PLAN_COST_EFFORT &&
