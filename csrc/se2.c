@@ -149,6 +149,8 @@ static gs_status_t motion_am(const gs_se2_motion_t *mo, gs_real_t u, int32_t *j,
         r = u - GS_R(2.0) * mo->K * (gs_real_t)k;
     } else if (!(gs_fabs(u) <= GS_R(40.0))) {
         return GS_ERR_RANGE;
+    } else {
+        /* no period (K = 0) and |u| <= 40: r = u */
     }
     st = gs_ell_jacobi_reduced(&mo->jc, r, scd);
     if (st != GS_OK) { return st; }
@@ -513,8 +515,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
     return GS_OK;
 }
 
-static void search_init(gs_se2_search_t *s, gs_real_t X, gs_real_t Y, gs_real_t th)
+static void search_init(gs_se2_search_t *s, gs_real_t X_in, gs_real_t Y_in, gs_real_t th_in)
 {
+    gs_real_t X = X_in, Y = Y_in, th = th_in; /* working copies (MISRA 17.8) */
     gs_real_t q;
     int32_t k;
     memset(s, 0, sizeof *s);
@@ -657,8 +660,9 @@ static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
     dd_t x2 = dd_mul(x, x), ts = dd_f(1.0f), tc = dd_f(1.0f);
     int32_t k;
     for (k = 13; k >= 1; --k) {
-        ts = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, ts), dd_f((gs_real_t)((2 * k) * (2 * k + 1)))));
-        tc = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, tc), dd_f((gs_real_t)((2 * k - 1) * (2 * k)))));
+        const int32_t ds = (2 * k) * (2 * k + 1), dc = (2 * k - 1) * (2 * k);
+        ts = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, ts), dd_f((gs_real_t)ds)));
+        tc = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, tc), dd_f((gs_real_t)dc)));
     }
     *s = dd_mul(x, ts);
     *c = tc;
@@ -666,8 +670,9 @@ static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
 
 /* Carlson RF(x, y, 1) (rd = 0) or RD(x, y, 1) (rd = 1), x, y >= 0, x + y > 0: duplication in
  * double-float, the closing series in float (its terms are below 1e-5 there). */
-static gs_status_t dd_carlson(dd_t x, dd_t y, int32_t rd, dd_t *out)
+static gs_status_t dd_carlson(dd_t x_in, dd_t y_in, int32_t rd, dd_t *out)
 {
+    dd_t x = x_in, y = y_in; /* working copies (MISRA 17.8) */
     dd_t z = dd_f(1.0f), a0, a, lam, sx, sy, sz, sum = dd_f(0.0f), r;
     gs_real_t q, f = 1.0f, X, Y, Z, e2, e3, e4, e5, xy, z2, ser;
     int32_t n;
@@ -749,15 +754,16 @@ static void dd_params(const dd_branch_t *b, dd_t v, dd_t *mp, dd_t *m, dd_t *sr,
 static gs_status_t dd_fd(int32_t n, dd_t mp, dd_t m, dd_t sr, dd_t cr, dd_t *D, dd_t *F)
 {
     dd_t c2 = dd_mul(cr, cr), y = dd_add(c2, dd_mul(mp, dd_mul(sr, sr))), d0, rd, k, rf;
+    const int32_t n2 = 2 * n;
     gs_status_t st = dd_carlson(dd_f(0.0f), mp, 1, &d0);
     if (st == GS_OK) { st = dd_carlson(c2, y, 1, &rd); }
     if (st != GS_OK) { return st; }
-    *D = dd_div(dd_mul(m, dd_add(dd_mulf(d0, (gs_real_t)(2 * n)), dd_mul(dd_mul(sr, dd_mul(sr, sr)), rd))), dd_f(3.0f));
+    *D = dd_div(dd_mul(m, dd_add(dd_mulf(d0, (gs_real_t)n2), dd_mul(dd_mul(sr, dd_mul(sr, sr)), rd))), dd_f(3.0f));
     if (F != 0) {
         st = dd_carlson(dd_f(0.0f), mp, 0, &k);
         if (st == GS_OK) { st = dd_carlson(c2, y, 0, &rf); }
         if (st != GS_OK) { return st; }
-        *F = dd_add(dd_mulf(k, (gs_real_t)(2 * n)), dd_mul(sr, rf));
+        *F = dd_add(dd_mulf(k, (gs_real_t)n2), dd_mul(sr, rf));
     }
     return GS_OK;
 }
@@ -932,8 +938,8 @@ static void search_step(gs_se2_search_t *s)
     gs_real_t z, g, tolz, lo, hi;
     gs_status_t st;
     gs_se2_sol_t o;
-    if (s->done) { return; }
-    if (s->rf_active) {
+    if (s->done != 0) { return; }
+    if (s->rf_active != 0) {
         if (gs_fabs(s->rf_gb - s->rf_ga) > GS_R(0.0)) {
             z = s->rf_b - s->rf_gb * (s->rf_b - s->rf_a) / (s->rf_gb - s->rf_ga);
         } else {
@@ -971,13 +977,13 @@ static void search_step(gs_se2_search_t *s)
         }
         return;
     }
-    if (s->gs_active) {
+    if (s->gs_active != 0) {
         /* golden section for the minimum of sgn g on [gs_a, gs_b]: probe c first, then d,
          * then whichever the last shrink left unevaluated (gs_next 0 = c, 1 = d) */
         int32_t at_c = (s->gs_iter == 0) ? 1 : ((s->gs_iter == 1) ? 0 : (s->gs_next == 0));
         z = at_c ? s->gs_c : s->gs_d;
         if (search_g(s, s->branch, z, &g) != GS_OK) { s->gs_active = 0; return; }
-        if (at_c) { s->gs_fc = s->gs_sgn * g; } else { s->gs_fd = s->gs_sgn * g; }
+        if (at_c != 0) { s->gs_fc = s->gs_sgn * g; } else { s->gs_fd = s->gs_sgn * g; }
         s->gs_iter += 1;
         if (s->gs_sgn * g < GS_R(0.0)) {
             /* the other sign: two roots, on either side of z */
@@ -1030,7 +1036,11 @@ static void search_step(gs_se2_search_t *s)
             s->gs_za = s->z_prev2; s->gs_ga = s->g_prev2; s->gs_zb = z; s->gs_gb = g;
             s->gs_c = s->gs_b - SE2_GOLD * (s->gs_b - s->gs_a);
             s->gs_d = s->gs_a + SE2_GOLD * (s->gs_b - s->gs_a);
+        } else {
+            /* no sign change and no fold: nothing to refine in this cell */
         }
+    } else {
+        /* the branch's first cell, or the cell after a gap: no bracket yet */
     }
     s->z_prev2 = s->z_prev; s->g_prev2 = s->g_prev;
     s->z_prev = z; s->g_prev = g;
@@ -1073,8 +1083,9 @@ static gs_real_t sol_vmax(const gs_se2_sol_t *o)
     return o->regime == GS_SE2_CIRCULATING ? gs_sqrt(o->M) : gs_sqrt(GS_R(2.0) * o->H);
 }
 
-static gs_real_t wrap_pi(gs_real_t a)
+static gs_real_t wrap_pi(gs_real_t a_in)
 {
+    gs_real_t a = a_in; /* working copy (MISRA 17.8) */
     int32_t i;
     for (i = 0; i < 64 && a > GS_PI; ++i) { a -= GS_TWO_PI; }
     for (i = 0; i < 64 && a <= -GS_PI; ++i) { a += GS_TWO_PI; }
@@ -1202,13 +1213,15 @@ static int waypoint_pose(const gs_se2_planner_t *p, int32_t i, gs_real_t wp[3])
 
 /* ------------------------------------------------------------------ fixed-c search */
 /* Halton radical inverse of i in base b (i < 2^31: at most 31 digits). */
-static gs_real_t halton(uint32_t i, uint32_t b)
+static gs_real_t halton(uint32_t i_in, uint32_t b)
 {
     gs_real_t f = GS_R(1.0), r = GS_R(0.0);
+    uint32_t i = i_in; /* working copy (MISRA 17.8) */
     int32_t k;
     for (k = 0; k < 32 && i > 0u; ++k) {
+        const uint32_t digit = i % b;
         f = f / (gs_real_t)b;
-        r = r + f * (gs_real_t)(i % b);
+        r = r + f * (gs_real_t)digit;
         i = i / b;
     }
     return r;
@@ -1374,7 +1387,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
     tgt[0] = p->req.X; tgt[1] = p->req.Y; tgt[2] = p->req.theta;
     if (p->stage == GS_SE2_STAGE_SCAN) {
         if (p->req.c != GS_R(0.0)) { fixed_step(p); } else { search_step(&p->s); }
-        if (p->s.done) {
+        if (p->s.done != 0) {
             p->n_found0 = p->s.found;
             if (p->s.nsol == 0u) { return finish(p, GS_ERR_NO_FEASIBLE_PLAN); }
             p->stage = GS_SE2_STAGE_CHECK;
@@ -1404,7 +1417,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
     }
     if (p->stage == GS_SE2_STAGE_WAYPOINT) {
         if (p->wp_idx >= ncand) {
-            if (p->best_valid) {
+            if (p->best_valid != 0) {
                 p->out = p->best;
                 p->out.n_found = p->n_found0;
                 return finish(p, GS_OK);
@@ -1419,7 +1432,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
             return GS_PENDING;
         case 1:
             search_step(&p->s);
-            if (p->s.done) {
+            if (p->s.done != 0) {
                 if (p->s.nsol == 0u) { p->wp_idx += 1; p->wp_part = 0; }
                 else { p->wp_part = 2; p->ci = 0u; p->ck = 0u; }
             }
@@ -1451,7 +1464,7 @@ static gs_status_t planner_unit(gs_se2_planner_t *p)
             return GS_PENDING;
         case 4:
             search_step(&p->s);
-            if (p->s.done) {
+            if (p->s.done != 0) {
                 if (p->s.nsol == 0u) { p->wp_idx += 1; p->wp_part = 0; }
                 else { p->wp_part = 5; p->ci = 0u; p->ck = 0u; }
             }
@@ -1550,7 +1563,7 @@ gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t
     if (gs_fabs(theta) > GS_R(1.0e3) || k < 0 || k > GS_SE2_BRANCH_MAX || n < 2u || n > 1024u) { return GS_ERR_RANGE; }
     search_init(&s, GS_R(1.0), GS_R(1.0), wrap_pi(theta));
     for (i = 0u; i < n; ++i) {
-        z = GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / (gs_real_t)(n - 1u));
+        z = GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / ((gs_real_t)n - GS_R(1.0)));
         st = branch_eval(&s, k, z, &ratio, &nh, &r, &mp, &f);
         if (st != GS_OK) { return st == GS_ERR_CONFIG ? GS_ERR_RANGE : st; }   /* absent branch */
         z_out[i] = z;
