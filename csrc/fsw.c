@@ -340,7 +340,7 @@ static gs_status_t safe_out(gs_fsw_t *fsw, gs_fsw_out_t *out, gs_status_t st)
     out->angle_err = GS_R(0.0);
     out->w_err = GS_R(0.0);
     out->t_man = (fsw->phase == (int32_t)GS_FSW_PHASE_IDLE) ? GS_R(0.0)
-                 : (gs_real_t)(fsw->t_prev_ms - fsw->t0_ms) * GS_R(0.001);
+                 : (gs_real_t)(uint32_t)(fsw->t_prev_ms - fsw->t0_ms) * GS_R(0.001); /* wrapping difference */
     out->status = (int32_t)st;
     out->phase = fsw->phase;
     out->fallback = fsw->fallback;
@@ -376,7 +376,7 @@ static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4],
     const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
     gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch), s, c, e[4];
     const gs_real_t turns = th / four_pi;
-    if (gs_abs_lt(turns, GS_FSW_TURNS_MAX)) {
+    if (gs_abs_lt(turns, GS_FSW_TURNS_MAX) != 0) {
         th -= four_pi * (gs_real_t)(int32_t)turns;
     }
     gs_sincos(GS_R(0.5) * th, &s, &c);
@@ -419,7 +419,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 
     /* phase changes due by the clock */
     if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE) {
-        t_man = (gs_real_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001);
+        t_man = (gs_real_t)(uint32_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001); /* wrapping difference */
     }
     t_late = t_man + GS_R(0.25) * cfg->dt;
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
@@ -459,7 +459,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
         spin_end_ref(fsw, t_man, q_d, w_d);
-    }
+    } else { /* PLAN, TRACK, IDLE: the reference set above */ }
 
     /* control */
     if (cfg->orbital_frame != 0) {
@@ -552,7 +552,7 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
         plan_work(fsw);
-    }
+    } else { /* no command, no planning work this step */ }
 
     return fsw_control(fsw, in, q_rel, w_off, dt, out);
 }
