@@ -457,7 +457,7 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
     return st;
 }
 
-static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
+static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg_in, int32_t fourier);
 
 gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
 {
@@ -468,15 +468,15 @@ gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fou
     return st;
 }
 
-static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
+static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg_in, int32_t fourier)
 {
     gs_asym_cfg_t c;
+    const gs_asym_cfg_t *cfg = &c;   /* the copy (not the parameter: MISRA 17.8) */
     gs_status_t st;
     int32_t iA, iB, iC, nz, i;
     gs_real_t wn;
-    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
-    c = *cfg;              /* cfg may lie inside *a */
-    cfg = &c;
+    if (a == 0 || cfg_in == 0) { return GS_ERR_NULL; }
+    c = *cfg_in;           /* cfg_in may lie inside *a */
     if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
     st = gsi_check_principal(cfg->J);
     if (st != GS_OK) { return st; }
