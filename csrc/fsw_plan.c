@@ -302,7 +302,7 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
         for (k = 0u; k < 3u; ++k) { amp[a->w_axis[k]] = gs_fabs(a->amp[k]); }
     } else if (a->kind == GS_ASYM_KIND_AXISYM) {
         amp[a->n_axis[1]] = a->nat.sigma1; amp[a->n_axis[2]] = a->nat.sigma1;
-    }
+    } else { /* GS_ASYM_KIND_SPIN: the rates themselves */ }
     *ok = within_limits(&fsw->cfg, fsw->hold.a, po.w0, amp, fsw->T_a);
     *miss = po.angle_error;
     return GS_OK;
