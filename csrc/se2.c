@@ -517,7 +517,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
 
 static void search_init(gs_se2_search_t *s, gs_real_t X_in, gs_real_t Y_in, gs_real_t th_in)
 {
-    gs_real_t X = X_in, Y = Y_in, th = th_in; /* working copies (MISRA 17.8) */
+    gs_real_t X = X_in; /* working copies (MISRA 17.8) */
+    gs_real_t Y = Y_in;
+    gs_real_t th = th_in;
     gs_real_t q;
     int32_t k;
     memset(s, 0, sizeof *s);
@@ -660,7 +662,8 @@ static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
     dd_t x2 = dd_mul(x, x), ts = dd_f(1.0f), tc = dd_f(1.0f);
     int32_t k;
     for (k = 13; k >= 1; --k) {
-        const int32_t ds = (2 * k) * (2 * k + 1), dc = (2 * k - 1) * (2 * k);
+        const int32_t ds = (2 * k) * (2 * k + 1);
+        const int32_t dc = (2 * k - 1) * (2 * k);
         ts = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, ts), dd_f((gs_real_t)ds)));
         tc = dd_sub(dd_f(1.0f), dd_div(dd_mul(x2, tc), dd_f((gs_real_t)dc)));
     }
@@ -672,7 +675,8 @@ static void dd_sincos(dd_t x, dd_t *s, dd_t *c)
  * double-float, the closing series in float (its terms are below 1e-5 there). */
 static gs_status_t dd_carlson(dd_t x_in, dd_t y_in, int32_t rd, dd_t *out)
 {
-    dd_t x = x_in, y = y_in; /* working copies (MISRA 17.8) */
+    dd_t x = x_in; /* working copies (MISRA 17.8) */
+    dd_t y = y_in;
     dd_t z = dd_f(1.0f), a0, a, lam, sx, sy, sz, sum = dd_f(0.0f), r;
     gs_real_t q, f = 1.0f, X, Y, Z, e2, e3, e4, e5, xy, z2, ser;
     int32_t n;
