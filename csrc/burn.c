@@ -94,8 +94,7 @@ gs_status_t gs_burn_eval(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_
     st = burn_check(b);
     if (st != GS_OK) { return st; }
     if (!fin(t)) { return GS_ERR_NONFINITE; }
-    t = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > b->t_b) ? b->t_b : t);
-    burn_up(b, t, r, g, sigma);
+    burn_up(b, (t < GS_R(0.0)) ? GS_R(0.0) : ((t > b->t_b) ? b->t_b : t), r, g, sigma);
     return GS_OK;
 }
 
@@ -115,15 +114,15 @@ gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t
 void gsb_warp_trusted(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
 {
     gs_real_t rr, gg, ss;
-    t = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > T) ? T : t);
-    if (t < b->t_b) {
-        burn_up(b, t, &rr, &gg, &ss);
-    } else if (t > T - b->t_b) {
-        burn_up(b, T - t, &rr, &gg, &ss);
+    const gs_real_t tc = (t < GS_R(0.0)) ? GS_R(0.0) : ((t > T) ? T : t);   /* clamped to [0, T] */
+    if (tc < b->t_b) {
+        burn_up(b, tc, &rr, &gg, &ss);
+    } else if (tc > T - b->t_b) {
+        burn_up(b, T - tc, &rr, &gg, &ss);
         gg = -gg;
         ss = (T - b->t_b) - ss;
     } else {
-        rr = GS_R(1.0); gg = GS_R(0.0); ss = t - GS_R(0.5) * b->t_b;
+        rr = GS_R(1.0); gg = GS_R(0.0); ss = tc - GS_R(0.5) * b->t_b;
     }
     *r = rr; *g = gg; *sigma = ss;
 }
