@@ -202,99 +202,47 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
     return GS_OK;
 }
 
-/* b_k of P(r) = sum b_k sin(k pi r/K) by the sine transform of P at r_j = j K/N; keeps
- * the Fourier path (a->n_four > 0) only when the last coefficients show convergence. */
-static gs_status_t gsa_fourier(gs_asym_t *a)
+/* Staged set-up of the elliptic closed form (asym_internal.h gsa_init_begin/next). Each
+ * stage is a bounded piece of the one-shot set-up, in its order, on values kept in *a, so
+ * the result is the same bit for bit:
+ *   ELL    amplitudes, the initial phase u0 (one RF)
+ *   POLE   pole, triad, Pi/K (one RJ), Omega, kappa, the frame
+ *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 stages)
+ *   FTAB   GSA_TAB_CHUNK entries of the sine table
+ *   FCOEF  GSA_COEF_CHUNK Fourier coefficients, then the convergence verdict
+ *   HERM   GSA_HERM_CHUNK Hermite nodes (float builds, when the Fourier path is not kept)
+ *   P0     P at u0 (one RJ, or a table)
+ *   FIN    q_HB(0), q_ih, the phase limit, the finite checks */
+#define GSA_ST_DONE 0
+#define GSA_ST_ELL 2
+#define GSA_ST_POLE 3
+#define GSA_ST_FSAMP 4
+#define GSA_ST_FTAB 5
+#define GSA_ST_FCOEF 6
+#define GSA_ST_HERM 7
+#define GSA_ST_P0 8
+#define GSA_ST_FIN 9
+#define GSA_TAB_CHUNK 8
+#define GSA_COEF_CHUNK 3
+#define GSA_HERM_CHUNK 1
+
+/* Work-frame inertias and rates of the motion (w_axis / w_sign set by the first stage). */
+static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
 {
-    gs_real_t pj[GS_ASYM_FOURIER_N], sn_tab[2 * GS_ASYM_FOURIER_N], scd[3], c, b, tail, tol;
-    int32_t j, k, nt;
-    gs_status_t st;
-    a->n_four = 0;
-    if (a->rj_c[1] == GS_R(0.0)) { return GS_OK; } /* n = 0: P is the linear term only */
-    for (j = 0; j < 2 * GS_ASYM_FOURIER_N; ++j) {
-        gs_sincos(GS_PI * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N, &sn_tab[j], &c);
+    int32_t i;
+    for (i = 0; i < 3; ++i) {
+        Jw[i] = a->cfg.J[a->w_axis[i]];
+        ww[i] = a->w_sign[i] * a->cfg.w0[a->w_axis[i]];
     }
-    pj[0] = GS_R(0.0);
-    for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
-        gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
-        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
-        if (st != GS_OK) { return st; }
-        st = gsa_pint(a, r, scd, 0, &pj[j]);
-        if (st != GS_OK) { return st; }
-    }
-    /* the samples carry rounding of relative size eps (as the RJ path's P does): the
-     * coefficients are resolved down to that floor, so the tolerance is the larger of
-     * GS_ASYM_FOURIER_TOL and 16 eps |kappa| max|P| */
-    {
-        gs_real_t pmax = GS_R(0.0);
-#ifdef GS_REAL_DOUBLE
-        const gs_real_t eps = 2.220446049250313e-16;
-#else
-        const gs_real_t eps = 1.1920929e-7f;
-#endif
-        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) { pmax = gs_max(pmax, gs_fabs(pj[j])); }
-        tol = gs_max(GS_ASYM_FOURIER_TOL, GS_R(16.0) * eps * gs_fabs(a->kappa) * pmax);
-    }
-    nt = 0;
-    tail = GS_R(0.0);
-    for (k = 1; k < GS_ASYM_FOURIER_N; ++k) {
-        b = GS_R(0.0);
-        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
-            b += pj[j] * sn_tab[(k * j) % (2 * GS_ASYM_FOURIER_N)];
-        }
-        b *= GS_R(2.0) / (gs_real_t)GS_ASYM_FOURIER_N;
-        a->four_b[k - 1] = b;
-        if (gs_fabs(a->kappa * b) > GS_R(0.25) * tol) { nt = k; }
-        if (k >= GS_ASYM_FOURIER_N - 2) { tail += gs_fabs(a->kappa * b); }
-    }
-    if (tail < tol && nt < GS_ASYM_FOURIER_N - 2) {
-        a->n_four = (nt > 0) ? nt : 1;
-    }
-    return GS_OK;
 }
 
-/* The Hermite table of G(r) = P(r) - r p_slope at r_k = k K/N (N = GS_ASYM_HERM_N), for
- * the float builds when the Fourier path is not taken: one RJ per node here, none per
- * sample (asym.h GS_ASYM_HERM_N). */
-static gs_status_t gsa_hermite(gs_asym_t *a)
+/* First stage: the work frame, the energy terms, m and m', the Landen chain. */
+static gs_status_t gsa_stage_first(gs_asym_t *a, int32_t iA, int32_t iB, int32_t iC)
 {
-#ifdef GS_REAL_DOUBLE
-    (void)a;
-    return GS_OK;
-#else
-    const int32_t nn = (int32_t)GS_ASYM_HERM_N;
-    const gs_real_t h = a->jc.K / (gs_real_t)nn;
-    gs_real_t scd[3], pr, s2;
+    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc;
+    int32_t ix, iy, iz;
     gs_status_t st;
-    int32_t k;
-    a->n_herm = 0;
-    if (a->rj_c[1] == GS_R(0.0)) { return GS_OK; } /* n = 0: P is the linear term only */
-    for (k = 0; k <= nn; ++k) {
-        const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
-        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
-        if (st != GS_OK) { return st; }
-        st = gsa_pint(a, r, scd, 0, &pr);
-        if (st != GS_OK) { return st; }
-        s2 = scd[0] * scd[0];
-        a->herm_g[k] = pr - r * a->p_slope;
-        a->herm_d[k] = -h * a->rj_c[1] * s2 / (GS_R(1.0) + a->rj_c[1] * s2);
-    }
-    if (!gs_all_finite(a->herm_g, (uint32_t)nn + 1u) || !gs_all_finite(a->herm_d, (uint32_t)nn + 1u)) {
-        return GS_ERR_NONFINITE;
-    }
-    a->herm_inv_h = (gs_real_t)nn / a->jc.K;
-    a->n_herm = nn;
-    return GS_OK;
-#endif
-}
-
-static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3],
-                                 int32_t iA, int32_t iB, int32_t iC, int32_t fourier)
-{
-    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, nx, nz, n, klam, Jp, M, lam2;
-    gs_real_t ax, ay, az, lam, s, X, Y, F, K, rf, rj, pic, R[9], w_tmp[3], q_hb0[4], r0, scd[3];
-    int32_t ix, iy, iz, i, j0;
-    gs_status_t st;
+    const gs_real_t *J = a->cfg.J, *w0 = a->cfg.w0;
     const gs_real_t dA = J[iA], dB = J[iB], dC = J[iC];
     g = dd_val(dd_add(dd_term(dA, dA, dB, w0[iA]), dd_term(dC, dC, dB, w0[iC])));
     if (g > GS_R(0.0)) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
@@ -314,20 +262,30 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     st = gs_ell_jacobi_init(&a->jc, mc);
     if (st != GS_OK) { return st; }
     if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
-    K = a->jc.K;
-    ax = gs_sqrt(ez / (Jx * (Jz - Jx)));
-    ay = gs_sqrt(ez / (Jy * (Jz - Jy)));
-    az = gs_sqrt(ex / (Jz * (Jz - Jx)));
-    lam2 = (Jz - Jy) * ex / (Jx * Jy * Jz);
+    a->ini_ex = ex; a->ini_ez = ez; a->ini_m = m;
+    a->ini_stage = GSA_ST_ELL;
+    return GS_PENDING;
+}
+
+/* ELL: amplitudes and the initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1). */
+static gs_status_t gsa_stage_ell(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, X, Y, F, rf;
+    gs_status_t st;
+    const gs_real_t K = a->jc.K, ex = a->ini_ex, ez = a->ini_ez;
+    gsa_work(a, Jw, ww);
+    ax = gs_sqrt(ez / (Jw[0] * (Jw[2] - Jw[0])));
+    ay = gs_sqrt(ez / (Jw[1] * (Jw[2] - Jw[1])));
+    az = gs_sqrt(ex / (Jw[2] * (Jw[2] - Jw[0])));
+    lam2 = (Jw[2] - Jw[1]) * ex / (Jw[0] * Jw[1] * Jw[2]);
     lam = gs_sqrt(gs_fabs(lam2));
-    if (Jz < Jy) { lam = -lam; }
-    s = (wz >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
+    if (Jw[2] < Jw[1]) { lam = -lam; }
+    s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
     a->amp[0] = ax; a->amp[1] = s * ay; a->amp[2] = s * az;
     a->lam = lam;
-    /* initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1) */
     if (ax > GS_R(0.0) && ay > GS_R(0.0)) {
-        X = gs_clamp(wx / ax, GS_R(-1.0), GS_R(1.0));
-        Y = gs_clamp(s * wy / ay, GS_R(-1.0), GS_R(1.0));
+        X = gs_clamp(ww[0] / ax, GS_R(-1.0), GS_R(1.0));
+        Y = gs_clamp(s * ww[1] / ay, GS_R(-1.0), GS_R(1.0));
     } else {
         X = GS_R(1.0); Y = GS_R(0.0);
     }
@@ -338,20 +296,33 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
     a->k2_hi = GS_R(2.0) * K;
     a->k2_lo = GS_R(0.0); /* 2K = pi/agm is itself rounded once: nothing to carry */
-    /* pole and triad */
+    a->ini_stage = GSA_ST_POLE;
+    return GS_PENDING;
+}
+
+/* POLE: pole and triad, Pi/K, Omega, kappa, the body -> triad frame. */
+static gs_status_t gsa_stage_pole(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3], nx, nz, n, klam, M, rj, pic, R[9], r0, scd[3], s, ax, ay;
+    gs_status_t st;
+    int32_t i, j0;
+    const gs_real_t K = a->jc.K, ex = a->ini_ex, ez = a->ini_ez, m = a->ini_m;
+    gsa_work(a, Jw, ww);
+    s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
+    ax = a->amp[0]; ay = s * a->amp[1];
     M = a->h;
-    nx = Jx * ez / (Jz * ex);
-    nz = Jz * (Jy - Jx) / (Jx * (Jz - Jy));
+    nx = Jw[0] * ez / (Jw[2] * ex);
+    nz = Jw[2] * (Jw[1] - Jw[0]) / (Jw[0] * (Jw[2] - Jw[1]));
     if (nx < GS_R(1.0)) {
         a->pole = 0; n = nx;
         a->t_axis[0] = 1; a->t_axis[1] = 2; a->t_axis[2] = 0;
         a->t_sign[0] = s; a->t_sign[1] = s; a->t_sign[2] = GS_R(1.0);
-        klam = -M * (Jz - Jx) / (Jx * Jz); Jp = Jx;
+        klam = -M * (Jw[2] - Jw[0]) / (Jw[0] * Jw[2]);
     } else {
         a->pole = 2; n = nz;
         a->t_axis[0] = 0; a->t_axis[1] = 1; a->t_axis[2] = 2;
         a->t_sign[0] = GS_R(1.0); a->t_sign[1] = s; a->t_sign[2] = s;
-        klam = M * (Jz - Jx) / (Jx * Jz); Jp = Jz;
+        klam = M * (Jw[2] - Jw[0]) / (Jw[0] * Jw[2]);
     }
     if (n < GS_R(0.0)) { n = GS_R(0.0); }
     a->rj_c[0] = n / GS_R(3.0);
@@ -369,17 +340,13 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     /* Omega = M/J_p + kappa lambda Pi/K, rearranged without cancellation (the two terms
      * nearly cancel for bodies close to symmetric about the pole's partner axis):
      * pole x: (M/Jx)(1 - Pi/K) + (M/Jz) Pi/K; pole z: (M/Jz)(1 - Pi/K) + (M/Jx) Pi/K */
-    a->omega = (a->pole == 0) ? (M / Jx) * a->p_slope + (M / Jz) * (pic / K)
-                              : (M / Jz) * a->p_slope + (M / Jx) * (pic / K);
-    (void)Jp;
-    a->kappa = klam / lam;
-    {
-        const gs_real_t Jw[3] = { Jx, Jy, Jz };
-        for (i = 0; i < 3; ++i) {
-            a->jn[i] = a->t_sign[i] * (Jw[a->t_axis[i]] / M);
-        }
-        a->eps = ((Jx * ax) - (Jy * ay)) / ((Jx * ax) + (Jy * ay));
+    a->omega = (a->pole == 0) ? (M / Jw[0]) * a->p_slope + (M / Jw[2]) * (pic / K)
+                              : (M / Jw[2]) * a->p_slope + (M / Jw[0]) * (pic / K);
+    a->kappa = klam / a->lam;
+    for (i = 0; i < 3; ++i) {
+        a->jn[i] = a->t_sign[i] * (Jw[a->t_axis[i]] / M);
     }
+    a->eps = ((Jw[0] * ax) - (Jw[1] * ay)) / ((Jw[0] * ax) + (Jw[1] * ay));
     /* body -> triad: row k is triad axis k in body components */
     for (i = 0; i < 9; ++i) { R[i] = GS_R(0.0); }
     for (i = 0; i < 3; ++i) {
@@ -391,32 +358,160 @@ static gs_status_t gsa_init_asym(gs_asym_t *a, const gs_real_t J[3], const gs_re
     st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
     if (st != GS_OK) { return st; }
     a->n_four = 0;
-    if (fourier != 0) {
-        st = gsa_fourier(a);
-        if (st != GS_OK) { return st; }
-        if (a->n_four == 0) {
-            st = gsa_hermite(a);
-            if (st != GS_OK) { return st; }
-        }
+    /* the tables: none without them or for n = 0 (P is the linear term only) */
+    a->ini_k = 1;
+    a->ini_stage = (a->ini_fourier != 0 && a->rj_c[1] != GS_R(0.0)) ? GSA_ST_FSAMP : GSA_ST_P0;
+    return GS_PENDING;
+}
+
+/* FSAMP: P at r_j = j K/N for the sine transform (j = ini_k). */
+static gs_status_t gsa_stage_fsamp(gs_asym_t *a)
+{
+    gs_real_t scd[3];
+    gs_status_t st;
+    const int32_t j = a->ini_k;
+    const gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
+    if (j == 1) { a->ini_pj[0] = GS_R(0.0); }
+    st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+    if (st != GS_OK) { return st; }
+    st = gsa_pint(a, r, scd, 0, &a->ini_pj[j]);
+    if (st != GS_OK) { return st; }
+    if (j + 1 < GS_ASYM_FOURIER_N) { a->ini_k = j + 1; } else { a->ini_k = 0; a->ini_stage = GSA_ST_FTAB; }
+    return GS_PENDING;
+}
+
+/* FTAB: sin(pi j/N) for j = ini_k .. ini_k + GSA_TAB_CHUNK - 1 of the 2N entries. */
+static gs_status_t gsa_stage_ftab(gs_asym_t *a)
+{
+    gs_real_t c;
+    int32_t j, end = a->ini_k + GSA_TAB_CHUNK;
+    if (end > 2 * GS_ASYM_FOURIER_N) { end = 2 * GS_ASYM_FOURIER_N; }
+    for (j = a->ini_k; j < end; ++j) {
+        gs_sincos(GS_PI * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N, &a->ini_sn[j], &c);
     }
+    a->ini_k = end;
+    if (end >= 2 * GS_ASYM_FOURIER_N) { a->ini_k = 1; a->ini_stage = GSA_ST_FCOEF; }
+    return GS_PENDING;
+}
+
+/* FCOEF: b_k of P(r) = sum b_k sin(k pi r/K), k = ini_k .. + GSA_COEF_CHUNK - 1; after the
+ * last, the Fourier path is kept (a->n_four > 0) only when the last coefficients show
+ * convergence, else the Hermite table follows (float builds). */
+static gs_status_t gsa_stage_fcoef(gs_asym_t *a)
+{
+    gs_real_t b;
+    int32_t j, k, end;
+    if (a->ini_k == 1) {
+        /* the samples carry rounding of relative size eps (as the RJ path's P does): the
+         * coefficients are resolved down to that floor, so the tolerance is the larger of
+         * GS_ASYM_FOURIER_TOL and 16 eps |kappa| max|P| */
+        gs_real_t pmax = GS_R(0.0);
+#ifdef GS_REAL_DOUBLE
+        const gs_real_t eps = 2.220446049250313e-16;
+#else
+        const gs_real_t eps = 1.1920929e-7f;
+#endif
+        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) { pmax = gs_max(pmax, gs_fabs(a->ini_pj[j])); }
+        a->ini_tol = gs_max(GS_ASYM_FOURIER_TOL, GS_R(16.0) * eps * gs_fabs(a->kappa) * pmax);
+        a->ini_nt = 0;
+        a->ini_tail = GS_R(0.0);
+    }
+    end = a->ini_k + GSA_COEF_CHUNK;
+    if (end > GS_ASYM_FOURIER_N) { end = GS_ASYM_FOURIER_N; }
+    for (k = a->ini_k; k < end; ++k) {
+        b = GS_R(0.0);
+        for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
+            b += a->ini_pj[j] * a->ini_sn[(k * j) % (2 * GS_ASYM_FOURIER_N)];
+        }
+        b *= GS_R(2.0) / (gs_real_t)GS_ASYM_FOURIER_N;
+        a->four_b[k - 1] = b;
+        if (gs_fabs(a->kappa * b) > GS_R(0.25) * a->ini_tol) { a->ini_nt = k; }
+        if (k >= GS_ASYM_FOURIER_N - 2) { a->ini_tail += gs_fabs(a->kappa * b); }
+    }
+    a->ini_k = end;
+    if (end < GS_ASYM_FOURIER_N) { return GS_PENDING; }
+    if (a->ini_tail < a->ini_tol && a->ini_nt < GS_ASYM_FOURIER_N - 2) {
+        a->n_four = (a->ini_nt > 0) ? a->ini_nt : 1;
+    }
+    a->ini_k = 0;
+#ifdef GS_REAL_DOUBLE
+    a->ini_stage = GSA_ST_P0;
+#else
+    a->ini_stage = (a->n_four == 0) ? GSA_ST_HERM : GSA_ST_P0;
+#endif
+    return GS_PENDING;
+}
+
+#ifndef GS_REAL_DOUBLE
+/* HERM: the Hermite table of G(r) = P(r) - r p_slope at r_k = k K/N (N = GS_ASYM_HERM_N),
+ * GSA_HERM_CHUNK nodes k = ini_k.. (one RJ each here, none per sample; asym.h
+ * GS_ASYM_HERM_N), for the float builds when the Fourier path is not taken. */
+static gs_status_t gsa_stage_herm(gs_asym_t *a)
+{
+    const int32_t nn = (int32_t)GS_ASYM_HERM_N;
+    const gs_real_t h = a->jc.K / (gs_real_t)nn;
+    gs_real_t scd[3], pr, s2;
+    gs_status_t st;
+    int32_t k, end = a->ini_k + GSA_HERM_CHUNK;
+    if (end > nn + 1) { end = nn + 1; }
+    for (k = a->ini_k; k < end; ++k) {
+        const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
+        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+        if (st != GS_OK) { return st; }
+        st = gsa_pint(a, r, scd, 0, &pr);
+        if (st != GS_OK) { return st; }
+        s2 = scd[0] * scd[0];
+        a->herm_g[k] = pr - r * a->p_slope;
+        a->herm_d[k] = -h * a->rj_c[1] * s2 / (GS_R(1.0) + a->rj_c[1] * s2);
+    }
+    a->ini_k = end;
+    if (end <= nn) { return GS_PENDING; }
+    if (!gs_all_finite(a->herm_g, (uint32_t)nn + 1u) || !gs_all_finite(a->herm_d, (uint32_t)nn + 1u)) {
+        return GS_ERR_NONFINITE;
+    }
+    a->herm_inv_h = (gs_real_t)nn / a->jc.K;
+    a->n_herm = nn;
+    a->ini_stage = GSA_ST_P0;
+    return GS_PENDING;
+}
+#endif
+
+/* P0: P at the initial phase (the tables, when built, are used). */
+static gs_status_t gsa_stage_p0(gs_asym_t *a)
+{
+    gs_real_t r0, scd[3], w_tmp[3];
+    gs_status_t st;
+    int32_t j0;
+    gsa_reduce(a, a->u0, &r0, &j0);
+    st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
+    if (st != GS_OK) { return st; }
     a->p0 = GS_R(0.0);
     st = gs_ell_jacobi_phase(&a->jc, r0, scd, w_tmp);
     if (st != GS_OK) { return st; }
     st = gsa_pint(a, r0, scd, w_tmp, &a->p0);
     if (st != GS_OK) { return st; }
-    st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
+    a->ini_stage = GSA_ST_FIN;
+    return GS_PENDING;
+}
+
+/* FIN: q_ih = q_i (x) q_HB(0)*, the phase limit, the finite checks. */
+static gs_status_t gsa_stage_fin(gs_asym_t *a)
+{
+    gs_real_t q_hb0[4], w_tmp[3];
+    gs_status_t st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
     if (st != GS_OK) { return st; }
     gsq_conj(q_hb0, q_hb0);
     gsq_mul(a->cfg.q_i, q_hb0, a->q_ih);
     a->mc = a->jc.mc;
     {
-        gs_real_t rate = gs_max(gs_fabs(lam), gs_fabs(a->omega));
+        gs_real_t rate = gs_max(gs_fabs(a->lam), gs_fabs(a->omega));
         a->t_max = GS_PHASE_MAX / gs_max(rate, GS_R(1.0e-12));
     }
     if (!gs_all_finite(a->q_ih, 4u) || !gs_isfinite(a->omega) || !gs_isfinite(a->kappa) ||
         !gs_isfinite(a->u0) || !gs_isfinite(a->p0)) {
         return GS_ERR_NONFINITE;
     }
+    a->ini_stage = GSA_ST_DONE;
     return GS_OK;
 }
 
@@ -462,9 +557,41 @@ static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t
 gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
 {
     gs_status_t st;
+    uint32_t i;
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    st = gsa_init_begin(a, cfg, fourier);
+    for (i = 0u; st == GS_PENDING && i < (uint32_t)GSA_INIT_STAGES_MAX; ++i) { st = gsa_init_next(a); }
+    if (st == GS_PENDING) { st = GS_ERR_NO_CONVERGENCE; a->kind = -1; a->t_max = GS_R(0.0); } /* not reached */
+    return st;
+}
+
+gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
+{
+    gs_status_t st;
     if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
     st = gsa_init_core(a, cfg, fourier);
-    if (st != GS_OK) { a->kind = -1; a->t_max = GS_R(0.0); }   /* not initialised: gs_asym_eval refuses it */
+    if (st != GS_OK && st != GS_PENDING) { a->kind = -1; a->t_max = GS_R(0.0); a->ini_stage = GSA_ST_DONE; } /* not initialised: gs_asym_eval refuses it */
+    return st;
+}
+
+gs_status_t gsa_init_next(gs_asym_t *a)
+{
+    gs_status_t st;
+    if (a == 0) { return GS_ERR_NULL; }
+    switch (a->ini_stage) {
+    case GSA_ST_ELL: st = gsa_stage_ell(a); break;
+    case GSA_ST_POLE: st = gsa_stage_pole(a); break;
+    case GSA_ST_FSAMP: st = gsa_stage_fsamp(a); break;
+    case GSA_ST_FTAB: st = gsa_stage_ftab(a); break;
+    case GSA_ST_FCOEF: st = gsa_stage_fcoef(a); break;
+#ifndef GS_REAL_DOUBLE
+    case GSA_ST_HERM: st = gsa_stage_herm(a); break;
+#endif
+    case GSA_ST_P0: st = gsa_stage_p0(a); break;
+    case GSA_ST_FIN: st = gsa_stage_fin(a); break;
+    default: return (a->kind >= 0 && a->t_max > GS_R(0.0)) ? GS_OK : GS_ERR_NOT_INIT;
+    }
+    if (st != GS_OK && st != GS_PENDING) { a->kind = -1; a->t_max = GS_R(0.0); a->ini_stage = GSA_ST_DONE; }
     return st;
 }
 
@@ -524,8 +651,8 @@ static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t
     } else {
         a->kind = GS_ASYM_KIND_ASYM;
         if (!(a->h >= GS_ASYM_H_MIN)) { return GS_ERR_RANGE; } /* energy terms would underflow */
-        st = gsa_init_asym(a, cfg->J, cfg->w0, iA, iB, iC, fourier);
-        if (st != GS_OK) { return st; }
+        a->ini_fourier = fourier;
+        return gsa_stage_first(a, iA, iB, iC);   /* GS_PENDING: the stages follow */
     }
     return GS_OK;
 }

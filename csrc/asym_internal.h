@@ -15,4 +15,13 @@ gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier
  *  inside *a (it is copied first). */
 gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
 
+/* Staged set-up (the same result as gsa_init_inplace, a bounded piece of it per call, for
+ * the resumable planner and the flight module): gsa_init_begin validates and does the
+ * first stage; gsa_init_next one more stage each call. Both return GS_PENDING while stages
+ * remain, GS_OK when *a is set up, or an error (then *a is left not initialised). At most
+ * GSA_INIT_STAGES_MAX calls of gsa_init_next. */
+#define GSA_INIT_STAGES_MAX (8 + 2 * GS_ASYM_FOURIER_N + GS_ASYM_HERM_N + 1)
+gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
+gs_status_t gsa_init_next(gs_asym_t *a);
+
 #endif /* GEOSLEW_ASYM_INTERNAL_H */

@@ -178,6 +178,7 @@ static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
     req.T = fsw->T_a;
     req.w_max = fsw->cfg.w_max;
     no_cone(&req.cone);
+    fsw->aref.ini_stage = 0;   /* the reference's staged set-up (finish_asym) not begun */
     return gs_asym_planner_begin(&fsw->aplanner, &req);
 }
 
@@ -282,21 +283,32 @@ gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs
 }
 
 /* Asymmetric-family result -> reference fsw->aref (closed form of asym.h on J_plan), with
- * the per-axis rate amplitudes of its motion for the limit check. */
+ * the per-axis rate amplitudes of its motion for the limit check. The set-up (with its
+ * Fourier or Hermite table) is done a stage per call (asym_internal.h gsa_init_begin /
+ * gsa_init_next on the module's own instance: no copy on the stack), GS_PENDING until the
+ * last; all of it in one call when planning in the command step (t_ref = 0). Bounded:
+ * GSA_INIT_STAGES_MAX + 1 stages. */
 static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4], gs_real_t *miss, int *ok)
 {
     gs_plan_asym_out_t po;
-    gs_asym_cfg_t ac;
     gs_real_t amp[3];
     gs_asym_t *a = &fsw->aref;
     gs_status_t st = gs_asym_planner_result(&fsw->aplanner, &po);
     uint32_t k;
     if (st != GS_OK) { return st; }
-    planner_inertia(&fsw->cfg, ac.J);
-    gs_copy(po.w0, ac.w0, 3u);
-    gs_copy(q_i, ac.q_i, 4u);
-    st = gsa_init_inplace(a, &ac, 1);   /* the module's own instance: no copy on the stack */
-    if (st != GS_OK) { return st; }
+    if (a->ini_stage == 0) {
+        gs_asym_cfg_t ac;
+        planner_inertia(&fsw->cfg, ac.J);
+        gs_copy(po.w0, ac.w0, 3u);
+        gs_copy(q_i, ac.q_i, 4u);
+        st = gsa_init_begin(a, &ac, 1);
+    } else {
+        st = gsa_init_next(a);
+    }
+    if (fsw->t_ref <= GS_R(0.0)) {
+        for (k = 0u; st == GS_PENDING && k < (uint32_t)GSA_INIT_STAGES_MAX; ++k) { st = gsa_init_next(a); }
+    }
+    if (st != GS_OK) { return st; }   /* GS_PENDING: more stages next call */
     for (k = 0u; k < 3u; ++k) { amp[k] = gs_fabs(po.w0[k]); }
     if (a->kind == GS_ASYM_KIND_ASYM) {
         for (k = 0u; k < 3u; ++k) { amp[a->w_axis[k]] = gs_fabs(a->amp[k]); }

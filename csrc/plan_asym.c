@@ -26,22 +26,34 @@ static void pa_frame_quat(int32_t isym, gs_real_t q[4])
     else { q[0] = h; q[1] = h; q[2] = h; q[3] = h; }                    /* rows e2, e0, e1 */
 }
 
-/* Residual r = 2 sgn(e0) vec(q(T)* (x) q_mpf) at w0 = x on J(s); one forward evaluation. */
+/* Residual r = 2 sgn(e0) vec(q(T)* (x) q_mpf) at w0 = x on J(s): one forward evaluation,
+ * done a stage per call (p->ev_stage): the first call begins the set-up of p->mot (x and s
+ * are read only then), later calls do its next stage, the last samples it at T and writes
+ * r. GS_PENDING until then. */
 static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_real_t s, gs_real_t r[3])
 {
-    gs_asym_cfg_t cfg;
     gs_real_t qT[4], e[4], k;
     gs_status_t st;
     int32_t i;
-    p->evaluations++;
-    for (i = 0; i < 3; ++i) {
-        cfg.J[i] = p->J_axi[i] + s * (p->req.J[i] - p->J_axi[i]);
-        cfg.w0[i] = x[i];
+    if (p->ev_stage == 0) {
+        gs_asym_cfg_t cfg;
+        p->evaluations++;
+        for (i = 0; i < 3; ++i) {
+            cfg.J[i] = p->J_axi[i] + s * (p->req.J[i] - p->J_axi[i]);
+            cfg.w0[i] = x[i];
+        }
+        if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
+        cfg.q_i[0] = GS_R(1.0); cfg.q_i[1] = cfg.q_i[2] = cfg.q_i[3] = GS_R(0.0);
+        st = gsa_init_begin(&p->mot, &cfg, 0);
+        if (st == GS_PENDING) { p->ev_stage = 1; return GS_PENDING; }
+        if (st != GS_OK) { return st; }
+    } else if (p->ev_stage == 1) {
+        st = gsa_init_next(&p->mot);
+        if (st == GS_OK) { p->ev_stage = 2; return GS_PENDING; }
+        if (st != GS_PENDING) { p->ev_stage = 0; }
+        return st;
     }
-    if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
-    cfg.q_i[0] = GS_R(1.0); cfg.q_i[1] = cfg.q_i[2] = cfg.q_i[3] = GS_R(0.0);
-    st = gsa_init_inplace(&p->mot, &cfg, 0);
-    if (st != GS_OK) { return st; }
+    p->ev_stage = 0;
     st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
     if (st != GS_OK) { return st; }
     gsq_conj(qT, qT);
@@ -78,6 +90,8 @@ static void pa_fail_seed(gs_asym_planner_t *p, int32_t why)
     p->seed++;
     p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
     p->fd_k = 0u;
+    p->ev_stage = 0;
+    p->ev_site = 0;
     if (p->seed < p->n_seeds) {
         p->s = GS_R(0.0); p->ds = GS_R(1.0); p->s_t = GS_R(1.0);
         gs_copy(p->seeds[p->seed], p->x, 3u);
@@ -208,8 +222,9 @@ static uint32_t pa_seed(gs_asym_planner_t *p, uint32_t budget)
     return used;
 }
 
-/* Finite-difference column fd_k (0: the base residual) at s_t. */
-static void pa_jacobian(gs_asym_planner_t *p)
+/* Finite-difference column fd_k (0: the base residual) at s_t; nonzero while its
+ * evaluation is in progress. */
+static int pa_jacobian(gs_asym_planner_t *p)
 {
     gs_real_t xh[3], rh[3];
     gs_real_t h = GS_R(1.0e-4) * p->req.w_max;
@@ -220,15 +235,17 @@ static void pa_jacobian(gs_asym_planner_t *p)
 #endif
     if (k == 0u) {
         st = pa_residual(p, p->x, p->s_t, p->r);
-        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+        if (st == GS_PENDING) { return 1; }
+        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
         p->rn = gsv_norm(p->r);
         p->fd_k = 1u;
-        return;
+        return 0;
     }
     gs_copy(p->x, xh, 3u);
     xh[k - 1u] += h;
     st = pa_residual(p, xh, p->s_t, rh);
-    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    if (st == GS_PENDING) { return 1; }
+    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
     p->jac[0 + (k - 1u)] = (rh[0] - p->r[0]) / h;
     p->jac[3 + (k - 1u)] = (rh[1] - p->r[1]) / h;
     p->jac[6 + (k - 1u)] = (rh[2] - p->r[2]) / h;
@@ -238,6 +255,7 @@ static void pa_jacobian(gs_asym_planner_t *p)
     } else {
         p->fd_k = k + 1u;
     }
+    return 0;
 }
 
 /* Halve the continuation step from the last accepted point; recompute the Jacobian. */
@@ -251,40 +269,58 @@ static void pa_backtrack(gs_asym_planner_t *p)
     gs_copy(p->x_acc, p->x, 3u);
     p->s_t = gs_min(GS_R(1.0), p->s + p->ds);
     p->fd_k = 0u;
+    p->ev_stage = 0;
+    p->ev_site = 0;
     p->stage = GS_PLAN_ASYM_STAGE_JACOBIAN;
 }
 
-static void pa_newton(gs_asym_planner_t *p)
+/* One Newton step at s_t (or, converged, the move to the next s); nonzero while its
+ * evaluation is in progress (p->ev_site: 1 the residual at the next s, 2 at the trial point
+ * p->ev_x = x - p->ev_d). */
+static int pa_newton(gs_asym_planner_t *p)
 {
-    gs_real_t d[3], xn[3], rn_v[3], rn, dx2, jd[3];
+    gs_real_t xn[3], rn_v[3], rn, dx2, jd[3];
+    const gs_real_t *d = p->ev_d;
     gs_status_t st;
     int32_t i;
-    if (p->rn <= pa_tol(p->s_t)) {
-        /* converged at s_t */
-        p->s = p->s_t;
-        gs_copy(p->x, p->x_acc, 3u);
-        if (p->s >= GS_R(1.0)) {
-            p->stage = GS_PLAN_ASYM_STAGE_CHECK;
-            p->check_k = 0u;
-            p->margin = GS_R(0.0);
-            return;
+    if (p->ev_site == 0) {
+        if (p->rn <= pa_tol(p->s_t)) {
+            /* converged at s_t */
+            p->s = p->s_t;
+            gs_copy(p->x, p->x_acc, 3u);
+            if (p->s >= GS_R(1.0)) {
+                p->stage = GS_PLAN_ASYM_STAGE_CHECK;
+                p->check_k = 0u;
+                p->margin = GS_R(0.0);
+                return 0;
+            }
+            p->ds = gs_min(GS_R(2.0) * p->ds, GS_R(1.0) - p->s);
+            p->s_t = gs_min(GS_R(1.0), p->s + p->ds);
+            p->ev_site = 1;
+        } else {
+            if (p->newton_k >= GS_PLAN_ASYM_NEWTON_MAX || pa_solve3(p->jac, p->r, p->ev_d) != 0) { pa_backtrack(p); return 0; }
+            for (i = 0; i < 3; ++i) { p->ev_x[i] = p->x[i] - p->ev_d[i]; }
+            p->newton_k++;
+            p->iterations++;
+            p->ev_site = 2;
         }
-        p->ds = gs_min(GS_R(2.0) * p->ds, GS_R(1.0) - p->s);
-        p->s_t = gs_min(GS_R(1.0), p->s + p->ds);
+    }
+    if (p->ev_site == 1) {
         st = pa_residual(p, p->x, p->s_t, p->r);
-        if (st != GS_OK) { pa_backtrack(p); return; }
+        if (st == GS_PENDING) { return 1; }
+        p->ev_site = 0;
+        if (st != GS_OK) { pa_backtrack(p); return 0; }
         p->rn = gsv_norm(p->r);
         p->newton_k = 0u;
-        return;
+        return 0;
     }
-    if (p->newton_k >= GS_PLAN_ASYM_NEWTON_MAX || pa_solve3(p->jac, p->r, d) != 0) { pa_backtrack(p); return; }
-    for (i = 0; i < 3; ++i) { xn[i] = p->x[i] - d[i]; }
-    p->newton_k++;
-    p->iterations++;
-    st = pa_residual(p, xn, p->s_t, rn_v);
-    if (st != GS_OK) { pa_backtrack(p); return; }
+    st = pa_residual(p, p->ev_x, p->s_t, rn_v);
+    if (st == GS_PENDING) { return 1; }
+    p->ev_site = 0;
+    if (st != GS_OK) { pa_backtrack(p); return 0; }
+    gs_copy(p->ev_x, xn, 3u);
     rn = gsv_norm(rn_v);
-    if (!(rn < p->rn)) { pa_backtrack(p); return; }
+    if (!(rn < p->rn)) { pa_backtrack(p); return 0; }
     /* Broyden: jac += ((r_new - r) - jac dx) dx^T / dx.dx, dx = -d */
     dx2 = gsv_dot(d, d);
     if (dx2 > GS_R(0.0)) {
@@ -300,10 +336,11 @@ static void pa_newton(gs_asym_planner_t *p)
     gs_copy(xn, p->x, 3u);
     gs_copy(rn_v, p->r, 3u);
     p->rn = rn;
+    return 0;
 }
 
 /* Final check of the root at s = 1: unit 0 sets up the motion, then chunks of samples. */
-static void pa_check(gs_asym_planner_t *p)
+static int pa_check(gs_asym_planner_t *p)
 {
     gs_real_t q[4], qb[4], d[3], c, ang, mg;
     gs_asym_cfg_t cfg;
@@ -311,19 +348,27 @@ static void pa_check(gs_asym_planner_t *p)
     uint32_t k, end;
     int32_t i;
     if (p->check_k == 0u) {
-        if (gsv_norm(p->x) > p->req.w_max) {
-            p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
-            pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
-            return;
+        /* the motion's set-up, a stage per call (p->ev_stage) */
+        if (p->ev_stage == 0) {
+            if (gsv_norm(p->x) > p->req.w_max) {
+                p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
+                pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
+                return 0;
+            }
+            for (i = 0; i < 3; ++i) { cfg.J[i] = p->req.J[i]; cfg.w0[i] = p->x[i]; }
+            gs_copy(p->req.q_i, cfg.q_i, 4u);
+            p->evaluations++;
+            st = gsa_init_begin(&p->mot, &cfg, 0);
+            if (st == GS_PENDING) { p->ev_stage = 1; return 1; }
+        } else {
+            st = gsa_init_next(&p->mot);
+            if (st == GS_PENDING) { return 1; }
+            p->ev_stage = 0;
         }
-        for (i = 0; i < 3; ++i) { cfg.J[i] = p->req.J[i]; cfg.w0[i] = p->x[i]; }
-        gs_copy(p->req.q_i, cfg.q_i, 4u);
-        p->evaluations++;
-        st = gsa_init_inplace(&p->mot, &cfg, 0);
-        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
         p->check_k = 1u;
         if (p->req.cone.kind == GS_CONE_NONE) { p->check_k = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
-        return;
+        return 0;
     }
     if (p->check_k <= GS_PLAN_ASYM_CHECK_POINTS) {
         end = p->check_k + GS_PLAN_ASYM_CHUNK;
@@ -331,7 +376,7 @@ static void pa_check(gs_asym_planner_t *p)
         for (k = p->check_k; k < end; ++k) {
             gs_real_t t = p->req.T * ((gs_real_t)k - GS_R(1.0)) / ((gs_real_t)GS_PLAN_ASYM_CHECK_POINTS - GS_R(1.0)); /* k >= 1 */
             st = gs_asym_eval(&p->mot, t, q, 0);
-            if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+            if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
             gsq_rotate(q, p->req.cone.boresight_B, d);
             c = gs_clamp(gsv_dot(d, p->req.cone.axis_R), GS_R(-1.0), GS_R(1.0));
             ang = gs_acos(c);
@@ -339,11 +384,11 @@ static void pa_check(gs_asym_planner_t *p)
             if (k == 1u || mg < p->margin) { p->margin = mg; }
         }
         p->check_k = end;
-        return;
+        return 0;
     }
     /* attitude at T, energy, cone verdict */
     st = gs_asym_eval(&p->mot, p->req.T, q, 0);
-    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
     gs_copy(p->req.q_f, qb, 4u);
     {
         gs_real_t dq = gs_fabs(gsq_dot4(q, qb));
@@ -353,11 +398,11 @@ static void pa_check(gs_asym_planner_t *p)
         vx[0] = e[1]; vx[1] = e[2]; vx[2] = e[3];
         ang = GS_R(2.0) * gs_atan2(gsv_norm(vx), dq);
     }
-    if (!(ang <= GS_PLAN_ASYM_ANGLE_TOL)) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return; }
+    if (!(ang <= GS_PLAN_ASYM_ANGLE_TOL)) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
     if (p->req.cone.kind != GS_CONE_NONE && p->margin < GS_R(0.0)) {
         p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
         pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
-        return;
+        return 0;
     }
     p->roots++;
     if (!p->have_best || p->mot.energy < p->best.energy) {
@@ -369,11 +414,13 @@ static void pa_check(gs_asym_planner_t *p)
         p->best.cone_margin = (p->req.cone.kind == GS_CONE_NONE) ? GS_R(0.0) : p->margin;
     }
     pa_fail_seed(p, p->last_error); /* next seed (not a failure: the status is kept) */
+    return 0;
 }
 
 gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
 {
     uint32_t spent = 0u, cost;
+    int pend;
     if (p == 0) { return GS_ERR_NULL; }
     if (p->started != 1) { return GS_ERR_NOT_INIT; }
     if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
@@ -393,18 +440,21 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
             return GS_ERR_WORK_CAP;
         }
         cost = 1u;
+        pend = 0;
         if (p->stage == GS_PLAN_ASYM_STAGE_SEED) {
             /* the seed planner's units do not count against GS_PLAN_ASYM_CAP (it has its own) */
             spent += pa_seed(p, budget - spent);
             continue;
         }
         switch (p->stage) {
-        case GS_PLAN_ASYM_STAGE_JACOBIAN: pa_jacobian(p); break;
-        case GS_PLAN_ASYM_STAGE_NEWTON: pa_newton(p); break;
-        case GS_PLAN_ASYM_STAGE_CHECK: pa_check(p); break;
+        case GS_PLAN_ASYM_STAGE_JACOBIAN: pend = pa_jacobian(p); break;
+        case GS_PLAN_ASYM_STAGE_NEWTON: pend = pa_newton(p); break;
+        case GS_PLAN_ASYM_STAGE_CHECK: pend = pa_check(p); break;
         default: p->stage = GS_PLAN_ASYM_STAGE_DONE; break;
         }
-        p->work_used += cost;
+        /* the cap counts steps of the continuation and check; the budget their stages */
+        if (pend == 0) { p->work_used += 1u; }
+        p->sub_used += cost;
         spent += cost;
     }
     return GS_PENDING;
@@ -414,8 +464,8 @@ gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_pr
 {
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->started != 1) { return GS_ERR_NOT_INIT; }
-    out->work_used = p->work_used + p->seed_work;
-    out->work_cap = GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
+    out->work_used = p->sub_used + p->seed_work;
+    out->work_cap = GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
     out->stage = p->stage;
     out->roots = p->roots;
     return GS_OK;

@@ -128,6 +128,19 @@ typedef struct {
     gs_natural_t nat;        /**< motion in the natural frame (symmetry axis its x) */
     int32_t n_axis[3];       /**< body index of natural-frame axis k */
     gs_real_t n_sign[3];     /**< sign of natural-frame axis k */
+    /* staged set-up (csrc/asym_internal.h gsa_init_begin / gsa_init_next): the set-up done
+     * a stage per call, its intermediate values kept here */
+    int32_t ini_stage;       /**< next set-up stage (0: set up, or failed) */
+    int32_t ini_k;           /**< sample, table entry, coefficient or node in progress */
+    int32_t ini_fourier;     /**< nonzero: build the Fourier / Hermite tables */
+    int32_t ini_nt;          /**< Fourier terms above the tolerance so far */
+    gs_real_t ini_ex;        /**< energy term e_x of the work frame [J kg m^2] */
+    gs_real_t ini_ez;        /**< energy term e_z of the work frame [J kg m^2] */
+    gs_real_t ini_m;         /**< parameter m of the rate motion */
+    gs_real_t ini_tol;       /**< Fourier convergence tolerance */
+    gs_real_t ini_tail;      /**< |kappa b_k| summed over the last two coefficients */
+    gs_real_t ini_pj[GS_ASYM_FOURIER_N];      /**< P at the sine-transform points */
+    gs_real_t ini_sn[2 * GS_ASYM_FOURIER_N];  /**< sin(pi j/N) of the sine transform */
 } gs_asym_t;
 
 /**

@@ -17,13 +17,16 @@
  * samples of [0, T], and the attitude error at T below GS_PLAN_ASYM_ANGLE_TOL. The least
  * kinetic energy passing root is the plan.
  *
- * Work units: one unit is one forward-model evaluation (asym init without the Fourier
- * set-up + one sample) or one chunk of GS_PLAN_ASYM_CHUNK check samples. The seeds are
+ * Work units: one unit is one stage of a step of the continuation or check: a forward-model
+ * evaluation (asym init without the Fourier set-up, then one sample) is done a stage per unit
+ * (its set-up stages, asym.c gsa_init_next, then the sample at T: at most
+ * GS_PLAN_ASYM_UNIT_STAGES), a chunk of GS_PLAN_ASYM_CHUNK check samples is one unit. The seeds are
  * planned by the resumable axisymmetric planner embedded in the instance (gs_planner_t,
  * begun with one unit, then resumed with what is left of each budget, its own units counted
  * one for one), so no resume call does a whole seed plan. resume(budget) may overshoot its
  * budget by at most GS_PLAN_ASYM_STEP_UNITS_MAX units. The hard cap per plan is
- * GS_PLAN_ASYM_CAP units of the continuation and check, plus the seed planner's own cap
+ * GS_PLAN_ASYM_CAP steps of the continuation and check (each at most GS_PLAN_ASYM_UNIT_STAGES
+ * units), plus the seed planner's own cap
  * (GS_PLAN_CAP_NATURAL) per seed.
  */
 #ifndef GEOSLEW_PLAN_ASYM_H
@@ -37,9 +40,10 @@
 #define GS_PLAN_ASYM_SEEDS 2u           /**< axisymmetrised roots continued */
 #define GS_PLAN_ASYM_SEED_UNITS 1u      /**< work units of beginning one seed plan (the seed planner's own units follow) */
 #define GS_PLAN_ASYM_STEP_UNITS_MAX GS_PLAN_STEP_UNITS_MAX  /**< largest overshoot of a resume budget [units] (the seed planner's) */
-#define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [units] of the continuation and check (GS_ERR_WORK_CAP) */
+#define GS_PLAN_ASYM_UNIT_STAGES 6u     /**< most work units (stages: set-up stages, the sample at T) of one step of the continuation or check */
+#define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [steps of the continuation and check, each up to GS_PLAN_ASYM_UNIT_STAGES units] (GS_ERR_WORK_CAP) */
 /** Most units one plan can spend, seeds included (a resume budget that finishes any plan). */
-#define GS_PLAN_ASYM_WORK_MAX (GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX) + GS_PLAN_ASYM_STEP_UNITS_MAX)
+#define GS_PLAN_ASYM_WORK_MAX (GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES + GS_PLAN_ASYM_SEEDS * (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX) + GS_PLAN_ASYM_STEP_UNITS_MAX)
 #define GS_PLAN_ASYM_NEWTON_MAX 8u      /**< Newton iterations per continuation step */
 #define GS_PLAN_ASYM_DS_DIV 64          /**< smallest continuation step 1/64 */
 #define GS_PLAN_ASYM_CHECK_POINTS 64u   /**< samples of [0, T] in the final cone check */
@@ -65,7 +69,7 @@
 /** Progress for telemetry (the fields of the resumable interface's gs_plan_progress_t). */
 typedef struct {
     uint32_t work_used;        /**< units spent so far, seeds included */
-    uint32_t work_cap;         /**< most units the plan can spend (GS_PLAN_ASYM_CAP plus the seed planner's cap per seed) */
+    uint32_t work_cap;         /**< most units the plan can spend (GS_PLAN_ASYM_CAP x GS_PLAN_ASYM_UNIT_STAGES plus the seed planner's cap per seed) */
     int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
     uint32_t roots;            /**< roots passed so far */
 } gs_asym_plan_progress_t;
@@ -129,6 +133,12 @@ typedef struct {
     int32_t seed_begun;        /**< nonzero while seed_pl plans seed n_seeds */
     uint32_t seed_work;        /**< units the seed planner spent, all seeds */
     gs_planner_t seed_pl;      /**< resumable axisymmetric planner for the seeds (plan.h) */
+    /* the forward evaluation in progress, a stage per work unit */
+    int32_t ev_stage;          /**< 0: none; 1: set-up stages of mot; 2: its sample at T */
+    int32_t ev_site;           /**< the Newton step waiting for it (0: none) */
+    gs_real_t ev_x[3];         /**< its rate w0 [rad/s] (Newton) */
+    gs_real_t ev_d[3];         /**< the Newton step it tries [rad/s] */
+    uint32_t sub_used;         /**< work units (stages) spent on the continuation and check */
 } gs_asym_planner_t;
 
 /**
