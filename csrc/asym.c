@@ -204,7 +204,8 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
 
 /* Staged set-up of the elliptic closed form (asym_internal.h gsa_init_begin/next). Each
  * stage is a bounded piece of the one-shot set-up, in its order, on values kept in *a, so
- * the result is the same bit for bit:
+ * the result is the same bit for bit (gsa_init_begin: validation, momentum, energy, kind):
+ *   FIRST  the work frame, the energy terms, m, m', the Landen chain and K
  *   ELL    amplitudes, the initial phase u0 (one RF)
  *   POLE   pole, triad, Pi/K (one RJ), Omega, kappa, the frame
  *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 stages)
@@ -214,6 +215,7 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
  *   P0     P at u0 (one RJ, or a table)
  *   FIN    q_HB(0), q_ih, the phase limit, the finite checks */
 #define GSA_ST_DONE 0
+#define GSA_ST_FIRST 1
 #define GSA_ST_ELL 2
 #define GSA_ST_POLE 3
 #define GSA_ST_FSAMP 4
@@ -236,14 +238,18 @@ static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
     }
 }
 
-/* First stage: the work frame, the energy terms, m and m', the Landen chain. */
-static gs_status_t gsa_stage_first(gs_asym_t *a, int32_t iA, int32_t iB, int32_t iC)
+/* FIRST: the work frame, the energy terms, m and m', the Landen chain. */
+static gs_status_t gsa_stage_first(gs_asym_t *a)
 {
-    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc;
-    int32_t ix, iy, iz;
+    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, dA, dB, dC;
+    int32_t ix, iy, iz, iA = 0, iB = 1, iC = 2, i;
     gs_status_t st;
     const gs_real_t *J = a->cfg.J, *w0 = a->cfg.w0;
-    const gs_real_t dA = J[iA], dB = J[iB], dC = J[iC];
+    /* sort A < B < C (stable), as gsa_init_core */
+    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
+    if (J[iC] < J[iB]) { i = iB; iB = iC; iC = i; }
+    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
+    dA = J[iA]; dB = J[iB]; dC = J[iC];
     g = dd_val(dd_add(dd_term(dA, dA, dB, w0[iA]), dd_term(dC, dC, dB, w0[iC])));
     if (g > GS_R(0.0)) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
     a->w_axis[0] = ix; a->w_axis[1] = iy; a->w_axis[2] = iz;
@@ -579,6 +585,7 @@ gs_status_t gsa_init_next(gs_asym_t *a)
     gs_status_t st;
     if (a == 0) { return GS_ERR_NULL; }
     switch (a->ini_stage) {
+    case GSA_ST_FIRST: st = gsa_stage_first(a); break;
     case GSA_ST_ELL: st = gsa_stage_ell(a); break;
     case GSA_ST_POLE: st = gsa_stage_pole(a); break;
     case GSA_ST_FSAMP: st = gsa_stage_fsamp(a); break;
@@ -652,7 +659,8 @@ static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t
         a->kind = GS_ASYM_KIND_ASYM;
         if (!(a->h >= GS_ASYM_H_MIN)) { return GS_ERR_RANGE; } /* energy terms would underflow */
         a->ini_fourier = fourier;
-        return gsa_stage_first(a, iA, iB, iC);   /* GS_PENDING: the stages follow */
+        a->ini_stage = GSA_ST_FIRST;   /* GS_PENDING: the stages follow */
+        return GS_PENDING;
     }
     return GS_OK;
 }

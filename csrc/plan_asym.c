@@ -439,7 +439,7 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
             p->status = (int32_t)GS_ERR_WORK_CAP;
             return GS_ERR_WORK_CAP;
         }
-        cost = 1u;
+        cost = GS_PLAN_ASYM_STAGE_UNITS;
         pend = 0;
         if (p->stage == GS_PLAN_ASYM_STAGE_SEED) {
             /* the seed planner's units do not count against GS_PLAN_ASYM_CAP (it has its own) */
@@ -465,7 +465,7 @@ gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_pr
     if (p == 0 || out == 0) { return GS_ERR_NULL; }
     if (p->started != 1) { return GS_ERR_NOT_INIT; }
     out->work_used = p->sub_used + p->seed_work;
-    out->work_cap = GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
+    out->work_cap = GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES * GS_PLAN_ASYM_STAGE_UNITS + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;
     out->stage = p->stage;
     out->roots = p->roots;
     return GS_OK;

@@ -23,7 +23,7 @@ PLAN, TRACK, HOLD = 5, 2, 3
 
 def _caps(b):
     lib = b.lib
-    return int(lib.GS_PLAN_ASYM_CAP) * int(lib.GS_PLAN_ASYM_UNIT_STAGES) + 2 * int(lib.GS_PLAN_CAP_NATURAL)
+    return int(lib.GS_PLAN_ASYM_CAP) * int(lib.GS_PLAN_ASYM_UNIT_STAGES) * int(lib.GS_PLAN_ASYM_STAGE_UNITS) + 2 * int(lib.GS_PLAN_CAP_NATURAL)
 
 
 @BINDINGS

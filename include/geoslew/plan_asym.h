@@ -17,10 +17,10 @@
  * samples of [0, T], and the attitude error at T below GS_PLAN_ASYM_ANGLE_TOL. The least
  * kinetic energy passing root is the plan.
  *
- * Work units: one unit is one stage of a step of the continuation or check: a forward-model
- * evaluation (asym init without the Fourier set-up, then one sample) is done a stage per unit
+ * Work units: a stage of a step of the continuation or check counts GS_PLAN_ASYM_STAGE_UNITS: a forward-model
+ * evaluation (asym init without the Fourier set-up, then one sample) is done a stage per call
  * (its set-up stages, asym.c gsa_init_next, then the sample at T: at most
- * GS_PLAN_ASYM_UNIT_STAGES), a chunk of GS_PLAN_ASYM_CHUNK check samples is one unit. The seeds are
+ * GS_PLAN_ASYM_UNIT_STAGES), a chunk of GS_PLAN_ASYM_CHUNK check samples is one stage. The seeds are
  * planned by the resumable axisymmetric planner embedded in the instance (gs_planner_t,
  * begun with one unit, then resumed with what is left of each budget, its own units counted
  * one for one), so no resume call does a whole seed plan. resume(budget) may overshoot its
@@ -40,10 +40,11 @@
 #define GS_PLAN_ASYM_SEEDS 2u           /**< axisymmetrised roots continued */
 #define GS_PLAN_ASYM_SEED_UNITS 1u      /**< work units of beginning one seed plan (the seed planner's own units follow) */
 #define GS_PLAN_ASYM_STEP_UNITS_MAX GS_PLAN_STEP_UNITS_MAX  /**< largest overshoot of a resume budget [units] (the seed planner's) */
-#define GS_PLAN_ASYM_UNIT_STAGES 6u     /**< most work units (stages: set-up stages, the sample at T) of one step of the continuation or check */
+#define GS_PLAN_ASYM_UNIT_STAGES 7u     /**< most work units (stages: set-up stages, the sample at T) of one step of the continuation or check */
+#define GS_PLAN_ASYM_STAGE_UNITS 2u     /**< work units one stage counts (a stage, about one elliptic integral, costs about two of the seed planner's units) */
 #define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [steps of the continuation and check, each up to GS_PLAN_ASYM_UNIT_STAGES units] (GS_ERR_WORK_CAP) */
 /** Most units one plan can spend, seeds included (a resume budget that finishes any plan). */
-#define GS_PLAN_ASYM_WORK_MAX (GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES + GS_PLAN_ASYM_SEEDS * (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX) + GS_PLAN_ASYM_STEP_UNITS_MAX)
+#define GS_PLAN_ASYM_WORK_MAX (GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES * GS_PLAN_ASYM_STAGE_UNITS + GS_PLAN_ASYM_SEEDS * (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX) + GS_PLAN_ASYM_STEP_UNITS_MAX)
 #define GS_PLAN_ASYM_NEWTON_MAX 8u      /**< Newton iterations per continuation step */
 #define GS_PLAN_ASYM_DS_DIV 64          /**< smallest continuation step 1/64 */
 #define GS_PLAN_ASYM_CHECK_POINTS 64u   /**< samples of [0, T] in the final cone check */
@@ -69,7 +70,7 @@
 /** Progress for telemetry (the fields of the resumable interface's gs_plan_progress_t). */
 typedef struct {
     uint32_t work_used;        /**< units spent so far, seeds included */
-    uint32_t work_cap;         /**< most units the plan can spend (GS_PLAN_ASYM_CAP x GS_PLAN_ASYM_UNIT_STAGES plus the seed planner's cap per seed) */
+    uint32_t work_cap;         /**< most units the plan can spend (GS_PLAN_ASYM_CAP x GS_PLAN_ASYM_UNIT_STAGES x GS_PLAN_ASYM_STAGE_UNITS plus the seed planner's cap per seed) */
     int32_t stage;             /**< GS_PLAN_ASYM_STAGE_* */
     uint32_t roots;            /**< roots passed so far */
 } gs_asym_plan_progress_t;
