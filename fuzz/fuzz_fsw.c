@@ -110,7 +110,7 @@ static void plant_step(plant_t *p, const gs_fsw_cfg_t *c, const gs_real_t u[3], 
 static int known_cap(uint32_t c)
 {
     return c == 0u || c == GS_PLAN_CAP_NATURAL || c == GS_PLAN_CAP_SPIN || c == GS_PLAN_CAP_FAMILY || c == GS_PLAN_CAP_VFREE ||
-           c == GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;   /* asymmetric natural family (issue 13) */
+           c == GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES * GS_PLAN_ASYM_STAGE_UNITS + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL;   /* asymmetric natural family (issue 13) */
 }
 
 /* planning work: within the plan's cap, and at most the per-cycle budget (+ the largest

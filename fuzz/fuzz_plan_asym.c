@@ -4,7 +4,7 @@
  *    planner not started (resume, progress, result: GS_ERR_NOT_INIT) and the one-shot
  *    function fails with the same status;
  *  - work: every resume spends at most budget + GS_PLAN_ASYM_STEP_UNITS_MAX units, budget 0
- *    is GS_ERR_RANGE with no work, work_used never exceeds GS_PLAN_ASYM_CAP +
+ *    is GS_ERR_RANGE with no work, work_used never exceeds the reported cap (PA_CAP) +
  *    GS_PLAN_ASYM_STEP_UNITS_MAX - 1 and the plan is final once the cap is spent; once
  *    final the status never changes and no work is done; stage DONE exactly when final;
  *  - result: GS_OK only for a GS_OK plan, the planner's status otherwise, output untouched
@@ -16,6 +16,10 @@
 #include "fuzz_common.h"
 
 #include "geoslew/plan_asym.h"
+
+/* the planner's reported cap (progress work_cap): its staged continuation and check plus the
+ * seed planner's cap per seed */
+#define PA_CAP (GS_PLAN_ASYM_CAP * GS_PLAN_ASYM_UNIT_STAGES * GS_PLAN_ASYM_STAGE_UNITS + GS_PLAN_ASYM_SEEDS * GS_PLAN_CAP_NATURAL)
 
 static gs_asym_planner_t pa, pb;
 
@@ -136,7 +140,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     }
     FZ_CHECK(gs_asym_planner_progress(p, &pr0) == GS_OK, "progress after begin");
-    FZ_CHECK(pr0.work_cap == GS_PLAN_ASYM_CAP && pr0.work_used == 0u, "cap %u used %u after begin", (unsigned)pr0.work_cap, (unsigned)pr0.work_used);
+    FZ_CHECK(pr0.work_cap == PA_CAP && pr0.work_used == 0u, "cap %u used %u after begin", (unsigned)pr0.work_cap, (unsigned)pr0.work_used);
     copy_at = fz_u8(&f);
     for (;;) {
         const uint8_t b = fz_u8(&f);
@@ -152,8 +156,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(fz_status_known(s, 1), "resume status %d", (int)s);
         FZ_CHECK(s == GS_PENDING || s <= 0, "resume status %d", (int)s);
         FZ_CHECK(gs_asym_planner_progress(p, &pr) == GS_OK, "progress");
-        FZ_CHECK(pr.work_cap == GS_PLAN_ASYM_CAP, "cap changed");
-        FZ_CHECK(pr.work_used <= GS_PLAN_ASYM_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX - 1u, "work %u beyond the cap", (unsigned)pr.work_used);
+        FZ_CHECK(pr.work_cap == PA_CAP, "cap changed");
+        FZ_CHECK(pr.work_used <= PA_CAP + GS_PLAN_ASYM_STEP_UNITS_MAX - 1u, "work %u beyond the cap", (unsigned)pr.work_used);
         FZ_CHECK(pr.stage >= GS_PLAN_ASYM_STAGE_SETUP && pr.stage <= GS_PLAN_ASYM_STAGE_DONE, "stage %d", (int)pr.stage);
         if (budget == 0u) {
             FZ_CHECK(pr.work_used == pr0.work_used, "budget 0 did work");
@@ -168,7 +172,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             break;
         }
         if (s == GS_PENDING) {
-            FZ_CHECK(pr.work_used < GS_PLAN_ASYM_CAP, "still pending with the cap spent (%u)", (unsigned)pr.work_used);
+            FZ_CHECK(pr.work_used < PA_CAP, "still pending with the cap spent (%u)", (unsigned)pr.work_used);
             FZ_CHECK(pr.stage != GS_PLAN_ASYM_STAGE_DONE, "pending in stage DONE");
         } else {
             FZ_CHECK(s != GS_ERR_WORK_CAP || pr.work_used >= GS_PLAN_ASYM_CAP, "GS_ERR_WORK_CAP at %u", (unsigned)pr.work_used);
@@ -180,7 +184,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(r == s, "result %d vs status %d", (int)r, (int)s);
         if (r != GS_OK) { FZ_UNTOUCHED(&g, r); }
         pr0 = pr;
-        FZ_CHECK(calls <= GS_PLAN_ASYM_CAP + 2u, "more resumes than work units");
+        FZ_CHECK(calls <= PA_CAP + 2u, "more resumes than work units");
     }
     if (last == GS_OK) {
         FZ_CHECK(gs_asym_planner_result(p, &out) == GS_OK, "result of a GS_OK plan");
