@@ -52,8 +52,10 @@ gs_status_t gsf_plan_sample(const gs_fsw_t *fsw, gs_real_t t, gs_real_t q[4], gs
 /** Build fsw->ref from fsw->q_start: the pure-spin benchmark's closed form (Lemma 7), the
  *  eigen-axis profile (fsw->eigen, eigen.h; momentum against h_max), or,
  *  after gs_planner_resume returned GS_OK, the planner's result; the actuator-limit verdict
- *  is kept for gsf_plan_check.
- *  @return GS_OK, or the status of the result / reference set-up (plan failed). */
+ *  is kept for gsf_plan_check. The asymmetric family's reference (fsw->aref) is set up a
+ *  stage per call (asym_internal.h gsa_init_next; all at once when t_ref = 0).
+ *  @return GS_OK, GS_PENDING (asymmetric reference: more set-up stages next call), or the
+ *  status of the result / reference set-up (plan failed). */
 gs_status_t gsf_plan_reference(gs_fsw_t *fsw);
 
 /** Re-evaluate fsw->ref (the eigen-axis controller: fsw->eigen) directly at T_a and check its miss (and the planner's angle_error)
