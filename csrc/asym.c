@@ -566,7 +566,7 @@ gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fou
     uint32_t i;
     if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
     st = gsa_init_begin(a, cfg, fourier);
-    for (i = 0u; st == GS_PENDING && i < (uint32_t)GSA_INIT_STAGES_MAX; ++i) { st = gsa_init_next(a); }
+    for (i = 0u; st == GS_PENDING && i < GSA_INIT_STAGES_MAX; ++i) { st = gsa_init_next(a); }
     if (st == GS_PENDING) { st = GS_ERR_NO_CONVERGENCE; a->kind = -1; a->t_max = GS_R(0.0); } /* not reached */
     return st;
 }

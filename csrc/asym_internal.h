@@ -20,7 +20,7 @@ gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fou
  * first stage; gsa_init_next one more stage each call. Both return GS_PENDING while stages
  * remain, GS_OK when *a is set up, or an error (then *a is left not initialised). At most
  * GSA_INIT_STAGES_MAX calls of gsa_init_next. */
-#define GSA_INIT_STAGES_MAX (8 + 2 * GS_ASYM_FOURIER_N + GS_ASYM_HERM_N + 1)
+#define GSA_INIT_STAGES_MAX (9u + (2u * (uint32_t)GS_ASYM_FOURIER_N) + (uint32_t)GS_ASYM_HERM_N)
 gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
 gs_status_t gsa_init_next(gs_asym_t *a);
 

@@ -306,7 +306,7 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
         st = gsa_init_next(a);
     }
     if (fsw->t_ref <= GS_R(0.0)) {
-        for (k = 0u; st == GS_PENDING && k < (uint32_t)GSA_INIT_STAGES_MAX; ++k) { st = gsa_init_next(a); }
+        for (k = 0u; st == GS_PENDING && k < GSA_INIT_STAGES_MAX; ++k) { st = gsa_init_next(a); }
     }
     if (st != GS_OK) { return st; }   /* GS_PENDING: more stages next call */
     for (k = 0u; k < 3u; ++k) { amp[k] = gs_fabs(po.w0[k]); }
@@ -314,6 +314,8 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
         for (k = 0u; k < 3u; ++k) { amp[a->w_axis[k]] = gs_fabs(a->amp[k]); }
     } else if (a->kind == GS_ASYM_KIND_AXISYM) {
         amp[a->n_axis[1]] = a->nat.sigma1; amp[a->n_axis[2]] = a->nat.sigma1;
+    } else {
+        /* a pure spin: its constant rate |w0| per axis */
     }
     *ok = within_limits(&fsw->cfg, fsw->hold.a, po.w0, amp, fsw->T_a);
     *miss = po.angle_error;

@@ -52,6 +52,8 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
         if (st == GS_OK) { p->ev_stage = 2; return GS_PENDING; }
         if (st != GS_PENDING) { p->ev_stage = 0; }
         return st;
+    } else {
+        /* ev_stage 2: set up; its sample follows */
     }
     p->ev_stage = 0;
     st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
