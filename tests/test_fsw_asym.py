@@ -92,3 +92,27 @@ def test_asymmetric_plan_in_the_command_step(b):
     f.command("natural", QF, 120.0, plan_reserve=0.0)
     st, o = f.step(0, Q0, (0.0, 0.0, 0.0))
     assert st == 0 and o.phase == 1 and o.fallback == 5
+
+
+@BINDINGS
+def test_asymmetric_reference_is_set_up_a_stage_per_plan_step(b):
+    """The flown reference's set-up (asym.c gsa_init_begin / gsa_init_next, with its Fourier
+    or Hermite table) is spread over PLAN steps after the planner's last resume: several steps
+    GS_PENDING with no planner cycle, then GS_OK and no fallback (one RJ-sized stage a step;
+    in one step only when planning in the command step)."""
+    f = b.fsw(J=J_B, plan_budget=4096, w_max=0.05)
+    f.command("natural", QF, 120.0, plan_reserve=10.0)
+    pending = int(b.lib.GS_PENDING)
+    t_ms, cycles, ref_steps, o = 0, [], 0, None
+    while t_ms < 10_000:
+        st, o = f.step(t_ms, Q0, (0.0, 0.0, 0.0))
+        assert st == 0 and o.phase == PLAN
+        if cycles and o.plan_cycles == cycles[-1] and o.plan_cycles > 0 and o.plan_status == pending:
+            ref_steps += 1
+        cycles.append(o.plan_cycles)
+        if o.plan_status != pending:
+            break
+        t_ms += 100
+    assert o.plan_status == 0 and o.fallback == 0
+    assert max(cycles) == 1        # the whole plan in one resume (budget 4096)
+    assert ref_steps >= 5, ref_steps
