@@ -60,7 +60,8 @@ def test_fuzz_corpus_replay_and_smoke(harness: str, config: str, tmp_path: Path)
     assert corpus.is_dir() and any(corpus.iterdir()), f"no corpus for {harness}"
     new = tmp_path / "new"
     new.mkdir()
-    p = run([str(binary(config, harness)), f"-max_total_time={SMOKE_SECONDS}", "-max_len=512", "-timeout=25",
+    # a fixed seed: the smoke run mutates the same way on every machine (its length is still a time)
+    p = run([str(binary(config, harness)), f"-max_total_time={SMOKE_SECONDS}", "-seed=1", "-max_len=512", "-timeout=25",
              f"-artifact_prefix={tmp_path}/", str(new), str(corpus)], tmp_path, timeout=180)
     inited = "INITED" in p.stderr
     assert p.returncode == 0, f"fuzz_{harness} ({config}) on fuzz/corpus/{harness}:\n{tail(p)}"
