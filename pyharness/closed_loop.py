@@ -366,7 +366,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     against the attitude the flight module holds (its plan's arrival).
     `execution` (natural controller): "tau" (default, the thesis's T - tau arrival and hold) or
     "optimal" (GS_FSW_EXEC_OPTIMAL: feed-forward burns around the natural motion for the
-    full T, docs/derivations.md §12).
+    full T, docs/derivations.md §15).
     `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve. Default on a host binding: 0 with the budget
     SIL_PLAN_BUDGET (planned in the command step: the manoeuvre as commanded); on an emulated
     core (pil.PilBinding), its flight configuration: the default budget and

@@ -485,7 +485,7 @@ class Fsw:
         reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free); `plan_reserve`
         [s] defaults to PLAN_RESERVE_S of the controller; `execution` (natural controller):
         "tau" (the thesis's, default) or "optimal" (feed-forward burns, natural motion for
-        the full T: GS_FSW_EXEC_OPTIMAL, docs/derivations.md §12)."""
+        the full T: GS_FSW_EXEC_OPTIMAL, docs/derivations.md §15)."""
         cmd = self.b.ffi.new("gs_fsw_cmd_t *")
         cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
         cmd.end = {"rest": 0, "spin": 1}[end]

@@ -137,6 +137,9 @@ def test_stretched_burn_keeps_its_ramps(build):
 #: the NM cases of axisymmetric spacecraft (NM-A..E); NM-F..J (spacecraft B, three distinct
 #: inertias) plan the asymmetric family, which the optimal execution does not fly (fsw.h)
 NM = [n for n in cl.scenario_names() if n.startswith("NM-") and n <= "NM-E"]
+#: the least accumulated body torque, rest to rest in 120 s, disturbance-free (CasADi/IPOPT,
+#: re-integrated; docs/derivations.md §11) [N m s]
+OPTIMUM_BODY_NMS = {"NM-A": 1.352e-3, "NM-B": 1.144e-3, "NM-C": 1.217e-3, "NM-D": 1.877e-3, "NM-E": 1.194e-3}
 
 
 @pytest.mark.parametrize("case", NM)
@@ -149,6 +152,8 @@ def test_optimal_execution_beats_tau_on_every_nm_case(case):
     tau = cl.run(sc, "natural", environment="ideal", keep_record=False)
     assert opt.status == "ok" and opt.fallback == "none", (opt.final_q_error_max, opt.final_rate_rad_s)
     assert opt.accumulated_torque_Nms < tau.accumulated_torque_Nms
+    # the target: within 1.05x the numerical optimum (docs/derivations.md §11 figures)
+    assert opt.accumulated_torque_Nms <= 1.05 * OPTIMUM_BODY_NMS[case], opt.accumulated_torque_Nms
     u = np.asarray(opt.record.control_torque_Nm, dtype=float)
     assert np.max(np.abs(u)) <= U_MAX * (1 + 1e-6)
     assert np.max(np.abs(np.diff(u, axis=0))) <= DU_MAX * 0.1 * (1 + 1e-5)

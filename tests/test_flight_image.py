@@ -98,6 +98,7 @@ def test_full_flight_image_within_its_budget(core, record_property):
     assert "gs_target_dispatch" not in names and not any(n.startswith("gs_se2") for n in names)
     # (link-time optimisation inlines some into the flight module's adapters: begin_asym, eigen_ref)
     assert any(n.startswith("gsa_") for n in names) and "begin_asym" in names and "eigen_ref" in names
+    assert "gs_burn_design" in names   # the optimal execution's burns (GS_FSW_OPTIMAL)
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
 
 def test_map_parser_counts_split_lines():

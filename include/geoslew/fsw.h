@@ -184,7 +184,7 @@ typedef enum {
 } gs_fsw_fallback_t;
 
 /** How the natural-motion controller flies its plan (gs_fsw_cmd_t.execution;
- *  docs/derivations.md §7 and §12). */
+ *  docs/derivations.md §7 and §15). */
 typedef enum {
     GS_FSW_EXEC_TAU = 0,       /**< the thesis's: track the plan arriving at T - tau, then hold (default) */
     GS_FSW_EXEC_OPTIMAL = 1    /**< least accumulated torque: feed-forward spin-up and spin-down burns
