@@ -28,6 +28,16 @@ static void rot(const gs_real_t q[4], const double v[3], double o[3])
     o[2] = v[2] + w * t2 + (x * t1 - y * t0);
 }
 
+/* J w / |J w| [unitless]: the body momentum scaled by the motion's |h| (1 when h = 0), in long
+ * double, so that the rotations of the double build's momenta near DBL_MAX do not overflow the
+ * harness's own arithmetic (a smoke run found inf - inf at h = 9.7e307) */
+static void scaled_momentum(const gs_asym_t *a, const gs_real_t w[3], double o[3])
+{
+    const long double hs = ((double)a->h > 0.0) ? (long double)a->h : 1.0L;
+    int i;
+    for (i = 0; i < 3; ++i) { o[i] = (double)((long double)a->cfg.J[i] * (long double)w[i] / hs); }
+}
+
 static void check_sample(const gs_asym_t *a, const gs_real_t q[4], const gs_real_t w[3], const double hI0[3])
 {
     const double *J0 = 0;
@@ -52,9 +62,10 @@ static void check_sample(const gs_asym_t *a, const gs_real_t q[4], const gs_real
     scale = (double)a->h;
     FZ_CHECK(fabs(hn - (double)a->h) <= AS_TOL * (double)a->h + 1e-30, "|Jw| %.9g vs h %.9g (kind %d, mc %g)", hn, (double)a->h, (int)a->kind, (double)a->mc);
     FZ_CHECK(fabs(e - (double)a->energy) <= AS_TOL * (double)a->energy + 1e-30, "energy %.9g vs %.9g (kind %d, mc %g)", e, (double)a->energy, (int)a->kind, (double)a->mc);
-    rot(q, Jw, hI);
+    scaled_momentum(a, w, Jw);
+    rot(q, Jw, hI);   /* the inertial momentum over |h|: conserved, each component within [-1, 1] */
     for (i = 0; i < 3; ++i) {
-        FZ_CHECK(fabs(hI[i] - hI0[i]) <= 4 * AS_TOL * scale + 1e-30, "inertial momentum %d: %.9g vs %.9g (h %g, kind %d, mc %g)", i, hI[i], hI0[i], scale,
+        FZ_CHECK(fabs(hI[i] - hI0[i]) <= 4 * AS_TOL + ((scale > 0.0) ? 1e-30 / scale : 1e-30), "inertial momentum %d: %.9g vs %.9g (h %g, kind %d, mc %g)", i, hI[i], hI0[i], scale,
                  (int)a->kind, (double)a->mc);
     }
 }
@@ -118,8 +129,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(s == GS_OK, "eval at t = 0: %d", (int)s);
         {
             double Jw[3];
-            int i;
-            for (i = 0; i < 3; ++i) { Jw[i] = (double)a.cfg.J[i] * (double)w[i]; }
+            scaled_momentum(&a, w, Jw);
             rot(q, Jw, hI0);
         }
         check_sample(&a, q, w, hI0);
