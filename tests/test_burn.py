@@ -162,14 +162,21 @@ def test_optimal_execution_beats_tau_on_every_nm_case(case):
     assert quiet > 0.9
 
 
+def _nanosat_command(b, J, controller: int, execution: int):
+    """A flight module for inertia J with nanosat-A's actuators and gains, and a 120 s command
+    to q_f = [0.5, 0.5, 0.5, 0.5] with `controller` and `execution` (not yet sent)."""
+    f = b.fsw(J=J, dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
+              u_max=U_MAX, du_max=DU_MAX, h_max=7e-3, tau=20.0)
+    cmd = b.ffi.new("gs_fsw_cmd_t *")
+    cmd.controller, cmd.q_f, cmd.T, cmd.execution = controller, [0.5, 0.5, 0.5, 0.5], 120.0, execution
+    return f, cmd
+
+
 def test_optimal_execution_is_refused_for_other_controllers():
     with pytest.raises(ValueError):
         cl.run(cl.scenario("NM-A"), "qf", execution="optimal")
     b = FLOAT
-    f = b.fsw(J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
-              u_max=U_MAX, du_max=DU_MAX, h_max=7e-3, tau=20.0)
-    cmd = b.ffi.new("gs_fsw_cmd_t *")
-    cmd.controller, cmd.q_f, cmd.T, cmd.execution = 3, [0.5, 0.5, 0.5, 0.5], 120.0, 1
+    f, cmd = _nanosat_command(b, (0.0109, 0.05, 0.05), controller=3, execution=1)
     assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_ERR_CONFIG
     cmd.controller = 1
     assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_OK
@@ -181,10 +188,7 @@ def test_optimal_execution_is_refused_for_an_asymmetric_planning_inertia(b):
     """The optimal execution rescales the axisymmetric family's motion: a planning inertia with
     three distinct moments (spacecraft B, NM-F..J) is refused at command time with
     GS_ERR_CONFIG and nothing latched; the tau execution of the same command is accepted."""
-    f = b.fsw(J=(0.0109, 0.0504, 0.0506), dt=0.1, k_w_qf=0.2, k_q_qf=0.02, k_w_track=1.8, k_q_track=0.8,
-              u_max=U_MAX, du_max=DU_MAX, h_max=7e-3, tau=20.0)
-    cmd = b.ffi.new("gs_fsw_cmd_t *")
-    cmd.controller, cmd.q_f, cmd.T, cmd.execution = 1, [0.5, 0.5, 0.5, 0.5], 120.0, 1
+    f, cmd = _nanosat_command(b, (0.0109, 0.0504, 0.0506), controller=1, execution=1)
     assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_ERR_CONFIG
     cmd.execution = 0
     assert b.lib.gs_fsw_command(f.inst, cmd) == b.lib.GS_OK
