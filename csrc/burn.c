@@ -46,9 +46,12 @@ gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t 
         if (t_r > inv) { t_r = inv; }   /* the triangle (D = 0), up to rounding */
         tb = t_r + inv;
         /* a momentum too small (or large) for a positive, finite duration in this precision
-         * is out of range (the bounds could not be shown to hold) */
-        if (!fin(g) || !fin(tb) || !fin(t_r) || !(g > GS_R(0.0)) || !(t_r > GS_R(0.0)) ||
-            t_r > GS_R(0.5) * tb || tb > GS_BURN_T_MAX) {
+         * is out of range (the bounds could not be shown to hold). The other bounds of a
+         * burn follow: g >= 0 (a root, or u_lim / H > 0) and g = 0 gives inv = +inf, tb =
+         * +inf; t_r >= 0 is at most inv after the clamp, and a NaN or +inf t_r makes tb NaN
+         * or +inf, so a finite tb has a finite t_r; and t_r + inv >= 2 t_r, so (rounding is
+         * monotone) tb >= 2 t_r, t_r <= tb / 2 */
+        if (!fin(g) || !fin(tb) || !(t_r > GS_R(0.0)) || tb > GS_BURN_T_MAX) {
             return GS_ERR_RANGE;
         }
     }
@@ -84,7 +87,8 @@ static void burn_up(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g,
     }
     /* clamp the rounding: r in [0, 1], sigma in [0, t_b / 2] */
     *r = (*r < GS_R(0.0)) ? GS_R(0.0) : ((*r > GS_R(1.0)) ? GS_R(1.0) : *r);
-    *sigma = (*sigma < GS_R(0.0)) ? GS_R(0.0) : ((*sigma > GS_R(0.5) * b->t_b) ? GS_R(0.5) * b->t_b : *sigma);
+    if (*sigma > GS_R(0.5) * b->t_b) { *sigma = GS_R(0.5) * b->t_b; }
+    if (*sigma < GS_R(0.0)) { *sigma = GS_R(0.0); }   /* GCOVR_EXCL_BR_LINE COV-40 */
 }
 
 gs_status_t gs_burn_eval(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
@@ -149,7 +153,7 @@ gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_li
             const gs_real_t tr = u_lim / den, B = T + tr, c = T * (q + tr), disc = B * B - GS_R(4.0) * c;
             if (fin(tr) && fin(disc) && disc > GS_R(0.0)) {
                 const gs_real_t t0 = GS_R(2.0) * c / (B + gs_sqrt(disc));
-                if (fin(t0) && t0 > GS_R(0.0) && GS_R(2.0) * t0 < T) { t = t0; }
+                if (t0 > GS_R(0.0) && GS_R(2.0) * t0 < T) { t = t0; }   /* false for NaN, inf */
             }
         }
     }

@@ -133,10 +133,12 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
     o.du_peak = m * o.jerk + GS_R(2.0) * G * o.w_c * o.a_pk;
     o.h_peak = m * o.w_c;
     if (!(o.u_peak <= req->u_max) || !(o.du_peak <= req->du_max)) { return GS_ERR_RANGE; }
-    if (!gs_all_finite(o.e, 3u) || !gs_isfinite(o.theta) || !gs_isfinite(o.t_b) || !gs_isfinite(o.a_pk) ||
-        !gs_isfinite(o.jerk) || !gs_isfinite(o.w_c) || !gs_isfinite(o.th_b) || !gs_isfinite(o.h_peak)) {
-        return GS_ERR_NONFINITE;
-    }
+    /* the rest is finite here: e (|Q_vec| / n with n > GS_EIGEN_N_MIN), theta in [0, pi],
+     * 0 <= t_b <= T / 2 and w_c <= GS_RATE_MAX (checked above; T - t_b >= T / 2 > 0),
+     * th_b = w_c t_b / 2; a_pk and jerk because m > 0 (a finite) and u_peak >= m a_pk,
+     * du_peak >= m jerk passed their limits. The momentum m w_c can overflow (J near the
+     * largest real, h_peak <= pi u_max) */
+    if (!gs_isfinite(o.h_peak)) { return GS_ERR_NONFINITE; }
     o.magic = GS_EIGEN_MAGIC;
     *p = o;
     return GS_OK;

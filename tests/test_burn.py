@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import Phase, given, settings
+from hypothesis import Phase, example, given, settings
 from hypothesis import strategies as st
 
 from pyharness import closed_loop as cl
@@ -64,6 +64,10 @@ def test_design_matches_the_reference_and_meets_the_limits(build, H, frac, lim):
 @BOTH
 @settings(max_examples=10, deadline=None, phases=(Phase.explicit, Phase.generate))
 @given(H=H_S, frac=D_FRAC, T=st.floats(30.0, 600.0))
+# long burns, t_b = 0.22 T, 0.40 T and 0.42 T (the fixed point's contraction is slowest near T/2)
+@example(H=5e-3, frac=0.1, T=30.0)
+@example(H=1e-2, frac=0.0, T=42.0)
+@example(H=8e-3, frac=0.0, T=33.0)
 def test_sampled_profile_never_exceeds_the_limits(build, H, frac, T):
     """The feed-forward torque g(t) H sampled on a fine grid over the whole manoeuvre (both
     burns), and its finite differences, stay within u_max and du_max; the warp agrees with
@@ -77,10 +81,13 @@ def test_sampled_profile_never_exceeds_the_limits(build, H, frac, T):
     if planned is None:
         assert status == b.lib.GS_ERR_TIME
         return
-    if planned[0].t_b > 0.2 * T:   # slow contraction (about t_b / (T - t_b)): may not converge
-        assert status in (b.lib.GS_OK, b.lib.GS_ERR_NO_CONVERGENCE, b.lib.GS_ERR_TIME)
-        return
-    assert status == b.lib.GS_OK
+    # every fixed point the reference finds (t_b below 0.499 T) the C finds too, long burns
+    # included (the examples): the torque-bound regime's closed-form start is exact up to
+    # rounding, and the rate-bound regime contracts fast (t_b about the square root of the
+    # scale). Only within about 1e-4 of T / 2 is a plan refused (GS_ERR_TIME, or in float32
+    # GS_ERR_NO_CONVERGENCE: the rounded start creeps at a contraction near 1), which
+    # tests/test_burn_edges.py checks
+    assert b.status_name(status) == "GS_OK", (planned[0].t_b / T)
     ref, s_ref = planned
     assert float(s[0]) == pytest.approx(T / (T - float(c.t_b)), rel=10 * TOL[build])
     assert float(s[0]) - 1.0 == pytest.approx(s_ref - 1.0, rel=2e-4, abs=10 * TOL[build])

@@ -1,0 +1,133 @@
+"""Edges of the eigen-axis design and its evaluators (csrc/eigen.c, docs/derivations.md §14),
+issue 10's coverage gate: limits the precision cannot represent, a turn beyond the largest
+one the limits reach in T, a coast rate above GS_RATE_MAX, a torque rate over its limit
+with the torque within it, a momentum that overflows, and instances changed after their
+design. Refusals leave the outputs untouched. On the three builds."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
+from pyharness.reference import eigen as ref
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+ALL = pytest.mark.parametrize("build", list(BUILDS))
+SHRINK = {"float": 1 - 1e-5, "soft": 1 - 1e-5, "double": 1 - 1e-12}
+J_A = [0.0109, 0.05, 0.05]
+
+
+def _rot(theta, e=(1.0, 0.0, 0.0)):
+    e = np.asarray(e, dtype=float) / np.linalg.norm(e)
+    return [math.cos(0.5 * theta), *(math.sin(0.5 * theta) * e)]
+
+
+def _design(b, J, u, du, q_f, T, frac=1.0):
+    """(status name, gs_eigen_t) of gs_eigen_design from q_i = identity; the output starts
+    as a sentinel pattern (T = 12.5) that a refusal must leave."""
+    req = b.ffi.new("gs_eigen_req_t *")
+    req.J, req.u_max, req.du_max, req.frac = list(J), u, du, frac
+    req.q_i, req.q_f, req.T = [1.0, 0.0, 0.0, 0.0], list(q_f), T
+    p = b.ffi.new("gs_eigen_t *")
+    p.T, p.theta = 12.5, 12.5
+    return b.status_name(b.lib.gs_eigen_design(req, p)), p
+
+
+def _refused(b, want, *args):
+    st, p = _design(b, *args)
+    assert st == want, args
+    assert (float(p.T), float(p.theta), int(p.magic)) == (12.5, 12.5, 0)
+
+
+@ALL
+def test_limits_the_precision_cannot_represent_are_refused(build):
+    """u_max / du_max overflowing (t_j), or the acceleration limit underflowing to 0 (1 / a
+    overflowing): GS_ERR_RANGE before any design."""
+    b = BUILDS[build]
+    fi = np.finfo(b.dtype)
+    big, tiny = float(fi.max), float(fi.tiny)
+    _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], big ** 0.75, tiny, _rot(1.0), 10.0)
+    _refused(b, "GS_ERR_RANGE", [big ** 0.75] * 3, tiny, tiny, _rot(1.0), 10.0)
+
+
+@ALL
+def test_turn_beyond_the_largest_reachable_is_refused(build):
+    """t_j = u/du = 1 s >= T/4 (T = 4 s): the largest turn is the triangle of s = T/4,
+    j T^3 / 32 = 2 rad; 3 rad is refused (GS_ERR_RANGE), as by the reference."""
+    b = BUILDS[build]
+    _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], 1.0, 1.0, _rot(3.0), 4.0)
+    with pytest.raises(ValueError):
+        ref.design([1.0, 1.0, 1.0], 1.0, 1.0, [1, 0, 0, 0], _rot(3.0), 4.0, 1.0, SHRINK[build])
+    st, p = _design(b, [1.0, 1.0, 1.0], 1.0, 1.0, _rot(1.9), 4.0)   # just inside: a triangle
+    assert st == "GS_OK" and float(p.t_r) == pytest.approx(0.5 * float(p.t_b), rel=1e-6)
+
+
+@ALL
+def test_coast_rate_above_the_rate_bound_is_refused(build):
+    """3 rad in 0.2 s with huge limits: w_c about 15 rad/s > GS_RATE_MAX."""
+    b = BUILDS[build]
+    _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], 1e6, 1e8, _rot(3.0), 0.2)
+
+
+@ALL
+def test_torque_rate_over_its_limit_alone_is_refused(build):
+    """A small slew about an axis off the principal ones (triangle regime, a_pk below the
+    acceleration limit): the gyroscopic term 2 G w_c a_pk puts the torque-rate bound over
+    du_max while the torque bound is within u_max; refused with GS_ERR_RANGE."""
+    b = BUILDS[build]
+    J, q_f = [0.01, 0.05, 0.1], _rot(0.05, (1.0, 1.0, 0.0))
+    r = ref.design(J, 1e-3, 1e-4, [1, 0, 0, 0], q_f, 120.0, 1.0, SHRINK[build])
+    Je = np.array(J) * r.e
+    m, G = np.max(np.abs(Je)), np.max(np.abs(np.cross(r.e, Je)))
+    assert m * r.a_pk + G * r.w_c ** 2 <= 1e-3
+    assert m * r.a_pk / r.t_r + 2.0 * G * r.w_c * r.a_pk > 1e-4
+    _refused(b, "GS_ERR_RANGE", J, 1e-3, 1e-4, q_f, 120.0)
+
+
+@ALL
+def test_momentum_overflow_is_nonfinite(build):
+    """J at 0.9 of the largest real with limits at the largest: the profile is within the
+    limits but the momentum bound J w_c overflows: GS_ERR_NONFINITE, output untouched."""
+    b = BUILDS[build]
+    big = float(np.finfo(b.dtype).max)
+    _refused(b, "GS_ERR_NONFINITE", [0.9 * big] * 3, big, big, _rot(3.1), 4.5)
+
+
+def _changed(b, field, value, index=None):
+    p = b.eigen(J_A, 1e-3, 1e-2, [1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5], 120.0, 0.8)
+    if index is None:
+        setattr(p.inst, field, value)
+    else:
+        getattr(p.inst, field)[index] = value
+    return p
+
+
+@ALL
+def test_instances_changed_after_their_design_are_caught(build):
+    """Each evaluator checks its own outputs: an angle, axis or inertia overwritten with a
+    non-finite value after the design gives GS_ERR_NONFINITE with the outputs untouched."""
+    b = BUILDS[build]
+    ffi = b.ffi
+    # profile: phi = theta after T
+    p = _changed(b, "theta", float("nan"))
+    f = ffi.new(f"{b.ctype} *", 7.0)
+    assert b.status_name(b.lib.gs_eigen_profile(p.inst, 200.0, f, ffi.NULL, ffi.NULL)) == "GS_ERR_NONFINITE"
+    assert f[0] == 7.0
+    # eval: the rate along e
+    p = _changed(b, "e", float("inf"), 0)
+    q, w = ffi.new(f"{b.ctype}[4]", [7.0] * 4), ffi.new(f"{b.ctype}[3]", [7.0] * 3)
+    assert b.status_name(b.lib.gs_eigen_eval(p.inst, 50.0, q, w, ffi.NULL)) == "GS_ERR_NONFINITE"
+    assert list(q) == [7.0] * 4 and list(w) == [7.0] * 3
+    # track_ref: the feed-forward through the designed inertia
+    p = _changed(b, "J", float("inf"), 1)
+    J_g = ffi.new(f"{b.ctype}[3]", J_A)
+    q, w = ffi.new(f"{b.ctype}[4]", [7.0] * 4), ffi.new(f"{b.ctype}[3]", [7.0] * 3)
+    assert b.status_name(b.lib.gs_eigen_track_ref(p.inst, J_g, 0.6, 50.0, 0.1, q, w)) == "GS_ERR_NONFINITE"
+    assert list(q) == [7.0] * 4 and list(w) == [7.0] * 3
+    # the same instances unchanged evaluate
+    with pytest.raises(GeoslewError):
+        _changed(b, "e", float("nan"), 2).eval(10.0)
+    assert np.all(np.isfinite(_changed(b, "theta", 1.0).eval(10.0)[0]))
