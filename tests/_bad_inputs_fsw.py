@@ -19,7 +19,8 @@ _CFG_RANGE = [("dt", 0.0, "GS_ERR_DT"), ("dt", -0.1, "GS_ERR_DT"), ("dt", 11.0, 
               ("track_err_max", -0.1, "GS_ERR_RANGE"), ("k_desat", -1.0, "GS_ERR_RANGE"),
               ("coast_off", -1e-4, "GS_ERR_RANGE"), ("max_missed", 101, "GS_ERR_CONFIG"),
               ("plan_budget", 4097, "GS_ERR_RANGE"),
-              ("k_i_qf", -1.0, "GS_ERR_RANGE"), ("k_i_hold", 0.1, "GS_ERR_RANGE"), ("i_max", 2e-3, "GS_ERR_RANGE")]
+              ("k_i_qf", -1.0, "GS_ERR_RANGE"), ("k_i_hold", 0.1, "GS_ERR_RANGE"), ("i_max", 2e-3, "GS_ERR_RANGE"),
+              ("dipole_max", -1.0, "GS_ERR_RANGE")]
 _SCALARS = ("dt", "k_w_qf", "k_q_qf", "k_w_track", "k_q_track", "u_max", "du_max", "h_max", "w_max", "tau",
             "spinup_frac", "track_err_max", "coast_off", "coast_on", "k_desat", "dipole_max",
             "k_i_qf", "k_i_hold", "i_max", "i_zone")
@@ -127,6 +128,9 @@ SPECS = {
            ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
            ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),
            ("spin with v=0", set_field(1, "controller", 2), "GS_ERR_RANGE"),
+           ("spin with v=11 > GS_RATE_MAX", lambda b, a: (set_field(1, "controller", 2)(b, a),
+                                                       set_field(1, "spin_v", 11.0)(b, a)), "GS_ERR_RANGE"),
+           ("T=1e30 (beyond GS_PHASE_MAX * 1000)", set_field(1, "T", 1e30), "GS_ERR_TIME"),
            ("never initialised", _not_init, "GS_ERR_NOT_INIT")]
         + nonfinite_fields(1, "plan_reserve")
         + [("plan_reserve<0", set_field(1, "plan_reserve", -1.0), "GS_ERR_RANGE"),
