@@ -399,8 +399,9 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
 
 /* Spin-end reference q_goal (x) exp(v (t - t_switch) e_x). The phase is reduced modulo
  * 4 pi with the turn count validated in floating point before its conversion: t_man is
- * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23) and
- * the fallback branch (phase taken as is) is defensive only. */
+ * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23)
+ * unless t_switch = T - tau is hugely negative (a stabilisation time tau far beyond T),
+ * where the phase is taken as is (tests/test_fsw_edges.py). */
 static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
