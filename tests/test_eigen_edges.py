@@ -44,13 +44,15 @@ def _refused(b, want, *args):
 
 @ALL
 def test_limits_the_precision_cannot_represent_are_refused(build):
-    """u_max / du_max overflowing (t_j), or the acceleration limit underflowing to 0 (1 / a
-    overflowing): GS_ERR_RANGE before any design."""
+    """u_max / du_max overflowing (t_j), the acceleration limit underflowing to 0 (1 / a
+    overflowing), or the jerk limit du_max / |J e| overflowing: GS_ERR_RANGE before any
+    design."""
     b = BUILDS[build]
     fi = np.finfo(b.dtype)
     big, tiny = float(fi.max), float(fi.tiny)
     _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], big ** 0.75, tiny, _rot(1.0), 10.0)
     _refused(b, "GS_ERR_RANGE", [big ** 0.75] * 3, tiny, tiny, _rot(1.0), 10.0)
+    _refused(b, "GS_ERR_RANGE", [1e-20] * 3, 1.0, big, _rot(1.0), 10.0)   # the jerk limit overflows
 
 
 @ALL
