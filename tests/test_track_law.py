@@ -172,9 +172,55 @@ def test_track_integral_cfg_validation():
     for kw, status in (({"k_i": -1.0}, "GS_ERR_RANGE"), ({"k_i": 0.1, "i_max": 0.0, "i_zone": 0.1}, "GS_ERR_RANGE"),
                        ({"k_i": 0.1, "i_max": 1e-4, "i_zone": 0.0}, "GS_ERR_RANGE"),
                        ({"k_i": 0.1, "i_max": 2e-3, "i_zone": 0.1}, "GS_ERR_RANGE"),
+                       ({"i_max": -1e-4}, "GS_ERR_RANGE"), ({"i_zone": -0.1}, "GS_ERR_RANGE"),
                        ({"i_zone": float("nan")}, "GS_ERR_NONFINITE"), ({"k_i": 0.1, "i_max": 1e-4, "i_zone": 0.1}, "GS_OK")):
         cfg = FLOAT._track_cfg(J_A, 1.0, 1.0, 1e-3, 1e-2)
         for k, v in kw.items():
             setattr(cfg, k, v)
         tr = FLOAT.ffi.new("gs_track_t *")
         assert FLOAT.status_name(FLOAT.lib.gs_track_init(tr, cfg)) == status
+
+
+@pytest.mark.parametrize("binding", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
+@pytest.mark.parametrize("k_w,k_q,coast", [(0.3, 0.12, False), (0.6, 0.0, False), (0.6, 0.12, True)],
+                         ids=["underdamped", "k_q=0", "coasting"])
+def test_track_integral_edges_match_reference(binding, k_w, k_q, coast):
+    """The integrator's corners against the independent reference, step by step: an
+    underdamped PD (k_w^2 < 2 k_q: the slowest root's real part is k_w / 2), no attitude gain
+    (r = 0: the rate term of the integrand off), and coasting cycles (no update while the
+    torque is off), with torque-limited axes whose update only may shrink |z|."""
+    rng = np.random.default_rng(5)
+    k_i, i_max, i_zone = 0.05, 2e-4, 1.0
+    cfg = binding._track_cfg(J_A, k_w, k_q, 1e-3, 1e-2, *((2e-3, 4e-3) if coast else (0.0, 0.0)))
+    cfg.k_i, cfg.i_max, cfg.i_zone = k_i, i_max, i_zone
+    tr = binding.ffi.new("gs_track_t *")
+    binding.call("gs_track_init", tr, cfg)
+    ref = control.ReferenceController(J_A, k_w, k_q, 1e-3, 1e-2, *((2e-3, 4e-3) if coast else (0.0, 0.0)),
+                                      k_i=k_i, i_max=i_max, i_zone=i_zone)
+    out = binding.ffi.new("gs_track_out_t *")
+    q_d = np.array([0.5, 0.5, -0.5, 0.5])
+    saw_coast = saw_shrink = 0
+    for k in range(300):
+        bias = np.array([0.02, -0.01, 0.015]) * (1.0 if (k // 40) % 2 == 0 else -1.0)
+        dq = np.concatenate([[1.0], bias * (20.0 if k % 40 < 6 else 1.0) + rng.normal(scale=2e-3, size=3)])
+        dq /= np.linalg.norm(dq)
+        q = mul(q_d, dq)
+        w = rng.normal(scale=1e-3 if not coast or k % 20 < 10 else 1e-4, size=3)
+        a = [binding.array(x, n) for x, n in ((q, 4), (w, 3), (q_d, 4), (np.zeros(3), 3))]
+        z_before = np.array(list(tr.z))
+        limited_before = int(tr.limited_prev)
+        binding.call("gs_track_step", tr, *[binding.ptr(x) for x in a], 0.1, 1 if coast else 0, out)
+        u_ref = ref.step(q, w, q_d, np.zeros(3), 0.1, coast)
+        atol = 1e-15 if binding is DOUBLE else 5e-8
+        assert np.allclose(list(out.u), u_ref, rtol=0.0, atol=atol), k
+        # float32: z sums 300 updates (about 1e-7 of z_max = i_max / (k_i J_1) = 0.37 apart)
+        assert np.allclose(list(tr.z), ref.z, rtol=1e-4 if binding is not DOUBLE else 1e-12,
+                           atol=1e-7 if binding is not DOUBLE else 1e-12), k
+        assert out.coasting == ref.coasting
+        saw_coast += bool(out.coasting)
+        z = np.array(list(tr.z))
+        saw_shrink += bool(limited_before and np.any((np.abs(z) < np.abs(z_before)) & ((limited_before >> np.arange(3)) & 1 == 1)))
+    assert (saw_coast > 0) == coast
+    # a limited axis whose update shrinks |z| (the torque saturates on the excursions; not
+    # with k_q = 0, nor while the coasting cycles keep the integrator still)
+    assert saw_shrink > 0 or k_q == 0.0 or coast
