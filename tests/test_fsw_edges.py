@@ -195,8 +195,35 @@ def test_optimal_execution_whose_burns_do_not_fit_falls_back(b):
 
 
 @BINDINGS
-def test_optimal_execution_over_the_momentum_limit_falls_back(b):
-    """h_max below the rescaled motion's momentum: limits fallback (GS_FSW_FALLBACK_LIMITS)."""
-    f = _optimal(b, h_max=1e-4)
-    _, o = _run(f, 15)
-    assert o.phase == QF_PHASE and o.fallback == 2
+@pytest.mark.parametrize("J,h_max", [(J_A, 1e-5), (J_A, 5e-4), ((0.0109, 0.05, 0.08), 9e-4)],
+                         ids=["axial", "transverse", "third-axis"])
+def test_optimal_execution_over_the_momentum_limit_falls_back(b, J, h_max):
+    """h_max below the rescaled motion's momentum on one axis (the planning inertia
+    axisymmetric, the vehicle's third moment 0.08 in the last case): limits fallback
+    (GS_FSW_FALLBACK_LIMITS); with h_max at 1.3e-3 the same manoeuvre tracks."""
+    for h, phase, fallback in ((h_max, QF_PHASE, 2), (1.3e-3, TRACK, 0)):
+        f = b.fsw(J=J, J_plan=J_A, h_max=h, plan_budget=4096)
+        f.command("natural", QF, 120.0, plan_reserve=1.0, execution="optimal")
+        _, o = _run(f, 15)
+        assert (o.phase, o.fallback) == (phase, fallback)
+
+
+@BINDINGS
+@pytest.mark.parametrize("axis", [(1.0, 0.0, 0.0), (1.0, 0.6, 0.0)], ids=["x", "xy"])
+def test_optimal_execution_with_coarse_cycles(b, axis):
+    """dt = 5 s, a 2.5 rad slew in 40 s (planned in the command step): the transverse rate
+    turns by more than 0.1 rad over half a cycle (the direct sin/cos, not the series).
+    Every command stays within u_max and du_max dt, the reference within GS_RATE_MAX,
+    and the manoeuvre tracks without fallback."""
+    e = np.asarray(axis) / np.linalg.norm(axis)
+    f = b.fsw(J=J_A, dt=5.0, plan_budget=4096, k_w_track=0.1, k_q_track=0.005, tau=5.0)
+    f.command("natural", (math.cos(1.25), *(math.sin(1.25) * e)), 40.0, plan_reserve=0.0, execution="optimal")
+    prev = np.zeros(3)
+    for k in range(7):
+        st, o = f.step(5000 * k, (1, 0, 0, 0), (0, 0, 0))
+        assert st == 0 and _finite(o)
+        u = np.array(list(o.torque))
+        assert np.all(np.abs(u) <= 1e-3 * (1 + 1e-6))
+        assert np.all(np.abs(u - prev) <= 1e-2 * 5.0 * (1 + 1e-6))
+        prev = u
+        assert o.phase == TRACK and o.fallback == 0
