@@ -227,3 +227,21 @@ def test_optimal_execution_with_coarse_cycles(b, axis):
         assert np.all(np.abs(u - prev) <= 1e-2 * 5.0 * (1 + 1e-6))
         prev = u
         assert o.phase == TRACK and o.fallback == 0
+
+
+@BINDINGS
+@pytest.mark.parametrize("u_max,fallback,status", [(4.4, 1, "GS_ERR_RANGE"), (4.65, 2, "GS_OK"), (6.2, 0, "GS_OK")],
+                         ids=["rescaled-out-of-range", "rescaled-over-rate", "fits"])
+def test_optimal_execution_of_a_fast_slew(b, u_max, fallback, status):
+    """3 rad in 0.4 s (w_max = GS_RATE_MAX, h_max out of the way): burns of about 0.1 s with
+    u_max = 4.4 N m scale the motion's rates (T / (T - t_b)) past what the coning motion
+    accepts (its set-up refuses: plan fallback, GS_ERR_RANGE); at 4.65 N m past GS_RATE_MAX
+    on the sum of the rates (limits fallback); at 6.2 N m it fits and tracks."""
+    f = b.fsw(J=J_A, dt=0.01, w_max=10.0, h_max=100.0, u_max=u_max, du_max=100.0 * u_max, tau=0.0,
+              plan_budget=4096, k_w_qf=2.0, k_q_qf=2.0, k_w_track=5.0, k_q_track=5.0)
+    f.command("natural", (math.cos(1.5), 0.0, 0.6 * math.sin(1.5), 0.8 * math.sin(1.5)), 0.4, plan_reserve=0.0,
+              execution="optimal")
+    st, o = f.step(0, (1, 0, 0, 0), (0, 0, 0))
+    assert st == 0 and _finite(o)
+    assert (o.fallback, b.status_name(o.plan_status)) == (fallback, status)
+    assert o.phase == (TRACK if fallback == 0 else QF_PHASE)
