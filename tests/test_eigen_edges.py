@@ -133,3 +133,72 @@ def test_instances_changed_after_their_design_are_caught(build):
     with pytest.raises(GeoslewError):
         _changed(b, "e", float("nan"), 2).eval(10.0)
     assert np.all(np.isfinite(_changed(b, "theta", 1.0).eval(10.0)[0]))
+
+
+# micro-slews whose cubic root is far below the iteration's start s_hi (found by a sweep:
+# in float32 the Newton step leaves the bracket and the bisection safeguard takes over)
+MICRO = [([3.5086690093005486, 0.00918317773026784, 0.03928208886402247],
+          [-0.4163396141424548, 0.9047907324698705, 0.08952684587511708],
+          8.473639641696324e-06, 88.330336574602, 1.1690110075265703, 0.0016307590732563264, 0.9383233177525304),
+         ([0.0015898096646370023, 0.011897526699695099, 0.029931801376475036],
+          [0.9067307877361223, -0.021694994226301494, 0.42115152356005114],
+          1.5097761649935128e-06, 121.02295942597685, 4.11684696540829, 0.009641752802669233, 0.5498009199245483)]
+
+
+@ALL
+@pytest.mark.parametrize("case", range(len(MICRO)))
+def test_micro_slews_match_the_reference(build, case):
+    """Slews of 1e-6 .. 1e-5 rad in the triangle regime, the root of the cubic orders of
+    magnitude below s_hi: the safeguarded Newton iteration converges (within
+    GS_EIGEN_ITER_MAX) to the reference's burn, the peaks within the limits."""
+    b = BUILDS[build]
+    J, e, th, T, u, du, frac = MICRO[case]
+    q_f = _rot(th, e)
+    p = b.eigen(J, u, du, [1, 0, 0, 0], q_f, T, frac).params
+    r = ref.design(J, u, du, [1, 0, 0, 0], q_f, T, frac, SHRINK[build])
+    # the soft build's Q30 relative rotation resolves the angle to a few 1e-9 rad absolute
+    # (1.5e-8 measured here): a relative error of that over theta in everything designed from it
+    rel = {"float": 2e-5, "soft": 2e-5, "double": 1e-9}[build] + (3e-8 / th if build == "soft" else 0.0)
+    assert 0 < p["iters"] <= 40
+    assert p["t_r"] == pytest.approx(0.5 * p["t_b"], rel=1e-6)
+    assert p["t_b"] == pytest.approx(r.t_b, rel=rel) and p["w_c"] == pytest.approx(r.w_c, rel=rel)
+    assert p["u_peak"] <= u and p["du_peak"] <= du
+
+
+@ALL
+def test_unreachable_slew_at_the_edge_is_refused(build):
+    """A 4.5e-5 rad slew in 5.2 s under tiny limits (found by a sweep): the designed burn
+    does not fit twice in T; GS_ERR_RANGE, as the reference finds it unreachable."""
+    b = BUILDS[build]
+    J, e, th, T, u, du, frac = ([1.31189742487606, 1.5678919922340158, 0.002004679172641314],
+                                [0.03613475949946943, 0.994967901025444, -0.09345135143451778],
+                                4.498765567600982e-05, 5.210370619995898, 1.5024407330808837e-05,
+                                2.0536880612642e-05, 0.9368228554002694)
+    _refused(b, "GS_ERR_RANGE", J, u, du, _rot(th, e), T, frac)
+    with pytest.raises(ValueError):
+        ref.design(J, u, du, [1, 0, 0, 0], _rot(th, e), T, frac, SHRINK[build])
+
+
+@ALL
+def test_iteration_cap_of_the_cubic(build):
+    """Known limit (eigen.h GS_ERR_NO_CONVERGENCE): a 1e-6 rad slew under limits 1e30 N m and
+    1e20 N m/s. The root of the cubic, about sqrt(theta / (j T)) = 3e-15 s, is 56 halvings
+    below the start s_hi = T / 4, and Newton far above the root of a cubic about
+    j T s^2 - theta halves s a step: GS_EIGEN_ITER_MAX steps do not reach it. Refused, output untouched
+    (the reference, a root search, designs it)."""
+    b = BUILDS[build]
+    _refused(b, "GS_ERR_NO_CONVERGENCE", [1.0, 1.0, 1.0], 1e30, 1e20, _rot(1e-6), 1000.0)
+    r = ref.design([1.0, 1.0, 1.0], 1e30, 1e20, [1, 0, 0, 0], _rot(1e-6), 1000.0, 1.0, SHRINK[build])
+    assert 0.0 < r.t_b < 1e-12
+
+
+@ALL
+def test_ramp_time_that_underflows_is_refused(build):
+    """A jerk limit so large against the acceleration limit that t_j = u_max / du_max
+    underflows to 0 (the jerk limit itself finite): the trapezoid would have no ramp
+    (t_r = 0); refused with GS_ERR_RANGE, output untouched."""
+    b = BUILDS[build]
+    big = float(np.finfo(b.dtype).max)
+    u, T = (1e-16, 1e5) if build == "double" else (1e-8, 100.0)
+    assert float(np.asarray(u, b.dtype) / np.asarray(0.5 * big, b.dtype)) == 0.0
+    _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], u, 0.5 * big, _rot(1e-8), T)

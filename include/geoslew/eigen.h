@@ -77,11 +77,13 @@ typedef struct {
  * @param[out] p   the profile; written only on GS_OK; must not overlap *req.
  * @return GS_OK (every field finite, the reference torque and torque rate within u_max and
  *         du_max per axis, 2 t_b <= T); GS_ERR_NULL; GS_ERR_NONFINITE (a non-finite
- *         input); GS_ERR_NOT_UNIT (q_i or q_f); GS_ERR_INERTIA (J_i <= 0); GS_ERR_TIME
+ *         input, or the momentum bound h_peak overflowing); GS_ERR_NOT_UNIT (q_i or q_f); GS_ERR_INERTIA (J_i <= 0); GS_ERR_TIME
  *         (T <= 0 or > GS_EIGEN_T_MAX); GS_ERR_RANGE (u_max, du_max <= 0, frac outside (0, 1],
  *         the slew not reachable in T under the limits, the coast rate above GS_RATE_MAX,
  *         or the gyroscopic torque putting the reference over u_max or du_max);
- *         GS_ERR_NO_CONVERGENCE (the cubic's iteration cap; not reached in float or double).
+ *         GS_ERR_NO_CONVERGENCE (the cubic's iteration cap: reached only by micro-slews
+ *         under extreme limits, e.g. 1e-6 rad with du_max = 1e20 N m/s, where the root lies
+ *         some 50 halvings below the iteration's start; tests/test_eigen_edges.py).
  */
 gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p);
 
