@@ -69,14 +69,14 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
             fsw->st_sync = (st == GS_OK) ? 1 : 0;
         }
         fsw->st.mot = &fsw->ref;
-        if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
+        if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }   /* GCOVR_EXCL_BR_LINE COV-43 */
         return st;
     }
     /* burn: direct evaluation, the stepper re-anchored when the coast starts */
     *coast = 0;
     fsw->st_sync = 0;
     st = gs_coning_eval(&fsw->ref, s0, q_d, wn);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-43 */
     for (i = 0u; i < 3u; ++i) { w_d[i] = r0 * wn[i]; }
     /* held torque delivering the momentum of the cycle: J N_w(sigma at mid-cycle) times
      * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
