@@ -245,3 +245,17 @@ def test_optimal_execution_of_a_fast_slew(b, u_max, fallback, status):
     assert st == 0 and _finite(o)
     assert (o.fallback, b.status_name(o.plan_status)) == (fallback, status)
     assert o.phase == (TRACK if fallback == 0 else QF_PHASE)
+
+
+@BINDINGS
+def test_spin_end_in_the_orbit_frame(b):
+    """The spin end held in the orbit frame (orbital_frame = 1): the reference rate is the
+    spin v e_x plus the orbit frame's rate in body axes (identity attitudes: w_oi itself),
+    its gyroscopic feed-forward enters the torque, which stays within u_max."""
+    f = b.fsw(J=J_A, orbital_frame=1)
+    f.command("spintarget", QF, 120.0, spin_v=0.01, end="spin")
+    for k in range(5):
+        st, o = f.step(100 * k, (1, 0, 0, 0), (0.01, 0, 1e-3), q_oi=(1, 0, 0, 0), w_oi_I=(0, 0, 1e-3))
+        assert st == 0 and _finite(o) and o.phase == SPIN
+    assert list(o.w_d) == pytest.approx([0.01, 0.0, 1e-3], rel=1e-6, abs=1e-9)
+    assert np.all(np.abs(list(o.torque)) <= 1e-3 * (1 + 1e-6))
