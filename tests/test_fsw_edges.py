@@ -259,3 +259,18 @@ def test_spin_end_in_the_orbit_frame(b):
         assert st == 0 and _finite(o) and o.phase == SPIN
     assert list(o.w_d) == pytest.approx([0.01, 0.0, 1e-3], rel=1e-6, abs=1e-9)
     assert np.all(np.abs(list(o.torque)) <= 1e-3 * (1 + 1e-6))
+
+
+@BINDINGS
+def test_hold_in_the_orbit_frame(b):
+    """An eigen-axis slew of 0.02 rad in 3 s in the orbit frame, then the hold: q_f fixed in
+    the orbit frame, the reference rate the frame's rate in body axes, torque within u_max."""
+    f = b.fsw(J=J_A, orbital_frame=1)
+    f.command("eigen", (math.cos(0.01), 0.0, math.sin(0.01), 0.0), 3.0, plan_reserve=0.0)
+    for k in range(40):
+        st, o = f.step(100 * k, (1, 0, 0, 0), (0, 0, 1e-3), q_oi=(1, 0, 0, 0), w_oi_I=(0, 0, 1e-3))
+        assert st == 0 and _finite(o) and o.fallback == 0
+        assert np.all(np.abs(list(o.torque)) <= 1e-3 * (1 + 1e-6))
+    assert o.phase == HOLD
+    assert list(o.w_d) == pytest.approx([0.0, 0.0, 1e-3], rel=1e-6, abs=1e-9)
+    assert list(o.q_d) == pytest.approx([math.cos(0.01), 0.0, math.sin(0.01), 0.0], abs=1e-6)
