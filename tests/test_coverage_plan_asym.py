@@ -1,0 +1,136 @@
+"""Asymmetric-body planner (include/geoslew/plan_asym.h): the cases the coverage gate
+(issue 10) found untested, on the float, soft (GS_SOFT_KERNELS) and double builds.
+
+- Cone requests: every field validated (a non-finite, zero or overflowing boresight or axis,
+  the half angle), the instance untouched on refusal.
+- Cone plans that succeed, keep-out and keep-in: the plan's cone margin is the least margin
+  of the reference motion (pyharness/reference/asym.py) over the planner's 64 check samples,
+  and the attitude at T is reached; a keep-in cone the boresight must leave, and a rate bound
+  between the axisymmetrised seed's rate and the root's, are GS_ERR_NO_FEASIBLE_PLAN.
+- The symmetry axis chosen when the middle pair is not the nearest one.
+- An instance changed after its begin (work count at the cap, an unknown stage) ends with a
+  status, and its result is refused.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT, Cone, GeoslewError
+from pyharness.reference import quat
+from pyharness.reference.asym import AsymMotion
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+JB = [0.0109, 0.0504, 0.0506]
+Q_I = [1.0, 0.0, 0.0, 0.0]
+Q_F = [0.8, 0.36, 0.48, 0.0]       # unit
+T, W_MAX = 120.0, 0.05
+
+
+def _tol(b) -> float:
+    return 1e-9 if b.ctype == "double" else 1e-4
+
+
+def _req(b, J=JB, cone_kind=None):
+    r = b.ffi.new("gs_plan_asym_req_t *")
+    r.J, r.q_i, r.q_f, r.T, r.w_max = list(J), Q_I, Q_F, T, W_MAX
+    r.cone.kind = b.lib.GS_CONE_NONE if cone_kind is None else cone_kind
+    r.cone.boresight_B = [1.0, 0.0, 0.0]
+    r.cone.axis_R = [0.0, 0.0, 1.0]
+    r.cone.half_angle = 0.3
+    return r
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_cone_request_validated(name: str) -> None:
+    b = BUILDS[name]
+    nan, inf = math.nan, math.inf
+    huge = 1e200 if b.ctype == "double" else 1e30          # its norm overflows
+    cases = [("boresight_B", [nan, 0.0, 0.0], "GS_ERR_NONFINITE"), ("boresight_B", [inf, 0.0, 0.0], "GS_ERR_NONFINITE"),
+             ("boresight_B", [0.0, 0.0, 0.0], "GS_ERR_ZERO_NORM"), ("boresight_B", [huge] * 3, "GS_ERR_ZERO_NORM"),
+             ("axis_R", [0.0, nan, 0.0], "GS_ERR_NONFINITE"), ("axis_R", [0.0, 0.0, 0.0], "GS_ERR_ZERO_NORM"),
+             ("half_angle", nan, "GS_ERR_NONFINITE"), ("half_angle", inf, "GS_ERR_NONFINITE"),
+             ("half_angle", 0.0, "GS_ERR_RANGE"), ("half_angle", -0.1, "GS_ERR_RANGE"),
+             ("half_angle", 3.1416, "GS_ERR_RANGE")]
+    for kind in (b.lib.GS_CONE_KEEP_OUT, b.lib.GS_CONE_KEEP_IN):
+        for field, value, want in cases:
+            r = _req(b, cone_kind=kind)
+            setattr(r.cone, field, value)
+            p = b.ffi.new("gs_asym_planner_t *")
+            p.started, p.status = 7, 7
+            assert b.status_name(b.lib.gs_asym_planner_begin(p, r)) == want, (kind, field, value)
+            assert (p.started, p.status) == (7, 7)
+    r = _req(b, cone_kind=7)
+    assert b.status_name(b.lib.gs_asym_planner_begin(b.ffi.new("gs_asym_planner_t *"), r)) == "GS_ERR_RANGE"
+
+
+def _margin_ref(J, w0, kind: str, bore, axis, half: float) -> float:
+    m = AsymMotion(J, w0, Q_I)
+    bore = np.asarray(bore) / np.linalg.norm(bore)
+    axis = np.asarray(axis) / np.linalg.norm(axis)
+    q = m.eval(np.linspace(0.0, T, 64))[0]
+    ang = np.arccos(np.clip(quat.rotate(q, bore) @ axis, -1.0, 1.0))
+    return float(np.min(ang - half if kind == "keep-out" else half - ang))
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_cone_plans_keep_out_and_keep_in(name: str) -> None:
+    b = BUILDS[name]
+    free = b.plan_asym(JB, Q_I, Q_F, T, W_MAX)
+    # the boresight's path: far from -z (keep out of a 0.3 rad cone there) and within
+    # 2.5 rad of +x (keep in)
+    for cone in (Cone("keep-out", (1.0, 0.0, 0.0), (0.0, 0.0, -1.0), 0.3),
+                 Cone("keep-in", (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), 2.5)):
+        out = b.plan_asym(JB, Q_I, Q_F, T, W_MAX, cone)
+        assert out["angle_error"] <= _tol(b)
+        assert float(quat.angle_between(AsymMotion(JB, out["w0"], Q_I).eval(T)[0][0], Q_F)) <= 10 * _tol(b)
+        np.testing.assert_allclose(out["w0"], free["w0"], rtol=1e-6, atol=1e-9)  # the same root
+        ref = _margin_ref(JB, out["w0"], cone.kind, cone.boresight_B, cone.axis_R, cone.half_angle_rad)
+        assert ref > 0.0
+        assert out["cone_margin"] == pytest.approx(ref, abs=1e-6 if b.ctype == "double" else 1e-4)
+    # the boresight leaves a 0.1 rad keep-in cone about its start
+    with pytest.raises(GeoslewError) as e:
+        b.plan_asym(JB, Q_I, Q_F, T, W_MAX, Cone("keep-in", (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), 0.1))
+    assert e.value.name == "GS_ERR_NO_FEASIBLE_PLAN"
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_symmetry_axis_of_the_outer_pair(name: str) -> None:
+    # |J0 - J2| is the least difference: J1 is the symmetry axis of the axisymmetrised body
+    b = BUILDS[name]
+    J = [1.0, 1.8, 1.2]
+    out = b.plan_asym(J, Q_I, Q_F, T, 0.2)
+    assert out["roots_found"] >= 1
+    assert float(quat.angle_between(AsymMotion(J, out["w0"], Q_I).eval(T)[0][0], Q_F)) <= 10 * _tol(b)
+    assert out["energy"] == pytest.approx(0.5 * float(np.dot(J, out["w0"] ** 2)), rel=1e-5)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_instance_changed_after_begin(name: str) -> None:
+    b = BUILDS[name]
+    out = b.ffi.new("gs_plan_asym_out_t *")
+    for field, value, want in (("work_used", 160, "GS_ERR_WORK_CAP"),       # GS_PLAN_ASYM_CAP
+                               ("stage", 99, "GS_ERR_NO_CONVERGENCE")):      # not a stage: done, no root
+        p = b.ffi.new("gs_asym_planner_t *")
+        assert b.lib.gs_asym_planner_begin(p, _req(b)) == b.lib.GS_OK
+        setattr(p, field, value)
+        assert b.status_name(b.lib.gs_asym_planner_resume(p, 10)) == want
+        assert b.status_name(b.lib.gs_asym_planner_resume(p, 10)) == want          # kept
+        assert b.status_name(b.lib.gs_asym_planner_result(p, out)) == want
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_rate_bound_between_the_seed_and_the_root(name: str) -> None:
+    # spacecraft B to Q_F in T: the axisymmetrised root has |w0| = 1.08428e-2 rad/s, the
+    # asymmetric root it continues to 1.08449e-2 (double; float within 1e-9): a bound between
+    # the two admits the seed but not the root
+    b = BUILDS[name]
+    with pytest.raises(GeoslewError) as e:
+        b.plan_asym(JB, Q_I, Q_F, T, 1.08438e-2)
+    assert e.value.name == "GS_ERR_NO_FEASIBLE_PLAN"
+    out = b.plan_asym(JB, Q_I, Q_F, T, 1.0846e-2)
+    assert 1.0844e-2 < np.linalg.norm(out["w0"]) <= 1.0846e-2
+    assert float(quat.angle_between(AsymMotion(JB, out["w0"], Q_I).eval(T)[0][0], Q_F)) <= 10 * _tol(b)
