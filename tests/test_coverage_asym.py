@@ -1,0 +1,172 @@
+"""Asymmetric free rigid body (include/geoslew/asym.h, docs/derivations.md §9): the cases
+the coverage gate (issue 10) found untested, on the float, soft (GS_SOFT_KERNELS) and double
+builds, through gs_asym_init / gs_asym_eval.
+
+- Every ordering of the inertias and every sign pattern of the rates, including the bodies
+  whose body -> triad frame is a half turn (the trace of the signed permutation is -1, so
+  Shepperd's method takes its x or y branch): against the independent double reference
+  (pyharness/reference/asym.py).
+- Rates so small against the spin that the energy terms e_z underflow (amplitudes 0, n = 0,
+  no precession integral): the motion is the spin about the third axis to every digit.
+- Near the unstable spin about the middle axis: m' below the smallest Carlson argument is
+  GS_ERR_RANGE (the instance untouched); just above it the motion is set up and keeps
+  |J w| and the energy; the exact separatrix is GS_ERR_RANGE.
+- Inertias so large that |J w| or the energy overflows (GS_ERR_NONFINITE), momenta below
+  GS_ASYM_H_MIN (GS_ERR_RANGE).
+- Instances changed after their init (kind, h, t_max, the spin's attitude) are refused
+  (GS_ERR_NOT_INIT, GS_ERR_TIME, GS_ERR_NONFINITE), outputs untouched.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT
+from pyharness.reference import quat
+from pyharness.reference.asym import AsymMotion
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+TOL = {"float": 2e-5, "soft": 2e-5, "double": 1e-10}
+
+
+def _rounded(b, x):
+    return b.dtype.type(np.asarray(x, dtype=np.float64)).astype(np.float64)
+
+
+def _init(b, J, w0, q_i=(1.0, 0.0, 0.0, 0.0)):
+    cfg = b.ffi.new("gs_asym_cfg_t *")
+    cfg.J, cfg.w0, cfg.q_i = list(J), list(w0), list(q_i)
+    a = b.ffi.new("gs_asym_t *")
+    a.kind, a.t_max = 77, 5.0                     # so that "untouched" can be seen
+    return b.status_name(b.lib.gs_asym_init(a, cfg)), a
+
+
+def _eval(b, a, t):
+    q = b.ffi.new("gs_real_t[4]", [9.0] * 4)
+    w = b.ffi.new("gs_real_t[3]", [9.0] * 3)
+    st = b.status_name(b.lib.gs_asym_eval(a, float(t), q, w))
+    return st, np.array(list(q)), np.array(list(w))
+
+
+def _against_reference(b, name, J, w0, n=5):
+    J, w0 = _rounded(b, J), _rounded(b, w0)
+    st, a = _init(b, J, w0)
+    assert st == "GS_OK", (J, w0)
+    ref = AsymMotion(J, w0)
+    ts = np.linspace(0.0, min(20.0 / max(ref.phase_max_rate, 1e-9), 200.0), n)
+    qr, wr = ref.eval(ts)
+    for k, t in enumerate(ts):
+        st, q, w = _eval(b, a, t)
+        assert st == "GS_OK"
+        assert float(quat.angle_between(q, qr[k])) <= 2 * TOL[name], (J, w0, t)
+        np.testing.assert_allclose(w, wr[k], atol=TOL[name] * max(1.0, float(np.max(np.abs(w0)))))
+    return a
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_every_axis_order_and_rate_sign(name: str) -> None:
+    b = BUILDS[name]
+    kinds = set()
+    for perm in itertools.permutations(range(3)):
+        J = [[1.0, 1.5, 2.0][i] for i in perm]
+        for sg in itertools.product((1.0, -1.0), repeat=3):
+            a = _against_reference(b, name, J, np.multiply(sg, [0.1, 0.2, 0.3]), n=2)
+            kinds.add(int(a.pole))
+    # the polhode about the largest axis with the rate on it negative: a half-turn frame
+    for w0 in ([0.1, 0.1, -0.18], [0.1, -0.1, -0.18], [-0.1, 0.1, -0.18]):
+        a = _against_reference(b, name, [2.0, 1.5, 1.0], w0)
+        assert int(a.pole) == 2
+        kinds.add(int(a.pole))
+    assert kinds == {0, 2}
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_rates_whose_energy_terms_underflow(name: str) -> None:
+    b = BUILDS[name]
+    tiny = 1e-170 if b.ctype == "double" else 1e-25     # squares below the subnormal range
+    for J in ([1.0, 1.5, 2.0], [2.0, 1.5, 1.0]):
+        for w0 in ([tiny, tiny, 0.5], [-tiny, tiny, -0.5], [0.5, tiny, -tiny]):
+            st, a = _init(b, J, w0)
+            assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+            for t in (0.0, 1.0, 7.5):
+                st, q, w = _eval(b, a, t)
+                assert st == "GS_OK"
+                # the spin: q = exp(t w0), w = w0 (the tiny components below resolution)
+                assert float(quat.angle_between(q, quat.exp(t * np.asarray(w0)))) <= TOL[name]
+                np.testing.assert_allclose(w, w0, atol=TOL[name])
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_near_the_middle_axis_spin(name: str) -> None:
+    b = BUILDS[name]
+    d = b.ctype == "double"
+    J = [1.0, 2.0, 3.0]
+    # m' ~ 3 (w_small / w_mid)^2 below GS_ELL_ARG_MIN: refused, instance untouched
+    small = 1e-150 if d else 1e-12
+    for w0 in ([0.0, 1.0, small], [small, 1.0, 0.0], [small, 1.0, small], [-small, 1.0, small]):
+        st, a = _init(b, J, w0)
+        assert st == "GS_ERR_RANGE", w0
+        assert (int(a.kind), float(a.t_max)) == (77, 5.0)
+    # above it: set up, |J w| and the energy kept along the motion
+    ok = 1e-130 if d else 1e-9
+    for w0 in ([0.0, 1.0, ok], [ok, 1.0, 0.0], [ok, -1.0, ok]):
+        st, a = _init(b, J, w0)
+        assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM, w0
+        assert 0.0 < float(a.mc) < 1e-12
+        h0, e0 = float(a.h), float(a.energy)
+        for t in (0.0, 3.0, 11.0):
+            st, q, w = _eval(b, a, t)
+            assert st == "GS_OK"
+            assert np.linalg.norm(np.multiply(J, w)) == pytest.approx(h0, rel=10 * TOL[name])
+            assert 0.5 * float(np.dot(J, w * w)) == pytest.approx(e0, rel=10 * TOL[name])
+    # the exact separatrix: 2 (2 - 5) + 6 (6 - 5) = 0
+    for w0 in ([1.0, 0.1, 1.0], [1.0, -0.1, -1.0]):
+        st, a = _init(b, [2.0, 5.0, 6.0], w0)
+        assert st == "GS_ERR_RANGE"
+        assert (int(a.kind), float(a.t_max)) == (77, 5.0)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_momentum_out_of_range(name: str) -> None:
+    b = BUILDS[name]
+    d = b.ctype == "double"
+    big = 1e307 if d else 1e37
+    # |J w| overflows: 2e38 x 10 (float), 2e307 x 10 (double)
+    assert _init(b, [10 * big, 15 * big, 20 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
+    # |J w| = 2.7e38 is finite, the energy 1/2 sum J w^2 = 2.25e39 is not (float; x1e269 double)
+    assert _init(b, [big, 1.5 * big, 2 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
+    # below GS_ASYM_H_MIN (1e-12 float, 1e-139 double)
+    low = 1e-150 if d else 1e-13
+    st, a = _init(b, [1.0, 1.5, 2.0], [low, low, low])
+    assert st == "GS_ERR_RANGE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_instances_changed_after_init(name: str) -> None:
+    b = BUILDS[name]
+    J = [1.0, 1.5, 2.0]
+    for w0 in ([0.1, 0.2, 0.3], [0.2, 0.0, 0.0], [0.1, 0.2, 0.1]):        # asym, spin, axisym (J0 = J2)
+        Jw = [1.0, 1.5, 1.0] if w0 == [0.1, 0.2, 0.1] else J
+        for field, value in (("kind", 7), ("kind", -1), ("h", -1.0), ("t_max", 0.0), ("t_max", math.nan)):
+            st, a = _init(b, Jw, w0)
+            assert st == "GS_OK"
+            setattr(a, field, value)
+            st, q, w = _eval(b, a, 0.5)
+            assert st == "GS_ERR_NOT_INIT" and np.all(q == 9.0) and np.all(w == 9.0)
+    # the axisymmetric form past its own time limit: the natural motion refuses the time
+    st, a = _init(b, [1.0, 1.5, 1.0], [0.1, 0.2, 0.1])
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_AXISYM
+    t_lim = float(a.t_max)
+    a.t_max = 4.0 * t_lim
+    st, q, w = _eval(b, a, 2.0 * t_lim)
+    assert st == "GS_ERR_TIME" and np.all(q == 9.0) and np.all(w == 9.0)
+    # a spin whose attitude was overwritten with an infinity: the output is not finite
+    st, a = _init(b, J, [0.2, 0.0, 0.0])
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_SPIN
+    a.cfg.q_i = [math.inf, 0.0, 0.0, 0.0]
+    st, q, w = _eval(b, a, 1.0)
+    assert st == "GS_ERR_NONFINITE" and np.all(q == 9.0) and np.all(w == 9.0)
