@@ -170,3 +170,44 @@ def test_instances_changed_after_init(name: str) -> None:
     a.cfg.q_i = [math.inf, 0.0, 0.0, 0.0]
     st, q, w = _eval(b, a, 1.0)
     assert st == "GS_ERR_NONFINITE" and np.all(q == 9.0) and np.all(w == 9.0)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_near_spin_bodies_keep_their_invariants(name: str) -> None:
+    """300 seeded bodies spinning about one axis with transverse rates 1e-7..1e-2 of it
+    (m near 0 and m' near 1, where rounding can put m' a little above 1; phases that reduce
+    to just above K): along 40 samples |J w| and 1/2 w.Jw keep their initial values and the
+    inertial momentum R(q) J w is constant."""
+    b = BUILDS[name]
+    rng = np.random.default_rng(1)
+    cfg = b.ffi.new("gs_asym_cfg_t *")
+    a = b.ffi.new("gs_asym_t *")
+    q = b.ffi.new("gs_real_t[4]")
+    w = b.ffi.new("gs_real_t[3]")
+    tol = 1e-12 if b.ctype == "double" else 2e-5
+    n_ok = 0
+    for _ in range(300):
+        J = np.sort(rng.uniform(0.5, 2.0, 3))
+        e = 10 ** rng.uniform(-7, -2)
+        wz = rng.choice([-1, 1]) * rng.uniform(0.1, 1)
+        Jp = rng.permutation(J)
+        cfg.J = list(Jp)
+        cfg.w0 = [e * rng.choice([-1, 1]), e * rng.uniform(-1, 1), wz]
+        cfg.q_i = [1.0, 0.0, 0.0, 0.0]
+        if J[2] > J[0] + J[1]:
+            assert b.status_name(b.lib.gs_asym_init(a, cfg)) == "GS_ERR_INERTIA"
+            continue
+        assert b.lib.gs_asym_init(a, cfg) == b.lib.GS_OK
+        n_ok += 1
+        Jr = _rounded(b, Jp)
+        h0 = Jr * np.array(list(cfg.w0))
+        ts = np.linspace(0, min(float(a.t_max), 50.0), 40)
+        qa, wa = np.empty((40, 4)), np.empty((40, 3))
+        for k, t in enumerate(ts):
+            assert b.lib.gs_asym_eval(a, float(t), q, w) == b.lib.GS_OK
+            qa[k], wa[k] = list(q), list(w)
+        hb = Jr * wa
+        np.testing.assert_allclose(np.linalg.norm(hb, axis=1), float(a.h), rtol=tol)
+        np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
+        np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=2 * tol * float(a.h))
+    assert n_ok > 200
