@@ -130,3 +130,19 @@ def test_jacobi_phase_separatrix_and_changed_chain(name: str) -> None:
     assert o[0] ** 2 + o[1] ** 2 == pytest.approx(1.0, abs=tol)
     assert sc[0] == pytest.approx(math.sin(0.5 * math.pi / (2 * jc.K)), abs=tol)
     assert sc[1] == pytest.approx(math.cos(0.5 * math.pi / (2 * jc.K)), abs=tol)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_rj_cap_for_extreme_p(name: str) -> None:
+    """elliptic.h: GS_ERR_NO_CONVERGENCE "only for extreme argument ratios". p does not move
+    the duplication's limit (set by x, y, z), so with p = ARG_MAX and x, y, z near ARG_MIN
+    the spread, dominated by p, needs more than GS_ELL_DUP_MAX = 40 quarterings; with p
+    near x, y, z the same RJ converges."""
+    b = BUILDS[name]
+    d = b.ctype == "double"
+    s, big = (1e-280, 1e100) if d else (1e-20, 1e10)
+    for x in (s, 0.0):
+        assert _call(b, "gs_ell_rj", x, s, s, big) == (b.lib.GS_ERR_NO_CONVERGENCE, 123.0)
+        assert _call(b, "gs_ell_rj_delta", x, s, s, big, big ** 3) == (b.lib.GS_ERR_NO_CONVERGENCE, 123.0)
+    st, v = _call(b, "gs_ell_rj", 1.0, 2.0, 3.0, 4.0)
+    assert st == b.lib.GS_OK and v == pytest.approx(sp.elliprj(1.0, 2.0, 3.0, 4.0), rel=1e-13 if d else 2e-6)
