@@ -96,7 +96,7 @@ static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd
 {
     gs_real_t s2, rj;
     gs_status_t st;
-    if (a->n_four > 0 && sc != 0) {
+    if (a->n_four > 0 && sc != 0) { /* GCOVR_EXCL_BR_LINE COV-26 */
         /* Clenshaw: sum b_k sin(k th), th = pi r/K = 2x: sin th = 2 s c, cos th = c^2 - s^2 */
         gs_real_t c2 = GS_R(2.0) * (sc[1] * sc[1] - sc[0] * sc[0]), y1 = GS_R(0.0), y2 = GS_R(0.0), y0;
         int32_t k;
@@ -113,7 +113,7 @@ static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd
         const gs_real_t ar = gs_fabs(r);
         gs_real_t x = ar * a->herm_inv_h, tt, g;
         int32_t k;
-        if (!(x >= GS_R(0.0))) { x = GS_R(0.0); }                       /* NaN too */
+        if (!(x >= GS_R(0.0))) { x = GS_R(0.0); }                       /* NaN too */ /* GCOVR_EXCL_BR_LINE COV-26 */
         if (!(x <= (gs_real_t)a->n_herm)) { x = (gs_real_t)a->n_herm; }  /* |r| <= K + rounding */
         k = (int32_t)x;
         if (k >= a->n_herm) { k = a->n_herm - 1; }
@@ -264,10 +264,10 @@ static gs_status_t gsa_stage_first(gs_asym_t *a)
     mc = (Jz - Jx) * ey / ((Jz - Jy) * ex);
     if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
     if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
-    if (m < GS_R(0.0)) { m = GS_R(0.0); }
+    if (m < GS_R(0.0)) { m = GS_R(0.0); } /* GCOVR_EXCL_BR_LINE COV-26 */
     st = gs_ell_jacobi_init(&a->jc, mc);
-    if (st != GS_OK) { return st; }
-    if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-26 */
+    if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */ /* GCOVR_EXCL_BR_LINE COV-26 */
     a->ini_ex = ex; a->ini_ez = ez; a->ini_m = m;
     a->ini_stage = GSA_ST_ELL;
     return GS_PENDING;
@@ -330,7 +330,7 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
         a->t_sign[0] = GS_R(1.0); a->t_sign[1] = s; a->t_sign[2] = s;
         klam = M * (Jw[2] - Jw[0]) / (Jw[0] * Jw[2]);
     }
-    if (n < GS_R(0.0)) { n = GS_R(0.0); }
+    if (n < GS_R(0.0)) { n = GS_R(0.0); } /* GCOVR_EXCL_BR_LINE COV-26 */
     a->rj_c[0] = n / GS_R(3.0);
     a->rj_c[1] = n;
     a->rj_c[2] = n * (GS_R(1.0) + n) * (n + m);
@@ -391,7 +391,7 @@ static gs_status_t gsa_stage_ftab(gs_asym_t *a)
 {
     gs_real_t c;
     int32_t j, end = a->ini_k + GSA_TAB_CHUNK;
-    if (end > 2 * GS_ASYM_FOURIER_N) { end = 2 * GS_ASYM_FOURIER_N; }
+    if (end > 2 * GS_ASYM_FOURIER_N) { end = 2 * GS_ASYM_FOURIER_N; } /* GCOVR_EXCL_BR_LINE COV-23 */
     for (j = a->ini_k; j < end; ++j) {
         gs_sincos(GS_PI * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N, &a->ini_sn[j], &c);
     }
@@ -423,7 +423,7 @@ static gs_status_t gsa_stage_fcoef(gs_asym_t *a)
         a->ini_tail = GS_R(0.0);
     }
     end = a->ini_k + GSA_COEF_CHUNK;
-    if (end > GS_ASYM_FOURIER_N) { end = GS_ASYM_FOURIER_N; }
+    if (end > GS_ASYM_FOURIER_N) { end = GS_ASYM_FOURIER_N; } /* GCOVR_EXCL_BR_LINE COV-23 */
     for (k = a->ini_k; k < end; ++k) {
         b = GS_R(0.0);
         for (j = 1; j < GS_ASYM_FOURIER_N; ++j) {
@@ -459,7 +459,7 @@ static gs_status_t gsa_stage_herm(gs_asym_t *a)
     gs_real_t scd[3], pr, s2;
     gs_status_t st;
     int32_t k, end = a->ini_k + GSA_HERM_CHUNK;
-    if (end > nn + 1) { end = nn + 1; }
+    if (end > nn + 1) { end = nn + 1; } /* GCOVR_EXCL_BR_LINE COV-23 */
     for (k = a->ini_k; k < end; ++k) {
         const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
         st = gs_ell_jacobi_reduced(&a->jc, r, scd);
@@ -564,17 +564,17 @@ gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fou
 {
     gs_status_t st;
     uint32_t i;
-    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-24 */
     st = gsa_init_begin(a, cfg, fourier);
-    for (i = 0u; st == GS_PENDING && i < GSA_INIT_STAGES_MAX; ++i) { st = gsa_init_next(a); }
-    if (st == GS_PENDING) { st = GS_ERR_NO_CONVERGENCE; a->kind = -1; a->t_max = GS_R(0.0); } /* not reached */
+    for (i = 0u; st == GS_PENDING && i < GSA_INIT_STAGES_MAX; ++i) { st = gsa_init_next(a); } /* GCOVR_EXCL_BR_LINE COV-25 */
+    if (st == GS_PENDING) { st = GS_ERR_NO_CONVERGENCE; a->kind = -1; a->t_max = GS_R(0.0); } /* not reached */ /* GCOVR_EXCL_BR_LINE COV-25 */
     return st;
 }
 
 gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
 {
     gs_status_t st;
-    if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
+    if (a == 0 || cfg == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-24 */
     st = gsa_init_core(a, cfg, fourier);
     if (st != GS_OK && st != GS_PENDING) { a->kind = -1; a->t_max = GS_R(0.0); a->ini_stage = GSA_ST_DONE; } /* not initialised: gs_asym_eval refuses it */
     return st;
@@ -583,8 +583,8 @@ gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fouri
 gs_status_t gsa_init_next(gs_asym_t *a)
 {
     gs_status_t st;
-    if (a == 0) { return GS_ERR_NULL; }
-    switch (a->ini_stage) {
+    if (a == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-24 */
+    switch (a->ini_stage) { /* GCOVR_EXCL_BR_LINE COV-24 */
     case GSA_ST_FIRST: st = gsa_stage_first(a); break;
     case GSA_ST_ELL: st = gsa_stage_ell(a); break;
     case GSA_ST_POLE: st = gsa_stage_pole(a); break;
@@ -596,7 +596,7 @@ gs_status_t gsa_init_next(gs_asym_t *a)
 #endif
     case GSA_ST_P0: st = gsa_stage_p0(a); break;
     case GSA_ST_FIN: st = gsa_stage_fin(a); break;
-    default: return (a->kind >= 0 && a->t_max > GS_R(0.0)) ? GS_OK : GS_ERR_NOT_INIT;
+    default: return (a->kind >= 0 && a->t_max > GS_R(0.0)) ? GS_OK : GS_ERR_NOT_INIT; /* GCOVR_EXCL_LINE COV-24 */
     }
     if (st != GS_OK && st != GS_PENDING) { a->kind = -1; a->t_max = GS_R(0.0); a->ini_stage = GSA_ST_DONE; }
     return st;
@@ -609,7 +609,7 @@ static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg_in, int3
     gs_status_t st;
     int32_t iA, iB, iC, nz, i;
     gs_real_t wn;
-    if (a == 0 || cfg_in == 0) { return GS_ERR_NULL; }
+    if (a == 0 || cfg_in == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-24 */
     c = *cfg_in;           /* cfg_in may lie inside *a */
     if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
     st = gsi_check_principal(cfg->J);

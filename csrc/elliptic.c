@@ -66,7 +66,7 @@ gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc)
     }
     a = GS_R(1.0);
     b2 = mc;
-    for (i = 0; i < GS_ELL_LANDEN_MAX; ++i) {
+    for (i = 0; i < GS_ELL_LANDEN_MAX; ++i) { /* GCOVR_EXCL_BR_LINE COV-21 */
         b = gs_sqrt(b2);
         t.em[i] = a;
         t.en[i] = b;
@@ -75,7 +75,7 @@ gs_status_t gs_ell_jacobi_init(gs_ell_jacobi_t *jc, gs_real_t mc)
             t.steps = i + 1;
             t.agm = c;
             t.K = GS_R(0.5) * GS_PI / c;
-            if (!gs_isfinite(t.K)) { return GS_ERR_RANGE; }
+            if (!gs_isfinite(t.K)) { return GS_ERR_RANGE; } /* GCOVR_EXCL_BR_LINE COV-21 */
             *jc = t;
             return GS_OK;
         }
@@ -239,9 +239,9 @@ gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
     q = GS_ELL_QF_RF * max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw));
     X = a0 - xw; Y = a0 - yw;
     a = a0; f = GS_R(1.0);
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) { /* GCOVR_EXCL_BR_LINE COV-20 */
         if (f * q < gs_fabs(a)) { break; }
-        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
+        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; } /* GCOVR_EXCL_BR_LINE COV-22 */
         sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw);
         lam = sx * sy + sx * sz + sy * sz;
         xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam); zw = GS_R(0.25) * (zw + lam);
@@ -253,7 +253,7 @@ gs_status_t gs_ell_rf(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
     e3 = X * Y * Z;
     r = (GS_R(1.0) - e2 / GS_R(10.0) + e3 / GS_R(14.0) + e2 * e2 / GS_R(24.0)
          - GS_R(3.0) * e2 * e3 / GS_R(44.0)) / gs_sqrt(a);
-    if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; }
+    if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-22 */
     *out = r;
     return GS_OK;
 }
@@ -268,7 +268,7 @@ static gs_status_t carlson_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
     q = GS_ELL_QF_RC * gs_fabs(a0 - xw);
     y0 = yw;
     a = a0; f = GS_R(1.0);
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) { /* GCOVR_EXCL_BR_LINE COV-20 */
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
         lam = GS_R(2.0) * gs_sqrt(xw) * gs_sqrt(yw) + yw;
@@ -291,8 +291,8 @@ gs_status_t gs_ell_rc(gs_real_t x, gs_real_t y, gs_real_t *out)
     if (!gs_isfinite(x) || !gs_isfinite(y)) { return GS_ERR_NONFINITE; }
     if (!ell_arg_ok(x) || !ell_arg_ok(y) || y < GS_ELL_ARG_MIN) { return GS_ERR_RANGE; }
     st = carlson_rc(x, y, &r);
-    if (st != GS_OK) { return st; }
-    if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-22 */
+    if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-22 */
     *out = r;
     return GS_OK;
 }
@@ -310,9 +310,9 @@ gs_status_t gs_ell_rd(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t *out)
     q = GS_ELL_QF_RJ * max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw));
     X = a0 - xw; Y = a0 - yw;
     a = a0; f = GS_R(1.0); sum = GS_R(0.0);
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) { /* GCOVR_EXCL_BR_LINE COV-20 */
         if (f * q < gs_fabs(a)) { break; }
-        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
+        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; } /* GCOVR_EXCL_BR_LINE COV-22 */
         sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw);
         lam = sx * sy + sx * sz + sy * sz;
         sum += f / (sz * (zw + lam));
@@ -362,7 +362,7 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
     q = GS_ELL_QF_RJ * gs_max(max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw)), gs_fabs(a0 - pw));
     X = a0 - xw; Y = a0 - yw; Z = a0 - zw;
     a = a0; f = GS_R(1.0); sum = GS_R(0.0);
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) { /* GCOVR_EXCL_BR_LINE COV-20 */
         if (f * q < gs_fabs(a)) { break; }
         if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
         sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw); sp = gs_sqrt(pw);

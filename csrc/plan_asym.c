@@ -62,7 +62,7 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
     gsq_mul(qT, p->q_mpf, e);
     k = (e[0] >= GS_R(0.0)) ? GS_R(2.0) : GS_R(-2.0);
     r[0] = k * e[1]; r[1] = k * e[2]; r[2] = k * e[3];
-    return gs_all_finite(r, 3u) ? GS_OK : GS_ERR_NONFINITE;
+    return gs_all_finite(r, 3u) ? GS_OK : GS_ERR_NONFINITE; /* GCOVR_EXCL_BR_LINE COV-28 */
 }
 
 /* Solve A d = b (3x3, Cramer); nonzero when A is singular to working precision. */
@@ -194,9 +194,9 @@ static uint32_t pa_seed(gs_asym_planner_t *p, uint32_t budget)
             return GS_PLAN_ASYM_SEED_UNITS;
         }
     } else {
-        before = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK) ? pr.work_used : 0u;
+        before = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK) ? pr.work_used : 0u; /* GCOVR_EXCL_BR_LINE COV-28 */
         st = gs_planner_resume(&p->seed_pl, budget);
-        spent = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK && pr.work_used >= before) ? pr.work_used - before : 1u;
+        spent = (gs_planner_progress(&p->seed_pl, &pr) == GS_OK && pr.work_used >= before) ? pr.work_used - before : 1u; /* GCOVR_EXCL_BR_LINE COV-28 */
         if (spent == 0u) { spent = 1u; }
         p->seed_work += spent;
         if (st == GS_PENDING) { return spent; }
@@ -374,7 +374,7 @@ static int pa_check(gs_asym_planner_t *p)
     }
     if (p->check_k <= GS_PLAN_ASYM_CHECK_POINTS) {
         end = p->check_k + GS_PLAN_ASYM_CHUNK;
-        if (end > GS_PLAN_ASYM_CHECK_POINTS + 1u) { end = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
+        if (end > GS_PLAN_ASYM_CHECK_POINTS + 1u) { end = GS_PLAN_ASYM_CHECK_POINTS + 1u; } /* GCOVR_EXCL_BR_LINE COV-23 */
         for (k = p->check_k; k < end; ++k) {
             gs_real_t t = p->req.T * ((gs_real_t)k - GS_R(1.0)) / ((gs_real_t)GS_PLAN_ASYM_CHECK_POINTS - GS_R(1.0)); /* k >= 1 */
             st = gs_asym_eval(&p->mot, t, q, 0);
@@ -490,7 +490,7 @@ gs_status_t gs_plan_asym(const gs_plan_asym_req_t *req, gs_plan_asym_out_t *out)
     st = gs_asym_planner_begin(&p, req);
     if (st != GS_OK) { return st; }
     st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_WORK_MAX);
-    if (st == GS_PENDING) { st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_STEP_UNITS_MAX); }
-    if (st != GS_OK) { return (st == GS_PENDING) ? GS_ERR_WORK_CAP : st; }
+    if (st == GS_PENDING) { st = gs_asym_planner_resume(&p, GS_PLAN_ASYM_STEP_UNITS_MAX); } /* GCOVR_EXCL_BR_LINE COV-27 */
+    if (st != GS_OK) { return (st == GS_PENDING) ? GS_ERR_WORK_CAP : st; } /* GCOVR_EXCL_BR_LINE COV-27 */
     return gs_asym_planner_result(&p, out);
 }
