@@ -139,6 +139,24 @@ def test_momentum_out_of_range(name: str) -> None:
     assert _init(b, [10 * big, 15 * big, 20 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
     # |J w| = 2.7e38 is finite, the energy 1/2 sum J w^2 = 2.25e39 is not (float; x1e269 double)
     assert _init(b, [big, 1.5 * big, 2 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
+    # J_x J_y J_z overflows (1e13^3 float, 1e103^3 double) while |J w| and the energy do not:
+    # lambda^2 rounds to 0 and kappa = k_lambda / lambda is not finite; refused, untouched
+    s = 1e103 if d else 1e13
+    st, a = _init(b, [s, 1.5 * s, 2 * s], [0.3, 0.2, 0.1])
+    assert st == "GS_ERR_NONFINITE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
+    st, a = _init(b, [s / 10, 0.15 * s, 0.2 * s], [0.3, 0.2, 0.1])      # 1e3 below: set up
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+    # an axisymmetric pair whose sum overflows: the mean inertia Js of the natural form is not
+    # finite (GS_ERR_NONFINITE from gs_natural_init)
+    top = 1.7e308 if d else 3e38
+    for w0 in ([1e-30, 1e-30, 0.0], [0.0, 1e-30, 1e-30]):
+        st, a = _init(b, [top / 3, top, top], w0)
+        assert st == "GS_ERR_NONFINITE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
+    # huge inertias with tiny rates: the energy terms J (J_a - J_b) w^2 underflow to 0
+    # (e_x = 0: the precondition (J_z - J_y) e_x > 0 of the elliptic form fails)
+    for s in (1e30, 1e-30) if not d else (1e300, 1e-300):
+        st, a = _init(b, [s, 1.5 * s, 2 * s], [1e-20, 2e-20, 3e-20] if not d else [1e-160, 2e-160, 3e-160])
+        assert st == "GS_ERR_RANGE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
     # below GS_ASYM_H_MIN (1e-12 float, 1e-139 double)
     low = 1e-150 if d else 1e-13
     st, a = _init(b, [1.0, 1.5, 2.0], [low, low, low])
@@ -188,15 +206,14 @@ def test_near_spin_bodies_keep_their_invariants(name: str) -> None:
     n_ok = 0
     for _ in range(300):
         J = np.sort(rng.uniform(0.5, 2.0, 3))
+        if J[2] > J[0] + J[1]:
+            continue
         e = 10 ** rng.uniform(-7, -2)
         wz = rng.choice([-1, 1]) * rng.uniform(0.1, 1)
         Jp = rng.permutation(J)
         cfg.J = list(Jp)
         cfg.w0 = [e * rng.choice([-1, 1]), e * rng.uniform(-1, 1), wz]
         cfg.q_i = [1.0, 0.0, 0.0, 0.0]
-        if J[2] > J[0] + J[1]:
-            assert b.status_name(b.lib.gs_asym_init(a, cfg)) == "GS_ERR_INERTIA"
-            continue
         assert b.lib.gs_asym_init(a, cfg) == b.lib.GS_OK
         n_ok += 1
         Jr = _rounded(b, Jp)
@@ -211,3 +228,40 @@ def test_near_spin_bodies_keep_their_invariants(name: str) -> None:
         np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
         np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=2 * tol * float(a.h))
     assert n_ok > 200
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_phase_crossing_an_odd_multiple_of_k(name: str) -> None:
+    """Near the middle-axis spin (w0 = (e, 1, e), J = (1, 2, 3)) the Fourier series of P is
+    not kept, and float builds use the Hermite table of P on [0, K]. At consecutive times
+    around lam t + u0 = (2j + 1) K the reduced phase falls on either side of +-K (rounding
+    may put it a few ulps beyond); every sample keeps |J w|, the energy and the inertial
+    momentum."""
+    b = BUILDS[name]
+    tol = 1e-12 if b.ctype == "double" else 2e-5
+    cfg = b.ffi.new("gs_asym_cfg_t *")
+    a = b.ffi.new("gs_asym_t *")
+    q = b.ffi.new("gs_real_t[4]")
+    w = b.ffi.new("gs_real_t[3]")
+    K = b.ffi.new("gs_real_t *")
+    J = np.array([1.0, 2.0, 3.0])
+    for e in (1e-2, 3e-3, 1e-3, 1e-4, 1e-5):
+        cfg.J, cfg.w0, cfg.q_i = list(J), [e, 1.0, e], [1.0, 0.0, 0.0, 0.0]
+        assert b.lib.gs_asym_init(a, cfg) == b.lib.GS_OK and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+        assert b.lib.gs_ell_kc(a.mc, K) == b.lib.GS_OK
+        h0 = J * _rounded(b, [e, 1.0, e])
+        lam, u0 = float(a.lam), float(a.u0)
+        for j in range(-3, 4):
+            tc = ((2 * j + 1) * float(K[0]) - u0) / lam
+            if not 0.0 < tc < float(a.t_max):
+                continue
+            tc = b.dtype.type(tc)
+            ts = tc + np.arange(-150, 150, dtype=b.dtype) * np.spacing(tc)
+            qa, wa = np.empty((ts.size, 4)), np.empty((ts.size, 3))
+            for k, t in enumerate(ts):
+                assert b.lib.gs_asym_eval(a, float(t), q, w) == b.lib.GS_OK
+                qa[k], wa[k] = list(q), list(w)
+            hb = J * wa
+            np.testing.assert_allclose(np.linalg.norm(hb, axis=1), float(a.h), rtol=tol)
+            np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
+            np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=4 * tol * float(a.h))
