@@ -134,3 +134,35 @@ def test_rate_bound_between_the_seed_and_the_root(name: str) -> None:
     out = b.plan_asym(JB, Q_I, Q_F, T, 1.0846e-2)
     assert 1.0844e-2 < np.linalg.norm(out["w0"]) <= 1.0846e-2
     assert float(quat.angle_between(AsymMotion(JB, out["w0"], Q_I).eval(T)[0][0], Q_F)) <= 10 * _tol(b)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_an_extra_zero_seed_keeps_the_least_energy_root(name: str) -> None:
+    """An instance changed after its begin: once the seed stage has found its one seed,
+    n_seeds is raised to GS_PLAN_ASYM_SEEDS = 2, so the continuation also starts from the
+    second (zero) initial guess. It either converges to a verified root (counted in
+    roots_found) or is abandoned when the continuation step falls below 1/64; the plan stays
+    GS_OK, reaches the target, and keeps the least energy of the roots it verified."""
+    b = BUILDS[name]
+    for J, qf, T, zero_root in ((JB, Q_F, 120.0, True), ([1.0, 1.5, 2.0], [0.8, 0.0, 0.36, 0.48], 60.0, True),
+                                ([1.0, 1.5, 2.0], [0.0, 0.6, 0.0, 0.8], 30.0, False)):
+        one = b.plan_asym(J, Q_I, qf, T, 0.5)
+        r = _req(b, J=J)
+        r.q_f, r.T, r.w_max = qf, T, 0.5
+        p = b.ffi.new("gs_asym_planner_t *")
+        assert b.lib.gs_asym_planner_begin(p, r) == b.lib.GS_OK
+        while p.stage != 2:                 # GS_PLAN_ASYM_STAGE_JACOBIAN (plan_asym.h)
+            assert b.lib.gs_asym_planner_resume(p, 1) == b.lib.GS_PENDING
+        assert p.n_seeds == 1
+        p.n_seeds = 2
+        for _ in range(100000):
+            st = b.lib.gs_asym_planner_resume(p, 50)
+            if st != b.lib.GS_PENDING:
+                break
+        out = b.ffi.new("gs_plan_asym_out_t *")
+        assert st == b.lib.GS_OK and b.lib.gs_asym_planner_result(p, out) == b.lib.GS_OK
+        assert out.roots_found == (2 if zero_root else 1)
+        w0 = np.array(list(out.w0))
+        assert float(out.energy) <= one["energy"] * (1 + 1e-5)
+        assert float(out.energy) == pytest.approx(one["energy"], rel=1e-5)
+        assert float(quat.angle_between(AsymMotion(J, w0, Q_I).eval(T)[0][0], qf)) <= 10 * _tol(b)
