@@ -35,7 +35,9 @@ typedef struct {
 static gs_status_t fe_init_m(fe_ctx_t *f, gs_real_t mp, gs_real_t m)
 {
     gs_status_t st;
-    if (!(mp >= GS_SE2_MP_MIN) || mp > GS_R(1.0) || !(m >= GS_R(0.0)) || m > GS_R(1.0)) { return GS_ERR_RANGE; }
+    /* m' <= 1 and m in [0, 1] from every caller (exp(-z), z > 0; quotients of the checked
+     * H, M; sol_ok's m'); gs_ell_kc rejects an m' above 1 itself */
+    if (!(mp >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
     f->mp = mp;
     f->m = m;
     st = gs_ell_kc(mp, &f->K);
@@ -46,7 +48,7 @@ static gs_status_t fe_init_m(fe_ctx_t *f, gs_real_t mp, gs_real_t m)
 static gs_status_t fe_init(fe_ctx_t *f, gs_real_t mp)
 {
     gs_status_t st;
-    if (!(mp >= GS_SE2_MP_MIN) || mp > GS_R(1.0)) { return GS_ERR_RANGE; }
+    if (!(mp >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }   /* m' < 1 from both callers */
     f->mp = mp;
     f->m = GS_R(1.0) - mp;
     st = gs_ell_kc(mp, &f->K);
@@ -90,6 +92,23 @@ static void split_pi(gs_real_t phi, int32_t *n, gs_real_t *r)
     if ((gs_real_t)k > q) { k -= 1; }
     *n = k;
     *r = (phi - (gs_real_t)k * SE2_PI_HI) - (gs_real_t)k * SE2_PI_LO;
+}
+
+static gs_real_t wrap_pi(gs_real_t a_in)
+{
+    /* a to (-pi, pi]: k = floor(a / 2 pi + 1/2) whole turns off, 2 pi as hi + lo (exact for an
+     * a already there: no rounding of a + 2 pi, which in float moved a negative heading by up
+     * to 2.4e-7 rad, a cost error of up to 1e-4 on ill-conditioned targets), then one turn
+     * for the rounding of the quotient. Up to 2^30 turns (a request's heading
+     * may be 1e3 rad, a fixed-c extremal's end heading more). */
+    gs_real_t q = a_in / GS_TWO_PI + GS_R(0.5);
+    gs_real_t a;
+    int32_t k = se2_trunc(q);
+    if ((gs_real_t)k > q) { k -= 1; }
+    a = (a_in - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
+    if (!(a > -GS_PI)) { a = (a + GS_R(2.0) * SE2_PI_HI) + GS_R(2.0) * SE2_PI_LO; }
+    if (a > GS_PI) { a = (a - GS_R(2.0) * SE2_PI_HI) - GS_R(2.0) * SE2_PI_LO; }
+    return a;
 }
 
 /* 1 - e^-z for z >= 0 without cancellation. */
@@ -243,7 +262,7 @@ gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs
         t.vsc = gs_sqrt(twoH);
         t.wsc = gs_sqrt(twoH / c);
     }
-    if (mp != GS_R(0.0) && mp < GS_SE2_MP_MIN) { return GS_ERR_RANGE; }
+    /* 0 < m' < GS_SE2_MP_MIN: motion_setup's fe_init_m returns GS_ERR_RANGE */
     st = motion_setup(&t, reg, mp, reg == GS_SE2_CIRCULATING ? M / twoH : twoH / M);
     if (st != GS_OK) { return st; }
     t.T = T;
@@ -468,8 +487,7 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         /* th0 = thw (+ 2 pi when thw <= 0): the amplitude of thw, two half-turns up */
         split_pi(s->thw, &n0, &r);
         if (!(s->thw > GS_R(0.0))) { n0 += 2; }
-        n = n0 + 2 * b;
-        if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
+        n = n0 + 2 * b;   /* n = 0 only for 0 < thw < pi/2, where r = thw > 0: always present */
         mp = gs_exp(-z);
         st = fe_init_m(f, mp, em1(z));
         if (st != GS_OK) { return st; }
@@ -520,8 +538,6 @@ static void search_init(gs_se2_search_t *s, gs_real_t X_in, gs_real_t Y_in, gs_r
     gs_real_t X = X_in; /* working copies (MISRA 17.8) */
     gs_real_t Y = Y_in;
     gs_real_t th = th_in;
-    gs_real_t q;
-    int32_t k;
     memset(s, 0, sizeof *s);
     s->X = X; s->Y = Y; s->theta = th;
     s->sv = 1; s->sr = 1;
@@ -530,15 +546,8 @@ static void search_init(gs_se2_search_t *s, gs_real_t X_in, gs_real_t Y_in, gs_r
     s->Xr = X;
     if (!(X > GS_R(0.0)) || !(Y > GS_R(0.0))) { s->done = 1; return; }
     s->R = X / Y;
-    /* thw = th wrapped to (-pi, pi] (exact for a th already there: no rounding of th + 2 pi,
-     * which in float moved a negative heading by up to 2.4e-7 rad, a cost error of up to
-     * 1e-4 on ill-conditioned targets); th0 = thw mod 2 pi in (0, 2 pi] */
-    q = th / GS_TWO_PI + GS_R(0.5);
-    k = se2_trunc(q);
-    if ((gs_real_t)k > q) { k -= 1; }
-    s->thw = (th - (gs_real_t)k * GS_R(2.0) * SE2_PI_HI) - (gs_real_t)k * GS_R(2.0) * SE2_PI_LO;
-    if (!(s->thw > -GS_PI)) { s->thw = (s->thw + GS_R(2.0) * SE2_PI_HI) + GS_R(2.0) * SE2_PI_LO; }
-    if (s->thw > GS_PI) { s->thw = (s->thw - GS_R(2.0) * SE2_PI_HI) - GS_R(2.0) * SE2_PI_LO; }
+    /* thw = th wrapped to (-pi, pi]; th0 = thw mod 2 pi in (0, 2 pi] */
+    s->thw = wrap_pi(th);
     s->th0 = s->thw > GS_R(0.0) ? s->thw : s->thw + GS_TWO_PI;
     s->branch = 0;
     s->cell = 0;
@@ -1087,14 +1096,6 @@ static gs_real_t sol_vmax(const gs_se2_sol_t *o)
     return o->regime == GS_SE2_CIRCULATING ? gs_sqrt(o->M) : gs_sqrt(GS_R(2.0) * o->H);
 }
 
-static gs_real_t wrap_pi(gs_real_t a_in)
-{
-    gs_real_t a = a_in; /* working copy (MISRA 17.8) */
-    int32_t i;
-    for (i = 0; i < 64 && a > GS_PI; ++i) { a -= GS_TWO_PI; }
-    for (i = 0; i < 64 && a <= -GS_PI; ++i) { a += GS_TWO_PI; }
-    return a;
-}
 
 static gs_status_t req_check(const gs_se2_plan_req_t *q)
 {
@@ -1569,7 +1570,7 @@ gs_status_t gs_se2_reach_ratio(gs_real_t theta, int32_t k, uint32_t n, gs_real_t
     for (i = 0u; i < n; ++i) {
         z = GS_SE2_Z_MIN + (GS_SE2_Z_MAX - GS_SE2_Z_MIN) * ((gs_real_t)i / ((gs_real_t)n - GS_R(1.0)));
         st = branch_eval(&s, k, z, &ratio, &nh, &r, &mp, &f);
-        if (st != GS_OK) { return st == GS_ERR_CONFIG ? GS_ERR_RANGE : st; }   /* absent branch */
+        if (st != GS_OK) { return st; }   /* circulating branches are never absent */
         z_out[i] = z;
         ratio_out[i] = ratio;
     }
@@ -1619,8 +1620,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         s0 = s0 / k;
         c0 = l3 / (GS_R(2.0) * k * w0);
         a0 = gs_atan2(s0, c0);
-        if (!(GS_R(1.0) - k2 >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
-        st = fe_init(&f, GS_R(1.0) - k2);
+        st = fe_init(&f, GS_R(1.0) - k2);   /* GS_ERR_RANGE for 1 - k2 < GS_SE2_MP_MIN */
         if (st != GS_OK) { return st; }
         split_pi(a0, &n0, &a);
         st = fe_eval(&f, n0, a, &F0, &D0);
@@ -1651,8 +1651,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         k = gs_sqrt(k2);
         q = GS_R(1.0) / k2;
         sg = l3 >= GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
-        if (!(GS_R(1.0) - q >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
-        st = fe_init(&f, (k2 - GS_R(1.0)) / k2);
+        st = fe_init(&f, (k2 - GS_R(1.0)) / k2);   /* GS_ERR_RANGE on the separatrix k2 = 1 */
         if (st != GS_OK) { return st; }
         split_pi(sg * GS_R(0.5) * phi0, &n0, &a0);
         st = fe_eval(&f, n0, a0, &F0, &D0);
