@@ -1,0 +1,162 @@
+"""SE(2) edge cases (issue 10's coverage of csrc/se2.c): headings given many turns away,
+the degenerate parameters of the costate form and the elastica, a motion's outputs
+overflowing at a tiny T, a solution whose M/(2H) disagrees with its m', the planner's
+rarer stages. Each asserts a status, untouched outputs or a property against the
+reference, on the float, soft and double builds."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT, Se2
+from pyharness.reference import se2 as ref
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+ALL = pytest.mark.parametrize("build", ["float", "soft", "double"])
+# float32 closed forms: 2e-4 absolute on paths of size ~3 (tests/test_se2.py)
+TOL = {"float": 2e-4, "soft": 2e-4, "double": 1e-9}
+SENTINEL = -12345.0
+
+
+def _state(b):
+    st = b.ffi.new("gs_se2_state_t *")
+    st.X = st.Y = st.theta = st.v = st.omega = SENTINEL
+    return st
+
+
+def _untouched(st) -> bool:
+    return all(float(getattr(st, k)) == SENTINEL for k in ("X", "Y", "theta", "v", "omega"))
+
+
+def _refsol(d):
+    return ref.Solution(d["H"], d["M"], d["c"], d["regime"], d["branch"], d["cost"], mp=d["mp"],
+                        ang=d["nhalf"] * math.pi + d["r"], scale=d["scale"], flip=(d["sv"], d["sr"]))
+
+
+# ---------------------------------------------------------------- headings many turns away
+@ALL
+@pytest.mark.parametrize("turns", [158, -158])
+def test_planner_heading_many_turns_away_is_the_wrapped_heading(build, turns):
+    """A request heading of ~1e3 rad (in range: |theta| <= 1e3) plans as its wrapped heading;
+    the planner's wrap once stopped after 64 turns and reported GS_ERR_NO_CONVERGENCE."""
+    X, Y, th = 0.4, 2.0, 1.0
+    far = th + 2.0 * math.pi * turns
+    r = Se2(BUILDS[build]).plan(X, Y, far)
+    assert r["status"] == "GS_OK"
+    # float: the request's heading itself rounds to float32 (|far| ~ 1e3: 3e-5 rad)
+    th_w = math.remainder(float(np.float32(far)) if build != "double" else far, 2.0 * math.pi)
+    e = ref.path(_refsol(r["seg"][0]), [1.0])
+    assert abs(e["X"][0] - X) < 50 * TOL[build] and abs(e["Y"][0] - Y) < 50 * TOL[build]
+    assert abs(math.remainder(e["theta"][0] - th_w, 2.0 * math.pi)) < 50 * TOL[build]
+    near = Se2(BUILDS[build]).plan(X, Y, th_w)
+    assert r["cost"] == pytest.approx(near["cost"], rel=1e-3 if build != "double" else 1e-9)
+
+
+@ALL
+@pytest.mark.parametrize("X, Y", [(0.3, 2.0), (2.0, 0.1)])
+def test_planner_heading_zero_matches_reference(build, X, Y):
+    """theta = 0: the first oscillating branch is absent (its end amplitude is 0); the least
+    cost is the reference's, which is singular at 0 itself: the mean of theta = +-1e-6
+    (the cost is smooth in theta, its curvature term is below 1e-11 there)."""
+    r = Se2(BUILDS[build]).plan(X, Y, 0.0)
+    assert r["status"] == "GS_OK"
+    best = 0.5 * (ref.plan_free(X, Y, 1e-6, n_grid=200)[0].cost + ref.plan_free(X, Y, -1e-6, n_grid=200)[0].cost)
+    assert r["cost"] == pytest.approx(best, rel=1e-5 if build != "double" else 1e-9)
+
+
+@ALL
+@pytest.mark.parametrize("theta", [-math.pi, math.pi])
+def test_planner_half_turn_is_unreachable_as_in_the_reference(build, theta):
+    """theta = +-pi (the wrap's boundary: -pi is taken as pi) with X, Y > 0: outside the
+    thesis family's reachable set, as the reference search finds."""
+    assert ref.plan_free(0.3, 2.0, theta, n_grid=200) == []
+    assert Se2(BUILDS[build]).plan(0.3, 2.0, theta)["status"] == "GS_ERR_NO_FEASIBLE_PLAN"
+
+
+# ---------------------------------------------------------------- degenerate parameters
+def _costate_status(b, l0, c, T=1.0):
+    mo = b.ffi.new("gs_se2_motion_t *")
+    l = b.ffi.new(f"{b.ctype}[3]", [float(x) for x in l0])
+    return b.status_name(int(b.lib.gs_se2_motion_init_costate(mo, l, float(c), float(T)))), mo
+
+
+@ALL
+def test_costate_circulating_with_m_prime_below_the_floor_is_a_range_error(build):
+    """l1^2 + l2^2 < l1^2 + l3^2/c only by the rounding of the sum (l2^2 and l3^2/c straddle
+    half an ulp of l1^2 = 1): circulating with m' = (l3^2/c - l2^2)/2H below GS_SE2_MP_MIN."""
+    b = BUILDS[build]
+    dt = np.float64 if build == "double" else np.float32
+    half = dt(2.0) ** (-53 if build == "double" else -24)
+    d = dt(1e-15) if build == "double" else dt(1e-3)
+    l0 = [dt(1.0), np.sqrt(half * (dt(1.0) - d)), np.sqrt(half * (dt(1.0) + d))]
+    M = l0[0] * l0[0] + l0[1] * l0[1]
+    twoH = l0[0] * l0[0] + l0[2] * l0[2] / dt(1.0)
+    mp = (l0[2] * l0[2] - l0[1] * l0[1]) / twoH
+    assert M < twoH and 0.0 < mp < (1e-30 if build == "double" else 1e-9)   # the case meant (GS_SE2_MP_MIN)
+    assert _costate_status(b, l0, 1.0)[0] == "GS_ERR_RANGE"
+
+
+@ALL
+def test_costate_motion_beyond_the_period_count_is_a_range_error(build):
+    """l0 = (1e6, 1e6, 0), c = 1e-6 (all in range): the rate sqrt(M/c) = 1.4e9 takes the
+    amplitude past GS_ELL_JACOBI_J_MAX periods by tau = T; the state there is refused, the
+    output untouched; early samples are the reference's."""
+    b = BUILDS[build]
+    st, mo = _costate_status(b, (1e6, 1e6, 0.0), 1e-6)
+    assert st == "GS_OK"
+    out = _state(b)
+    assert b.status_name(int(b.lib.gs_se2_motion_eval(mo, 1.0, out))) == "GS_ERR_RANGE"
+    assert _untouched(out)
+    tau = 2.0e-9
+    assert b.status_name(int(b.lib.gs_se2_motion_eval(mo, tau, out))) == "GS_OK"
+    e = ref.extremal(np.array([1e6, 1e6, 0.0]), 1e-6, [tau])
+    # the position's scale is sqrt(c) = 1e-3; float: u0 + rate tau rounds at ~1e-7 relative
+    assert abs(float(out.X) - e["X"][0]) < 1e-3 * (1e-3 if build == "double" else 1.0)
+    assert abs(float(out.theta) - e["theta"][0]) < (1e-6 if build == "double" else 1e-2)
+
+
+@ALL
+def test_motion_speed_overflowing_at_a_tiny_T_is_refused(build):
+    """T = two of the smallest subnormals: v = vsc sn(u) / T overflows at tau = T/2 (sn != 0);
+    GS_ERR_NONFINITE and the state untouched (the position is finite and unchanged by T)."""
+    b = BUILDS[build]
+    tiny = 1e-320 if build == "double" else float(np.float32(2.8e-45))
+    H, M, c = 2.8901153228387, 5.7796000485425, 0.16337764031905
+    mo = b.ffi.new("gs_se2_motion_t *")
+    assert b.lib.gs_se2_motion_init(mo, H, M, c, tiny) == b.lib.GS_OK
+    out = _state(b)
+    assert b.status_name(int(b.lib.gs_se2_motion_eval(mo, 0.5 * tiny, out))) == "GS_ERR_NONFINITE"
+    assert _untouched(out)
+
+
+def _sol(b, **kw):
+    s = b.ffi.new("gs_se2_sol_t *")
+    d = dict(family=0, regime=0, mp=1e-5, nhalf=2, r=0.5, scale=1.0, H=1.0, M=2.0 * (1.0 - 1e-5), c=1.0,
+             sv=1, sr=1, branch=0, cost=1.0)
+    d.update(kw)
+    for k, v in d.items():
+        setattr(s, k, v)
+    return s
+
+
+@ALL
+@pytest.mark.parametrize("M", [2.0 * (1.0 + 5e-5), 2.0 * (1.0 - 1e-5) * 1.01])
+def test_solution_with_M_over_2H_off_its_m_prime_uses_1_minus_m_prime(build, M):
+    """gs_se2_motion_from_sol takes m = M/(2H) only where it agrees with 1 - m' (to 1e-4) and
+    is at most 1: M/(2H) = 1 + 5e-5 (above 1) and 1.01 (1 - m') both give the path of the
+    consistent solution (X, Y, theta depend on M only through m)."""
+    b = BUILDS[build]
+    tau = np.linspace(0.0, 1.0, 5)
+    s = Se2(b)
+    base = dict(H=1.0, M=2.0 * (1.0 - 1e-5), c=1.0, cost=1.0, mp=1e-5, r=0.5, scale=1.0, regime="circulating",
+                branch=0, nhalf=2, sv=1, sr=1)
+    want = s.sol_path(base, tau, 1.0)
+    got = s.sol_path(dict(base, M=M), tau, 1.0)
+    for k in ("X", "Y", "theta"):
+        assert np.max(np.abs(got[k] - want[k])) <= TOL[build] * 1e-2, k
+    e = ref.path(_refsol(base), tau)
+    for k in ("X", "Y", "theta"):
+        assert np.max(np.abs(got[k] - e[k])) <= TOL[build] * (1.0 + np.max(np.abs(e[k]))), k
