@@ -160,3 +160,72 @@ def test_solution_with_M_over_2H_off_its_m_prime_uses_1_minus_m_prime(build, M):
     e = ref.path(_refsol(base), tau)
     for k in ("X", "Y", "theta"):
         assert np.max(np.abs(got[k] - e[k])) <= TOL[build] * (1.0 + np.max(np.abs(e[k]))), k
+
+
+# ---------------------------------------------------------------- planner: rarer stages
+@ALL
+def test_planner_far_target_rejects_roots_out_of_range_and_keeps_the_least_cost(build):
+    """X/Y = 17 at 400 m, heading ~0: roots near the scan's z floor give solutions whose scale
+    exceeds the checked range (refused); the plan is the reference's least cost."""
+    tgt = (396.5766141279164, 23.08255537947476, 1e-07)
+    r = Se2(BUILDS[build]).plan(*tgt)
+    assert r["status"] == "GS_OK"
+    best = ref.plan_free(*tgt, n_grid=200)[0]
+    assert r["cost"] == pytest.approx(best.cost, rel=1e-4 if build != "double" else 1e-7)
+
+
+OBST_CASES = {
+    # two segments; some first segments reach the waypoint but collide, the next one is tried
+    "retry": ((-1.9192895196162834, -3.337239685311939, 0.9459132652394593),
+              [(-1.2591046677769024, -2.249927272522076, 0.3914174575197135),
+               (-1.1143729576919492, -2.2769857005835483, 0.22726729968455084)]),
+    # two segments; waypoint candidates inside the second obstacle are skipped
+    "skip": ((1.2486502243697513, 3.2643483911502646, 0.840113947345289),
+             [(0.6768009658215177, 1.591532183472867, 0.373508118602096),
+              (0.43853578877302, 0.8023421642782287, 0.4830999716074776)]),
+}
+
+
+@ALL
+@pytest.mark.parametrize("case", sorted(OBST_CASES))
+def test_planner_two_segment_plans_are_collision_free(build, case):
+    from test_se2 import _compose
+    tgt, ob = OBST_CASES[case]
+    r = Se2(BUILDS[build]).plan(*tgt, obstacles=ob)
+    assert r["status"] == "GS_OK" and r["n_seg"] == 2 and r["collision_free"]
+    X, Y, th = _compose(r, np.linspace(0.0, 1.0, 2001))
+    assert ref.path_clearance(X, Y, ob) > 0
+    assert abs(X[-1] - tgt[0]) < 50 * TOL[build] and abs(Y[-1] - tgt[1]) < 50 * TOL[build]
+    assert abs(math.remainder(th[-1] - tgt[2], 2 * math.pi)) < 50 * TOL[build]
+    # dearer than the direct path, which collides
+    free = Se2(BUILDS[build]).plan(*tgt)
+    p = ref.path(_refsol(free["seg"][0]), np.linspace(0.0, 1.0, 2001))
+    assert ref.path_clearance(p["X"], p["Y"], ob) < 0 and r["cost"] > free["cost"]
+
+
+@ALL
+def test_fixed_weight_plan_reaches_the_target(build):
+    """c fixed (the whole family, Newton shooting on the costate) on every build: the
+    solution's costate integrated by the reference reaches the target."""
+    tgt, c = (-5.842461678643642, -1.5661137481224296, -2.5149838566263867), 2.687963257790985
+    r = Se2(BUILDS[build]).plan(*tgt, c=c)
+    assert r["status"] == "GS_OK"
+    s = r["seg"][0]
+    assert s["family"] == 1
+    e = ref.truth(s["l0"], c, [1.0])
+    tol = 1e-8 if build == "double" else 1e-3
+    assert abs(e["X"][0] - tgt[0]) < tol and abs(e["Y"][0] - tgt[1]) < tol
+    assert abs(math.remainder(e["theta"][0] - tgt[2], 2 * math.pi)) < tol
+
+
+@ALL
+def test_fixed_weight_plan_blocked_by_an_obstacle_has_no_waypoint_fallback(build):
+    """c fixed with an obstacle on the solution's path: no two-segment fallback for a fixed
+    weight, GS_ERR_NO_FEASIBLE_PLAN; the unobstructed solution does cross the obstacle."""
+    tgt, c = (-0.27328545569435503, -0.36433287772608514, -1.9021151637205056), 0.13780037823864538
+    ob = [(-0.13664272784717751, -0.18216643886304257, 0.1)]
+    assert Se2(BUILDS[build]).plan(*tgt, c=c, obstacles=ob)["status"] == "GS_ERR_NO_FEASIBLE_PLAN"
+    r = Se2(BUILDS[build]).plan(*tgt, c=c)
+    assert r["status"] == "GS_OK"
+    e = ref.truth(r["seg"][0]["l0"], c, np.linspace(0.0, 1.0, 401))
+    assert ref.path_clearance(e["X"], e["Y"], ob) < 0
