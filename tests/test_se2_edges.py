@@ -229,3 +229,54 @@ def test_fixed_weight_plan_blocked_by_an_obstacle_has_no_waypoint_fallback(build
     assert r["status"] == "GS_OK"
     e = ref.truth(r["seg"][0]["l0"], c, np.linspace(0.0, 1.0, 401))
     assert ref.path_clearance(e["X"], e["Y"], ob) < 0
+
+
+@ALL
+def test_planner_target_ringed_by_obstacles_has_no_plan(build):
+    """Eight obstacles round the target: the direct path and every waypoint's two segments
+    collide (or miss), GS_ERR_NO_FEASIBLE_PLAN after the waypoint stage."""
+    ring = [(2.0 + 0.6 * math.cos(a), 2.0 + 0.6 * math.sin(a), 0.3)
+            for a in np.linspace(0.0, 2.0 * math.pi, 8, endpoint=False)]
+    free = Se2(BUILDS[build]).plan(2.0, 2.0, 0.3)
+    assert free["status"] == "GS_OK"
+    p = ref.path(_refsol(free["seg"][0]), np.linspace(0.0, 1.0, 2001))
+    assert ref.path_clearance(p["X"], p["Y"], ring) < 0
+    assert Se2(BUILDS[build]).plan(2.0, 2.0, 0.3, obstacles=ring)["status"] == "GS_ERR_NO_FEASIBLE_PLAN"
+
+
+@ALL
+@pytest.mark.parametrize("tgt, k", [((999.0, 300.0, 0.3), 9), ((300.0, 999.0, math.pi / 2), 9)])
+def test_planner_waypoints_beyond_the_position_range_are_skipped(build, tgt, k):
+    """An obstacle on the direct path near the edge of the position range (|X|, |Y| <= 1e3):
+    the waypoint candidates beyond the range are skipped; the plan found is collision-free
+    and inside the range."""
+    from test_se2 import _compose
+    free = Se2(DOUBLE).plan(*tgt)
+    assert free["status"] == "GS_OK"
+    p = ref.path(_refsol(free["seg"][0]), np.linspace(0.0, 1.0, 11))
+    x, y = float(p["X"][k]), float(p["Y"][k])
+    ob = [(x, y, max(1.0, (1000.0 - max(x, y)) / 1.3))]
+    r = Se2(BUILDS[build]).plan(*tgt, obstacles=ob)
+    assert r["status"] == "GS_OK" and r["collision_free"]
+    assert max(abs(r["waypoint"][0]), abs(r["waypoint"][1])) <= 1e3
+    X, Y, _ = _compose(r, np.linspace(0.0, 1.0, 4001))
+    assert ref.path_clearance(X, Y, ob) > 0
+
+
+@ALL
+def test_planner_changed_after_begin_stops_with_a_status(build):
+    """A planner whose caller-owned state was changed after begin: the work cap is enforced
+    (GS_ERR_WORK_CAP, also from result) and an unknown stage ends the plan (GS_ERR_CONFIG)."""
+    b = BUILDS[build]
+    s = Se2(b)
+    p = s.planner()
+    assert b.lib.gs_se2_planner_begin(p, s._req(0.4, 2.0, math.pi / 2, 1.0)) == b.lib.GS_OK
+    p.work_cap = 5
+    assert b.status_name(int(b.lib.gs_se2_planner_resume(p, 100))) == "GS_ERR_WORK_CAP"
+    assert p.work_used == 5
+    out = b.ffi.new("gs_se2_plan_out_t *")
+    assert b.status_name(int(b.lib.gs_se2_planner_result(p, out))) == "GS_ERR_WORK_CAP"
+    p = s.planner()
+    assert b.lib.gs_se2_planner_begin(p, s._req(0.4, 2.0, math.pi / 2, 1.0)) == b.lib.GS_OK
+    p.stage = 77
+    assert b.status_name(int(b.lib.gs_se2_planner_resume(p, 100))) == "GS_ERR_CONFIG"
