@@ -248,7 +248,7 @@ typedef struct {
 } gs_se2_plan_out_t;
 typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_se2_progress_t;
 typedef struct { ...; } gs_se2_search_t;   /* opaque: gs_sizeof / build_info.h only */
-typedef struct { ...; } gs_se2_planner_t;
+typedef struct { int32_t stage; uint32_t work_used; uint32_t work_cap; ...; } gs_se2_planner_t;   /* fields the tests change after begin */
 gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs_real_t c, gs_real_t T);
 gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol, gs_real_t T);
 gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3], gs_real_t c, gs_real_t T);
