@@ -280,3 +280,62 @@ def test_planner_changed_after_begin_stops_with_a_status(build):
     assert b.lib.gs_se2_planner_begin(p, s._req(0.4, 2.0, math.pi / 2, 1.0)) == b.lib.GS_OK
     p.stage = 77
     assert b.status_name(int(b.lib.gs_se2_planner_resume(p, 100))) == "GS_ERR_CONFIG"
+
+
+# ---------------------------------------------------------------- underflow, exact roots, tiny T
+TINY_THETA = {"float": 1e-20, "soft": 1e-20, "double": 1e-110}
+
+
+@ALL
+def test_planner_tiny_heading_plans_as_heading_zero(build):
+    """theta = 1e-20 (float) / 1e-110 (double): the first branch's D ~ sin^3 theta underflows
+    to 0, so its ratio is refused (a gap in the scan), as is the reach ratio there
+    (GS_ERR_RANGE, outputs untouched); the plan is the heading-0 plan."""
+    b = BUILDS[build]
+    s = Se2(b)
+    r = s.plan(0.3, 2.0, TINY_THETA[build])
+    assert r["status"] == "GS_OK"
+    assert r["cost"] == pytest.approx(s.plan(0.3, 2.0, 0.0)["cost"], rel=1e-6 if build != "double" else 1e-12)
+    z = b.ffi.new(f"{b.ctype}[8]", [SENTINEL] * 8)
+    q = b.ffi.new(f"{b.ctype}[8]", [SENTINEL] * 8)
+    assert b.status_name(int(b.lib.gs_se2_reach_ratio(TINY_THETA[build], 0, 8, z, q))) == "GS_ERR_RANGE"
+    assert all(z[i] == SENTINEL and q[i] == SENTINEL for i in range(8))
+
+
+@ALL
+def test_planner_root_exactly_on_a_scan_cell(build):
+    """X/Y equal to the first branch's ratio at the scan's last cell (z = GS_SE2_Z_MAX, the
+    reach ratio's last point, the same float expression): the residual there is exactly 0,
+    a root without refinement; the plan is the reference's least cost."""
+    s = Se2(BUILDS[build])
+    _, ratio = s.reach_ratio(1.0, 0, 2)
+    X = float(ratio[1])
+    r = s.plan(X, 1.0, 1.0)
+    assert r["status"] == "GS_OK"
+    best = ref.plan_free(X, 1.0, 1.0, n_grid=200)[0]
+    assert r["cost"] == pytest.approx(best.cost, rel=1e-4 if build != "double" else 1e-7)
+
+
+@ALL
+@pytest.mark.parametrize("obstacles", [(), ((0.66, 1.52, 0.3),)])
+def test_planner_tiny_T_speeds_overflow_no_plan(build, obstacles):
+    """T of two subnormals: every candidate's speeds v / T overflow at the samples and the
+    end, so no candidate passes its check: GS_ERR_NO_CONVERGENCE."""
+    T = 1e-320 if build == "double" else float(np.float32(2.8e-45))
+    r = Se2(BUILDS[build]).plan(1.0, 3.0, math.pi / 3, T=T, obstacles=list(obstacles))
+    assert r["status"] == "GS_ERR_NO_CONVERGENCE"
+
+
+@ALL
+def test_unit_speed_rotation_past_the_period_count_is_refused(build):
+    """l0 = (0.1, 0, 1e6) at t = 1e3 (both in range): the rotation's argument k w0 t ~ 5e8
+    passes GS_ELL_JACOBI_J_MAX periods: GS_ERR_RANGE, output untouched; at t = 1e-6 it is
+    the reference's."""
+    b = BUILDS[build]
+    l = b.ffi.new(f"{b.ctype}[3]", [0.1, 0.0, 1e6])
+    out = _state(b)
+    assert b.status_name(int(b.lib.gs_se2_unit_eval(l, 1e3, out))) == "GS_ERR_RANGE"
+    assert _untouched(out)
+    e = ref.unit_speed(np.array([0.1, 0.0, 1e6]), [1e-6])
+    assert b.lib.gs_se2_unit_eval(l, 1e-6, out) == b.lib.GS_OK
+    assert abs(float(out.theta) - e["theta"][0]) < (1e-9 if build == "double" else 1e-5)
