@@ -953,24 +953,24 @@ static void search_step(gs_se2_search_t *s)
     gs_se2_sol_t o;
     if (s->done != 0) { return; }
     if (s->rf_active != 0) {
-        if (gs_fabs(s->rf_gb - s->rf_ga) > GS_R(0.0)) {
-            z = s->rf_b - s->rf_gb * (s->rf_b - s->rf_a) / (s->rf_gb - s->rf_ga);
-        } else {
-            z = GS_R(0.5) * (s->rf_a + s->rf_b);
-        }
+        /* secant (Illinois): rf_ga and rf_gb have opposite signs (every start_refine brackets
+         * a sign change, the update below keeps it by comparing signs; halving rf_ga may
+         * underflow it to 0) and rf_gb is not 0 (a zero residual ends the refinement), so
+         * |rf_gb - rf_ga| >= |rf_gb| > 0 */
+        z = s->rf_b - s->rf_gb * (s->rf_b - s->rf_a) / (s->rf_gb - s->rf_ga);
         if (!(z > gs_min(s->rf_a, s->rf_b)) || !(z < gs_max(s->rf_a, s->rf_b)) || (s->rf_iter % 4) == 3) {
             /* bisection: guaranteed progress; geometric while the bracket spans more than a
              * factor 8 (a root at z ~ 1e-7 in the first cell, a fold of the oscillating
              * branches where the ratio goes as sqrt z) */
             lo = gs_min(s->rf_a, s->rf_b);
             hi = gs_max(s->rf_a, s->rf_b);
-            z = (lo > GS_R(0.0) && hi > GS_R(8.0) * lo) ? gs_sqrt(lo) * gs_sqrt(hi) : GS_R(0.5) * (lo + hi);
+            z = (hi > GS_R(8.0) * lo) ? gs_sqrt(lo) * gs_sqrt(hi) : GS_R(0.5) * (lo + hi);   /* lo >= GS_SE2_Z_MIN */
         }
         s->rf_iter += 1;
         if (search_g(s, s->rf_branch, z, &g) != GS_OK) {
             s->rf_active = 0;
         } else {
-            if (g * s->rf_gb < GS_R(0.0)) {
+            if ((g < GS_R(0.0)) != (s->rf_gb < GS_R(0.0))) {   /* signs, not the product (which may underflow) */
                 s->rf_a = s->rf_b; s->rf_ga = s->rf_gb;
             } else {
                 s->rf_ga *= GS_R(0.5);
