@@ -339,3 +339,15 @@ def test_unit_speed_rotation_past_the_period_count_is_refused(build):
     e = ref.unit_speed(np.array([0.1, 0.0, 1e6]), [1e-6])
     assert b.lib.gs_se2_unit_eval(l, 1e-6, out) == b.lib.GS_OK
     assert abs(float(out.theta) - e["theta"][0]) < (1e-9 if build == "double" else 1e-5)
+
+
+@pytest.mark.parametrize("build", ["float", "soft"])
+def test_unit_speed_rotation_whose_position_overflows_in_float_is_refused(build):
+    """l0 = (1e-22, 0, 1e6): k^2 = (H + sqrt M) / (2 sqrt M) = 2.5e33 and the rotation's
+    (1 - 2k^2)(u - u0) overflows float32 (the terms cancel to a path of size 1e-6):
+    GS_ERR_NONFINITE, the output untouched, rather than a wrong position."""
+    b = BUILDS[build]
+    l = b.ffi.new(f"{b.ctype}[3]", [1e-22, 0.0, 1e6])
+    out = _state(b)
+    assert b.status_name(int(b.lib.gs_se2_unit_eval(l, 1.0, out))) == "GS_ERR_NONFINITE"
+    assert _untouched(out)
