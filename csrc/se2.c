@@ -41,7 +41,7 @@ static gs_status_t fe_init_m(fe_ctx_t *f, gs_real_t mp, gs_real_t m)
     f->mp = mp;
     f->m = m;
     st = gs_ell_kc(mp, &f->K);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
 }
 
@@ -52,7 +52,7 @@ static gs_status_t fe_init(fe_ctx_t *f, gs_real_t mp)
     f->mp = mp;
     f->m = GS_R(1.0) - mp;
     st = gs_ell_kc(mp, &f->K);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
 }
 
@@ -65,9 +65,9 @@ static gs_status_t fe_eval(const fe_ctx_t *f, int32_t n, gs_real_t r, gs_real_t 
     x = c * c;
     y = x + f->mp * s * s;
     st = gs_ell_rf(x, y, GS_R(1.0), &rf);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     st = gs_ell_rd(x, y, GS_R(1.0), &rd);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     *F = GS_R(2.0) * (gs_real_t)n * f->K + s * rf;
     *D = (f->m / GS_R(3.0)) * (GS_R(2.0) * (gs_real_t)n * f->D0 + s * s * s * rd);
     return GS_OK;
@@ -79,8 +79,8 @@ static gs_status_t fe_eval(const fe_ctx_t *f, int32_t n, gs_real_t r, gs_real_t 
 static int32_t se2_trunc(gs_real_t q)
 {
     const gs_real_t lim = GS_R(1073741824.0);
-    if (!(q < lim)) { return (q > GS_R(0.0)) ? (int32_t)1073741824 : (int32_t)-1073741824; }
-    if (!(q > -lim)) { return (int32_t)-1073741824; }
+    if (!(q < lim)) { return (q > GS_R(0.0)) ? (int32_t)1073741824 : (int32_t)-1073741824; } /* GCOVR_EXCL_BR_LINE COV-12 */
+    if (!(q > -lim)) { return (int32_t)-1073741824; } /* GCOVR_EXCL_BR_LINE COV-12 */
     return (int32_t)q;
 }
 
@@ -123,7 +123,7 @@ static gs_real_t em1(gs_real_t z)
 static gs_real_t asin_r(gs_real_t x)
 {
     gs_real_t c = GS_R(1.0) - x * x;
-    return gs_atan2(x, gs_sqrt(c > GS_R(0.0) ? c : GS_R(0.0)));
+    return gs_atan2(x, gs_sqrt(c));   /* c >= 0: the caller clamps |x| <= 1 */
 }
 
 /* ------------------------------------------------------------------ motion */
@@ -136,16 +136,16 @@ static gs_status_t motion_setup(gs_se2_motion_t *t, int32_t regime, gs_real_t mp
     if (mp == GS_R(0.0)) {
         /* separatrix: sn = tanh, cn = dn = sech; no period */
         st = gs_ell_jacobi_init(&t->jc, mp);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
         t->K = GS_R(0.0);
         t->m = GS_R(1.0);
         return gs_ell_rd(GS_R(0.0), GS_R(1.0), GS_R(1.0), &t->D0); /* unused (no winding) */
     } else {
         fe_ctx_t f;
         st = fe_init_m(&f, mp, m);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         st = gs_ell_jacobi_init(&t->jc, mp);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
         t->K = f.K;
         t->D0 = f.D0;
         t->m = f.m;
@@ -172,7 +172,7 @@ static gs_status_t motion_am(const gs_se2_motion_t *mo, gs_real_t u, int32_t *j,
         /* no period (K = 0) and |u| <= 40: r = u */
     }
     st = gs_ell_jacobi_reduced(&mo->jc, r, scd);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     *j = k;
     *a = gs_atan2(scd[0], scd[1]);   /* cn r >= 0 for |r| <= K */
     if ((k & 1) != 0) { scd[0] = -scd[0]; scd[1] = -scd[1]; }
@@ -191,7 +191,7 @@ static gs_status_t motion_point(const gs_se2_motion_t *mo, int32_t n, gs_real_t 
     f.K = mo->K;
     f.D0 = mo->D0;
     st = fe_eval(&f, n, a, &F, &D);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     (void)F;
     if (mo->regime == GS_SE2_CIRCULATING) {
         P[0] = mo->scale * mo->m * sn * sn / (GS_R(1.0) + dn);
@@ -264,7 +264,7 @@ gs_status_t gs_se2_motion_init(gs_se2_motion_t *mo, gs_real_t H, gs_real_t M, gs
     }
     /* 0 < m' < GS_SE2_MP_MIN: motion_setup's fe_init_m returns GS_ERR_RANGE */
     st = motion_setup(&t, reg, mp, reg == GS_SE2_CIRCULATING ? M / twoH : twoH / M);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     t.T = T;
     t.H = H; t.M = M; t.c = c;
     t.ready = 1;
@@ -311,9 +311,9 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
     m = (sol->regime == GS_SE2_CIRCULATING) ? sol->M / (GS_R(2.0) * sol->H) : (GS_R(2.0) * sol->H) / sol->M;
     if (!(gs_fabs(m - (GS_R(1.0) - sol->mp)) <= GS_R(1.0e-4)) || m > GS_R(1.0)) { m = GS_R(1.0) - sol->mp; }
     st = fe_init_m(&f, sol->mp, m);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     st = fe_eval(&f, sol->nhalf, sol->r, &F, &D);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     t.rate = F;
     t.scale = sol->scale;
     if (sol->regime == GS_SE2_CIRCULATING) {
@@ -323,7 +323,7 @@ gs_status_t gs_se2_motion_from_sol(gs_se2_motion_t *mo, const gs_se2_sol_t *sol,
     }
     t.wsc = gs_sqrt(GS_R(2.0) * sol->H / sol->c);
     st = motion_setup(&t, sol->regime, sol->mp, m);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     t.end_exact = 1;
     t.end_n = sol->nhalf;
     t.end_r = sol->r;
@@ -370,12 +370,12 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.vsc = gs_sqrt(M);
         t.wsc = t.rate;
         st = motion_setup(&t, reg, mp, M / twoH);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         st = fe_init_m(&f, mp, M / twoH);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         split_pi(t.dir * psi0, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         t.u0 = F;
     } else {
         reg = GS_SE2_OSCILLATING;
@@ -385,7 +385,7 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         t.scale = gs_sqrt(c);
         t.wsc = gs_sqrt(twoH / c);
         st = motion_setup(&t, reg, mp, twoH / M);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         /* centre psic = 0 or pi: the equilibrium of c psi'' = -(M/2) sin 2psi nearest psi0 */
         if (cp >= GS_R(0.0)) { d0 = psi0; t.vsc = gs_sqrt(twoH); }
         else { d0 = psi0 >= GS_R(0.0) ? psi0 - GS_PI : psi0 + GS_PI; t.vsc = -gs_sqrt(twoH); }
@@ -397,16 +397,16 @@ gs_status_t gs_se2_motion_init_costate(gs_se2_motion_t *mo, const gs_real_t l0[3
         cphi = l3 / gs_sqrt(twoH * c);
         phi = gs_atan2(sphi, cphi);
         st = fe_init_m(&f, mp, twoH / M);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         split_pi(phi, &n, &a);
         st = fe_eval(&f, n, a, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         t.u0 = F;
     }
     st = motion_am(&t, t.u0, &j, &a, scd);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     st = motion_point(&t, j, a, scd, P, &psi);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     t.P0[0] = P[0];
     t.P0[1] = P[1];
     t.psi_base = psi;   /* am(u0), or asin(sqrt(mu) sn w0) about the oscillation centre */
@@ -440,7 +440,7 @@ gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_
         if (st != GS_OK) { return st; }
     }
     st = motion_point(mo, j, a, scd, P, &psi);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
     if (mo->regime == GS_SE2_CIRCULATING) {
         dx = mo->dir * (P[0] - mo->P0[0]);
         dy = P[1] - mo->P0[1];
@@ -465,8 +465,9 @@ gs_status_t gs_se2_motion_eval(const gs_se2_motion_t *mo, gs_real_t tau, gs_se2_
         o.theta = mo->fy * th;
         o.v = mo->fx * v / mo->T;
         o.omega = mo->fy * w / mo->T;
-        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y) || !gs_isfinite(o.theta) || !gs_isfinite(o.v)
-            || !gs_isfinite(o.omega)) { return GS_ERR_NONFINITE; }
+        /* X: the scale sqrt(c 2H / M) overflows for a tiny M; v, omega: / T for a tiny T */
+        if (!gs_isfinite(o.X) || !gs_isfinite(o.v) || !gs_isfinite(o.omega)) { return GS_ERR_NONFINITE; }
+        if (!gs_isfinite(o.Y) || !gs_isfinite(o.theta)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-13 */
         *out = o;
     }
     return GS_OK;
@@ -490,9 +491,9 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         n = n0 + 2 * b;   /* n = 0 only for 0 < thw < pi/2, where r = thw > 0: always present */
         mp = gs_exp(-z);
         st = fe_init_m(f, mp, em1(z));
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         st = fe_eval(f, n, r, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         gs_sincos(r, &sr, &cr);
         dn = gs_sqrt(cr * cr + mp * sr * sr);
         if (!(D > GS_R(0.0))) { return GS_ERR_RANGE; }
@@ -520,7 +521,7 @@ static gs_status_t branch_eval(const gs_se2_search_t *s, int32_t b, gs_real_t z,
         }
         if (n == 0 && !(r > GS_R(0.0))) { return GS_ERR_CONFIG; }   /* branch absent */
         st = fe_eval(f, n, r, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         gs_sincos(r, &sr, &cr);
         /* 1 - cos(n pi + r) */
         omc = ((n & 1) == 0) ? sr * sr / (GS_R(1.0) + cr) : GS_R(1.0) + cr;
@@ -696,9 +697,9 @@ static gs_status_t dd_carlson(dd_t x_in, dd_t y_in, int32_t rd, dd_t *out)
     X = dd_sub(a0, x).h;
     Y = dd_sub(a0, y).h;
     a = a0;
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
+    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) { /* GCOVR_EXCL_BR_LINE COV-14 */
         if (f * q < gs_fabs(a.h)) { break; }
-        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
+        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; } /* GCOVR_EXCL_BR_LINE COV-14 */
         sx = dd_sqrt(x); sy = dd_sqrt(y); sz = dd_sqrt(z);
         lam = dd_add(dd_add(dd_mul(sx, sy), dd_mul(sx, sz)), dd_mul(sy, sz));
         if (rd != 0) { sum = dd_add(sum, dd_div(dd_f(f), dd_mul(sz, dd_add(z, lam)))); }
@@ -728,7 +729,7 @@ static gs_status_t dd_carlson(dd_t x_in, dd_t y_in, int32_t rd, dd_t *out)
         r = dd_div(dd_mulf(dd_add(dd_f(1.0f), dd_f(ser)), f), dd_mul(a, dd_sqrt(a)));
         r = dd_add(r, dd_mulf(sum, 3.0f));
     }
-    if (!gs_isfinite(r.h) || !gs_isfinite(r.l)) { return GS_ERR_NONFINITE; }
+    if (!gs_isfinite(r.h) || !gs_isfinite(r.l)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-14 */
     *out = r;
     return GS_OK;
 }
@@ -769,13 +770,13 @@ static gs_status_t dd_fd(int32_t n, dd_t mp, dd_t m, dd_t sr, dd_t cr, dd_t *D, 
     dd_t c2 = dd_mul(cr, cr), y = dd_add(c2, dd_mul(mp, dd_mul(sr, sr))), d0, rd, k, rf;
     const int32_t n2 = 2 * n;
     gs_status_t st = dd_carlson(dd_f(0.0f), mp, 1, &d0);
-    if (st == GS_OK) { st = dd_carlson(c2, y, 1, &rd); }
-    if (st != GS_OK) { return st; }
+    if (st == GS_OK) { st = dd_carlson(c2, y, 1, &rd); } /* GCOVR_EXCL_BR_LINE COV-14 */
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-14 */
     *D = dd_div(dd_mul(m, dd_add(dd_mulf(d0, (gs_real_t)n2), dd_mul(dd_mul(sr, dd_mul(sr, sr)), rd))), dd_f(3.0f));
     if (F != 0) {
         st = dd_carlson(dd_f(0.0f), mp, 0, &k);
-        if (st == GS_OK) { st = dd_carlson(c2, y, 0, &rf); }
-        if (st != GS_OK) { return st; }
+        if (st == GS_OK) { st = dd_carlson(c2, y, 0, &rf); } /* GCOVR_EXCL_BR_LINE COV-14 */
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-14 */
         *F = dd_add(dd_mulf(k, (gs_real_t)n2), dd_mul(sr, rf));
     }
     return GS_OK;
@@ -789,7 +790,7 @@ static gs_status_t dd_res(const dd_branch_t *b, dd_t v, gs_real_t *g)
     gs_status_t st;
     dd_params(b, v, &mp, &m, &sr, &cr, &omc);
     st = dd_fd(b->n, mp, m, sr, cr, &D, 0);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-14 */
     if (b->osc == 0) {
         dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
         xe = dd_div(dd_mul(m, dd_mul(sr, sr)), dd_add(dd_f(1.0f), dn));
@@ -798,7 +799,7 @@ static gs_status_t dd_res(const dd_branch_t *b, dd_t v, gs_real_t *g)
     }
     r = dd_sub(dd_mul(b->Y, xe), dd_mul(b->X, D));
     *g = r.h / dd_mul(b->Y, xe).h;
-    return gs_isfinite(*g) ? GS_OK : GS_ERR_NONFINITE;
+    return gs_isfinite(*g) ? GS_OK : GS_ERR_NONFINITE; /* GCOVR_EXCL_BR_LINE COV-14 */
 }
 
 /* Polish the float solution o of branch b (root z) in place; o untouched on any failure. */
@@ -832,11 +833,11 @@ static void dd_polish(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_s
         br.var_q = (p0 > 0.5f) ? 1 : 0;
         v = br.var_q ? dd_f(em1(z)) : dd_f(p0);
     }
-    if (!(v.h > 0.0f)) { return; }
+    if (!(v.h > 0.0f)) { return; } /* GCOVR_EXCL_BR_LINE COV-14 */
     /* chord Newton: slope from a relative step 1e-3 at the float root, then fixed */
-    if (dd_res(&br, v, &g0) != GS_OK) { return; }
+    if (dd_res(&br, v, &g0) != GS_OK) { return; } /* GCOVR_EXCL_BR_LINE COV-14 */
     v2 = dd_mulf(v, 1.001f);
-    if (!(v2.h < 1.0f) || dd_res(&br, v2, &g1) != GS_OK) { return; }
+    if (!(v2.h < 1.0f) || dd_res(&br, v2, &g1) != GS_OK) { return; } /* GCOVR_EXCL_BR_LINE COV-14 */
     slope = (g1 - g0) / (v2.h - v.h);
     if (!(gs_fabs(slope) > 0.0f) || !gs_isfinite(slope)) { return; }
     g = g0;
@@ -844,11 +845,11 @@ static void dd_polish(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_se2_s
         dv = -g / slope;
         if (!(gs_fabs(dv) <= 1.0e-3f * v.h)) { return; }   /* not the float root's neighbourhood */
         v = dd_add(v, dd_f(dv));
-        if (dd_res(&br, v, &g) != GS_OK) { return; }
+        if (dd_res(&br, v, &g) != GS_OK) { return; } /* GCOVR_EXCL_BR_LINE COV-14 */
     }
     if (!(gs_fabs(g) <= gs_fabs(g0)) && !(gs_fabs(g) <= 1.0e-9f)) { return; }
     dd_params(&br, v, &mp, &m, &sr, &cr, &omc);
-    if (dd_fd(br.n, mp, m, sr, cr, &D, &F) != GS_OK) { return; }
+    if (dd_fd(br.n, mp, m, sr, cr, &D, &F) != GS_OK) { return; } /* GCOVR_EXCL_BR_LINE COV-14 */
     if (br.osc == 0) {
         dn = dd_sqrt(dd_add(dd_mul(cr, cr), dd_mul(mp, dd_mul(sr, sr))));
         sc = dd_div(dd_mul(br.X, dd_add(dd_f(1.0f), dn)), dd_mul(m, dd_mul(sr, sr)));
@@ -879,8 +880,8 @@ static int search_make_sol(const gs_se2_search_t *s, int32_t b, gs_real_t z, gs_
     fe_ctx_t f;
     gs_real_t ratio, r, mp, sr, cr, F, D, dn, sc, omc;
     int32_t n;
-    if (branch_eval(s, b, z, &ratio, &n, &r, &mp, &f) != GS_OK) { return 1; }
-    if (fe_eval(&f, n, r, &F, &D) != GS_OK) { return 1; }
+    if (branch_eval(s, b, z, &ratio, &n, &r, &mp, &f) != GS_OK) { return 1; } /* GCOVR_EXCL_BR_LINE COV-11 */
+    if (fe_eval(&f, n, r, &F, &D) != GS_OK) { return 1; } /* GCOVR_EXCL_BR_LINE COV-11 */
     gs_sincos(r, &sr, &cr);
     memset(o, 0, sizeof *o);
     o->mp = mp; o->nhalf = n; o->r = r; o->sv = s->sv; o->sr = s->sr;
@@ -1223,7 +1224,7 @@ static gs_real_t halton(uint32_t i_in, uint32_t b)
     gs_real_t f = GS_R(1.0), r = GS_R(0.0);
     uint32_t i = i_in; /* working copy (MISRA 17.8) */
     int32_t k;
-    for (k = 0; k < 32 && i > 0u; ++k) {
+    for (k = 0; k < 32 && i > 0u; ++k) { /* GCOVR_EXCL_BR_LINE COV-16 */
         const uint32_t digit = i % b;
         f = f / (gs_real_t)b;
         r = r + f * (gs_real_t)digit;
@@ -1621,25 +1622,26 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         c0 = l3 / (GS_R(2.0) * k * w0);
         a0 = gs_atan2(s0, c0);
         st = fe_init(&f, GS_R(1.0) - k2);   /* GS_ERR_RANGE for 1 - k2 < GS_SE2_MP_MIN */
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         split_pi(a0, &n0, &a);
         st = fe_eval(&f, n0, a, &F0, &D0);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         u0 = F0;
         u = w0 * t + u0;
         st = gs_ell_jacobi_init(&jc, f.mp);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
         st = gs_ell_jacobi(&jc, u, scd);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
         sn = scd[0]; cn = scd[1];
         /* am(u) for E(am u) */
+        /* |q| <= GS_ELL_JACOBI_J_MAX: gs_ell_jacobi refused u otherwise (the same u / 2K: jc.K
+         * and f.K are both gs_ell_jacobi_init's K of f.mp) */
         q = u / (GS_R(2.0) * f.K);
-        if (!(gs_fabs(q) <= (gs_real_t)GS_ELL_JACOBI_J_MAX)) { return GS_ERR_RANGE; }
         j = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
         n = j;
         a = gs_atan2((j & 1) != 0 ? -sn : sn, (j & 1) != 0 ? -cn : cn);
         st = fe_eval(&f, n, a, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         E = F - D; E0 = F0 - D0;
         A = (GS_R(2.0) * E - u - (GS_R(2.0) * E0 - u0)) / w0;
         gs_sincos(a0, &sn0, &cn0);   /* am(u0) = a0: cn(u0) = cos a0 */
@@ -1649,26 +1651,26 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
     } else {
         /* rotation: phi/2 = am(v | 1/k2) */
         k = gs_sqrt(k2);
-        q = GS_R(1.0) / k2;
         sg = l3 >= GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
         st = fe_init(&f, (k2 - GS_R(1.0)) / k2);   /* GS_ERR_RANGE on the separatrix k2 = 1 */
         if (st != GS_OK) { return st; }
         split_pi(sg * GS_R(0.5) * phi0, &n0, &a0);
         st = fe_eval(&f, n0, a0, &F0, &D0);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         u0 = F0;
         u = k * w0 * t + u0;
         st = gs_ell_jacobi_init(&jc, f.mp);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
         st = gs_ell_jacobi(&jc, u, scd);
         if (st != GS_OK) { return st; }
+        /* |q| <= GS_ELL_JACOBI_J_MAX: gs_ell_jacobi refused u otherwise (the same u / 2K: jc.K
+         * and f.K are both gs_ell_jacobi_init's K of f.mp) */
         q = u / (GS_R(2.0) * f.K);
-        if (!(gs_fabs(q) <= (gs_real_t)GS_ELL_JACOBI_J_MAX)) { return GS_ERR_RANGE; }
         j = (int32_t)(q + (q >= GS_R(0.0) ? GS_R(0.5) : GS_R(-0.5)));
         n = j;
         a = gs_atan2((j & 1) != 0 ? -scd[0] : scd[0], (j & 1) != 0 ? -scd[1] : scd[1]);
         st = fe_eval(&f, n, a, &F, &D);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         E = F - D; E0 = F0 - D0;
         A = ((GS_R(1.0) - GS_R(2.0) * k2) * (u - u0) + GS_R(2.0) * k2 * (E - E0)) / (k * w0);
         gs_sincos(a0, &sn0, &cn0);
@@ -1688,9 +1690,8 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         o.theta = phi - phi0;
         o.v = GS_R(1.0);
         o.omega = om;
-        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y) || !gs_isfinite(o.theta) || !gs_isfinite(o.omega)) {
-            return GS_ERR_NONFINITE;
-        }
+        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y)) { return GS_ERR_NONFINITE; }
+        if (!gs_isfinite(o.theta) || !gs_isfinite(o.omega)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-15 */
         *out = o;
     }
     return GS_OK;

@@ -351,3 +351,18 @@ def test_unit_speed_rotation_whose_position_overflows_in_float_is_refused(build)
     out = _state(b)
     assert b.status_name(int(b.lib.gs_se2_unit_eval(l, 1.0, out))) == "GS_ERR_NONFINITE"
     assert _untouched(out)
+
+
+@ALL
+def test_motion_scale_overflowing_at_a_tiny_M_is_refused(build):
+    """M = 1e-40 (float) / 1e-320 (double) with c = H = 1e6: the scale sqrt(c 2H / M)
+    overflows (the path itself is of size sqrt(c M / 2H), tiny): GS_ERR_NONFINITE at every
+    tau, the state untouched."""
+    b = BUILDS[build]
+    M = 1e-320 if build == "double" else 1e-40
+    mo = b.ffi.new("gs_se2_motion_t *")
+    assert b.lib.gs_se2_motion_init(mo, 1e6, M, 1e6, 1.0) == b.lib.GS_OK
+    for tau in (0.0, 0.5, 1.0):
+        out = _state(b)
+        assert b.status_name(int(b.lib.gs_se2_motion_eval(mo, tau, out))) == "GS_ERR_NONFINITE"
+        assert _untouched(out)
