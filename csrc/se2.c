@@ -171,8 +171,9 @@ static gs_status_t motion_am(const gs_se2_motion_t *mo, gs_real_t u, int32_t *j,
     } else {
         /* no period (K = 0) and |u| <= 40: r = u */
     }
-    st = gs_ell_jacobi_reduced(&mo->jc, r, scd);
-    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
+    st = gs_ell_jacobi_reduced(&mo->jc, r, scd);   /* float: for |u| ~ 1e6 the rounding of r may
+                                                  * pass 1.0625 K: GS_ERR_RANGE */
+    if (st != GS_OK) { return st; }
     *j = k;
     *a = gs_atan2(scd[0], scd[1]);   /* cn r >= 0 for |r| <= K */
     if ((k & 1) != 0) { scd[0] = -scd[0]; scd[1] = -scd[1]; }

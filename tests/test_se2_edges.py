@@ -366,3 +366,52 @@ def test_motion_scale_overflowing_at_a_tiny_M_is_refused(build):
         out = _state(b)
         assert b.status_name(int(b.lib.gs_se2_motion_eval(mo, tau, out))) == "GS_ERR_NONFINITE"
         assert _untouched(out)
+
+
+@ALL
+def test_fixed_weight_plan_past_singular_jacobians_reaches_the_target(build):
+    """c = 1e4 to a target 0.02 m away turned by 3 rad: some Newton iterates have a singular
+    endpoint Jacobian (their seed is dropped); a converged costate's closed-form extremal
+    (the reference) reaches the target."""
+    tgt, c = (0.01, 0.02, 3.0), 1e4
+    r = Se2(BUILDS[build]).plan(*tgt, c=c)
+    assert r["status"] == "GS_OK"
+    e = ref.extremal(np.array(r["seg"][0]["l0"]), c, [1.0])
+    tol = 1e-8 if build == "double" else 1e-5
+    assert abs(e["X"][0] - tgt[0]) < tol and abs(e["Y"][0] - tgt[1]) < tol
+    assert abs(math.remainder(e["theta"][0] - tgt[2], 2 * math.pi)) < 10 * tol
+
+
+@ALL
+def test_fixed_weight_far_target_at_a_tiny_weight(build):
+    """c = 1e-6 to (900, 300): the costates are ~1e3, the extremals' rate sqrt(M/c) ~ 1e6:
+    in double a seed converges (the reference's extremal reaches the target); in float32
+    the iterates' endpoints go beyond the period count or the reduced range (seeds dropped)
+    and no seed converges: GS_ERR_NO_FEASIBLE_PLAN."""
+    tgt, c = (900.0, 300.0, 1.0), 1e-6
+    r = Se2(BUILDS[build]).plan(*tgt, c=c)
+    if build != "double":
+        assert r["status"] == "GS_ERR_NO_FEASIBLE_PLAN"
+        return
+    assert r["status"] == "GS_OK"
+    e = ref.extremal(np.array(r["seg"][0]["l0"]), c, [1.0])
+    assert abs(e["X"][0] - tgt[0]) < 1e-6 and abs(e["Y"][0] - tgt[1]) < 1e-6
+    assert abs(math.remainder(e["theta"][0] - tgt[2], 2 * math.pi)) < 1e-6
+
+
+@pytest.mark.parametrize("build", ["float", "soft"])
+def test_costate_motion_reduced_argument_beyond_the_kernel_range_in_float(build):
+    """l0 = (1e6, 1e6, 0), c = 1e-6 at u ~ 2e6: float32 rounds u - 2K round(u / 2K) by up
+    to ulp(u) = 0.25, past the reduced range 1.0625 K of gs_ell_jacobi_reduced at some tau:
+    those samples are refused (GS_ERR_RANGE, output untouched), the others pass."""
+    b = BUILDS[build]
+    st, mo = _costate_status(b, (1e6, 1e6, 0.0), 1e-6)
+    assert st == "GS_OK"
+    seen = set()
+    for tau in np.linspace(1e-3, 2e-3, 200):
+        out = _state(b)
+        s = b.status_name(int(b.lib.gs_se2_motion_eval(mo, float(tau), out)))
+        seen.add(s)
+        assert s in ("GS_OK", "GS_ERR_RANGE")
+        assert _untouched(out) == (s != "GS_OK")
+    assert seen == {"GS_OK", "GS_ERR_RANGE"}
