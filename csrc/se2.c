@@ -969,9 +969,7 @@ static void search_step(gs_se2_search_t *s)
             z = (hi > GS_R(8.0) * lo) ? gs_sqrt(lo) * gs_sqrt(hi) : GS_R(0.5) * (lo + hi);   /* lo >= GS_SE2_Z_MIN */
         }
         s->rf_iter += 1;
-        if (search_g(s, s->rf_branch, z, &g) != GS_OK) {
-            s->rf_active = 0;
-        } else {
+        if (search_g(s, s->rf_branch, z, &g) != GS_OK) { s->rf_active = 0; } else {   /* inside a bracket of evaluated ends: not seen failing */
             if ((g < GS_R(0.0)) != (s->rf_gb < GS_R(0.0))) {   /* signs, not the product (which may underflow) */
                 s->rf_a = s->rf_b; s->rf_ga = s->rf_gb;
             } else {
