@@ -283,22 +283,26 @@ def test_planner_changed_after_begin_stops_with_a_status(build):
 
 
 # ---------------------------------------------------------------- underflow, exact roots, tiny T
-TINY_THETA = {"float": 1e-20, "soft": 1e-20, "double": 1e-110}
+TINY_THETA = {"float": (1e-20, 1e-13), "soft": (1e-20, 1e-13), "double": (1e-110, 1e-105)}
 
 
 @ALL
-def test_planner_tiny_heading_plans_as_heading_zero(build):
-    """theta = 1e-20 (float) / 1e-110 (double): the first branch's D ~ sin^3 theta underflows
-    to 0, so its ratio is refused (a gap in the scan), as is the reach ratio there
-    (GS_ERR_RANGE, outputs untouched); the plan is the heading-0 plan."""
+@pytest.mark.parametrize("which", [0, 1])
+def test_planner_tiny_heading_plans_as_heading_zero(build, which):
+    """theta = 1e-20 (float) / 1e-110 (double): the first branch's D = (m/3) sin^3 theta RD
+    underflows to 0 at every z, so its ratios are refused (gaps in the scan); theta = 1e-13 /
+    1e-105: only where m = 1 - e^-z is small (a gap, then cells that evaluate). The reach
+    ratio from z = GS_SE2_Z_MIN is refused (GS_ERR_RANGE, outputs untouched); the plan is
+    the heading-0 plan."""
     b = BUILDS[build]
     s = Se2(b)
-    r = s.plan(0.3, 2.0, TINY_THETA[build])
+    th = TINY_THETA[build][which]
+    r = s.plan(0.3, 2.0, th)
     assert r["status"] == "GS_OK"
     assert r["cost"] == pytest.approx(s.plan(0.3, 2.0, 0.0)["cost"], rel=1e-6 if build != "double" else 1e-12)
     z = b.ffi.new(f"{b.ctype}[8]", [SENTINEL] * 8)
     q = b.ffi.new(f"{b.ctype}[8]", [SENTINEL] * 8)
-    assert b.status_name(int(b.lib.gs_se2_reach_ratio(TINY_THETA[build], 0, 8, z, q))) == "GS_ERR_RANGE"
+    assert b.status_name(int(b.lib.gs_se2_reach_ratio(th, 0, 8, z, q))) == "GS_ERR_RANGE"
     assert all(z[i] == SENTINEL and q[i] == SENTINEL for i in range(8))
 
 
