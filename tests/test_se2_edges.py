@@ -419,3 +419,14 @@ def test_costate_motion_reduced_argument_beyond_the_kernel_range_in_float(build)
         assert s in ("GS_OK", "GS_ERR_RANGE")
         assert _untouched(out) == (s != "GS_OK")
     assert seen == {"GS_OK", "GS_ERR_RANGE"}
+
+
+def test_fixed_weight_stiff_turn_in_place_has_no_plan_as_in_the_reference():
+    """c = 1e6 (turning 1e6 times dearer than moving), a 3.1 rad turn 2 mm away: the C's
+    Newton iterates run out of the costate range (init refused, the seed dropped) and no seed
+    converges, GS_ERR_NO_FEASIBLE_PLAN on every build; the reference's multi-start least
+    squares finds no extremal either."""
+    tgt, c = (0.001, 0.002, 3.1), 1e6
+    for build in ("float", "soft", "double"):
+        assert Se2(BUILDS[build]).plan(*tgt, c=c)["status"] == "GS_ERR_NO_FEASIBLE_PLAN"
+    assert ref.plan_fixed(*tgt, c, n_starts=20, seed=1) == []
