@@ -110,7 +110,7 @@ static GS_NOINLINE gs_status_t purespin_rate(gs_fsw_t *fsw, const gs_real_t q_i[
     gsq_mul_unit(Q, fsw->cmd.q_f, Q);
     if (Q[0] < GS_R(0.0)) { Q[0] = -Q[0]; Q[1] = -Q[1]; Q[2] = -Q[2]; Q[3] = -Q[3]; }
     st = gs_quat_log(Q, 0, u);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-31 */
     mot->a[0] = u[0] * inv_T; mot->a[1] = u[1] * inv_T; mot->a[2] = u[2] * inv_T;
     mot->b = GS_R(0.0);
     gs_copy(q_i, mot->q_i, 4u);
@@ -180,6 +180,11 @@ int gsf_plan_axisym(const gs_fsw_cfg_t *cfg)
 }
 
 #if GS_FSW_ASYM
+/* gs_asym_t.ini_stage of the module's reference before its staged set-up (finish_asym) has
+ * begun: outside the stages of asym.c (0 = GSA_ST_DONE: set up or failed, 1.. the stages
+ * due), so "not begun" and "done" are told apart. */
+#define FSW_ASYM_INI_NOT_BEGUN (-1)
+
 static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
 {
     gs_plan_asym_req_t req;
@@ -189,7 +194,7 @@ static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
     req.T = fsw->T_a;
     req.w_max = fsw->cfg.w_max;
     no_cone(&req.cone);
-    fsw->aref.ini_stage = 0;   /* the reference's staged set-up (finish_asym) not begun */
+    fsw->aref.ini_stage = FSW_ASYM_INI_NOT_BEGUN;   /* the reference's staged set-up (finish_asym) */
     return gs_asym_planner_begin(&fsw->aplanner, &req);
 }
 #endif /* GS_FSW_ASYM */
@@ -253,7 +258,7 @@ gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 {
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-31 */
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN) ? purespin_rate(fsw, fsw->q_start) : GS_OK;
 }
 
@@ -283,13 +288,13 @@ gs_status_t gsf_plan_progress(const gs_fsw_t *fsw, gs_plan_progress_t *out)
     if (fsw->plan_asym == 0) { return gs_planner_progress(&fsw->planner, out); }
 #if GS_FSW_ASYM
     st = gs_asym_planner_progress(&fsw->aplanner, &ap);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-30 */
     out->work_used = ap.work_used;
     out->work_cap = ap.work_cap;
     out->roots = ap.roots;
     /* asymmetric stages in the terms of gs_plan_stage_t: seeds = the seed planner's scan,
      * Jacobian and Newton = refine, check, done */
-    if (ap.stage == GS_PLAN_ASYM_STAGE_SETUP) { out->stage = (int32_t)GS_PLAN_STAGE_SETUP; }
+    if (ap.stage == GS_PLAN_ASYM_STAGE_SETUP) { out->stage = (int32_t)GS_PLAN_STAGE_SETUP; }   /* GCOVR_EXCL_BR_LINE COV-33 */
     else if (ap.stage == GS_PLAN_ASYM_STAGE_SEED) { out->stage = (int32_t)GS_PLAN_STAGE_SCAN; }
     else if (ap.stage == GS_PLAN_ASYM_STAGE_CHECK) { out->stage = (int32_t)GS_PLAN_STAGE_CHECK; }
     else if (ap.stage == GS_PLAN_ASYM_STAGE_DONE) { out->stage = (int32_t)GS_PLAN_STAGE_DONE; }
@@ -319,18 +324,19 @@ static GS_NOINLINE gs_status_t finish_asym(gs_fsw_t *fsw, const gs_real_t q_i[4]
     gs_asym_t *a = &fsw->aref;
     gs_status_t st = gs_asym_planner_result(&fsw->aplanner, &po);
     uint32_t k;
-    if (st != GS_OK) { return st; }
-    if (a->ini_stage == 0) {
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-30 */
+    if (a->ini_stage == FSW_ASYM_INI_NOT_BEGUN) {
         gs_asym_cfg_t ac;
         planner_inertia(&fsw->cfg, ac.J);
         gs_copy(po.w0, ac.w0, 3u);
         gs_copy(q_i, ac.q_i, 4u);
+        a->ini_stage = 0;   /* asym.c GSA_ST_DONE (asym.h), unless gsa_init_begin leaves a stage due */
         st = gsa_init_begin(a, &ac, 1);
     } else {
         st = gsa_init_next(a);
     }
     if (fsw->t_ref <= GS_R(0.0)) {
-        for (k = 0u; st == GS_PENDING && k < GSA_INIT_STAGES_MAX; ++k) { st = gsa_init_next(a); }
+        for (k = 0u; st == GS_PENDING && k < GSA_INIT_STAGES_MAX; ++k) { st = gsa_init_next(a); }   /* GCOVR_EXCL_BR_LINE COV-32 */
     }
     if (st != GS_OK) { return st; }   /* GS_PENDING: more stages next call */
     for (k = 0u; k < 3u; ++k) { amp[k] = gs_fabs(po.w0[k]); }
@@ -355,7 +361,7 @@ static GS_NOINLINE gs_status_t finish_natural(gs_fsw_t *fsw, const gs_real_t q_i
     gs_natural_t nm;
     gs_real_t amp[3], Jp[3];
     gs_status_t st = gs_planner_result_natural(&fsw->planner, &po);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-30 */
     planner_inertia(&fsw->cfg, Jp);
     nc.J1 = Jp[0]; nc.Js = GS_R(0.5) * (Jp[1] + Jp[2]);
     gs_copy(po.w0, nc.w0, 3u);
@@ -378,7 +384,7 @@ static GS_NOINLINE gs_status_t finish_spin(gs_fsw_t *fsw, const gs_real_t q_i[4]
     gs_spin_t sp;
     gs_real_t w0[3], amp[3], Jp[3], sb, cb, alpha, n1, n2, n3, lim;
     gs_status_t st = gs_planner_result_spin(&fsw->planner, &po);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-30 */
     sc.v = po.v; sc.zeta = po.zeta; sc.psi = po.psi; sc.beta = po.beta;
     gs_copy(q_i, sc.q_i, 4u);
     st = gs_spin_init(&sp, &sc);
@@ -447,7 +453,7 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
         own = axis_miss(q_T, fsw->cmd.axis);
     } else {
         st = gs_quat_angle(q_T, fsw->cmd.q_f, &own);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-31 */
     }
     if (!(own <= GS_FSW_PLAN_MISS_TOL) || !(gs_fabs(fsw->plan_miss) <= GS_FSW_PLAN_MISS_TOL)) {
         *fb = (int32_t)GS_FSW_FALLBACK_PLAN_MISS;

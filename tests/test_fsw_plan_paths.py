@@ -213,3 +213,56 @@ def test_spin_reference_torque_bounds_each_trigger_the_limits_fallback(b, J):
             assert o.phase == TRACK and o.fallback == FB_NONE
         else:
             assert o.phase == QF_PHASE and o.fallback == FB_LIMITS
+
+
+def _arrival_of_flown_reference(f, b, J, q0, qf, T, R, tau, t0_ms):
+    """Fly the PLAN phase from t0_ms to TRACK; the flown reference (from its first TRACK
+    sample) against the double reference, and its arrival at qf within 1e-3 rad."""
+    k = 0
+    while True:
+        st, o = f.step(t0_ms + 100 * k, q0, (0.0, 0.0, 0.0))
+        assert st == 0
+        if o.phase != PLAN:
+            break
+        k += 1
+        assert k < 400
+    assert o.phase == TRACK and o.fallback == FB_NONE and o.plan_status == 0
+    t1 = 0.1 * k - R
+    ref = AsymMotion(J, np.array(list(o.w_d)), np.array(list(o.q_d)))
+    st, o = f.step(t0_ms + 100 * k + 10_000, q0, (0.0, 0.0, 0.0))
+    q, _ = ref.eval(10.0)
+    q, qd = q.reshape(4), np.array(list(o.q_d))
+    np.testing.assert_allclose(qd, q if float(q @ qd) >= 0 else -q, atol=1e-9 if b is DOUBLE else 5e-5)
+    q_end, _ = ref.eval(T - tau - R - t1)
+    return abs(float(q_end.reshape(4) @ np.array(qf)))
+
+
+@BINDINGS
+@pytest.mark.parametrize("when", ["during-set-up", "after-flight"])
+def test_asymmetric_reference_set_up_restarts_for_a_new_command(b, when):
+    """The asymmetric reference is set up a stage per step after the plan (fsw_plan.c
+    finish_asym); a new command either in the middle of that set-up or after the first
+    reference was set up (its stage then "done") starts the set-up anew from the new plan:
+    the second reference arrives at the second target, not at the first (the staged
+    set-up's "not begun" mark is distinct from both a stage due and "done")."""
+    J, T, R, tau = J_B, 120.0, 10.0, 20.0
+    qf2 = (math.cos(0.4), 0.0, 0.0, math.sin(0.4))
+    f = b.fsw(J=J, w_max=0.05, max_missed=100, plan_budget=_budget(b))
+    f.command("natural", QF, T, plan_reserve=R)
+    k = 0
+    while True:                                    # until the planner is done ...
+        st, o = f.step(100 * k, Q0, (0.0, 0.0, 0.0))
+        k += 1
+        assert st == 0 and o.phase == PLAN and k < 100
+        if o.plan_stage == 6:
+            break
+    st, o = f.step(100 * k, Q0, (0.0, 0.0, 0.0))   # ... and one stage of the set-up done
+    k += 1
+    assert st == 0 and o.phase == PLAN and b.status_name(o.plan_status) == "GS_PENDING"
+    if when == "after-flight":
+        while o.phase == PLAN:
+            st, o = f.step(100 * k, Q0, (0.0, 0.0, 0.0))
+            k += 1
+        assert o.phase == TRACK and o.fallback == FB_NONE
+    f.command("natural", qf2, T, plan_reserve=R)
+    assert _arrival_of_flown_reference(f, b, J, Q0, qf2, T, R, tau, 100 * k) > math.cos(0.5 * 1e-3)
