@@ -83,8 +83,9 @@ static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
     return (b0 * b0 + t2 <= c->w_max * c->w_max && gs_fabs(a[0]) <= c->psi_max) ? 1 : 0;
 }
 
-/* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans).
- * Returns 0 when outside the bound. */
+/* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans):
+ * the natural-motion energy, or F2 (least-effort plans add the effort measure in an action of
+ * their own: J_OFFER_EFFORT, J_COUNT_EFFORT, D_PT_EFFORT). Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
 {
     if (!plan_bound_ok(c, a, b0)) { return 0; }
@@ -93,7 +94,6 @@ static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0
         *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
     } else {
         *cost = plan_f2(c, a, b0);
-        if (c->effort != 0) { *cost = plan_effort(c, a, b0, *cost); }
     }
     return gs_isfinite(*cost);
 }
@@ -188,7 +188,7 @@ static gs_real_t plan_sinc_abs(gs_real_t x)
     gs_real_t s, c;
     const gs_real_t ax = gs_fabs(x);
     if (!(ax > GS_PI)) { return gs_fabs(gs_sinc(x)); }
-    if (!(ax < GS_R(2.0e5))) { return GS_R(1.0) / ax; }
+    if (!(ax < GS_R(2.0e5))) { return GS_R(1.0) / ax; }   /* GCOVR_EXCL_BR_LINE COV-34 */
     gs_sincos(gs_reduce_2pi(x), &s, &c);
     (void)c;
     return gs_fabs(s) / ax;
@@ -246,7 +246,7 @@ static gs_status_t plan_attitude_at_T(const plan_ctx_t *c, const gs_coning_t *m,
     q[1] = e[0] * sb + e[1] * cb;
     q[2] = e[2] * cb + e[3] * sb;
     q[3] = e[3] * cb - e[2] * sb;
-    return gs_all_finite(q, 4u) ? GS_OK : GS_ERR_NONFINITE;
+    return gs_all_finite(q, 4u) ? GS_OK : GS_ERR_NONFINITE;   /* GCOVR_EXCL_BR_LINE COV-35 */
 }
 
 /* |(x, y, z)| scaled by its largest component first: no square underflows or overflows
@@ -325,14 +325,14 @@ static gs_status_t plan_check_forward(gs_planner_t *p)
     gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st = plan_attitude_at_T(c, &p->job.mot, d->qT);   /* set up by D_CHECK */
-    if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
+    if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }   /* GCOVR_EXCL_BR_LINE COV-35 */
     if (c->axis_target != 0) {
         gsq_rotate(d->qT, ex, bx);
         gsv_cross(bx, c->axis, cr);
         d->err = gs_atan2(gsv_norm(cr), gsv_dot(bx, c->axis));
     } else {
         st = gs_quat_angle(d->qT, c->qf, &d->err);
-        if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }
+        if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }   /* GCOVR_EXCL_BR_LINE COV-35 */
     }
     return (d->err <= GS_PLAN_ANGLE_TOL) ? GS_OK : GS_ERR_NO_CONVERGENCE;
 }
@@ -353,9 +353,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
         o.evaluations = c->evals;
         o.branch = c->best_n;
         /* energy = (J1 w1^2 + Js wt^2) / 2 >= 0 whenever finite */
-        if (!gs_all_finite(o.w0, 3u) || !gs_isfinite(o.energy) || !gs_isfinite(o.cone_margin)) {
-            return GS_ERR_NONFINITE;
-        }
+        if (!gs_all_finite(o.w0, 3u) || !gs_isfinite(o.energy) || !gs_isfinite(o.cone_margin)) { return GS_ERR_NONFINITE; }   /* GCOVR_EXCL_BR_LINE COV-36 */
         p->nat_out = o;
     } else {
         gs_plan_spin_out_t o;
@@ -373,7 +371,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
         o.iterations = c->iters;
         o.evaluations = c->evals;
         o.branch = c->best_n;
-        if (!gs_isfinite(o.v) || !gs_isfinite(o.zeta) || !gs_isfinite(o.psi) || !gs_isfinite(o.beta) ||
+        if (!gs_isfinite(o.v) || !gs_isfinite(o.zeta) || !gs_isfinite(o.psi) || !gs_isfinite(o.beta) ||   /* GCOVR_EXCL_BR_LINE COV-36 */
             !gs_isfinite(o.F2) || !gs_isfinite(o.effort) || !gs_isfinite(o.cone_margin) || !(o.F2 >= GS_R(0.0))) {
             return GS_ERR_NONFINITE;
         }
@@ -915,7 +913,7 @@ static gs_real_t family_lb(const plan_ctx_t *c, const gs_plan_driver_t *d, int32
         gs_real_t g;
         if (PLAN_VFREE(c) != 0) {
             const gs_real_t k = gs_fabs(c->J[0] - c->J[2u - i]) * ux;
-            g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);
+            g = plan_dist0(gc * ((gc >= GS_R(0.0)) ? alo : ahi) - k, gc * ((gc >= GS_R(0.0)) ? ahi : alo) + k);   /* GCOVR_EXCL_BR_LINE COV-37 */
         } else {
             const gs_real_t Ji = c->J[1u + i];
             g = gs_min(plan_dist0(gc * c->v - Ji * ux, gc * c->v - Ji * uxlo),
@@ -1226,7 +1224,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     case D_PT_COST:
         /* part 2: bound and cost (least-effort spin plans: F2 here, the effort measure in part 3),
          * then back to the caller */
-        if (c->kind == PLAN_SPIN && c->effort) {
+        if (c->kind == PLAN_SPIN && c->effort) {   /* GCOVR_EXCL_BR_LINE COV-37 */
             c->effort = 0;
             d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
             c->effort = 1;

@@ -42,6 +42,7 @@ def _time_rate(i: int) -> list:
         ("T huge (grid too large)", set_field(i, "T", 1e30), "GS_ERR_RANGE"),
         ("w_max=0", set_field(i, "w_max", 0.0), "GS_ERR_RANGE"),
         ("w_max=-0.05", set_field(i, "w_max", -0.05), "GS_ERR_RANGE"),
+        ("w_max above GS_RATE_MAX", set_field(i, "w_max", 10.5), "GS_ERR_RANGE"),
     ]
 
 
@@ -86,11 +87,23 @@ def _spin_bad(i: int) -> list:
              "GS_ERR_NONFINITE"),
             ("v_free with an axis target",
              lambda b, a: (set_field(i, "v_free", 1)(b, a), set_field(i, "target", 1)(b, a)), "GS_ERR_CONFIG"),
+            # v free: T w_max so large that the spin-rate indices m pass PLAN_VFREE_M_MAX - 1
+            # (branch count still inside GS_PLAN_BRANCH_MAX)
+            ("v_free with too many spin-rate indices",
+             lambda b, a: (set_field(i, "v_free", 1)(b, a), set_field(i, "T", 6200.0)(b, a)), "GS_ERR_RANGE"),
             ("axis target with zero axis",
              lambda b, a: (set_field(i, "target", 1)(b, a), set_field_arr(i, "axis_R", [0, 0, 0])(b, a)),
              "GS_ERR_ZERO_NORM"),
         ] + [c for c in bad_unit_fields(i, "q_i") + bad_unit_fields(i, "q_f") if c[2] != "GS_OK"]
         + _time_rate(i) + _cone_cases(i))
+
+
+def _spin_plan_only(i: int) -> list:
+    """gs_plan_spin only (begin accepts them): a least-F2 plan reports the effort measure too,
+    and w_start, w_end are read only by it; a NaN or overflowing one makes that output
+    non-finite, so the plan is GS_ERR_NONFINITE (never a GS_OK with a non-finite output)."""
+    return [("F2 cost with NaN w_start", set_field(i, "w_start", float("nan"), 1), "GS_ERR_NONFINITE"),
+            ("F2 cost with w_end 1e300", set_field(i, "w_end", 1e300, 2), "GS_ERR_NONFINITE")]
 
 
 # -- the resumable planner ---------------------------------------------------------------------
@@ -142,7 +155,7 @@ def _kind(i: int, kind: str):
 # tests/test_plan_resumable.py checks that a failed begin leaves a planner resume refuses.
 SPECS = {
     "gs_plan_natural": Spec(_nat_req, (1,), _nat_bad(0)),
-    "gs_plan_spin": Spec(_spin_req, (1,), _spin_bad(0)),
+    "gs_plan_spin": Spec(_spin_req, (1,), _spin_bad(0) + _spin_plan_only(0)),
     "gs_planner_begin_natural": Spec(lambda b: [_planner(b)] + _nat_req(b)[:1], (), _nat_bad(1)),
     "gs_planner_begin_spin": Spec(lambda b: [_planner(b)] + _spin_req(b)[:1], (), _spin_bad(1)),
     "gs_planner_resume": Spec(

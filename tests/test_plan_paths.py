@@ -1,0 +1,53 @@
+"""Planner paths (csrc/plan.c) the coverage gate (issue 10) found untested, each asserting the
+status and the plan against independent values, on the float, soft (GS_SOFT_KERNELS) and
+double builds:
+
+- the rest plan (q_f = q_i): no root of h_n is counted, the plan is w0 = 0 and reports one
+  root (plan.h: roots_found >= 1 on GS_OK);
+- the forward model of roots on high logarithm branches (half-angle phases beyond
+  PLAN_PHASE_FAST = 200 rad take the reduced product form, plan_attitude_at_T): a spherical
+  body with rot_max ~ 500 rad polishes every branch's root, and still plans the short way.
+(Bad requests of these paths: tests/_bad_inputs_plan.py.)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pyharness.flight import DOUBLE, FLOAT, SOFT
+from pyharness.reference import quat as rq
+
+BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
+ALL = pytest.mark.parametrize("build", list(BUILDS))
+ID = (1.0, 0.0, 0.0, 0.0)
+TOL = {"float": 1e-3, "soft": 1e-3, "double": 1e-9}   # GS_PLAN_ANGLE_TOL
+
+
+@ALL
+def test_rest_plan_reports_one_root(build):
+    b = BUILDS[build]
+    q = (math.cos(0.3), 0.0, math.sin(0.3), 0.0)
+    r = b.plan_natural(0.0109, 0.05, q, q, 100.0, 0.05)
+    assert r["roots_found"] == 1 and r["branch"] == 0
+    assert np.all(r["w0"] == 0.0) and r["energy_J"] == 0.0 and r["angle_error_rad"] <= TOL[build]
+    np.testing.assert_allclose(abs(float(np.dot(r["q_T"], q))), 1.0, atol=1e-6)
+
+
+@ALL
+def test_spherical_body_polishes_high_branches_and_plans_the_short_way(build):
+    """J1 = Js: natural motion is a constant body rate, q(t) = q_i exp(t w0), one root per
+    branch n (|u| = theta + 2 pi n); with T w_max = 500 rad every branch up to |n| = 79 is
+    refined, the high ones through the reduced product form, and the least-energy plan is the
+    principal logarithm's, w0 = log(q_i* q_f) / T (independent double reference)."""
+    b = BUILDS[build]
+    qf = np.array([0.5, 0.5, 0.5, 0.5])
+    T = 100.0
+    r = b.plan_natural(1.0, 1.0, ID, qf, T, 5.0)
+    want = rq.log(qf) / T
+    np.testing.assert_allclose(r["w0"], want, rtol=1e-5 if build != "double" else 1e-10)
+    assert r["branch"] == 0 and r["angle_error_rad"] <= TOL[build]
+    assert r["roots_found"] >= 100                       # a root on (nearly) every branch
+    np.testing.assert_allclose(r["energy_J"], 0.5 * float(want @ want), rtol=1e-5)
