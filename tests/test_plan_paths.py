@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, SOFT
+from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
 from pyharness.reference import quat as rq
 
 BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
@@ -51,3 +51,49 @@ def test_spherical_body_polishes_high_branches_and_plans_the_short_way(build):
     assert r["branch"] == 0 and r["angle_error_rad"] <= TOL[build]
     assert r["roots_found"] >= 100                       # a root on (nearly) every branch
     np.testing.assert_allclose(r["energy_J"], 0.5 * float(want @ want), rtol=1e-5)
+
+
+def _body_x_at_T(r, T):
+    """Body x at T of the reported spin plan, from the independent double quaternion
+    algebra: q(T) = exp(T a) exp(T (v + psi) e_x), a = [-psi, zeta sin beta, zeta cos beta]."""
+    a = np.array([-r["psi"], r["zeta"] * math.sin(r["beta"]), r["zeta"] * math.cos(r["beta"])])
+    q = rq.mul(rq.exp(T * a), rq.exp(np.array([T * (r["v"] + r["psi"]), 0.0, 0.0])))
+    return rq.rotate(q, np.array([1.0, 0.0, 0.0]))
+
+
+# axis targets: nearly opposite body x (most branches' lower bound beyond the rate bound),
+# and three with w_max within 0.3 % of the least feasible one (the family's feasible chi
+# range is narrow, so its golden-section points fall outside the bound)
+FAMILY_CASES = [((-0.9, 0.43, 0.0), 0.02, 0.05), ((-1.0, 0.05, 0.0), 0.01, 0.05),
+                ((0.0, 1.0, 0.2), 0.02, 0.0255), ((0.3, -0.2, 0.9), 0.04, 0.042),
+                ((0.0, 0.0, 1.0), 0.01, 0.01866)]
+
+
+@ALL
+@pytest.mark.parametrize("case", FAMILY_CASES, ids=[f"axis{i}" for i in range(len(FAMILY_CASES))])
+@pytest.mark.parametrize("cost", ["F2", "effort"])
+def test_axis_target_plans_point_body_x_within_the_bound(build, case, cost):
+    b = BUILDS[build]
+    ax, v, w_max = case
+    T = 100.0
+    r = b.plan_spin((0.0109, 0.05, 0.05), v, ID, T, w_max, axis=ax, cost=cost)
+    axn = np.array(ax) / np.linalg.norm(ax)
+    x = _body_x_at_T(r, T)
+    miss = math.atan2(np.linalg.norm(np.cross(x, axn)), float(x @ axn))
+    assert r["angle_error_rad"] <= TOL[build] and miss <= max(TOL[build], 1e-7)
+    assert math.hypot(r["v"], r["zeta"]) <= w_max * (1 + 1e-6) and r["v"] == pytest.approx(v, rel=1e-6)
+
+
+@ALL
+def test_least_effort_plan_with_an_overflowing_start_rate_has_no_feasible_member(build):
+    """A start rate so large (finite) that |J (w(0) - w_start)| overflows: no candidate has a
+    finite effort, so no plan (a status, never a GS_OK with a non-finite effort); the same
+    request with w_start = 0 plans."""
+    b = BUILDS[build]
+    big = 1e200 if build == "double" else 1e30
+    for kw in (dict(axis=(-0.9, 0.43, 0.0)), dict(q_f=(0.5, 0.5, 0.5, 0.5))):
+        with pytest.raises(GeoslewError) as e:
+            b.plan_spin((0.0109, 0.05, 0.05), 0.02, ID, 100.0, 0.05, cost="effort", w_start=(big, 0.0, 0.0), **kw)
+        assert e.value.name in ("GS_ERR_RATE_LIMIT", "GS_ERR_NO_FEASIBLE_PLAN")
+        r = b.plan_spin((0.0109, 0.05, 0.05), 0.02, ID, 100.0, 0.05, cost="effort", **kw)
+        assert math.isfinite(r["effort_Nms"]) and r["angle_error_rad"] <= TOL[build]
