@@ -6,7 +6,13 @@ double builds:
   root (plan.h: roots_found >= 1 on GS_OK);
 - the forward model of roots on high logarithm branches (half-angle phases beyond
   PLAN_PHASE_FAST = 200 rad take the reduced product form, plan_attitude_at_T): a spherical
-  body with rot_max ~ 500 rad polishes every branch's root, and still plans the short way.
+  body with rot_max ~ 500 rad polishes every branch's root, and still plans the short way;
+- axis targets near the rate bound and nearly opposite body x (family lower bounds beyond
+  the bound, golden-section points outside it), checked by independent quaternion algebra;
+- least-effort plans whose effort overflows have no feasible member;
+- a planner changed by its caller (gs_planner_t is caller memory, no input gives undefined
+  behaviour): an unknown job step is dropped, and a refining pass that admits no root is
+  followed by the pass that refines every root, with the same plan.
 (Bad requests of these paths: tests/_bad_inputs_plan.py.)
 """
 
@@ -97,3 +103,86 @@ def test_least_effort_plan_with_an_overflowing_start_rate_has_no_feasible_member
         assert e.value.name in ("GS_ERR_RATE_LIMIT", "GS_ERR_NO_FEASIBLE_PLAN")
         r = b.plan_spin((0.0109, 0.05, 0.05), 0.02, ID, 100.0, 0.05, cost="effort", **kw)
         assert math.isfinite(r["effort_Nms"]) and r["angle_error_rad"] <= TOL[build]
+
+
+# -- a planner changed by its caller (gs_planner_t is caller memory; plan.h: fields private) --
+def _layout(b):
+    """Byte offsets of the driver and job inside gs_planner_t, from the sizes and alignments
+    the compiler reports (plan.h: magic, status, stage, work_used, work_cap, pb, drv, job,
+    nat_out, spin_out), checked against the size of the whole struct."""
+    f = b.ffi
+
+    def up(n, t):
+        a = f.alignof(t)
+        return (n + a - 1) // a * a
+
+    off = {"pb": up(20, "gs_plan_problem_t")}
+    off["drv"] = up(off["pb"] + f.sizeof("gs_plan_problem_t"), "gs_plan_driver_t")
+    off["job"] = up(off["drv"] + f.sizeof("gs_plan_driver_t"), "gs_plan_job_t")
+    n = up(off["job"] + f.sizeof("gs_plan_job_t"), "gs_plan_natural_out_t") + f.sizeof("gs_plan_natural_out_t")
+    n = up(n, "gs_plan_spin_out_t") + f.sizeof("gs_plan_spin_out_t")
+    assert up(n, "gs_planner_t") == f.sizeof("gs_planner_t"), "gs_planner_t layout changed (plan.h)"
+    return off
+
+
+def _i32(b, p, off, value=None):
+    buf = b.ffi.buffer(p.ptr)
+    if value is not None:
+        buf[off:off + 4] = np.array([value], dtype=np.int32).tobytes()
+    return int(np.frombuffer(bytes(buf[off:off + 4]), dtype=np.int32)[0])
+
+
+def _real(b, p, off, value=None):
+    n = np.dtype(b.dtype).itemsize
+    buf = b.ffi.buffer(p.ptr)
+    if value is not None:
+        buf[off:off + n] = np.array([value], dtype=b.dtype).tobytes()
+    return float(np.frombuffer(bytes(buf[off:off + n]), dtype=b.dtype)[0])
+
+
+NAT = (0.0109, 0.05, ID, (0.5, 0.5, 0.5, 0.5), 100.0, 0.05)
+
+
+@ALL
+def test_planner_with_an_unknown_job_step_drops_it_and_plans_the_same(build):
+    """A job step the pipeline never sets (here 99 in the idle job of a begun plan) is
+    dropped in one action (1 unit): the plan finishes with the same result."""
+    b = BUILDS[build]
+    want = b.plan_natural(*NAT)
+    ref = b.planner_natural(*NAT)
+    ref.run(1 << 20)
+    p = b.planner_natural(*NAT)
+    job = _layout(b)["job"]
+    assert _i32(b, p, job) == 0                       # J_IDLE after begin
+    _i32(b, p, job, 99)
+    assert p.resume(1) == "GS_PENDING" and _i32(b, p, job) == 0 and p.progress()["work_used"] == 1
+    p.run(1 << 20)
+    r = p.result()
+    np.testing.assert_array_equal(r["w0"], want["w0"])
+    assert p.progress()["work_used"] == ref.progress()["work_used"] + 1
+
+
+@ALL
+def test_scan_whose_estimate_misleads_refines_everything(build):
+    """If the cost threshold of the refining pass admits no root (the root estimates misled),
+    the scan runs again refining every root (pass 2, plan.c D_AXIAL) and plans the same
+    least-energy root; emulated by lowering the threshold the counting pass set."""
+    b = BUILDS[build]
+    want = b.plan_natural(*NAT)
+    p = b.planner_natural(*NAT)
+    drv = _layout(b)["drv"]
+    n = np.dtype(b.dtype).itemsize
+    thr = drv + ((12 + n - 1) // n) * n                # step, ret, pass (int32), threshold
+    for _ in range(1 << 20):
+        assert p.resume(1) == "GS_PENDING"
+        if p.progress()["stage"] == 3:                 # GS_PLAN_STAGE_REFINE: pass 0 done
+            break
+    assert _i32(b, p, drv + 8) == 1                    # pass 1 ...
+    t = _real(b, p, thr)
+    assert 0.0 < t < 1e30 and math.isfinite(t)         # ... with its threshold 1.1 est_min
+    _real(b, p, thr, -1.0)                             # no estimate is below it
+    p.run(1 << 20)
+    r = p.result()
+    assert _i32(b, p, drv + 8) == 2                    # the pass that refines everything ran
+    np.testing.assert_allclose(r["w0"], want["w0"], rtol=1e-6, atol=1e-12)
+    assert r["energy_J"] == pytest.approx(want["energy_J"], rel=1e-6)
