@@ -23,6 +23,9 @@
 #define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
+/* Quaternion feedback to a spin: |(p0, p1)| below which body x is taken as opposite its
+ * target and the set-point's twist as the identity (qf_spin_ref). */
+#define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
 
@@ -182,7 +185,8 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
         c.axis[0] = cmd->axis[0] * n; c.axis[1] = cmd->axis[1] * n; c.axis[2] = cmd->axis[2] * n;
     }
     if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET &&
+        cmd->controller != (int32_t)GS_FSW_CTRL_QF) {
         return GS_ERR_CONFIG;
     }
     if (cmd->controller == (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->end != (int32_t)GS_FSW_END_SPIN) {
@@ -210,6 +214,35 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     fsw->cmd = c;
     fsw->cmd_pending = 1;
     return GS_OK;
+}
+
+/* Quaternion feedback to the target's spin state (GS_FSW_CTRL_QF with GS_FSW_END_SPIN,
+ * docs/derivations.md §18): a regulator, no path and no clock. */
+static int qf_spin(const gs_fsw_t *fsw)
+{
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF && fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? 1 : 0;
+}
+
+/* Set-point of the quaternion feedback to a spin (docs/derivations.md §18): the member of
+ * the target's spin orbit {q_goal (x) exp(phi/2 e_x)} nearest the measured attitude q,
+ * q_d = q_goal (x) t with t the twist of p = q_goal* (x) q about body x, t = (p0, p1, 0, 0) / n,
+ * n = |(p0, p1)|, and w_d = [v, 0, 0]. The error q_d* (x) q = t* (x) p then has no body-x
+ * part: the phase about the spin axis is free (as the sail family's spin repointing), only
+ * the direction of body x and the rate are regulated. n below GS_QF_SPIN_N_MIN is body x
+ * opposite its target (every phase equally near): the twist is then the identity. q and
+ * q_goal are unit (sensors_ok, gs_fsw_command), so n <= 1 and q_d is unit and finite. */
+static void qf_spin_ref(const gs_fsw_t *fsw, const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
+{
+    gs_real_t gc[4], p[4], t[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)}, n;
+    gsq_conj(fsw->q_goal, gc);
+    gsq_mul_unit(gc, q, p);
+    n = gs_sqrt(p[0] * p[0] + p[1] * p[1]);
+    if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
+        const gs_real_t inv = GS_R(1.0) / n;
+        t[0] = p[0] * inv; t[1] = p[1] * inv;
+    }
+    gsq_mul_unit(fsw->q_goal, t, q_d);
+    w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
 /* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
@@ -463,6 +496,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }
     }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qf_spin(fsw) != 0 && !gs_lt(t_late, fsw->t_switch)) {
+        set_phase(fsw, (int32_t)GS_FSW_PHASE_SPIN);   /* the same set-point, held with the spin end's gains (§18) */
+    }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && !gs_lt(t_late, fsw->t_switch)) {
         set_phase(fsw, (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
                                                                   : (int32_t)GS_FSW_PHASE_HOLD);
@@ -493,7 +529,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
         }
     }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
+    if ((fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) && qf_spin(fsw) != 0) {
+        qf_spin_ref(fsw, q_rel, q_d, w_d);   /* the spin state, phase free (§18) */
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
@@ -512,7 +550,8 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
     if (cfg->orbital_frame != 0 &&
-        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
+        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD ||
+         qf_spin(fsw) != 0)) {
         gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
         st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
     } else {

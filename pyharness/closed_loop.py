@@ -92,6 +92,7 @@ class Scenario:
     end: str | None = None             # "rest" or "spin"
     axis_target: bool = False          # command only the direction of body x (the sail family)
     wheel_momentum: str = "limited"    # "unlimited": the plant does not bound the wheel momentum
+    execution: str = "tau"             # natural controller: "tau" (the thesis's) or "optimal" (§15)
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -339,7 +340,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         ideal_actuators: bool = False, orbital_frame: bool = False, axis_target: bool = False,
         plan_reserve_s: float | None = None,
         design: DesignParams | None = None, dispersion: Dispersion | None = None,
-        wheel_momentum: str | None = None, execution: str = "tau") -> Result:
+        wheel_momentum: str | None = None, execution: str | None = None) -> Result:
     """Plan and fly `sc` with `controller` ("qf", "natural", "spin", "purespin", the
     constant-rate benchmark of Section 5.5.1, "spintarget", the target's pure spin about
     body x from t = 0, which needs end="spin"; docs/derivations.md §12, or "eigen", the
@@ -364,9 +365,20 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `axis_target` (spin controller): command only the direction of body x at qf, R(qf) e_x,
     spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
     against the attitude the flight module holds (its plan's arrival).
-    `execution` (natural controller): "tau" (default, the thesis's T - tau arrival and hold) or
-    "optimal" (GS_FSW_EXEC_OPTIMAL: feed-forward burns around the natural motion for the
-    full T, docs/derivations.md §15).
+    How the scenario is flown lives on the `Scenario` (`gains`, `design`, `end`,
+    `axis_target`, `wheel_momentum`, `execution`); the keyword arguments of the same names
+    are kept for existing callers and override the scenario's (new settings go on the
+    Scenario, not here).
+    `Scenario.execution` (natural controller): "tau" (default, the thesis's T - tau arrival
+    and hold) or "optimal" (GS_FSW_EXEC_OPTIMAL: feed-forward burns around the natural
+    motion for the full T, docs/derivations.md §15).
+    `Scenario.wheel_momentum`: "limited" (the plant bounds the wheel momentum at the
+    vehicle's h_max) or "unlimited" (torque and rate limits kept, momentum reported: the
+    thesis's accounting of Table 5.4).
+    "qf" with end="spin" is quaternion feedback to the target's spin state
+    (docs/derivations.md §18): the set-point is the member of the spin orbit
+    {qf (x) exp(phi/2 e_x)} nearest the measured attitude and w = spin_v e_x (phase free);
+    its final errors are taken against the nearest member of that orbit at T.
     `plan_reserve_s`: gs_fsw_cmd_t.plan_reserve. Default on a host binding: 0 with the budget
     SIL_PLAN_BUDGET (planned in the command step: the manoeuvre as commanded); on an emulated
     core (pil.PilBinding), its flight configuration: the default budget and
@@ -376,6 +388,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     """
     if controller not in ("qf", "natural", "spin", "purespin", "spintarget", "eigen"):
         raise ValueError(f"controller must be qf, natural, spin, purespin, spintarget or eigen, not {controller!r}")
+    execution = execution or sc.execution
     if execution not in ("tau", "optimal") or (execution == "optimal" and controller != "natural"):
         raise ValueError(f"execution must be tau, or optimal with the natural controller, not {execution!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
@@ -410,6 +423,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     nm = load_cases()["natural_motion"]
     tau = float(nm["stabilise_tau_s"]) if tau_s is None else float(tau_s)
     designed: dict[str, float] = {}
+    gains_hold = None   # quaternion feedback to a spin (§18): the designed hold gains of its last tau
     if isinstance(gains, str):
         if gains != "thesis-tuned":
             raise ValueError(f"gains must be (k_w, k_q), None or 'thesis-tuned', not {gains!r}")
@@ -424,13 +438,17 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
                        params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
                        params_for(vehicle.name, "natural"))
-        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v)
+        designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v if sc.spin_v is not None else
+                                      (spin_v if controller == "qf" and end == "spin" else None),
+                                      qf_end_spin=controller == "qf" and end == "spin")
         if tau_s is None and "tau" in designed:
             tau = designed["tau"]
         designed.pop("tau", None)
         gains_qf = (designed["k_w_qf"], designed["k_q_qf"])
         if gains is None:
             gains = gains_qf if controller == "qf" else (designed["k_w_track"], designed["k_q_track"])
+            if controller == "qf" and end == "spin":
+                gains_hold = (designed["k_w_track"], designed["k_q_track"])
         elif controller == "qf":
             gains_qf = tuple(gains)
             designed = {k: v for k, v in designed.items() if k in ("w_max",)}
@@ -448,7 +466,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     orbital_frame = orbital_frame or sc.orbit_frame
     cfg: dict[str, Any] = dict(
         J=tuple(J_true), J_plan=tuple(J_fsw), dt=dt_s, k_w_qf=gains_qf[0], k_q_qf=gains_qf[1],
-        k_w_track=gains[0], k_q_track=gains[1], u_max=u_max, du_max=du_max, h_max=h_max, tau=tau,
+        k_w_track=(gains_hold or gains)[0], k_q_track=(gains_hold or gains)[1], u_max=u_max, du_max=du_max, h_max=h_max, tau=tau,
         coast_off=coast_rad_s, coast_on=coast_rad_s,
     )
     cfg.update({k: v for k, v in designed.items() if k not in ("k_w_qf", "k_q_qf", "k_w_track", "k_q_track")})
@@ -510,7 +528,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     log = ctrl.table()
     if orbital_frame:  # report the attitude and rate relative to the orbit frame
         rec = _relative_to_orbit(rec)
-    if end == "spin":
+    if end == "spin" and controller == "qf":
+        # quaternion feedback to the spin state (§18): the nearest member of the target's spin
+        # orbit {qf (x) exp(phi/2 e_x)} to the attitude at T, spinning at v
+        target_q = spin_orbit_nearest(np.asarray(sc.qf), rec.q[-1])
+        target_w = np.array([spin_v, 0.0, 0.0])
+    elif end == "spin":
         # the final target is the pure spin about body x started at T - tau
         th = spin_v * tau
         target_q = quat_mul(np.asarray(sc.qf), np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
@@ -532,6 +555,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         res.plan_phase_s = float(np.sum(log["phase"] == 5)) * dt_s
         res.plan_stage = PLAN_STAGES.get(int(log["plan_stage"][-1]), str(int(log["plan_stage"][-1])))
     return res
+
+
+def spin_orbit_nearest(q_f: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The attitude with body x along R(q_f) e_x nearest q (docs/derivations.md §18):
+    q_f (x) t, t the twist of p = q_f* (x) q about body x, [p0, p1, 0, 0] / |(p0, p1)|
+    (q_f itself when body x is opposite its target, |(p0, p1)| <= 1e-12)."""
+    p = quat_mul(quat_conj(np.asarray(q_f, dtype=float)), np.asarray(q, dtype=float))
+    n = math.hypot(float(p[0]), float(p[1]))
+    t = np.array([p[0] / n, p[1] / n, 0.0, 0.0]) if n > 1e-12 else np.array([1.0, 0.0, 0.0, 0.0])
+    return quat_mul(np.asarray(q_f, dtype=float), t)
 
 
 def _relative_to_orbit(rec: SimulationRecord) -> SimulationRecord:
@@ -586,4 +619,5 @@ def _plan_status(log: dict[str, np.ndarray]) -> int:
 
 
 __all__ = ["Scenario", "Result", "scenario", "scenario_names", "custom", "run", "thesis_gains", "sail_gains",
+           "spin_orbit_nearest",
            "tuned_gains", "stored_gains", "Q_TOL", "W_TOL", "PHASES"]

@@ -78,6 +78,49 @@ class DesignParams:
     theta_hold_rad: float = 0.0  # spin end: the hold keeps the precession torque's offset below this angle
 
 
+def qf_spin_gains(vehicle, k_w: float, k_q: float, spin_v: float, t_qf_s: float,
+                  theta_lin_rad: float) -> tuple[float, float]:
+    """Quaternion-feedback gains (k_w, k_q) for a manoeuvre ending in a pure spin at spin_v
+    about body x (docs/derivations.md §18), from the rest-to-rest design (k_w, k_q).
+
+    The spin momentum H = J1 v makes the transverse loop gyroscopic. Small swing, body axes,
+    theta = theta2 + i theta3 the swing error, the set-point turning at v with the body,
+    sigma = (J1 - J_t) v / J_t: the PD law u = -J (k_w (w - v e_x) + k_q q_e) gives
+
+        s^2 + (k_w + i (v - sigma)) s + (v sigma + k_q / 2 + i v k_w) = 0,
+
+    whose slow (precession) root decays at about (J_t k_q / 2)(J_t k_w) / ((J_t k_w)^2 + H^2):
+    slower than the rest-to-rest loop once H exceeds J_t k_w, fastest for J_t k_w = H. The
+    rule: damping k_w >= H / J_t, and the stiffness k_q raised (never lowered) until the
+    slow root decays at alpha = ln(pi / theta_lin) / t_qf, i.e. a swing of up to pi is inside
+    the hold's linear range theta_lin by the end of the quaternion-feedback phase t_qf
+    (T - tau). The slow root's decay rises with k_q only towards k_w / 2, so the damping is
+    also at least 6 alpha (which keeps the k_q it needs near 12 alpha^2 instead of growing
+    without bound as alpha nears k_w / 2). Roots by numpy, k_q by bisection."""
+    J = np.sort(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float)))
+    J1 = float(np.asarray(vehicle.inertia_kgm2, dtype=float)[0, 0])
+    J_t = float(np.mean([x for x in J if abs(x - J1) > 1e-12 * J1] or [J1]))
+    H = J1 * spin_v
+    sigma = (J1 - J_t) * spin_v / J_t
+    alpha = math.log(math.pi / theta_lin_rad) / max(t_qf_s, 1e-3)
+    k_w = max(k_w, H / J_t, 6.0 * alpha)
+    alpha = min(alpha, 0.45 * k_w)
+
+    def decay(kq: float) -> float:
+        r = np.roots([1.0, k_w + 1j * (spin_v - sigma), spin_v * sigma + kq / 2.0 + 1j * spin_v * k_w])
+        return float(-np.max(r.real))
+
+    if decay(k_q) >= alpha:
+        return k_w, k_q
+    lo, hi = k_q, max(k_q, 1e-12)
+    while decay(hi) < alpha and hi < 1e6:
+        hi *= 2.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if decay(mid) < alpha else (lo, mid)
+    return k_w, hi
+
+
 def actuator_limits(vehicle) -> tuple[float, float, float]:
     w = vehicle.wheels
     if w is not None:
@@ -96,9 +139,10 @@ def orbit_rate(vehicle) -> float:
 
 
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
-           spin_v: float | None = None) -> dict[str, float]:
+           spin_v: float | None = None, qf_end_spin: bool = False) -> dict[str, float]:
     """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
-    (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame)."""
+    (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame;
+    `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`)."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
@@ -129,6 +173,10 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         "i_zone": p.i_zone_rad if (p.c_i > 0 or p.c_i_hold > 0) else 0.0,
         "w_max": min(0.2, h_max / J_max),
     }
+    if qf_end_spin and spin_v:
+        th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
+        out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
+                                                     T_s - tau_s, th_lin)
     if p.tau_frac > 0.0:
         out["tau"] = tau_s
     out.update(desat_design(vehicle))

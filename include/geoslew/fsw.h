@@ -5,7 +5,17 @@
  *
  * Controllers (gs_fsw_cmd_t.controller):
  *  - GS_FSW_CTRL_QF: quaternion feedback, q_d = q_f, w_d = 0 on the whole manoeuvre,
- *    gains (k_w_qf, k_q_qf).
+ *    gains (k_w_qf, k_q_qf) (GS_FSW_END_REST, the default).
+ *    With GS_FSW_END_SPIN: quaternion feedback to the target's spin state (docs/derivations.md
+ *    §18), a regulator with no path and no clock: every step the set-point is the member of
+ *    the spin orbit {q_f (x) exp(phi/2 e_x)} nearest the measured attitude (the twist of
+ *    q_f* (x) q about body x) and w_d = [spin_v, 0, 0], so the error has no part about body x
+ *    and the spin phase is free (as for the sail family's axis target); only the direction of
+ *    body x, R(q_f) e_x, and the rate are regulated, from t = 0 to the end, with the same QF
+ *    gains, limits and desaturation. With orbital_frame the torque of a set-point fixed in the
+ *    orbit frame is fed forward as in the spin end (gsf_frame_feedforward). Unlike
+ *    GS_FSW_CTRL_SPINTARGET it has no phase clock (SPINTARGET's set-point turns at v from a
+ *    phase fixed at t = T - tau whatever the body does, and uses k_*_track).
  *  - GS_FSW_CTRL_NATURAL: least-energy natural motion planned onboard to reach q_f at
  *    T - tau; tracked on [0, T - tau), then the target is held at rest (q_d = q_f, w_d = 0).
  *    Gains (k_w_track, k_q_track). A planning inertia J_plan axisymmetric about body x within
@@ -159,13 +169,13 @@ typedef enum {
 /** What follows the arrival at t = T - tau (gs_fsw_cmd_t.end). */
 typedef enum {
     GS_FSW_END_REST = 0,   /**< stop at the target */
-    GS_FSW_END_SPIN = 1    /**< pure spin about body x at spin_v (spin and pure-spin controllers) */
+    GS_FSW_END_SPIN = 1    /**< pure spin about body x at spin_v (spin, pure-spin, spin-target controllers; with QF: quaternion feedback to the spin state, docs/derivations.md §18) */
 } gs_fsw_end_t;
 
 /** Phase of the flight module (gs_fsw_out_t.phase); the gains follow the phase. */
 typedef enum {
     GS_FSW_PHASE_IDLE = 0,     /**< no manoeuvre commanded: zero torque (rate-limited) */
-    GS_FSW_PHASE_QF = 1,       /**< quaternion feedback to q_f */
+    GS_FSW_PHASE_QF = 1,       /**< quaternion feedback to q_f (at rest, or to its spin state with GS_FSW_END_SPIN) */
     GS_FSW_PHASE_TRACK = 2,    /**< tracking the planned reference, t < T - tau */
     GS_FSW_PHASE_HOLD = 3,     /**< holding q_f at rest, t >= T - tau */
     GS_FSW_PHASE_SPIN = 4,     /**< pure spin about body x, t >= T - tau */
@@ -392,7 +402,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (unknown controller, end, target or execution; GS_FSW_EXEC_OPTIMAL
- *  with another controller than natural motion; END_SPIN with QF or natural motion;
+ *  with another controller than natural motion; END_SPIN with natural motion or eigen-axis;
  *  SPINTARGET without END_SPIN; an axis target with another controller than spin; EIGEN in a
  *  build without GS_FSW_EIGEN; NATURAL for a planning inertia not axisymmetric about body x
  *  within GS_FSW_AXI_TOL in a build without GS_FSW_ASYM), GS_ERR_ZERO_NORM (zero or
