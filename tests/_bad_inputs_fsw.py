@@ -88,6 +88,19 @@ def _spintarget_spin_end_v0(b, a):
     set_field(1, "end", 1)(b, a)
 
 
+def _qf_spin_end_v0(b, a):
+    set_field(1, "controller", 0)(b, a)
+    set_field(1, "end", 1)(b, a)
+
+
+def _qf_spin_end_axis(b, a):
+    """Quaternion feedback to a spin takes the axis from q_f (docs/derivations.md §18)."""
+    _qf_spin_end_v0(b, a)
+    set_field(1, "spin_v", 0.01)(b, a)
+    set_field(1, "target", 1)(b, a)
+    a[1].axis = [0.0, 1.0, 0.0]
+
+
 def _axis_spin(axis):
     def mod(b, a):
         set_field(1, "controller", 2)(b, a)
@@ -124,6 +137,8 @@ SPECS = {
                                                         set_field(1, "spin_v", 0.01)(b, a),
                                                         set_field(1, "end", 1)(b, a)), "GS_ERR_CONFIG"),
            ("pure spin ending in a spin without a spin rate", _purespin_spin_end_v0, "GS_ERR_RANGE"),
+           ("quaternion feedback ending in a spin without a spin rate", _qf_spin_end_v0, "GS_ERR_RANGE"),
+           ("quaternion feedback to a spin with an axis target", _qf_spin_end_axis, "GS_ERR_CONFIG"),
            ("end=2", set_field(1, "end", 2), "GS_ERR_CONFIG"),
            ("end spin without spin controller", set_field(1, "end", 1), "GS_ERR_CONFIG"),
            ("spin with v=0", set_field(1, "controller", 2), "GS_ERR_RANGE"),

@@ -7,6 +7,7 @@ beats the tau execution on every NM case and meets the final constraints
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -148,7 +149,7 @@ def test_optimal_execution_beats_tau_on_every_nm_case(case):
     with less accumulated body torque than the tau execution, and its commands stay within
     u_max and du_max dt."""
     sc = cl.scenario(case)
-    opt = cl.run(sc, "natural", environment="ideal", execution="optimal")
+    opt = cl.run(replace(sc, execution="optimal"), "natural", environment="ideal")
     tau = cl.run(sc, "natural", environment="ideal", keep_record=False)
     assert opt.status == "ok" and opt.fallback == "none", (opt.final_q_error_max, opt.final_rate_rad_s)
     assert opt.accumulated_torque_Nms < tau.accumulated_torque_Nms

@@ -6,6 +6,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from typing import Any
 
 from pyharness import closed_loop as cl
@@ -40,7 +42,8 @@ def register(sub: Any) -> None:
     p.add_argument("--spin-v", type=positive_float,
                    help=f"spin rate [rad/s] (default: the sail case's, else {cl.NANOSAT_SPIN_V})")
     p.add_argument("--end", choices=("rest", "spin"),
-                   help="spin/purespin: end at rest or spinning about body x (default: spin for sail cases, else rest)")
+                   help="spin/purespin: end at rest or spinning about body x (default: spin for sail cases, else rest); "
+                        "qf --end spin: quaternion feedback to the target's spin state (docs/derivations.md §18)")
     p.add_argument("--target", choices=("host", "cortex-m3", "cortex-m4f"), default="host",
                    help="run the flight module on the host or as emulated Cortex-M code (processor in the loop)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -72,16 +75,16 @@ def run(args) -> int:
     sc = _scenario(args)
     spinning = args.controller in ("spin", "purespin", "spintarget")
     end = args.end or ("spin" if (sc.spin_v is not None and spinning) or args.controller == "spintarget" else "rest")
-    if end == "spin" and not spinning:
-        raise UsageError("--end spin needs --controller spin, purespin or spintarget")
+    if end == "spin" and not (spinning or args.controller == "qf"):
+        raise UsageError("--end spin needs --controller spin, purespin, spintarget or qf")
     if end == "rest" and args.controller == "spintarget":
         raise UsageError("--controller spintarget ends in the pure spin (--end spin)")
     spin_v = args.spin_v or (sc.spin_v if sc.spin_v is not None else cl.NANOSAT_SPIN_V)
     if args.execution == "optimal" and args.controller != "natural":
         raise UsageError("--execution optimal needs --controller natural")
+    sc = replace(sc, execution=args.execution)
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
-               coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target),
-               execution=args.execution)
+               coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target))
     plots = []
     if args.plot:
         from pyharness.report import plot_run

@@ -74,7 +74,7 @@ def register(sub: Any) -> None:
                    help="table actuators: plan onboard over the first S seconds of each run (default 100; 0: the "
                    "run's own planning, in the command step)")
     p.add_argument("--controllers", nargs="+", choices=("spin", "purespin", "qf"), default=None,
-                   help="5.4/5.6: which controllers to fly (default: spin purespin qf; spin is always flown)")
+                   help="5.4/5.6: which controllers to fly (default: spin purespin qf, qf = quaternion feedback to the spin state; spin is always flown)")
     p.set_defaults(func=run)
 
 

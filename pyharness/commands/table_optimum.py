@@ -5,12 +5,14 @@ torque of zero-momentum wheels).
 
 Every column is flown by the C flight module: the eigen-axis column is the `--controller eigen` run (issue 12 item 2,
 include/geoslew/eigen.h); the optimal execution of natural motion (issue 12 item 1:
-`closed_loop.run(..., execution="optimal")`) has its IN and its ratio to the optimum
+`closed_loop.run(replace(scenario, execution="optimal"), ...)`) has its IN and its ratio to the optimum
 ("optimal_execution/opt", the last column).
 The ten optimum solves take several minutes each on a loaded two-core machine.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 from pathlib import Path
 
@@ -37,8 +39,8 @@ def build(progress: bool = True, cases: list[str] | None = None) -> tuple[str, l
         if n not in flown:
             sc = cl.scenario(n)
             flown[n] = {c: cl.run(sc, c, environment="ideal", keep_record=False) for c in ("natural", "qf", "eigen")}
-            flown[n]["natural_optimal"] = cl.run(sc, "natural", environment="ideal", keep_record=False,
-                                                 execution="optimal")
+            flown[n]["natural_optimal"] = cl.run(replace(sc, execution="optimal"), "natural", environment="ideal",
+                                                 keep_record=False)
         o = opt.solve(opt.manoeuvre_for_case(n), acc, starts=1)
         optima.append(o)
         key = "accumulated_torque_Nms" if acc == "body" else "accumulated_motor_torque_Nms"

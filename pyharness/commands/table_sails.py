@@ -5,8 +5,11 @@ Each case (SR-A..C: sail A, geocentric, reaction wheels with eq 5.50 magnetorque
 desaturation; SR-D..H: sail B, heliocentric, the rate-limited continuous torque actuator)
 is flown three ways with the onboard plan and the designed gains (pyharness/gain_design.py,
 never keyed on a case): spin repointing (the sail family: only the direction of body x is
-commanded, Section 5.4), the pure-spin benchmark (`purespin`), both ending in the pure spin
-at v relative to the RTN frame, and quaternion feedback (to rest). Sail A is flown with the
+commanded, Section 5.4), the pure-spin benchmark (`purespin`), and quaternion feedback to
+the target's spin state (`qf` with end "spin", docs/derivations.md §18: a regulator to the
+nearest attitude with body x on target, spinning at v, phase free, gains by
+`gain_design.qf_spin_gains`), all three ending in the pure spin at v relative to the RTN
+frame. Sail A is flown with the
 thesis's wheel accounting (torque and rate limits kept, momentum not bounded by the plant:
 Section 5.4.1 states that both methods saturate the 12 N m s wheels); the peak wheel
 momentum the run needed is reported.
@@ -16,6 +19,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -56,10 +60,12 @@ def body_x_error(r: cl.Result) -> float:
 
 
 def fly(name: str, controller: str, env: str = "full") -> tuple[cl.Result, float]:
-    sc = cl.scenario(name)
+    """Fly one case; every controller ends in the pure spin (quaternion feedback: to the
+    spin state, docs/derivations.md §18). Sail A with the thesis's wheel accounting."""
+    sc = replace(cl.scenario(name), end="spin",
+                 wheel_momentum="unlimited" if cl.scenario(name).vehicle == "sail_A" else "limited")
     t = time.perf_counter()
-    r = cl.run(sc, controller, environment=env, end="spin" if controller != "qf" else "rest",
-               wheel_momentum="unlimited" if sc.vehicle == "sail_A" else "limited")
+    r = cl.run(sc, controller, environment=env)
     return r, time.perf_counter() - t
 
 
@@ -95,8 +101,8 @@ def build(table: str, env: str = "full", progress: bool = True, plot_dir: Path |
         if plot_dir is not None:
             plots.append(str(plot_case(sr, plot_dir)))
     vehicle = "sail A, geocentric 800 km" if table == "5.4" else "sail B, heliocentric 0.24 au"
-    title = (f"Table {table}: {vehicle}, spin repointing (SR) and pure spin (PS) ending in the pure spin, "
-             f"quaternion feedback (QF) to rest; IN [N m s], {env} environment")
+    title = (f"Table {table}: {vehicle}, spin repointing (SR), pure spin (PS) and quaternion feedback to the "
+             f"spin state (QF), all ending in the pure spin; IN [N m s], {env} environment")
     return title, HEADER, rows, plots
 
 
