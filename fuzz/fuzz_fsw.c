@@ -8,7 +8,9 @@
  *  - every step: torque finite, |torque_i| <= u_max, |torque_i - previous_i| <= du_max dt
  *    (dt the accepted gap, or the configured period on the first step and on faults; 4 ulp
  *    allowance); dipole finite within dipole_max; q_d unit, w_d finite, angle_err in
- *    [0, pi], w_err >= 0, t_man >= 0; phase, fallback, plan_status in range;
+ *    [0, pi], w_err >= 0, t_man >= 0; phase, fallback, plan_status in range; in the QF and
+ *    SPIN phases (inertial frame, no fallback) w_d = [v, 0, 0] with 0 <= v <= GS_RATE_MAX (QF at rest, QF to
+ *    a spin state, docs/derivations.md §18, and the spin end);
  *  - a non-OK step gives the safe output: zero dipole, torque moved towards zero;
  *  - a GS_OK step only on a gap the timing rule accepts;
  *  - planning out of the control step: one step spends at most the configured budget
@@ -153,6 +155,14 @@ static void check_out(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, gs_status_t 
     FZ_CHECK(o->phase >= 0 && o->phase <= 5 && o->fallback >= 0 && o->fallback <= 5, "phase %d fallback %d", (int)o->phase, (int)o->fallback);
     FZ_CHECK(fz_status_known((gs_status_t)o->plan_status, 1), "plan_status %d", (int)o->plan_status);
     FZ_CHECK(o->coasting == 0 || o->coasting == 1, "coasting %d", (int)o->coasting);
+    if (st == GS_OK && c->orbital_frame == 0 && o->fallback == 0 &&
+        (o->phase == (int32_t)GS_FSW_PHASE_QF || o->phase == (int32_t)GS_FSW_PHASE_SPIN)) {
+        /* quaternion feedback (at rest, or to a spin state: docs/derivations.md §18) and the
+         * spin end regulate to a rate about body x only: w_d = [v, 0, 0], 0 <= v <= GS_RATE_MAX
+         * (not on a fallback step: a tracking fallback reports QF with the step's track reference) */
+        FZ_CHECK(o->w_d[1] == 0 && o->w_d[2] == 0 && o->w_d[0] >= 0 && (double)o->w_d[0] <= (double)GS_RATE_MAX,
+                 "phase %d: w_d = [%g, %g, %g]", (int)o->phase, (double)o->w_d[0], (double)o->w_d[1], (double)o->w_d[2]);
+    }
     if (st != GS_OK) {
         for (i = 0; i < 3; ++i) {
             FZ_CHECK(o->dipole[i] == 0, "safe output with a dipole");
