@@ -95,7 +95,7 @@ def test_qf_to_spin_meets_its_constraints_within_the_actuator_limits(binding):
     assert math.hypot(r.final_w[1], r.final_w[2]) < 1e-4
     u = r.record.control_torque_Nm
     assert np.max(np.abs(u)) <= veh.wheels.max_torque_Nm * (1 + 1e-5)
-    du = np.abs(np.diff(u[::2], axis=0)) / 0.1   # one command per control period (2 substeps)
+    du = np.abs(np.diff(u, axis=0)) / 0.1   # one command per control period of 0.1 s
     assert np.max(du) <= veh.wheels.torque_rate_limit_Nm_s * (1 + 1e-3)
     ph = r.fsw_log["phase"]
     assert ph[0] == 1 and ph[-1] == 4 and set(np.unique(ph)) == {1, 4}
