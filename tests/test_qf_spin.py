@@ -132,3 +132,44 @@ def test_qf_spin_gain_rule_settles_the_slow_precession_root():
     roots = np.roots([1.0, k_w + 1j * (v - s), v * s + k_q / 2 + 1j * v * k_w])
     assert -np.max(roots.real) == pytest.approx(alpha, rel=1e-6)
     assert gain_design.qf_spin_gains(sail, 0.5, 0.1, 1e-6, 1e4, 0.5) == (0.5, 0.1)
+
+
+@BINDINGS
+def test_body_x_opposite_its_target_takes_the_target_itself(binding):
+    """Body x exactly opposite R(q_f) e_x: every phase is equally near (|(p0, p1)| = 0), the
+    set-point is q_f itself and the error angle pi (docs/derivations.md §18)."""
+    q_f = np.array([0.5, 0.5, 0.5, 0.5])
+    q = mul(q_f, np.array([0.0, 0.0, 1.0, 0.0]))   # a half turn about body y
+    f = binding.fsw(J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.03, k_w_track=1.0, k_q_track=0.8,
+                    u_max=1e-3, du_max=1e-2, h_max=7e-3, tau=5.0, w_max=0.05)
+    f.command("qf", q_f, 60.0, spin_v=V, end="spin")
+    st, o = f.step(0, q, (V, 0.0, 0.0))
+    assert st == 0
+    qd = np.array([float(x) for x in o.q_d])
+    assert min(np.max(np.abs(qd - q_f)), np.max(np.abs(qd + q_f))) < 1e-6
+    assert float(o.angle_err) == pytest.approx(math.pi, abs=1e-5)
+
+
+@BINDINGS
+def test_orbit_frame_set_point_torque_is_fed_forward(binding):
+    """orbital_frame: on the set-point (attitude on the spin orbit, rate v e_x relative to
+    the orbit frame) the PD is zero and the torque is the frame feed-forward
+    u_ff = -J (w_rel x w_off) + w_r x J w_r of a pure spin held in the rotating frame."""
+    J = np.array([4340.0, 2171.0, 2171.0])
+    q_f = np.array([0.71, 0.0, 0.0, -0.71]); q_f /= np.linalg.norm(q_f)
+    q_oi = np.array([0.9, 0.1, -0.3, 0.3]); q_oi /= np.linalg.norm(q_oi)
+    w_oi_I = np.array([0.0, 0.0, 1.05e-3])
+    q = mul(q_oi, mul(q_f, _twist(0.7)))          # body -> inertial, on the spin orbit
+    w_off = rotate(conj(q), w_oi_I)
+    w = w_off + np.array([V, 0.0, 0.0])
+    f = binding.fsw(J=tuple(J), dt=0.1, k_w_qf=0.04, k_q_qf=3e-4, k_w_track=0.2, k_q_track=0.02,
+                    u_max=0.1, du_max=10.0, h_max=1e3, tau=300.0, w_max=0.05, orbital_frame=1)
+    f.command("qf", q_f, 2000.0, spin_v=V, end="spin")
+    st, o = f.step(0, q, w, q_oi=q_oi, w_oi_I=w_oi_I)
+    assert st == 0 and int(o.phase) == 1
+    w_rel = np.array([V, 0.0, 0.0])
+    w_r = w_rel + w_off
+    u_ff = -J * np.cross(w_rel, w_off) + np.cross(w_r, J * w_r)
+    tol = 1e-9 if binding is DOUBLE else 2e-6
+    assert np.allclose([float(x) for x in o.torque], u_ff, atol=tol * 10, rtol=1e-3)
+    assert float(o.angle_err) < 1e-3
