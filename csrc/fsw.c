@@ -223,28 +223,6 @@ static int qf_spin(const gs_fsw_t *fsw)
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF && fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? 1 : 0;
 }
 
-/* Set-point of the quaternion feedback to a spin (docs/derivations.md §18): the member of
- * the target's spin orbit {q_goal (x) exp(phi/2 e_x)} nearest the measured attitude q,
- * q_d = q_goal (x) t with t the twist of p = q_goal* (x) q about body x, t = (p0, p1, 0, 0) / n,
- * n = |(p0, p1)|, and w_d = [v, 0, 0]. The error q_d* (x) q = t* (x) p then has no body-x
- * part: the phase about the spin axis is free (as the sail family's spin repointing), only
- * the direction of body x and the rate are regulated. n below GS_QF_SPIN_N_MIN is body x
- * opposite its target (every phase equally near): the twist is then the identity. q and
- * q_goal are unit (sensors_ok, gs_fsw_command), so n <= 1 and q_d is unit and finite. */
-static void qf_spin_ref(const gs_fsw_t *fsw, const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
-{
-    gs_real_t gc[4], p[4], t[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)}, n;
-    gsq_conj(fsw->q_goal, gc);
-    gsq_mul_unit(gc, q, p);
-    n = gs_sqrt(p[0] * p[0] + p[1] * p[1]);
-    if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
-        const gs_real_t inv = GS_R(1.0) / n;
-        t[0] = p[0] * inv; t[1] = p[1] * inv;
-    }
-    gsq_mul_unit(fsw->q_goal, t, q_d);
-    w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-}
-
 /* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
  * the SPIN phase (spin_end_ref: q_goal (x) exp(v (t - t_switch) e_x), w_d = v e_x) on the
  * whole manoeuvre; closed form, no planner, no fallback. */
@@ -432,18 +410,49 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
 /* Spin-end reference q_goal (x) exp(v (t - t_switch) e_x). The phase is reduced modulo
  * 4 pi with the turn count validated in floating point before its conversion: t_man is
  * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23) and
- * the fallback branch (phase taken as is) is defensive only. */
-static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4], gs_real_t w_d[3])
+ * the fallback branch (phase taken as is) is defensive only.
+ * Quaternion feedback to a spin (free_phase = qf_spin, docs/derivations.md §18) has no clock: its
+ * twist [c, s, 0, 0] is that of p = q_goal* (x) q about body x, [p0, p1] / n with
+ * n = |(p0, p1)|, so that q_d is the member of the spin orbit {q_goal (x) exp(phi/2 e_x)}
+ * nearest the measured attitude q and the error q_d* (x) q has no body-x part (the phase
+ * is free; only the direction of body x and the rate are regulated). n below
+ * GS_QF_SPIN_N_MIN is body x opposite its target (every phase equally near): the twist is
+ * then the identity. q and q_goal are unit (sensors_ok, gs_fsw_command), so q_d is unit. */
+static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_man, const gs_real_t q[4],
+                         gs_real_t q_d[4], gs_real_t w_d[3])
 {
-    const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
-    gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch), s, c, e[4];
-    const gs_real_t turns = th / four_pi;
-    if (gs_abs_lt(turns, GS_FSW_TURNS_MAX) != 0) {
-        th -= four_pi * (gs_real_t)(int32_t)turns;
+    const gs_real_t *g = fsw->q_goal;
+    gs_real_t s, c;
+#ifdef GS_FIXED_KERNELS
+    gs_real_t e[4];
+#endif
+    if (free_phase != 0) {
+        /* p0, p1 of p = q_goal* (x) q */
+        const gs_real_t p0 = g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3];
+        const gs_real_t p1 = g[0] * q[1] - g[1] * q[0] - g[2] * q[3] + g[3] * q[2];
+        const gs_real_t n = gs_sqrt(p0 * p0 + p1 * p1);
+        c = GS_R(1.0); s = GS_R(0.0);
+        if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
+            const gs_real_t inv = GS_R(1.0) / n;
+            c = p0 * inv; s = p1 * inv;
+        }
+    } else {
+        const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
+        gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch);
+        const gs_real_t turns = th / four_pi;
+        if (gs_abs_lt(turns, GS_FSW_TURNS_MAX) != 0) {
+            th -= four_pi * (gs_real_t)(int32_t)turns;
+        }
+        gs_sincos(GS_R(0.5) * th, &s, &c);
     }
-    gs_sincos(GS_R(0.5) * th, &s, &c);
+#ifdef GS_FIXED_KERNELS
     e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
-    gsq_mul_unit(fsw->q_goal, e, q_d);
+    gsq_mul_unit(g, e, q_d);   /* the Q30 kernel: no float arithmetic on Cortex-M3 */
+#else
+    /* q_goal (x) [c, s, 0, 0] without the products by zero (the flash budget of the minimal image) */
+    q_d[0] = c * g[0] - s * g[1]; q_d[1] = c * g[1] + s * g[0];
+    q_d[2] = c * g[2] + s * g[3]; q_d[3] = c * g[3] - s * g[2];
+#endif
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
@@ -479,6 +488,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1;
+    const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     gs_status_t st;
     uint32_t i;
 
@@ -496,10 +506,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }
     }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qf_spin(fsw) != 0 && !gs_lt(t_late, fsw->t_switch)) {
-        set_phase(fsw, (int32_t)GS_FSW_PHASE_SPIN);   /* the same set-point, held with the spin end's gains (§18) */
-    }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && !gs_lt(t_late, fsw->t_switch)) {
+    /* quaternion feedback to a spin (END_SPIN) holds its set-point with the spin end's gains from T - tau (§18) */
+    if ((fsw->phase == (int32_t)GS_FSW_PHASE_TRACK || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) &&
+        !gs_lt(t_late, fsw->t_switch)) {
         set_phase(fsw, (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
                                                                   : (int32_t)GS_FSW_PHASE_HOLD);
     }
@@ -529,13 +538,11 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
         }
     }
-    if ((fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) && qf_spin(fsw) != 0) {
-        qf_spin_ref(fsw, q_rel, q_d, w_d);   /* the spin state, phase free (§18) */
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) {
+        spin_end_ref(fsw, qs, t_man, q_rel, q_d, w_d);   /* the pure spin (quaternion feedback to it: phase free, §18) */
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
-        spin_end_ref(fsw, t_man, q_d, w_d);
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
 
     /* control */
@@ -551,7 +558,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
     if (cfg->orbital_frame != 0 &&
         (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD ||
-         qf_spin(fsw) != 0)) {
+         qs != 0)) {
         gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
         st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
     } else {

@@ -173,3 +173,18 @@ def test_orbit_frame_set_point_torque_is_fed_forward(binding):
     tol = 1e-9 if binding is DOUBLE else 2e-6
     assert np.allclose([float(x) for x in o.torque], u_ff, atol=tol * 10, rtol=1e-3)
     assert float(o.angle_err) < 1e-3
+
+
+def test_cli_simulate_qf_to_the_spin_state(capsys):
+    """`geoslew simulate SR-F/2 --controller qf --end spin --json`: sail B swung by
+    quaternion feedback to the spin state (1,000 s), constraints met; the rest-to-rest QF
+    stays the default end of --controller qf."""
+    import json
+
+    from pyharness import cli
+
+    assert cli.main(["simulate", "SR-F/2", "--controller", "qf", "--end", "spin", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["controller"] == "qf" and out["status"] == "ok"
+    assert out["final_w_rad_s"][0] == pytest.approx(0.00785, abs=1e-4)
+    assert cli.main(["simulate", "NM-A", "--controller", "natural", "--end", "spin"]) == 2
