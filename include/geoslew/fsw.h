@@ -11,9 +11,11 @@
  *    the spin orbit {q_f (x) exp(phi/2 e_x)} nearest the measured attitude (the twist of
  *    q_f* (x) q about body x) and w_d = [spin_v, 0, 0], so the error has no part about body x
  *    and the spin phase is free (as for the sail family's axis target); only the direction of
- *    body x, R(q_f) e_x, and the rate are regulated, from t = 0 to the end, with the same QF
- *    gains, limits and desaturation. With orbital_frame the torque of a set-point fixed in the
- *    orbit frame is fed forward as in the spin end (gsf_frame_feedforward). Unlike
+ *    body x, R(q_f) e_x, and the rate are regulated, from t = 0 to the end, within the same
+ *    limits and desaturation: gains k_*_qf (phase QF) until T - tau, then the same set-point
+ *    held with the spin end's gains k_*_track, k_i_hold (phase SPIN). With orbital_frame the
+ *    torque of a set-point fixed in the orbit frame is fed forward as in the spin end
+ *    (gsf_frame_feedforward). Unlike
  *    GS_FSW_CTRL_SPINTARGET it has no phase clock (SPINTARGET's set-point turns at v from a
  *    phase fixed at t = T - tau whatever the body does, and uses k_*_track).
  *  - GS_FSW_CTRL_NATURAL: least-energy natural motion planned onboard to reach q_f at
