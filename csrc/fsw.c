@@ -23,6 +23,9 @@
 #define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
+/* Quaternion feedback to a spin: |(p0, p1)| below which body x is taken as opposite its
+ * target and the set-point's twist as the identity (qf_spin_ref). */
+#define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
 
@@ -183,7 +186,8 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
         c.axis[0] = cmd->axis[0] * n; c.axis[1] = cmd->axis[1] * n; c.axis[2] = cmd->axis[2] * n;
     }
     if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET) {
+        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET &&
+        cmd->controller != (int32_t)GS_FSW_CTRL_QF) {
         return GS_ERR_CONFIG;
     }
     if (cmd->controller == (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->end != (int32_t)GS_FSW_END_SPIN) {
@@ -211,6 +215,13 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     fsw->cmd = c;
     fsw->cmd_pending = 1;
     return GS_OK;
+}
+
+/* Quaternion feedback to the target's spin state (GS_FSW_CTRL_QF with GS_FSW_END_SPIN,
+ * docs/derivations.md §18): a regulator, no path and no clock. */
+static int qf_spin(const gs_fsw_t *fsw)
+{
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF && fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? 1 : 0;
 }
 
 /* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
@@ -401,18 +412,49 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
  * 4 pi with the turn count validated in floating point before its conversion: t_man is
  * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23)
  * unless t_switch = T - tau is hugely negative (a stabilisation time tau far beyond T),
- * where the phase is taken as is (tests/test_fsw_edges.py). */
-static void spin_end_ref(const gs_fsw_t *fsw, gs_real_t t_man, gs_real_t q_d[4], gs_real_t w_d[3])
+ * where the phase is taken as is (tests/test_fsw_edges.py).
+ * Quaternion feedback to a spin (free_phase = qf_spin, docs/derivations.md §18) has no clock: its
+ * twist [c, s, 0, 0] is that of p = q_goal* (x) q about body x, [p0, p1] / n with
+ * n = |(p0, p1)|, so that q_d is the member of the spin orbit {q_goal (x) exp(phi/2 e_x)}
+ * nearest the measured attitude q and the error q_d* (x) q has no body-x part (the phase
+ * is free; only the direction of body x and the rate are regulated). n below
+ * GS_QF_SPIN_N_MIN is body x opposite its target (every phase equally near): the twist is
+ * then the identity. q and q_goal are unit (sensors_ok, gs_fsw_command), so q_d is unit. */
+static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_man, const gs_real_t q[4],
+                         gs_real_t q_d[4], gs_real_t w_d[3])
 {
-    const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
-    gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch), s, c, e[4];
-    const gs_real_t turns = th / four_pi;
-    if (gs_abs_lt(turns, GS_FSW_TURNS_MAX) != 0) {
-        th -= four_pi * (gs_real_t)(int32_t)turns;
+    const gs_real_t *g = fsw->q_goal;
+    gs_real_t s, c;
+#ifdef GS_FIXED_KERNELS
+    gs_real_t e[4];
+#endif
+    if (free_phase != 0) {
+        /* p0, p1 of p = q_goal* (x) q */
+        const gs_real_t p0 = g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3];
+        const gs_real_t p1 = g[0] * q[1] - g[1] * q[0] - g[2] * q[3] + g[3] * q[2];
+        const gs_real_t n = gs_sqrt(p0 * p0 + p1 * p1);
+        c = GS_R(1.0); s = GS_R(0.0);
+        if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
+            const gs_real_t inv = GS_R(1.0) / n;
+            c = p0 * inv; s = p1 * inv;
+        }
+    } else {
+        const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
+        gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch);
+        const gs_real_t turns = th / four_pi;
+        if (gs_abs_lt(turns, GS_FSW_TURNS_MAX) != 0) {
+            th -= four_pi * (gs_real_t)(int32_t)turns;
+        }
+        gs_sincos(GS_R(0.5) * th, &s, &c);
     }
-    gs_sincos(GS_R(0.5) * th, &s, &c);
+#ifdef GS_FIXED_KERNELS
     e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
-    gsq_mul_unit(fsw->q_goal, e, q_d);
+    gsq_mul_unit(g, e, q_d);   /* the Q30 kernel: no float arithmetic on Cortex-M3 */
+#else
+    /* q_goal (x) [c, s, 0, 0] without the products by zero (the flash budget of the minimal image) */
+    q_d[0] = c * g[0] - s * g[1]; q_d[1] = c * g[1] + s * g[0];
+    q_d[2] = c * g[2] + s * g[3]; q_d[3] = c * g[3] - s * g[2];
+#endif
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
@@ -448,6 +490,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1;
+    const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     gs_status_t st;
     uint32_t i;
 
@@ -465,7 +508,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }
     }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && !gs_lt(t_late, fsw->t_switch)) {
+    /* quaternion feedback to a spin (END_SPIN) holds its set-point with the spin end's gains from T - tau (§18) */
+    if ((fsw->phase == (int32_t)GS_FSW_PHASE_TRACK || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) &&
+        !gs_lt(t_late, fsw->t_switch)) {
         set_phase(fsw, (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
                                                                   : (int32_t)GS_FSW_PHASE_HOLD);
     }
@@ -495,11 +540,11 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
             fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
         }
     }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) {
+        spin_end_ref(fsw, qs, t_man, q_rel, q_d, w_d);   /* the pure spin (quaternion feedback to it: phase free, §18) */
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
-    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN) {
-        spin_end_ref(fsw, t_man, q_d, w_d);
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
 
     /* control */
@@ -514,7 +559,8 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
     if (cfg->orbital_frame != 0 &&
-        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
+        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD ||
+         qs != 0)) {
         gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
         st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
     } else {
