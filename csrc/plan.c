@@ -431,6 +431,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_CHECK_F2 24
 #define D_CHECK_EVAL 25
 #define D_PT_EFFORT 26
+#define D_SPIN_AX_INIT 27
+#define D_SPIN_AX 28
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -444,6 +446,14 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define U1 1u
 
 static void job_idle(gs_plan_job_t *j) { j->step = J_IDLE; }
+
+/* A near-bound root counted (J_COUNT_BOUND): count_only 2 (spin plans' single scan pass, a
+ * root that may win) goes on to its rates and polish, as pass 1 would refine it. */
+static void job_counted(plan_ctx_t *c, gs_plan_job_t *j)
+{
+    c->roots += 1u;
+    if (j->count_only == 2) { j->count_only = 0; j->step = J_RATES; }
+}
 
 /* Start the pipeline from a bracket [xa, xb] of h_n. */
 static void job_refine(gs_plan_job_t *j, const gs_plan_bracket_t *b, int32_t count_only)
@@ -606,12 +616,12 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             }
             return PLAN_U_COST;
         }
-        if (plan_cost(c, j->a, c->b0, &j->cost) != 0) { c->roots += 1u; }
         job_idle(j);
+        if (plan_cost(c, j->a, c->b0, &j->cost) != 0) { job_counted(c, j); }
         return PLAN_U_COST;
     case J_COUNT_EFFORT:
-        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost)) != 0) { c->roots += 1u; }
         job_idle(j);
+        if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost)) != 0) { job_counted(c, j); }
         return PLAN_U_COST;
     case J_RATES:
         plan_rates(c, j->n, j->x, j->a);
@@ -777,8 +787,25 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     }
 }
 
-/* The bracket d->pend[d->ipend] of h_n: pass 0 counts roots inside the bound and records the least estimated cost (a
- * near-bound root is refined to count it exactly); pass >= 1 refines those that can win. */
+/* Nonzero when the bracket's root (estimated rate ratio, cost estimate est) may beat the best
+ * plan so far and is refined. 5% slack on the rate: the refined root decides (the offer checks
+ * the exact bound). Spin plans: est is a lower bound of F2, so a root that cannot beat the best
+ * so far (5% margin for the interpolation) is not refined; least effort likewise with
+ * effort >= sqrt(T F2) >= sqrt(T est / 1.05) (docs/derivations.md §17). */
+static int32_t scan_may_win(const plan_ctx_t *c, const gs_plan_driver_t *d, gs_real_t ratio, gs_real_t est)
+{
+    if (ratio > GS_R(1.1025) || est > d->threshold) { return 0; }
+    if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return 0; }
+    if (c->kind == PLAN_SPIN && c->effort && c->have && c->T * est > GS_R(1.05) * c->best_cost * c->best_cost) { return 0; }
+    return 1;
+}
+
+/* The bracket d->pend[d->ipend] of h_n: pass 0 counts roots inside the bound and records the
+ * least estimated cost (a near-bound root is refined to count it exactly); pass >= 1 refines
+ * those that can win. Spin plans have no pass 1 (their threshold does not use est_min): pass 0
+ * also refines, at once, the roots pass 1 would have refined (a counted near-bound root goes on
+ * from its count, count_only 2), in the same order with the same pruning, so the plan is the
+ * same for half the scan's work (docs/derivations.md §17). */
 static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t *j)
 {
     const gs_plan_bracket_t *b = &d->pend[d->ipend];
@@ -786,27 +813,26 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
     gs_real_t est;
     const gs_real_t ratio = plan_estimate(c, lam, b->sa, b->sb, b->ua, b->ub, &est);
     if (d->pass == 0) {
+        const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est) : 0;
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
-            job_refine(j, b, 1);
+            job_refine(j, b, win ? 2 : 1);
         } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
+            if (win) { job_refine(j, b, 0); }
+        } else if (win) {
+            job_refine(j, b, 0);   /* within the 5% slack: the refined root decides */
         } else {
             /* outside the rate bound (or NaN): not a root */
         }
         return;
     }
-    /* 5% slack on the rate: the refined root decides (the offer checks the exact bound).
-     * Spin plans: est is a lower bound of F2, so a root that cannot beat the best so far
-     * (5% margin for the interpolation) is not refined. */
-    if (ratio > GS_R(1.1025) || est > d->threshold) { return; }
-    if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return; }
-    job_refine(j, b, 0);
+    if (scan_may_win(c, d, ratio, est)) { job_refine(j, b, 0); }
 }
 
 /* Branch tests at the current grid point, GS_PLAN_BRANCH_CHUNK at a time; a sign change or
  * a vertex candidate ends the action (it is processed by the next one). */
-static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
+static uint32_t scan_branches(gs_plan_driver_t *d)
 {
     int32_t i;
     for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->n <= d->nhi; ++i) {
@@ -817,7 +843,6 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
         if (d->k > 0u) {
             const gs_real_t hp = (d->thp + tn) * d->fp - d->sp;
             if ((hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0))) {
-                if (c->roots + d->npend >= GS_PLAN_ROOTS_MAX) { return 0u; }
                 d->pend[0].n = n;
                 d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
                 d->pend[0].ua = gs_fabs(d->thp + tn); d->pend[0].sa = d->sp;
@@ -863,6 +888,13 @@ static uint32_t scan_branches(plan_ctx_t *c, gs_plan_driver_t *d)
         d->step = (d->k < d->npts) ? D_SCAN_POINT : D_SCAN_END;
     }
     return PLAN_U_BRANCHES;
+}
+
+/* floor(x) for |x| < 2^30 (callers validate the range in floating point first). */
+static int32_t plan_floor_i(gs_real_t x)
+{
+    const int32_t t = (int32_t)x;
+    return ((gs_real_t)t > x) ? (t - 1) : t;
 }
 
 /* Distance of the interval [lo, hi] from 0. */
@@ -1005,9 +1037,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_SCAN_BRANCH;
         return PLAN_U_SCALAR;
     case D_SCAN_BRANCH: {
-        const uint32_t u = scan_branches(c, d);
-        if (u == 0u) { p->status = (int32_t)GS_ERR_RANGE; return U1; }   /* more than GS_PLAN_ROOTS_MAX roots */
-        return u;
+        return scan_branches(d);
     }
     case D_VERTEX: {
         /* evaluate h_n at the parabola's vertex: a sign change there splits two roots */
@@ -1017,7 +1047,6 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_SCAN_BRANCH;
         if ((g > GS_R(0.0)) != (hp > GS_R(0.0)) && g != GS_R(0.0)) {
             const gs_real_t uv = gs_fabs(thv + GS_TWO_PI * (gs_real_t)d->pend[0].n);
-            if (c->roots + 2u > GS_PLAN_ROOTS_MAX) { p->status = (int32_t)GS_ERR_RANGE; return PLAN_U_SCALAR; }
             d->pend[0].hb = g; d->pend[0].ub = uv; d->pend[0].sb = sv;
             d->pend[1].ha = g; d->pend[1].ua = uv; d->pend[1].sa = sv;
             d->npend = 2u; d->ipend = 0u;
@@ -1032,7 +1061,11 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         return PLAN_U_SCALAR;
     }
     case D_SCAN_END:
-        if (d->pass == 0) {
+        if (d->pass == 0 && c->kind == PLAN_SPIN) {
+            d->pass = 1;   /* spin plans refined their roots in pass 0 (scan_bracket) */
+            d->m = -GS_PLAN_BRANCH_MAX - 1;
+            d->step = D_AXIAL;
+        } else if (d->pass == 0) {
             if (c->kind == PLAN_NATURAL && PLAN_CONE_NONE(c)) {
                 d->threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
             }
@@ -1067,7 +1100,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
                 d->k = 0u;
                 return U1;
             }
-            d->step = D_FINISH;
+            /* spin plans to a target about body x: the closed-form family below */
+            d->step = (c->kind == PLAN_SPIN && c->Dmin < PLAN_AXIAL_DMIN) ? D_SPIN_AX_INIT : D_FINISH;
             return U1;
         }
         {
@@ -1081,6 +1115,49 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             }
         }
         return U1;
+    case D_SPIN_AX_INIT: {
+        /* Spin plans to a rotation about body x (A = 1, docs/derivations.md §17): h_n is piecewise
+         * constant there (its sign changes are the jumps at sin chi = 0, no roots), and the exact
+         * plans are the whole turns |T a| = 2 pi k, exp(T a) = (-1)^k, with
+         * T (v - a_x) = 2 gamma + 2 pi m and a transverse rate zeta = sqrt((2 pi k / T)^2 - a_x^2)
+         * of free direction beta. m over |a_x| <= psi_max, k over 0 < zeta <= sqrt(w_max^2 - v^2)
+         * (the rate bound); |m| <= (rot_max + 2 pi) / 2 pi < GS_PLAN_BRANCH_MAX + 2, validated by
+         * plan_check_size (T |v| <= T w_max <= rot_max, T psi_max = s_max <= rot_max). */
+        const gs_real_t z2 = c->w_max * c->w_max - c->v * c->v;
+        d->zk = gs_sqrt(gs_max(z2, GS_R(0.0)));
+        d->m = plan_floor_i((c->T * (c->v - c->psi_max) - GS_R(2.0) * c->gamma) / GS_TWO_PI) + 1;
+        d->mmax = plan_floor_i((c->T * (c->v + c->psi_max) - GS_R(2.0) * c->gamma) / GS_TWO_PI);
+        d->n = 0; d->idx = 0;
+        d->step = (z2 > GS_R(0.0)) ? D_SPIN_AX : D_FINISH;
+        return U1;
+    }
+    case D_SPIN_AX: {
+        /* one member (m, k, beta) a call; beta in {0, pi/4, pi/2, 3 pi/4} (the costs have period
+         * pi in beta; J2 = J3: beta does not matter, 0 only) */
+        const gs_real_t ax = c->v - (GS_R(2.0) * c->gamma + GS_TWO_PI * (gs_real_t)d->m) / c->T;
+        const int32_t nbeta = (c->J[1] == c->J[2]) ? 1 : 4;
+        if (d->m > d->mmax) { d->step = D_FINISH; return U1; }
+        if (d->n == 0) {
+            /* k from the first whole turn above |T a_x| to the rate bound; <= rot_max / 2 pi */
+            d->n = plan_floor_i(c->T * gs_fabs(ax) / GS_TWO_PI) + 1;
+            d->nhi = plan_floor_i(c->T * gs_sqrt(ax * ax + d->zk * d->zk) / GS_TWO_PI);
+            return U1;
+        }
+        if (d->n > d->nhi) { d->m += 1; d->n = 0; return U1; }
+        {
+            static const gs_real_t sb[4] = {GS_R(0.0), GS_R(0.70710678118654752), GS_R(1.0), GS_R(0.70710678118654752)};
+            static const gs_real_t cb[4] = {GS_R(1.0), GS_R(0.70710678118654752), GS_R(0.0), -GS_R(0.70710678118654752)};
+            const gs_real_t ut = GS_TWO_PI * (gs_real_t)d->n / c->T;
+            const gs_real_t z = gs_sqrt(gs_max(ut * ut - ax * ax, GS_R(0.0)));
+            gs_real_t a[3];
+            a[0] = ax; a[1] = z * sb[d->idx]; a[2] = z * cb[d->idx];
+            if (d->idx == 0) { c->roots += 1u; }
+            job_polish(j, d->n, a, c->v);
+            d->idx += 1;
+            if (d->idx >= nbeta) { d->idx = 0; d->n += 1; }
+        }
+        return PLAN_U_SCALAR;
+    }
     case D_SPHERE:
         if (d->n > d->nhi) {
             if (d->pass == 0) { d->pass = 1; d->n = d->nlo; p->stage = (int32_t)GS_PLAN_STAGE_REFINE; return U1; }

@@ -69,9 +69,9 @@ def test_finding6_axial_roots_beyond_128_are_tried(build):
             break
     prog = p.progress()
     assert prog["work_used"] <= prog["work_cap"]
-    # a pure x-rotation target has a root on most branches: more than GS_PLAN_ROOTS_MAX of them
-    # is GS_ERR_RANGE (documented); what matters is a status within the cap, never a hang
-    assert status in ("GS_OK", "GS_ERR_WORK_CAP", "GS_ERR_RANGE")
+    # a pure x-rotation target has a root on most branches (the count is not limited since
+    # issue 14: only the work cap bounds it); what matters is a status within the cap, never a hang
+    assert status in ("GS_OK", "GS_ERR_WORK_CAP")
     if status == "GS_OK":
         r = p.result()
         assert r["angle_error_rad"] <= TOL[build]

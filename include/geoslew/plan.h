@@ -60,8 +60,6 @@
 /** Largest |branch| of the continuum families (their branches are visited in order of a cost
  *  lower bound, so most are never searched). */
 #define GS_PLAN_FAMILY_BRANCH_MAX 512
-/** Largest number of exact roots one plan counts; more is GS_ERR_RANGE. */
-#define GS_PLAN_ROOTS_MAX 512u
 /** Illinois secant steps per bracket (half of it: golden-section steps of the cone check). */
 #define GS_PLAN_REFINE_MAX 40u
 /** Gauss-Newton steps polishing one root on the full quaternion residual. */
@@ -455,8 +453,8 @@ gs_status_t gs_planner_begin_spin(gs_planner_t *p, const gs_plan_spin_req_t *req
  *          the rate bound), GS_ERR_NO_FEASIBLE_PLAN (roots, none keeping the cone),
  *          GS_ERR_NO_CONVERGENCE (the final check failed: miss above GS_PLAN_ANGLE_TOL, rate
  *          bound not met, or the forward model not evaluable), GS_ERR_WORK_CAP (the mode's
- *          GS_PLAN_CAP_* reached), GS_ERR_RANGE (more than GS_PLAN_ROOTS_MAX roots),
- *          GS_ERR_NONFINITE (an output would not be finite). Once final, further calls return
+ *          GS_PLAN_CAP_* reached; the root count itself is not limited: every counted root
+ *          costs work, docs/derivations.md §17), GS_ERR_NONFINITE (an output would not be finite). Once final, further calls return
  *          the same status and do no work. GS_ERR_NULL; GS_ERR_NOT_INIT for a planner never
  *          begun or whose begin failed. See docs/derivations.md §6. */
 gs_status_t gs_planner_resume(gs_planner_t *p, uint32_t budget);
@@ -490,7 +488,7 @@ gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *ou
  *          GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) / GS_ERR_ZERO_NORM (zero cone axis or
  *          boresight) / GS_ERR_RANGE (w_max < GS_PLAN_W_MAX_MIN or > GS_RATE_MAX, unknown cone kind, half
  *          angle outside (0, pi), w_max T needing more than GS_PLAN_GRID_MAX grid points,
- *          2 GS_PLAN_BRANCH_MAX + 1 branches or GS_PLAN_ROOTS_MAX roots) for bad input;
+ *          2 GS_PLAN_BRANCH_MAX + 1 branches) for bad input;
  *          GS_ERR_RATE_LIMIT when no exact root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when
  *          roots exist but none keeps the cone constraint; GS_ERR_NO_CONVERGENCE when the best
  *          root misses q_f by more than GS_PLAN_ANGLE_TOL, or the final check (on the outputs as
