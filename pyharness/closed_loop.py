@@ -54,6 +54,10 @@ SAIL_PLAN_RESERVE_FRAC = 0.5
 #: gs_fsw_cmd_t.plan_reserve of the solar-sail spin plans on the host [s]: 10 control steps of
 #: SIL_PLAN_BUDGET units (40,960), for the sail plans beyond one step's budget.
 SAIL_SIL_PLAN_RESERVE_S = 1.0
+#: The same for the full-attitude spin plans of the sails (axis target off; issue 14): 50 control
+#: steps of SIL_PLAN_BUDGET units (204,800), more than GS_PLAN_CAP_SPIN, so that the host run ends
+#: with the planner's own status (SR-E/1 and SR-G/1 need ~148,000 units at this reserve).
+SAIL_SIL_ATTITUDE_PLAN_RESERVE_S = 5.0
 #: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
 #: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
 #: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
@@ -467,7 +471,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         if sc.spin_v is not None and controller == "spin":
             # a sail plan may need more than one resume of the largest budget (SR-F/1: over
             # 4,096 units): SAIL_SIL_PLAN_RESERVE_S of steps at that budget
-            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S
+            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S if (axis_target or sc.axis_target) else SAIL_SIL_ATTITUDE_PLAN_RESERVE_S
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)

@@ -84,3 +84,78 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
         if per_case:
             res[mode]["per_case"] = per_case
     return res
+
+
+# ---- issue 14: the full-attitude spin plans of the SR cases as the flight module asks for them ----
+
+class _Commanded(Exception):
+    """Raised by _ConfigProbe at the command: the configuration is known, nothing is flown."""
+
+
+class _ConfigProbe:
+    """A stand-in binding for closed_loop.run that records the flight-module configuration and
+    the command of a run, then stops it (no step is flown). `core` names the emulated core
+    whose flight configuration is wanted (closed_loop.SAIL_PLAN_BUDGET), None: the host's."""
+
+    def __init__(self, core: str | None) -> None:
+        self.cfg: dict[str, Any] = {}
+        self.cmd: tuple[tuple, dict] = ((), {})
+        self.target = type("_Core", (), {"core": core})()
+
+    def fsw(self, **cfg: Any) -> Any:
+        probe = self
+
+        class _Fsw:
+            def command(self, *args: Any, **kw: Any) -> None:
+                probe.cmd = (args, kw)
+                raise _Commanded()
+
+        self.cfg = cfg
+        return _Fsw()
+
+
+def _quat_mul(a, b) -> np.ndarray:
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def sail_attitude_requests(plan_reserve_s: float | None = None) -> list[dict[str, Any]]:
+    """The full-attitude spin-repointing request (least effort) of every SR case as the flight
+    module forms it (fsw_plan.c begin_spin) in the closed loop's flight configuration
+    (closed_loop.run with the spin controller, axis_target off, ending in the pure spin): the
+    planning inertia, w_max, T_a = T - tau - R, the start q_c (x) exp(R w_c) that the hold
+    reaches at R = plan_reserve, w_start = w_c, w_end = v e_x. The command-time state is the
+    case's start at rest in the orbit frame plus the spin v about body x (closed_loop: a sail
+    starts in its pure spin). plan_reserve_s None: the emulated cores' reserve R
+    (closed_loop.SAIL_PLAN_RESERVE_FRAC of T - tau); else that R (the host's:
+    closed_loop.SAIL_SIL_ATTITUDE_PLAN_RESERVE_S)."""
+    import dataclasses
+
+    from pyharness import closed_loop
+
+    out = []
+    for name in closed_loop.scenario_names():
+        if not name.startswith(SAIL_CASES):
+            continue
+        sc = dataclasses.replace(closed_loop.scenario(name), axis_target=False)
+        probe = _ConfigProbe(None)
+        try:
+            closed_loop.run(sc, "spin", end="spin", keep_record=False, binding=probe,  # type: ignore[arg-type]
+                            plan_reserve_s=plan_reserve_s)
+        except _Commanded:
+            pass
+        args, kw = probe.cmd
+        cfg = probe.cfg
+        R = float(kw["plan_reserve"])
+        v = float(sc.spin_v)
+        w_c = np.array([v, 0.0, 0.0])
+        half = 0.5 * R * v
+        q_s = _quat_mul(np.asarray(sc.q0, float) / np.linalg.norm(sc.q0), [np.cos(half), np.sin(half), 0.0, 0.0])
+        J = cfg.get("J_plan") or cfg["J"]
+        out.append({"name": name, "J": [float(j) for j in J], "v": v, "q_i": [float(x) for x in q_s],
+                    "q_f": [float(x) for x in np.asarray(sc.qf, float) / np.linalg.norm(sc.qf)],
+                    "T": float(sc.T_s - cfg["tau"] - R), "w_max": float(cfg["w_max"]), "plan_reserve_s": R,
+                    "w_start": [float(x) for x in w_c], "w_end": [v, 0.0, 0.0]})
+    return out
