@@ -15,6 +15,9 @@
 #endif
 #define PLAN_GOLDEN GS_R(0.38196601125010515)
 #define PLAN_AXIAL_DMIN GS_R(0.05)
+/* A spin target within this fraction of GS_PLAN_ANGLE_TOL of a rotation about body x
+ * (|(Q2, Q3)|) is planned by the whole-turn family alone (docs/derivations.md §17). */
+#define PLAN_AXIAL_EXACT GS_R(0.05)
 #define PLAN_VFREE_M_MAX 64
 /* units of the actions (plan.h, "work accounting") */
 #define PLAN_U_SCALAR 1u
@@ -787,16 +790,39 @@ static void scan_setup(plan_ctx_t *c, gs_plan_driver_t *d)
     }
 }
 
+/* Distance of the interval [lo, hi] from 0. */
+static gs_real_t plan_dist0(gs_real_t lo, gs_real_t hi)
+{
+    return (lo > GS_R(0.0)) ? lo : ((hi < GS_R(0.0)) ? -hi : GS_R(0.0));
+}
+
+/* Lower bound of a least-effort joining term |J (w - w_j)| (plan_effort) of a spin root whose
+ * transverse rate |(w_2, w_3)| is z within 5% (the bracket's estimate) and w_1 = v: with
+ * J_t = min(J2, J3), |J (w - w_j)| >= sqrt((J1 (v - w_j1))^2 + (J_t d)^2), d the distance of
+ * |(w_j2, w_j3)| from [0.95 z, 1.05 z] (docs/derivations.md §17). The end's transverse rate is
+ * the start's turned about x, of the same size, so the bound holds for both ends. */
+static gs_real_t effort_join_lb(const plan_ctx_t *c, const gs_real_t wj[3], gs_real_t z)
+{
+    const gs_real_t wt = gs_sqrt(wj[1] * wj[1] + wj[2] * wj[2]);
+    const gs_real_t dz = plan_dist0(GS_R(0.95) * z - wt, GS_R(1.05) * z - wt);
+    const gs_real_t e1 = c->J[0] * (c->b0 - wj[0]), et = gs_min(c->J[1], c->J[2]) * dz;
+    return gs_sqrt(e1 * e1 + et * et);
+}
+
 /* Nonzero when the bracket's root (estimated rate ratio, cost estimate est) may beat the best
  * plan so far and is refined. 5% slack on the rate: the refined root decides (the offer checks
  * the exact bound). Spin plans: est is a lower bound of F2, so a root that cannot beat the best
  * so far (5% margin for the interpolation) is not refined; least effort likewise with
  * effort >= sqrt(T F2) >= sqrt(T est / 1.05) (docs/derivations.md §17). */
-static int32_t scan_may_win(const plan_ctx_t *c, const gs_plan_driver_t *d, gs_real_t ratio, gs_real_t est)
+static int32_t scan_may_win(const plan_ctx_t *c, const gs_plan_driver_t *d, gs_real_t ratio, gs_real_t est,
+                            gs_real_t z)
 {
     if (ratio > GS_R(1.1025) || est > d->threshold) { return 0; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return 0; }
-    if (c->kind == PLAN_SPIN && c->effort && c->have && c->T * est > GS_R(1.05) * c->best_cost * c->best_cost) { return 0; }
+    if (c->kind == PLAN_SPIN && c->effort && c->have &&
+        gs_sqrt(c->T * est / GS_R(1.05)) + effort_join_lb(c, c->w_start, z) + effort_join_lb(c, c->w_end, z) > c->best_cost) {
+        return 0;
+    }
     return 1;
 }
 
@@ -812,8 +838,11 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
     const gs_real_t lam = (b->hb == b->ha) ? GS_R(0.5) : b->ha / (b->ha - b->hb);
     gs_real_t est;
     const gs_real_t ratio = plan_estimate(c, lam, b->sa, b->sb, b->ua, b->ub, &est);
+    /* the estimated transverse rate, as plan_estimate takes it */
+    const gs_real_t sx = b->sa + lam * (b->sb - b->sa), ux = b->ua + lam * (b->ub - b->ua);
+    const gs_real_t z = gs_sqrt(gs_max(ux * ux - sx * sx, GS_R(0.0))) / c->T;
     if (d->pass == 0) {
-        const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est) : 0;
+        const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est, z) : 0;
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
             job_refine(j, b, win ? 2 : 1);
         } else if (ratio <= GS_R(1.0)) {
@@ -827,15 +856,64 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
         }
         return;
     }
-    if (scan_may_win(c, d, ratio, est)) { job_refine(j, b, 0); }
+    if (scan_may_win(c, d, ratio, est, z)) { job_refine(j, b, 0); }
 }
 
-/* Branch tests at the current grid point, GS_PLAN_BRANCH_CHUNK at a time; a sign change or
- * a vertex candidate ends the action (it is processed by the next one). */
+/* floor(x) for |x| < 2^30 (callers validate the range in floating point first). */
+static int32_t plan_floor_i(gs_real_t x)
+{
+    const int32_t t = (int32_t)x;
+    return ((gs_real_t)t > x) ? (t - 1) : t;
+}
+
+/* The branch window [n, mhi] of the current grid point (docs/derivations.md §17): the only
+ * branches where a test of scan_branches can fire. h_n = beta (n - n0) at the current point
+ * (beta = 2 pi f, n0 = -(theta f - s) / beta), likewise beta1, n1 at the previous point and
+ * beta2, n2 two points back. With beta beta1 > 0 a sign change needs n between n0 and n1; a
+ * vertex needs |h_n(k-1)| < |h_n(k)|, so |n - n1| < r |n1 - n0| / (1 - r) with r =
+ * |beta| / |beta1| <= 1 / 1.01 (and likewise with beta2: the smaller radius); when |f| has
+ * its local least at k-1 (neither ratio holds) a vertex may fire on any branch. Margin: 4
+ * branches, and |f| >= 1e-5 (1 + |s|) at every point used, so that the tests' rounding (~1e-7
+ * of |theta + 2 pi n| |f| + |s|) stays far below the |h| (and |h| differences) of 4 branches.
+ * Everything else: every branch. At the first point no test fires (no previous point). */
+static void scan_window(gs_plan_driver_t *d)
+{
+    const gs_real_t fl = GS_R(1.0e-5);
+    gs_real_t lo = (gs_real_t)d->nlo, hi = (gs_real_t)d->nhi;
+    d->n = d->nlo;
+    d->mhi = d->nhi;
+    if (d->k == 0u) { d->mhi = d->nlo - 1; return; }
+    if (d->f * d->fp > GS_R(0.0) && gs_fabs(d->f) >= fl * (GS_R(1.0) + gs_fabs(d->s)) &&
+        gs_fabs(d->fp) >= fl * (GS_R(1.0) + gs_fabs(d->sp))) {
+        const gs_real_t n0 = (d->s / d->f - d->th) / GS_TWO_PI, n1 = (d->sp / d->fp - d->thp) / GS_TWO_PI;
+        const gs_real_t b0 = gs_fabs(d->f), b1 = gs_fabs(d->fp);
+        gs_real_t rv = GS_R(0.0);
+        if (d->k > 1u) {
+            const gs_real_t b2 = gs_fabs(d->fpp);
+            rv = PLAN_BIG;
+            if (b0 * GS_R(1.01) < b1) { rv = b0 * gs_fabs(n1 - n0) / (b1 - b0); }
+            if (b2 * GS_R(1.01) < b1 && b2 >= fl * (GS_R(1.0) + gs_fabs(d->spp))) {
+                const gs_real_t n2 = (d->spp / d->fpp - d->thpp) / GS_TWO_PI;
+                rv = gs_min(rv, b2 * gs_fabs(n1 - n2) / (b1 - b2));
+            }
+        }
+        lo = gs_max(lo, gs_min(gs_min(n0, n1), n1 - rv) - GS_R(4.0));
+        hi = gs_min(hi, gs_max(gs_max(n0, n1), n1 + rv) + GS_R(4.0));
+    }
+    if (!(lo <= hi)) { d->mhi = d->nlo - 1; return; }   /* no branch can fire here */
+    /* lo, hi within [nlo, nhi] (|n| <= GS_PLAN_BRANCH_MAX + 1): exact conversions */
+    d->n = plan_floor_i(lo);
+    d->mhi = -plan_floor_i(-hi);
+    if (d->n < d->nlo) { d->n = d->nlo; }
+    if (d->mhi > d->nhi) { d->mhi = d->nhi; }
+}
+
+/* Branch tests at the current grid point over its window, GS_PLAN_BRANCH_CHUNK at a time; a
+ * sign change or a vertex candidate ends the action (it is processed by the next one). */
 static uint32_t scan_branches(gs_plan_driver_t *d)
 {
     int32_t i;
-    for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->n <= d->nhi; ++i) {
+    for (i = 0; i < GS_PLAN_BRANCH_CHUNK && d->n <= d->mhi; ++i) {
         const int32_t n = d->n;
         const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
         const gs_real_t h = (d->th + tn) * d->f - d->s;
@@ -876,7 +954,7 @@ static uint32_t scan_branches(gs_plan_driver_t *d)
             }
         }
     }
-    if (d->n > d->nhi) {
+    if (d->n > d->mhi) {
         gs_real_t tmp;
         d->thpp = d->thp; d->spp = d->sp; d->fpp = d->fp;
         d->thp = d->th; d->sp = d->s; d->fp = d->f;
@@ -890,18 +968,6 @@ static uint32_t scan_branches(gs_plan_driver_t *d)
     return PLAN_U_BRANCHES;
 }
 
-/* floor(x) for |x| < 2^30 (callers validate the range in floating point first). */
-static int32_t plan_floor_i(gs_real_t x)
-{
-    const int32_t t = (int32_t)x;
-    return ((gs_real_t)t > x) ? (t - 1) : t;
-}
-
-/* Distance of the interval [lo, hi] from 0. */
-static gs_real_t plan_dist0(gs_real_t lo, gs_real_t hi)
-{
-    return (lo > GS_R(0.0)) ? lo : ((hi < GS_R(0.0)) ? -hi : GS_R(0.0));
-}
 
 /* Branch of visiting index i: 0, -1, 1, -2, 2, ... */
 static int32_t plan_branch_of(int32_t i)
@@ -1011,6 +1077,14 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->npend = 0u;
         if (c->mode == GS_PLAN_MODE_FAMILY || c->mode == GS_PLAN_MODE_VFREE) {
             d->step = D_FAM_INIT;
+        } else if (c->kind == PLAN_SPIN &&
+                   gs_sqrt(c->Q[2] * c->Q[2] + c->Q[3] * c->Q[3]) <= PLAN_AXIAL_EXACT * GS_PLAN_ANGLE_TOL) {
+            /* a spin plan to a rotation about body x: no roots of h_n (docs/derivations.md §17),
+             * only the whole-turn family, each member within 2 |(Q2, Q3)| <= GS_PLAN_ANGLE_TOL / 10
+             * of q_f before its polish */
+            d->step = D_SPIN_AX_INIT;
+            p->stage = (int32_t)GS_PLAN_STAGE_REFINE;
+            return U1;
         } else {
             scan_setup(c, d);
             d->step = D_SCAN_INIT;
@@ -1033,7 +1107,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         if (d->k % 64u == 0u) { gs_sincos(d->chi, &d->sc, &d->cc); }  /* re-anchor the recurrence */
         plan_base(c, d->chi, d->sc, d->cc, &d->th, &d->f, &d->s);
         c->evals += 1u;
-        d->n = d->nlo;
+        scan_window(d);
         d->step = D_SCAN_BRANCH;
         return PLAN_U_SCALAR;
     case D_SCAN_BRANCH: {
@@ -1129,6 +1203,12 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->mmax = plan_floor_i((c->T * (c->v + c->psi_max) - GS_R(2.0) * c->gamma) / GS_TWO_PI);
         d->n = 0; d->idx = 0;
         d->step = (z2 > GS_R(0.0)) ? D_SPIN_AX : D_FINISH;
+        {
+            /* and the pure spin a = 0 (k = 0), a plan when T v = 2 gamma mod 2 pi: polished and
+             * offered like the members, dropped at the offer when it misses */
+            const gs_real_t a0[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+            job_polish(j, 0, a0, c->v);
+        }
         return U1;
     }
     case D_SPIN_AX: {

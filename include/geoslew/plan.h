@@ -360,7 +360,7 @@ typedef struct {
     int32_t n;                  /**< branch due next */
     int32_t m;                  /**< axial-root index, or v-free spin-rate visiting index, due next */
     int32_t mlo;                /**< lowest v-free spin-rate index */
-    int32_t mhi;                /**< highest v-free spin-rate index */
+    int32_t mhi;                /**< highest v-free spin-rate index; h_n scan: last branch tested at the current grid point */
     int32_t mmax;               /**< largest |m| of the axial roots, <= GS_PLAN_BRANCH_MAX */
     uint32_t npts;              /**< grid points of the scan, <= GS_PLAN_GRID_MAX */
     uint32_t k;                 /**< grid point due next */
