@@ -163,3 +163,14 @@ campaign-optimal: setup
 
 bench-optimal: setup image
 	$(PY) tools/bench_optimal_execution.py --out out/bench_optimal_execution.json
+
+# Issues 10/14 (srplan): the sail planning modes on the emulated cores, every SR case in every mode
+# the flight module offers for sails (sail family, full-attitude spin, pure spin, spin target):
+# flight_step_while_planning and the planner's plan_modes (sail_family, sail_attitude), worst per
+# mode per core (README "Solar sails: full-attitude spin plans"; some minutes; make test runs
+# tests/test_pil_fsw_planning.py's SR-D/2 and SR-F/2 subset).
+SR_CASES := SR-A/1,SR-A/2,SR-B/1,SR-B/2,SR-C/1,SR-C/2,SR-D/1,SR-D/2,SR-E/1,SR-E/2,SR-F/1,SR-F/2,SR-G/1,SR-G/2,SR-H/1,SR-H/2
+.PHONY: bench-sails
+bench-sails: setup image
+	@mkdir -p out
+	$(VENV)/bin/geoslew bench --json --n 20 --while-planning $(SR_CASES) > out/bench_sails.json

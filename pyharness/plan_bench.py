@@ -1,6 +1,6 @@
 """Per-mode figures of the resumable planner on the emulated cores (`geoslew bench`'s plan
 entries): for each planning mode (natural, spin with a full attitude, axis-only sail family,
-v free) the worst total instructions and work units of a plan against its cap, and the worst
+v free, and the full-attitude spin plans of the SR cases, sail_attitude) the worst total instructions and work units of a plan against its cap, and the worst
 instructions of one gs_planner_resume call with budget 1 (the finest granularity the flight
 module can ask for; a call with budget B costs at most B + GS_PLAN_STEP_UNITS_MAX - 1 units)."""
 
@@ -12,9 +12,11 @@ import numpy as np
 
 from pyharness.flight import FLOAT
 
-MODES = ("natural", "spin", "sail_family", "v_free")
+MODES = ("natural", "spin", "sail_family", "v_free", "sail_attitude")
 CAPS = {"natural": "GS_PLAN_CAP_NATURAL", "spin": "GS_PLAN_CAP_SPIN", "sail_family": "GS_PLAN_CAP_FAMILY",
-        "v_free": "GS_PLAN_CAP_VFREE"}
+        "v_free": "GS_PLAN_CAP_VFREE", "sail_attitude": "GS_PLAN_CAP_SPIN"}
+#: modes whose per-case rows are reported (the SR cases)
+PER_CASE_MODES = ("sail_family", "sail_attitude")
 UNIT_INSN = {"cortex-m4f": "GS_PLAN_UNIT_INSN_M4F", "cortex-m3": "GS_PLAN_UNIT_INSN_M3"}
 SAIL_CASES = ("SR-A", "SR-B", "SR-C", "SR-D", "SR-E", "SR-F", "SR-G", "SR-H")
 SAIL_W_MAX = 0.05   # rad/s, the planner benchmark's bound
@@ -58,6 +60,12 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
                         for r in sail_requests()],
         "v_free": [(i, lambda m=m: t.planner_begin_spin(J, None, m["q_i"], m["T"], w_max, q_f=m["q_f"]))
                    for i, m in enumerate(sub)],
+        # issue 14: the full-attitude least-effort spin plan of every SR case as the flight module
+        # asks for it on the emulated cores (sail_attitude_requests)
+        "sail_attitude": [(r["name"], lambda r=r: t.planner_begin_spin(r["J"], r["v"], r["q_i"], r["T"], r["w_max"],
+                                                                       q_f=r["q_f"], cost=1, w_start=r["w_start"],
+                                                                       w_end=r["w_end"]))
+                          for r in sail_attitude_requests()],
     }
     for mode in MODES:
         cap = int(getattr(FLOAT.lib, CAPS[mode]))
@@ -74,9 +82,10 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
             worst_total = max(worst_total, r["total_instructions"])
             worst_call = max(worst_call, r["worst_call_instructions"])
             worst_units = max(worst_units, r["work_used"])
-            if mode == "sail_family":
+            if mode in PER_CASE_MODES:
                 per_case[str(label)] = {"status": name, "total_instructions": r["total_instructions"],
-                                        "work_units": r["work_used"]}
+                                        "work_units": r["work_used"], "resume_calls": r["calls"],
+                                        "worst_resume_call_instructions": r["worst_call_instructions"]}
         res[mode] = {"worst_total_instructions": worst_total, "worst_work_units": worst_units, "work_cap_units": cap,
                      "cap_instructions": cap * int(getattr(FLOAT.lib, UNIT_INSN[t.core])),
                      "worst_resume_call_instructions": worst_call, "statuses": statuses,

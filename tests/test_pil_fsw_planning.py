@@ -57,3 +57,33 @@ def test_natural_plan_with_the_default_budget_keeps_every_step_within_target(cor
     assert o.plan_status == 0 and o.plan_work > 0 and len(stats) > 10
     worst = max(s.instructions for s in stats) - overhead
     assert worst <= WHILE_PLANNING_TARGETS[core], worst
+
+
+#: issue 14: a cheap representative subset of the sail planning modes of `geoslew bench`
+#: (`make bench-sails` runs every SR case): SR-D/2 (the whole-turn family: a full-attitude
+#: target about body x) and SR-F/2 (the h_n scan), full-attitude spin, pure spin, spin target
+SAIL_PIL_CASES = ["SR-D/2", "SR-F/2"]
+SAIL_PIL_MODES = ("spin_attitude", "purespin", "spintarget")
+
+
+@pytest.mark.parametrize("core", pil.CORES)
+def test_sail_planning_modes_keep_every_step_within_target(core):
+    """The flight step while a sail plan is in progress, in the closed loop of the flight
+    configuration (pyharness.commands.bench.bench_while_planning): every step of every mode
+    within WHILE_PLANNING_TARGETS (3,000 M4F / 15,000 M3 instructions), every plan GS_OK, the
+    full-attitude plan in a bounded number of steps within GS_PLAN_CAP_SPIN."""
+    from pyharness.commands.bench import PLANNING_MODES, bench_while_planning
+
+    require(core)
+    t = pil.Target(core)
+    t.run("nop", "GS_TGT_NOP")
+    overhead = (t.last.instructions, t.last.cycles_est)
+    res = bench_while_planning(core, t, overhead, SAIL_PIL_CASES, {m: PLANNING_MODES[m] for m in SAIL_PIL_MODES})
+    assert set(res) == set(SAIL_PIL_MODES)
+    for mode, r in res.items():
+        assert r["instructions"] <= WHILE_PLANNING_TARGETS[core], (mode, r["worst_case"], r["instructions"])
+        for name, row in r["cases"].items():
+            assert row["plan_status"] == "GS_OK", (mode, name, row)
+    for name, row in res["spin_attitude"]["cases"].items():
+        assert 0 < row["plan_work_units"] <= int(FLOAT.lib.GS_PLAN_CAP_SPIN)
+        assert row["steps"] <= row["plan_work_units"] + 8, (name, row)   # an action a step at least

@@ -23,6 +23,7 @@ tracking budget) is now the worst NM-A step after planning ended.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 from typing import Any, Callable
@@ -59,7 +60,9 @@ WHILE_PLANNING_TARGETS = {"cortex-m4f": 3000, "cortex-m3": 15000}
 #: planning modes of flight_step_while_planning: (controller, axis target)
 PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False),
                   "sail_family": ("spin", True), "purespin": ("purespin", False),
-                  "natural_asym": ("natural", False)}
+                  "natural_asym": ("natural", False), "spintarget": ("spintarget", False)}
+#: modes flown only on the cases that end in a spin (the sails): the target's pure spin from t = 0
+SPIN_END_MODES = ("spintarget",)
 #: issue 13: natural motion splits by the family the flight module plans (fsw.h GS_FSW_AXI_TOL):
 #: "natural" the axisymmetric planner, "natural_asym" the asymmetric one (spacecraft B, NM-F..J)
 ASYM_MODES = {"natural": False, "natural_asym": True}
@@ -216,10 +219,14 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
         for name in names:
             bar.set_postfix_str(f"{mode} {name}")
             bar.update(1)
-            sc = closed_loop.scenario(name)
+            # the mode's target kind whatever the scenario's default (a sail case commands the
+            # axis family by default: spin_attitude flies its full attitude, issue 14)
+            sc = dataclasses.replace(closed_loop.scenario(name), axis_target=axis)
             if mode in ASYM_MODES and _plans_asym(sc) != ASYM_MODES[mode]:
                 continue
-            end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin") else "rest"
+            if mode in SPIN_END_MODES and sc.spin_v is None:
+                continue
+            end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin", "spintarget") else "rest"
             b = _PhaseBinding(core, target=t, stop_after_plan=True)
             try:
                 closed_loop.run(sc, controller, binding=b, end=end, keep_record=False, axis_target=axis)
