@@ -173,4 +173,4 @@ SR_CASES := SR-A/1,SR-A/2,SR-B/1,SR-B/2,SR-C/1,SR-C/2,SR-D/1,SR-D/2,SR-E/1,SR-E/
 .PHONY: bench-sails
 bench-sails: setup image
 	@mkdir -p out
-	$(VENV)/bin/geoslew bench --json --n 20 --while-planning $(SR_CASES) > out/bench_sails.json
+	$(PY) tools/bench_sail_planning.py --cases $(SR_CASES) --out out/bench_sails.json

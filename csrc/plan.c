@@ -1202,7 +1202,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->m = plan_floor_i((c->T * (c->v - c->psi_max) - GS_R(2.0) * c->gamma) / GS_TWO_PI) + 1;
         d->mmax = plan_floor_i((c->T * (c->v + c->psi_max) - GS_R(2.0) * c->gamma) / GS_TWO_PI);
         d->n = 0; d->idx = 0;
-        d->step = (z2 > GS_R(0.0)) ? D_SPIN_AX : D_FINISH;
+        d->step = D_SPIN_AX;   /* zk = 0 (v^2 = w_max^2 after rounding): no member, k range empty */
         {
             /* and the pure spin a = 0 (k = 0), a plan when T v = 2 gamma mod 2 pi: polished and
              * offered like the members, dropped at the offer when it misses */

@@ -45,8 +45,13 @@ def sail_requests() -> list[dict[str, Any]]:
 
 
 def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, spin_v: float,
-                n_max: int = 20) -> dict[str, Any]:
-    """Run every mode on target `t` (pil.Target) with budget 1 per resume call."""
+                n_max: int = 20, modes: tuple[str, ...] = MODES,
+                sr_cases: list[str] | None = None) -> dict[str, Any]:
+    """Run every mode of `modes` on target `t` (pil.Target) with budget 1 per resume call; the
+    SR modes (sail_family, sail_attitude) over `sr_cases` (default every SR case)."""
+    def sr(reqs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+        return [r for r in reqs if sr_cases is None or r["name"] in sr_cases]
+
     res: dict[str, Any] = {}
     sub = cases[:n_max]
     J = (J1, Js, Js)
@@ -57,7 +62,7 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
                  for i, m in enumerate(sub)],
         "sail_family": [(r["name"], lambda r=r: t.planner_begin_spin(r["J"], r["v"], r["q_i"], r["T"], r["w_max"],
                                                                      axis=r["axis"]))
-                        for r in sail_requests()],
+                        for r in sr(sail_requests())],
         "v_free": [(i, lambda m=m: t.planner_begin_spin(J, None, m["q_i"], m["T"], w_max, q_f=m["q_f"]))
                    for i, m in enumerate(sub)],
         # issue 14: the full-attitude least-effort spin plan of every SR case as the flight module
@@ -65,9 +70,9 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
         "sail_attitude": [(r["name"], lambda r=r: t.planner_begin_spin(r["J"], r["v"], r["q_i"], r["T"], r["w_max"],
                                                                        q_f=r["q_f"], cost=1, w_start=r["w_start"],
                                                                        w_end=r["w_end"]))
-                          for r in sail_attitude_requests()],
+                          for r in sr(sail_attitude_requests())] if "sail_attitude" in modes else [],
     }
-    for mode in MODES:
+    for mode in modes:
         cap = int(getattr(FLOAT.lib, CAPS[mode]))
         worst_total = worst_call = worst_units = 0
         statuses: dict[str, int] = {}

@@ -6,19 +6,20 @@ from __future__ import annotations
 import json
 
 from pyharness import cli, pil
-from pyharness.commands.bench import KERNELS, PLANNING_MODES
+from pyharness.commands.bench import KERNELS, PLANNING_MODES, SPIN_END_MODES
 from tests._pil_common import require
 
 
 def test_bench_json(capsys):
     for core in pil.CORES:
         require(core)
-    assert cli.main(["bench", "--json", "--n", "2", "--while-planning", "NM-A"]) == 0
+    assert cli.main(["bench", "--json", "--n", "2", "--while-planning", "NM-A", "--sr-cases", "SR-F/2"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["while_planning_cases"] == ["NM-A"]
     for core in pil.CORES:
         wp = out["flight_step_while_planning"][core.replace("-", "_")]
-        assert set(wp) == set(PLANNING_MODES) - {"natural_asym"}   # NM-A plans the axisymmetric family
+        # NM-A plans the axisymmetric family; the spin target is a sail mode (end in a spin)
+        assert set(wp) == set(PLANNING_MODES) - {"natural_asym"} - set(SPIN_END_MODES)
         for mode, r in wp.items():
             assert 0 < r["median_instructions"] <= r["instructions"] and r["steps_max"] >= 1, (core, mode)
             assert [c["case"] for c in r["cases"]] == ["NM-A"]

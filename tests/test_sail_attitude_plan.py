@@ -98,3 +98,19 @@ def test_flight_module_flies_the_full_attitude_plan(build, name):
                           duration_s=closed_loop.SAIL_SIL_ATTITUDE_PLAN_RESERVE_S + 1.0)
     assert res.fallback == "none", (name, res.fallback, res.plan_status)
     assert res.plan_status == 0
+
+
+@ALL
+def test_whole_turn_family_of_an_asymmetric_body(build):
+    """J2 != J3: the family's cost depends on its free direction beta (the planner tries four);
+    the least-F2 plan to a half turn about body x equals the reference's least member (its beta
+    by a 2048-point scan) within 1e-5 relative, and reaches q_f."""
+    b = BUILDS[build]
+    J, v, T, w_max = [3.0, 2.0, 2.6], 0.02, 900.0, 0.03
+    q_i, q_f = [1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]
+    ref = ref_plan.spin_roots_bruteforce(np.array(J), v, q_i, q_f, T, w_max)
+    assert ref and ref[0]["family"]
+    o = b.plan_spin(J, v, q_i, T, w_max, q_f=q_f)
+    assert abs(o["F2"] - ref[0]["F2"]) <= 1e-5 * ref[0]["F2"]
+    qT, _ = rs.spin_repoint(o["v"], o["zeta"], o["psi"], o["beta"], T, np.asarray(q_i))
+    assert rq.angle_between(qT, np.asarray(q_f)) <= TOL[build] + 1e-6

@@ -82,6 +82,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--while-planning", default="all", metavar="CASES",
                    help="scenarios of flight_step_while_planning: 'all' (every NM and SR case, default) or a "
                         "comma-separated list of names (e.g. NM-A,SR-E/2)")
+    p.add_argument("--sr-cases", default="all", metavar="CASES",
+                   help="SR cases of the planner figures plan_modes (sail_family, sail_attitude): 'all' (default) "
+                        "or a comma-separated list (e.g. SR-F/2)")
     p.set_defaults(func=run)
 
 
@@ -280,8 +283,8 @@ def _json_details(details: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None
-               ) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
+def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None,
+               sr_cases: list[str] | None = None) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
     from pyharness import closed_loop, pil
 
     t = pil.Target(core)
@@ -369,7 +372,7 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
 
     from pyharness.plan_bench import bench_modes
 
-    plan_modes = bench_modes(t, cases, J1, JS, W_MAX, SPIN_V)
+    plan_modes = bench_modes(t, cases, J1, JS, W_MAX, SPIN_V, sr_cases=sr_cases)
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "plan_modes": plan_modes,
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
@@ -442,11 +445,14 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(str(exc)) from None
     cases = _manoeuvres(args.n, args.seed)
     wp_names = _while_planning_cases(args.while_planning)
+    sr_cases = None if args.sr_cases == "all" else [n for n in _while_planning_cases(args.sr_cases)]
+    if sr_cases is not None and not all(n.startswith("SR-") for n in sr_cases):
+        raise UsageError(f"--sr-cases: not an SR case in {args.sr_cases!r}")
     kernels: dict[str, dict[str, dict[str, int]]] = {k: {} for k in KERNELS}
     extras: dict[str, Any] = {}
     per_core_image: dict[str, Any] = {}
     for core in pil.CORES:
-        res, extra = bench_core(core, cases, wp_names)
+        res, extra = bench_core(core, cases, wp_names, sr_cases)
         for k in KERNELS:
             kernels[k][core] = res[k]
         extras[core] = extra
