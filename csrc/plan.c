@@ -796,33 +796,16 @@ static gs_real_t plan_dist0(gs_real_t lo, gs_real_t hi)
     return (lo > GS_R(0.0)) ? lo : ((hi < GS_R(0.0)) ? -hi : GS_R(0.0));
 }
 
-/* Lower bound of a least-effort joining term |J (w - w_j)| (plan_effort) of a spin root whose
- * transverse rate |(w_2, w_3)| is z within 5% (the bracket's estimate) and w_1 = v: with
- * J_t = min(J2, J3), |J (w - w_j)| >= sqrt((J1 (v - w_j1))^2 + (J_t d)^2), d the distance of
- * |(w_j2, w_j3)| from [0.95 z, 1.05 z] (docs/derivations.md §17). The end's transverse rate is
- * the start's turned about x, of the same size, so the bound holds for both ends. */
-static gs_real_t effort_join_lb(const plan_ctx_t *c, const gs_real_t wj[3], gs_real_t z)
-{
-    const gs_real_t wt = gs_sqrt(wj[1] * wj[1] + wj[2] * wj[2]);
-    const gs_real_t dz = plan_dist0(GS_R(0.95) * z - wt, GS_R(1.05) * z - wt);
-    const gs_real_t e1 = c->J[0] * (c->b0 - wj[0]), et = gs_min(c->J[1], c->J[2]) * dz;
-    return gs_sqrt(e1 * e1 + et * et);
-}
-
 /* Nonzero when the bracket's root (estimated rate ratio, cost estimate est) may beat the best
  * plan so far and is refined. 5% slack on the rate: the refined root decides (the offer checks
  * the exact bound). Spin plans: est is a lower bound of F2, so a root that cannot beat the best
  * so far (5% margin for the interpolation) is not refined; least effort likewise with
  * effort >= sqrt(T F2) >= sqrt(T est / 1.05) (docs/derivations.md §17). */
-static int32_t scan_may_win(const plan_ctx_t *c, const gs_plan_driver_t *d, gs_real_t ratio, gs_real_t est,
-                            gs_real_t z)
+static int32_t scan_may_win(const plan_ctx_t *c, const gs_plan_driver_t *d, gs_real_t ratio, gs_real_t est)
 {
     if (ratio > GS_R(1.1025) || est > d->threshold) { return 0; }
     if (c->kind == PLAN_SPIN && !c->effort && c->have && est > GS_R(1.05) * c->best_cost) { return 0; }
-    if (c->kind == PLAN_SPIN && c->effort && c->have &&
-        gs_sqrt(c->T * est / GS_R(1.05)) + effort_join_lb(c, c->w_start, z) + effort_join_lb(c, c->w_end, z) > c->best_cost) {
-        return 0;
-    }
+    if (c->kind == PLAN_SPIN && c->effort && c->have && c->T * est > GS_R(1.05) * c->best_cost * c->best_cost) { return 0; }
     return 1;
 }
 
@@ -838,11 +821,8 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
     const gs_real_t lam = (b->hb == b->ha) ? GS_R(0.5) : b->ha / (b->ha - b->hb);
     gs_real_t est;
     const gs_real_t ratio = plan_estimate(c, lam, b->sa, b->sb, b->ua, b->ub, &est);
-    /* the estimated transverse rate, as plan_estimate takes it */
-    const gs_real_t sx = b->sa + lam * (b->sb - b->sa), ux = b->ua + lam * (b->ub - b->ua);
-    const gs_real_t z = gs_sqrt(gs_max(ux * ux - sx * sx, GS_R(0.0))) / c->T;
     if (d->pass == 0) {
-        const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est, z) : 0;
+        const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est) : 0;
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
             job_refine(j, b, win ? 2 : 1);
         } else if (ratio <= GS_R(1.0)) {
@@ -856,7 +836,7 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
         }
         return;
     }
-    if (scan_may_win(c, d, ratio, est, z)) { job_refine(j, b, 0); }
+    if (scan_may_win(c, d, ratio, est)) { job_refine(j, b, 0); }
 }
 
 /* floor(x) for |x| < 2^30 (callers validate the range in floating point first). */
