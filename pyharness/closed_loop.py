@@ -61,8 +61,10 @@ SAIL_SIL_ATTITUDE_PLAN_RESERVE_S = 5.0
 #: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
 #: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
 #: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
-#: control step"); the long sail reserves absorb the slower planning.
-SAIL_PLAN_BUDGET = {"cortex-m3": 1}
+#: control step"); on Cortex-M4F sail A's steps with two actions reached 3,023 > 3,000 (one:
+#: 2,483; README "Solar sails: full-attitude spin plans"); the long sail reserves absorb the
+#: slower planning.
+SAIL_PLAN_BUDGET = {"cortex-m3": 1, "cortex-m4f": 1}
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans

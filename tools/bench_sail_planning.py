@@ -30,6 +30,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", default="all", help="comma-separated SR cases (default: all 16)")
     ap.add_argument("--out", type=Path, default=None, help="write the JSON here (default: stdout)")
+    ap.add_argument("--cores", default=",".join(pil.CORES), help="comma-separated emulated cores (default: both)")
     a = ap.parse_args()
     names = [n for n in closed_loop.scenario_names() if n.startswith("SR-")]
     if a.cases != "all":
@@ -43,7 +44,11 @@ def main() -> int:
                  "targets_instructions": {"while_planning": {c.replace("-", "_"): v for c, v in WHILE_PLANNING_TARGETS.items()},
                                           "sail_family_total_cortex_m4f": SAIL_FAMILY_TOTAL_TARGET_M4F},
                  "cores": {}}
-    for core in pil.CORES:
+    cores = [c.strip() for c in a.cores.split(",") if c.strip()]
+    if not cores or any(c not in pil.CORES for c in cores):
+        print(f"bench_sail_planning: --cores from {', '.join(pil.CORES)}", file=sys.stderr)
+        return 2
+    for core in cores:
         pil.require_image(core)
         t = pil.Target(core)
         t.run("nop", "GS_TGT_NOP")
