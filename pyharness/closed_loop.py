@@ -54,11 +54,17 @@ SAIL_PLAN_RESERVE_FRAC = 0.5
 #: gs_fsw_cmd_t.plan_reserve of the solar-sail spin plans on the host [s]: 10 control steps of
 #: SIL_PLAN_BUDGET units (40,960), for the sail plans beyond one step's budget.
 SAIL_SIL_PLAN_RESERVE_S = 1.0
+#: The same for the full-attitude spin plans of the sails (axis target off; issue 14): 50 control
+#: steps of SIL_PLAN_BUDGET units (204,800), more than GS_PLAN_CAP_SPIN, so that the host run ends
+#: with the planner's own status (SR-E/1 and SR-G/1 need ~148,000 units at this reserve).
+SAIL_SIL_ATTITUDE_PLAN_RESERVE_S = 5.0
 #: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
 #: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
 #: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
-#: control step"); the long sail reserves absorb the slower planning.
-SAIL_PLAN_BUDGET = {"cortex-m3": 1}
+#: control step"); on Cortex-M4F sail A's steps with two actions reached 3,023 > 3,000 (one:
+#: 2,483; README "Solar sails: full-attitude spin plans"); the long sail reserves absorb the
+#: slower planning.
+SAIL_PLAN_BUDGET = {"cortex-m3": 1, "cortex-m4f": 1}
 #: Rate bound of the nanosat plans times T [rad]: w_max = NANOSAT_W_MAX_T_RAD / T (0.06 rad/s
 #: at T = 120 s, capped at 0.2 rad/s), so the planner's work (which grows with w_max T, the
 #: number of turns searched) stays about that of a 120 s manoeuvre; the tuned nanosat plans
@@ -485,7 +491,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         if sc.spin_v is not None and controller == "spin":
             # a sail plan may need more than one resume of the largest budget (SR-F/1: over
             # 4,096 units): SAIL_SIL_PLAN_RESERVE_S of steps at that budget
-            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S
+            plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S if (axis_target or sc.axis_target) else SAIL_SIL_ATTITUDE_PLAN_RESERVE_S
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)

@@ -23,6 +23,7 @@ tracking budget) is now the worst NM-A step after planning ended.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 from typing import Any, Callable
@@ -59,7 +60,9 @@ WHILE_PLANNING_TARGETS = {"cortex-m4f": 3000, "cortex-m3": 15000}
 #: planning modes of flight_step_while_planning: (controller, axis target)
 PLANNING_MODES = {"natural": ("natural", False), "spin_attitude": ("spin", False),
                   "sail_family": ("spin", True), "purespin": ("purespin", False),
-                  "natural_asym": ("natural", False)}
+                  "natural_asym": ("natural", False), "spintarget": ("spintarget", False)}
+#: modes flown only on the cases that end in a spin (the sails): the target's pure spin from t = 0
+SPIN_END_MODES = ("spintarget",)
 #: issue 13: natural motion splits by the family the flight module plans (fsw.h GS_FSW_AXI_TOL):
 #: "natural" the axisymmetric planner, "natural_asym" the asymmetric one (spacecraft B, NM-F..J)
 ASYM_MODES = {"natural": False, "natural_asym": True}
@@ -79,6 +82,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--while-planning", default="all", metavar="CASES",
                    help="scenarios of flight_step_while_planning: 'all' (every NM and SR case, default) or a "
                         "comma-separated list of names (e.g. NM-A,SR-E/2)")
+    p.add_argument("--sr-cases", default="all", metavar="CASES",
+                   help="SR cases of the planner figures plan_modes (sail_family, sail_attitude): 'all' (default) "
+                        "or a comma-separated list (e.g. SR-F/2)")
     p.set_defaults(func=run)
 
 
@@ -216,10 +222,14 @@ def bench_while_planning(core: str, t: Any, overhead: tuple[int, int], names: li
         for name in names:
             bar.set_postfix_str(f"{mode} {name}")
             bar.update(1)
-            sc = closed_loop.scenario(name)
+            # the mode's target kind whatever the scenario's default (a sail case commands the
+            # axis family by default: spin_attitude flies its full attitude, issue 14)
+            sc = dataclasses.replace(closed_loop.scenario(name), axis_target=axis)
             if mode in ASYM_MODES and _plans_asym(sc) != ASYM_MODES[mode]:
                 continue
-            end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin") else "rest"
+            if mode in SPIN_END_MODES and sc.spin_v is None:
+                continue
+            end = "spin" if sc.spin_v is not None and controller in ("spin", "purespin", "spintarget") else "rest"
             b = _PhaseBinding(core, target=t, stop_after_plan=True)
             try:
                 closed_loop.run(sc, controller, binding=b, end=end, keep_record=False, axis_target=axis)
@@ -273,8 +283,8 @@ def _json_details(details: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None
-               ) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
+def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = None,
+               sr_cases: list[str] | None = None) -> tuple[dict[str, dict[str, int]], dict[str, Any]]:
     from pyharness import closed_loop, pil
 
     t = pil.Target(core)
@@ -362,7 +372,7 @@ def bench_core(core: str, cases: list[dict], while_planning: list[str] | None = 
 
     from pyharness.plan_bench import bench_modes
 
-    plan_modes = bench_modes(t, cases, J1, JS, W_MAX, SPIN_V)
+    plan_modes = bench_modes(t, cases, J1, JS, W_MAX, SPIN_V, sr_cases=sr_cases)
     extra = {"dispatch_overhead": {"instructions": overhead[0], "cycles_est": overhead[1]},
              "plan_modes": plan_modes,
              "recurrence_reanchor_sample": {**anchor.result(), "every_samples": period // 2},
@@ -435,11 +445,14 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(str(exc)) from None
     cases = _manoeuvres(args.n, args.seed)
     wp_names = _while_planning_cases(args.while_planning)
+    sr_cases = None if args.sr_cases == "all" else [n for n in _while_planning_cases(args.sr_cases)]
+    if sr_cases is not None and not all(n.startswith("SR-") for n in sr_cases):
+        raise UsageError(f"--sr-cases: not an SR case in {args.sr_cases!r}")
     kernels: dict[str, dict[str, dict[str, int]]] = {k: {} for k in KERNELS}
     extras: dict[str, Any] = {}
     per_core_image: dict[str, Any] = {}
     for core in pil.CORES:
-        res, extra = bench_core(core, cases, wp_names)
+        res, extra = bench_core(core, cases, wp_names, sr_cases)
         for k in KERNELS:
             kernels[k][core] = res[k]
         extras[core] = extra
