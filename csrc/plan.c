@@ -879,15 +879,15 @@ static void scan_window(gs_plan_driver_t *d)
         hi = gs_min(hi, gs_max(gs_max(n0, n1), n1 + rv) + GS_R(4.0));
     }
     if (!(lo <= hi)) { d->mhi = d->nlo - 1; return; }   /* no branch can fire here */
-    /* lo, hi within [nlo, nhi] (|n| <= GS_PLAN_BRANCH_MAX + 1): exact conversions */
+    /* lo, hi within [nlo, nhi] (|n| <= GS_PLAN_BRANCH_MAX + 1): exact conversions, and
+     * floor(lo) >= nlo, ceil(hi) <= nhi (integers; lo, hi are gs_max/gs_min with them) */
     d->n = plan_floor_i(lo);
     d->mhi = -plan_floor_i(-hi);
-    if (d->n < d->nlo) { d->n = d->nlo; }
-    if (d->mhi > d->nhi) { d->mhi = d->nhi; }
 }
 
 /* Branch tests at the current grid point over its window, GS_PLAN_BRANCH_CHUNK at a time; a
- * sign change or a vertex candidate ends the action (it is processed by the next one). */
+ * sign change or a vertex candidate ends the action (it is processed by the next one). The
+ * window is empty at the first point (scan_window: mhi = nlo - 1), so here k >= 1. */
 static uint32_t scan_branches(gs_plan_driver_t *d)
 {
     int32_t i;
@@ -896,37 +896,35 @@ static uint32_t scan_branches(gs_plan_driver_t *d)
         const gs_real_t tn = GS_TWO_PI * (gs_real_t)n;
         const gs_real_t h = (d->th + tn) * d->f - d->s;
         d->n += 1;
-        if (d->k > 0u) {
-            const gs_real_t hp = (d->thp + tn) * d->fp - d->sp;
-            if ((hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0))) {
-                d->pend[0].n = n;
-                d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
-                d->pend[0].ua = gs_fabs(d->thp + tn); d->pend[0].sa = d->sp;
-                d->pend[0].xb = d->chi; d->pend[0].hb = h;
-                d->pend[0].ub = gs_fabs(d->th + tn); d->pend[0].sb = d->s;
-                d->npend = 1u; d->ipend = 0u;
-                d->step = D_BRACKET;
-                return PLAN_U_BRANCHES;
-            }
-            if (d->k > 1u) {
-                const gs_real_t hpp = (d->thpp + tn) * d->fpp - d->spp;
-                /* |h| has a local minimum at the previous point with no sign change on either
-                 * side: the parabola's vertex may hide a pair of roots (tested next action) */
-                if (((hpp > GS_R(0.0)) == (hp > GS_R(0.0))) && gs_fabs(hp) < gs_fabs(hpp) && gs_fabs(hp) < gs_fabs(h)) {
-                    const gs_real_t den = hpp - GS_R(2.0) * hp + h;
-                    if (den != GS_R(0.0)) {
-                        const gs_real_t xv = (d->chi - d->dchi) + GS_R(0.5) * d->dchi * (hpp - h) / den;
-                        if (xv > d->chi - GS_R(2.0) * d->dchi && xv < d->chi) {
-                            d->pend[0].n = n;
-                            d->pend[0].xa = d->chi - GS_R(2.0) * d->dchi; d->pend[0].ha = hpp;
-                            d->pend[0].ua = gs_fabs(d->thpp + tn); d->pend[0].sa = d->spp;
-                            d->pend[0].xb = xv; d->pend[0].hb = hp;
-                            d->pend[1].n = n;
-                            d->pend[1].xa = xv; d->pend[1].xb = d->chi; d->pend[1].hb = h;
-                            d->pend[1].ub = gs_fabs(d->th + tn); d->pend[1].sb = d->s;
-                            d->step = D_VERTEX;
-                            return PLAN_U_BRANCHES;
-                        }
+        const gs_real_t hp = (d->thp + tn) * d->fp - d->sp;
+        if ((hp < GS_R(0.0) && h >= GS_R(0.0)) || (hp > GS_R(0.0) && h <= GS_R(0.0))) {
+            d->pend[0].n = n;
+            d->pend[0].xa = d->chi - d->dchi; d->pend[0].ha = hp;
+            d->pend[0].ua = gs_fabs(d->thp + tn); d->pend[0].sa = d->sp;
+            d->pend[0].xb = d->chi; d->pend[0].hb = h;
+            d->pend[0].ub = gs_fabs(d->th + tn); d->pend[0].sb = d->s;
+            d->npend = 1u; d->ipend = 0u;
+            d->step = D_BRACKET;
+            return PLAN_U_BRANCHES;
+        }
+        if (d->k > 1u) {
+            const gs_real_t hpp = (d->thpp + tn) * d->fpp - d->spp;
+            /* |h| has a local minimum at the previous point with no sign change on either
+             * side: the parabola's vertex may hide a pair of roots (tested next action) */
+            if (((hpp > GS_R(0.0)) == (hp > GS_R(0.0))) && gs_fabs(hp) < gs_fabs(hpp) && gs_fabs(hp) < gs_fabs(h)) {
+                const gs_real_t den = hpp - GS_R(2.0) * hp + h;
+                if (den != GS_R(0.0)) {
+                    const gs_real_t xv = (d->chi - d->dchi) + GS_R(0.5) * d->dchi * (hpp - h) / den;
+                    if (xv > d->chi - GS_R(2.0) * d->dchi && xv < d->chi) {
+                        d->pend[0].n = n;
+                        d->pend[0].xa = d->chi - GS_R(2.0) * d->dchi; d->pend[0].ha = hpp;
+                        d->pend[0].ua = gs_fabs(d->thpp + tn); d->pend[0].sa = d->spp;
+                        d->pend[0].xb = xv; d->pend[0].hb = hp;
+                        d->pend[1].n = n;
+                        d->pend[1].xa = xv; d->pend[1].xb = d->chi; d->pend[1].hb = h;
+                        d->pend[1].ub = gs_fabs(d->th + tn); d->pend[1].sb = d->s;
+                        d->step = D_VERTEX;
+                        return PLAN_U_BRANCHES;
                     }
                 }
             }
@@ -1668,7 +1666,14 @@ gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *ou
     return st;
 }
 
-/* One-shot wrappers: begin + resume(cap) + result, with the planner on the caller's stack. */
+/* One-shot wrappers: begin + resume + result, with the planner on the caller's stack. One
+ * resume of this budget ends every plan (never GS_PENDING): it returns only when the plan is
+ * done or spent >= budget, and spent <= work_used <= work_cap <= GS_PLAN_CAP_NATURAL (the
+ * largest mode cap, GS_PLAN_CAP_SPIN = GS_PLAN_CAP_NATURAL) < budget. */
+#define PLAN_ONE_SHOT_BUDGET (GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX)
+#if GS_PLAN_CAP_SPIN > GS_PLAN_CAP_NATURAL || GS_PLAN_CAP_FAMILY > GS_PLAN_CAP_NATURAL || GS_PLAN_CAP_VFREE > GS_PLAN_CAP_NATURAL
+#error "PLAN_ONE_SHOT_BUDGET needs GS_PLAN_CAP_NATURAL to be the largest mode cap"
+#endif
 
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out)
 {
@@ -1676,11 +1681,8 @@ gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_ou
     gs_status_t st;
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
     st = gs_planner_begin_natural(&pl, req);
-    while (st == GS_OK || st == GS_PENDING) {
-        st = gs_planner_resume(&pl, GS_PLAN_CAP_NATURAL);
-        if (st == GS_OK) { return gs_planner_result_natural(&pl, out); }
-    }
-    return st;
+    if (st == GS_OK) { st = gs_planner_resume(&pl, PLAN_ONE_SHOT_BUDGET); }
+    return (st == GS_OK) ? gs_planner_result_natural(&pl, out) : st;
 }
 
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
@@ -1689,9 +1691,6 @@ gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out)
     gs_status_t st;
     if (req == 0 || out == 0) { return GS_ERR_NULL; }
     st = gs_planner_begin_spin(&pl, req);
-    while (st == GS_OK || st == GS_PENDING) {
-        st = gs_planner_resume(&pl, GS_PLAN_CAP_NATURAL);
-        if (st == GS_OK) { return gs_planner_result_spin(&pl, out); }
-    }
-    return st;
+    if (st == GS_OK) { st = gs_planner_resume(&pl, PLAN_ONE_SHOT_BUDGET); }
+    return (st == GS_OK) ? gs_planner_result_spin(&pl, out) : st;
 }
