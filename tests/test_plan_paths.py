@@ -186,3 +186,26 @@ def test_scan_whose_estimate_misleads_refines_everything(build):
     assert _i32(b, p, drv + 8) == 2                    # the pass that refines everything ran
     np.testing.assert_allclose(r["w0"], want["w0"], rtol=1e-6, atol=1e-12)
     assert r["energy_J"] == pytest.approx(want["energy_J"], rel=1e-6)
+
+
+@ALL
+def test_fast_spin_takes_the_reduced_form_for_the_spin_phase_only(build):
+    """A fast spin (v T = 500 rad) about a light body x (J1 = 0.2): the polish's spin
+    half-phase (v + psi) T / 2 ~ 250 rad is beyond PLAN_PHASE_FAST = 200 rad while the
+    transverse one |a| T / 2 is a few rad, so the forward model takes the reduced product form
+    on the spin phase alone. The plan reaches q_f (independent double quaternion algebra:
+    q(T) = exp(T a) exp(T (v + psi) e_x)) within the rate bound."""
+    b = BUILDS[build]
+    qf = np.array([math.cos(0.4), 0.0, math.sin(0.4), 0.0])
+    v, T, w_max = 5.0, 100.0, 5.05
+    r = b.plan_spin((0.2, 1.0, 1.2), v, ID, T, w_max, q_f=qf)
+    assert r["v"] == v and math.hypot(r["v"], r["zeta"]) <= w_max * (1 + 1e-6)
+    assert 0.5 * T * abs(r["v"] + r["psi"]) > 200.0                  # the spin phase: reduced form
+    assert 0.5 * T * math.hypot(r["psi"], r["zeta"]) < 200.0         # the transverse one: not
+    a = np.array([-r["psi"], r["zeta"] * math.sin(r["beta"]), r["zeta"] * math.cos(r["beta"])])
+    q = rq.mul(rq.exp(T * a), rq.exp(np.array([T * (r["v"] + r["psi"]), 0.0, 0.0])))
+    e = rq.mul(rq.conj(qf), q)
+    err = 2.0 * math.atan2(float(np.linalg.norm(e[1:])), abs(float(e[0])))
+    # float builds: the reported rates rounded to float (~6e-8 relative) over phases of 250 rad
+    assert err <= (TOL[build] + 250.0 * 1e-7 if build != "double" else 1e-9)
+    assert r["angle_error_rad"] <= TOL[build]
