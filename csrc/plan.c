@@ -1115,8 +1115,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->pass = 1;   /* spin plans refined their roots in pass 0 (scan_bracket) */
             d->m = -GS_PLAN_BRANCH_MAX - 1;
             d->step = D_AXIAL;
-        } else if (d->pass == 0) {
-            if (c->kind == PLAN_NATURAL && PLAN_CONE_NONE(c)) {
+        } else if (d->pass == 0) {   /* natural plans (spin ones took the branch above) */
+            if (PLAN_CONE_NONE(c) != 0) {
                 d->threshold = GS_R(1.1) * c->est_min + GS_R(1.0e-30);
             }
             d->pass = 1;

@@ -25,6 +25,7 @@ import pytest
 
 from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
 from pyharness.reference import quat as rq
+from pyharness.reference import spin as rspin
 
 BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
 ALL = pytest.mark.parametrize("build", list(BUILDS))
@@ -209,3 +210,24 @@ def test_fast_spin_takes_the_reduced_form_for_the_spin_phase_only(build):
     # float builds: the reported rates rounded to float (~6e-8 relative) over phases of 250 rad
     assert err <= (TOL[build] + 250.0 * 1e-7 if build != "double" else 1e-9)
     assert r["angle_error_rad"] <= TOL[build]
+
+
+@ALL
+def test_spin_plan_near_a_rotation_about_body_x_tries_the_whole_turn_family(build):
+    """A target 1 rad about an axis 0.03 rad off body x (Dmin < PLAN_AXIAL_DMIN, yet not a
+    rotation about body x): the h_n scan runs, the axial roots are skipped (1 + b1 = 0 for spin
+    plans) and the whole-turn family is tried after them; the plan reaches q_f (independent
+    double quaternion algebra) within the rate bound with the same F2 on every build."""
+    b = BUILDS[build]
+    ax = np.array([1.0, 0.03, 0.015])
+    qf = rq.exp(ax / np.linalg.norm(ax))
+    T, w_max = 100.0, 0.05
+    r = b.plan_spin((1.0, 1.2, 1.5), 0.01, ID, T, w_max, q_f=qf)
+    assert math.hypot(r["v"], r["zeta"]) <= w_max * (1 + 1e-6) and r["angle_error_rad"] <= TOL[build]
+    a = np.array([-r["psi"], r["zeta"] * math.sin(r["beta"]), r["zeta"] * math.cos(r["beta"])])
+    q = rq.mul(rq.exp(T * a), rq.exp(np.array([T * (r["v"] + r["psi"]), 0.0, 0.0])))
+    e = rq.mul(rq.conj(qf), q)
+    assert 2.0 * math.atan2(float(np.linalg.norm(e[1:])), abs(float(e[0]))) <= TOL[build]
+    # F2 of the reported member, from the independent closed form (reference/spin.py)
+    want = rspin.F2((1.0, 1.2, 1.5), r["v"], r["zeta"], r["psi"], r["beta"], T)
+    np.testing.assert_allclose(r["F2"], want, rtol=1e-3 if build != "double" else 1e-8)
