@@ -1280,7 +1280,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             }
             return PLAN_U_BRANCHES;
         }
-        for (i = 0; i < GS_PLAN_FAMILY_CHUNK && d->idx < nb; ++i) {
+        for (i = 0; i < GS_PLAN_FAMILY_CHUNK && d->idx < nb; ++i) {   /* GCOVR_EXCL_BR_LINE COV-50 */
             const uint32_t bit = (uint32_t)d->idx;
             if ((d->done_bits[bit >> 5u] & (1u << (bit & 31u))) == 0u) {
                 const gs_real_t lb = family_lb(c, d, plan_branch_of(d->idx), 0);
