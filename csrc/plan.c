@@ -705,17 +705,17 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
         j->dt = c->T / ((gs_real_t)GS_PLAN_CHECK_POINTS - GS_R(1.0));
-        if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK ||
-            gs_coning_stepper_init(&j->mot, GS_R(0.0), j->dt, &j->stp) != GS_OK) {
-            job_idle(j);
+        if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK) {
+            job_idle(j);   /* a spin member with |psi| = |a_x| > GS_RATE_MAX (psi_max up to ~3 w_max) */
             return PLAN_U_SCALAR;
         }
+        if (gs_coning_stepper_init(&j->mot, GS_R(0.0), j->dt, &j->stp) != GS_OK) { job_idle(j); return PLAN_U_SCALAR; }   /* GCOVR_EXCL_BR_LINE COV-51 */
         j->worst = -GS_R(2.0); j->kw = 0u; j->ck = 0u;
         j->step = J_CONE_GRID;
         return PLAN_U_SCALAR;
     case J_CONE_GRID:
         j->stp.mot = &j->mot;   /* the planner may have been copied since the last action */
-        for (i = 0u; i < GS_PLAN_CONE_CHUNK && j->ck < GS_PLAN_CHECK_POINTS; ++i) {
+        for (i = 0u; i < GS_PLAN_CONE_CHUNK && j->ck < GS_PLAN_CHECK_POINTS; ++i) {   /* GCOVR_EXCL_BR_LINE COV-51 */
             if (gs_coning_stepper_next(&j->stp, q, 0) != GS_OK) { job_idle(j); return PLAN_U_CONE; }
             gsq_rotate(q, c->cone.boresight_B, dv);
             g = j->sgn * gsv_dot(dv, c->cone.axis_R);

@@ -23,7 +23,7 @@ import math
 import numpy as np
 import pytest
 
-from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
+from pyharness.flight import DOUBLE, FLOAT, SOFT, Cone, GeoslewError
 from pyharness.reference import quat as rq
 from pyharness.reference import spin as rspin
 
@@ -231,3 +231,40 @@ def test_spin_plan_near_a_rotation_about_body_x_tries_the_whole_turn_family(buil
     # F2 of the reported member, from the independent closed form (reference/spin.py)
     want = rspin.F2((1.0, 1.2, 1.5), r["v"], r["zeta"], r["psi"], r["beta"], T)
     np.testing.assert_allclose(r["F2"], want, rtol=1e-3 if build != "double" else 1e-8)
+
+
+# axis targets of short plans on a body with a light spin axis (J1 near J2 + J3) spinning at
+# 57-71 % of w_max = GS_RATE_MAX: the least-cost family member needs |psi| = |a_x| beyond
+# GS_RATE_MAX (psi_max = w_max + v J1 / min(J2, J3) ~ 2 GS_RATE_MAX), a motion the forward
+# model does not set up, so the final check refuses it
+UNFLOWN_CASES = [((1.9, 1.0, 1.16), 5.74, 1.27, (0.5, 0.45, -0.74), "F2"),
+                 ((1.67, 1.0, 1.0), 7.06, 0.28, (0.41, -0.2, 0.89), "effort")]
+
+
+@ALL
+@pytest.mark.parametrize("case", UNFLOWN_CASES, ids=["F2", "effort"])
+def test_unflown_least_cost_member_is_refused_by_the_final_check_with_untouched_outputs(build, case):
+    b = BUILDS[build]
+    J, v, T, axis, cost = case
+    req = b._spin_req(J, v, ID, T, 10.0, axis=axis, cost=cost)
+    out = b.ffi.new("gs_plan_spin_out_t *")
+    out.v, out.psi, out.F2, out.roots_found = 7.0, 7.0, 7.0, 77
+    assert b.status_name(b.lib.gs_plan_spin(req, out)) == "GS_ERR_NO_CONVERGENCE"
+    assert (out.v, out.psi, out.F2, out.roots_found) == (7.0, 7.0, 7.0, 77)
+
+
+@ALL
+def test_cone_check_drops_a_member_whose_motion_does_not_set_up(build):
+    """The first case above with a keep-in cone that every attitude meets (boresight body x
+    within 3 rad of itself... of reference x: 3 rad > the largest angle of the path): the least-
+    cost member would win, so the cone check sets up its motion, which fails (|a_x| beyond
+    GS_RATE_MAX): the member is dropped and a flyable one planned, pointing body x at the axis
+    (independent double quaternion algebra) within the rate bound and GS_RATE_MAX."""
+    b = BUILDS[build]
+    J, v, T, axis, cost = UNFLOWN_CASES[0]
+    cone = Cone("keep-in", (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), 3.0)
+    r = b.plan_spin(J, v, ID, T, 10.0, axis=axis, cost=cost, cone=cone)
+    assert abs(r["psi"]) <= 10.0 and math.hypot(r["v"], r["zeta"]) <= 10.0 * (1 + 1e-6)
+    u = np.array(axis) / np.linalg.norm(axis)
+    bx = _body_x_at_T(r, T)
+    assert math.atan2(float(np.linalg.norm(np.cross(bx, u))), float(bx @ u)) <= TOL[build] + 1e-5
