@@ -754,7 +754,9 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->cit += 1u;
         if (j->cit >= GS_PLAN_REFINE_MAX / 2u) {
             const gs_real_t m = cone_margin_of(c, gs_max(j->worst, gs_max(j->g1, j->g2)));
-            if (m >= GS_R(0.0) && plan_better(c, j->cost, j->a, j->b0)) { plan_accept(c, j, m); }
+            /* plan_better held at the offer (offer_decide) and still holds: only this job
+             * accepts, and the driver does not run while it is busy (gs_planner_resume) */
+            if (m >= GS_R(0.0)) { plan_accept(c, j, m); }
             job_idle(j);
         }
         return PLAN_U_SCALAR;
