@@ -266,3 +266,30 @@ def test_asymmetric_reference_set_up_restarts_for_a_new_command(b, when):
         assert o.phase == TRACK and o.fallback == FB_NONE
     f.command("natural", qf2, T, plan_reserve=R)
     assert _arrival_of_flown_reference(f, b, J, Q0, qf2, T, R, tau, 100 * k) > math.cos(0.5 * 1e-3)
+
+
+FB_PLAN_MISS = 4
+
+
+@BINDINGS
+def test_spin_plan_within_the_planner_tolerance_but_beyond_the_module_one_falls_back(b):
+    """A spin plan to a target 0.54 rad about an axis 1e-4 rad off body x: the float planner
+    meets its own GS_PLAN_ANGLE_TOL (1e-3 rad) with a miss of a few 1e-4 rad (the plan the
+    module asks for, planned again here: T_a = T - tau - reserve), beyond the module's
+    GS_FSW_PLAN_MISS_TOL = 1e-4 rad, so the module falls back (GS_FSW_FALLBACK_PLAN_MISS,
+    plan status GS_OK) to the direct q_f law. The double planner's miss is at rounding level
+    (GS_FSW_PLAN_MISS_TOL = 1e-7 rad there): it tracks the plan."""
+    qf = np.array([0.9637133737812202, 0.266939169388456, 2.156574481098931e-06, 1.141786688507301e-04])
+    qf = tuple(qf / np.linalg.norm(qf))
+    J, T, v, w_max = (0.0109, 0.05, 0.05), 102.5, 0.004, 0.1
+    p = b.plan_spin(J, v, (1.0, 0.0, 0.0, 0.0), T - 20.0 - 16.0, w_max, q_f=qf)
+    miss = p["angle_error_rad"]
+    assert miss <= 1e-3
+    f = b.fsw(J=J, w_max=w_max, max_missed=100, plan_budget=_budget(b))
+    f.command("spin", qf, T, spin_v=v)
+    k, o = _fly_until_not_plan(f, (1.0, 0.0, 0.0, 0.0))
+    assert b.status_name(o.plan_status) == "GS_OK"
+    if b is DOUBLE:
+        assert miss <= 1e-7 and o.phase == TRACK and o.fallback == FB_NONE
+    else:
+        assert miss > 1e-4 and o.phase == QF_PHASE and o.fallback == FB_PLAN_MISS
