@@ -1291,7 +1291,8 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
             d->idx += 1;
         }
         if (d->idx >= nb) {
-            if (d->pick_idx < 0 || !(d->pick_lb < PLAN_BIG) || (c->have && !(d->pick_lb < c->best_cost - plan_tol(c)))) {
+            /* pick_idx >= 0 only with pick_lb < PLAN_BIG (set by lb < pick_lb, from PLAN_BIG) */
+            if (d->pick_idx < 0 || (c->have && !(d->pick_lb < c->best_cost - plan_tol(c)))) {
                 d->step = D_FINISH;   /* no unvisited branch can beat the best */
             } else {
                 const uint32_t bit = (uint32_t)d->pick_idx;
