@@ -90,12 +90,13 @@ static gs_real_t perm_sign(int32_t i0, int32_t i1, int32_t i2)
 }
 
 /* Precession integral P(r) = r (1 - Pi/K) - (n/3) sn^3 RJ(cn^2, dn^2, 1, 1 + n sn^2);
- * sc = {sin, cos} of r pi/(2K) selects the Fourier path when a->n_four > 0. */
-static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd[3], const gs_real_t *sc,
-                            gs_real_t *out)
+ * sc = {sin, cos} of r pi/(2K) selects the Fourier path when a->n_four > 0. GS_OK with *out
+ * set (a table or the linear term), or GS_PENDING with the RJ started in *rj (then
+ * gsa_pint_end after it converged), or an error. */
+static gs_status_t gsa_pint_start(const gs_asym_t *a, gs_real_t r, const gs_real_t scd[3], const gs_real_t *sc,
+                                  gs_ell_rj_run_t *rj, gs_real_t *out)
 {
-    gs_real_t s2, rj;
-    gs_status_t st;
+    gs_real_t s2;
     if (a->n_four > 0 && sc != 0) {
         /* Clenshaw: sum b_k sin(k th), th = pi r/K = 2x: sin th = 2 s c, cos th = c^2 - s^2 */
         gs_real_t c2 = GS_R(2.0) * (sc[1] * sc[1] - sc[0] * sc[0]), y1 = GS_R(0.0), y2 = GS_R(0.0), y0;
@@ -129,10 +130,18 @@ static gs_status_t gsa_pint(const gs_asym_t *a, gs_real_t r, const gs_real_t scd
     }
     if (a->rj_c[1] == GS_R(0.0) || scd[0] == GS_R(0.0)) { *out = r * a->p_slope; return GS_OK; }
     s2 = scd[0] * scd[0];
-    st = gs_ell_rj_delta(scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
-                         a->rj_c[2] * s2 * s2 * s2, &rj);
+    return gs_ell_rj_start(rj, scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
+                           a->rj_c[2] * s2 * s2 * s2);
+}
+
+/* P(r) from the converged RJ of gsa_pint_start (sn = sn r). */
+static gs_status_t gsa_pint_end(const gs_asym_t *a, gs_real_t r, gs_real_t sn, const gs_ell_rj_run_t *rj,
+                                gs_real_t *out)
+{
+    gs_real_t v, s2 = sn * sn;
+    gs_status_t st = gs_ell_rj_end(rj, &v);
     if (st != GS_OK) { return st; }
-    *out = r * a->p_slope - a->rj_c[0] * s2 * scd[0] * rj;
+    *out = r * a->p_slope - a->rj_c[0] * s2 * sn * v;
     return GS_OK;
 }
 
@@ -146,15 +155,31 @@ static void gsa_reduce(const gs_asym_t *a, gs_real_t u, gs_real_t *r, int32_t *j
     *j = jj;
 }
 
-/* q_HB(t) and the body rate for the elliptic closed form; t validated. */
-static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb[4], gs_real_t w[3])
+/* First piece of a sample at t (validated): the reduced phase, sn cn dn and the Landen
+ * phase, then P by a table (GS_OK, e->stage 2) or its RJ started (GS_PENDING, e->stage 1). */
+static gs_status_t gsa_ev_phase(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t)
 {
-    gs_real_t r, scd[3], sc[2], ww[3], nt[3], pr, ch, sh, er, ei, cc, ss, c, qt[4], k;
-    int32_t j, i;
     gs_status_t st;
-    gsa_reduce(a, a->lam * t + a->u0, &r, &j);
-    st = gs_ell_jacobi_phase(&a->jc, r, scd, sc);
+    e->stage = 0;
+    e->t = t;
+    gsa_reduce(a, a->lam * t + a->u0, &e->r, &e->j);
+    st = gs_ell_jacobi_phase(&a->jc, e->r, e->scd, e->sc);
     if (st != GS_OK) { return st; }
+    st = gsa_pint_start(a, e->r, e->scd, e->sc, &e->rj, &e->pr);
+    if (st == GS_PENDING) { e->stage = 1; }
+    if (st == GS_OK) { e->stage = 2; }
+    return st;
+}
+
+/* Last piece: q_HB(t) and the body rate for the elliptic closed form from e (t, r, j, scd,
+ * sc, pr). */
+static void gsa_ev_tail(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_hb[4], gs_real_t w[3])
+{
+    gs_real_t ww[3], nt[3], ch, sh, er, ei, cc, ss, c, qt[4], k;
+    const gs_real_t *scd = e->scd;
+    const gs_real_t t = e->t, pr = e->pr;
+    const int32_t j = e->j;
+    int32_t i;
     k = ((j & 1) != 0) ? GS_R(-1.0) : GS_R(1.0);
     ww[0] = a->amp[0] * scd[1] * k;
     ww[1] = a->amp[1] * scd[0] * k;
@@ -163,8 +188,6 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
         w[a->w_axis[i]] = a->w_sign[i] * ww[i];
         nt[i] = a->jn[i] * ww[a->t_axis[i]];
     }
-    st = gsa_pint(a, r, scd, sc, &pr);
-    if (st != GS_OK) { return st; }
     gs_sincos_fast(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch); /* |.| <= GS_PHASE_MAX */
     if (a->pole == 0) {
         gs_real_t st_ = gs_sqrt(nt[0] * nt[0] + nt[1] * nt[1]);
@@ -199,21 +222,41 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
     qt[2] = (ss * nt[1] - cc * nt[0]) / (GS_R(2.0) * c);
     qt[3] = ss * c;
     gsq_mul(qt, a->q_e, q_hb);
+}
+
+/* q_HB(t) and the body rate for the elliptic closed form at once; t validated. */
+static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb[4], gs_real_t w[3])
+{
+    gs_asym_run_t e;
+    gs_status_t st = gsa_ev_phase(a, &e, t);
+    if (st == GS_PENDING) {
+        st = gs_ell_rj_next(&e.rj, GS_ELL_DUP_MAX);
+        if (st == GS_OK) { st = gsa_pint_end(a, e.r, e.scd[0], &e.rj, &e.pr); }
+    }
+    if (st != GS_OK) { return st; }
+    gsa_ev_tail(a, &e, q_hb, w);
     return GS_OK;
 }
 
 /* Staged set-up of the elliptic closed form (asym_internal.h gsa_init_begin/next). Each
  * stage is a bounded piece of the one-shot set-up, in its order, on values kept in *a, so
- * the result is the same bit for bit (gsa_init_begin: validation, momentum, energy, kind):
- *   FIRST  the work frame, the energy terms, m, m', the Landen chain and K
- *   ELL    amplitudes, the initial phase u0 (one RF)
- *   POLE   pole, triad, Pi/K (one RJ), Omega, kappa, the frame
- *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 stages)
+ * the result is the same bit for bit (gsa_init_begin: validation, momentum, energy, kind).
+ * Every Carlson RJ is started by a stage, duplicated GSA_RJ_CHUNK steps a call by the RJ
+ * stage, and taken by the stage in a->ini_next (docs/derivations.md §16):
+ *   FIRST  the work frame and the energy term e_y (compensated)
+ *   EZ     the energy term e_z
+ *   EX     the energy term e_x, m and m', the checks
+ *   ELL    the Landen chain and K, the amplitudes, the initial phase u0 (one RF)
+ *   POLE   pole, triad, n; Pi/K's RJ started (POLE2 takes it)
+ *   POLE2  Pi/K, Omega, kappa, the frame; sn cn dn and the Landen phase at u0 (kept in a->ev)
+ *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 of them, an RJ
+ *          each, taken by FSAMP2)
  *   FTAB   GSA_TAB_CHUNK entries of the sine table
  *   FCOEF  GSA_COEF_CHUNK Fourier coefficients, then the convergence verdict
- *   HERM   GSA_HERM_CHUNK Hermite nodes (float builds, when the Fourier path is not kept)
- *   P0     P at u0 (one RJ, or a table)
- *   FIN    q_HB(0), q_ih, the phase limit, the finite checks */
+ *   HERM   one Hermite node (float builds, when the Fourier path is not kept; its RJ taken by
+ *          HERM2)
+ *   P0     P at u0 (a table, or its RJ taken by P0B)
+ *   FIN    q_HB(0) from the kept sample at u0, q_ih, the phase limit, the finite checks */
 #define GSA_ST_DONE 0
 #define GSA_ST_FIRST 1
 #define GSA_ST_ELL 2
@@ -224,9 +267,15 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
 #define GSA_ST_HERM 7
 #define GSA_ST_P0 8
 #define GSA_ST_FIN 9
+#define GSA_ST_EZ 10
+#define GSA_ST_EX 11
+#define GSA_ST_RJ 12
+#define GSA_ST_POLE2 13
+#define GSA_ST_FSAMP2 14
+#define GSA_ST_HERM2 15
+#define GSA_ST_P0B 16
 #define GSA_TAB_CHUNK 8
 #define GSA_COEF_CHUNK 3
-#define GSA_HERM_CHUNK 1
 
 /* Work-frame inertias and rates of the motion (w_axis / w_sign set by the first stage). */
 static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
@@ -238,12 +287,28 @@ static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
     }
 }
 
-/* FIRST: the work frame, the energy terms, m and m', the Landen chain. */
+/* Start an RJ of the set-up: GS_PENDING with the RJ stage next (then stage `next`). */
+static gs_status_t gsa_rj_then(gs_asym_t *a, gs_status_t st, int32_t next)
+{
+    if (st != GS_PENDING) { return st; }
+    a->ini_next = next;
+    a->ini_stage = GSA_ST_RJ;
+    return GS_PENDING;
+}
+
+/* RJ: GSA_RJ_CHUNK duplication steps of the set-up's RJ in a->ev.rj. */
+static gs_status_t gsa_stage_rj(gs_asym_t *a)
+{
+    gs_status_t st = gs_ell_rj_next(&a->ev.rj, GSA_RJ_CHUNK);
+    if (st == GS_OK) { a->ini_stage = a->ini_next; return GS_PENDING; }
+    return st;
+}
+
+/* FIRST: the work frame and e_y. */
 static gs_status_t gsa_stage_first(gs_asym_t *a)
 {
-    gs_real_t Jx, Jy, Jz, wx, wy, wz, ex, ey, ez, g, m, mc, dA, dB, dC;
+    gs_real_t g, dA, dB, dC;
     int32_t ix, iy, iz, iA = 0, iB = 1, iC = 2, i;
-    gs_status_t st;
     const gs_real_t *J = a->cfg.J, *w0 = a->cfg.w0;
     /* sort A < B < C (stable), as gsa_init_core */
     if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
@@ -254,31 +319,50 @@ static gs_status_t gsa_stage_first(gs_asym_t *a)
     if (g > GS_R(0.0)) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
     a->w_axis[0] = ix; a->w_axis[1] = iy; a->w_axis[2] = iz;
     a->w_sign[0] = GS_R(1.0); a->w_sign[1] = perm_sign(ix, iy, iz); a->w_sign[2] = GS_R(1.0);
-    Jx = J[ix]; Jy = J[iy]; Jz = J[iz];
-    wx = w0[ix]; wy = a->w_sign[1] * w0[iy]; wz = w0[iz];
-    ez = dd_val(dd_add(dd_term(Jx, Jz, Jx, wx), dd_term(Jy, Jz, Jy, wy)));
-    ex = dd_val(dd_add(dd_term(Jy, Jy, Jx, wy), dd_term(Jz, Jz, Jx, wz)));
-    ey = g; /* = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 in either frame */
-    if (!((Jz - Jy) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
-    m = (Jy - Jx) * ez / ((Jz - Jy) * ex);
-    mc = (Jz - Jx) * ey / ((Jz - Jy) * ex);
+    a->ini_g = g;   /* e_y = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 in either frame */
+    a->ini_stage = GSA_ST_EZ;
+    return GS_PENDING;
+}
+
+/* EZ: e_z in the work frame. */
+static gs_status_t gsa_stage_ez(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3];
+    gsa_work(a, Jw, ww);
+    a->ini_ez = dd_val(dd_add(dd_term(Jw[0], Jw[2], Jw[0], ww[0]), dd_term(Jw[1], Jw[2], Jw[1], ww[1])));
+    a->ini_stage = GSA_ST_EX;
+    return GS_PENDING;
+}
+
+/* EX: e_x, m and m'. */
+static gs_status_t gsa_stage_ex(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3], ex, m, mc;
+    const gs_real_t ey = a->ini_g, ez = a->ini_ez;
+    gsa_work(a, Jw, ww);
+    ex = dd_val(dd_add(dd_term(Jw[1], Jw[1], Jw[0], ww[1]), dd_term(Jw[2], Jw[2], Jw[0], ww[2])));
+    if (!((Jw[2] - Jw[1]) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
+    m = (Jw[1] - Jw[0]) * ez / ((Jw[2] - Jw[1]) * ex);
+    mc = (Jw[2] - Jw[0]) * ey / ((Jw[2] - Jw[1]) * ex);
     if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
     if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
     if (m < GS_R(0.0)) { m = GS_R(0.0); }
-    st = gs_ell_jacobi_init(&a->jc, mc);
-    if (st != GS_OK) { return st; }
-    if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
-    a->ini_ex = ex; a->ini_ez = ez; a->ini_m = m;
+    a->ini_ex = ex; a->ini_m = m;
+    a->mc = mc;     /* m' until ELL's Landen chain (then the chain's) */
     a->ini_stage = GSA_ST_ELL;
     return GS_PENDING;
 }
 
-/* ELL: amplitudes and the initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1). */
+/* ELL: the Landen chain; amplitudes and the initial phase u0 from X = cn u0, Y = sn u0:
+ * F = |Y| RF(X^2, 1 - m Y^2, 1). */
 static gs_status_t gsa_stage_ell(gs_asym_t *a)
 {
-    gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, X, Y, F, rf;
+    gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, X, Y, F, rf, K, ex, ez;
     gs_status_t st;
-    const gs_real_t K = a->jc.K, ex = a->ini_ex, ez = a->ini_ez;
+    st = gs_ell_jacobi_init(&a->jc, a->mc);
+    if (st != GS_OK) { return st; }
+    if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
+    K = a->jc.K; ex = a->ini_ex; ez = a->ini_ez;
     gsa_work(a, Jw, ww);
     ax = gs_sqrt(ez / (Jw[0] * (Jw[2] - Jw[0])));
     ay = gs_sqrt(ez / (Jw[1] * (Jw[2] - Jw[1])));
@@ -302,20 +386,18 @@ static gs_status_t gsa_stage_ell(gs_asym_t *a)
     else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
     a->k2_hi = GS_R(2.0) * K;
     a->k2_lo = GS_R(0.0); /* 2K = pi/agm is itself rounded once: nothing to carry */
+    a->mc = GS_R(1.0);
     a->ini_stage = GSA_ST_POLE;
     return GS_PENDING;
 }
 
-/* POLE: pole and triad, Pi/K, Omega, kappa, the body -> triad frame. */
+/* POLE: pole and triad, n; the RJ of Pi/K started. */
 static gs_status_t gsa_stage_pole(gs_asym_t *a)
 {
-    gs_real_t Jw[3], ww[3], nx, nz, n, klam, M, rj, pic, R[9], r0, scd[3], s, ax, ay;
-    gs_status_t st;
-    int32_t i, j0;
-    const gs_real_t K = a->jc.K, ex = a->ini_ex, ez = a->ini_ez, m = a->ini_m;
+    gs_real_t Jw[3], ww[3], nx, nz, n, klam, M, s;
+    const gs_real_t ex = a->ini_ex, ez = a->ini_ez, m = a->ini_m;
     gsa_work(a, Jw, ww);
     s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
-    ax = a->amp[0]; ay = s * a->amp[1];
     M = a->h;
     nx = Jw[0] * ez / (Jw[2] * ex);
     nz = Jw[2] * (Jw[1] - Jw[0]) / (Jw[0] * (Jw[2] - Jw[1]));
@@ -334,8 +416,29 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     a->rj_c[0] = n / GS_R(3.0);
     a->rj_c[1] = n;
     a->rj_c[2] = n * (GS_R(1.0) + n) * (n + m);
+    a->kappa = klam / a->lam;
+    a->ini_stage = GSA_ST_POLE2;
     if (n > GS_R(0.0)) {
-        st = gs_ell_rj_delta(GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n, a->rj_c[2], &rj);
+        return gsa_rj_then(a, gs_ell_rj_start(&a->ev.rj, GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n,
+                                              a->rj_c[2]), GSA_ST_POLE2);
+    }
+    return GS_PENDING;
+}
+
+/* POLE2: Pi/K, Omega, the frame, the phase at u0. */
+static gs_status_t gsa_stage_pole2(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3], rj, pic, R[9], s, ax, ay, M;
+    gs_status_t st;
+    int32_t i;
+    const gs_real_t K = a->jc.K;
+    gsa_work(a, Jw, ww);
+    s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
+    ax = a->amp[0]; ay = s * a->amp[1];
+    M = a->h;
+    if (a->rj_c[1] > GS_R(0.0)) {
+        st = gs_ell_rj_end(&a->ev.rj, &rj);
+        a->ev.rj.state = 0;
         if (st != GS_OK) { return st; }
         pic = K - a->rj_c[0] * rj;
         a->p_slope = a->rj_c[0] * rj / K; /* = 1 - Pi/K without the cancellation */
@@ -348,7 +451,6 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
      * pole x: (M/Jx)(1 - Pi/K) + (M/Jz) Pi/K; pole z: (M/Jz)(1 - Pi/K) + (M/Jx) Pi/K */
     a->omega = (a->pole == 0) ? (M / Jw[0]) * a->p_slope + (M / Jw[2]) * (pic / K)
                               : (M / Jw[2]) * a->p_slope + (M / Jw[0]) * (pic / K);
-    a->kappa = klam / a->lam;
     for (i = 0; i < 3; ++i) {
         a->jn[i] = a->t_sign[i] * (Jw[a->t_axis[i]] / M);
     }
@@ -360,8 +462,10 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
         R[3 * i + a->w_axis[wk]] = a->t_sign[i] * a->w_sign[wk];
     }
     gsa_quat_from_dcm(R, a->q_e);
-    gsa_reduce(a, a->u0, &r0, &j0);
-    st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
+    /* the sample at u0 (P0, FIN), kept in a->ev: the phase of t = 0 */
+    a->ev.t = GS_R(0.0);
+    gsa_reduce(a, a->u0, &a->ev.r, &a->ev.j);
+    st = gs_ell_jacobi_phase(&a->jc, a->ev.r, a->ev.scd, a->ev.sc);
     if (st != GS_OK) { return st; }
     a->n_four = 0;
     /* the tables: none without them or for n = 0 (P is the linear term only) */
@@ -370,7 +474,7 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     return GS_PENDING;
 }
 
-/* FSAMP: P at r_j = j K/N for the sine transform (j = ini_k). */
+/* FSAMP: P at r_j = j K/N for the sine transform (j = ini_k); its RJ taken by FSAMP2. */
 static gs_status_t gsa_stage_fsamp(gs_asym_t *a)
 {
     gs_real_t scd[3];
@@ -380,8 +484,26 @@ static gs_status_t gsa_stage_fsamp(gs_asym_t *a)
     if (j == 1) { a->ini_pj[0] = GS_R(0.0); }
     st = gs_ell_jacobi_reduced(&a->jc, r, scd);
     if (st != GS_OK) { return st; }
-    st = gsa_pint(a, r, scd, 0, &a->ini_pj[j]);
-    if (st != GS_OK) { return st; }
+    a->ini_tail = scd[0];   /* sn r_j until FSAMP2 */
+    a->ev.rj.state = 0;
+    st = gsa_pint_start(a, r, scd, 0, &a->ev.rj, &a->ini_pj[j]);
+    a->ini_stage = GSA_ST_FSAMP2;
+    if (st == GS_OK) { return GS_PENDING; }
+    return gsa_rj_then(a, st, GSA_ST_FSAMP2);
+}
+
+/* FSAMP2: the sample's RJ taken (if it had one); the next sample or the sine table. */
+static gs_status_t gsa_stage_fsamp2(gs_asym_t *a)
+{
+    gs_status_t st;
+    const int32_t j = a->ini_k;
+    const gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
+    if (a->ev.rj.state == 2) {
+        st = gsa_pint_end(a, r, a->ini_tail, &a->ev.rj, &a->ini_pj[j]);
+        a->ev.rj.state = 0;
+        if (st != GS_OK) { return st; }
+    }
+    a->ini_stage = GSA_ST_FSAMP;
     if (j + 1 < GS_ASYM_FOURIER_N) { a->ini_k = j + 1; } else { a->ini_k = 0; a->ini_stage = GSA_ST_FTAB; }
     return GS_PENDING;
 }
@@ -449,29 +571,45 @@ static gs_status_t gsa_stage_fcoef(gs_asym_t *a)
 }
 
 #ifndef GS_REAL_DOUBLE
-/* HERM: the Hermite table of G(r) = P(r) - r p_slope at r_k = k K/N (N = GS_ASYM_HERM_N),
- * GSA_HERM_CHUNK nodes k = ini_k.. (one RJ each here, none per sample; asym.h
+/* HERM: the Hermite node k = ini_k of G(r) = P(r) - r p_slope at r_k = k K/N
+ * (N = GS_ASYM_HERM_N; one RJ each here, taken by HERM2, none per sample; asym.h
  * GS_ASYM_HERM_N), for the float builds when the Fourier path is not taken. */
 static gs_status_t gsa_stage_herm(gs_asym_t *a)
 {
-    const int32_t nn = (int32_t)GS_ASYM_HERM_N;
+    const int32_t nn = (int32_t)GS_ASYM_HERM_N, k = a->ini_k;
     const gs_real_t h = a->jc.K / (gs_real_t)nn;
-    gs_real_t scd[3], pr, s2;
+    const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
+    gs_real_t scd[3];
     gs_status_t st;
-    int32_t k, end = a->ini_k + GSA_HERM_CHUNK;
-    if (end > nn + 1) { end = nn + 1; }
-    for (k = a->ini_k; k < end; ++k) {
-        const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
-        st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+    st = gs_ell_jacobi_reduced(&a->jc, r, scd);
+    if (st != GS_OK) { return st; }
+    a->ini_tail = scd[0];   /* sn r_k until HERM2 */
+    a->ev.rj.state = 0;
+    st = gsa_pint_start(a, r, scd, 0, &a->ev.rj, &a->ev.pr);
+    a->ini_stage = GSA_ST_HERM2;
+    if (st == GS_OK) { return GS_PENDING; }
+    return gsa_rj_then(a, st, GSA_ST_HERM2);
+}
+
+/* HERM2: the node's value and derivative; after the last, the table's checks. */
+static gs_status_t gsa_stage_herm2(gs_asym_t *a)
+{
+    const int32_t nn = (int32_t)GS_ASYM_HERM_N, k = a->ini_k;
+    const gs_real_t h = a->jc.K / (gs_real_t)nn;
+    const gs_real_t r = (k == nn) ? a->jc.K : h * (gs_real_t)k;
+    gs_real_t pr = a->ev.pr, s2;
+    gs_status_t st;
+    if (a->ev.rj.state == 2) {
+        st = gsa_pint_end(a, r, a->ini_tail, &a->ev.rj, &pr);
+        a->ev.rj.state = 0;
         if (st != GS_OK) { return st; }
-        st = gsa_pint(a, r, scd, 0, &pr);
-        if (st != GS_OK) { return st; }
-        s2 = scd[0] * scd[0];
-        a->herm_g[k] = pr - r * a->p_slope;
-        a->herm_d[k] = -h * a->rj_c[1] * s2 / (GS_R(1.0) + a->rj_c[1] * s2);
     }
-    a->ini_k = end;
-    if (end <= nn) { return GS_PENDING; }
+    s2 = a->ini_tail * a->ini_tail;
+    a->herm_g[k] = pr - r * a->p_slope;
+    a->herm_d[k] = -h * a->rj_c[1] * s2 / (GS_R(1.0) + a->rj_c[1] * s2);
+    a->ini_k = k + 1;
+    a->ini_stage = GSA_ST_HERM;
+    if (k + 1 <= nn) { return GS_PENDING; }
     if (!gs_all_finite(a->herm_g, (uint32_t)nn + 1u) || !gs_all_finite(a->herm_d, (uint32_t)nn + 1u)) {
         return GS_ERR_NONFINITE;
     }
@@ -482,29 +620,48 @@ static gs_status_t gsa_stage_herm(gs_asym_t *a)
 }
 #endif
 
-/* P0: P at the initial phase (the tables, when built, are used). */
+/* P0: P at the initial phase (the tables, when built, are used; else its RJ, taken by P0B). */
 static gs_status_t gsa_stage_p0(gs_asym_t *a)
 {
-    gs_real_t r0, scd[3], w_tmp[3];
     gs_status_t st;
-    int32_t j0;
-    gsa_reduce(a, a->u0, &r0, &j0);
-    st = gs_ell_jacobi_reduced(&a->jc, r0, scd);
-    if (st != GS_OK) { return st; }
     a->p0 = GS_R(0.0);
-    st = gs_ell_jacobi_phase(&a->jc, r0, scd, w_tmp);
-    if (st != GS_OK) { return st; }
-    st = gsa_pint(a, r0, scd, w_tmp, &a->p0);
-    if (st != GS_OK) { return st; }
+    a->ev.rj.state = 0;
+    st = gsa_pint_start(a, a->ev.r, a->ev.scd, a->ev.sc, &a->ev.rj, &a->ev.pr);
+    a->ini_stage = GSA_ST_P0B;
+    if (st == GS_OK) { return GS_PENDING; }
+    return gsa_rj_then(a, st, GSA_ST_P0B);
+}
+
+/* P0B: P at u0 kept (a->p0, a->ev.pr). */
+static gs_status_t gsa_stage_p0b(gs_asym_t *a)
+{
+    gs_status_t st;
+    if (a->ev.rj.state == 2) {
+        st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr);
+        a->ev.rj.state = 0;
+        if (st != GS_OK) { return st; }
+    }
+    a->p0 = a->ev.pr;
     a->ini_stage = GSA_ST_FIN;
     return GS_PENDING;
 }
 
-/* FIN: q_ih = q_i (x) q_HB(0)*, the phase limit, the finite checks. */
+/* FIN: q_ih = q_i (x) q_HB(0)*, the phase limit, the finite checks. q_HB(0) is the sample
+ * at u = lam 0 + u0: the kept phase of u0 and P(u0) = p0 when that is the same reduced
+ * phase (always but for a signed zero), else sampled afresh (as gsa_eval_asym). */
 static gs_status_t gsa_stage_fin(gs_asym_t *a)
 {
-    gs_real_t q_hb0[4], w_tmp[3];
-    gs_status_t st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
+    gs_real_t q_hb0[4], w_tmp[3], r;
+    int32_t j;
+    gs_status_t st = GS_OK;
+    gsa_reduce(a, a->lam * GS_R(0.0) + a->u0, &r, &j);
+    if (r == a->ev.r && j == a->ev.j && r != GS_R(0.0)) {
+        a->ev.t = GS_R(0.0);
+        gsa_ev_tail(a, &a->ev, q_hb0, w_tmp);
+    } else {
+        st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
+    }
+    a->ev.stage = 0;
     if (st != GS_OK) { return st; }
     gsq_conj(q_hb0, q_hb0);
     gsq_mul(a->cfg.q_i, q_hb0, a->q_ih);
@@ -586,15 +743,22 @@ gs_status_t gsa_init_next(gs_asym_t *a)
     if (a == 0) { return GS_ERR_NULL; }
     switch (a->ini_stage) {
     case GSA_ST_FIRST: st = gsa_stage_first(a); break;
+    case GSA_ST_EZ: st = gsa_stage_ez(a); break;
+    case GSA_ST_EX: st = gsa_stage_ex(a); break;
     case GSA_ST_ELL: st = gsa_stage_ell(a); break;
     case GSA_ST_POLE: st = gsa_stage_pole(a); break;
+    case GSA_ST_POLE2: st = gsa_stage_pole2(a); break;
+    case GSA_ST_RJ: st = gsa_stage_rj(a); break;
     case GSA_ST_FSAMP: st = gsa_stage_fsamp(a); break;
+    case GSA_ST_FSAMP2: st = gsa_stage_fsamp2(a); break;
     case GSA_ST_FTAB: st = gsa_stage_ftab(a); break;
     case GSA_ST_FCOEF: st = gsa_stage_fcoef(a); break;
 #ifndef GS_REAL_DOUBLE
     case GSA_ST_HERM: st = gsa_stage_herm(a); break;
+    case GSA_ST_HERM2: st = gsa_stage_herm2(a); break;
 #endif
     case GSA_ST_P0: st = gsa_stage_p0(a); break;
+    case GSA_ST_P0B: st = gsa_stage_p0b(a); break;
     case GSA_ST_FIN: st = gsa_stage_fin(a); break;
     default: return (a->kind >= 0 && a->t_max > GS_R(0.0)) ? GS_OK : GS_ERR_NOT_INIT;
     }
@@ -693,6 +857,55 @@ gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_rea
         if (st != GS_OK) { return st; }
         gsq_mul(a->q_ih, qh, qo);
     }
+    if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
+    if (q != 0) { gs_copy(qo, q, 4u); }
+    if (w != 0) { gs_copy(wo, w, 3u); }
+    return GS_OK;
+}
+
+/* Staged sample (asym_internal.h): the pieces of gs_asym_eval's elliptic path one a call. */
+gs_status_t gsa_eval_begin(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t)
+{
+    gs_status_t st;
+    if (a == 0 || e == 0) { return GS_ERR_NULL; }
+    e->stage = 0;
+    if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
+        !(a->t_max > GS_R(0.0))) {
+        return GS_ERR_NOT_INIT;
+    }
+    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
+    if (t < GS_R(0.0) || t > a->t_max) { return GS_ERR_TIME; }
+    if (a->kind != GS_ASYM_KIND_ASYM) {
+        e->t = t;
+        e->stage = 3;   /* the spin and axisymmetric samples are cheap: at once, next call */
+        return GS_PENDING;
+    }
+    st = gsa_ev_phase(a, e, t);
+    if (st == GS_OK) { st = GS_PENDING; }   /* the attitude next call */
+    if (st != GS_PENDING) { e->stage = 0; }
+    return st;
+}
+
+gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], gs_real_t w[3])
+{
+    gs_real_t qh[4], wo[3], qo[4];
+    gs_status_t st;
+    if (a == 0 || e == 0) { return GS_ERR_NULL; }
+    if (e->stage == 3) {
+        e->stage = 0;
+        return gs_asym_eval(a, e->t, q, w);
+    }
+    if (e->stage == 1) {
+        st = gs_ell_rj_next(&e->rj, GSA_RJ_CHUNK);
+        if (st == GS_OK) { st = gsa_pint_end(a, e->r, e->scd[0], &e->rj, &e->pr); }
+        if (st == GS_OK) { e->stage = 2; return GS_PENDING; }
+        if (st != GS_PENDING) { e->stage = 0; }
+        return st;
+    }
+    if (e->stage != 2) { return GS_ERR_NOT_INIT; }
+    e->stage = 0;
+    gsa_ev_tail(a, e, qh, wo);
+    gsq_mul(a->q_ih, qh, qo);
     if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
     if (q != 0) { gs_copy(qo, q, 4u); }
     if (w != 0) { gs_copy(wo, w, 3u); }

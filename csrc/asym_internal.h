@@ -20,8 +20,22 @@ gs_status_t gsa_init_inplace(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fou
  * first stage; gsa_init_next one more stage each call. Both return GS_PENDING while stages
  * remain, GS_OK when *a is set up, or an error (then *a is left not initialised). At most
  * GSA_INIT_STAGES_MAX calls of gsa_init_next. */
-#define GSA_INIT_STAGES_MAX (9u + (2u * (uint32_t)GS_ASYM_FOURIER_N) + (uint32_t)GS_ASYM_HERM_N)
+#define GSA_INIT_STAGES_MAX ((12u + (2u * (uint32_t)GS_ASYM_FOURIER_N) + (uint32_t)GS_ASYM_HERM_N) * \
+                             (2u + GSA_RJ_CALLS_MAX))
+
+/** Carlson RJ duplication steps a call of the staged set-up and sample (docs/derivations.md
+ *  §16): an RJ of a stage takes at most GSA_RJ_CALLS_MAX calls. */
+#define GSA_RJ_CHUNK 2
+#define GSA_RJ_CALLS_MAX (((uint32_t)GS_ELL_DUP_MAX / (uint32_t)GSA_RJ_CHUNK) + 1u)
 gs_status_t gsa_init_begin(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
 gs_status_t gsa_init_next(gs_asym_t *a);
+
+/* Staged sample of a set-up motion, the same result as gs_asym_eval bit for bit: begin
+ * validates t (gs_asym_eval's statuses) and does the phase (and P from a table); next does
+ * GSA_RJ_CHUNK duplication steps of P's RJ a call, then the attitude. GS_PENDING until next
+ * returns GS_OK with q, w (either may be 0). At most GSA_RJ_CALLS_MAX + 1 calls of next.
+ * e may lie inside *a (a->ev). */
+gs_status_t gsa_eval_begin(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t);
+gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], gs_real_t w[3]);
 
 #endif /* GEOSLEW_ASYM_INTERNAL_H */

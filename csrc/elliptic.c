@@ -346,38 +346,64 @@ static gs_status_t carlson_rc1(gs_real_t e, gs_real_t *out)
     return carlson_rc(GS_R(1.0), GS_R(1.0) + e, out);
 }
 
-gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
-                            gs_real_t *out)
+gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p,
+                            gs_real_t delta)
 {
-    gs_real_t xw = x, yw = y, zw = z, pw = p; /* working copies (MISRA 17.8) */
-    gs_real_t a0, a, q, f, lam, sx, sy, sz, sp, d, e, rc, sum, X, Y, Z, P, p2, e2, e3, e4, e5, r;
-    int32_t n;
+    gs_real_t a0;
     gs_status_t st;
-    if (out == 0) { return GS_ERR_NULL; }
-    st = carlson_xyz_check(xw, yw, zw);
+    if (s == 0) { return GS_ERR_NULL; }
+    s->state = 0;
+    st = carlson_xyz_check(x, y, z);
     if (st != GS_OK) { return st; }
-    if (!gs_isfinite(pw) || !gs_isfinite(delta)) { return GS_ERR_NONFINITE; }
-    if (pw < GS_ELL_ARG_MIN || pw > GS_ELL_ARG_MAX) { return GS_ERR_RANGE; }
-    a0 = (xw + yw + zw + GS_R(2.0) * pw) / GS_R(5.0);
-    q = GS_ELL_QF_RJ * gs_max(max3(gs_fabs(a0 - xw), gs_fabs(a0 - yw), gs_fabs(a0 - zw)), gs_fabs(a0 - pw));
-    X = a0 - xw; Y = a0 - yw; Z = a0 - zw;
-    a = a0; f = GS_R(1.0); sum = GS_R(0.0);
-    for (n = 0; n <= GS_ELL_DUP_MAX; ++n) {
-        if (f * q < gs_fabs(a)) { break; }
-        if (n == GS_ELL_DUP_MAX) { return GS_ERR_NO_CONVERGENCE; }
-        sx = gs_sqrt(xw); sy = gs_sqrt(yw); sz = gs_sqrt(zw); sp = gs_sqrt(pw);
+    if (!gs_isfinite(p) || !gs_isfinite(delta)) { return GS_ERR_NONFINITE; }
+    if (p < GS_ELL_ARG_MIN || p > GS_ELL_ARG_MAX) { return GS_ERR_RANGE; }
+    a0 = (x + y + z + GS_R(2.0) * p) / GS_R(5.0);
+    s->q = GS_ELL_QF_RJ * gs_max(max3(gs_fabs(a0 - x), gs_fabs(a0 - y), gs_fabs(a0 - z)), gs_fabs(a0 - p));
+    s->X = a0 - x; s->Y = a0 - y; s->Z = a0 - z;
+    s->x = x; s->y = y; s->z = z; s->p = p; s->delta = delta;
+    s->a = a0; s->f = GS_R(1.0); s->sum = GS_R(0.0);
+    s->n = 0;
+    s->state = 1;
+    return GS_PENDING;
+}
+
+gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
+{
+    gs_real_t lam, sx, sy, sz, sp, d, e, rc, f;
+    int32_t i;
+    gs_status_t st;
+    if (s == 0) { return GS_ERR_NULL; }
+    if (s->state == 2) { return GS_OK; }
+    if (s->state != 1) { return GS_ERR_NOT_INIT; }
+    if (steps < 1) { return GS_ERR_RANGE; }
+    for (i = 0; i <= steps; ++i) {
+        f = s->f;
+        if (f * s->q < gs_fabs(s->a)) { s->state = 2; return GS_OK; }
+        if (s->n == GS_ELL_DUP_MAX) { s->state = 0; return GS_ERR_NO_CONVERGENCE; }
+        if (i == steps) { break; }
+        sx = gs_sqrt(s->x); sy = gs_sqrt(s->y); sz = gs_sqrt(s->z); sp = gs_sqrt(s->p);
         lam = sx * sy + sx * sz + sy * sz;
         d = (sp + sx) * (sp + sy) * (sp + sz);
-        e = f * f * f * delta / (d * d);
+        e = f * f * f * s->delta / (d * d);
         st = carlson_rc1(e, &rc);
-        if (st != GS_OK) { return st; }
-        sum += f * rc / d;
-        xw = GS_R(0.25) * (xw + lam); yw = GS_R(0.25) * (yw + lam); zw = GS_R(0.25) * (zw + lam);
-        pw = GS_R(0.25) * (pw + lam);
-        a = GS_R(0.25) * (a + lam);
-        f *= GS_R(0.25);
+        if (st != GS_OK) { s->state = 0; return st; }
+        s->sum += f * rc / d;
+        s->x = GS_R(0.25) * (s->x + lam); s->y = GS_R(0.25) * (s->y + lam); s->z = GS_R(0.25) * (s->z + lam);
+        s->p = GS_R(0.25) * (s->p + lam);
+        s->a = GS_R(0.25) * (s->a + lam);
+        s->f = GS_R(0.25) * f;
+        s->n++;
     }
-    X = X * f / a; Y = Y * f / a; Z = Z * f / a;
+    return GS_PENDING;
+}
+
+gs_status_t gs_ell_rj_end(const gs_ell_rj_run_t *s, gs_real_t *out)
+{
+    gs_real_t X, Y, Z, P, p2, e2, e3, e4, e5, r, f, a;
+    if (s == 0 || out == 0) { return GS_ERR_NULL; }
+    if (s->state != 2) { return GS_ERR_NOT_INIT; }
+    f = s->f; a = s->a;
+    X = s->X * f / a; Y = s->Y * f / a; Z = s->Z * f / a;
     P = -(X + Y + Z) * GS_R(0.5);
     p2 = P * P;
     e2 = X * Y + X * Z + Y * Z - GS_R(3.0) * p2;
@@ -386,10 +412,23 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
     e5 = X * Y * Z * p2;
     r = f / (a * gs_sqrt(a)) * (GS_R(1.0) - GS_R(3.0) * e2 / GS_R(14.0) + e3 / GS_R(6.0)
         + GS_R(9.0) * e2 * e2 / GS_R(88.0) - GS_R(3.0) * e4 / GS_R(22.0)
-        - GS_R(9.0) * e2 * e3 / GS_R(52.0) + GS_R(3.0) * e5 / GS_R(26.0)) + GS_R(6.0) * sum;
+        - GS_R(9.0) * e2 * e3 / GS_R(52.0) + GS_R(3.0) * e5 / GS_R(26.0)) + GS_R(6.0) * s->sum;
     if (!gs_isfinite(r)) { return GS_ERR_NONFINITE; }
     *out = r;
     return GS_OK;
+}
+
+/* The one-shot RJ runs the resumable one to the end (the same operations, so the same bits). */
+gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
+                            gs_real_t *out)
+{
+    gs_ell_rj_run_t s;
+    gs_status_t st;
+    if (out == 0) { return GS_ERR_NULL; }
+    st = gs_ell_rj_start(&s, x, y, z, p, delta);
+    if (st == GS_PENDING) { st = gs_ell_rj_next(&s, GS_ELL_DUP_MAX); }
+    if (st != GS_OK) { return st; }
+    return gs_ell_rj_end(&s, out);
 }
 
 gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t *out)

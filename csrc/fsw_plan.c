@@ -190,6 +190,7 @@ static GS_NOINLINE gs_status_t begin_asym(gs_fsw_t *fsw, const gs_real_t q_i[4])
     req.w_max = fsw->cfg.w_max;
     no_cone(&req.cone);
     fsw->aref.ini_stage = 0;   /* the reference's staged set-up (finish_asym) not begun */
+    fsw->aref.ev.stage = 0;    /* nor its staged sample at the arrival (gsf_plan_check) */
     return gs_asym_planner_begin(&fsw->aplanner, &req);
 }
 #endif /* GS_FSW_ASYM */
@@ -437,7 +438,15 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
 #endif
 #if GS_FSW_ASYM
     } else if (fsw->plan_asym != 0) {
-        st = gs_asym_eval(&fsw->aref, fsw->T_a, q_T, 0);
+        /* a piece a call (asym_internal.h gsa_eval_begin / next: GS_PENDING until the last;
+         * all at once when planning in the command step) */
+        gs_asym_t *a = &fsw->aref;
+        uint32_t k;
+        st = (a->ev.stage == 0) ? gsa_eval_begin(a, &a->ev, fsw->T_a) : gsa_eval_next(a, &a->ev, q_T, 0);
+        if (fsw->t_ref <= GS_R(0.0)) {
+            for (k = 0u; st == GS_PENDING && k < GSA_RJ_CALLS_MAX + 1u; ++k) { st = gsa_eval_next(a, &a->ev, q_T, 0); }
+        }
+        if (st == GS_PENDING) { return st; }
 #endif
     } else {
         st = gs_coning_eval(&fsw->ref, fsw->T_a, q_T, 0);

@@ -68,8 +68,11 @@ gs_status_t gsf_plan_reference(gs_fsw_t *fsw);
 /** Re-evaluate fsw->ref (the eigen-axis controller: fsw->eigen) directly at T_a and check its miss (and the planner's angle_error)
  *  against GS_FSW_PLAN_MISS_TOL, then the limits. For an axis target fsw->q_goal becomes
  *  the reference's attitude at T_a.
+ *  The asymmetric family's reference is sampled at T_a a piece a call (asym_internal.h
+ *  gsa_eval_begin / gsa_eval_next; docs/derivations.md §16): GS_PENDING until the last
+ *  (all at once when planning in the command step, t_ref = 0).
  *  @param fb  out: GS_FSW_FALLBACK_NONE (fly it), _PLAN_MISS or _LIMITS
- *  @return GS_OK, or the evaluation's status (plan failed). */
+ *  @return GS_OK, GS_PENDING (more pieces next call), or the evaluation's status (plan failed). */
 gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb);
 
 #endif /* GEOSLEW_FSW_PLAN_H */

@@ -28,8 +28,9 @@ static void pa_frame_quat(int32_t isym, gs_real_t q[4])
 
 /* Residual r = 2 sgn(e0) vec(q(T)* (x) q_mpf) at w0 = x on J(s): one forward evaluation,
  * done a stage per call (p->ev_stage): the first call begins the set-up of p->mot (x and s
- * are read only then), later calls do its next stage, the last samples it at T and writes
- * r. GS_PENDING until then. */
+ * are read only then), later calls do its next stage (1), then the sample at T a piece a
+ * call (2: begin, 3: next; docs/derivations.md §16), the last writes r. GS_PENDING until
+ * then. */
 static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_real_t s, gs_real_t r[3])
 {
     gs_real_t qT[4], e[4], k;
@@ -52,12 +53,17 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
         if (st == GS_OK) { p->ev_stage = 2; return GS_PENDING; }
         if (st != GS_PENDING) { p->ev_stage = 0; }
         return st;
+    } else if (p->ev_stage == 2) {
+        /* set up: its sample at T follows, a piece a call (asym_internal.h gsa_eval_begin) */
+        st = gsa_eval_begin(&p->mot, &p->mot.ev, p->req.T);
+        if (st == GS_PENDING) { p->ev_stage = 3; } else { p->ev_stage = 0; }
+        return st;   /* never GS_OK: the attitude comes from gsa_eval_next */
     } else {
-        /* ev_stage 2: set up; its sample follows */
+        st = gsa_eval_next(&p->mot, &p->mot.ev, qT, 0);
+        if (st == GS_PENDING) { return st; }
+        p->ev_stage = 0;
+        if (st != GS_OK) { return st; }
     }
-    p->ev_stage = 0;
-    st = gs_asym_eval(&p->mot, p->req.T, qT, 0);
-    if (st != GS_OK) { return st; }
     gsq_conj(qT, qT);
     gsq_mul(qT, p->q_mpf, e);
     k = (e[0] >= GS_R(0.0)) ? GS_R(2.0) : GS_R(-2.0);
@@ -388,8 +394,15 @@ static int pa_check(gs_asym_planner_t *p)
         p->check_k = end;
         return 0;
     }
-    /* attitude at T, energy, cone verdict */
-    st = gs_asym_eval(&p->mot, p->req.T, q, 0);
+    /* attitude at T (a piece a call: p->ev_stage 0 begins, 1 continues), energy, cone verdict */
+    if (p->ev_stage == 0) {
+        st = gsa_eval_begin(&p->mot, &p->mot.ev, p->req.T);
+        if (st == GS_PENDING) { p->ev_stage = 1; return 1; }
+    } else {
+        st = gsa_eval_next(&p->mot, &p->mot.ev, q, 0);
+        if (st == GS_PENDING) { return 1; }
+        p->ev_stage = 0;
+    }
     if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
     gs_copy(p->req.q_f, qb, 4u);
     {

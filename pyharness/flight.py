@@ -411,7 +411,7 @@ PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5, "sp
 #: two axisymmetric seed plans, the continuation a stage of a forward evaluation per step
 #: and the reference's staged set-up (plan_asym.h, asym.c): NM-F..J take at most 218 steps
 #: at budget 2 on either core (21.8 s at 10 Hz, README issue 13), hence 25 s
-PLAN_RESERVE_ASYM_S = 25.0
+PLAN_RESERVE_ASYM_S = 40.0
 #: fsw.h GS_FSW_AXI_TOL (float build): planning inertias within it are axisymmetric about x
 FSW_AXI_TOL = 1.0e-5
 

@@ -32,7 +32,7 @@ def test_asymmetric_body_plans_and_flies_the_asymmetric_family(b):
     seed planner's overshoot), then the reference is the asymmetric closed form: it matches
     the double reference from the same w(0) and start attitude, and arrives at q_f."""
     f = b.fsw(J=J_B, plan_budget=8, w_max=0.05, max_missed=100)
-    T, R, tau = 120.0, 10.0, 20.0
+    T, R, tau = 120.0, 20.0, 20.0   # R: the staged RJ pieces (docs/derivations.md §16) take ~2x the stages
     f.command("natural", QF, T, plan_reserve=R)
     lib = b.lib
     last, t_ms, rows = 0, 0, []

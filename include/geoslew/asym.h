@@ -89,6 +89,21 @@ typedef struct {
     gs_real_t q_i[4];    /**< attitude at t = 0 (unit within GS_QUAT_NORM_TOL, re-normalised) */
 } gs_asym_cfg_t;
 
+/** A sample of the elliptic closed form in progress (csrc/asym_internal.h gsa_eval_begin /
+ *  gsa_eval_next: the phase, the precession integral's Carlson RJ a few duplication steps a
+ *  call, then the attitude; docs/derivations.md §16). gs_asym_eval runs the same pieces at
+ *  once on a copy of its own; the staged set-up keeps the sample at t = 0 here. */
+typedef struct {
+    gs_ell_rj_run_t rj;      /**< the RJ of the precession integral in progress */
+    gs_real_t t;             /**< sample time [s] */
+    gs_real_t r;             /**< reduced phase r = u - 2K j */
+    gs_real_t scd[3];        /**< sn, cn, dn of r */
+    gs_real_t sc[2];         /**< sin, cos of the Landen phase r pi/(2K) */
+    gs_real_t pr;            /**< P(r), the precession integral */
+    int32_t j;               /**< half periods 2K taken out of u */
+    int32_t stage;           /**< 0 idle, 1 RJ in progress, 2 the attitude next, 3 one-shot (not ASYM) */
+} gs_asym_run_t;
+
 /** Derived motion (read-only after gs_asym_init; no pointers, copyable). */
 typedef struct {
     gs_asym_cfg_t cfg;       /**< the validated request (q_i re-normalised) */
@@ -134,6 +149,7 @@ typedef struct {
     int32_t ini_k;           /**< sample, table entry, coefficient or node in progress */
     int32_t ini_fourier;     /**< nonzero: build the Fourier / Hermite tables */
     int32_t ini_nt;          /**< Fourier terms above the tolerance so far */
+    gs_real_t ini_g;         /**< energy term e_y of the work frame [J kg m^2] */
     gs_real_t ini_ex;        /**< energy term e_x of the work frame [J kg m^2] */
     gs_real_t ini_ez;        /**< energy term e_z of the work frame [J kg m^2] */
     gs_real_t ini_m;         /**< parameter m of the rate motion */
@@ -141,6 +157,8 @@ typedef struct {
     gs_real_t ini_tail;      /**< |kappa b_k| summed over the last two coefficients */
     gs_real_t ini_pj[GS_ASYM_FOURIER_N];      /**< P at the sine-transform points */
     gs_real_t ini_sn[2 * GS_ASYM_FOURIER_N];  /**< sin(pi j/N) of the sine transform */
+    int32_t ini_next;        /**< set-up stage that takes the RJ in ev.rj once it converges */
+    gs_asym_run_t ev;        /**< the set-up's RJ and sample at t = 0; a staged sample's state */
 } gs_asym_t;
 
 /**

@@ -192,4 +192,50 @@ gs_status_t gs_ell_rj(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_rea
 gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, gs_real_t delta,
                             gs_real_t *out);
 
+/** Resumable Carlson RJ (gs_ell_rj_start / gs_ell_rj_next / gs_ell_rj_end): the duplication
+ *  of gs_ell_rj_delta a few steps per call, its state here (docs/derivations.md §16). The
+ *  same operations in the same order as gs_ell_rj_delta, which runs these three calls, so
+ *  the result is the same bit for bit. No pointers, copyable. */
+typedef struct {
+    gs_real_t x, y, z, p;    /**< the duplicated arguments */
+    gs_real_t delta;         /**< (p - x)(p - y)(p - z) of the original arguments */
+    gs_real_t a;             /**< duplicated mean */
+    gs_real_t q;             /**< convergence bound Q (the Q factor times the initial spread) */
+    gs_real_t f;             /**< 4^-n */
+    gs_real_t sum;           /**< the RC terms summed so far */
+    gs_real_t X, Y, Z;       /**< a0 - x, a0 - y, a0 - z of the original arguments */
+    int32_t n;               /**< duplication steps done */
+    int32_t state;           /**< 0 not started or failed, 1 duplicating, 2 converged */
+} gs_ell_rj_run_t;
+
+/**
+ * Start a resumable RJ with delta (as gs_ell_rj_delta): validate and set up.
+ * @param s           run state to fill
+ * @param x, y, z, p  as gs_ell_rj
+ * @param delta       (p - x)(p - y)(p - z), finite
+ * @return GS_PENDING (duplication steps follow: gs_ell_rj_next); GS_ERR_NULL,
+ *         GS_ERR_NONFINITE, GS_ERR_RANGE as gs_ell_rj_delta (then s->state = 0).
+ */
+gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p,
+                            gs_real_t delta);
+
+/**
+ * At most `steps` duplication steps of a started RJ.
+ * @param s      run state (gs_ell_rj_start)
+ * @param steps  most duplication steps this call (>= 1; GS_ELL_DUP_MAX in all)
+ * @return GS_OK (converged: gs_ell_rj_end); GS_PENDING (more steps needed); GS_ERR_NULL;
+ *         GS_ERR_NOT_INIT (not started, or failed); GS_ERR_RANGE (steps < 1);
+ *         GS_ERR_NO_CONVERGENCE (GS_ELL_DUP_MAX steps) or an RC failure as gs_ell_rj_delta
+ *         (then s->state = 0).
+ */
+gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps);
+
+/**
+ * RJ of a converged run (the series after the duplication).
+ * @param s    run state (gs_ell_rj_next returned GS_OK)
+ * @param out  RJ
+ * @return GS_OK; GS_ERR_NULL; GS_ERR_NOT_INIT (not converged); GS_ERR_NONFINITE.
+ */
+gs_status_t gs_ell_rj_end(const gs_ell_rj_run_t *s, gs_real_t *out);
+
 #endif /* GEOSLEW_ELLIPTIC_H */
