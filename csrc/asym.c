@@ -171,12 +171,13 @@ static gs_status_t gsa_ev_phase(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t 
     return st;
 }
 
-/* Last piece: q_HB(t) and the body rate for the elliptic closed form from e (t, r, j, scd,
- * sc, pr). */
-static void gsa_ev_tail(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_hb[4], gs_real_t w[3])
+/* The attitude's first half from e (t, r, j, scd, sc, pr): the body rate, the momentum in
+ * the triad, the nutation and precession half angles (into e). */
+static void gsa_ev_tail1(const gs_asym_t *a, gs_asym_run_t *e)
 {
-    gs_real_t ww[3], nt[3], ch, sh, er, ei, cc, ss, c, qt[4], k;
+    gs_real_t ww[3], ch, sh, er, ei, k;
     const gs_real_t *scd = e->scd;
+    gs_real_t *nt = e->nt;
     const gs_real_t t = e->t, pr = e->pr;
     const int32_t j = e->j;
     int32_t i;
@@ -185,7 +186,7 @@ static void gsa_ev_tail(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_
     ww[1] = a->amp[1] * scd[0] * k;
     ww[2] = a->amp[2] * scd[2];
     for (i = 0; i < 3; ++i) {
-        w[a->w_axis[i]] = a->w_sign[i] * ww[i];
+        e->w[a->w_axis[i]] = a->w_sign[i] * ww[i];
         nt[i] = a->jn[i] * ww[a->t_axis[i]];
     }
     gs_sincos_fast(GS_R(0.5) * (a->omega * t + a->kappa * (pr - a->p0)), &sh, &ch); /* |.| <= GS_PHASE_MAX */
@@ -214,6 +215,15 @@ static void gsa_ev_tail(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_
         er = GS_R(0.70710678118654752) * (zr - zi);
         ei = GS_R(0.70710678118654752) * (zr + zi);
     }
+    e->hz[0] = er; e->hz[1] = ei; e->hz[2] = sh; e->hz[3] = ch;
+}
+
+/* The attitude's second half: q_HB(t) from e's first half. */
+static void gsa_ev_tail2(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_hb[4])
+{
+    gs_real_t cc, ss, c, qt[4];
+    const gs_real_t *nt = e->nt;
+    const gs_real_t er = e->hz[0], ei = e->hz[1], sh = e->hz[2], ch = e->hz[3];
     cc = ch * er - sh * ei;
     ss = ch * ei + sh * er;
     c = gs_sqrt(GS_R(0.5) * (GS_R(1.0) + nt[2]));
@@ -222,6 +232,14 @@ static void gsa_ev_tail(const gs_asym_t *a, const gs_asym_run_t *e, gs_real_t q_
     qt[2] = (ss * nt[1] - cc * nt[0]) / (GS_R(2.0) * c);
     qt[3] = ss * c;
     gsq_mul(qt, a->q_e, q_hb);
+}
+
+/* Both halves: q_HB(t) and the body rate. */
+static void gsa_ev_tail(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q_hb[4], gs_real_t w[3])
+{
+    gsa_ev_tail1(a, e);
+    gsa_ev_tail2(a, e, q_hb);
+    w[0] = e->w[0]; w[1] = e->w[1]; w[2] = e->w[2];
 }
 
 /* q_HB(t) and the body rate for the elliptic closed form at once; t validated. */
@@ -246,7 +264,8 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
  *   FIRST  the work frame and the energy term e_y (compensated)
  *   EZ     the energy term e_z
  *   EX     the energy term e_x, m and m', the checks
- *   ELL    the Landen chain and K, the amplitudes, the initial phase u0 (one RF)
+ *   LANDEN the Landen chain and K, the amplitudes
+ *   ELL    the initial phase u0 (one RF)
  *   POLE   pole, triad, n; Pi/K's RJ started (POLE2 takes it)
  *   POLE2  Pi/K, Omega, kappa, the frame; sn cn dn and the Landen phase at u0 (kept in a->ev)
  *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 of them, an RJ
@@ -274,6 +293,7 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
 #define GSA_ST_FSAMP2 14
 #define GSA_ST_HERM2 15
 #define GSA_ST_P0B 16
+#define GSA_ST_LANDEN 17
 #define GSA_TAB_CHUNK 8
 #define GSA_COEF_CHUNK 3
 
@@ -348,21 +368,20 @@ static gs_status_t gsa_stage_ex(gs_asym_t *a)
     if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
     if (m < GS_R(0.0)) { m = GS_R(0.0); }
     a->ini_ex = ex; a->ini_m = m;
-    a->mc = mc;     /* m' until ELL's Landen chain (then the chain's) */
-    a->ini_stage = GSA_ST_ELL;
+    a->mc = mc;     /* m' until the Landen chain (LANDEN; then the chain's, FIN) */
+    a->ini_stage = GSA_ST_LANDEN;
     return GS_PENDING;
 }
 
-/* ELL: the Landen chain; amplitudes and the initial phase u0 from X = cn u0, Y = sn u0:
- * F = |Y| RF(X^2, 1 - m Y^2, 1). */
-static gs_status_t gsa_stage_ell(gs_asym_t *a)
+/* LANDEN: the Landen chain and K; the amplitudes and lambda. */
+static gs_status_t gsa_stage_landen(gs_asym_t *a)
 {
-    gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, X, Y, F, rf, K, ex, ez;
+    gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, ex, ez;
     gs_status_t st;
     st = gs_ell_jacobi_init(&a->jc, a->mc);
     if (st != GS_OK) { return st; }
     if (!(a->jc.mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* m' underflowed to 0 in gs_real_t */
-    K = a->jc.K; ex = a->ini_ex; ez = a->ini_ez;
+    ex = a->ini_ex; ez = a->ini_ez;
     gsa_work(a, Jw, ww);
     ax = gs_sqrt(ez / (Jw[0] * (Jw[2] - Jw[0])));
     ay = gs_sqrt(ez / (Jw[1] * (Jw[2] - Jw[1])));
@@ -373,6 +392,20 @@ static gs_status_t gsa_stage_ell(gs_asym_t *a)
     s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
     a->amp[0] = ax; a->amp[1] = s * ay; a->amp[2] = s * az;
     a->lam = lam;
+    a->mc = GS_R(1.0);
+    a->ini_stage = GSA_ST_ELL;
+    return GS_PENDING;
+}
+
+/* ELL: the initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1). */
+static gs_status_t gsa_stage_ell(gs_asym_t *a)
+{
+    gs_real_t Jw[3], ww[3], ax, ay, s, X, Y, F, rf, K;
+    gs_status_t st;
+    K = a->jc.K;
+    gsa_work(a, Jw, ww);
+    s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
+    ax = a->amp[0]; ay = s * a->amp[1];
     if (ax > GS_R(0.0) && ay > GS_R(0.0)) {
         X = gs_clamp(ww[0] / ax, GS_R(-1.0), GS_R(1.0));
         Y = gs_clamp(s * ww[1] / ay, GS_R(-1.0), GS_R(1.0));
@@ -386,7 +419,6 @@ static gs_status_t gsa_stage_ell(gs_asym_t *a)
     else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
     a->k2_hi = GS_R(2.0) * K;
     a->k2_lo = GS_R(0.0); /* 2K = pi/agm is itself rounded once: nothing to carry */
-    a->mc = GS_R(1.0);
     a->ini_stage = GSA_ST_POLE;
     return GS_PENDING;
 }
@@ -745,6 +777,7 @@ gs_status_t gsa_init_next(gs_asym_t *a)
     case GSA_ST_FIRST: st = gsa_stage_first(a); break;
     case GSA_ST_EZ: st = gsa_stage_ez(a); break;
     case GSA_ST_EX: st = gsa_stage_ex(a); break;
+    case GSA_ST_LANDEN: st = gsa_stage_landen(a); break;
     case GSA_ST_ELL: st = gsa_stage_ell(a); break;
     case GSA_ST_POLE: st = gsa_stage_pole(a); break;
     case GSA_ST_POLE2: st = gsa_stage_pole2(a); break;
@@ -902,9 +935,15 @@ gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], 
         if (st != GS_PENDING) { e->stage = 0; }
         return st;
     }
-    if (e->stage != 2) { return GS_ERR_NOT_INIT; }
+    if (e->stage == 2) {
+        gsa_ev_tail1(a, e);
+        e->stage = 4;
+        return GS_PENDING;
+    }
+    if (e->stage != 4) { return GS_ERR_NOT_INIT; }
     e->stage = 0;
-    gsa_ev_tail(a, e, qh, wo);
+    gsa_ev_tail2(a, e, qh);
+    gs_copy(e->w, wo, 3u);
     gsq_mul(a->q_ih, qh, qo);
     if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
     if (q != 0) { gs_copy(qo, q, 4u); }

@@ -33,7 +33,8 @@ gs_status_t gsa_init_next(gs_asym_t *a);
 /* Staged sample of a set-up motion, the same result as gs_asym_eval bit for bit: begin
  * validates t (gs_asym_eval's statuses) and does the phase (and P from a table); next does
  * GSA_RJ_CHUNK duplication steps of P's RJ a call, then the attitude. GS_PENDING until next
- * returns GS_OK with q, w (either may be 0). At most GSA_RJ_CALLS_MAX + 1 calls of next.
+ * returns GS_OK with q, w (either may be 0). At most GSA_RJ_CALLS_MAX + 2 calls of next
+ * (the RJ, then the attitude in two halves).
  * e may lie inside *a (a->ev). */
 gs_status_t gsa_eval_begin(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t);
 gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], gs_real_t w[3]);

@@ -1,6 +1,7 @@
 /* Asymmetric-body natural-motion planner (plan_asym.h): continuation from the roots of the
  * axisymmetrised body with Newton/Broyden on the attitude residual; resumable. */
 #include "geoslew/plan_asym.h"
+#include <stddef.h>
 #include "asym_internal.h"
 #include "inertia.h"
 #include "quat_inline.h"
@@ -137,7 +138,16 @@ gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t
     /* validated: from here on *p is written in place (no instance-sized copy on the stack);
      * the request is copied first, so that it may lie inside *p */
     rq = *req;
-    memset(p, 0, sizeof *p);
+    /* zeroed but for the motion mot (about 1 KB: gsa_init_begin sets it up, memset
+     * included, before any read), which keeps the begin sub-step within a control step's
+     * budget on Cortex-M4F */
+    memset(p, 0, offsetof(gs_asym_planner_t, mot));
+    memset((unsigned char *)p + offsetof(gs_asym_planner_t, have_best), 0,
+           sizeof *p - offsetof(gs_asym_planner_t, have_best));
+    p->mot.kind = -1;
+    p->mot.t_max = GS_R(0.0);
+    p->mot.ini_stage = 0;
+    p->mot.ev.stage = 0;
     p->req = rq;
     gs_copy(qi, p->req.q_i, 4u);
     gs_copy(qf, p->req.q_f, 4u);

@@ -100,8 +100,11 @@ typedef struct {
     gs_real_t scd[3];        /**< sn, cn, dn of r */
     gs_real_t sc[2];         /**< sin, cos of the Landen phase r pi/(2K) */
     gs_real_t pr;            /**< P(r), the precession integral */
+    gs_real_t w[3];          /**< body rate [rad/s] (after the attitude's first half) */
+    gs_real_t nt[3];         /**< the momentum direction in the triad (first half) */
+    gs_real_t hz[4];         /**< er, ei (the nutation half angle), sin, cos of the half precession (first half) */
     int32_t j;               /**< half periods 2K taken out of u */
-    int32_t stage;           /**< 0 idle, 1 RJ in progress, 2 the attitude next, 3 one-shot (not ASYM) */
+    int32_t stage;           /**< 0 idle, 1 RJ in progress, 2 the attitude's first half next, 3 one-shot (not ASYM), 4 its second half next */
 } gs_asym_run_t;
 
 /** Derived motion (read-only after gs_asym_init; no pointers, copyable). */
