@@ -264,12 +264,12 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
  *   FIRST  the work frame and the energy term e_y (compensated)
  *   EZ     the energy term e_z
  *   EX     the energy term e_x, m and m', the checks
- *   LANDEN the Landen chain and K, the amplitudes
- *   ELL    the initial phase u0 (one RF)
- *   POLE   pole, triad, n; Pi/K's RJ started (POLE2 takes it)
+ *   LANDEN the Landen chain and K, the amplitudes; then (same call) POLE: pole, triad, n;
+ *          Pi/K's RJ started
+ *   ELL    the initial phase u0 (one RF), once that RJ converged
  *   POLE2  Pi/K, Omega, kappa, the frame; sn cn dn and the Landen phase at u0 (kept in a->ev)
  *   FSAMP  one sample of P for the sine transform (GS_ASYM_FOURIER_N - 1 of them, an RJ
- *          each, taken by FSAMP2)
+ *          each, taken by FSAMP2: in the RJ's converging call, as HERM2 and P0B)
  *   FTAB   GSA_TAB_CHUNK entries of the sine table
  *   FCOEF  GSA_COEF_CHUNK Fourier coefficients, then the convergence verdict
  *   HERM   one Hermite node (float builds, when the Fourier path is not kept; its RJ taken by
@@ -279,7 +279,6 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
 #define GSA_ST_DONE 0
 #define GSA_ST_FIRST 1
 #define GSA_ST_ELL 2
-#define GSA_ST_POLE 3
 #define GSA_ST_FSAMP 4
 #define GSA_ST_FTAB 5
 #define GSA_ST_FCOEF 6
@@ -317,11 +316,24 @@ static gs_status_t gsa_rj_then(gs_asym_t *a, gs_status_t st, int32_t next)
 }
 
 /* RJ: GSA_RJ_CHUNK duplication steps of the set-up's RJ in a->ev.rj. */
+static gs_status_t gsa_stage_fsamp2(gs_asym_t *a);
+static gs_status_t gsa_stage_p0b(gs_asym_t *a);
+#ifndef GS_REAL_DOUBLE
+static gs_status_t gsa_stage_herm2(gs_asym_t *a);
+#endif
+
 static gs_status_t gsa_stage_rj(gs_asym_t *a)
 {
     gs_status_t st = gs_ell_rj_next(&a->ev.rj, GSA_RJ_CHUNK);
-    if (st == GS_OK) { a->ini_stage = a->ini_next; return GS_PENDING; }
-    return st;
+    if (st != GS_OK) { return st; }
+    a->ini_stage = a->ini_next;
+    /* the light continuations (the RJ's value taken, a few operations) in the same call */
+    if (a->ini_next == GSA_ST_FSAMP2) { return gsa_stage_fsamp2(a); }
+    if (a->ini_next == GSA_ST_P0B) { return gsa_stage_p0b(a); }
+#ifndef GS_REAL_DOUBLE
+    if (a->ini_next == GSA_ST_HERM2) { return gsa_stage_herm2(a); }
+#endif
+    return GS_PENDING;
 }
 
 /* FIRST: the work frame and e_y. */
@@ -373,7 +385,9 @@ static gs_status_t gsa_stage_ex(gs_asym_t *a)
     return GS_PENDING;
 }
 
-/* LANDEN: the Landen chain and K; the amplitudes and lambda. */
+static gs_status_t gsa_stage_pole(gs_asym_t *a);
+
+/* LANDEN: the Landen chain and K; the amplitudes and lambda; then POLE. */
 static gs_status_t gsa_stage_landen(gs_asym_t *a)
 {
     gs_real_t Jw[3], ww[3], ax, ay, az, lam2, lam, s, ex, ez;
@@ -393,8 +407,7 @@ static gs_status_t gsa_stage_landen(gs_asym_t *a)
     a->amp[0] = ax; a->amp[1] = s * ay; a->amp[2] = s * az;
     a->lam = lam;
     a->mc = GS_R(1.0);
-    a->ini_stage = GSA_ST_ELL;
-    return GS_PENDING;
+    return gsa_stage_pole(a);   /* light enough for the same call */
 }
 
 /* ELL: the initial phase u0 from X = cn u0, Y = sn u0: F = |Y| RF(X^2, 1 - m Y^2, 1). */
@@ -419,7 +432,7 @@ static gs_status_t gsa_stage_ell(gs_asym_t *a)
     else { a->u0 = (Y >= GS_R(0.0)) ? (GS_R(2.0) * K - F) : -(GS_R(2.0) * K - F); }
     a->k2_hi = GS_R(2.0) * K;
     a->k2_lo = GS_R(0.0); /* 2K = pi/agm is itself rounded once: nothing to carry */
-    a->ini_stage = GSA_ST_POLE;
+    a->ini_stage = GSA_ST_POLE2;
     return GS_PENDING;
 }
 
@@ -449,10 +462,10 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     a->rj_c[1] = n;
     a->rj_c[2] = n * (GS_R(1.0) + n) * (n + m);
     a->kappa = klam / a->lam;
-    a->ini_stage = GSA_ST_POLE2;
+    a->ini_stage = GSA_ST_ELL;
     if (n > GS_R(0.0)) {
         return gsa_rj_then(a, gs_ell_rj_start(&a->ev.rj, GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n,
-                                              a->rj_c[2]), GSA_ST_POLE2);
+                                              a->rj_c[2]), GSA_ST_ELL);
     }
     return GS_PENDING;
 }
@@ -779,7 +792,6 @@ gs_status_t gsa_init_next(gs_asym_t *a)
     case GSA_ST_EX: st = gsa_stage_ex(a); break;
     case GSA_ST_LANDEN: st = gsa_stage_landen(a); break;
     case GSA_ST_ELL: st = gsa_stage_ell(a); break;
-    case GSA_ST_POLE: st = gsa_stage_pole(a); break;
     case GSA_ST_POLE2: st = gsa_stage_pole2(a); break;
     case GSA_ST_RJ: st = gsa_stage_rj(a); break;
     case GSA_ST_FSAMP: st = gsa_stage_fsamp(a); break;

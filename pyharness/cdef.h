@@ -203,7 +203,7 @@ gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_rea
 
 /* plan_asym.h (asym: planner for a body with three principal inertias) */
 #define GS_PLAN_ASYM_CAP 160
-#define GS_PLAN_ASYM_UNIT_STAGES 77
+#define GS_PLAN_ASYM_UNIT_STAGES 75
 #define GS_PLAN_ASYM_STAGE_UNITS 2
 #define GS_PLAN_ASYM_STEP_UNITS_MAX 4
 typedef struct { uint32_t work_used; uint32_t work_cap; int32_t stage; uint32_t roots; } gs_asym_plan_progress_t;

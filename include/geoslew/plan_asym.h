@@ -40,7 +40,7 @@
 #define GS_PLAN_ASYM_SEEDS 2u           /**< axisymmetrised roots continued */
 #define GS_PLAN_ASYM_SEED_UNITS 1u      /**< work units of beginning one seed plan (the seed planner's own units follow) */
 #define GS_PLAN_ASYM_STEP_UNITS_MAX GS_PLAN_STEP_UNITS_MAX  /**< largest overshoot of a resume budget [units] (the seed planner's) */
-#define GS_PLAN_ASYM_UNIT_STAGES 77u    /**< most work units (stages: set-up stages, the sample at T in pieces) of one step of the continuation or check: 14 + 3 x 21, each of its three Carlson RJ at most 21 calls of 2 duplication steps (docs/derivations.md §16) */
+#define GS_PLAN_ASYM_UNIT_STAGES 75u    /**< most work units (stages: set-up stages, the sample at T in pieces) of one step of the continuation or check: 12 + 3 x 21, each of its three Carlson RJ at most 21 calls of 2 duplication steps (docs/derivations.md §16) */
 #define GS_PLAN_ASYM_STAGE_UNITS 2u     /**< work units one stage counts (a stage, about one elliptic integral, costs about two of the seed planner's units) */
 #define GS_PLAN_ASYM_CAP 160u           /**< hard work cap per plan [steps of the continuation and check, each up to GS_PLAN_ASYM_UNIT_STAGES units] (GS_ERR_WORK_CAP) */
 /** Most units one plan can spend, seeds included (a resume budget that finishes any plan). */
