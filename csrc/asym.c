@@ -97,6 +97,7 @@ static gs_status_t gsa_pint_start(const gs_asym_t *a, gs_real_t r, const gs_real
                                   gs_ell_rj_run_t *rj, gs_real_t *out)
 {
     gs_real_t s2;
+    gs_status_t st;
     if (a->n_four > 0 && sc != 0) {
         /* Clenshaw: sum b_k sin(k th), th = pi r/K = 2x: sin th = 2 s c, cos th = c^2 - s^2 */
         gs_real_t c2 = GS_R(2.0) * (sc[1] * sc[1] - sc[0] * sc[0]), y1 = GS_R(0.0), y2 = GS_R(0.0), y0;
@@ -130,8 +131,10 @@ static gs_status_t gsa_pint_start(const gs_asym_t *a, gs_real_t r, const gs_real
     }
     if (a->rj_c[1] == GS_R(0.0) || scd[0] == GS_R(0.0)) { *out = r * a->p_slope; return GS_OK; }
     s2 = scd[0] * scd[0];
-    return gs_ell_rj_start(rj, scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
-                           a->rj_c[2] * s2 * s2 * s2);
+    rj->state = 0;
+    st = gs_ell_rj_start(rj, scd[1] * scd[1], scd[2] * scd[2], GS_R(1.0), GS_R(1.0) + a->rj_c[1] * s2,
+                         a->rj_c[2] * s2 * s2 * s2);
+    return (st == GS_OK) ? GS_PENDING : st;
 }
 
 /* P(r) from the converged RJ of gsa_pint_start (sn = sn r). */
@@ -464,8 +467,8 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     a->kappa = klam / a->lam;
     a->ini_stage = GSA_ST_ELL;
     if (n > GS_R(0.0)) {
-        return gsa_rj_then(a, gs_ell_rj_start(&a->ev.rj, GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n,
-                                              a->rj_c[2]), GSA_ST_ELL);
+        gs_status_t st = gs_ell_rj_start(&a->ev.rj, GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n, a->rj_c[2]);
+        return gsa_rj_then(a, (st == GS_OK) ? GS_PENDING : st, GSA_ST_ELL);
     }
     return GS_PENDING;
 }

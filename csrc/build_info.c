@@ -77,6 +77,8 @@ gs_status_t gs_sizeof(int32_t type_id, uint32_t *bytes)
         (uint32_t)sizeof(gs_eigen_req_t),
         (uint32_t)sizeof(gs_eigen_t),
         (uint32_t)sizeof(gs_burn_t),
+        (uint32_t)sizeof(gs_ell_rj_run_t),
+        (uint32_t)sizeof(gs_asym_run_t),
     };
     if (bytes == NULL) {
         return GS_ERR_NULL;

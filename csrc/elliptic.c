@@ -352,7 +352,6 @@ gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_rea
     gs_real_t a0;
     gs_status_t st;
     if (s == 0) { return GS_ERR_NULL; }
-    s->state = 0;
     st = carlson_xyz_check(x, y, z);
     if (st != GS_OK) { return st; }
     if (!gs_isfinite(p) || !gs_isfinite(delta)) { return GS_ERR_NONFINITE; }
@@ -364,7 +363,7 @@ gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_rea
     s->a = a0; s->f = GS_R(1.0); s->sum = GS_R(0.0);
     s->n = 0;
     s->state = 1;
-    return GS_PENDING;
+    return GS_OK;
 }
 
 gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
@@ -426,7 +425,7 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
     gs_status_t st;
     if (out == 0) { return GS_ERR_NULL; }
     st = gs_ell_rj_start(&s, x, y, z, p, delta);
-    if (st == GS_PENDING) { st = gs_ell_rj_next(&s, GS_ELL_DUP_MAX); }
+    if (st == GS_OK) { st = gs_ell_rj_next(&s, GS_ELL_DUP_MAX); }
     if (st != GS_OK) { return st; }
     return gs_ell_rj_end(&s, out);
 }

@@ -49,12 +49,16 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
         st = gsa_init_begin(&p->mot, &cfg, 0);
         if (st == GS_PENDING) { p->ev_stage = 1; return GS_PENDING; }
         if (st != GS_OK) { return st; }
+        p->ev_stage = 2;   /* a spin or an axisymmetric motion: set up at once, its sample now */
     } else if (p->ev_stage == 1) {
         st = gsa_init_next(&p->mot);
         if (st == GS_OK) { p->ev_stage = 2; return GS_PENDING; }
         if (st != GS_PENDING) { p->ev_stage = 0; }
         return st;
-    } else if (p->ev_stage == 2) {
+    } else {
+        /* ev_stage 2 or 3: the sample at T in progress */
+    }
+    if (p->ev_stage == 2) {
         /* set up: its sample at T follows, a piece a call (asym_internal.h gsa_eval_begin) */
         st = gsa_eval_begin(&p->mot, &p->mot.ev, p->req.T);
         if (st == GS_PENDING) { p->ev_stage = 3; } else { p->ev_stage = 0; }

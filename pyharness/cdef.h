@@ -324,3 +324,14 @@ gs_status_t gs_burn_warp(const gs_burn_t *b, gs_real_t T, gs_real_t t, gs_real_t
                          gs_real_t *sigma);
 gs_status_t gs_burn_plan(gs_real_t H0, gs_real_t D0, gs_real_t T, gs_real_t u_lim, gs_real_t du_lim,
                          gs_burn_t *b, gs_real_t *scale);
+
+/* ---- m3asym (issue 10: the resumable Carlson RJ of elliptic.h; the staged sample's state of asym.h) ---- */
+typedef struct {
+    gs_real_t x; gs_real_t y; gs_real_t z; gs_real_t p; gs_real_t delta; gs_real_t a; gs_real_t q;
+    gs_real_t f; gs_real_t sum; gs_real_t X; gs_real_t Y; gs_real_t Z; int32_t n; int32_t state;
+} gs_ell_rj_run_t;
+typedef struct { ...; } gs_asym_run_t;   /* opaque: gs_sizeof / build_info.h only */
+gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p,
+                            gs_real_t delta);
+gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps);
+gs_status_t gs_ell_rj_end(const gs_ell_rj_run_t *s, gs_real_t *out);

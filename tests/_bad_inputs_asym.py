@@ -43,6 +43,18 @@ def _mc_cases(i: int) -> list:
     return nonfinite_arg(i, "mc") + [("mc<0", set_arg(i, -1e-9), "GS_ERR_RANGE"), ("mc>1", set_arg(i, 1.01), "GS_ERR_RANGE")]
 
 
+def _rj_run(b, converge=False):
+    s = b.ffi.new("gs_ell_rj_run_t *")
+    assert b.lib.gs_ell_rj_start(s, 0.5, 1.0, 2.0, 1.5, (1.5 - 0.5) * (1.5 - 1.0) * (1.5 - 2.0)) == b.lib.GS_OK
+    if converge:
+        assert b.lib.gs_ell_rj_next(s, 40) == b.lib.GS_OK
+    return s
+
+
+def _fresh_rj_run(b, a):
+    a[0] = b.ffi.new("gs_ell_rj_run_t *")
+
+
 def _asym_cfg(b):
     c = b.ffi.new("gs_asym_cfg_t *")
     c.J, c.w0, c.q_i = J3, W0, Q_I
@@ -88,8 +100,11 @@ def _req_cases(i: int) -> list:
 def _planner(b, finish=False):
     p = struct(b, "gs_asym_planner_t *")
     assert b.lib.gs_asym_planner_begin(p, _req(b)) == b.lib.GS_OK
-    if finish:
-        assert b.lib.gs_asym_planner_resume(p, 400) == b.lib.GS_OK
+    if finish:   # a few resumes: each Carlson RJ is two duplication steps a stage (docs/derivations.md §16)
+        st, calls = b.lib.GS_PENDING, 0
+        while st == b.lib.GS_PENDING and calls < 50:
+            st, calls = b.lib.gs_asym_planner_resume(p, 400), calls + 1
+        assert st == b.lib.GS_OK
     return p
 
 
@@ -136,6 +151,17 @@ SPECS = {
                       + [("p=0", set_arg(3, 0.0), "GS_ERR_RANGE")]),
     "gs_ell_rj_delta": Spec(lambda b: [0.5, 1.0, 2.0, 1.5, (1.5 - 0.5) * (1.5 - 1.0) * (1.5 - 2.0), out(b, 1)], (5,),
                             _nonneg_arg(0, "x") + _nonneg_arg(3, "p") + nonfinite_arg(4, "delta")),
+    # the resumable RJ (m3asym, docs/derivations.md §16)
+    "gs_ell_rj_start": Spec(lambda b: [struct(b, "gs_ell_rj_run_t *"), 0.5, 1.0, 2.0, 1.5,
+                                       (1.5 - 0.5) * (1.5 - 1.0) * (1.5 - 2.0)], (0,),
+                            _nonneg_arg(1, "x") + _nonneg_arg(4, "p") + nonfinite_arg(5, "delta")
+                            + [("p=0", set_arg(4, 0.0), "GS_ERR_RANGE")]),
+    "gs_ell_rj_next": Spec(lambda b: [_rj_run(b), 40], (0,),
+                           [("steps=0", set_arg(1, 0), "GS_ERR_RANGE"),
+                            ("never started", _fresh_rj_run, "GS_ERR_NOT_INIT")]),
+    "gs_ell_rj_end": Spec(lambda b: [_rj_run(b, converge=True), out(b, 1)], (1,),
+                          [("not converged", lambda b, a: a.__setitem__(0, _rj_run(b)), "GS_ERR_NOT_INIT"),
+                           ("never started", _fresh_rj_run, "GS_ERR_NOT_INIT")]),
     "gs_asym_init": Spec(lambda b: [struct(b, "gs_asym_t *"), _asym_cfg(b)], (0,), _asym_cfg_cases(1)),
     "gs_asym_eval": Spec(
         lambda b: [_asym(b), 12.5, out(b, 4), out(b, 3)], (2, 3),
@@ -143,7 +169,7 @@ SPECS = {
         optional_null=(2, 3)),
     "gs_asym_planner_begin": Spec(lambda b: [struct(b, "gs_asym_planner_t *"), _req(b)], (0,), _req_cases(1)),
     "gs_asym_planner_resume": Spec(
-        lambda b: [_planner(b), 400], (0,),
+        lambda b: [_planner(b), 4000], (0,),   # the whole plan in one call (docs/derivations.md §16: ~18 stages an evaluation)
         [("budget=0", set_arg(1, 0), "GS_ERR_RANGE"), ("never begun", _fresh_planner, "GS_ERR_NOT_INIT")]),
     "gs_asym_planner_progress": Spec(
         lambda b: [_planner(b), struct(b, "gs_asym_plan_progress_t *")], (1,),

@@ -74,8 +74,10 @@ typedef struct {
 #define GS_SIZEOF_EIGEN_REQ 43        /**< gs_eigen_req_t */
 #define GS_SIZEOF_EIGEN 44            /**< gs_eigen_t */
 #define GS_SIZEOF_BURN 45             /**< gs_burn_t */
+#define GS_SIZEOF_ELL_RJ_RUN 46       /**< gs_ell_rj_run_t */
+#define GS_SIZEOF_ASYM_RUN 47         /**< gs_asym_run_t */
 /** Number of struct ids (the largest id). */
-#define GS_SIZEOF_COUNT 45
+#define GS_SIZEOF_COUNT 47
 
 /**
  * @brief Report how the library was built (constant for a given library binary).

@@ -197,13 +197,18 @@ gs_status_t gs_ell_rj_delta(gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p, 
  *  same operations in the same order as gs_ell_rj_delta, which runs these three calls, so
  *  the result is the same bit for bit. No pointers, copyable. */
 typedef struct {
-    gs_real_t x, y, z, p;    /**< the duplicated arguments */
+    gs_real_t x;             /**< the duplicated argument x */
+    gs_real_t y;             /**< the duplicated argument y */
+    gs_real_t z;             /**< the duplicated argument z */
+    gs_real_t p;             /**< the duplicated argument p */
     gs_real_t delta;         /**< (p - x)(p - y)(p - z) of the original arguments */
     gs_real_t a;             /**< duplicated mean */
     gs_real_t q;             /**< convergence bound Q (the Q factor times the initial spread) */
     gs_real_t f;             /**< 4^-n */
     gs_real_t sum;           /**< the RC terms summed so far */
-    gs_real_t X, Y, Z;       /**< a0 - x, a0 - y, a0 - z of the original arguments */
+    gs_real_t X;             /**< a0 - x of the original arguments */
+    gs_real_t Y;             /**< a0 - y of the original arguments */
+    gs_real_t Z;             /**< a0 - z of the original arguments */
     int32_t n;               /**< duplication steps done */
     int32_t state;           /**< 0 not started or failed, 1 duplicating, 2 converged */
 } gs_ell_rj_run_t;
@@ -213,8 +218,8 @@ typedef struct {
  * @param s           run state to fill
  * @param x, y, z, p  as gs_ell_rj
  * @param delta       (p - x)(p - y)(p - z), finite
- * @return GS_PENDING (duplication steps follow: gs_ell_rj_next); GS_ERR_NULL,
- *         GS_ERR_NONFINITE, GS_ERR_RANGE as gs_ell_rj_delta (then s->state = 0).
+ * @return GS_OK (started: the duplication steps follow, gs_ell_rj_next); GS_ERR_NULL,
+ *         GS_ERR_NONFINITE, GS_ERR_RANGE as gs_ell_rj_delta (then *s is untouched).
  */
 gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_real_t z, gs_real_t p,
                             gs_real_t delta);

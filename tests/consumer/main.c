@@ -75,6 +75,8 @@ static const entry_t entries[] = {
     E(GS_SIZEOF_EIGEN_REQ, gs_eigen_req_t),
     E(GS_SIZEOF_EIGEN, gs_eigen_t),
     E(GS_SIZEOF_BURN, gs_burn_t),
+    E(GS_SIZEOF_ELL_RJ_RUN, gs_ell_rj_run_t),
+    E(GS_SIZEOF_ASYM_RUN, gs_asym_run_t),
 };
 
 int main(void)
