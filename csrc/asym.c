@@ -703,11 +703,17 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
     int32_t j;
     gs_status_t st = GS_OK;
     gsa_reduce(a, a->lam * GS_R(0.0) + a->u0, &r, &j);
-    if (r == a->ev.r && j == a->ev.j && r != GS_R(0.0)) {
+    if (!(r == a->ev.r && j == a->ev.j && r != GS_R(0.0))) {
+        /* afresh, as gsa_eval_asym, on a->ev (no copy on the stack) */
+        st = gsa_ev_phase(a, &a->ev, GS_R(0.0));
+        if (st == GS_PENDING) {
+            st = gs_ell_rj_next(&a->ev.rj, GS_ELL_DUP_MAX);
+            if (st == GS_OK) { st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr); }
+        }
+    }
+    if (st == GS_OK) {
         a->ev.t = GS_R(0.0);
         gsa_ev_tail(a, &a->ev, q_hb0, w_tmp);
-    } else {
-        st = gsa_eval_asym(a, GS_R(0.0), q_hb0, w_tmp);
     }
     a->ev.stage = 0;
     if (st != GS_OK) { return st; }

@@ -125,3 +125,20 @@ def test_planner_one_stage_a_step_is_the_one_shot_plan_to_the_bit(b):
             assert _fields(out) == _fields(one), k
             assert calls > 10 * one.evaluations   # many staged calls per forward evaluation
     assert n_ok >= 2
+
+
+@BINDINGS
+def test_set_up_at_a_zero_initial_phase(b):
+    """w0 with no middle-axis component starts at u0 = 0: the set-up's last stage samples
+    t = 0 afresh (asym.c FIN) and the motion still matches the independent reference."""
+    from pyharness.reference.asym import AsymMotion
+
+    J, w0, q0 = (1.0, 1.5, 2.0), (0.03, 0.0, 0.02), (1.0, 0.0, 0.0, 0.0)
+    m = b.asym(J, w0, q0)
+    ref = AsymMotion(J, w0, q0)
+    tol = 1e-10 if b is DOUBLE else 2e-5
+    for t in (0.0, 7.5, 60.0):
+        q, w = m.eval(t)
+        qr, wr = ref.eval(t)
+        qr = qr.reshape(4) * (1.0 if float(qr.reshape(4) @ np.ravel(q)) >= 0 else -1.0)
+        assert np.allclose(np.ravel(q), qr, atol=tol) and np.allclose(np.ravel(w), wr.reshape(3), atol=tol), t
