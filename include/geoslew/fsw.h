@@ -12,7 +12,9 @@
  *    GS_FSW_AXI_TOL plans the axisymmetric family (gs_plan_natural for diag(J1, mean(J2, J3)),
  *    sampled by the coning stepper); any other body plans the asymmetric family
  *    (gs_asym_planner_t, plan_asym.h, same budget per step) and its reference is the closed
- *    form of asym.h (docs/derivations.md §9), sampled directly every step.
+ *    form of asym.h (docs/derivations.md §9), sampled directly every step; that reference's
+ *    set-up and its check sample at T_a take several PLAN steps, every Carlson RJ two
+ *    duplication steps a step (docs/derivations.md §16).
  *  - GS_FSW_CTRL_SPIN: least-effort spin-repointing plan (gs_plan_spin with
  *    GS_PLAN_COST_EFFORT from the measured rate to the end rate, spin rate spin_v) to
  *    reach q_f at T - tau; then either rest at q_f (GS_FSW_END_REST) or the pure spin
