@@ -318,6 +318,18 @@ static gs_status_t gsa_rj_then(gs_asym_t *a, gs_status_t st, int32_t next)
     return GS_PENDING;
 }
 
+static gs_status_t gsa_stage_rj(gs_asym_t *a);
+
+/* As gsa_rj_then, with the RJ's first GSA_RJ_CHUNK duplication steps in the same call (for
+ * P0, light enough; not FSAMP or HERM: their Jacobi sample at r_j is not). */
+static gs_status_t gsa_rj_then_now(gs_asym_t *a, gs_status_t st, int32_t next)
+{
+    if (st != GS_PENDING) { return st; }
+    a->ini_next = next;
+    a->ini_stage = GSA_ST_RJ;
+    return gsa_stage_rj(a);
+}
+
 /* RJ: GSA_RJ_CHUNK duplication steps of the set-up's RJ in a->ev.rj. */
 static gs_status_t gsa_stage_fsamp2(gs_asym_t *a);
 static gs_status_t gsa_stage_p0b(gs_asym_t *a);
@@ -677,7 +689,7 @@ static gs_status_t gsa_stage_p0(gs_asym_t *a)
     st = gsa_pint_start(a, a->ev.r, a->ev.scd, a->ev.sc, &a->ev.rj, &a->ev.pr);
     a->ini_stage = GSA_ST_P0B;
     if (st == GS_OK) { return GS_PENDING; }
-    return gsa_rj_then(a, st, GSA_ST_P0B);
+    return gsa_rj_then_now(a, st, GSA_ST_P0B);
 }
 
 /* P0B: P at u0 kept (a->p0, a->ev.pr). */
