@@ -410,8 +410,8 @@ PLAN_RESERVE_S = {"qf": 0.0, "natural": 12.0, "spin": 16.0, "purespin": 0.5, "sp
 #: natural motion of a body that is not axisymmetric about body x (fsw.h GS_FSW_AXI_TOL):
 #: two axisymmetric seed plans, the continuation a stage of a forward evaluation per step
 #: and the reference's staged set-up (plan_asym.h, asym.c), every Carlson RJ two duplication
-#: steps a step (docs/derivations.md §16): NM-F..J take at most 307 steps at budget 2 on
-#: either core (30.7 s at 10 Hz, README issue 13), hence 35 s
+#: steps a step (docs/derivations.md §16): NM-F..J take at most 303 steps at budget 2 on
+#: either core (30.3 s at 10 Hz, README issue 10), hence 35 s
 PLAN_RESERVE_ASYM_S = 35.0
 #: fsw.h GS_FSW_AXI_TOL (float build): planning inertias within it are axisymmetric about x
 FSW_AXI_TOL = 1.0e-5
