@@ -22,28 +22,32 @@
 static gs_real_t max3(gs_real_t a, gs_real_t b, gs_real_t c) { return gs_max(a, gs_max(b, c)); }
 
 /* The burn's smallest time s = t_b / 2 with j s^2 (T - 2 s) = theta on [0, s_hi], s_hi <= T/4,
- * where the left side increases (derivative 2 j s (T - 3 s) > 0): Newton from s_hi with a
- * bisection safeguard on the bracket [lo, hi] (docs/derivations.md §14). */
+ * where the left side increases (derivative 2 j s (T - 3 s) > 0): Newton from
+ * min(s_hi, s_up) with a bisection safeguard on the bracket [lo, hi]. s_up = sqrt(2 theta / (j T))
+ * bounds the root from above (T - 2 s >= T / 2 on [0, T/4]), within sqrt(2) of it, so that
+ * Newton starts near the root however small it is against T (docs/derivations.md §14). */
 static gs_status_t solve_triangle(gs_real_t j, gs_real_t T, gs_real_t theta, gs_real_t s_hi, gs_real_t *s_out,
                                   uint32_t *iters)
 {
-    gs_real_t lo = GS_R(0.0), hi = s_hi, s = s_hi;
+    /* as two roots: 2 theta / T >= 4e-18 and j <= the largest real, so neither underflows */
+    const gs_real_t s_up = gs_sqrt(GS_R(2.0) * theta / T) / gs_sqrt(j);
+    gs_real_t lo = GS_R(0.0), hi = s_hi, s = gs_min(s_up, s_hi);   /* s_hi when s_up is not below it */
     uint32_t k;
-    for (k = 0u; k < GS_EIGEN_ITER_MAX; ++k) {
+    for (k = 0u; k < GS_EIGEN_ITER_MAX; ++k) {   /* GCOVR_EXCL_BR_LINE COV-60 */
         const gs_real_t g = j * s * s * (T - GS_R(2.0) * s) - theta;
         const gs_real_t dg = GS_R(2.0) * j * s * (T - GS_R(3.0) * s);
         gs_real_t sn;
         if (g > GS_R(0.0)) { hi = s; } else if (g < GS_R(0.0)) { lo = s; } else { *s_out = s; *iters = k; return GS_OK; }
-        sn = (dg > GS_R(0.0)) ? s - g / dg : GS_R(0.5) * (lo + hi);
+        sn = (dg > GS_R(0.0)) ? s - g / dg : GS_R(0.5) * (lo + hi);   /* GCOVR_EXCL_BR_LINE COV-60 */
         /* converged: a Newton step within a few ulps (checked before the safeguard, which
          * would otherwise bisect the whole bracket when the step lands on its end) */
-        if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * s || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {
+        if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * s || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {   /* GCOVR_EXCL_BR_LINE COV-60 */
             *s_out = (sn > lo && sn <= hi) ? sn : s; *iters = k + 1u; return GS_OK;
         }
-        if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }
+        if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }   /* GCOVR_EXCL_BR_LINE COV-60 */
         s = sn;
     }
-    return GS_ERR_NO_CONVERGENCE;
+    return GS_ERR_NO_CONVERGENCE;   /* GCOVR_EXCL_LINE COV-60 */
 }
 
 gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)

@@ -17,6 +17,8 @@ from pyharness.reference import eigen as ref
 BUILDS = {"float": FLOAT, "soft": SOFT, "double": DOUBLE}
 ALL = pytest.mark.parametrize("build", list(BUILDS))
 SHRINK = {"float": 1 - 1e-5, "soft": 1 - 1e-5, "double": 1 - 1e-12}
+# relative error of the design's parameters against the reference (as in tests/test_eigen.py)
+REL = {"float": 2e-5, "soft": 2e-5, "double": 1e-9}
 J_A = [0.0109, 0.05, 0.05]
 
 
@@ -179,17 +181,68 @@ def test_unreachable_slew_at_the_edge_is_refused(build):
         ref.design(J, u, du, [1, 0, 0, 0], _rot(th, e), T, frac, SHRINK[build])
 
 
+def _vs_reference(b, build, J, u, du, q_f, T, frac=1.0):
+    """gs_eigen_design against the reference designed on the C's own angle (the soft build's
+    Q30 quaternion product rounds a micro-slew's angle by ~1e-9 rad): (status, params, ref)."""
+    st, p = _design(b, J, u, du, q_f, T, frac)
+    if st != "GS_OK":
+        return st, p, None
+    e = [float(x) for x in p.e]
+    r = ref.design(J, u, du, [1, 0, 0, 0], _rot(float(p.theta), e), T, frac, SHRINK[build])
+    return st, p, r
+
+
 @ALL
-def test_iteration_cap_of_the_cubic(build):
-    """Known limit (eigen.h GS_ERR_NO_CONVERGENCE): a 1e-6 rad slew under limits 1e30 N m and
-    1e20 N m/s. The root of the cubic, about sqrt(theta / (j T)) = 3e-15 s, is 56 halvings
-    below the start s_hi = T / 4, and Newton far above the root of a cubic about
-    j T s^2 - theta halves s a step: GS_EIGEN_ITER_MAX steps do not reach it. Refused, output untouched
-    (the reference, a root search, designs it)."""
+def test_micro_slew_under_huge_limits_is_designed(build):
+    """Regression (was GS_ERR_NO_CONVERGENCE on the three builds): a 1e-6 rad slew under limits
+    1e30 N m and 1e20 N m/s. The cubic's root, about sqrt(theta / (j T)) = 3e-15 s, is 56
+    halvings below T / 4, where Newton used to start (far above the root it halves s a step:
+    40 steps did not reach it); it now starts at s_up = sqrt(2 theta / (j T)), an upper
+    bound within sqrt(2) of the root (docs/derivations.md §14), and converges in a few steps."""
     b = BUILDS[build]
-    _refused(b, "GS_ERR_NO_CONVERGENCE", [1.0, 1.0, 1.0], 1e30, 1e20, _rot(1e-6), 1000.0)
-    r = ref.design([1.0, 1.0, 1.0], 1e30, 1e20, [1, 0, 0, 0], _rot(1e-6), 1000.0, 1.0, SHRINK[build])
-    assert 0.0 < r.t_b < 1e-12
+    st, p, r = _vs_reference(b, build, [1.0, 1.0, 1.0], 1e30, 1e20, _rot(1e-6), 1000.0)
+    assert st == "GS_OK" and 0 < int(p.iters) <= 8
+    assert float(p.theta) == pytest.approx(1e-6, rel=1e-2)
+    assert 0.0 < r.t_b < 1e-12 and float(p.t_r) == pytest.approx(float(p.t_b) / 2, rel=1e-6)
+    for k in ("t_b", "w_c", "a_pk"):
+        assert float(getattr(p, k)) == pytest.approx(getattr(r, k), rel=REL[build]), k
+
+
+@ALL
+def test_extreme_limits_design_wherever_the_reference_does(build):
+    """Seeded sweep (cheap: 150 designs a build) over limits 1e-25 .. 1e30 N m, torque-rate
+    ratios 1e-10 .. 1e10, angles 1e-6 .. 3 rad and T 1e-2 .. 1e6 s on J = 1 (no gyroscopic
+    term): wherever the reference designs a slew with a margin (2 t_b <= 0.99 T, the coast
+    rate within GS_RATE_MAX = 10 rad/s), the C designs it too, within its iteration cap by far, to the
+    reference's burn and coast rate; and it never reports GS_ERR_NO_CONVERGENCE."""
+    b = BUILDS[build]
+    rng = np.random.default_rng(20261215)
+    lo_u = -25.0 if build == "double" else -15.0
+    designed = 0
+    for _ in range(150):
+        th = float(10 ** rng.uniform(-6, math.log10(3.0)))
+        u = float(10 ** rng.uniform(lo_u, 30))
+        du = u * float(10 ** rng.uniform(-10, 10))
+        T = float(10 ** rng.uniform(-2, 6))
+        if not (float(np.finfo(b.dtype).tiny) < du < float(np.finfo(b.dtype).max) / 10):
+            continue
+        e = rng.normal(size=3)
+        st, p = _design(b, [1.0, 1.0, 1.0], u, du, _rot(th, e), T)
+        assert st != "GS_ERR_NO_CONVERGENCE", (th, u, du, T)
+        try:
+            r = ref.design([1.0, 1.0, 1.0], u, du, [1, 0, 0, 0], _rot(th, e), T, 1.0, SHRINK[build])
+        except ValueError:
+            continue   # beyond the largest turn the limits reach in T
+        if not (2.0 * r.t_b <= 0.99 * T and r.w_c <= 0.99 * 10.0):
+            continue
+        st, p, r = _vs_reference(b, build, [1.0, 1.0, 1.0], u, du, _rot(th, e), T)
+        assert st == "GS_OK", (th, u, du, T)
+        assert 0 <= int(p.iters) <= 8
+        rel = REL[build] + 2e-15 / r.w_c   # the reference's root search stops at |dw| <= 1e-15 rad/s
+        for k in ("t_b", "w_c"):
+            assert float(getattr(p, k)) == pytest.approx(getattr(r, k), rel=rel), (k, th, u, du, T)
+        designed += 1
+    assert designed >= 40
 
 
 @ALL
@@ -202,3 +255,18 @@ def test_ramp_time_that_underflows_is_refused(build):
     u, T = (1e-16, 1e5) if build == "double" else (1e-8, 100.0)
     assert float(np.asarray(u, b.dtype) / np.asarray(0.5 * big, b.dtype)) == 0.0
     _refused(b, "GS_ERR_RANGE", [1.0, 1.0, 1.0], u, 0.5 * big, _rot(1e-8), T)
+
+
+@pytest.mark.parametrize("build, u, du, T, th", [
+    ("float", 790360.9579443056, 974525018978.1897, 0.08451326936483383, 9.591291018296033e-05),
+    ("double", 9.271761347951993e-10, 4.955504568099296e-14, 152010.35622393526, 0.0332811600984149)])
+def test_cubic_converged_step_outside_the_bracket_keeps_the_iterate(build, u, du, T, th):
+    """The cubic's last Newton step, within the tolerance, lands outside the bracket (found by
+    a search of the iteration in numpy float32 / float64): the iterate is kept, not the step;
+    the design still matches the reference."""
+    b = BUILDS[build]
+    st, p, r = _vs_reference(b, build, [1.0, 1.0, 1.0], u, du, _rot(th), T)
+    assert st == "GS_OK" and 0 < int(p.iters) <= 8
+    rel = REL[build] + 2e-15 / r.w_c
+    for k in ("t_b", "w_c"):
+        assert float(getattr(p, k)) == pytest.approx(getattr(r, k), rel=rel), k

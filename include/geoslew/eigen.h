@@ -81,9 +81,9 @@ typedef struct {
  *         (T <= 0 or > GS_EIGEN_T_MAX); GS_ERR_RANGE (u_max, du_max <= 0, frac outside (0, 1],
  *         the slew not reachable in T under the limits, the coast rate above GS_RATE_MAX,
  *         or the gyroscopic torque putting the reference over u_max or du_max);
- *         GS_ERR_NO_CONVERGENCE (the cubic's iteration cap: reached only by micro-slews
- *         under extreme limits, e.g. 1e-6 rad with du_max = 1e20 N m/s, where the root lies
- *         some 50 halvings below the iteration's start; tests/test_eigen_edges.py).
+ *         GS_ERR_NO_CONVERGENCE (the cubic's iteration cap; not reached: the iteration
+ *         starts within sqrt(2) of the root and takes at most 6 steps over the extreme
+ *         limits of tests/test_eigen_edges.py, tools/coverage_exceptions.md COV-60).
  */
 gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p);
 
