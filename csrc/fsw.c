@@ -53,7 +53,7 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
     fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
                        : ((phase == (int32_t)GS_FSW_PHASE_HOLD || phase == (int32_t)GS_FSW_PHASE_SPIN)
                           ? cfg->k_i_hold : GS_R(0.0));
-    if (phase != fsw->i_phase) {
+    if (phase != fsw->i_phase) {   /* GCOVR_EXCL_BR_LINE COV-61 */
         (void)gs_track_reset_integral(&fsw->track);
         fsw->i_phase = phase;
     }

@@ -274,3 +274,22 @@ def test_hold_in_the_orbit_frame(b):
     assert o.phase == HOLD
     assert list(o.w_d) == pytest.approx([0.0, 0.0, 1e-3], rel=1e-6, abs=1e-9)
     assert list(o.q_d) == pytest.approx([math.cos(0.01), 0.0, math.sin(0.01), 0.0], abs=1e-6)
+
+
+@BINDINGS
+@pytest.mark.parametrize("bad, status", [(INF, "GS_ERR_NONFINITE"), (20.0, "GS_ERR_RANGE")])
+def test_qf_spin_rate_changed_after_the_command_gives_the_safe_output(b, bad, status):
+    """Quaternion feedback to a spin (qf, end spin): its attitude set-point has a free phase
+    and does not depend on the spin rate, so a rate v overwritten after the command (inf, or
+    20 rad/s beyond GS_RATE_MAX) leaves q_d finite and only the rate reference bad: the
+    step's reference check gives the status and the safe output."""
+    v = 0.0123
+    f = b.fsw(J=J_A)
+    f.command("qf", QF, 120.0, spin_v=v, end="spin")
+    t, o = _run(f, 3)
+    assert o.phase == QF_PHASE and float(o.w_d[0]) == pytest.approx(v, rel=1e-6)
+    assert _poke(b, f.inst, [v], [bad]) >= 1
+    st, o = f.step(t, (1, 0, 0, 0), (0, 0, 0))
+    assert b.status_name(st) == status and o.faults == 1
+    assert np.all(np.isfinite(list(o.torque))) and list(o.dipole) == [0.0, 0.0, 0.0]
+    assert all(math.isfinite(x) for x in o.q_d)
