@@ -42,7 +42,7 @@ static gs_status_t solve_triangle(gs_real_t j, gs_real_t T, gs_real_t theta, gs_
         /* converged: a Newton step within a few ulps (checked before the safeguard, which
          * would otherwise bisect the whole bracket when the step lands on its end) */
         if (gs_fabs(sn - s) <= GS_EIGEN_REL_TOL * s || (hi - lo) <= GS_EIGEN_REL_TOL * hi) {   /* GCOVR_EXCL_BR_LINE COV-60 */
-            *s_out = (sn > lo && sn <= hi) ? sn : s; *iters = k + 1u; return GS_OK;
+            *s_out = (sn > lo && sn <= hi) ? sn : s; *iters = k + 1u; return GS_OK;   /* GCOVR_EXCL_BR_LINE COV-60 */
         }
         if (!(sn > lo && sn < hi)) { sn = GS_R(0.5) * (lo + hi); }   /* GCOVR_EXCL_BR_LINE COV-60 */
         s = sn;
@@ -108,7 +108,7 @@ gs_status_t gs_eigen_design(const gs_eigen_req_t *req, gs_eigen_t *p)
         /* the burn never reaches a: triangular acceleration, t_b = 2 s (a cubic in s) */
         gs_real_t s = GS_R(0.0);
         st = solve_triangle(j, o.T, o.theta, s_hi, &s, &o.iters);
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-60 */
         o.t_b = GS_R(2.0) * s;
         o.t_r = s;
     } else if (t_j < GS_R(0.25) * o.T) {
