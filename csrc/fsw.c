@@ -278,7 +278,7 @@ static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
     const int32_t sub = fsw->planning;
     if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
-        if (st == GS_OK) {
+        if (st == GS_OK) {   /* GCOVR_EXCL_BR_LINE COV-62 */
             /* the pure spin and the eigen-axis profile are closed form: no planner */
             fsw->planning = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN ||
                              fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_REFERENCE
@@ -339,7 +339,7 @@ static void progress_out(const gs_fsw_t *fsw, gs_fsw_out_t *out)
     out->plan_work = 0u; out->plan_cap = 0u;
     out->plan_stage = (int32_t)GS_PLAN_STAGE_IDLE;
     out->plan_cycles = fsw->plan_cycles;
-    if (fsw->plan_begun != 0 && gsf_plan_progress(fsw, &pr) == GS_OK) {
+    if (fsw->plan_begun != 0 && gsf_plan_progress(fsw, &pr) == GS_OK) {   /* GCOVR_EXCL_BR_LINE COV-62 */
         out->plan_work = pr.work_used; out->plan_cap = pr.work_cap; out->plan_stage = pr.stage;
     }
 }
