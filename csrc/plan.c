@@ -822,19 +822,19 @@ static void scan_bracket(plan_ctx_t *c, const gs_plan_driver_t *d, gs_plan_job_t
     if (d->pass == 0) {
         const int32_t win = (c->kind == PLAN_SPIN) ? scan_may_win(c, d, ratio, est) : 0;
         if (gs_fabs(ratio - GS_R(1.0)) < GS_R(0.02)) {
-            job_refine(j, b, win ? 2 : 1);
+            job_refine(j, b, (win != 0) ? 2 : 1);
         } else if (ratio <= GS_R(1.0)) {
             c->roots += 1u;
             if (est < c->est_min) { c->est_min = est; }
-            if (win) { job_refine(j, b, 0); }
-        } else if (win) {
+            if (win != 0) { job_refine(j, b, 0); }
+        } else if (win != 0) {
             job_refine(j, b, 0);   /* within the 5% slack: the refined root decides */
         } else {
             /* outside the rate bound (or NaN): not a root */
         }
         return;
     }
-    if (scan_may_win(c, d, ratio, est)) { job_refine(j, b, 0); }
+    if (scan_may_win(c, d, ratio, est) != 0) { job_refine(j, b, 0); }
 }
 
 /* floor(x) for |x| < 2^30 (callers validate the range in floating point first). */
