@@ -255,9 +255,9 @@ def test_unflown_least_cost_member_is_refused_by_the_final_check_with_untouched_
 
 @ALL
 def test_cone_check_drops_a_member_whose_motion_does_not_set_up(build):
-    """The first case above with a keep-in cone that every attitude meets (boresight body x
-    within 3 rad of itself... of reference x: 3 rad > the largest angle of the path): the least-
-    cost member would win, so the cone check sets up its motion, which fails (|a_x| beyond
+    """The first case above with a keep-in cone (boresight body x within 3 rad of reference
+    x) that this plan's paths do not leave: the least-cost member would win, so the cone
+    check sets up its motion, which fails (|a_x| beyond
     GS_RATE_MAX): the member is dropped and a flyable one planned, pointing body x at the axis
     (independent double quaternion algebra) within the rate bound and GS_RATE_MAX."""
     b = BUILDS[build]
