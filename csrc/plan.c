@@ -54,10 +54,21 @@ static gs_status_t plan_motion(const plan_ctx_t *c, const gs_real_t a[3], gs_rea
 /* ---- costs and bounds --------------------------------------------------------- */
 
 /* F2 of the spin-family member with rate vector a and spin rate b0: psi = -a_x,
- * alpha = b0 + psi, zeta = |(a_y, a_z)|, beta = atan2(a_y, a_z). */
-static gs_real_t plan_f2(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+ * alpha = b0 + psi, zeta = |(a_y, a_z)|, beta = atan2(a_y, a_z), in two actions (a Cortex-M3
+ * flight step holds one planner action, and F2 whole with its bound was the costliest,
+ * ~6,200 instructions there): plan_f2_args keeps zeta and beta (the square root and the
+ * arctangent) in c, plan_f2_eval is gsp_f2 from them (~3,700). Every spin cost goes through
+ * the pair, which the actions after a rate bound call in consecutive actions (the job's, or
+ * the driver's with the job idle), so c holds that member's arguments. */
+static void plan_f2_args(plan_ctx_t *c, const gs_real_t a[3])
 {
-    return gsp_f2(c->J, b0, gs_sqrt(a[1] * a[1] + a[2] * a[2]), b0 - a[0], gs_atan2(a[1], a[2]), c->T);
+    c->f2_zeta = gs_sqrt(a[1] * a[1] + a[2] * a[2]);
+    c->f2_beta = gs_atan2(a[1], a[2]);
+}
+
+static gs_real_t plan_f2_eval(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    return gsp_f2(c->J, b0, c->f2_zeta, b0 - a[0], c->f2_beta, c->T);
 }
 
 /* sqrt(T F2) + |J (w(0) - w_start)| + |J (w(T) - w_end)| for the spin-family member with
@@ -86,18 +97,13 @@ static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
     return (b0 * b0 + t2 <= c->w_max * c->w_max && gs_fabs(a[0]) <= c->psi_max) ? 1 : 0;
 }
 
-/* Rate bound and cost of the motion with rate vector a (and spin rate b0 for spin plans):
- * the natural-motion energy, or F2 (least-effort plans add the effort measure in an action of
- * their own: J_OFFER_EFFORT, J_COUNT_EFFORT, D_PT_EFFORT). Returns 0 when outside the bound. */
+/* Rate bound and cost of a natural motion with rate vector a: its energy (spin plans: the
+ * bound, then F2 in two actions, plan_f2_args / plan_f2_eval). Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
 {
+    const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
     if (!plan_bound_ok(c, a, b0)) { return 0; }
-    if (c->kind == PLAN_NATURAL) {
-        const gs_real_t w1 = c->J[1] * a[0] / c->J[0];
-        *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
-    } else {
-        *cost = plan_f2(c, a, b0);
-    }
+    *cost = GS_R(0.5) * (c->J[0] * w1 * w1 + c->J[1] * (a[1] * a[1] + a[2] * a[2]));
     return gs_isfinite(*cost);
 }
 
@@ -405,6 +411,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_OFFER_EFFORT 13
 #define J_COUNT_BOUND 14
 #define J_COUNT_EFFORT 15
+#define J_COUNT_F2 16
+#define J_OFFER_F2 17
 
 /* driver steps */
 #define D_START 0
@@ -434,6 +442,8 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_PT_EFFORT 26
 #define D_SPIN_AX_INIT 27
 #define D_SPIN_AX 28
+#define D_PT_F2 29
+#define D_CHECK_F2_EVAL 30
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -607,19 +617,29 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->step = J_COUNT_BOUND;
         return PLAN_U_SCALAR;
     case J_COUNT_BOUND:
-        if (c->kind == PLAN_SPIN && c->effort) {
-            /* least effort: the bound and F2 here, the effort measure next action */
+        if (c->kind == PLAN_SPIN) {
+            /* the bound and F2's arguments here, F2 next action (J_COUNT_F2; least effort: the
+             * effort measure after it) */
             if (plan_bound_ok(c, j->a, c->b0) != 0) {
-                j->cost = plan_f2(c, j->a, c->b0);
-                j->step = J_COUNT_EFFORT;
-            } else {
-                job_idle(j);
+                plan_f2_args(c, j->a);
+                j->step = J_COUNT_F2;
+                return PLAN_U_SCALAR;
             }
+            job_idle(j);
             return PLAN_U_COST;
         }
         job_idle(j);
         if (plan_cost(c, j->a, c->b0, &j->cost) != 0) { job_counted(c, j); }
         return PLAN_U_COST;
+    case J_COUNT_F2:
+        j->cost = plan_f2_eval(c, j->a, c->b0);
+        if (c->effort) {
+            j->step = J_COUNT_EFFORT;
+        } else {
+            job_idle(j);
+            if (gs_isfinite(j->cost) != 0) { job_counted(c, j); }
+        }
+        return PLAN_U_COST - PLAN_U_SCALAR;
     case J_COUNT_EFFORT:
         job_idle(j);
         if (gs_isfinite(plan_effort(c, j->a, c->b0, j->cost)) != 0) { job_counted(c, j); }
@@ -688,15 +708,27 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
          * root (e.g. the rest point polished towards a rotation about a transverse axis, where
          * the Jacobian at a = 0 is singular in float32) and fail the final check */
         if (!(j->best <= GS_R(0.5) * GS_PLAN_ANGLE_TOL)) { job_idle(j); return PLAN_U_COST; }
-        /* bound and cost (least-effort spin plans: F2 here, the effort measure next action) */
-        if (c->kind == PLAN_SPIN && c->effort) {
-            c->effort = 0;
-            j->step = plan_cost(c, j->a, j->b0, &j->cost) ? J_OFFER_EFFORT : J_IDLE;
-            c->effort = 1;
-        } else {
-            offer_decide(c, j, plan_cost(c, j->a, j->b0, &j->cost));
+        /* bound and cost; spin plans: the bound and F2's arguments here, F2 next action
+         * (J_OFFER_F2; least effort: the effort measure after it) */
+        if (c->kind == PLAN_SPIN) {
+            if (plan_bound_ok(c, j->a, j->b0) != 0) {
+                plan_f2_args(c, j->a);
+                j->step = J_OFFER_F2;
+                return PLAN_U_SCALAR;
+            }
+            if (c->effort) { job_idle(j); } else { offer_decide(c, j, 0); }
+            return PLAN_U_COST;
         }
+        offer_decide(c, j, plan_cost(c, j->a, j->b0, &j->cost));
         return PLAN_U_COST;
+    case J_OFFER_F2:
+        j->cost = plan_f2_eval(c, j->a, j->b0);
+        if (c->effort) {
+            j->step = gs_isfinite(j->cost) ? J_OFFER_EFFORT : J_IDLE;
+        } else {
+            offer_decide(c, j, gs_isfinite(j->cost));
+        }
+        return PLAN_U_COST - PLAN_U_SCALAR;
     case J_OFFER_EFFORT:
         j->cost = plan_effort(c, j->a, j->b0, j->cost);
         offer_decide(c, j, gs_isfinite(j->cost));
@@ -1359,18 +1391,26 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         d->step = D_PT_COST;
         return PLAN_U_SCALAR;
     case D_PT_COST:
-        /* part 2: bound and cost (least-effort spin plans: F2 here, the effort measure in part 3),
-         * then back to the caller */
-        if (c->kind == PLAN_SPIN && c->effort) {   /* GCOVR_EXCL_BR_LINE COV-37 */
-            c->effort = 0;
-            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
-            c->effort = 1;
-            if (d->pok != 0) { d->step = D_PT_EFFORT; return PLAN_U_COST; }
-        } else {
-            d->pok = plan_cost(c, d->pa, d->pb0, &d->pcost);
+        /* part 2: the bound and F2's arguments (the family steps are entered only in the spin
+         * modes FAMILY and VFREE: the cost is F2), F2 in part 3, least effort the effort measure
+         * in part 4, then back to the caller */
+        if (plan_bound_ok(c, d->pa, d->pb0) != 0) {
+            plan_f2_args(c, d->pa);
+            d->step = D_PT_F2;
+            return PLAN_U_SCALAR;
         }
+        d->pok = 0;
         fam_point_return(c, d, j);
         return PLAN_U_COST;
+    case D_PT_F2:
+        d->pcost = plan_f2_eval(c, d->pa, d->pb0);
+        d->pok = gs_isfinite(d->pcost);
+        if (d->pok != 0 && c->effort) {
+            d->step = D_PT_EFFORT;
+        } else {
+            fam_point_return(c, d, j);
+        }
+        return PLAN_U_COST - PLAN_U_SCALAR;
     case D_PT_EFFORT:
         /* part 3 (least effort): the effort measure from F2, then back to the caller */
         d->pcost = plan_effort(c, d->pa, d->pb0, d->pcost);
@@ -1405,9 +1445,19 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         else { d->step = D_CHECK_F2; }
         return PLAN_U_SCALAR;
     case D_CHECK_F2:
-        d->pcost = (c->kind == PLAN_SPIN) ? plan_f2(c, c->best_a, c->best_b0) : GS_R(0.0);
+        /* spin plans: F2's arguments here, F2 next action (D_CHECK_F2_EVAL) */
+        if (c->kind == PLAN_SPIN) {
+            plan_f2_args(c, c->best_a);
+            d->step = D_CHECK_F2_EVAL;
+            return PLAN_U_SCALAR;
+        }
+        d->pcost = GS_R(0.0);
         d->step = D_CHECK_OUT;
         return PLAN_U_COST;
+    case D_CHECK_F2_EVAL:
+        d->pcost = plan_f2_eval(c, c->best_a, c->best_b0);
+        d->step = D_CHECK_OUT;
+        return PLAN_U_COST - PLAN_U_SCALAR;
     default: /* D_CHECK_OUT: outputs, all finite and in range, or no plan */
         p->status = (int32_t)plan_check_outputs(p);
         return PLAN_U_COST;

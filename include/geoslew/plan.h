@@ -293,6 +293,8 @@ typedef struct {
     uint32_t roots;             /**< roots (or family branches) counted */
     uint32_t iters;             /**< refinement iterations */
     uint32_t evals;             /**< scalar-equation and forward-model evaluations */
+    gs_real_t f2_zeta;          /**< F2 in two actions: |(a_y, a_z)| of the member being costed [rad/s] */
+    gs_real_t f2_beta;          /**< F2 in two actions: atan2(a_y, a_z) of that member [rad] */
 } gs_plan_problem_t;
 
 /** Private: a bracket of h_n waiting to be refined, with |theta + 2 pi n| (u) and s at its ends. */
