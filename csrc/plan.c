@@ -329,12 +329,19 @@ static int32_t plan_report_bound_ok(const plan_ctx_t *c, const gs_plan_driver_t 
 
 static gs_status_t plan_check_forward(gs_planner_t *p)
 {
+    const gs_status_t st = plan_attitude_at_T(&p->pb, &p->job.mot, p->drv.qT);   /* set up by D_CHECK */
+    return (st == GS_OK) ? GS_OK : GS_ERR_NO_CONVERGENCE;   /* GCOVR_EXCL_BR_LINE COV-35 */
+}
+
+/* The final check's miss of the attitude reached at T (plan_check_forward, the action
+ * before: the two in one were ~5,500-6,000 instructions on Cortex-M3). */
+static gs_status_t plan_check_miss(gs_planner_t *p)
+{
     const plan_ctx_t *c = &p->pb;
     gs_plan_driver_t *d = &p->drv;
     gs_real_t bx[3], cr[3];
     const gs_real_t ex[3] = {GS_R(1.0), GS_R(0.0), GS_R(0.0)};
-    gs_status_t st = plan_attitude_at_T(c, &p->job.mot, d->qT);   /* set up by D_CHECK */
-    if (st != GS_OK) { return GS_ERR_NO_CONVERGENCE; }   /* GCOVR_EXCL_BR_LINE COV-35 */
+    gs_status_t st;
     if (c->axis_target != 0) {
         gsq_rotate(d->qT, ex, bx);
         gsv_cross(bx, c->axis, cr);
@@ -444,6 +451,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define D_SPIN_AX 28
 #define D_PT_F2 29
 #define D_CHECK_F2_EVAL 30
+#define D_CHECK_MISS 31
 
 /* family return points (after a family point was evaluated) */
 #define R_GRID 1
@@ -1436,8 +1444,14 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
     case D_CHECK_EVAL: {
         /* ... re-evaluated at T: the miss must meet GS_PLAN_ANGLE_TOL */
         const gs_status_t st = plan_check_forward(p);
+        if (st != GS_OK) { p->status = (int32_t)st; } else { d->step = D_CHECK_MISS; }   /* GCOVR_EXCL_BR_LINE COV-35 */
+        return PLAN_U_SCALAR;
+    }
+    case D_CHECK_MISS: {
+        /* ... and its miss (with D_CHECK_EVAL the forward model's GS_PLAN_UNITS_FORWARD - 1) */
+        const gs_status_t st = plan_check_miss(p);
         if (st != GS_OK) { p->status = (int32_t)st; } else { d->step = D_CHECK_COST; }
-        return GS_PLAN_UNITS_FORWARD - 1u;
+        return GS_PLAN_UNITS_FORWARD - 1u - PLAN_U_SCALAR;
     }
     case D_CHECK_COST:
         /* the rate bound, re-checked on the reported rates (scaled: exact at any scale) */

@@ -95,8 +95,9 @@
  * action over the SR cases of the flight module 924 M4F / 6,784 M3 (README, issue 10, bounded steps). */
 /** Branch tests of the h_n scan charged as one work unit (at one grid point). */
 #define GS_PLAN_BRANCH_CHUNK 4
-/** Family branch lower bounds per unit. */
-#define GS_PLAN_FAMILY_CHUNK 2
+/** Family branch lower bounds per unit (one: two were ~5,400 instructions on Cortex-M3, the
+ *  costliest family action after F2 was split). */
+#define GS_PLAN_FAMILY_CHUNK 1
 /** Cone-check samples charged as one work unit. */
 #define GS_PLAN_CONE_CHUNK 2u
 /** Work units of one forward-model evaluation (set-up 1 + evaluation 2, two actions). */
