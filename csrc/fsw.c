@@ -62,6 +62,8 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
 /* Fall back to quaternion feedback towards the goal, with the reason. */
 static void fall_back(gs_fsw_t *fsw, int32_t reason)
 {
+    /* before the START sub-step the goal is not latched yet (gsf_plan_goal) */
+    if (fsw->planning == GS_FSW_PLANNING_START) { gsf_plan_goal(fsw); }
     fsw->fallback = reason;
     fsw->planning = 0;
     fsw->st_sync = 0;
@@ -259,6 +261,7 @@ static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], c
     st = gsf_plan_setup(fsw, q_c, w_c);
     fsw->plan_status = (int32_t)st;
     if (st != GS_OK) {
+        gsf_plan_goal(fsw);
         fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
     } else {
         fsw->planning = GS_FSW_PLANNING_START;

@@ -235,11 +235,8 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     gs_copy(w_c, fsw->hold.a, 3u);
     fsw->hold.b = GS_R(0.0);
     gs_copy(q_c, fsw->hold.q_i, 4u);
-    if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
-        axis_goal(q_c, cmd->axis, fsw->q_goal);
-    } else {
-        gs_copy(cmd->q_f, fsw->q_goal, 4u);
-    }
+    /* the goal (axis_goal) is latched by gsf_plan_goal in the START sub-step, not in the
+     * command step (Cortex-M3: the command step's heaviest part after the hold's set-up) */
 #if GS_FSW_ASYM
     fsw->plan_asym = (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !gsf_plan_axisym(&fsw->cfg)) ? 1 : 0;
 #else
@@ -254,8 +251,19 @@ gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_
     return st;
 }
 
+void gsf_plan_goal(gs_fsw_t *fsw)
+{
+    /* hold.q_i is q_c to the bit (gs_coning_setup reads q_i only) */
+    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) {
+        axis_goal(fsw->hold.q_i, fsw->cmd.axis, fsw->q_goal);
+    } else {
+        gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
+    }
+}
+
 gs_status_t gsf_plan_start(gs_fsw_t *fsw)
 {
+    gsf_plan_goal(fsw);
     /* the plan starts from the state the hold reaches at t_ref (its rate is w_c) */
     gs_status_t st = gs_coning_eval(&fsw->hold, fsw->t_ref, fsw->q_start, 0);
     if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-31 */

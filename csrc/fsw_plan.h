@@ -16,13 +16,19 @@
  *  planning inertia is not axisymmetric about body x) from the
  *  command-time state q_c (unit) and w_c [rad/s, body] relative to the plan frame: sets
  *  fsw->hold (the command-time motion q_c (x) exp(t w_c)), fsw->t_ref (cmd plan_reserve),
- *  fsw->T_a and fsw->q_goal (q_f; for an axis target q_c turned the shortest way onto the
- *  axis).
+ *  fsw->T_a; fsw->q_goal follows from gsf_plan_goal (START sub-step, or a fall-back
+ *  before it; on an error here the caller latches it).
  *  @return GS_OK, GS_ERR_TIME (no time left for the reference: T - tau - t_ref <= 0, or a
  *          hold whose phase would pass GS_PHASE_MAX before t_ref), or the set-up status. */
 gs_status_t gsf_plan_setup(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3]);
 
-/** Evaluate the hold's state at t_ref into fsw->q_start (the start of the reference); for
+/** Latch fsw->q_goal from the command and the hold set up by gsf_plan_setup: q_f, or for an
+ *  axis target q_c (fsw->hold.q_i) turned the shortest way onto the axis. Kept out of the
+ *  command step (Cortex-M3 step budget): called by gsf_plan_start, and by the flight module
+ *  when it falls back before the START sub-step ran. */
+void gsf_plan_goal(gs_fsw_t *fsw);
+
+/** Latch the goal (gsf_plan_goal), evaluate the hold's state at t_ref into fsw->q_start (the start of the reference); for
  *  the pure spin also its constant rate (fsw->ref.a, the set-up follows in gsf_plan_reference).
  *  @return GS_OK, or the evaluation's / the logarithm's status (plan failed). */
 gs_status_t gsf_plan_start(gs_fsw_t *fsw);

@@ -420,6 +420,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_COUNT_EFFORT 15
 #define J_COUNT_F2 16
 #define J_OFFER_F2 17
+#define J_GN_SOLVE 18
 
 /* driver steps */
 #define D_START 0
@@ -688,14 +689,24 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         if (job_fwd_eval(c, j, rp) != GS_OK) { j->step = J_OFFER; return GS_PLAN_UNITS_FORWARD - 1u; }
         for (i = 0u; i < 3u; ++i) { j->Jm[i][j->col] = (rp[i] - j->r[i]) / j->gstep; }
         j->col += 1u;
-        if (j->col >= 3u) { j->step = J_GN_STEP; }
+        if (j->col >= 3u) { j->step = J_GN_SOLVE; }
         return GS_PLAN_UNITS_FORWARD - 1u;
+    case J_GN_SOLVE:
+        /* the Gauss-Newton step solved, its trial point kept in tp (an action of its own: with
+         * the forward model's set-up ~5,700 instructions on Cortex-M3) */
+        j->step = J_OFFER;
+        if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
+        t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
+        if (gs_all_finite(t, 3u)) {
+            gs_copy(t, j->tp, 3u);
+            j->step = J_GN_STEP;
+        }
+        return PLAN_U_SCALAR;
     case J_GN_STEP:
         if (!j->fwd) {
-            j->step = J_OFFER;
-            if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
-            t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
-            if (gs_all_finite(t, 3u) && job_fwd_setup(c, j, t)) { j->step = J_GN_STEP; }
+            /* the trial point's forward model set up */
+            gs_copy(j->tp, t, 3u);
+            j->step = job_fwd_setup(c, j, t) ? J_GN_STEP : J_OFFER;
             return PLAN_U_SCALAR;
         }
         j->fwd = 0;
