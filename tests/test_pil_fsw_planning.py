@@ -60,10 +60,12 @@ def test_natural_plan_with_the_default_budget_keeps_every_step_within_target(cor
 
 
 #: issue 14: a cheap representative subset of the sail planning modes of `geoslew bench`
-#: (`make bench-sails` runs every SR case): SR-D/2 (the whole-turn family: a full-attitude
-#: target about body x) and SR-F/2 (the h_n scan), full-attitude spin, pure spin, spin target
-SAIL_PIL_CASES = ["SR-D/2", "SR-F/2"]
-SAIL_PIL_MODES = ("spin_attitude", "purespin", "spintarget")
+#: (`make bench-sails` runs every SR case): SR-B/2 (sail A, whose orbit-frame control step is
+#: the heaviest: its sail-family BEGIN sub-step is the worst M3 step of every SR case, 14,670
+#: of 15,000), SR-D/2 (the whole-turn family: a full-attitude target about body x) and SR-F/2
+#: (the h_n scan), in the sail family, full-attitude spin, pure spin and spin target
+SAIL_PIL_CASES = ["SR-B/2", "SR-D/2", "SR-F/2"]
+SAIL_PIL_MODES = ("sail_family", "spin_attitude", "purespin", "spintarget")
 
 
 @pytest.mark.parametrize("core", pil.CORES)

@@ -82,10 +82,13 @@
  *   h_n scan: a grid point 1; GS_PLAN_BRANCH_CHUNK branch tests at one point 1; a bracket's
  *     estimate 1; a vertex test 1; a refinement step 1; a near-bound root counted exactly 4 (rates 1, bound 3; least effort: 3 more, F2 and the effort measure in two actions)
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
- *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); bound and cost 3 (least effort: 3 more); cone check:
+ *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); a Gauss-Newton
+ *     step's solve 1; bound and cost 3 (least effort: 3 more); cone check:
  *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
- *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost; least effort: 3 more, F2 and the effort measure in two actions)
- *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, evaluation 2), rate bound 1, F2 3, outputs 3
+ *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost; least effort: 3 more, the effort measure in an action of its own)
+ *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, attitude at T 1, its miss 1), rate bound 1, F2 3, outputs 3
+ *   F2 (spin plans) is always two actions: the bound with zeta and beta 1, gsp_f2 2 (a bound
+ *   that fails ends the 3 units in one action)
  * A resume call runs actions while its spending is below its budget, so it spends at most
  * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
