@@ -266,3 +266,27 @@ def test_asymmetric_reference_set_up_restarts_for_a_new_command(b, when):
         assert o.phase == TRACK and o.fallback == FB_NONE
     f.command("natural", qf2, T, plan_reserve=R)
     assert _arrival_of_flown_reference(f, b, J, Q0, qf2, T, R, tau, 100 * k) > math.cos(0.5 * 1e-3)
+
+
+@BINDINGS
+@pytest.mark.parametrize("T, reserve, fallback, status", [(200.0, 0.01, FB_PLAN_TIME, "GS_ERR_TIME"),
+                                                          (30.0, 10.0, FB_PLAN, "GS_ERR_TIME")],
+                         ids=["reserve-under-a-cycle", "no-time-left"])
+def test_axis_goal_latched_on_a_fall_back_before_the_start_sub_step(b, T, reserve, fallback, status):
+    """The axis goal is latched in the START sub-step (gsf_plan_goal), not in the command
+    step; a fall-back before it (a reserve below dt/4: PLAN_TIME in the command step; a
+    reserve that leaves no time: the set-up fails) still flies QF to q_c turned the shortest
+    way onto the axis, not to the command's unused q_f."""
+    q0 = np.array([math.cos(0.3), 0.0, 0.0, math.sin(0.3)])
+    axis = np.array([0.0, 0.6, 0.8])
+    f = b.fsw(J=J_A)
+    f.command("spin", QF, T, spin_v=5.236e-3, axis=axis, plan_reserve=reserve)
+    st, o = f.step(0, q0, (0.0, 0.0, 0.0))
+    assert st == 0 and o.phase == QF_PHASE and o.fallback == fallback
+    assert b.status_name(o.plan_status) == status
+    qd = np.array(list(o.q_d))
+    np.testing.assert_allclose(rotate(qd, np.array([1.0, 0.0, 0.0])), axis, atol=_tol(b, 1e-6))
+    x = rotate(q0, np.array([1.0, 0.0, 0.0]))
+    r = mul(qd, conj(q0))                      # the shortest turn: about x cross axis
+    n = np.cross(x, axis) / np.linalg.norm(np.cross(x, axis))
+    np.testing.assert_allclose(r[1:] / np.linalg.norm(r[1:]), n, atol=_tol(b, 1e-5))
