@@ -1,8 +1,11 @@
-/* Flight module: manoeuvre sequencing (include/geoslew/fsw.h). The plan adapters are in
- * fsw_plan.c, the timing rule in fsw_timing.c, the desaturation law in fsw_desat.c. */
+/* Flight module: manoeuvre sequencing, the control step (include/geoslew/fsw.h). Init, reset
+ * and command acceptance are in fsw_cmd.c, the timing rule in
+ * fsw_timing.c, the desaturation law in fsw_desat.c; the plan adapters and the PLAN phase's
+ * sub-steps (gsf_start_manoeuvre, gsf_plan_work) in fsw_plan.c. */
 #include "geoslew/fsw.h"
 
 #include "fsw_desat.h"
+#include "fsw_internal.h"
 #include "fsw_optimal.h"
 #include "fsw_plan.h"
 #include "fsw_timing.h"
@@ -10,19 +13,6 @@
 #include "quat_inline.h"
 #include "track_internal.h"
 
-#define GS_FSW_MAGIC 0x5F3D2C11u
-#define GS_FSW_MISSED_MAX 100u
-#define GS_FSW_DT_MAX GS_R(10.0)
-/* fsw->planning: the planning sub-step the next PLAN step does (one a step, fsw_plan.h). */
-#define GS_FSW_PLANNING_START 1
-#define GS_FSW_PLANNING_RESUME 2
-#define GS_FSW_PLANNING_REFERENCE 3
-#define GS_FSW_PLANNING_CHECK 4
-#define GS_FSW_PLANNING_BEGIN 5
-#define GS_FSW_PLANNING_BURN 6      /* optimal execution: the burns and the motion's rate scale (fsw_optimal.h) */
-#define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
-/* Largest T [s] (gs_fsw_command). */
-#define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 /* Quaternion feedback to a spin: |(p0, p1)| below which body x is taken as opposite its
  * target and the set-point's twist as the identity (qf_spin_ref). */
 #define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
@@ -31,12 +21,8 @@
 
 static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
-/* Every caller has checked x finite (gs_fsw_init, gs_fsw_command): the sign is what is left. */
-static int nonneg_finite(gs_real_t x) { return (x >= GS_R(0.0)) ? 1 : 0; }
-
-/* The one place the phase changes: the gains follow the phase (QF: k_*_qf; IDLE: none;
- * PLAN, TRACK, HOLD, SPIN: k_*_track), so the step never rewrites them in between. */
-static void set_phase(gs_fsw_t *fsw, int32_t phase)
+/* The one place the phase changes (fsw_internal.h). */
+void gsf_set_phase(gs_fsw_t *fsw, int32_t phase)
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     fsw->phase = phase;
@@ -59,162 +45,13 @@ static void set_phase(gs_fsw_t *fsw, int32_t phase)
     }
 }
 
-/* Fall back to quaternion feedback towards the goal, with the reason. */
-static void fall_back(gs_fsw_t *fsw, int32_t reason)
+/* Fall back to quaternion feedback towards the goal (fsw_internal.h). */
+void gsf_fall_back(gs_fsw_t *fsw, int32_t reason)
 {
     fsw->fallback = reason;
     fsw->planning = 0;
     fsw->st_sync = 0;
-    set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
-}
-
-gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
-{
-    gs_track_cfg_t tc;
-    gs_status_t st;
-    uint32_t i, nz = 0u;
-    if (fsw == 0 || cfg == 0) { return GS_ERR_NULL; }
-    if (!gs_all_finite(cfg->J, 3u) || !gs_all_finite(cfg->J_plan, 3u) || !gs_isfinite(cfg->dt) ||
-        !gs_isfinite(cfg->k_w_qf) || !gs_isfinite(cfg->k_q_qf) || !gs_isfinite(cfg->k_w_track) ||
-        !gs_isfinite(cfg->k_q_track) || !gs_isfinite(cfg->u_max) || !gs_isfinite(cfg->du_max) ||
-        !gs_isfinite(cfg->h_max) || !gs_isfinite(cfg->w_max) || !gs_isfinite(cfg->tau) ||
-        !gs_isfinite(cfg->spinup_frac) || !gs_isfinite(cfg->track_err_max) ||
-        !gs_isfinite(cfg->coast_off) || !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_desat) ||
-        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u) || !gs_isfinite(cfg->k_i_qf) ||
-        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone)) {
-        return GS_ERR_NONFINITE;
-    }
-    for (i = 0u; i < 3u; ++i) {
-        if (cfg->J_plan[i] < GS_R(0.0)) { return GS_ERR_INERTIA; }
-        if (cfg->J_plan[i] > GS_R(0.0)) { ++nz; }
-    }
-    if (nz != 0u && nz != 3u) { return GS_ERR_INERTIA; }
-    if (!(cfg->dt > GS_R(0.0)) || cfg->dt > GS_FSW_DT_MAX) { return GS_ERR_DT; }
-    tc.J[0] = cfg->J[0]; tc.J[1] = cfg->J[1]; tc.J[2] = cfg->J[2];
-    tc.k_w = cfg->k_w_qf; tc.k_q = cfg->k_q_qf;
-    tc.u_max = cfg->u_max; tc.du_max = cfg->du_max;
-    tc.coast_off = cfg->coast_off; tc.coast_on = cfg->coast_on;
-    tc.k_i = cfg->k_i_qf; tc.i_max = cfg->i_max; tc.i_zone = cfg->i_zone;
-    st = gs_track_check_cfg(&tc);
-    if (st != GS_OK) { return st; }
-    tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track; tc.k_i = cfg->k_i_hold;
-    st = gs_track_check_cfg(&tc);
-    if (st != GS_OK) { return st; }
-    if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||
-        !nonneg_finite(cfg->tau) || !(cfg->spinup_frac > GS_R(0.0)) || cfg->spinup_frac > GS_R(1.0) ||
-        !nonneg_finite(cfg->track_err_max) || !nonneg_finite(cfg->k_desat) || !nonneg_finite(cfg->dipole_max) ||
-        (cfg->k_desat > GS_R(0.0) && !(cfg->dipole_max > GS_R(0.0)))) {
-        return GS_ERR_RANGE;
-    }
-    if (cfg->plan_budget > GS_FSW_PLAN_BUDGET_MAX) { return GS_ERR_RANGE; }
-    if (cfg->max_missed > GS_FSW_MISSED_MAX) { return GS_ERR_CONFIG; }
-    st = gs_track_init(&fsw->track, &tc);
-    if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-41 */
-    fsw->cfg = *cfg;
-    if (fsw->cfg.plan_budget == 0u) { fsw->cfg.plan_budget = GS_FSW_PLAN_BUDGET_DEFAULT; }
-    gsf_timing_nominal_range(cfg, &fsw->d_nom_lo, &fsw->d_nom_hi);
-    fsw->magic = GS_FSW_MAGIC;
-    return gs_fsw_reset(fsw);
-}
-
-gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
-{
-    gs_status_t st;
-    if (fsw == 0) { return GS_ERR_NULL; }
-    if (fsw->magic != GS_FSW_MAGIC) { return GS_ERR_NOT_INIT; }
-    st = gs_track_reset(&fsw->track, 0);
-    if (st != GS_OK) { return st; }
-    fsw->cmd_pending = 0;
-    fsw->i_phase = -1;
-    set_phase(fsw, (int32_t)GS_FSW_PHASE_IDLE);
-    fsw->planning = 0;
-    fsw->plan_begun = 0;
-    fsw->plan_asym = 0;
-    fsw->plan_cycles = 0u;
-    fsw->t_ref = GS_R(0.0);
-    fsw->T_a = GS_R(0.0);
-    gs_copy(k_qid, fsw->q_goal, 4u);
-    fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
-    fsw->plan_status = (int32_t)GS_OK;
-    fsw->st_sync = 0;
-    fsw->t_switch = GS_R(0.0);
-    fsw->t0_ms = 0u;
-    fsw->t_prev_ms = 0u;
-    fsw->have_prev = 0;
-    gs_copy(k_qid, fsw->q_d, 4u);
-    fsw->w_d[0] = GS_R(0.0); fsw->w_d[1] = GS_R(0.0); fsw->w_d[2] = GS_R(0.0);
-    fsw->u[0] = GS_R(0.0); fsw->u[1] = GS_R(0.0); fsw->u[2] = GS_R(0.0);
-    fsw->missed = 0u;
-    fsw->faults = 0u;
-    return GS_OK;
-}
-
-gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
-{
-    gs_fsw_cmd_t c;
-    gs_status_t st;
-    if (fsw == 0 || cmd == 0) { return GS_ERR_NULL; }
-    if (fsw->magic != GS_FSW_MAGIC) { return GS_ERR_NOT_INIT; }
-    c = *cmd;
-    st = gsq_check_unit(cmd->q_f, c.q_f);
-    if (st != GS_OK) { return st; }
-    if (!gs_isfinite(cmd->T) || !gs_isfinite(cmd->spin_v) || !gs_isfinite(cmd->plan_reserve)) {
-        return GS_ERR_NONFINITE;
-    }
-    if (!(cmd->T > GS_R(0.0)) || cmd->T > GS_FSW_TIME_MAX) { return GS_ERR_TIME; }
-    if (!nonneg_finite(cmd->plan_reserve) || !(cmd->plan_reserve < cmd->T)) { return GS_ERR_RANGE; }
-    if (cmd->controller != (int32_t)GS_FSW_CTRL_QF && cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->controller != (int32_t)GS_FSW_CTRL_EIGEN) {
-        return GS_ERR_CONFIG;
-    }
-    if (cmd->end != (int32_t)GS_FSW_END_REST && cmd->end != (int32_t)GS_FSW_END_SPIN) { return GS_ERR_CONFIG; }
-    if (cmd->target != (int32_t)GS_FSW_TARGET_ATTITUDE && cmd->target != (int32_t)GS_FSW_TARGET_AXIS) {
-        return GS_ERR_CONFIG;
-    }
-    if (cmd->execution != (int32_t)GS_FSW_EXEC_TAU &&
-        (cmd->execution != (int32_t)GS_FSW_EXEC_OPTIMAL || cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL)) {
-        return GS_ERR_CONFIG;
-    }
-    if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
-        gs_real_t n;
-        if (cmd->controller != (int32_t)GS_FSW_CTRL_SPIN) { return GS_ERR_CONFIG; }
-        if (!gs_all_finite(cmd->axis, 3u)) { return GS_ERR_NONFINITE; }
-        n = gsv_norm(cmd->axis);
-        if (!(n > GS_R(1.0e-6)) || !gs_isfinite(n)) { return GS_ERR_ZERO_NORM; }
-        n = GS_R(1.0) / n;
-        c.axis[0] = cmd->axis[0] * n; c.axis[1] = cmd->axis[1] * n; c.axis[2] = cmd->axis[2] * n;
-    }
-    if (cmd->end == (int32_t)GS_FSW_END_SPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPIN &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_PURESPIN && cmd->controller != (int32_t)GS_FSW_CTRL_SPINTARGET &&
-        cmd->controller != (int32_t)GS_FSW_CTRL_QF) {
-        return GS_ERR_CONFIG;
-    }
-    if (cmd->controller == (int32_t)GS_FSW_CTRL_SPINTARGET && cmd->end != (int32_t)GS_FSW_END_SPIN) {
-        return GS_ERR_CONFIG;
-    }
-#if !GS_FSW_EIGEN
-    /* built without the eigen-axis controller (geoslew/config.h, fsw.h) */
-    if (cmd->controller == (int32_t)GS_FSW_CTRL_EIGEN) { return GS_ERR_CONFIG; }
-#endif
-#if !GS_FSW_OPTIMAL
-    /* built without the optimal execution of natural motion (geoslew/config.h, fsw.h) */
-    if (cmd->execution == (int32_t)GS_FSW_EXEC_OPTIMAL) { return GS_ERR_CONFIG; }
-#endif
-    /* the optimal execution rescales the axisymmetric family's coning motion (fsw_optimal.c):
-     * a planning inertia that is not axisymmetric about body x flies the tau execution only */
-    if (cmd->execution == (int32_t)GS_FSW_EXEC_OPTIMAL && !gsf_plan_axisym(&fsw->cfg)) { return GS_ERR_CONFIG; }
-#if !GS_FSW_ASYM
-    /* built without the asymmetric natural family: refused, not flown axisymmetrised (fsw.h) */
-    if (cmd->controller == (int32_t)GS_FSW_CTRL_NATURAL && !gsf_plan_axisym(&fsw->cfg)) { return GS_ERR_CONFIG; }
-#endif
-    if ((cmd->controller == (int32_t)GS_FSW_CTRL_SPIN || cmd->end == (int32_t)GS_FSW_END_SPIN) &&
-        (!(cmd->spin_v > GS_R(0.0)) || cmd->spin_v > GS_RATE_MAX)) {
-        return GS_ERR_RANGE;
-    }
-    fsw->cmd = c;
-    fsw->cmd_pending = 1;
-    return GS_OK;
+    gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
 }
 
 /* Quaternion feedback to the target's spin state (GS_FSW_CTRL_QF with GS_FSW_END_SPIN,
@@ -222,115 +59,6 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
 static int qf_spin(const gs_fsw_t *fsw)
 {
     return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF && fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? 1 : 0;
-}
-
-/* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
- * the SPIN phase (spin_end_ref: q_goal (x) exp(v (t - t_switch) e_x), w_d = v e_x) on the
- * whole manoeuvre; closed form, no planner, no fallback. */
-static void start_spin_target(gs_fsw_t *fsw)
-{
-    set_phase(fsw, (int32_t)GS_FSW_PHASE_SPIN);
-}
-
-/* Latch the manoeuvre at the first good step after gs_fsw_command: the clock starts, and
- * the planner begins from the measured state q_c, w_c (plan frame). */
-static GS_NOINLINE void start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3])
-{
-    gs_status_t st;
-    fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
-    fsw->plan_status = (int32_t)GS_OK;
-    fsw->st_sync = 0;
-    fsw->planning = 0;
-    fsw->plan_begun = 0;
-    fsw->plan_asym = 0;
-    fsw->plan_cycles = 0u;
-    fsw->t_ref = GS_R(0.0);
-    /* the eigen-axis profile arrives at rest at T: no stabilisation time */
-    fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);
-    gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
-    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF) {
-        set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
-        return;
-    }
-    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPINTARGET) {
-        start_spin_target(fsw);
-        return;
-    }
-    st = gsf_plan_setup(fsw, q_c, w_c);
-    fsw->plan_status = (int32_t)st;
-    if (st != GS_OK) {
-        fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
-    } else {
-        fsw->planning = GS_FSW_PLANNING_START;
-        fsw->plan_status = (int32_t)GS_PENDING;
-        set_phase(fsw, (int32_t)GS_FSW_PHASE_PLAN);
-    }
-}
-
-/* The planning part of a PLAN step, one sub-step a step (fsw_plan.h): begin the planner,
- * spend at most cfg.plan_budget work units on it (gs_planner_resume), turn the finished
- * plan into the reference, check its miss. Out of line: the planner's frames are not on
- * the stack together with the control part's. */
-static GS_NOINLINE void plan_work(gs_fsw_t *fsw)
-{
-    gs_status_t st;
-    int32_t fb = (int32_t)GS_FSW_FALLBACK_NONE;
-    const int32_t sub = fsw->planning;
-    if (sub == GS_FSW_PLANNING_START) {
-        st = gsf_plan_start(fsw);
-        if (st == GS_OK) {
-            /* the pure spin and the eigen-axis profile are closed form: no planner */
-            fsw->planning = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN ||
-                             fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_REFERENCE
-                                                                                : GS_FSW_PLANNING_BEGIN;
-        }
-    } else if (sub == GS_FSW_PLANNING_BEGIN) {
-        /* a sub-step of its own: the planner's validation and set-up cost about a control
-         * step on Cortex-M3 */
-        st = gsf_plan_begin(fsw);
-        if (st == GS_OK) {
-            fsw->plan_begun = 1;
-            fsw->planning = GS_FSW_PLANNING_RESUME;
-        }
-    } else if (sub == GS_FSW_PLANNING_RESUME) {
-        st = gsf_plan_resume(fsw);
-        ++fsw->plan_cycles;
-        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
-    } else if (sub == GS_FSW_PLANNING_REFERENCE) {
-        st = gsf_plan_reference(fsw);
-        if (st == GS_OK) { fsw->planning = gsf_opt_active(fsw) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK; }
-    } else if (sub == GS_FSW_PLANNING_BURN) {
-        st = gsf_opt_setup(fsw, &fsw->plan_ok);
-        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_RESCALE; }
-    } else if (sub == GS_FSW_PLANNING_RESCALE) {
-        st = gsf_opt_rescale(fsw);
-        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
-    } else {
-        st = gsf_plan_check(fsw, &fb);
-        if (st == GS_OK) { fsw->planning = 0; }
-    }
-    if (st == GS_OK || st == GS_PENDING) {
-        fsw->plan_status = (fsw->planning == 0) ? (int32_t)GS_OK : (int32_t)GS_PENDING;
-        if (fb != (int32_t)GS_FSW_FALLBACK_NONE) { fall_back(fsw, fb); }
-        return;
-    }
-    fsw->plan_status = (int32_t)st;
-    fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
-}
-
-/* plan_reserve = 0: the ground accepts the planning inside the command step (software in
- * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
- * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
- * Bounded: at most the seven sub-steps start, begin, resume, reference, burn and rescale
- * (optimal execution), check. */
-static GS_NOINLINE void plan_in_command_step(gs_fsw_t *fsw)
-{
-    uint32_t i;
-    for (i = 0u; i < 7u && fsw->planning != 0; ++i) {
-        const int32_t sub = fsw->planning;
-        plan_work(fsw);
-        if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }
-    }
 }
 
 static void progress_out(const gs_fsw_t *fsw, gs_fsw_out_t *out)
@@ -502,16 +230,16 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
         if (fsw->planning != 0) {
             fsw->plan_status = (int32_t)GS_ERR_TIME;
-            fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN_TIME);
+            gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN_TIME);
         } else {
             fsw->st_sync = 0;
-            set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
+            gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }
     }
     /* quaternion feedback to a spin (END_SPIN) holds its set-point with the spin end's gains from T - tau (§18) */
     if ((fsw->phase == (int32_t)GS_FSW_PHASE_TRACK || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) &&
         !gs_lt(t_late, fsw->t_switch)) {
-        set_phase(fsw, (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
+        gsf_set_phase(fsw, (fsw->cmd.end == (int32_t)GS_FSW_END_SPIN) ? (int32_t)GS_FSW_PHASE_SPIN
                                                                   : (int32_t)GS_FSW_PHASE_HOLD);
     }
 
@@ -537,7 +265,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         }
         if (st != GS_OK) {
             fsw->plan_status = (int32_t)st;
-            fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
+            gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
         }
     }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) {
@@ -572,7 +300,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {
-        fall_back(fsw, (int32_t)GS_FSW_FALLBACK_TRACKING);
+        gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_TRACKING);
     }
 
     /* outputs, checked whole before GS_OK (nothing non-finite is ever reported as good;
@@ -636,11 +364,11 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         for (i = 0u; i < 3u; ++i) { w_rel[i] = in->w[i] - w_off[i]; }  /* rate relative to the plan frame */
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
-        fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (set_phase) */
-        start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
-        if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { plan_in_command_step(fsw); }
+        fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (gsf_set_phase) */
+        gsf_start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
+        if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { gsf_plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
-        plan_work(fsw);
+        gsf_plan_work(fsw);
     } else { /* no command, no planning work this step */ }
 
     return fsw_control(fsw, in, q_rel, w_off, dt, out);

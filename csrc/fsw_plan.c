@@ -1,5 +1,8 @@
-/* Flight module: plan adapters between the command and the planner (csrc/fsw_plan.h). */
+/* Flight module: plan adapters between the command and the planner, and the PLAN phase's
+ * sub-steps that call them (csrc/fsw_plan.h, fsw_internal.h). */
 #include "fsw_plan.h"
+
+#include "fsw_internal.h"
 
 #include "asym_internal.h"
 
@@ -462,4 +465,113 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
     if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) { gs_copy(q_T, fsw->q_goal, 4u); }
     if (fsw->plan_ok == 0) { *fb = (int32_t)GS_FSW_FALLBACK_LIMITS; }
     return GS_OK;
+}
+
+/* Table 5.7 benchmark (docs/derivations.md §12): the target's pure spin from t = 0, i.e.
+ * the SPIN phase (spin_end_ref: q_goal (x) exp(v (t - t_switch) e_x), w_d = v e_x) on the
+ * whole manoeuvre; closed form, no planner, no fallback. */
+static void start_spin_target(gs_fsw_t *fsw)
+{
+    gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_SPIN);
+}
+
+/* Latch the manoeuvre at the first good step after gs_fsw_command: the clock starts, and
+ * the planner begins from the measured state q_c, w_c (plan frame). */
+GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3])
+{
+    gs_status_t st;
+    fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
+    fsw->plan_status = (int32_t)GS_OK;
+    fsw->st_sync = 0;
+    fsw->planning = 0;
+    fsw->plan_begun = 0;
+    fsw->plan_asym = 0;
+    fsw->plan_cycles = 0u;
+    fsw->t_ref = GS_R(0.0);
+    /* the eigen-axis profile arrives at rest at T: no stabilisation time */
+    fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);
+    gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
+    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_QF) {
+        gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_QF);
+        return;
+    }
+    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPINTARGET) {
+        start_spin_target(fsw);
+        return;
+    }
+    st = gsf_plan_setup(fsw, q_c, w_c);
+    fsw->plan_status = (int32_t)st;
+    if (st != GS_OK) {
+        gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
+    } else {
+        fsw->planning = GS_FSW_PLANNING_START;
+        fsw->plan_status = (int32_t)GS_PENDING;
+        gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_PLAN);
+    }
+}
+
+/* The planning part of a PLAN step, one sub-step a step (fsw_plan.h): begin the planner,
+ * spend at most cfg.plan_budget work units on it (gs_planner_resume), turn the finished
+ * plan into the reference, check its miss. Out of line: the planner's frames are not on
+ * the stack together with the control part's. */
+GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
+{
+    gs_status_t st;
+    int32_t fb = (int32_t)GS_FSW_FALLBACK_NONE;
+    const int32_t sub = fsw->planning;
+    if (sub == GS_FSW_PLANNING_START) {
+        st = gsf_plan_start(fsw);
+        if (st == GS_OK) {
+            /* the pure spin and the eigen-axis profile are closed form: no planner */
+            fsw->planning = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_PURESPIN ||
+                             fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_REFERENCE
+                                                                                : GS_FSW_PLANNING_BEGIN;
+        }
+    } else if (sub == GS_FSW_PLANNING_BEGIN) {
+        /* a sub-step of its own: the planner's validation and set-up cost about a control
+         * step on Cortex-M3 */
+        st = gsf_plan_begin(fsw);
+        if (st == GS_OK) {
+            fsw->plan_begun = 1;
+            fsw->planning = GS_FSW_PLANNING_RESUME;
+        }
+    } else if (sub == GS_FSW_PLANNING_RESUME) {
+        st = gsf_plan_resume(fsw);
+        ++fsw->plan_cycles;
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
+    } else if (sub == GS_FSW_PLANNING_REFERENCE) {
+        st = gsf_plan_reference(fsw);
+        if (st == GS_OK) { fsw->planning = gsf_opt_active(fsw) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK; }
+    } else if (sub == GS_FSW_PLANNING_BURN) {
+        st = gsf_opt_setup(fsw, &fsw->plan_ok);
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_RESCALE; }
+    } else if (sub == GS_FSW_PLANNING_RESCALE) {
+        st = gsf_opt_rescale(fsw);
+        if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
+    } else {
+        st = gsf_plan_check(fsw, &fb);
+        if (st == GS_OK) { fsw->planning = 0; }
+    }
+    if (st == GS_OK || st == GS_PENDING) {
+        fsw->plan_status = (fsw->planning == 0) ? (int32_t)GS_OK : (int32_t)GS_PENDING;
+        if (fb != (int32_t)GS_FSW_FALLBACK_NONE) { gsf_fall_back(fsw, fb); }
+        return;
+    }
+    fsw->plan_status = (int32_t)st;
+    gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN);
+}
+
+/* plan_reserve = 0: the ground accepts the planning inside the command step (software in
+ * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
+ * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
+ * Bounded: at most the seven sub-steps start, begin, resume, reference, burn and rescale
+ * (optimal execution), check. */
+GS_NOINLINE void gsf_plan_in_command_step(gs_fsw_t *fsw)
+{
+    uint32_t i;
+    for (i = 0u; i < 7u && fsw->planning != 0; ++i) {
+        const int32_t sub = fsw->planning;
+        gsf_plan_work(fsw);
+        if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }
+    }
 }

@@ -86,7 +86,12 @@ FLIGHT_SRC := $(wildcard csrc/*.c) $(TGT)/flight_main.c
 ifeq ($(CORE),cortex-m3)
 FLIGHT_OS := $(basename $(notdir $(FLIGHT_SRC)))
 else
-FLIGHT_OS := plan fsw_plan spin natural quat
+FLIGHT_OS := plan fsw_plan fsw_cmd spin natural quat coning_setup fsw_desat fsw_timing
+endif
+ifeq ($(CORE),cortex-m3)
+FLIGHT_OS_OPT ?= -Os
+else
+FLIGHT_OS_OPT ?= -Os -fno-ipa-cp
 endif
 FLIGHT_OBJ := $(patsubst %.c,$(FLT)/%.o,$(notdir $(FLIGHT_SRC)))
 FLIGHT_FULL_OBJ := $(patsubst %.c,$(FLF)/%.o,$(notdir $(FLIGHT_SRC)))
@@ -107,7 +112,7 @@ $(FLT_CONFIG): CMakeLists.txt cmake/geoslew_config.h.in tools/arm-none-eabi.cmak
 	touch $@
 
 $(FLT)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(FLT_CONFIG)
-	$(CC) $(FLIGHT_CFLAGS) -I$(FLT)/cfg/include $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+	$(CC) $(FLIGHT_CFLAGS) -I$(FLT)/cfg/include $(if $(filter $*,$(FLIGHT_OS)),$(FLIGHT_OS_OPT),$(OPT)) -c $< -o $@
 
 $(FLT)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(FLT_CONFIG)
 	$(CC) $(FLIGHT_CFLAGS) -I$(FLT)/cfg/include -Os -c $< -o $@
@@ -120,7 +125,7 @@ $(FLT)/size.txt: $(FLT)/flight.elf
 
 $(FLF)/%.o: csrc/%.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
 	@mkdir -p $(FLF)
-	$(CC) $(FLIGHT_CFLAGS) -I$(LIBDIR)/include $(if $(filter $*,$(FLIGHT_OS)),-Os,$(OPT)) -c $< -o $@
+	$(CC) $(FLIGHT_CFLAGS) -I$(LIBDIR)/include $(if $(filter $*,$(FLIGHT_OS)),$(FLIGHT_OS_OPT),$(OPT)) -c $< -o $@
 
 $(FLF)/flight_main.o: $(TGT)/flight_main.c $(LIB_SRC) $(TGT)/image.mk $(LIBDIR)/libgeoslew.a
 	@mkdir -p $(FLF)

@@ -1,0 +1,50 @@
+/* Internal: what the flight module's two translation units share (csrc/fsw.c, the control
+ * step; csrc/fsw_cmd.c, init / reset / command; not installed). */
+#ifndef GEOSLEW_FSW_INTERNAL_H
+#define GEOSLEW_FSW_INTERNAL_H
+
+#include "geoslew/fsw.h"
+
+/** gs_fsw_t.magic of an initialised instance. */
+#define GS_FSW_MAGIC 0x5F3D2C11u
+
+/** The one place the phase changes: the gains follow the phase (QF: k_*_qf; IDLE: none;
+ *  PLAN, TRACK, HOLD, SPIN: k_*_track), so the step never rewrites them in between; the
+ *  integrator restarts from zero on a change of phase (track.h).
+ *  @param fsw   initialised instance
+ *  @param phase the new phase, a GS_FSW_PHASE_* value */
+void gsf_set_phase(gs_fsw_t *fsw, int32_t phase);
+
+/* fsw->planning: the planning sub-step the next PLAN step does (one a step, fsw_plan.h). */
+#define GS_FSW_PLANNING_START 1
+#define GS_FSW_PLANNING_RESUME 2
+#define GS_FSW_PLANNING_REFERENCE 3
+#define GS_FSW_PLANNING_CHECK 4
+#define GS_FSW_PLANNING_BEGIN 5
+#define GS_FSW_PLANNING_BURN 6      /* optimal execution: the burns and the motion's rate scale (fsw_optimal.h) */
+#define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
+/** Fall back to quaternion feedback towards the goal, with the reason (fsw->fallback): the
+ *  planning stops and the phase becomes GS_FSW_PHASE_QF.
+ *  @param fsw    initialised instance
+ *  @param reason a GS_FSW_FALLBACK_* value */
+void gsf_fall_back(gs_fsw_t *fsw, int32_t reason);
+
+/** Latch the manoeuvre at the first good step after gs_fsw_command (fsw_plan.c): the clock
+ *  starts; quaternion feedback and the spin target start their phase, the planned
+ *  controllers validate and set up their plan (no planning work) and enter the PLAN phase,
+ *  or fall back on a set-up error.
+ *  @param fsw initialised instance with a pending command
+ *  @param q_c measured attitude in the plan frame [unit]
+ *  @param w_c measured rate in the plan frame [rad/s, body] */
+void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], const gs_real_t w_c[3]);
+
+/** The planning part of a PLAN step, one sub-step a step (fsw->planning; fsw_plan.c).
+ *  @param fsw initialised instance in the PLAN phase */
+void gsf_plan_work(gs_fsw_t *fsw);
+
+/** plan_reserve = 0: every planning sub-step now, in the command step (fsw_plan.c); bounded
+ *  by the seven sub-steps.
+ *  @param fsw initialised instance in the PLAN phase */
+void gsf_plan_in_command_step(gs_fsw_t *fsw);
+
+#endif
