@@ -149,7 +149,7 @@ def test_flight_planner_configuration_plans_as_the_library_and_refuses_the_rest(
     src.write_text(PROBE)
     exe = tmp_path / "probe"
     subprocess.run(["cc", "-std=c11", "-O1", "-DGS_PLAN_FLIGHT", f"-I{inc}", f"-I{ROOT / 'include'}", f"-I{ROOT / 'csrc'}",
-                    str(src), *(str(ROOT / "csrc" / f"{m}.c") for m in ("plan", "coning", "spin", "natural", "quat", "gsmath")), "-lm", "-o", str(exe)], check=True)
+                    str(src), *(str(ROOT / "csrc" / f"{m}.c") for m in ("plan", "coning", "coning_setup", "spin", "natural", "quat", "gsmath")), "-lm", "-o", str(exe)], check=True)
     lines = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split("\n")
     config = int(FLOAT.lib.GS_ERR_CONFIG)
     nat = lines[0].split()

@@ -278,7 +278,7 @@ def test_natural_init_reports_overflowing_momentum_or_energy(build):
 
 # -- undefined behaviour: the sanitizer run ----------------------------------------------------------
 DRIVER = ROOT / "tests" / "c" / "totality.c"
-SOURCES = ["gsmath.c", "quat.c", "coning.c", "natural.c", "spin.c", "track.c", "status.c", "eigen.c"]
+SOURCES = ["gsmath.c", "quat.c", "coning.c", "coning_setup.c", "natural.c", "spin.c", "track.c", "status.c", "eigen.c"]
 # the build configuration lives in geoslew/config.h (rendered per build, as for the cffi builds)
 CONFIG = {"float": {}, "soft": {"fixed_kernels": True}, "double": {"real_double": True}}
 SANITIZE = ["-fsanitize=undefined,float-cast-overflow,address", "-fno-sanitize-recover=all", "-fno-wrapv"]

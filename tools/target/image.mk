@@ -67,10 +67,18 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # links, configured as a spacecraft flies it: the library's sources compiled for the image
 # with link-time optimisation and --gc-sections, and GS_PLAN_FLIGHT (the planner without the
 # cone check and the free-v mode, which the flight module never commands; plan.c). Cortex-M3
-# at -Os throughout; Cortex-M4F at -O2 for the control step's modules and -Os for the planner,
-# the plan adapters, the spin / natural set-ups and quat.c (FLIGHT_OS; the control step uses
-# only the inline quaternion kernels of quat_inline.h, compiled in its own modules; quat.c's
-# angle / log serve the planning and the miss check: -844 B on M4F). Two images per core:
+# at -Os throughout; Cortex-M4F at -O2 for the control step's modules (fsw, track, coning,
+# gsmath) and FLIGHT_OS_OPT = -Os -fno-ipa-cp for the cold ones (FLIGHT_OS): the planner, the
+# plan adapters with the PLAN phase's sub-steps (fsw_plan.c), init / reset / command
+# (fsw_cmd.c), the spin / natural set-ups, coning_setup.c, the desaturation and timing rules,
+# and quat.c (the control step uses only the inline quaternion kernels of quat_inline.h,
+# compiled in its own modules; quat.c's angle / log serve the planning and the miss check:
+# -844 B on M4F). -fno-ipa-cp: under -flto, IPA constant propagation specialises these units'
+# functions for the image's one gs_fsw_t (.constprop copies): -628 B on the planner's units
+# (not on the control step's: it costs them ~5 % instructions). The cold functions are in units of their own (fsw_cmd.c, coning_setup.c, the
+# PLAN sub-steps in fsw_plan.c) so that the control step keeps -O2: minimal M4F image 34,036 B
+# -> 32,300 B, its worst tracking step unchanged (1,609 instructions, NM-A, measured on the
+# flight image), the worst step while planning 2,520 -> 2,526 (SR-D/2, of 3,000). Two images per core:
 #   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
 #                               features GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL OFF (QF, axisymmetric
 #                               natural motion, spin, pure spin, spin target), its
