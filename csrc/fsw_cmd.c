@@ -15,8 +15,6 @@
 /* Largest T [s] (gs_fsw_command). */
 #define GS_FSW_TIME_MAX (GS_PHASE_MAX * GS_R(1000.0))
 
-static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
-
 /* Every caller has checked x finite (gs_fsw_init, gs_fsw_command): the sign is what is left. */
 static int nonneg_finite(gs_real_t x) { return (x >= GS_R(0.0)) ? 1 : 0; }
 
@@ -71,6 +69,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 
 gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
 {
+    static const gs_real_t qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     gs_status_t st;
     if (fsw == 0) { return GS_ERR_NULL; }
     if (fsw->magic != GS_FSW_MAGIC) { return GS_ERR_NOT_INIT; }
@@ -85,7 +84,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     fsw->plan_cycles = 0u;
     fsw->t_ref = GS_R(0.0);
     fsw->T_a = GS_R(0.0);
-    gs_copy(k_qid, fsw->q_goal, 4u);
+    gs_copy(qid, fsw->q_goal, 4u);
     fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
     fsw->plan_status = (int32_t)GS_OK;
     fsw->st_sync = 0;
@@ -93,7 +92,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     fsw->t0_ms = 0u;
     fsw->t_prev_ms = 0u;
     fsw->have_prev = 0;
-    gs_copy(k_qid, fsw->q_d, 4u);
+    gs_copy(qid, fsw->q_d, 4u);
     fsw->w_d[0] = GS_R(0.0); fsw->w_d[1] = GS_R(0.0); fsw->w_d[2] = GS_R(0.0);
     fsw->u[0] = GS_R(0.0); fsw->u[1] = GS_R(0.0); fsw->u[2] = GS_R(0.0);
     fsw->missed = 0u;
