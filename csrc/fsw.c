@@ -21,30 +21,6 @@
 
 static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
-/* The one place the phase changes (fsw_internal.h). */
-void gsf_set_phase(gs_fsw_t *fsw, int32_t phase)
-{
-    const gs_fsw_cfg_t *cfg = &fsw->cfg;
-    fsw->phase = phase;
-    if (phase == (int32_t)GS_FSW_PHASE_QF) {
-        fsw->track.cfg.k_w = cfg->k_w_qf; fsw->track.cfg.k_q = cfg->k_q_qf;
-    } else if (phase == (int32_t)GS_FSW_PHASE_IDLE) {
-        fsw->track.cfg.k_w = GS_R(0.0); fsw->track.cfg.k_q = GS_R(0.0);
-    } else {
-        fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
-    }
-    /* integral action in quaternion feedback, the hold and the spin end only (track.h; the
-     * spin end holds a pure spin: a sail's SRP torque is constant in body axes there), from
-     * zero on every phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
-    fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
-                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD || phase == (int32_t)GS_FSW_PHASE_SPIN)
-                          ? cfg->k_i_hold : GS_R(0.0));
-    if (phase != fsw->i_phase) {
-        (void)gs_track_reset_integral(&fsw->track);
-        fsw->i_phase = phase;
-    }
-}
-
 /* Fall back to quaternion feedback towards the goal (fsw_internal.h). */
 void gsf_fall_back(gs_fsw_t *fsw, int32_t reason)
 {

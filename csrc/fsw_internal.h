@@ -4,6 +4,7 @@
 #define GEOSLEW_FSW_INTERNAL_H
 
 #include "geoslew/fsw.h"
+#include "geoslew/track.h"
 
 /** gs_fsw_t.magic of an initialised instance. */
 #define GS_FSW_MAGIC 0x5F3D2C11u
@@ -13,7 +14,28 @@
  *  integrator restarts from zero on a change of phase (track.h).
  *  @param fsw   initialised instance
  *  @param phase the new phase, a GS_FSW_PHASE_* value */
-void gsf_set_phase(gs_fsw_t *fsw, int32_t phase);
+static inline void gsf_set_phase(gs_fsw_t *fsw, int32_t phase)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    fsw->phase = phase;
+    if (phase == (int32_t)GS_FSW_PHASE_QF) {
+        fsw->track.cfg.k_w = cfg->k_w_qf; fsw->track.cfg.k_q = cfg->k_q_qf;
+    } else if (phase == (int32_t)GS_FSW_PHASE_IDLE) {
+        fsw->track.cfg.k_w = GS_R(0.0); fsw->track.cfg.k_q = GS_R(0.0);
+    } else {
+        fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
+    }
+    /* integral action in quaternion feedback, the hold and the spin end only (track.h; the
+     * spin end holds a pure spin: a sail's SRP torque is constant in body axes there), from
+     * zero on every phase change (and on every new manoeuvre: gs_fsw_step sets i_phase = -1) */
+    fsw->track.cfg.k_i = (phase == (int32_t)GS_FSW_PHASE_QF) ? cfg->k_i_qf
+                       : ((phase == (int32_t)GS_FSW_PHASE_HOLD || phase == (int32_t)GS_FSW_PHASE_SPIN)
+                          ? cfg->k_i_hold : GS_R(0.0));
+    if (phase != fsw->i_phase) {
+        (void)gs_track_reset_integral(&fsw->track);
+        fsw->i_phase = phase;
+    }
+}
 
 /* fsw->planning: the planning sub-step the next PLAN step does (one a step, fsw_plan.h). */
 #define GS_FSW_PLANNING_START 1
