@@ -166,3 +166,32 @@ def test_an_extra_zero_seed_keeps_the_least_energy_root(name: str) -> None:
         assert float(out.energy) <= one["energy"] * (1 + 1e-5)
         assert float(out.energy) == pytest.approx(one["energy"], rel=1e-5)
         assert float(quat.angle_between(AsymMotion(J, w0, Q_I).eval(T)[0][0], qf)) <= 10 * _tol(b)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_symmetric_bodies_plan_as_the_one_shot(name: str) -> None:
+    """A symmetric request: two equal inertias (the pair (J0, J2) equal, so the symmetry
+    axis is the middle one, isym = 1, or the outer pair) or a sphere; every motion of the
+    continuation is axisymmetric or a spin. The plan reaches q_f on the reference motion
+    (pyharness/reference/asym.py) within w_max; for the sphere the root is the constant
+    rotation w0 = axis angle(q_i* q_f) / T. The resumable planner, one unit a call, gives the
+    one-shot plan to the bit."""
+    b = BUILDS[name]
+    ang = 2.0 * math.acos(Q_F[0])
+    axis = np.array(Q_F[1:]) / math.sin(0.5 * ang)
+    for J in ([0.0109, 0.0504, 0.0504], [0.05, 0.05, 0.0109], [0.03, 0.03, 0.03]):
+        one = b.plan_asym(J, Q_I, Q_F, T, W_MAX)
+        assert float(quat.angle_between(AsymMotion(J, one["w0"], Q_I).eval(T)[0][0], Q_F)) <= 10 * _tol(b)
+        assert np.linalg.norm(one["w0"]) <= W_MAX
+        if J[0] == J[2]:
+            assert np.allclose(one["w0"], ang / T * axis, rtol=0.0, atol=10 * _tol(b) / T)
+        p = b.ffi.new("gs_asym_planner_t *")
+        assert b.lib.gs_asym_planner_begin(p, _req(b, J=J)) == b.lib.GS_OK
+        st, calls = b.lib.GS_PENDING, 0
+        while st == b.lib.GS_PENDING:
+            st = b.lib.gs_asym_planner_resume(p, 1)
+            calls += 1
+            assert calls < 200000
+        out = b.ffi.new("gs_plan_asym_out_t *")
+        assert st == b.lib.GS_OK and b.lib.gs_asym_planner_result(p, out) == b.lib.GS_OK
+        assert list(out.w0) == list(one["w0"]) and list(out.q_T) == list(one["q_T"])
