@@ -170,8 +170,8 @@ def test_an_extra_zero_seed_keeps_the_least_energy_root(name: str) -> None:
 
 @pytest.mark.parametrize("name", BUILDS)
 def test_symmetric_bodies_plan_as_the_one_shot(name: str) -> None:
-    """A symmetric request: two equal inertias (the pair (J0, J2) equal, so the symmetry
-    axis is the middle one, isym = 1, or the outer pair) or a sphere; every motion of the
+    """A symmetric request: two equal inertias (J1 = J2 or J0 = J1: a frame for each
+    choice of the symmetry axis, plan_asym.c pa_frame_quat) or a sphere; every motion of the
     continuation is axisymmetric or a spin. The plan reaches q_f on the reference motion
     (pyharness/reference/asym.py) within w_max; for the sphere the root is the constant
     rotation w0 = axis angle(q_i* q_f) / T. The resumable planner, one unit a call, gives the
