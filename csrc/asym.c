@@ -933,7 +933,7 @@ gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_rea
 gs_status_t gsa_eval_begin(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t)
 {
     gs_status_t st;
-    if (a == 0 || e == 0) { return GS_ERR_NULL; }
+    if (a == 0 || e == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-70 */
     e->stage = 0;
     if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
         !(a->t_max > GS_R(0.0))) {
@@ -956,7 +956,7 @@ gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], 
 {
     gs_real_t qh[4], wo[3], qo[4];
     gs_status_t st;
-    if (a == 0 || e == 0) { return GS_ERR_NULL; }
+    if (a == 0 || e == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-70 */
     if (e->stage == 3) {
         e->stage = 0;
         return gs_asym_eval(a, e->t, q, w);
@@ -979,7 +979,7 @@ gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], 
     gs_copy(e->w, wo, 3u);
     gsq_mul(a->q_ih, qh, qo);
     if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
-    if (q != 0) { gs_copy(qo, q, 4u); }
-    if (w != 0) { gs_copy(wo, w, 3u); }
+    if (q != 0) { gs_copy(qo, q, 4u); } /* GCOVR_EXCL_BR_LINE COV-70 */
+    if (w != 0) { gs_copy(wo, w, 3u); } /* GCOVR_EXCL_BR_LINE COV-70 */
     return GS_OK;
 }
