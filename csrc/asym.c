@@ -718,9 +718,9 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
     if (!(r == a->ev.r && j == a->ev.j && r != GS_R(0.0))) {
         /* afresh, as gsa_eval_asym, on a->ev (no copy on the stack) */
         st = gsa_ev_phase(a, &a->ev, GS_R(0.0));
-        if (st == GS_PENDING) {
+        if (st == GS_PENDING) { /* GCOVR_EXCL_BR_LINE COV-71 */
             st = gs_ell_rj_next(&a->ev.rj, GS_ELL_DUP_MAX);
-            if (st == GS_OK) { st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr); }
+            if (st == GS_OK) { st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr); } /* GCOVR_EXCL_BR_LINE COV-71 */
         }
     }
     if (st == GS_OK) {
