@@ -7,6 +7,8 @@ host builds. Seconds."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -142,3 +144,47 @@ def test_set_up_at_a_zero_initial_phase(b):
         qr, wr = ref.eval(t)
         qr = qr.reshape(4) * (1.0 if float(qr.reshape(4) @ np.ravel(q)) >= 0 else -1.0)
         assert np.allclose(np.ravel(q), qr, atol=tol) and np.allclose(np.ravel(w), wr.reshape(3), atol=tol), t
+
+
+@BINDINGS
+def test_resumable_rj_refuses_bad_use(b):
+    """The resumable RJ's statuses (elliptic.h): NULL pointers, a run never started or whose
+    start was refused (the state untouched), steps < 1 (refused, the run unchanged: it then
+    ends with the one-shot value), the end before convergence, and a finished run (next keeps
+    GS_OK, end gives the same value)."""
+    lib, ffi = b.lib, b.ffi
+    args = (0.3, 0.7, 1.1, 1.9, (1.9 - 0.3) * (1.9 - 0.7) * (1.9 - 1.1))
+    one = ffi.new("gs_real_t *")
+    assert lib.gs_ell_rj_delta(*args, one) == lib.GS_OK
+    out = ffi.new("gs_real_t *", -7.0)
+    s = ffi.new("gs_ell_rj_run_t *")                      # zeroed: never started
+    assert lib.gs_ell_rj_start(ffi.NULL, *args) == lib.GS_ERR_NULL
+    assert lib.gs_ell_rj_next(ffi.NULL, 2) == lib.GS_ERR_NULL
+    assert lib.gs_ell_rj_end(ffi.NULL, out) == lib.GS_ERR_NULL
+    assert lib.gs_ell_rj_next(s, 2) == lib.GS_ERR_NOT_INIT
+    assert lib.gs_ell_rj_end(s, out) == lib.GS_ERR_NOT_INIT and out[0] == -7.0
+    for bad, want in (((math.nan,) + args[1:], lib.GS_ERR_NONFINITE),
+                      (args[:3] + (math.inf, args[4]), lib.GS_ERR_NONFINITE),
+                      (args[:4] + (math.nan,), lib.GS_ERR_NONFINITE),
+                      (args[:3] + (0.0, args[4]), lib.GS_ERR_RANGE),
+                      ((-1.0,) + args[1:], lib.GS_ERR_RANGE)):
+        before = bytes(ffi.buffer(s))
+        assert lib.gs_ell_rj_start(s, *bad) == want
+        assert bytes(ffi.buffer(s)) == before
+    assert lib.gs_ell_rj_start(s, *args) == lib.GS_OK
+    assert lib.gs_ell_rj_next(s, 1) == lib.GS_PENDING
+    assert lib.gs_ell_rj_end(s, ffi.NULL) == lib.GS_ERR_NULL
+    assert lib.gs_ell_rj_end(s, out) == lib.GS_ERR_NOT_INIT and out[0] == -7.0
+    for steps in (0, -1, -(2 ** 31)):
+        before = bytes(ffi.buffer(s))
+        assert lib.gs_ell_rj_next(s, steps) == lib.GS_ERR_RANGE
+        assert bytes(ffi.buffer(s)) == before
+    st, calls = lib.GS_PENDING, 0
+    while st == lib.GS_PENDING:
+        st = lib.gs_ell_rj_next(s, 1)
+        calls += 1
+        assert calls <= 41
+    assert st == lib.GS_OK
+    assert lib.gs_ell_rj_end(s, out) == lib.GS_OK and out[0] == one[0]
+    assert lib.gs_ell_rj_next(s, 3) == lib.GS_OK and lib.gs_ell_rj_next(s, 0) == lib.GS_OK
+    assert lib.gs_ell_rj_end(s, out) == lib.GS_OK and out[0] == one[0]
