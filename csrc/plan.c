@@ -642,7 +642,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         return PLAN_U_COST;
     case J_COUNT_F2:
         j->cost = plan_f2_eval(c, j->a, c->b0);
-        if (c->effort) {
+        if (c->effort != 0) {
             j->step = J_COUNT_EFFORT;
         } else {
             job_idle(j);
@@ -697,7 +697,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         j->step = J_OFFER;
         if (!gn_solve(j->Jm, j->r, d)) { return PLAN_U_SCALAR; }
         t[0] = j->a[0] + d[0]; t[1] = j->a[1] + d[1]; t[2] = j->a[2] + d[2];
-        if (gs_all_finite(t, 3u)) {
+        if (gs_all_finite(t, 3u) != 0) {
             gs_copy(t, j->tp, 3u);
             j->step = J_GN_STEP;
         }
@@ -735,14 +735,14 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
                 j->step = J_OFFER_F2;
                 return PLAN_U_SCALAR;
             }
-            if (c->effort) { job_idle(j); } else { offer_decide(c, j, 0); }
+            if (c->effort != 0) { job_idle(j); } else { offer_decide(c, j, 0); }
             return PLAN_U_COST;
         }
         offer_decide(c, j, plan_cost(c, j->a, j->b0, &j->cost));
         return PLAN_U_COST;
     case J_OFFER_F2:
         j->cost = plan_f2_eval(c, j->a, j->b0);
-        if (c->effort) {
+        if (c->effort != 0) {
             j->step = gs_isfinite(j->cost) ? J_OFFER_EFFORT : J_IDLE;
         } else {
             offer_decide(c, j, gs_isfinite(j->cost));
