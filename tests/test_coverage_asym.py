@@ -37,6 +37,19 @@ def _rounded(b, x):
     return b.dtype.type(np.asarray(x, dtype=np.float64)).astype(np.float64)
 
 
+def _assert_invariants_along(b, a, ts, J, h0, q, w, tol: float, atol_scale: float) -> None:
+    """Sample the motion a at the times ts (every call GS_OK) and check that each sample
+    keeps |J w| = a.h, the energy a.energy and the inertial momentum h0 (q rotates J w to h0)."""
+    qa, wa = np.empty((len(ts), 4)), np.empty((len(ts), 3))
+    for k, t in enumerate(ts):
+        assert b.lib.gs_asym_eval(a, float(t), q, w) == b.lib.GS_OK
+        qa[k], wa[k] = list(q), list(w)
+    hb = J * wa
+    np.testing.assert_allclose(np.linalg.norm(hb, axis=1), float(a.h), rtol=tol)
+    np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
+    np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=atol_scale * tol * float(a.h))
+
+
 def _init(b, J, w0, q_i=(1.0, 0.0, 0.0, 0.0)):
     cfg = b.ffi.new("gs_asym_cfg_t *")
     cfg.J, cfg.w0, cfg.q_i = list(J), list(w0), list(q_i)
@@ -219,14 +232,7 @@ def test_near_spin_bodies_keep_their_invariants(name: str) -> None:
         Jr = _rounded(b, Jp)
         h0 = Jr * np.array(list(cfg.w0))
         ts = np.linspace(0, min(float(a.t_max), 50.0), 40)
-        qa, wa = np.empty((40, 4)), np.empty((40, 3))
-        for k, t in enumerate(ts):
-            assert b.lib.gs_asym_eval(a, float(t), q, w) == b.lib.GS_OK
-            qa[k], wa[k] = list(q), list(w)
-        hb = Jr * wa
-        np.testing.assert_allclose(np.linalg.norm(hb, axis=1), float(a.h), rtol=tol)
-        np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
-        np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=2 * tol * float(a.h))
+        _assert_invariants_along(b, a, ts, Jr, h0, q, w, tol, atol_scale=2.0)
     assert n_ok > 200
 
 
@@ -257,11 +263,4 @@ def test_phase_crossing_an_odd_multiple_of_k(name: str) -> None:
                 continue
             tc = b.dtype.type(tc)
             ts = tc + np.arange(-150, 150, dtype=b.dtype) * np.spacing(tc)
-            qa, wa = np.empty((ts.size, 4)), np.empty((ts.size, 3))
-            for k, t in enumerate(ts):
-                assert b.lib.gs_asym_eval(a, float(t), q, w) == b.lib.GS_OK
-                qa[k], wa[k] = list(q), list(w)
-            hb = J * wa
-            np.testing.assert_allclose(np.linalg.norm(hb, axis=1), float(a.h), rtol=tol)
-            np.testing.assert_allclose(0.5 * np.sum(hb * wa, axis=1), float(a.energy), rtol=2 * tol)
-            np.testing.assert_allclose(quat.rotate(qa, hb), np.broadcast_to(h0, hb.shape), atol=4 * tol * float(a.h))
+            _assert_invariants_along(b, a, ts, J, h0, q, w, tol, atol_scale=4.0)
