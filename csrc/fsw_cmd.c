@@ -31,7 +31,8 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
         !gs_isfinite(cfg->spinup_frac) || !gs_isfinite(cfg->track_err_max) ||
         !gs_isfinite(cfg->coast_off) || !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_desat) ||
         !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u) || !gs_isfinite(cfg->k_i_qf) ||
-        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone)) {
+        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone) ||
+        !gs_isfinite(cfg->k_w_ref) || !gs_isfinite(cfg->k_q_ref)) {
         return GS_ERR_NONFINITE;
     }
     for (i = 0u; i < 3u; ++i) {
@@ -48,6 +49,9 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
     tc.k_w = cfg->k_w_track; tc.k_q = cfg->k_q_track; tc.k_i = cfg->k_i_hold;
+    st = gs_track_check_cfg(&tc);
+    if (st != GS_OK) { return st; }
+    tc.k_w = cfg->k_w_ref; tc.k_q = cfg->k_q_ref; tc.k_i = GS_R(0.0);   /* the TRACK phase's own gains (or 0, 0) */
     st = gs_track_check_cfg(&tc);
     if (st != GS_OK) { return st; }
     if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||

@@ -22,6 +22,9 @@ static inline void gsf_set_phase(gs_fsw_t *fsw, int32_t phase)
         fsw->track.cfg.k_w = cfg->k_w_qf; fsw->track.cfg.k_q = cfg->k_q_qf;
     } else if (phase == (int32_t)GS_FSW_PHASE_IDLE) {
         fsw->track.cfg.k_w = GS_R(0.0); fsw->track.cfg.k_q = GS_R(0.0);
+    } else if (phase == (int32_t)GS_FSW_PHASE_TRACK && cfg->k_w_ref > GS_R(0.0)) {
+        /* the planned reference's own gains (docs/derivations.md §19) */
+        fsw->track.cfg.k_w = cfg->k_w_ref; fsw->track.cfg.k_q = cfg->k_q_ref;
     } else {
         fsw->track.cfg.k_w = cfg->k_w_track; fsw->track.cfg.k_q = cfg->k_q_track;
     }

@@ -444,9 +444,15 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
                        params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
                        params_for(vehicle.name, "natural"))
+        swing = None
+        if controller == "spin" and (axis_target or sc.axis_target):
+            # the planned swing of body x (docs/derivations.md §19): start to target direction
+            ex = np.array([1.0, 0.0, 0.0])
+            c = float(quat_rotate(np.asarray(sc.q0), ex) @ quat_rotate(np.asarray(sc.qf), ex))
+            swing = math.acos(max(-1.0, min(1.0, c)))
         designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v if sc.spin_v is not None else
                                       (spin_v if controller == "qf" and end == "spin" else None),
-                                      qf_end_spin=controller == "qf" and end == "spin")
+                                      qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing)
         if tau_s is None and "tau" in designed:
             tau = designed["tau"]
         designed.pop("tau", None)
@@ -459,7 +465,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
             gains_qf = tuple(gains)
             designed = {k: v for k, v in designed.items() if k in ("w_max",)}
         else:
-            designed = {k: v for k, v in designed.items() if k not in ("k_w_track", "k_q_track", "k_i_hold")}
+            designed = {k: v for k, v in designed.items() if k not in ("k_w_track", "k_q_track", "k_i_hold", "k_w_ref", "k_q_ref")}
     wheels = vehicle.wheels
     if wheels is not None:
         u_max, du_max, h_max = wheels.max_torque_Nm, wheels.torque_rate_limit_Nm_s, wheels.max_momentum_Nms

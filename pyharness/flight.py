@@ -399,6 +399,7 @@ FSW_DEFAULTS: dict[str, Any] = {
     # planning out of the control step: work units per step (0: GS_FSW_PLAN_BUDGET_DEFAULT)
     "plan_budget": 0,
     "k_i_qf": 0.0, "k_i_hold": 0.0, "i_max": 0.0, "i_zone": 0.0,
+    "k_w_ref": 0.0, "k_q_ref": 0.0,   # TRACK-phase gains; 0: k_*_track (docs/derivations.md §19)
 }
 #: Default gs_fsw_cmd_t.plan_reserve [s] per controller for a flight computer: the time from
 #: the command to the start of the planned reference, sized for the nanosat manoeuvres'

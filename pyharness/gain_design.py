@@ -138,11 +138,44 @@ def orbit_rate(vehicle) -> float:
     return math.sqrt(MU_SUN_M3_S2 / float(vehicle.default_radius_m) ** 3)
 
 
+def srp_torque_bound(vehicle) -> float:
+    """Largest SRP torque [N m] of an ideal sail: |r_cp| m a_c (au / r)^2 (eqs 5.5-5.8, the
+    force along the normal at normal incidence; r the default heliocentric radius, 1 au for a
+    geocentric sail); 0 for a vehicle of the faces model."""
+    if vehicle.srp_model != "ideal_sail":
+        return 0.0
+    au = 1.495978707e11
+    r = float(vehicle.default_radius_m) if vehicle.central_body == "sun" else au
+    f = vehicle.mass_kg * vehicle.sail_characteristic_acceleration_m_s2 * (au / r) ** 2
+    return float(np.linalg.norm(vehicle.cop_offset_B_m)) * f
+
+
+def nil_swing_gains(vehicle, p: DesignParams, w_track: float) -> dict[str, float]:
+    """TRACK-phase gains (k_w_ref, k_q_ref) of spin repointing whose planned swing of body x is
+    inside the hold's linear range (docs/derivations.md §19): the reference is the pure spin
+    itself, so the loop only has to keep the disturbance's error inside theta_lin / 2,
+    k_q J_t theta_lin / 4 = d_max (the PD's static error 2 d / (k_q J_t)), damping
+    k_w = 2 zeta_hold w, w = sqrt(k_q / 2), never stiffer than the track loop's w_track. The
+    softer loop lets the spin's gyroscopic torque w x J w = v^2 (J1 - J_t) theta carry part of a
+    body-fixed disturbance (measured: SR-D/2)."""
+    d = srp_torque_bound(vehicle)
+    th = p.theta_sat_track_rad
+    if d <= 0.0 or th <= 0.0:
+        return {}
+    J = np.sort(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float)))
+    w = min(math.sqrt(2.0 * d / (float(J[0]) * th)), w_track)
+    return {"k_w_ref": 2.0 * p.zeta_hold * w, "k_q_ref": 2.0 * w * w}
+
+
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
-           spin_v: float | None = None, qf_end_spin: bool = False) -> dict[str, float]:
+           spin_v: float | None = None, qf_end_spin: bool = False,
+           swing_rad: float | None = None) -> dict[str, float]:
     """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
     (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame;
-    `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`)."""
+    `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`;
+    `swing_rad`: spin repointing's planned swing of body x, the angle between body x at the
+    start and its target direction: at most the hold's linear range theta_sat_track_rad, the
+    TRACK phase takes `nil_swing_gains`, docs/derivations.md §19)."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
@@ -177,6 +210,9 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
         out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
                                                      T_s - tau_s, th_lin)
+    if (swing_rad is not None and spin_v and not qf_end_spin and p.theta_sat_track_rad > 0.0
+            and swing_rad <= p.theta_sat_track_rad):
+        out.update(nil_swing_gains(vehicle, p, w_h))
     if p.tau_frac > 0.0:
         out["tau"] = tau_s
     out.update(desat_design(vehicle))

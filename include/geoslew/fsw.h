@@ -280,6 +280,9 @@ typedef struct {
     gs_real_t k_i_hold;      /**< integral gain [1/s^3] of the hold and spin-end phases (none while tracking); 0 disables */
     gs_real_t i_max;         /**< integral torque bound per axis [N m], 0 <= i_max <= u_max */
     gs_real_t i_zone;        /**< the integrator runs while the error angle < i_zone [rad]; reset on every phase change */
+    gs_real_t k_w_ref;       /**< rate gain [1/s] of the TRACK phase only (the planned reference) when > 0, else
+                                  k_w_track; the hold and spin end keep k_*_track (docs/derivations.md §19) */
+    gs_real_t k_q_ref;       /**< attitude gain [1/s^2] of the TRACK phase when k_w_ref > 0 */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
