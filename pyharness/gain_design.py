@@ -150,21 +150,34 @@ def srp_torque_bound(vehicle) -> float:
     return float(np.linalg.norm(vehicle.cop_offset_B_m)) * f
 
 
-def nil_swing_gains(vehicle, p: DesignParams, w_track: float) -> dict[str, float]:
+def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float, t_track_s: float) -> dict[str, float]:
     """TRACK-phase gains (k_w_ref, k_q_ref) of spin repointing whose planned swing of body x is
-    inside the hold's linear range (docs/derivations.md §19): the reference is the pure spin
-    itself, so the loop only has to keep the disturbance's error inside theta_lin / 2,
-    k_q J_t theta_lin / 4 = d_max (the PD's static error 2 d / (k_q J_t)), damping
-    k_w = 2 zeta_hold w, w = sqrt(k_q / 2), never stiffer than the track loop's w_track. The
-    softer loop lets the spin's gyroscopic torque w x J w = v^2 (J1 - J_t) theta carry part of a
-    body-fixed disturbance (measured: SR-D/2)."""
+    inside the hold's linear range theta_lin (docs/derivations.md §19). The reference is then
+    the pure spin itself; what the loop meets is the disturbance, constant in body axes (a
+    sail's SRP torque d, at most `srp_torque_bound`). Small swing theta about the spinning
+    set-point (§18's model, g = v^2 (J1 - J_t) / J_t): the steady offset is
+
+        theta_ss = (d / J_t) / (g + k_q / 2 + i v k_w),
+
+    and the loop supplies the fraction |k_q / 2 + i v k_w| / |g + k_q / 2 + i v k_w| of d; the
+    gyroscopic torque w x J w = v^2 (J1 - J_t) theta of the coning body carries the rest. The
+    softest loop whose cone stays inside theta_lin (an undamped start from the pure spin peaks at
+    2 |theta_ss|): k_q / 2 = max(0, 2 d / (J_t theta_lin) - g), and little damping, k_w = 4 /
+    t_track (the nutation decays by e^-2 over the TRACK phase t_track = T - tau; the end hold
+    damps the rest): the damping term is in quadrature with g and only adds torque. Never
+    stiffer than the track loop (w_track). Empty without a disturbance bound or a linear range."""
     d = srp_torque_bound(vehicle)
     th = p.theta_sat_track_rad
-    if d <= 0.0 or th <= 0.0:
+    if d <= 0.0 or th <= 0.0 or not spin_v:
         return {}
-    J = np.sort(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float)))
-    w = min(math.sqrt(2.0 * d / (float(J[0]) * th)), w_track)
-    return {"k_w_ref": 2.0 * p.zeta_hold * w, "k_q_ref": 2.0 * w * w}
+    inertia = np.asarray(vehicle.inertia_kgm2, dtype=float)
+    J1 = float(inertia[0, 0])
+    J = np.linalg.eigvalsh(inertia)
+    J_t = float(np.mean([x for x in J if abs(x - J1) > 1e-12 * J1] or [J1]))
+    g = spin_v ** 2 * (J1 - J_t) / J_t
+    half_kq = min(max(0.0, 2.0 * d / (J_t * th) - g), w_track ** 2)
+    k_w = min(4.0 / max(t_track_s, 1e-3), 2.0 * p.zeta_hold * w_track)
+    return {"k_w_ref": k_w, "k_q_ref": 2.0 * half_kq}
 
 
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
@@ -212,7 +225,7 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
                                                      T_s - tau_s, th_lin)
     if (swing_rad is not None and spin_v and not qf_end_spin and p.theta_sat_track_rad > 0.0
             and swing_rad <= p.theta_sat_track_rad):
-        out.update(nil_swing_gains(vehicle, p, w_h))
+        out.update(nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s))
     if p.tau_frac > 0.0:
         out["tau"] = tau_s
     out.update(desat_design(vehicle))

@@ -83,17 +83,26 @@ def test_srp_torque_bound_is_the_thesis_force_times_the_offset():
     assert gain_design.srp_torque_bound(load_vehicle("nanosat_A")) == 0.0
 
 
-def test_nil_swing_rule_keeps_the_disturbance_error_at_half_the_linear_range():
+def test_nil_swing_rule_counts_the_gyroscopic_stiffness_of_the_spin():
+    """k_q / 2 = max(0, 2 d / (J_t theta_lin) - g), g = v^2 (J1 - J_t) / J_t: the steady cone
+    |theta_ss| = (d / J_t) / |g + k_q / 2 + i v k_w| is at most theta_lin / 2 (checked here on
+    the model's own formula), k_w = 4 / t_track; never stiffer than the track loop."""
     p = gain_design.params_for("sail_B", "spin")
-    g = gain_design.nil_swing_gains(SAIL_B, p, w_track=1.0)
-    J_t = 94325.0
+    J1, J_t = 188650.0, 94325.0
     d = gain_design.srp_torque_bound(SAIL_B)
-    # static PD error 2 d / (k_q J_t) = theta_lin / 2, damping 2 zeta w
-    assert 2.0 * d / (g["k_q_ref"] * J_t) == pytest.approx(0.5 * p.theta_sat_track_rad, rel=1e-12)
-    assert g["k_w_ref"] == pytest.approx(2.0 * p.zeta_hold * math.sqrt(g["k_q_ref"] / 2.0), rel=1e-12)
+    for v, t_track in ((0.00785, 3825.0), (0.0209, 3400.0), (0.002, 1000.0)):
+        g = gain_design.nil_swing_gains(SAIL_B, p, 1.0, v, t_track)
+        gyro = v * v * (J1 - J_t) / J_t
+        assert g["k_w_ref"] == pytest.approx(4.0 / t_track, rel=1e-12)
+        assert g["k_q_ref"] == pytest.approx(2.0 * max(0.0, 2.0 * d / (J_t * p.theta_sat_track_rad) - gyro), rel=1e-9)
+        theta_ss = (d / J_t) / abs(gyro + g["k_q_ref"] / 2.0 + 1j * v * g["k_w_ref"])
+        assert theta_ss <= 0.5 * p.theta_sat_track_rad * (1.0 + 1e-9)
+    # SR-D/1's spin alone holds the cone inside the range: no stiffness at all
+    assert gain_design.nil_swing_gains(SAIL_B, p, 1.0, 0.0209, 3400.0)["k_q_ref"] == 0.0
     # never stiffer than the track loop
-    g2 = gain_design.nil_swing_gains(SAIL_B, p, w_track=1e-3)
+    g2 = gain_design.nil_swing_gains(SAIL_B, p, 1e-3, 0.002, 10.0)
     assert g2["k_q_ref"] == pytest.approx(2e-6) and g2["k_w_ref"] == pytest.approx(2.0 * p.zeta_hold * 1e-3)
+    assert gain_design.nil_swing_gains(load_vehicle("nanosat_A"), p, 1.0, 0.01, 100.0) == {}
 
 
 @pytest.mark.parametrize("name", ["SR-A/2", "SR-B/1", "SR-D/1", "SR-D/2", "SR-E/2", "SR-F/2", "SR-H/1"])
@@ -116,14 +125,16 @@ def test_only_a_planned_swing_inside_the_linear_range_softens_the_track_phase(na
 def test_sr_d2_spin_repointing_is_cheaper_than_quaternion_feedback_and_both_meet():
     """The case that was dearer (3,624 against 3,439 N m s): the softer track loop lets the spin's
     gyroscopic torque v^2 (J1 - J_t) theta carry part of sail B's SRP torque (README "Solar
-    sails"). About 6 s."""
+    sails"; measured 2,088 N m s). About 6 s."""
     sc = replace(cl.scenario("SR-D/2"), end="spin")
     sr = cl.run(sc, "spin")
     qf = cl.run(sc, "qf")
     assert sr.meets_constraints and qf.meets_constraints
-    assert sr.accumulated_torque_Nms < 0.98 * qf.accumulated_torque_Nms
+    assert sr.accumulated_torque_Nms < 0.8 * qf.accumulated_torque_Nms
     # the mechanism: the mean gyroscopic torque w x J w carries more of the disturbance than
     # with the stiff track loop's 0.056 N m (measured before the rule)
     J = np.diag(SAIL_B.inertia_kgm2)
     w = sr.record.w_B_rad_s[:-1]
-    assert np.linalg.norm(np.mean(np.cross(w, w * J), axis=0)) > 0.1
+    assert np.linalg.norm(np.mean(np.cross(w, w * J), axis=0)) > 0.3
+    # ... and the cone stays inside the hold's linear range (0.17 rad)
+    assert np.max(sr.fsw_log["angle_err_rad"]) < gain_design.params_for("sail_B", "spin").theta_sat_track_rad
