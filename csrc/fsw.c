@@ -230,7 +230,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         const int32_t eigen = (track != 0 && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? 1 : 0;
         if (eigen != 0) {
 #if GS_FSW_EIGEN
-            st = gs_eigen_track_ref(&fsw->eigen, cfg->J, cfg->k_w_track, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
+            st = gs_eigen_track_ref(&fsw->eigen, cfg->J, fsw->track.cfg.k_w, gs_max(t_man - fsw->t_ref, GS_R(0.0)),
                                     cfg->dt, q_d, w_d);
 #else
             st = GS_ERR_CONFIG;   /* unreachable: gs_fsw_command refuses EIGEN in this build */

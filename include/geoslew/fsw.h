@@ -55,6 +55,9 @@
  *    the limits; TRACK lasts until T (no coasting in the burns), HOLD after it. It needs
  *    the axisymmetric family: for a planning inertia not axisymmetric about body x within
  *    GS_FSW_AXI_TOL gs_fsw_command refuses it with GS_ERR_CONFIG (fly GS_FSW_EXEC_TAU).
+ *  Every planned controller tracks in its TRACK phase with (k_w_ref, k_q_ref) when
+ *  k_w_ref > 0 (else k_*_track); PLAN, HOLD and SPIN keep k_*_track (a spin repointing with
+ *  nothing to repoint tracks with a soft loop, docs/derivations.md §19).
  *
  * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM, GS_FSW_EIGEN and
  * GS_FSW_OPTIMAL, default ON; the minimal flight image builds with all OFF, README
@@ -259,7 +262,7 @@ typedef struct {
     gs_real_t dt;            /**< control period [s], 0 < dt <= 10 */
     gs_real_t k_w_qf;        /**< quaternion-feedback rate gain [1/s] (u = -k_w J (w - w_d) - k_q J q_e,vec) */
     gs_real_t k_q_qf;        /**< quaternion-feedback attitude gain [1/s^2] */
-    gs_real_t k_w_track;     /**< tracking and hold rate gain [1/s] (PLAN, TRACK, HOLD, SPIN phases) */
+    gs_real_t k_w_track;     /**< tracking and hold rate gain [1/s] (PLAN, TRACK unless k_w_ref > 0, HOLD, SPIN phases) */
     gs_real_t k_q_track;     /**< tracking and hold attitude gain [1/s^2] */
     gs_real_t u_max;         /**< per-axis wheel torque limit [N m] */
     gs_real_t du_max;        /**< per-axis torque-rate limit [N m/s] */
