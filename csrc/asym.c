@@ -299,14 +299,69 @@ static gs_status_t gsa_eval_asym(const gs_asym_t *a, gs_real_t t, gs_real_t q_hb
 #define GSA_TAB_CHUNK 8
 #define GSA_COEF_CHUNK 3
 
-/* Work-frame inertias and rates of the motion (w_axis / w_sign set by the first stage). */
-static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
+/* Work-frame inertias (scaled by js, a power of two) and rates of the motion. */
+static void gsa_work_of(const gs_real_t J[3], const gs_real_t w0[3], gs_real_t js, const int32_t ax[3],
+                        const gs_real_t sg[3], gs_real_t Jw[3], gs_real_t ww[3])
 {
     int32_t i;
     for (i = 0; i < 3; ++i) {
-        Jw[i] = a->cfg.J[a->w_axis[i]];
-        ww[i] = a->w_sign[i] * a->cfg.w0[a->w_axis[i]];
+        Jw[i] = js * J[ax[i]];
+        ww[i] = sg[i] * w0[ax[i]];
     }
+}
+
+/* The same for the motion in set-up (w_axis / w_sign set by the first stage). */
+static void gsa_work(const gs_asym_t *a, gs_real_t Jw[3], gs_real_t ww[3])
+{
+    gsa_work_of(a->cfg.J, a->cfg.w0, a->ini_js, a->w_axis, a->w_sign, Jw, ww);
+}
+
+/* The work frame (w_axis, w_sign) and e_y = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 (the same
+ * in either frame) of inertias J scaled by js. */
+static gs_real_t gsa_frame(const gs_real_t J[3], const gs_real_t w0[3], gs_real_t js, int32_t ax[3], gs_real_t sg[3])
+{
+    gs_real_t g, dA, dB, dC;
+    int32_t iA = 0, iB = 1, iC = 2, i;
+    /* sort A < B < C (stable), as gsa_init_core */
+    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
+    if (J[iC] < J[iB]) { i = iB; iB = iC; iC = i; }
+    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
+    dA = js * J[iA]; dB = js * J[iB]; dC = js * J[iC];
+    g = dd_val(dd_add(dd_term(dA, dA, dB, w0[iA]), dd_term(dC, dC, dB, w0[iC])));
+    if (g > GS_R(0.0)) { ax[0] = iA; ax[1] = iB; ax[2] = iC; } else { ax[0] = iC; ax[1] = iB; ax[2] = iA; }
+    sg[0] = GS_R(1.0); sg[1] = perm_sign(ax[0], ax[1], ax[2]); sg[2] = GS_R(1.0);
+    return g;
+}
+
+/* e_z and e_x of the work frame (compensated). */
+static gs_real_t gsa_term_ez(const gs_real_t Jw[3], const gs_real_t ww[3])
+{
+    return dd_val(dd_add(dd_term(Jw[0], Jw[2], Jw[0], ww[0]), dd_term(Jw[1], Jw[2], Jw[1], ww[1])));
+}
+
+static gs_real_t gsa_term_ex(const gs_real_t Jw[3], const gs_real_t ww[3])
+{
+    return dd_val(dd_add(dd_term(Jw[1], Jw[1], Jw[0], ww[1]), dd_term(Jw[2], Jw[2], Jw[0], ww[2])));
+}
+
+/* m and m' from the energy terms; GS_ERR_RANGE for (J_z - J_y) e_x <= 0 (energy terms
+ * underflowed), m' <= 0 (the exact separatrix) or m' < GS_ELL_ARG_MIN. */
+static gs_status_t gsa_param(const gs_real_t Jw[3], gs_real_t ey, gs_real_t ez, gs_real_t ex, gs_real_t *m_out,
+                             gs_real_t *mc_out)
+{
+    gs_real_t m, mc;
+    if (!((Jw[2] - Jw[1]) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
+    m = (Jw[1] - Jw[0]) * ez / ((Jw[2] - Jw[1]) * ex);
+    mc = (Jw[2] - Jw[0]) * ey / ((Jw[2] - Jw[1]) * ex);
+    if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
+    /* m' below the smallest Carlson argument: Pi/K's RJ(0, m', 1, 1 + n) (POLE, n > 0 for
+     * such m') would refuse it; refused here, before any instance is written */
+    if (mc < GS_ELL_ARG_MIN) { return GS_ERR_RANGE; }
+    if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
+    if (m < GS_R(0.0)) { m = GS_R(0.0); } /* GCOVR_EXCL_BR_LINE COV-26 */
+    *m_out = m;
+    *mc_out = mc;
+    return GS_OK;
 }
 
 /* Start an RJ of the set-up: GS_PENDING with the RJ stage next (then stage `next`). */
@@ -354,19 +409,7 @@ static gs_status_t gsa_stage_rj(gs_asym_t *a)
 /* FIRST: the work frame and e_y. */
 static gs_status_t gsa_stage_first(gs_asym_t *a)
 {
-    gs_real_t g, dA, dB, dC;
-    int32_t ix, iy, iz, iA = 0, iB = 1, iC = 2, i;
-    const gs_real_t *J = a->cfg.J, *w0 = a->cfg.w0;
-    /* sort A < B < C (stable), as gsa_init_core */
-    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
-    if (J[iC] < J[iB]) { i = iB; iB = iC; iC = i; }
-    if (J[iB] < J[iA]) { i = iA; iA = iB; iB = i; }
-    dA = J[iA]; dB = J[iB]; dC = J[iC];
-    g = dd_val(dd_add(dd_term(dA, dA, dB, w0[iA]), dd_term(dC, dC, dB, w0[iC])));
-    if (g > GS_R(0.0)) { ix = iA; iy = iB; iz = iC; } else { ix = iC; iy = iB; iz = iA; }
-    a->w_axis[0] = ix; a->w_axis[1] = iy; a->w_axis[2] = iz;
-    a->w_sign[0] = GS_R(1.0); a->w_sign[1] = perm_sign(ix, iy, iz); a->w_sign[2] = GS_R(1.0);
-    a->ini_g = g;   /* e_y = Jx (Jx - Jy) wx^2 + Jz (Jz - Jy) wz^2 in either frame */
+    a->ini_g = gsa_frame(a->cfg.J, a->cfg.w0, a->ini_js, a->w_axis, a->w_sign);
     a->ini_stage = GSA_ST_EZ;
     return GS_PENDING;
 }
@@ -376,7 +419,7 @@ static gs_status_t gsa_stage_ez(gs_asym_t *a)
 {
     gs_real_t Jw[3], ww[3];
     gsa_work(a, Jw, ww);
-    a->ini_ez = dd_val(dd_add(dd_term(Jw[0], Jw[2], Jw[0], ww[0]), dd_term(Jw[1], Jw[2], Jw[1], ww[1])));
+    a->ini_ez = gsa_term_ez(Jw, ww);
     a->ini_stage = GSA_ST_EX;
     return GS_PENDING;
 }
@@ -384,16 +427,12 @@ static gs_status_t gsa_stage_ez(gs_asym_t *a)
 /* EX: e_x, m and m'. */
 static gs_status_t gsa_stage_ex(gs_asym_t *a)
 {
-    gs_real_t Jw[3], ww[3], ex, m, mc;
-    const gs_real_t ey = a->ini_g, ez = a->ini_ez;
+    gs_real_t Jw[3], ww[3], ex, m = GS_R(0.0), mc = GS_R(0.0);
+    gs_status_t st;
     gsa_work(a, Jw, ww);
-    ex = dd_val(dd_add(dd_term(Jw[1], Jw[1], Jw[0], ww[1]), dd_term(Jw[2], Jw[2], Jw[0], ww[2])));
-    if (!((Jw[2] - Jw[1]) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
-    m = (Jw[1] - Jw[0]) * ez / ((Jw[2] - Jw[1]) * ex);
-    mc = (Jw[2] - Jw[0]) * ey / ((Jw[2] - Jw[1]) * ex);
-    if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
-    if (mc > GS_R(1.0)) { mc = GS_R(1.0); }
-    if (m < GS_R(0.0)) { m = GS_R(0.0); } /* GCOVR_EXCL_BR_LINE COV-26 */
+    ex = gsa_term_ex(Jw, ww);
+    st = gsa_param(Jw, a->ini_g, a->ini_ez, ex, &m, &mc);
+    if (st != GS_OK) { return st; }
     a->ini_ex = ex; a->ini_m = m;
     a->mc = mc;     /* m' until the Landen chain (LANDEN; then the chain's, FIN) */
     a->ini_stage = GSA_ST_LANDEN;
@@ -458,7 +497,7 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     const gs_real_t ex = a->ini_ex, ez = a->ini_ez, m = a->ini_m;
     gsa_work(a, Jw, ww);
     s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
-    M = a->h;
+    M = a->h * a->ini_js;   /* |J w| of the scaled inertias */
     nx = Jw[0] * ez / (Jw[2] * ex);
     nz = Jw[2] * (Jw[1] - Jw[0]) / (Jw[0] * (Jw[2] - Jw[1]));
     if (nx < GS_R(1.0)) {
@@ -495,7 +534,7 @@ static gs_status_t gsa_stage_pole2(gs_asym_t *a)
     gsa_work(a, Jw, ww);
     s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
     ax = a->amp[0]; ay = s * a->amp[1];
-    M = a->h;
+    M = a->h * a->ini_js;
     if (a->rj_c[1] > GS_R(0.0)) {
         st = gs_ell_rj_end(&a->ev.rj, &rj);
         a->ev.rj.state = 0;
@@ -547,8 +586,7 @@ static gs_status_t gsa_stage_fsamp(gs_asym_t *a)
     a->ini_tail = scd[0];   /* sn r_j until FSAMP2 */
     a->ev.rj.state = 0;
     st = gsa_pint_start(a, r, scd, 0, &a->ev.rj, &a->ini_pj[j]);
-    a->ini_stage = GSA_ST_FSAMP2;
-    if (st == GS_OK) { return GS_PENDING; }
+    if (st == GS_OK) { return gsa_stage_fsamp2(a); } /* GCOVR_EXCL_BR_LINE COV-80 */
     return gsa_rj_then(a, st, GSA_ST_FSAMP2);
 }
 
@@ -744,26 +782,141 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
     return GS_OK;
 }
 
-static gs_status_t gsa_init_axisym(gs_asym_t *a, const gs_real_t J[3], const gs_real_t w0[3], int32_t isym)
+/* The request checked and classified without writing any instance (gsa_check): the
+ * validated request, |J w|, the energy, the kind, the sorted axes and the J scale. */
+typedef struct {
+    gs_asym_cfg_t cfg;     /* q_i re-normalised */
+    gs_real_t h, energy;
+    gs_real_t js;          /* power of two: js max J <= GSA_J_TOP (elliptic set-up) */
+    int32_t kind, isym;    /* isym: the symmetry axis of kind AXISYM */
+} gsa_pre_t;
+
+/* The elliptic set-up forms products of up to three inertias and two rates (lambda^2's
+ * J_x J_y J_z, (J_z - J_y) e_x): it runs on J scaled by a power of two js (exact, so the
+ * result is the same bit for bit as unscaled whenever neither overflows nor underflows)
+ * with js max J <= GSA_J_TOP = 2^20, so those products stay below 2^60 GS_RATE_MAX^2
+ * (docs/derivations.md §9, "Scaling of the inertias"). The momentum M of the set-up is
+ * h js; everything else it derives is a ratio of homogeneous terms of equal degree in J. */
+#define GSA_J_TOP GS_R(1048576.0)          /* 2^20 */
+#define GSA_J_STEP GS_R(1.52587890625e-5)  /* 2^-16 */
+#ifdef GS_REAL_DOUBLE
+#define GSA_J_STEPS 64   /* 2^1024 2^(-16 64) <= 2^20 */
+#else
+#define GSA_J_STEPS 7    /* 2^128 2^(-16 7) <= 2^20 */
+#endif
+
+static gs_real_t gsa_j_scale(const gs_real_t J[3])
 {
-    gs_natural_cfg_t nc;
+    gs_real_t x = gs_max(J[0], gs_max(J[1], J[2])), js = GS_R(1.0);
+    int32_t i;
+    for (i = 0; i < GSA_J_STEPS; ++i) {
+        if (x > GSA_J_TOP) { x *= GSA_J_STEP; js *= GSA_J_STEP; }
+    }
+    return js;
+}
+
+/* The natural-frame request of the axisymmetric family about body axis isym (cyclic, so a
+ * proper frame): its axes n_axis, the body -> natural frame q_e and the natural cfg. */
+static void gsa_axisym_cfg(const gs_asym_cfg_t *cfg, int32_t isym, int32_t n_axis[3], gs_real_t q_e[4],
+                           gs_natural_cfg_t *nc)
+{
     gs_real_t R[9], qc[4];
-    int32_t o1 = (isym + 1) % 3, o2 = (isym + 2) % 3, i; /* cyclic: a proper frame */
-    gs_status_t st;
-    a->n_axis[0] = isym; a->n_axis[1] = o1; a->n_axis[2] = o2;
-    for (i = 0; i < 3; ++i) { a->n_sign[i] = GS_R(1.0); }
+    const int32_t o1 = (isym + 1) % 3, o2 = (isym + 2) % 3;
+    int32_t i;
+    n_axis[0] = isym; n_axis[1] = o1; n_axis[2] = o2;
     for (i = 0; i < 9; ++i) { R[i] = GS_R(0.0); }
-    for (i = 0; i < 3; ++i) { R[3 * i + a->n_axis[i]] = GS_R(1.0); }
-    gsa_quat_from_dcm(R, a->q_e);
-    nc.J1 = J[isym];
-    nc.Js = GS_R(0.5) * (J[o1] + J[o2]);
-    nc.w0[0] = w0[isym]; nc.w0[1] = w0[o1]; nc.w0[2] = w0[o2];
-    gsq_conj(a->q_e, qc);
-    gsq_mul(a->cfg.q_i, qc, nc.q_i);
-    st = gs_natural_init(&a->nat, &nc);
+    for (i = 0; i < 3; ++i) { R[3 * i + n_axis[i]] = GS_R(1.0); }
+    gsa_quat_from_dcm(R, q_e);
+    nc->J1 = cfg->J[isym];
+    nc->Js = GS_R(0.5) * (cfg->J[o1] + cfg->J[o2]);
+    nc->w0[0] = cfg->w0[isym]; nc->w0[1] = cfg->w0[o1]; nc->w0[2] = cfg->w0[o2];
+    gsq_conj(q_e, qc);
+    gsq_mul(cfg->q_i, qc, nc->q_i);
+}
+
+/* Validate and classify the request (every check of gs_asym_init's documented statuses
+ * but the set-up's own, see gsa_check); nothing written but *p. */
+static gs_status_t gsa_classify(const gs_asym_cfg_t *cfg_in, gsa_pre_t *p)
+{
+    const gs_asym_cfg_t *cfg = &p->cfg;
+    gs_status_t st;
+    int32_t iA, iB, iC, nz, i;
+    p->cfg = *cfg_in;           /* cfg_in may lie inside the instance */
+    if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
+    st = gsi_check_principal(cfg->J);
     if (st != GS_OK) { return st; }
-    a->t_max = a->nat.motion.t_max;
+    if (!gsv_rates_ok(cfg->w0)) { return GS_ERR_RANGE; }
+    st = gsq_check_unit(cfg_in->q_i, p->cfg.q_i);
+    if (st != GS_OK) { return st; }
+    {
+        /* |J w| scaled by its largest component: the squares underflow for tiny momenta
+         * (h = 0 or 6 % low in float for |J w| ~ 1e-23) */
+        gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0), hw[3], hm = GS_R(0.0);
+        for (i = 0; i < 3; ++i) {
+            hw[i] = cfg->J[i] * cfg->w0[i];
+            hm = gs_max(hm, gs_fabs(hw[i]));
+            e2 += hw[i] * cfg->w0[i];
+        }
+        if (hm > GS_R(0.0) && gs_isfinite(hm)) {
+            for (i = 0; i < 3; ++i) { h2 += (hw[i] / hm) * (hw[i] / hm); }
+            p->h = hm * gs_sqrt(h2);
+        } else {
+            p->h = hm;
+        }
+        p->energy = GS_R(0.5) * e2;
+    }
+    if (!gs_isfinite(p->h) || !gs_isfinite(p->energy)) { return GS_ERR_NONFINITE; }
+    p->js = GS_R(1.0);
+    p->isym = 0;
+    /* sort A < B < C (stable) */
+    iA = 0; iB = 1; iC = 2;
+    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
+    if (cfg->J[iC] < cfg->J[iB]) { i = iB; iB = iC; iC = i; }
+    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
+    nz = 0;
+    for (i = 0; i < 3; ++i) { if (cfg->w0[i] != GS_R(0.0)) { ++nz; } }
+    if (nz <= 1) {
+        p->kind = GS_ASYM_KIND_SPIN;
+    } else if (cfg->J[iB] - cfg->J[iA] <= GS_ASYM_AXI_TOL * cfg->J[iB] ||
+               cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) {
+        p->kind = GS_ASYM_KIND_AXISYM;
+        p->isym = (cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) ? iA : iC;
+    } else {
+        p->kind = GS_ASYM_KIND_ASYM;
+        p->js = gsa_j_scale(cfg->J);
+        /* energy terms of size (h js)^2 GS_ASYM_AXI_TOL would underflow below the floor */
+        if (!(p->h * p->js >= GS_ASYM_H_MIN)) { return GS_ERR_RANGE; }
+    }
     return GS_OK;
+}
+
+/* gsa_classify and, for the axisymmetric family and the elliptic form, the checks that their
+ * set-up makes: the natural motion's init (on a local) and the energy terms and m' (stages
+ * FIRST, EZ, EX on locals). GS_OK here means gsa_init_inplace gets to its elliptic kernels
+ * with a valid request. Nothing written but *p. */
+static gs_status_t gsa_check(const gs_asym_cfg_t *cfg, gsa_pre_t *p)
+{
+    gs_status_t st = gsa_classify(cfg, p);
+    if (st != GS_OK) { return st; }
+    if (p->kind == GS_ASYM_KIND_AXISYM) {
+        gs_natural_cfg_t nc;
+        gs_natural_t nat;
+        int32_t n_axis[3];
+        gs_real_t q_e[4];
+        gsa_axisym_cfg(&p->cfg, p->isym, n_axis, q_e, &nc);
+        st = gs_natural_init(&nat, &nc);
+    } else if (p->kind == GS_ASYM_KIND_ASYM) {
+        gs_real_t Jw[3], ww[3], sg[3], ey, ez, ex, m, mc;
+        int32_t ax[3];
+        ey = gsa_frame(p->cfg.J, p->cfg.w0, p->js, ax, sg);
+        gsa_work_of(p->cfg.J, p->cfg.w0, p->js, ax, sg, Jw, ww);
+        ez = gsa_term_ez(Jw, ww);
+        ex = gsa_term_ex(Jw, ww);
+        st = gsa_param(Jw, ey, ez, ex, &m, &mc);
+    } else {
+        st = GS_OK;
+    }
+    return st;
 }
 
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg)
@@ -771,14 +924,16 @@ gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg)
     return gsa_init_opt(a, cfg, 1);
 }
 
+/* Validate first (gsa_check: every status a request can cause), then set up in the caller's
+ * instance: no gs_asym_t copy on the stack (Cortex-M3 stack, README issue 10). */
 gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier)
 {
-    gs_asym_t t;
+    gsa_pre_t p;
     gs_status_t st;
     if (a == 0 || cfg == 0) { return GS_ERR_NULL; }
-    st = gsa_init_inplace(&t, cfg, fourier);
-    if (st == GS_OK) { *a = t; }
-    return st;
+    st = gsa_check(cfg, &p);
+    if (st != GS_OK) { return st; }
+    return gsa_init_inplace(a, cfg, fourier);
 }
 
 static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg_in, int32_t fourier);
@@ -816,7 +971,6 @@ gs_status_t gsa_init_next(gs_asym_t *a)
     case GSA_ST_POLE2: st = gsa_stage_pole2(a); break;
     case GSA_ST_RJ: st = gsa_stage_rj(a); break;
     case GSA_ST_FSAMP: st = gsa_stage_fsamp(a); break;
-    case GSA_ST_FSAMP2: st = gsa_stage_fsamp2(a); break;
     case GSA_ST_FTAB: st = gsa_stage_ftab(a); break;
     case GSA_ST_FCOEF: st = gsa_stage_fcoef(a); break;
 #ifndef GS_REAL_DOUBLE
@@ -834,64 +988,57 @@ gs_status_t gsa_init_next(gs_asym_t *a)
 
 static gs_status_t gsa_init_core(gs_asym_t *a, const gs_asym_cfg_t *cfg_in, int32_t fourier)
 {
-    gs_asym_cfg_t c;
-    const gs_asym_cfg_t *cfg = &c;   /* the copy (not the parameter: MISRA 17.8) */
+    gsa_pre_t p;
     gs_status_t st;
-    int32_t iA, iB, iC, nz, i;
-    gs_real_t wn;
     if (a == 0 || cfg_in == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-24 */
-    c = *cfg_in;           /* cfg_in may lie inside *a */
-    if (!gs_all_finite(cfg->w0, 3u)) { return GS_ERR_NONFINITE; }
-    st = gsi_check_principal(cfg->J);
+    st = gsa_classify(cfg_in, &p);
     if (st != GS_OK) { return st; }
-    if (!gsv_rates_ok(cfg->w0)) { return GS_ERR_RANGE; }
     memset(a, 0, sizeof *a);
-    a->cfg = *cfg;
-    st = gsq_check_unit(cfg->q_i, a->cfg.q_i);
-    if (st != GS_OK) { return st; }
-    {
-        /* |J w| scaled by its largest component: the squares underflow for tiny momenta
-         * (h = 0 or 6 % low in float for |J w| ~ 1e-23) */
-        gs_real_t h2 = GS_R(0.0), e2 = GS_R(0.0), hw[3], hm = GS_R(0.0);
-        for (i = 0; i < 3; ++i) {
-            hw[i] = cfg->J[i] * cfg->w0[i];
-            hm = gs_max(hm, gs_fabs(hw[i]));
-            e2 += hw[i] * cfg->w0[i];
-        }
-        if (hm > GS_R(0.0) && gs_isfinite(hm)) {
-            for (i = 0; i < 3; ++i) { h2 += (hw[i] / hm) * (hw[i] / hm); }
-            a->h = hm * gs_sqrt(h2);
-        } else {
-            a->h = hm;
-        }
-        a->energy = GS_R(0.5) * e2;
-    }
-    if (!gs_isfinite(a->h) || !gs_isfinite(a->energy)) { return GS_ERR_NONFINITE; }
-    /* sort A < B < C (stable) */
-    iA = 0; iB = 1; iC = 2;
-    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
-    if (cfg->J[iC] < cfg->J[iB]) { i = iB; iB = iC; iC = i; }
-    if (cfg->J[iB] < cfg->J[iA]) { i = iA; iA = iB; iB = i; }
-    nz = 0;
-    for (i = 0; i < 3; ++i) { if (cfg->w0[i] != GS_R(0.0)) { ++nz; } }
+    a->cfg = p.cfg;
+    a->h = p.h;
+    a->energy = p.energy;
+    a->kind = p.kind;
     a->mc = GS_R(1.0);
-    if (nz <= 1) {
-        a->kind = GS_ASYM_KIND_SPIN;
-        wn = gs_sqrt(gsv_dot(cfg->w0, cfg->w0));
+    a->ini_js = p.js;
+    if (p.kind == GS_ASYM_KIND_SPIN) {
+        gs_real_t wn = gs_sqrt(gsv_dot(a->cfg.w0, a->cfg.w0));
         a->t_max = GS_PHASE_MAX / gs_max(wn, GS_R(1.0e-6));
-    } else if (cfg->J[iB] - cfg->J[iA] <= GS_ASYM_AXI_TOL * cfg->J[iB] ||
-               cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) {
-        a->kind = GS_ASYM_KIND_AXISYM;
-        st = gsa_init_axisym(a, cfg->J, cfg->w0,
-                             (cfg->J[iC] - cfg->J[iB] <= GS_ASYM_AXI_TOL * cfg->J[iB]) ? iA : iC);
+    } else if (p.kind == GS_ASYM_KIND_AXISYM) {
+        gs_natural_cfg_t nc;
+        int32_t i;
+        gsa_axisym_cfg(&a->cfg, p.isym, a->n_axis, a->q_e, &nc);
+        for (i = 0; i < 3; ++i) { a->n_sign[i] = GS_R(1.0); }
+        st = gs_natural_init(&a->nat, &nc);
         if (st != GS_OK) { return st; }
+        a->t_max = a->nat.motion.t_max;
     } else {
-        a->kind = GS_ASYM_KIND_ASYM;
-        if (!(a->h >= GS_ASYM_H_MIN)) { return GS_ERR_RANGE; } /* energy terms would underflow */
         a->ini_fourier = fourier;
         a->ini_stage = GSA_ST_FIRST;   /* GS_PENDING: the stages follow */
         return GS_PENDING;
     }
+    return GS_OK;
+}
+
+/* The checks of a sample request shared by gs_asym_eval and gsa_eval_begin: an initialised
+ * motion (kind, h, t_max) and a finite t in [0, t_max]. */
+static gs_status_t gsa_check_sample(const gs_asym_t *a, gs_real_t t)
+{
+    if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
+        !(a->t_max > GS_R(0.0))) {
+        return GS_ERR_NOT_INIT;
+    }
+    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
+    if (t < GS_R(0.0) || t > a->t_max) { return GS_ERR_TIME; }
+    return GS_OK;
+}
+
+/* The output check shared by gs_asym_eval and gsa_eval_next: qo, wo finite, then copied to
+ * q, w (either may be 0); on GS_ERR_NONFINITE q, w are untouched. */
+static gs_status_t gsa_put_sample(const gs_real_t qo[4], const gs_real_t wo[3], gs_real_t q[4], gs_real_t w[3])
+{
+    if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
+    if (q != 0) { gs_copy(qo, q, 4u); }
+    if (w != 0) { gs_copy(wo, w, 3u); }
     return GS_OK;
 }
 
@@ -901,12 +1048,8 @@ gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_rea
     gs_status_t st;
     int32_t i;
     if (a == 0) { return GS_ERR_NULL; }
-    if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
-        !(a->t_max > GS_R(0.0))) {
-        return GS_ERR_NOT_INIT;
-    }
-    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
-    if (t < GS_R(0.0) || t > a->t_max) { return GS_ERR_TIME; }
+    st = gsa_check_sample(a, t);
+    if (st != GS_OK) { return st; }
     if (a->kind == GS_ASYM_KIND_SPIN) {
         gs_real_t v[3];
         for (i = 0; i < 3; ++i) { v[i] = a->cfg.w0[i] * t; wo[i] = a->cfg.w0[i]; }
@@ -923,10 +1066,7 @@ gs_status_t gs_asym_eval(const gs_asym_t *a, gs_real_t t, gs_real_t q[4], gs_rea
         if (st != GS_OK) { return st; }
         gsq_mul(a->q_ih, qh, qo);
     }
-    if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
-    if (q != 0) { gs_copy(qo, q, 4u); }
-    if (w != 0) { gs_copy(wo, w, 3u); }
-    return GS_OK;
+    return gsa_put_sample(qo, wo, q, w);
 }
 
 /* Staged sample (asym_internal.h): the pieces of gs_asym_eval's elliptic path one a call. */
@@ -935,12 +1075,8 @@ gs_status_t gsa_eval_begin(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t t)
     gs_status_t st;
     if (a == 0 || e == 0) { return GS_ERR_NULL; } /* GCOVR_EXCL_BR_LINE COV-70 */
     e->stage = 0;
-    if (a->kind < GS_ASYM_KIND_ASYM || a->kind > GS_ASYM_KIND_AXISYM || a->h < GS_R(0.0) ||
-        !(a->t_max > GS_R(0.0))) {
-        return GS_ERR_NOT_INIT;
-    }
-    if (!gs_isfinite(t)) { return GS_ERR_NONFINITE; }
-    if (t < GS_R(0.0) || t > a->t_max) { return GS_ERR_TIME; }
+    st = gsa_check_sample(a, t);
+    if (st != GS_OK) { return st; }
     if (a->kind != GS_ASYM_KIND_ASYM) {
         e->t = t;
         e->stage = 3;   /* the spin and axisymmetric samples are cheap: at once, next call */
@@ -978,8 +1114,5 @@ gs_status_t gsa_eval_next(const gs_asym_t *a, gs_asym_run_t *e, gs_real_t q[4], 
     gsa_ev_tail2(a, e, qh);
     gs_copy(e->w, wo, 3u);
     gsq_mul(a->q_ih, qh, qo);
-    if (!gs_all_finite(qo, 4u) || !gs_all_finite(wo, 3u)) { return GS_ERR_NONFINITE; }
-    if (q != 0) { gs_copy(qo, q, 4u); } /* GCOVR_EXCL_BR_LINE COV-70 */
-    if (w != 0) { gs_copy(wo, w, 3u); } /* GCOVR_EXCL_BR_LINE COV-70 */
-    return GS_OK;
+    return gsa_put_sample(qo, wo, q, w);
 }

@@ -12,7 +12,8 @@ builds, through gs_asym_init / gs_asym_eval.
   GS_ERR_RANGE (the instance untouched); just above it the motion is set up and keeps
   |J w| and the energy; the exact separatrix is GS_ERR_RANGE.
 - Inertias so large that |J w| or the energy overflows (GS_ERR_NONFINITE), momenta below
-  GS_ASYM_H_MIN (GS_ERR_RANGE).
+  GS_ASYM_H_MIN (GS_ERR_RANGE); inertias whose products J_x J_y J_z overflow (1e13 and up in
+  float) are set up on J scaled by a power of two: bit for bit the motion of the body 2^-k J.
 - Instances changed after their init (kind, h, t_max, the spin's attitude) are refused
   (GS_ERR_NOT_INIT, GS_ERR_TIME, GS_ERR_NONFINITE), outputs untouched.
 """
@@ -152,13 +153,6 @@ def test_momentum_out_of_range(name: str) -> None:
     assert _init(b, [10 * big, 15 * big, 20 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
     # |J w| = 2.7e38 is finite, the energy 1/2 sum J w^2 = 2.25e39 is not (float; x1e269 double)
     assert _init(b, [big, 1.5 * big, 2 * big], [10.0, 10.0, 10.0])[0] == "GS_ERR_NONFINITE"
-    # J_x J_y J_z overflows (1e13^3 float, 1e103^3 double) while |J w| and the energy do not:
-    # lambda^2 rounds to 0 and kappa = k_lambda / lambda is not finite; refused, untouched
-    s = 1e103 if d else 1e13
-    st, a = _init(b, [s, 1.5 * s, 2 * s], [0.3, 0.2, 0.1])
-    assert st == "GS_ERR_NONFINITE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
-    st, a = _init(b, [s / 10, 0.15 * s, 0.2 * s], [0.3, 0.2, 0.1])      # 1e3 below: set up
-    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
     # an axisymmetric pair whose sum overflows: the mean inertia Js of the natural form is not
     # finite (GS_ERR_NONFINITE from gs_natural_init)
     top = 1.7e308 if d else 3e38
@@ -264,3 +258,88 @@ def test_phase_crossing_an_odd_multiple_of_k(name: str) -> None:
             tc = b.dtype.type(tc)
             ts = tc + np.arange(-150, 150, dtype=b.dtype) * np.spacing(tc)
             _assert_invariants_along(b, a, ts, J, h0, q, w, tol, atol_scale=4.0)
+
+
+# bodies whose unscaled set-up overflowed (J_x J_y J_z, (J_z - J_y) e_x beyond the largest
+# real from 2^43 (float) / 2^341 (double)), and scales around the 2^20 threshold
+SCALES = {"float": (21, 40, 43, 60, 100, 120), "soft": (21, 43, 100), "double": (21, 43, 341, 600, 1000)}
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_inertia_scaled_by_a_power_of_two(name: str) -> None:
+    """gs_asym_init runs the elliptic set-up on J scaled by a power of two (exact): a body
+    2^k J has |J w| and the energy 2^k times those of J, and the same motion bit for bit
+    (every derived field and every sample), for scales whose unscaled set-up overflowed
+    (J ~ 1e13 gave GS_ERR_NONFINITE). Below the documented floor (|J w| js < GS_ASYM_H_MIN,
+    js max J <= 2^20) it is GS_ERR_RANGE with the instance untouched."""
+    b = BUILDS[name]
+    ts = (0.0, 0.7, 3.1, 17.0, 60.0)
+    for J0, w0 in (([1.0, 1.5, 2.0], [0.3, 0.2, 0.1]), ([2.0, 1.5, 1.0], [0.1, 0.1, -0.18]),
+                   ([1.0, 2.0, 3.0], [1e-3, 1.0, 1e-3])):
+        st, a0 = _init(b, J0, w0)
+        assert st == "GS_OK" and int(a0.kind) == b.lib.GS_ASYM_KIND_ASYM
+        ref = [_eval(b, a0, t) for t in ts]
+        for k in SCALES[name]:
+            st, a = _init(b, [math.ldexp(x, k) for x in J0], w0)
+            assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM, (J0, k)
+            assert float(a.h) == math.ldexp(float(a0.h), k)
+            assert float(a.energy) == math.ldexp(float(a0.energy), k)
+            for f in ("mc", "lam", "u0", "omega", "kappa", "t_max", "n_four", "pole"):
+                assert getattr(a, f) == getattr(a0, f), (J0, k, f)
+            for t, (st0, q0, w0_) in zip(ts, ref):
+                st, q, w = _eval(b, a, t)
+                assert st == st0 == "GS_OK"
+                assert np.array_equal(q, q0) and np.array_equal(w, w0_), (J0, k, t)
+    # the floor on the scaled momentum: J = 2^61 (1, 1.5, 2) is scaled by 2^-48 (max 2^13),
+    # so rates ~1e-17 (float) give |J w| ~ 70 but |J w| js ~ 1e-13 < GS_ASYM_H_MIN
+    tiny = 1e-145 if b.ctype == "double" else 1e-17
+    st, a = _init(b, [math.ldexp(x, 61) for x in (1.0, 1.5, 2.0)], [3 * tiny, 2 * tiny, tiny])
+    assert st == "GS_ERR_RANGE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
+    st, a = _init(b, [math.ldexp(x, 61) for x in (1.0, 1.5, 2.0)], [300 * tiny, 200 * tiny, 100 * tiny])
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+
+
+def _tampered(b, J, w0, **fields):
+    st, a = _init(b, J, w0)
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+    for f, v in fields.items():
+        if isinstance(v, tuple):
+            getattr(a, f)[v[0]] = v[1]
+        else:
+            setattr(a, f, v)
+    return a
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_elliptic_samples_of_changed_instances(name: str) -> None:
+    """The sample's own failures, reached through instances changed after their init (as
+    test_instances_changed_after_init): each is refused with outputs untouched, by
+    gs_asym_eval and (same checks) the staged sample."""
+    b = BUILDS[name]
+    J, w0 = [1.0, 1.5, 2.0], [0.3, 0.2, 0.1]
+    # P by the Carlson RJ (tables dropped) with a NaN in its delta: the RJ refuses to start
+    a = _tampered(b, J, w0, n_four=0, n_herm=0, rj_c=(2, math.nan))
+    for t in (0.7, 3.1):
+        st, q, w = _eval(b, a, t)
+        assert st == "GS_ERR_NONFINITE" and np.all(q == 9.0) and np.all(w == 9.0)
+    # the same with n so large that RJ's p = 1 + n sn^2 is near GS_ELL_ARG_MAX: in double
+    # (1e100) the duplication does not converge in GS_ELL_DUP_MAX steps; in float (1e10) it does
+    if b.ctype == "double":
+        a = _tampered(b, J, w0, n_four=0, n_herm=0, rj_c=(1, 1e95))
+        a.rj_c[2] = 0.0
+        st, q, w = _eval(b, a, 0.7)
+        assert st == "GS_ERR_NO_CONVERGENCE" and np.all(q == 9.0) and np.all(w == 9.0)
+    # 2K changed to 8K: the reduced phase at u = 1.5 K lies beyond 1.0625 K, which the
+    # Landen phase refuses (GS_ERR_RANGE)
+    a = _tampered(b, J, w0)
+    K = float(a.k2_hi) / 2.0
+    a.k2_hi = 8.0 * K
+    t = (1.5 * K - float(a.u0)) / float(a.lam)
+    if t < 0.0:
+        t += 8.0 * K / abs(float(a.lam))
+    st, q, w = _eval(b, a, t)
+    assert st == "GS_ERR_RANGE" and np.all(q == 9.0) and np.all(w == 9.0)
+    # a rate sign changed to an infinity: the attitude stays finite, the rate does not
+    a = _tampered(b, J, w0, w_sign=(0, math.inf))
+    st, q, w = _eval(b, a, 0.7)
+    assert st == "GS_ERR_NONFINITE" and np.all(q == 9.0) and np.all(w == 9.0)

@@ -156,6 +156,7 @@ typedef struct {
     gs_real_t ini_ex;        /**< energy term e_x of the work frame [J kg m^2] */
     gs_real_t ini_ez;        /**< energy term e_z of the work frame [J kg m^2] */
     gs_real_t ini_m;         /**< parameter m of the rate motion */
+    gs_real_t ini_js;        /**< power of two scaling J in the elliptic set-up (js max J <= 2^20; docs/derivations.md §9) */
     gs_real_t ini_tol;       /**< Fourier convergence tolerance */
     gs_real_t ini_tail;      /**< |kappa b_k| summed over the last two coefficients */
     gs_real_t ini_pj[GS_ASYM_FOURIER_N];      /**< P at the sine-transform points */
@@ -165,13 +166,21 @@ typedef struct {
 } gs_asym_t;
 
 /**
- * Validate cfg and derive the motion (all work here: about 3 RF/RJ evaluations).
- * @param a    motion to fill (written only on GS_OK)
- * @param cfg  inertias, w(0), q(0)
+ * Validate cfg and derive the motion (all work here: about 3 RF/RJ evaluations). The
+ * request is checked in full first and the motion then built in *a itself (no copy of
+ * gs_asym_t on the stack). The elliptic set-up runs on J scaled by a power of two
+ * (docs/derivations.md §9, "Scaling of the inertias"), so any finite inertias whose |J w0|
+ * and energy are finite are accepted (bit for bit the motion of the unscaled body).
+ * @param a    motion to fill (written only on GS_OK, with one exception: should an elliptic
+ *             kernel of the set-up fail after every check of the request passed, which no
+ *             known input does (tools/coverage_exceptions.md COV-81), *a is left not
+ *             initialised and gs_asym_eval refuses it with GS_ERR_NOT_INIT)
+ * @param cfg  inertias, w(0), q(0); may lie inside *a
  * @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE; GS_ERR_INERTIA (non-positive or violating
  *         the triangle inequality); GS_ERR_RANGE (|w0_i| > GS_RATE_MAX, or the exact
  *         separatrix m' = 0 that is not a pure spin, or three distinct inertias with
- *         |J w0| below GS_ASYM_H_MIN); GS_ERR_NOT_UNIT (q_i).
+ *         |J w0| js below GS_ASYM_H_MIN, js the power of two with js max J in (2^4, 2^20]
+ *         or 1 when max J <= 2^20); GS_ERR_NOT_UNIT (q_i).
  */
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
 
