@@ -344,13 +344,30 @@ static gs_real_t gsa_term_ex(const gs_real_t Jw[3], const gs_real_t ww[3])
     return dd_val(dd_add(dd_term(Jw[1], Jw[1], Jw[0], ww[1]), dd_term(Jw[2], Jw[2], Jw[0], ww[2])));
 }
 
+#ifdef GS_REAL_DOUBLE
+#define GSA_LAM2_MIN 2.2250738585072014e-308   /* smallest normal double */
+#else
+#define GSA_LAM2_MIN 1.17549435e-38f           /* smallest normal float */
+#endif
+
+/* lambda^2 = (J_z - J_y) e_x / (J_x J_y J_z) of the work frame. */
+static gs_real_t gsa_lam2(const gs_real_t Jw[3], gs_real_t ex)
+{
+    return (Jw[2] - Jw[1]) * ex / (Jw[0] * Jw[1] * Jw[2]);
+}
+
 /* m and m' from the energy terms; GS_ERR_RANGE for (J_z - J_y) e_x <= 0 (energy terms
- * underflowed), m' <= 0 (the exact separatrix) or m' < GS_ELL_ARG_MIN. */
+ * underflowed), lambda^2 below the smallest normal number, m' <= 0 (the exact
+ * separatrix) or m' < GS_ELL_ARG_MIN. */
 static gs_status_t gsa_param(const gs_real_t Jw[3], gs_real_t ey, gs_real_t ez, gs_real_t ex, gs_real_t *m_out,
                              gs_real_t *mc_out)
 {
     gs_real_t m, mc;
     if (!((Jw[2] - Jw[1]) * ex > GS_R(0.0))) { return GS_ERR_RANGE; }
+    /* lambda^2 of LANDEN (the same expression) a normal number: below it lambda has lost
+     * its digits, and at 0 kappa = k_lambda / lambda is not finite (bodies of large J with
+     * rates near the floor, ~1e-17 rad/s at J ~ 1e5 in float) */
+    if (!(gsa_lam2(Jw, ex) >= GSA_LAM2_MIN)) { return GS_ERR_RANGE; }
     m = (Jw[1] - Jw[0]) * ez / ((Jw[2] - Jw[1]) * ex);
     mc = (Jw[2] - Jw[0]) * ey / ((Jw[2] - Jw[1]) * ex);
     if (!(mc > GS_R(0.0))) { return GS_ERR_RANGE; } /* the exact separatrix */
@@ -454,7 +471,7 @@ static gs_status_t gsa_stage_landen(gs_asym_t *a)
     ax = gs_sqrt(ez / (Jw[0] * (Jw[2] - Jw[0])));
     ay = gs_sqrt(ez / (Jw[1] * (Jw[2] - Jw[1])));
     az = gs_sqrt(ex / (Jw[2] * (Jw[2] - Jw[0])));
-    lam2 = (Jw[2] - Jw[1]) * ex / (Jw[0] * Jw[1] * Jw[2]);
+    lam2 = gsa_lam2(Jw, ex);
     lam = gs_sqrt(gs_fabs(lam2));
     if (Jw[2] < Jw[1]) { lam = -lam; }
     s = (ww[2] >= GS_R(0.0)) ? GS_R(1.0) : GS_R(-1.0);
@@ -708,9 +725,9 @@ static gs_status_t gsa_stage_herm2(gs_asym_t *a)
     a->ini_k = k + 1;
     a->ini_stage = GSA_ST_HERM;
     if (k + 1 <= nn) { return GS_PENDING; }
-    if (!gs_all_finite(a->herm_g, (uint32_t)nn + 1u) || !gs_all_finite(a->herm_d, (uint32_t)nn + 1u)) {
-        return GS_ERR_NONFINITE;
-    }
+    /* no finiteness check of the table: its entries are finite by construction (P from a
+     * converged RJ that gs_ell_rj_end checked finite, or r p_slope; 0 <= r <= K), and every
+     * sample interpolating it is checked by gsa_put_sample */
     a->herm_inv_h = (gs_real_t)nn / a->jc.K;
     a->n_herm = nn;
     a->ini_stage = GSA_ST_P0;

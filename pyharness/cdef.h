@@ -196,7 +196,7 @@ typedef struct {
     gs_asym_cfg_t cfg; int32_t kind; gs_real_t h; gs_real_t energy; gs_real_t t_max; gs_real_t mc;
     gs_real_t lam; gs_real_t u0; gs_real_t omega; gs_real_t kappa; int32_t pole; int32_t n_four;
     /* covasym (issue 10 coverage): fields the tests of changed instances set */
-    gs_real_t rj_c[3]; int32_t n_herm; gs_real_t k2_hi; gs_real_t w_sign[3]; gs_real_t ini_js;
+    gs_real_t rj_c[3]; int32_t n_herm; gs_real_t k2_hi; gs_real_t w_sign[3]; gs_real_t amp[3]; gs_real_t ini_js;
     ...;
 } gs_asym_t;
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
