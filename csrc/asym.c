@@ -384,7 +384,7 @@ static gs_status_t gsa_param(const gs_real_t Jw[3], gs_real_t ey, gs_real_t ez, 
 /* Start an RJ of the set-up: GS_PENDING with the RJ stage next (then stage `next`). */
 static gs_status_t gsa_rj_then(gs_asym_t *a, gs_status_t st, int32_t next)
 {
-    if (st != GS_PENDING) { return st; }
+    if (st != GS_PENDING) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     a->ini_next = next;
     a->ini_stage = GSA_ST_RJ;
     return GS_PENDING;
@@ -396,7 +396,7 @@ static gs_status_t gsa_stage_rj(gs_asym_t *a);
  * P0, light enough; not FSAMP or HERM: their Jacobi sample at r_j is not). */
 static gs_status_t gsa_rj_then_now(gs_asym_t *a, gs_status_t st, int32_t next)
 {
-    if (st != GS_PENDING) { return st; }
+    if (st != GS_PENDING) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     a->ini_next = next;
     a->ini_stage = GSA_ST_RJ;
     return gsa_stage_rj(a);
@@ -536,7 +536,7 @@ static gs_status_t gsa_stage_pole(gs_asym_t *a)
     a->ini_stage = GSA_ST_ELL;
     if (n > GS_R(0.0)) {
         gs_status_t st = gs_ell_rj_start(&a->ev.rj, GS_R(0.0), a->jc.mc, GS_R(1.0), GS_R(1.0) + n, a->rj_c[2]);
-        return gsa_rj_then(a, (st == GS_OK) ? GS_PENDING : st, GSA_ST_ELL);
+        return gsa_rj_then(a, (st == GS_OK) ? GS_PENDING : st, GSA_ST_ELL); /* GCOVR_EXCL_BR_LINE COV-81 */
     }
     return GS_PENDING;
 }
@@ -555,7 +555,7 @@ static gs_status_t gsa_stage_pole2(gs_asym_t *a)
     if (a->rj_c[1] > GS_R(0.0)) {
         st = gs_ell_rj_end(&a->ev.rj, &rj);
         a->ev.rj.state = 0;
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
         pic = K - a->rj_c[0] * rj;
         a->p_slope = a->rj_c[0] * rj / K; /* = 1 - Pi/K without the cancellation */
     } else {
@@ -582,7 +582,7 @@ static gs_status_t gsa_stage_pole2(gs_asym_t *a)
     a->ev.t = GS_R(0.0);
     gsa_reduce(a, a->u0, &a->ev.r, &a->ev.j);
     st = gs_ell_jacobi_phase(&a->jc, a->ev.r, a->ev.scd, a->ev.sc);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     a->n_four = 0;
     /* the tables: none without them or for n = 0 (P is the linear term only) */
     a->ini_k = 1;
@@ -599,7 +599,7 @@ static gs_status_t gsa_stage_fsamp(gs_asym_t *a)
     const gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
     if (j == 1) { a->ini_pj[0] = GS_R(0.0); }
     st = gs_ell_jacobi_reduced(&a->jc, r, scd);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     a->ini_tail = scd[0];   /* sn r_j until FSAMP2 */
     a->ev.rj.state = 0;
     st = gsa_pint_start(a, r, scd, 0, &a->ev.rj, &a->ini_pj[j]);
@@ -613,10 +613,10 @@ static gs_status_t gsa_stage_fsamp2(gs_asym_t *a)
     gs_status_t st;
     const int32_t j = a->ini_k;
     const gs_real_t r = a->jc.K * (gs_real_t)j / (gs_real_t)GS_ASYM_FOURIER_N;
-    if (a->ev.rj.state == 2) {
+    if (a->ev.rj.state == 2) { /* GCOVR_EXCL_BR_LINE COV-80 */
         st = gsa_pint_end(a, r, a->ini_tail, &a->ev.rj, &a->ini_pj[j]);
         a->ev.rj.state = 0;
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     }
     a->ini_stage = GSA_ST_FSAMP;
     if (j + 1 < GS_ASYM_FOURIER_N) { a->ini_k = j + 1; } else { a->ini_k = 0; a->ini_stage = GSA_ST_FTAB; }
@@ -697,7 +697,7 @@ static gs_status_t gsa_stage_herm(gs_asym_t *a)
     gs_real_t scd[3];
     gs_status_t st;
     st = gs_ell_jacobi_reduced(&a->jc, r, scd);
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     a->ini_tail = scd[0];   /* sn r_k until HERM2 */
     a->ev.rj.state = 0;
     st = gsa_pint_start(a, r, scd, 0, &a->ev.rj, &a->ev.pr);
@@ -717,7 +717,7 @@ static gs_status_t gsa_stage_herm2(gs_asym_t *a)
     if (a->ev.rj.state == 2) {
         st = gsa_pint_end(a, r, a->ini_tail, &a->ev.rj, &pr);
         a->ev.rj.state = 0;
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     }
     s2 = a->ini_tail * a->ini_tail;
     a->herm_g[k] = pr - r * a->p_slope;
@@ -754,7 +754,7 @@ static gs_status_t gsa_stage_p0b(gs_asym_t *a)
     if (a->ev.rj.state == 2) {
         st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr);
         a->ev.rj.state = 0;
-        if (st != GS_OK) { return st; }
+        if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-81 */
     }
     a->p0 = a->ev.pr;
     a->ini_stage = GSA_ST_FIN;
@@ -770,7 +770,7 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
     int32_t j;
     gs_status_t st = GS_OK;
     gsa_reduce(a, a->lam * GS_R(0.0) + a->u0, &r, &j);
-    if (!(r == a->ev.r && j == a->ev.j && r != GS_R(0.0))) {
+    if (!(r == a->ev.r && j == a->ev.j && r != GS_R(0.0))) { /* GCOVR_EXCL_BR_LINE COV-71 */
         /* afresh, as gsa_eval_asym, on a->ev (no copy on the stack) */
         st = gsa_ev_phase(a, &a->ev, GS_R(0.0));
         if (st == GS_PENDING) { /* GCOVR_EXCL_BR_LINE COV-71 */
@@ -778,12 +778,12 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
             if (st == GS_OK) { st = gsa_pint_end(a, a->ev.r, a->ev.scd[0], &a->ev.rj, &a->ev.pr); } /* GCOVR_EXCL_LINE COV-71 */
         }
     }
-    if (st == GS_OK) {
+    if (st == GS_OK) { /* GCOVR_EXCL_BR_LINE COV-71 */
         a->ev.t = GS_R(0.0);
         gsa_ev_tail(a, &a->ev, q_hb0, w_tmp);
     }
     a->ev.stage = 0;
-    if (st != GS_OK) { return st; }
+    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-71 */
     gsq_conj(q_hb0, q_hb0);
     gsq_mul(a->cfg.q_i, q_hb0, a->q_ih);
     a->mc = a->jc.mc;
@@ -791,9 +791,9 @@ static gs_status_t gsa_stage_fin(gs_asym_t *a)
         gs_real_t rate = gs_max(gs_fabs(a->lam), gs_fabs(a->omega));
         a->t_max = GS_PHASE_MAX / gs_max(rate, GS_R(1.0e-12));
     }
-    if (!gs_all_finite(a->q_ih, 4u) || !gs_isfinite(a->omega) || !gs_isfinite(a->kappa) ||
-        !gs_isfinite(a->u0) || !gs_isfinite(a->p0)) {
-        return GS_ERR_NONFINITE;
+    if (!gs_all_finite(a->q_ih, 4u) || !gs_isfinite(a->omega) || !gs_isfinite(a->kappa) || /* GCOVR_EXCL_BR_LINE COV-82 */
+        !gs_isfinite(a->u0) || !gs_isfinite(a->p0)) { /* GCOVR_EXCL_BR_LINE COV-82 */
+        return GS_ERR_NONFINITE; /* GCOVR_EXCL_LINE COV-82 */
     }
     a->ini_stage = GSA_ST_DONE;
     return GS_OK;
