@@ -343,3 +343,27 @@ def test_elliptic_samples_of_changed_instances(name: str) -> None:
     a = _tampered(b, J, w0, w_sign=(0, math.inf))
     st, q, w = _eval(b, a, 0.7)
     assert st == "GS_ERR_NONFINITE" and np.all(q == 9.0) and np.all(w == 9.0)
+
+
+@pytest.mark.parametrize("name", ("float", "soft"))
+def test_rate_motion_too_slow_to_resolve(name: str) -> None:
+    """Large near-axisymmetric inertias with rates near the floor (|J w| ~ 1e-11 at J ~ 8e5,
+    rates ~ 3e-17 rad/s): lambda^2 = (J_z - J_y) e_x / (J_x J_y J_z) is not a normal float
+    (it rounded to 0, so kappa = k_lambda / lambda was infinite and the set-up failed after
+    writing the instance). Refused with GS_ERR_RANGE before the instance is written; 1e4
+    times the rates (lambda ~ 2e-19 1/s, lambda^2 normal) are set up and keep |J w| and the
+    energy."""
+    b = BUILDS[name]
+    J = [788699.5135495384, 788700.8372563538, 788700.6556693899]
+    w0 = np.array([-7.617315916473866e-19, -3.349964377078988e-17, 2.332164124174605e-19])
+    st, a = _init(b, J, w0)
+    assert st == "GS_ERR_RANGE" and (int(a.kind), float(a.t_max)) == (77, 5.0)
+    st, a = _init(b, J, 1e4 * w0)
+    assert st == "GS_OK" and int(a.kind) == b.lib.GS_ASYM_KIND_ASYM
+    Jr, wr = _rounded(b, J), _rounded(b, 1e4 * w0)
+    for t in (0.0, 1e3, 1e5):
+        st, q, w = _eval(b, a, t)
+        assert st == "GS_OK"
+        assert np.linalg.norm(Jr * w) == pytest.approx(float(a.h), rel=1e-4)
+        assert 0.5 * float(np.dot(Jr, w * w)) == pytest.approx(float(a.energy), rel=1e-4)
+    assert float(np.linalg.norm(Jr * wr)) == pytest.approx(float(a.h), rel=1e-6)

@@ -180,7 +180,9 @@ typedef struct {
  *         the triangle inequality); GS_ERR_RANGE (|w0_i| > GS_RATE_MAX, or the exact
  *         separatrix m' = 0 that is not a pure spin, or three distinct inertias with
  *         |J w0| js below GS_ASYM_H_MIN, js the power of two with js max J in (2^4, 2^20]
- *         or 1 when max J <= 2^20); GS_ERR_NOT_UNIT (q_i).
+ *         or 1 when max J <= 2^20, or m' below GS_ELL_ARG_MIN, or the rate motion's
+ *         lambda^2 below the smallest normal number: rates too slow to resolve);
+ *         GS_ERR_NOT_UNIT (q_i).
  */
 gs_status_t gs_asym_init(gs_asym_t *a, const gs_asym_cfg_t *cfg);
 
