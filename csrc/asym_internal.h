@@ -6,7 +6,9 @@
 
 /** gs_asym_init with the Fourier set-up of the precession integral optional: fourier = 0
  *  keeps every sample on the Carlson RJ path (same results to rounding), which is the
- *  cheaper choice for a motion sampled only a few times (the planner's forward model). */
+ *  cheaper choice for a motion sampled only a few times (the planner's forward model).
+ *  Validates the request in full first (no write to *a on any of its refusals), then sets
+ *  up in *a itself through gsa_init_inplace (no gs_asym_t copy on the stack). */
 gs_status_t gsa_init_opt(gs_asym_t *a, const gs_asym_cfg_t *cfg, int32_t fourier);
 
 /** gsa_init_opt writing *a in place (no gs_asym_t copy on the stack, for the planner's and
