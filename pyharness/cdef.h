@@ -213,7 +213,9 @@ typedef struct {
     gs_real_t w0[3]; gs_real_t q_T[4]; gs_real_t angle_error; gs_real_t energy; gs_real_t cone_margin;
     uint32_t roots_found; uint32_t iterations; uint32_t evaluations;
 } gs_plan_asym_out_t;
-typedef struct { int32_t started; int32_t status; int32_t stage; uint32_t work_used; uint32_t n_seeds; ...; } gs_asym_planner_t;
+typedef struct { int32_t started; int32_t status; int32_t stage; uint32_t work_used; uint32_t n_seeds;
+    uint32_t seed; gs_real_t seeds[2][3]; gs_real_t s; gs_real_t x[3]; gs_real_t rn; int32_t last_error; uint32_t roots;
+    uint32_t evaluations; int32_t ev_stage; int32_t ev_site; gs_asym_t mot; ...; } gs_asym_planner_t;
 gs_status_t gs_asym_planner_begin(gs_asym_planner_t *p, const gs_plan_asym_req_t *req);
 gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget);
 gs_status_t gs_asym_planner_progress(const gs_asym_planner_t *p, gs_asym_plan_progress_t *out);

@@ -146,3 +146,23 @@ def test_rj_cap_for_extreme_p(name: str) -> None:
         assert _call(b, "gs_ell_rj_delta", x, s, s, big, big ** 3) == (b.lib.GS_ERR_NO_CONVERGENCE, 123.0)
     st, v = _call(b, "gs_ell_rj", 1.0, 2.0, 3.0, 4.0)
     assert st == b.lib.GS_OK and v == pytest.approx(sp.elliprj(1.0, 2.0, 3.0, 4.0), rel=1e-13 if d else 2e-6)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_rj_next_refuses_a_step_count_below_one(name: str) -> None:
+    """gs_ell_rj_next with steps < 1 is GS_ERR_RANGE and leaves the run as it was: the
+    next call with steps >= 1 finishes it to the one-shot RJ's bits."""
+    b = BUILDS[name]
+    x, y, z, p = 0.5, 1.0, 2.0, 1.5
+    s = b.ffi.new("gs_ell_rj_run_t *")
+    assert b.lib.gs_ell_rj_start(s, x, y, z, p, (p - x) * (p - y) * (p - z)) == b.lib.GS_OK
+    assert b.lib.gs_ell_rj_next(s, 1) == b.lib.GS_PENDING
+    before = bytes(b.ffi.buffer(s))
+    for steps in (0, -1, -2 ** 31):
+        assert b.status_name(b.lib.gs_ell_rj_next(s, steps)) == "GS_ERR_RANGE"
+        assert bytes(b.ffi.buffer(s)) == before
+    assert b.lib.gs_ell_rj_next(s, 40) == b.lib.GS_OK
+    o = b.ffi.new("gs_real_t *")
+    assert b.lib.gs_ell_rj_end(s, o) == b.lib.GS_OK
+    assert (o[0], ) == (_call(b, "gs_ell_rj", x, y, z, p)[1], )
+    assert o[0] == pytest.approx(sp.elliprj(x, y, z, p), rel=1e-13 if b.ctype == "double" else 2e-6)

@@ -195,3 +195,41 @@ def test_symmetric_bodies_plan_as_the_one_shot(name: str) -> None:
         out = b.ffi.new("gs_plan_asym_out_t *")
         assert st == b.lib.GS_OK and b.lib.gs_asym_planner_result(p, out) == b.lib.GS_OK
         assert list(out.w0) == list(one["w0"]) and list(out.q_T) == list(one["q_T"])
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_seed_below_the_asymmetric_models_range(name: str) -> None:
+    """A body so light that the seed's momentum |J w0| is below what asym.h's model accepts
+    (GS_ERR_RANGE: energy terms would underflow): in float at once by the GS_ASYM_H_MIN test of
+    the set-up's begin (J ~ 1e-6 kg m^2, |J w0| ~ 5e-13 < 1e-12), in double in a later set-up
+    stage (J ~ 1e-130). The first forward evaluation of the continuation fails, the seed is
+    abandoned before any Newton step, and the plan ends GS_ERR_NO_CONVERGENCE with no root;
+    the same model accepts the same slew on a body it can represent (scaled by 1e4)."""
+    b = BUILDS[name]
+    ang = 1e-5
+    qf = [math.cos(0.5 * ang), 0.6 * math.sin(0.5 * ang), 0.8 * math.sin(0.5 * ang), 0.0]
+    light = 1e-4 if b.ctype != "double" else 1e-130
+    for scale, ok in ((light, False), (light * 1e4 if b.ctype != "double" else 1.0, True)):
+        J = [j * scale for j in JB]
+        r = _req(b, J=J)
+        r.q_f, r.T, r.w_max = qf, 100.0, 0.05
+        p = b.ffi.new("gs_asym_planner_t *")
+        assert b.lib.gs_asym_planner_begin(p, r) == b.lib.GS_OK
+        st = b.lib.GS_PENDING
+        for _ in range(100000):
+            st = b.lib.gs_asym_planner_resume(p, 1)
+            if st != b.lib.GS_PENDING:
+                break
+        assert p.n_seeds == 1
+        w0 = np.array(list(p.seeds[0]))
+        np.testing.assert_allclose(w0[:2], [0.6 * ang / 100.0, 0.8 * ang / 100.0], rtol=1e-5)
+        cfg = b.ffi.new("gs_asym_cfg_t *")
+        cfg.J, cfg.w0, cfg.q_i = J, list(w0), Q_I
+        model = b.status_name(b.lib.gs_asym_init(b.ffi.new("gs_asym_t *"), cfg))
+        if ok:
+            assert model == "GS_OK" and b.status_name(st) == "GS_OK" and p.roots == 1
+        else:
+            assert model == "GS_ERR_RANGE"
+            assert b.status_name(st) == "GS_ERR_NO_CONVERGENCE"
+            assert (p.roots, p.evaluations) == (0, 1)
+            assert b.status_name(b.lib.gs_asym_planner_result(p, b.ffi.new("gs_plan_asym_out_t *"))) == "GS_ERR_NO_CONVERGENCE"
