@@ -368,7 +368,7 @@ gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_rea
 
 gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
 {
-    gs_real_t lam, sx, sy, sz, sp, d, e, rc, f;
+    gs_real_t lam, sx, sy, sz, sp, gx, gy, gz, d, e, rc, f;
     int32_t i;
     gs_status_t st;
     if (s == 0) { return GS_ERR_NULL; }
@@ -382,8 +382,14 @@ gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
         if (i == steps) { break; }
         sx = gs_sqrt(s->x); sy = gs_sqrt(s->y); sz = gs_sqrt(s->z); sp = gs_sqrt(s->p);
         lam = sx * sy + sx * sz + sy * sz;
-        d = (sp + sx) * (sp + sy) * (sp + sz);
-        e = f * f * f * s->delta / (d * d);
+        gx = sp + sx; gy = sp + sy; gz = sp + sz;
+        d = gx * gy * gz;
+        /* e = 4^-3n delta / d^2 as delta (f/gx^2)(f/gy^2)(f/gz^2): f^3 alone underflows
+         * (float: f < 1e-15 from n = 25 on, reached when p is far above x, y, z) while e is
+         * not small; each factor is at most 1 / max(p, x_i) of the start (gx^2 >= p_n, x_n
+         * and p_n, x_n >= 4^-n of their start), so no partial product overflows:
+         * |delta f/gx^2| <= |p - y| |p - z| (docs/derivations.md §16) */
+        e = s->delta * (f / (gx * gx)) * (f / (gy * gy)) * (f / (gz * gz));
         st = carlson_rc1(e, &rc);
         if (st != GS_OK) { s->state = 0; return st; }
         s->sum += f * rc / d;

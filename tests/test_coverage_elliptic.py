@@ -166,3 +166,28 @@ def test_rj_next_refuses_a_step_count_below_one(name: str) -> None:
     assert b.lib.gs_ell_rj_end(s, o) == b.lib.GS_OK
     assert (o[0], ) == (_call(b, "gs_ell_rj", x, y, z, p)[1], )
     assert o[0] == pytest.approx(sp.elliprj(x, y, z, p), rel=1e-13 if b.ctype == "double" else 2e-6)
+
+
+@pytest.mark.parametrize("name", BUILDS)
+def test_rj_with_p_far_above_x_y_z(name: str) -> None:
+    """RJ with p up to 1e12 times max(x, y, z): the duplication runs 25 to 40 steps, where
+    4^-3n alone underflows float (below 1e-45 from n = 25 on) while the RC corrections'
+    e = 4^-3n delta / d^2 stays near 1/64; elliptic.c forms e as a product of three bounded
+    factors, so the float RJ meets the header's 2e-6 (it was 2e-3 to 8 % off before). The
+    double build stops at its duplication cap for the most extreme ratio (GS_ERR_NO_CONVERGENCE,
+    documented), never a wrong GS_OK."""
+    b = BUILDS[name]
+    d = b.ctype == "double"
+    cases = [(1e-3, 2e-3, 5e-4, 1e9), (0.0, 2e-3, 5e-4, 1e9), (1.0, 2.0, 3.0, 1e8), (0.5, 1.0, 0.25, 1e6),
+             (3e-7, 1e-6, 2e-6, 5e9)]
+    for x, y, z, p in cases:
+        st, v = _call(b, "gs_ell_rj", x, y, z, p)
+        assert st == b.lib.GS_OK, (x, y, z, p)
+        assert v == pytest.approx(sp.elliprj(x, y, z, p), rel=1e-13 if d else 2e-6), (x, y, z, p)
+        st, v2 = _call(b, "gs_ell_rj_delta", x, y, z, p, (p - x) * (p - y) * (p - z))
+        assert st == b.lib.GS_OK and v2 == pytest.approx(v, rel=1e-13 if d else 1e-6)
+    st, v = _call(b, "gs_ell_rj", 1e-12, 5e-17, 3e-18, 2e9)     # p / max = 2e21
+    if d:
+        assert (st, v) == (b.lib.GS_ERR_NO_CONVERGENCE, 123.0)
+    else:
+        assert st == b.lib.GS_OK and v == pytest.approx(sp.elliprj(1e-12, 5e-17, 3e-18, 2e9), rel=2e-6)

@@ -27,7 +27,13 @@
  *   for extreme argument ratios).
  * Accuracy (tests/test_elliptic.py): K 5e-8 / 2e-16 relative; sn, cn, dn 4e-7 + 1.2e-7 |u|
  * (float, the argument's own rounding) / 1e-14 (double); RF, RD 3e-7 / 7e-16 relative (RC within 1.2e-6 / 2e-13);
- * RJ 2e-6 / 9e-15 for p >= 1e-3 (float RJ loses digits when p is far below x, y, z).
+ * RJ 2e-6 / 9e-15 for p >= 1e-4 max(x, y, z), p far above x, y, z included (measured on
+ * float up to p = 1e22 max(x, y, z): 6e-7; the RC corrections' e = 4^-3n delta / d^2 is
+ * formed without 4^-3n, which underflows float). Outside that range the float RJ is NOT
+ * within 2e-6: for p below 1e-4 max(x, y, z) 1 + e cancels (measured: 5.6e-6 at 1e-5,
+ * 4.3e-5 at 1e-8, 3e-3 at 1e-12, 10-45 % below 1e-15), and when (p - x)(p - y)(p - z) is
+ * not a normal float (arguments below about 1e-12) delta itself is lost (up to 8 %);
+ * gs_ell_rj_delta with a caller's cancellation-free delta has the same 1 + e limit.
  */
 #ifndef GEOSLEW_ELLIPTIC_H
 #define GEOSLEW_ELLIPTIC_H
