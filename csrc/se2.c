@@ -1583,7 +1583,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
     gs_ell_jacobi_t jc;
     fe_ctx_t f;
     gs_real_t l1, l2, l3, M, sM, beta, phi0, H, w0, k2, k, s0, c0, u0, u, scd[3], F, D, F0, D0, A, B, phi, om,
-        sg, q, gr, sgm, cgm, a, a0, E, E0, sn0, cn0, dn0, th, sn, cn;
+        sg, q, gr, sgm, cgm, a, a0, sn0, cn0, dn0, th, sn, cn;
     int32_t n, n0, j;
     gs_status_t st;
     if (l0 == 0 || out == 0) { return GS_ERR_NULL; }
@@ -1620,7 +1620,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         s0 = s0 / k;
         c0 = l3 / (GS_R(2.0) * k * w0);
         a0 = gs_atan2(s0, c0);
-        st = fe_init(&f, GS_R(1.0) - k2);   /* GS_ERR_RANGE for 1 - k2 < GS_SE2_MP_MIN */
+        st = fe_init_m(&f, GS_R(1.0) - k2, k2);   /* GS_ERR_RANGE for 1 - k2 < GS_SE2_MP_MIN; m = k^2 exactly */
         if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
         split_pi(a0, &n0, &a);
         st = fe_eval(&f, n0, a, &F0, &D0);
@@ -1641,8 +1641,9 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         a = gs_atan2((j & 1) != 0 ? -sn : sn, (j & 1) != 0 ? -cn : cn);
         st = fe_eval(&f, n, a, &F, &D);
         if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
-        E = F - D; E0 = F0 - D0;
-        A = (GS_R(2.0) * E - u - (GS_R(2.0) * E0 - u0)) / w0;
+        /* int cos phi = (2 (E - E0) - (u - u0)) / w0 with E = F - D and F(am u) = u, F0 = u0:
+         * t - 2 (D - D0) / w0, free of the cancellation of E against u (docs/derivations.md §10) */
+        A = t - GS_R(2.0) * (D - D0) / w0;
         gs_sincos(a0, &sn0, &cn0);   /* am(u0) = a0: cn(u0) = cos a0 */
         B = GS_R(-2.0) * k * (cn - cn0) / w0;
         phi = GS_R(2.0) * asin_r(gs_clamp(k * sn, GS_R(-1.0), GS_R(1.0)));
@@ -1651,7 +1652,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         /* rotation: phi/2 = am(v | 1/k2) */
         k = gs_sqrt(k2);
         sg = l3 >= GS_R(0.0) ? GS_R(1.0) : GS_R(-1.0);
-        st = fe_init(&f, (k2 - GS_R(1.0)) / k2);   /* GS_ERR_RANGE on the separatrix k2 = 1 */
+        st = fe_init_m(&f, (k2 - GS_R(1.0)) / k2, GS_R(1.0) / k2);   /* GS_ERR_RANGE on the separatrix k2 = 1; m = 1/k^2 without 1 - m' */
         if (st != GS_OK) { return st; }
         split_pi(sg * GS_R(0.5) * phi0, &n0, &a0);
         st = fe_eval(&f, n0, a0, &F0, &D0);
@@ -1670,11 +1671,16 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         a = gs_atan2((j & 1) != 0 ? -scd[0] : scd[0], (j & 1) != 0 ? -scd[1] : scd[1]);
         st = fe_eval(&f, n, a, &F, &D);
         if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-11 */
-        E = F - D; E0 = F0 - D0;
-        A = ((GS_R(1.0) - GS_R(2.0) * k2) * (u - u0) + GS_R(2.0) * k2 * (E - E0)) / (k * w0);
+        /* int cos phi = ((1 - 2k^2)(u - u0) + 2k^2 (E - E0)) / (k w0) with E - E0 = (u - u0) - (D - D0)
+         * (F(am u) = u, F0 = u0) and u - u0 = k w0 t: t - 2 k (D - D0) / w0. The two terms of the
+         * first form are each k^2 times the result (k^2 up to 1e33): their rounding errors, not
+         * the path, were left (docs/derivations.md §10) */
+        A = t - GS_R(2.0) * k * (D - D0) / w0;
         gs_sincos(a0, &sn0, &cn0);
         dn0 = gs_sqrt(cn0 * cn0 + f.mp * sn0 * sn0);
-        B = -sg * GS_R(2.0) * k * (scd[2] - dn0) / w0;
+        /* dn - dn0 = m (sn0^2 - sn^2) / (dn + dn0) (dn^2 = 1 - m sn^2, m = 1/k^2): the
+         * difference of two numbers near 1 would leave its rounding times 2k / w0 */
+        B = -sg * GS_R(2.0) * (k * f.m) * ((sn0 - scd[0]) * (sn0 + scd[0]) / (scd[2] + dn0)) / w0;
         phi = sg * GS_R(2.0) * ((gs_real_t)n * GS_PI + a);
         om = sg * GS_R(2.0) * k * w0 * scd[2];
     }
@@ -1689,7 +1695,7 @@ gs_status_t gs_se2_unit_eval(const gs_real_t l0[3], gs_real_t t, gs_se2_state_t 
         o.theta = phi - phi0;
         o.v = GS_R(1.0);
         o.omega = om;
-        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y)) { return GS_ERR_NONFINITE; }
+        if (!gs_isfinite(o.X) || !gs_isfinite(o.Y)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-100 */
         if (!gs_isfinite(o.theta) || !gs_isfinite(o.omega)) { return GS_ERR_NONFINITE; } /* GCOVR_EXCL_BR_LINE COV-15 */
         *out = o;
     }

@@ -345,17 +345,47 @@ def test_unit_speed_rotation_past_the_period_count_is_refused(build):
     assert abs(float(out.theta) - e["theta"][0]) < (1e-9 if build == "double" else 1e-5)
 
 
-@pytest.mark.parametrize("build", ["float", "soft"])
-def test_unit_speed_rotation_whose_position_overflows_in_float_is_refused(build):
-    """l0 = (1e-22, 0, 1e6): k^2 = (H + sqrt M) / (2 sqrt M) = 2.5e33 and the rotation's
-    (1 - 2k^2)(u - u0) overflows float32 (the terms cancel to a path of size 1e-6):
-    GS_ERR_NONFINITE, the output untouched, rather than a wrong position."""
+@ALL
+def test_unit_speed_rotation_with_a_tiny_force_is_the_circle(build):
+    """l0 = (1e-22, 0, 1e6): k^2 = (H + sqrt M) / (2 sqrt M) = 2.5e33. The rotation's
+    position was ((1 - 2k^2)(u - u0) + 2k^2 (E - E0)) / (k w0), two terms each k^2 times the
+    path of size 1e-6, which overflowed float32 (GS_ERR_NONFINITE) and left only rounding in
+    double; se2.c now forms it as t - 2k (D - D0) / w0 (docs/derivations.md §10). The force
+    is negligible: the path is the circle of curvature l3, X = sin(th)/l3, Y = (1 - cos th)/l3,
+    th = l3 t, to the rounding of the phase itself (eps th of the radius 1e-6)."""
     b = BUILDS[build]
     l = b.ffi.new(f"{b.ctype}[3]", [1e-22, 0.0, 1e6])
     out = _state(b)
-    assert b.status_name(int(b.lib.gs_se2_unit_eval(l, 1.0, out))) == "GS_ERR_NONFINITE"
-    assert _untouched(out)
+    for t in (1e-6, 1e-3, 1.0):
+        assert b.lib.gs_se2_unit_eval(l, t, out) == b.lib.GS_OK
+        th = float(out.theta)
+        assert th == pytest.approx(1e6 * t, rel=2.5e-7 if build != "double" else 1e-15)
+        # the phase's own rounding: eps th of the radius (measured 0.56 eps th at th = 1e6)
+        tol = 1e-6 * (2.2e-16 if build == "double" else 1.2e-7) * (10.0 + 2.0 * th)
+        assert abs(float(out.X) - math.sin(th) / 1e6) <= tol
+        assert abs(float(out.Y) - (1.0 - math.cos(th)) / 1e6) <= tol
 
+
+@ALL
+def test_unit_speed_at_extreme_costates_against_integration(build):
+    """Weak forces (M down to 1e-24) against fast turning (|l3| up to 9e3): the closed form
+    against the integrated ODE (3.38) (pyharness/reference/se2.py unit_speed_truth, DOP853 at
+    1e-12). Before se2.c formed the rotation's X, Y as t - 2k (D - D0) / w0 and
+    dn - dn0 = m (sn0^2 - sn^2) / (dn + dn0), the double build was up to 8e-2 of the path off
+    here (cancellation of terms k^2 = 1e11..1e16 times the path), float up to 1e7."""
+    b = BUILDS[build]
+    cases = [([2.1150426893357264e-07, 3.947253584282236e-08, 3498.7816243138177], 1.2801818764989078e-04),
+             ([-2.2226572954318088e-08, 6.690100381871132e-08, -8914.914371300745], 0.01121715765682776),
+             ([1e-10, 0.0, 50.0], 1.0), ([0.0, -1e-12, -20.0], 2.0), ([1e-6, 1e-6, 300.0], 0.1)]
+    for l0, t in cases:
+        tr = ref.unit_speed_truth(l0, [t])
+        rf = ref.unit_speed(l0, [t])
+        out = _state(b)
+        assert b.lib.gs_se2_unit_eval(b.ffi.new(f"{b.ctype}[3]", l0), t, out) == b.lib.GS_OK
+        err = math.hypot(float(out.X) - tr["X"][0], float(out.Y) - tr["Y"][0]) / t
+        assert err <= (1e-12 if build == "double" else 2e-6), (l0, t, err)
+        assert math.hypot(rf["X"][0] - tr["X"][0], rf["Y"][0] - tr["Y"][0]) / t <= 1e-12
+        assert float(out.theta) == pytest.approx(tr["theta"][0], rel=1e-12 if build == "double" else 1e-6)
 
 @ALL
 def test_motion_scale_overflowing_at_a_tiny_M_is_refused(build):

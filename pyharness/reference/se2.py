@@ -485,6 +485,16 @@ def path_clearance(X, Y, obstacles):
 
 
 # --------------------------------------------------------------------------- unit speed
+def _d_inc(ph, m):
+    """D(φ|m) = F(φ|m) - E(φ|m) = (m/3) sin³φ RD(cos²φ, 1 - m sin²φ, 1), extended by its
+    half-period nπ -> 2n D(π/2|m) (Carlson; no cancellation of F against E for small m)."""
+    ph = np.asarray(ph, dtype=np.float64)
+    n = np.round(ph / math.pi)
+    r = ph - n * math.pi
+    s, c = np.sin(r), np.cos(r)
+    return (m / 3.0) * (2.0 * n * elliprd(0.0, 1.0 - m, 1.0) + s ** 3 * elliprd(c * c, 1.0 - m * s * s, 1.0))
+
+
 def unit_speed(l0, t):
     """Unit-speed extremal (v = 1, J = ½∫ω²): real closed forms (pendulum / elastica).
 
@@ -520,7 +530,8 @@ def unit_speed(l0, t):
         u = w0 * t + u0
         sn, cn, dn, ph = _ellipj(u, k2)
         _, cn0, _, ph0 = _ellipj(u0, k2)
-        A = (2 * ellipeinc(ph, k2) - u - (2 * ellipeinc(ph0, k2) - u0)) / w0
+        # (2 ΔE - Δu)/ω0 with E = F - D, F(am u) = u: t - 2 ΔD/ω0 (the first form cancels)
+        A = t - 2 * (_d_inc(ph, k2) - _d_inc(ph0, k2)) / w0
         B = -2 * k * (cn - cn0) / w0
         phi = 2 * np.arcsin(np.clip(k * sn, -1, 1))
         # continuity: sin(φ/2) = k sn, cos(φ/2) = dn > 0 keeps φ in (-π, π)
@@ -532,9 +543,11 @@ def unit_speed(l0, t):
         v0 = float(ellipkinc(sg * phi0 / 2, q))
         v = k * w0 * t + v0
         sn, cn, dn, ph = _ellipj(v, q)
-        _, _, dn0, ph0 = _ellipj(v0, q)
-        A = ((1 - 2 * k2) * (v - v0) + 2 * k2 * (ellipeinc(ph, q) - ellipeinc(ph0, q))) / (k * w0)
-        B = -sg * 2 * k * (dn - dn0) / w0
+        sn0, _, dn0, ph0 = _ellipj(v0, q)
+        # ((1 - 2k²)Δv + 2k² ΔE)/(kω0) with ΔE = Δv - ΔD: t - 2k ΔD/ω0 (each term of the first
+        # form is k² times the path); dn - dn0 = q (sn0² - sn²)/(dn + dn0)
+        A = t - 2 * k * (_d_inc(ph, q) - _d_inc(ph0, q)) / w0
+        B = -sg * 2 * k * q * (sn0 - sn) * (sn0 + sn) / (dn + dn0) / w0
         phi = sg * 2 * ph
         omega = sg * 2 * k * w0 * dn
     theta = phi - phi0
