@@ -36,21 +36,11 @@ static gs_status_t fe_init_m(fe_ctx_t *f, gs_real_t mp, gs_real_t m)
 {
     gs_status_t st;
     /* m' <= 1 and m in [0, 1] from every caller (exp(-z), z > 0; quotients of the checked
-     * H, M; sol_ok's m'); gs_ell_kc rejects an m' above 1 itself */
+     * H, M; sol_ok's m'; the unit-speed 1 - k^2 and (k^2 - 1)/k^2 with m = k^2, 1/k^2);
+     * gs_ell_kc rejects an m' above 1 itself */
     if (!(mp >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }
     f->mp = mp;
     f->m = m;
-    st = gs_ell_kc(mp, &f->K);
-    if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
-    return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
-}
-
-static gs_status_t fe_init(fe_ctx_t *f, gs_real_t mp)
-{
-    gs_status_t st;
-    if (!(mp >= GS_SE2_MP_MIN)) { return GS_ERR_RANGE; }   /* m' < 1 from both callers */
-    f->mp = mp;
-    f->m = GS_R(1.0) - mp;
     st = gs_ell_kc(mp, &f->K);
     if (st != GS_OK) { return st; } /* GCOVR_EXCL_BR_LINE COV-10 */
     return gs_ell_rd(GS_R(0.0), mp, GS_R(1.0), &f->D0);
