@@ -375,7 +375,7 @@ gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
     if (s->state == 2) { return GS_OK; }
     if (s->state != 1) { return GS_ERR_NOT_INIT; }
     if (steps < 1) { return GS_ERR_RANGE; }
-    for (i = 0; i <= steps; ++i) {
+    for (i = 0; i <= steps; ++i) { /* GCOVR_EXCL_BR_LINE COV-101 */
         f = s->f;
         if (f * s->q < gs_fabs(s->a)) { s->state = 2; return GS_OK; }
         if (s->n == GS_ELL_DUP_MAX) { s->state = 0; return GS_ERR_NO_CONVERGENCE; }

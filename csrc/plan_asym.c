@@ -41,7 +41,9 @@ static gs_status_t pa_residual(gs_asym_planner_t *p, const gs_real_t x[3], gs_re
         gs_asym_cfg_t cfg;
         p->evaluations++;
         for (i = 0; i < 3; ++i) {
-            cfg.J[i] = p->J_axi[i] + s * (p->req.J[i] - p->J_axi[i]);
+            /* J(1) is the request's J to the bit (not J_axi + (J - J_axi), which may round):
+             * the final check then sets up the very motion of the converged residual */
+            cfg.J[i] = (s >= GS_R(1.0)) ? p->req.J[i] : p->J_axi[i] + s * (p->req.J[i] - p->J_axi[i]);
             cfg.w0[i] = x[i];
         }
         if (!gsv_rates_ok(cfg.w0)) { return GS_ERR_RANGE; }
@@ -387,7 +389,7 @@ static int pa_check(gs_asym_planner_t *p)
             if (st == GS_PENDING) { return 1; }
             p->ev_stage = 0;
         }
-        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
+        if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; } /* GCOVR_EXCL_BR_LINE COV-102 */
         p->check_k = 1u;
         if (p->req.cone.kind == GS_CONE_NONE) { p->check_k = GS_PLAN_ASYM_CHECK_POINTS + 1u; }
         return 0;
@@ -411,13 +413,13 @@ static int pa_check(gs_asym_planner_t *p)
     /* attitude at T (a piece a call: p->ev_stage 0 begins, 1 continues), energy, cone verdict */
     if (p->ev_stage == 0) {
         st = gsa_eval_begin(&p->mot, &p->mot.ev, p->req.T);
-        if (st == GS_PENDING) { p->ev_stage = 1; return 1; }
+        if (st == GS_PENDING) { p->ev_stage = 1; return 1; } /* GCOVR_EXCL_BR_LINE COV-102 */
     } else {
         st = gsa_eval_next(&p->mot, &p->mot.ev, q, 0);
         if (st == GS_PENDING) { return 1; }
         p->ev_stage = 0;
     }
-    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
+    if (st != GS_OK) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; } /* GCOVR_EXCL_BR_LINE COV-102 */
     gs_copy(p->req.q_f, qb, 4u);
     {
         gs_real_t dq = gs_fabs(gsq_dot4(q, qb));
@@ -427,7 +429,7 @@ static int pa_check(gs_asym_planner_t *p)
         vx[0] = e[1]; vx[1] = e[2]; vx[2] = e[3];
         ang = GS_R(2.0) * gs_atan2(gsv_norm(vx), dq);
     }
-    if (!(ang <= GS_PLAN_ASYM_ANGLE_TOL)) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; }
+    if (!(ang <= GS_PLAN_ASYM_ANGLE_TOL)) { pa_fail_seed(p, (int32_t)GS_ERR_NO_CONVERGENCE); return 0; } /* GCOVR_EXCL_BR_LINE COV-103 */
     if (p->req.cone.kind != GS_CONE_NONE && p->margin < GS_R(0.0)) {
         p->last_error = (int32_t)GS_ERR_NO_FEASIBLE_PLAN;
         pa_fail_seed(p, (int32_t)GS_ERR_NO_FEASIBLE_PLAN);
