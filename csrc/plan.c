@@ -97,6 +97,22 @@ static int32_t plan_bound_ok(const plan_ctx_t *c, const gs_real_t a[3], gs_real_
     return (b0 * b0 + t2 <= c->w_max * c->w_max && gs_fabs(a[0]) <= c->psi_max) ? 1 : 0;
 }
 
+/* Nonzero when a family member (rate vector a, spin rate b0, inside the rate bound) can be
+ * flown by the final check (docs/derivations.md §17, "members the final check can fly"): its
+ * motion sets up, |a_x| <= GS_RATE_MAX (|a_y|, |a_z| <= w_max <= GS_RATE_MAX by the bound,
+ * |b| = |b0 - a_x| <= 2 GS_RATE_MAX follows), and is evaluated up to T, T max(|a|, |b|) <=
+ * (1 - 1e-4) 2 GS_PHASE_MAX (gs_coning_setup's t_max; the margin covers the rounding of the
+ * reported rates and of t_max). Family members are offered without a polish (whose forward
+ * model would drop them), so the family search ranks the others last, like points outside
+ * the bound, and takes the best member that can be flown. */
+static int32_t plan_flyable(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0)
+{
+    const gs_real_t lim = GS_R(1.9998) * GS_PHASE_MAX;   /* (1 - 1e-4) 2 GS_PHASE_MAX */
+    const gs_real_t b = b0 + c->b1 * a[0];
+    const gs_real_t ta2 = c->T * c->T * (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    return (gs_fabs(a[0]) <= GS_RATE_MAX && ta2 <= lim * lim && c->T * gs_fabs(b) <= lim) ? 1 : 0;
+}
+
 /* Rate bound and cost of a natural motion with rate vector a: its energy (spin plans: the
  * bound, then F2 in two actions, plan_f2_args / plan_f2_eval). Returns 0 when outside the bound. */
 static int32_t plan_cost(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t b0, gs_real_t *cost)
@@ -756,10 +772,9 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
     case J_CONE_INIT:
         j->sgn = (c->cone.kind == (int32_t)GS_CONE_KEEP_OUT) ? GS_R(1.0) : GS_R(-1.0);
         j->dt = c->T / ((gs_real_t)GS_PLAN_CHECK_POINTS - GS_R(1.0));
-        if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK) {
-            job_idle(j);   /* a spin member with |psi| = |a_x| > GS_RATE_MAX (psi_max up to ~3 w_max) */
-            return PLAN_U_SCALAR;
-        }
+        /* every candidate here sets up and is evaluated up to T (polished ones were, family
+         * members passed plan_flyable): the check stays so that a failure cannot be ignored */
+        if (plan_motion(c, j->a, j->b0, &j->mot) != GS_OK) { job_idle(j); return PLAN_U_SCALAR; }   /* GCOVR_EXCL_BR_LINE COV-90 */
         if (gs_coning_stepper_init(&j->mot, GS_R(0.0), j->dt, &j->stp) != GS_OK) { job_idle(j); return PLAN_U_SCALAR; }   /* GCOVR_EXCL_BR_LINE COV-51 */
         j->worst = -GS_R(2.0); j->kw = 0u; j->ck = 0u;
         j->step = J_CONE_GRID;
@@ -767,7 +782,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
     case J_CONE_GRID:
         j->stp.mot = &j->mot;   /* the planner may have been copied since the last action */
         for (i = 0u; i < GS_PLAN_CONE_CHUNK && j->ck < GS_PLAN_CHECK_POINTS; ++i) {   /* GCOVR_EXCL_BR_LINE COV-51 */
-            if (gs_coning_stepper_next(&j->stp, q, 0) != GS_OK) { job_idle(j); return PLAN_U_CONE; }
+            if (gs_coning_stepper_next(&j->stp, q, 0) != GS_OK) { job_idle(j); return PLAN_U_CONE; }   /* GCOVR_EXCL_BR_LINE COV-90 */
             gsq_rotate(q, c->cone.boresight_B, dv);
             g = j->sgn * gsv_dot(dv, c->cone.axis_R);
             if (g > j->worst) { j->worst = g; j->kw = j->ck; }
@@ -1414,7 +1429,7 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         /* part 2: the bound and F2's arguments (the family steps are entered only in the spin
          * modes FAMILY and VFREE: the cost is F2), F2 in part 3, least effort the effort measure
          * in part 4, then back to the caller */
-        if (plan_bound_ok(c, d->pa, d->pb0) != 0) {
+        if (plan_bound_ok(c, d->pa, d->pb0) != 0 && plan_flyable(c, d->pa, d->pb0) != 0) {
             plan_f2_args(c, d->pa);
             d->step = D_PT_F2;
             return PLAN_U_SCALAR;

@@ -236,35 +236,73 @@ def test_spin_plan_near_a_rotation_about_body_x_tries_the_whole_turn_family(buil
 # axis targets of short plans on a body with a light spin axis (J1 near J2 + J3) spinning at
 # 57-71 % of w_max = GS_RATE_MAX: the least-cost family member needs |psi| = |a_x| beyond
 # GS_RATE_MAX (psi_max = w_max + v J1 / min(J2, J3) ~ 2 GS_RATE_MAX), a motion the forward
-# model does not set up, so the final check refuses it
+# model does not set up; the family search ranks such members last (plan_flyable) and plans
+# the best one it can fly (before, the final check refused the plan: GS_ERR_NO_CONVERGENCE)
 UNFLOWN_CASES = [((1.9, 1.0, 1.16), 5.74, 1.27, (0.5, 0.45, -0.74), "F2"),
                  ((1.67, 1.0, 1.0), 7.06, 0.28, (0.41, -0.2, 0.89), "effort")]
 
 
+def _assert_flown_axis_plan(build, r, T, axis, w_max):
+    """The plan keeps |psi| <= GS_RATE_MAX (its motion sets up), the rate bound, and points
+    body x at the axis (independent double quaternion algebra)."""
+    assert abs(r["psi"]) <= 10.0 and math.hypot(r["v"], r["zeta"]) <= w_max * (1 + 1e-6)
+    u = np.array(axis) / np.linalg.norm(axis)
+    bx = _body_x_at_T(r, T)
+    assert math.atan2(float(np.linalg.norm(np.cross(bx, u))), float(bx @ u)) <= TOL[build] + 1e-5
+    assert r["angle_error_rad"] <= TOL[build]
+
+
 @ALL
 @pytest.mark.parametrize("case", UNFLOWN_CASES, ids=["F2", "effort"])
-def test_unflown_least_cost_member_is_refused_by_the_final_check_with_untouched_outputs(build, case):
+def test_least_cost_member_beyond_rate_max_is_skipped_for_a_flyable_one(build, case):
     b = BUILDS[build]
     J, v, T, axis, cost = case
-    req = b._spin_req(J, v, ID, T, 10.0, axis=axis, cost=cost)
-    out = b.ffi.new("gs_plan_spin_out_t *")
-    out.v, out.psi, out.F2, out.roots_found = 7.0, 7.0, 7.0, 77
-    assert b.status_name(b.lib.gs_plan_spin(req, out)) == "GS_ERR_NO_CONVERGENCE"
-    assert (out.v, out.psi, out.F2, out.roots_found) == (7.0, 7.0, 7.0, 77)
+    r = b.plan_spin(J, v, ID, T, 10.0, axis=axis, cost=cost)
+    _assert_flown_axis_plan(build, r, T, axis, 10.0)
+    # the spin F2 of the reported member, from the independent closed form (reference/spin.py)
+    want = rspin.F2(J, r["v"], r["zeta"], r["psi"], r["beta"], T)
+    np.testing.assert_allclose(r["F2"], want, rtol=1e-3 if build != "double" else 1e-8)
 
 
 @ALL
-def test_cone_check_drops_a_member_whose_motion_does_not_set_up(build):
+def test_keep_in_cone_never_left_gives_the_same_flyable_member(build):
     """The first case above with a keep-in cone (boresight body x within 3 rad of reference
-    x) that this plan's paths do not leave: the least-cost member would win, so the cone
-    check sets up its motion, which fails (|a_x| beyond
-    GS_RATE_MAX): the member is dropped and a flyable one planned, pointing body x at the axis
-    (independent double quaternion algebra) within the rate bound and GS_RATE_MAX."""
+    x) that this plan's paths do not leave: the same member as without the cone (the
+    members beyond GS_RATE_MAX never reach the cone check), pointing body x at the axis
+    within the rate bound and GS_RATE_MAX."""
     b = BUILDS[build]
     J, v, T, axis, cost = UNFLOWN_CASES[0]
     cone = Cone("keep-in", (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), 3.0)
     r = b.plan_spin(J, v, ID, T, 10.0, axis=axis, cost=cost, cone=cone)
-    assert abs(r["psi"]) <= 10.0 and math.hypot(r["v"], r["zeta"]) <= 10.0 * (1 + 1e-6)
-    u = np.array(axis) / np.linalg.norm(axis)
-    bx = _body_x_at_T(r, T)
-    assert math.atan2(float(np.linalg.norm(np.cross(bx, u))), float(bx @ u)) <= TOL[build] + 1e-5
+    _assert_flown_axis_plan(build, r, T, axis, 10.0)
+    r0 = b.plan_spin(J, v, ID, T, 10.0, axis=axis, cost=cost)
+    assert (r["v"], r["zeta"], r["psi"], r["beta"], r["F2"]) == (r0["v"], r0["zeta"], r0["psi"], r0["beta"], r0["F2"])
+    assert r["cone_margin_rad"] > 0.0
+
+
+# an axis target (float: the spin phase T |v + psi| of the members near the torque-free one
+# is beyond 2 GS_PHASE_MAX = 2048 rad; double: GS_PHASE_MAX is 1e6) on which the family
+# search before plan_flyable offered such a member and the final check refused it
+# (GS_ERR_NO_CONVERGENCE from the product form's t_max)
+PHASE_CASE = ((0.20273208137425874, 1.0, 1.0821547295798672), 9.868512069066032, 210.0,
+              (-1.4853751842635452, 0.3006851142946058, -0.10607225344775092))
+
+
+@ALL
+def test_member_beyond_the_phase_limit_is_not_offered(build):
+    """Double plans it (T max(|a|, |v + psi|) about 2072 rad, allowed there); the float builds
+    cannot fly any member whose phase exceeds 2 GS_PHASE_MAX and search on until the work cap
+    (GS_ERR_WORK_CAP, outputs untouched) instead of offering one to the final check."""
+    b = BUILDS[build]
+    J, v, T, axis = PHASE_CASE
+    if build == "double":
+        r = b.plan_spin(J, v, ID, T, 10.0, axis=axis)
+        a = np.array([-r["psi"], r["zeta"] * math.sin(r["beta"]), r["zeta"] * math.cos(r["beta"])])
+        assert T * max(float(np.linalg.norm(a)), abs(r["v"] + r["psi"])) > 2048.0
+        _assert_flown_axis_plan(build, r, T, axis, 10.0)
+        return
+    req = b._spin_req(J, v, ID, T, 10.0, axis=axis)
+    out = b.ffi.new("gs_plan_spin_out_t *")
+    out.v, out.psi, out.F2, out.roots_found = 7.0, 7.0, 7.0, 77
+    assert b.status_name(b.lib.gs_plan_spin(req, out)) == "GS_ERR_WORK_CAP"
+    assert (out.v, out.psi, out.F2, out.roots_found) == (7.0, 7.0, 7.0, 77)
