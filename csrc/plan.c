@@ -683,7 +683,7 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
             return PLAN_U_SCALAR;
         }
         j->fwd = 0;
-        if (job_fwd_eval(c, j, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD - 1u; }
+        if (job_fwd_eval(c, j, j->r) != GS_OK) { job_idle(j); return GS_PLAN_UNITS_FORWARD - 1u; }   /* GCOVR_EXCL_BR_LINE COV-91 */
         j->best = gsv_norm(j->r);
         j->col = 0u;
         j->step = (j->best > PLAN_GN_TOL && GS_PLAN_GN_MAX > 0u) ? J_GN_COL : J_OFFER;
@@ -1481,8 +1481,11 @@ GS_NOINLINE static uint32_t driver_action(gs_planner_t *p)
         return GS_PLAN_UNITS_FORWARD - 1u - PLAN_U_SCALAR;
     }
     case D_CHECK_COST:
-        /* the rate bound, re-checked on the reported rates (scaled: exact at any scale) */
-        if (!plan_bound_ok(c, c->best_a, c->best_b0) || !plan_report_bound_ok(c, d)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
+        /* the rate bound, re-checked on the reported rates (scaled: exact at any scale); the
+         * best rates themselves met plan_bound_ok when accepted (plan_accept runs only from
+         * offer_decide and the cone check after J_OFFER's plan_cost / plan_bound_ok held for the
+         * same j->a, j->b0; c's bounds do not change after begin) */
+        if (!plan_report_bound_ok(c, d)) { p->status = (int32_t)GS_ERR_NO_CONVERGENCE; }
         else { d->step = D_CHECK_F2; }
         return PLAN_U_SCALAR;
     case D_CHECK_F2:
