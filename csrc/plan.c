@@ -109,8 +109,8 @@ static int32_t plan_flyable(const plan_ctx_t *c, const gs_real_t a[3], gs_real_t
 {
     const gs_real_t lim = GS_R(1.9998) * GS_PHASE_MAX;   /* (1 - 1e-4) 2 GS_PHASE_MAX */
     const gs_real_t b = b0 + c->b1 * a[0];
-    const gs_real_t ta2 = c->T * c->T * (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    return (gs_fabs(a[0]) <= GS_RATE_MAX && ta2 <= lim * lim && c->T * gs_fabs(b) <= lim) ? 1 : 0;
+    const gs_real_t r2 = gs_max(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], b * b);   /* max(|a|, |b|)^2 */
+    return (gs_fabs(a[0]) <= GS_RATE_MAX && c->T * c->T * r2 <= lim * lim) ? 1 : 0;
 }
 
 /* Rate bound and cost of a natural motion with rate vector a: its energy (spin plans: the

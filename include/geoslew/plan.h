@@ -490,16 +490,23 @@ gs_status_t gs_planner_result_spin(const gs_planner_t *p, gs_plan_spin_out_t *ou
  *  caller's stack (sizeof(gs_planner_t)). Not for a control step: use the resumable planner.
  *  @param req  request: J1, Js [kg m^2], q_i, q_f (reference frame, unit), T [s], w_max [rad/s], cone
  *  @param out  the plan, written only on GS_OK: w0 [rad/s, body], q_T, angle_error [rad], energy [J]
- *  @return GS_OK (final check met); GS_ERR_NULL; GS_ERR_NONFINITE / GS_ERR_NOT_UNIT /
- *          GS_ERR_INERTIA / GS_ERR_TIME (T <= 0) / GS_ERR_ZERO_NORM (zero cone axis or
- *          boresight) / GS_ERR_RANGE (w_max < GS_PLAN_W_MAX_MIN or > GS_RATE_MAX, unknown cone kind, half
- *          angle outside (0, pi), w_max T needing more than GS_PLAN_GRID_MAX grid points,
- *          2 GS_PLAN_BRANCH_MAX + 1 branches) for bad input;
- *          GS_ERR_RATE_LIMIT when no exact root lies within w_max; GS_ERR_NO_FEASIBLE_PLAN when
- *          roots exist but none keeps the cone constraint; GS_ERR_NO_CONVERGENCE when the best
- *          root misses q_f by more than GS_PLAN_ANGLE_TOL, or the final check (on the outputs as
- *          reported: the forward model of w0 as gs_natural_init flies it, the scaled rate
- *          bound, finite outputs) fails; GS_ERR_WORK_CAP; GS_ERR_NONFINITE also when an output would not be finite. */
+ *  @return never GS_PENDING (one resume of GS_PLAN_CAP_NATURAL + GS_PLAN_STEP_UNITS_MAX units
+ *          ends every plan);
+ *          GS_OK: the final check met (q_f reached within GS_PLAN_ANGLE_TOL by the forward model
+ *          of w0 as gs_natural_init flies it, the scaled rate bound, finite outputs);
+ *          bad input, at begin: GS_ERR_NULL (req or out); GS_ERR_NONFINITE (J1, Js, T, w_max,
+ *          q_i, q_f, a cone vector or half angle); GS_ERR_NOT_UNIT (q_i or q_f beyond
+ *          GS_QUAT_NORM_TOL of unit); GS_ERR_INERTIA (J1 or Js <= 0, J1 > 2 Js); GS_ERR_TIME
+ *          (T <= 0); GS_ERR_ZERO_NORM (zero cone axis or boresight); GS_ERR_CONFIG (a cone in
+ *          a GS_PLAN_FLIGHT build); GS_ERR_RANGE (w_max < GS_PLAN_W_MAX_MIN or > GS_RATE_MAX,
+ *          unknown cone kind, half angle outside (0, pi), w_max T needing more than
+ *          GS_PLAN_GRID_MAX grid points or 2 GS_PLAN_BRANCH_MAX + 1 branches);
+ *          no plan, after the search: GS_ERR_RATE_LIMIT (no exact root within w_max);
+ *          GS_ERR_NO_FEASIBLE_PLAN (roots within w_max exist, none keeps the cone constraint or
+ *          has a finite cost); GS_ERR_NO_CONVERGENCE (the best root misses q_f by more than
+ *          GS_PLAN_ANGLE_TOL, or the final check on the reported outputs fails);
+ *          GS_ERR_NONFINITE (an output would not be finite); GS_ERR_WORK_CAP (the mode's cap
+ *          GS_PLAN_CAP_NATURAL spent first). out is untouched on every status but GS_OK. */
 gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_out_t *out);
 
 /** Least-F2 (or least-effort, req->cost) spin-repointing plan in one call (begin + resume up to
@@ -507,10 +514,20 @@ gs_status_t gs_plan_natural(const gs_plan_natural_req_t *req, gs_plan_natural_ou
  *  @param req  request (units as gs_plan_spin_req_t; body axes for J and rates, reference
  *              frame for attitudes and axis_R)
  *  @param out  the plan, written only on GS_OK
- *  @return statuses as gs_plan_natural, plus GS_ERR_CONFIG for v_free with an axis target, an
- *          unknown target kind or cost, GS_ERR_ZERO_NORM for a zero axis_R, GS_ERR_RATE_LIMIT
- *          when a fixed |v| >= w_max (any sign of v is allowed); the axis family accepts up to
- *          2 GS_PLAN_FAMILY_BRANCH_MAX + 1 branches. */
+ *  @return never GS_PENDING; the statuses of gs_plan_natural with these changes:
+ *          GS_ERR_NONFINITE also for J, a fixed v, axis_R, and (least effort) w_start or
+ *          w_end; GS_ERR_INERTIA for J not positive or breaking the triangle inequality;
+ *          GS_ERR_CONFIG for an unknown target kind or cost, v_free with an axis target, and
+ *          (GS_PLAN_FLIGHT builds) v_free or a cone; GS_ERR_ZERO_NORM also for a zero axis_R;
+ *          GS_ERR_RATE_LIMIT also at begin when a fixed |v| >= w_max (any sign of v is
+ *          allowed); GS_ERR_RANGE as gs_plan_natural (the axis family accepts up to
+ *          2 GS_PLAN_FAMILY_BRANCH_MAX + 1 branches, v free also bounds the spin-rate
+ *          indices); GS_ERR_NO_FEASIBLE_PLAN also when no member of the family (axis target, v
+ *          free) keeps the constraint; GS_ERR_WORK_CAP when the mode's cap
+ *          (GS_PLAN_CAP_SPIN, GS_PLAN_CAP_FAMILY or GS_PLAN_CAP_VFREE) is spent first, e.g. an
+ *          axis target whose members within the bound cannot be flown (|psi| > GS_RATE_MAX,
+ *          or in float phases beyond 2 GS_PHASE_MAX: ranked last, docs/derivations.md §17).
+ *          out is untouched on every status but GS_OK. */
 gs_status_t gs_plan_spin(const gs_plan_spin_req_t *req, gs_plan_spin_out_t *out);
 
 #endif /* GEOSLEW_PLAN_H */
