@@ -6,8 +6,10 @@ on the float, soft (GS_SOFT_KERNELS) and double builds.
   as J^2 and is +Inf beyond the type's range (J x 1e23 in float, x 1e170 in double). Such
   candidates are dropped wherever their cost is taken (the count of a near-bound root, the
   offer, a family point, the least-effort measure after F2), so no plan is left and
-  gs_plan_spin refuses with GS_ERR_RATE_LIMIT (no root was counted) and the outputs
-  untouched, where the unscaled problem plans.
+  gs_plan_spin refuses with the outputs untouched, where the unscaled problem plans:
+  GS_ERR_NO_FEASIBLE_PLAN when a root was counted from the bracket estimate (well inside the
+  bound), GS_ERR_RATE_LIMIT when the only root is near the bound (counted from its exact
+  rates and cost, so not counted) or only family members exist.
 """
 
 from __future__ import annotations
@@ -41,15 +43,17 @@ def _refused_untouched(b, req):
 
 @ALL
 @pytest.mark.parametrize("cost", ["F2", "effort"])
-@pytest.mark.parametrize("target", ["attitude", "axis"])
-def test_overflowing_cost_leaves_no_plan(build, cost, target):
+@pytest.mark.parametrize("target,w_max,status", [("attitude", W_NEAR, "GS_ERR_RATE_LIMIT"),
+                                                 ("attitude", 0.05, "GS_ERR_NO_FEASIBLE_PLAN"),
+                                                 ("axis", 0.05, "GS_ERR_RATE_LIMIT")],
+                         ids=["near-bound", "inside", "axis"])
+def test_overflowing_cost_leaves_no_plan(build, cost, target, w_max, status):
     b = BUILDS[build]
     kw = {"q_f": QF} if target == "attitude" else {"axis": (0.2, 1.0, 0.3)}
-    w_max = W_NEAR if target == "attitude" else 0.05
     r = b.plan_spin(J, 0.01, ID, 100.0, w_max, cost=cost, **kw)
     assert r["angle_error_rad"] <= 1e-3 and math.isfinite(r["F2"]) and r["F2"] > 0.0
-    if target == "attitude":
-        # the plan's root is the near-bound one (the band of the count from exact rates)
-        assert abs(math.hypot(r["v"], r["zeta"]) / w_max - 1.0) < 0.02
+    # the plan's root is near the bound (the band of the count from exact rates), or not
+    near = abs(math.hypot(r["v"], r["zeta"]) / w_max - 1.0) < 0.02
+    assert near == (w_max == W_NEAR)
     req = b._spin_req(J * SCALE[build], 0.01, ID, 100.0, w_max, cost=cost, **kw)
-    assert _refused_untouched(b, req) == "GS_ERR_RATE_LIMIT"
+    assert _refused_untouched(b, req) == status
