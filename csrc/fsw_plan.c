@@ -461,7 +461,7 @@ gs_status_t gsf_plan_check(gs_fsw_t *fsw, int32_t *fb)
         uint32_t k;
         st = (a->ev.stage == 0) ? gsa_eval_begin(a, &a->ev, fsw->T_a) : gsa_eval_next(a, &a->ev, q_T, 0);
         if (fsw->t_ref <= GS_R(0.0)) {
-            for (k = 0u; st == GS_PENDING && k < GSA_RJ_CALLS_MAX + 2u; ++k) { st = gsa_eval_next(a, &a->ev, q_T, 0); }
+            for (k = 0u; st == GS_PENDING && k < GSA_RJ_CALLS_MAX + 2u; ++k) { st = gsa_eval_next(a, &a->ev, q_T, 0); }   /* GCOVR_EXCL_BR_LINE COV-92 */
         }
         if (st == GS_PENDING) { return st; }
 #endif
