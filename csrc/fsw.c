@@ -176,7 +176,7 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
         fsw->st_sync = (st == GS_OK) ? 1 : 0;
     }
     fsw->st.mot = mot;
-    if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
+    if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }   /* GCOVR_EXCL_BR_LINE COV-93 */
     return st;
 }
 
