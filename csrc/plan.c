@@ -332,15 +332,15 @@ static gs_status_t plan_report_motion(const plan_ctx_t *c, const gs_plan_job_t *
 }
 
 /* The rate bound on the reported rates, exact up to rounding (4 eps): natural |w0| <= w_max;
- * spin sqrt(v^2 + zeta^2) <= w_max and |psi| <= psi_max. */
+ * spin sqrt(v^2 + zeta^2) <= w_max. (Spin |psi| <= psi_max needs no re-check: psi = -a_x
+ * exactly, and the accepted a_x met plan_bound_ok's |a_x| <= psi_max.) */
 static int32_t plan_report_bound_ok(const plan_ctx_t *c, const gs_plan_driver_t *d)
 {
     const gs_real_t slack = GS_R(1.0) + GS_R(4.0) * PLAN_EPS;
     if (c->kind == PLAN_NATURAL) {
         return (plan_norm_scaled(d->pa[0], d->pa[1], d->pa[2]) <= c->w_max * slack) ? 1 : 0;
     }
-    return (plan_norm_scaled(d->pb0, d->pa[0], GS_R(0.0)) <= c->w_max * slack &&
-            gs_fabs(d->pa[1]) <= c->psi_max * slack) ? 1 : 0;
+    return (plan_norm_scaled(d->pb0, d->pa[0], GS_R(0.0)) <= c->w_max * slack) ? 1 : 0;
 }
 
 static gs_status_t plan_check_forward(gs_planner_t *p)
