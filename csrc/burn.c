@@ -6,6 +6,15 @@
 #include "geoslew/gsmath.h"
 
 #define GS_BURN_SIXTH GS_R(0.16666666666666667)
+/* Shortest ramp of a burn with H > 0 [s]: the smallest normal number of gs_real_t. A
+ * subnormal t_r = H g / (du_lim - D g^2) has a relative rounding of up to 2^-149 / t_r, and
+ * the rate bound (g_max / t_r) H + g_max^2 D with it (fuzz_burn, float: du_lim = FLT_MAX,
+ * t_r = 2.8e-44 s, rate 1.02 du_lim). */
+#ifdef GS_REAL_DOUBLE
+#define GS_BURN_T_R_MIN 2.2250738585072014e-308
+#else
+#define GS_BURN_T_R_MIN 1.17549435e-38f
+#endif
 
 static int fin(gs_real_t x) { return gs_isfinite(x) ? 1 : 0; }
 
@@ -25,7 +34,7 @@ static gs_status_t burn_check(const gs_burn_t *b)
 gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t du_lim, gs_real_t t_min,
                            gs_burn_t *b)
 {
-    gs_real_t g, t_r = GS_R(0.0), tb = GS_R(0.0), den, inv;
+    gs_real_t g = GS_R(0.0), t_r = GS_R(0.0), tb = GS_R(0.0), den, inv;
     if (b == 0) { return GS_ERR_NULL; }
     if (!fin(H) || !fin(D) || !fin(u_lim) || !fin(du_lim) || !fin(t_min)) { return GS_ERR_NONFINITE; }
     if (H < GS_R(0.0) || D < GS_R(0.0) || t_min < GS_R(0.0) || !(u_lim > GS_R(0.0)) || !(du_lim > GS_R(0.0)) ||
@@ -37,8 +46,14 @@ gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t 
          * unconstrained minimum g*^2 = 2 du_lim / (H + 2 D + sqrt(H^2 + 8 H D)) (below the
          * triangle's du_lim / (H + D), so t_r g < 1), or the torque bound g = u_lim / H when
          * that is smaller (docs/derivations.md §15) */
-        const gs_real_t x = GS_R(2.0) * du_lim / (H + GS_R(2.0) * D + gs_sqrt(H * H + GS_R(8.0) * H * D));
-        g = gs_sqrt(x);
+        /* formed without squares or the quotient x = g*^2, which under- or overflow where g*
+         * itself is a normal number, giving a g above the optimum whose ramp then broke the
+         * rate bound (fuzz_burn, float: H = D = u_lim = du_lim = FLT_MIN, H^2 underflowed,
+         * rate 1.33 du_lim; H = 2.1e-38, D = 0, du_lim = 7.5e37, x overflowed, rate 5 du_lim):
+         * sqrt(H^2 + 8 H D) = sqrt(H) sqrt(H + 8 D), g* = sqrt(du_lim) (sqrt(2) / sqrt(den)),
+         * whose only rounding to +inf is that of a g* above the largest real */
+        const gs_real_t den_g = H + GS_R(2.0) * D + gs_sqrt(H) * gs_sqrt(H + GS_R(8.0) * D);
+        g = gs_sqrt(du_lim) * (GS_R(1.4142135623730951) / gs_sqrt(den_g));
         if (u_lim / H < g) { g = u_lim / H; }
         den = du_lim - D * g * g;
         t_r = (den > GS_R(0.0)) ? H * g / den : GS_R(0.0);
@@ -51,7 +66,7 @@ gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t 
          * +inf; t_r >= 0 is at most inv after the clamp, and a NaN or +inf t_r makes tb NaN
          * or +inf, so a finite tb has a finite t_r; and t_r + inv >= 2 t_r, so (rounding is
          * monotone) tb >= 2 t_r, t_r <= tb / 2 */
-        if (!fin(g) || !fin(tb) || !(t_r > GS_R(0.0)) || tb > GS_BURN_T_MAX) {
+        if (!fin(g) || !fin(tb) || !(t_r >= GS_BURN_T_R_MIN) || tb > GS_BURN_T_MAX) {
             return GS_ERR_RANGE;
         }
     }
@@ -60,30 +75,42 @@ gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t 
         if (!(t_r > GS_R(0.0))) { t_r = GS_R(0.5) * t_min; }
         tb = t_min;
     }
+    /* a duration so short (t_min, or H, near the smallest subnormal) that the plateau
+     * 1 / (t_b - t_r) overflows is out of range too (fuzz_burn: H = 0, t_min = 2^-141 s
+     * gave GS_OK with g_max = +inf) */
+    g = (tb > GS_R(0.0)) ? GS_R(1.0) / (tb - t_r) : GS_R(0.0);
+    if (!fin(g)) { return GS_ERR_RANGE; }
     b->t_b = tb;
     b->t_r = t_r;
-    b->g_max = (tb > GS_R(0.0)) ? GS_R(1.0) / (tb - t_r) : GS_R(0.0);
+    b->g_max = g;
     return GS_OK;
 }
 
-/* The up-burn on a checked burn, t in [0, t_b] (docs/derivations.md §15). */
+/* The up-burn on a checked burn, t in [0, t_b] (docs/derivations.md §15). The ramp slope
+ * g_max / t_r is never formed: it overflowed for short burns (fuzz_burn: t_b = 1e-20 s,
+ * t_r = 5e-21 s, g_max = 1.3e20 / s from gs_burn_design gave r = g = NaN at t = 0), so the
+ * ramp is g_max (t / t_r) with t / t_r in [0, 1]. */
 static void burn_up(const gs_burn_t *b, gs_real_t t, gs_real_t *r, gs_real_t *g, gs_real_t *sigma)
 {
     const gs_real_t gm = b->g_max, tr = b->t_r;
-    gs_real_t k, v, u;
+    gs_real_t v, u, x;
     if (!(b->t_b > GS_R(0.0))) { *r = GS_R(1.0); *g = GS_R(0.0); *sigma = GS_R(0.0); return; }
-    k = (tr > GS_R(0.0)) ? gm / tr : GS_R(0.0);
     v = b->t_b - t;
     if (t <= tr) {
-        *g = k * t; *r = GS_R(0.5) * k * t * t; *sigma = k * t * t * t * GS_BURN_SIXTH;
+        x = (tr > GS_R(0.0)) ? t / tr : GS_R(0.0);   /* t <= tr: in [0, 1] */
+        *g = gm * x; *r = GS_R(0.5) * (gm * t) * x; *sigma = (gm * t) * t * x * GS_BURN_SIXTH;
     } else if (v <= tr) {
-        *g = k * v; *r = GS_R(1.0) - GS_R(0.5) * k * v * v;
-        *sigma = t - GS_R(0.5) * b->t_b + k * v * v * v * GS_BURN_SIXTH;
+        x = (tr > GS_R(0.0)) ? v / tr : GS_R(0.0);   /* 0 <= v <= tr: in [0, 1] (v = 0 when tr = 0) */
+        *g = gm * x; *r = GS_R(1.0) - GS_R(0.5) * (gm * v) * x;
+        *sigma = t - GS_R(0.5) * b->t_b + (gm * v) * v * x * GS_BURN_SIXTH;
     } else {
         u = t - tr;
         *g = gm;
         *r = gm * (GS_R(0.5) * tr + u);
-        *sigma = gm * (tr * tr * GS_BURN_SIXTH + GS_R(0.5) * tr * u + GS_R(0.5) * u * u);
+        /* g_max (t_r^2 / 6 + t_r u / 2 + u^2 / 2) with g_max applied first: the products of
+         * two durations underflowed for short burns (fuzz_burn: t_b = 2.3e-23 s gave
+         * sigma = 0 on the plateau instead of 1e-25 s) */
+        *sigma = (gm * tr) * (tr * GS_BURN_SIXTH + GS_R(0.5) * u) + GS_R(0.5) * (gm * u) * u;
     }
     /* clamp the rounding: r in [0, 1], sigma in [0, t_b / 2] */
     *r = (*r < GS_R(0.0)) ? GS_R(0.0) : ((*r > GS_R(1.0)) ? GS_R(1.0) : *r);

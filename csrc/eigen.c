@@ -267,7 +267,10 @@ gs_status_t gs_eigen_track_ref(const gs_eigen_t *p, const gs_real_t J_g[3], gs_r
     gs_copy(qo, r, 4u);
     for (i = 0u; i < 3u; ++i) {
         const gs_real_t u_ff = p->J[i] * p->e[i] * ddf + g[i];
-        r[4u + i] = (k_w > GS_R(0.0)) ? w[i] + u_ff / (k_w * J_g[i]) : w[i];
+        /* u_ff / (k_w J_g_i) as two quotients: the product k_w J_g_i overflowed to +inf for
+         * gains above the float range (fuzz_eigen: k_w J_g = 5e39, the feed-forward read as 0)
+         * and lost digits below the normal range; an overflowing quotient is GS_ERR_NONFINITE */
+        r[4u + i] = (k_w > GS_R(0.0)) ? w[i] + (u_ff / J_g[i]) / k_w : w[i];
     }
     st = gsq_finite(r, 7u);
     if (st != GS_OK) { return st; }

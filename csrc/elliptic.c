@@ -373,8 +373,13 @@ gs_status_t gs_ell_rj_next(gs_ell_rj_run_t *s, int32_t steps)
     gs_status_t st;
     if (s == 0) { return GS_ERR_NULL; }
     if (s->state == 2) { return GS_OK; }
-    if (s->state != 1) { return GS_ERR_NOT_INIT; }
+    /* a run whose step count is outside [0, GS_ELL_DUP_MAX] was not set up by
+     * gs_ell_rj_start (a copy of a corrupted instance): without this the loop below would
+     * be bounded by steps only, and n++ could overflow */
+    if (s->state != 1 || s->n < 0 || s->n > GS_ELL_DUP_MAX) { return GS_ERR_NOT_INIT; }
     if (steps < 1) { return GS_ERR_RANGE; }
+    /* at most GS_ELL_DUP_MAX - n + 1 passes: each pass that does not return increments n,
+     * and n == GS_ELL_DUP_MAX returns */
     for (i = 0; i <= steps; ++i) {
         f = s->f;
         if (f * s->q < gs_fabs(s->a)) { s->state = 2; return GS_OK; }

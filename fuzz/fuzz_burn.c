@@ -64,11 +64,13 @@ static void check_bounds(const gs_burn_t *b, double H, double D, double u_lim, d
 {
     const double gm = (double)b->g_max;
     if (!(H > 0)) { return; }
-    FZ_CHECK(gm * H <= u_lim * (1.0 + 8 * BU_TOL) + FZ_DENORM, "%s: g_max H = %.9g > u_lim %.9g (H %a D %a)", what, gm * H, u_lim, H, D);
+    /* (+ FZ_TINY: limits and momenta below the normal range, where every product is a
+     * subnormal with an absolute rounding; 1e-36 N m (/s) in float, 1e-300 in double) */
+    FZ_CHECK(gm * H <= u_lim * (1.0 + 8 * BU_TOL) + FZ_TINY, "%s: g_max H = %.9g > u_lim %.9g (H %a D %a)", what, gm * H, u_lim, H, D);
     FZ_CHECK(b->t_r > 0, "%s: t_r = 0 with H %g", what, H);
     {
         const double rate = gm / (double)b->t_r * H + gm * gm * D;
-        FZ_CHECK(rate <= du_lim * (1.0 + 8 * BU_TOL) + FZ_DENORM, "%s: rate bound %.9g > du_lim %.9g (H %a D %a u %a du %a; t_b %a t_r %a)",
+        FZ_CHECK(rate <= du_lim * (1.0 + 8 * BU_TOL) + FZ_TINY, "%s: rate bound %.9g > du_lim %.9g (H %a D %a u %a du %a; t_b %a t_r %a)",
                  what, rate, du_lim, H, D, u_lim, du_lim, (double)b->t_b, (double)b->t_r);
     }
 }
@@ -95,12 +97,13 @@ static void check_eval_grid(const gs_burn_t *b, uint32_t n)
             FZ_CHECK(tb == 0 ? (r == 1 && g == 0 && s == 0) : (r == 0 && g == 0 && s == 0), "eval at 0: r %g g %g sigma %g", (double)r, (double)g, (double)s);
         } else {
             const double dt = (double)t - pt;
-            FZ_CHECK((double)r >= pr - tol && (double)s >= ps - tol * tb, "r or sigma decreasing at t %g", (double)t);
+            FZ_CHECK((double)r >= pr - tol && (double)s >= ps - tol * tb - FZ_TINY, "r or sigma decreasing at t %a: r %a -> %a, sigma %a -> %a (t_b %a t_r %a g_max %a)", (double)t, pr, (double)r, ps,
+                     (double)s, tb, (double)b->t_r, gm);
             FZ_CHECK((double)r - pr <= gm * dt * (1.0 + 1e-4) + tol, "r jumps %.9g over %.9g s (g_max %.9g)", (double)r - pr, dt, gm);
             FZ_CHECK((double)s - ps <= dt * (1.0 + 1e-4) + tol * tb + FZ_TINY, "sigma jumps %.9g over %.9g s", (double)s - ps, dt);
         }
         if (k == n && tb > 0) {
-            FZ_CHECK(fabs((double)r - 1.0) <= tol && g == 0 && s == GS_R(0.5) * b->t_b,
+            FZ_CHECK(fabs((double)r - 1.0) <= tol && g == 0 && fabs((double)s - 0.5 * tb) <= FZ_DENORM,
                      "eval at t_b: r %.9g g %.9g sigma %.9g", (double)r, (double)g, (double)s);
         }
         pr = r; ps = s; pt = t;
@@ -231,7 +234,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(2 * b.t_b < T, "plan: 2 t_b %g >= T %g", (double)(2 * b.t_b), (double)T);
         FZ_CHECK(fz_finite(scale) && scale >= 1 && scale == T / (T - b.t_b), "scale %a vs T / (T - t_b) %a", (double)scale,
                  (double)(T / (T - b.t_b)));
-        check_bounds(&b, (double)H * scale, (double)D * scale * scale, u, du, "plan");
+        {
+            /* the bounds the plan designs for, H0 s and D0 s^2 in gs_real_t (a subnormal H0 s
+             * rounds by up to half of its value) */
+            const gs_real_t Hs = H * scale, Ds = D * scale * scale;
+            check_bounds(&b, (double)Hs, (double)Ds, u, du, "plan");
+        }
         valid = 1;
     }
     FZ_CHECK(gs_burn_eval(&b, 0, 0, &scale, &scale) == GS_ERR_NULL && gs_burn_eval(0, 0, &scale, &sc0, &T) == GS_ERR_NULL, "eval NULL");

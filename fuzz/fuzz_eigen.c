@@ -103,8 +103,10 @@ static void check_design(const gs_eigen_req_t *rq, const gs_eigen_t *p)
         FZ_CHECK(fabs(dup - (double)p->du_peak) <= 1e3 * FZ_EPS * dup + 1e3 * FZ_DENORM, "du_peak %.9g vs bound %.9g", (double)p->du_peak, dup);
         /* the parts the design sizes, m a_pk and m jerk, within frac of the limits (up to
          * rounding); the gyroscopic terms G w_c^2, 2 G w_c a_pk only within the limits */
+        /* (a subnormal ramp time t_r = u_max / du_max, for du_max above 1e38 u_max in float,
+         * has a relative rounding of FZ_DENORM / t_r, and jerk = a_pk / t_r with it) */
         FZ_CHECK(m * a <= (double)rq->frac * rq->u_max * (1.0 + 1e3 * FZ_EPS) + FZ_DENORM &&
-                 m * j <= (double)rq->frac * rq->du_max * (1.0 + 1e3 * FZ_EPS) + FZ_DENORM,
+                 m * j <= (double)rq->frac * rq->du_max * (1.0 + 1e3 * FZ_EPS + 2 * FZ_DENORM / (double)p->t_r) + FZ_DENORM,
                  "m a_pk %a, m jerk %a above frac %a of the limits %a %a (ratios - 1: %.3g %.3g; iters %u)", m * a, m * j,
                  (double)rq->frac, (double)rq->u_max, (double)rq->du_max, m * a / ((double)rq->frac * rq->u_max) - 1.0,
                  m * j / ((double)rq->frac * rq->du_max) - 1.0, (unsigned)p->iters);
@@ -269,9 +271,15 @@ static void check_track_at(const gs_eigen_t *p, gs_real_t t, int designed, fz_t 
                 const double ref = ww[i] + ff;
                 if (!isfinite(ref) || !isfinite(mag)) { continue; }
                 /* rounding of (phi'(t+dt) - phi'(t)) / dt and the product terms, and the
-                 * subnormal results of the products */
-                FZ_CHECK(fabs((double)w_d[i] - ref) <= 64 * FZ_EPS * mag + 1e3 * FZ_DENORM / (kj < 1 ? kj : 1),
-                         "w_d[%d] %.9g vs %.9g (mag %.3g)", i, (double)w_d[i], ref, mag);
+                 * subnormal results of the products, divided by k_w J_g; the quotient
+                 * u_ff / J_g below the normal range (J_g near the largest real) carries an
+                 * absolute FZ_DENORM, which / k_w amplifies for gains below 1; a subnormal
+                 * mean acceleration (dt near the largest real) an absolute FZ_DENORM, times J e */
+                FZ_CHECK(fabs((double)w_d[i] - ref) <= 64 * FZ_EPS * mag + 1e3 * FZ_DENORM / (kj < 1 ? kj : 1) +
+                                                           2 * FZ_DENORM / (double)k_w +
+                                                           2 * fabs((double)p->J[i] * (double)p->e[i]) * FZ_DENORM / kj,
+                         "w_d[%d] %.9g vs %.9g (mag %.3g; w %a a %a g %a kj %a dd %a d0 %a d1 %a dt %a)", i, (double)w_d[i], ref, mag,
+                         ww[i], a, g[i], kj, dd, (double)d0, (double)d1, (double)dt);
             }
         }
     }

@@ -53,7 +53,9 @@ typedef struct {
  *  @param t_min   shortest duration wanted [s], >= 0 (the plateau is lengthened to reach it)
  *  @param b       out: the burn (written only on GS_OK)
  *  @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE (any input); GS_ERR_RANGE (a negative H, D
- *          or t_min, u_lim or du_lim not positive, or a duration above GS_BURN_T_MAX). */
+ *          or t_min, u_lim or du_lim not positive, a duration above GS_BURN_T_MAX, a ramp
+ *          t_r (H > 0) below the normal range of gs_real_t, or a duration so short that
+ *          g_max = 1 / (t_b - t_r) is not finite). */
 gs_status_t gs_burn_design(gs_real_t H, gs_real_t D, gs_real_t u_lim, gs_real_t du_lim, gs_real_t t_min,
                            gs_burn_t *b);
 

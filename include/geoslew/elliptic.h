@@ -229,7 +229,9 @@ gs_status_t gs_ell_rj_start(gs_ell_rj_run_t *s, gs_real_t x, gs_real_t y, gs_rea
  * @param s      run state (gs_ell_rj_start)
  * @param steps  most duplication steps this call (>= 1; GS_ELL_DUP_MAX in all)
  * @return GS_OK (converged: gs_ell_rj_end); GS_PENDING (more steps needed); GS_ERR_NULL;
- *         GS_ERR_NOT_INIT (not started, or failed); GS_ERR_RANGE (steps < 1);
+ *         GS_ERR_NOT_INIT (not started, or failed, or a run whose n is outside
+ *         [0, GS_ELL_DUP_MAX]: not one gs_ell_rj_start set up; the run is then untouched);
+ *         GS_ERR_RANGE (steps < 1);
  *         GS_ERR_NO_CONVERGENCE (GS_ELL_DUP_MAX steps) or an RC failure as gs_ell_rj_delta
  *         (then s->state = 0).
  */
