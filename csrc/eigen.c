@@ -187,8 +187,12 @@ static void profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *f, gs_real_t *d
     } else if (t < p->T - p->t_b) {
         *f = p->th_b + p->w_c * (t - p->t_b); *df = p->w_c; *ddf = GS_R(0.0);
     } else {
+        /* T - t can exceed t_b by the rounding of T - t_b (t >= the rounded T - t_b): the burn
+         * is evaluated at most at t_b, never extrapolated (fuzz_eigen: T = 8183 s,
+         * t_b = 3.8e-3 s, t_r = 1.2e-39 s, so jerk = 2.8e37 rad/s^3 at T - t = t_b + 1.2e-4 s
+         * gave phi = 8.7e24 rad) */
         gs_real_t g, dg, ddg;
-        spin_up(p, p->T - t, &g, &dg, &ddg);
+        spin_up(p, gs_min(p->T - t, p->t_b), &g, &dg, &ddg);
         *f = p->theta - g; *df = dg; *ddf = -ddg;
     }
 }

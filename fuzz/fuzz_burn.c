@@ -69,7 +69,8 @@ static void check_bounds(const gs_burn_t *b, double H, double D, double u_lim, d
     FZ_CHECK(gm * H <= u_lim * (1.0 + 8 * BU_TOL) + FZ_TINY, "%s: g_max H = %.9g > u_lim %.9g (H %a D %a)", what, gm * H, u_lim, H, D);
     FZ_CHECK(b->t_r > 0, "%s: t_r = 0 with H %g", what, H);
     {
-        const double rate = gm / (double)b->t_r * H + gm * gm * D;
+        /* in long double: g_max / t_r overflows double for the double build's short burns */
+        const double rate = (double)((long double)gm / (long double)b->t_r * (long double)H + (long double)gm * gm * D);
         FZ_CHECK(rate <= du_lim * (1.0 + 8 * BU_TOL) + FZ_TINY, "%s: rate bound %.9g > du_lim %.9g (H %a D %a u %a du %a; t_b %a t_r %a)",
                  what, rate, du_lim, H, D, u_lim, du_lim, (double)b->t_b, (double)b->t_r);
     }
@@ -83,7 +84,7 @@ static void check_eval_grid(const gs_burn_t *b, uint32_t n)
     double pr = 0, ps = 0, pt = 0;
     uint32_t k;
     for (k = 0; k <= n; ++k) {
-        const gs_real_t t = (gs_real_t)(tb * (double)k / (double)n);
+        const gs_real_t t = (k == n) ? b->t_b : (gs_real_t)(tb * ((double)k / (double)n));
         gs_real_t r, g, s, r2, g2, s2;
         FZ_CHECK(gs_burn_eval(b, t, &r, &g, &s) == GS_OK, "eval on the grid");
         FZ_CHECK(gs_burn_eval(b, (gs_real_t)(tb - (double)t), &r2, &g2, &s2) == GS_OK, "eval mirrored");
@@ -104,7 +105,8 @@ static void check_eval_grid(const gs_burn_t *b, uint32_t n)
         }
         if (k == n && tb > 0) {
             FZ_CHECK(fabs((double)r - 1.0) <= tol && g == 0 && fabs((double)s - 0.5 * tb) <= FZ_DENORM,
-                     "eval at t_b: r %.9g g %.9g sigma %.9g", (double)r, (double)g, (double)s);
+                     "eval at t_b: r %.9g g %.9g sigma %.9g (t %a t_b %a t_r %a g_max %a)", (double)r, (double)g, (double)s, (double)t, tb,
+                     (double)b->t_r, gm);
         }
         pr = r; ps = s; pt = t;
     }
@@ -169,9 +171,11 @@ static void warp_grid(const gs_burn_t *b, gs_real_t T, uint32_t n)
     uint32_t k;
     const double tol = 64 * FZ_EPS * (double)T + FZ_TINY;
     for (k = 0; k <= n; ++k) {
-        const gs_real_t t = (gs_real_t)((double)T * (double)k / (double)n);
+        const gs_real_t t = (k == n) ? T : (gs_real_t)((double)T * ((double)k / (double)n));
         gs_real_t r, g, s;
-        FZ_CHECK(gs_burn_warp(b, T, t, &r, &g, &s) == GS_OK, "warp on the grid");
+        const gs_status_t st = gs_burn_warp(b, T, t, &r, &g, &s);
+        FZ_CHECK(st == GS_OK, "warp on the grid: %d (T %a t %a t_b %a t_r %a g_max %a)", (int)st, (double)T, (double)t, (double)b->t_b,
+                 (double)b->t_r, (double)b->g_max);
         if (k > 0) {
             FZ_CHECK((double)s >= ps - tol && (double)s - ps <= ((double)t - pt) * (1.0 + 1e-4) + tol,
                      "warp sigma %.9g -> %.9g over %.9g s", ps, (double)s, (double)t - pt);

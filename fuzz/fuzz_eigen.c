@@ -99,14 +99,22 @@ static void check_design(const gs_eigen_req_t *rq, const gs_eigen_t *p)
     if (p->theta > 0) {
         const double w = p->w_c, a = p->a_pk, j = p->jerk;
         const double up = m * a + G * w * w, dup = m * j + 2.0 * G * w * a;
-        FZ_CHECK(fabs(up - (double)p->u_peak) <= 1e3 * FZ_EPS * up + 1e3 * FZ_DENORM, "u_peak %.9g vs bound %.9g", (double)p->u_peak, up);
-        FZ_CHECK(fabs(dup - (double)p->du_peak) <= 1e3 * FZ_EPS * dup + 1e3 * FZ_DENORM, "du_peak %.9g vs bound %.9g", (double)p->du_peak, dup);
+        /* (the library forms e x J e in gs_real_t: a cancellation of up to 4 eps max_i J_i
+         * in each component of G, e.g. for near-equal inertias; and J_i e_i below the
+         * normal range, inertias under ~1e-38 kg m^2 in float, round by FZ_DENORM / 2, so m
+         * and G by FZ_DENORM) */
+        const double Jmax = fmax(fmax((double)p->J[0], (double)p->J[1]), (double)p->J[2]);
+        FZ_CHECK(fabs(up - (double)p->u_peak) <= 1e3 * FZ_EPS * up + 8 * FZ_EPS * Jmax * w * w + 2 * FZ_DENORM * (a + w * w) + 1e3 * FZ_DENORM,
+                 "u_peak %.9g vs bound %.9g (m a %a G w^2 %a; J %a %a %a e %a %a %a w_c %a a_pk %a)", (double)p->u_peak, up, m * a, G * w * w,
+                 (double)p->J[0], (double)p->J[1], (double)p->J[2], (double)p->e[0], (double)p->e[1], (double)p->e[2], w, a);
+        FZ_CHECK(fabs(dup - (double)p->du_peak) <= 1e3 * FZ_EPS * dup + 16 * FZ_EPS * Jmax * w * a + 2 * FZ_DENORM * (j + 2 * w * a) + 1e3 * FZ_DENORM,
+                 "du_peak %.9g vs bound %.9g", (double)p->du_peak, dup);
         /* the parts the design sizes, m a_pk and m jerk, within frac of the limits (up to
          * rounding); the gyroscopic terms G w_c^2, 2 G w_c a_pk only within the limits */
         /* (a subnormal ramp time t_r = u_max / du_max, for du_max above 1e38 u_max in float,
          * has a relative rounding of FZ_DENORM / t_r, and jerk = a_pk / t_r with it) */
-        FZ_CHECK(m * a <= (double)rq->frac * rq->u_max * (1.0 + 1e3 * FZ_EPS) + FZ_DENORM &&
-                 m * j <= (double)rq->frac * rq->du_max * (1.0 + 1e3 * FZ_EPS + 2 * FZ_DENORM / (double)p->t_r) + FZ_DENORM,
+        FZ_CHECK(m * a <= (double)rq->frac * rq->u_max * (1.0 + 1e3 * FZ_EPS) + FZ_DENORM * (1 + a) &&
+                 m * j <= (double)rq->frac * rq->du_max * (1.0 + 1e3 * FZ_EPS + 2 * FZ_DENORM / (double)p->t_r) + FZ_DENORM * (1 + j),
                  "m a_pk %a, m jerk %a above frac %a of the limits %a %a (ratios - 1: %.3g %.3g; iters %u)", m * a, m * j,
                  (double)rq->frac, (double)rq->u_max, (double)rq->du_max, m * a / ((double)rq->frac * rq->u_max) - 1.0,
                  m * j / ((double)rq->frac * rq->du_max) - 1.0, (unsigned)p->iters);
@@ -126,7 +134,7 @@ static void check_grid(const gs_eigen_t *p, const gs_real_t q_f[4], uint32_t n)
     uint32_t k;
     gs_status_t s;
     for (k = 0; k <= n; ++k) {
-        const gs_real_t t = (gs_real_t)(T * (double)k / (double)n);
+        const gs_real_t t = (gs_real_t)(T * ((double)k / (double)n));
         gs_real_t phi = -1, dphi = -1, ddphi = -1;
         s = gs_eigen_profile(p, t, &phi, &dphi, &ddphi);
         FZ_CHECK(s == GS_OK, "profile at t = %a: %d", (double)t, (int)s);
@@ -200,7 +208,8 @@ static void check_eval_at(const gs_eigen_t *p, gs_real_t t, int designed, fz_t *
         for (i = 0; i < 3; ++i) {
             FZ_CHECK(w[i] == dphi * p->e[i] && dw[i] == ddphi * p->e[i], "w, dw not phi' e, phi'' e (axis %d)", i);
         }
-        FZ_CHECK(fz_unit(q, EG_TOL), "|q| = %.9g", fz_norm(q, 4));
+        /* (q_i is unit to the library's one Newton step: 1e-6) */
+        FZ_CHECK(fz_unit(q, EG_TOL > 1e-6 ? EG_TOL : 1e-6), "|q| = %.12g", fz_norm(q, 4));
         {
             /* q_i (x) [cos(phi/2), e sin(phi/2)] in double */
             const double h = 0.5 * (double)phi, sh = sin(h), r[4] = {cos(h), p->e[0] * sh, p->e[1] * sh, p->e[2] * sh};
@@ -214,7 +223,8 @@ static void check_eval_at(const gs_eigen_t *p, gs_real_t t, int designed, fz_t *
             o[2] = a[0] * r[2] - a[1] * r[3] + a[2] * r[0] + a[3] * r[1];
             o[3] = a[0] * r[3] + a[1] * r[2] - a[2] * r[1] + a[3] * r[0];
             for (i = 0; i < 4; ++i) { err = fmax(err, fabs(o[i] - (double)q[i])); }
-            FZ_CHECK(err <= 4 * EG_TOL, "q off the eigen-axis rotation by %.9g (phi %.9g)", err, (double)phi);
+            FZ_CHECK(err <= 4 * EG_TOL, "q off the eigen-axis rotation by %.9g (phi %.9g t %a T %a theta %a t_b %a t_r %a)", err, (double)phi, (double)t,
+                     (double)p->T, (double)p->theta, (double)p->t_b, (double)p->t_r);
         }
         if (t >= p->T) { FZ_CHECK(phi == p->theta && dphi == 0 && ddphi == 0, "not at rest after T"); }
     }
@@ -263,11 +273,14 @@ static void check_track_at(const gs_eigen_t *p, gs_real_t t, int designed, fz_t 
             g[1] = ww[2] * Jw[0] - ww[0] * Jw[2];
             g[2] = ww[0] * Jw[1] - ww[1] * Jw[0];
             for (i = 0; i < 3; ++i) {
-                const double kj = (double)k_w * (double)J_g[i];
-                const double a = (double)p->J[i] * (double)p->e[i] * dd, ff = (a + g[i]) / kj;
-                const double mag = fabs(ww[i]) + (fabs(a) + 2.0 * fabs(ww[0] * Jw[1]) + 2.0 * fabs(ww[1] * Jw[2]) +
-                                                  2.0 * fabs(ww[2] * Jw[0]) + 2.0 * fabs(ww[0] * Jw[2]) +
-                                                  2.0 * fabs(ww[1] * Jw[0]) + 2.0 * fabs(ww[2] * Jw[1])) / kj;
+                /* k_w J_g in long double (its range covers the double build's products) */
+                const long double kjl = (long double)k_w * (long double)J_g[i];
+                const long double kj = kjl;
+                const double a = (double)p->J[i] * (double)p->e[i] * dd, ff = (double)(((long double)a + g[i]) / kjl);
+                const double mag = fabs(ww[i]) + (double)(((long double)fabs(a) + 2.0L * fabsl((long double)ww[0] * Jw[1]) +
+                                                           2.0L * fabsl((long double)ww[1] * Jw[2]) + 2.0L * fabsl((long double)ww[2] * Jw[0]) +
+                                                           2.0L * fabsl((long double)ww[0] * Jw[2]) + 2.0L * fabsl((long double)ww[1] * Jw[0]) +
+                                                           2.0L * fabsl((long double)ww[2] * Jw[1])) / kjl);
                 const double ref = ww[i] + ff;
                 if (!isfinite(ref) || !isfinite(mag)) { continue; }
                 /* rounding of (phi'(t+dt) - phi'(t)) / dt and the product terms, and the
@@ -275,11 +288,11 @@ static void check_track_at(const gs_eigen_t *p, gs_real_t t, int designed, fz_t 
                  * u_ff / J_g below the normal range (J_g near the largest real) carries an
                  * absolute FZ_DENORM, which / k_w amplifies for gains below 1; a subnormal
                  * mean acceleration (dt near the largest real) an absolute FZ_DENORM, times J e */
-                FZ_CHECK(fabs((double)w_d[i] - ref) <= 64 * FZ_EPS * mag + 1e3 * FZ_DENORM / (kj < 1 ? kj : 1) +
-                                                           2 * FZ_DENORM / (double)k_w +
-                                                           2 * fabs((double)p->J[i] * (double)p->e[i]) * FZ_DENORM / kj,
+                FZ_CHECK(fabsl((long double)w_d[i] - ref) <= 64 * FZ_EPS * mag + 1e3L * FZ_DENORM / (kj < 1 ? kj : 1) +
+                                                           2 * FZ_DENORM / (long double)k_w +
+                                                           2 * fabsl((long double)p->J[i] * (long double)p->e[i]) * FZ_DENORM / kj,
                          "w_d[%d] %.9g vs %.9g (mag %.3g; w %a a %a g %a kj %a dd %a d0 %a d1 %a dt %a)", i, (double)w_d[i], ref, mag,
-                         ww[i], a, g[i], kj, dd, (double)d0, (double)d1, (double)dt);
+                         ww[i], a, g[i], (double)kj, dd, (double)d0, (double)d1, (double)dt);
             }
         }
     }
