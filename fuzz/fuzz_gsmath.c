@@ -14,6 +14,100 @@
 
 #include "geoslew/gsmath.h"
 
+/* The libm wrappers and the remaining inline helpers of gsmath.h on the reals check_helpers
+ * drew (no bytes of their own, so the corpus decodes as before): gs_fabs exact; gs_sqrt
+ * correctly rounded (sqrtf, sqrt, the soft build's gs_fx_sqrt); gs_atan2, gs_acos, gs_exp
+ * within 4 ulps of the double function and in their ranges; gs_tanh in [-1, 1]; gs_sincos
+ * and gs_sincos_fast NaN for non-finite x, bounded with s^2 + c^2 within 1e-6 of 1, within
+ * 5e-7 of sin, cos for |x| <= 1e4 (the fast form's and the Q30 kernel's documented
+ * accuracy); gs_atan2_unit within 1.2e-7 rad of atan2 for x >= 0; gs_reduce_2pi the same
+ * sines (1e-5 float: k C2 rounds at |x| near 2e5) and |result| <= pi on (pi, 2e5), x
+ * unchanged elsewhere; gs_all_finite the loop over n = 0, 1, 2; in the soft build the
+ * compare keys gs_order_key (ordered as the floats, -0 below +0) and gs_abs_bits (|x|). */
+static void check_wrappers(gs_real_t a, gs_real_t b)
+{
+    const double da = (double)a, db = (double)b, ulp4 = 4.0 * FZ_EPS;
+    {
+        const gs_real_t r = gs_fabs(a);
+        FZ_CHECK(isnan(da) ? isnan((double)r) : ((double)r == fabs(da) && !signbit((double)r)), "gs_fabs(%a) = %a", da, (double)r);
+    }
+    {
+        const gs_real_t r = gs_sqrt(a), ref = (gs_real_t)sqrt(da);
+        FZ_CHECK((isnan(da) || da < 0) ? isnan((double)r) : memcmp(&r, &ref, sizeof r) == 0, "gs_sqrt(%a) = %a", da, (double)r);
+    }
+    if (fz_finite(a) && fz_finite(b)) {
+        const double r = (double)gs_atan2(a, b), ref = atan2(da, db);
+        FZ_CHECK(fabs(r - ref) <= ulp4 * fabs(ref) + FZ_DENORM && fabs(r) <= M_PI * (1.0 + ulp4), "gs_atan2(%a, %a) = %a", da, db, r);
+        if (db > 0 || (db == 0 && !signbit(db))) {   /* x >= 0 (atan2(y, -0) is +-pi, the kernel's 0) */
+            const double u = (double)gs_atan2_unit(a, b);
+            FZ_CHECK(fabs(u - ref) <= 1.2e-7 + ulp4 * fabs(ref), "gs_atan2_unit(%a, %a) = %a (atan2 %a)", da, db, u, ref);
+        }
+    }
+    if (fabs(da) <= 1.0) {
+        const double r = (double)gs_acos(a), ref = acos(da);
+        FZ_CHECK(fabs(r - ref) <= ulp4 * ref + FZ_DENORM && r >= 0 && r <= M_PI * (1.0 + ulp4), "gs_acos(%a) = %a", da, r);
+    }
+    if (fz_finite(a)) {
+        const double r = (double)gs_exp(a), ref = exp(da);
+        if (ref <= FZ_REAL_MAX * (1.0 - ulp4) && ref >= 1e3 * FZ_DENORM / FZ_EPS) {
+            FZ_CHECK(fabs(r - ref) <= ulp4 * ref, "gs_exp(%a) = %a", da, r);
+        }
+        FZ_CHECK(r >= 0, "gs_exp(%a) = %a", da, r);
+    }
+    if (!isnan(da)) {
+        const double r = (double)gs_tanh(a);
+        FZ_CHECK(r >= -1.0 && r <= 1.0 && (fabs(r - tanh(da)) <= ulp4 * fabs(tanh(da)) + FZ_DENORM), "gs_tanh(%a) = %a", da, r);
+    }
+    {
+        gs_real_t s, c, sf, cf;
+        gs_sincos(a, &s, &c);
+        gs_sincos_fast(a, &sf, &cf);
+        if (!fz_finite(a)) {
+            FZ_CHECK(isnan((double)s) && isnan((double)c) && isnan((double)sf) && isnan((double)cf), "gs_sincos(%a) not NaN", da);
+        } else {
+            FZ_CHECK(fabs((double)s * s + (double)c * c - 1.0) <= 1e-6 && fabs((double)sf * sf + (double)cf * cf - 1.0) <= 1e-6,
+                     "gs_sincos(%a): s^2 + c^2", da);
+            if (fabs(da) <= 1e4) {
+                FZ_CHECK(fabs((double)s - sin(da)) <= 5e-7 && fabs((double)c - cos(da)) <= 5e-7, "gs_sincos(%a) = %a %a", da, (double)s, (double)c);
+                FZ_CHECK(fabs((double)sf - sin(da)) <= 5e-7 && fabs((double)cf - cos(da)) <= 5e-7, "gs_sincos_fast(%a) = %a %a", da,
+                         (double)sf, (double)cf);
+            }
+        }
+    }
+    {
+        const gs_real_t r = gs_reduce_2pi(a);
+        if (fabs(da) > M_PI && fabs(da) < 2.0e5 && (double)gs_fabs(a) > (double)GS_PI) {
+#ifdef GS_REAL_DOUBLE
+            const double tol = 1e-10;
+#else
+            const double tol = 1e-5;
+#endif
+            FZ_CHECK(fabs((double)r) <= M_PI * (1.0 + 1e-6) && fabs(sin((double)r) - sin(da)) <= tol && fabs(cos((double)r) - cos(da)) <= tol,
+                     "gs_reduce_2pi(%a) = %a", da, (double)r);
+        } else if (!(fabs(da) > M_PI) || !(fabs(da) < 2.0e5)) {
+            FZ_CHECK(memcmp(&r, &a, sizeof r) == 0, "gs_reduce_2pi(%a) changed x outside (pi, 2e5): %a", da, (double)r);
+        }
+    }
+#ifdef GS_FIXED_KERNELS
+    /* the soft build's integer compare keys: ordered as the floats (-0 below +0), |x| bits */
+    if (!isnan(da) && !isnan(db)) {
+        const int lt = da < db || (da == 0 && db == 0 && signbit(da) && !signbit(db));
+        FZ_CHECK((gs_order_key(a) < gs_order_key(b)) == lt, "gs_order_key(%a) vs (%a)", da, db);
+    }
+    {
+        const float fa = fabsf(a);
+        uint32_t ub;
+        memcpy(&ub, &fa, sizeof ub);
+        FZ_CHECK(gs_abs_bits(a) == (isnan(da) ? (gs_abs_bits(a) & 0x7FFFFFFFu) : ub), "gs_abs_bits(%a)", da);
+    }
+#endif
+    {
+        const gs_real_t v[2] = {a, b};
+        FZ_CHECK(gs_all_finite(v, 0u) == 1 && (gs_all_finite(v, 1u) != 0) == (fz_finite(a) != 0) &&
+                 (gs_all_finite(v, 2u) != 0) == (fz_finite(a) && fz_finite(b)), "gs_all_finite");
+    }
+}
+
 static void check_helpers(fz_t *f)
 {
     const gs_real_t a = fz_real(f), b = fz_real(f), c = fz_real(f);
@@ -42,6 +136,7 @@ static void check_helpers(fz_t *f)
         const gs_real_t r = gs_rsqrt_near1((gs_real_t)x);
         FZ_CHECK(fabs((double)r * sqrt((double)(gs_real_t)x) - 1.0) <= 1.0e-6, "gs_rsqrt_near1(%.9g) = %.9g", x, (double)r);
     }
+    check_wrappers(a, b);
 }
 
 #ifndef GS_REAL_DOUBLE
@@ -150,7 +245,10 @@ static void check_qmul(fz_t *f)
     if (unit) {
         qmul_d(p, q, want);
         for (i = 0; i < 4; ++i) {
-            FZ_CHECK(fabs((double)o[i] - want[i]) <= 6.0e-8, "gs_fx_qmul component %d: %.9g vs %.9g", i, (double)o[i], want[i]);
+            /* gsmath.h: 6e-8, and 6.6e-8 beyond 1 in magnitude (half the float spacing there is
+             * 5.96e-8: fuzz_gsmath, soft, found -1 for -1.00000006) */
+            const double tol = (fabs(want[i]) >= 1.0) ? 6.6e-8 : 6.0e-8;
+            FZ_CHECK(fabs((double)o[i] - want[i]) <= tol, "gs_fx_qmul component %d: %.12g vs %.12g", i, (double)o[i], want[i]);
         }
     }
     /* o may alias p */

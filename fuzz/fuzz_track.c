@@ -3,7 +3,9 @@
  * Invariants: a known status; outputs / state untouched on error; GS_OK outputs finite;
  * angle_err in [0, pi], w_err >= 0; gs_track_limit: |u_i - u_prev_i| <= du_max dt and
  * |u_i| <= u_max whenever |u_prev_i| <= u_max (rounding allowance 4 ulp); every step's
- * torque within u_max and within du_max dt of the previous step's torque. */
+ * torque within u_max and within du_max dt of the previous step's torque; resets, and
+ * gs_track_reset_integral clearing z and the anti-windup memory only (GS_ERR_NOT_INIT and
+ * the instance untouched when it was never initialised). */
 #include "fuzz_common.h"
 
 #include "geoslew/track.h"
@@ -106,7 +108,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         case 2: {
             gs_track_t before = tr;
-            s = gs_track_reset(&tr, (fz_u8(&f) & 1u) ? up : 0);
+            const uint8_t how = fz_u8(&f);
+            if (how & 2u) {
+                /* gs_track_reset_integral: z = 0 and the anti-windup memory cleared, the rest kept */
+                s = gs_track_reset_integral(&tr);
+                FZ_STATUS(s);
+                FZ_CHECK(gs_track_reset_integral(0) == GS_ERR_NULL, "reset_integral NULL");
+                if (s != GS_OK) {
+                    FZ_CHECK(s == GS_ERR_NOT_INIT && memcmp(&before, &tr, sizeof tr) == 0, "reset_integral %d changed the state", (int)s);
+                } else {
+                    FZ_CHECK(tr.z[0] == 0 && tr.z[1] == 0 && tr.z[2] == 0 && tr.limited_prev == 0, "integrator not cleared");
+                    memset(before.z, 0, sizeof before.z);
+                    before.limited_prev = tr.limited_prev;
+                    FZ_CHECK(memcmp(&before, &tr, sizeof tr) == 0, "reset_integral changed more than the integrator");
+                }
+                break;
+            }
+            s = gs_track_reset(&tr, (how & 1u) ? up : 0);
             FZ_STATUS(s);
             if (s != GS_OK) { FZ_CHECK(memcmp(&before, &tr, sizeof tr) == 0 || s == GS_ERR_NOT_INIT, "reset changed state on error %d", (int)s); }
             break;

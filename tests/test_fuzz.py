@@ -26,7 +26,7 @@ from pyharness.flight import DOUBLE, FLOAT, SOFT, GeoslewError
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ("float", "soft", "double")
 HARNESSES = ("status", "gsmath", "quat", "coning", "natural", "spin", "plan", "planner", "track", "fsw",
-             "elliptic", "asym", "plan_asym", "se2", "build_info")
+             "elliptic", "asym", "plan_asym", "se2", "build_info", "eigen", "burn", "ell_rj")
 SMOKE_SECONDS = int(os.environ.get("FUZZ_SMOKE_SECONDS", "1"))
 ENV = dict(os.environ, UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1",
            ASAN_OPTIONS="abort_on_error=1:detect_leaks=0")

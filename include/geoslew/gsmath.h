@@ -57,7 +57,8 @@ float gs_fx_to_real(gs_q30_t v, int32_t e);
 void gs_fx_sincos(float x, float *s, float *c);
 /**
  * @brief Quaternion product p (x) q in Q30 for unit p, q (norms within GS_QUAT_NORM_TOL of
- *        1): within 6e-8 per component of the exact product. Outside the kernel's range (a
+ *        1): within 6e-8 per component of the exact product (6.6e-8 for a component beyond
+ *        1 in magnitude, where floats are 1.2e-7 apart). Outside the kernel's range (a
  *        norm above 1.00195, a NaN or Inf component) every component of o is NaN.
  * @param[in]  p left factor, unit.
  * @param[in]  q right factor, unit.
