@@ -195,3 +195,16 @@ def test_eigen_profile_never_extrapolates_the_spin_down(b):
         if probed >= 4:
             break
     assert probed >= 4
+
+
+@BUILDS
+def test_burn_eval_of_a_rectangular_burn(b):
+    """A burn with t_r = 0 (valid: 0 <= t_r <= t_b / 2; not one gs_burn_design returns) is the
+    rectangle g = g_max on (0, t_b): the ramp's t / t_r and v / t_r are taken as 0 there
+    (no 0 / 0), so r goes 0 -> 1 linearly and sigma = g_max t^2 / 2."""
+    burn = b.ffi.new("gs_burn_t *")
+    burn.t_b, burn.t_r, burn.g_max = 2.0, 0.0, 0.5
+    r, g, s = (b.ffi.new("gs_real_t *") for _ in range(3))
+    for t, want in ((0.0, (0.0, 0.0, 0.0)), (1.0, (0.5, 0.5, 0.25)), (1.5, (0.75, 0.5, 0.5625)), (2.0, (1.0, 0.0, 1.0))):
+        assert b.lib.gs_burn_eval(burn, t, r, g, s) == b.lib.GS_OK
+        assert (r[0], g[0], s[0]) == pytest.approx(want, abs=1e-6), t
