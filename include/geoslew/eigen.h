@@ -13,9 +13,11 @@
  * phi is a bang-coast-bang profile with limited jerk: the acceleration ramps at +-jerk
  * for t_r, holds a_pk for t_b - 2 t_r, ramps back to zero (spin-up, duration t_b), the rate
  * coasts at w_c, and the spin-down mirrors the spin-up, ending at rest at T with
- * phi(T) = theta. The body torque of the reference, J e phi'' + phi'^2 (e x J e), stays
- * within frac u_max per axis and its rate within frac du_max per axis (checked on the bounds
- * max_i |J_i e_i| a_pk + max_i |(e x J e)_i| w_c^2 and its rate, reported as u_peak and du_peak). Design (gs_eigen_design, docs/derivations.md §14): the least coast
+ * phi(T) = theta. The body torque of the reference, J e phi'' + phi'^2 (e x J e): its part
+ * J e phi'' is sized within frac u_max per axis and its rate within frac du_max, and the
+ * whole, the gyroscopic term included, is checked within u_max and du_max per axis (on the
+ * bounds max_i |J_i e_i| a_pk + max_i |(e x J e)_i| w_c^2 and its rate, reported as u_peak
+ * and du_peak; fuzz_eigen found u_peak above frac u_max by the gyroscopic term). Design (gs_eigen_design, docs/derivations.md §14): the least coast
  * rate that arrives at T under these limits, i.e. the shortest burns; closed form (the root
  * of a quadratic) when the burn reaches the acceleration limit, otherwise the root of a
  * cubic by a safeguarded Newton iteration of at most GS_EIGEN_ITER_MAX steps.
@@ -64,7 +66,7 @@ typedef struct {
     gs_real_t jerk;      /**< jerk a_pk / t_r [rad/s^3] */
     gs_real_t w_c;       /**< coast rate phi' [rad/s] */
     gs_real_t th_b;      /**< angle turned by one burn, w_c t_b / 2 [rad] */
-    gs_real_t u_peak;    /**< largest per-axis body torque of the reference [N m] (bound, <= frac u_max up to rounding, <= u_max) */
+    gs_real_t u_peak;    /**< largest per-axis body torque of the reference [N m] (bound, <= u_max; its sized part max_i |J_i e_i| a_pk <= frac u_max up to rounding) */
     gs_real_t du_peak;   /**< largest per-axis torque rate of the reference [N m/s] (bound, <= du_max) */
     gs_real_t h_peak;    /**< largest per-axis momentum J_i |e_i| w_c of the reference [N m s] */
     uint32_t iters;      /**< Newton steps the design took (0: closed form) */
