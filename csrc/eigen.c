@@ -187,8 +187,12 @@ static void profile(const gs_eigen_t *p, gs_real_t t, gs_real_t *f, gs_real_t *d
     } else if (t < p->T - p->t_b) {
         *f = p->th_b + p->w_c * (t - p->t_b); *df = p->w_c; *ddf = GS_R(0.0);
     } else {
+        /* T - t can exceed t_b by the rounding of T - t_b (t >= the rounded T - t_b): the burn
+         * is evaluated at most at t_b, never extrapolated (fuzz_eigen: T = 8183 s,
+         * t_b = 3.8e-3 s, t_r = 1.2e-39 s, so jerk = 2.8e37 rad/s^3 at T - t = t_b + 1.2e-4 s
+         * gave phi = 8.7e24 rad) */
         gs_real_t g, dg, ddg;
-        spin_up(p, p->T - t, &g, &dg, &ddg);
+        spin_up(p, gs_min(p->T - t, p->t_b), &g, &dg, &ddg);
         *f = p->theta - g; *df = dg; *ddf = -ddg;
     }
 }
@@ -267,7 +271,10 @@ gs_status_t gs_eigen_track_ref(const gs_eigen_t *p, const gs_real_t J_g[3], gs_r
     gs_copy(qo, r, 4u);
     for (i = 0u; i < 3u; ++i) {
         const gs_real_t u_ff = p->J[i] * p->e[i] * ddf + g[i];
-        r[4u + i] = (k_w > GS_R(0.0)) ? w[i] + u_ff / (k_w * J_g[i]) : w[i];
+        /* u_ff / (k_w J_g_i) as two quotients: the product k_w J_g_i overflowed to +inf for
+         * gains above the float range (fuzz_eigen: k_w J_g = 5e39, the feed-forward read as 0)
+         * and lost digits below the normal range; an overflowing quotient is GS_ERR_NONFINITE */
+        r[4u + i] = (k_w > GS_R(0.0)) ? w[i] + (u_ff / J_g[i]) / k_w : w[i];
     }
     st = gsq_finite(r, 7u);
     if (st != GS_OK) { return st; }
