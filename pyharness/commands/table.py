@@ -65,14 +65,14 @@ def register(sub: Any) -> None:
                    "default all 16)")
     p.add_argument("--controller", choices=("spin", "purespin", "qf"), default="spin",
                    help="table actuators: the controller of the sail runs (default spin)")
-    p.add_argument("--actuators", choices=("ideal", "limited"), default="ideal",
-                   help="table actuators: fly with the vehicle's limits lifted (ideal, default: the plan is "
-                   "flown and its torque demand sized) or with its own actuators (limited)")
-    p.add_argument("--dt", type=float, default=1.0, metavar="S",
-                   help="table actuators: control period of the sail runs [s] (default 1; 0.1 as the other tables)")
-    p.add_argument("--plan-reserve", type=float, default=100.0, metavar="S",
-                   help="table actuators: plan onboard over the first S seconds of each run (default 100; 0: the "
-                   "run's own planning, in the command step)")
+    p.add_argument("--actuators", choices=("ideal", "limited"), default="limited",
+                   help="table actuators: fly with the vehicle's own actuators (limited, default: the runs of "
+                   "tables 5.4/5.6, which meet their constraints) or with its limits lifted (ideal)")
+    p.add_argument("--dt", type=float, default=0.1, metavar="S",
+                   help="table actuators: control period of the sail runs [s] (default 0.1, as tables 5.4/5.6)")
+    p.add_argument("--plan-reserve", type=float, default=0.0, metavar="S",
+                   help="table actuators: plan onboard over the first S seconds of each run at 4,096 units a step "
+                   "(default 0: the run's own planning configuration, as tables 5.4/5.6)")
     p.add_argument("--controllers", nargs="+", choices=("spin", "purespin", "qf"), default=None,
                    help="5.4/5.6: which controllers to fly (default: spin purespin qf, qf = quaternion feedback to the spin state; spin is always flown)")
     p.set_defaults(func=run)

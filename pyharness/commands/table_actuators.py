@@ -6,8 +6,9 @@ gains, whatever they are on this branch) and its torque histories turned into th
 offsets and travel, the control-vane areas and Sun angles and the magnetorquer dipoles that
 would produce them. Two torque sources per run: the control torque the closed loop applied
 ("closed_loop") and the reference's own demand J dw_d/dt + w_d x J w_d ("reference"), which
-does not depend on how well the run tracked (the sail runs do not all meet their final
-constraints yet: the run's status is reported beside its figures).
+does not depend on how well the run tracked. By default the runs are those of tables 5.4/5.6
+(the vehicle's own actuators, 10 Hz, the run's own planning), which meet their final
+constraints; each run's status is reported beside its figures.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from tqdm import tqdm
 from pyharness import actuator_study as act
 from pyharness import closed_loop as cl
 from pyharness.commands.common import UsageError, c_status_name
+from pyharness.commands.table_sails import flown_scenario
 from pyharness.environment.constants import ASTRONOMICAL_UNIT_M
 from pyharness.vehicles import load_vehicle
 
@@ -31,20 +33,31 @@ def sail_cases() -> list[str]:
     return [n for n in cl.scenario_names() if n.startswith("SR-")]
 
 
+#: Defaults of the study (CLI `geoslew table actuators` and `compute`): the runs of tables 5.4/5.6
+#: (the vehicle's own actuators, 10 Hz control, closed_loop.run's own planning configuration),
+#: in which every spin-repointing plan is GS_OK and every run meets its final constraints, so the
+#: torque sized is that of the manoeuvre as flown within the vehicle's limits. The earlier set-up
+#: (limits lifted, 1 Hz, planned over the first 100 s) stays available through the options.
+DEFAULT_ACTUATORS = "limited"
+DEFAULT_DT_S = 0.1
+DEFAULT_PLAN_RESERVE_S = 0.0
+
+
 def compute(cases: list[str] | None = None, controller: str = "spin", env: str = "full", progress: bool = True,
             duration_s: float | None = None, plot_dir: Path | None = None,
-            actuators: str = "ideal", dt_s: float = 1.0, plan_reserve_s: float = 100.0) -> dict[str, Any]:
-    """Fly each case and size its actuators. `actuators`: "ideal" lifts the vehicle's torque,
-    rate and momentum limits (closed_loop.run ideal_actuators) so that the module accepts and
-    flies its plan (the torque the reference needs, as the thesis sizes it); "limited" flies
-    the vehicle's own actuators (a plan beyond them falls back to quaternion feedback, and
-    then there is no reference demand). `dt_s`: the control period of the runs; the default
-    1 s samples the slow sail references finely enough (SR-C/2: the reference's peak demand
-    0.0935 N m and its dipole 3,397 A m^2 agree with the 10 Hz run to 5 digits) at a tenth
-    of the 10 Hz run's cost. `plan_reserve_s` > 0: the module plans onboard over the first
-    plan_reserve_s seconds (PLAN phase, closed_loop.SIL_PLAN_BUDGET work units a step), so
-    that a sail plan larger than one step's budget is flown instead of falling back with
-    GS_ERR_TIME; 0 keeps closed_loop.run's own planning configuration."""
+            actuators: str = DEFAULT_ACTUATORS, dt_s: float = DEFAULT_DT_S,
+            plan_reserve_s: float = DEFAULT_PLAN_RESERVE_S) -> dict[str, Any]:
+    """Fly each case and size its actuators. `actuators`: "limited" (default) flies the
+    vehicle's own actuators (sail A's torque and torque-rate limits with its wheel momentum
+    unbounded, as Table 5.4 flies it; sail B's 10 N m, 1 N m/s actuator; a plan beyond them falls
+    back to quaternion feedback, and then there is no reference demand); "ideal" lifts the
+    vehicle's torque, rate and momentum limits (closed_loop.run ideal_actuators). `dt_s`: the
+    control period of the runs (default 0.1 s, that of tables 5.4/5.6; 1 s samples the slow sail
+    references finely enough for the reference demand at a tenth of the cost, but the loop
+    then flies another, coarser closed loop). `plan_reserve_s` > 0: the module plans onboard over
+    the first plan_reserve_s seconds (PLAN phase, closed_loop.SIL_PLAN_BUDGET work units a
+    step); 0 (default) keeps closed_loop.run's own planning configuration (the sail spin plans:
+    SAIL_SIL_ATTITUDE_PLAN_RESERVE_S at that budget, as tables 5.4/5.6)."""
     if not (plan_reserve_s >= 0.0):
         raise UsageError(f"--plan-reserve must be >= 0 s, not {plan_reserve_s}")
     if not (dt_s > 0.0 and dt_s <= 10.0):
@@ -58,7 +71,7 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     rows = []
     plots: list[str] = []
     for n in tqdm(names, desc="table actuators", disable=not progress, leave=False):
-        sc = cl.scenario(n)
+        sc = flown_scenario(n)   # the run of tables 5.4/5.6 (end in the spin; sail A's wheel accounting)
         if plan_reserve_s >= 0.5 * sc.T_s:
             raise UsageError(f"--plan-reserve {plan_reserve_s:g} s is not below half of {n}'s T = {sc.T_s:g} s")
         plan = ({"plan_reserve_s": plan_reserve_s, "fsw_overrides": {"plan_budget": cl.SIL_PLAN_BUDGET}}

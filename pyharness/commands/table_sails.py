@@ -59,11 +59,18 @@ def body_x_error(r: cl.Result) -> float:
     return float(math.atan2(np.linalg.norm(np.cross(a, b)), float(a @ b)))
 
 
+def flown_scenario(name: str) -> cl.Scenario:
+    """The case as the tables fly it: every controller ends in the pure spin (quaternion
+    feedback: to the spin state, docs/derivations.md §18); sail A with the thesis's wheel
+    accounting (momentum not bounded, torque and torque-rate limits kept). The actuator study
+    (pyharness/commands/table_actuators.py) flies the same scenario."""
+    sc = cl.scenario(name)
+    return replace(sc, end="spin", wheel_momentum="unlimited" if sc.vehicle == "sail_A" else "limited")
+
+
 def fly(name: str, controller: str, env: str = "full") -> tuple[cl.Result, float]:
-    """Fly one case; every controller ends in the pure spin (quaternion feedback: to the
-    spin state, docs/derivations.md §18). Sail A with the thesis's wheel accounting."""
-    sc = replace(cl.scenario(name), end="spin",
-                 wheel_momentum="unlimited" if cl.scenario(name).vehicle == "sail_A" else "limited")
+    """Fly one case as the tables do (`flown_scenario`)."""
+    sc = flown_scenario(name)
     t = time.perf_counter()
     r = cl.run(sc, controller, environment=env)
     return r, time.perf_counter() - t
