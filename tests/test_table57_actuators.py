@@ -150,7 +150,7 @@ def test_actuator_study_short_sail_run_and_schema(capsys):
     from pyharness.commands import table_actuators as ta
     from pyharness.commands.common import emit_json
 
-    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, plan_reserve_s=5.0)
+    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, actuators="ideal", dt_s=1.0, plan_reserve_s=5.0)
     emit_json("table", doc)
     out = json.loads(capsys.readouterr().out)
     validate(out)
@@ -168,4 +168,39 @@ def test_actuator_study_short_sail_run_and_schema(capsys):
     assert [r[1] for r in rows[2:]] == ["closed_loop", "reference"]
     sm = out["summary"]["geocentric"]
     assert sm["cases_flown"] == 1 and sm["required_peak_torque_nm"] == ref["peak_torque_nm"]
+    assert sm["sizing_source"] == "reference"   # limits lifted: the closed loop's spikes are no sizing figure
     assert sm["mass_at_travel_kg"] == pytest.approx(sm["required_offset_m"] * 85.0 / 28.0, rel=1e-12)
+
+
+def test_actuator_study_defaults_fly_the_table_run_within_the_vehicle_limits(capsys):
+    """The study's default set-up (CLI and compute) is the run of Table 5.4: SR-C/2 flown with
+    sail A's own actuators at 10 Hz meets its final constraints with the table's IN, and the
+    summary sizes on the torque it applied, which stays within the vehicle's torque limit."""
+    import argparse
+
+    from pyharness.commands import table as table_cmd
+    from pyharness.commands import table_actuators as ta
+    from pyharness.commands import table_sails as ts
+    from pyharness.vehicles import load_vehicle
+
+    sub = argparse.ArgumentParser().add_subparsers()
+    table_cmd.register(sub)
+    args = sub.choices["table"].parse_args(["actuators"])
+    assert (args.actuators, args.dt, args.plan_reserve) == (ta.DEFAULT_ACTUATORS, ta.DEFAULT_DT_S,
+                                                            ta.DEFAULT_PLAN_RESERVE_S) == ("limited", 0.1, 0.0)
+    from pyharness.commands.common import emit_json
+
+    doc = ta.compute(["SR-C/2"], progress=False)
+    emit_json("table", doc)
+    validate(json.loads(capsys.readouterr().out))
+    c = doc["cases"][0]
+    r, _ = ts.fly("SR-C/2", "spin")
+    assert c["run"]["status"] == "ok" and c["run"]["fallback"] == "none" and c["run"]["plan_status"] == "GS_OK"
+    assert c["run"]["in_nms"] == pytest.approx(r.accumulated_torque_Nms, rel=1e-9)
+    sm = doc["summary"]["geocentric"]
+    assert sm["sizing_source"] == "closed_loop" and sm["cases_meeting_constraints"] == 1
+    applied = c["sources"]["closed_loop"]["peak_torque_nm"]
+    assert sm["required_peak_torque_nm"] == applied == sm["applied_peak_torque_nm"]
+    # the wheels' 0.1 N m plus the desaturation dipole's M x B (100 A m^2 x ~30 uT = 3e-3 N m)
+    assert applied <= 1.05 * load_vehicle("sail_A").wheels.max_torque_Nm
+    assert sm["reference_peak_torque_nm"] == c["sources"]["reference"]["peak_torque_nm"] < applied

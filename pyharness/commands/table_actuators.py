@@ -101,12 +101,30 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     return out
 
 
+def sizing_source(doc: dict[str, Any]) -> str:
+    """The torque the summary sizes on: with the vehicle's own actuators ("limited") the control
+    torque the runs applied ("closed_loop"), over the runs that met their final constraints (the
+    torque the flown manoeuvre needed, within the vehicle's limits); with the limits lifted
+    ("ideal") the reference's demand ("reference"), the closed loop's phase-switch spikes then
+    being no sizing figure."""
+    return "closed_loop" if doc.get("actuators", DEFAULT_ACTUATORS) == "limited" else "reference"
+
+
+def _worst(cs: list[dict[str, Any]], source: str) -> dict[str, Any] | None:
+    ok = [c for c in cs if c["sources"][source]["peak_torque_nm"] is not None
+          and np.isfinite(c["sources"][source]["peak_torque_nm"])]
+    return max(ok, key=lambda c: c["sources"][source]["peak_torque_nm"]) if ok else None
+
+
 def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
-    """Per sail, the thesis's way of sizing (Section 5.6): the largest reference torque demand
-    over the sail's cases whose plan was flown (no fallback), and what it needs: the offset
-    N_max / F1_max, the mass over the thesis's travel, the vane area per vane (4 vanes) and its
-    share of the sail, the largest SRP disturbance and the vane area and offset that cancel it."""
+    """Per sail, the thesis's way of sizing (Section 5.6): the largest torque over the sail's
+    cases (`sizing_source`: the applied torque of the runs that met their constraints, or the
+    reference demand of the runs whose plan was flown, no fallback), and what it needs: the
+    offset N_max / F1_max, the mass over the thesis's travel, the vane area per vane (4 vanes)
+    and its share of the sail, the largest SRP disturbance and the vane area and offset that
+    cancel it. The largest reference demand and applied torque are reported beside it."""
     out: dict[str, Any] = {}
+    source = sizing_source(doc)
     for key in ("geocentric", "heliocentric"):
         cs = [c for c in doc["cases"] if (load_vehicle(c["vehicle"]).central_body == "earth") == (key == "geocentric")]
         if not cs:
@@ -114,20 +132,29 @@ def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
         veh = load_vehicle(cs[0]["vehicle"])
         th = doc["thesis"][key]
         travel = float(next(k for k in th if k.startswith("sliding_mass_kg_at_"))[len("sliding_mass_kg_at_"):].rstrip("m"))
-        flown = [c for c in cs if c["run"]["fallback"] == "none" and c["sources"]["reference"]["peak_torque_nm"] is not None
-                 and np.isfinite(c["sources"]["reference"]["peak_torque_nm"])]
+        flown = [c for c in cs if c["run"]["fallback"] == "none"]
+        met = [c for c in flown if c["run"]["status"] == "ok"]
         f1 = max(c["sources"]["closed_loop"]["sliding_mass"]["max_f1_srp_n"] for c in cs)
         dist = max(c["sources"]["closed_loop"]["max_srp_disturbance_nm"] for c in cs)
         arm = float(th["vane_moment_arm_m"])
         area = float(np.sum(veh.faces.areas_m2) / 2.0)
         d_sun = (ASTRONOMICAL_UNIT_M if key == "geocentric" else ASTRONOMICAL_UNIT_M * 0.24)
-        entry: dict[str, Any] = {"cases": len(cs), "cases_flown": len(flown), "max_f1_srp_n": f1,
+        entry: dict[str, Any] = {"cases": len(cs), "cases_flown": len(flown), "cases_meeting_constraints": len(met),
+                                 "sizing_source": source, "max_f1_srp_n": f1,
                                  "max_srp_disturbance_nm": dist, "disturbance_offset_m": dist / f1,
                                  "vane_area_to_cancel_disturbance_m2": float(act.vane_area_for_torque(dist, arm, d_sun)),
                                  "sun_distance_au": d_sun / ASTRONOMICAL_UNIT_M}
-        if flown:
-            worst = max(flown, key=lambda c: c["sources"]["reference"]["peak_torque_nm"])
-            n = float(worst["sources"]["reference"]["peak_torque_nm"])
+        ref_w, cl_w = _worst(flown, "reference"), _worst(met, "closed_loop")
+        if ref_w is not None:
+            entry.update({"reference_worst_case": ref_w["case"],
+                          "reference_peak_torque_nm": float(ref_w["sources"]["reference"]["peak_torque_nm"])})
+        if cl_w is not None:
+            entry.update({"applied_worst_case": cl_w["case"],
+                          "applied_peak_torque_nm": float(cl_w["sources"]["closed_loop"]["peak_torque_nm"]),
+                          "applied_p99_torque_nm": max(float(c["sources"]["closed_loop"]["p99_torque_nm"]) for c in met)})
+        worst = cl_w if source == "closed_loop" else ref_w
+        if worst is not None:
+            n = float(worst["sources"][source]["peak_torque_nm"])
             a_each = float(act.vane_area_for_torque(n, arm, d_sun))
             entry.update({"worst_case": worst["case"], "required_peak_torque_nm": n, "required_offset_m": n / f1,
                           "mass_at_travel_kg": act.sliding_mass_for_travel(n / f1, travel, veh.mass_kg),
@@ -172,7 +199,7 @@ def rows_of(doc: dict[str, Any]) -> list[list]:
                                     float(np.sum(veh.faces.areas_m2) / 2.0)))
             sm = summary.get(key, {})
             if "required_peak_torque_nm" in sm:
-                rows.append([f"ours ({'sail A' if geo else 'sail B'}, worst {sm['worst_case']})", "reference", "",
+                rows.append([f"ours ({'sail A' if geo else 'sail B'}, worst {sm['worst_case']})", sm["sizing_source"], "",
                              sm["required_peak_torque_nm"], None, sm["max_f1_srp_n"], sm["required_offset_m"],
                              sm["mass_at_travel_kg"], None, sm["vane_area_each_m2"],
                              100.0 * sm["vane_area_fraction_of_sail"], sm["max_srp_disturbance_nm"],
