@@ -220,7 +220,9 @@ def _run_json_table(args, path, plot_dir) -> int:
                  f"{args.env} environment): sliding masses "
                  "(eq 5.51/5.52), control vanes (eq 5.53, four vanes), magnetorquer dipole (eq 5.4)")
         extra = ["closed_loop: the control torque the run applied; reference: J dw_d/dt + w_d x J w_d of the "
-                 "reference flown (none after a fallback to quaternion feedback)"]
+                 "reference flown (none after a fallback to quaternion feedback)",
+                 f"ours rows: sized on {mod.sizing_source(doc)} (limited actuators: the applied torque of the runs "
+                 "that met their constraints; ideal: the reference demand)"]
     if path is not None:
         write_csv(path, header, rows)
         doc["csv"] = str(path)
