@@ -6,8 +6,9 @@ gains, whatever they are on this branch) and its torque histories turned into th
 offsets and travel, the control-vane areas and Sun angles and the magnetorquer dipoles that
 would produce them. Two torque sources per run: the control torque the closed loop applied
 ("closed_loop") and the reference's own demand J dw_d/dt + w_d x J w_d ("reference"), which
-does not depend on how well the run tracked (the sail runs do not all meet their final
-constraints yet: the run's status is reported beside its figures).
+does not depend on how well the run tracked. By default the runs are those of tables 5.4/5.6
+(the vehicle's own actuators, 10 Hz, the run's own planning), which meet their final
+constraints; each run's status is reported beside its figures.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from tqdm import tqdm
 from pyharness import actuator_study as act
 from pyharness import closed_loop as cl
 from pyharness.commands.common import UsageError, c_status_name
+from pyharness.commands.table_sails import flown_scenario
 from pyharness.environment.constants import ASTRONOMICAL_UNIT_M
 from pyharness.vehicles import load_vehicle
 
@@ -31,20 +33,31 @@ def sail_cases() -> list[str]:
     return [n for n in cl.scenario_names() if n.startswith("SR-")]
 
 
+#: Defaults of the study (CLI `geoslew table actuators` and `compute`): the runs of tables 5.4/5.6
+#: (the vehicle's own actuators, 10 Hz control, closed_loop.run's own planning configuration),
+#: in which every spin-repointing plan is GS_OK and every run meets its final constraints, so the
+#: torque sized is that of the manoeuvre as flown within the vehicle's limits. The earlier set-up
+#: (limits lifted, 1 Hz, planned over the first 100 s) stays available through the options.
+DEFAULT_ACTUATORS = "limited"
+DEFAULT_DT_S = 0.1
+DEFAULT_PLAN_RESERVE_S = 0.0
+
+
 def compute(cases: list[str] | None = None, controller: str = "spin", env: str = "full", progress: bool = True,
             duration_s: float | None = None, plot_dir: Path | None = None,
-            actuators: str = "ideal", dt_s: float = 1.0, plan_reserve_s: float = 100.0) -> dict[str, Any]:
-    """Fly each case and size its actuators. `actuators`: "ideal" lifts the vehicle's torque,
-    rate and momentum limits (closed_loop.run ideal_actuators) so that the module accepts and
-    flies its plan (the torque the reference needs, as the thesis sizes it); "limited" flies
-    the vehicle's own actuators (a plan beyond them falls back to quaternion feedback, and
-    then there is no reference demand). `dt_s`: the control period of the runs; the default
-    1 s samples the slow sail references finely enough (SR-C/2: the reference's peak demand
-    0.0935 N m and its dipole 3,397 A m^2 agree with the 10 Hz run to 5 digits) at a tenth
-    of the 10 Hz run's cost. `plan_reserve_s` > 0: the module plans onboard over the first
-    plan_reserve_s seconds (PLAN phase, closed_loop.SIL_PLAN_BUDGET work units a step), so
-    that a sail plan larger than one step's budget is flown instead of falling back with
-    GS_ERR_TIME; 0 keeps closed_loop.run's own planning configuration."""
+            actuators: str = DEFAULT_ACTUATORS, dt_s: float = DEFAULT_DT_S,
+            plan_reserve_s: float = DEFAULT_PLAN_RESERVE_S) -> dict[str, Any]:
+    """Fly each case and size its actuators. `actuators`: "limited" (default) flies the
+    vehicle's own actuators (sail A's torque and torque-rate limits with its wheel momentum
+    unbounded, as Table 5.4 flies it; sail B's 10 N m, 1 N m/s actuator; a plan beyond them falls
+    back to quaternion feedback, and then there is no reference demand); "ideal" lifts the
+    vehicle's torque, rate and momentum limits (closed_loop.run ideal_actuators). `dt_s`: the
+    control period of the runs (default 0.1 s, that of tables 5.4/5.6; 1 s samples the slow sail
+    references finely enough for the reference demand at a tenth of the cost, but the loop
+    then flies another, coarser closed loop). `plan_reserve_s` > 0: the module plans onboard over
+    the first plan_reserve_s seconds (PLAN phase, closed_loop.SIL_PLAN_BUDGET work units a
+    step); 0 (default) keeps closed_loop.run's own planning configuration (the sail spin plans:
+    SAIL_SIL_ATTITUDE_PLAN_RESERVE_S at that budget, as tables 5.4/5.6)."""
     if not (plan_reserve_s >= 0.0):
         raise UsageError(f"--plan-reserve must be >= 0 s, not {plan_reserve_s}")
     if not (dt_s > 0.0 and dt_s <= 10.0):
@@ -58,7 +71,7 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     rows = []
     plots: list[str] = []
     for n in tqdm(names, desc="table actuators", disable=not progress, leave=False):
-        sc = cl.scenario(n)
+        sc = flown_scenario(n)   # the run of tables 5.4/5.6 (end in the spin; sail A's wheel accounting)
         if plan_reserve_s >= 0.5 * sc.T_s:
             raise UsageError(f"--plan-reserve {plan_reserve_s:g} s is not below half of {n}'s T = {sc.T_s:g} s")
         plan = ({"plan_reserve_s": plan_reserve_s, "fsw_overrides": {"plan_budget": cl.SIL_PLAN_BUDGET}}
@@ -88,12 +101,30 @@ def compute(cases: list[str] | None = None, controller: str = "spin", env: str =
     return out
 
 
+def sizing_source(doc: dict[str, Any]) -> str:
+    """The torque the summary sizes on: with the vehicle's own actuators ("limited") the control
+    torque the runs applied ("closed_loop"), over the runs that met their final constraints (the
+    torque the flown manoeuvre needed, within the vehicle's limits); with the limits lifted
+    ("ideal") the reference's demand ("reference"), the closed loop's phase-switch spikes then
+    being no sizing figure."""
+    return "closed_loop" if doc.get("actuators", DEFAULT_ACTUATORS) == "limited" else "reference"
+
+
+def _worst(cs: list[dict[str, Any]], source: str) -> dict[str, Any] | None:
+    ok = [c for c in cs if c["sources"][source]["peak_torque_nm"] is not None
+          and np.isfinite(c["sources"][source]["peak_torque_nm"])]
+    return max(ok, key=lambda c: c["sources"][source]["peak_torque_nm"]) if ok else None
+
+
 def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
-    """Per sail, the thesis's way of sizing (Section 5.6): the largest reference torque demand
-    over the sail's cases whose plan was flown (no fallback), and what it needs: the offset
-    N_max / F1_max, the mass over the thesis's travel, the vane area per vane (4 vanes) and its
-    share of the sail, the largest SRP disturbance and the vane area and offset that cancel it."""
+    """Per sail, the thesis's way of sizing (Section 5.6): the largest torque over the sail's
+    cases (`sizing_source`: the applied torque of the runs that met their constraints, or the
+    reference demand of the runs whose plan was flown, no fallback), and what it needs: the
+    offset N_max / F1_max, the mass over the thesis's travel, the vane area per vane (4 vanes)
+    and its share of the sail, the largest SRP disturbance and the vane area and offset that
+    cancel it. The largest reference demand and applied torque are reported beside it."""
     out: dict[str, Any] = {}
+    source = sizing_source(doc)
     for key in ("geocentric", "heliocentric"):
         cs = [c for c in doc["cases"] if (load_vehicle(c["vehicle"]).central_body == "earth") == (key == "geocentric")]
         if not cs:
@@ -101,20 +132,29 @@ def sail_summary(doc: dict[str, Any]) -> dict[str, Any]:
         veh = load_vehicle(cs[0]["vehicle"])
         th = doc["thesis"][key]
         travel = float(next(k for k in th if k.startswith("sliding_mass_kg_at_"))[len("sliding_mass_kg_at_"):].rstrip("m"))
-        flown = [c for c in cs if c["run"]["fallback"] == "none" and c["sources"]["reference"]["peak_torque_nm"] is not None
-                 and np.isfinite(c["sources"]["reference"]["peak_torque_nm"])]
+        flown = [c for c in cs if c["run"]["fallback"] == "none"]
+        met = [c for c in flown if c["run"]["status"] == "ok"]
         f1 = max(c["sources"]["closed_loop"]["sliding_mass"]["max_f1_srp_n"] for c in cs)
         dist = max(c["sources"]["closed_loop"]["max_srp_disturbance_nm"] for c in cs)
         arm = float(th["vane_moment_arm_m"])
         area = float(np.sum(veh.faces.areas_m2) / 2.0)
         d_sun = (ASTRONOMICAL_UNIT_M if key == "geocentric" else ASTRONOMICAL_UNIT_M * 0.24)
-        entry: dict[str, Any] = {"cases": len(cs), "cases_flown": len(flown), "max_f1_srp_n": f1,
+        entry: dict[str, Any] = {"cases": len(cs), "cases_flown": len(flown), "cases_meeting_constraints": len(met),
+                                 "sizing_source": source, "max_f1_srp_n": f1,
                                  "max_srp_disturbance_nm": dist, "disturbance_offset_m": dist / f1,
                                  "vane_area_to_cancel_disturbance_m2": float(act.vane_area_for_torque(dist, arm, d_sun)),
                                  "sun_distance_au": d_sun / ASTRONOMICAL_UNIT_M}
-        if flown:
-            worst = max(flown, key=lambda c: c["sources"]["reference"]["peak_torque_nm"])
-            n = float(worst["sources"]["reference"]["peak_torque_nm"])
+        ref_w, cl_w = _worst(flown, "reference"), _worst(met, "closed_loop")
+        if ref_w is not None:
+            entry.update({"reference_worst_case": ref_w["case"],
+                          "reference_peak_torque_nm": float(ref_w["sources"]["reference"]["peak_torque_nm"])})
+        if cl_w is not None:
+            entry.update({"applied_worst_case": cl_w["case"],
+                          "applied_peak_torque_nm": float(cl_w["sources"]["closed_loop"]["peak_torque_nm"]),
+                          "applied_p99_torque_nm": max(float(c["sources"]["closed_loop"]["p99_torque_nm"]) for c in met)})
+        worst = cl_w if source == "closed_loop" else ref_w
+        if worst is not None:
+            n = float(worst["sources"][source]["peak_torque_nm"])
             a_each = float(act.vane_area_for_torque(n, arm, d_sun))
             entry.update({"worst_case": worst["case"], "required_peak_torque_nm": n, "required_offset_m": n / f1,
                           "mass_at_travel_kg": act.sliding_mass_for_travel(n / f1, travel, veh.mass_kg),
@@ -159,7 +199,7 @@ def rows_of(doc: dict[str, Any]) -> list[list]:
                                     float(np.sum(veh.faces.areas_m2) / 2.0)))
             sm = summary.get(key, {})
             if "required_peak_torque_nm" in sm:
-                rows.append([f"ours ({'sail A' if geo else 'sail B'}, worst {sm['worst_case']})", "reference", "",
+                rows.append([f"ours ({'sail A' if geo else 'sail B'}, worst {sm['worst_case']})", sm["sizing_source"], "",
                              sm["required_peak_torque_nm"], None, sm["max_f1_srp_n"], sm["required_offset_m"],
                              sm["mass_at_travel_kg"], None, sm["vane_area_each_m2"],
                              100.0 * sm["vane_area_fraction_of_sail"], sm["max_srp_disturbance_nm"],
