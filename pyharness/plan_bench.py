@@ -1,6 +1,8 @@
 """Per-mode figures of the resumable planner on the emulated cores (`geoslew bench`'s plan
-entries): for each planning mode (natural, spin with a full attitude, axis-only sail family,
-v free, and the full-attitude spin plans of the SR cases, sail_attitude) the worst total instructions and work units of a plan against its cap, and the worst
+entries): for each planning mode (natural; spin with a full attitude, least effort "spin" and
+the F2 cost "spin_f2"; axis-only sail family; v free; the full-attitude spin plans of the SR
+cases, sail_attitude; natural_cone and spin_cone, the natural and least-effort spin plans with a
+cone constraint) the worst total instructions and work units of a plan against its cap, and the worst
 instructions of one gs_planner_resume call with budget 1 (the finest granularity the flight
 module can ask for; a call with budget B costs at most B + GS_PLAN_STEP_UNITS_MAX - 1 units)."""
 
@@ -12,14 +14,39 @@ import numpy as np
 
 from pyharness.flight import FLOAT
 
-MODES = ("natural", "spin", "sail_family", "v_free", "sail_attitude")
+MODES = ("natural", "spin", "spin_f2", "sail_family", "v_free", "sail_attitude", "natural_cone", "spin_cone")
 CAPS = {"natural": "GS_PLAN_CAP_NATURAL", "spin": "GS_PLAN_CAP_SPIN", "sail_family": "GS_PLAN_CAP_FAMILY",
-        "v_free": "GS_PLAN_CAP_VFREE", "sail_attitude": "GS_PLAN_CAP_SPIN"}
+        "spin_f2": "GS_PLAN_CAP_SPIN", "v_free": "GS_PLAN_CAP_VFREE", "sail_attitude": "GS_PLAN_CAP_SPIN",
+        "natural_cone": "GS_PLAN_CAP_NATURAL", "spin_cone": "GS_PLAN_CAP_SPIN"}
 #: modes whose per-case rows are reported (the SR cases)
 PER_CASE_MODES = ("sail_family", "sail_attitude")
 UNIT_INSN = {"cortex-m4f": "GS_PLAN_UNIT_INSN_M4F", "cortex-m3": "GS_PLAN_UNIT_INSN_M3"}
 SAIL_CASES = ("SR-A", "SR-B", "SR-C", "SR-D", "SR-E", "SR-F", "SR-G", "SR-H")
 SAIL_W_MAX = 0.05   # rad/s, the planner benchmark's bound
+
+
+#: cone modes (natural_cone, spin_cone): the manoeuvres with a keep-out cone of 0.3 rad about
+#: reference z for the body-x boresight (tests/test_plan_resumable.py's cone), and natural_cone
+#: also the thesis's constrained_moon_cone case (keep out 58 deg, T - tau)
+BENCH_CONE = {"kind": "keep-out", "boresight_B": (1.0, 0.0, 0.0), "axis_R": (0.0, 0.0, 1.0), "half_angle_rad": 0.3}
+
+
+def moon_cone_request() -> dict[str, Any]:
+    """The thesis's constrained_moon_cone case as a natural request: nanosat A, q0 to qf in
+    T_s - stabilise_tau_s, boresight body x kept out of 58 deg about the moon direction."""
+    import math
+
+    from pyharness.cases import load_cases
+
+    cases = load_cases()["natural_motion"]
+    mc = cases["constrained_moon_cone"]
+    c = np.asarray(mc["cone_centre"], float)
+    return {"name": "constrained_moon_cone", "q_i": list(np.asarray(mc["q0"], float) / np.linalg.norm(mc["q0"])),
+            "q_f": list(np.asarray(mc["qf"], float) / np.linalg.norm(mc["qf"])),
+            "T": float(mc["T_s"] - cases["stabilise_tau_s"]),
+            "cone": {"kind": "keep-out", "boresight_B": tuple(float(x) for x in mc["boresight_body"]),
+                     "axis_R": tuple(float(x) for x in c / np.linalg.norm(c)),
+                     "half_angle_rad": math.radians(mc["half_angle_deg"])}}
 
 
 def _x_axis(q) -> list[float]:
@@ -52,14 +79,22 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
     def sr(reqs: list[dict[str, Any]]) -> list[dict[str, Any]]:
         return [r for r in reqs if sr_cases is None or r["name"] in sr_cases]
 
+    from pyharness.flight import Cone
+
     res: dict[str, Any] = {}
     sub = cases[:n_max]
+    bench_cone = Cone(**BENCH_CONE)
+    moon = moon_cone_request()
+    coned = [{**m, "cone": bench_cone} for m in sub] + [{**moon, "cone": Cone(**moon["cone"])}]
     J = (J1, Js, Js)
     begins = {
         "natural": [(m.get("name", i), lambda m=m: t.planner_begin_natural(J1, Js, m["q_i"], m["q_f"], m["T"], w_max))
                     for i, m in enumerate(sub)],
         "spin": [(i, lambda m=m: t.planner_begin_spin(J, spin_v, m["q_i"], m["T"], w_max, q_f=m["q_f"], cost=1))
                  for i, m in enumerate(sub)],
+        # the full-attitude spin plan with the F2 cost (the least-effort one is "spin")
+        "spin_f2": [(i, lambda m=m: t.planner_begin_spin(J, spin_v, m["q_i"], m["T"], w_max, q_f=m["q_f"], cost=0))
+                    for i, m in enumerate(sub)],
         "sail_family": [(r["name"], lambda r=r: t.planner_begin_spin(r["J"], r["v"], r["q_i"], r["T"], r["w_max"],
                                                                      axis=r["axis"]))
                         for r in sr(sail_requests())],
@@ -71,6 +106,12 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
                                                                        q_f=r["q_f"], cost=1, w_start=r["w_start"],
                                                                        w_end=r["w_end"]))
                           for r in sr(sail_attitude_requests())] if "sail_attitude" in modes else [],
+        "natural_cone": [(m.get("name", i), lambda m=m: t.planner_begin_natural(J1, Js, m["q_i"], m["q_f"], m["T"],
+                                                                                w_max, cone=m["cone"]))
+                         for i, m in enumerate(coned)],
+        "spin_cone": [(i, lambda m=m: t.planner_begin_spin(J, spin_v, m["q_i"], m["T"], w_max, q_f=m["q_f"], cost=1,
+                                                           cone=m["cone"]))
+                      for i, m in enumerate(coned[:-1])],
     }
     for mode in modes:
         cap = int(getattr(FLOAT.lib, CAPS[mode]))
