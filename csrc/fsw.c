@@ -18,6 +18,12 @@
 #define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
+/* The first TRACK step takes over the stepper set up ahead when its grid start is within
+ * this of the step's motion time [s] (sample_ref). */
+#define GS_FSW_AHEAD_TOL GS_R(2.5e-4)
+/* Most steps ahead the stepper is set up for (track_stepper_ahead): with d <= 10,000 ms,
+ * n d stays below 2^32. */
+#define GS_FSW_AHEAD_STEPS_MAX GS_R(400000.0)
 
 static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
@@ -164,7 +170,11 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
-/* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. */
+/* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
+ * first TRACK sample takes over st_ahead (set up by the GS_FSW_PLANNING_STEPPER sub-step)
+ * when it was set up for this t: its grid t0 within GS_FSW_AHEAD_TOL of t, a quarter of the
+ * 1 ms clock resolution, so the same time stamp up to the rounding of the float times;
+ * otherwise (a late or missed step, a resynchronised clock) the stepper is set up here. */
 static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     gs_status_t st = GS_OK;
@@ -172,12 +182,47 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
     if (mot == &fsw->ref && fsw->plan_asym != 0) { return gsf_plan_sample(fsw, t, q_d, w_d); }
 #endif
     if (fsw->st_sync == 0) {
-        st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
+        if (mot == &fsw->ref && fsw->st_ahead_ok != 0 && gs_fabs(t - fsw->st_ahead.t0) <= GS_FSW_AHEAD_TOL) {
+            fsw->st = fsw->st_ahead;
+        } else {
+            st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
+        }
+        if (mot == &fsw->ref) { fsw->st_ahead_ok = 0; }
         fsw->st_sync = (st == GS_OK) ? 1 : 0;
     }
     fsw->st.mot = mot;
     if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }
     return st;
+}
+
+/* The planning sub-step GS_FSW_PLANNING_STEPPER (after the check of a plan flown by the
+ * coning stepper, fsw_plan.c): set up st_ahead on ref for the motion time of the step
+ * predicted to change PLAN to TRACK, so that the first TRACK step does not pay for the
+ * stepper's set-up (four sines and cosines and the motion check: about a third of a
+ * tracking step on Cortex-M4F). The prediction is the nominal clock: time stamps
+ * t_ms + n d, d = dt in whole ms, n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
+ * (fsw_control's rule), n counted in floating point before its conversion; the motion time
+ * is then formed from the predicted stamp exactly as fsw_control will form it. Nothing is
+ * set up when TRACK starts in this step or n exceeds GS_FSW_AHEAD_STEPS_MAX (then TRACK
+ * sets its stepper up itself, as after any mismatch). The plan is final afterwards
+ * (plan_status GS_OK). */
+static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms)
+{
+    const gs_real_t dt = fsw->cfg.dt;
+    const gs_real_t t_man = (gs_real_t)(uint32_t)(t_ms - fsw->t0_ms) * GS_R(0.001);
+    const gs_real_t x = (fsw->t_ref - (t_man + GS_R(0.25) * dt)) / dt;
+    fsw->planning = 0;
+    fsw->plan_status = (int32_t)GS_OK;
+    fsw->st_ahead_ok = 0;
+    if (gs_lt(GS_R(0.0), x) && gs_lt(x, GS_FSW_AHEAD_STEPS_MAX)) {
+        const uint32_t d_ms = (uint32_t)(dt * GS_R(1000.0) + GS_R(0.5));   /* dt <= 10 s (gs_fsw_init) */
+        uint32_t n = (uint32_t)x;
+        gs_real_t t_sw;
+        if ((gs_real_t)n < x) { ++n; }
+        t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
+        fsw->st_ahead_ok = (gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
+                                                   &fsw->st_ahead) == GS_OK) ? 1 : 0;
+    }
 }
 
 static int out_finite(const gs_fsw_out_t *o)
@@ -345,6 +390,8 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (gsf_set_phase) */
         gsf_start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { gsf_plan_in_command_step(fsw); }
+    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning == GS_FSW_PLANNING_STEPPER) {
+        track_stepper_ahead(fsw, in->t_ms);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
         gsf_plan_work(fsw);
     } else { /* no command, no planning work this step */ }

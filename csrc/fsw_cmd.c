@@ -88,6 +88,7 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw)
     fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
     fsw->plan_status = (int32_t)GS_OK;
     fsw->st_sync = 0;
+    fsw->st_ahead_ok = 0;
     fsw->t_switch = GS_R(0.0);
     fsw->t0_ms = 0u;
     fsw->t_prev_ms = 0u;

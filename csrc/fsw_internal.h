@@ -45,6 +45,7 @@ static inline void gsf_set_phase(gs_fsw_t *fsw, int32_t phase)
 #define GS_FSW_PLANNING_BEGIN 5
 #define GS_FSW_PLANNING_BURN 6      /* optimal execution: the burns and the motion's rate scale (fsw_optimal.h) */
 #define GS_FSW_PLANNING_RESCALE 7   /* optimal execution: the rescaled motion set up */
+#define GS_FSW_PLANNING_STEPPER 8   /* the tracking stepper set up ahead of the PLAN -> TRACK step (fsw.c) */
 /** Fall back to quaternion feedback towards the goal, with the reason (fsw->fallback): the
  *  planning stops and the phase becomes GS_FSW_PHASE_QF.
  *  @param fsw    initialised instance

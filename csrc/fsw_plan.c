@@ -500,6 +500,7 @@ GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], cons
     fsw->fallback = (int32_t)GS_FSW_FALLBACK_NONE;
     fsw->plan_status = (int32_t)GS_OK;
     fsw->st_sync = 0;
+    fsw->st_ahead_ok = 0;
     fsw->planning = 0;
     fsw->plan_begun = 0;
     fsw->plan_asym = 0;
@@ -568,7 +569,14 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
     } else {
         st = gsf_plan_check(fsw, &fb);
-        if (st == GS_OK) { fsw->planning = 0; }
+        /* a reference sampled by the coning stepper in TRACK (not the eigen-axis profile,
+         * the burns or the asymmetric family) gets its stepper set up in a sub-step of its
+         * own (fsw.c track_stepper_ahead), unless TRACK starts in this very step (R = 0) or
+         * the check falls back */
+        if (st == GS_OK) {
+            fsw->planning = (fb == (int32_t)GS_FSW_FALLBACK_NONE && fsw->t_ref > GS_R(0.0) && fsw->plan_asym == 0 && !gsf_opt_active(fsw) &&
+                             fsw->cmd.controller != (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_STEPPER : 0;
+        }
     }
     if (st == GS_OK || st == GS_PENDING) {
         fsw->plan_status = (fsw->planning == 0) ? (int32_t)GS_OK : (int32_t)GS_PENDING;
