@@ -201,7 +201,8 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
  * stepper's set-up (four sines and cosines and the motion check: about a third of a
  * tracking step on Cortex-M4F). The prediction is the nominal clock: time stamps
  * t_ms + n d, d = dt in whole ms, n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
- * (fsw_control's rule), n counted in floating point before its conversion; the motion time
+ * (fsw_control's rule; n = floor(x) + 1 for x = (t_ref - t_man - dt/4) / dt, one step late
+ * in the tie x integral), x compared in floating point before its conversion; the motion time
  * is then formed from the predicted stamp exactly as fsw_control will form it. Nothing is
  * set up when TRACK starts in this step or n exceeds GS_FSW_AHEAD_STEPS_MAX (then TRACK
  * sets its stepper up itself, as after any mismatch). The plan is final afterwards
@@ -216,12 +217,10 @@ static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms)
     fsw->st_ahead_ok = 0;
     if (gs_lt(GS_R(0.0), x) && gs_lt(x, GS_FSW_AHEAD_STEPS_MAX)) {
         const uint32_t d_ms = (uint32_t)(dt * GS_R(1000.0) + GS_R(0.5));   /* dt <= 10 s (gs_fsw_init) */
-        uint32_t n = (uint32_t)x;
-        gs_real_t t_sw;
-        if ((gs_real_t)n < x) { ++n; }
-        t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
-        fsw->st_ahead_ok = (gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
-                                                   &fsw->st_ahead) == GS_OK) ? 1 : 0;
+        const uint32_t n = (uint32_t)x + 1u;   /* x integral (a tie of the rule): one step late, a mismatch */
+        const gs_real_t t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
+        fsw->st_ahead_ok = (int32_t)(gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
+                                                            &fsw->st_ahead) == GS_OK);
     }
 }
 

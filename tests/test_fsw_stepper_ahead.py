@@ -16,14 +16,15 @@ BAD_Q = (2.0, 0.0, 0.0, 0.0)   # not unit: GS_ERR_SENSOR, the step does no plann
 RESERVE_S = 3.0                # the plan (budget 4096) finishes long before it
 
 
-def _fly(b, faults=range(0)):
+def _fly(b, faults=range(0), late_ms=0):
     """Natural manoeuvre at 10 Hz from rest at identity; rows (k, phase, plan_status, q_d,
-    w_d) of the good steps; the steps k in `faults` have a bad attitude (no planning work)."""
+    w_d) of the good steps; the steps k in `faults` have a bad attitude (no planning work);
+    the PLAN -> TRACK step's stamp (k = 10 R) is late_ms late."""
     f = b.fsw(J=J_A, plan_budget=4096)
     f.command("natural", QF, 120.0, plan_reserve=RESERVE_S)
     rows = []
     for k in range(80):
-        st, o = f.step(100 * k, BAD_Q if k in faults else ID, W0)
+        st, o = f.step(100 * k + (late_ms if k == round(10 * RESERVE_S) else 0), BAD_Q if k in faults else ID, W0)
         if k in faults:
             assert b.status_name(st) == "GS_ERR_SENSOR"
             continue
@@ -48,3 +49,33 @@ def test_stepper_set_up_ahead_flies_the_same_reference(b):
     track_l = [r[3:] for r in late if r[1] == 2]
     assert all(r[2] == "GS_OK" for r in late if r[0] >= k_track)
     assert len(track_a) >= 40 and track_a == track_l
+
+
+@pytest.mark.parametrize("b", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
+def test_stepper_set_up_ahead_for_another_stamp_is_not_taken(b):
+    """The PLAN -> TRACK step 3 ms late (jitter: the clock resynchronises): the stepper set up
+    ahead for the nominal stamp is not taken over; TRACK flies from the late stamp's motion
+    time, the same as when nothing was set up ahead."""
+    ahead = _fly(b)
+    k_check = max(r[0] for r in ahead if r[2] == "GS_PENDING")
+    k_track = min(r[0] for r in ahead if r[1] == 2)
+    late_ahead = _fly(b, late_ms=3)
+    late_none = _fly(b, faults=range(k_check + 1, k_track), late_ms=3)
+    track_n = [r[3:] for r in ahead if r[1] == 2]
+    track_a = [r[3:] for r in late_ahead if r[1] == 2]
+    track_l = [r[3:] for r in late_none if r[1] == 2]
+    assert len(track_a) >= 40 and track_a == track_l
+    assert track_a[0] != track_n[0]   # 3 ms further along the reference than the nominal run
+
+
+def test_no_stepper_ahead_beyond_its_step_bound():
+    """A reserve beyond GS_FSW_AHEAD_STEPS_MAX control periods (500 s at 1 kHz): nothing is
+    set up ahead, and the plan is still final after the stepper sub-step."""
+    f = FLOAT.fsw(J=J_A, plan_budget=4096, dt=0.001)
+    f.command("natural", QF, 1000.0, plan_reserve=500.0)
+    statuses = []
+    for k in range(12):
+        st, o = f.step(k, ID, W0)
+        assert st == 0
+        statuses.append(FLOAT.status_name(o.plan_status))
+    assert statuses[0] == "GS_PENDING" and statuses[-1] == "GS_OK" and o.phase == 5
