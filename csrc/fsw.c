@@ -18,9 +18,6 @@
 #define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
-/* The first TRACK step takes over the stepper set up ahead when its grid start is within
- * this of the step's motion time [s] (sample_ref). */
-#define GS_FSW_AHEAD_TOL GS_R(2.5e-4)
 /* Most steps ahead the stepper is set up for (track_stepper_ahead): with d <= 10,000 ms,
  * n d stays below 2^32. */
 #define GS_FSW_AHEAD_STEPS_MAX GS_R(400000.0)
@@ -172,9 +169,11 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
 
 /* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
  * first TRACK sample takes over st_ahead (set up by the GS_FSW_PLANNING_STEPPER sub-step)
- * when it was set up for this t: its grid t0 within GS_FSW_AHEAD_TOL of t, a quarter of the
- * 1 ms clock resolution, so the same time stamp up to the rounding of the float times;
- * otherwise (a late or missed step, a resynchronised clock) the stepper is set up here. */
+ * when it was set up for this t: its grid t0 equal to t (formed from the same stamp by the
+ * same float operations, track_stepper_ahead); otherwise (a late or missed step, a
+ * resynchronised clock) the stepper is set up here. st_ahead is never stepped and ref does
+ * not change until the next manoeuvre (whose start clears st_ahead_ok), so st_ahead stays
+ * exactly what gs_coning_stepper_init(ref, t0, dt) gives. */
 static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     gs_status_t st = GS_OK;
@@ -182,12 +181,11 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
     if (mot == &fsw->ref && fsw->plan_asym != 0) { return gsf_plan_sample(fsw, t, q_d, w_d); }
 #endif
     if (fsw->st_sync == 0) {
-        if (mot == &fsw->ref && fsw->st_ahead_ok != 0 && gs_fabs(t - fsw->st_ahead.t0) <= GS_FSW_AHEAD_TOL) {
+        if (mot == &fsw->ref && fsw->st_ahead_ok != 0 && t == fsw->st_ahead.t0) {
             fsw->st = fsw->st_ahead;
         } else {
             st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
         }
-        if (mot == &fsw->ref) { fsw->st_ahead_ok = 0; }
         fsw->st_sync = (st == GS_OK) ? 1 : 0;
     }
     fsw->st.mot = mot;
@@ -200,23 +198,21 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
  * predicted to change PLAN to TRACK, so that the first TRACK step does not pay for the
  * stepper's set-up (four sines and cosines and the motion check: about a third of a
  * tracking step on Cortex-M4F). The prediction is the nominal clock: time stamps
- * t_ms + n d, d = dt in whole ms, n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
- * (fsw_control's rule; n = floor(x) + 1 for x = (t_ref - t_man - dt/4) / dt, one step late
+ * t_ms + n d, d the middle of the gaps the timing check takes as one period (dt in ms), n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
+ * (fsw_control's rule; n = floor(x) + 1 for x = (t_ref - t_late) / dt, t_late = t_man + dt/4, one step late
  * in the tie x integral), x compared in floating point before its conversion; the motion time
  * is then formed from the predicted stamp exactly as fsw_control will form it. Nothing is
  * set up when TRACK starts in this step or n exceeds GS_FSW_AHEAD_STEPS_MAX (then TRACK
  * sets its stepper up itself, as after any mismatch). The plan is final afterwards
  * (plan_status GS_OK). */
-static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms)
+static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms, gs_real_t t_late)
 {
     const gs_real_t dt = fsw->cfg.dt;
-    const gs_real_t t_man = (gs_real_t)(uint32_t)(t_ms - fsw->t0_ms) * GS_R(0.001);
-    const gs_real_t x = (fsw->t_ref - (t_man + GS_R(0.25) * dt)) / dt;
+    const gs_real_t x = (fsw->t_ref - t_late) / dt;
     fsw->planning = 0;
-    fsw->plan_status = (int32_t)GS_OK;
-    fsw->st_ahead_ok = 0;
+    fsw->plan_status = (int32_t)GS_OK;   /* st_ahead_ok is 0: cleared by gsf_start_manoeuvre, set only here */
     if (gs_lt(GS_R(0.0), x) && gs_lt(x, GS_FSW_AHEAD_STEPS_MAX)) {
-        const uint32_t d_ms = (uint32_t)(dt * GS_R(1000.0) + GS_R(0.5));   /* dt <= 10 s (gs_fsw_init) */
+        const uint32_t d_ms = (fsw->d_nom_lo + fsw->d_nom_hi) / 2u;   /* the nominal gap, <= 10,003 ms (fsw_timing.c) */
         const uint32_t n = (uint32_t)x + 1u;   /* x integral (a tie of the rule): one step late, a mismatch */
         const gs_real_t t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
         fsw->st_ahead_ok = (int32_t)(gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
@@ -224,10 +220,12 @@ static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms)
     }
 }
 
+/* The outputs not checked before: q_d and w_d are the reference fsw_control checked finite
+ * before the tracking law (and copied since), so they are not checked again. */
 static int out_finite(const gs_fsw_out_t *o)
 {
-    return gs_all_finite(o->torque, 3u) && gs_all_finite(o->dipole, 3u) && gs_all_finite(o->q_d, 4u) && /* GCOVR_EXCL_BR_LINE COV-42 */
-           gs_all_finite(o->w_d, 3u) && gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
+    return gs_all_finite(o->torque, 3u) && gs_all_finite(o->dipole, 3u) && /* GCOVR_EXCL_BR_LINE COV-42 */
+           gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
 }
 
 /* The control part of a step (phase changes, reference, tracking law, desaturation,
@@ -249,6 +247,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         t_man = (gs_real_t)(uint32_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001); /* wrapping difference */
     }
     t_late = t_man + GS_R(0.25) * cfg->dt;
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning == GS_FSW_PLANNING_STEPPER) {
+        track_stepper_ahead(fsw, in->t_ms, t_late);   /* the last planning sub-step (gsf_plan_work leaves it here) */
+    }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
         if (fsw->planning != 0) {
             fsw->plan_status = (int32_t)GS_ERR_TIME;
@@ -389,8 +390,6 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (gsf_set_phase) */
         gsf_start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { gsf_plan_in_command_step(fsw); }
-    } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning == GS_FSW_PLANNING_STEPPER) {
-        track_stepper_ahead(fsw, in->t_ms);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
         gsf_plan_work(fsw);
     } else { /* no command, no planning work this step */ }

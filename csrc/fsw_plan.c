@@ -538,6 +538,7 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
     gs_status_t st;
     int32_t fb = (int32_t)GS_FSW_FALLBACK_NONE;
     const int32_t sub = fsw->planning;
+    if (sub == GS_FSW_PLANNING_STEPPER) { return; }   /* fsw.c fsw_control's (track_stepper_ahead) */
     if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
         if (st == GS_OK) {   /* GCOVR_EXCL_BR_LINE COV-62 */
@@ -569,12 +570,13 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_CHECK; }
     } else {
         st = gsf_plan_check(fsw, &fb);
-        /* a reference sampled by the coning stepper in TRACK (not the eigen-axis profile,
-         * the burns or the asymmetric family) gets its stepper set up in a sub-step of its
-         * own (fsw.c track_stepper_ahead), unless TRACK starts in this very step (R = 0) or
-         * the check falls back */
+        /* a reference of the coning stepper (not the eigen-axis profile or the asymmetric
+         * family) gets its tracking stepper set up in a sub-step of its own, the last (fsw.c
+         * track_stepper_ahead; nothing when TRACK starts in that step, as with R = 0), unless
+         * the check falls back. (The optimal execution's reference steps its own motion,
+         * fsw_optimal.c: the stepper set up ahead is then not taken.) */
         if (st == GS_OK) {
-            fsw->planning = (fb == (int32_t)GS_FSW_FALLBACK_NONE && fsw->t_ref > GS_R(0.0) && fsw->plan_asym == 0 && !gsf_opt_active(fsw) &&
+            fsw->planning = (fb == (int32_t)GS_FSW_FALLBACK_NONE && fsw->plan_asym == 0 &&
                              fsw->cmd.controller != (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_STEPPER : 0;
         }
     }
