@@ -99,6 +99,11 @@
  * loop on a host, or a computer fast enough): all planning sub-steps run in that step, the
  * planner resumed once with cfg.plan_budget, and the reference starts at once; flight
  * configurations use R > 0 so that no step does more than one sub-step.
+ * The last planning sub-step of a reference flown by the coning stepper sets up the
+ * tracking stepper for the step predicted to start TRACK (the nominal clock), which that
+ * step takes over if its motion time is exactly the one predicted (else it sets the stepper
+ * up itself, as it always did before): the first TRACK step then costs no more than the
+ * others; plan_status is GS_PENDING until that sub-step has run.
  * A plan that finishes early waits in PLAN until R. A plan not finished by R is abandoned
  * (GS_FSW_FALLBACK_PLAN_TIME, quaternion feedback to the target); a planner error is
  * GS_FSW_FALLBACK_PLAN (the planner status, e.g. GS_ERR_WORK_CAP, in plan_status). The
