@@ -18,9 +18,6 @@
 #define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)
-/* Most steps ahead the stepper is set up for (track_stepper_ahead): with d <= 10,000 ms,
- * n d stays below 2^32. */
-#define GS_FSW_AHEAD_STEPS_MAX GS_R(400000.0)
 
 static const gs_real_t k_qid[4] = {GS_R(1.0), GS_R(0.0), GS_R(0.0), GS_R(0.0)};
 
@@ -193,33 +190,6 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
     return st;
 }
 
-/* The planning sub-step GS_FSW_PLANNING_STEPPER (after the check of a plan flown by the
- * coning stepper, fsw_plan.c): set up st_ahead on ref for the motion time of the step
- * predicted to change PLAN to TRACK, so that the first TRACK step does not pay for the
- * stepper's set-up (four sines and cosines and the motion check: about a third of a
- * tracking step on Cortex-M4F). The prediction is the nominal clock: time stamps
- * t_ms + n d, d the middle of the gaps the timing check takes as one period (dt in ms), n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
- * (fsw_control's rule; n = floor(x) + 1 for x = (t_ref - t_late) / dt, t_late = t_man + dt/4, one step late
- * in the tie x integral), x compared in floating point before its conversion; the motion time
- * is then formed from the predicted stamp exactly as fsw_control will form it. Nothing is
- * set up when TRACK starts in this step or n exceeds GS_FSW_AHEAD_STEPS_MAX (then TRACK
- * sets its stepper up itself, as after any mismatch). The plan is final afterwards
- * (plan_status GS_OK). */
-static void track_stepper_ahead(gs_fsw_t *fsw, uint32_t t_ms, gs_real_t t_late)
-{
-    const gs_real_t dt = fsw->cfg.dt;
-    const gs_real_t x = (fsw->t_ref - t_late) / dt;
-    fsw->planning = 0;
-    fsw->plan_status = (int32_t)GS_OK;   /* st_ahead_ok is 0: cleared by gsf_start_manoeuvre, set only here */
-    if (gs_lt(GS_R(0.0), x) && gs_lt(x, GS_FSW_AHEAD_STEPS_MAX)) {
-        const uint32_t d_ms = (fsw->d_nom_lo + fsw->d_nom_hi) / 2u;   /* the nominal gap, <= 10,003 ms (fsw_timing.c) */
-        const uint32_t n = (uint32_t)x + 1u;   /* x integral (a tie of the rule): one step late, a mismatch */
-        const gs_real_t t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
-        fsw->st_ahead_ok = (int32_t)(gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
-                                                            &fsw->st_ahead) == GS_OK);
-    }
-}
-
 /* The outputs not checked before: q_d and w_d are the reference fsw_control checked finite
  * before the tracking law (and copied since), so they are not checked again. */
 static int out_finite(const gs_fsw_out_t *o)
@@ -247,14 +217,13 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         t_man = (gs_real_t)(uint32_t)(in->t_ms - fsw->t0_ms) * GS_R(0.001); /* wrapping difference */
     }
     t_late = t_man + GS_R(0.25) * cfg->dt;
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning == GS_FSW_PLANNING_STEPPER) {
-        track_stepper_ahead(fsw, in->t_ms, t_late);   /* the last planning sub-step (gsf_plan_work leaves it here) */
-    }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
-        if (fsw->planning != 0) {
+        if (fsw->planning != 0 && fsw->planning != GS_FSW_PLANNING_STEPPER) {
             fsw->plan_status = (int32_t)GS_ERR_TIME;
             gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN_TIME);
-        } else {
+        } else {   /* the plan is final (a stepper sub-step still due is not needed now) */
+            fsw->planning = 0;
+            fsw->plan_status = (int32_t)GS_OK;
             fsw->st_sync = 0;
             gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }

@@ -529,6 +529,45 @@ GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], cons
     }
 }
 
+/* fsw_control's t_late = t_man + dt/4 of the current step (t_prev_ms is its stamp:
+ * gsf_timing_step), formed by the same float operations. */
+static gs_real_t t_late_now(const gs_fsw_t *fsw)
+{
+    return (gs_real_t)(uint32_t)(fsw->t_prev_ms - fsw->t0_ms) * GS_R(0.001) + GS_R(0.25) * fsw->cfg.dt;
+}
+
+/* Most steps ahead the stepper is set up for (track_stepper_ahead): with d <= 10,003 ms,
+ * n d stays below 2^32. */
+#define GS_FSW_AHEAD_STEPS_MAX GS_R(400000.0)
+
+/* The planning sub-step GS_FSW_PLANNING_STEPPER (after the check of a plan flown by the
+ * coning stepper, fsw_plan.c): set up st_ahead on ref for the motion time of the step
+ * predicted to change PLAN to TRACK, so that the first TRACK step does not pay for the
+ * stepper's set-up (four sines and cosines and the motion check: about a third of a
+ * tracking step on Cortex-M4F). The prediction is the nominal clock: time stamps
+ * t_ms + n d, d the shortest gap the timing check takes as one period (dt in ms), n >= 1 the fewest steps with t_man + (n + 1/4) dt >= t_ref
+ * (fsw_control's rule; n = floor(x) + 1 for x = (t_ref - t_late) / dt, t_late = t_man + dt/4, one step late
+ * in the tie x integral), x compared in floating point before its conversion; the motion time
+ * is then formed from the predicted stamp exactly as fsw_control will form it. Nothing is
+ * set up when TRACK starts in this step or n exceeds GS_FSW_AHEAD_STEPS_MAX (then TRACK
+ * sets its stepper up itself, as after any mismatch). When the check ran in the
+ * PLAN -> TRACK step itself, fsw_control takes the plan as final (the sub-step is not
+ * needed: TRACK sets its stepper up in that step). */
+static void track_stepper_ahead(gs_fsw_t *fsw)
+{
+    const uint32_t t_ms = fsw->t_prev_ms;
+    const gs_real_t dt = fsw->cfg.dt;
+    const gs_real_t x = (fsw->t_ref - t_late_now(fsw)) / dt;
+    /* st_ahead_ok is 0 here: cleared by gsf_start_manoeuvre, set only here */
+    if (gs_lt(GS_R(0.0), x) && gs_lt(x, GS_FSW_AHEAD_STEPS_MAX)) {
+        const uint32_t d_ms = fsw->d_nom_lo;   /* the shortest nominal gap, <= 10,003 ms (fsw_timing.c) */
+        const uint32_t n = (uint32_t)x + 1u;   /* x integral (a tie of the rule): one step late, a mismatch */
+        const gs_real_t t_sw = (gs_real_t)(uint32_t)(t_ms + n * d_ms - fsw->t0_ms) * GS_R(0.001);   /* n d_ms < 2^32 */
+        fsw->st_ahead_ok = (int32_t)(gs_coning_stepper_init(&fsw->ref, gs_max(t_sw - fsw->t_ref, GS_R(0.0)), dt,
+                                                            &fsw->st_ahead) == GS_OK);
+    }
+}
+
 /* The planning part of a PLAN step, one sub-step a step (fsw_plan.h): begin the planner,
  * spend at most cfg.plan_budget work units on it (gs_planner_resume), turn the finished
  * plan into the reference, check its miss. Out of line: the planner's frames are not on
@@ -538,8 +577,11 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
     gs_status_t st;
     int32_t fb = (int32_t)GS_FSW_FALLBACK_NONE;
     const int32_t sub = fsw->planning;
-    if (sub == GS_FSW_PLANNING_STEPPER) { return; }   /* fsw.c fsw_control's (track_stepper_ahead) */
-    if (sub == GS_FSW_PLANNING_START) {
+    if (sub == GS_FSW_PLANNING_STEPPER) {
+        track_stepper_ahead(fsw);
+        fsw->planning = 0;
+        st = GS_OK;
+    } else if (sub == GS_FSW_PLANNING_START) {
         st = gsf_plan_start(fsw);
         if (st == GS_OK) {   /* GCOVR_EXCL_BR_LINE COV-62 */
             /* the pure spin and the eigen-axis profile are closed form: no planner */
@@ -571,13 +613,19 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
     } else {
         st = gsf_plan_check(fsw, &fb);
         /* a reference of the coning stepper (not the eigen-axis profile or the asymmetric
-         * family) gets its tracking stepper set up in a sub-step of its own, the last (fsw.c
-         * track_stepper_ahead; nothing when TRACK starts in that step, as with R = 0), unless
-         * the check falls back. (The optimal execution's reference steps its own motion,
+         * family) gets its tracking stepper set up in a sub-step of its own, the last
+         * (track_stepper_ahead), unless the check falls back; when TRACK starts in this
+         * very step (R = 0 among them), fsw_control ends the planning with it. (The optimal execution's reference steps its own motion,
          * fsw_optimal.c: the stepper set up ahead is then not taken.) */
         if (st == GS_OK) {
-            fsw->planning = (fb == (int32_t)GS_FSW_FALLBACK_NONE && fsw->plan_asym == 0 &&
-                             fsw->cmd.controller != (int32_t)GS_FSW_CTRL_EIGEN) ? GS_FSW_PLANNING_STEPPER : 0;
+            fsw->planning = (fb == (int32_t)GS_FSW_FALLBACK_NONE
+#if GS_FSW_ASYM
+                             && fsw->plan_asym == 0
+#endif
+#if GS_FSW_EIGEN
+                             && fsw->cmd.controller != (int32_t)GS_FSW_CTRL_EIGEN
+#endif
+                             ) ? GS_FSW_PLANNING_STEPPER : 0;
         }
     }
     if (st == GS_OK || st == GS_PENDING) {
