@@ -165,9 +165,9 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
 }
 
 /* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
- * first TRACK sample takes over st_ahead (set up by the GS_FSW_PLANNING_STEPPER sub-step)
+ * first TRACK sample takes over st_ahead (set up by the GS_FSW_PLANNING_STEPPER sub-step, fsw_plan.c)
  * when it was set up for this t: its grid t0 equal to t (formed from the same stamp by the
- * same float operations, track_stepper_ahead); otherwise (a late or missed step, a
+ * same float operations, fsw_plan.c track_stepper_ahead); otherwise (a late or missed step, a
  * resynchronised clock) the stepper is set up here. st_ahead is never stepped and ref does
  * not change until the next manoeuvre (whose start clears st_ahead_ok), so st_ahead stays
  * exactly what gs_coning_stepper_init(ref, t0, dt) gives. */

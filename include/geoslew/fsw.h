@@ -350,7 +350,7 @@ typedef struct {
     gs_real_t q_start[4];    /**< start of the planned reference: the hold at t_ref */
     gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
     int32_t st_sync;         /**< nonzero while st is synchronised with the clock; 0 re-anchors it on a direct evaluation */
-    gs_coning_stepper_t st_ahead; /**< stepper on ref set up by the last planning sub-step for the motion time the PLAN -> TRACK step is predicted to have (fsw.c track_stepper_ahead) */
+    gs_coning_stepper_t st_ahead; /**< stepper on ref set up by the last planning sub-step for the motion time the PLAN -> TRACK step is predicted to have (fsw_plan.c track_stepper_ahead) */
     int32_t st_ahead_ok;     /**< nonzero once st_ahead is set up for the current manoeuvre (cleared by its start) */
     gs_real_t t_ref;         /**< start of the planned reference: the command's plan_reserve [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
