@@ -79,3 +79,17 @@ def test_no_stepper_ahead_beyond_its_step_bound():
         assert st == 0
         statuses.append(FLOAT.status_name(o.plan_status))
     assert statuses[0] == "GS_PENDING" and statuses[-1] == "GS_OK" and o.phase == 5
+
+
+@pytest.mark.parametrize("b", [FLOAT, DOUBLE], ids=["float", "double"])
+def test_check_in_the_plan_to_track_step_ends_the_planning(b):
+    """The check itself kept until the PLAN -> TRACK step (bad attitudes from its step on):
+    the plan is final in that step (no GS_ERR_TIME, no stepper sub-step left over) and TRACK
+    flies the same reference."""
+    ahead = _fly(b)
+    k_check = max(r[0] for r in ahead if r[2] == "GS_PENDING")
+    k_track = min(r[0] for r in ahead if r[1] == 2)
+    late = _fly(b, faults=range(k_check, k_track))
+    first = [r for r in late if r[0] == k_track][0]
+    assert first[1] == 2 and first[2] == "GS_OK"
+    assert [r[3:] for r in late if r[1] == 2] == [r[3:] for r in ahead if r[1] == 2]
