@@ -68,16 +68,17 @@ def test_stepper_set_up_ahead_for_another_stamp_is_not_taken(b):
     assert track_a[0] != track_n[0]   # 3 ms further along the reference than the nominal run
 
 
-def test_no_stepper_ahead_beyond_its_step_bound():
+@pytest.mark.parametrize("b", [FLOAT, SOFT, DOUBLE], ids=["float", "soft", "double"])
+def test_no_stepper_ahead_beyond_its_step_bound(b):
     """A reserve beyond GS_FSW_AHEAD_STEPS_MAX control periods (500 s at 1 kHz): nothing is
     set up ahead, and the plan is still final after the stepper sub-step."""
-    f = FLOAT.fsw(J=J_A, plan_budget=4096, dt=0.001)
+    f = b.fsw(J=J_A, plan_budget=4096, dt=0.001)
     f.command("natural", QF, 1000.0, plan_reserve=500.0)
     statuses = []
     for k in range(12):
         st, o = f.step(k, ID, W0)
         assert st == 0
-        statuses.append(FLOAT.status_name(o.plan_status))
+        statuses.append(b.status_name(o.plan_status))
     assert statuses[0] == "GS_PENDING" and statuses[-1] == "GS_OK" and o.phase == 5
 
 
