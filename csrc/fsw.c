@@ -164,7 +164,13 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
-/* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. */
+/* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
+ * first TRACK sample takes over st_ahead (set up by the GS_FSW_PLANNING_STEPPER sub-step, fsw_plan.c)
+ * when it was set up for this t: its grid t0 equal to t (formed from the same stamp by the
+ * same float operations, fsw_plan.c track_stepper_ahead); otherwise (a late or missed step, a
+ * resynchronised clock) the stepper is set up here. st_ahead is never stepped and ref does
+ * not change until the next manoeuvre (whose start clears st_ahead_ok), so st_ahead stays
+ * exactly what gs_coning_stepper_init(ref, t0, dt) gives. */
 static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t, gs_real_t q_d[4], gs_real_t w_d[3])
 {
     gs_status_t st = GS_OK;
@@ -172,7 +178,11 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
     if (mot == &fsw->ref && fsw->plan_asym != 0) { return gsf_plan_sample(fsw, t, q_d, w_d); }
 #endif
     if (fsw->st_sync == 0) {
-        st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
+        if (mot == &fsw->ref && fsw->st_ahead_ok != 0 && t == fsw->st_ahead.t0) {
+            fsw->st = fsw->st_ahead;
+        } else {
+            st = gs_coning_stepper_init(mot, t, fsw->cfg.dt, &fsw->st);
+        }
         fsw->st_sync = (st == GS_OK) ? 1 : 0;
     }
     fsw->st.mot = mot;
@@ -180,10 +190,12 @@ static gs_status_t sample_ref(gs_fsw_t *fsw, const gs_coning_t *mot, gs_real_t t
     return st;
 }
 
+/* The outputs not checked before: q_d and w_d are the reference fsw_control checked finite
+ * before the tracking law (and copied since), so they are not checked again. */
 static int out_finite(const gs_fsw_out_t *o)
 {
-    return gs_all_finite(o->torque, 3u) && gs_all_finite(o->dipole, 3u) && gs_all_finite(o->q_d, 4u) && /* GCOVR_EXCL_BR_LINE COV-42 */
-           gs_all_finite(o->w_d, 3u) && gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
+    return gs_all_finite(o->torque, 3u) && gs_all_finite(o->dipole, 3u) && /* GCOVR_EXCL_BR_LINE COV-42 */
+           gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
 }
 
 /* The control part of a step (phase changes, reference, tracking law, desaturation,
@@ -206,10 +218,12 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     }
     t_late = t_man + GS_R(0.25) * cfg->dt;
     if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !gs_lt(t_late, fsw->t_ref)) {
-        if (fsw->planning != 0) {
+        if (fsw->planning != 0 && fsw->planning != GS_FSW_PLANNING_STEPPER) {
             fsw->plan_status = (int32_t)GS_ERR_TIME;
             gsf_fall_back(fsw, (int32_t)GS_FSW_FALLBACK_PLAN_TIME);
-        } else {
+        } else {   /* the plan is final (a stepper sub-step still due is not needed now) */
+            fsw->planning = 0;
+            fsw->plan_status = (int32_t)GS_OK;
             fsw->st_sync = 0;
             gsf_set_phase(fsw, (int32_t)GS_FSW_PHASE_TRACK);
         }

@@ -102,6 +102,11 @@
  * loop on a host, or a computer fast enough): all planning sub-steps run in that step, the
  * planner resumed once with cfg.plan_budget, and the reference starts at once; flight
  * configurations use R > 0 so that no step does more than one sub-step.
+ * The last planning sub-step of a reference flown by the coning stepper sets up the
+ * tracking stepper for the step predicted to start TRACK (the nominal clock), which that
+ * step takes over if its motion time is exactly the one predicted (else it sets the stepper
+ * up itself, as it always did before): the first TRACK step then costs no more than the
+ * others; plan_status is GS_PENDING until that sub-step has run.
  * A plan that finishes early waits in PLAN until R. A plan not finished by R is abandoned
  * (GS_FSW_FALLBACK_PLAN_TIME, quaternion feedback to the target); a planner error is
  * GS_FSW_FALLBACK_PLAN (the planner status, e.g. GS_ERR_WORK_CAP, in plan_status). The
@@ -351,6 +356,8 @@ typedef struct {
     gs_real_t q_start[4];    /**< start of the planned reference: the hold at t_ref */
     gs_coning_stepper_t st;  /**< stepper on ref (TRACK) or hold (PLAN) */
     int32_t st_sync;         /**< nonzero while st is synchronised with the clock; 0 re-anchors it on a direct evaluation */
+    gs_coning_stepper_t st_ahead; /**< stepper on ref set up by the last planning sub-step for the motion time the PLAN -> TRACK step is predicted to have (fsw_plan.c track_stepper_ahead) */
+    int32_t st_ahead_ok;     /**< nonzero once st_ahead is set up for the current manoeuvre (cleared by its start) */
     gs_real_t t_ref;         /**< start of the planned reference: the command's plan_reserve [s] */
     gs_real_t t_switch;      /**< T - tau [s] */
     gs_real_t T_a;           /**< arrival of the reference after its start [s] */
