@@ -4,6 +4,9 @@
  * compiles it at -Os on Cortex-M4F, the control step at -O2). */
 #include "geoslew/fsw.h"
 
+#include <stddef.h>
+#include <string.h>
+
 #include "fsw_internal.h"
 #include "fsw_plan.h"
 #include "fsw_timing.h"
@@ -18,21 +21,42 @@
 /* Every caller has checked x finite (gs_fsw_init, gs_fsw_command): the sign is what is left. */
 static int nonneg_finite(gs_real_t x) { return (x >= GS_R(0.0)) ? 1 : 0; }
 
+/* Every real of gs_fsw_cfg_t is checked finite by gs_fsw_init, as two runs of consecutive
+ * reals (J .. h_wd, then k_i_qf .. k_q_ref; the asserts below keep the runs in step with the
+ * struct): one loop instead of an inlined test per field (flash of the flight images). */
+#define GSF_CFG_REALS_A 25u
+#define GSF_CFG_REALS_B 6u
+_Static_assert(offsetof(gs_fsw_cfg_t, h_wd) + 3u * sizeof(gs_real_t) ==
+               offsetof(gs_fsw_cfg_t, J) + GSF_CFG_REALS_A * sizeof(gs_real_t) &&
+               offsetof(gs_fsw_cfg_t, max_missed) == offsetof(gs_fsw_cfg_t, h_wd) + 3u * sizeof(gs_real_t),
+               "gs_fsw_cfg_t: J .. h_wd must be GSF_CFG_REALS_A consecutive reals");
+_Static_assert(offsetof(gs_fsw_cfg_t, k_q_ref) + sizeof(gs_real_t) ==
+               offsetof(gs_fsw_cfg_t, k_i_qf) + GSF_CFG_REALS_B * sizeof(gs_real_t) &&
+               offsetof(gs_fsw_cfg_t, k_q_ref) + sizeof(gs_real_t) == sizeof(gs_fsw_cfg_t),
+               "gs_fsw_cfg_t: k_i_qf .. k_q_ref must be the last GSF_CFG_REALS_B reals");
+
+/* 1 when the n reals of cfg from byte offset off are all finite (read through memcpy: the
+ * run spans several members); n <= GSF_CFG_REALS_A. */
+static int cfg_reals_finite(const gs_fsw_cfg_t *cfg, size_t off, uint32_t n)
+{
+    const unsigned char *b = (const unsigned char *)cfg + off;
+    uint32_t i;
+    for (i = 0u; i < n; ++i) {
+        gs_real_t x;
+        memcpy(&x, b + (size_t)i * sizeof x, sizeof x);
+        if (!gs_isfinite(x)) { return 0; }
+    }
+    return 1;
+}
+
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 {
     gs_track_cfg_t tc;
     gs_status_t st;
     uint32_t i, nz = 0u;
     if (fsw == 0 || cfg == 0) { return GS_ERR_NULL; }
-    if (!gs_all_finite(cfg->J, 3u) || !gs_all_finite(cfg->J_plan, 3u) || !gs_isfinite(cfg->dt) ||
-        !gs_isfinite(cfg->k_w_qf) || !gs_isfinite(cfg->k_q_qf) || !gs_isfinite(cfg->k_w_track) ||
-        !gs_isfinite(cfg->k_q_track) || !gs_isfinite(cfg->u_max) || !gs_isfinite(cfg->du_max) ||
-        !gs_isfinite(cfg->h_max) || !gs_isfinite(cfg->w_max) || !gs_isfinite(cfg->tau) ||
-        !gs_isfinite(cfg->spinup_frac) || !gs_isfinite(cfg->track_err_max) ||
-        !gs_isfinite(cfg->coast_off) || !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_desat) ||
-        !gs_isfinite(cfg->dipole_max) || !gs_all_finite(cfg->h_wd, 3u) || !gs_isfinite(cfg->k_i_qf) ||
-        !gs_isfinite(cfg->k_i_hold) || !gs_isfinite(cfg->i_max) || !gs_isfinite(cfg->i_zone) ||
-        !gs_isfinite(cfg->k_w_ref) || !gs_isfinite(cfg->k_q_ref)) {
+    if (!cfg_reals_finite(cfg, offsetof(gs_fsw_cfg_t, J), GSF_CFG_REALS_A) ||
+        !cfg_reals_finite(cfg, offsetof(gs_fsw_cfg_t, k_i_qf), GSF_CFG_REALS_B)) {
         return GS_ERR_NONFINITE;
     }
     for (i = 0u; i < 3u; ++i) {
