@@ -65,7 +65,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     }
     if (nz != 0u && nz != 3u) { return GS_ERR_INERTIA; }
     if (!(cfg->dt > GS_R(0.0)) || cfg->dt > GS_FSW_DT_MAX) { return GS_ERR_DT; }
-    tc.J[0] = cfg->J[0]; tc.J[1] = cfg->J[1]; tc.J[2] = cfg->J[2];
+    gs_copy(cfg->J, tc.J, 3u);
     tc.k_w = cfg->k_w_qf; tc.k_q = cfg->k_q_qf;
     tc.u_max = cfg->u_max; tc.du_max = cfg->du_max;
     tc.coast_off = cfg->coast_off; tc.coast_on = cfg->coast_on;
