@@ -1,6 +1,9 @@
 /* PD tracking law with actuator limits and coast switch (see include/geoslew/track.h). */
 #include "geoslew/track.h"
 
+#include <stddef.h>
+#include <string.h>
+
 #include "quat_inline.h"
 #include "track_internal.h"
 
@@ -52,15 +55,31 @@ static void track_integral(const gs_track_t *tr, const gs_real_t sq[3], const gs
     }
 }
 
+/* gs_track_cfg_t is GST_CFG_REALS reals and nothing else (asserted): its finiteness is one
+ * loop over them (read through memcpy: the run spans every member) instead of an inlined
+ * test per field (flash of the flight images). */
+#define GST_CFG_REALS 12u
+_Static_assert(sizeof(gs_track_cfg_t) == GST_CFG_REALS * sizeof(gs_real_t) &&
+               offsetof(gs_track_cfg_t, i_zone) == (GST_CFG_REALS - 1u) * sizeof(gs_real_t),
+               "gs_track_cfg_t must be GST_CFG_REALS consecutive reals");
+
+/* 1 when every real of cfg is finite. */
+static int track_cfg_finite(const gs_track_cfg_t *cfg)
+{
+    const unsigned char *b = (const unsigned char *)cfg;
+    uint32_t i;
+    for (i = 0u; i < GST_CFG_REALS; ++i) {
+        gs_real_t x;
+        memcpy(&x, b + (size_t)i * sizeof x, sizeof x);
+        if (!gs_isfinite(x)) { return 0; }
+    }
+    return 1;
+}
+
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
 {
     if (cfg == 0) { return GS_ERR_NULL; }
-    if (!gs_all_finite(cfg->J, 3u) || !gs_isfinite(cfg->k_w) || !gs_isfinite(cfg->k_q) ||
-        !gs_isfinite(cfg->u_max) || !gs_isfinite(cfg->du_max) || !gs_isfinite(cfg->coast_off) ||
-        !gs_isfinite(cfg->coast_on) || !gs_isfinite(cfg->k_i) || !gs_isfinite(cfg->i_max) ||
-        !gs_isfinite(cfg->i_zone)) {
-        return GS_ERR_NONFINITE;
-    }
+    if (!track_cfg_finite(cfg)) { return GS_ERR_NONFINITE; }
     if (!(cfg->J[0] > GS_R(0.0)) || !(cfg->J[1] > GS_R(0.0)) || !(cfg->J[2] > GS_R(0.0))) {
         return GS_ERR_INERTIA;
     }
