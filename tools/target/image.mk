@@ -78,7 +78,9 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # (not on the control step's: it costs them ~5 % instructions). The cold functions are in units of their own (fsw_cmd.c, coning_setup.c, the
 # PLAN sub-steps in fsw_plan.c) so that the control step keeps -O2: minimal M4F image 34,036 B
 # -> 32,300 B, its worst tracking step unchanged (1,609 instructions, NM-A, measured on the
-# flight image), the worst step while planning 2,520 -> 2,526 (SR-D/2, of 3,000). Two images per core:
+# flight image), the worst step while planning 2,520 -> 2,526 (SR-D/2, of 3,000). Session 6: the
+# configuration checks of gs_fsw_init and gs_track_check_cfg are loops over runs of reals: minimal
+# image 32,968 -> 32,532 B on M3, 32,696 -> 32,300 B on M4F, no step's code changed (README). Two images per core:
 #   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
 #                               features GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL OFF (QF, axisymmetric
 #                               natural motion, spin, pure spin, spin target), its
