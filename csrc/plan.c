@@ -437,6 +437,7 @@ static gs_status_t plan_check_outputs(gs_planner_t *p)
 #define J_COUNT_F2 16
 #define J_OFFER_F2 17
 #define J_GN_SOLVE 18
+#define J_CONE_END 19
 
 /* driver steps */
 #define D_START 0
@@ -818,14 +819,19 @@ GS_NOINLINE static uint32_t job_action(plan_ctx_t *c, gs_plan_job_t *j)
         }
         c->evals += 1u;
         j->cit += 1u;
-        if (j->cit >= GS_PLAN_REFINE_MAX / 2u) {
-            const gs_real_t m = cone_margin_of(c, gs_max(j->worst, gs_max(j->g1, j->g2)));
-            /* plan_better held at the offer (offer_decide) and still holds: only this job
-             * accepts, and the driver does not run while it is busy (gs_planner_resume) */
-            if (m >= GS_R(0.0)) { plan_accept(c, j, m); }
-            job_idle(j);
-        }
+        if (j->cit >= GS_PLAN_REFINE_MAX / 2u) { j->step = J_CONE_END; }
         return PLAN_U_SCALAR;
+    case J_CONE_END: {
+        /* the margin (two arc cosines) and the acceptance in an action of their own: with the
+         * last golden-section step they were one unit of up to 7,645 instructions on Cortex-M3
+         * (plan.h, "work accounting") */
+        const gs_real_t m = cone_margin_of(c, gs_max(j->worst, gs_max(j->g1, j->g2)));
+        /* plan_better held at the offer (offer_decide) and still holds: only this job
+         * accepts, and the driver does not run while it is busy (gs_planner_resume) */
+        if (m >= GS_R(0.0)) { plan_accept(c, j, m); }
+        job_idle(j);
+        return PLAN_U_SCALAR;
+    }
 #endif
     default:
         job_idle(j);

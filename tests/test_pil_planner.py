@@ -42,3 +42,22 @@ def test_sail_family_plan_within_cap(target):
     if target.core == "cortex-m4f":
         assert r["total_instructions"] <= 5_000_000
     print(target.core, r)
+
+
+def test_cone_plan_every_action_within_its_units(target):
+    """Every resume(1) call of a cone plan (the thesis's moon-cone case, natural motion, nanosat
+    A, as `geoslew bench` plan_modes runs it) costs at most its units x GS_PLAN_UNIT_INSN_*:
+    the cone check's margin and acceptance, one unit with the last golden-section step, cost
+    up to 7,049 instructions here on Cortex-M3 (7,645 over the bench's natural_cone set)."""
+    from pyharness.flight import Cone
+    from pyharness.plan_bench import moon_cone_request
+
+    m = moon_cone_request()
+    assert target.planner_begin_natural(0.0109, 0.05, m["q_i"], m["q_f"], m["T"], 0.05,
+                                        cone=Cone(**m["cone"])) == 0
+    r = target.planner_run(1)
+    assert r["status"] == 0
+    assert r["worst_instructions_per_unit"] <= UNIT_INSN[target.core]
+    assert r["worst_call_instructions"] <= FLOAT.lib.GS_PLAN_STEP_UNITS_MAX * UNIT_INSN[target.core]
+    assert r["total_instructions"] <= r["work_used"] * UNIT_INSN[target.core]
+    print(target.core, r)

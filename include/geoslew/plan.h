@@ -84,7 +84,9 @@
  *   candidate: its rates 1; a forward-model evaluation (Gauss-Newton residual or Jacobian
  *     column) GS_PLAN_UNITS_FORWARD in two actions (set-up 1, evaluation 2); a Gauss-Newton
  *     step's solve 1; bound and cost 3 (least effort: 3 more); cone check:
- *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1
+ *     set-up 1, GS_PLAN_CONE_CHUNK samples 1, a golden-section step 1, the margin (two arc
+ *     cosines) and the acceptance 1 (an action of its own: with the last golden-section step
+ *     it was one unit of up to 7,645 instructions on Cortex-M3)
  *   families: GS_PLAN_FAMILY_CHUNK branch lower bounds 1; a family point 1 + 1 (rates) + 3 (cost; least effort: 3 more, the effort measure in an action of its own)
  *   final check: forward model at T GS_PLAN_UNITS_FORWARD (set-up 1, attitude at T 1, its miss 1), rate bound 1, F2 3, outputs 3
  *   F2 (spin plans) is always two actions: the bound with zeta and beta 1, gsp_f2 2 (a bound
