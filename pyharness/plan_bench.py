@@ -4,7 +4,8 @@ the F2 cost "spin_f2"; axis-only sail family; v free; the full-attitude spin pla
 cases, sail_attitude; natural_cone and spin_cone, the natural and least-effort spin plans with a
 cone constraint) the worst total instructions and work units of a plan against its cap, and the worst
 instructions of one gs_planner_resume call with budget 1 (the finest granularity the flight
-module can ask for; a call with budget B costs at most B + GS_PLAN_STEP_UNITS_MAX - 1 units)."""
+module can ask for; a call with budget B costs at most B + GS_PLAN_STEP_UNITS_MAX - 1 units) and the
+worst instructions per unit of such a call (one action), against GS_PLAN_UNIT_INSN_M4F / _M3."""
 
 from __future__ import annotations
 
@@ -116,6 +117,7 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
     for mode in modes:
         cap = int(getattr(FLOAT.lib, CAPS[mode]))
         worst_total = worst_call = worst_units = 0
+        worst_per_unit = 0.0
         statuses: dict[str, int] = {}
         per_case = {}
         for label, begin in begins[mode]:
@@ -128,13 +130,19 @@ def bench_modes(t: Any, cases: list[dict], J1: float, Js: float, w_max: float, s
             worst_total = max(worst_total, r["total_instructions"])
             worst_call = max(worst_call, r["worst_call_instructions"])
             worst_units = max(worst_units, r["work_used"])
+            worst_per_unit = max(worst_per_unit, r["worst_instructions_per_unit"])
             if mode in PER_CASE_MODES:
                 per_case[str(label)] = {"status": name, "total_instructions": r["total_instructions"],
                                         "work_units": r["work_used"], "resume_calls": r["calls"],
                                         "worst_resume_call_instructions": r["worst_call_instructions"]}
         res[mode] = {"worst_total_instructions": worst_total, "worst_work_units": worst_units, "work_cap_units": cap,
                      "cap_instructions": cap * int(getattr(FLOAT.lib, UNIT_INSN[t.core])),
-                     "worst_resume_call_instructions": worst_call, "statuses": statuses,
+                     "worst_resume_call_instructions": worst_call,
+                     # a resume(1) call's instructions over the units it spent (one action):
+                     # plan.h documents at most GS_PLAN_UNIT_INSN_* (unit_instructions_bound)
+                     "worst_instructions_per_unit": round(worst_per_unit, 1),
+                     "unit_instructions_bound": int(getattr(FLOAT.lib, UNIT_INSN[t.core])),
+                     "statuses": statuses,
                      "plans": len(begins[mode])}
         if per_case:
             res[mode]["per_case"] = per_case

@@ -95,9 +95,10 @@
  * budget + GS_PLAN_STEP_UNITS_MAX - 1 units; a plan never spends more than its cap (an action
  * that could cross it is not started: GS_ERR_WORK_CAP). GS_PLAN_UNIT_INSN_M4F / _M3 bound
  * the instructions per unit of one action on each core, measured under PIL (images of
- * tools/target, tests/test_pil_planner.py; worst measured 800 M4F / 5,819 M3); the worst
- * resume(1) call measured 959 M4F / 7,038 M3 instructions (geoslew bench, plan_modes); per
- * action over the SR cases of the flight module 924 M4F / 6,784 M3 (README, issue 10, bounded steps). */
+ * tools/target, tests/test_pil_planner.py; geoslew bench, plan_modes, every mode, budget 1:
+ * worst per unit and worst resume(1) call 825 M4F / 5,903 M3, the cone check's set-up; before
+ * the cone margin had an action of its own, 932 / 7,645 for one unit); per action over the SR
+ * cases of the flight module 924 M4F / 6,784 M3 (README, issue 10, bounded steps). */
 /** Branch tests of the h_n scan charged as one work unit (at one grid point). */
 #define GS_PLAN_BRANCH_CHUNK 4
 /** Family branch lower bounds per unit (one: two were ~5,400 instructions on Cortex-M3, the
@@ -112,11 +113,11 @@
 #define GS_PLAN_STEP_UNITS_MAX 4u
 /** Golden-section steps per family branch (from a bracket of two grid steps). */
 #define GS_PLAN_FAMILY_GOLDEN_MAX 24u
-/** Bound on the instructions per work unit of one action on Cortex-M4F (worst measured 800,
- *  PIL: tests/test_pil_planner.py). */
+/** Bound on the instructions per work unit of one action on Cortex-M4F (worst measured 825,
+ *  the cone check's set-up; PIL: tests/test_pil_planner.py, geoslew bench plan_modes). */
 #define GS_PLAN_UNIT_INSN_M4F 1000u
-/** Bound on the instructions per work unit of one action on Cortex-M3 (worst measured 5,819,
- *  no FPU). */
+/** Bound on the instructions per work unit of one action on Cortex-M3 (worst measured 5,903,
+ *  the cone check's set-up; no FPU; PIL as GS_PLAN_UNIT_INSN_M4F). */
 #define GS_PLAN_UNIT_INSN_M3 6500u
 /** Hard caps on the total work of one plan [units], per mode; reaching one ends the plan with
  *  GS_ERR_WORK_CAP. */

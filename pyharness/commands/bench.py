@@ -555,8 +555,9 @@ def run(args: argparse.Namespace) -> int:
             flag = "ok" if r["worst_total_instructions"] <= r["cap_instructions"] else "OVER"
             prow.append([c, mode, f"{r['worst_total_instructions']:,}", f"{r['worst_work_units']:,} / {r['work_cap_units']:,}",
                          flag, f"{r['worst_resume_call_instructions']:,}",
+                         f"{r['worst_instructions_per_unit']:,.0f} / {r['unit_instructions_bound']:,}",
                          ", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items()))])
-    print_table(["core", "mode", "worst total instructions", "worst units / cap", "cap", "worst resume call", "statuses"], prow)
+    print_table(["core", "mode", "worst total instructions", "worst units / cap", "cap", "worst resume call", "worst per unit / bound", "statuses"], prow)
     print()
     print(pil.CYCLE_MODEL)
     return 0
