@@ -448,6 +448,18 @@ static int pa_check(gs_asym_planner_t *p)
     return 0;
 }
 
+/* the search is over (stage DONE): the final status, and the plan's counters when there is one */
+static gs_status_t pa_finish(gs_asym_planner_t *p)
+{
+    p->status = (p->have_best != 0) ? (int32_t)GS_OK : p->last_error;
+    if (p->have_best != 0) {
+        p->best.roots_found = p->roots;
+        p->best.iterations = p->iterations;
+        p->best.evaluations = p->evaluations;
+    }
+    return (gs_status_t)p->status;
+}
+
 gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
 {
     uint32_t spent = 0u, cost;
@@ -457,15 +469,7 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
     if (p->status != (int32_t)GS_PENDING) { return (gs_status_t)p->status; }
     if (budget == 0u) { return GS_ERR_RANGE; }
     while (spent < budget) {
-        if (p->stage == GS_PLAN_ASYM_STAGE_DONE) {
-            p->status = (p->have_best != 0) ? (int32_t)GS_OK : p->last_error;
-            if (p->have_best != 0) {
-                p->best.roots_found = p->roots;
-                p->best.iterations = p->iterations;
-                p->best.evaluations = p->evaluations;
-            }
-            return (gs_status_t)p->status;
-        }
+        if (p->stage == GS_PLAN_ASYM_STAGE_DONE) { return pa_finish(p); }
         if (p->work_used >= GS_PLAN_ASYM_CAP) {
             p->status = (int32_t)GS_ERR_WORK_CAP;
             return GS_ERR_WORK_CAP;
@@ -488,6 +492,9 @@ gs_status_t gs_asym_planner_resume(gs_asym_planner_t *p, uint32_t budget)
         p->sub_used += cost;
         spent += cost;
     }
+    /* a stage that ended the search with the budget's last units reports its result now, not
+     * GS_PENDING in stage DONE (found by fuzz_plan_asym, double build) */
+    if (p->stage == GS_PLAN_ASYM_STAGE_DONE) { return pa_finish(p); }
     return GS_PENDING;
 }
 
