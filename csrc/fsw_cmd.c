@@ -35,28 +35,14 @@ _Static_assert(offsetof(gs_fsw_cfg_t, k_q_ref) + sizeof(gs_real_t) ==
                offsetof(gs_fsw_cfg_t, k_q_ref) + sizeof(gs_real_t) == sizeof(gs_fsw_cfg_t),
                "gs_fsw_cfg_t: k_i_qf .. k_q_ref must be the last GSF_CFG_REALS_B reals");
 
-/* 1 when the n reals of cfg from byte offset off are all finite (read through memcpy: the
- * run spans several members); n <= GSF_CFG_REALS_A. */
-static int cfg_reals_finite(const gs_fsw_cfg_t *cfg, size_t off, uint32_t n)
-{
-    const unsigned char *b = (const unsigned char *)cfg + off;
-    uint32_t i;
-    for (i = 0u; i < n; ++i) {
-        gs_real_t x;
-        memcpy(&x, b + (size_t)i * sizeof x, sizeof x);
-        if (!gs_isfinite(x)) { return 0; }
-    }
-    return 1;
-}
-
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 {
     gs_track_cfg_t tc;
     gs_status_t st;
     uint32_t i, nz = 0u;
     if (fsw == 0 || cfg == 0) { return GS_ERR_NULL; }
-    if (!cfg_reals_finite(cfg, offsetof(gs_fsw_cfg_t, J), GSF_CFG_REALS_A) ||
-        !cfg_reals_finite(cfg, offsetof(gs_fsw_cfg_t, k_i_qf), GSF_CFG_REALS_B)) {
+    if (!gsq_reals_finite_at((const unsigned char *)cfg + offsetof(gs_fsw_cfg_t, J), GSF_CFG_REALS_A) ||
+        !gsq_reals_finite_at((const unsigned char *)cfg + offsetof(gs_fsw_cfg_t, k_i_qf), GSF_CFG_REALS_B)) {
         return GS_ERR_NONFINITE;
     }
     for (i = 0u; i < 3u; ++i) {

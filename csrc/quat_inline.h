@@ -5,6 +5,8 @@
 
 #include "geoslew/gsmath.h"
 
+#include <string.h>
+
 static inline void gsq_mul(const gs_real_t p[4], const gs_real_t q[4], gs_real_t o[4])
 {
     const gs_real_t r0 = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
@@ -118,6 +120,21 @@ static inline void gs_copy(const gs_real_t *src, gs_real_t *dst, uint32_t n)
 static inline gs_status_t gsq_finite(const gs_real_t *r, uint32_t n)
 {
     return (gs_all_finite(r, n) != 0) ? GS_OK : GS_ERR_NONFINITE;
+}
+
+/** 1 when the n reals laid out one after another from base are all finite: a run of real
+ *  members of a configuration struct, read through memcpy (the run spans several members;
+ *  its layout is asserted where it is used). */
+static inline int gsq_reals_finite_at(const void *base, uint32_t n)
+{
+    const unsigned char *b = (const unsigned char *)base;
+    uint32_t i;
+    for (i = 0u; i < n; ++i) {
+        gs_real_t x;
+        memcpy(&x, b + (size_t)i * sizeof x, sizeof x);
+        if (!gs_isfinite(x)) { return 0; }
+    }
+    return 1;
 }
 
 /** Output check, then the copy: out gets the n results r only when all are finite (on

@@ -63,23 +63,10 @@ _Static_assert(sizeof(gs_track_cfg_t) == GST_CFG_REALS * sizeof(gs_real_t) &&
                offsetof(gs_track_cfg_t, i_zone) == (GST_CFG_REALS - 1u) * sizeof(gs_real_t),
                "gs_track_cfg_t must be GST_CFG_REALS consecutive reals");
 
-/* 1 when every real of cfg is finite. */
-static int track_cfg_finite(const gs_track_cfg_t *cfg)
-{
-    const unsigned char *b = (const unsigned char *)cfg;
-    uint32_t i;
-    for (i = 0u; i < GST_CFG_REALS; ++i) {
-        gs_real_t x;
-        memcpy(&x, b + (size_t)i * sizeof x, sizeof x);
-        if (!gs_isfinite(x)) { return 0; }
-    }
-    return 1;
-}
-
 gs_status_t gs_track_check_cfg(const gs_track_cfg_t *cfg)
 {
     if (cfg == 0) { return GS_ERR_NULL; }
-    if (!track_cfg_finite(cfg)) { return GS_ERR_NONFINITE; }
+    if (!gsq_reals_finite_at(cfg, GST_CFG_REALS)) { return GS_ERR_NONFINITE; }
     if (!(cfg->J[0] > GS_R(0.0)) || !(cfg->J[1] > GS_R(0.0)) || !(cfg->J[2] > GS_R(0.0))) {
         return GS_ERR_INERTIA;
     }
