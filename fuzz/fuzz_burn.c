@@ -26,19 +26,7 @@
 #define BU_TOL 1e-5
 #endif
 
-static gs_real_t arg_log(fz_t *f, double lo, double hi)
-{
-    const uint8_t m = fz_u8(f);
-    if (m < 0x50u) { return fz_real(f); }
-    if (m < 0x58u) { return 0; }
-    {
-        const double u = (double)fz_u16(f) / 65535.0;
-        double v = exp(log(lo) + u * (log(hi) - log(lo)));
-        if (v > hi) { v = hi; }
-        if (v < lo) { v = lo; }
-        return (gs_real_t)v;
-    }
-}
+static gs_real_t arg_log(fz_t *f, double lo, double hi) { return fz_real_log(f, 0x50u, 0x58u, lo, hi); }
 
 /* the fields of a burn as burn_check accepts them */
 static int burn_valid(const gs_burn_t *b)

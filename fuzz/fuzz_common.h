@@ -185,6 +185,23 @@ static inline gs_real_t fz_real(fz_t *f)
     }
 }
 
+/* One argument: a selector byte below raw_below gives fz_real (raw bits, specials, moderate
+ * values), below zero_below 0, else a 16-bit fraction on a log scale inside [lo, hi] (lo > 0;
+ * zero_below == raw_below: never 0). */
+static inline gs_real_t fz_real_log(fz_t *f, uint8_t raw_below, uint8_t zero_below, double lo, double hi)
+{
+    const uint8_t m = fz_u8(f);
+    if (m < raw_below) { return fz_real(f); }
+    if (m < zero_below) { return 0; }
+    {
+        const double u = (double)fz_u16(f) / 65535.0;
+        double v = exp(log(lo) + u * (log(hi) - log(lo)));
+        if (v > hi) { v = hi; }
+        if (v < lo) { v = lo; }
+        return (gs_real_t)v;
+    }
+}
+
 /** A positive moderate real (for inertias, gains, limits): mostly positive, sometimes anything. */
 static inline gs_real_t fz_pos(fz_t *f)
 {

@@ -30,18 +30,7 @@
 #endif
 
 /* anything (raw, special, moderate) or a value on a log scale inside [lo, hi] */
-static gs_real_t arg_log(fz_t *f, double lo, double hi)
-{
-    const uint8_t m = fz_u8(f);
-    if (m < 0x50u) { return fz_real(f); }
-    {
-        const double u = (double)fz_u16(f) / 65535.0;
-        double v = exp(log(lo) + u * (log(hi) - log(lo)));
-        if (v > hi) { v = hi; }
-        if (v < lo) { v = lo; }
-        return (gs_real_t)v;
-    }
-}
+static gs_real_t arg_log(fz_t *f, double lo, double hi) { return fz_real_log(f, 0x50u, 0x50u, lo, hi); }
 
 static double dot4(const gs_real_t a[4], const gs_real_t b[4])
 {

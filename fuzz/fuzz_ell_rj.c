@@ -20,19 +20,7 @@
 
 #include "geoslew/elliptic.h"
 
-static gs_real_t arg_in(fz_t *f, double lo, double hi)
-{
-    const uint8_t m = fz_u8(f);
-    if (m < 0x40u) { return fz_real(f); }
-    if (m < 0x48u) { return 0; }
-    {
-        const double u = (double)fz_u16(f) / 65535.0;
-        double v = exp(log(lo) + u * (log(hi) - log(lo)));
-        if (v > hi) { v = hi; }
-        if (v < lo) { v = lo; }
-        return (gs_real_t)v;
-    }
-}
+static gs_real_t arg_in(fz_t *f, double lo, double hi) { return fz_real_log(f, 0x40u, 0x48u, lo, hi); }
 
 static int32_t steps_of(fz_t *f)
 {
