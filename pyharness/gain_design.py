@@ -232,6 +232,34 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
     return out
 
 
+def pure_spin_benchmark_gains(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
+                              spin_v: float) -> dict[str, float]:
+    """Gains of the thesis's pure-spin benchmark flown by a sail (GS_FSW_CTRL_SPINTARGET: the
+    target's pure spin tracked from t = 0, docs/derivations.md §12 and §20): gs_fsw_cfg_t
+    fields k_w_track, k_q_track (the SPIN phase's gains), k_i_hold, i_max, i_zone, and tau.
+
+    The whole manoeuvre is the spin end's loop, so the stiffness, integral action and hold
+    time are the vehicle's spin-end design (`design`, its k_q_track, k_i_hold, tau). But the
+    loop now starts a swing of up to pi rad, far outside the hold's linear range, with the
+    torque saturated at u_max: a saturated PD loop slides along its switching line
+    w = -lambda theta, lambda = k_q / (2 k_w), without overshoot only while following it
+    needs no more than the actuator's angular acceleration, lambda^2 theta <= a = u_max / J_t
+    for theta up to pi. The damping is therefore raised to k_w = k_q / (2 sqrt(a / pi)) when
+    the hold's own k_w is below it, capped at W_DT_MAX / dt (the thesis's pure-spin k_w = 2.1
+    at 10 Hz is at that cap). From the vehicle, T and v only, never from a case."""
+    out = design(vehicle, T_s, tau_s, dt_s, p, spin_v=spin_v)
+    u_max = actuator_limits(vehicle)[0]
+    inertia = np.asarray(vehicle.inertia_kgm2, dtype=float)
+    J1 = float(inertia[0, 0])
+    J = np.linalg.eigvalsh(inertia)
+    J_t = float(np.mean([x for x in J if abs(x - J1) > 1e-12 * J1] or [J1]))
+    lam = math.sqrt(u_max / J_t / math.pi)
+    k_w = min(max(out["k_w_track"], out["k_q_track"] / (2.0 * lam)), W_DT_MAX / dt_s)
+    res = {"k_w_track": k_w, "k_q_track": out["k_q_track"], "k_i_hold": out["k_i_hold"], "i_max": out["i_max"],
+           "i_zone": out["i_zone"], "tau": out.get("tau", tau_s)}
+    return res
+
+
 def desat_design(vehicle) -> dict[str, float]:
     """Magnetorquer desaturation of eq 5.50 (u_des = -K_desat (h_w - h_wd), dipole
     M = B x u_des / |B|^2 saturated at M_max per axis), for a vehicle with magnetorquers

@@ -73,8 +73,10 @@ def register(sub: Any) -> None:
     p.add_argument("--plan-reserve", type=float, default=0.0, metavar="S",
                    help="table actuators: plan onboard over the first S seconds of each run at 4,096 units a step "
                    "(default 0: the run's own planning configuration, as tables 5.4/5.6)")
-    p.add_argument("--controllers", nargs="+", choices=("spin", "purespin", "qf"), default=None,
-                   help="5.4/5.6: which controllers to fly (default: spin purespin qf, qf = quaternion feedback to the spin state; spin is always flown)")
+    p.add_argument("--controllers", nargs="+", choices=("spin", "spintarget", "purespin", "qf"), default=None,
+                   help="5.4/5.6: which controllers to fly (default: spin spintarget purespin qf; spintarget = the "
+                   "thesis's pure-spin benchmark (P.S.), purespin = our eigen-axis pure spin (extra), qf = "
+                   "quaternion feedback to the spin state; spin is always flown)")
     p.set_defaults(func=run)
 
 

@@ -1,0 +1,92 @@
+"""The P.S. column of Tables 5.4 / 5.6 (issue 14, item 4): the thesis's pure-spin benchmark
+rebuilt from its text (docs/derivations.md §12, §20), the target's pure spin about body x
+tracked from t = 0 by the flight module's GS_FSW_CTRL_SPINTARGET in the sail runs (RTN frame,
+full environment, sail A's wheel accounting, spinning start), with the vehicle's designed
+gains (`gain_design.pure_spin_benchmark_gains`); our eigen-axis pure spin is the extra column.
+The 16-case table is `make table-sails` (README "Solar sails: the thesis's pure-spin
+benchmark in Tables 5.4 and 5.6")."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from pyharness import closed_loop as cl
+from pyharness import gain_design as gd
+from pyharness.commands import table_sails as ts
+from pyharness.reference.quat import mul as quat_mul
+from pyharness.vehicles import load_vehicle
+from tests._schemas import validate
+
+
+def _lam(v) -> float:
+    inertia = np.diag(v.inertia_kgm2)
+    return math.sqrt(gd.actuator_limits(v)[0] / float(inertia[1]) / math.pi)
+
+
+@pytest.mark.parametrize("name", ["sail_A", "sail_B"])
+def test_pure_spin_gains_are_the_spin_end_design_with_the_saturated_slew_damped(name):
+    """Stiffness, integral action and hold time are the vehicle's spin-end design; the damping
+    is the larger of the hold's and k_q / (2 sqrt(a / pi)) (no overshoot of a saturated swing of
+    up to pi), at most W_DT_MAX / dt."""
+    v = load_vehicle(name)
+    p = gd.params_for(name, "spin")
+    for T, spin_v in ((2000.0, 0.00785), (6100.0, 0.0209)):
+        hold = gd.design(v, T, 20.0, 0.1, p, spin_v=spin_v)
+        g = gd.pure_spin_benchmark_gains(v, T, 20.0, 0.1, p, spin_v)
+        assert g["k_q_track"] == hold["k_q_track"] and g["k_i_hold"] == hold["k_i_hold"]
+        assert g["tau"] == hold["tau"]
+        assert hold["k_w_track"] <= g["k_w_track"] <= gd.W_DT_MAX / 0.1 + 1e-12
+        lam = g["k_q_track"] / (2.0 * g["k_w_track"])
+        assert lam <= _lam(v) * (1 + 1e-12) or g["k_w_track"] == pytest.approx(gd.W_DT_MAX / 0.1)
+    # sail A's stiff hold (linear to 1.5 mrad) needs more damping than the period allows: capped
+    g = gd.pure_spin_benchmark_gains(load_vehicle("sail_A"), 2000.0, 20.0, 0.1, gd.params_for("sail_A", "spin"), 0.00785)
+    assert g["k_w_track"] == pytest.approx(gd.W_DT_MAX / 0.1)
+
+
+def test_sail_a_pure_spin_benchmark_tracks_the_target_spin_from_t0_and_meets():
+    """SR-A/2 (sail A, 2,000 s): the P.S. benchmark is the spin-target controller from t = 0
+    (phase SPIN on every step, no plan, no fallback: the wheels are not refused the body's
+    spin J1 v), its reference passes through q_f at t = 0 and spins at v about body x, and the
+    run ends in that spin within the thesis's constraints (each quaternion component within
+    1e-4, the rate within 1e-4 rad/s)."""
+    r, _ = ts.fly_pure_spin("SR-A/2")
+    sc = ts.flown_scenario("SR-A/2")
+    log = r.fsw_log
+    assert r.controller == "spintarget" and r.fallback == "none"
+    assert np.all(log["phase"] == 4)                            # SPIN from the first step
+    q0 = np.asarray(log["q_d"][0], dtype=float)
+    assert min(np.max(np.abs(q0 - np.asarray(sc.qf))), np.max(np.abs(q0 + np.asarray(sc.qf)))) < 1e-5
+    th = sc.spin_v * float(log["t_s"][-1])                      # the clock: q_f (x) exp(v t e_x)
+    qT = quat_mul(np.asarray(sc.qf), np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
+    qd = np.asarray(log["q_d"][-1], dtype=float)
+    assert min(np.max(np.abs(qd - qT)), np.max(np.abs(qd + qT))) < 1e-4
+    assert r.meets_constraints, (r.final_q_error_max, r.final_rate_rad_s)
+    assert abs(r.final_w[0] - sc.spin_v) < 1e-4 and math.hypot(r.final_w[1], r.final_w[2]) < 1e-4
+    assert ts.body_x_error(r) < 3e-4
+    assert r.max_wheel_momentum_Nms > 12.0                      # the thesis's accounting: momentum reported
+    # the thesis's Section 5.4 pure-spin gains as a reading: same benchmark, other gains
+    sc_t, kw = ts.pure_spin_run_args("SR-A/2", gains="thesis")
+    assert kw["gains"] == (2.1, 0.036) and sc_t.qf == ts.pure_spin_run_args("SR-A/2")[0].qf
+
+
+def test_table_row_ps_column_is_spintarget_and_eigen_axis_is_the_extra(monkeypatch, capsys):
+    """One case through the table builder: the P.S. keys are the spin-target benchmark, the
+    eigen-axis pure spin moves to the *_ps_eigen_* keys, and the payload validates."""
+    from pyharness.commands.common import emit_json
+
+    monkeypatch.setattr(ts, "case_names", lambda table: ["SR-F/2"])
+    _title, header, rows, _ = ts.build("5.6", progress=False, controllers=("spin", "spintarget", "purespin"))
+    row = dict(zip(header, rows[0]))
+    assert row["ps_controller"] == "spintarget"
+    assert row["ours_in_ps_eigen_nms"] is not None and row["ours_in_ps_eigen_nms"] != row["ours_in_ps_nms"]
+    r, _ = ts.fly_pure_spin("SR-F/2", keep_record=False)
+    assert row["ours_in_ps_nms"] == pytest.approx(r.accumulated_torque_Nms, rel=1e-12)
+    assert row["ps_over_thesis"] == pytest.approx(r.accumulated_torque_Nms / row["thesis_in_ps_nms"], rel=1e-12)
+    assert row["ps_meets"] == ("yes" if r.meets_constraints else "NO")
+    assert (row["ps_k_w_per_s"], row["ps_k_q_per_s2"]) == pytest.approx(r.gains, rel=1e-12)
+    emit_json("table", ts.to_json("5.6", "full", header, rows, []))
+    validate(json.loads(capsys.readouterr().out))
