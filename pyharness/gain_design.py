@@ -239,22 +239,22 @@ def pure_spin_benchmark_gains(vehicle, T_s: float, tau_s: float, dt_s: float, p:
     fields k_w_track, k_q_track (the SPIN phase's gains), k_i_hold, i_max, i_zone, and tau.
 
     The whole manoeuvre is the spin end's loop, so the stiffness, integral action and hold
-    time are the vehicle's spin-end design (`design`, its k_q_track, k_i_hold, tau). But the
-    loop now starts a swing of up to pi rad, far outside the hold's linear range, with the
-    torque saturated at u_max: a saturated PD loop slides along its switching line
-    w = -lambda theta, lambda = k_q / (2 k_w), without overshoot only while following it
-    needs no more than the actuator's angular acceleration, lambda^2 theta <= a = u_max / J_t
-    for theta up to pi. The damping is therefore raised to k_w = k_q / (2 sqrt(a / pi)) when
-    the hold's own k_w is below it, capped at W_DT_MAX / dt (the thesis's pure-spin k_w = 2.1
-    at 10 Hz is at that cap). From the vehicle, T and v only, never from a case."""
+    time are the vehicle's spin-end design (`design`: k_q_track, k_i_hold, tau). But that loop
+    now starts a swing of up to pi rad, far outside the hold's linear range, with the torque
+    saturated: the saturated PD loop u / J = -k_w w - k_q q_e slides along its switching line
+    w = -(k_q / k_w) q_e, and following it (dq_e/dt = cos(theta/2) w / 2) needs the angular
+    acceleration (k_q / k_w)^2 sin(theta/2) cos(theta/2) / 2, at most (k_q / k_w)^2 / 4 (at
+    theta = pi/2). Within the actuator's a = u_max / J_t the swing slides in without
+    overshoot when k_w >= k_q / (2 sqrt(a)); the damping is raised to that when the hold's
+    own k_w is below it, capped at W_DT_MAX / dt (the thesis's pure-spin k_w = 2.1 at 10 Hz is
+    at that cap). docs/derivations.md §20. From the vehicle, T and v only, never from a case."""
     out = design(vehicle, T_s, tau_s, dt_s, p, spin_v=spin_v)
     u_max = actuator_limits(vehicle)[0]
     inertia = np.asarray(vehicle.inertia_kgm2, dtype=float)
     J1 = float(inertia[0, 0])
     J = np.linalg.eigvalsh(inertia)
     J_t = float(np.mean([x for x in J if abs(x - J1) > 1e-12 * J1] or [J1]))
-    lam = math.sqrt(u_max / J_t / math.pi)
-    k_w = min(max(out["k_w_track"], out["k_q_track"] / (2.0 * lam)), W_DT_MAX / dt_s)
+    k_w = min(max(out["k_w_track"], out["k_q_track"] / (2.0 * math.sqrt(u_max / J_t))), W_DT_MAX / dt_s)
     res = {"k_w_track": k_w, "k_q_track": out["k_q_track"], "k_i_hold": out["k_i_hold"], "i_max": out["i_max"],
            "i_zone": out["i_zone"], "tau": out.get("tau", tau_s)}
     return res

@@ -24,14 +24,14 @@ from tests._schemas import validate
 
 def _lam(v) -> float:
     inertia = np.diag(v.inertia_kgm2)
-    return math.sqrt(gd.actuator_limits(v)[0] / float(inertia[1]) / math.pi)
+    return math.sqrt(gd.actuator_limits(v)[0] / float(inertia[1]))
 
 
 @pytest.mark.parametrize("name", ["sail_A", "sail_B"])
 def test_pure_spin_gains_are_the_spin_end_design_with_the_saturated_slew_damped(name):
     """Stiffness, integral action and hold time are the vehicle's spin-end design; the damping
-    is the larger of the hold's and k_q / (2 sqrt(a / pi)) (no overshoot of a saturated swing of
-    up to pi), at most W_DT_MAX / dt."""
+    is the larger of the hold's and k_q / (2 sqrt(a)) (a saturated swing slides along the
+    switching line without overshoot), at most W_DT_MAX / dt."""
     v = load_vehicle(name)
     p = gd.params_for(name, "spin")
     for T, spin_v in ((2000.0, 0.00785), (6100.0, 0.0209)):
@@ -40,11 +40,13 @@ def test_pure_spin_gains_are_the_spin_end_design_with_the_saturated_slew_damped(
         assert g["k_q_track"] == hold["k_q_track"] and g["k_i_hold"] == hold["k_i_hold"]
         assert g["tau"] == hold["tau"]
         assert hold["k_w_track"] <= g["k_w_track"] <= gd.W_DT_MAX / 0.1 + 1e-12
-        lam = g["k_q_track"] / (2.0 * g["k_w_track"])
+        lam = g["k_q_track"] / (2.0 * g["k_w_track"])   # half the switching line's slope: <= sqrt(a)
         assert lam <= _lam(v) * (1 + 1e-12) or g["k_w_track"] == pytest.approx(gd.W_DT_MAX / 0.1)
-    # sail A's stiff hold (linear to 1.5 mrad) needs more damping than the period allows: capped
-    g = gd.pure_spin_benchmark_gains(load_vehicle("sail_A"), 2000.0, 20.0, 0.1, gd.params_for("sail_A", "spin"), 0.00785)
-    assert g["k_w_track"] == pytest.approx(gd.W_DT_MAX / 0.1)
+        assert g["k_w_track"] == pytest.approx(min(max(hold["k_w_track"], hold["k_q_track"] / (2.0 * _lam(v))),
+                                                   gd.W_DT_MAX / 0.1), rel=1e-12)
+    # sail A's hold is linear only to 1.5 mrad: its saturated swing needs about 8.5 times the hold's damping
+    if name == "sail_A":
+        assert g["k_w_track"] > 8.0 * hold["k_w_track"]
 
 
 def test_sail_a_pure_spin_benchmark_tracks_the_target_spin_from_t0_and_meets():
