@@ -146,6 +146,14 @@ table-sails: setup
 	$(VENV)/bin/geoslew table 5.4 --csv out/sails/table_5.4.csv --plot out/sails/plots
 	$(VENV)/bin/geoslew table 5.6 --csv out/sails/table_5.6.csv --plot out/sails/plots
 
+# Issue 14 item 4 (psthesis): the P.S. column of Tables 5.4 / 5.6 (the thesis's pure-spin benchmark,
+# spin target from t = 0) and its readings one factor at a time (gains, spin phase, actuator
+# limits, frame), the eigen-axis extra; out/sails/pure_spin_readings.json (a few minutes).
+.PHONY: table-sails-ps
+table-sails-ps: setup
+	mkdir -p out/sails
+	$(PY) tools/sail_pure_spin_readings.py --json out/sails/pure_spin_readings.json
+
 # Issue 12 item 2: the eigen-axis controller's closed-loop figures (NM-A..E and seeded random
 # manoeuvres, both environments; README "Eigen-axis controller").
 .PHONY: eigen-figures
