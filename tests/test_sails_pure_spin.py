@@ -88,7 +88,7 @@ def test_table_row_ps_column_is_spintarget_and_eigen_axis_is_the_extra(monkeypat
     r, _ = ts.fly_pure_spin("SR-F/2", keep_record=False)
     assert row["ours_in_ps_nms"] == pytest.approx(r.accumulated_torque_Nms, rel=1e-12)
     assert row["ps_over_thesis"] == pytest.approx(r.accumulated_torque_Nms / row["thesis_in_ps_nms"], rel=1e-12)
-    assert row["ps_meets"] == ("yes" if r.meets_constraints else "NO")
+    assert row["ps_meets"] == ("yes" if r.meets_constraints else "NO") == "yes"   # sail B's shortest case meets
     assert (row["ps_k_w_per_s"], row["ps_k_q_per_s2"]) == pytest.approx(r.gains, rel=1e-12)
     emit_json("table", ts.to_json("5.6", "full", header, rows, []))
     validate(json.loads(capsys.readouterr().out))
