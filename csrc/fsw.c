@@ -261,7 +261,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         }
     }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) {
-        spin_end_ref(fsw, qs, t_man, q_rel, q_d, w_d);   /* the pure spin (quaternion feedback to it: phase free, §18) */
+        /* the pure spin; phase free (no clock, §18) for quaternion feedback to it and for an
+         * axis target, whose spin phase is not commanded (docs/derivations.md §21) */
+        spin_end_ref(fsw, qs | ((fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0), t_man, q_rel, q_d, w_d);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);

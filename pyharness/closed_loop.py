@@ -370,7 +370,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     (w_oi added to the rate reference) and the final errors are taken in that frame.
     `axis_target` (spin controller): command only the direction of body x at qf, R(qf) e_x,
     spin phase free (the sail family, GS_FSW_TARGET_AXIS); the final errors are then taken
-    against the attitude the flight module holds (its plan's arrival).
+    against the attitude the flight module holds (its plan's arrival; with end="spin" the
+    nearest member of its spin orbit at T, as for quaternion feedback to the spin state: the
+    spin end's phase is free, docs/derivations.md §21).
     How the scenario is flown lives on the `Scenario` (`gains`, `design`, `end`,
     `axis_target`, `wheel_momentum`, `execution`); the keyword arguments of the same names
     are kept for existing callers and override the scenario's (new settings go on the
@@ -445,8 +447,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                        params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
                        params_for(vehicle.name, "natural"))
         swing = None
-        if controller == "spin" and (axis_target or sc.axis_target):
-            # the planned swing of body x (docs/derivations.md §19): start to target direction
+        if (controller == "spin" and (axis_target or sc.axis_target)) or (controller == "qf" and end == "spin"):
+            # the swing of body x (docs/derivations.md §19): start to target direction; spin
+            # repointing with the axis target and quaternion feedback to the spin state (whose
+            # target is the direction of body x too) alike
             ex = np.array([1.0, 0.0, 0.0])
             c = float(quat_rotate(np.asarray(sc.q0), ex) @ quat_rotate(np.asarray(sc.qf), ex))
             swing = math.acos(max(-1.0, min(1.0, c)))
@@ -554,9 +558,10 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         target_q, target_w = np.asarray(sc.qf), np.zeros(3)
     if axis_target and len(log["q_d"]):  # spin phase free: the attitude the module arrived at and holds
         target_q = np.asarray(log["q_d"][-1], dtype=float)
-        if end == "spin":  # the last reference is one control period before T: spin it on to T
-            th = spin_v * (sc.T_s if duration_s is None else float(duration_s)) - spin_v * float(log["t_s"][-1])
-            target_q = quat_mul(target_q, np.array([math.cos(th / 2), math.sin(th / 2), 0.0, 0.0]))
+        if end == "spin":
+            # the spin end of an axis target holds the spin orbit of the plan's arrival with its
+            # phase free (fsw.h, docs/derivations.md §21): the nearest member of that orbit at T
+            target_q = spin_orbit_nearest(target_q, rec.q[-1])
     res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
     res.nonfinite_commands = ctrl.nonfinite_commands
     res.missed_cycles = int(fsw.out.missed)

@@ -150,12 +150,25 @@ def srp_torque_bound(vehicle) -> float:
     return float(np.linalg.norm(vehicle.cop_offset_B_m)) * f
 
 
-def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float, t_track_s: float) -> dict[str, float]:
-    """TRACK-phase gains (k_w_ref, k_q_ref) of spin repointing whose planned swing of body x is
-    inside the hold's linear range theta_lin (docs/derivations.md §19). The reference is then
-    the pure spin itself; what the loop meets is the disturbance, constant in body axes (a
-    sail's SRP torque d, at most `srp_torque_bound`). Small swing theta about the spinning
-    set-point (§18's model, g = v^2 (J1 - J_t) / J_t): the steady offset is
+@dataclass(frozen=True)
+class NilSwingGains:
+    """The nil-swing rule's TRACK (or QF) phase gains and what they promise
+    (`nil_swing_gains`, docs/derivations.md §19)."""
+    k_w: float             # rate gain [1/s]
+    k_q: float             # attitude gain [1/s^2]
+    cone_peak_rad: float   # predicted peak cone 2 |theta_ss| of the disturbance with these gains
+    capped: bool           # the stiffness the cone bound needs exceeds the track loop's (w_track^2):
+    #                        the bound theta_lin is then not promised and `design` does not soften
+
+
+def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float,
+                    t_track_s: float) -> NilSwingGains | None:
+    """Gains of the phase before the spin end (spin repointing's TRACK, quaternion feedback's
+    QF) of a manoeuvre whose swing of body x is inside the hold's linear range theta_lin
+    (docs/derivations.md §19). Nothing is to be repointed; what the loop meets is the
+    disturbance, constant in body axes (a sail's SRP torque d, at most `srp_torque_bound`).
+    Small swing theta about the spinning set-point (§18's model, g = v^2 (J1 - J_t) / J_t):
+    the steady offset is
 
         theta_ss = (d / J_t) / (g + k_q / 2 + i v k_w),
 
@@ -163,21 +176,28 @@ def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float, t_t
     gyroscopic torque w x J w = v^2 (J1 - J_t) theta of the coning body carries the rest. The
     softest loop whose cone stays inside theta_lin (an undamped start from the pure spin peaks at
     2 |theta_ss|): k_q / 2 = max(0, 2 d / (J_t theta_lin) - g), and little damping, k_w = 4 /
-    t_track (the nutation decays by e^-2 over the TRACK phase t_track = T - tau; the end hold
-    damps the rest): the damping term is in quadrature with g and only adds torque. Never
-    stiffer than the track loop (w_track). Empty without a disturbance bound or a linear range."""
+    t_track (the nutation decays by e^-2 over the phase t_track = T - tau; the end hold damps
+    the rest): the damping term is in quadrature with g and only adds torque.
+
+    Never stiffer than the track loop (w_track): when the bound needs k_q / 2 > w_track^2 the
+    gains are capped there, `capped` is True and `cone_peak_rad` (2 |theta_ss| with the capped
+    gains) exceeds theta_lin: the cone bound is not promised, and `design` then keeps the track
+    loop's own gains (the phase is flown as a repointing). None without a disturbance bound,
+    a linear range or a spin."""
     d = srp_torque_bound(vehicle)
     th = p.theta_sat_track_rad
     if d <= 0.0 or th <= 0.0 or not spin_v:
-        return {}
+        return None
     inertia = np.asarray(vehicle.inertia_kgm2, dtype=float)
     J1 = float(inertia[0, 0])
     J = np.linalg.eigvalsh(inertia)
     J_t = float(np.mean([x for x in J if abs(x - J1) > 1e-12 * J1] or [J1]))
     g = spin_v ** 2 * (J1 - J_t) / J_t
-    half_kq = min(max(0.0, 2.0 * d / (J_t * th) - g), w_track ** 2)
+    need = max(0.0, 2.0 * d / (J_t * th) - g)
+    half_kq = min(need, w_track ** 2)
     k_w = min(4.0 / max(t_track_s, 1e-3), 2.0 * p.zeta_hold * w_track)
-    return {"k_w_ref": k_w, "k_q_ref": 2.0 * half_kq}
+    peak = 2.0 * (d / J_t) / abs(g + half_kq + 1j * spin_v * k_w) if (g + half_kq) > 0.0 or k_w > 0.0 else math.inf
+    return NilSwingGains(k_w=k_w, k_q=2.0 * half_kq, cone_peak_rad=float(peak), capped=need > w_track ** 2)
 
 
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
@@ -186,9 +206,12 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
     """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
     (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame;
     `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`;
-    `swing_rad`: spin repointing's planned swing of body x, the angle between body x at the
-    start and its target direction: at most the hold's linear range theta_sat_track_rad, the
-    TRACK phase takes `nil_swing_gains`, docs/derivations.md §19)."""
+    `swing_rad`: the manoeuvre's swing of body x, the angle between body x at the start and
+    its target direction: at most the hold's linear range theta_sat_track_rad, the phase before
+    the spin end takes `nil_swing_gains` (docs/derivations.md §19), for both controllers that
+    end in the spin: spin repointing's TRACK phase (k_w_ref, k_q_ref) and quaternion feedback's
+    QF phase (k_w_qf, k_q_qf, in place of `qf_spin_gains`: like for like, both know q0 and
+    q_f); not when the rule's stiffness is capped (`NilSwingGains.capped`))."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
@@ -223,9 +246,14 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
         out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
                                                      T_s - tau_s, th_lin)
-    if (swing_rad is not None and spin_v and not qf_end_spin and p.theta_sat_track_rad > 0.0
-            and swing_rad <= p.theta_sat_track_rad):
-        out.update(nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s))
+    nil = (nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s)
+           if swing_rad is not None and spin_v and p.theta_sat_track_rad > 0.0
+           and swing_rad <= p.theta_sat_track_rad else None)
+    if nil is not None and not nil.capped:
+        if qf_end_spin:   # the regulator's QF phase: the same rule (like for like, §19)
+            out["k_w_qf"], out["k_q_qf"] = nil.k_w, nil.k_q
+        else:             # spin repointing's TRACK phase
+            out["k_w_ref"], out["k_q_ref"] = nil.k_w, nil.k_q
     if p.tau_frac > 0.0:
         out["tau"] = tau_s
     out.update(desat_design(vehicle))
