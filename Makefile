@@ -174,3 +174,11 @@ SR_CASES := SR-A/1,SR-A/2,SR-B/1,SR-B/2,SR-C/1,SR-C/2,SR-D/1,SR-D/2,SR-E/1,SR-E/
 bench-sails: setup image
 	@mkdir -p out
 	$(PY) tools/bench_sail_planning.py --cases $(SR_CASES) --out out/bench_sails.json
+
+# Issue 14 (srdfair): where the torque goes when nothing is to be repointed, SR-D/1 and SR-D/2
+# flown by spin repointing and quaternion feedback to the spin state, IN per flight-module phase
+# (README "Solar sails: the nil-swing cases like for like"; about a minute).
+.PHONY: nil-swing-phases
+nil-swing-phases: setup
+	@mkdir -p out
+	$(PY) tools/nil_swing_phases.py SR-D/1 SR-D/2 --out out/nil_swing_phases.json

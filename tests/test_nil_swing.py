@@ -14,7 +14,7 @@ import pytest
 from pyharness import closed_loop as cl
 from pyharness import gain_design
 from pyharness.flight import DOUBLE, FLOAT, SOFT
-from pyharness.reference.quat import rotate
+from pyharness.reference.quat import conj, mul, rotate
 from pyharness.vehicles import load_vehicle
 
 SAIL_A = load_vehicle("sail_A")
@@ -93,22 +93,43 @@ def test_nil_swing_rule_counts_the_gyroscopic_stiffness_of_the_spin():
     for v, t_track in ((0.00785, 3825.0), (0.0209, 3400.0), (0.002, 1000.0)):
         g = gain_design.nil_swing_gains(SAIL_B, p, 1.0, v, t_track)
         gyro = v * v * (J1 - J_t) / J_t
-        assert g["k_w_ref"] == pytest.approx(4.0 / t_track, rel=1e-12)
-        assert g["k_q_ref"] == pytest.approx(2.0 * max(0.0, 2.0 * d / (J_t * p.theta_sat_track_rad) - gyro), rel=1e-9)
-        theta_ss = (d / J_t) / abs(gyro + g["k_q_ref"] / 2.0 + 1j * v * g["k_w_ref"])
+        assert g.k_w == pytest.approx(4.0 / t_track, rel=1e-12)
+        assert g.k_q == pytest.approx(2.0 * max(0.0, 2.0 * d / (J_t * p.theta_sat_track_rad) - gyro), rel=1e-9)
+        theta_ss = (d / J_t) / abs(gyro + g.k_q / 2.0 + 1j * v * g.k_w)
         assert theta_ss <= 0.5 * p.theta_sat_track_rad * (1.0 + 1e-9)
+        assert not g.capped and g.cone_peak_rad == pytest.approx(2.0 * theta_ss, rel=1e-12)
     # SR-D/1's spin alone holds the cone inside the range: no stiffness at all
-    assert gain_design.nil_swing_gains(SAIL_B, p, 1.0, 0.0209, 3400.0)["k_q_ref"] == 0.0
-    # never stiffer than the track loop
+    assert gain_design.nil_swing_gains(SAIL_B, p, 1.0, 0.0209, 3400.0).k_q == 0.0
+    assert gain_design.nil_swing_gains(load_vehicle("nanosat_A"), p, 1.0, 0.01, 100.0) is None
+
+
+def test_nil_swing_cap_is_reported_and_design_then_keeps_the_track_loop():
+    """Never stiffer than the track loop: when the cone bound needs k_q / 2 > w_track^2 the gains
+    are capped there, the result says so (`capped`) and its predicted cone 2 |theta_ss| exceeds
+    theta_lin (the bound is not promised); `design` then flies the phase with the track loop's
+    own gains, for both controllers."""
+    p = gain_design.params_for("sail_B", "spin")
     g2 = gain_design.nil_swing_gains(SAIL_B, p, 1e-3, 0.002, 10.0)
-    assert g2["k_q_ref"] == pytest.approx(2e-6) and g2["k_w_ref"] == pytest.approx(2.0 * p.zeta_hold * 1e-3)
-    assert gain_design.nil_swing_gains(load_vehicle("nanosat_A"), p, 1.0, 0.01, 100.0) == {}
+    assert g2.capped and g2.k_q == pytest.approx(2e-6) and g2.k_w == pytest.approx(2.0 * p.zeta_hold * 1e-3)
+    assert g2.cone_peak_rad > p.theta_sat_track_rad
+    # a sail whose SRP torque the spin's gyroscopic stiffness and the track loop cannot keep
+    # inside the range (offset x 200): the rule is capped, design leaves the track gains
+    big = replace(SAIL_B, cop_offset_B_m=200.0 * np.asarray(SAIL_B.cop_offset_B_m))
+    sc = cl.scenario("SR-D/2")
+    for qf in (False, True):
+        g = gain_design.design(big, sc.T_s, 675.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=qf, swing_rad=0.0)
+        plain = gain_design.design(big, sc.T_s, 675.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=qf)
+        assert g == plain and "k_w_ref" not in g
+        nil = gain_design.nil_swing_gains(big, p, math.sqrt(g["k_q_track"] / 2.0), sc.spin_v, sc.T_s - 675.0)
+        assert nil.capped and nil.cone_peak_rad > p.theta_sat_track_rad
 
 
 @pytest.mark.parametrize("name", ["SR-A/2", "SR-B/1", "SR-D/1", "SR-D/2", "SR-E/2", "SR-F/2", "SR-H/1"])
-def test_only_a_planned_swing_inside_the_linear_range_softens_the_track_phase(name):
+def test_only_a_swing_inside_the_linear_range_softens_and_both_controllers_alike(name):
     """From the manoeuvre (the swing of body x from start to target), never the case name: of
-    the 16 sail cases only SR-D/1 and SR-D/2 (a half turn about body x) have a nil swing."""
+    the 16 sail cases only SR-D/1 and SR-D/2 (a half turn about body x) have a nil swing. Like
+    for like: quaternion feedback to the spin state gets the same gains in its QF phase as spin
+    repointing in its TRACK phase; every other gain is the one it had."""
     sc = cl.scenario(name)
     veh = load_vehicle(sc.vehicle)
     p = gain_design.params_for(sc.vehicle, "spin")
@@ -117,24 +138,75 @@ def test_only_a_planned_swing_inside_the_linear_range_softens_the_track_phase(na
     nil = swing <= p.theta_sat_track_rad
     assert nil == name.startswith("SR-D")
     assert ("k_w_ref" in g) == nil
-    # quaternion feedback never takes it
-    assert "k_w_ref" not in gain_design.design(veh, sc.T_s, 20.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=True,
-                                               swing_rad=swing)
+    q = gain_design.design(veh, sc.T_s, 20.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=True, swing_rad=swing)
+    q0 = gain_design.design(veh, sc.T_s, 20.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=True)
+    assert "k_w_ref" not in q
+    if nil:
+        assert (q["k_w_qf"], q["k_q_qf"]) == (g["k_w_ref"], g["k_q_ref"]) != (q0["k_w_qf"], q0["k_q_qf"])
+        assert {k: v for k, v in q.items() if k not in ("k_w_qf", "k_q_qf")} == \
+            {k: v for k, v in q0.items() if k not in ("k_w_qf", "k_q_qf")}
+    else:
+        assert q == q0
 
 
-def test_sr_d2_spin_repointing_is_cheaper_than_quaternion_feedback_and_both_meet():
-    """The case that was dearer (3,624 against 3,439 N m s): the softer track loop lets the spin's
-    gyroscopic torque v^2 (J1 - J_t) theta carry part of sail B's SRP torque (README "Solar
-    sails"; measured 2,088 N m s). About 6 s."""
+def test_sr_d2_like_for_like_both_meet_and_spin_end_leaves_the_phase_free():
+    """SR-D/2 (nothing to repoint) flown by both controllers with the same nil-swing gains: both
+    meet; the spin end of spin repointing's axis target leaves the spin phase free (fsw.h,
+    docs/derivations.md §21), so its body-x torque there is rate damping only, as quaternion
+    feedback's (measured 9.7 / 0.04 N m s of |u_x| over the spin end; 25.0 with the clock);
+    IN within 1 % of each other (measured 2,086.2 / 2,073.9 N m s). About 12 s."""
     sc = replace(cl.scenario("SR-D/2"), end="spin")
     sr = cl.run(sc, "spin")
     qf = cl.run(sc, "qf")
     assert sr.meets_constraints and qf.meets_constraints
-    assert sr.accumulated_torque_Nms < 0.8 * qf.accumulated_torque_Nms
-    # the mechanism: the mean gyroscopic torque w x J w carries more of the disturbance than
-    # with the stiff track loop's 0.056 N m (measured before the rule)
+    assert abs(sr.accumulated_torque_Nms / qf.accumulated_torque_Nms - 1.0) < 0.01
+    spin = sr.fsw_log["phase"] == 4
+    n = len(spin)
+    assert np.sum(np.abs(sr.record.control_torque_Nm[:n][spin, 0])) * 0.1 < 15.0
+    # the gyroscopic torque w x J w carries much of the disturbance (0.056 N m with the stiff
+    # track loop, before the rule) ...
     J = np.diag(SAIL_B.inertia_kgm2)
     w = sr.record.w_B_rad_s[:-1]
     assert np.linalg.norm(np.mean(np.cross(w, w * J), axis=0)) > 0.3
     # ... and the cone stays inside the hold's linear range (0.17 rad)
     assert np.max(sr.fsw_log["angle_err_rad"]) < gain_design.params_for("sail_B", "spin").theta_sat_track_rad
+
+
+def _spin_end_step(binding, axis: bool, phi: float):
+    """A spin repointing of nanosat A spinning at v about body x (target: body x where it already
+    points, q_f = a half turn about body x), stepped to the spin end on the clocked reference; at
+    t = T - tau + 1 s the measured attitude is the reference twisted by phi about body x at the
+    spin rate. Returns (phase, q_d, measured q, torque, angle_err)."""
+    v, T, tau = 0.02, 60.0, 5.0
+    q_f = np.array([0.0, 1.0, 0.0, 0.0])
+    f = binding.fsw(J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.03, k_w_track=1.0, k_q_track=0.8,
+                    u_max=1e-3, du_max=1e-2, h_max=7e-3, tau=tau, w_max=0.2, plan_budget=cl.SIL_PLAN_BUDGET)
+    f.command("spin", q_f, T, spin_v=v, end="spin", plan_reserve=0.0, **({"axis": rotate(q_f, EX)} if axis else {}))
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    n = int(round((T - tau + 1.0) / 0.1))
+    for k in range(n + 1):
+        meas = q if k < n else mul(q, np.array([math.cos(phi / 2), math.sin(phi / 2), 0.0, 0.0]))
+        st, o = f.step(100 * k, meas, (v, 0.0, 0.0))
+        assert st == 0
+        q = np.array([float(x) for x in o.q_d])   # fly the reference exactly (open loop)
+    return int(o.phase), q, meas, np.array([float(x) for x in o.torque]), float(o.angle_err)
+
+
+@BINDINGS
+def test_axis_target_spin_end_leaves_the_phase_free_and_an_attitude_target_keeps_its_clock(binding):
+    """fsw.h, docs/derivations.md §21: in the SPIN phase of an axis target the set-point is the
+    member of the spin orbit nearest the measured attitude (no error about body x, no body-x
+    torque for a body spinning at v), as for quaternion feedback to a spin; an attitude target
+    holds the clocked q_goal (x) exp(v (t - T + tau) e_x), so the same twist is an error of phi."""
+    tol = 1e-9 if binding is DOUBLE else 2e-6
+    phi = 0.3
+    ph, qd, meas, u, err = _spin_end_step(binding, True, phi)
+    assert ph == 4
+    n = cl.spin_orbit_nearest(qd, meas)
+    assert min(np.max(np.abs(qd - n)), np.max(np.abs(qd + n))) < 10 * tol
+    assert abs(float(mul(conj(qd), meas)[1])) < 10 * tol and err < 1e3 * tol
+    assert abs(u[0]) < 1e-9
+    ph, qd, meas, u, err = _spin_end_step(binding, False, phi)
+    assert ph == 4
+    assert err == pytest.approx(phi - 0.02 * 0.1, abs=1e3 * tol)   # the reference moved on one step
+    assert abs(u[0]) > 1e-5   # the clock's phase error is fought about body x
