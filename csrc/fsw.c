@@ -114,36 +114,54 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
     return 1;
 }
 
+/* The twist [c, s, 0, 0] of p = g* (x) q about body x, [p0, p1] / n with n = |(p0, p1)|:
+ * g (x) [c, s, 0, 0] is the member of the spin orbit {g (x) exp(phi/2 e_x)} nearest the
+ * measured attitude q, and the error (g (x) [c, s, 0, 0])* (x) q has no body-x part (the phase
+ * about body x is free; only the direction of body x and the rate are regulated). n below
+ * GS_QF_SPIN_N_MIN is body x opposite g's (every phase equally near): the twist is then the
+ * identity. */
+static void free_twist(const gs_real_t g[4], const gs_real_t q[4], gs_real_t *c, gs_real_t *s)
+{
+    /* p0, p1 of p = g* (x) q */
+    const gs_real_t p0 = g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3];
+    const gs_real_t p1 = g[0] * q[1] - g[1] * q[0] - g[2] * q[3] + g[3] * q[2];
+    const gs_real_t n = gs_sqrt(p0 * p0 + p1 * p1);
+    *c = GS_R(1.0); *s = GS_R(0.0);
+    if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
+        const gs_real_t inv = GS_R(1.0) / n;
+        *c = p0 * inv; *s = p1 * inv;
+    }
+}
+
+/* q_d = g (x) [c, s, 0, 0] (g and the twist unit, so q_d is unit). */
+static void twist_mul(const gs_real_t g[4], gs_real_t c, gs_real_t s, gs_real_t q_d[4])
+{
+#ifdef GS_FIXED_KERNELS
+    gs_real_t e[4];
+    e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
+    gsq_mul_unit(g, e, q_d);   /* the Q30 kernel: no float arithmetic on Cortex-M3 */
+#else
+    /* g (x) [c, s, 0, 0] without the products by zero (the flash budget of the minimal image) */
+    q_d[0] = c * g[0] - s * g[1]; q_d[1] = c * g[1] + s * g[0];
+    q_d[2] = c * g[2] + s * g[3]; q_d[3] = c * g[3] - s * g[2];
+#endif
+}
+
 /* Spin-end reference q_goal (x) exp(v (t - t_switch) e_x). The phase is reduced modulo
  * 4 pi with the turn count validated in floating point before its conversion: t_man is
  * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23)
  * unless t_switch = T - tau is hugely negative (a stabilisation time tau far beyond T),
  * where the phase is taken as is (tests/test_fsw_edges.py).
- * Quaternion feedback to a spin (free_phase = qf_spin, docs/derivations.md §18) has no clock: its
- * twist [c, s, 0, 0] is that of p = q_goal* (x) q about body x, [p0, p1] / n with
- * n = |(p0, p1)|, so that q_d is the member of the spin orbit {q_goal (x) exp(phi/2 e_x)}
- * nearest the measured attitude q and the error q_d* (x) q has no body-x part (the phase
- * is free; only the direction of body x and the rate are regulated). n below
- * GS_QF_SPIN_N_MIN is body x opposite its target (every phase equally near): the twist is
- * then the identity. q and q_goal are unit (sensors_ok, gs_fsw_command), so q_d is unit. */
+ * With free_phase (quaternion feedback to a spin, docs/derivations.md §18, and an axis
+ * target, §21) there is no clock: q_d is the member of the spin orbit of q_goal nearest the
+ * measured attitude q (free_twist). q and q_goal are unit (sensors_ok, gs_fsw_command), so
+ * q_d is unit. */
 static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_man, const gs_real_t q[4],
                          gs_real_t q_d[4], gs_real_t w_d[3])
 {
-    const gs_real_t *g = fsw->q_goal;
     gs_real_t s, c;
-#ifdef GS_FIXED_KERNELS
-    gs_real_t e[4];
-#endif
     if (free_phase != 0) {
-        /* p0, p1 of p = q_goal* (x) q */
-        const gs_real_t p0 = g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3];
-        const gs_real_t p1 = g[0] * q[1] - g[1] * q[0] - g[2] * q[3] + g[3] * q[2];
-        const gs_real_t n = gs_sqrt(p0 * p0 + p1 * p1);
-        c = GS_R(1.0); s = GS_R(0.0);
-        if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
-            const gs_real_t inv = GS_R(1.0) / n;
-            c = p0 * inv; s = p1 * inv;
-        }
+        free_twist(fsw->q_goal, q, &c, &s);
     } else {
         const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
         gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch);
@@ -153,15 +171,28 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
         }
         gs_sincos(GS_R(0.5) * th, &s, &c);
     }
-#ifdef GS_FIXED_KERNELS
-    e[0] = c; e[1] = s; e[2] = GS_R(0.0); e[3] = GS_R(0.0);
-    gsq_mul_unit(g, e, q_d);   /* the Q30 kernel: no float arithmetic on Cortex-M3 */
-#else
-    /* q_goal (x) [c, s, 0, 0] without the products by zero (the flash budget of the minimal image) */
-    q_d[0] = c * g[0] - s * g[1]; q_d[1] = c * g[1] + s * g[0];
-    q_d[2] = c * g[2] + s * g[3]; q_d[3] = c * g[3] - s * g[2];
-#endif
+    twist_mul(fsw->q_goal, c, s, q_d);
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
+}
+
+/* An axis target's TRACK and HOLD set-point with its phase about body x free (docs/derivations.md
+ * §21): the reference (q_d, w_d) turned about its own body x by the angle phi of free_twist,
+ * q_d (x) exp(phi/2 e_x), the member of its spin orbit nearest q (body x, and so the planned
+ * path of body x, unchanged), and its body rate expressed in the turned axes,
+ * R_x(phi)^T w_d: [w0, cos phi w1 + sin phi w2, cos phi w2 - sin phi w1], with
+ * cos phi = c^2 - s^2, sin phi = 2 c s. */
+static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
+{
+    gs_real_t g[4], c, s;
+    gs_copy(q_d, g, 4u);
+    free_twist(g, q, &c, &s);
+    twist_mul(g, c, s, q_d);
+    {
+        const gs_real_t cp = c * c - s * s, sp = GS_R(2.0) * c * s;
+        const gs_real_t w1 = w_d[1], w2 = w_d[2];
+        w_d[1] = cp * w1 + sp * w2;
+        w_d[2] = cp * w2 - sp * w1;
+    }
 }
 
 /* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
@@ -268,6 +299,10 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
+    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS &&
+        (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
+        free_phase_ref(q_rel, q_d, w_d);   /* an axis target commands no phase about body x (§21) */
+    }
 
     /* control */
     if (cfg->orbital_frame != 0) {

@@ -210,3 +210,49 @@ def test_axis_target_spin_end_leaves_the_phase_free_and_an_attitude_target_keeps
     assert ph == 4
     assert err == pytest.approx(phi - 0.02 * 0.1, abs=1e3 * tol)   # the reference moved on one step
     assert abs(u[0]) > 1e-5   # the clock's phase error is fought about body x
+
+
+def _axis_pair_step(binding, end: str, t_s: float, phi: float):
+    """Two identical axis-target spin repointings of nanosat A (body x from inertial x to y, spinning
+    at v), flown open loop on their own reference; at t_s the second one measures its reference
+    twisted by phi about body x. Returns (phase, q_r, w_r) of the first and (q_d, w_d, measured q)
+    of the second at t_s."""
+    v, T, tau = 0.02, 60.0, 5.0
+    kw = dict(J=(0.0109, 0.05, 0.05), dt=0.1, k_w_qf=0.2, k_q_qf=0.03, k_w_track=1.0, k_q_track=0.8,
+              u_max=1e-3, du_max=1e-2, h_max=7e-3, tau=tau, w_max=0.2, plan_budget=cl.SIL_PLAN_BUDGET)
+    fs = [binding.fsw(**kw), binding.fsw(**kw)]
+    for f in fs:
+        f.command("spin", (0.5, 0.5, 0.5, 0.5), T, spin_v=v, end=end, plan_reserve=0.0,
+                  axis=(0.0, 1.0, 0.0))
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    w = (v, 0.0, 0.0)
+    n = int(round(t_s / 0.1))
+    for k in range(n + 1):
+        st, o = fs[0].step(100 * k, q, w)
+        meas = q if k < n else mul(q, np.array([math.cos(phi / 2), math.sin(phi / 2), 0.0, 0.0]))
+        st2, o2 = fs[1].step(100 * k, meas, w)
+        assert st == 0 and st2 == 0
+        q_r, w_r = np.array([float(x) for x in o.q_d]), np.array([float(x) for x in o.w_d])
+        q, w = q_r, tuple(w_r)   # fly the reference (open loop)
+    return int(o.phase), int(o2.phase), q_r, w_r, np.array([float(x) for x in o2.q_d]), \
+        np.array([float(x) for x in o2.w_d]), meas
+
+
+@BINDINGS
+@pytest.mark.parametrize("end,t_s,phase", [("spin", 20.0, 2), ("rest", 57.0, 3)], ids=["track", "hold"])
+def test_axis_target_track_and_hold_set_points_are_the_reference_turned_to_the_measured_phase(binding, end, t_s,
+                                                                                              phase):
+    """fsw.h, docs/derivations.md §21: in TRACK and HOLD an axis target's set-point is its reference
+    q_r turned about its own body x to the measured phase, q_r (x) t(phi), with the body rate in the
+    turned axes, R(t)^T w_r; body x of the set-point (the planned path of body x) is unchanged."""
+    tol = 1e-9 if binding is DOUBLE else 3e-6
+    phi = 0.3
+    ph, ph2, q_r, w_r, q_d, w_d, meas = _axis_pair_step(binding, end, t_s, phi)
+    assert ph == ph2 == phase
+    t = np.array([math.cos(phi / 2), math.sin(phi / 2), 0.0, 0.0])
+    want = mul(q_r, t)
+    assert min(np.max(np.abs(q_d - want)), np.max(np.abs(q_d + want))) < 10 * tol
+    np.testing.assert_allclose(w_d, rotate(conj(t), w_r), rtol=0, atol=10 * tol * max(1e-3, float(np.max(np.abs(w_r)))))
+    if end == "spin":
+        assert np.linalg.norm(w_r[1:]) > 1e-3   # a reference that swings body x (transverse rate)
+    np.testing.assert_allclose(rotate(q_d, EX), rotate(q_r, EX), rtol=0, atol=10 * tol)

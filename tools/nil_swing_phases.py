@@ -44,6 +44,8 @@ def breakdown(r: cl.Result, dt_s: float = 0.1) -> dict:
             "u_x_nms": float(np.sum(np.abs(u[m, 0]))) * dt_s,
             "u_transverse_nms": float(np.sum(np.linalg.norm(u[m, 1:], axis=1))) * dt_s,
             "cone_max_rad": float(np.max(cone[m])), "cone_mean_rad": float(np.mean(cone[m])),
+            "cone_start_rad": float(cone[np.argmax(m)]),
+            "w_transverse_start_rad_s": float(np.linalg.norm(rec.w_B_rad_s[int(np.argmax(m)), 1:])),
             "w_d_transverse_max_rad_s": float(np.max(wd_t[m])), "max_torque_nm": float(np.max(np.linalg.norm(u[m], axis=1))),
         }
     return out
@@ -73,11 +75,13 @@ def main(argv: list[str] | None = None) -> int:
     for m in res:
         print(f"{m['case']}: S.R. {m['spin']['in_nms']:.2f} N m s, QF {m['qf']['in_nms']:.2f} N m s, "
               f"S.R./QF {m['sr_over_qf']:.4f}")
-        print("  ctrl  phase   t [s]   IN [N m s]  |u_x| [N m s]  |u_t| [N m s]  cone max [rad]  peak |u| [N m]")
+        print("  ctrl  phase   t [s]   IN [N m s]  |u_x| [N m s]  |u_t| [N m s]  cone max [rad]  cone at start [rad]"
+              "  peak |u| [N m]")
         for c in ("spin", "qf"):
             for p, v in m[c]["phases"].items():
                 print(f"  {c:5s} {p:6s} {v['t_s']:7.1f} {v['in_nms']:11.2f} {v['u_x_nms']:14.3f} "
-                      f"{v['u_transverse_nms']:14.2f} {v['cone_max_rad']:15.4f} {v['max_torque_nm']:15.3f}")
+                      f"{v['u_transverse_nms']:14.2f} {v['cone_max_rad']:15.4f} {v['cone_start_rad']:20.4f} "
+                      f"{v['max_torque_nm']:15.3f}")
     return 0
 
 
