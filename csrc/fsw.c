@@ -114,25 +114,6 @@ static int sensors_ok(const gs_fsw_cfg_t *cfg, const gs_fsw_in_t *in, gs_real_t 
     return 1;
 }
 
-/* The twist [c, s, 0, 0] of p = g* (x) q about body x, [p0, p1] / n with n = |(p0, p1)|:
- * g (x) [c, s, 0, 0] is the member of the spin orbit {g (x) exp(phi/2 e_x)} nearest the
- * measured attitude q, and the error (g (x) [c, s, 0, 0])* (x) q has no body-x part (the phase
- * about body x is free; only the direction of body x and the rate are regulated). n below
- * GS_QF_SPIN_N_MIN is body x opposite g's (every phase equally near): the twist is then the
- * identity. */
-static void free_twist(const gs_real_t g[4], const gs_real_t q[4], gs_real_t *c, gs_real_t *s)
-{
-    /* p0, p1 of p = g* (x) q */
-    const gs_real_t p0 = g[0] * q[0] + g[1] * q[1] + g[2] * q[2] + g[3] * q[3];
-    const gs_real_t p1 = g[0] * q[1] - g[1] * q[0] - g[2] * q[3] + g[3] * q[2];
-    const gs_real_t n = gs_sqrt(p0 * p0 + p1 * p1);
-    *c = GS_R(1.0); *s = GS_R(0.0);
-    if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
-        const gs_real_t inv = GS_R(1.0) / n;
-        *c = p0 * inv; *s = p1 * inv;
-    }
-}
-
 /* q_d = g (x) [c, s, 0, 0] (g and the twist unit, so q_d is unit). */
 static void twist_mul(const gs_real_t g[4], gs_real_t c, gs_real_t s, gs_real_t q_d[4])
 {
@@ -147,22 +128,18 @@ static void twist_mul(const gs_real_t g[4], gs_real_t c, gs_real_t s, gs_real_t 
 #endif
 }
 
-/* Spin-end reference q_goal (x) exp(v (t - t_switch) e_x). The phase is reduced modulo
- * 4 pi with the turn count validated in floating point before its conversion: t_man is
+/* Spin-end reference q_goal (x) exp(v (t - t_switch) e_x), w_d = v e_x. The phase is reduced
+ * modulo 4 pi with the turn count validated in floating point before its conversion: t_man is
  * at most 2^32 ms and v at most GS_RATE_MAX, so the count stays below 3.5e6 (< 2^23)
  * unless t_switch = T - tau is hugely negative (a stabilisation time tau far beyond T),
  * where the phase is taken as is (tests/test_fsw_edges.py).
- * With free_phase (quaternion feedback to a spin, docs/derivations.md §18, and an axis
- * target, §21) there is no clock: q_d is the member of the spin orbit of q_goal nearest the
- * measured attitude q (free_twist). q and q_goal are unit (sensors_ok, gs_fsw_command), so
- * q_d is unit. */
-static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_man, const gs_real_t q[4],
-                         gs_real_t q_d[4], gs_real_t w_d[3])
+ * Without the clock (clocked 0: quaternion feedback to a spin, docs/derivations.md §18, and an
+ * axis target, §21) q_d is q_goal, whose phase free_phase_ref then sets. q_goal is unit
+ * (gs_fsw_command), so q_d is unit. */
+static void spin_end_ref(const gs_fsw_t *fsw, int32_t clocked, gs_real_t t_man, gs_real_t q_d[4], gs_real_t w_d[3])
 {
-    gs_real_t s, c;
-    if (free_phase != 0) {
-        free_twist(fsw->q_goal, q, &c, &s);
-    } else {
+    if (clocked != 0) {
+        gs_real_t s, c;
         const gs_real_t four_pi = GS_R(2.0) * GS_TWO_PI;
         gs_real_t th = fsw->cmd.spin_v * (t_man - fsw->t_switch);
         const gs_real_t turns = th / four_pi;
@@ -170,29 +147,55 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t free_phase, gs_real_t t_ma
             th -= four_pi * (gs_real_t)(int32_t)turns;
         }
         gs_sincos(GS_R(0.5) * th, &s, &c);
+        twist_mul(fsw->q_goal, c, s, q_d);
+    } else {
+        gs_copy(fsw->q_goal, q_d, 4u);
     }
-    twist_mul(fsw->q_goal, c, s, q_d);
     w_d[0] = fsw->cmd.spin_v; w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
 }
 
-/* An axis target's TRACK and HOLD set-point with its phase about body x free (docs/derivations.md
- * §21): the reference (q_d, w_d) turned about its own body x by the angle phi of free_twist,
- * q_d (x) exp(phi/2 e_x), the member of its spin orbit nearest q (body x, and so the planned
- * path of body x, unchanged), and its body rate expressed in the turned axes,
- * R_x(phi)^T w_d: [w0, cos phi w1 + sin phi w2, cos phi w2 - sin phi w1], with
- * cos phi = c^2 - s^2, sin phi = 2 c s. */
+/* A set-point with its phase about body x free: an axis target's in TRACK, HOLD and SPIN
+ * (docs/derivations.md §21), quaternion feedback to a spin's (§18). With p = q_r* (x) q and
+ * n = |(p0, p1)|, the twist t = [p0, p1, 0, 0] / n makes q_r (x) t the member of the spin orbit
+ * {q_r (x) exp(phi/2 e_x)} nearest the measured attitude q, so the error has no body-x part
+ * (only the direction of body x, and so its planned path, and the rate are regulated). n below
+ * GS_QF_SPIN_N_MIN is body x opposite q_r's (every phase equally near): t is then the identity.
+ * The body rate is expressed in the turned axes, R(t)^T w_r (w_r = v e_x is unchanged). q and
+ * q_r are unit (sensors_ok, the reference's own normalisation), so q_d is unit. */
 static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
 {
-    gs_real_t g[4], c, s;
+    gs_real_t g[4], p[4], n;
+#ifdef GS_FIXED_KERNELS
+    gs_real_t w[3];
+    gsq_conj(q_d, g);
+    gsq_mul_unit(g, q, p);   /* p = q_r* (x) q, the Q30 kernel (flash of the Cortex-M3 image) */
+#else
+    /* p0, p1 of p = q_r* (x) q */
+    p[0] = q_d[0] * q[0] + q_d[1] * q[1] + q_d[2] * q[2] + q_d[3] * q[3];
+    p[1] = q_d[0] * q[1] - q_d[1] * q[0] - q_d[2] * q[3] + q_d[3] * q[2];
+#endif
     gs_copy(q_d, g, 4u);
-    free_twist(g, q, &c, &s);
-    twist_mul(g, c, s, q_d);
-    {
-        const gs_real_t cp = c * c - s * s, sp = GS_R(2.0) * c * s;
+    n = gs_sqrt(p[0] * p[0] + p[1] * p[1]);
+    if (gs_lt(GS_QF_SPIN_N_MIN, n) != 0) {
+        const gs_real_t inv = GS_R(1.0) / n;
+        p[0] *= inv; p[1] *= inv;
+    } else {
+        p[0] = GS_R(1.0); p[1] = GS_R(0.0);
+    }
+    twist_mul(g, p[0], p[1], q_d);
+#ifdef GS_FIXED_KERNELS
+    p[1] = -p[1]; p[2] = GS_R(0.0); p[3] = GS_R(0.0);   /* t* */
+    gsq_rotate_unit(p, w_d, w);
+    gs_copy(w, w_d, 3u);
+#else
+    {   /* R(t)^T w_r = [w0, cos phi w1 + sin phi w2, cos phi w2 - sin phi w1], cos phi = t0^2 - t1^2,
+         * sin phi = 2 t0 t1 */
+        const gs_real_t cp = p[0] * p[0] - p[1] * p[1], sp = GS_R(2.0) * p[0] * p[1];
         const gs_real_t w1 = w_d[1], w2 = w_d[2];
         w_d[1] = cp * w1 + sp * w2;
         w_d[2] = cp * w2 - sp * w1;
     }
+#endif
 }
 
 /* Sample the stepper's motion (hold in PLAN, the plan in TRACK) at motion time t. The
@@ -240,6 +243,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
+    const int32_t axis = (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0;   /* an axis target (§21) */
     gs_status_t st;
     uint32_t i;
 
@@ -292,16 +296,18 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         }
     }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || (fsw->phase == (int32_t)GS_FSW_PHASE_QF && qs != 0)) {
-        /* the pure spin; phase free (no clock, §18) for quaternion feedback to it and for an
-         * axis target, whose spin phase is not commanded (docs/derivations.md §21) */
-        spin_end_ref(fsw, qs | ((fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0), t_man, q_rel, q_d, w_d);
+        /* the pure spin; no clock (its phase free, below) for quaternion feedback to it (§18) and
+         * for an axis target, whose phase about body x is not commanded (docs/derivations.md §21) */
+        spin_end_ref(fsw, (qs == 0 && axis == 0) ? 1 : 0, t_man, q_d, w_d);
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_QF || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD) {
         gs_copy(fsw->q_goal, q_d, 4u);
         w_d[0] = GS_R(0.0); w_d[1] = GS_R(0.0); w_d[2] = GS_R(0.0);
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
-    if (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS &&
-        (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD)) {
-        free_phase_ref(q_rel, q_d, w_d);   /* an axis target commands no phase about body x (§21) */
+    /* no phase about body x commanded: quaternion feedback to a spin (QF, SPIN; §18) and an axis
+     * target (TRACK, HOLD, SPIN; its fallback to QF keeps its goal; §21) */
+    if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE && fsw->phase != (int32_t)GS_FSW_PHASE_PLAN &&
+        (qs != 0 || (axis != 0 && fsw->phase != (int32_t)GS_FSW_PHASE_QF))) {
+        free_phase_ref(q_rel, q_d, w_d);
     }
 
     /* control */

@@ -58,12 +58,14 @@
  *  Every planned controller tracks in its TRACK phase with (k_w_ref, k_q_ref) when
  *  k_w_ref > 0 (else k_*_track); PLAN, HOLD and SPIN keep k_*_track (a spin repointing with
  *  nothing to repoint tracks with a soft loop, docs/derivations.md §19).
- *  The SPIN phase of an axis target (GS_FSW_TARGET_AXIS) holds the pure spin with its phase
- *  free, as quaternion feedback to a spin does: the set-point is the member of the spin orbit
- *  {q_goal (x) exp(phi/2 e_x)} of the plan's arrival q_goal nearest the measured attitude,
- *  so the spin end regulates only the direction of body x and the rate (the phase about
- *  body x was not commanded; docs/derivations.md §21). An attitude target keeps the clock,
- *  q_goal (x) exp(v (t - T + tau) e_x).
+ *  An axis target (GS_FSW_TARGET_AXIS) commands no phase about body x, so its TRACK, HOLD and
+ *  SPIN set-points leave that phase free, as quaternion feedback to a spin does
+ *  (docs/derivations.md §21): every step the reference (q_r, w_r) (TRACK: the plan; HOLD: q_goal
+ *  at rest; SPIN: the pure spin of the plan's arrival q_goal) is turned about its own body x to
+ *  the member of its spin orbit {q_r (x) exp(phi/2 e_x)} nearest the measured attitude, with its
+ *  body rate expressed in the turned axes (R_x(phi)^T w_r); the direction of body x, and so the
+ *  planned path of body x, is unchanged, and the error has no part about body x. An attitude
+ *  target keeps the clock (TRACK the plan, SPIN q_goal (x) exp(v (t - T + tau) e_x)).
  *
  * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM, GS_FSW_EIGEN and
  * GS_FSW_OPTIMAL, default ON; the minimal flight image builds with all OFF, README
