@@ -68,18 +68,22 @@ class Reading:
 
 
 @contextlib.contextmanager
-def rate_limit_lifted(factor: float = 1e6) -> Iterator[None]:
+def rate_limit_lifted(factor: float = 1e6, torque: bool = False) -> Iterator[None]:
     """Within the block, `closed_loop.run` loads vehicles whose actuator torque-rate limit is
-    `factor` times the vehicle's (plant and flight module; torque and momentum limits kept)."""
+    `factor` times the vehicle's (plant and flight module; momentum limits kept, the torque bound
+    too unless `torque`)."""
     orig = cl.load_vehicle
 
     def patched(name: str):
         v = orig(name)
+        f = factor if torque else 1.0
         if v.wheels is not None:
-            v = replace(v, wheels=replace(v.wheels, torque_rate_limit_Nm_s=v.wheels.torque_rate_limit_Nm_s * factor))
+            v = replace(v, wheels=replace(v.wheels, torque_rate_limit_Nm_s=v.wheels.torque_rate_limit_Nm_s * factor,
+                                          max_torque_Nm=v.wheels.max_torque_Nm * f))
         if v.torque_actuator is not None:
             a = v.torque_actuator
-            v = replace(v, torque_actuator=replace(a, torque_rate_limit_Nm_s=a.torque_rate_limit_Nm_s * factor))
+            v = replace(v, torque_actuator=replace(a, torque_rate_limit_Nm_s=a.torque_rate_limit_Nm_s * factor,
+                                                   max_torque_Nm=None if a.max_torque_Nm is None else a.max_torque_Nm * f))
         return v
 
     cl.load_vehicle = patched
@@ -157,6 +161,10 @@ def _full_attitude_rest(name: str) -> cl.Result:
     return _at_rest(replace(ts.flown_scenario(name), axis_target=False))
 
 
+def _ideal_env(name: str) -> cl.Result:
+    return cl.run(ts.flown_scenario(name), "spin", environment="ideal")
+
+
 def _tau_20s(name: str) -> cl.Result:
     return cl.run(ts.flown_scenario(name), "spin", tau_s=20.0)
 
@@ -170,10 +178,221 @@ READINGS: list[Reading] = [
     Reading("inertial", "inertial frame", _inertial),
     Reading("dt_1s", "1 Hz control", _dt_1s),
     Reading("tau_20s", "tau = 20 s", _tau_20s),
+    Reading("ideal_env", "no disturbance (ideal environment)", _ideal_env),
     Reading("rest", "start at rest", _rest),
     Reading("full_attitude_rest", "full attitude, start at rest", _full_attitude_rest),
 ]
 READING_KEYS = [r.key for r in READINGS]
+
+
+#: gain grid of `gain_sweep`: factors on the designed TRACK/hold gains (k_w, k_q), integral as designed
+SWEEP_KW = (0.5, 1.0, 2.0, 4.0)
+SWEEP_KQ = (0.25, 1.0, 4.0, 16.0)
+
+
+def gain_sweep(name: str, progress: bool = False) -> dict[str, Any]:
+    """The tables' run of `name` with the designed tracking/hold gains (k_w_track, k_q_track)
+    scaled over SWEEP_KW x SWEEP_KQ (integral action and everything else as designed): the
+    thesis tuned its gains "iteratively until the final pointing and velocity constraints were
+    satisfied ... with the lowest accumulated torque" (Section 5.4). IN of every grid point,
+    and the least and largest IN among the runs that meet their constraints."""
+    from tqdm import tqdm
+    base = _table(name)
+    kw, kq = base.gains
+    pts = []
+    for a, b in tqdm([(a, b) for a in SWEEP_KW for b in SWEEP_KQ], desc=f"gains {name}", disable=not progress,
+                     file=sys.stderr, leave=False):
+        r = cl.run(ts.flown_scenario(name), "spin", fsw_overrides={"k_w_track": a * kw, "k_q_track": b * kq})
+        pts.append({"k_w_factor": a, "k_q_factor": b, "in_nms": float(r.accumulated_torque_Nms),
+                    "meets": bool(r.meets_constraints), "final_q_error_max": float(r.final_q_error_max)})
+    met = [p["in_nms"] for p in pts if p["meets"]]
+    th = ts.thesis_row(name)["IN_spin_repoint"]
+    return {"case": name, "designed_gains": [float(kw), float(kq)], "points": pts, "meets": len(met),
+            "in_min_meeting_nms": min(met) if met else None, "in_max_meeting_nms": max(met) if met else None,
+            "ratio_min_meeting": None if not met or th is None else min(met) / float(th),
+            "ratio_max_meeting": None if not met or th is None else max(met) / float(th)}
+
+
+def plan_request(name: str, axis_target: bool = True, at_rest: bool = False) -> dict[str, Any]:
+    """The spin plan request the flight module forms for the tables' run (csrc/fsw_plan.c
+    begin_spin; host reserve R = SAIL_SIL_PLAN_RESERVE_S, or SAIL_SIL_ATTITUDE_PLAN_RESERVE_S for the
+    full attitude): the start the hold reaches at R, q0 (x) exp(R v / 2 e_x) (at rest: q0), T_a =
+    T - tau - R, w_start the hold's rate (v e_x, at rest 0), w_end = v e_x, the module's w_max and
+    planning inertia, orbit-frame axes."""
+    from pyharness.plan_bench import _Commanded, _ConfigProbe
+    sc = replace(ts.flown_scenario(name), axis_target=axis_target)
+    R = cl.SAIL_SIL_PLAN_RESERVE_S if axis_target else cl.SAIL_SIL_ATTITUDE_PLAN_RESERVE_S
+    probe = _ConfigProbe(None)
+    try:
+        cl.run(sc, "spin", keep_record=False, binding=probe, plan_reserve_s=R)  # type: ignore[arg-type]
+    except _Commanded:
+        pass
+    cfg = probe.cfg
+    v = float(sc.spin_v)
+    w_c = np.zeros(3) if at_rest else np.array([v, 0.0, 0.0])
+    half = 0.0 if at_rest else 0.5 * R * v
+    q_s = cl.quat_mul(np.asarray(sc.q0, float), np.array([math.cos(half), math.sin(half), 0.0, 0.0]))
+    J = cfg.get("J_plan") or cfg["J"]
+    req: dict[str, Any] = {"J": [float(j) for j in J], "v": v, "q_i": q_s / np.linalg.norm(q_s),
+                           "T": float(sc.T_s - cfg["tau"] - R), "w_max": float(cfg["w_max"]),
+                           "w_start": w_c, "w_end": np.array([v, 0.0, 0.0])}
+    if axis_target:
+        req["axis"] = cl.quat_rotate(np.asarray(sc.qf, float), np.array([1.0, 0.0, 0.0]))
+    else:
+        req["q_f"] = np.asarray(sc.qf, float)
+    return req
+
+
+def reference_demand(req: dict[str, Any], cost: str, n: int = 20001) -> dict[str, Any]:
+    """Plan `req` with `cost` ("effort": the flight module's; "F2": the thesis's objective, eq
+    5.44/5.45 with the accuracy met) on the host float32 build, and the IN the planned reference
+    alone needs [N m s]: the joins |J (w(0) - w_start)| and |J (w(T_a) - w_end)| (impulses at the
+    start and end) plus the integral of |J dw/dt + w x J w| over [0, T_a] (trapezoid on n points,
+    pyharness.reference.spin.spin_torque, double precision)."""
+    from pyharness.reference.spin import spin_torque
+    kw = {k: req[k] for k in ("axis", "q_f") if k in req}
+    out = FLOAT.plan_spin(req["J"], req["v"], req["q_i"], req["T"], req["w_max"], cost=cost,
+                          w_start=req["w_start"], w_end=req["w_end"], **kw)
+    J = np.asarray(req["J"], float)
+    v, z, p, b, T = out["v"], out["zeta"], out["psi"], out["beta"], req["T"]
+    t = np.linspace(0.0, T, n)
+    N = spin_torque(J, v, z, p, b, t)
+    a = v + p
+    w0 = np.array([v, z * math.sin(b), z * math.cos(b)])
+    wT = np.array([v, z * math.sin(a * T + b), z * math.cos(a * T + b)])
+    join = float(np.linalg.norm(J * (w0 - req["w_start"])) + np.linalg.norm(J * (wT - req["w_end"])))
+    path = float(np.trapezoid(np.linalg.norm(N, axis=-1), t))
+    return {"cost": cost, "v": v, "zeta_rad_s": z, "psi_rad_s": p, "beta_rad": b, "F2": out["F2"],
+            "angle_error_rad": out["angle_error_rad"], "path_in_nms": path, "join_in_nms": join,
+            "in_nms": path + join}
+
+
+def plan_objectives(name: str) -> dict[str, Any]:
+    """`reference_demand` of the sail family's and the full attitude's request, least effort and
+    least F2, from the spinning start."""
+    out: dict[str, Any] = {"case": name}
+    for key, axis in (("sail_family", True), ("full_attitude", False)):
+        req = plan_request(name, axis_target=axis)
+        for cost in ("effort", "F2"):
+            try:
+                out[f"{key}_{cost}"] = reference_demand(req, cost)
+            except Exception as e:   # a plan the planner refuses: its status
+                out[f"{key}_{cost}"] = {"cost": cost, "error": str(e)}
+    return out
+
+
+class HarnessSpinTracker:
+    """The thesis's PD law (eq 4.80, no gyroscopic term, no feed-forward, no integral action)
+    tracking a given spin-family reference in the orbit frame, on the harness side (to fly a
+    plan the flight module does not offer: the least-F2 root; checked against the module's
+    integral-free run of its own least-effort plan, `harness_check`). Phases as the module's
+    (eq 5.48): the hold of the start spin for R, the reference q_i (x) q_5.33(t - R) to T - tau,
+    then its arrival spun on at v about body x. Command limited per axis at u_max and du_max dt
+    (reference.control.limit; the plant limits it again)."""
+
+    def __init__(self, J, gains: tuple[float, float], dt: float, u_max: float, du_max: float,
+                 plan: dict[str, Any], req: dict[str, Any], q0, R: float, T_sw: float) -> None:
+        from pyharness.reference.spin import spin_repoint
+        self.J, (self.k_w, self.k_q), self.dt = np.asarray(J, float), gains, dt
+        self.u_max, self.du_max = u_max, du_max
+        self.p, self.q_i, self.q0, self.R, self.T_sw, self.v = plan, np.asarray(req["q_i"], float), \
+            np.asarray(q0, float), R, T_sw, float(req["v"])
+        self.w_start = np.asarray(req["w_start"], float)
+        self._spin = spin_repoint
+        self.q_arr = spin_repoint(plan["v"], plan["zeta_rad_s"], plan["psi_rad_s"], plan["beta_rad"],
+                                  T_sw - R, self.q_i)[0]
+        self.u = np.zeros(3)
+
+    def reference(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(q_d relative to the orbit frame, w_d relative to it, body axes) at t [s]."""
+        v = self.v
+        if t < self.R:   # the hold of the start state
+            h = 0.5 * float(self.w_start[0]) * t
+            return cl.quat_mul(self.q0, np.array([math.cos(h), math.sin(h), 0.0, 0.0])), self.w_start.copy()
+        if t < self.T_sw:
+            p = self.p
+            q, w = self._spin(p["v"], p["zeta_rad_s"], p["psi_rad_s"], p["beta_rad"], t - self.R, self.q_i)
+            return q, w
+        h = 0.5 * v * (t - self.T_sw)
+        return cl.quat_mul(self.q_arr, np.array([math.cos(h), math.sin(h), 0.0, 0.0])), np.array([v, 0.0, 0.0])
+
+    def __call__(self, t_s: float, m):
+        from pyharness.reference.control import limit, short_way_error
+        q_oi = m.q_rtn_to_inertial
+        q_rel = cl.quat_mul(cl.quat_conj(q_oi), m.q)
+        w_off = cl.quat_rotate(cl.quat_conj(m.q), m.w_oi_I_rad_s)
+        q_d, w_d = self.reference(t_s)
+        u = -self.J * (self.k_w * (m.w_B_rad_s - (w_d + w_off)) + self.k_q * short_way_error(q_rel, q_d))
+        self.u = limit(u, self.u, self.dt, self.u_max, self.du_max)
+        return self.u.copy()
+
+
+def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> dict[str, Any]:
+    """The tables' scenario of `name` flown by `HarnessSpinTracker` on the sail-family plan of
+    `cost` (the flight module's request, `plan_request`), the designed tracking gains (or
+    `gains`), the designed tau, full environment; IN, final errors against the arrival spun on
+    to T (orbit frame), and the plan's `reference_demand`."""
+    from pyharness.plant import Plant, initial_state, simulate
+    sc = ts.flown_scenario(name)
+    base = _table(name)
+    req = plan_request(name)
+    plan = reference_demand(req, cost)
+    vehicle = cl.load_vehicle(sc.vehicle)
+    from pyharness.plan_bench import _Commanded, _ConfigProbe
+    probe = _ConfigProbe(None)
+    try:
+        cl.run(sc, "spin", keep_record=False, binding=probe, plan_reserve_s=cl.SAIL_SIL_PLAN_RESERVE_S)  # type: ignore[arg-type]
+    except _Commanded:
+        pass
+    cfg = probe.cfg
+    R, tau = cl.SAIL_SIL_PLAN_RESERVE_S, float(cfg["tau"])
+    T_sw = sc.T_s - tau
+    ctrl = HarnessSpinTracker(cfg["J"], gains or base.gains, 0.1, float(cfg["u_max"]), float(cfg["du_max"]),
+                              plan, req, sc.q0, R, T_sw)
+    state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
+                          arg_lat_rad=sc.arg_lat_rad)
+    q_oi = cl.rtn_quaternion(state.r_I_m, state.v_I_m_s)
+    state.q = cl.quat_mul(q_oi, np.asarray(sc.q0))
+    state.q = state.q / np.linalg.norm(state.q)
+    w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
+    state.w_B_rad_s = cl.quat_rotate(cl.quat_conj(state.q), w_oi) + np.array([float(sc.spin_v), 0.0, 0.0])
+    pv = vehicle
+    if vehicle.wheels is not None:   # the tables' wheel accounting of sail A
+        pv = replace(vehicle, wheels=replace(vehicle.wheels, max_momentum_Nms=1e12))
+    rec = cl._relative_to_orbit(simulate(Plant(pv, state), cl.make_environment(vehicle, "full"), ctrl, sc.T_s,
+                                         control_dt_s=0.1, substeps=2))
+    h = 0.5 * float(sc.spin_v) * tau
+    target = cl.quat_mul(ctrl.q_arr, np.array([math.cos(h), math.sin(h), 0.0, 0.0]))
+    qT = rec.q[-1] if float(rec.q[-1] @ target) >= 0.0 else -rec.q[-1]
+    qerr = float(np.max(np.abs(qT - target)))
+    werr = float(np.linalg.norm(rec.w_B_rad_s[-1] - np.array([float(sc.spin_v), 0.0, 0.0])))
+    th = ts.thesis_row(name)["IN_spin_repoint"]
+    in_nms = float(rec.accumulated_torque_Nms[-1])
+    peak = float(np.max(np.abs(rec.control_torque_Nm))) if len(rec.control_torque_Nm) else 0.0
+    return {"case": name, "cost": cost, "in_nms": in_nms, "peak_torque_nm": peak, "ratio_to_thesis": None if th is None else in_nms / float(th),
+            "final_q_error_max": qerr, "final_rate_error_rad_s": werr, "meets": qerr <= cl.Q_TOL and werr <= cl.W_TOL,
+            "gains": [float(g) for g in (gains or base.gains)], "plan": plan}
+
+
+#: the harness-side flights of `fly_plan`: (key, label, plan cost, the thesis's gains, actuator unbounded)
+PLAN_FLIGHTS = [
+    ("f2_designed", "least F2, designed gains, vehicle's actuator", "F2", False, False),
+    ("effort_thesis_unbounded", "least effort, thesis gains, unbounded actuator", "effort", True, True),
+    ("f2_thesis_unbounded", "least F2, thesis gains, unbounded actuator", "F2", True, True),
+]
+
+
+def plan_flights(name: str) -> list[dict[str, Any]]:
+    """`fly_plan` of `name` in every PLAN_FLIGHTS set-up ("unbounded": torque bound and torque-rate
+    limit lifted by 1e6 in the plant and the tracker, the thesis's actuator "to be determined")."""
+    out = []
+    for key, label, cost, thesis, unbounded in PLAN_FLIGHTS:
+        ctx = rate_limit_lifted(torque=True) if unbounded else contextlib.nullcontext()
+        with ctx:
+            r = fly_plan(name, cost, THESIS_SR_GAINS if thesis else None)
+        r["flight"] = key
+        out.append(r)
+    return out
 
 
 def sr_cases() -> list[str]:
@@ -259,13 +478,49 @@ def markdown(rows: list[dict[str, Any]], readings: list[str]) -> str:
     return "\n".join(lines)
 
 
-def to_json(rows: list[dict[str, Any]], readings: list[str]) -> dict[str, Any]:
+def markdown_plans(flights: list[dict[str, Any]]) -> str:
+    """One row per case: the harness flights of PLAN_FLIGHTS (IN (ours / thesis), * = misses,
+    peak torque) and the least-F2 plan's own demand (joins + path)."""
+    labels = {k: lab for k, lab, *_ in PLAN_FLIGHTS}
+    keys = [k for k, *_ in PLAN_FLIGHTS]
+    get = {(f["case"], f["flight"]): f for f in flights}
+    cases = list(dict.fromkeys(f["case"] for f in flights))
+    lines = ["| case | thesis S.R. | " + " | ".join(labels[k] for k in keys) + " | least-F2 plan: joins + path [N m s] |",
+             "| --- | --- | " + " | ".join("---" for _ in keys) + " | --- |"]
+    for c in cases:
+        th = ts.thesis_row(c)["IN_spin_repoint"]
+        cells = []
+        for k in keys:
+            f = get[(c, k)]
+            rr = "" if f["ratio_to_thesis"] is None else f" ({f['ratio_to_thesis']:.3g})"
+            cells.append(f"{_fmt(f['in_nms'])}{rr}{'' if f['meets'] else ' *'}, peak {f['peak_torque_nm']:.3g} N m")
+        pl = get[(c, "f2_thesis_unbounded")]["plan"]
+        lines.append(f"| {c} | {'NA' if th is None else _fmt(float(th))} | " + " | ".join(cells)
+                     + f" | {_fmt(pl['join_in_nms'])} + {_fmt(pl['path_in_nms'])} |")
+    return "\n".join(lines)
+
+
+def markdown_sweeps(sweeps: list[dict[str, Any]]) -> str:
+    lines = ["| case | designed (k_w, k_q) | grid points meeting | least / largest IN meeting [N m s] (ours / thesis) |",
+             "| --- | --- | --- | --- |"]
+    for w in sweeps:
+        lo, hi = w["in_min_meeting_nms"], w["in_max_meeting_nms"]
+        rng = "-" if lo is None else (f"{_fmt(lo)} / {_fmt(hi)}" + ("" if w["ratio_min_meeting"] is None else
+                                      f" ({w['ratio_min_meeting']:.3g} / {w['ratio_max_meeting']:.3g})"))
+        lines.append(f"| {w['case']} | {w['designed_gains'][0]:.4g}, {w['designed_gains'][1]:.4g} | "
+                     f"{w['meets']} of {len(w['points'])} | {rng} |")
+    return "\n".join(lines)
+
+
+def to_json(rows: list[dict[str, Any]], readings: list[str], flights: list[dict[str, Any]] | None = None,
+            sweeps: list[dict[str, Any]] | None = None) -> dict[str, Any]:
     inside = [r for r in rows if r["ratio_to_thesis"] is not None and 1.0 / BAND <= r["ratio_to_thesis"] <= BAND]
     return {"command": "sail-readings", "schema_version": 1,
             "status": "ok" if all(r["meets"] for r in rows) else "constraints_not_met",
             "readings": {r.key: r.label for r in READINGS if r.key in readings},
             "thesis_sr_gains": {"k_w_per_s": THESIS_SR_GAINS[0], "k_q_per_s2": THESIS_SR_GAINS[1]},
-            "band": BAND, "runs_within_band": len(inside), "runs": rows}
+            "band": BAND, "runs_within_band": len(inside), "runs": rows,
+            "plan_flights": flights or [], "gain_sweeps": sweeps or []}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -273,20 +528,41 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cases", default=",".join(sr_cases()), help="comma-separated SR cases (default: all 16)")
     ap.add_argument("--readings", default=",".join(READING_KEYS), help="comma-separated readings: " + ", ".join(READING_KEYS))
     ap.add_argument("--json", type=Path, default=None, help="write the JSON object here")
+    ap.add_argument("--plan-flights", default="all",
+                    help="cases flown on the harness with the least-F2 / least-effort plans (all, none or a list)")
+    ap.add_argument("--sweep-cases", default="SR-F/1,SR-G/2", help="cases of the gain sweep (none: no sweep)")
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
-    cases = [c.strip() for c in a.cases.split(",") if c.strip()]
+    def names(text: str) -> list[str]:
+        return [] if text == "none" else sr_cases() if text == "all" else [c.strip() for c in text.split(",") if c.strip()]
+
+    cases, flight_cases, sweep_cases = names(a.cases), names(a.plan_flights), names(a.sweep_cases)
     readings = [k.strip() for k in a.readings.split(",") if k.strip()]
-    bad = [c for c in cases if c not in sr_cases()] + [k for k in readings if k not in READING_KEYS]
+    bad = [c for c in cases + flight_cases + sweep_cases if c not in sr_cases()] + [k for k in readings if k not in READING_KEYS]
     if bad:
         print(f"sail_readings: unknown case or reading {', '.join(bad)}", file=sys.stderr)
         return 2
+    from tqdm import tqdm
     rows = measure(cases, readings, progress=not a.no_progress)
+    flights = [f for c in tqdm(flight_cases, desc="plan flights", disable=a.no_progress, file=sys.stderr)
+               for f in plan_flights(c)]
+    sweeps = [gain_sweep(c, progress=not a.no_progress) for c in sweep_cases]
     if a.json is not None:
         a.json.parent.mkdir(parents=True, exist_ok=True)
-        a.json.write_text(json.dumps(to_json(rows, readings), indent=1) + "\n")
+        a.json.write_text(json.dumps(to_json(rows, readings, flights, sweeps), indent=1, default=_plain) + "\n")
     print(markdown(rows, readings))
+    if flights:
+        print()
+        print(markdown_plans(flights))
+    if sweeps:
+        print()
+        print(markdown_sweeps(sweeps))
     return 0
+
+
+def _plain(x: Any) -> Any:
+    """numpy values in the JSON as plain numbers and lists."""
+    return x.tolist() if isinstance(x, np.ndarray) else float(x)
 
 
 if __name__ == "__main__":
