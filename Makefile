@@ -174,3 +174,13 @@ SR_CASES := SR-A/1,SR-A/2,SR-B/1,SR-B/2,SR-C/1,SR-C/2,SR-D/1,SR-D/2,SR-E/1,SR-E/
 bench-sails: setup image
 	@mkdir -p out
 	$(PY) tools/bench_sail_planning.py --cases $(SR_CASES) --out out/bench_sails.json
+
+# Issue 14 (fullatt): every SR case flown in several readings of the thesis's text (sail family,
+# full attitude, the thesis's gains, rate limit, integral action, frame, control rate, tau, start
+# at rest, no disturbance; the least-F2 plan on the harness; a gain sweep), ours against the
+# thesis's S.R. IN (README "Solar sails: our readings against the thesis's figures"; ~10 minutes;
+# out/sail_readings.json and a markdown table on stdout; not in make test).
+.PHONY: sail-readings
+sail-readings: setup
+	@mkdir -p out
+	$(PY) tools/sail_readings.py --json out/sail_readings.json

@@ -334,7 +334,6 @@ def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> 
     to T (orbit frame), and the plan's `reference_demand`."""
     from pyharness.plant import Plant, initial_state, simulate
     sc = ts.flown_scenario(name)
-    base = _table(name)
     req = plan_request(name)
     plan = reference_demand(req, cost)
     vehicle = cl.load_vehicle(sc.vehicle)
@@ -347,7 +346,8 @@ def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> 
     cfg = probe.cfg
     R, tau = cl.SAIL_SIL_PLAN_RESERVE_S, float(cfg["tau"])
     T_sw = sc.T_s - tau
-    ctrl = HarnessSpinTracker(cfg["J"], gains or base.gains, 0.1, float(cfg["u_max"]), float(cfg["du_max"]),
+    gains = gains or (float(cfg["k_w_track"]), float(cfg["k_q_track"]))   # the designed TRACK/hold gains
+    ctrl = HarnessSpinTracker(cfg["J"], gains, 0.1, float(cfg["u_max"]), float(cfg["du_max"]),
                               plan, req, sc.q0, R, T_sw)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
@@ -371,7 +371,7 @@ def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> 
     peak = float(np.max(np.abs(rec.control_torque_Nm))) if len(rec.control_torque_Nm) else 0.0
     return {"case": name, "cost": cost, "in_nms": in_nms, "peak_torque_nm": peak, "ratio_to_thesis": None if th is None else in_nms / float(th),
             "final_q_error_max": qerr, "final_rate_error_rad_s": werr, "meets": qerr <= cl.Q_TOL and werr <= cl.W_TOL,
-            "gains": [float(g) for g in (gains or base.gains)], "plan": plan}
+            "gains": [float(g) for g in gains], "plan": plan}
 
 
 #: the harness-side flights of `fly_plan`: (key, label, plan cost, the thesis's gains, actuator unbounded)
