@@ -85,4 +85,4 @@ def test_one_reading_row_and_json(sr, tmp_path):
     p.write_text(json.dumps(obj, default=sr._plain))
     assert json.loads(p.read_text())["runs"][0]["case"] == CASE
     md = sr.markdown(rows, ["table"])
-    assert md.count("\n") == 2 and CASE in md
+    assert md.count("\n") == 3 and CASE in md and "within 1.5x and meets | | 0 of 0" in md

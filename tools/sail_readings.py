@@ -475,6 +475,13 @@ def markdown(rows: list[dict[str, Any]], readings: list[str]) -> str:
             s = _fmt(r["in_nms"]) + ("" if r["ratio_to_thesis"] is None else f" ({r['ratio_to_thesis']:.3g})")
             cells.append(s + ("" if r["meets"] else " *") + ("" if r["fallback"] == "none" else f" [{r['fallback']}]"))
         lines.append(f"| {c} | {'NA' if th is None else _fmt(float(th))} | " + " | ".join(cells) + " |")
+    n_th = sum(1 for c in cases if ts.thesis_row(c)["IN_spin_repoint"] is not None)
+    counts = []
+    for k in readings:
+        ok = [r for r in rows if r["reading"] == k and r["ratio_to_thesis"] is not None and r["meets"]
+              and 1.0 / BAND <= r["ratio_to_thesis"] <= BAND]
+        counts.append(f"{len(ok)} of {n_th}")
+    lines.append(f"| within {BAND:g}x and meets | | " + " | ".join(counts) + " |")
     return "\n".join(lines)
 
 
