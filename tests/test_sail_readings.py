@@ -80,6 +80,7 @@ def test_one_reading_row_and_json(sr, tmp_path):
     assert norms["l1_nms"] >= norms["l2_nms"]
     assert sum(rows[0]["in_by_phase_nms"].values()) == pytest.approx(norms["l2_nms"])
     obj = sr.to_json(rows, ["table"])
+    assert obj["spin_up"][0]["j1_v_nms"] == pytest.approx(188650.0 * 0.00785)   # sail B J1 (Table 5.1) x v
     assert obj["command"] == "sail-readings" and obj["schema_version"] == 1
     p = tmp_path / "r.json"
     p.write_text(json.dumps(obj, default=sr._plain))

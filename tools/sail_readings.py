@@ -20,17 +20,27 @@ tables' run, and its IN compared with the thesis's S.R. figure:
 - ``dt_1s``: 1 Hz control (gains designed for it; the same 10 planning steps, 10 s; the plant's
   RK4 step kept at 0.05 s);
 - ``tau_20s``: the hold time tau = 20 s of Chapter 4 (the sails' design: max(0.15 T, 300 s)),
-  gains as designed for the default tau.
+  gains as designed for the default tau;
+- ``ideal_env``: no disturbance (the ideal environment);
+- ``rest``: the start at rest in the orbit frame instead of in the pure spin about body x;
+- ``full_attitude_rest``: full attitude from rest (two factors);
+- ``rest_thesis_unbounded``: from rest, the thesis's gains, actuator limits lifted (`ideal_actuators`).
+
+On the harness (`HarnessSpinTracker`, checked against the module): the least-F2 plan of the
+thesis's objective (eq 5.44/5.45), which the flight module does not offer (PLAN_FLIGHTS); and a
+gain sweep (`gain_sweep`).
 
 Also from the tables' run itself (no other run): IN per flight-module phase (plan / track / spin)
 and IN with the 1-norm |N1| + |N2| + |N3| instead of the thesis's "norm of the control torque
 vector" (cycle sums of the recorded command, checked against the plant's IN).
 
     python tools/sail_readings.py [--cases SR-F/1,SR-G/2] [--readings table,full_attitude]
+                                  [--plan-flights all|none|CASES] [--sweep-cases CASES|none]
                                   [--json out/sail_readings.json] [--no-progress]
 
-Writes one JSON object (``"command": "sail-readings"``) and prints a markdown table of
-IN [N m s] with ours / thesis in brackets, an asterisk where the run misses its final constraints.
+Writes one JSON object (``"command": "sail-readings"``, ``"schema_version": 1``) and prints
+markdown tables of IN [N m s] with ours / thesis in brackets, an asterisk where the run misses
+its final constraints (readings; harness flights of the plans; gain sweep).
 """
 
 from __future__ import annotations
@@ -157,6 +167,10 @@ def _rest(name: str) -> cl.Result:
     return _at_rest(ts.flown_scenario(name))
 
 
+def _rest_thesis_unbounded(name: str) -> cl.Result:
+    return _at_rest(ts.flown_scenario(name), gains=THESIS_SR_GAINS, ideal_actuators=True)
+
+
 def _full_attitude_rest(name: str) -> cl.Result:
     return _at_rest(replace(ts.flown_scenario(name), axis_target=False))
 
@@ -181,6 +195,7 @@ READINGS: list[Reading] = [
     Reading("ideal_env", "no disturbance (ideal environment)", _ideal_env),
     Reading("rest", "start at rest", _rest),
     Reading("full_attitude_rest", "full attitude, start at rest", _full_attitude_rest),
+    Reading("rest_thesis_unbounded", "start at rest, thesis gains, unbounded actuator", _rest_thesis_unbounded),
 ]
 READING_KEYS = [r.key for r in READINGS]
 
@@ -395,6 +410,17 @@ def plan_flights(name: str) -> list[dict[str, Any]]:
     return out
 
 
+def spin_up(name: str) -> dict[str, Any]:
+    """J1 v [N m s], the body-x momentum of the case's pure spin (the least IN of a run that starts
+    at rest and ends in that spin, disturbances aside), and the thesis's S.R. and P.S. IN over it."""
+    sc = ts.flown_scenario(name)
+    j1v = float(np.max(np.diag(cl.load_vehicle(sc.vehicle).inertia_kgm2))) * float(sc.spin_v)
+    th = ts.thesis_row(name)
+    sr_, ps = th["IN_spin_repoint"], th["IN_pure_spin"]
+    return {"case": name, "j1_v_nms": j1v, "thesis_sr_over_j1v": None if sr_ is None else float(sr_) / j1v,
+            "thesis_ps_over_j1v": None if ps is None else float(ps) / j1v}
+
+
 def sr_cases() -> list[str]:
     """The 16 SR cases of Tables 5.4 and 5.6, in the tables' order."""
     return ts.case_names("5.4") + ts.case_names("5.6")
@@ -527,7 +553,8 @@ def to_json(rows: list[dict[str, Any]], readings: list[str], flights: list[dict[
             "readings": {r.key: r.label for r in READINGS if r.key in readings},
             "thesis_sr_gains": {"k_w_per_s": THESIS_SR_GAINS[0], "k_q_per_s2": THESIS_SR_GAINS[1]},
             "band": BAND, "runs_within_band": len(inside), "runs": rows,
-            "plan_flights": flights or [], "gain_sweeps": sweeps or []}
+            "plan_flights": flights or [], "gain_sweeps": sweeps or [],
+            "spin_up": [spin_up(c) for c in dict.fromkeys(r["case"] for r in rows)]}
 
 
 def main(argv: list[str] | None = None) -> int:
