@@ -55,10 +55,10 @@ def test_plan_demand_against_the_planner(sr):
     assert req["T"] > 0.0 and np.allclose(req["w_start"], [req["v"], 0.0, 0.0])
     eff = sr.reference_demand(req, "effort")
     f2 = sr.reference_demand(req, "F2")
-    assert f2["F2"] <= eff["F2"] * (1.0 + 1e-4) + 1e-6
+    assert f2["f2_n2m2s"] <= eff["f2_n2m2s"] * (1.0 + 1e-4) + 1e-6
     for d in (eff, f2):
         assert d["angle_error_rad"] < 1e-3
-        assert d["path_in_nms"] <= math.sqrt(req["T"] * d["F2"]) * (1.0 + 1e-3) + 1e-6
+        assert d["path_in_nms"] <= math.sqrt(req["T"] * d["f2_n2m2s"]) * (1.0 + 1e-3) + 1e-6
         assert d["in_nms"] == pytest.approx(d["path_in_nms"] + d["join_in_nms"])
 
 
@@ -69,7 +69,7 @@ def test_harness_tracker_matches_the_flight_module(sr):
     h = sr.fly_plan(CASE, "effort")
     assert h["in_nms"] == pytest.approx(c.accumulated_torque_Nms, rel=1e-2)
     assert h["final_q_error_max"] == pytest.approx(c.final_q_error_max, rel=0.2, abs=2e-5)
-    assert h["gains"] == pytest.approx(list(c.gains))
+    assert [h["k_w_per_s"], h["k_q_per_s2"]] == pytest.approx(list(c.gains))
 
 
 def test_one_reading_row_and_json(sr, tmp_path):

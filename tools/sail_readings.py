@@ -222,7 +222,7 @@ def gain_sweep(name: str, progress: bool = False) -> dict[str, Any]:
                     "meets": bool(r.meets_constraints), "final_q_error_max": float(r.final_q_error_max)})
     met = [p["in_nms"] for p in pts if p["meets"]]
     th = ts.thesis_row(name)["IN_spin_repoint"]
-    return {"case": name, "designed_gains": [float(kw), float(kq)], "points": pts, "meets": len(met),
+    return {"case": name, "designed_k_w_per_s": float(kw), "designed_k_q_per_s2": float(kq), "points": pts, "meets": len(met),
             "in_min_meeting_nms": min(met) if met else None, "in_max_meeting_nms": max(met) if met else None,
             "ratio_min_meeting": None if not met or th is None else min(met) / float(th),
             "ratio_max_meeting": None if not met or th is None else max(met) / float(th)}
@@ -277,7 +277,7 @@ def reference_demand(req: dict[str, Any], cost: str, n: int = 20001) -> dict[str
     wT = np.array([v, z * math.sin(a * T + b), z * math.cos(a * T + b)])
     join = float(np.linalg.norm(J * (w0 - req["w_start"])) + np.linalg.norm(J * (wT - req["w_end"])))
     path = float(np.trapezoid(np.linalg.norm(N, axis=-1), t))
-    return {"cost": cost, "v": v, "zeta_rad_s": z, "psi_rad_s": p, "beta_rad": b, "F2": out["F2"],
+    return {"cost": cost, "v_rad_s": v, "zeta_rad_s": z, "psi_rad_s": p, "beta_rad": b, "f2_n2m2s": out["F2"],
             "angle_error_rad": out["angle_error_rad"], "path_in_nms": path, "join_in_nms": join,
             "in_nms": path + join}
 
@@ -314,7 +314,7 @@ class HarnessSpinTracker:
             np.asarray(q0, float), R, T_sw, float(req["v"])
         self.w_start = np.asarray(req["w_start"], float)
         self._spin = spin_repoint
-        self.q_arr = spin_repoint(plan["v"], plan["zeta_rad_s"], plan["psi_rad_s"], plan["beta_rad"],
+        self.q_arr = spin_repoint(plan["v_rad_s"], plan["zeta_rad_s"], plan["psi_rad_s"], plan["beta_rad"],
                                   T_sw - R, self.q_i)[0]
         self.u = np.zeros(3)
 
@@ -326,7 +326,7 @@ class HarnessSpinTracker:
             return cl.quat_mul(self.q0, np.array([math.cos(h), math.sin(h), 0.0, 0.0])), self.w_start.copy()
         if t < self.T_sw:
             p = self.p
-            q, w = self._spin(p["v"], p["zeta_rad_s"], p["psi_rad_s"], p["beta_rad"], t - self.R, self.q_i)
+            q, w = self._spin(p["v_rad_s"], p["zeta_rad_s"], p["psi_rad_s"], p["beta_rad"], t - self.R, self.q_i)
             return q, w
         h = 0.5 * v * (t - self.T_sw)
         return cl.quat_mul(self.q_arr, np.array([math.cos(h), math.sin(h), 0.0, 0.0])), np.array([v, 0.0, 0.0])
@@ -386,7 +386,7 @@ def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> 
     peak = float(np.max(np.abs(rec.control_torque_Nm))) if len(rec.control_torque_Nm) else 0.0
     return {"case": name, "cost": cost, "in_nms": in_nms, "peak_torque_nm": peak, "ratio_to_thesis": None if th is None else in_nms / float(th),
             "final_q_error_max": qerr, "final_rate_error_rad_s": werr, "meets": qerr <= cl.Q_TOL and werr <= cl.W_TOL,
-            "gains": [float(g) for g in gains], "plan": plan}
+            "k_w_per_s": float(gains[0]), "k_q_per_s2": float(gains[1]), "plan": plan}
 
 
 #: the harness-side flights of `fly_plan`: (key, label, plan cost, the thesis's gains, actuator unbounded)
@@ -459,7 +459,7 @@ def summarise(name: str, reading: str, r: cl.Result, wall_s: float) -> dict[str,
         "meets": bool(r.meets_constraints), "final_q_error_max": float(r.final_q_error_max),
         "final_rate_error_rad_s": float(r.final_rate_rad_s),
         "plan_status": FLOAT.status_name(int(r.plan_status)), "fallback": r.fallback,
-        "peak_torque_nm": float(r.max_torque_Nm), "gains": [float(g) for g in r.gains],
+        "peak_torque_nm": float(r.max_torque_Nm), "k_w_per_s": float(r.gains[0]), "k_q_per_s2": float(r.gains[1]),
         "in_by_phase_nms": in_by_phase(r), "wall_s": wall_s,
     }
     if reading == "table":
@@ -540,7 +540,7 @@ def markdown_sweeps(sweeps: list[dict[str, Any]]) -> str:
         lo, hi = w["in_min_meeting_nms"], w["in_max_meeting_nms"]
         rng = "-" if lo is None else (f"{_fmt(lo)} / {_fmt(hi)}" + ("" if w["ratio_min_meeting"] is None else
                                       f" ({w['ratio_min_meeting']:.3g} / {w['ratio_max_meeting']:.3g})"))
-        lines.append(f"| {w['case']} | {w['designed_gains'][0]:.4g}, {w['designed_gains'][1]:.4g} | "
+        lines.append(f"| {w['case']} | {w['designed_k_w_per_s']:.4g}, {w['designed_k_q_per_s2']:.4g} | "
                      f"{w['meets']} of {len(w['points'])} | {rng} |")
     return "\n".join(lines)
 
