@@ -178,7 +178,7 @@ bench-sails: setup image
 # Issue 14 (fullatt): every SR case flown in several readings of the thesis's text (sail family,
 # full attitude, the thesis's gains, rate limit, integral action, frame, control rate, tau, start
 # at rest, no disturbance; the least-F2 plan on the harness; a gain sweep), ours against the
-# thesis's S.R. IN (README "Solar sails: our readings against the thesis's figures"; ~10 minutes;
+# thesis's S.R. IN (README "Solar sails: our readings against the thesis's figures"; ~20-25 minutes;
 # out/sail_readings.json and a markdown table on stdout; not in make test).
 .PHONY: sail-readings
 sail-readings: setup
