@@ -190,3 +190,13 @@ bench-sails: setup image
 nil-swing-phases: setup
 	@mkdir -p out
 	$(PY) tools/nil_swing_phases.py SR-D/1 SR-D/2 --out out/nil_swing_phases.json
+
+# Issue 14 (fullatt): every SR case flown in several readings of the thesis's text (sail family,
+# full attitude, the thesis's gains, rate limit, integral action, frame, control rate, tau, start
+# at rest, no disturbance; the least-F2 plan on the harness; a gain sweep), ours against the
+# thesis's S.R. IN (README "Solar sails: our readings against the thesis's figures"; ~20-25 minutes;
+# out/sail_readings.json and a markdown table on stdout; not in make test).
+.PHONY: sail-readings
+sail-readings: setup
+	@mkdir -p out
+	$(PY) tools/sail_readings.py --json out/sail_readings.json
