@@ -137,6 +137,7 @@ typedef struct {
     uint32_t max_missed; int32_t orbital_frame; uint32_t plan_budget;
     gs_real_t k_i_qf, k_i_hold; gs_real_t i_max; gs_real_t i_zone;
     gs_real_t k_w_ref, k_q_ref;   /* srd2: TRACK-phase gains (0: k_*_track) */
+    gs_real_t w_lim_qf;           /* satqf: saturation-aware QF rate bound [rad/s] (0: off) */
 } gs_fsw_cfg_t;
 typedef struct {
     int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v;

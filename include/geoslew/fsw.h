@@ -291,6 +291,10 @@ typedef struct {
     gs_real_t k_w_ref;       /**< rate gain [1/s] of the TRACK phase only (the planned reference) when > 0, else
                                   k_w_track; the hold and spin end keep k_*_track (docs/derivations.md §19) */
     gs_real_t k_q_ref;       /**< attitude gain [1/s^2] of the TRACK phase when k_w_ref > 0 */
+    gs_real_t w_lim_qf;      /**< rate bound [rad/s] of saturation-aware quaternion feedback (QF phase only):
+                                  u = -J (k_w (w - w_d) + k_q sat_L(q_e,vec)), L = k_w w_lim_qf / k_q, the
+                                  attitude term's vector saturation, so that the slew rate it commands
+                                  is at most w_lim_qf (docs/derivations.md §20); >= 0, 0: off (the linear law) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
@@ -398,7 +402,7 @@ typedef struct {
  *  @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE (any non-finite field); GS_ERR_INERTIA (J not
  *          positive, a negative J_plan component, or J_plan neither all zero nor all positive);
  *          GS_ERR_DT (dt outside (0, 10]); GS_ERR_RANGE (a gain or limit out of range, h_max or
- *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat or dipole_max negative,
+ *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat, dipole_max or w_lim_qf negative, w_lim_qf > GS_RATE_MAX,
  *          k_desat > 0 with dipole_max 0, spinup_frac outside (0, 1], plan_budget above
  *          GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
