@@ -198,41 +198,32 @@ static int out_finite(const gs_fsw_out_t *o)
            gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
 }
 
-/* Saturation-aware quaternion feedback (docs/derivations.md §20): a rate-limited set-point.
- * The linear law's commanded rate about the set-point's w_d is delta = w_off - (k_q / k_w) x
- * (body axes; w_off the orbit frame's rate, zero without orbital_frame; x = s q_e,vec with
- * q_e = q_d* (x) q and s the short-way sign of track.c track_law). From a = k_w delta (its
- * components i >= i0: i0 = 1 leaves the spin axis out for quaternion feedback to a spin state)
- * the commanded rate becomes w_lim_qf a / max(|a|, k_w w_lim_qf): delta itself while
- * |delta| <= w_lim_qf, else capped at w_lim_qf in delta's direction. It replaces w_off's
- * components i >= i0 (in place: the caller forms the rate set-point w_d + w_off and the
- * gyroscopic feed-forward of fsw_desat.c gsf_frame_feedforward from it) and u_att = k_q J x
- * cancels the tracking law's attitude term (now inside the rate set-point). The law is then
- * u = -J k_w (w - w_d - w_off') + u_ff(w_d, w_off'). Each a_i / max(|a|, lim) is in [-1, 1], so
- * w_off' is finite and within w_lim_qf <= GS_RATE_MAX (gs_fsw_init); lim <= 0 (k_w = 0, or an
- * underflow) leaves the linear law (u_att = 0, w_off untouched). q, q_d unit, w_off within
- * GS_RATE_MAX (checked by the caller). */
-static void qf_rate_limit(const gs_fsw_t *fsw, uint32_t i0, const gs_real_t q[4], const gs_real_t q_d[4],
-                          gs_real_t w_off[3], gs_real_t u_att[3])
+/* Saturation-aware quaternion feedback to a spin state (docs/derivations.md §20): a
+ * rate-limited set-point in the QF phase. The linear law's commanded transverse rate about the
+ * pure spin is delta = w_off - (k_q / k_w) q_e,vec (body axes, components y, z: q_e = q_d* (x) q
+ * has no body-x part here and its scalar part is n >= 0, §18; w_off the orbit frame's rate,
+ * zero without orbital_frame; k_w, k_q the QF gains). With a = k_w delta the commanded rate
+ * becomes w_r = w_lim_qf a / max(|a|, lim), lim = k_w w_lim_qf: delta itself while
+ * |delta| <= w_lim_qf, else capped at w_lim_qf in delta's direction (the attitude term
+ * saturated at L = k_w w_lim_qf / k_q, Wie's rate-limited quaternion feedback). wo is w_off
+ * with its y, z components replaced by w_r; the caller forms the rate set-point w_d + wo, its
+ * gyroscopic feed-forward (fsw_desat.c gsf_frame_feedforward) and runs the tracking law with
+ * k_q = 0 (the attitude term is inside the rate set-point): u = -J k_w (w - w_d - wo) +
+ * u_ff(w_d, wo). lim > 0 (the caller's condition), so each a_i / max(|a|, lim) is in [-1, 1]:
+ * wo is finite, its y, z part within w_lim_qf. q, q_d unit, w_off within GS_RATE_MAX
+ * (checked by the caller). */
+static void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[4], const gs_real_t q_d[4],
+                          const gs_real_t w_off[3], gs_real_t wo[3])
 {
-    const gs_track_cfg_t *tc = &fsw->track.cfg;
-    const gs_real_t w_lim = fsw->cfg.w_lim_qf;
-    const gs_real_t lim = tc->k_w * w_lim;
-    gs_real_t qdc[4], qe[4], a[3], kq, m;
+    const gs_real_t k_w = fsw->track.cfg.k_w;
+    gs_real_t qdc[4], qe[4], m;
     uint32_t i;
-    u_att[0] = GS_R(0.0); u_att[1] = GS_R(0.0); u_att[2] = GS_R(0.0);
-    if (!gs_lt(GS_R(0.0), lim)) { return; }
     gsq_conj(q_d, qdc);
     gsq_mul_unit(qdc, q, qe);
-    kq = (qe[0] < GS_R(0.0)) ? -tc->k_q : tc->k_q;
-    for (i = 0u; i < 3u; ++i) {
-        a[i] = (i < i0) ? GS_R(0.0) : tc->k_w * w_off[i] - kq * qe[i + 1u];
-    }
-    m = gs_max(gsv_norm(a), lim);
-    for (i = i0; i < 3u; ++i) {
-        w_off[i] = (a[i] / m) * w_lim;
-        u_att[i] = tc->J[i] * kq * qe[i + 1u];
-    }
+    wo[0] = w_off[0];
+    for (i = 1u; i < 3u; ++i) { wo[i] = k_w * w_off[i] - fsw->cfg.k_q_qf * qe[i + 1u]; }
+    m = gs_max(gs_sqrt(wo[1] * wo[1] + wo[2] * wo[2]), lim);
+    for (i = 1u; i < 3u; ++i) { wo[i] = (wo[i] / m) * fsw->cfg.w_lim_qf; }
 }
 
 /* The control part of a step (phase changes, reference, tracking law, desaturation,
@@ -242,8 +233,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3], wo[3], u_att[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
-    gs_real_t t_man = GS_R(0.0), t_late;
+    gs_real_t w_dt[3], q_d[4], w_d[3], wo[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    const gs_real_t *wp = w_off;   /* the frame rate of the set-point (rate-limited QF: wo) */
+    gs_real_t t_man = GS_R(0.0), t_late, lim;
     int32_t coast_ok = 1;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     gs_status_t st;
@@ -305,36 +297,32 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
 
     /* control */
-    const int32_t qlim = (cfg->w_lim_qf > GS_R(0.0) &&
-                          (fsw->phase == (int32_t)GS_FSW_PHASE_QF ||
-                           (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN && qs != 0))) ? 1 : 0;
-    gs_copy(w_off, wo, 3u);
-    if (qlim != 0) { qf_rate_limit(fsw, (uint32_t)qs, q_rel, q_d, wo, u_att); }   /* saturation-aware quaternion feedback (§20) */
-    if (cfg->orbital_frame != 0 || qlim != 0) {
-        for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + wo[i]; }
+    lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
+    if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
+        qf_rate_limit(fsw, lim, q_rel, q_d, w_off, wo);   /* saturation-aware QF to a spin (§20) */
+        fsw->track.cfg.k_q = GS_R(0.0);   /* the attitude term is in the rate set-point (QF phase, §20) */
+        wp = wo;
+    }
+    if (wp != w_off || (cfg->orbital_frame != 0 && (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN ||
+                                                    fsw->phase == (int32_t)GS_FSW_PHASE_HOLD || qs != 0))) {
+        /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §20) */
+        gsf_frame_feedforward(cfg, w_d, wp, u_ff);
+    } else if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) {
+        /* the optimal execution's burn torque is fed forward in TRACK only */
+        u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
+    } else { /* TRACK: u_ff as the reference set it */ }
+    if (cfg->orbital_frame != 0 || wp != w_off) {
+        for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + wp[i]; }
     } else {
         gs_copy(w_d, w_dt, 3u);   /* w_off is zero */
     }
     /* q_rel and in->w were validated by sensors_ok, dt by the timing check; the reference
      * is checked here (finite, rates within GS_RATE_MAX), so the tracking law runs without
-     * re-validating (track_internal.h) */
+     * re-validating (track_internal.h); coasting only in TRACK */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
-    if ((cfg->orbital_frame != 0 &&
-         (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD || qs != 0)) ||
-        qlim != 0) {
-        /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §20) */
-        gsf_frame_feedforward(cfg, w_d, wo, u_ff);
-        coast_ok = 0;
-    } else if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) {
-        /* the optimal execution's burn torque is fed forward (and coasting allowed) in TRACK only */
-        u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
-        coast_ok = 0;
-    } else { /* TRACK: u_ff and coast_ok as the reference set them */ }
-    if (qlim != 0) {
-        for (i = 0u; i < 3u; ++i) { u_ff[i] += u_att[i]; }
-    }
-    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, coast_ok, u_ff, &to);
+    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
+                                (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? coast_ok : 0, u_ff, &to);
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {

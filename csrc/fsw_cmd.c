@@ -67,7 +67,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||
         !nonneg_finite(cfg->tau) || !(cfg->spinup_frac > GS_R(0.0)) || cfg->spinup_frac > GS_R(1.0) ||
         !nonneg_finite(cfg->track_err_max) || !nonneg_finite(cfg->k_desat) || !nonneg_finite(cfg->dipole_max) ||
-        !nonneg_finite(cfg->w_lim_qf) || cfg->w_lim_qf > GS_RATE_MAX ||
+        !nonneg_finite(cfg->w_lim_qf) ||
         (cfg->k_desat > GS_R(0.0) && !(cfg->dipole_max > GS_R(0.0)))) {
         return GS_ERR_RANGE;
     }

@@ -444,7 +444,15 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
         p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
                        params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
                        params_for(vehicle.name, "natural"))
-        swing = None
+        swing, hold_rate = None, 0.0
+        if controller == "qf" and end == "spin":
+            # saturation-aware quaternion feedback (docs/derivations.md §20): the swing of body x
+            # and, in the orbit frame, the frame's precession rate |w_oi x a| of its target direction
+            ex = np.array([1.0, 0.0, 0.0])
+            a = quat_rotate(np.asarray(sc.qf), ex)
+            swing = math.acos(max(-1.0, min(1.0, float(quat_rotate(np.asarray(sc.q0), ex) @ a))))
+            if orbital_frame or sc.orbit_frame:   # RTN axes: the frame turns about N (index 2)
+                hold_rate = gain_design.orbit_rate(vehicle) * float(np.linalg.norm(np.cross([0.0, 0.0, 1.0], a)))
         if controller == "spin" and (axis_target or sc.axis_target):
             # the planned swing of body x (docs/derivations.md §19): start to target direction
             ex = np.array([1.0, 0.0, 0.0])
@@ -452,7 +460,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
             swing = math.acos(max(-1.0, min(1.0, c)))
         designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v if sc.spin_v is not None else
                                       (spin_v if controller == "qf" and end == "spin" else None),
-                                      qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing)
+                                      qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing,
+                                      hold_rate_rad_s=hold_rate)
         if tau_s is None and "tau" in designed:
             tau = designed["tau"]
         designed.pop("tau", None)

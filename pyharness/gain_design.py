@@ -121,6 +121,39 @@ def qf_spin_gains(vehicle, k_w: float, k_q: float, spin_v: float, t_qf_s: float,
     return k_w, hi
 
 
+#: saturation-aware quaternion feedback (docs/derivations.md §20): the commanded rate covers
+#: the swing this many times over the quaternion-feedback phase (the approach's linear tail)
+QF_RATE_SWING_MARGIN = 1.5
+
+
+def qf_rate_limit(vehicle, spin_v: float, t_qf_s: float, swing_rad: float | None = None,
+                  hold_rate_rad_s: float = 0.0) -> float:
+    """gs_fsw_cfg_t.w_lim_qf [rad/s] of quaternion feedback to a pure spin at spin_v about body
+    x (docs/derivations.md §20), from the vehicle and the manoeuvre, never from a case.
+
+    Turning the spin momentum H = J1 v at an inertial rate w takes the transverse torque H w,
+    which turns with the body at v: against the per-axis bound u_max the largest mean torque
+    along a fixed direction is (4 / pi) u_max (the box-saturated torque, u_max (|cos| + |sin|)
+    averaged over a turn), so the authority is w_auth = (4 / pi) u_max / H. Holding body x on
+    its target direction a, fixed in the orbit frame, takes the frame's precession rate
+    w_hold = |w_oi x a| (`hold_rate_rad_s`, 0 for an inertial target); the swing (start to
+    target direction of body x, pi when not given) in the quaternion-feedback phase t_qf_s
+    (T - tau) takes swing / t_qf_s more. The bound is
+
+        w_lim = min(w_auth, w_hold + QF_RATE_SWING_MARGIN swing / t_qf_s):
+
+    no faster than needed (the torque, and the IN, grow with it), never beyond what the
+    actuator turns. 0 (the linear law) without a spin."""
+    if not spin_v or spin_v <= 0.0:
+        return 0.0
+    u_max = actuator_limits(vehicle)[0]
+    J1 = float(np.asarray(vehicle.inertia_kgm2, dtype=float)[0, 0])
+    w_auth = (4.0 / math.pi) * u_max / (J1 * spin_v)
+    sw = math.pi if swing_rad is None else float(swing_rad)
+    w_need = float(hold_rate_rad_s) + QF_RATE_SWING_MARGIN * sw / max(t_qf_s, 1e-3)
+    return float(min(w_auth, w_need, 10.0))
+
+
 def actuator_limits(vehicle) -> tuple[float, float, float]:
     w = vehicle.wheels
     if w is not None:
@@ -182,13 +215,15 @@ def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float, t_t
 
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
            spin_v: float | None = None, qf_end_spin: bool = False,
-           swing_rad: float | None = None) -> dict[str, float]:
+           swing_rad: float | None = None, hold_rate_rad_s: float = 0.0) -> dict[str, float]:
     """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
     (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame;
     `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`;
     `swing_rad`: spin repointing's planned swing of body x, the angle between body x at the
     start and its target direction: at most the hold's linear range theta_sat_track_rad, the
-    TRACK phase takes `nil_swing_gains`, docs/derivations.md §19)."""
+    TRACK phase takes `nil_swing_gains`, docs/derivations.md §19; with `qf_end_spin` the
+    swing and `hold_rate_rad_s`, the orbit frame's precession rate of the target direction,
+    size the saturation-aware quaternion feedback's w_lim_qf, `qf_rate_limit`, §20)."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
@@ -223,6 +258,7 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
         out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
                                                      T_s - tau_s, th_lin)
+        out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s)
     if (swing_rad is not None and spin_v and not qf_end_spin and p.theta_sat_track_rad > 0.0
             and swing_rad <= p.theta_sat_track_rad):
         out.update(nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s))
