@@ -21,10 +21,11 @@ _CFG_RANGE = [("dt", 0.0, "GS_ERR_DT"), ("dt", -0.1, "GS_ERR_DT"), ("dt", 11.0, 
               ("plan_budget", 4097, "GS_ERR_RANGE"),
               ("k_i_qf", -1.0, "GS_ERR_RANGE"), ("k_i_hold", 0.1, "GS_ERR_RANGE"), ("i_max", 2e-3, "GS_ERR_RANGE"),
               ("dipole_max", -1.0, "GS_ERR_RANGE"),
-              ("k_w_ref", -1.0, "GS_ERR_RANGE"), ("k_q_ref", -1.0, "GS_ERR_RANGE")]
+              ("k_w_ref", -1.0, "GS_ERR_RANGE"), ("k_q_ref", -1.0, "GS_ERR_RANGE"),
+              ("w_lim_qf", -1e-3, "GS_ERR_RANGE")]
 _SCALARS = ("dt", "k_w_qf", "k_q_qf", "k_w_track", "k_q_track", "u_max", "du_max", "h_max", "w_max", "tau",
             "spinup_frac", "track_err_max", "coast_off", "coast_on", "k_desat", "dipole_max",
-            "k_i_qf", "k_i_hold", "i_max", "i_zone", "k_w_ref", "k_q_ref")
+            "k_i_qf", "k_i_hold", "i_max", "i_zone", "k_w_ref", "k_q_ref", "w_lim_qf")
 
 
 def _cfg(b):

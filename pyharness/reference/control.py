@@ -89,3 +89,33 @@ class ReferenceController:
         self.u_prev = limit(request, self.u_prev, dt, self.u_max, self.du_max)
         self.limited_prev = self.u_prev != request
         return self.u_prev.copy()
+
+
+def qf_rate_limited_spin_torque(J, k_w: float, k_q: float, w_lim: float, v: float, q, w, q_f,
+                                w_off=(0.0, 0.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
+    """Saturation-aware quaternion feedback to the spin state of q_f at v about body x
+    (docs/derivations.md §18, §20), before the actuator limits: (raw torque [N m], rate set-point
+    [rad/s]), body axes. q is the attitude relative to the frame of q_f (the orbit frame, whose
+    rate in body axes is w_off; zero for an inertial target), w the body rate [rad/s].
+
+        p = q_f* (x) q,  t = [p0, p1, 0, 0] / |(p0, p1)|,  q_d = q_f (x) t,  q_e = q_d* (x) q
+        a = k_w w_off,yz - k_q q_e,yz                       (transverse: q_e has no x part)
+        w_r = w_lim a / max(|a|, k_w w_lim)                 (delta = a / k_w capped at w_lim)
+        w_o = [w_off,x, w_r],  w_s = v e_x + w_o            (the rate set-point)
+        u = -k_w J (w - w_s) - J (v e_x x w_o) + w_s x J w_s   (the set-point's gyroscopic torque)
+    """
+    J = np.asarray(J, dtype=float)
+    q_f = normalize(np.asarray(q_f, dtype=float))
+    q = normalize(np.asarray(q, dtype=float))
+    w_off = np.asarray(w_off, dtype=float)
+    p = mul(conj(q_f), q)
+    n = float(np.hypot(p[0], p[1]))
+    t = np.array([p[0] / n, p[1] / n, 0.0, 0.0]) if n > 1e-6 else np.array([1.0, 0.0, 0.0, 0.0])
+    qe = mul(conj(mul(q_f, t)), q)
+    a = k_w * w_off[1:] - k_q * qe[2:]
+    w_r = w_lim * a / max(float(np.linalg.norm(a)), k_w * w_lim)
+    w_o = np.array([w_off[0], w_r[0], w_r[1]])
+    w_d = np.array([v, 0.0, 0.0])
+    w_s = w_d + w_o
+    u = -k_w * J * (np.asarray(w, dtype=float) - w_s) - J * np.cross(w_d, w_o) + np.cross(w_s, J * w_s)
+    return u, w_s
