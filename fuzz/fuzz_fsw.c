@@ -10,7 +10,8 @@
  *    allowance); dipole finite within dipole_max; q_d unit, w_d finite, angle_err in
  *    [0, pi], w_err >= 0, t_man >= 0; phase, fallback, plan_status in range; in the QF and
  *    SPIN phases (inertial frame, no fallback) w_d = [v, 0, 0] with 0 <= v <= GS_RATE_MAX (QF at rest, QF to
- *    a spin state, docs/derivations.md §18, and the spin end);
+ *    a spin state, docs/derivations.md §18, and the spin end), in the QF phase with w_lim_qf > 0 a
+ *    transverse part of at most w_lim_qf (saturation-aware QF to a spin state, §20);
  *  - a non-OK step gives the safe output: zero dipole, torque moved towards zero;
  *  - a GS_OK step only on a gap the timing rule accepts;
  *  - planning out of the control step: one step spends at most the configured budget
@@ -32,6 +33,7 @@ static gs_real_t *cfg_field(gs_fsw_cfg_t *c, unsigned i)
         &c->k_w_qf, &c->k_q_qf, &c->k_w_track, &c->k_q_track, &c->u_max, &c->du_max, &c->h_max,
         &c->w_max, &c->tau, &c->spinup_frac, &c->track_err_max, &c->coast_off, &c->coast_on,
         &c->k_desat, &c->dipole_max, &c->h_wd[0], &c->h_wd[1], &c->h_wd[2],
+        &c->w_lim_qf,   /* saturation-aware quaternion feedback (docs/derivations.md §20) */
     };
     return f[i % (sizeof f / sizeof f[0])];
 }
@@ -55,7 +57,7 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
     if (mode & 4u) { c->coast_off = GS_R(1.0e-4); c->coast_on = GS_R(2.0e-4); }
     if (mode & 8u) { c->J[0] = GS_R(0.05); c->J[1] = GS_R(0.05); c->J[2] = GS_R(0.0109); }
     if (mode >= 0xF0u) {
-        for (i = 0; i < 25u; ++i) { *cfg_field(c, i) = fz_real(f); }
+        for (i = 0; i < 26u; ++i) { *cfg_field(c, i) = fz_real(f); }
         c->max_missed = fz_u32(f);
         c->orbital_frame = fz_i32(f);
         c->plan_budget = fz_u32(f);
@@ -160,8 +162,15 @@ static void check_out(const gs_fsw_cfg_t *c, const gs_fsw_out_t *o, gs_status_t 
         /* quaternion feedback (at rest, or to a spin state: docs/derivations.md §18) and the
          * spin end regulate to a rate about body x only: w_d = [v, 0, 0], 0 <= v <= GS_RATE_MAX
          * (not on a fallback step: a tracking fallback reports QF with the step's track reference) */
-        FZ_CHECK(o->w_d[1] == 0 && o->w_d[2] == 0 && o->w_d[0] >= 0 && (double)o->w_d[0] <= (double)GS_RATE_MAX,
-                 "phase %d: w_d = [%g, %g, %g]", (int)o->phase, (double)o->w_d[0], (double)o->w_d[1], (double)o->w_d[2]);
+        /* saturation-aware quaternion feedback to a spin state (w_lim_qf > 0, QF phase, §20): a
+         * transverse rate set-point of at most w_lim_qf */
+        const double wt = hypot((double)o->w_d[1], (double)o->w_d[2]);
+        const int qlim = (o->phase == (int32_t)GS_FSW_PHASE_QF && c->w_lim_qf > 0) ? 1 : 0;
+        FZ_CHECK(((qlim == 0 && o->w_d[1] == 0 && o->w_d[2] == 0) ||
+                  (qlim != 0 && wt <= (double)c->w_lim_qf * (1.0 + 8.0 * FZ_EPS) + 4.0 * FZ_DENORM)) &&
+                 o->w_d[0] >= 0 && (double)o->w_d[0] <= (double)GS_RATE_MAX,
+                 "phase %d: w_d = [%g, %g, %g] (w_lim_qf %g)", (int)o->phase, (double)o->w_d[0], (double)o->w_d[1],
+                 (double)o->w_d[2], (double)c->w_lim_qf);
     }
     if (st != GS_OK) {
         for (i = 0; i < 3; ++i) {
