@@ -127,7 +127,7 @@ QF_RATE_SWING_MARGIN = 1.5
 
 
 def qf_rate_limit(vehicle, spin_v: float, t_qf_s: float, swing_rad: float | None = None,
-                  hold_rate_rad_s: float = 0.0) -> float:
+                  hold_rate_rad_s: float = 0.0, theta_lin_rad: float = 0.0) -> float:
     """gs_fsw_cfg_t.w_lim_qf [rad/s] of quaternion feedback to a pure spin at spin_v about body
     x (docs/derivations.md §20), from the vehicle and the manoeuvre, never from a case.
 
@@ -137,10 +137,11 @@ def qf_rate_limit(vehicle, spin_v: float, t_qf_s: float, swing_rad: float | None
     averaged over a turn), so the authority is w_auth = (4 / pi) u_max / H. Holding body x on
     its target direction a, fixed in the orbit frame, takes the frame's precession rate
     w_hold = |w_oi x a| (`hold_rate_rad_s`, 0 for an inertial target); the swing (start to
-    target direction of body x, pi when not given) in the quaternion-feedback phase t_qf_s
-    (T - tau) takes swing / t_qf_s more. The bound is
+    target direction of body x, pi when not given; at least the hold's linear range
+    theta_lin_rad, the cone a disturbance may open when there is nothing to repoint) in the
+    quaternion-feedback phase t_qf_s (T - tau) takes swing / t_qf_s more. The bound is
 
-        w_lim = min(w_auth, w_hold + QF_RATE_SWING_MARGIN swing / t_qf_s):
+        w_lim = min(w_auth, w_hold + QF_RATE_SWING_MARGIN max(swing, theta_lin) / t_qf_s):
 
     no faster than needed (the torque, and the IN, grow with it), never beyond what the
     actuator turns. 0 (the linear law) without a spin."""
@@ -149,7 +150,7 @@ def qf_rate_limit(vehicle, spin_v: float, t_qf_s: float, swing_rad: float | None
     u_max = actuator_limits(vehicle)[0]
     J1 = float(np.asarray(vehicle.inertia_kgm2, dtype=float)[0, 0])
     w_auth = (4.0 / math.pi) * u_max / (J1 * spin_v)
-    sw = math.pi if swing_rad is None else float(swing_rad)
+    sw = max(math.pi if swing_rad is None else float(swing_rad), float(theta_lin_rad))
     w_need = float(hold_rate_rad_s) + QF_RATE_SWING_MARGIN * sw / max(t_qf_s, 1e-3)
     return float(min(w_auth, w_need, 10.0))
 
@@ -258,7 +259,7 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
         out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
                                                      T_s - tau_s, th_lin)
-        out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s)
+        out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s, th_lin)
     if (swing_rad is not None and spin_v and not qf_end_spin and p.theta_sat_track_rad > 0.0
             and swing_rad <= p.theta_sat_track_rad):
         out.update(nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s))

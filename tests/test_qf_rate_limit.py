@@ -111,14 +111,17 @@ def test_closed_loop_unchanged_off_and_meets_on():
 
 
 def test_design_rule():
-    """w_lim = min((4/pi) u_max / (J1 v), |w_oi x a| + 1.5 swing / (T - tau)); 0 without a spin;
-    only quaternion feedback to a spin gets it."""
+    """w_lim = min((4/pi) u_max / (J1 v), |w_oi x a| + 1.5 max(swing, theta_lin) / (T - tau)); 0
+    without a spin; only quaternion feedback to a spin gets it."""
     sail_a = load_vehicle("sail_A")
     w_auth = (4.0 / math.pi) * 0.1 / (4340.0 * V)
     assert gain_design.qf_rate_limit(sail_a, V, 2125.0, math.pi / 2, 0.0) == pytest.approx(1.5 * (math.pi / 2) / 2125.0)
     assert gain_design.qf_rate_limit(sail_a, V, 5185.0, 1.584, 1.038e-3) == pytest.approx(w_auth)
     assert gain_design.qf_rate_limit(sail_a, V, 100.0) == pytest.approx(w_auth)   # swing pi when not given
     assert gain_design.qf_rate_limit(sail_a, 0.0, 100.0) == 0.0
+    # nothing to repoint (swing 0, SR-D): the swing counts as the hold's linear range
+    sail_b = load_vehicle("sail_B")
+    assert gain_design.qf_rate_limit(sail_b, V, 3400.0, 0.0, 1.69e-6, 0.17) == pytest.approx(1.69e-6 + 1.5 * 0.17 / 3400.0)
     p = gain_design.params_for("sail_A", "qf")
     d = gain_design.design(sail_a, 1200.0, 300.0, 0.1, p, spin_v=0.00785, qf_end_spin=True, swing_rad=2.18,
                            hold_rate_rad_s=5.9e-4)
