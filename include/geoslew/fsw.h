@@ -291,10 +291,12 @@ typedef struct {
     gs_real_t k_w_ref;       /**< rate gain [1/s] of the TRACK phase only (the planned reference) when > 0, else
                                   k_w_track; the hold and spin end keep k_*_track (docs/derivations.md §19) */
     gs_real_t k_q_ref;       /**< attitude gain [1/s^2] of the TRACK phase when k_w_ref > 0 */
-    gs_real_t w_lim_qf;      /**< rate bound [rad/s] of saturation-aware quaternion feedback (QF phase only):
-                                  u = -J (k_w (w - w_d) + k_q sat_L(q_e,vec)), L = k_w w_lim_qf / k_q, the
-                                  attitude term's vector saturation, so that the slew rate it commands
-                                  is at most w_lim_qf (docs/derivations.md §20); >= 0, 0: off (the linear law) */
+    gs_real_t w_lim_qf;      /**< rate bound [rad/s, body] of saturation-aware quaternion feedback to a spin
+                                  state (GS_FSW_CTRL_QF with GS_FSW_END_SPIN, QF phase only; docs/derivations.md
+                                  §20): the commanded transverse rate about the pure spin, w_off - (k_q / k_w)
+                                  q_e,vec (orbit-frame rate included), is capped at w_lim_qf in its own direction
+                                  (the attitude term saturated at L = k_w w_lim_qf / k_q) and the gyroscopic
+                                  torque of that rate is fed forward; >= 0, 0: off (the linear law, bit for bit) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
