@@ -232,6 +232,34 @@ static int out_finite(const gs_fsw_out_t *o)
            gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
 }
 
+/* Saturation-aware quaternion feedback to a spin state (docs/derivations.md §22): a
+ * rate-limited set-point in the QF phase. The linear law's commanded transverse rate about the
+ * pure spin is delta = w_off - (k_q / k_w) q_e,vec (body axes, components y, z: q_e = q_d* (x) q
+ * has no body-x part here and its scalar part is n >= 0, §18; w_off the orbit frame's rate,
+ * zero without orbital_frame; k_w, k_q the QF gains). With a = k_w delta the commanded rate
+ * becomes w_r = w_lim_qf a / max(|a|, lim), lim = k_w w_lim_qf: delta itself while
+ * |delta| <= w_lim_qf, else capped at w_lim_qf in delta's direction (the attitude term
+ * saturated at L = k_w w_lim_qf / k_q, Wie's rate-limited quaternion feedback). wo is w_off
+ * with its y, z components replaced by w_r; the caller forms the rate set-point w_d + wo, its
+ * gyroscopic feed-forward (fsw_desat.c gsf_frame_feedforward) and runs the tracking law with
+ * k_q = 0 (the attitude term is inside the rate set-point): u = -J k_w (w - w_d - wo) +
+ * u_ff(w_d, wo). lim > 0 (the caller's condition), so each a_i / max(|a|, lim) is in [-1, 1]:
+ * wo is finite, its y, z part within w_lim_qf. q, q_d unit, w_off within GS_RATE_MAX
+ * (checked by the caller). */
+static void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[4], const gs_real_t q_d[4],
+                          const gs_real_t w_off[3], gs_real_t wo[3])
+{
+    const gs_real_t k_w = fsw->track.cfg.k_w;
+    gs_real_t qdc[4], qe[4], m;
+    uint32_t i;
+    gsq_conj(q_d, qdc);
+    gsq_mul_unit(qdc, q, qe);
+    wo[0] = w_off[0];
+    for (i = 1u; i < 3u; ++i) { wo[i] = k_w * w_off[i] - fsw->cfg.k_q_qf * qe[i + 1u]; }
+    m = gs_max(gs_sqrt(wo[1] * wo[1] + wo[2] * wo[2]), lim);
+    for (i = 1u; i < 3u; ++i) { wo[i] = (wo[i] / m) * fsw->cfg.w_lim_qf; }
+}
+
 /* The control part of a step (phase changes, reference, tracking law, desaturation,
  * outputs), out of line so that its locals are not on the stack while the step plans. */
 static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in, const gs_real_t q_rel[4],
@@ -239,8 +267,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
-    gs_real_t t_man = GS_R(0.0), t_late;
+    gs_real_t w_dt[3], q_d[4], w_d[3], wo[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    const gs_real_t *wp = w_off;   /* the frame rate of the set-point (rate-limited QF: wo) */
+    gs_real_t t_man = GS_R(0.0), t_late, lim;
     int32_t coast_ok = 1;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     const int32_t axis = (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0;   /* an axis target (§21) */
@@ -311,27 +340,32 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     }
 
     /* control */
-    if (cfg->orbital_frame != 0) {
-        for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + w_off[i]; }
+    lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
+    if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
+        qf_rate_limit(fsw, lim, q_rel, q_d, w_off, wo);   /* saturation-aware QF to a spin (§22) */
+        fsw->track.cfg.k_q = GS_R(0.0);   /* the attitude term is in the rate set-point (QF phase, §22) */
+        wp = wo;
+    }
+    if (wp != w_off || (cfg->orbital_frame != 0 && (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN ||
+                                                    fsw->phase == (int32_t)GS_FSW_PHASE_HOLD || qs != 0))) {
+        /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §22) */
+        gsf_frame_feedforward(cfg, w_d, wp, u_ff);
+    } else if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) {
+        /* the optimal execution's burn torque is fed forward in TRACK only */
+        u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
+    } else { /* TRACK: u_ff as the reference set it */ }
+    if (cfg->orbital_frame != 0 || wp != w_off) {
+        for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + wp[i]; }
     } else {
         gs_copy(w_d, w_dt, 3u);   /* w_off is zero */
     }
     /* q_rel and in->w were validated by sensors_ok, dt by the timing check; the reference
      * is checked here (finite, rates within GS_RATE_MAX), so the tracking law runs without
-     * re-validating (track_internal.h) */
+     * re-validating (track_internal.h); coasting only in TRACK */
     if (!gs_all_finite(q_d, 4u) || !gs_all_finite(w_dt, 3u)) { return safe_out(fsw, out, GS_ERR_NONFINITE); }
     if (!gsv_rates_ok(w_dt)) { return safe_out(fsw, out, GS_ERR_RANGE); }
-    if (cfg->orbital_frame != 0 &&
-        (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN || fsw->phase == (int32_t)GS_FSW_PHASE_HOLD ||
-         qs != 0)) {
-        gsf_frame_feedforward(cfg, w_d, w_off, u_ff);   /* the reference is fixed in the orbit frame */
-        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt, 0, u_ff, &to);
-    } else {
-        /* the optimal execution's burn torque is fed forward in TRACK only */
-        if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) { u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0); }
-        st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
-                                    (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && coast_ok != 0) ? 1 : 0, u_ff, &to);
-    }
+    st = gst_track_step_trusted(&fsw->track, q_rel, in->w, q_d, w_dt, dt,
+                                (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK) ? coast_ok : 0, u_ff, &to);
     if (st != GS_OK) { return safe_out(fsw, out, st); }
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gs_lt(GS_R(0.0), cfg->track_err_max) &&
         gs_lt(cfg->track_err_max, to.angle_err)) {
