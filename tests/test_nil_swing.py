@@ -119,7 +119,10 @@ def test_nil_swing_cap_is_reported_and_design_then_keeps_the_track_loop():
     for qf in (False, True):
         g = gain_design.design(big, sc.T_s, 675.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=qf, swing_rad=0.0)
         plain = gain_design.design(big, sc.T_s, 675.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=qf)
-        assert g == plain and "k_w_ref" not in g
+        # (w_lim_qf, the saturation-aware QF's bound, is sized from the swing itself, §22)
+        drop = lambda d: {k: v for k, v in d.items() if k != "w_lim_qf"}
+        assert drop(g) == drop(plain) and "k_w_ref" not in g
+        assert (g.get("w_lim_qf", 0.0) > 0.0) == qf
         nil = gain_design.nil_swing_gains(big, p, math.sqrt(g["k_q_track"] / 2.0), sc.spin_v, sc.T_s - 675.0)
         assert nil.capped and nil.cone_peak_rad > p.theta_sat_track_rad
 
@@ -141,12 +144,16 @@ def test_only_a_swing_inside_the_linear_range_softens_and_both_controllers_alike
     q = gain_design.design(veh, sc.T_s, 20.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=True, swing_rad=swing)
     q0 = gain_design.design(veh, sc.T_s, 20.0, 0.1, p, spin_v=sc.spin_v, qf_end_spin=True)
     assert "k_w_ref" not in q
+    # the saturation-aware QF's bound w_lim_qf is sized from the swing itself (§22), and off
+    # (0: the linear law, as spin repointing's TRACK) with a nil swing
     if nil:
         assert (q["k_w_qf"], q["k_q_qf"]) == (g["k_w_ref"], g["k_q_ref"]) != (q0["k_w_qf"], q0["k_q_qf"])
-        assert {k: v for k, v in q.items() if k not in ("k_w_qf", "k_q_qf")} == \
-            {k: v for k, v in q0.items() if k not in ("k_w_qf", "k_q_qf")}
+        assert q["w_lim_qf"] == 0.0 < q0["w_lim_qf"]
+        assert {k: v for k, v in q.items() if k not in ("k_w_qf", "k_q_qf", "w_lim_qf")} == \
+            {k: v for k, v in q0.items() if k not in ("k_w_qf", "k_q_qf", "w_lim_qf")}
     else:
-        assert q == q0
+        assert q["w_lim_qf"] > 0.0
+        assert {k: v for k, v in q.items() if k != "w_lim_qf"} == {k: v for k, v in q0.items() if k != "w_lim_qf"}
 
 
 def test_sr_d2_like_for_like_both_meet_and_spin_end_leaves_the_phase_free():
