@@ -174,3 +174,12 @@ SR_CASES := SR-A/1,SR-A/2,SR-B/1,SR-B/2,SR-C/1,SR-C/2,SR-D/1,SR-D/2,SR-E/1,SR-E/
 bench-sails: setup image
 	@mkdir -p out
 	$(PY) tools/bench_sail_planning.py --cases $(SR_CASES) --out out/bench_sails.json
+
+# Issue 14 (whyqf): why the rate-limited QF to the spin state costs less IN than spin repointing,
+# per SR case and flight phase, one factor at a time (tools/sr_vs_qf.py: 5 runs per case, about
+# 3 minutes on one core; JSON out/sr_vs_qf.json, markdown table on stdout; README "Solar sails:
+# where spin repointing loses to rate-limited quaternion feedback").
+.PHONY: sr-vs-qf
+sr-vs-qf: setup
+	@mkdir -p out
+	$(PY) tools/sr_vs_qf.py --json out/sr_vs_qf.json

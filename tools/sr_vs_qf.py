@@ -112,6 +112,15 @@ def phase_split(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
                      "j_dw_nms": float(np.linalg.norm(J * (w_d[0] - w_bi[0])))}] + \
         [{"t_s": float(k) * dt, "into": PHASES[int(phase[k])],
           "j_dw_nms": float(np.linalg.norm(J * (w_d[k] - w_d[k - 1])))} for k in ch]
+    k_sp = np.nonzero(phase == 4)[0]   # the spin end's first cycle: the errors it starts from
+    out["switch"] = None if not len(k_sp) else {
+        "t_s": float(log["t_s"][k_sp[0]]), "angle_err_rad": float(log["angle_err_rad"][k_sp[0]]),
+        "w_err_rad_s": float(log["w_err_rad_s"][k_sp[0]])}
+    if out["switch"] is not None and k_sp[0] > 0 and phase[k_sp[0] - 1] == 2 and r.gains[1] > 0.0:
+        # TRACK is the PD law of eq 4.80 with no feed-forward of the plan's torque: a body that
+        # follows it needs |u| = J_t k_q |q_e,vec| = J_t k_q θ / 2, so it lags by θ = 2 |u| / (J_t k_q)
+        u_last = float(np.linalg.norm(rec.control_torque_Nm[k_sp[0] - 1]))
+        out["switch"]["pd_lag_rad"] = 2.0 * u_last / (float(np.min(J[1:])) * r.gains[1])
     for name, sel in [(PHASES[p], phase == p) for p in sorted(set(phase.tolist()))] + [("all", np.ones(n, bool))]:
         out[name] = {"duration_s": float(np.sum(sel)) * dt, "in_nms": float(np.sum(d_in[sel])),
                      "dh_inertial_nms": float(np.sum(dh[sel])), "h_path_rad": float(np.sum(dpath[sel])),
@@ -127,8 +136,8 @@ def _run(name: str, controller: str, env: str, gains=None) -> cl.Result:
 
 def _summary(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
     phases = phase_split(r, J, dt)
-    steps = phases.pop("steps")
-    return {"steps": steps, "in_nms": r.accumulated_torque_Nms, "meets": bool(r.meets_constraints),
+    steps, switch = phases.pop("steps"), phases.pop("switch")
+    return {"steps": steps, "spin_switch": switch, "in_nms": r.accumulated_torque_Nms, "meets": bool(r.meets_constraints),
             "final_q_error_max": r.final_q_error_max, "final_rate_rad_s": r.final_rate_rad_s,
             "k_w_per_s": r.gains[0], "k_q_per_s2": r.gains[1], "phases": phases}
 
@@ -204,6 +213,12 @@ def table(results: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def document(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """The JSON document: one object, the cases measured and how many QF is cheaper in."""
+    return {"command": "sr-vs-qf", "schema_version": SCHEMA_VERSION, "status": "ok",
+            "qf_cheaper": sum(1 for c in results if c["sr_over_qf"] > 1.0), "cases": results}
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cases", default=",".join(all_cases()), help="comma-separated SR cases (default: all 16)")
@@ -218,8 +233,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     from tqdm import tqdm
     results = [measure_case(n, factors=not a.no_factors) for n in tqdm(names, desc="sr-vs-qf", disable=a.no_progress)]
-    doc = {"command": "sr-vs-qf", "schema_version": SCHEMA_VERSION, "status": "ok",
-           "qf_cheaper": sum(1 for c in results if c["sr_over_qf"] > 1.0), "cases": results}
+    doc = document(results)
     a.json.parent.mkdir(parents=True, exist_ok=True)
     a.json.write_text(json.dumps(doc, indent=1) + "\n")
     print(table(results))
