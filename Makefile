@@ -200,3 +200,12 @@ nil-swing-phases: setup
 sail-readings: setup
 	@mkdir -p out
 	$(PY) tools/sail_readings.py --json out/sail_readings.json
+
+# Issue 14 (whyqf): why the rate-limited QF to the spin state costs less IN than spin repointing,
+# per SR case and flight phase, one factor at a time (tools/sr_vs_qf.py: 5 runs per case, about
+# 3 minutes on one core; JSON out/sr_vs_qf.json, markdown table on stdout; README "Solar sails:
+# where spin repointing loses to rate-limited quaternion feedback").
+.PHONY: sr-vs-qf
+sr-vs-qf: setup
+	@mkdir -p out
+	$(PY) tools/sr_vs_qf.py --json out/sr_vs_qf.json
