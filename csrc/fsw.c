@@ -232,6 +232,7 @@ static int out_finite(const gs_fsw_out_t *o)
            gs_isfinite(o->angle_err) && gs_isfinite(o->w_err) && gs_isfinite(o->t_man); /* GCOVR_EXCL_BR_LINE COV-42 */
 }
 
+#if GS_FSW_QF_RATE_LIMIT
 /* Saturation-aware quaternion feedback to a spin state (docs/derivations.md §22): a
  * rate-limited set-point in the QF phase. The linear law's commanded transverse rate about the
  * pure spin is delta = w_off - (k_q / k_w) q_e,vec (body axes, components y, z: q_e = q_d* (x) q
@@ -246,7 +247,7 @@ static int out_finite(const gs_fsw_out_t *o)
  * u_ff(w_d, wo). lim > 0 (the caller's condition), so each a_i / max(|a|, lim) is in [-1, 1]:
  * wo is finite, its y, z part within w_lim_qf. q, q_d unit, w_off within GS_RATE_MAX
  * (checked by the caller). */
-static void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[4], const gs_real_t q_d[4],
+static GS_NOINLINE void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[4], const gs_real_t q_d[4],
                           const gs_real_t w_off[3], gs_real_t wo[3])
 {
     const gs_real_t k_w = fsw->track.cfg.k_w;
@@ -259,6 +260,7 @@ static void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[
     m = gs_max(gs_sqrt(wo[1] * wo[1] + wo[2] * wo[2]), lim);
     for (i = 1u; i < 3u; ++i) { wo[i] = (wo[i] / m) * fsw->cfg.w_lim_qf; }
 }
+#endif /* GS_FSW_QF_RATE_LIMIT */
 
 /* The control part of a step (phase changes, reference, tracking law, desaturation,
  * outputs), out of line so that its locals are not on the stack while the step plans. */
@@ -267,9 +269,12 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_track_out_t to;
-    gs_real_t w_dt[3], q_d[4], w_d[3], wo[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
+    gs_real_t w_dt[3], q_d[4], w_d[3], u_ff[3] = {GS_R(0.0), GS_R(0.0), GS_R(0.0)};
     const gs_real_t *wp = w_off;   /* the frame rate of the set-point (rate-limited QF: wo) */
-    gs_real_t t_man = GS_R(0.0), t_late, lim;
+#if GS_FSW_QF_RATE_LIMIT
+    gs_real_t wo[3], lim;
+#endif
+    gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     const int32_t axis = (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0;   /* an axis target (§21) */
@@ -340,12 +345,14 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     }
 
     /* control */
+#if GS_FSW_QF_RATE_LIMIT
     lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
     if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
         qf_rate_limit(fsw, lim, q_rel, q_d, w_off, wo);   /* saturation-aware QF to a spin (§22) */
         fsw->track.cfg.k_q = GS_R(0.0);   /* the attitude term is in the rate set-point (QF phase, §22) */
         wp = wo;
     }
+#endif /* without the feature gs_fsw_init refuses w_lim_qf > 0 (fsw.h): wp is w_off */
     if (wp != w_off || (cfg->orbital_frame != 0 && (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN ||
                                                     fsw->phase == (int32_t)GS_FSW_PHASE_HOLD || qs != 0))) {
         /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §22) */

@@ -73,6 +73,10 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     }
     if (cfg->plan_budget > GS_FSW_PLAN_BUDGET_MAX) { return GS_ERR_RANGE; }
     if (cfg->max_missed > GS_FSW_MISSED_MAX) { return GS_ERR_CONFIG; }
+#if !GS_FSW_QF_RATE_LIMIT
+    /* built without the saturation-aware QF to a spin state (geoslew/config.h, fsw.h) */
+    if (cfg->w_lim_qf > GS_R(0.0)) { return GS_ERR_CONFIG; }
+#endif
     st = gs_track_init(&fsw->track, &tc);
     if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-41 */
     fsw->cfg = *cfg;

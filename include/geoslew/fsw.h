@@ -67,13 +67,17 @@
  *  planned path of body x, is unchanged, and the error has no part about body x. An attitude
  *  target keeps the clock (TRACK the plan, SPIN q_goal (x) exp(v (t - T + tau) e_x)).
  *
- * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM, GS_FSW_EIGEN and
- * GS_FSW_OPTIMAL, default ON; the minimal flight image builds with all OFF, README
- * "Flight image"):
+ * Compile-time features (geoslew/config.h, CMake options GS_FSW_ASYM, GS_FSW_EIGEN,
+ * GS_FSW_OPTIMAL and GS_FSW_QF_RATE_LIMIT, default ON; the minimal flight image builds with
+ * all OFF, README "Flight image"):
  *  - without GS_FSW_OPTIMAL, gs_fsw_command refuses GS_FSW_EXEC_OPTIMAL with GS_ERR_CONFIG
  *    (instance unchanged) and gs_fsw_t has no burns;
  *  - without GS_FSW_EIGEN, gs_fsw_command refuses GS_FSW_CTRL_EIGEN with GS_ERR_CONFIG
  *    (instance unchanged) and gs_fsw_t has no eigen-axis profile;
+ *  - without GS_FSW_QF_RATE_LIMIT, gs_fsw_init refuses w_lim_qf > 0 with GS_ERR_CONFIG
+ *    (instance unchanged): quaternion feedback to a spin state flies the linear law only
+ *    (w_lim_qf = 0, docs/derivations.md §18); the saturation-aware law (§22) is the solar
+ *    sails' benchmark, not the nanosat QF / natural-motion image's; no struct changes;
  *  - without GS_FSW_ASYM, gs_fsw_command refuses a GS_FSW_CTRL_NATURAL command with
  *    GS_ERR_CONFIG when the planning inertia (J_plan, or J) is not axisymmetric about
  *    body x within GS_FSW_AXI_TOL, and gs_fsw_t has no asymmetric planner or reference.
@@ -304,7 +308,8 @@ typedef struct {
                                   §22): the commanded transverse rate about the pure spin, w_off - (k_q / k_w)
                                   q_e,vec (orbit-frame rate included), is capped at w_lim_qf in its own direction
                                   (the attitude term saturated at L = k_w w_lim_qf / k_q) and the gyroscopic
-                                  torque of that rate is fed forward; >= 0, 0: off (the linear law, bit for bit) */
+                                  torque of that rate is fed forward; >= 0, 0: off (the linear law, bit for bit);
+                                  > 0 needs GS_FSW_QF_RATE_LIMIT (else gs_fsw_init: GS_ERR_CONFIG) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
@@ -414,7 +419,8 @@ typedef struct {
  *          GS_ERR_DT (dt outside (0, 10]); GS_ERR_RANGE (a gain or limit out of range, h_max or
  *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat, dipole_max or w_lim_qf negative, w_lim_qf > GS_RATE_MAX,
  *          k_desat > 0 with dipole_max 0, spinup_frac outside (0, 1], plan_budget above
- *          GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100). On error *fsw is unchanged. */
+ *          GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100; w_lim_qf > 0 in a build without
+ *          GS_FSW_QF_RATE_LIMIT). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 
 /** Back to IDLE: no command, zero torque memory, clock and counters cleared (the

@@ -82,13 +82,15 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # configuration checks of gs_fsw_init and gs_track_check_cfg are loops over runs of reals: minimal
 # image 32,968 -> 32,532 B on M3, 32,696 -> 32,300 B on M4F, no step's code changed (README). Two images per core:
 #   build/flight-$(CORE)/       the minimal flight image: the flight module built with the
-#                               features GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL OFF (QF, axisymmetric
-#                               natural motion, spin, pure spin, spin target), its
+#                               features GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL and GS_FSW_QF_RATE_LIMIT
+#                               OFF (QF with the linear law, axisymmetric natural motion, spin,
+#                               pure spin, spin target), its
 #                               geoslew/config.h from a CMake configure of its own in cfg/;
 #                               it must fit the issue-6 budget of 32 KiB;
 #   build/flight-full-$(CORE)/  every feature ON (the library's default, $(LIBDIR)'s config.h):
-#                               adds the asymmetric natural family, the eigen-axis controller
-#                               and the optimal execution of natural motion;
+#                               adds the asymmetric natural family, the eigen-axis controller,
+#                               the optimal execution of natural motion and the saturation-aware
+#                               QF to a spin state (w_lim_qf, the sails' benchmark);
 #                               its budget is FULL_FLASH_BUDGET in tests/test_flight_image.py.
 # Each holds flight.elf, flight.map (what tests/test_flight_image.py reads) and size.txt.
 FLF := build/flight-full-$(CORE)
@@ -112,7 +114,7 @@ FLIGHT_LD = $(CC) $(CPU) $(OPT) -flto -nostartfiles --specs=nano.specs -T $(TGT)
 # so the same real type and kernels) with the flight-module features off; configure only
 FLT_CONFIG := $(FLT)/cfg/include/geoslew/config.h
 # the minimal image's features (override with FLT= to measure one feature's cost)
-FLT_FEATURES ?= -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF -DGS_FSW_OPTIMAL=OFF
+FLT_FEATURES ?= -DGS_FSW_ASYM=OFF -DGS_FSW_EIGEN=OFF -DGS_FSW_OPTIMAL=OFF -DGS_FSW_QF_RATE_LIMIT=OFF
 
 all: $(FLF)/size.txt
 
