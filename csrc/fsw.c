@@ -246,7 +246,9 @@ static int out_finite(const gs_fsw_out_t *o)
  * k_q = 0 (the attitude term is inside the rate set-point): u = -J k_w (w - w_d - wo) +
  * u_ff(w_d, wo). lim > 0 (the caller's condition), so each a_i / max(|a|, lim) is in [-1, 1]:
  * wo is finite, its y, z part within w_lim_qf. q, q_d unit, w_off within GS_RATE_MAX
- * (checked by the caller). */
+ * (checked by the caller). Out of line (one call, QF phase only): a symbol of its own, so that
+ * tests/test_flight_image.py sees it in the full flight image and not in the minimal one
+ * (compile-time feature GS_FSW_QF_RATE_LIMIT, fsw.h). */
 static GS_NOINLINE void qf_rate_limit(const gs_fsw_t *fsw, gs_real_t lim, const gs_real_t q[4], const gs_real_t q_d[4],
                           const gs_real_t w_off[3], gs_real_t wo[3])
 {

@@ -1,8 +1,8 @@
 """The flight images (issue 10): tools/target/flight_main.c with the flight module gs_fsw and only
 what it links (tools/target/image.mk: link-time optimisation, --gc-sections, GS_PLAN_FLIGHT), their
 flash (vector table, code, constants, the initialised data's load image) read from the linker map.
-The minimal image (build/flight-<core>/: the flight-module features GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL
-off in its geoslew/config.h) fits the issue-6 budget of 32 KiB on each core; the full image
+The minimal image (build/flight-<core>/: the flight-module features GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL
+and GS_FSW_QF_RATE_LIMIT off in its geoslew/config.h) fits the issue-6 budget of 32 KiB on each core; the full image
 (build/flight-full-<core>/, every feature on) fits FULL_FLASH_BUDGET, and its size and the
 features' cost are recorded (pytest's record_property; README "Flight image"). Size checks, not
 timing tests; `make image` builds the maps (a missing one fails, it is not skipped)."""
@@ -71,12 +71,13 @@ def test_flight_image_within_the_flash_budget(core):
     # built with the flight-module features off, recorded in its generated configuration
     cfg = _config(core)
     assert "#define GS_CONFIG_FSW_ASYM 0" in cfg and "#define GS_CONFIG_FSW_EIGEN 0" in cfg
-    assert "#define GS_CONFIG_FSW_OPTIMAL 0" in cfg
+    assert "#define GS_CONFIG_FSW_OPTIMAL 0" in cfg and "#define GS_CONFIG_FSW_QF_RATE_LIMIT 0" in cfg
     # the minimal image holds the flight module, its planner and what they link, not the PIL
     # dispatcher or what the compiled-out features and the flight module never call
-    # (asymmetric family and its elliptic functions, eigen-axis controller, SE(2) robot)
+    # (asymmetric family and its elliptic functions, eigen-axis controller, SE(2) robot, the
+    # saturation-aware QF's rate-limited set-point)
     names = _symbols(core)
-    assert "gs_target_dispatch" not in names
+    assert "gs_target_dispatch" not in names and "qf_rate_limit" not in names
     assert not any("asym" in n or "eigen" in n or n.startswith(("gsa_", "gs_ell", "ell_", "gs_se2", "gs_burn"))
                    for n in names)
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
@@ -99,6 +100,7 @@ def test_full_flight_image_within_its_budget(core, record_property):
     # (link-time optimisation inlines some into the flight module's adapters: begin_asym, eigen_ref)
     assert any(n.startswith("gsa_") for n in names) and "begin_asym" in names and "eigen_ref" in names
     assert "gs_burn_design" in names   # the optimal execution's burns (GS_FSW_OPTIMAL)
+    assert "qf_rate_limit" in names    # the saturation-aware QF to a spin state (GS_FSW_QF_RATE_LIMIT)
     assert "driver_action" in names and "job_action" in names and "fsw_control" in names
 
 def test_map_parser_counts_split_lines():

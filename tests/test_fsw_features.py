@@ -1,8 +1,9 @@
-"""The flight module's compile-time features (geoslew/config.h: GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL; fsw.h
-"Compile-time features"): the library built on the host with both OFF, as the minimal flight
-image is, stays total. A command that needs a compiled-out feature is refused with
+"""The flight module's compile-time features (geoslew/config.h: GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL,
+GS_FSW_QF_RATE_LIMIT; fsw.h "Compile-time features"): the library built on the host with all OFF, as the
+minimal flight image is, stays total. A command that needs a compiled-out feature is refused with
 GS_ERR_CONFIG (the eigen-axis controller; a natural command on a planning inertia that is not
-axisymmetric about body x), everything else still flies, gs_fsw_t loses the compiled-out
+axisymmetric about body x), so is a configuration that needs one (w_lim_qf > 0, the saturation-aware
+QF to a spin state: gs_fsw_init, instance unchanged), everything else still flies, gs_fsw_t loses the compiled-out
 members and gs_sizeof agrees with the consumer's sizeof; a contradicting -D is a #error.
 A direct host compile of csrc/ (a few seconds), the configuration rendered by
 pyharness/_config_h.py as CMake renders it."""
@@ -49,7 +50,7 @@ static gs_fsw_cmd_t cmd_for(int32_t controller)
 int main(void)
 {
     static const float JA[3] = {0.0109f, 0.05f, 0.05f}, JB[3] = {0.0109f, 0.0504f, 0.0506f}, Z[3] = {0};
-    static gs_fsw_t f;
+    static gs_fsw_t f, g;
     gs_fsw_cfg_t c;
     gs_fsw_in_t in;
     gs_fsw_out_t out;
@@ -68,6 +69,19 @@ int main(void)
     printf("spin_asym %d\n", (int)gs_fsw_command(&f, &m));
     m = cmd_for(GS_FSW_CTRL_QF);
     printf("qf_asym %d\n", (int)gs_fsw_command(&f, &m));
+    /* the saturation-aware QF to a spin state (w_lim_qf > 0) refused by gs_fsw_init, instance
+     * unchanged; w_lim_qf = 0 (the linear law) accepted, and QF to a spin state latched */
+    memcpy(&g, &f, sizeof g);
+    c.w_lim_qf = 1.0e-3f;
+    st = (int)gs_fsw_init(&f, &c);
+    printf("init_wlim %d unchanged %d\n", st, memcmp(&g, &f, sizeof g) == 0 ? 1 : 0);
+    c.w_lim_qf = -1.0e-3f;
+    printf("init_wlim_neg %d\n", (int)gs_fsw_init(&f, &c));
+    c.w_lim_qf = 0.0f;
+    printf("init_wlim0 %d\n", (int)gs_fsw_init(&f, &c));
+    m = cmd_for(GS_FSW_CTRL_QF);
+    m.end = GS_FSW_END_SPIN;
+    printf("qf_spin %d\n", (int)gs_fsw_command(&f, &m));
     /* axisymmetric gain inertia, asymmetric planning inertia: the planning inertia decides */
     c = cfg_for(JA, JB);
     gs_fsw_init(&f, &c);
@@ -95,7 +109,8 @@ int main(void)
 
     st = (int)gs_sizeof(GS_SIZEOF_FSW, &n);
     printf("sizeof %d %u %u\n", st, (unsigned)n, (unsigned)sizeof(gs_fsw_t));
-    printf("config %d %d %d\n", (int)GS_FSW_ASYM, (int)GS_FSW_EIGEN, (int)GS_FSW_OPTIMAL);
+    printf("config %d %d %d %d\n", (int)GS_FSW_ASYM, (int)GS_FSW_EIGEN, (int)GS_FSW_OPTIMAL,
+           (int)GS_FSW_QF_RATE_LIMIT);
     return 0;
 }
 """
@@ -103,10 +118,12 @@ int main(void)
 
 @pytest.fixture(scope="module")
 def features_off(tmp_path_factory):
-    """The library and the probe compiled with GS_FSW_ASYM, GS_FSW_EIGEN and GS_FSW_OPTIMAL off; its output."""
+    """The library and the probe compiled with GS_FSW_ASYM, GS_FSW_EIGEN, GS_FSW_OPTIMAL and
+    GS_FSW_QF_RATE_LIMIT off; its output."""
     tmp = tmp_path_factory.mktemp("fsw_features")
     inc = tmp / "include"
-    write_config(inc, real_double=False, fixed_kernels=False, fsw_asym=False, fsw_eigen=False, fsw_optimal=False)
+    write_config(inc, real_double=False, fixed_kernels=False, fsw_asym=False, fsw_eigen=False, fsw_optimal=False,
+                 fsw_qf_rate_limit=False)
     (tmp / "probe.c").write_text(PROBE)
     exe = tmp / "probe"
     warn = ["-Wall", "-Wextra", "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-Wstrict-prototypes", "-Werror"]
@@ -122,7 +139,7 @@ def test_compiled_out_features_are_refused_with_gs_err_config(features_off):
 
     r, _ = features_off
     ok, config = 0, int(FLOAT.lib.GS_ERR_CONFIG)
-    assert r["config"] == ["0", "0", "0"]
+    assert r["config"] == ["0", "0", "0", "0"]
     assert int(r["init_asym"][0]) == ok
     # refused at command time, nothing latched (on error the instance is unchanged)
     assert r["natural_asym"] == [str(config), "pending", "0"]
@@ -130,6 +147,11 @@ def test_compiled_out_features_are_refused_with_gs_err_config(features_off):
     assert int(r["natural_jplan_asym"][0]) == config
     assert int(r["eigen_axi"][0]) == config
     assert r["optimal_axi"] == [str(config), "pending", "0"]
+    # the saturation-aware QF to a spin state: refused at init (instance unchanged), a negative
+    # bound still out of range, the linear law (w_lim_qf = 0) accepted and QF to a spin flies
+    assert r["init_wlim"] == [str(config), "unchanged", "1"]
+    assert int(r["init_wlim_neg"][0]) == int(FLOAT.lib.GS_ERR_RANGE)
+    assert int(r["init_wlim0"][0]) == ok and int(r["qf_spin"][0]) == ok
     # what the minimal build flies: spin and QF on any body, natural motion on an axisymmetric one
     assert int(r["spin_asym"][0]) == ok and int(r["qf_asym"][0]) == ok
     assert int(r["natural_axi"][0]) == ok
@@ -149,7 +171,7 @@ def test_compiled_out_members_shrink_gs_fsw_t_and_gs_sizeof_agrees(features_off)
     assert consumer_n < full - int(FLOAT.ffi.sizeof("gs_eigen_t"))
 
 
-@pytest.mark.parametrize("define", ["-DGS_FSW_ASYM", "-DGS_FSW_EIGEN=1", "-DGS_FSW_OPTIMAL"])
+@pytest.mark.parametrize("define", ["-DGS_FSW_ASYM", "-DGS_FSW_EIGEN=1", "-DGS_FSW_OPTIMAL", "-DGS_FSW_QF_RATE_LIMIT"])
 def test_a_contradicting_define_is_an_error(features_off, tmp_path, define):
     _, inc = features_off
     src = tmp_path / "x.c"
