@@ -111,7 +111,7 @@ def test_installed_package_find_package_and_pkg_config(config, tmp_path):
     assert f"#define GS_CONFIG_FIXED_KERNELS {fixed}" in config_h
     # the flight-module features default to ON (the minimal flight image turns them off)
     assert "#define GS_CONFIG_FSW_ASYM 1" in config_h and "#define GS_CONFIG_FSW_EIGEN 1" in config_h
-    assert "#define GS_CONFIG_FSW_OPTIMAL 1" in config_h
+    assert "#define GS_CONFIG_FSW_OPTIMAL 1" in config_h and "#define GS_CONFIG_FSW_QF_RATE_LIMIT 1" in config_h
     # the cffi builds and the harnesses render the same header outside CMake
     from pyharness._config_h import render_config
 
@@ -183,6 +183,7 @@ def test_header_mismatch_is_refused(tmp_path):
     text = text.replace("#cmakedefine01 GS_CONFIG_FSW_ASYM", "#define GS_CONFIG_FSW_ASYM 1")
     text = text.replace("#cmakedefine01 GS_CONFIG_FSW_EIGEN", "#define GS_CONFIG_FSW_EIGEN 1")
     text = text.replace("#cmakedefine01 GS_CONFIG_FSW_OPTIMAL", "#define GS_CONFIG_FSW_OPTIMAL 1")
+    text = text.replace("#cmakedefine01 GS_CONFIG_FSW_QF_RATE_LIMIT", "#define GS_CONFIG_FSW_QF_RATE_LIMIT 1")
     for k, v in {"@PROJECT_VERSION_MAJOR@": "0", "@PROJECT_VERSION_MINOR@": "1", "@PROJECT_VERSION_PATCH@": "0",
                  "@PROJECT_VERSION@": "0.1.0"}.items():
         text = text.replace(k, v)
