@@ -417,9 +417,10 @@ typedef struct {
  *  @return GS_OK; GS_ERR_NULL; GS_ERR_NONFINITE (any non-finite field); GS_ERR_INERTIA (J not
  *          positive, a negative J_plan component, or J_plan neither all zero nor all positive);
  *          GS_ERR_DT (dt outside (0, 10]); GS_ERR_RANGE (a gain or limit out of range, h_max or
- *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat, dipole_max or w_lim_qf negative, w_lim_qf > GS_RATE_MAX,
- *          k_desat > 0 with dipole_max 0, spinup_frac outside (0, 1], plan_budget above
- *          GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100; w_lim_qf > 0 in a build without
+ *          w_max <= 0, w_max > GS_RATE_MAX, tau, track_err_max, k_desat, dipole_max or w_lim_qf
+ *          negative: a w_lim_qf above every rate the set-point reaches caps nothing, and the
+ *          set-point's rate is checked against GS_RATE_MAX each step), k_desat > 0 with
+ *          dipole_max 0, spinup_frac outside (0, 1], plan_budget above GS_FSW_PLAN_BUDGET_MAX); GS_ERR_CONFIG (max_missed > 100; w_lim_qf > 0 in a build without
  *          GS_FSW_QF_RATE_LIMIT). On error *fsw is unchanged. */
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg);
 
