@@ -363,6 +363,17 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         /* the optimal execution's burn torque is fed forward in TRACK only */
         u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
     } else { /* TRACK: u_ff as the reference set it */ }
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN &&
+        gs_lt(GS_R(0.0), cfg->ff_ref) != 0) {
+        /* the spin-repointing reference's own torque (docs/derivations.md §23): dw_r/dt = b (0, w_r3, -w_r2)
+         * (body rate of q_i (x) exp(t a) (x) exp(b t e_x), invariant under the free phase's turn about x),
+         * u_ff = J dw_r/dt + w x J w - J (w_r x w_off), w = w_r + w_off (w_off = 0 inertially) */
+        const gs_real_t b = fsw->ref.b;
+        gsf_frame_feedforward(cfg, w_d, w_off, u_ff);
+        u_ff[1] += cfg->J[1] * b * w_d[2];
+        u_ff[2] -= cfg->J[2] * b * w_d[1];
+        for (i = 0u; i < 3u; ++i) { u_ff[i] *= cfg->ff_ref; }
+    }
     if (cfg->orbital_frame != 0 || wp != w_off) {
         for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + wp[i]; }
     } else {
