@@ -277,7 +277,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     gs_real_t wo[3], lim;
 #endif
     gs_real_t t_man = GS_R(0.0), t_late;
-    int32_t coast_ok = 1;
+    int32_t coast_ok = 1, ff;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
     const int32_t axis = (fsw->cmd.target == (int32_t)GS_FSW_TARGET_AXIS) ? 1 : 0;   /* an axis target (§21) */
     gs_status_t st;
@@ -347,6 +347,8 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     }
 
     /* control */
+    ff = (cfg->ff_ref != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_TRACK &&
+          fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) ? 1 : 0;   /* the plan's own torque (§23) */
 #if GS_FSW_QF_RATE_LIMIT
     lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
     if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
@@ -355,25 +357,16 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
         wp = wo;
     }
 #endif /* without the feature gs_fsw_init refuses w_lim_qf > 0 (fsw.h): wp is w_off */
-    if (wp != w_off || (cfg->orbital_frame != 0 && (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN ||
+    if (ff != 0 || wp != w_off || (cfg->orbital_frame != 0 && (fsw->phase == (int32_t)GS_FSW_PHASE_SPIN ||
                                                     fsw->phase == (int32_t)GS_FSW_PHASE_HOLD || qs != 0))) {
-        /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §22) */
-        gsf_frame_feedforward(cfg, w_d, wp, u_ff);
+        /* the reference is fixed in the orbit frame (or turns at the rate-limited set-point, §22), or
+         * spin repointing's planned coning, turning at b about body x relative to it (ff_ref, §23);
+         * without orbital_frame w_off is zero */
+        gsf_frame_feedforward(cfg, w_d, wp, (ff != 0) ? fsw->ref.b : GS_R(0.0), u_ff);
     } else if (fsw->phase != (int32_t)GS_FSW_PHASE_TRACK) {
         /* the optimal execution's burn torque is fed forward in TRACK only */
         u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
     } else { /* TRACK: u_ff as the reference set it */ }
-    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN &&
-        gs_lt(GS_R(0.0), cfg->ff_ref) != 0) {
-        /* the spin-repointing reference's own torque (docs/derivations.md §23): dw_r/dt = b (0, w_r3, -w_r2)
-         * (body rate of q_i (x) exp(t a) (x) exp(b t e_x), invariant under the free phase's turn about x),
-         * u_ff = J dw_r/dt + w x J w - J (w_r x w_off), w = w_r + w_off (w_off = 0 inertially) */
-        const gs_real_t b = fsw->ref.b;
-        gsf_frame_feedforward(cfg, w_d, w_off, u_ff);
-        u_ff[1] += cfg->J[1] * b * w_d[2];
-        u_ff[2] -= cfg->J[2] * b * w_d[1];
-        for (i = 0u; i < 3u; ++i) { u_ff[i] *= cfg->ff_ref; }
-    }
     if (cfg->orbital_frame != 0 || wp != w_off) {
         for (i = 0u; i < 3u; ++i) { w_dt[i] = w_d[i] + wp[i]; }
     } else {

@@ -22,18 +22,19 @@
 static int nonneg_finite(gs_real_t x) { return (x >= GS_R(0.0)) ? 1 : 0; }
 
 /* Every real of gs_fsw_cfg_t is checked finite by gs_fsw_init, as two runs of consecutive
- * reals (J .. h_wd, then k_i_qf .. ff_ref; the asserts below keep the runs in step with the
+ * reals (J .. h_wd, then k_i_qf .. w_lim_qf; the asserts below keep the runs in step with the
  * struct): one loop instead of an inlined test per field (flash of the flight images). */
 #define GSF_CFG_REALS_A 25u
-#define GSF_CFG_REALS_B 8u
+#define GSF_CFG_REALS_B 7u
 _Static_assert(offsetof(gs_fsw_cfg_t, h_wd) + 3u * sizeof(gs_real_t) ==
                offsetof(gs_fsw_cfg_t, J) + GSF_CFG_REALS_A * sizeof(gs_real_t) &&
                offsetof(gs_fsw_cfg_t, max_missed) == offsetof(gs_fsw_cfg_t, h_wd) + 3u * sizeof(gs_real_t),
                "gs_fsw_cfg_t: J .. h_wd must be GSF_CFG_REALS_A consecutive reals");
-_Static_assert(offsetof(gs_fsw_cfg_t, ff_ref) + sizeof(gs_real_t) ==
+_Static_assert(offsetof(gs_fsw_cfg_t, w_lim_qf) + sizeof(gs_real_t) ==
                offsetof(gs_fsw_cfg_t, k_i_qf) + GSF_CFG_REALS_B * sizeof(gs_real_t) &&
-               offsetof(gs_fsw_cfg_t, ff_ref) + sizeof(gs_real_t) == sizeof(gs_fsw_cfg_t),
-               "gs_fsw_cfg_t: k_i_qf .. ff_ref must be the last GSF_CFG_REALS_B reals");
+               offsetof(gs_fsw_cfg_t, w_lim_qf) + sizeof(gs_real_t) == offsetof(gs_fsw_cfg_t, ff_ref) &&
+               offsetof(gs_fsw_cfg_t, ff_ref) + sizeof(int32_t) + sizeof(gs_real_t) > sizeof(gs_fsw_cfg_t),
+               "gs_fsw_cfg_t: k_i_qf .. w_lim_qf must be the last GSF_CFG_REALS_B reals (then ff_ref)");
 
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 {
@@ -67,7 +68,7 @@ gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
     if (!(cfg->h_max > GS_R(0.0)) || !(cfg->w_max > GS_R(0.0)) || cfg->w_max > GS_RATE_MAX ||
         !nonneg_finite(cfg->tau) || !(cfg->spinup_frac > GS_R(0.0)) || cfg->spinup_frac > GS_R(1.0) ||
         !nonneg_finite(cfg->track_err_max) || !nonneg_finite(cfg->k_desat) || !nonneg_finite(cfg->dipole_max) ||
-        !nonneg_finite(cfg->w_lim_qf) || cfg->ff_ref < GS_R(0.0) || cfg->ff_ref > GS_R(1.0) ||
+        !nonneg_finite(cfg->w_lim_qf) ||
         (cfg->k_desat > GS_R(0.0) && !(cfg->dipole_max > GS_R(0.0)))) {
         return GS_ERR_RANGE;
     }

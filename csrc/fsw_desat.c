@@ -29,11 +29,13 @@ void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_
 }
 
 void gsf_frame_feedforward(const gs_fsw_cfg_t *cfg, const gs_real_t w_rel[3], const gs_real_t w_off[3],
-                           gs_real_t u_ff[3])
+                           gs_real_t b, gs_real_t u_ff[3])
 {
-    gs_real_t c[3], wr[3], jw[3], g[3];
+    gs_real_t c[3], wr[3], jw[3], g[3], wb[3];
     uint32_t i;
-    gsv_cross(w_rel, w_off, c);
+    gs_copy(w_off, wb, 3u);
+    wb[0] -= b;   /* dw_rel/dt - w_rel x w_off = w_rel x (b e_x - w_off) (§23) */
+    gsv_cross(w_rel, wb, c);
     for (i = 0u; i < 3u; ++i) {
         wr[i] = w_rel[i] + w_off[i];
         jw[i] = cfg->J[i] * wr[i];

@@ -24,9 +24,17 @@ void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_
  *  the frame, which the PD law alone would make from an attitude error.
  *  @param cfg    validated configuration (J [kg m^2])
  *  @param w_rel  reference rate relative to the orbit frame [rad/s, body], finite
+ *  With b != 0 the reference is a coning motion turning at b about body x (TRACK of spin
+ *  repointing with cfg->ff_ref, docs/derivations.md §23): w_rel is then not constant in body
+ *  axes, dw_rel/dt = w_rel x b e_x, and u_ff gains J dw_rel/dt, i.e.
+ *  u_ff = J (w_rel x (b e_x - w_off)) + w_r x (J w_r).
+ *  @param cfg    validated configuration (J [kg m^2])
+ *  @param w_rel  reference rate relative to the orbit frame [rad/s, body], finite
  *  @param w_off  orbit-frame rate [rad/s, body], finite
+ *  @param b      the reference's rate of turn about body x [rad/s], finite; 0 for a reference
+ *                fixed in the frame
  *  @param u_ff   out: torque [N m, body] (may not alias the inputs) */
 void gsf_frame_feedforward(const gs_fsw_cfg_t *cfg, const gs_real_t w_rel[3], const gs_real_t w_off[3],
-                           gs_real_t u_ff[3]);
+                           gs_real_t b, gs_real_t u_ff[3]);
 
 #endif /* GEOSLEW_FSW_DESAT_H */

@@ -138,7 +138,7 @@ typedef struct {
     gs_real_t k_i_qf, k_i_hold; gs_real_t i_max; gs_real_t i_zone;
     gs_real_t k_w_ref, k_q_ref;   /* srd2: TRACK-phase gains (0: k_*_track) */
     gs_real_t w_lim_qf;           /* satqf: saturation-aware QF rate bound [rad/s] (0: off) */
-    gs_real_t ff_ref;             /* srff: gain 0..1 of the spin reference's torque fed forward in TRACK (0: off) */
+    int32_t ff_ref;               /* srff: nonzero: the spin reference's own torque fed forward in TRACK (0: off) */
 } gs_fsw_cfg_t;
 typedef struct {
     int32_t controller; int32_t end; gs_real_t q_f[4]; gs_real_t T; gs_real_t spin_v;

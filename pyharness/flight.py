@@ -401,7 +401,7 @@ FSW_DEFAULTS: dict[str, Any] = {
     "k_i_qf": 0.0, "k_i_hold": 0.0, "i_max": 0.0, "i_zone": 0.0,
     "k_w_ref": 0.0, "k_q_ref": 0.0,   # TRACK-phase gains; 0: k_*_track (docs/derivations.md §19)
     "w_lim_qf": 0.0,   # saturation-aware quaternion feedback's rate bound; 0: off (docs/derivations.md §22)
-    "ff_ref": 0.0,   # gain of the spin reference's own torque fed forward in TRACK; 0: off (docs/derivations.md §23)
+    "ff_ref": 0,   # nonzero: the spin reference's own torque fed forward in TRACK; 0: off (docs/derivations.md §23)
 }
 #: Default gs_fsw_cmd_t.plan_reserve [s] per controller for a flight computer: the time from
 #: the command to the start of the planned reference, sized for the nanosat manoeuvres'

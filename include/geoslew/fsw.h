@@ -310,9 +310,10 @@ typedef struct {
                                   (the attitude term saturated at L = k_w w_lim_qf / k_q) and the gyroscopic
                                   torque of that rate is fed forward; >= 0, 0: off (the linear law, bit for bit);
                                   > 0 needs GS_FSW_QF_RATE_LIMIT (else gs_fsw_init: GS_ERR_CONFIG) */
-    gs_real_t ff_ref;        /**< gain 0..1 [-] of the spin-repointing reference's own torque fed forward in
-                                  TRACK (GS_FSW_CTRL_SPIN, docs/derivations.md §23): u_ff = ff_ref (J dw_r/dt +
-                                  the inertial terms of the orbit-frame reference); 0: none (today's law, bit for bit) */
+    int32_t ff_ref;          /**< nonzero: TRACK of GS_FSW_CTRL_SPIN feeds the planned reference's own torque forward,
+                                  u_ff = J dw_d/dt + w x J w - J (w_d x w_off) (w = w_d + w_off, w_off = 0 without
+                                  orbital_frame; docs/derivations.md §23); 0: no feed-forward there (the law before
+                                  session 6, bit for bit) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
