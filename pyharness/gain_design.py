@@ -31,6 +31,9 @@ Design rule (`design`):
   family, J zeta of momentum) for the final pure spin. A manoeuvre ending in a pure spin
   fixed in the orbit frame (`theta_hold_rad` > 0) needs the hold stiff enough to make the
   precession torque d = |w_oi| J_1 v from an error below theta_hold: w^2 >= d / (J_t theta_hold).
+  Spin repointing on these vehicles also feeds the planned reference's own torque forward in
+  TRACK (`ff_ref` = 1, docs/derivations.md §23): their capped PD loop would make it from a lag
+  theta = 2 |N| / (J_t k_q) that the spin end then pays as a rate step.
 
 The dimensionless parameters (c_T, zeta_qf, c_tau, zeta_hold, c_i, i_zone, f_i) are chosen
 per vehicle and controller by `python -m pyharness.gain_design --vehicle V` over a seeded
@@ -294,6 +297,8 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
             out["w_lim_qf"] = 0.0
         else:             # spin repointing's TRACK phase
             out["k_w_ref"], out["k_q_ref"] = nil.k_w, nil.k_q
+    if p.theta_sat_track_rad > 0.0 and spin_v and not qf_end_spin:
+        out["ff_ref"] = 1   # spin repointing's TRACK: the plan's own torque fed forward (§23)
     if p.tau_frac > 0.0:
         out["tau"] = tau_s
     out.update(desat_design(vehicle))
