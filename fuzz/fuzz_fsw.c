@@ -61,6 +61,7 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
         c->max_missed = fz_u32(f);
         c->orbital_frame = fz_i32(f);
         c->plan_budget = fz_u32(f);
+        c->ff_ref = fz_i32(f);   /* the spin reference's torque fed forward in TRACK (§23) */
         return;
     }
     n = (mode >> 4) & 7u;          /* up to 7 fuzzed fields */
@@ -72,6 +73,7 @@ static void read_cfg(fz_t *f, gs_fsw_cfg_t *c)
     {
         const uint8_t b = fz_u8(f);
         c->plan_budget = (b < 0x80u) ? 0u : ((b < 0xF0u) ? (uint32_t)(b - 0x7Fu) * 8u : fz_u32(f));
+        c->ff_ref = (int32_t)(b & 1u);   /* the spin reference's torque fed forward in TRACK (§23) */
     }
 }
 
