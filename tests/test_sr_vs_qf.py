@@ -61,9 +61,11 @@ def test_phase_split_adds_up(case):
     # least J_t * 1e-3 rad/s, the regulator's far smaller (it has converged to the spin state)
     sr, qf = case["manoeuvre"]["sr"], case["manoeuvre"]["qf"]
     assert sr["step_out_nms"] > 2.0 and qf["step_out_nms"] < 0.2 * sr["step_out_nms"]
-    # TRACK's PD law lags the plan by 2 |u| / (J_t k_q) (no feed-forward): measured to 20 %
+    # without the plan's torque fed forward TRACK's PD law lagged the plan by 2 |u| / (J_t k_q)
+    # (measured to 20 %); with it (ff_ref, the sails' design, docs/derivations.md §23) the
+    # hand-over error is a small fraction of that lag
     sw = case["runs"]["sr"]["spin_switch"]
-    assert sw["angle_err_rad"] == pytest.approx(sw["pd_lag_rad"], rel=0.2)
+    assert sw["angle_err_rad"] < 0.2 * sw["pd_lag_rad"]
     assert case["sr_over_qf"] == pytest.approx(case["runs"]["sr"]["in_nms"] / case["runs"]["qf"]["in_nms"])
 
 

@@ -117,8 +117,9 @@ def phase_split(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
         "t_s": float(log["t_s"][k_sp[0]]), "angle_err_rad": float(log["angle_err_rad"][k_sp[0]]),
         "w_err_rad_s": float(log["w_err_rad_s"][k_sp[0]])}
     if out["switch"] is not None and k_sp[0] > 0 and phase[k_sp[0] - 1] == 2 and r.gains[1] > 0.0:
-        # TRACK is the PD law of eq 4.80 with no feed-forward of the plan's torque: a body that
-        # follows it needs |u| = J_t k_q |q_e,vec| = J_t k_q θ / 2, so it lags by θ = 2 |u| / (J_t k_q)
+        # the lag of the PD law of eq 4.80 without the plan's torque fed forward (ff_ref = 0): a
+        # body that follows it needs |u| = J_t k_q |q_e,vec| = J_t k_q θ / 2, so it lags by
+        # θ = 2 |u| / (J_t k_q); with ff_ref (the sails' design, docs/derivations.md §23) it does not
         u_last = float(np.linalg.norm(rec.control_torque_Nm[k_sp[0] - 1]))
         out["switch"]["pd_lag_rad"] = 2.0 * u_last / (float(np.min(J[1:])) * r.gains[1])
     for name, sel in [(PHASES[p], phase == p) for p in sorted(set(phase.tolist()))] + [("all", np.ones(n, bool))]:
