@@ -131,3 +131,23 @@ def test_designed_on_for_the_sails_spin_repointing_only():
     nano = load_vehicle("nanosat_A")
     pn = gain_design.params_for(nano.name, "spin", "natural")
     assert "ff_ref" not in gain_design.design(nano, 200.0, 20.0, 0.1, pn, spin_v=0.05)
+
+
+@BINDINGS
+def test_other_controllers_ignore_it(binding):
+    """ff_ref is spin repointing's: natural motion's TRACK flies bit for bit the same torque."""
+    sc = cl.scenario("NM-A")
+    us = []
+    for ff in (0, 1):
+        f = binding.fsw(**dict(CFG, ff_ref=ff))
+        f.command("natural", sc.qf, 40.0, plan_reserve=0.0)
+        u, ph = [], []
+        for k in range(150):
+            st, o = f.step(100 * k, sc.q0, (0.0, 0.0, 0.0))
+            assert st == 0 and o.fallback == 0
+            u.append([float(x) for x in o.torque])
+            ph.append(int(o.phase))
+        assert ph.count(TRACK) > 100
+        us.append(np.asarray(u))
+    assert np.max(np.abs(us[0])) > 0.0
+    np.testing.assert_array_equal(us[0], us[1])
