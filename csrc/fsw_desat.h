@@ -22,8 +22,6 @@ void gsf_desat_dipole(const gs_fsw_cfg_t *cfg, const gs_real_t h_w[3], const gs_
  *  or zero) and w_off the orbit frame's rate in body axes. For an axisymmetric body spinning
  *  at v this is w_off x J_1 v e_x, the precession torque of the spin momentum carried with
  *  the frame, which the PD law alone would make from an attitude error.
- *  @param cfg    validated configuration (J [kg m^2])
- *  @param w_rel  reference rate relative to the orbit frame [rad/s, body], finite
  *  With b != 0 the reference is a coning motion turning at b about body x (TRACK of spin
  *  repointing with cfg->ff_ref, docs/derivations.md §23): w_rel is then not constant in body
  *  axes, dw_rel/dt = w_rel x b e_x, and u_ff gains J dw_rel/dt, i.e.

@@ -312,8 +312,8 @@ typedef struct {
                                   > 0 needs GS_FSW_QF_RATE_LIMIT (else gs_fsw_init: GS_ERR_CONFIG) */
     int32_t ff_ref;          /**< nonzero: TRACK of GS_FSW_CTRL_SPIN feeds the planned reference's own torque forward,
                                   u_ff = J dw_d/dt + w x J w - J (w_d x w_off) (w = w_d + w_off, w_off = 0 without
-                                  orbital_frame; docs/derivations.md §23); 0: no feed-forward there (the law before
-                                  session 6, bit for bit) */
+                                  orbital_frame; docs/derivations.md §23); 0: no feed-forward there (the law without
+                                  it, bit for bit) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
