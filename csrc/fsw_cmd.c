@@ -32,8 +32,9 @@ _Static_assert(offsetof(gs_fsw_cfg_t, h_wd) + 3u * sizeof(gs_real_t) ==
                "gs_fsw_cfg_t: J .. h_wd must be GSF_CFG_REALS_A consecutive reals");
 _Static_assert(offsetof(gs_fsw_cfg_t, w_lim_qf) + sizeof(gs_real_t) ==
                offsetof(gs_fsw_cfg_t, k_i_qf) + GSF_CFG_REALS_B * sizeof(gs_real_t) &&
-               offsetof(gs_fsw_cfg_t, w_lim_qf) + sizeof(gs_real_t) == sizeof(gs_fsw_cfg_t),
-               "gs_fsw_cfg_t: k_i_qf .. w_lim_qf must be the last GSF_CFG_REALS_B reals");
+               offsetof(gs_fsw_cfg_t, w_lim_qf) + sizeof(gs_real_t) == offsetof(gs_fsw_cfg_t, ff_ref) &&
+               offsetof(gs_fsw_cfg_t, ff_ref) + sizeof(int32_t) + sizeof(gs_real_t) > sizeof(gs_fsw_cfg_t),
+               "gs_fsw_cfg_t: k_i_qf .. w_lim_qf must be the last GSF_CFG_REALS_B reals (then ff_ref)");
 
 gs_status_t gs_fsw_init(gs_fsw_t *fsw, const gs_fsw_cfg_t *cfg)
 {
