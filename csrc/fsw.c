@@ -13,8 +13,9 @@
 #include "quat_inline.h"
 #include "track_internal.h"
 
-/* Quaternion feedback to a spin: |(p0, p1)| below which body x is taken as opposite its
- * target and the set-point's twist as the identity (qf_spin_ref). */
+/* The free phase about body x (quaternion feedback to a spin, §18, and an axis target's TRACK,
+ * HOLD and SPIN, §21): |(p0, p1)| below which body x is taken as opposite its target and the
+ * set-point's twist as the identity (free_phase_ref). */
 #define GS_QF_SPIN_N_MIN GS_R(1.0e-6)
 /* th / (4 pi) below this converts to int32 exactly (float mantissa 2^23 in float). */
 #define GS_FSW_TURNS_MAX GS_R(8388608.0)

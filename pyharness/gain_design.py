@@ -287,7 +287,11 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
         th_lin = p.theta_sat_track_rad if p.theta_sat_track_rad > 0.0 else p.theta_sat_rad
         out["k_w_qf"], out["k_q_qf"] = qf_spin_gains(vehicle, out["k_w_qf"], out["k_q_qf"], spin_v,
                                                      T_s - tau_s, th_lin)
-        out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s, th_lin)
+        if p.theta_sat_track_rad > 0.0:
+            # the rate-limited set-point (§22) is the sails' benchmark (the bandwidth-capped
+            # vehicles, as ff_ref below); the nanosats' flight image is built without it
+            # (GS_FSW_QF_RATE_LIMIT off) and keeps the linear law
+            out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s, th_lin)
     nil = (nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s)
            if swing_rad is not None and spin_v and p.theta_sat_track_rad > 0.0
            and swing_rad <= p.theta_sat_track_rad else None)

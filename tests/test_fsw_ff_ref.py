@@ -106,8 +106,8 @@ def test_feedforward_is_eulers_torque_of_the_set_point(binding, orbital, axis):
 
 @BINDINGS
 def test_off_is_the_law_without_it_and_other_phases_are_unchanged(binding):
-    """ff_ref = 0 flies no feed-forward in TRACK (the torque is the PD law's, equal to a run with
-    zero gains' difference); any nonzero value is on; outside TRACK ff_ref changes nothing."""
+    """Any nonzero ff_ref is on (the same torque as ff_ref = 1), on differs from off in TRACK,
+    and outside TRACK (the late HOLD) ff_ref changes nothing."""
     n = 2000   # past T - tau = 180 s: the spin end
     ph1, u1, u0, _, _, _ = _run(binding, 1, n, True, False)
     _, u7, _, _, _, _ = _run(binding, 7, n, True, False)

@@ -136,17 +136,22 @@ def _full_attitude(name: str) -> cl.Result:
     return cl.run(replace(ts.flown_scenario(name), axis_target=False), "spin")
 
 
+# the thesis's PD law has no feed-forward of the plan's torque: ff_ref (docs/derivations.md §23)
+# off in these readings, as in the harness tracker they are checked against
+NO_FF = {"ff_ref": 0}
+
+
 def _thesis_gains(name: str) -> cl.Result:
-    return cl.run(ts.flown_scenario(name), "spin", gains=THESIS_SR_GAINS)
+    return cl.run(ts.flown_scenario(name), "spin", gains=THESIS_SR_GAINS, fsw_overrides=dict(NO_FF))
 
 
 def _thesis_gains_rate_free(name: str) -> cl.Result:
     with rate_limit_lifted():
-        return cl.run(ts.flown_scenario(name), "spin", gains=THESIS_SR_GAINS)
+        return cl.run(ts.flown_scenario(name), "spin", gains=THESIS_SR_GAINS, fsw_overrides=dict(NO_FF))
 
 
 def _no_integral(name: str) -> cl.Result:
-    return cl.run(ts.flown_scenario(name), "spin", fsw_overrides={"k_i_hold": 0.0, "k_i_qf": 0.0})
+    return cl.run(ts.flown_scenario(name), "spin", fsw_overrides={"k_i_hold": 0.0, "k_i_qf": 0.0, **NO_FF})
 
 
 def _inertial(name: str) -> cl.Result:
@@ -300,7 +305,8 @@ class HarnessSpinTracker:
     """The thesis's PD law (eq 4.80, no gyroscopic term, no feed-forward, no integral action)
     tracking a given spin-family reference in the orbit frame, on the harness side (to fly a
     plan the flight module does not offer: the least-F2 root; checked against the module's
-    integral-free run of its own least-effort plan, `harness_check`). Phases as the module's
+    integral-free run of its own least-effort plan without feed-forward,
+    tests/test_sail_readings.py::test_harness_tracker_matches_the_flight_module). Phases as the module's
     (eq 5.48): the hold of the start spin for R, the reference q_i (x) q_5.33(t - R) to T - tau,
     then its arrival spun on at v about body x. Command limited per axis at u_max and du_max dt
     (reference.control.limit; the plant limits it again)."""

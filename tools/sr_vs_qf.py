@@ -1,5 +1,5 @@
 """Why the rate-limited quaternion feedback (QF to the spin state, docs/derivations.md §18,
-§20) costs less accumulated torque IN than spin repointing (S.R.) in some of the 16 sail
+§22) costs less accumulated torque IN than spin repointing (S.R.) in some of the 16 sail
 cases (issue 14): one factor at a time, per case, per flight phase (`make sr-vs-qf`; a few
 minutes; JSON to out/sr_vs_qf.json, a markdown table on stdout).
 

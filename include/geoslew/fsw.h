@@ -309,11 +309,14 @@ typedef struct {
                                   q_e,vec (orbit-frame rate included), is capped at w_lim_qf in its own direction
                                   (the attitude term saturated at L = k_w w_lim_qf / k_q) and the gyroscopic
                                   torque of that rate is fed forward; >= 0, 0: off (the linear law, bit for bit);
-                                  > 0 needs GS_FSW_QF_RATE_LIMIT (else gs_fsw_init: GS_ERR_CONFIG) */
+                                  > 0 needs GS_FSW_QF_RATE_LIMIT (else gs_fsw_init: GS_ERR_CONFIG). While it
+                                  acts the tracking law runs with k_q = 0, so an integral term (k_i_qf > 0) has
+                                  no rate shaping there (track.h); the designed sail QF has k_i_qf = 0 */
     int32_t ff_ref;          /**< nonzero: TRACK of GS_FSW_CTRL_SPIN feeds the planned reference's own torque forward,
                                   u_ff = J dw_d/dt + w x J w - J (w_d x w_off) (w = w_d + w_off, w_off = 0 without
                                   orbital_frame; docs/derivations.md §23); 0: no feed-forward there (the law without
-                                  it, bit for bit) */
+                                  it, bit for bit). Like the PD torque it is off while the coast switch holds
+                                  (coast_off > 0, TRACK) */
 } gs_fsw_cfg_t;
 
 /** A manoeuvre command (gs_fsw_command validates and copies it; the axis is normalised). */
