@@ -448,17 +448,16 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                        params_for(vehicle.name, "natural"))
         swing, hold_rate = None, 0.0
         if (controller == "spin" and (axis_target or sc.axis_target)) or (controller == "qf" and end == "spin"):
-            # the swing of body x (docs/derivations.md §19): start to target direction; spin
+            # the swing of body x (docs/derivations.md §19): start to target direction a; spin
             # repointing with the axis target and quaternion feedback to the spin state (whose
             # target is the direction of body x too) alike
             ex = np.array([1.0, 0.0, 0.0])
-            c = float(quat_rotate(np.asarray(sc.q0), ex) @ quat_rotate(np.asarray(sc.qf), ex))
-            swing = math.acos(max(-1.0, min(1.0, c)))
-        if controller == "qf" and end == "spin" and (orbital_frame or sc.orbit_frame):
-            # saturation-aware quaternion feedback (docs/derivations.md §22): in the orbit frame,
-            # the frame's precession rate |w_oi x a| of the target direction (RTN: N is index 2)
-            a = quat_rotate(np.asarray(sc.qf), np.array([1.0, 0.0, 0.0]))
-            hold_rate = gain_design.orbit_rate(vehicle) * float(np.linalg.norm(np.cross([0.0, 0.0, 1.0], a)))
+            a = quat_rotate(np.asarray(sc.qf), ex)
+            swing = math.acos(max(-1.0, min(1.0, float(quat_rotate(np.asarray(sc.q0), ex) @ a))))
+            if controller == "qf" and (orbital_frame or sc.orbit_frame):
+                # saturation-aware quaternion feedback (docs/derivations.md §22): in the orbit
+                # frame, the frame's precession rate |w_oi x a| of a (RTN: N is index 2)
+                hold_rate = gain_design.orbit_rate(vehicle) * float(np.linalg.norm(np.cross([0.0, 0.0, 1.0], a)))
         designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v if sc.spin_v is not None else
                                       (spin_v if controller == "qf" and end == "spin" else None),
                                       qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing,
