@@ -443,9 +443,11 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     else:
         # the vehicle's design rule; a vehicle with its own tuning per controller (the sails)
         # uses it, the nanosats the natural-motion tuning for every reference controller
+        # (the spin target of a sail is the spin end's loop from t = 0: its design is the spin
+        # controller's, docs/derivations.md §20)
         p = design or (params_for(vehicle.name, "qf") if controller == "qf" else
-                       params_for(vehicle.name, controller, "natural") if sc.orbit_frame else
-                       params_for(vehicle.name, "natural"))
+                       params_for(vehicle.name, controller, "spin" if controller == "spintarget" else "natural")
+                       if sc.orbit_frame else params_for(vehicle.name, "natural"))
         swing, hold_rate = None, 0.0
         if (controller == "spin" and (axis_target or sc.axis_target)) or (controller == "qf" and end == "spin"):
             # the swing of body x (docs/derivations.md §19): start to target direction a; spin
@@ -462,6 +464,13 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                                       (spin_v if controller == "qf" and end == "spin" else None),
                                       qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing,
                                       hold_rate_rad_s=hold_rate)
+        if controller == "spintarget" and p.theta_sat_track_rad > 0.0 and sc.spin_v:
+            # a bandwidth-capped vehicle (the sails) flies the thesis's pure-spin benchmark with
+            # its own design (gain_design.pure_spin_benchmark_gains, docs/derivations.md §20: the
+            # spin end's stiffness, integral action and tau, the damping raised for a swing of up
+            # to pi), as the P.S. column of `geoslew table 5.4 / 5.6` does; from the vehicle, T and
+            # v, never from a case name
+            designed.update(gain_design.pure_spin_benchmark_gains(vehicle, sc.T_s, tau, dt_s, p, sc.spin_v))
         if tau_s is None and "tau" in designed:
             tau = designed["tau"]
         designed.pop("tau", None)

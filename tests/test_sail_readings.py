@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from pyharness import closed_loop as cl
+from tests._schemas import TOOL_SCHEMAS, validate
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "SR-F/2"
@@ -81,7 +82,9 @@ def test_one_reading_row_and_json(sr, tmp_path):
     assert sum(rows[0]["in_by_phase_nms"].values()) == pytest.approx(norms["l2_nms"])
     obj = sr.to_json(rows, ["table"])
     assert obj["spin_up"][0]["j1_v_nms"] == pytest.approx(188650.0 * 0.00785)   # sail B J1 (Table 5.1) x v
-    assert obj["command"] == "sail-readings" and obj["schema_version"] == 1
+    assert (obj["command"], obj["schema_version"], obj["status"]) == ("sail_readings", 1, "ok")
+    assert obj["runs_meeting_constraints"] == int(rows[0]["meets"])
+    validate(obj, TOOL_SCHEMAS)   # the CLI's envelope and style, tools/schemas/sail_readings.schema.json
     p = tmp_path / "r.json"
     p.write_text(json.dumps(obj, default=sr._plain))
     assert json.loads(p.read_text())["runs"][0]["case"] == CASE

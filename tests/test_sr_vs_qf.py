@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests._schemas import TOOL_SCHEMAS, validate
+
 TOOL = Path(__file__).resolve().parents[1] / "tools" / "sr_vs_qf.py"
 
 
@@ -71,7 +73,8 @@ def test_phase_split_adds_up(case):
 
 def test_document_and_table(tool, case):
     doc = json.loads(json.dumps(tool.document([case])))
-    assert (doc["command"], doc["schema_version"], doc["status"]) == ("sr-vs-qf", 1, "ok")
+    assert (doc["command"], doc["schema_version"], doc["status"]) == ("sr_vs_qf", 1, "ok")
+    validate(doc, TOOL_SCHEMAS)   # the CLI's envelope and style, tools/schemas/sr_vs_qf.schema.json
     assert doc["qf_cheaper"] == (1 if case["sr_over_qf"] > 1.0 else 0)
     lines = tool.table([case]).splitlines()
     assert len(lines) == 3 and lines[2].startswith("| SR-B/2 | ")
@@ -81,5 +84,7 @@ def test_document_and_table(tool, case):
 
 def test_cli_rejects_unknown_case(tool, tmp_path, capsys):
     out = tmp_path / "sr_vs_qf.json"
-    assert tool.main(["--cases", "SR-X/9", "--json", str(out), "--no-progress"]) == 2
-    assert "unknown case" in capsys.readouterr().err and not out.exists()
+    assert tool.run_tool("sr_vs_qf", tool.main, ["--cases", "SR-X/9", "--json", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sr_vs_qf: error: --cases: unknown case SR-X/9") and err.count("\n") == 1
+    assert not out.exists()

@@ -6,12 +6,14 @@ family (GS_FSW_TARGET_AXIS), the full-attitude spin plan, the pure spin and the 
 closed loop of the flight configuration (pyharness.commands.bench.bench_while_planning; target
 3,000 instructions on Cortex-M4F, 15,000 on Cortex-M3), and the planner alone with budget 1 per
 resume call (pyharness.plan_bench.bench_modes: sail_family and sail_attitude, total instructions
-per plan; target for a sail-family plan 5e6 on Cortex-M4F). One JSON object on stdout or --out.
+per plan; target for a sail-family plan 5e6 on Cortex-M4F). ONE JSON object on stdout or --out,
+in the CLI's envelope (pyharness.commands.common.json_document: "command" "bench_sail_planning",
+"schema_version", "status"); an unknown case or core, or an unwritable --out: one line on stderr,
+exit 2, before the emulator starts.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -19,37 +21,36 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pyharness import closed_loop, pil  # noqa: E402
+from pyharness.commands.common import (OneLineParser, UsageError, check_output_file, json_document,  # noqa: E402
+                                       pick_names, run_tool, write_json)
 from pyharness.commands.bench import PLANNING_MODES, WHILE_PLANNING_TARGETS, bench_while_planning  # noqa: E402
 from pyharness.plan_bench import bench_modes  # noqa: E402
 
+#: the JSON's "command" (the tool's name)
+COMMAND = "bench_sail_planning"
 SAIL_MODES = ("sail_family", "spin_attitude", "purespin", "spintarget")
 SAIL_FAMILY_TOTAL_TARGET_M4F = 5_000_000
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(argv: list[str] | None = None) -> int:
+    ap = OneLineParser(prog=COMMAND, description=__doc__.splitlines()[0])
     ap.add_argument("--cases", default="all", help="comma-separated SR cases (default: all 16)")
-    ap.add_argument("--out", type=Path, default=None, help="write the JSON here (default: stdout)")
+    ap.add_argument("--out", default=None, help="write the JSON here (default: stdout)")
     ap.add_argument("--cores", default=",".join(pil.CORES), help="comma-separated emulated cores (default: both)")
-    a = ap.parse_args()
-    names = [n for n in closed_loop.scenario_names() if n.startswith("SR-")]
-    if a.cases != "all":
-        picked = [n.strip() for n in a.cases.split(",") if n.strip()]
-        bad = [n for n in picked if n not in names]
-        if bad or not picked:
-            print(f"bench_sail_planning: unknown case(s) {', '.join(bad) or a.cases}", file=sys.stderr)
-            return 2
-        names = picked
-    out: dict = {"command": "bench-sail-planning", "schema_version": 1, "status": "ok", "cases": names,
+    a = ap.parse_args(argv)
+    names = pick_names(a.cases, [n for n in closed_loop.scenario_names() if n.startswith("SR-")], "--cases")
+    cores = pick_names(a.cores, list(pil.CORES), "--cores", "core")
+    path = check_output_file(a.out, "--out") if a.out else None   # before the emulator starts
+    for core in cores:   # as `geoslew bench`: a missing image is one line and exit 2
+        try:
+            pil.require_image(core)
+        except pil.PilError as exc:
+            raise UsageError(str(exc)) from None
+    out: dict = {"status": "ok", "cases": names,
                  "targets_instructions": {"while_planning": {c.replace("-", "_"): v for c, v in WHILE_PLANNING_TARGETS.items()},
                                           "sail_family_total_cortex_m4f": SAIL_FAMILY_TOTAL_TARGET_M4F},
                  "cores": {}}
-    cores = [c.strip() for c in a.cores.split(",") if c.strip()]
-    if not cores or any(c not in pil.CORES for c in cores):
-        print(f"bench_sail_planning: --cores from {', '.join(pil.CORES)}", file=sys.stderr)
-        return 2
     for core in cores:
-        pil.require_image(core)
         t = pil.Target(core)
         t.run("nop", "GS_TGT_NOP")
         overhead = (t.last.instructions, t.last.cycles_est)
@@ -64,12 +65,11 @@ def main() -> int:
                                                "cases": [{"case": n, **row} for n, row in r["cases"].items()]}
                                            for m, r in wp.items()},
             "plan_modes": plans}
-    text = json.dumps(out, indent=1)
-    if a.out:
-        a.out.parent.mkdir(parents=True, exist_ok=True)
-        a.out.write_text(text + "\n")
+    out = json_document(COMMAND, out)
+    if path is not None:
+        write_json(path, COMMAND, out)
     else:
-        print(text)
+        print(json.dumps(out, indent=1, allow_nan=False))
     for core, d in out["cores"].items():
         for m, r in d["flight_step_while_planning"].items():
             print(f"{core} {m}: worst {r['instructions']:,} ({r['worst_case']}), target {r['target']:,}, "
@@ -81,4 +81,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_tool(COMMAND, main))

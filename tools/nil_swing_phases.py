@@ -4,25 +4,39 @@ flown as the sail tables fly them, the accumulated torque IN split by flight-mod
 (PLAN / TRACK / SPIN for S.R., QF / SPIN for QF), with its body-x and transverse parts, the
 cone of body x about its target, the reference's transverse rate, the peak torque after the
 hand-over into the spin end, and the orbit-frame feed-forward's size. `make nil-swing-phases`
-(SR-D/1 and SR-D/2, about a minute; out/nil_swing_phases.json); `--json` prints one object.
+(SR-D/1 and SR-D/2, about a minute; out/nil_swing_phases.json); `--json` prints one object
+(the CLI's envelope, pyharness.commands.common.json_document: "command" "nil_swing_phases",
+"schema_version", "status"; schema tools/schemas/nil_swing_phases.schema.json); phases are keyed
+by their gs_fsw_phase_t names (pyharness.flight.PHASES: "plan", "track", "spin", "qf").
+An unknown case or a bad argument: one line on stderr, exit 2.
 
 Usage: python tools/nil_swing_phases.py [CASE ...] [--json] [--out FILE]
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
-from pyharness import closed_loop as cl
-from pyharness.commands.table_sails import flown_scenario
-from pyharness.reference.quat import rotate
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-PHASE_NAMES = {1: "QF", 2: "TRACK", 3: "HOLD", 4: "SPIN", 5: "PLAN"}
+from pyharness import closed_loop as cl  # noqa: E402
+from pyharness.commands.common import (OneLineParser, UsageError, check_output_file, emit_json,  # noqa: E402
+                                       run_tool, write_json)
+from pyharness.commands.table_sails import case_names, flown_scenario  # noqa: E402
+from pyharness.flight import PHASES  # noqa: E402
+from pyharness.reference.quat import rotate  # noqa: E402
+
+#: the JSON's "command" (the tool's name)
+COMMAND = "nil_swing_phases"
 EX = np.array([1.0, 0.0, 0.0])
+
+
+def sr_cases() -> list[str]:
+    """The 16 SR cases of Tables 5.4 and 5.6."""
+    return case_names("5.4") + case_names("5.6")
 
 
 def breakdown(r: cl.Result, dt_s: float = 0.1) -> dict:
@@ -39,7 +53,7 @@ def breakdown(r: cl.Result, dt_s: float = 0.1) -> dict:
            "final_q_error_max": r.final_q_error_max, "max_torque_nm": r.max_torque_Nm, "phases": {}}
     for p in np.unique(ph):
         m = ph == p
-        out["phases"][PHASE_NAMES.get(int(p), str(int(p)))] = {
+        out["phases"][PHASES.get(int(p), f"phase_{int(p)}")] = {
             "t_s": float(np.sum(m)) * dt_s, "in_nms": float(np.sum(d_in[:n][m])),
             "u_x_nms": float(np.sum(np.abs(u[m, 0]))) * dt_s,
             "u_transverse_nms": float(np.sum(np.linalg.norm(u[m, 1:], axis=1))) * dt_s,
@@ -58,19 +72,28 @@ def measure(name: str) -> dict:
     return {"case": name, "spin": a, "qf": b, "sr_over_qf": a["in_nms"] / b["in_nms"]}
 
 
+def document(results: list[dict]) -> dict:
+    """The JSON document (status "ok": every case was flown; each run's constraint outcome is
+    its "meets")."""
+    return {"status": "ok", "cases": results}
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("cases", nargs="*", default=["SR-D/1", "SR-D/2"])
+    ap = OneLineParser(prog=COMMAND, description=__doc__.splitlines()[0])
+    ap.add_argument("cases", nargs="*", default=["SR-D/1", "SR-D/2"], help="SR cases (default: SR-D/1 SR-D/2)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     ap.add_argument("--out", help="also write the JSON object to this file")
     a = ap.parse_args(argv)
+    bad = [c for c in a.cases if c not in sr_cases()]
+    if bad:
+        raise UsageError(f"unknown case{'s' if len(bad) > 1 else ''} {', '.join(bad)} (choose from {', '.join(sr_cases())})")
+    out = check_output_file(a.out, "--out") if a.out else None   # before the runs
     res = [measure(c) for c in a.cases]
-    doc = {"command": "nil-swing-phases", "schema_version": 1, "status": "ok", "cases": res}
-    if a.out:
-        with open(a.out, "w", encoding="utf-8") as fh:
-            json.dump(doc, fh, indent=1)
+    doc = document(res)
+    if out is not None:
+        write_json(out, COMMAND, doc)
     if a.json:
-        print(json.dumps(doc))
+        emit_json(COMMAND, doc)
         return 0
     for m in res:
         print(f"{m['case']}: S.R. {m['spin']['in_nms']:.2f} N m s, QF {m['qf']['in_nms']:.2f} N m s, "
@@ -86,4 +109,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_tool(COMMAND, main))

@@ -8,12 +8,18 @@ RTN frame, |w_oi x J1 v e_x| (docs/derivations.md §7, §20), and the fraction o
 a wheel torque at its limit. README "Solar sails: the thesis's pure-spin benchmark in Tables
 5.4 and 5.6". About 16 x 6 sail runs: a few minutes on this machine.
 
-    python tools/sail_pure_spin_readings.py [--cases SR-A/1,...] [--json PATH]
+    python tools/sail_pure_spin_readings.py [--cases SR-A/1,...] [--readings designed_t0,...] [--json PATH]
+                                            [--no-progress]
+
+The JSON (`--json PATH`) is ONE object in the CLI's envelope (pyharness.commands.common.json_document:
+"command" "sail_pure_spin_readings", "schema_version", "status"; schema
+tools/schemas/sail_pure_spin_readings.schema.json): status "ok" when every flown IN is finite (exit 0),
+"nonfinite_in" otherwise (exit 1); each run's constraint outcome is its "meets_constraints". An
+unknown case or reading, or an unwritable --json path: one line on stderr, exit 2, before any run.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -27,14 +33,18 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pyharness import closed_loop as cl  # noqa: E402
 from pyharness.commands import table_sails as ts  # noqa: E402
+from pyharness.commands.common import (EXIT_FAILED, OneLineParser, check_output_file, json_document,  # noqa: E402
+                                       pick_names, run_tool, write_json)
 from pyharness.reference.quat import rotate  # noqa: E402
 from pyharness.vehicles import load_vehicle  # noqa: E402
 
+#: the JSON's "command" (the tool's name)
+COMMAND = "sail_pure_spin_readings"
 READINGS = {
     "designed_t0": ("designed", "0", ""),        # the table's P.S. column
     "thesis_gains": ("thesis", "0", ""),
-    "t_a_T_minus_tau": ("designed", "T-tau", ""),
-    "t_a_T": ("designed", "T", ""),
+    "t_a_t_minus_tau": ("designed", "T-tau", ""),
+    "t_a_t": ("designed", "T", ""),
     "ideal_actuators": ("designed", "0", "ideal"),
     "inertial_frame": ("designed", "0", "inertial"),
 }
@@ -80,44 +90,83 @@ def sail_a_budget(r: cl.Result) -> dict:
             "swing_rad": {"t0": at(0.0), "t_half": at(0.5 * sc.T_s), "t_end": at(sc.T_s)}}
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--cases", default=None, help="comma-separated SR-x/k (default all 16)")
-    ap.add_argument("--json", default=None, help="write the JSON document here")
-    a = ap.parse_args(argv)
-    names = a.cases.split(",") if a.cases else ts.case_names("5.4") + ts.case_names("5.6")
-    rows = []
-    for n in tqdm(names, desc="P.S. readings"):
-        th = ts.thesis_row(n)["IN_pure_spin"]
-        row: dict = {"case": n, "thesis_in_ps_nms": th, "readings": {}}
-        for rd in READINGS:
-            r = fly(n, rd)
-            f = figures(r)
-            f["ratio_to_thesis"] = f["in_nms"] / th
-            if rd == "designed_t0" and r.scenario.vehicle == "sail_A":
-                row["sail_a_budget"] = sail_a_budget(r)
-            row["readings"][rd] = f
+def _ratio(x: float, thesis: float | None) -> float | None:
+    return None if thesis is None else x / float(thesis)
+
+
+def measure_case(n: str, readings: list[str] | None = None, eigen: bool = True) -> dict:
+    """One case in every reading of `readings` (default all of READINGS), the sail-A frame
+    budget of the table's run, and (`eigen`) the eigen-axis extra column."""
+    th = ts.thesis_row(n)["IN_pure_spin"]
+    row: dict = {"case": n, "thesis_in_ps_nms": th, "readings": {}}
+    for rd in readings or list(READINGS):
+        r = fly(n, rd)
+        f = figures(r)
+        f["ratio_to_thesis"] = _ratio(f["in_nms"], th)
+        if rd == "designed_t0" and r.scenario.vehicle == "sail_A":
+            row["sail_a_budget"] = sail_a_budget(r)
+        row["readings"][rd] = f
+    if eigen:
         e, _ = ts.fly(n, "purespin")
-        row["eigen_axis_extra"] = {**figures(e), "ratio_to_thesis": e.accumulated_torque_Nms / th}
-        rows.append(row)
-        print(f"{n}: thesis {th:.4g}; " + "; ".join(
-            f"{k} {v['in_nms']:.4g} ({v['ratio_to_thesis']:.3f}, {'meets' if v['meets_constraints'] else 'MISSES'} "
-            f"{v['final_q_error_max']:.1e})" for k, v in row["readings"].items())
-            + f"; eigen-axis {e.accumulated_torque_Nms:.4g}" + (
-            f"; frame precession {row['sail_a_budget']['frame_precession_in_nms']:.4g} N m s, at limit "
-            f"{row['sail_a_budget']['torque_at_limit_fraction']:.0%}" if "sail_a_budget" in row else ""), flush=True)
-    doc = {"cases": rows, "readings": {k: {"gains": g, "t_a": t, "variant": x or "none"} for k, (g, t, x) in READINGS.items()}}
-    ok = [r["case"] for r in rows if r["readings"]["designed_t0"]["meets_constraints"]]
-    within = [r["case"] for r in rows if 1 / 1.5 <= r["readings"]["designed_t0"]["ratio_to_thesis"] <= 1.5]
-    doc["summary"] = {"meets": len(ok), "cases": len(rows), "within_1_5": len(within),
-                      "missing": [r["case"] for r in rows if r["case"] not in ok]}
+        row["eigen_axis_extra"] = {**figures(e), "ratio_to_thesis": _ratio(e.accumulated_torque_Nms, th)}
+    return row
+
+
+def document(rows: list[dict], readings: list[str] | None = None) -> dict:
+    """The JSON document of the measured rows (envelope included; status "ok" when every IN is
+    finite, else "nonfinite_in"); `summary` counts the table's column (designed_t0; null when
+    that reading was not flown)."""
+    readings = readings or list(READINGS)
+    finite = all(math.isfinite(v["in_nms"]) for r in rows for v in r["readings"].values())
+    doc = {"status": "ok" if finite else "nonfinite_in", "cases": rows,
+           "readings": {k: {"gains": g, "t_a": t, "variant": x or "none"} for k, (g, t, x) in READINGS.items()
+                        if k in readings}, "summary": None}
+    if "designed_t0" in readings:
+        ok = [r["case"] for r in rows if r["readings"]["designed_t0"]["meets_constraints"]]
+        within = [r["case"] for r in rows if r["readings"]["designed_t0"]["ratio_to_thesis"] is not None
+                  and 1 / 1.5 <= r["readings"]["designed_t0"]["ratio_to_thesis"] <= 1.5]
+        doc["summary"] = {"meets": len(ok), "cases": len(rows), "within_1_5": len(within),
+                          "missing": [r["case"] for r in rows if r["case"] not in ok]}
+    return json_document(COMMAND, doc)
+
+
+def _line(row: dict) -> str:
+    """One progress line per case (IN, ratio to the thesis, constraint outcome per reading)."""
+    def one(k: str, v: dict) -> str:
+        rt = "" if v["ratio_to_thesis"] is None else f"{v['ratio_to_thesis']:.3f}, "
+        return f"{k} {v['in_nms']:.4g} ({rt}{'meets' if v['meets_constraints'] else 'MISSES'} {v['final_q_error_max']:.1e})"
+    th = row["thesis_in_ps_nms"]
+    text = f"{row['case']}: thesis {'NA' if th is None else f'{th:.4g}'}; " + "; ".join(
+        one(k, v) for k, v in row["readings"].items())
+    if "eigen_axis_extra" in row:
+        text += f"; eigen-axis {row['eigen_axis_extra']['in_nms']:.4g}"
+    if "sail_a_budget" in row:
+        b = row["sail_a_budget"]
+        text += f"; frame precession {b['frame_precession_in_nms']:.4g} N m s, at limit {b['torque_at_limit_fraction']:.0%}"
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = OneLineParser(prog=COMMAND, description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", default="all", help="comma-separated SR-x/k (default all 16)")
+    ap.add_argument("--readings", default="all", help="comma-separated readings (default all): " + ", ".join(READINGS))
+    ap.add_argument("--json", default=None, help="write the JSON document here")
+    ap.add_argument("--no-progress", action="store_true")
+    a = ap.parse_args(argv)
+    names = pick_names(a.cases, ts.case_names("5.4") + ts.case_names("5.6"), "--cases")
+    readings = pick_names(a.readings, list(READINGS), "--readings", "reading")
+    out = check_output_file(a.json, "--json") if a.json else None   # before the runs
+    rows = []
+    for n in tqdm(names, desc="P.S. readings", disable=a.no_progress):
+        rows.append(measure_case(n, readings))
+        print(_line(rows[-1]), flush=True)
+    doc = document(rows, readings)
     print(json.dumps(doc["summary"]))
-    if a.json:
-        Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.json).write_text(json.dumps(doc, indent=1) + "\n")
-        print(f"wrote {a.json}")
-    return 0 if all(math.isfinite(r["readings"]["designed_t0"]["in_nms"]) for r in rows) else 1
+    if out is not None:
+        write_json(out, COMMAND, doc)
+        print(f"wrote {out}")
+    return 0 if doc["status"] == "ok" else EXIT_FAILED
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_tool(COMMAND, main))

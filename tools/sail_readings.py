@@ -38,16 +38,17 @@ vector" (cycle sums of the recorded command, checked against the plant's IN).
                                   [--plan-flights all|none|CASES] [--sweep-cases CASES|none]
                                   [--json out/sail_readings.json] [--no-progress]
 
-Writes one JSON object (``"command": "sail-readings"``, ``"schema_version": 1``) and prints
-markdown tables of IN [N m s] with ours / thesis in brackets, an asterisk where the run misses
-its final constraints (readings; harness flights of the plans; gain sweep).
+Writes ONE JSON object in the CLI's envelope (pyharness.commands.common.json_document:
+``"command": "sail_readings"``, ``"schema_version": 1``, ``"status": "ok"`` once every flight is
+flown, each run's constraint outcome its ``"meets"``; schema tools/schemas/sail_readings.schema.json)
+and prints markdown tables of IN [N m s] with ours / thesis in brackets, an asterisk where the run
+misses its final constraints (readings; harness flights of the plans; gain sweep). An unknown
+case or reading, or an unwritable --json path: one line on stderr, exit 2, before any flight.
 """
 
 from __future__ import annotations
 
-import argparse
 import contextlib
-import json
 import math
 import sys
 import time
@@ -57,11 +58,18 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from pyharness import closed_loop as cl
-from pyharness.cases import load_cases
-from pyharness.commands import table_sails as ts
-from pyharness.flight import FLOAT, PHASES
-from pyharness.gain_design import params_for
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from pyharness import closed_loop as cl  # noqa: E402
+from pyharness.cases import load_cases  # noqa: E402
+from pyharness.commands import table_sails as ts  # noqa: E402
+from pyharness.commands.common import (OneLineParser, check_output_file, json_document, pick_names,  # noqa: E402
+                                       run_tool, write_json)
+from pyharness.flight import FLOAT, PHASES  # noqa: E402
+from pyharness.gain_design import params_for  # noqa: E402
+
+#: the JSON's "command" (the tool's name)
+COMMAND = "sail_readings"
 
 #: the thesis's spin-repointing gains (Section 5.4.1, Manoeuvre SR-B: "kω = 0.8 and kq = 0.1 for the
 #: spin stabilised motions")
@@ -553,43 +561,40 @@ def markdown_sweeps(sweeps: list[dict[str, Any]]) -> str:
 
 def to_json(rows: list[dict[str, Any]], readings: list[str], flights: list[dict[str, Any]] | None = None,
             sweeps: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """The JSON document (envelope included, status "ok": every flight was flown; how many of
+    the runs meet their constraints is "runs_meeting_constraints", each run's own is "meets")."""
     inside = [r for r in rows if r["ratio_to_thesis"] is not None and 1.0 / BAND <= r["ratio_to_thesis"] <= BAND]
-    return {"command": "sail-readings", "schema_version": 1,
-            "status": "ok" if all(r["meets"] for r in rows) else "constraints_not_met",
+    return json_document(COMMAND, {
+            "status": "ok", "runs_meeting_constraints": sum(1 for r in rows if r["meets"]),
             "readings": {r.key: r.label for r in READINGS if r.key in readings},
             "thesis_sr_gains": {"k_w_per_s": THESIS_SR_GAINS[0], "k_q_per_s2": THESIS_SR_GAINS[1]},
             "band": BAND, "runs_within_band": len(inside), "runs": rows,
             "plan_flights": flights or [], "gain_sweeps": sweeps or [],
-            "spin_up": [spin_up(c) for c in dict.fromkeys(r["case"] for r in rows)]}
+            "spin_up": [spin_up(c) for c in dict.fromkeys(r["case"] for r in rows)]})
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", default=",".join(sr_cases()), help="comma-separated SR cases (default: all 16)")
-    ap.add_argument("--readings", default=",".join(READING_KEYS), help="comma-separated readings: " + ", ".join(READING_KEYS))
-    ap.add_argument("--json", type=Path, default=None, help="write the JSON object here")
+    ap = OneLineParser(prog=COMMAND, description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", default="all", help="comma-separated SR cases (default: all 16)")
+    ap.add_argument("--readings", default="all", help="comma-separated readings (default all): " + ", ".join(READING_KEYS))
+    ap.add_argument("--json", default=None, help="write the JSON object here")
     ap.add_argument("--plan-flights", default="all",
                     help="cases flown on the harness with the least-F2 / least-effort plans (all, none or a list)")
     ap.add_argument("--sweep-cases", default="SR-F/1,SR-G/2", help="cases of the gain sweep (none: no sweep)")
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
-    def names(text: str) -> list[str]:
-        return [] if text == "none" else sr_cases() if text == "all" else [c.strip() for c in text.split(",") if c.strip()]
-
-    cases, flight_cases, sweep_cases = names(a.cases), names(a.plan_flights), names(a.sweep_cases)
-    readings = [k.strip() for k in a.readings.split(",") if k.strip()]
-    bad = [c for c in cases + flight_cases + sweep_cases if c not in sr_cases()] + [k for k in readings if k not in READING_KEYS]
-    if bad:
-        print(f"sail_readings: unknown case or reading {', '.join(bad)}", file=sys.stderr)
-        return 2
+    cases = pick_names(a.cases, sr_cases(), "--cases")
+    readings = pick_names(a.readings, READING_KEYS, "--readings", "reading")
+    flight_cases = pick_names(a.plan_flights, sr_cases(), "--plan-flights", allow_none=True)
+    sweep_cases = pick_names(a.sweep_cases, sr_cases(), "--sweep-cases", allow_none=True)
+    out = check_output_file(a.json, "--json") if a.json is not None else None   # before the flights
     from tqdm import tqdm
     rows = measure(cases, readings, progress=not a.no_progress)
     flights = [f for c in tqdm(flight_cases, desc="plan flights", disable=a.no_progress, file=sys.stderr)
                for f in plan_flights(c)]
     sweeps = [gain_sweep(c, progress=not a.no_progress) for c in sweep_cases]
-    if a.json is not None:
-        a.json.parent.mkdir(parents=True, exist_ok=True)
-        a.json.write_text(json.dumps(to_json(rows, readings, flights, sweeps), indent=1, default=_plain) + "\n")
+    if out is not None:
+        write_json(out, COMMAND, to_json(rows, readings, flights, sweeps))
     print(markdown(rows, readings))
     if flights:
         print()
@@ -606,4 +611,4 @@ def _plain(x: Any) -> Any:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_tool(COMMAND, main))

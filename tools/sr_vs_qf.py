@@ -31,24 +31,27 @@ action of the hold, so that column changes two things and is reported as such).
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pyharness import closed_loop as cl
-from pyharness.commands.table_sails import case_names, flown_scenario
-from pyharness.environment.orbit import rtn_quaternion
-from pyharness.flight import PHASES
-from pyharness.reference.quat import conj as quat_conj
-from pyharness.reference.quat import mul as quat_mul
-from pyharness.reference.quat import rotate as quat_rotate
-from pyharness.vehicles import load_vehicle
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-SCHEMA_VERSION = 1
+from pyharness import closed_loop as cl  # noqa: E402
+from pyharness.commands.common import (OneLineParser, check_output_file, json_document, pick_names,  # noqa: E402
+                                       run_tool, write_json)
+from pyharness.commands.table_sails import case_names, flown_scenario  # noqa: E402
+from pyharness.environment.orbit import rtn_quaternion  # noqa: E402
+from pyharness.flight import PHASES  # noqa: E402
+from pyharness.reference.quat import conj as quat_conj  # noqa: E402
+from pyharness.reference.quat import mul as quat_mul  # noqa: E402
+from pyharness.reference.quat import rotate as quat_rotate  # noqa: E402
+from pyharness.vehicles import load_vehicle  # noqa: E402
+
+#: the JSON's "command" (the tool's name; schema tools/schemas/sr_vs_qf.schema.json)
+COMMAND = "sr_vs_qf"
 #: the phases of each controller in the order it flies them (gs_fsw_phase_t names)
 FLOWN = {"spin": ("plan", "track", "spin"), "qf": ("qf", "spin")}
 FIGURES = ("duration_s", "in_nms", "dh_inertial_nms", "h_path_rad", "precession_nms", "disturbance_nms",
@@ -84,11 +87,42 @@ def setpoint_demand(w_d: np.ndarray, phase: np.ndarray, J: np.ndarray, dt: float
     return np.linalg.norm(dw * J + np.cross(w_d, Jw), axis=1)
 
 
-def phase_split(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
+def flown_config(sc: cl.Scenario, controller: str, env: str, gains=None) -> dict[str, Any]:
+    """The gs_fsw_cfg_t fields `closed_loop.run` configures for this run (captured at the
+    command by plan_bench._ConfigProbe: nothing is flown)."""
+    from pyharness.plan_bench import _Commanded, _ConfigProbe
+    probe = _ConfigProbe(None)
+    try:
+        cl.run(sc, controller, environment=env, gains=gains, keep_record=False, binding=probe)  # type: ignore[arg-type]
+    except _Commanded:
+        pass
+    return dict(probe.cfg)
+
+
+def track_gains(cfg: dict[str, Any]) -> dict[str, Any]:
+    """The gains of the TRACK phase as the flight module takes them (fsw.h): (k_w_ref, k_q_ref)
+    when k_w_ref > 0 (the nil-swing rule, docs/derivations.md §19: SR-D/1, SR-D/2), else
+    (k_w_track, k_q_track)."""
+    if float(cfg.get("k_w_ref", 0.0)) > 0.0:
+        return {"k_w_per_s": float(cfg["k_w_ref"]), "k_q_per_s2": float(cfg.get("k_q_ref", 0.0)), "source": "ref"}
+    return {"k_w_per_s": float(cfg["k_w_track"]), "k_q_per_s2": float(cfg["k_q_track"]), "source": "track"}
+
+
+def pd_lag(u_nm: float, J_t: float, k_q: float) -> float | None:
+    """The lag θ = 2 |u| / (J_t k_q) [rad] of the PD law of eq 4.80 without the plan's torque fed
+    forward: a body that follows the reference needs |u| = J_t k_q |q_e,vec| = J_t k_q θ / 2.
+    None when k_q = 0 (no attitude stiffness: the law holds no steady lag, the prediction is
+    not defined)."""
+    return 2.0 * float(u_nm) / (float(J_t) * float(k_q)) if k_q > 0.0 else None
+
+
+def phase_split(r: cl.Result, J: np.ndarray, dt: float, track: dict[str, Any] | None = None) -> dict[str, Any]:
     """The figures of FIGURES per flight phase of one recorded run (module docstring), plus
     "all" (the whole run) and "steps": the set-point's rate steps, |J Δw_d| [N m s], at the
     start (against the body's rate) and at each phase change (the impulse a body following
-    the set-point exactly would take there)."""
+    the set-point exactly would take there). `track`: the TRACK phase's gains
+    (`track_gains`), for the predicted PD lag at the hand-over into the spin end (without it,
+    the run's tracking gains k_*_track)."""
     rec, log = r.record, r.fsw_log
     n = len(rec.control_torque_Nm)
     phase = np.asarray(log["phase"][:n], dtype=int)
@@ -116,12 +150,19 @@ def phase_split(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
     out["switch"] = None if not len(k_sp) else {
         "t_s": float(log["t_s"][k_sp[0]]), "angle_err_rad": float(log["angle_err_rad"][k_sp[0]]),
         "w_err_rad_s": float(log["w_err_rad_s"][k_sp[0]])}
-    if out["switch"] is not None and k_sp[0] > 0 and phase[k_sp[0] - 1] == 2 and r.gains[1] > 0.0:
-        # the lag of the PD law of eq 4.80 without the plan's torque fed forward (ff_ref = 0): a
-        # body that follows it needs |u| = J_t k_q |q_e,vec| = J_t k_q θ / 2, so it lags by
-        # θ = 2 |u| / (J_t k_q); with ff_ref (the sails' design, docs/derivations.md §23) it does not
+    if out["switch"] is not None and k_sp[0] > 0 and phase[k_sp[0] - 1] == 2:
+        # the lag of the PD law of eq 4.80 without the plan's torque fed forward (ff_ref = 0),
+        # θ = 2 |u| / (J_t k_q) with the TRACK phase's own k_q (the nil-swing rule's k_q_ref on
+        # SR-D/1, D/2); with ff_ref (the sails' design, docs/derivations.md §23) it does not lag
+        g = track or {"k_w_per_s": float(r.gains[0]), "k_q_per_s2": float(r.gains[1]), "source": "track"}
         u_last = float(np.linalg.norm(rec.control_torque_Nm[k_sp[0] - 1]))
-        out["switch"]["pd_lag_rad"] = 2.0 * u_last / (float(np.min(J[1:])) * r.gains[1])
+        lag = pd_lag(u_last, float(np.min(J[1:])), g["k_q_per_s2"])
+        out["switch"]["pd_lag_rad"] = lag
+        out["switch"]["pd_lag_k_q_per_s2"] = g["k_q_per_s2"]
+        out["switch"]["pd_lag_gains"] = g["source"]
+        if lag is None:
+            out["switch"]["pd_lag_note"] = "not defined: the TRACK phase flies k_q = 0" + (
+                " (the nil-swing rule's k_q_ref, docs/derivations.md §19)" if g["source"] == "ref" else "")
     for name, sel in [(PHASES[p], phase == p) for p in sorted(set(phase.tolist()))] + [("all", np.ones(n, bool))]:
         out[name] = {"duration_s": float(np.sum(sel)) * dt, "in_nms": float(np.sum(d_in[sel])),
                      "dh_inertial_nms": float(np.sum(dh[sel])), "h_path_rad": float(np.sum(dpath[sel])),
@@ -130,17 +171,23 @@ def phase_split(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
     return out
 
 
-def _run(name: str, controller: str, env: str, gains=None) -> cl.Result:
+def _run(name: str, controller: str, env: str, gains=None) -> tuple[cl.Result, dict[str, Any] | None]:
+    """The run and, for spin repointing, the gains its TRACK phase flies (`track_gains`)."""
     sc = flown_scenario(name)
-    return cl.run(sc, controller, environment=env, gains=gains)
+    track = track_gains(flown_config(sc, controller, env, gains)) if controller == "spin" else None
+    return cl.run(sc, controller, environment=env, gains=gains), track
 
 
-def _summary(r: cl.Result, J: np.ndarray, dt: float) -> dict[str, Any]:
-    phases = phase_split(r, J, dt)
+def _summary(run: tuple[cl.Result, dict[str, Any] | None], J: np.ndarray, dt: float) -> dict[str, Any]:
+    r, track = run
+    phases = phase_split(r, J, dt, track)
     steps, switch = phases.pop("steps"), phases.pop("switch")
-    return {"steps": steps, "spin_switch": switch, "in_nms": r.accumulated_torque_Nms, "meets": bool(r.meets_constraints),
-            "final_q_error_max": r.final_q_error_max, "final_rate_rad_s": r.final_rate_rad_s,
-            "k_w_per_s": r.gains[0], "k_q_per_s2": r.gains[1], "phases": phases}
+    out = {"steps": steps, "spin_switch": switch, "in_nms": r.accumulated_torque_Nms, "meets": bool(r.meets_constraints),
+           "final_q_error_max": r.final_q_error_max, "final_rate_rad_s": r.final_rate_rad_s,
+           "k_w_per_s": r.gains[0], "k_q_per_s2": r.gains[1], "phases": phases}
+    if track is not None:
+        out["track_gains"] = track
+    return out
 
 
 def measure_case(name: str, factors: bool = True, dt: float = 0.1) -> dict[str, Any]:
@@ -148,11 +195,11 @@ def measure_case(name: str, factors: bool = True, dt: float = 0.1) -> dict[str, 
     both in the ideal environment and S.R. with QF's gains."""
     sc = flown_scenario(name)
     J = np.diag(load_vehicle(sc.vehicle).inertia_kgm2).astype(float)
-    runs: dict[str, cl.Result] = {"sr": _run(name, "spin", "full"), "qf": _run(name, "qf", "full")}
+    runs = {"sr": _run(name, "spin", "full"), "qf": _run(name, "qf", "full")}
     if factors:
         runs["sr_ideal"] = _run(name, "spin", "ideal")
         runs["qf_ideal"] = _run(name, "qf", "ideal")
-        runs["sr_qf_gains"] = _run(name, "spin", "full", gains=runs["qf"].gains)
+        runs["sr_qf_gains"] = _run(name, "spin", "full", gains=runs["qf"][0].gains)
     out: dict[str, Any] = {"case": name, "vehicle": sc.vehicle, "t_s": sc.T_s, "v_rad_s": sc.spin_v,
                            "runs": {k: _summary(r, J, dt) for k, r in runs.items()}}
     sr, qf = out["runs"]["sr"], out["runs"]["qf"]
@@ -215,32 +262,29 @@ def table(results: list[dict[str, Any]]) -> str:
 
 
 def document(results: list[dict[str, Any]]) -> dict[str, Any]:
-    """The JSON document: one object, the cases measured and how many QF is cheaper in."""
-    return {"command": "sr-vs-qf", "schema_version": SCHEMA_VERSION, "status": "ok",
-            "qf_cheaper": sum(1 for c in results if c["sr_over_qf"] > 1.0), "cases": results}
+    """The JSON document: ONE object in the CLI's envelope (pyharness.commands.common.json_document:
+    "command" "sr_vs_qf", "schema_version", "status" "ok": every case was flown; each run's own
+    constraint outcome is its "meets"), the cases measured and how many QF is cheaper in."""
+    return json_document(COMMAND, {"status": "ok", "qf_cheaper": sum(1 for c in results if c["sr_over_qf"] > 1.0),
+                                   "cases": results})
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--cases", default=",".join(all_cases()), help="comma-separated SR cases (default: all 16)")
-    p.add_argument("--json", type=Path, default=Path("out/sr_vs_qf.json"), help="JSON output path")
+    p = OneLineParser(prog="sr_vs_qf", description=__doc__.splitlines()[0])
+    p.add_argument("--cases", default="all", help="comma-separated SR cases (default: all 16)")
+    p.add_argument("--json", default="out/sr_vs_qf.json", help="JSON output path")
     p.add_argument("--no-factors", action="store_true", help="only the two full-environment runs per case")
     p.add_argument("--no-progress", action="store_true")
     a = p.parse_args(argv)
-    names = [n.strip() for n in a.cases.split(",") if n.strip()]
-    unknown = sorted(set(names) - set(all_cases()))
-    if unknown:
-        print(f"sr_vs_qf: unknown case(s) {', '.join(unknown)}", file=sys.stderr)
-        return 2
+    names = pick_names(a.cases, all_cases(), "--cases")
+    out = check_output_file(a.json, "--json")   # before the runs, not after them
     from tqdm import tqdm
     results = [measure_case(n, factors=not a.no_factors) for n in tqdm(names, desc="sr-vs-qf", disable=a.no_progress)]
-    doc = document(results)
-    a.json.parent.mkdir(parents=True, exist_ok=True)
-    a.json.write_text(json.dumps(doc, indent=1) + "\n")
+    doc = write_json(out, COMMAND, document(results))
     print(table(results))
-    print(f"\nQF cheaper than S.R. in {doc['qf_cheaper']} of {len(results)}; JSON: {a.json}")
+    print(f"\nQF cheaper than S.R. in {doc['qf_cheaper']} of {len(results)}; JSON: {out}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_tool("sr_vs_qf", main))

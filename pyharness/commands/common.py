@@ -116,10 +116,34 @@ def emit_json(command: str | Mapping[str, Any], payload: Mapping[str, Any] | Non
         raise TypeError("emit_json: command must be the sub-command name")
     if not isinstance(payload.get("status"), str):
         raise TypeError(f"emit_json({command!r}): the payload needs a \"status\" name string")
+    text = json.dumps(json_document(command, payload, float32=float32), indent=2, allow_nan=False)
+    sys.stdout.write(text + "\n")
+
+
+def json_document(command: str, payload: Mapping[str, Any], *, float32: bool = False) -> dict[str, Any]:
+    """The ONE object :func:`emit_json` prints, as plain JSON values: ``"command"``,
+    ``"schema_version"`` (:data:`SCHEMA_VERSION`) and ``"status"`` first, then the rest of
+    `payload` (numpy converted, NaN/Inf as null, `float32` as for :func:`emit_json`). The
+    programs under tools/ write their JSON through this too (:func:`write_json`), with the
+    tool's file name as the command (``"sr_vs_qf"`` for tools/sr_vs_qf.py)."""
+    if not isinstance(command, str) or not command:
+        raise TypeError("json_document: command must be the (sub-)command name")
+    if not isinstance(payload.get("status"), str):
+        raise TypeError(f"json_document({command!r}): the payload needs a \"status\" name string")
     doc = {"command": command, "schema_version": SCHEMA_VERSION, "status": payload["status"]}
     doc.update({k: v for k, v in payload.items() if k not in doc})
-    text = json.dumps(_plain(doc, float32), indent=2, allow_nan=False)
-    sys.stdout.write(text + "\n")
+    return _plain(doc, float32)
+
+
+def write_json(path: str | os.PathLike[str], command: str, payload: Mapping[str, Any], *,
+               float32: bool = False) -> dict[str, Any]:
+    """Write :func:`json_document` of `command` to `path` (parent directories created; check
+    the path with :func:`check_output_file` before a long run) and return the document."""
+    doc = json_document(command, payload, float32=float32)
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n", encoding="utf-8")
+    return doc
 
 
 def f32(value: Any) -> Any:
@@ -243,3 +267,58 @@ def print_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], fmt: str 
     print("  ".join("-" * w for w in widths))
     for r in rendered:
         print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
+
+
+# -- programs under tools/: the CLI's argument errors and exit codes --------------------------
+class OneLineParser(argparse.ArgumentParser):
+    """An argparse parser whose errors raise :class:`UsageError` (one line on stderr, exit 2,
+    no usage block), as the `geoslew` command line's parser; for the programs under tools/."""
+
+    def error(self, message: str) -> None:
+        raise UsageError(message)
+
+
+def run_tool(prog: str, main: Any, argv: Sequence[str] | None = None) -> int:
+    """Run a tools/ program's ``main(argv) -> int`` with the CLI's error handling (pyharness/cli.py):
+    :class:`UsageError` -> ``prog: error: message`` on stderr, exit 2; a file error -> one line,
+    exit 4; a closed stdout -> exit 141 silently; Ctrl-C -> exit 130. Never a traceback for these."""
+    try:
+        code = int(main(None if argv is None else list(argv)))
+        sys.stdout.flush()
+        return code
+    except UsageError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except BrokenPipeError:
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except Exception:  # captured or already closed stdout
+            pass
+        return EXIT_PIPE
+    except OSError as exc:
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_IO
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+def pick_names(text: str, choices: Sequence[str], flag: str, what: str = "case",
+               allow_none: bool = False) -> list[str]:
+    """A comma-separated list of names from `choices` ("all": every one; with `allow_none`,
+    "none": an empty list), in the order given; :class:`UsageError` naming `flag` for an
+    unknown name or an empty list."""
+    if text.strip() == "all":
+        return list(choices)
+    if allow_none and text.strip() == "none":
+        return []
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    bad = [n for n in names if n not in choices]
+    if bad:
+        raise UsageError(f"{flag}: unknown {what}{'s' if len(bad) > 1 else ''} {', '.join(bad)} "
+                         f"(choose from {', '.join(choices)})")
+    if not names:
+        raise UsageError(f"{flag}: no {what} given")
+    return names
