@@ -92,3 +92,54 @@ def test_table_row_ps_column_is_spintarget_and_eigen_axis_is_the_extra(monkeypat
     assert (row["ps_k_w_per_s"], row["ps_k_q_per_s2"]) == pytest.approx(r.gains, rel=1e-12)
     emit_json("table", ts.to_json("5.6", "full", header, rows, []))
     validate(json.loads(capsys.readouterr().out))
+
+
+def _probe_cli(monkeypatch, argv: list[str]):
+    """The flight-module configuration and command `geoslew simulate ...` flies (captured at
+    the command by plan_bench._ConfigProbe through the CLI's own binding hook; nothing flown)."""
+    from pyharness import cli, pil
+    from pyharness.plan_bench import _Commanded, _ConfigProbe
+    probe = _ConfigProbe(None)
+    monkeypatch.setattr(pil, "binding_for", lambda target: probe)
+    with pytest.raises(_Commanded):
+        cli.main(argv)
+    return probe
+
+
+@pytest.mark.parametrize("case", ["SR-A/2", "SR-C/1", "SR-E/1", "SR-H/2"])
+def test_cli_spintarget_flies_the_tables_pure_spin_design(monkeypatch, case):
+    """`geoslew simulate SR-x --controller spintarget` configures the flight module exactly as
+    the table's P.S. column (`pure_spin_run_args`, `gain_design.pure_spin_benchmark_gains`):
+    every gs_fsw_cfg_t field equal (gains, integral action, tau, limits), on both sails. Before,
+    the CLI took the default design parameters (no sail entry for spintarget): k_w 2.34, k_q
+    1.62 on sail B. The command's goal is the CLI's q_f (q_d(T - tau) = q_f, the module's
+    contract), the table's the t_a = 0 goal (docs/derivations.md §12, §20)."""
+    from pyharness.plan_bench import _Commanded, _ConfigProbe
+    cli_probe = _probe_cli(monkeypatch, ["simulate", case, "--controller", "spintarget"])
+    sc, args = ts.pure_spin_run_args(case)
+    table = _ConfigProbe(None)
+    with pytest.raises(_Commanded):
+        cl.run(sc, "spintarget", keep_record=False, binding=table, **args)
+    assert cli_probe.cfg == table.cfg
+    v = load_vehicle(sc.vehicle)
+    tau0 = float(cl.load_cases()["natural_motion"]["stabilise_tau_s"])
+    g = gd.pure_spin_benchmark_gains(v, sc.T_s, tau0, 0.1, gd.params_for(v.name, "spin"), sc.spin_v)
+    assert (cli_probe.cfg["k_w_track"], cli_probe.cfg["k_q_track"], cli_probe.cfg["tau"]) == (
+        g["k_w_track"], g["k_q_track"], g["tau"])
+    (ctrl, goal, _T), _kw = cli_probe.cmd
+    assert ctrl == "spintarget" and np.allclose(goal, cl.scenario(case).qf)
+
+
+def test_cli_spintarget_is_the_tables_t_a_t_minus_tau_reading(capsys):
+    """Flown (SR-F/2, sail B, whose scenario the CLI and the tables share): the CLI's run is the
+    P.S. benchmark with the goal read at t_a = T - tau (the readings tool's `t_a_t_minus_tau`)
+    to the bit, meets its constraints, and reports the table's P.S. gains."""
+    from pyharness import cli
+    assert cli.main(["simulate", "SR-F/2", "--controller", "spintarget", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    validate(doc)
+    sc, args = ts.pure_spin_run_args("SR-F/2", anchor="T-tau")
+    ref = cl.run(sc, "spintarget", keep_record=False, **args)
+    assert doc["status"] == "ok" and ref.meets_constraints
+    assert doc["accumulated_torque_nms"] == ref.accumulated_torque_Nms
+    assert (doc["gains"]["k_w_per_s"], doc["gains"]["k_q_per_s2"]) == ref.gains == args["gains"]

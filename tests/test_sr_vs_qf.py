@@ -88,3 +88,39 @@ def test_cli_rejects_unknown_case(tool, tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("sr_vs_qf: error: --cases: unknown case SR-X/9") and err.count("\n") == 1
     assert not out.exists()
+
+
+def test_pd_lag_takes_the_track_phases_own_gains(tool):
+    """The TRACK phase flies (k_w_ref, k_q_ref) when k_w_ref > 0 (fsw.h; the nil-swing rule of
+    docs/derivations.md §19 on SR-D/1, D/2), else k_*_track; the lag 2 |u| / (J_t k_q) is taken
+    with that k_q and is not defined (None) for k_q = 0."""
+    cfg = {"k_w_track": 0.05, "k_q_track": 1.2e-3, "k_w_ref": 0.0, "k_q_ref": 0.0}
+    assert tool.track_gains(cfg) == {"k_w_per_s": 0.05, "k_q_per_s2": 1.2e-3, "source": "track"}
+    assert tool.track_gains({**cfg, "k_w_ref": 1e-3, "k_q_ref": 9e-5}) == {"k_w_per_s": 1e-3, "k_q_per_s2": 9e-5,
+                                                                            "source": "ref"}
+    assert tool.pd_lag(0.5, 2000.0, 1e-3) == pytest.approx(2 * 0.5 / (2000.0 * 1e-3))
+    assert tool.pd_lag(0.5, 2000.0, 0.0) is None
+    # the flown configuration (nothing flown): SR-D/1's rule is k_q = 0, SR-D/2's a softer k_q than
+    # the track loop's; the repointing cases and explicit gains keep k_*_track
+    d1, d2, b2 = (tool.flown_config(tool.flown_scenario(n), "spin", "full") for n in ("SR-D/1", "SR-D/2", "SR-B/2"))
+    g1, g2, gb = tool.track_gains(d1), tool.track_gains(d2), tool.track_gains(b2)
+    assert (g1["source"], g1["k_q_per_s2"]) == ("ref", 0.0) and g1["k_w_per_s"] == d1["k_w_ref"] > 0.0
+    assert g2["source"] == "ref" and 0.0 < g2["k_q_per_s2"] == d2["k_q_ref"] < 0.2 * d2["k_q_track"]
+    assert gb == {"k_w_per_s": b2["k_w_track"], "k_q_per_s2": b2["k_q_track"], "source": "track"}
+    ex = tool.flown_config(tool.flown_scenario("SR-D/1"), "spin", "full", gains=(0.01, 2e-4))
+    assert tool.track_gains(ex) == {"k_w_per_s": 0.01, "k_q_per_s2": 2e-4, "source": "track"}
+
+
+def test_switch_lag_follows_the_gains_it_is_given(tool, case):
+    """On the flown SR-B/2 run: the reported lag uses the TRACK gains of the run (k_q_track
+    there), halves with twice the k_q, and with k_q = 0 is None with a note."""
+    r, track = tool._run("SR-B/2", "spin", "full")
+    J = np.diag(tool.load_vehicle(r.scenario.vehicle).inertia_kgm2).astype(float)
+    sw = tool.phase_split(r, J, 0.1, track)["switch"]
+    assert sw == case["runs"]["sr"]["spin_switch"]
+    assert (sw["pd_lag_gains"], sw["pd_lag_k_q_per_s2"]) == ("track", track["k_q_per_s2"])
+    stiff = tool.phase_split(r, J, 0.1, {**track, "k_q_per_s2": 2 * track["k_q_per_s2"], "source": "ref"})["switch"]
+    assert stiff["pd_lag_rad"] == pytest.approx(0.5 * sw["pd_lag_rad"], rel=1e-12)
+    none = tool.phase_split(r, J, 0.1, {**track, "k_q_per_s2": 0.0, "source": "ref"})["switch"]
+    assert none["pd_lag_rad"] is None and "not defined" in none["pd_lag_note"] and "k_q_ref" in none["pd_lag_note"]
+    assert "pd_lag_note" not in sw
