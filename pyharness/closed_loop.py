@@ -358,7 +358,9 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `gains`, `design` and `end` default to the scenario's own (`Scenario.gains` ...).
     Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
     or the vehicle's stored robust tuning) for this manoeuvre's T and tau, integral action
-    included; orbit-frame (sail) scenarios take the Section 5.4 gains. `gains=(k_w, k_q)`
+    included; orbit-frame (sail) scenarios take the Section 5.4 gains; "spintarget" on a vehicle
+    whose design caps the hold's bandwidth (the sails) takes the pure-spin benchmark's design,
+    `gain_design.pure_spin_benchmark_gains` (docs/derivations.md §20). `gains=(k_w, k_q)`
     sets the tracking gains explicitly; `gains="thesis-tuned"` takes the per-case gains tuned
     to reproduce the thesis's tables (pyharness/data/tuned_gains.json, else the thesis's).
     `dispersion` (pyharness.dispersions) perturbs the plant, sensors, actuators, orbit and

@@ -26,7 +26,8 @@ def register(sub: Any) -> None:
     p.add_argument("--controller", choices=("qf", "natural", "spin", "purespin", "spintarget", "eigen"),
                    default="natural",
                    help="purespin: the eigen-axis constant-rate slew; spintarget: the thesis's pure-spin benchmark "
-                   "of Section 5.5.1 (the target's pure spin about body x from t = 0, needs --end spin); eigen: "
+                   "of Section 5.5.1 (the target's pure spin about body x from t = 0, needs --end spin; a sail flies "
+                   "it with the P.S. column's design, gain_design.pure_spin_benchmark_gains); eigen: "
                    "rest to rest about the eigen-axis, rate-limited bang-coast-bang arriving at T (issue 12)")
     p.add_argument("--execution", choices=("tau", "optimal"), default="tau",
                    help="natural controller: tau (the thesis's arrival at T - tau and hold) or optimal "
