@@ -209,3 +209,13 @@ sail-readings: setup
 sr-vs-qf: setup
 	@mkdir -p out
 	$(PY) tools/sr_vs_qf.py --json out/sr_vs_qf.json
+
+# Issue 14 (f1why, session 7): SR-F/1 S.R. and SR-D P.S. against the thesis (least-impulse
+# arithmetic, IN integrands, the flipped SR-D target, scalar-last quaternions, F's swing, F/1's
+# least-F2 root on the thesis's actuator, the P.S. error's sign and torque bound; about 5 minutes
+# of CPU; out/sail_thesis_ratios.json and markdown tables on stdout; README "Solar sails: SR-F/1
+# and SR-D/1 P.S. against the thesis"; not in make test).
+.PHONY: sail-thesis-ratios
+sail-thesis-ratios: setup
+	@mkdir -p out
+	$(PY) tools/sail_thesis_ratios.py --json out/sail_thesis_ratios.json
