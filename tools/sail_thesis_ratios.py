@@ -34,7 +34,7 @@ Nothing in the default path changes. The studies:
 
 Writes one JSON object (``"command": "sail-thesis-ratios"``, ``"schema_version": 1``) and prints
 markdown tables (IN [N m s], ours / thesis in brackets, ``*`` a run that misses its final
-constraints). `make sail-thesis-ratios`: about 5 minutes of CPU (about 110 flights of 1-8 s).
+constraints). `make sail-thesis-ratios`: about 5 minutes of CPU (101 flights of 1-8 s; 265 s measured).
 """
 
 from __future__ import annotations
