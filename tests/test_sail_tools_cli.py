@@ -107,8 +107,8 @@ def test_every_tool_schema_is_a_schema_of_its_tool():
     """One Draft 2020-12 schema per tool, named and keyed by the tool's name (its COMMAND), with
     the envelope's three fields required first."""
     names = sorted(p.name.removesuffix(".schema.json") for p in TOOL_SCHEMAS.glob("*.schema.json"))
-    assert names == sorted(TOOLS)
-    for name in TOOLS:
+    assert names == sorted(TOOLS + ("sail_thesis_ratios",))
+    for name in TOOLS + ("sail_thesis_ratios",):
         s = json.loads((TOOL_SCHEMAS / f"{name}.schema.json").read_text())
         jsonschema.Draft202012Validator.check_schema(s)
         assert s["properties"]["command"] == {"const": name} and s["required"][:3] == ["command", "schema_version",
@@ -170,3 +170,29 @@ def test_schemas_refuse_what_the_convention_refuses():
     assert not v.is_valid({**base, "pd_lag_rad": None})
     assert v.is_valid({**base, "pd_lag_rad": 2.6e-3, "pd_lag_k_q_per_s2": 0.0266, "pd_lag_gains": "track"})
     assert not v.is_valid({**base, "pd_lag_rad": 2.6e-3, "pd_lag_note": "a lag needs no note"})
+
+
+def test_sail_thesis_ratios_refuses_before_any_flight_and_writes_the_envelope(tmp_path, capsys, monkeypatch,
+                                                                               no_flight):
+    """tools/sail_thesis_ratios.py (session 7): an unknown study or an unwritable --json is one
+    line and exit 2 before any flight; its file has the envelope and validates (the studies
+    replaced by cheap stand-ins: the flights are the make target's, not the suite's)."""
+    mod = _load("sail_thesis_ratios")
+    blocked = tmp_path / "a_file"
+    blocked.write_text("")
+    for argv, words in ((["--studies", "flip,nope"], ("--studies", "nope")),
+                        (["--studies", "flip", "--json", str(blocked / "x.json")], ("--json", "cannot write"))):
+        assert mod.run_tool("sail_thesis_ratios", mod.main, argv) == 2
+        cap = capsys.readouterr()
+        _one_line_error(cap.err, "sail_thesis_ratios", *words)
+        assert cap.out == ""
+    row = {"case": "SR-D/1", "in_nms": 1.0, "ratio": 1.0, "meets": True}
+    monkeypatch.setattr(mod, "study_flip", lambda progress: [row])
+    monkeypatch.setattr(mod, "markdown", lambda out: "table")
+    out = tmp_path / "r.json"
+    assert mod.run_tool("sail_thesis_ratios", mod.main, ["--studies", "flip", "--json", str(out), "--no-progress"]) == 0
+    doc = json.loads(out.read_text())
+    validate(doc, TOOL_SCHEMAS)
+    assert (doc["command"], doc["status"], doc["flip"]) == ("sail_thesis_ratios", "ok", [row])
+    with pytest.raises(AssertionError):
+        validate({**doc, "nope": []}, TOOL_SCHEMAS)

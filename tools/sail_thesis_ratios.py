@@ -32,17 +32,17 @@ Nothing in the default path changes. The studies:
 
     python tools/sail_thesis_ratios.py [--studies impulse,flip,...] [--json PATH] [--no-progress]
 
-Writes one JSON object (``"command": "sail-thesis-ratios"``, ``"schema_version": 1``) and prints
+Writes one JSON object (the CLI's envelope, pyharness.commands.common.json_document: ``"command":
+"sail_thesis_ratios"``, ``"schema_version"``, ``"status": "ok"``; schema
+tools/schemas/sail_thesis_ratios.schema.json) and prints
 markdown tables (IN [N m s], ours / thesis in brackets, ``*`` a run that misses its final
 constraints). `make sail-thesis-ratios`: about 5 minutes of CPU (101 flights of 1-8 s; 265 s measured).
 """
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import importlib.util
-import json
 import math
 import sys
 from dataclasses import replace
@@ -53,6 +53,7 @@ import numpy as np
 
 from pyharness import closed_loop as cl
 from pyharness.commands import table_sails as ts
+from pyharness.commands.common import OneLineParser, check_output_file, pick_names, run_tool, write_json
 from pyharness.reference.quat import rotate
 
 #: a factor of 1.5 either way: the issue's target band of ours / thesis
@@ -66,6 +67,7 @@ F_SWINGS_DEG = (30.0, 35.0, 50.0, 60.0, 70.0)
 F2_KW = (0.25, 0.5, 2.0, 4.0)
 F2_KQ = (0.25, 1.0, 4.0)
 PS_BOUNDS_NM = (3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0)
+COMMAND = "sail_thesis_ratios"
 STUDIES = ("impulse", "integrands", "flip", "scalar_last", "f_swing", "f2_actuator", "ps_sign", "ps_bound")
 
 
@@ -456,16 +458,13 @@ def markdown(out: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--studies", default=",".join(STUDIES), help="comma-separated: " + ", ".join(STUDIES))
-    ap.add_argument("--json", type=Path, default=None, help="write the JSON object here")
+    ap = OneLineParser(prog=COMMAND, description=__doc__.splitlines()[0])
+    ap.add_argument("--studies", default=",".join(STUDIES), help="comma-separated (or all): " + ", ".join(STUDIES))
+    ap.add_argument("--json", default=None, help="write the JSON object to this file")
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
-    studies = [s.strip() for s in a.studies.split(",") if s.strip()]
-    bad = [s for s in studies if s not in STUDIES]
-    if bad:
-        print(f"sail_thesis_ratios: unknown study {', '.join(bad)}", file=sys.stderr)
-        return 2
+    studies = pick_names(a.studies, STUDIES, "--studies", what="study name")
+    out_path = check_output_file(a.json, "--json") if a.json is not None else None   # before the runs
     from tqdm import tqdm
 
     def progress(jobs, desc):
@@ -482,13 +481,11 @@ def main(argv: list[str] | None = None) -> int:
     for s in studies:
         if s in table:
             out[s] = table[s](progress)
-    if a.json is not None:
-        a.json.parent.mkdir(parents=True, exist_ok=True)
-        a.json.write_text(json.dumps({"command": "sail-thesis-ratios", "schema_version": 1, "status": "ok",
-                                      "band": BAND, **out}, indent=1) + "\n")
+    if out_path is not None:
+        write_json(out_path, COMMAND, {"status": "ok", "band": BAND, **out})
     print(markdown(out))
     return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_tool(COMMAND, main))
