@@ -277,6 +277,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 #if GS_FSW_QF_RATE_LIMIT
     gs_real_t wo[3], lim;
 #endif
+#if GS_FSW_OPTIMAL
+    gs_real_t q_r[4];   /* the reference before the free phase (§24) */
+#endif
     gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1, ff;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
@@ -321,7 +324,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 #else
             st = GS_ERR_CONFIG;   /* unreachable: gs_fsw_command refuses EIGEN in this build */
 #endif
-        } else if (track != 0 && gsf_opt_active(fsw)) {   /* burns, coast, burns (fsw_optimal.h) */
+        } else if (track != 0 && (gsf_opt_active(fsw) || gsf_opt_spin(fsw))) {   /* burns, coast, burns (fsw_optimal.h) */
             st = gsf_opt_reference(fsw, gs_max(t_man - fsw->t_ref, GS_R(0.0)), q_d, w_d, u_ff, &coast_ok);
         } else {
             st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold,
@@ -342,6 +345,9 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
     /* no phase about body x commanded: quaternion feedback to a spin (QF, SPIN; §18) and an axis
      * target (TRACK, HOLD, SPIN; its fallback to QF keeps its goal; §21) */
+#if GS_FSW_OPTIMAL
+    gs_copy(q_d, q_r, 4u);   /* the sail family's burn torque is turned with the free phase (§24) */
+#endif
     if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE && fsw->phase != (int32_t)GS_FSW_PHASE_PLAN &&
         (qs != 0 || (axis != 0 && fsw->phase != (int32_t)GS_FSW_PHASE_QF))) {
         free_phase_ref(q_rel, q_d, w_d);
@@ -350,6 +356,14 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     /* control */
     ff = (cfg->ff_ref != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_TRACK &&
           fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) ? 1 : 0;   /* the plan's own torque (§23) */
+#if GS_FSW_OPTIMAL
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gsf_opt_spin(fsw)) {
+        /* the sail family's optimal execution: the warped reference's whole torque, always (§24);
+         * TRACK keeps u_ff below (wp is w_off: no QF phase) */
+        gsf_opt_spin_ff(cfg, q_r, q_d, w_d, w_off, u_ff);
+        ff = 0;
+    }
+#endif
 #if GS_FSW_QF_RATE_LIMIT
     lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
     if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
@@ -448,6 +462,9 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
         fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (gsf_set_phase) */
+#if GS_FSW_OPTIMAL
+        fsw->w_off_n = gsv_norm(w_off);   /* the frame rate the sail family's burns leave torque for (§24) */
+#endif
         gsf_start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { gsf_plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {

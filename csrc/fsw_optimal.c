@@ -4,9 +4,15 @@
 #include "fsw_optimal.h"
 
 #include "burn_internal.h"
+#include "fsw_desat.h"
 
 /* Fraction of u_max and du_max the feed-forward burns may use (the PD keeps the rest). */
 #define GS_FSW_BURN_FRAC GS_R(0.9)
+/* The sail family's burns are refused (the tau execution flown) when the torque or torque rate
+ * left to them is below this fraction of u_max or du_max. */
+#define GS_FSW_SPIN_BURN_MIN GS_R(0.05)
+/* Most burn plans the sail family's set-up tries for the rate scale (spin_setup). */
+#define GS_FSW_SPIN_BURN_ITER 4u
 
 int gsf_opt_active(const gs_fsw_t *fsw)
 {
@@ -15,6 +21,102 @@ int gsf_opt_active(const gs_fsw_t *fsw)
 }
 
 #if GS_FSW_OPTIMAL
+
+/* J dw_d/dt of a set-point whose axes turn at ph about body x while its rate is constant in
+ * them: J (w_d x ph e_x) = [0, J_2 w_3 ph, -J_3 w_2 ph] (docs/derivations.md §23, §24). */
+static void spin_turn(const gs_fsw_cfg_t *cfg, const gs_real_t w_d[3], gs_real_t ph, gs_real_t u[3])
+{
+    u[0] = GS_R(0.0);
+    u[1] = cfg->J[1] * w_d[2] * ph;
+    u[2] = -cfg->J[2] * w_d[1] * ph;
+}
+
+/* The reference's own torque bound at rate scale s (docs/derivations.md §24): in the burns and
+ * the coast the warped set-point w_d = [v, r s R a_perp] needs J dw_d/dt + w_d x J w_d =
+ * r s zeta |J_1 v - r s J_t a_x| (0, w_3, -w_2) / |w_perp| plus the burn (along w_perp) and
+ * the orbit frame's terms. The coning part's maximum over r in [0, 1] is that of
+ * f(x) = x |A - x B| on x = r s in [0, s] (A = J_1 v, B = J_t a_x): at x = s or, when
+ * 0 < A / (2 B) < s, A^2 / (4 |B|) (an increasing bound in s); the frame part is bounded by
+ * |w_off| (J_1 |v| + 2 J_t s zeta) (the precession of the spin momentum and the transverse
+ * momentum's two cross terms; w_off's own |w_off|^2 J terms are below 1e-6 of it on the sails). */
+static gs_real_t spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t zt, gs_real_t s)
+{
+    const gs_real_t Jt = gs_max(fsw->cfg.J[1], fsw->cfg.J[2]);
+    const gs_real_t A = fsw->cfg.J[0] * v, B = Jt * ax;
+    gs_real_t f = s * gs_fabs(A - s * B);
+    if (gs_fabs(B) > GS_R(0.0) && A / B > GS_R(0.0) && A / B < GS_R(2.0) * s) {
+        f = gs_max(f, A * A / (GS_R(4.0) * gs_fabs(B)));
+    }
+    return zt * f + fsw->w_off_n * (gs_fabs(A) + GS_R(2.0) * Jt * s * zt);
+}
+
+/* The sail family's optimal execution (GS_FSW_CTRL_SPIN, axis target, END_SPIN;
+ * docs/derivations.md §24): only the transverse rotation is warped, the spin about body x is
+ * kept at v = a_x + b. The plan for T_a is rescaled to T_c = T_a - t_b by a' = s a (body x of
+ * q_i (x) exp(sigma a') (x) exp(b' sigma e_x) depends on sigma a' only, so it points where the
+ * plan's does at T_a) and b' = v - a'_x (the spin rate kept). Burns: H0 = J_t |a_perp| (the
+ * transverse momentum), D0 = H0 (|v| + |a_x|) (the set-point turns at phi' = b' + (1 - r) a'_x
+ * about body x in a burn, |phi'| <= s (|v| + |a_x|), so D(s) <= D0 s^2 as gs_burn_plan takes
+ * it), within GS_FSW_BURN_FRAC of u_max and du_max less the reference's own torque N(s)
+ * (spin_ref_torque) and its turning N(s) |phi'|. N depends on the s the burns give: the
+ * estimate s_e starts at 1 and is raised to 1.01 times the burns' s until that s is at most
+ * s_e (N increases with s, so the burns then fit), at most GS_FSW_SPIN_BURN_ITER plans.
+ * Anything that does not fit leaves t_b = 0: the tau execution (gsf_opt_spin 0). */
+static gs_status_t spin_setup(gs_fsw_t *fsw)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    gs_coning_t *mot = &fsw->ref;
+    const gs_real_t T = fsw->T_a, v = mot->a[0] + mot->b, ax = mot->a[0];
+    const gs_real_t zt = gs_sqrt(mot->a[1] * mot->a[1] + mot->a[2] * mot->a[2]);
+    const gs_real_t Jt = gs_max(cfg->J[1], cfg->J[2]);
+    gs_real_t se = GS_R(1.0), s = GS_R(2.0), nref, ulim, dulim;
+    gs_burn_t b;
+    uint32_t k;
+    int fit = 0;
+    fsw->burn.t_b = GS_R(0.0); fsw->burn.t_r = GS_R(0.0); fsw->burn.g_max = GS_R(0.0);
+    for (k = 0u; k < GS_FSW_SPIN_BURN_ITER && fit == 0; ++k) {
+        nref = spin_ref_torque(fsw, v, ax, zt, se);
+        ulim = GS_FSW_BURN_FRAC * cfg->u_max - nref;
+        dulim = GS_FSW_BURN_FRAC * cfg->du_max - nref * se * (gs_fabs(v) + gs_fabs(ax));
+        if (!(ulim > GS_FSW_SPIN_BURN_MIN * cfg->u_max) || !(dulim > GS_FSW_SPIN_BURN_MIN * cfg->du_max) ||
+            gs_burn_plan(Jt * zt, Jt * zt * (gs_fabs(v) + gs_fabs(ax)), T, ulim, dulim, &b, &s) != GS_OK) {
+            return GS_OK;   /* the tau execution */
+        }
+        if (s <= se) { fit = 1; } else { se = GS_R(1.01) * s; }
+    }
+    /* the wheels carry the transverse momentum change from the hold (fsw_plan.c within_limits) */
+    if (fit == 0 || !(Jt * (zt * s + gs_fabs(fsw->hold.a[1]) + gs_fabs(fsw->hold.a[2])) <= cfg->h_max) ||
+        !(gs_fabs(v) + zt * s <= GS_RATE_MAX)) {
+        return GS_OK;   /* the tau execution */
+    }
+    mot->a[0] *= s; mot->a[1] *= s; mot->a[2] *= s;
+    mot->b = v - mot->a[0];
+    fsw->burn = b;
+    fsw->T_a = T - b.t_b;
+    return GS_OK;
+}
+
+int gsf_opt_spin(const gs_fsw_t *fsw)
+{
+    return (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN && fsw->cmd.execution == (int32_t)GS_FSW_EXEC_OPTIMAL &&
+            fsw->burn.t_b > GS_R(0.0)) ? 1 : 0;
+}
+
+void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t q_r[4], const gs_real_t q_d[4], const gs_real_t w_d[3],
+                     const gs_real_t w_off[3], gs_real_t u_ff[3])
+{
+    gs_real_t f[3], y;
+    /* the twist t = q_r* (x) q_d = [p0, p1, 0, 0] of free_phase_ref (fsw.c), unit */
+    const gs_real_t p0 = q_r[0] * q_d[0] + q_r[1] * q_d[1] + q_r[2] * q_d[2] + q_r[3] * q_d[3];
+    const gs_real_t p1 = q_r[0] * q_d[1] - q_r[1] * q_d[0] - q_r[2] * q_d[3] + q_r[3] * q_d[2];
+    const gs_real_t cp = p0 * p0 - p1 * p1, sp = GS_R(2.0) * p0 * p1;
+    uint32_t i;
+    y = cp * u_ff[1] + sp * u_ff[2];
+    u_ff[2] = cp * u_ff[2] - sp * u_ff[1];
+    u_ff[1] = y;
+    gsf_frame_feedforward(cfg, w_d, w_off, GS_R(0.0), f);
+    for (i = 0u; i < 3u; ++i) { u_ff[i] += f[i]; }
+}
 
 /* Body-rate bounds of the coning motion q_i (x) exp(t a) (x) exp(b t e_x): w(t) = [a_x + b,
  * c a_y + s a_z, c a_z - s a_y] with (c, s) = (cos, sin)(b t), so |w_1| = |a_x + b| and
@@ -27,6 +129,7 @@ gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
     gs_real_t w1, wt, Jt, H0, D0, s;
     gs_burn_t b;
     gs_status_t st;
+    if (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) { return spin_setup(fsw); }
     w1 = gs_fabs(mot->a[0] + mot->b);
     wt = gs_sqrt(mot->a[1] * mot->a[1] + mot->a[2] * mot->a[2]);
     Jt = gs_max(cfg->J[1], cfg->J[2]);
@@ -55,6 +158,7 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_real_t Tm = fsw->T_a + fsw->burn.t_b, dt = cfg->dt;
+    const int32_t sp = (fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) ? 1 : 0;   /* the sail family (§24) */
     gs_real_t r0, r1, g, s0, s1, wn[3], k, d, c, sn, y;
     gs_status_t st = GS_OK;
     uint32_t i;
@@ -70,6 +174,7 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
         }
         fsw->st.mot = &fsw->ref;
         if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }   /* GCOVR_EXCL_BR_LINE COV-43 */
+        if (sp != 0) { spin_turn(cfg, w_d, fsw->ref.b, u_ff); }   /* J dw_d/dt of the coast (§23, §24) */
         return st;
     }
     /* burn: direct evaluation, the stepper re-anchored when the coast starts */
@@ -78,6 +183,7 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     st = gs_coning_eval(&fsw->ref, s0, q_d, wn);
     if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-43 */
     for (i = 0u; i < 3u; ++i) { w_d[i] = r0 * wn[i]; }
+    if (sp != 0) { w_d[0] = wn[0]; }   /* the spin about body x is not warped (§24) */
     /* held torque delivering the momentum of the cycle: J N_w(sigma at mid-cycle) times
      * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
     gsb_warp_trusted(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
@@ -85,6 +191,11 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     /* N_w at mid-cycle: the transverse rate turned on by d = b (s1 - s0) (the body rate of
      * gsf_opt_setup's comment); |d| <= |b| dt / 2, a series below 0.1 rad (error at most d^6 / 720) */
     d = fsw->ref.b * (s1 - s0);
+    if (sp != 0) {
+        /* the set-point's axes turn at phi' = v - r a'_x (§24): by v dt / 2 - a'_x (s1 - s0) */
+        d += fsw->ref.a[0] * (GS_R(0.5) * dt - (s1 - s0));
+        wn[0] = GS_R(0.0);   /* no burn about body x */
+    }
     if (gs_fabs(d) <= GS_R(0.1)) {
         const gs_real_t d2 = d * d;
         c = GS_R(1.0) - GS_R(0.5) * d2 * (GS_R(1.0) - d2 / GS_R(12.0));
@@ -97,6 +208,11 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     wn[1] = y;
     k = (r1 - r0) / dt;
     for (i = 0u; i < 3u; ++i) { u_ff[i] = k * cfg->J[i] * wn[i]; }
+    if (sp != 0) {
+        gs_real_t ut[3];
+        spin_turn(cfg, w_d, fsw->ref.b + (GS_R(1.0) - r0) * fsw->ref.a[0], ut);
+        for (i = 1u; i < 3u; ++i) { u_ff[i] += ut[i]; }
+    }
     return GS_OK;
 }
 

@@ -506,6 +506,9 @@ GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], cons
     fsw->plan_asym = 0;
     fsw->plan_cycles = 0u;
     fsw->t_ref = GS_R(0.0);
+#if GS_FSW_OPTIMAL
+    fsw->burn.t_b = GS_R(0.0);   /* no burns until gsf_opt_setup designs them (gsf_opt_spin) */
+#endif
     /* the eigen-axis profile arrives at rest at T: no stabilisation time */
     fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);
     gs_copy(fsw->cmd.q_f, fsw->q_goal, 4u);
@@ -603,7 +606,13 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_REFERENCE; }
     } else if (sub == GS_FSW_PLANNING_REFERENCE) {
         st = gsf_plan_reference(fsw);
-        if (st == GS_OK) { fsw->planning = gsf_opt_active(fsw) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK; }
+        if (st == GS_OK) {
+            fsw->planning = (gsf_opt_active(fsw)
+#if GS_FSW_OPTIMAL
+                             || fsw->cmd.execution == (int32_t)GS_FSW_EXEC_OPTIMAL   /* the sail family (§24) */
+#endif
+                             ) ? GS_FSW_PLANNING_BURN : GS_FSW_PLANNING_CHECK;
+        }
     } else if (sub == GS_FSW_PLANNING_BURN) {
         st = gsf_opt_setup(fsw, &fsw->plan_ok);
         if (st == GS_OK) { fsw->planning = GS_FSW_PLANNING_RESCALE; }

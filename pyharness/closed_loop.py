@@ -397,8 +397,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if controller not in ("qf", "natural", "spin", "purespin", "spintarget", "eigen"):
         raise ValueError(f"controller must be qf, natural, spin, purespin, spintarget or eigen, not {controller!r}")
     execution = execution or sc.execution
-    if execution not in ("tau", "optimal") or (execution == "optimal" and controller != "natural"):
-        raise ValueError(f"execution must be tau, or optimal with the natural controller, not {execution!r}")
+    if execution not in ("tau", "optimal") or (execution == "optimal" and controller not in ("natural", "spin")):
+        raise ValueError(f"execution must be tau, or optimal with the natural or spin controller, not {execution!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
     gains = sc.gains if gains is None else gains
     design = sc.design if design is None else design

@@ -414,7 +414,8 @@ typedef struct {
     gs_asym_planner_t aplanner; /**< the resumable asymmetric-body planner (plan_asym.h) used when plan_asym */
 #endif
 #if GS_FSW_OPTIMAL
-    gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b) */
+    gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b; the sail family's: T - tau - t_ref - t_b, t_b = 0 when it flies the tau execution) */
+    gs_real_t w_off_n;       /**< |w_off| at the command step [rad/s]: the plan frame's rate the sail family's burns leave torque for (docs/derivations.md §24) */
 #endif
 } gs_fsw_t;
 
