@@ -31,23 +31,25 @@ static void spin_turn(const gs_fsw_cfg_t *cfg, const gs_real_t w_d[3], gs_real_t
     u[2] = -cfg->J[2] * w_d[1] * ph;
 }
 
-/* The reference's own torque bound at rate scale s (docs/derivations.md §24): in the burns and
- * the coast the warped set-point w_d = [v, r s R a_perp] needs J dw_d/dt + w_d x J w_d =
- * r s zeta |J_1 v - r s J_t a_x| (0, w_3, -w_2) / |w_perp| plus the burn (along w_perp) and
- * the orbit frame's terms. The coning part's maximum over r in [0, 1] is that of
- * f(x) = x |A - x B| on x = r s in [0, s] (A = J_1 v, B = J_t a_x): at x = s or, when
- * 0 < A / (2 B) < s, A^2 / (4 |B|) (an increasing bound in s); the frame part is bounded by
- * |w_off| (J_1 |v| + 2 J_t s zeta) (the precession of the spin momentum and the transverse
- * momentum's two cross terms; w_off's own |w_off|^2 J terms are below 1e-6 of it on the sails). */
-static gs_real_t spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t zt, gs_real_t s)
+/* Bounds at rate scale s of the warped reference's own torque (docs/derivations.md §24): the
+ * coning part J dw_d/dt + w_d x J w_d without the burn is r s zeta |J_1 v - r s J_t a_x| along
+ * e_x x w_perp (perpendicular to the burn, which is along w_perp), whose maximum over r in
+ * [0, 1] is that of f(x) = x |A - x B| on x = r s in [0, s] (A = J_1 v, B = J_t a_x): at x = s
+ * or, when 0 < A / (2 B) < s, A^2 / (4 |B|) (a bound increasing with s), *nc; the orbit
+ * frame's terms of gsf_frame_feedforward, |w_off| (J_1 |v| + max(J_1, |J_1 - 2 J_t|) s zeta) +
+ * |J_1 - J_t| |w_off|^2 (the spin momentum's precession, the transverse momentum's cross terms
+ * and the frame's own), *nf. */
+static void spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t zt, gs_real_t s,
+                            gs_real_t *nc, gs_real_t *nf)
 {
-    const gs_real_t Jt = gs_max(fsw->cfg.J[1], fsw->cfg.J[2]);
-    const gs_real_t A = fsw->cfg.J[0] * v, B = Jt * ax;
+    const gs_real_t *J = fsw->cfg.J, Jt = gs_max(J[1], J[2]), wo = fsw->w_off_n;
+    const gs_real_t A = J[0] * v, B = Jt * ax;
     gs_real_t f = s * gs_fabs(A - s * B);
     if (gs_fabs(B) > GS_R(0.0) && A / B > GS_R(0.0) && A / B < GS_R(2.0) * s) {
         f = gs_max(f, A * A / (GS_R(4.0) * gs_fabs(B)));
     }
-    return zt * f + fsw->w_off_n * (gs_fabs(A) + GS_R(2.0) * Jt * s * zt);
+    *nc = zt * f;
+    *nf = wo * (gs_fabs(A) + gs_max(J[0], gs_fabs(J[0] - GS_R(2.0) * Jt)) * s * zt + gs_fabs(J[0] - Jt) * wo);
 }
 
 /* The sail family's optimal execution (GS_FSW_CTRL_SPIN, axis target, END_SPIN;
@@ -57,8 +59,8 @@ static gs_real_t spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax,
  * plan's does at T_a) and b' = v - a'_x (the spin rate kept). Burns: H0 = J_t |a_perp| (the
  * transverse momentum), D0 = H0 (|v| + |a_x|) (the set-point turns at phi' = b' + (1 - r) a'_x
  * about body x in a burn, |phi'| <= s (|v| + |a_x|), so D(s) <= D0 s^2 as gs_burn_plan takes
- * it), within GS_FSW_BURN_FRAC of u_max and du_max less the reference's own torque N(s)
- * (spin_ref_torque) and its turning N(s) |phi'|. N depends on the s the burns give: the
+ * it), within GS_FSW_BURN_FRAC of u_max and du_max less what the reference's own torque needs
+ * (spin_ref_torque: the burn is perpendicular to its coning part) and its turning. N depends on the s the burns give: the
  * estimate s_e starts at 1 and is raised to 1.01 times the burns' s until that s is at most
  * s_e (N increases with s, so the burns then fit), at most GS_FSW_SPIN_BURN_ITER plans.
  * Anything that does not fit leaves t_b = 0: the tau execution (gsf_opt_spin 0). */
@@ -69,15 +71,18 @@ static gs_status_t spin_setup(gs_fsw_t *fsw)
     const gs_real_t T = fsw->T_a, v = mot->a[0] + mot->b, ax = mot->a[0];
     const gs_real_t zt = gs_sqrt(mot->a[1] * mot->a[1] + mot->a[2] * mot->a[2]);
     const gs_real_t Jt = gs_max(cfg->J[1], cfg->J[2]);
-    gs_real_t se = GS_R(1.0), s = GS_R(2.0), nref, ulim, dulim;
+    gs_real_t se = GS_R(1.0), s = GS_R(2.0), nc, nf, ulim, dulim;
     gs_burn_t b;
     uint32_t k;
     int fit = 0;
     fsw->burn.t_b = GS_R(0.0); fsw->burn.t_r = GS_R(0.0); fsw->burn.g_max = GS_R(0.0);
     for (k = 0u; k < GS_FSW_SPIN_BURN_ITER && fit == 0; ++k) {
-        nref = spin_ref_torque(fsw, v, ax, zt, se);
-        ulim = GS_FSW_BURN_FRAC * cfg->u_max - nref;
-        dulim = GS_FSW_BURN_FRAC * cfg->du_max - nref * se * (gs_fabs(v) + gs_fabs(ax));
+        /* per axis |u_i| <= sqrt(U_b^2 + nc^2) + nf <= GS_FSW_BURN_FRAC u_max: U_b <= ulim; the
+         * reference torque turns in the body at most at s (|v| + |a_x|) */
+        spin_ref_torque(fsw, v, ax, zt, se, &nc, &nf);
+        ulim = GS_FSW_BURN_FRAC * cfg->u_max - nf;
+        ulim = (ulim > nc) ? gs_sqrt(ulim * ulim - nc * nc) : GS_R(0.0);
+        dulim = GS_FSW_BURN_FRAC * cfg->du_max - (nc + nf) * se * (gs_fabs(v) + gs_fabs(ax));
         if (!(ulim > GS_FSW_SPIN_BURN_MIN * cfg->u_max) || !(dulim > GS_FSW_SPIN_BURN_MIN * cfg->du_max) ||
             gs_burn_plan(Jt * zt, Jt * zt * (gs_fabs(v) + gs_fabs(ax)), T, ulim, dulim, &b, &s) != GS_OK) {
             return GS_OK;   /* the tau execution */

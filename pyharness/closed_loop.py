@@ -98,7 +98,8 @@ class Scenario:
     end: str | None = None             # "rest" or "spin"
     axis_target: bool = False          # command only the direction of body x (the sail family)
     wheel_momentum: str = "limited"    # "unlimited": the plant does not bound the wheel momentum
-    execution: str = "tau"             # natural controller: "tau" (the thesis's) or "optimal" (§15)
+    execution: str | None = None       # "tau" (the thesis's), "optimal" (natural §15, the sail family §24),
+                                       # None: the design's (gain_design.spin_execution; "tau" but for the sails)
 
     def with_T(self, T_s: float) -> "Scenario":
         return replace(self, T_s=float(T_s))
@@ -237,6 +238,7 @@ class Result:
     plan_phase_s: float = 0.0
     plan_stage: str = "idle"              # gs_plan_stage_t name at the end of the run
     fsw_log: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    execution: str = "tau"               # how the plan was flown ("tau", "optimal"; closed_loop.run)
 
     @property
     def meets_constraints(self) -> bool:
@@ -353,7 +355,8 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     eigen-axis rate-limited bang-coast-bang slew arriving at T, include/geoslew/eigen.h; it
     takes the tracking gains of natural motion). `execution` (natural only): "tau", the
     thesis's arrival at T - tau and hold, or "optimal", feed-forward burns and natural motion
-    for the full T (include/geoslew/burn.h, docs/derivations.md §15).
+    for the full T (include/geoslew/burn.h, docs/derivations.md §15); "spin" also takes
+    "optimal" with the axis target and end="spin" (§24).
 
     `gains`, `design` and `end` default to the scenario's own (`Scenario.gains` ...).
     Gains (default): the vehicle's design rule (`pyharness.gain_design`, parameters `design`
@@ -377,9 +380,12 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     `axis_target`, `wheel_momentum`, `execution`); the keyword arguments of the same names
     are kept for existing callers and override the scenario's (new settings go on the
     Scenario, not here).
-    `Scenario.execution` (natural controller): "tau" (default, the thesis's T - tau arrival
-    and hold) or "optimal" (GS_FSW_EXEC_OPTIMAL: feed-forward burns around the natural
-    motion for the full T, docs/derivations.md §15).
+    `Scenario.execution`: "tau" (the thesis's T - tau arrival and hold) or "optimal"
+    (GS_FSW_EXEC_OPTIMAL: natural motion, feed-forward burns around it for the full T,
+    docs/derivations.md §15; spin repointing with the axis target ending in the spin, the
+    sail family: burns in place of the reference's rate steps at both ends of TRACK, §24);
+    None (default): the design's, `gain_design.spin_execution` (optimal for the sail family
+    on the bandwidth-capped vehicles, else tau).
     `Scenario.wheel_momentum`: "limited" (the plant bounds the wheel momentum at the
     vehicle's h_max) or "unlimited" (torque and rate limits kept, momentum reported: the
     thesis's accounting of Table 5.4).
@@ -397,7 +403,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
     if controller not in ("qf", "natural", "spin", "purespin", "spintarget", "eigen"):
         raise ValueError(f"controller must be qf, natural, spin, purespin, spintarget or eigen, not {controller!r}")
     execution = execution or sc.execution
-    if execution not in ("tau", "optimal") or (execution == "optimal" and controller not in ("natural", "spin")):
+    if execution not in (None, "tau", "optimal") or (execution == "optimal" and controller not in ("natural", "spin")):
         raise ValueError(f"execution must be tau, or optimal with the natural or spin controller, not {execution!r}")
     # the scenario carries its gains, design parameters and end condition; arguments override
     gains = sc.gains if gains is None else gains
@@ -458,10 +464,13 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                 # saturation-aware quaternion feedback (docs/derivations.md §22): in the orbit
                 # frame, the frame's precession rate |w_oi x a| of a (RTN: N is index 2)
                 hold_rate = gain_design.orbit_rate(vehicle) * float(np.linalg.norm(np.cross([0.0, 0.0, 1.0], a)))
+        if execution is None:   # the designed execution (docs/derivations.md §24: the sail family's optimal)
+            execution = gain_design.spin_execution(p, controller, bool(axis_target or sc.axis_target), end)
         designed = gain_design.design(vehicle, sc.T_s, tau, dt_s, p, spin_v=sc.spin_v if sc.spin_v is not None else
                                       (spin_v if controller == "qf" and end == "spin" else None),
                                       qf_end_spin=controller == "qf" and end == "spin", swing_rad=swing,
-                                      hold_rate_rad_s=hold_rate)
+                                      hold_rate_rad_s=hold_rate,
+                                      spin_optimal=controller == "spin" and execution == "optimal")
         if tau_s is None and "tau" in designed:
             tau = designed["tau"]
         designed.pop("tau", None)
@@ -475,6 +484,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
             designed = {k: v for k, v in designed.items() if k in ("w_max",)}
         else:
             designed = {k: v for k, v in designed.items() if k not in ("k_w_track", "k_q_track", "k_i_hold", "k_w_ref", "k_q_ref")}
+    execution = execution or "tau"
     wheels = vehicle.wheels
     if wheels is not None:
         u_max, du_max, h_max = wheels.max_torque_Nm, wheels.torque_rate_limit_Nm_s, wheels.max_momentum_Nms
@@ -568,6 +578,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
             # phase free (fsw.h, docs/derivations.md §21): the nearest member of that orbit at T
             target_q = spin_orbit_nearest(target_q, rec.q[-1])
     res = _result(sc, controller, gains, environment, rec, log, keep_record, target_q, target_w)
+    res.execution = execution
     res.nonfinite_commands = ctrl.nonfinite_commands
     res.missed_cycles = int(fsw.out.missed)
     if len(log["t_s"]):

@@ -237,9 +237,34 @@ def nil_swing_gains(vehicle, p: DesignParams, w_track: float, spin_v: float,
     return NilSwingGains(k_w=k_w, k_q=2.0 * half_kq, cone_peak_rad=float(peak), capped=need > w_track ** 2)
 
 
+def _soft_track_optimal(vehicle, spin_v: float, spin_optimal: bool) -> bool:
+    """The sail family's optimal execution takes the nil-swing TRACK gains (docs/derivations.md
+    §24) when what its TRACK loop meets is the disturbance: its bound exceeds the precession
+    torque |w_oi| J_1 v of the spin momentum carried with the orbit frame, the feed-forward that
+    runs the reference near the actuator limit (sail A: 9.3e-4 against 0.035-0.094 N m, the
+    stiff loop kept; sail B: 0.85 against 6.7e-3 N m)."""
+    if not spin_optimal or not spin_v:
+        return False
+    J1 = float(np.asarray(vehicle.inertia_kgm2, dtype=float)[0, 0])
+    return srp_torque_bound(vehicle) > orbit_rate(vehicle) * J1 * abs(spin_v)
+
+
+def spin_execution(p: DesignParams, controller: str, axis_target: bool, end: str) -> str:
+    """The designed execution (gs_fsw_cmd_t.execution) of a manoeuvre: "optimal" for spin
+    repointing with the axis target ending in the spin (the sail family) on a bandwidth-capped
+    vehicle (`theta_sat_track_rad` > 0: the sails, as `ff_ref`), whose reference then starts
+    and ends without a rate step (burns, docs/derivations.md §24; the flight module flies the
+    tau execution when the burns do not fit); "tau" otherwise (natural motion's optimal
+    execution, §15, stays a choice of the caller)."""
+    if controller == "spin" and axis_target and end == "spin" and p.theta_sat_track_rad > 0.0:
+        return "optimal"
+    return "tau"
+
+
 def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
            spin_v: float | None = None, qf_end_spin: bool = False,
-           swing_rad: float | None = None, hold_rate_rad_s: float = 0.0) -> dict[str, float]:
+           swing_rad: float | None = None, hold_rate_rad_s: float = 0.0,
+           spin_optimal: bool = False) -> dict[str, float]:
     """gs_fsw_cfg_t gain fields for `vehicle` and a manoeuvre of T_s with hold tau_s
     (`spin_v`: the manoeuvre ends in a pure spin at that rate, relative to the orbit frame;
     `qf_end_spin`: the quaternion feedback ends in that spin, its gains by `qf_spin_gains`;
@@ -252,7 +277,11 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
     not when the rule's stiffness is capped (`NilSwingGains.capped`). Otherwise, with
     `qf_end_spin`, the swing and `hold_rate_rad_s`, the orbit frame's precession rate of the
     target direction, size the saturation-aware quaternion feedback's w_lim_qf
-    (`qf_rate_limit`, §22)."""
+    (`qf_rate_limit`, §22). `spin_optimal`: spin repointing flies the sail family's optimal
+    execution (§24: no rate steps, the whole reference torque fed forward), so its TRACK loop
+    needs no stiffness for lag and takes `nil_swing_gains` whatever the swing when the loop's
+    load is the disturbance (`_soft_track_optimal`; the rule applies: a disturbance bound and a
+    linear range, not capped)."""
     u_max, _du_max, h_max = actuator_limits(vehicle)
     J_max = float(np.max(np.linalg.eigvalsh(np.asarray(vehicle.inertia_kgm2, dtype=float))))
     a = u_max / J_max
@@ -294,7 +323,8 @@ def design(vehicle, T_s: float, tau_s: float, dt_s: float, p: DesignParams,
             out["w_lim_qf"] = qf_rate_limit(vehicle, spin_v, T_s - tau_s, swing_rad, hold_rate_rad_s, th_lin)
     nil = (nil_swing_gains(vehicle, p, w_h, spin_v, T_s - tau_s)
            if swing_rad is not None and spin_v and p.theta_sat_track_rad > 0.0
-           and swing_rad <= p.theta_sat_track_rad else None)
+           and (swing_rad <= p.theta_sat_track_rad or _soft_track_optimal(vehicle, spin_v, spin_optimal and not qf_end_spin))
+           else None)
     if nil is not None and not nil.capped:
         if qf_end_spin:   # the regulator's QF phase: the same rule and law (like for like, §19)
             out["k_w_qf"], out["k_q_qf"] = nil.k_w, nil.k_q

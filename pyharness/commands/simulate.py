@@ -28,9 +28,11 @@ def register(sub: Any) -> None:
                    help="purespin: the eigen-axis constant-rate slew; spintarget: the thesis's pure-spin benchmark "
                    "of Section 5.5.1 (the target's pure spin about body x from t = 0, needs --end spin); eigen: "
                    "rest to rest about the eigen-axis, rate-limited bang-coast-bang arriving at T (issue 12)")
-    p.add_argument("--execution", choices=("tau", "optimal"), default="tau",
-                   help="natural controller: tau (the thesis's arrival at T - tau and hold) or optimal "
-                        "(feed-forward burns, natural motion for the full T; issue 12)")
+    p.add_argument("--execution", choices=("tau", "optimal"), default=None,
+                   help="tau (the thesis's arrival at T - tau and hold) or optimal (natural controller: "
+                        "feed-forward burns, natural motion for the full T, issue 12; spin controller with the "
+                        "axis target ending in the spin: burns in place of the reference's rate steps, issue 14); "
+                        "default: the design's (optimal for the sail family, else tau)")
     p.add_argument("--T", type=positive_float, help="manoeuvre time [s] (default: the case's, 120 s)")
     p.add_argument("--vehicle", help="custom manoeuvre: vehicle (nanosat_A, nanosat_B)")
     p.add_argument("--q0", type=finite_float, nargs=4, metavar="Q", help="custom: start attitude")
@@ -80,8 +82,8 @@ def run(args) -> int:
     if end == "rest" and args.controller == "spintarget":
         raise UsageError("--controller spintarget ends in the pure spin (--end spin)")
     spin_v = args.spin_v or (sc.spin_v if sc.spin_v is not None else cl.NANOSAT_SPIN_V)
-    if args.execution == "optimal" and args.controller != "natural":
-        raise UsageError("--execution optimal needs --controller natural")
+    if args.execution == "optimal" and args.controller not in ("natural", "spin"):
+        raise UsageError("--execution optimal needs --controller natural or spin")
     sc = replace(sc, execution=args.execution)
     r = cl.run(sc, args.controller, gains=tuple(args.gains) if args.gains else None, environment=args.env,
                coast_rad_s=args.coast or 0.0, spin_v=spin_v, end=end, binding=pil.binding_for(args.target))
@@ -91,11 +93,11 @@ def run(args) -> int:
         plots = [str(p) for p in plot_run(r, args.plot)]
     if args.json:
         payload = r.to_json()
-        payload["execution"] = args.execution
+        payload["execution"] = r.execution
         payload["plots"] = plots
         emit_json("simulate", payload)
     else:
-        print(f"{sc.name}: {args.controller}{' (optimal execution)' if args.execution == 'optimal' else ''}, T = {sc.T_s:g} s, {args.env} environment, "
+        print(f"{sc.name}: {args.controller}{' (optimal execution)' if r.execution == 'optimal' else ''}, T = {sc.T_s:g} s, {args.env} environment, "
               f"gains k_w = {r.gains[0]:.4g}, k_q = {r.gains[1]:.4g}")
         print(f"  status                 {r.status} (fallback: {r.fallback})")
         print(f"  accumulated torque IN  {r.accumulated_torque_Nms:.5f} N m s (motors {r.accumulated_motor_torque_Nms:.5f})")
