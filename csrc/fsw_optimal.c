@@ -34,8 +34,9 @@ static void spin_turn(const gs_fsw_cfg_t *cfg, const gs_real_t w_d[3], gs_real_t
 /* Bounds at rate scale s of the warped reference's own torque (docs/derivations.md §24): the
  * coning part J dw_d/dt + w_d x J w_d without the burn is r s zeta |J_1 v - r s J_t a_x| along
  * e_x x w_perp (perpendicular to the burn, which is along w_perp), whose maximum over r in
- * [0, 1] is that of f(x) = x |A - x B| on x = r s in [0, s] (A = J_1 v, B = J_t a_x): at x = s
- * or, when 0 < A / (2 B) < s, A^2 / (4 |B|) (a bound increasing with s), *nc; the orbit
+ * [0, 1] is that of f(x) = x |A - x B| on x = r s in [0, s] (A = J_1 v, B = J_t a_x): at most
+ * max(f(s), A^2 / (4 |B|)) (a bound increasing with s; for the near torque-free least-effort
+ * plans A / B is about 1 and the extremum lies inside), *nc; the orbit
  * frame's terms of gsf_frame_feedforward, |w_off| (J_1 |v| + max(J_1, |J_1 - 2 J_t|) s zeta) +
  * |J_1 - J_t| |w_off|^2 (the spin momentum's precession, the transverse momentum's cross terms
  * and the frame's own), *nf. */
@@ -44,11 +45,11 @@ static void spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_r
 {
     const gs_real_t *J = fsw->cfg.J, Jt = gs_max(J[1], J[2]), wo = fsw->w_off_n;
     const gs_real_t A = J[0] * v, B = Jt * ax;
-    gs_real_t f = s * gs_fabs(A - s * B);
-    if (gs_fabs(B) > GS_R(0.0) && A / B > GS_R(0.0) && A / B < GS_R(2.0) * s) {
-        f = gs_max(f, A * A / (GS_R(4.0) * gs_fabs(B)));
-    }
-    *nc = zt * f;
+    /* |x (A - x B)| on [0, s] is at most |s (A - s B)| or its extremum A^2 / (4 |B|) at
+     * x* = A / (2 B) (an overestimate when x* is outside [0, s]); when 4 |B| < |A| / s, |x*| > 2 s
+     * is outside and s |A| >= the values inside replaces it: the divisor is then |A| / s > 0
+     * (v > 0, s >= 1), so no division by zero */
+    *nc = zt * gs_max(s * gs_fabs(A - s * B), A * A / gs_max(GS_R(4.0) * gs_fabs(B), gs_fabs(A) / s));
     *nf = wo * (gs_fabs(A) + gs_max(J[0], gs_fabs(J[0] - GS_R(2.0) * Jt)) * s * zt + gs_fabs(J[0] - Jt) * wo);
 }
 

@@ -427,7 +427,7 @@ def plans_asymmetric(J_plan: ArrayLike) -> bool:
     return abs(j[1] - j[2]) > FSW_AXI_TOL * max(j[1], j[2])
 
 CONTROLLERS = {"qf": 0, "natural": 1, "spin": 2, "purespin": 3, "spintarget": 4, "eigen": 5}
-#: gs_fsw_cmd_t.execution (gs_fsw_exec_t) of the natural controller (issue 12).
+#: gs_fsw_cmd_t.execution (gs_fsw_exec_t): natural motion (issue 12), the sail family (issue 14).
 EXECUTIONS = {"tau": 0, "optimal": 1}
 PHASES = {0: "idle", 1: "qf", 2: "track", 3: "hold", 4: "spin", 5: "plan"}
 FALLBACKS = {0: "none", 1: "plan", 2: "limits", 3: "tracking", 4: "plan_miss", 5: "plan_time"}
@@ -487,9 +487,10 @@ class Fsw:
                 execution: str = "tau") -> None:
         """Latch a manoeuvre; `axis` (spin controller) points body x along it instead of
         reaching q_f (GS_FSW_TARGET_AXIS: the sail family, spin phase free); `plan_reserve`
-        [s] defaults to PLAN_RESERVE_S of the controller; `execution` (natural controller):
-        "tau" (the thesis's, default) or "optimal" (feed-forward burns, natural motion for
-        the full T: GS_FSW_EXEC_OPTIMAL, docs/derivations.md §15)."""
+        [s] defaults to PLAN_RESERVE_S of the controller; `execution`: "tau" (the thesis's,
+        default) or "optimal" (GS_FSW_EXEC_OPTIMAL: natural motion with feed-forward burns for
+        the full T, docs/derivations.md §15; spin repointing with `axis` and end="spin", the
+        sail family: burns in place of the reference's rate steps, §24)."""
         cmd = self.b.ffi.new("gs_fsw_cmd_t *")
         cmd.controller = CONTROLLERS[controller] if isinstance(controller, str) else int(controller)
         cmd.end = {"rest": 0, "spin": 1}[end]

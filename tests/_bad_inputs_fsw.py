@@ -160,7 +160,13 @@ SPECS = {
         + [("execution=2 (unknown)", set_field(1, "execution", 2), "GS_ERR_CONFIG"),
            ("execution=-1 (unknown)", set_field(1, "execution", -1), "GS_ERR_CONFIG"),
            ("optimal execution with QF",
-            lambda b, a: (set_field(1, "execution", 1)(b, a), set_field(1, "controller", 0)(b, a)), "GS_ERR_CONFIG")]),
+            lambda b, a: (set_field(1, "execution", 1)(b, a), set_field(1, "controller", 0)(b, a)), "GS_ERR_CONFIG"),
+           # issue 14 (spinopt): the sail family's optimal execution needs the axis target and END_SPIN
+           ("optimal execution with spin, attitude target",
+            lambda b, a: (set_field(1, "execution", 1)(b, a), set_field(1, "controller", 2)(b, a),
+                          set_field(1, "spin_v", 0.01)(b, a), set_field(1, "end", 1)(b, a)), "GS_ERR_CONFIG"),
+           ("optimal execution with spin, axis target, end at rest",
+            lambda b, a: (_axis_spin((1.0, 0.0, 0.0))(b, a), set_field(1, "execution", 1)(b, a)), "GS_ERR_CONFIG")]),
     # outputs (): the step always writes *out (safe output on error), see the module doc
     "gs_fsw_step": Spec(lambda b: [_inst(b), _inp(b), b.ffi.new("gs_fsw_out_t *")], (),
                         _sensor_cases(1) + [("never initialised", _not_init, "GS_ERR_NOT_INIT")]),
