@@ -147,10 +147,12 @@ gs_status_t gs_fsw_command(gs_fsw_t *fsw, const gs_fsw_cmd_t *cmd)
     /* the optimal execution: of natural motion (§15), or of spin repointing with the axis target
      * ending in the spin (the sail family, §24) */
     if (cmd->execution != (int32_t)GS_FSW_EXEC_TAU &&
-        (cmd->execution != (int32_t)GS_FSW_EXEC_OPTIMAL ||
-         (cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL &&
-          (cmd->controller != (int32_t)GS_FSW_CTRL_SPIN || cmd->target != (int32_t)GS_FSW_TARGET_AXIS ||
-           cmd->end != (int32_t)GS_FSW_END_SPIN)))) {
+        (cmd->execution != (int32_t)GS_FSW_EXEC_OPTIMAL || (cmd->controller != (int32_t)GS_FSW_CTRL_NATURAL
+#if GS_FSW_OPTIMAL
+         && (cmd->controller != (int32_t)GS_FSW_CTRL_SPIN || cmd->target != (int32_t)GS_FSW_TARGET_AXIS ||
+             cmd->end != (int32_t)GS_FSW_END_SPIN)
+#endif
+         ))) {
         return GS_ERR_CONFIG;
     }
     if (cmd->target == (int32_t)GS_FSW_TARGET_AXIS) {
