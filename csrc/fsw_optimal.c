@@ -11,8 +11,6 @@
 /* The sail family's burns are refused (the tau execution flown) when the torque or torque rate
  * left to them is below this fraction of u_max or du_max. */
 #define GS_FSW_SPIN_BURN_MIN GS_R(0.05)
-/* Most burn plans the sail family's set-up tries for the rate scale (spin_setup). */
-#define GS_FSW_SPIN_BURN_ITER 4u
 
 int gsf_opt_active(const gs_fsw_t *fsw)
 {
@@ -53,17 +51,35 @@ static void spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_r
     *nf = wo * (gs_fabs(A) + gs_max(J[0], gs_fabs(J[0] - GS_R(2.0) * Jt)) * s * zt + gs_fabs(J[0] - Jt) * wo);
 }
 
+/* The burns' share of the actuator at rate scale s (docs/derivations.md §24): per axis
+ * |u_i| <= sqrt(U_b^2 + nc^2) + nf <= GS_FSW_BURN_FRAC u_max gives U_b <= *ul, and the reference
+ * torque turning in the body at most at s (|v| + |a_x|) leaves *dul of the torque rate.
+ * Nonzero when both are at least GS_FSW_SPIN_BURN_MIN of u_max, du_max. */
+static int spin_limits(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t zt, gs_real_t s,
+                       gs_real_t *ul, gs_real_t *dul)
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    gs_real_t nc, nf, u;
+    spin_ref_torque(fsw, v, ax, zt, s, &nc, &nf);
+    u = GS_FSW_BURN_FRAC * cfg->u_max - nf;
+    *ul = (u > nc) ? gs_sqrt(u * u - nc * nc) : GS_R(0.0);
+    *dul = GS_FSW_BURN_FRAC * cfg->du_max - (nc + nf) * s * (gs_fabs(v) + gs_fabs(ax));
+    return (*ul > GS_FSW_SPIN_BURN_MIN * cfg->u_max && *dul > GS_FSW_SPIN_BURN_MIN * cfg->du_max) ? 1 : 0;
+}
+
 /* The sail family's optimal execution (GS_FSW_CTRL_SPIN, axis target, END_SPIN;
  * docs/derivations.md §24): only the transverse rotation is warped, the spin about body x is
  * kept at v = a_x + b. The plan for T_a is rescaled to T_c = T_a - t_b by a' = s a (body x of
  * q_i (x) exp(sigma a') (x) exp(b' sigma e_x) depends on sigma a' only, so it points where the
  * plan's does at T_a) and b' = v - a'_x (the spin rate kept). Burns: H0 = J_t |a_perp| (the
  * transverse momentum), D0 = H0 (|v| + |a_x|) (the set-point turns at phi' = b' + (1 - r) a'_x
- * about body x in a burn, |phi'| <= s (|v| + |a_x|), so D(s) <= D0 s^2 as gs_burn_plan takes
- * it), within GS_FSW_BURN_FRAC of u_max and du_max less what the reference's own torque needs
- * (spin_ref_torque: the burn is perpendicular to its coning part) and its turning. N depends on the s the burns give: the
- * estimate s_e starts at 1 and is raised to 1.01 times the burns' s until that s is at most
- * s_e (N increases with s, so the burns then fit), at most GS_FSW_SPIN_BURN_ITER plans.
+ * about body x in a burn, |phi'| <= s (|v| + |a_x|), so D(s) <= D0 s^2), within the share
+ * spin_limits(s) leaves. The burn is gs_burn_plan's fixed point t_b = F(t_b),
+ * F(t) = gs_burn_design(H0 s, D0 s^2, limits(s)).t_b with s = T_a / (T_a - t), the limits now
+ * depending on s too (F is still increasing: the iterates from t = 0 rise monotonically to it),
+ * one design per planning sub-step (the Cortex-M3 step budget: GS_PENDING until done), at most
+ * GS_FSW_SPIN_BURN_ITER, then gs_burn_plan's last step: t_f = 1.0001 t, the burn designed for
+ * s(t_f) stretched onto t_f (not longer: the contraction), so that sigma(T_a) = T_a - t_f.
  * Anything that does not fit leaves t_b = 0: the tau execution (gsf_opt_spin 0). */
 static gs_status_t spin_setup(gs_fsw_t *fsw)
 {
@@ -72,29 +88,37 @@ static gs_status_t spin_setup(gs_fsw_t *fsw)
     const gs_real_t T = fsw->T_a, v = mot->a[0] + mot->b, ax = mot->a[0];
     const gs_real_t zt = gs_sqrt(mot->a[1] * mot->a[1] + mot->a[2] * mot->a[2]);
     const gs_real_t Jt = gs_max(cfg->J[1], cfg->J[2]);
-    gs_real_t se = GS_R(1.0), s = GS_R(2.0), nc, nf, ulim, dulim;
+    const int32_t last = (fsw->burn_k < 0) ? 1 : 0;   /* converged: the final design */
+    const gs_real_t t = last ? fsw->burn_it * GS_R(1.0001) : fsw->burn_it;
+    gs_real_t s, ul, dul;
     gs_burn_t b;
-    uint32_t k;
-    int fit = 0;
     fsw->burn.t_b = GS_R(0.0); fsw->burn.t_r = GS_R(0.0); fsw->burn.g_max = GS_R(0.0);
-    for (k = 0u; k < GS_FSW_SPIN_BURN_ITER && fit == 0; ++k) {
-        /* per axis |u_i| <= sqrt(U_b^2 + nc^2) + nf <= GS_FSW_BURN_FRAC u_max: U_b <= ulim; the
-         * reference torque turns in the body at most at s (|v| + |a_x|) */
-        spin_ref_torque(fsw, v, ax, zt, se, &nc, &nf);
-        ulim = GS_FSW_BURN_FRAC * cfg->u_max - nf;
-        ulim = (ulim > nc) ? gs_sqrt(ulim * ulim - nc * nc) : GS_R(0.0);
-        dulim = GS_FSW_BURN_FRAC * cfg->du_max - (nc + nf) * se * (gs_fabs(v) + gs_fabs(ax));
-        if (!(ulim > GS_FSW_SPIN_BURN_MIN * cfg->u_max) || !(dulim > GS_FSW_SPIN_BURN_MIN * cfg->du_max) ||
-            gs_burn_plan(Jt * zt, Jt * zt * (gs_fabs(v) + gs_fabs(ax)), T, ulim, dulim, &b, &s) != GS_OK) {
-            return GS_OK;   /* the tau execution */
-        }
-        if (s <= se) { fit = 1; } else { se = GS_R(1.01) * s; }
+    /* nothing transverse to burn (H0 = 0): the tau execution; else every design has t_b > 0 */
+    if (!(zt > GS_R(0.0))) { return GS_OK; }
+    /* 2 t < T: t is 0 or a design's t_b checked below 2 t_b < T (times 1.0001 in the last), so
+     * T - t > 0 and s is finite, at most 2.0002 */
+    s = T / (T - t);
+    if (!spin_limits(fsw, v, ax, zt, s, &ul, &dul) ||
+        gs_burn_design(Jt * zt * s, Jt * zt * (gs_fabs(v) + gs_fabs(ax)) * s * s, ul, dul, last ? t : GS_R(0.0),
+                       &b) != GS_OK || !(GS_R(2.0) * b.t_b < T)) {
+        return GS_OK;   /* the tau execution */
     }
-    /* the wheels carry the transverse momentum change from the hold (fsw_plan.c within_limits) */
-    if (fit == 0 || !(Jt * (zt * s + gs_fabs(fsw->hold.a[1]) + gs_fabs(fsw->hold.a[2])) <= cfg->h_max) ||
+    if (last == 0) {
+        const int32_t conv = (gs_fabs(b.t_b - t) <= GS_R(1.0e-5) * b.t_b) ? 1 : 0;
+        fsw->burn_it = b.t_b;
+        fsw->burn_k = conv ? -1 : fsw->burn_k + 1;
+        /* no fixed point within GS_FSW_SPIN_BURN_ITER designs: the tau execution */
+        return (conv || fsw->burn_k < (int32_t)GS_FSW_SPIN_BURN_ITER) ? GS_PENDING : GS_OK;
+    }
+    /* the final design: not longer than t_f (F(t_f) <= t_f), stretched onto it; the wheels carry
+     * the transverse momentum change from the hold (fsw_plan.c within_limits), the rates within
+     * GS_RATE_MAX */
+    if (!(b.t_b <= t) || !(Jt * (zt * s + gs_fabs(fsw->hold.a[1]) + gs_fabs(fsw->hold.a[2])) <= cfg->h_max) ||
         !(gs_fabs(v) + zt * s <= GS_RATE_MAX)) {
         return GS_OK;   /* the tau execution */
     }
+    b.t_b = t;
+    b.g_max = GS_R(1.0) / (t - b.t_r);
     mot->a[0] *= s; mot->a[1] *= s; mot->a[2] *= s;
     mot->b = v - mot->a[0];
     fsw->burn = b;

@@ -9,8 +9,10 @@
 /** Nonzero when the latched command flies the optimal execution. */
 int gsf_opt_active(const gs_fsw_t *fsw);
 
-/** The planning sub-step after the natural plan for arrival T_a = T - t_ref became fsw->ref
- *  (fsw.c GS_FSW_PLANNING_BURN): design the burns
+/** The planning sub-step after the plan for arrival T_a became fsw->ref (fsw.c
+ *  GS_FSW_PLANNING_BURN). The sail family (GS_FSW_CTRL_SPIN, docs/derivations.md §24): one burn
+ *  design of its fixed-point iteration a call, GS_PENDING until the last, then GS_OK with the
+ *  rescaled motion and burns, or GS_OK with t_b = 0 (the tau execution). Natural motion: design the burns
  *  (gs_burn_plan with cfg.u_max, cfg.du_max times GS_FSW_BURN_FRAC), rescale fsw->ref to
  *  the arrival T_c = T_a - t_b (the same end attitude: its rates a, b times T_a / T_c, set
  *  up by gsf_opt_rescale in the next sub-step), set fsw->T_a = T_c (so the plan check
@@ -33,6 +35,15 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
                               gs_real_t u_ff[3], int32_t *coast);
 
 #if GS_FSW_OPTIMAL
+/** Most burn designs (planning sub-steps GS_FSW_PLANNING_BURN) the sail family's set-up iterates
+ *  for its fixed point, one a step (gs_burn_plan's cap is GS_BURN_PLAN_ITER_MAX = 40 in one call:
+ *  above the Cortex-M3 step budget; the sails' contraction factor t_b / (T_a - t_b) is below
+ *  0.05: 1e-5 in at most 5). */
+#define GS_FSW_SPIN_BURN_ITER 12u
+/** Planning sub-steps the optimal execution may add (fsw_plan.c gsf_plan_in_command_step's bound):
+ *  GS_FSW_SPIN_BURN_ITER designs and the final one. */
+#define GS_FSW_OPT_EXTRA_SUBSTEPS (GS_FSW_SPIN_BURN_ITER + 1u)
+
 /** Nonzero when the latched command flies the sail family's optimal execution (GS_FSW_CTRL_SPIN
  *  with GS_FSW_EXEC_OPTIMAL, docs/derivations.md §24) and gsf_opt_setup designed its burns
  *  (t_b > 0; otherwise the tau execution is flown). */
@@ -51,6 +62,8 @@ int gsf_opt_spin(const gs_fsw_t *fsw);
 void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t q_r[4], const gs_real_t q_d[4], const gs_real_t w_d[3],
                      const gs_real_t w_off[3], gs_real_t u_ff[3]);
 #else
+/** Without GS_FSW_OPTIMAL no sub-steps are added. */
+#define GS_FSW_OPT_EXTRA_SUBSTEPS 0u
 /** Without GS_FSW_OPTIMAL no command flies the optimal execution. */
 static inline int gsf_opt_spin(const gs_fsw_t *fsw) { (void)fsw; return 0; }
 #endif

@@ -508,6 +508,8 @@ GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], cons
     fsw->t_ref = GS_R(0.0);
 #if GS_FSW_OPTIMAL
     fsw->burn.t_b = GS_R(0.0);   /* no burns until gsf_opt_setup designs them (gsf_opt_spin) */
+    fsw->burn_it = GS_R(0.0);
+    fsw->burn_k = 0;
 #endif
     /* the eigen-axis profile arrives at rest at T: no stabilisation time */
     fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);
@@ -650,11 +652,12 @@ GS_NOINLINE void gsf_plan_work(gs_fsw_t *fsw)
  * the loop on a host, a fast computer): every sub-step runs now, the planner resumed once
  * with cfg.plan_budget; a plan not finished by then is not ready at t_ref = 0 (PLAN_TIME).
  * Bounded: at most the seven sub-steps start, begin, resume, reference, burn and rescale
- * (optimal execution), check. */
+ * (optimal execution), check, and the sail family's further burn designs
+ * (GS_FSW_OPT_EXTRA_SUBSTEPS, fsw_optimal.h). */
 GS_NOINLINE void gsf_plan_in_command_step(gs_fsw_t *fsw)
 {
     uint32_t i;
-    for (i = 0u; i < 7u && fsw->planning != 0; ++i) {
+    for (i = 0u; i < 7u + GS_FSW_OPT_EXTRA_SUBSTEPS && fsw->planning != 0; ++i) {
         const int32_t sub = fsw->planning;
         gsf_plan_work(fsw);
         if (sub == GS_FSW_PLANNING_RESUME && fsw->planning == GS_FSW_PLANNING_RESUME) { break; }

@@ -42,12 +42,12 @@ W_OI = (0.0, 0.0, 1.1e-3)   # orbit-frame rate [rad/s, inertial]
 N = int(round(T / DT)) - int(round(CFG["tau"] / DT)) + 30   # into the spin end
 
 
-def _fly(binding, execution: str, orbital: bool, n: int = N, w_oi=W_OI, v: float = V, **cfg):
+def _fly(binding, execution: str, orbital: bool, n: int = N, w_oi=W_OI, v: float = V, axis=AXIS, **cfg):
     """n steps on the set-point: the body at step k + 1 is the set-point of step k turned on by its
-    relative rate over dt (PLAN: held at the start in the pure spin). Returns phases, torques,
+    relative rate over dt (PLAN: the pure spin from the start attitude). Returns phases, torques,
     set-points q_d, w_d (as output: w_d + w_off) and the plan frame's rate in body axes."""
     f = binding.fsw(**dict(CFG, orbital_frame=1 if orbital else 0, **cfg))
-    f.command("spin", QF, T, spin_v=v, end="spin", axis=AXIS, plan_reserve=1.0, execution=execution)
+    f.command("spin", QF, T, spin_v=v, end="spin", axis=axis, plan_reserve=3.0, execution=execution)
     frame = dict(q_oi=Q_OI, w_oi_I=w_oi) if orbital else {}
     q_oi = np.asarray(Q_OI) if orbital else np.array([1.0, 0.0, 0.0, 0.0])
     q_rel = np.asarray(Q0)
@@ -65,7 +65,9 @@ def _fly(binding, execution: str, orbital: bool, n: int = N, w_oi=W_OI, v: float
         wo.append(w_off)
         if ph[-1] != PLAN:
             q_rel = mul(np.asarray(qd[-1]), exp(DT * (np.asarray(wd[-1]) - w_off)))
-            q_rel = q_rel / np.linalg.norm(q_rel)
+        else:   # the hold's pure spin relative to the plan frame
+            q_rel = mul(q_rel, exp(DT * np.array([v, 0.0, 0.0])))
+        q_rel = q_rel / np.linalg.norm(q_rel)
     return np.asarray(ph), np.asarray(u), np.asarray(qd), np.asarray(wd), np.asarray(wo)
 
 
@@ -131,10 +133,13 @@ REFUSALS = {
     "torque": dict(orbital=True, w_oi=(0.0, 0.0, 0.02), u_max=1.2e-5, spinup_frac=1.0),
     "burn time": dict(orbital=False, u_max=1.6e-5, du_max=1e-4, spinup_frac=1.0),
     "torque rate": dict(orbital=True, w_oi=(0.0, 0.0, 0.011), u_max=3e-5, du_max=1.5e-6, spinup_frac=1.0),
-    # long burns (s ~ 1.5-1.8) whose rate scale is still rising after GS_FSW_SPIN_BURN_ITER plans
+    # long burns (s ~ 1.5-1.8) still lengthening after GS_FSW_SPIN_BURN_ITER designs (the fixed
+    # point's iteration contracts slowly there; 3.2e-5 to 3.8e-5 N m by a numpy emulation of it)
     # a spin near GS_RATE_MAX (10 rad/s): |v| + s zeta above it
     "rate": dict(orbital=False, v=9.995, w_max=10.0, u_max=1.0, du_max=1.0, h_max=10.0),
-    "no fixed point": dict(orbital=True, w_oi=(0.0, 0.0, 0.003), u_max=4.0e-5, du_max=1.2e-4, spinup_frac=1.0),
+    # body x already on target, inertially: the plan is the pure spin (zeta = 0), nothing to burn
+    "no swing": dict(orbital=False, axis=(1.0, 0.0, 0.0)),
+    "no fixed point": dict(orbital=False, u_max=3.5e-5, du_max=1.2e-4, spinup_frac=1.0),
 }
 
 
@@ -151,7 +156,8 @@ def test_burns_that_do_not_fit_fly_the_tau_execution(binding, why):
         np.testing.assert_array_equal(x, y)
     tr = np.nonzero(a[0] == TRACK)[0]
     assert len(tr) > 100
-    assert float(np.linalg.norm((a[3] - a[4])[tr[0]] - (a[3] - a[4])[tr[0] - 1])) > 1e-2   # the step
+    if why != "no swing":   # the tau execution's rate step into TRACK
+        assert float(np.linalg.norm((a[3] - a[4])[tr[0]] - (a[3] - a[4])[tr[0] - 1])) > 1e-2
 
 
 @BINDINGS

@@ -55,6 +55,17 @@
  *    the limits; TRACK lasts until T (no coasting in the burns), HOLD after it. It needs
  *    the axisymmetric family: for a planning inertia not axisymmetric about body x within
  *    GS_FSW_AXI_TOL gs_fsw_command refuses it with GS_ERR_CONFIG (fly GS_FSW_EXEC_TAU).
+ *  - GS_FSW_CTRL_SPIN with GS_FSW_EXEC_OPTIMAL, the axis target and GS_FSW_END_SPIN (the sail
+ *    family, docs/derivations.md §24): the plan for T - tau - R is rescaled in its transverse
+ *    rotation only (a' = s a, the spin about body x kept at v) to arrive at T_c = T - tau - R - t_b,
+ *    with burns of t_b designed onboard (gs_burn_plan within 0.9 u_max and 0.9 du_max less
+ *    bounds of the reference's own torque and the orbit frame's, |w_off| latched at the command
+ *    step); TRACK flies it at the warped time, starting from and ending in the pure spin (no rate
+ *    step at t_ref or T - tau), with the whole reference torque fed forward (burns, coning and
+ *    frame terms, turned with the free phase); the spin end from T - tau as for the tau
+ *    execution. Burns that do not fit (under 5 % of u_max or du_max left, no burn plan, no settled
+ *    rate scale in 4 plans, the rescaled momentum over h_max or a rate over GS_RATE_MAX) leave the
+ *    tau execution, bit for bit; no fallback.
  *  Every planned controller tracks in its TRACK phase with (k_w_ref, k_q_ref) when
  *  k_w_ref > 0 (else k_*_track); PLAN, HOLD and SPIN keep k_*_track (a spin repointing with
  *  nothing to repoint tracks with a soft loop, docs/derivations.md §19).
@@ -217,13 +228,17 @@ typedef enum {
     GS_FSW_FALLBACK_PLAN_TIME = 5  /**< the plan was not ready by plan_reserve (plan_status GS_ERR_TIME) */
 } gs_fsw_fallback_t;
 
-/** How the natural-motion controller flies its plan (gs_fsw_cmd_t.execution;
- *  docs/derivations.md §7 and §15). */
+/** How the natural-motion controller, or spin repointing of the sail family, flies its plan
+ *  (gs_fsw_cmd_t.execution; docs/derivations.md §7, §15 and §24). */
 typedef enum {
     GS_FSW_EXEC_TAU = 0,       /**< the thesis's: track the plan arriving at T - tau, then hold (default) */
     GS_FSW_EXEC_OPTIMAL = 1    /**< least accumulated torque: feed-forward spin-up and spin-down burns
                                     (include/geoslew/burn.h) around the natural motion for the full
-                                    T (no tau hold), the PD on the residual; then hold after T */
+                                    T (no tau hold), the PD on the residual; then hold after T.
+                                    With GS_FSW_CTRL_SPIN, the axis target and END_SPIN (the sail
+                                    family, §24): burns of the transverse rotation in place of the
+                                    reference's rate steps at t_ref and T - tau, the spin about
+                                    body x kept; the tau execution when they do not fit */
 } gs_fsw_exec_t;
 
 /** What a spin command points (gs_fsw_cmd_t.target). */
@@ -331,7 +346,7 @@ typedef struct {
     gs_real_t plan_reserve;  /**< time from the command to the start of the planned reference [s],
                                   0 <= plan_reserve < T (every controller but QF; the plan
                                   must be ready by then, its arrival is T - tau - plan_reserve) */
-    int32_t execution;       /**< gs_fsw_exec_t (0: tau); GS_FSW_EXEC_OPTIMAL with the natural controller only */
+    int32_t execution;       /**< gs_fsw_exec_t (0: tau); GS_FSW_EXEC_OPTIMAL with the natural controller, or with the spin controller, the axis target and END_SPIN */
 } gs_fsw_cmd_t;
 
 /** Sensor inputs of one control step (read only; see gs_fsw_step for the checks). */
@@ -416,6 +431,8 @@ typedef struct {
 #if GS_FSW_OPTIMAL
     gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b; the sail family's: T - tau - t_ref - t_b, t_b = 0 when it flies the tau execution) */
     gs_real_t w_off_n;       /**< |w_off| at the command step [rad/s]: the plan frame's rate the sail family's burns leave torque for (docs/derivations.md §24) */
+    gs_real_t burn_it;       /**< the sail family's burn iteration: the current t_b iterate [s] (0 at the manoeuvre's start) */
+    int32_t burn_k;          /**< its designs so far (0 .. GS_FSW_SPIN_BURN_ITER); -1: converged, the final design due */
 #endif
 } gs_fsw_t;
 
@@ -448,7 +465,8 @@ gs_status_t gs_fsw_reset(gs_fsw_t *fsw);
  *  GS_ERR_NONFINITE / GS_ERR_NOT_UNIT (q_f; for an axis target q_f is
  *  not used but must still be finite), GS_ERR_TIME (T <= 0 or above GS_PHASE_MAX * 1000 s),
  *  GS_ERR_CONFIG (unknown controller, end, target or execution; GS_FSW_EXEC_OPTIMAL
- *  with another controller than natural motion; END_SPIN with natural motion or eigen-axis;
+ *  with another controller than natural motion, or with spin repointing without the axis
+ *  target or END_SPIN; END_SPIN with natural motion or eigen-axis;
  *  SPINTARGET without END_SPIN; an axis target with another controller than spin; EIGEN in a
  *  build without GS_FSW_EIGEN; NATURAL for a planning inertia not axisymmetric about body x
  *  within GS_FSW_AXI_TOL in a build without GS_FSW_ASYM), GS_ERR_ZERO_NORM (zero or
