@@ -183,6 +183,44 @@ gs_status_t gsf_opt_rescale(gs_fsw_t *fsw)
     return gs_coning_setup(&fsw->ref);
 }
 
+/* The sail family's reference in a burn (docs/derivations.md §24), evaluated directly at
+ * sigma = s0, r = r0: the representative p(sigma) = q_i (x) exp(sigma a') of its spin orbit
+ * (the free phase turns it to the body's phase, so exp(b' sigma e_x) is not needed: one sine and
+ * cosine; c q_i + s qa with qa = q_i (x) [0, a'/|a'|] from gs_coning_setup, unit up to rounding)
+ * and its rate in the same axes, w = [v, r0 a'_y, r0 a'_z]; u_ff = J dw/dt in those axes: the
+ * burn term, the cycle's mean J (r(t + dt) - r0) / dt a'_perp turned to mid-cycle by
+ * d = phi(t + dt/2) - phi(t) = v dt / 2 - a'_x (sigma(t + dt/2) - s0), the increment of sigma
+ * by the quadrature dt (3 r0 + r(t + dt)) / 8 (error O(dg/dt dt^3)), plus the turning term at
+ * phi' = b' + (1 - r0) a'_x (spin_turn). |d| <= (|v| + |a'_x|) dt / 2: the series below 0.1 rad
+ * (error at most d^6 / 720), else gs_sincos. Inputs as gsf_opt_reference's (s0 in [0, T_c], the
+ * motion set up), so everything is finite. */
+static void spin_burn(const gs_fsw_t *fsw, gs_real_t t_m, gs_real_t r0, gs_real_t s0, gs_real_t q_d[4],
+                      gs_real_t w_d[3], gs_real_t u_ff[3])
+{
+    const gs_fsw_cfg_t *cfg = &fsw->cfg;
+    const gs_coning_t *m = &fsw->ref;
+    const gs_real_t dt = cfg->dt;
+    gs_real_t c, sn, r1, g, y, d, k;
+    uint32_t i;
+    gs_sincos(GS_R(0.5) * m->amag * s0, &sn, &c);
+    for (i = 0u; i < 4u; ++i) { q_d[i] = c * m->q_i[i] + sn * m->qa[i]; }
+    w_d[0] = m->a[0] + m->b; w_d[1] = r0 * m->a[1]; w_d[2] = r0 * m->a[2];
+    gsb_warp_trusted(&fsw->burn, fsw->T_a + fsw->burn.t_b, t_m + dt, &r1, &g, &y);
+    d = w_d[0] * (GS_R(0.5) * dt) - m->a[0] * (GS_R(0.125) * dt * (GS_R(3.0) * r0 + r1));
+    if (gs_fabs(d) <= GS_R(0.1)) {
+        const gs_real_t d2 = d * d;
+        c = GS_R(1.0) - GS_R(0.5) * d2 * (GS_R(1.0) - d2 / GS_R(12.0));
+        sn = d * (GS_R(1.0) - d2 / GS_R(6.0) * (GS_R(1.0) - d2 / GS_R(20.0)));
+    } else {
+        gs_sincos(d, &sn, &c);
+    }
+    k = (r1 - r0) / dt;
+    spin_turn(cfg, w_d, m->b + (GS_R(1.0) - r0) * m->a[0], u_ff);
+    y = c * m->a[1] + sn * m->a[2];
+    u_ff[1] += k * cfg->J[1] * y;
+    u_ff[2] += k * cfg->J[2] * (c * m->a[2] - sn * m->a[1]);
+}
+
 gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],
                               gs_real_t u_ff[3], int32_t *coast)
 {
@@ -210,10 +248,13 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     /* burn: direct evaluation, the stepper re-anchored when the coast starts */
     *coast = 0;
     fsw->st_sync = 0;
+    if (sp != 0) {
+        spin_burn(fsw, t_m, r0, s0, q_d, w_d, u_ff);
+        return GS_OK;
+    }
     st = gs_coning_eval(&fsw->ref, s0, q_d, wn);
     if (st != GS_OK) { return st; }   /* GCOVR_EXCL_BR_LINE COV-43 */
     for (i = 0u; i < 3u; ++i) { w_d[i] = r0 * wn[i]; }
-    if (sp != 0) { w_d[0] = wn[0]; }   /* the spin about body x is not warped (§24) */
     /* held torque delivering the momentum of the cycle: J N_w(sigma at mid-cycle) times
      * (r(t_m + dt) - r(t_m)) / dt, within the burn's bounds (mean value) */
     gsb_warp_trusted(&fsw->burn, Tm, t_m + GS_R(0.5) * dt, &r1, &g, &s1);
@@ -221,11 +262,6 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     /* N_w at mid-cycle: the transverse rate turned on by d = b (s1 - s0) (the body rate of
      * gsf_opt_setup's comment); |d| <= |b| dt / 2, a series below 0.1 rad (error at most d^6 / 720) */
     d = fsw->ref.b * (s1 - s0);
-    if (sp != 0) {
-        /* the set-point's axes turn at phi' = v - r a'_x (§24): by v dt / 2 - a'_x (s1 - s0) */
-        d += fsw->ref.a[0] * (GS_R(0.5) * dt - (s1 - s0));
-        wn[0] = GS_R(0.0);   /* no burn about body x */
-    }
     if (gs_fabs(d) <= GS_R(0.1)) {
         const gs_real_t d2 = d * d;
         c = GS_R(1.0) - GS_R(0.5) * d2 * (GS_R(1.0) - d2 / GS_R(12.0));
@@ -238,11 +274,6 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     wn[1] = y;
     k = (r1 - r0) / dt;
     for (i = 0u; i < 3u; ++i) { u_ff[i] = k * cfg->J[i] * wn[i]; }
-    if (sp != 0) {
-        gs_real_t ut[3];
-        spin_turn(cfg, w_d, fsw->ref.b + (GS_R(1.0) - r0) * fsw->ref.a[0], ut);
-        for (i = 1u; i < 3u; ++i) { u_ff[i] += ut[i]; }
-    }
     return GS_OK;
 }
 
