@@ -162,8 +162,9 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t clocked, gs_real_t t_man, 
  * (only the direction of body x, and so its planned path, and the rate are regulated). n below
  * GS_QF_SPIN_N_MIN is body x opposite q_r's (every phase equally near): t is then the identity.
  * The body rate is expressed in the turned axes, R(t)^T w_r (w_r = v e_x is unchanged). q and
- * q_r are unit (sensors_ok, the reference's own normalisation), so q_d is unit. */
-static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
+ * q_r are unit (sensors_ok, the reference's own normalisation), so q_d is unit. With
+ * GS_FSW_OPTIMAL a nonzero u (the sail family's J dw/dt in q_r's axes, §24) is turned alike. */
+static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3], gs_real_t *u)
 {
     gs_real_t g[4], p[4], n;
 #ifdef GS_FIXED_KERNELS
@@ -188,6 +189,11 @@ static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d
     p[1] = -p[1]; p[2] = GS_R(0.0); p[3] = GS_R(0.0);   /* t* */
     gsq_rotate_unit(p, w_d, w);
     gs_copy(w, w_d, 3u);
+#if GS_FSW_OPTIMAL
+    if (u != 0) { gsq_rotate_unit(p, u, w); gs_copy(w, u, 3u); }
+#else
+    (void)u;
+#endif
 #else
     {   /* R(t)^T w_r = [w0, cos phi w1 + sin phi w2, cos phi w2 - sin phi w1], cos phi = t0^2 - t1^2,
          * sin phi = 2 t0 t1 */
@@ -195,6 +201,15 @@ static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d
         const gs_real_t w1 = w_d[1], w2 = w_d[2];
         w_d[1] = cp * w1 + sp * w2;
         w_d[2] = cp * w2 - sp * w1;
+#if GS_FSW_OPTIMAL
+        if (u != 0) {
+            const gs_real_t u1 = u[1];
+            u[1] = cp * u1 + sp * u[2];
+            u[2] = cp * u[2] - sp * u1;
+        }
+#else
+        (void)u;
+#endif
     }
 #endif
 }
@@ -277,9 +292,6 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 #if GS_FSW_QF_RATE_LIMIT
     gs_real_t wo[3], lim;
 #endif
-#if GS_FSW_OPTIMAL
-    gs_real_t q_r[4];   /* the reference before the free phase (§24) */
-#endif
     gs_real_t t_man = GS_R(0.0), t_late;
     int32_t coast_ok = 1, ff;
     const int32_t qs = qf_spin(fsw);   /* quaternion feedback to a spin state (§18) */
@@ -345,12 +357,10 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     } else { /* PLAN, TRACK, IDLE: the reference set above */ }
     /* no phase about body x commanded: quaternion feedback to a spin (QF, SPIN; §18) and an axis
      * target (TRACK, HOLD, SPIN; its fallback to QF keeps its goal; §21) */
-#if GS_FSW_OPTIMAL
-    gs_copy(q_d, q_r, 4u);   /* the sail family's burn torque is turned with the free phase (§24) */
-#endif
     if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE && fsw->phase != (int32_t)GS_FSW_PHASE_PLAN &&
         (qs != 0 || (axis != 0 && fsw->phase != (int32_t)GS_FSW_PHASE_QF))) {
-        free_phase_ref(q_rel, q_d, w_d);
+        /* the sail family's J dw/dt is turned with the set-point (§24) */
+        free_phase_ref(q_rel, q_d, w_d, (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gsf_opt_spin(fsw)) ? u_ff : 0);
     }
 
     /* control */
@@ -360,7 +370,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
     if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gsf_opt_spin(fsw)) {
         /* the sail family's optimal execution: the warped reference's whole torque, always (§24);
          * TRACK keeps u_ff below (wp is w_off: no QF phase) */
-        gsf_opt_spin_ff(cfg, q_r, q_d, w_d, w_off, u_ff);
+        gsf_opt_spin_ff(cfg, w_d, w_off, u_ff);
         ff = 0;
     }
 #endif

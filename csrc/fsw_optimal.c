@@ -123,6 +123,7 @@ static gs_status_t spin_setup(gs_fsw_t *fsw)
     mot->b = v - mot->a[0];
     fsw->burn = b;
     fsw->T_a = T - b.t_b;
+    fsw->inv_dt = GS_R(1.0) / cfg->dt;   /* dt > 0 (gs_fsw_init) */
     return GS_OK;
 }
 
@@ -132,18 +133,10 @@ int gsf_opt_spin(const gs_fsw_t *fsw)
             fsw->burn.t_b > GS_R(0.0)) ? 1 : 0;
 }
 
-void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t q_r[4], const gs_real_t q_d[4], const gs_real_t w_d[3],
-                     const gs_real_t w_off[3], gs_real_t u_ff[3])
+void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t w_d[3], const gs_real_t w_off[3], gs_real_t u_ff[3])
 {
-    gs_real_t f[3], y;
-    /* the twist t = q_r* (x) q_d = [p0, p1, 0, 0] of free_phase_ref (fsw.c), unit */
-    const gs_real_t p0 = q_r[0] * q_d[0] + q_r[1] * q_d[1] + q_r[2] * q_d[2] + q_r[3] * q_d[3];
-    const gs_real_t p1 = q_r[0] * q_d[1] - q_r[1] * q_d[0] - q_r[2] * q_d[3] + q_r[3] * q_d[2];
-    const gs_real_t cp = p0 * p0 - p1 * p1, sp = GS_R(2.0) * p0 * p1;
+    gs_real_t f[3];
     uint32_t i;
-    y = cp * u_ff[1] + sp * u_ff[2];
-    u_ff[2] = cp * u_ff[2] - sp * u_ff[1];
-    u_ff[1] = y;
     gsf_frame_feedforward(cfg, w_d, w_off, GS_R(0.0), f);
     for (i = 0u; i < 3u; ++i) { u_ff[i] += f[i]; }
 }
@@ -191,34 +184,36 @@ gs_status_t gsf_opt_rescale(gs_fsw_t *fsw)
  * burn term, the cycle's mean J (r(t + dt) - r0) / dt a'_perp turned to mid-cycle by
  * d = phi(t + dt/2) - phi(t) = v dt / 2 - a'_x (sigma(t + dt/2) - s0), the increment of sigma
  * by the quadrature dt (3 r0 + r(t + dt)) / 8 (error O(dg/dt dt^3)), plus the turning term at
- * phi' = b' + (1 - r0) a'_x (spin_turn). |d| <= (|v| + |a'_x|) dt / 2: the series below 0.1 rad
- * (error at most d^6 / 720), else gs_sincos. Inputs as gsf_opt_reference's (s0 in [0, T_c], the
+ * phi' = b' + (1 - r0) a'_x (spin_turn). |d| <= (|v| + |a'_x|) dt / 2 (1e-3 rad on the sails):
+ * to first order below 0.01 rad, else gs_sincos. 1 / dt is fsw->inv_dt (spin_setup: no division
+ * a step, the Cortex-M3 budget). Inputs as gsf_opt_reference's (s0 in [0, T_c], the
  * motion set up), so everything is finite. */
 static void spin_burn(const gs_fsw_t *fsw, gs_real_t t_m, gs_real_t r0, gs_real_t s0, gs_real_t q_d[4],
                       gs_real_t w_d[3], gs_real_t u_ff[3])
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_coning_t *m = &fsw->ref;
-    const gs_real_t dt = cfg->dt;
-    gs_real_t c, sn, r1, g, y, d, k;
+    const gs_real_t dt = cfg->dt, v = m->a[0] + m->b;
+    gs_real_t c, sn, r1, g, y, d, k, ph;
     uint32_t i;
     gs_sincos(GS_R(0.5) * m->amag * s0, &sn, &c);
     for (i = 0u; i < 4u; ++i) { q_d[i] = c * m->q_i[i] + sn * m->qa[i]; }
-    w_d[0] = m->a[0] + m->b; w_d[1] = r0 * m->a[1]; w_d[2] = r0 * m->a[2];
+    w_d[0] = v; w_d[1] = r0 * m->a[1]; w_d[2] = r0 * m->a[2];
     gsb_warp_trusted(&fsw->burn, fsw->T_a + fsw->burn.t_b, t_m + dt, &r1, &g, &y);
-    d = w_d[0] * (GS_R(0.5) * dt) - m->a[0] * (GS_R(0.125) * dt * (GS_R(3.0) * r0 + r1));
-    if (gs_fabs(d) <= GS_R(0.1)) {
-        const gs_real_t d2 = d * d;
-        c = GS_R(1.0) - GS_R(0.5) * d2 * (GS_R(1.0) - d2 / GS_R(12.0));
-        sn = d * (GS_R(1.0) - d2 / GS_R(6.0) * (GS_R(1.0) - d2 / GS_R(20.0)));
+    d = (v - m->a[0] * GS_R(0.25) * (GS_R(3.0) * r0 + r1)) * (GS_R(0.5) * dt);
+    if (gs_fabs(d) <= GS_R(0.01)) {
+        c = GS_R(1.0); sn = d;   /* first order: relative error at most d^2 / 2 = 5e-5 */
     } else {
         gs_sincos(d, &sn, &c);
     }
-    k = (r1 - r0) / dt;
-    spin_turn(cfg, w_d, m->b + (GS_R(1.0) - r0) * m->a[0], u_ff);
+    k = (r1 - r0) * fsw->inv_dt;
+    ph = m->b + (GS_R(1.0) - r0) * m->a[0];
+    /* J (k R_x(d)^T a'_perp + w_d x ph e_x), the burn and turning terms (spin_turn) */
+    u_ff[0] = GS_R(0.0);
     y = c * m->a[1] + sn * m->a[2];
-    u_ff[1] += k * cfg->J[1] * y;
-    u_ff[2] += k * cfg->J[2] * (c * m->a[2] - sn * m->a[1]);
+    u_ff[1] = cfg->J[1] * (k * y + w_d[2] * ph);
+    y = c * m->a[2] - sn * m->a[1];
+    u_ff[2] = cfg->J[2] * (k * y - w_d[1] * ph);
 }
 
 gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],

@@ -50,17 +50,13 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
 int gsf_opt_spin(const gs_fsw_t *fsw);
 
 /** The sail family's TRACK feed-forward after the free phase (docs/derivations.md §24): u_ff,
- *  in: J dw_d/dt of gsf_opt_reference in the axes of q_r; out: turned by the twist q_r* (x) q_d
- *  about body x (free_phase_ref, fsw.c) plus gsf_frame_feedforward(w_d, w_off, b = 0), the
- *  Euler and frame terms. q_r, q_d unit, q_d = q_r (x) [c, s, 0, 0].
+ *  in: J dw_d/dt of gsf_opt_reference, turned by free_phase_ref (fsw.c) with the set-point;
+ *  out: plus gsf_frame_feedforward(w_d, w_off, b = 0), the Euler and frame terms.
  *  @param cfg    the configuration (inertia J)
- *  @param q_r    the reference before the free phase
- *  @param q_d    the set-point after it
- *  @param w_d    its rate relative to the plan frame [rad/s, body]
+ *  @param w_d    the set-point's rate relative to the plan frame [rad/s, body]
  *  @param w_off  the plan frame's rate [rad/s, body] (zero inertially)
  *  @param u_ff   in/out [N m, body] */
-void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t q_r[4], const gs_real_t q_d[4], const gs_real_t w_d[3],
-                     const gs_real_t w_off[3], gs_real_t u_ff[3]);
+void gsf_opt_spin_ff(const gs_fsw_cfg_t *cfg, const gs_real_t w_d[3], const gs_real_t w_off[3], gs_real_t u_ff[3]);
 #else
 /** Without GS_FSW_OPTIMAL no sub-steps are added. */
 #define GS_FSW_OPT_EXTRA_SUBSTEPS 0u

@@ -432,6 +432,7 @@ typedef struct {
     gs_burn_t burn;          /**< optimal execution: the burns of the manoeuvre (T_a is then the coast's arrival T - t_ref - t_b; the sail family's: T - tau - t_ref - t_b, t_b = 0 when it flies the tau execution) */
     gs_real_t w_off_n;       /**< |w_off| at the command step [rad/s]: the plan frame's rate the sail family's burns leave torque for (docs/derivations.md §24) */
     gs_real_t burn_it;       /**< the sail family's burn iteration: the current t_b iterate [s] (0 at the manoeuvre's start) */
+    gs_real_t inv_dt;        /**< 1 / cfg.dt [1/s] for the sail family's burn torque (set with its burns) */
     int32_t burn_k;          /**< its designs so far (0 .. GS_FSW_SPIN_BURN_ITER); -1: converged, the final design due */
 #endif
 } gs_fsw_t;
