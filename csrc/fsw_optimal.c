@@ -77,11 +77,11 @@ static int spin_limits(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t
  * spin_limits(s) leaves. The burn is gs_burn_plan's fixed point t_b = F(t_b),
  * F(t) = gs_burn_design(H0 s, D0 s^2, limits(s)).t_b with s = T_a / (T_a - t), the limits now
  * depending on s too (F is still increasing: the iterates from t = 0 rise monotonically to it),
- * one design per planning sub-step (the Cortex-M3 step budget: GS_PENDING until done), at most
- * GS_FSW_SPIN_BURN_ITER, then gs_burn_plan's last step: t_f = 1.0001 t, the burn designed for
+ * one design a call (spin_setup charges them to the step's planning budget: GS_PENDING until
+ * done), at most GS_FSW_SPIN_BURN_ITER, then gs_burn_plan's last step: t_f = 1.0001 t, the burn designed for
  * s(t_f) stretched onto t_f (not longer: the contraction), so that sigma(T_a) = T_a - t_f.
  * Anything that does not fit leaves t_b = 0: the tau execution (gsf_opt_spin 0). */
-static gs_status_t spin_setup(gs_fsw_t *fsw)
+static gs_status_t spin_design(gs_fsw_t *fsw)
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     gs_coning_t *mot = &fsw->ref;
@@ -125,6 +125,23 @@ static gs_status_t spin_setup(gs_fsw_t *fsw)
     fsw->T_a = T - b.t_b;
     fsw->inv_dt = GS_R(1.0) / cfg->dt;   /* dt > 0 (gs_fsw_init) */
     return GS_OK;
+}
+
+/* The sail family's BURN sub-step: spin_design's iterations charged to the step's planning
+ * budget like the planner's work, one unit a design (a design and its limits cost about 5,700
+ * Cortex-M3 instructions, below GS_PLAN_UNIT_INSN_M3 = 6,500): at most max(1, plan_budget) of
+ * them (the sails' flight budget of 1: one a step; the host's 4,096: all in one), and at most
+ * GS_FSW_SPIN_BURN_ITER + 1 in all (spin_design ends the iteration). */
+static gs_status_t spin_setup(gs_fsw_t *fsw)
+{
+    const uint32_t cap = (fsw->cfg.plan_budget > 1u) ? fsw->cfg.plan_budget : 1u;
+    uint32_t n = 0u;
+    gs_status_t st;
+    do {
+        st = spin_design(fsw);
+        ++n;
+    } while (st == GS_PENDING && n < cap);
+    return st;
 }
 
 int gsf_opt_spin(const gs_fsw_t *fsw)

@@ -58,9 +58,6 @@ SAIL_SIL_PLAN_RESERVE_S = 1.0
 #: steps of SIL_PLAN_BUDGET units (204,800), more than GS_PLAN_CAP_SPIN, so that the host run ends
 #: with the planner's own status (SR-E/1 and SR-G/1 need ~148,000 units at this reserve).
 SAIL_SIL_ATTITUDE_PLAN_RESERVE_S = 5.0
-#: the sail family's optimal execution (issue 14, docs/derivations.md §24): its burn design takes
-#: up to GS_FSW_SPIN_BURN_ITER + 1 = 13 more planning sub-steps, one a 0.1 s step [s]
-SAIL_SIL_OPTIMAL_EXTRA_S = 1.5
 #: gs_fsw_cfg_t.plan_budget of the solar-sail runs per emulated core (others: the module's default,
 #: GS_FSW_PLAN_BUDGET_DEFAULT): Cortex-M3's orbit-frame control step is ~7,000 instructions,
 #: so a sail plans one action a step there to stay within 15,000 (README, "Planning out of the
@@ -520,8 +517,6 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
             # a sail plan may need more than one resume of the largest budget (SR-F/1: over
             # 4,096 units): SAIL_SIL_PLAN_RESERVE_S of steps at that budget
             plan_reserve_s = SAIL_SIL_PLAN_RESERVE_S if (axis_target or sc.axis_target) else SAIL_SIL_ATTITUDE_PLAN_RESERVE_S
-            if execution == "optimal":   # the burn design's sub-steps, one a step (fsw_optimal.h)
-                plan_reserve_s += SAIL_SIL_OPTIMAL_EXTRA_S
         cfg.setdefault("plan_budget", SIL_PLAN_BUDGET)
     elif plan_reserve_s is None and sc.spin_v is not None and controller in ("natural", "spin"):
         plan_reserve_s = SAIL_PLAN_RESERVE_FRAC * (sc.T_s - tau)
