@@ -510,6 +510,7 @@ GS_NOINLINE void gsf_start_manoeuvre(gs_fsw_t *fsw, const gs_real_t q_c[4], cons
     fsw->burn.t_b = GS_R(0.0);   /* no burns until gsf_opt_setup designs them (gsf_opt_spin) */
     fsw->burn_it = GS_R(0.0);
     fsw->burn_k = 0;
+    fsw->wc_ok = 0;
 #endif
     /* the eigen-axis profile arrives at rest at T: no stabilisation time */
     fsw->t_switch = fsw->cmd.T - ((fsw->cmd.controller == (int32_t)GS_FSW_CTRL_EIGEN) ? GS_R(0.0) : fsw->cfg.tau);

@@ -433,6 +433,11 @@ typedef struct {
     gs_real_t w_off_n;       /**< |w_off| at the command step [rad/s]: the plan frame's rate the sail family's burns leave torque for (docs/derivations.md §24) */
     gs_real_t burn_it;       /**< the sail family's burn iteration: the current t_b iterate [s] (0 at the manoeuvre's start) */
     gs_real_t inv_dt;        /**< 1 / cfg.dt [1/s] for the sail family's burn torque (set with its burns) */
+    uint32_t dt_ms;          /**< cfg.dt [ms], rounded (set with the sail family's burns) */
+    uint32_t wc_ms;          /**< the sail family's warp kept for the step stamped wc_ms [ms] (wc_ok) */
+    int32_t wc_ok;           /**< nonzero: wc_r, wc_s hold the warp at that step */
+    gs_real_t wc_r;          /**< its time rate r */
+    gs_real_t wc_s;          /**< its warped time sigma [s] */
     int32_t burn_k;          /**< its designs so far (0 .. GS_FSW_SPIN_BURN_ITER); -1: converged, the final design due */
 #endif
 } gs_fsw_t;

@@ -71,7 +71,7 @@ $(OUT)/stack.json: $(OUT)/geoslew.elf $(TGT)/stack_usage.py
 # gsmath) and FLIGHT_OS_OPT = -Os -fno-ipa-cp for the cold ones (FLIGHT_OS): the planner, the
 # plan adapters with the PLAN phase's sub-steps (fsw_plan.c), init / reset / command
 # (fsw_cmd.c), the spin / natural set-ups, coning_setup.c, the desaturation and timing rules,
-# and quat.c (the control step uses only the inline quaternion kernels of quat_inline.h,
+# the optimal execution's burn set-up (fsw_optimal_setup.c, issue 14), and quat.c (the control step uses only the inline quaternion kernels of quat_inline.h,
 # compiled in its own modules; quat.c's angle / log serve the planning and the miss check:
 # -844 B on M4F). -fno-ipa-cp: under -flto, IPA constant propagation specialises these units'
 # functions for the image's one gs_fsw_t (.constprop copies): -628 B on the planner's units
@@ -98,7 +98,7 @@ FLIGHT_SRC := $(wildcard csrc/*.c) $(TGT)/flight_main.c
 ifeq ($(CORE),cortex-m3)
 FLIGHT_OS := $(basename $(notdir $(FLIGHT_SRC)))
 else
-FLIGHT_OS := plan fsw_plan fsw_cmd spin natural quat coning_setup fsw_desat fsw_timing
+FLIGHT_OS := plan fsw_plan fsw_cmd spin natural quat coning_setup fsw_desat fsw_timing fsw_optimal_setup burn
 endif
 ifeq ($(CORE),cortex-m3)
 FLIGHT_OS_OPT ?= -Os
