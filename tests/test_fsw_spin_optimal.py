@@ -42,12 +42,13 @@ W_OI = (0.0, 0.0, 1.1e-3)   # orbit-frame rate [rad/s, inertial]
 N = int(round(T / DT)) - int(round(CFG["tau"] / DT)) + 30   # into the spin end
 
 
-def _fly(binding, execution: str, orbital: bool, n: int = N, w_oi=W_OI, v: float = V, axis=AXIS, **cfg):
+def _fly(binding, execution: str, orbital: bool, n: int = N, w_oi=W_OI, v: float = V, axis=AXIS,
+         reserve: float = 3.0, **cfg):
     """n steps on the set-point: the body at step k + 1 is the set-point of step k turned on by its
     relative rate over dt (PLAN: the pure spin from the start attitude). Returns phases, torques,
     set-points q_d, w_d (as output: w_d + w_off) and the plan frame's rate in body axes."""
     f = binding.fsw(**dict(CFG, orbital_frame=1 if orbital else 0, **cfg))
-    f.command("spin", QF, T, spin_v=v, end="spin", axis=axis, plan_reserve=3.0, execution=execution)
+    f.command("spin", QF, T, spin_v=v, end="spin", axis=axis, plan_reserve=reserve, execution=execution)
     frame = dict(q_oi=Q_OI, w_oi_I=w_oi) if orbital else {}
     q_oi = np.asarray(Q_OI) if orbital else np.array([1.0, 0.0, 0.0, 0.0])
     q_rel = np.asarray(Q0)
@@ -200,3 +201,39 @@ def test_designed_for_the_sail_family_only():
         assert ("k_w_ref" in d1) is soft
         if soft:
             assert d1["k_q_ref"] < d1["k_q_track"]
+
+
+@BINDINGS
+def test_coarse_cycles_and_a_missed_step_in_a_burn(binding):
+    """dt = 1 s: the set-point's axes turn by d ~ v dt / 2 = 0.025 rad a half cycle (above the
+    first-order range: sine and cosine); a step 2 s late inside the first burn (the warp kept from
+    the step before is for another stamp: evaluated afresh). No fallback, no rate step into TRACK,
+    the torque Euler's of the set-point to the cycle-mean's accuracy."""
+    b = binding
+    f = b.fsw(**dict(CFG, dt=1.0, u_max=1e-4, du_max=2e-5, orbital_frame=0, w_max=0.06))
+    f.command("spin", QF, 240.0, spin_v=V, end="spin", axis=AXIS, plan_reserve=15.0, execution="optimal")
+    q_rel, w = np.asarray(Q0), np.array([V, 0.0, 0.0])
+    ph, wd, u, ts = [], [], [], []
+    t_ms = 0
+    for k in range(120):
+        t_ms += 3000 if k == 24 else 1000   # one late step in the first burn
+        st, o = f.step(t_ms, mul(q_rel, np.array([1.0, 0.0, 0.0, 0.0])), w)
+        assert st == 0 and o.fallback == 0
+        ph.append(int(o.phase)); wd.append(np.array(list(o.w_d))); u.append(np.array(list(o.torque)))
+        ts.append(t_ms)
+        if ph[-1] == PLAN:
+            q_rel = mul(q_rel, exp((3.0 if k + 1 == 24 else 1.0) * np.array([V, 0.0, 0.0])))
+        else:
+            q_rel = mul(np.array(list(o.q_d)), exp(wd[-1] * ((3.0 if k + 1 == 24 else 1.0))))
+            w = wd[-1]
+        q_rel = q_rel / np.linalg.norm(q_rel)
+    ph, wd, u = np.asarray(ph), np.asarray(wd), np.asarray(u)
+    tr = np.nonzero(ph == TRACK)[0]
+    assert len(tr) > 80 and tr[0] < 24
+    zeta = float(np.max(np.linalg.norm(wd[tr][:, 1:], axis=1)))
+    assert float(np.linalg.norm(wd[tr[0]] - wd[tr[0] - 1])) < 0.05 * zeta   # no step (r(0) = 0)
+    j = np.array([i for i in tr[1:60] if ts[i + 1] - ts[i] == 1000 and ts[i] - ts[i - 1] == 1000])
+    ref = J * (wd[j + 1] - wd[j]) / 1.0 + np.cross(wd[j], J * wd[j])
+    scale = float(np.max(np.linalg.norm(ref, axis=1)))
+    assert scale > 0.1 * 1e-4
+    np.testing.assert_allclose(u[j], ref, rtol=0, atol=3e-2 * scale)
