@@ -106,8 +106,8 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
      * family's burn steps take the warp at this step from the step before (spin_next) */
     if (sp != 0 && fsw->wc_ok != 0 && fsw->t_prev_ms == fsw->wc_ms) {
         r0 = fsw->wc_r; s0 = fsw->wc_s;
-    } else if (!(t_m > GS_R(0.0))) {
-        r0 = GS_R(0.0); s0 = GS_R(0.0);   /* the warp at 0 (burn_up: r = sigma = 0) */
+    } else if (sp != 0 && !(t_m > GS_R(0.0))) {
+        r0 = GS_R(0.0); s0 = GS_R(0.0);   /* the warp at 0 (burn_up, t_b > 0: r = sigma = 0) */
     } else {
         gsb_warp_trusted(&fsw->burn, Tm, t_m, &r0, &g, &s0);
     }

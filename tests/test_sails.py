@@ -76,7 +76,7 @@ def test_sail_b_reduced_horizon_tracks_the_onboard_plan():
     zeta / w_n = 0.026 rad), the actuator's rate limit of 1 N m/s holds, the torque stays below
     the thesis's 7 N m (Section 5.6) and the spin is kept."""
     sc = cl.scenario("SR-E/2")
-    r = cl.run(sc, "spin", end="spin", duration_s=400.0)
+    r = cl.run(sc, "spin", end="spin", duration_s=400.0, execution="tau")   # its joining step
     log = r.fsw_log
     assert r.fallback == "none" and r.plan_status == 0
     plan = log["t_s"] < cl.SAIL_SIL_PLAN_RESERVE_S - 1e-9   # planned over the first steps (host reserve)
@@ -86,6 +86,14 @@ def test_sail_b_reduced_horizon_tracks_the_onboard_plan():
     assert np.max(np.abs(np.diff(u, axis=0))) <= 1.0 * 0.1 * (1 + 1e-9)
     assert r.max_torque_Nm < 7.0
     assert abs(r.record.w_B_rad_s[-1][0] - sc.spin_v) < 1e-3
+    # the designed execution (session 7, docs/derivations.md §24): burns instead of the joining
+    # step and the nil-swing TRACK loop, whose SRP cone stays inside the hold's linear range
+    o = cl.run(sc, "spin", end="spin", duration_s=400.0)
+    assert o.execution == "optimal" and o.fallback == "none" and o.plan_status == 0
+    assert np.max(o.fsw_log["angle_err_rad"]) < 0.17
+    assert np.max(np.abs(np.diff(o.record.control_torque_Nm, axis=0))) <= 1.0 * 0.1 * (1 + 1e-9)
+    assert o.max_torque_Nm < 10.0
+    assert abs(o.record.w_B_rad_s[-1][0] - sc.spin_v) < 1e-3
 
 
 def test_table_json_is_for_the_json_tables_only(capsys):

@@ -150,7 +150,9 @@ def test_actuator_study_short_sail_run_and_schema(capsys):
     from pyharness.commands import table_actuators as ta
     from pyharness.commands.common import emit_json
 
-    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, actuators="ideal", dt_s=1.0, plan_reserve_s=5.0)
+    # 8 steps of planning at 1 Hz: the sail family's optimal execution adds its burn and rescale
+    # sub-steps to the tau execution's five (docs/derivations.md §24)
+    doc = ta.compute(["SR-C/2"], progress=False, duration_s=60.0, actuators="ideal", dt_s=1.0, plan_reserve_s=8.0)
     emit_json("table", doc)
     out = json.loads(capsys.readouterr().out)
     validate(out)

@@ -151,7 +151,10 @@ def _thesis_gains_rate_free(name: str) -> cl.Result:
 
 
 def _no_integral(name: str) -> cl.Result:
-    return cl.run(ts.flown_scenario(name), "spin", fsw_overrides={"k_i_hold": 0.0, "k_i_qf": 0.0, **NO_FF})
+    # the tau execution: the harness tracker (fly_plan) flies the plan as the thesis does, without
+    # the sail family's burns (session 7, docs/derivations.md §24)
+    return cl.run(replace(ts.flown_scenario(name), execution="tau"), "spin",
+                  fsw_overrides={"k_i_hold": 0.0, "k_i_qf": 0.0, **NO_FF})
 
 
 def _inertial(name: str) -> cl.Result:
