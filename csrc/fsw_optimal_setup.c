@@ -76,7 +76,7 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
     const gs_real_t Jt = gs_max(cfg->J[1], cfg->J[2]);
     const int32_t last = (fsw->burn_k < 0) ? 1 : 0;   /* converged: the final design */
     const gs_real_t t = last ? fsw->burn_it * GS_R(1.0001) : fsw->burn_it;
-    gs_real_t s, ul, dul;
+    gs_real_t s, ul, dul, ms;
     gs_burn_t b;
     fsw->burn.t_b = GS_R(0.0);   /* the tau execution until the burns are designed (gsf_opt_spin) */
     /* nothing transverse to burn (H0 = 0): the tau execution; else every design has t_b > 0 */
@@ -110,7 +110,8 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
     fsw->burn = b;
     fsw->T_a = T - b.t_b;
     fsw->inv_dt = GS_R(1.0) / cfg->dt;   /* dt > 0 (gs_fsw_init) */
-    fsw->dt_ms = (uint32_t)(cfg->dt * GS_R(1000.0) + GS_R(0.5));   /* dt in (0, 10] s (gs_fsw_init) */
+    ms = cfg->dt * GS_R(1000.0) + GS_R(0.5);   /* dt in (0, 10] s (gs_fsw_init): ms in (0.5, 10000.5] */
+    fsw->dt_ms = (uint32_t)ms;
     fsw->wc_ok = 0;
     return GS_OK;
 }
