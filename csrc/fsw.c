@@ -162,8 +162,9 @@ static void spin_end_ref(const gs_fsw_t *fsw, int32_t clocked, gs_real_t t_man, 
  * (only the direction of body x, and so its planned path, and the rate are regulated). n below
  * GS_QF_SPIN_N_MIN is body x opposite q_r's (every phase equally near): t is then the identity.
  * The body rate is expressed in the turned axes, R(t)^T w_r (w_r = v e_x is unchanged). q and
- * q_r are unit (sensors_ok, the reference's own normalisation), so q_d is unit. */
-static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3])
+ * q_r are unit (sensors_ok, the reference's own normalisation), so q_d is unit. With
+ * GS_FSW_OPTIMAL a nonzero u (the sail family's J dw/dt in q_r's axes, §24) is turned alike. */
+static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d[3], gs_real_t *u)
 {
     gs_real_t g[4], p[4], n;
 #ifdef GS_FIXED_KERNELS
@@ -188,6 +189,11 @@ static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d
     p[1] = -p[1]; p[2] = GS_R(0.0); p[3] = GS_R(0.0);   /* t* */
     gsq_rotate_unit(p, w_d, w);
     gs_copy(w, w_d, 3u);
+#if GS_FSW_OPTIMAL
+    if (u != 0) { gsq_rotate_unit(p, u, w); gs_copy(w, u, 3u); }
+#else
+    (void)u;
+#endif
 #else
     {   /* R(t)^T w_r = [w0, cos phi w1 + sin phi w2, cos phi w2 - sin phi w1], cos phi = t0^2 - t1^2,
          * sin phi = 2 t0 t1 */
@@ -195,6 +201,15 @@ static void free_phase_ref(const gs_real_t q[4], gs_real_t q_d[4], gs_real_t w_d
         const gs_real_t w1 = w_d[1], w2 = w_d[2];
         w_d[1] = cp * w1 + sp * w2;
         w_d[2] = cp * w2 - sp * w1;
+#if GS_FSW_OPTIMAL
+        if (u != 0) {
+            const gs_real_t u1 = u[1];
+            u[1] = cp * u1 + sp * u[2];
+            u[2] = cp * u[2] - sp * u1;
+        }
+#else
+        (void)u;
+#endif
     }
 #endif
 }
@@ -321,7 +336,7 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
 #else
             st = GS_ERR_CONFIG;   /* unreachable: gs_fsw_command refuses EIGEN in this build */
 #endif
-        } else if (track != 0 && gsf_opt_active(fsw)) {   /* burns, coast, burns (fsw_optimal.h) */
+        } else if (track != 0 && (gsf_opt_active(fsw) || gsf_opt_spin(fsw))) {   /* burns, coast, burns (fsw_optimal.h) */
             st = gsf_opt_reference(fsw, gs_max(t_man - fsw->t_ref, GS_R(0.0)), q_d, w_d, u_ff, &coast_ok);
         } else {
             st = sample_ref(fsw, track ? &fsw->ref : &fsw->hold,
@@ -344,12 +359,21 @@ static GS_NOINLINE gs_status_t fsw_control(gs_fsw_t *fsw, const gs_fsw_in_t *in,
      * target (TRACK, HOLD, SPIN; its fallback to QF keeps its goal; §21) */
     if (fsw->phase != (int32_t)GS_FSW_PHASE_IDLE && fsw->phase != (int32_t)GS_FSW_PHASE_PLAN &&
         (qs != 0 || (axis != 0 && fsw->phase != (int32_t)GS_FSW_PHASE_QF))) {
-        free_phase_ref(q_rel, q_d, w_d);
+        /* the sail family's J dw/dt is turned with the set-point (§24) */
+        free_phase_ref(q_rel, q_d, w_d, (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gsf_opt_spin(fsw)) ? u_ff : 0);
     }
 
     /* control */
     ff = (cfg->ff_ref != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_TRACK &&
           fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) ? 1 : 0;   /* the plan's own torque (§23) */
+#if GS_FSW_OPTIMAL
+    if (fsw->phase == (int32_t)GS_FSW_PHASE_TRACK && gsf_opt_spin(fsw)) {
+        /* the sail family's optimal execution: the warped reference's whole torque, always (§24);
+         * TRACK keeps u_ff below (wp is w_off: no QF phase) */
+        gsf_opt_spin_ff(cfg, w_d, w_off, u_ff);
+        ff = 0;
+    }
+#endif
 #if GS_FSW_QF_RATE_LIMIT
     lim = fsw->track.cfg.k_w * cfg->w_lim_qf;
     if (qs != 0 && fsw->phase == (int32_t)GS_FSW_PHASE_QF && gs_lt(GS_R(0.0), lim) != 0) {
@@ -448,6 +472,9 @@ gs_status_t gs_fsw_step(gs_fsw_t *fsw, const gs_fsw_in_t *in, gs_fsw_out_t *out)
         fsw->t0_ms = in->t_ms;
         fsw->track.coasting = 0;
         fsw->i_phase = -1;   /* a new manoeuvre starts its integrator from zero (gsf_set_phase) */
+#if GS_FSW_OPTIMAL
+        fsw->w_off_n = gsv_norm(w_off);   /* the frame rate the sail family's burns leave torque for (§24) */
+#endif
         gsf_start_manoeuvre(fsw, q_rel, w_rel);   /* validation and set-up only: no planning work */
         if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && !(fsw->t_ref > GS_R(0.0))) { gsf_plan_in_command_step(fsw); }
     } else if (fsw->phase == (int32_t)GS_FSW_PHASE_PLAN && fsw->planning != 0) {
