@@ -63,28 +63,29 @@ static gs_real_t spin_next(gs_fsw_t *fsw)
  * by the quadrature dt (3 r0 + r(t + dt)) / 8 (error O(dg/dt dt^3)), plus the turning term at
  * phi' = b' + (1 - r0) a'_x (spin_turn). |d| <= (|v| + |a'_x|) dt / 2 (1e-3 rad on the sails):
  * to first order below 0.01 rad, else gs_sincos. 1 / dt is fsw->inv_dt (spin_setup: no division
- * a step, the Cortex-M3 budget). Inputs as gsf_opt_reference's (s0 in [0, T_c], the
+ * a step, the Cortex-M3 budget), |a'| / 2, v dt / 2 and a'_x dt / 8 are fsw->burn_c
+ * (gsf_opt_rescale: fewer software float operations a step). Inputs as gsf_opt_reference's (s0 in [0, T_c], the
  * motion set up), so everything is finite. */
 static void spin_burn(gs_fsw_t *fsw, gs_real_t r0, gs_real_t s0, gs_real_t q_d[4], gs_real_t w_d[3],
                       gs_real_t u_ff[3])
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
     const gs_coning_t *m = &fsw->ref;
-    const gs_real_t dt = cfg->dt, v = m->a[0] + m->b;
+    const gs_real_t v = m->a[0] + m->b;
     gs_real_t c, sn, r1, y, d, k, ph;
     uint32_t i;
-    gs_sincos(GS_R(0.5) * m->amag * s0, &sn, &c);
+    gs_sincos(fsw->burn_c[0] * s0, &sn, &c);   /* burn_c: gsf_opt_rescale */
     for (i = 0u; i < 4u; ++i) { q_d[i] = c * m->q_i[i] + sn * m->qa[i]; }
     w_d[0] = v; w_d[1] = r0 * m->a[1]; w_d[2] = r0 * m->a[2];
     r1 = spin_next(fsw);
-    d = (v - m->a[0] * GS_R(0.25) * (GS_R(3.0) * r0 + r1)) * (GS_R(0.5) * dt);
+    d = fsw->burn_c[1] - fsw->burn_c[2] * (GS_R(3.0) * r0 + r1);   /* (v - a'_x (3 r0 + r1) / 4) dt / 2 */
     if (gs_fabs(d) <= GS_R(0.01)) {
         c = GS_R(1.0); sn = d;   /* first order: relative error at most d^2 / 2 = 5e-5 */
     } else {
         gs_sincos(d, &sn, &c);
     }
     k = (r1 - r0) * fsw->inv_dt;
-    ph = m->b + (GS_R(1.0) - r0) * m->a[0];
+    ph = v - r0 * m->a[0];   /* b' + (1 - r0) a'_x, v = a'_x + b' */
     /* J (k R_x(d)^T a'_perp + w_d x ph e_x), the burn and turning terms (spin_turn); u_ff[0] is
      * zero (gsf_opt_reference) */
     y = c * m->a[1] + sn * m->a[2];

@@ -165,7 +165,16 @@ gs_status_t gsf_opt_setup(gs_fsw_t *fsw, int32_t *ok)
 
 gs_status_t gsf_opt_rescale(gs_fsw_t *fsw)
 {
-    return gs_coning_setup(&fsw->ref);
+    const gs_status_t st = gs_coning_setup(&fsw->ref);
+    if (st == GS_OK && fsw->cmd.controller == (int32_t)GS_FSW_CTRL_SPIN) {
+        /* the sail family's burn-step constants (fsw_optimal.c spin_burn: fewer software float
+         * operations a step, the Cortex-M3 budget); finite: |a'|, v within GS_RATE_MAX, dt <= 10 s */
+        const gs_real_t hdt = GS_R(0.5) * fsw->cfg.dt;
+        fsw->burn_c[0] = GS_R(0.5) * fsw->ref.amag;
+        fsw->burn_c[1] = hdt * (fsw->ref.a[0] + fsw->ref.b);
+        fsw->burn_c[2] = GS_R(0.25) * hdt * fsw->ref.a[0];
+    }
+    return st;
 }
 
 #else /* !GS_FSW_OPTIMAL: gs_fsw_command refuses GS_FSW_EXEC_OPTIMAL, these are never reached */

@@ -438,6 +438,7 @@ typedef struct {
     int32_t wc_ok;           /**< nonzero: wc_r, wc_s hold the warp at that step */
     gs_real_t wc_r;          /**< its time rate r */
     gs_real_t wc_s;          /**< its warped time sigma [s] */
+    gs_real_t burn_c[3];     /**< the sail family's burn-step constants, set with its rescaled motion (gsf_opt_rescale): |a'| / 2 [rad/s], v dt / 2 [rad], a'_x dt / 8 [rad] */
     int32_t burn_k;          /**< its designs so far (0 .. GS_FSW_SPIN_BURN_ITER); -1: converged, the final design due */
 #endif
 } gs_fsw_t;
