@@ -62,10 +62,24 @@ static gs_real_t spin_next(gs_fsw_t *fsw)
  * d = phi(t + dt/2) - phi(t) = v dt / 2 - a'_x (sigma(t + dt/2) - s0), the increment of sigma
  * by the quadrature dt (3 r0 + r(t + dt)) / 8 (error O(dg/dt dt^3)), plus the turning term at
  * phi' = b' + (1 - r0) a'_x (spin_turn). |d| <= (|v| + |a'_x|) dt / 2 (1e-3 rad on the sails):
- * to first order below 0.01 rad, else gs_sincos. 1 / dt is fsw->inv_dt (spin_setup: no division
+ * to first order below 0.01 rad, else gs_sincos. 1 / dt is fsw->inv_dt (spin_design: no division
  * a step, the Cortex-M3 budget), |a'| / 2, v dt / 2 and a'_x dt / 8 are fsw->burn_c
  * (gsf_opt_rescale: fewer software float operations a step). Inputs as gsf_opt_reference's (s0 in [0, T_c], the
  * motion set up), so everything is finite. */
+/* The sail family's set-point at sigma = s0, time rate r (docs/derivations.md §24): the
+ * representative q_i (x) exp(sigma a') of its spin orbit (c q_i + s qa, qa = q_i (x) [0, a'/|a'|]
+ * from gs_coning_setup, unit up to rounding; the free phase turns it to the body's phase) and
+ * its rate in the same axes, w = [v, r a'_y, r a'_z]. */
+static void spin_point(const gs_fsw_t *fsw, gs_real_t r, gs_real_t s0, gs_real_t q_d[4], gs_real_t w_d[3])
+{
+    const gs_coning_t *m = &fsw->ref;
+    gs_real_t c, sn;
+    uint32_t i;
+    gs_sincos(fsw->burn_c[0] * s0, &sn, &c);   /* burn_c: gsf_opt_rescale */
+    for (i = 0u; i < 4u; ++i) { q_d[i] = c * m->q_i[i] + sn * m->qa[i]; }
+    w_d[0] = m->a[0] + m->b; w_d[1] = r * m->a[1]; w_d[2] = r * m->a[2];
+}
+
 static void spin_burn(gs_fsw_t *fsw, gs_real_t r0, gs_real_t s0, gs_real_t q_d[4], gs_real_t w_d[3],
                       gs_real_t u_ff[3])
 {
@@ -73,10 +87,7 @@ static void spin_burn(gs_fsw_t *fsw, gs_real_t r0, gs_real_t s0, gs_real_t q_d[4
     const gs_coning_t *m = &fsw->ref;
     const gs_real_t v = m->a[0] + m->b;
     gs_real_t c, sn, r1, y, d, k, ph;
-    uint32_t i;
-    gs_sincos(fsw->burn_c[0] * s0, &sn, &c);   /* burn_c: gsf_opt_rescale */
-    for (i = 0u; i < 4u; ++i) { q_d[i] = c * m->q_i[i] + sn * m->qa[i]; }
-    w_d[0] = v; w_d[1] = r0 * m->a[1]; w_d[2] = r0 * m->a[2];
+    spin_point(fsw, r0, s0, q_d, w_d);
     r1 = spin_next(fsw);
     d = fsw->burn_c[1] - fsw->burn_c[2] * (GS_R(3.0) * r0 + r1);   /* (v - a'_x (3 r0 + r1) / 4) dt / 2 */
     if (gs_fabs(d) <= GS_R(0.01)) {
@@ -115,6 +126,17 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
     fsw->wc_ok = 0;
     u_ff[0] = GS_R(0.0); u_ff[1] = GS_R(0.0); u_ff[2] = GS_R(0.0);
     if (!(t_m < fsw->burn.t_b) && !(t_m + dt > Tm - fsw->burn.t_b)) {
+        if (sp != 0) {
+            /* the sail family's coast: the representative evaluated directly, as in a burn (one
+             * sine and cosine a step and no stepper to set up in the coast's first step: the
+             * Cortex-M3 budget); it feeds its reference torque forward, so the tracker must not
+             * coast it off (track.c) */
+            *coast = 0;
+            spin_point(fsw, GS_R(1.0), s0, q_d, w_d);
+            spin_turn(cfg, w_d, fsw->ref.b, u_ff);   /* J dw_d/dt of the coast (§23, §24) */
+            if (t_m + GS_R(2.0) * dt > Tm - fsw->burn.t_b) { (void)spin_next(fsw); }   /* a burn next */
+            return GS_OK;
+        }
         /* coast: the stepper on sigma = t_m - t_b / 2 (uniform in time) */
         *coast = 1;
         if (fsw->st_sync == 0) {
@@ -123,10 +145,6 @@ gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs
         }
         fsw->st.mot = &fsw->ref;
         if (st == GS_OK) { st = gs_coning_stepper_next(&fsw->st, q_d, w_d); }   /* GCOVR_EXCL_BR_LINE COV-43 */
-        if (sp != 0) {
-            spin_turn(cfg, w_d, fsw->ref.b, u_ff);   /* J dw_d/dt of the coast (§23, §24) */
-            if (t_m + GS_R(2.0) * dt > Tm - fsw->burn.t_b) { (void)spin_next(fsw); }   /* a burn next */
-        }
         return st;
     }
     /* burn: direct evaluation, the stepper re-anchored when the coast starts */

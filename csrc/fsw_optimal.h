@@ -28,7 +28,8 @@ gs_status_t gsf_opt_rescale(gs_fsw_t *fsw);
 
 /** The optimal-execution reference at motion time t_m = t_man - t_ref [s]: q_d, w_d of the
  *  warped natural motion and the feed-forward torque u_ff [N m, body] averaged over the
- *  cycle [t_m, t_m + dt]; *coast nonzero on the coast (no burn in the cycle: u_ff = 0).
+ *  cycle [t_m, t_m + dt]; *coast nonzero on natural motion's coast (no burn in the cycle: u_ff = 0;
+ *  the sail family's coast feeds its reference torque forward and does not coast).
  *  Uses the stepper on the coast (re-anchored when it starts), direct evaluations in burns.
  *  @return GS_OK, or the warp's / motion's status. */
 gs_status_t gsf_opt_reference(gs_fsw_t *fsw, gs_real_t t_m, gs_real_t q_d[4], gs_real_t w_d[3],

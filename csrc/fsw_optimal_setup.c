@@ -39,17 +39,26 @@ static void spin_ref_torque(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_r
 
 /* The burns' share of the actuator at rate scale s (docs/derivations.md §24): per axis
  * |u_i| <= sqrt(U_b^2 + nc^2) + nf <= GS_FSW_BURN_FRAC u_max gives U_b <= *ul, and the reference
- * torque turning in the body at most at s (|v| + |a_x|) leaves *dul of the torque rate.
- * Nonzero when both are at least GS_FSW_SPIN_BURN_MIN of u_max, du_max. */
+ * torque turning in the body at most at s (|v| + |a_x|) leaves d of the torque rate. The burn's
+ * own torque rate beyond its ramps (gs_burn_design is called with D = 0 and bounds only those,
+ * g' H): its torque U_b turning with the set-point at up to s (|v| + |a_x|), and the coning part
+ * growing with r at g s zeta |A - 2 r s B| <= U_b max(|A|, |A - 2 s B|) / J_t (g <= U_b / (J_t
+ * zeta s)), at most U_b k; U_b is capped at d / (2 k) so that these take at most half of d, and
+ * *dul = d - k U_b is left to the ramps. k > 0 (v > 0). Nonzero when U_b and *dul are at least
+ * GS_FSW_SPIN_BURN_MIN of u_max, du_max. */
 static int spin_limits(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t zt, gs_real_t s,
                        gs_real_t *ul, gs_real_t *dul)
 {
     const gs_fsw_cfg_t *cfg = &fsw->cfg;
-    gs_real_t nc, nf, u;
+    const gs_real_t Jt = gs_max(cfg->J[1], cfg->J[2]), A = cfg->J[0] * v, B = Jt * ax;
+    gs_real_t nc, nf, u, d, k;
     spin_ref_torque(fsw, v, ax, zt, s, &nc, &nf);
     u = GS_FSW_BURN_FRAC * cfg->u_max - nf;
     *ul = (u > nc) ? gs_sqrt(u * u - nc * nc) : GS_R(0.0);
-    *dul = GS_FSW_BURN_FRAC * cfg->du_max - (nc + nf) * s * (gs_fabs(v) + gs_fabs(ax));
+    d = GS_FSW_BURN_FRAC * cfg->du_max - (nc + nf) * s * (gs_fabs(v) + gs_fabs(ax));
+    k = s * (gs_fabs(v) + gs_fabs(ax)) + gs_max(gs_fabs(A), gs_fabs(A - GS_R(2.0) * s * B)) / Jt;
+    if (k * *ul > GS_R(0.5) * d) { *ul = GS_R(0.5) * d / k; }
+    *dul = d - k * *ul;
     return (*ul > GS_FSW_SPIN_BURN_MIN * cfg->u_max && *dul > GS_FSW_SPIN_BURN_MIN * cfg->du_max) ? 1 : 0;
 }
 
@@ -58,10 +67,11 @@ static int spin_limits(const gs_fsw_t *fsw, gs_real_t v, gs_real_t ax, gs_real_t
  * kept at v = a_x + b. The plan for T_a is rescaled to T_c = T_a - t_b by a' = s a (body x of
  * q_i (x) exp(sigma a') (x) exp(b' sigma e_x) depends on sigma a' only, so it points where the
  * plan's does at T_a) and b' = v - a'_x (the spin rate kept). Burns: H0 = J_t |a_perp| (the
- * transverse momentum), D0 = H0 (|v| + |a_x|) (the set-point turns at phi' = b' + (1 - r) a'_x
- * about body x in a burn, |phi'| <= s (|v| + |a_x|), so D(s) <= D0 s^2), within the share
- * spin_limits(s) leaves. The burn is gs_burn_plan's fixed point t_b = F(t_b),
- * F(t) = gs_burn_design(H0 s, D0 s^2, limits(s)).t_b with s = T_a / (T_a - t), the limits now
+ * transverse momentum), D = 0: the burn torque's turning with the set-point (at phi' = b' +
+ * (1 - r) a'_x about body x, |phi'| <= s (|v| + |a_x|)) and the coning part's growth are
+ * budgeted by spin_limits(s) in the torque rate left to the ramps (gs_burn_design's g_max^2 D
+ * term is not that bound: D is in N m, the turning torque rate is g r D <= U_b |phi'|). The burn is gs_burn_plan's fixed point t_b = F(t_b),
+ * F(t) = gs_burn_design(H0 s, 0, limits(s)).t_b with s = T_a / (T_a - t), the limits now
  * depending on s too (F is still increasing: the iterates from t = 0 rise monotonically to it),
  * one design a call (spin_setup charges them to the step's planning budget: GS_PENDING until
  * done), at most GS_FSW_SPIN_BURN_ITER, then gs_burn_plan's last step: t_f = 1.0001 t, the burn designed for
@@ -85,8 +95,7 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
      * T - t > 0 and s is finite, at most 2.0002 */
     s = T / (T - t);
     if (!spin_limits(fsw, v, ax, zt, s, &ul, &dul) ||
-        gs_burn_design(Jt * zt * s, Jt * zt * (gs_fabs(v) + gs_fabs(ax)) * s * s, ul, dul, last ? t : GS_R(0.0),
-                       &b) != GS_OK || !(GS_R(2.0) * b.t_b < T)) {
+        gs_burn_design(Jt * zt * s, GS_R(0.0), ul, dul, last ? t : GS_R(0.0), &b) != GS_OK || !(GS_R(2.0) * b.t_b < T)) {
         return GS_OK;   /* the tau execution */
     }
     if (last == 0) {
@@ -98,9 +107,10 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
     }
     /* the final design: not longer than t_f (F(t_f) <= t_f), stretched onto it; the wheels carry
      * the transverse momentum change from the hold (fsw_plan.c within_limits), the rates within
-     * GS_RATE_MAX */
+     * GS_RATE_MAX, a step of at least 1 ms (the kept warp's stamp, spin_next: dt_ms > 0) */
+    ms = cfg->dt * GS_R(1000.0) + GS_R(0.5);   /* dt in (0, 10] s (gs_fsw_init): ms in (0.5, 10000.5] */
     if (!(b.t_b <= t) || !(Jt * (zt * s + gs_fabs(fsw->hold.a[1]) + gs_fabs(fsw->hold.a[2])) <= cfg->h_max) ||
-        !(gs_fabs(v) + zt * s <= GS_RATE_MAX)) {
+        !(gs_fabs(v) + zt * s <= GS_RATE_MAX) || !(ms >= GS_R(1.0))) {
         return GS_OK;   /* the tau execution */
     }
     b.t_b = t;
@@ -110,8 +120,7 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
     fsw->burn = b;
     fsw->T_a = T - b.t_b;
     fsw->inv_dt = GS_R(1.0) / cfg->dt;   /* dt > 0 (gs_fsw_init) */
-    ms = cfg->dt * GS_R(1000.0) + GS_R(0.5);   /* dt in (0, 10] s (gs_fsw_init): ms in (0.5, 10000.5] */
-    fsw->dt_ms = (uint32_t)ms;
+    fsw->dt_ms = (uint32_t)ms;   /* in [1, 10000.5] */
     fsw->wc_ok = 0;
     return GS_OK;
 }

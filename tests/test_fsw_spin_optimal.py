@@ -110,7 +110,7 @@ def test_warped_reference_against_the_formulas(binding, orbital):
     d = np.min(np.linalg.norm(x[tr][:, None, :] - x_t[None, ::2, :], axis=2), axis=1)
     assert float(np.max(d)) < 2.0 * zeta * DT
     s = tr[-1] + 1
-    assert float(np.linalg.norm(x[s] - _body_x(qd_t[s:s + 1])[0])) < 1e-4 if binding is not DOUBLE else 1e-9
+    assert float(np.linalg.norm(x[s] - _body_x(qd_t[s:s + 1])[0])) < (1e-4 if binding is not DOUBLE else 1e-9)
     # the torque is Euler's torque of the flown set-point (cycle mean of J dw/dt by the forward
     # difference, the gyroscopic and frame terms at the step): the PD part is below 1e-9 of it
     j = tr[1:-1]
@@ -119,9 +119,9 @@ def test_warped_reference_against_the_formulas(binding, orbital):
     scale = float(np.max(np.linalg.norm(ref, axis=1)))
     assert scale > 0.2 * CFG["u_max"]   # the burns are a torque worth feeding forward
     np.testing.assert_allclose(u[j], ref, rtol=0, atol=5e-3 * scale + 64 * eps * float(J.max()) * V / DT)
-    # within the burns' share of the actuator (0.9 u_max, du_max per step)
+    # within the burns' share of the actuator (0.9 u_max, 0.9 du_max per step: the burn torque's turning and the coning growth budgeted, §24)
     assert float(np.max(np.abs(u[tr]))) <= 0.9 * CFG["u_max"] * (1 + 1e-3)
-    assert float(np.max(np.abs(np.diff(u[tr[0] - 1:tr[-1] + 1], axis=0)))) <= CFG["du_max"] * DT * (1 + 1e-3)
+    assert float(np.max(np.abs(np.diff(u[tr[0] - 1:tr[-1] + 1], axis=0)))) <= 0.9 * CFG["du_max"] * DT * (1 + 1e-3)
 
 
 # plans the tau execution flies (plan check passed) whose burns the set-up refuses: the

@@ -58,14 +58,16 @@
  *  - GS_FSW_CTRL_SPIN with GS_FSW_EXEC_OPTIMAL, the axis target and GS_FSW_END_SPIN (the sail
  *    family, docs/derivations.md §24): the plan for T - tau - R is rescaled in its transverse
  *    rotation only (a' = s a, the spin about body x kept at v) to arrive at T_c = T - tau - R - t_b,
- *    with burns of t_b designed onboard (gs_burn_plan within 0.9 u_max and 0.9 du_max less
- *    bounds of the reference's own torque and the orbit frame's, |w_off| latched at the command
- *    step); TRACK flies it at the warped time, starting from and ending in the pure spin (no rate
+ *    with burns of t_b designed onboard (a fixed point of gs_burn_design within 0.9 u_max and
+ *    0.9 du_max less bounds of the reference's own torque, the orbit frame's and the burn
+ *    torque's own turning, |w_off| latched at the command step); TRACK flies it at the warped time, starting from and ending in the pure spin (no rate
  *    step at t_ref or T - tau), with the whole reference torque fed forward (burns, coning and
  *    frame terms, turned with the free phase); the spin end from T - tau as for the tau
- *    execution. Burns that do not fit (under 5 % of u_max or du_max left, no burn plan, no settled
- *    rate scale in 4 plans, the rescaled momentum over h_max or a rate over GS_RATE_MAX) leave the
- *    tau execution, bit for bit; no fallback.
+ *    execution. Burns that do not fit (under 5 % of u_max or du_max left, no burn design, no
+ *    settled rate scale in GS_FSW_SPIN_BURN_ITER designs, the rescaled momentum over h_max, a rate
+ *    over GS_RATE_MAX or dt under 1 ms) leave the tau execution, bit for bit on the host; no
+ *    fallback. (In flight the refused designs still take their planning sub-steps, up to
+ *    GS_FSW_SPIN_BURN_ITER + 2 steps of the reserve.)
  *  Every planned controller tracks in its TRACK phase with (k_w_ref, k_q_ref) when
  *  k_w_ref > 0 (else k_*_track); PLAN, HOLD and SPIN keep k_*_track (a spin repointing with
  *  nothing to repoint tracks with a soft loop, docs/derivations.md §19).
