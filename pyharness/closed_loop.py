@@ -238,7 +238,8 @@ class Result:
     plan_phase_s: float = 0.0
     plan_stage: str = "idle"              # gs_plan_stage_t name at the end of the run
     fsw_log: dict[str, np.ndarray] | None = field(default=None, repr=False)
-    execution: str = "tau"               # how the plan was flown ("tau", "optimal"; closed_loop.run)
+    execution: str = "tau"               # the execution commanded ("tau", "optimal"; closed_loop.run): the
+                                         # flight module flies tau where it refuses the sail family's burns (§24)
 
     @property
     def meets_constraints(self) -> bool:

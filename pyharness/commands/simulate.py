@@ -98,7 +98,7 @@ def run(args) -> int:
         payload["plots"] = plots
         emit_json("simulate", payload)
     else:
-        print(f"{sc.name}: {args.controller}{' (optimal execution)' if r.execution == 'optimal' else ''}, T = {sc.T_s:g} s, {args.env} environment, "
+        print(f"{sc.name}: {args.controller}{' (optimal execution commanded)' if r.execution == 'optimal' else ''}, T = {sc.T_s:g} s, {args.env} environment, "
               f"gains k_w = {r.gains[0]:.4g}, k_q = {r.gains[1]:.4g}")
         print(f"  status                 {r.status} (fallback: {r.fallback})")
         print(f"  accumulated torque IN  {r.accumulated_torque_Nms:.5f} N m s (motors {r.accumulated_motor_torque_Nms:.5f})")
