@@ -107,7 +107,7 @@ static gs_status_t spin_design(gs_fsw_t *fsw)
     }
     /* the final design: not longer than t_f (F(t_f) <= t_f), stretched onto it; the wheels carry
      * the transverse momentum change from the hold (fsw_plan.c within_limits), the rates within
-     * GS_RATE_MAX, a step of at least 1 ms (the kept warp's stamp, spin_next: dt_ms > 0) */
+     * GS_RATE_MAX, dt_ms >= 1 (dt of at least 0.5 ms: the kept warp's stamp, spin_next) */
     ms = cfg->dt * GS_R(1000.0) + GS_R(0.5);   /* dt in (0, 10] s (gs_fsw_init): ms in (0.5, 10000.5] */
     if (!(b.t_b <= t) || !(Jt * (zt * s + gs_fabs(fsw->hold.a[1]) + gs_fabs(fsw->hold.a[2])) <= cfg->h_max) ||
         !(gs_fabs(v) + zt * s <= GS_RATE_MAX) || !(ms >= GS_R(1.0))) {

@@ -65,7 +65,7 @@
  *    frame terms, turned with the free phase); the spin end from T - tau as for the tau
  *    execution. Burns that do not fit (under 5 % of u_max or du_max left, no burn design, no
  *    settled rate scale in GS_FSW_SPIN_BURN_ITER designs, the rescaled momentum over h_max, a rate
- *    over GS_RATE_MAX or dt under 1 ms) leave the tau execution, bit for bit on the host; no
+ *    over GS_RATE_MAX or dt under 0.5 ms) leave the tau execution, bit for bit on the host; no
  *    fallback. (In flight the refused designs still take their planning sub-steps, up to
  *    GS_FSW_SPIN_BURN_ITER + 2 steps of the reserve.)
  *  Every planned controller tracks in its TRACK phase with (k_w_ref, k_q_ref) when
