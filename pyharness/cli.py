@@ -20,13 +20,12 @@ import argparse
 import ast
 import importlib
 import importlib.util
-import os
 import sys
 from typing import Sequence
 
 from pyharness import __version__
 from pyharness.commands import COMMAND_MODULES
-from pyharness.commands.common import EXIT_IO, EXIT_PIPE, EXIT_USAGE, UsageError
+from pyharness.commands.common import UsageError, run_tool
 
 
 class _Parser(argparse.ArgumentParser):
@@ -78,40 +77,19 @@ def _command_word(argv: Sequence[str]) -> str | None:
     return None
 
 
-def _silence_stdout() -> None:
-    """After a broken pipe: point stdout at /dev/null so the interpreter's final flush
-    does not fail again."""
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError, AttributeError, Exception):  # captured or already closed stdout
-        pass
+def _run(argv: list[str]) -> int:
+    word = _command_word(argv)
+    if word is None:
+        parser = build_parser(only="")           # help, version or nothing: no command imported
+    elif word in COMMAND_MODULES:
+        parser = build_parser(only=word)
+    else:
+        parser = build_parser()                  # let argparse name the valid choices
+    args = parser.parse_args(argv)
+    return int(args.func(args))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    word = _command_word(argv)
-    try:
-        if word is None:
-            parser = build_parser(only="")           # help, version or nothing: no command imported
-        elif word in COMMAND_MODULES:
-            parser = build_parser(only=word)
-        else:
-            parser = build_parser()                  # let argparse name the valid choices
-        args = parser.parse_args(argv)
-        code = int(args.func(args))
-        sys.stdout.flush()
-        return code
-    except UsageError as exc:
-        print(f"geoslew: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    except BrokenPipeError:
-        _silence_stdout()
-        return EXIT_PIPE
-    except OSError as exc:
-        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
-        print(f"geoslew: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return EXIT_IO
-    except KeyboardInterrupt:
-        print("geoslew: interrupted", file=sys.stderr)
-        return 130
+    """The command line: one-line errors with their exit codes, never a traceback (the error
+    handling the tools/ programs share, pyharness.commands.common.run_tool)."""
+    return run_tool("geoslew", _run, list(sys.argv[1:] if argv is None else argv))
