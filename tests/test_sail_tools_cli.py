@@ -196,3 +196,15 @@ def test_sail_thesis_ratios_refuses_before_any_flight_and_writes_the_envelope(tm
     assert (doc["command"], doc["status"], doc["flip"]) == ("sail_thesis_ratios", "ok", [row])
     with pytest.raises(AssertionError):
         validate({**doc, "nope": []}, TOOL_SCHEMAS)
+
+
+@pytest.mark.parametrize("table", ["5.4", "5.6"])
+def test_sail_table_refuses_a_case_list_before_any_flight(table, capsys, no_flight):
+    """`geoslew table 5.4 / 5.6` fly every SR case of the table: `--cases` is refused in one line
+    with exit 2 (it was silently ignored, the whole table flown)."""
+    from pyharness import cli
+
+    assert cli.main(["table", table, "--cases", "SR-A/1"]) == 2
+    cap = capsys.readouterr()
+    _one_line_error(cap.err, "geoslew", "--cases")
+    assert cap.out == ""

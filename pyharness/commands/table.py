@@ -246,6 +246,8 @@ def run(args) -> int:
     path = check_output_file(args.csv, "--csv") if args.csv else None  # before the runs
     plot_dir = check_output_dir(args.plot, "--plot") if args.plot else None
     if args.table in ("5.4", "5.6"):
+        if args.cases:   # every SR case of the table is flown: a list would be silently ignored
+            raise UsageError("--cases is for tables 5.7 and actuators")
         return _run_sails(args, path, plot_dir)
     if args.table in JSON_TABLES:
         return _run_json_table(args, path, plot_dir)
