@@ -86,14 +86,24 @@ class Reading:
 
 
 @contextlib.contextmanager
+def vehicles_patched(transform: Callable[[Any], Any]) -> Iterator[None]:
+    """Within the block, `closed_loop.run` loads `transform(vehicle)` for every vehicle (plant and
+    flight module); the loader is restored after it."""
+    orig = cl.load_vehicle
+    cl.load_vehicle = lambda name: transform(orig(name))
+    try:
+        yield
+    finally:
+        cl.load_vehicle = orig
+
+
+@contextlib.contextmanager
 def rate_limit_lifted(factor: float = 1e6, torque: bool = False) -> Iterator[None]:
     """Within the block, `closed_loop.run` loads vehicles whose actuator torque-rate limit is
     `factor` times the vehicle's (plant and flight module; momentum limits kept, the torque bound
     too unless `torque`)."""
-    orig = cl.load_vehicle
 
-    def patched(name: str):
-        v = orig(name)
+    def patched(v: Any) -> Any:
         f = factor if torque else 1.0
         if v.wheels is not None:
             v = replace(v, wheels=replace(v.wheels, torque_rate_limit_Nm_s=v.wheels.torque_rate_limit_Nm_s * factor,
@@ -104,11 +114,8 @@ def rate_limit_lifted(factor: float = 1e6, torque: bool = False) -> Iterator[Non
                                                    max_torque_Nm=None if a.max_torque_Nm is None else a.max_torque_Nm * f))
         return v
 
-    cl.load_vehicle = patched
-    try:
+    with vehicles_patched(patched):
         yield
-    finally:
-        cl.load_vehicle = orig
 
 
 @contextlib.contextmanager

@@ -175,20 +175,15 @@ def targets(q0: Callable | None = None, qf: Callable | None = None) -> Iterator[
 @contextlib.contextmanager
 def torque_bound(u_max_nm: float) -> Iterator[None]:
     """Within the block sail B's actuator has the torque bound u_max_nm (plant and flight module;
-    the 1 N m/s rate limit kept)."""
-    orig = cl.load_vehicle
+    the 1 N m/s rate limit kept; tools/sail_readings.py's vehicles_patched)."""
 
-    def patched(name: str):
-        v = orig(name)
+    def patched(v: Any) -> Any:
         if v.torque_actuator is not None:
             v = replace(v, torque_actuator=replace(v.torque_actuator, max_torque_Nm=float(u_max_nm)))
         return v
 
-    cl.load_vehicle = patched
-    try:
+    with _sail_readings().vehicles_patched(patched):
         yield
-    finally:
-        cl.load_vehicle = orig
 
 
 def _fig(r: cl.Result, name: str, ctrl: str) -> dict[str, Any]:
