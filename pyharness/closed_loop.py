@@ -341,6 +341,16 @@ def make_environment(vehicle, environment: str, epoch=None) -> SpaceEnvironment:
     return env
 
 
+def orbit_frame_start(state: Any, q0: Any) -> None:
+    """Set the plant state `state` (in place) to the attitude q0 relative to the RTN orbit frame
+    at its position, co-rotating with that frame (body rate R(q)^T w_oi)."""
+    q_oi = rtn_quaternion(state.r_I_m, state.v_I_m_s)
+    q_bi = quat_mul(q_oi, np.asarray(q0))
+    w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
+    state.q = q_bi / np.linalg.norm(q_bi)
+    state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
+
+
 def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | None = None,
         environment: str = "full", dt_s: float = 0.1, substeps: int = 2, tau_s: float | None = None,
         coast_rad_s: float = 0.0, spin_v: float = NANOSAT_SPIN_V, end: str | None = None,
@@ -551,11 +561,7 @@ def run(sc: Scenario, controller: str = "qf", *, gains: tuple[float, float] | No
                           inclination_rad=d.inclination_rad if d.inclination_rad is not None else sc.inclination_rad,
                           arg_lat_rad=d.arg_lat_rad if d.altitude_m is not None else sc.arg_lat_rad)
     if orbital_frame:  # start at q0 relative to the orbit frame, co-rotating with it
-        q_oi = rtn_quaternion(state.r_I_m, state.v_I_m_s)
-        q_bi = quat_mul(q_oi, np.asarray(sc.q0))
-        w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
-        state.q = q_bi / np.linalg.norm(q_bi)
-        state.w_B_rad_s = quat_rotate(quat_conj(state.q), w_oi)
+        orbit_frame_start(state, sc.q0)
     if sc.spin_v is not None:  # a sail case starts in its pure spin about body x (Chapter 5)
         state.w_B_rad_s = state.w_B_rad_s + np.array([sc.spin_v, 0.0, 0.0])
     plant_vehicle = vehicle

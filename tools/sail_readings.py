@@ -390,11 +390,8 @@ def fly_plan(name: str, cost: str, gains: tuple[float, float] | None = None) -> 
                               plan, req, sc.q0, R, T_sw)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
-    q_oi = cl.rtn_quaternion(state.r_I_m, state.v_I_m_s)
-    state.q = cl.quat_mul(q_oi, np.asarray(sc.q0))
-    state.q = state.q / np.linalg.norm(state.q)
-    w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
-    state.w_B_rad_s = cl.quat_rotate(cl.quat_conj(state.q), w_oi) + np.array([float(sc.spin_v), 0.0, 0.0])
+    cl.orbit_frame_start(state, sc.q0)   # q0 relative to the RTN frame, co-rotating, then the spin
+    state.w_B_rad_s = state.w_B_rad_s + np.array([float(sc.spin_v), 0.0, 0.0])
     pv = vehicle
     if vehicle.wheels is not None:   # the tables' wheel accounting of sail A
         pv = replace(vehicle, wheels=replace(vehicle.wheels, max_momentum_Nms=1e12))

@@ -351,11 +351,8 @@ def fly_pure_spin_harness(name: str, sign: str) -> dict[str, Any]:
                            sc.T_s - tau, sign)
     state = initial_state(vehicle, q=sc.q0, altitude_m=sc.altitude_m, inclination_rad=sc.inclination_rad,
                           arg_lat_rad=sc.arg_lat_rad)
-    q_oi = cl.rtn_quaternion(state.r_I_m, state.v_I_m_s)
-    state.q = cl.quat_mul(q_oi, np.asarray(sc.q0))
-    state.q = state.q / np.linalg.norm(state.q)
-    w_oi = np.cross(state.r_I_m, state.v_I_m_s) / float(state.r_I_m @ state.r_I_m)
-    state.w_B_rad_s = cl.quat_rotate(cl.quat_conj(state.q), w_oi) + np.array([v, 0.0, 0.0])
+    cl.orbit_frame_start(state, sc.q0)   # q0 relative to the RTN frame, co-rotating, then the spin
+    state.w_B_rad_s = state.w_B_rad_s + np.array([v, 0.0, 0.0])
     rec = cl._relative_to_orbit(simulate(Plant(vehicle, state), cl.make_environment(vehicle, "full"), ctrl, sc.T_s,
                                          control_dt_s=0.1, substeps=2))
     h = 0.5 * v * tau
